@@ -1,0 +1,67 @@
+set(MSS_SOURCES
+  src/result.c
+  src/world.c
+  src/particle.c
+  src/spring.c
+  src/pair_set.c
+  src/step.c
+  src/forces.c
+  src/walls.c
+  src/implicit.c
+  src/stability.c
+  src/edit.c
+  src/snapshot.c
+  src/observe.c
+)
+set(MSS_PUBLIC_HEADERS
+  include/mss/base.h
+  include/mss/types.h
+  include/mss/mss.h
+)
+
+find_library(MSS_LIBM m)
+
+function(mss_configure_target tgt)
+  target_include_directories(${tgt} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_options(${tgt} PRIVATE ${MSS_WARNINGS})
+  target_compile_definitions(${tgt} PRIVATE MSS_BUILDING)
+  set_target_properties(${tgt} PROPERTIES
+    C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+    C_VISIBILITY_PRESET hidden POSITION_INDEPENDENT_CODE ON
+    OUTPUT_NAME mss VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  if(MSS_LIBM)
+    target_link_libraries(${tgt} PUBLIC ${MSS_LIBM})
+  endif()
+endfunction()
+
+include(GNUInstallDirs)
+
+add_library(mss STATIC ${MSS_SOURCES} ${MSS_PUBLIC_HEADERS})
+mss_configure_target(mss)
+add_library(mss::mss ALIAS mss)
+
+if(NOT MSS_BUILD_PYTHON)
+  add_library(mss_shared SHARED ${MSS_SOURCES} ${MSS_PUBLIC_HEADERS})
+  mss_configure_target(mss_shared)
+  target_compile_definitions(mss_shared PUBLIC MSS_SHARED)
+  add_library(mss::mss_shared ALIAS mss_shared)
+
+  include(CMakePackageConfigHelpers)
+  install(TARGETS mss mss_shared EXPORT mssTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(FILES ${MSS_PUBLIC_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mss)
+  install(EXPORT mssTargets NAMESPACE mss:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mss)
+  configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/mssConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/mssConfig.cmake
+    INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mss)
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mssConfigVersion.cmake
+    VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mssConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/mssConfigVersion.cmake
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mss)
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/mss.pc.in ${CMAKE_CURRENT_BINARY_DIR}/mss.pc @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mss.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endif()

@@ -1,0 +1,73 @@
+/* libmss: a small, fast, exact 2D mass-spring simulation library.
+ *
+ * base.h: export macro, version, and the status codes every public function
+ * returns. The full list of codes and their messages lives in one table
+ * (MSS_RESULT_TABLE below); mss_result_string() turns a code into its message.
+ */
+#ifndef MSS_BASE_H
+#define MSS_BASE_H
+
+#if defined(MSS_SHARED) && defined(_WIN32)
+#  if defined(MSS_BUILDING)
+#    define MSS_API __declspec(dllexport)
+#  else
+#    define MSS_API __declspec(dllimport)
+#  endif
+#elif defined(MSS_SHARED) && defined(__GNUC__)
+#  define MSS_API __attribute__((visibility("default")))
+#else
+#  define MSS_API
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define MSS_VERSION_MAJOR 0
+#define MSS_VERSION_MINOR 1
+#define MSS_VERSION_PATCH 0
+
+/* X-macro: code, value, message. One place lists every error and its text. */
+#define MSS_RESULT_TABLE(X) \
+  X(MSS_OK,                 0, "success") \
+  X(MSS_ERR_NULL,           1, "a required pointer argument is NULL") \
+  X(MSS_ERR_NOT_FINITE,     2, "a value is NaN or infinite; pass finite numbers") \
+  X(MSS_ERR_BAD_MASS,       3, "mass must be finite and greater than zero") \
+  X(MSS_ERR_BAD_RADIUS,     4, "radius must be finite and zero or greater") \
+  X(MSS_ERR_BAD_VALUE,      5, "a parameter is out of its allowed range") \
+  X(MSS_ERR_BAD_INDEX,      6, "particle or spring index is out of range") \
+  X(MSS_ERR_SELF_SPRING,    7, "a spring must join two different particles") \
+  X(MSS_ERR_DUPLICATE,      8, "a spring already joins these two particles") \
+  X(MSS_ERR_FULL,           9, "the world is full: create it with a larger capacity") \
+  X(MSS_ERR_BAD_STEP,      10, "dt must be finite and > 0 and substeps must be >= 1") \
+  X(MSS_ERR_UNSTABLE,      11, "the step went unstable (non-finite or runaway energy); the state before the step was restored") \
+  X(MSS_ERR_NO_BACKUP,     12, "undo needs a backup first: call backup before undo") \
+  X(MSS_ERR_NO_DRAG,       13, "no drag is in progress: begin a drag first") \
+  X(MSS_ERR_DRAG_ACTIVE,   14, "a drag is in progress: end the drag before editing the scene") \
+  X(MSS_ERR_NO_MEMORY,     15, "out of memory") \
+  X(MSS_ERR_BAD_INTEGRATOR,16, "unknown integrator") \
+  X(MSS_ERR_BAD_WALLS,     17, "walls need finite bounds with xmin < xmax and ymin < ymax") \
+  X(MSS_ERR_BAD_STATE,     18, "the world state holds an invalid value (NaN, infinity, or a bad mass or radius written through a state array); fix it before stepping") \
+  X(MSS_ERR_SUBSTEP_CAP,   19, "no sub-step count within the cap keeps the step below the stable limit") \
+  X(MSS_ERR_DRAG_ANCHOR,   20, "the drag anchor particle cannot be edited; end the drag first") \
+  X(MSS_ERR_ZERO_LENGTH,   21, "a spring with derived stiffness K / l needs a rest length > 0; give it an explicit stiffness")
+
+typedef enum mss_result {
+#define MSS_RESULT_ENUM_(name, value, text) name = value,
+  MSS_RESULT_TABLE(MSS_RESULT_ENUM_)
+#undef MSS_RESULT_ENUM_
+  MSS_RESULT_COUNT_
+} mss_result;
+
+/* The message of a status code: a full sentence, never NULL ("unknown status
+ * code" for a value outside the table). */
+MSS_API const char* mss_result_string(mss_result code);
+
+/* The library's version as "MAJOR.MINOR.PATCH". */
+MSS_API const char* mss_version_string(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MSS_BASE_H */

@@ -1,0 +1,100 @@
+/* Particles: adding them, and the flat state arrays. */
+#include <string.h>
+#include "world_internal.h"
+
+mss_particle_def mss_default_particle_def(void) {
+  mss_particle_def p;
+  memset(&p, 0, sizeof p);
+  p.mass = 0.01;
+  p.radius = 0.02;
+  return p;
+}
+
+mss_result mss__check_particle(const mss_particle_def* p) {
+  if (!mss__finite(p->x) || !mss__finite(p->y) || !mss__finite(p->vx) || !mss__finite(p->vy)) {
+    return MSS_ERR_NOT_FINITE;
+  }
+  if (!mss__finite(p->mass) || !(p->mass > 0.0)) return MSS_ERR_BAD_MASS;
+  if (!mss__finite(p->radius) || p->radius < 0.0) return MSS_ERR_BAD_RADIUS;
+  if (p->nailed != 0 && p->nailed != 1) return MSS_ERR_BAD_VALUE;
+  return MSS_OK;
+}
+
+int mss__index_ok(const mss_world* w, int32_t i) {
+  return i >= 0 && i < w->n;
+}
+
+static void mss__store_particle(mss_world* w, int32_t i, const mss_particle_def* p) {
+  w->x[2 * i] = p->x;
+  w->x[2 * i + 1] = p->y;
+  /* a nailed particle has no velocity */
+  w->v[2 * i] = p->nailed ? 0.0 : p->vx;
+  w->v[2 * i + 1] = p->nailed ? 0.0 : p->vy;
+  w->mass[i] = p->mass;
+  w->radius[i] = p->radius;
+  w->nailed[i] = (uint8_t)p->nailed;
+  w->inv_mass[i] = p->nailed ? 0.0 : 1.0 / p->mass;
+}
+
+mss_result mss_world_add_particle(mss_world* w, const mss_particle_def* p, int32_t* out_index) {
+  mss_result r;
+  if (!w || !p) return MSS_ERR_NULL;
+  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
+  r = mss__check_particle(p);
+  if (r != MSS_OK) return r;
+  if (w->n >= w->def.particle_capacity) return MSS_ERR_FULL;
+  mss__store_particle(w, w->n, p);
+  if (out_index) *out_index = w->n;
+  w->n++;
+  return MSS_OK;
+}
+
+/* The i-th particle of a batch, missing arrays taken from the defaults. */
+static mss_particle_def mss__batch_particle(int32_t i, const double* xy, const double* vxy, const double* mass,
+                                            const double* radius, const uint8_t* nailed) {
+  mss_particle_def p = mss_default_particle_def();
+  p.x = xy[2 * i];
+  p.y = xy[2 * i + 1];
+  if (vxy) {
+    p.vx = vxy[2 * i];
+    p.vy = vxy[2 * i + 1];
+  }
+  if (mass) p.mass = mass[i];
+  if (radius) p.radius = radius[i];
+  if (nailed) p.nailed = nailed[i];
+  return p;
+}
+
+mss_result mss_world_add_particles(mss_world* w, int32_t n, const double* xy, const double* vxy,
+                                   const double* mass, const double* radius, const uint8_t* nailed,
+                                   int32_t* out_first) {
+  int32_t i;
+  if (!w || (!xy && n > 0)) return MSS_ERR_NULL;
+  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
+  if (n < 0) return MSS_ERR_BAD_VALUE;
+  if (n > w->def.particle_capacity - w->n) return MSS_ERR_FULL;
+  /* check everything first: all or none */
+  for (i = 0; i < n; i++) {
+    mss_particle_def p = mss__batch_particle(i, xy, vxy, mass, radius, nailed);
+    mss_result r = mss__check_particle(&p);
+    if (r != MSS_OK) return r;
+  }
+  for (i = 0; i < n; i++) {
+    mss_particle_def p = mss__batch_particle(i, xy, vxy, mass, radius, nailed);
+    mss__store_particle(w, w->n + i, &p);
+  }
+  if (out_first) *out_first = w->n;
+  w->n += n;
+  return MSS_OK;
+}
+
+double* mss_world_positions(mss_world* w) { return w ? w->x : NULL; }
+double* mss_world_velocities(mss_world* w) { return w ? w->v : NULL; }
+double* mss_world_masses(mss_world* w) { return w ? w->mass : NULL; }
+double* mss_world_radii(mss_world* w) { return w ? w->radius : NULL; }
+uint8_t* mss_world_nailed(mss_world* w) { return w ? w->nailed : NULL; }
+const double* mss_world_positions_const(const mss_world* w) { return w ? w->x : NULL; }
+const double* mss_world_velocities_const(const mss_world* w) { return w ? w->v : NULL; }
+const double* mss_world_masses_const(const mss_world* w) { return w ? w->mass : NULL; }
+const double* mss_world_radii_const(const mss_world* w) { return w ? w->radius : NULL; }
+const uint8_t* mss_world_nailed_const(const mss_world* w) { return w ? w->nailed : NULL; }

@@ -1,0 +1,83 @@
+/* Backup / undo of positions and velocities, and the initial scene. */
+#include <string.h>
+#include "world_internal.h"
+
+mss_result mss_world_backup(mss_world* w) {
+  if (!w) return MSS_ERR_NULL;
+  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
+  memcpy(w->bx, w->x, 2 * (size_t)w->n * sizeof(double));
+  memcpy(w->bv, w->v, 2 * (size_t)w->n * sizeof(double));
+  w->backup_n = w->n;
+  return MSS_OK;
+}
+
+mss_result mss_world_undo(mss_world* w) {
+  int32_t i, count;
+  if (!w) return MSS_ERR_NULL;
+  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
+  if (w->backup_n < 0) return MSS_ERR_NO_BACKUP;
+  /* particles added after the backup keep their state */
+  count = w->backup_n < w->n ? w->backup_n : w->n;
+  memcpy(w->x, w->bx, 2 * (size_t)count * sizeof(double));
+  memcpy(w->v, w->bv, 2 * (size_t)count * sizeof(double));
+  for (i = 0; i < count; i++) {
+    if (w->nailed[i]) w->v[2 * i] = w->v[2 * i + 1] = 0.0;
+  }
+  return MSS_OK;
+}
+
+int mss_world_has_backup(const mss_world* w) {
+  return w && w->backup_n >= 0;
+}
+
+mss_result mss_world_mark_initial(mss_world* w) {
+  mss_scene_copy* c;
+  if (!w) return MSS_ERR_NULL;
+  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
+  c = &w->initial;
+  c->n = w->n;
+  c->m = w->m;
+  memcpy(c->x, w->x, 2 * (size_t)w->n * sizeof(double));
+  memcpy(c->v, w->v, 2 * (size_t)w->n * sizeof(double));
+  memcpy(c->mass, w->mass, (size_t)w->n * sizeof(double));
+  memcpy(c->radius, w->radius, (size_t)w->n * sizeof(double));
+  memcpy(c->nailed, w->nailed, (size_t)w->n);
+  memcpy(c->ends, w->ends, 2 * (size_t)w->m * sizeof(int32_t));
+  memcpy(c->rest, w->rest, (size_t)w->m * sizeof(double));
+  memcpy(c->k, w->k, (size_t)w->m * sizeof(double));
+  memcpy(c->derived, w->derived, (size_t)w->m);
+  c->def = w->def;
+  w->has_initial = 1;
+  return MSS_OK;
+}
+
+mss_result mss_world_initialize(mss_world* w) {
+  const mss_scene_copy* c;
+  int32_t i;
+  if (!w) return MSS_ERR_NULL;
+  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
+  if (!w->has_initial) {
+    w->n = 0;
+    w->m = 0;
+    w->def = w->created;
+    mss__pairs_rebuild(&w->pairs, w->ends, 0);
+    return MSS_OK;
+  }
+  c = &w->initial;
+  /* the scratch for the saved integrator was allocated when it was selected */
+  w->n = c->n;
+  w->m = c->m;
+  memcpy(w->x, c->x, 2 * (size_t)c->n * sizeof(double));
+  memcpy(w->v, c->v, 2 * (size_t)c->n * sizeof(double));
+  memcpy(w->mass, c->mass, (size_t)c->n * sizeof(double));
+  memcpy(w->radius, c->radius, (size_t)c->n * sizeof(double));
+  memcpy(w->nailed, c->nailed, (size_t)c->n);
+  memcpy(w->ends, c->ends, 2 * (size_t)c->m * sizeof(int32_t));
+  memcpy(w->rest, c->rest, (size_t)c->m * sizeof(double));
+  memcpy(w->k, c->k, (size_t)c->m * sizeof(double));
+  memcpy(w->derived, c->derived, (size_t)c->m);
+  w->def = c->def;
+  for (i = 0; i < w->n; i++) w->inv_mass[i] = w->nailed[i] ? 0.0 : 1.0 / w->mass[i];
+  mss__pairs_rebuild(&w->pairs, w->ends, w->m);
+  return MSS_OK;
+}

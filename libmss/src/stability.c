@@ -1,0 +1,82 @@
+/* Stable-step estimates. For every free particle i the Gershgorin bound on
+ * the stiffness and damping rows gives
+ *   omega_i^2 = (2 / m_i) sum_{springs at i} k,   gamma_i = (c_p + 2 c_s deg_i) / m_i
+ * (gamma = 2 zeta omega for the model spring), and the integrator's stability
+ * limit for that (omega, gamma) pair bounds the sub-step; the scene's limit is
+ * the smallest over particles. See docs/physics and shared design notes:
+ *   semi-implicit Euler: a < 2 (sqrt(1 + zeta^2) - zeta)  <=>  h < 4 / (sqrt(4 w^2 + g^2) + g)
+ *   explicit Euler:      h <= g / w^2 (zeta <= 1),  h <= 4 / (g + sqrt(g^2 - 4 w^2)) (zeta >= 1)
+ *   RK4:                 |lambda| h <= 2 sqrt 2 on the imaginary axis (2.78 on the real one)
+ *   implicit Euler:      unconditionally stable. */
+#include <math.h>
+#include <string.h>
+#include "world_internal.h"
+
+/* The limit of one (omega^2, gamma) pair for an integrator. */
+static double mss__pair_limit(mss_integrator integrator, double w2, double g) {
+  const double w = sqrt(w2);
+  switch (integrator) {
+    case MSS_SEMI_IMPLICIT:
+    case MSS_VERLET:
+      if (w2 == 0.0 && g == 0.0) return INFINITY;
+      return 4.0 / (sqrt(4.0 * w2 + g * g) + g);
+    case MSS_EULER:
+      if (w2 == 0.0) return g > 0.0 ? 2.0 / g : INFINITY;
+      if (g <= 2.0 * w) return g / w2;
+      return 4.0 / (g + sqrt(g * g - 4.0 * w2));
+    case MSS_RK4: {
+      /* the largest eigenvalue modulus of the 2x2 model system */
+      const double disc = g * g - 4.0 * w2;
+      const double lam = disc <= 0.0 ? w : 0.5 * (g + sqrt(disc));
+      if (lam == 0.0) return INFINITY;
+      return (disc <= 0.0 ? 2.0 * sqrt(2.0) : 2.78) / lam;
+    }
+    case MSS_IMPLICIT:
+    default:
+      return INFINITY;
+  }
+}
+
+/* Per particle sums of k and of spring count, into sk[i] and deg[i]. */
+static void mss__row_sums(const mss_world* w, double* sk, double* deg) {
+  int32_t j;
+  memset(sk, 0, (size_t)w->n * sizeof(double));
+  memset(deg, 0, (size_t)w->n * sizeof(double));
+  for (j = 0; j < w->m; j++) {
+    const int32_t a = w->ends[2 * j], b = w->ends[2 * j + 1];
+    sk[a] += w->k[j];
+    sk[b] += w->k[j];
+    deg[a] += 1.0;
+    deg[b] += 1.0;
+  }
+}
+
+double mss_world_omega_max(const mss_world* w) {
+  double best = 0.0;
+  int32_t i;
+  if (!w) return 0.0;
+  /* the force scratch is free between steps: use its two halves as rows */
+  mss__row_sums(w, w->f, w->f + w->pcap);
+  for (i = 0; i < w->n; i++) {
+    if (w->nailed[i]) continue;
+    if (2.0 * w->f[i] / w->mass[i] > best) best = 2.0 * w->f[i] / w->mass[i];
+  }
+  return sqrt(best);
+}
+
+double mss_world_max_stable_dt(const mss_world* w) {
+  double best = INFINITY;
+  int32_t i;
+  if (!w) return 0.0;
+  if (w->def.integrator == MSS_IMPLICIT) return INFINITY;
+  mss__row_sums(w, w->f, w->f + w->pcap);
+  for (i = 0; i < w->n; i++) {
+    double w2, g, lim;
+    if (w->nailed[i]) continue;
+    w2 = 2.0 * w->f[i] / w->mass[i];
+    g = (w->def.point_damping + 2.0 * w->def.spring_damping * w->f[w->pcap + i]) / w->mass[i];
+    lim = mss__pair_limit(w->def.integrator, w2, g);
+    if (lim < best) best = lim;
+  }
+  return best;
+}

@@ -1,0 +1,220 @@
+/* Stepping: the state check, the integrators' sub-step loops, and the
+ * restore of the state before a step that went unstable. */
+#include <math.h>
+#include <string.h>
+#include "world_internal.h"
+
+/* Checks every value a user can write through the state arrays, and
+ * refreshes the inverse masses (0 for nailed particles, which is what keeps
+ * them still in every integrator without a branch). */
+static mss_result mss__check_state(mss_world* w) {
+  const int32_t n = w->n;
+  int32_t i;
+  for (i = 0; i < n; i++) {
+    const double m = w->mass[i], r = w->radius[i];
+    const uint8_t nail = w->nailed[i];
+    /* x * 0 is 0 for finite x and NaN for NaN or infinity */
+    const double probe = (w->x[2 * i] + w->x[2 * i + 1] + w->v[2 * i] + w->v[2 * i + 1]) * 0.0;
+    if (probe != 0.0 || !mss__finite(m) || !(m > 0.0) || !mss__finite(r) || r < 0.0 || nail > 1) {
+      return MSS_ERR_BAD_STATE;
+    }
+    w->inv_mass[i] = nail ? 0.0 : 1.0 / m;
+  }
+  return MSS_OK;
+}
+
+/* 1 when every position and velocity is finite. */
+static int mss__state_finite(const mss_world* w) {
+  const size_t count = 2 * (size_t)w->n;
+  double acc = 0.0;
+  size_t i;
+  for (i = 0; i < count; i++) acc += (w->x[i] + w->v[i]) * 0.0;
+  return acc == 0.0;
+}
+
+/* Energy that can only grow by the work of the sources: kinetic + spring. */
+static double mss__internal_energy(const mss_world* w, double* gravity_out) {
+  mss_energy e;
+  mss_world_energy(w, &e);
+  *gravity_out = e.gravity;
+  return e.kinetic + e.spring;
+}
+
+static void mss__substep_euler(mss_world* w, double h) {
+  const size_t count = 2 * (size_t)w->n;
+  double* x = w->x;
+  double* v = w->v;
+  const double* f = w->f;
+  const double* im = w->inv_mass;
+  size_t i;
+  mss__forces(w, x, v, w->f);
+  for (i = 0; i < count; i++) {
+    const double a = f[i] * im[i >> 1];
+    x[i] += h * v[i];
+    v[i] += h * a;
+  }
+  mss__walls(w, x, v);
+}
+
+static void mss__substep_semi_implicit(mss_world* w, double h) {
+  const size_t count = 2 * (size_t)w->n;
+  double* x = w->x;
+  double* v = w->v;
+  const double* f = w->f;
+  const double* im = w->inv_mass;
+  size_t i;
+  mss__forces(w, x, v, w->f);
+  for (i = 0; i < count; i++) {
+    v[i] += h * f[i] * im[i >> 1];
+    x[i] += h * v[i];
+  }
+  mss__walls(w, x, v);
+}
+
+/* Velocity Verlet, kick-drift-kick; f holds the force at the current state
+ * on entry and on exit, so each sub-step evaluates the force once. The
+ * velocity-dependent (damping) forces use the half-step velocity. */
+static void mss__substep_verlet(mss_world* w, double h) {
+  const size_t count = 2 * (size_t)w->n;
+  const double hh = 0.5 * h;
+  double* x = w->x;
+  double* v = w->v;
+  double* f = w->f;
+  const double* im = w->inv_mass;
+  size_t i;
+  for (i = 0; i < count; i++) {
+    v[i] += hh * f[i] * im[i >> 1];
+    x[i] += h * v[i];
+  }
+  mss__walls(w, x, v);
+  mss__forces(w, x, v, f);
+  for (i = 0; i < count; i++) v[i] += hh * f[i] * im[i >> 1];
+}
+
+/* Classical RK4 on (x, v). Scratch: xt, vt (the stage state), sx, sv (the
+ * weighted sums of the stage derivatives). */
+static void mss__substep_rk4(mss_world* w, double h) {
+  const size_t count = 2 * (size_t)w->n;
+  const size_t stride = 2 * (size_t)w->pcap;
+  double* x = w->x;
+  double* v = w->v;
+  double* f = w->f;
+  double* xt = w->scratch;
+  double* vt = xt + stride;
+  double* sx = vt + stride;
+  double* sv = sx + stride;
+  const double* im = w->inv_mass;
+  size_t i;
+  mss__forces(w, x, v, f);
+  for (i = 0; i < count; i++) {
+    const double a = f[i] * im[i >> 1];
+    sx[i] = v[i];
+    sv[i] = a;
+    xt[i] = x[i] + 0.5 * h * v[i];
+    vt[i] = v[i] + 0.5 * h * a;
+  }
+  mss__forces(w, xt, vt, f);
+  for (i = 0; i < count; i++) {
+    const double a = f[i] * im[i >> 1];
+    sx[i] += 2.0 * vt[i];
+    sv[i] += 2.0 * a;
+    xt[i] = x[i] + 0.5 * h * vt[i];
+    vt[i] = v[i] + 0.5 * h * a;
+  }
+  mss__forces(w, xt, vt, f);
+  for (i = 0; i < count; i++) {
+    const double a = f[i] * im[i >> 1];
+    sx[i] += 2.0 * vt[i];
+    sv[i] += 2.0 * a;
+    xt[i] = x[i] + h * vt[i];
+    vt[i] = v[i] + h * a;
+  }
+  mss__forces(w, xt, vt, f);
+  for (i = 0; i < count; i++) {
+    const double a = f[i] * im[i >> 1];
+    x[i] += h / 6.0 * (sx[i] + vt[i]);
+    v[i] += h / 6.0 * (sv[i] + a);
+  }
+  mss__walls(w, x, v);
+}
+
+mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
+  const size_t bytes = 2 * (size_t)(w ? w->n : 0) * sizeof(double);
+  double h, e0 = 0.0, g0 = 0.0;
+  int32_t s;
+  mss_result r;
+  if (!w) return MSS_ERR_NULL;
+  if (!mss__finite(dt) || !(dt > 0.0) || substeps < 1) return MSS_ERR_BAD_STEP;
+  h = dt / substeps;
+  if (!(h > 0.0)) return MSS_ERR_BAD_STEP;
+  r = mss__check_state(w);
+  if (r != MSS_OK) return r;
+  if (!w->has_initial) {
+    r = mss_world_mark_initial(w);
+    if (r != MSS_OK) return r;
+  }
+  memcpy(w->x0, w->x, bytes);
+  memcpy(w->v0, w->v, bytes);
+  if (w->guard_on) e0 = mss__internal_energy(w, &g0);
+  {
+    /* a nailed particle has no velocity, whatever was written into it */
+    int32_t i;
+    for (i = 0; i < w->n; i++) {
+      if (w->nailed[i]) w->v[2 * i] = w->v[2 * i + 1] = 0.0;
+    }
+  }
+
+  switch (w->def.integrator) {
+    case MSS_EULER:
+      for (s = 0; s < substeps; s++) mss__substep_euler(w, h);
+      break;
+    case MSS_SEMI_IMPLICIT:
+      for (s = 0; s < substeps; s++) mss__substep_semi_implicit(w, h);
+      break;
+    case MSS_VERLET:
+      mss__forces(w, w->x, w->v, w->f);
+      for (s = 0; s < substeps; s++) mss__substep_verlet(w, h);
+      break;
+    case MSS_IMPLICIT:
+      for (s = 0; s < substeps; s++) mss__implicit_substep(w, h);
+      break;
+    case MSS_RK4:
+      for (s = 0; s < substeps; s++) mss__substep_rk4(w, h);
+      break;
+    default:
+      return MSS_ERR_BAD_INTEGRATOR;
+  }
+
+  if (!mss__state_finite(w)) r = MSS_ERR_UNSTABLE;
+  if (r == MSS_OK && w->guard_on) {
+    double g1 = 0.0;
+    const double e1 = mss__internal_energy(w, &g1);
+    const double released = g0 - g1 > 0.0 ? g0 - g1 : 0.0;
+    if (e1 > w->guard_factor * (e0 + released) + 1e-12 * fabs(g0)) r = MSS_ERR_UNSTABLE;
+  }
+  if (r != MSS_OK) {
+    memcpy(w->x, w->x0, bytes);
+    memcpy(w->v, w->v0, bytes);
+  }
+  return r;
+}
+
+mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t max_substeps, int32_t* out_substeps) {
+  double hmax, need;
+  int32_t n;
+  if (!w) return MSS_ERR_NULL;
+  if (!mss__finite(dt) || !(dt > 0.0)) return MSS_ERR_BAD_STEP;
+  if (!mss__finite(safety)) return MSS_ERR_NOT_FINITE;
+  if (!(safety > 0.0) || safety > 1.0 || max_substeps < 1) return MSS_ERR_BAD_VALUE;
+  if (mss__check_state(w) != MSS_OK) return MSS_ERR_BAD_STATE;
+  hmax = safety * mss_world_max_stable_dt(w);
+  if (!(hmax > 0.0)) return MSS_ERR_SUBSTEP_CAP;
+  need = ceil(dt / hmax);
+  if (need > (double)max_substeps) return MSS_ERR_SUBSTEP_CAP;
+  n = need < 1.0 ? 1 : (int32_t)need;
+  /* ceil() of a rounded quotient can land one short: make sure h <= hmax */
+  while (n < max_substeps && dt / n > hmax) n++;
+  if (dt / n > hmax) return MSS_ERR_SUBSTEP_CAP;
+  if (out_substeps) *out_substeps = n;
+  return mss_world_step(w, dt, n);
+}

@@ -1,0 +1,51 @@
+/* Walls: the specification's contact rule, for the four walls of a box.
+ * d = (x - p_wall) . n with n the inward normal; when d < r + eps the particle
+ * is pushed along n to d = r + eps, and only when it moves into the wall
+ * (v . n < 0) the normal velocity is reversed and scaled by the restitution;
+ * the tangent part is kept. Applied after every sub-step, and a push-out puts
+ * the particle at r + eps from the wall however far past it the step took it,
+ * so no particle ends a sub-step outside the box. */
+#include "world_internal.h"
+
+/* One axis: coordinate q, velocity u, the box [lo, hi] shrunk by r + eps. */
+static void mss__wall_axis(double* q, double* u, double lo, double hi, double e) {
+  if (*q < lo) {
+    *q = lo;
+    if (*u < 0.0) *u = -e * *u;
+  }
+  if (*q > hi) {
+    *q = hi;
+    if (*u > 0.0) *u = -e * *u;
+  }
+}
+
+void mss__walls(const mss_world* w, double* x, double* v) {
+  const int32_t n = w->n;
+  const mss_walls b = w->def.walls;
+  const double e = w->def.restitution, eps = w->def.contact_epsilon;
+  const double* r = w->radius;
+  const uint8_t* nailed = w->nailed;
+  int32_t i;
+  if (!w->def.has_walls) return;
+  for (i = 0; i < n; i++) {
+    const double gap = r[i] + eps;
+    if (nailed[i]) continue; /* a nail holds a particle wherever it is */
+    mss__wall_axis(&x[2 * i], &v[2 * i], b.xmin + gap, b.xmax - gap, e);
+    mss__wall_axis(&x[2 * i + 1], &v[2 * i + 1], b.ymin + gap, b.ymax - gap, e);
+  }
+}
+
+int mss_world_inside_walls(const mss_world* w) {
+  int32_t i;
+  if (!w) return 0;
+  if (!w->def.has_walls) return 1;
+  for (i = 0; i < w->n; i++) {
+    const double px = w->x[2 * i], py = w->x[2 * i + 1], r = w->radius[i];
+    if (w->nailed[i]) continue;
+    if (!(px - r >= w->def.walls.xmin && px + r <= w->def.walls.xmax && py - r >= w->def.walls.ymin &&
+          py + r <= w->def.walls.ymax)) {
+      return 0;
+    }
+  }
+  return 1;
+}

@@ -1,0 +1,110 @@
+/* Private layout of a world, shared by the libmss sources. Not installed. */
+#ifndef MSS_WORLD_INTERNAL_H
+#define MSS_WORLD_INTERNAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "mss/mss.h"
+
+/* Open-addressing set of unordered particle pairs, to refuse duplicate springs
+ * in O(1). Sized at creation for the spring capacity; never grows. */
+typedef struct mss_pair_set {
+  uint64_t* keys;   /* 0: empty, else (lo + 1) << 32 | (hi + 1) */
+  size_t mask;      /* table size - 1 (a power of two) */
+} mss_pair_set;
+
+/* Everything one copy of the scene needs, for the initial-scene snapshot. */
+typedef struct mss_scene_copy {
+  int32_t n, m;
+  double *x, *v, *mass, *radius;
+  uint8_t* nailed;
+  int32_t* ends;
+  double *rest, *k;
+  uint8_t* derived;
+  mss_world_def def;
+} mss_scene_copy;
+
+struct mss_world {
+  mss_world_def def;       /* current settings; capacities as the user asked */
+  mss_world_def created;   /* settings at creation, for initialize() with no initial scene */
+  int32_t pcap, scap;      /* allocated: one more than asked, for the drag anchor */
+
+  /* particles */
+  int32_t n;
+  double* x;        /* 2 pcap, interleaved */
+  double* v;        /* 2 pcap */
+  double* mass;     /* pcap */
+  double* radius;   /* pcap */
+  uint8_t* nailed;  /* pcap */
+  double* inv_mass; /* pcap; 0 for nailed: refreshed by the state check of every step */
+
+  /* springs */
+  int32_t m;
+  int32_t* ends;    /* 2 scap */
+  double* rest;     /* scap */
+  double* k;        /* scap */
+  uint8_t* derived; /* scap: 1 when k = K / rest */
+  mss_pair_set pairs;
+
+  /* scratch, all 2 pcap: forces, the state before a step, and extra buffers
+   * for the higher integrators (allocated when one is first selected) */
+  double* f;
+  double* x0;
+  double* v0;
+  double* scratch;       /* 8 * 2 pcap doubles, or NULL */
+
+  /* drag */
+  int32_t drag_target;   /* -1: none */
+  int32_t drag_anchor;
+  int32_t drag_spring;
+
+  /* backup (positions and velocities only) */
+  int32_t backup_n;      /* -1: none */
+  double* bx;
+  double* bv;
+
+  /* initial scene */
+  int has_initial;
+  mss_scene_copy initial;
+
+  /* energy guard */
+  int guard_on;
+  double guard_factor;
+};
+
+/* validation helpers */
+int mss__finite(double v);
+mss_result mss__check_def(const mss_world_def* def);
+mss_result mss__check_walls(const mss_walls* walls);
+mss_result mss__check_particle(const mss_particle_def* p);
+int mss__index_ok(const mss_world* w, int32_t i);
+
+/* springs */
+double mss__distance(const mss_world* w, int32_t a, int32_t b);
+void mss__refresh_derived(mss_world* w);
+
+/* pair set */
+mss_result mss__pairs_init(mss_pair_set* s, int32_t capacity);
+void mss__pairs_free(mss_pair_set* s);
+int mss__pairs_has(const mss_pair_set* s, int32_t a, int32_t b);
+void mss__pairs_add(mss_pair_set* s, int32_t a, int32_t b);
+void mss__pairs_remove(mss_pair_set* s, int32_t a, int32_t b);
+void mss__pairs_rebuild(mss_pair_set* s, const int32_t* ends, int32_t m);
+
+/* forces: f = gravity + point damping + springs (+ spring damping), for state (x, v) */
+void mss__forces(const mss_world* w, const double* x, const double* v, double* f);
+
+/* walls applied to (x, v) in place */
+void mss__walls(const mss_world* w, double* x, double* v);
+
+/* one implicit-Euler sub-step */
+void mss__implicit_substep(mss_world* w, double h);
+
+/* scratch for the higher integrators */
+mss_result mss__ensure_scratch(mss_world* w, mss_integrator integrator);
+
+/* scene copies */
+mss_result mss__scene_alloc(mss_scene_copy* c, int32_t pcap, int32_t scap);
+void mss__scene_free(mss_scene_copy* c);
+
+#endif
