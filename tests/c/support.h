@@ -1,0 +1,94 @@
+/* Shared helpers of the C tests: cmocka, a double comparison that prints both
+ * values, and the specification's default scene. */
+#ifndef MSS_TEST_SUPPORT_H
+#define MSS_TEST_SUPPORT_H
+
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "mss/mss.h"
+
+#define MSS_ASSERT_OK(expr) assert_int_equal((expr), MSS_OK)
+
+/* |a - b| <= tol, with both values in the failure message. */
+#define assert_close(a, b, tol)                                                              \
+  do {                                                                                       \
+    const double a_ = (a), b_ = (b), t_ = (tol);                                             \
+    if (!(fabs(a_ - b_) <= t_)) fail_msg("%s = %.17g, expected %s = %.17g within %.3g", #a, \
+                                         a_, #b, b_, t_);                                    \
+  } while (0)
+
+/* The specification's default scene: a short chain hanging from a nail.
+ * Course values: mass 0.01 kg, radius 0.02 m, gravity (0, -9.8), K = 1,
+ * restitution 0.75, box x in [-4/3, 4/3] (a 4:3 window), y in [-1, 1].
+ * Particle 0 is nailed at (0, 0.8); particles 1..7 lie at (0.1 i, 0.8), so the
+ * chain starts horizontal and swings down; springs i - (i + 1), k = K / l. */
+#define MSS_TEST_CHAIN 8
+
+static inline mss_world* mss_test_default_scene(void) {
+  mss_world_def def = mss_default_world_def();
+  mss_world* w = NULL;
+  int32_t i;
+  def.walls.xmin = -4.0 / 3.0;
+  def.walls.xmax = 4.0 / 3.0;
+  def.particle_capacity = 64;
+  def.spring_capacity = 64;
+  if (mss_world_create(&def, &w) != MSS_OK) return NULL;
+  for (i = 0; i < MSS_TEST_CHAIN; i++) {
+    mss_particle_def p = mss_default_particle_def();
+    p.x = 0.1 * i;
+    p.y = 0.8;
+    p.nailed = i == 0;
+    mss_world_add_particle(w, &p, NULL);
+  }
+  for (i = 0; i + 1 < MSS_TEST_CHAIN; i++) {
+    mss_spring_def s = mss_default_spring_def();
+    s.a = i;
+    s.b = i + 1;
+    mss_world_add_spring(w, &s, NULL);
+  }
+  return w;
+}
+
+/* A world with no walls and no gravity unless asked, for the model problems. */
+static inline mss_world* mss_test_empty(double gy, int walls) {
+  mss_world_def def = mss_default_world_def();
+  mss_world* w = NULL;
+  def.gravity[1] = gy;
+  def.has_walls = walls;
+  if (mss_world_create(&def, &w) != MSS_OK) return NULL;
+  return w;
+}
+
+static inline int32_t mss_test_particle(mss_world* w, double x, double y, double vx, double vy, double mass,
+                                        int nailed) {
+  mss_particle_def p = mss_default_particle_def();
+  int32_t i = -1;
+  p.x = x;
+  p.y = y;
+  p.vx = vx;
+  p.vy = vy;
+  p.mass = mass;
+  p.nailed = nailed;
+  if (mss_world_add_particle(w, &p, &i) != MSS_OK) return -1;
+  return i;
+}
+
+static inline int32_t mss_test_spring(mss_world* w, int32_t a, int32_t b, double k) {
+  mss_spring_def s = mss_default_spring_def();
+  int32_t j = -1;
+  s.a = a;
+  s.b = b;
+  if (k >= 0.0) {
+    s.derived_stiffness = 0;
+    s.stiffness = k;
+  }
+  if (mss_world_add_spring(w, &s, &j) != MSS_OK) return -1;
+  return j;
+}
+
+#endif

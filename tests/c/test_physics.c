@@ -1,0 +1,348 @@
+/* Physics of the core against closed forms. Each test names the formula it
+ * checks and where it comes from (shared design notes, physics section). */
+#include <stdlib.h>
+#include "support.h"
+
+/* Semi-implicit Euler free fall from rest: v_n = -g h n and
+ * y_n = y0 - g h^2 n (n + 1) / 2 (the sum of the new velocities). */
+static void free_fall_semi_implicit_closed_form(void** state) {
+  mss_world* w = mss_test_empty(-9.8, 0);
+  const double h = 0.01, y0 = 2.0;
+  int n;
+  (void)state;
+  mss_test_particle(w, 0.0, y0, 0.0, 0.0, 1.0, 0);
+  for (n = 1; n <= 500; n++) {
+    MSS_ASSERT_OK(mss_world_step(w, h, 1));
+    assert_close(mss_world_positions(w)[1], y0 - 9.8 * h * h * n * (n + 1) / 2.0, 1e-12);
+    assert_close(mss_world_velocities(w)[1], -9.8 * h * n, 1e-12);
+  }
+  mss_world_destroy(w);
+}
+
+/* Explicit Euler free fall: the position uses the old velocity, so
+ * y_n = y0 - g h^2 n (n - 1) / 2. Sub-steps: 5 frames of 4 sub-steps equal
+ * 20 steps of h / 4. */
+static void free_fall_euler_closed_form(void** state) {
+  mss_world* w = mss_test_empty(-9.8, 0);
+  const double h = 0.01, y0 = 2.0;
+  int n;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_set_integrator(w, MSS_EULER));
+  mss_test_particle(w, 0.0, y0, 0.0, 0.0, 1.0, 0);
+  for (n = 1; n <= 500; n++) {
+    MSS_ASSERT_OK(mss_world_step(w, h, 1));
+    assert_close(mss_world_positions(w)[1], y0 - 9.8 * h * h * n * (n - 1) / 2.0, 1e-12);
+  }
+  mss_world_destroy(w);
+  w = mss_test_empty(-9.8, 0);
+  MSS_ASSERT_OK(mss_world_set_integrator(w, MSS_EULER));
+  mss_test_particle(w, 0.0, y0, 0.0, 0.0, 1.0, 0);
+  for (n = 1; n <= 5; n++) MSS_ASSERT_OK(mss_world_step(w, 4 * h, 4));
+  assert_close(mss_world_positions(w)[1], y0 - 9.8 * h * h * 20 * 19 / 2.0, 1e-12);
+  mss_world_destroy(w);
+}
+
+/* A mass on a horizontal spring from a nail (no gravity): returns the mean
+ * period measured from upward zero crossings of the displacement, over
+ * `periods` periods. */
+static double measured_period(mss_integrator integrator, double m, double k, double h, int periods) {
+  mss_world* w = mss_test_empty(0.0, 0);
+  const double rest = 1.0, amp = 0.1;
+  double prev, t = 0.0, first = -1.0, last = -1.0;
+  int crossings = 0;
+  mss_test_particle(w, 0.0, 0.0, 0.0, 0.0, 1.0, 1);
+  mss_test_particle(w, rest + amp, 0.0, 0.0, 0.0, m, 0);
+  {
+    mss_spring_def s = mss_default_spring_def();
+    s.a = 0;
+    s.b = 1;
+    s.rest_from_distance = 0;
+    s.rest_length = rest;
+    s.derived_stiffness = 0;
+    s.stiffness = k;
+    mss_world_add_spring(w, &s, NULL);
+  }
+  mss_world_set_integrator(w, integrator);
+  prev = mss_world_positions(w)[2] - rest;
+  while (crossings <= periods) {
+    double cur;
+    if (mss_world_step(w, h, 1) != MSS_OK) break;
+    t += h;
+    cur = mss_world_positions(w)[2] - rest;
+    if (prev < 0.0 && cur >= 0.0) {
+      const double tc = t - h + h * (-prev) / (cur - prev);
+      if (first < 0.0) first = tc;
+      last = tc;
+      crossings++;
+    }
+    prev = cur;
+  }
+  mss_world_destroy(w);
+  return (last - first) / (crossings - 1);
+}
+
+/* Period of an undamped spring: 2 pi sqrt(m / k). Semi-implicit Euler's
+ * numerical frequency is omega_h = (2 / h) asin(omega h / 2), so its period
+ * is 2 pi / omega_h exactly (up to the zero-crossing interpolation, O(h^2)),
+ * and 2 pi sqrt(m / k) within the phase error (omega h)^2 / 24. */
+static void spring_period_semi_implicit(void** state) {
+  const double m = 0.01, k = 10.0, omega = sqrt(k / m), h = 0.05 / omega;
+  const double T = measured_period(MSS_SEMI_IMPLICIT, m, k, h, 50);
+  const double T_h = 2.0 * M_PI / ((2.0 / h) * asin(omega * h / 2.0));
+  (void)state;
+  assert_close(T, T_h, 1e-4 * T_h);
+  assert_close(T, 2.0 * M_PI / omega, (omega * h) * (omega * h) / 24.0 * T + 1e-4 * T);
+}
+
+/* Velocity Verlet and RK4 also keep the period within their phase errors
+ * ((omega h)^2 / 24 for Verlet, O((omega h)^4) for RK4). */
+static void spring_period_higher_integrators(void** state) {
+  const double m = 0.01, k = 10.0, omega = sqrt(k / m), h = 0.05 / omega;
+  const double T0 = 2.0 * M_PI / omega;
+  (void)state;
+  assert_close(measured_period(MSS_VERLET, m, k, h, 20), T0, 2e-4 * T0);
+  assert_close(measured_period(MSS_RK4, m, k, h, 20), T0, 2e-4 * T0);
+}
+
+/* Static stretch under gravity: a mass hanging from a nail on a spring of
+ * stiffness k settles at l + m g / k below it (point damping to settle). */
+static void static_stretch_under_gravity(void** state) {
+  mss_world* w = mss_test_empty(-9.8, 0);
+  const double m = 0.05, k = 20.0, rest = 0.3;
+  int i;
+  (void)state;
+  mss_test_particle(w, 0.0, 0.0, 0.0, 0.0, 1.0, 1);
+  mss_test_particle(w, 0.0, -rest, 0.0, 0.0, m, 0);
+  mss_test_spring(w, 0, 1, k);
+  MSS_ASSERT_OK(mss_world_set_point_damping(w, 0.5));
+  for (i = 0; i < 6000; i++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 4));
+  assert_close(mss_world_positions(w)[3], -(rest + m * 9.8 / k), 1e-9);
+  mss_world_destroy(w);
+}
+
+/* The model spring for the energy tests: mass m on spring k from a nail, 1D
+ * along x, displaced by x0. Energy 1/2 m v^2 + 1/2 k x^2. */
+static mss_world* model_spring(mss_integrator integrator, double m, double k, double x0) {
+  mss_world* w = mss_test_empty(0.0, 0);
+  mss_test_particle(w, 0.0, 0.0, 0.0, 0.0, 1.0, 1);
+  mss_test_particle(w, 1.0 + x0, 0.0, 0.0, 0.0, m, 0);
+  {
+    mss_spring_def s = mss_default_spring_def();
+    s.a = 0;
+    s.b = 1;
+    s.rest_from_distance = 0;
+    s.rest_length = 1.0;
+    s.derived_stiffness = 0;
+    s.stiffness = k;
+    mss_world_add_spring(w, &s, NULL);
+  }
+  mss_world_set_integrator(w, integrator);
+  return w;
+}
+
+static double model_energy(mss_world* w) {
+  mss_energy e;
+  mss_world_energy(w, &e);
+  return e.total;
+}
+
+/* Explicit Euler on an undamped spring multiplies the energy by exactly
+ * (1 + (omega h)^2) every step (the amplification matrix's determinant). */
+static void euler_energy_grows_by_one_plus_a_squared(void** state) {
+  const double m = 0.01, k = 10.0, omega = sqrt(k / m);
+  const double a = 0.3, h = a / omega;
+  mss_world* w = model_spring(MSS_EULER, m, k, 0.05);
+  double e = model_energy(w);
+  int i;
+  (void)state;
+  for (i = 0; i < 20; i++) {
+    double e1;
+    MSS_ASSERT_OK(mss_world_step(w, h, 1));
+    e1 = model_energy(w);
+    assert_close(e1 / e, 1.0 + a * a, 1e-9);
+    e = e1;
+  }
+  mss_world_destroy(w);
+}
+
+/* Semi-implicit Euler conserves v^2 + omega^2 x^2 - h omega^2 x v exactly,
+ * so for omega h < 2 the energy stays within (1 + a/2) / (1 - a/2) of its
+ * start forever; above 2 it grows without bound. */
+static void semi_implicit_bounded_below_two_unbounded_above(void** state) {
+  const double m = 0.01, k = 10.0, omega = sqrt(k / m);
+  const double below = 1.9, above = 2.05;
+  mss_world* w = model_spring(MSS_SEMI_IMPLICIT, m, k, 0.05);
+  const double e0 = model_energy(w);
+  double emax = e0, inv0;
+  int i;
+  (void)state;
+  {
+    const double x = mss_world_positions(w)[2] - 1.0, v = mss_world_velocities(w)[2], h = below / omega;
+    inv0 = v * v + omega * omega * x * x - h * omega * omega * x * v;
+  }
+  for (i = 0; i < 100000; i++) {
+    const double h = below / omega;
+    double x, v, e;
+    MSS_ASSERT_OK(mss_world_step(w, h, 1));
+    x = mss_world_positions(w)[2] - 1.0;
+    v = mss_world_velocities(w)[2];
+    assert_close(v * v + omega * omega * x * x - h * omega * omega * x * v, inv0, 1e-9 * inv0);
+    e = model_energy(w);
+    if (e > emax) emax = e;
+  }
+  assert_true(emax <= e0 * (1.0 + below / 2.0) / (1.0 - below / 2.0));
+  mss_world_destroy(w);
+
+  w = model_spring(MSS_SEMI_IMPLICIT, m, k, 0.05);
+  for (i = 0; i < 400; i++) MSS_ASSERT_OK(mss_world_step(w, above / omega, 1));
+  assert_true(model_energy(w) > 1e6 * e0);
+  mss_world_destroy(w);
+}
+
+/* Bottom particle of the default scene: its x range and the range of the
+ * chain's total length over the last `window` frames of `frames`. */
+static void chain_motion(double c_p, double c_s, int frames, int window, double* swing, double* stretch) {
+  mss_world* w = mss_test_default_scene();
+  double xmin = INFINITY, xmax = -INFINITY, lmin = INFINITY, lmax = -INFINITY;
+  int f;
+  mss_world_set_point_damping(w, c_p);
+  mss_world_set_spring_damping(w, c_s);
+  for (f = 0; f < frames; f++) {
+    const double* x;
+    double len = 0.0;
+    int32_t j;
+    assert_int_equal(mss_world_step(w, 1.0 / 60.0, 1), MSS_OK);
+    if (f < frames - window) continue;
+    x = mss_world_positions(w);
+    for (j = 0; j + 1 < MSS_TEST_CHAIN; j++) {
+      len += hypot(x[2 * j + 2] - x[2 * j], x[2 * j + 3] - x[2 * j + 1]);
+    }
+    if (x[2 * (MSS_TEST_CHAIN - 1)] < xmin) xmin = x[2 * (MSS_TEST_CHAIN - 1)];
+    if (x[2 * (MSS_TEST_CHAIN - 1)] > xmax) xmax = x[2 * (MSS_TEST_CHAIN - 1)];
+    if (len < lmin) lmin = len;
+    if (len > lmax) lmax = len;
+  }
+  *swing = xmax - xmin;
+  *stretch = lmax - lmin;
+  mss_world_destroy(w);
+}
+
+/* Specification items 5 and 6 at the course's values (K = 1, c = 0.01).
+ * Point damping -c_p v decays every motion at rate c_p / m = 1 /s, so after
+ * 30 s (e^-30) the chain hangs still: swing and stretch below 1 mm.
+ * Spring damping acts only along the springs: the stretching oscillation dies
+ * (below a fifth of the undamped one) while the swing goes on (over 10 cm). */
+static void point_damping_stops_all_spring_damping_only_stretch(void** state) {
+  double swing0, stretch0, swing_p, stretch_p, swing_s, stretch_s;
+  (void)state;
+  chain_motion(0.0, 0.0, 1800, 120, &swing0, &stretch0);
+  chain_motion(0.01, 0.0, 1800, 120, &swing_p, &stretch_p);
+  chain_motion(0.0, 0.01, 1800, 120, &swing_s, &stretch_s);
+  assert_true(swing0 > 0.1);
+  assert_true(swing_p < 1e-3);
+  assert_true(stretch_p < 1e-3);
+  assert_true(swing_s > 0.1);
+  assert_true(stretch_s < 0.2 * stretch0);
+}
+
+/* Wall contact: moving into the floor at speed u, the particle leaves it at
+ * restitution * u, its tangent velocity untouched (no gravity, one step). */
+static void wall_rebound_is_restitution_times_impact(void** state) {
+  mss_world* w = mss_test_empty(0.0, 1);
+  (void)state;
+  MSS_ASSERT_OK(mss_world_set_restitution(w, 0.6));
+  mss_test_particle(w, 0.0, -0.97, 0.3, -2.0, 1.0, 0);
+  MSS_ASSERT_OK(mss_world_step(w, 0.05, 1));
+  assert_close(mss_world_velocities(w)[1], 0.6 * 2.0, 1e-15);
+  assert_close(mss_world_velocities(w)[0], 0.3, 1e-15);
+  assert_close(mss_world_positions(w)[1], -1.0 + 0.02 + 1e-6, 1e-15);
+  mss_world_destroy(w);
+}
+
+/* A particle fired at any speed (up to 1e7 m/s, crossing the box many times
+ * per sub-step) never ends a step outside the box. */
+static void fast_particles_never_leave_the_box(void** state) {
+  mss_world* w = mss_test_empty(-9.8, 1);
+  unsigned seed = 12345u;
+  int i, s;
+  (void)state;
+  for (i = 0; i < 500; i++) {
+    double speed = pow(10.0, (i % 8)), ang;
+    seed = seed * 1103515245u + 12345u;
+    ang = (seed >> 8) * (2.0 * M_PI / 16777216.0);
+    mss_test_particle(w, 0.0, 0.0, speed * cos(ang), speed * sin(ang), 0.01, 0);
+  }
+  for (s = 0; s < 200; s++) {
+    MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+    assert_true(mss_world_inside_walls(w));
+  }
+  mss_world_destroy(w);
+}
+
+/* A particle resting on the floor stays on it: y stays at ymin + r + eps
+ * within rounding, never below ymin + r. */
+static void resting_particle_stays_on_floor(void** state) {
+  mss_world* w = mss_test_empty(-9.8, 1);
+  int s;
+  (void)state;
+  mss_test_particle(w, 0.3, -1.0 + 0.02 + 1e-6, 0.0, 0.0, 0.01, 0);
+  for (s = 0; s < 10000; s++) {
+    MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+    assert_true(mss_world_positions(w)[1] >= -1.0 + 0.02);
+  }
+  assert_close(mss_world_positions(w)[1], -1.0 + 0.02 + 1e-6, 1e-3);
+  mss_world_destroy(w);
+}
+
+/* A nailed particle's position is bit-identical after 10,000 steps of the
+ * swinging default scene, for every integrator. */
+static void nailed_particle_never_moves(void** state) {
+  int integ;
+  (void)state;
+  for (integ = 0; integ < MSS_INTEGRATOR_COUNT_; integ++) {
+    mss_world* w = mss_test_default_scene();
+    const double x0 = mss_world_positions(w)[0], y0 = mss_world_positions(w)[1];
+    int s;
+    MSS_ASSERT_OK(mss_world_set_integrator(w, (mss_integrator)integ));
+    for (s = 0; s < 10000; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 2));
+    assert_memory_equal(&mss_world_positions(w)[0], &x0, sizeof x0);
+    assert_memory_equal(&mss_world_positions(w)[1], &y0, sizeof y0);
+    assert_true(mss_world_velocities(w)[0] == 0.0 && mss_world_velocities(w)[1] == 0.0);
+    mss_world_destroy(w);
+  }
+}
+
+/* k = K / l: changing K rescales every derived spring and no explicit one. */
+static void changing_K_rescales_derived_springs_only(void** state) {
+  mss_world* w = mss_test_empty(0.0, 0);
+  (void)state;
+  mss_test_particle(w, 0.0, 0.0, 0.0, 0.0, 1.0, 0);
+  mss_test_particle(w, 0.25, 0.0, 0.0, 0.0, 1.0, 0);
+  mss_test_particle(w, 0.0, 0.5, 0.0, 0.0, 1.0, 0);
+  mss_test_spring(w, 0, 1, -1.0);
+  mss_test_spring(w, 0, 2, 7.0);
+  assert_close(mss_world_stiffnesses(w)[0], 1.0 / 0.25, 1e-15);
+  MSS_ASSERT_OK(mss_world_set_stiffness(w, 10.0));
+  assert_close(mss_world_stiffnesses(w)[0], 10.0 / 0.25, 1e-14);
+  assert_close(mss_world_stiffnesses(w)[1], 7.0, 0.0);
+  mss_world_destroy(w);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(free_fall_semi_implicit_closed_form),
+    cmocka_unit_test(free_fall_euler_closed_form),
+    cmocka_unit_test(spring_period_semi_implicit),
+    cmocka_unit_test(spring_period_higher_integrators),
+    cmocka_unit_test(static_stretch_under_gravity),
+    cmocka_unit_test(euler_energy_grows_by_one_plus_a_squared),
+    cmocka_unit_test(semi_implicit_bounded_below_two_unbounded_above),
+    cmocka_unit_test(point_damping_stops_all_spring_damping_only_stretch),
+    cmocka_unit_test(wall_rebound_is_restitution_times_impact),
+    cmocka_unit_test(fast_particles_never_leave_the_box),
+    cmocka_unit_test(resting_particle_stays_on_floor),
+    cmocka_unit_test(nailed_particle_never_moves),
+    cmocka_unit_test(changing_K_rescales_derived_springs_only),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
