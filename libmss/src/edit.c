@@ -35,6 +35,7 @@ static mss_result mss__set_nail(mss_world* w, int32_t i, int toggle, int value) 
   w->nailed[i] = (uint8_t)value;
   w->inv_mass[i] = value ? 0.0 : 1.0 / w->mass[i];
   if (value) w->v[2 * i] = w->v[2 * i + 1] = 0.0;
+  mss__guard_reset(w);
   return MSS_OK;
 }
 
@@ -81,6 +82,7 @@ mss_result mss_world_begin_drag(mss_world* w, int32_t i, double x, double y) {
   w->drag_target = i;
   w->drag_anchor = a;
   w->drag_spring = s;
+  mss__guard_reset(w);
   return MSS_OK;
 }
 
@@ -90,6 +92,7 @@ mss_result mss_world_drag_to(mss_world* w, double x, double y) {
   if (!mss__finite(x) || !mss__finite(y)) return MSS_ERR_NOT_FINITE;
   w->x[2 * w->drag_anchor] = x;
   w->x[2 * w->drag_anchor + 1] = y;
+  mss__guard_reset(w);
   return MSS_OK;
 }
 
@@ -108,6 +111,7 @@ mss_result mss_world_end_drag(mss_world* w) {
   w->drag_target = -1;
   w->drag_anchor = -1;
   w->drag_spring = -1;
+  mss__guard_reset(w);
   return MSS_OK;
 }
 

@@ -46,6 +46,7 @@ mss_result mss_world_add_particle(mss_world* w, const mss_particle_def* p, int32
   mss__store_particle(w, w->n, p);
   if (out_index) *out_index = w->n;
   w->n++;
+  mss__guard_reset(w);
   return MSS_OK;
 }
 
@@ -85,6 +86,7 @@ mss_result mss_world_add_particles(mss_world* w, int32_t n, const double* xy, co
   }
   if (out_first) *out_first = w->n;
   w->n += n;
+  mss__guard_reset(w);
   return MSS_OK;
 }
 

@@ -23,6 +23,7 @@ mss_result mss_world_undo(mss_world* w) {
   for (i = 0; i < count; i++) {
     if (w->nailed[i]) w->v[2 * i] = w->v[2 * i + 1] = 0.0;
   }
+  mss__guard_reset(w);
   return MSS_OK;
 }
 
@@ -32,20 +33,22 @@ int mss_world_has_backup(const mss_world* w) {
 
 mss_result mss_world_mark_initial(mss_world* w) {
   mss_scene_copy* c;
+  int dragging;
   if (!w) return MSS_ERR_NULL;
-  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
   c = &w->initial;
-  c->n = w->n;
-  c->m = w->m;
-  memcpy(c->x, w->x, 2 * (size_t)w->n * sizeof(double));
-  memcpy(c->v, w->v, 2 * (size_t)w->n * sizeof(double));
-  memcpy(c->mass, w->mass, (size_t)w->n * sizeof(double));
-  memcpy(c->radius, w->radius, (size_t)w->n * sizeof(double));
-  memcpy(c->nailed, w->nailed, (size_t)w->n);
-  memcpy(c->ends, w->ends, 2 * (size_t)w->m * sizeof(int32_t));
-  memcpy(c->rest, w->rest, (size_t)w->m * sizeof(double));
-  memcpy(c->k, w->k, (size_t)w->m * sizeof(double));
-  memcpy(c->derived, w->derived, (size_t)w->m);
+  /* the drag anchor and its spring are the last ones: leave them out */
+  dragging = w->drag_target >= 0;
+  c->n = w->n - dragging;
+  c->m = w->m - dragging;
+  memcpy(c->x, w->x, 2 * (size_t)c->n * sizeof(double));
+  memcpy(c->v, w->v, 2 * (size_t)c->n * sizeof(double));
+  memcpy(c->mass, w->mass, (size_t)c->n * sizeof(double));
+  memcpy(c->radius, w->radius, (size_t)c->n * sizeof(double));
+  memcpy(c->nailed, w->nailed, (size_t)c->n);
+  memcpy(c->ends, w->ends, 2 * (size_t)c->m * sizeof(int32_t));
+  memcpy(c->rest, w->rest, (size_t)c->m * sizeof(double));
+  memcpy(c->k, w->k, (size_t)c->m * sizeof(double));
+  memcpy(c->derived, w->derived, (size_t)c->m);
   c->def = w->def;
   w->has_initial = 1;
   return MSS_OK;
@@ -61,6 +64,7 @@ mss_result mss_world_initialize(mss_world* w) {
     w->m = 0;
     w->def = w->created;
     mss__pairs_rebuild(&w->pairs, w->ends, 0);
+    mss__guard_reset(w);
     return MSS_OK;
   }
   c = &w->initial;
@@ -79,5 +83,6 @@ mss_result mss_world_initialize(mss_world* w) {
   w->def = c->def;
   for (i = 0; i < w->n; i++) w->inv_mass[i] = w->nailed[i] ? 0.0 : 1.0 / w->mass[i];
   mss__pairs_rebuild(&w->pairs, w->ends, w->m);
+  mss__guard_reset(w);
   return MSS_OK;
 }

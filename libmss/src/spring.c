@@ -76,6 +76,7 @@ mss_result mss_world_add_spring(mss_world* w, const mss_spring_def* s, int32_t* 
   mss__store_spring(w, w->m, s->a, s->b, rest, k, s->derived_stiffness);
   if (out_index) *out_index = w->m;
   w->m++;
+  mss__guard_reset(w);
   return MSS_OK;
 }
 
@@ -112,6 +113,7 @@ mss_result mss_world_add_springs(mss_world* w, int32_t n, const int32_t* ends, c
   }
   if (out_first) *out_first = w->m;
   w->m += n;
+  mss__guard_reset(w);
   return MSS_OK;
 }
 
@@ -133,6 +135,7 @@ mss_result mss_world_set_spring(mss_world* w, int32_t j, double rest_length, int
   w->rest[j] = rest;
   w->k[j] = k;
   w->derived[j] = (uint8_t)derived;
+  mss__guard_reset(w);
   return MSS_OK;
 }
 

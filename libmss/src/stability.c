@@ -37,15 +37,22 @@ static double mss__pair_limit(mss_integrator integrator, double w2, double g) {
   }
 }
 
-/* Per particle sums of k and of spring count, into sk[i] and deg[i]. */
+/* Per particle sums of the spring blocks' norms and of spring count, into
+ * sk[i] and deg[i]. A spring's stiffness block k [u u^T + t (I - u u^T)],
+ * t = 1 - l / L, has norm k max(1, |t|): a spring compressed below half its
+ * rest length is stiffer sideways than along itself, which is what makes a
+ * folding chain blow up below the plain k bound. L is floored at l / 100. */
 static void mss__row_sums(const mss_world* w, double* sk, double* deg) {
   int32_t j;
   memset(sk, 0, (size_t)w->n * sizeof(double));
   memset(deg, 0, (size_t)w->n * sizeof(double));
   for (j = 0; j < w->m; j++) {
     const int32_t a = w->ends[2 * j], b = w->ends[2 * j + 1];
-    sk[a] += w->k[j];
-    sk[b] += w->k[j];
+    const double len = mss__distance(w, a, b), rest = w->rest[j];
+    const double t = rest > 0.0 ? 1.0 - rest / (len > 0.01 * rest ? len : 0.01 * rest) : 1.0;
+    const double norm = w->k[j] * (fabs(t) > 1.0 ? fabs(t) : 1.0);
+    sk[a] += norm;
+    sk[b] += norm;
     deg[a] += 1.0;
     deg[b] += 1.0;
   }

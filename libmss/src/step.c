@@ -32,12 +32,36 @@ static int mss__state_finite(const mss_world* w) {
   return acc == 0.0;
 }
 
-/* Energy that can only grow by the work of the sources: kinetic + spring. */
-static double mss__internal_energy(const mss_world* w, double* gravity_out) {
+/* The energy the scene holds above the lowest gravity potential it can
+ * reach: kinetic + spring + (gravity - floor). The sources cannot raise it
+ * (walls only take energy away), so a step that multiplies it is a runaway.
+ * The floor puts every free particle at the box corner furthest along g, or
+ * with no walls at the lowest particle of the reference state. */
+static double mss__available_energy(const mss_world* w) {
   mss_energy e;
   mss_world_energy(w, &e);
-  *gravity_out = e.gravity;
-  return e.kinetic + e.spring;
+  return e.kinetic + e.spring + e.gravity - w->guard_floor;
+}
+
+static void mss__guard_arm(mss_world* w) {
+  const double gx = w->def.gravity[0], gy = w->def.gravity[1];
+  double lowest = INFINITY, free_mass = 0.0;
+  int32_t i;
+  for (i = 0; i < w->n; i++) {
+    double u;
+    if (w->nailed[i]) continue;
+    free_mass += w->mass[i];
+    if (w->def.has_walls) {
+      u = -(gx * (gx > 0.0 ? w->def.walls.xmax : w->def.walls.xmin) +
+            gy * (gy > 0.0 ? w->def.walls.ymax : w->def.walls.ymin));
+    } else {
+      u = -(gx * w->x[2 * i] + gy * w->x[2 * i + 1]);
+    }
+    if (u < lowest) lowest = u;
+  }
+  w->guard_floor = free_mass > 0.0 ? free_mass * lowest : 0.0;
+  w->guard_ref = mss__available_energy(w);
+  w->guard_armed = 1;
 }
 
 static void mss__substep_euler(mss_world* w, double h) {
@@ -140,7 +164,7 @@ static void mss__substep_rk4(mss_world* w, double h) {
 
 mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   const size_t bytes = 2 * (size_t)(w ? w->n : 0) * sizeof(double);
-  double h, e0 = 0.0, g0 = 0.0;
+  double h;
   int32_t s;
   mss_result r;
   if (!w) return MSS_ERR_NULL;
@@ -155,7 +179,7 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   }
   memcpy(w->x0, w->x, bytes);
   memcpy(w->v0, w->v, bytes);
-  if (w->guard_on) e0 = mss__internal_energy(w, &g0);
+  if (w->guard_on && !w->guard_armed) mss__guard_arm(w);
   {
     /* a nailed particle has no velocity, whatever was written into it */
     int32_t i;
@@ -186,11 +210,8 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   }
 
   if (!mss__state_finite(w)) r = MSS_ERR_UNSTABLE;
-  if (r == MSS_OK && w->guard_on) {
-    double g1 = 0.0;
-    const double e1 = mss__internal_energy(w, &g1);
-    const double released = g0 - g1 > 0.0 ? g0 - g1 : 0.0;
-    if (e1 > w->guard_factor * (e0 + released) + 1e-12 * fabs(g0)) r = MSS_ERR_UNSTABLE;
+  if (r == MSS_OK && w->guard_on && mss__available_energy(w) > w->guard_factor * w->guard_ref + 1e-300) {
+    r = MSS_ERR_UNSTABLE;
   }
   if (r != MSS_OK) {
     memcpy(w->x, w->x0, bytes);

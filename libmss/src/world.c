@@ -196,7 +196,12 @@ static mss_result mss__apply_def(mss_world* w, const mss_world_def* d) {
   mss_result r = mss__check_def(d);
   if (r != MSS_OK) return r;
   w->def = *d;
+  mss__guard_reset(w);
   return MSS_OK;
+}
+
+void mss__guard_reset(mss_world* w) {
+  w->guard_armed = 0;
 }
 
 mss_result mss_world_set_stiffness(mss_world* w, double K) {
@@ -246,6 +251,7 @@ mss_result mss_world_set_integrator(mss_world* w, mss_integrator integrator) {
   r = mss__ensure_scratch(w, integrator);
   if (r != MSS_OK) return r;
   w->def = d;
+  mss__guard_reset(w);
   return MSS_OK;
 }
 
@@ -291,5 +297,6 @@ mss_result mss_world_set_energy_guard(mss_world* w, int on, double factor) {
   if ((on != 0 && on != 1) || factor <= 1.0) return MSS_ERR_BAD_VALUE;
   w->guard_on = on;
   w->guard_factor = factor;
+  mss__guard_reset(w);
   return MSS_OK;
 }

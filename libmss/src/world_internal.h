@@ -70,7 +70,13 @@ struct mss_world {
   /* energy guard */
   int guard_on;
   double guard_factor;
+  int guard_armed;     /* 0: the next step takes a new reference */
+  double guard_ref;    /* available energy at the reference */
+  double guard_floor;  /* lowest gravity potential of the reference */
 };
+
+/* Any edit changes the energy the sources can give: the guard re-arms. */
+void mss__guard_reset(mss_world* w);
 
 /* validation helpers */
 int mss__finite(double v);

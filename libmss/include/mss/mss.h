@@ -133,7 +133,9 @@ MSS_API mss_result mss_world_step_auto(mss_world* w, double dt, double safety, i
                                        int32_t* out_substeps);
 
 /* The largest stable sub-step (s) of the world's integrator for the current
- * scene, from the Gershgorin bound on omega_max with damping included.
+ * scene, from the Gershgorin bound on omega_max with damping included. It
+ * depends on the current state too: a spring compressed below half its rest
+ * length is stiffer sideways (k (l / L - 1)) than along itself and counts so.
  * INFINITY for a scene with nothing that limits the step (or an integrator
  * that is unconditionally stable). Cost: one pass over springs and particles. */
 MSS_API double mss_world_max_stable_dt(const mss_world* w);
@@ -141,10 +143,15 @@ MSS_API double mss_world_max_stable_dt(const mss_world* w);
 /* The Gershgorin bound on the highest angular frequency, rad/s (0 for no springs). */
 MSS_API double mss_world_omega_max(const mss_world* w);
 
-/* Energy guard: when on, a step whose total energy rises above
- * `factor` times (|start energy| + the work gravity and the drag could add)
- * is reported UNSTABLE and undone. Off by default (costs nothing when off).
- * factor > 1. */
+/* Energy guard: when on, a step is reported UNSTABLE and undone when the
+ * energy the scene holds above its lowest reachable gravity potential
+ * (kinetic + spring + gravity - floor; walls and damping only lower it)
+ * exceeds `factor` times its value at the reference. The reference is taken
+ * at the first step after the guard is set and again after every edit made
+ * through the API (writes through the state arrays are not seen: set the guard
+ * again after them). The floor puts every free particle at the box corner
+ * furthest along gravity, or with no walls at the lowest particle of the
+ * reference. Off by default, and then it costs nothing. factor > 1. */
 MSS_API mss_result mss_world_set_energy_guard(mss_world* w, int on, double factor);
 
 /* ---- Editing -------------------------------------------------------------- */
@@ -187,8 +194,9 @@ MSS_API int mss_world_has_backup(const mss_world* w);
  * (particles, springs, nails and every parameter); the first mss_world_step()
  * records it by itself if it was never marked. mss_world_initialize() brings
  * it back; with none recorded it empties the world and restores the
- * parameters the world was created with. The backup is kept.
- * Errors: NULL, DRAG_ACTIVE. */
+ * parameters the world was created with. The backup is kept. During a drag,
+ * mark_initial leaves the anchor and its spring out; initialize is refused.
+ * Errors: NULL, DRAG_ACTIVE (initialize only). */
 MSS_API mss_result mss_world_mark_initial(mss_world* w);
 MSS_API mss_result mss_world_initialize(mss_world* w);
 

@@ -1,0 +1,210 @@
+/* Editing behaviours of the specification: attach, nail, drag, backup/undo,
+ * initialize, pick. */
+#include <stdlib.h>
+#include <string.h>
+#include "support.h"
+
+/* Item 2: a spring from a particle to itself, or a second spring between the
+ * same pair (in either order), is refused and the world is unchanged. */
+static void attach_rejects_self_and_duplicate(void** state) {
+  mss_world* w = mss_test_default_scene();
+  uint64_t h = mss_world_hash(w);
+  mss_spring_def s = mss_default_spring_def();
+  (void)state;
+  s.a = 3;
+  s.b = 3;
+  assert_int_equal(mss_world_add_spring(w, &s, NULL), MSS_ERR_SELF_SPRING);
+  s.a = 4;
+  s.b = 3;
+  assert_int_equal(mss_world_add_spring(w, &s, NULL), MSS_ERR_DUPLICATE);
+  s.a = 3;
+  s.b = 4;
+  assert_int_equal(mss_world_add_spring(w, &s, NULL), MSS_ERR_DUPLICATE);
+  assert_true(mss_world_hash(w) == h);
+  assert_int_equal(mss_world_spring_count(w), MSS_TEST_CHAIN - 1);
+  /* a new pair is accepted, rest length = current distance, k = K / l */
+  s.a = 0;
+  s.b = 7;
+  MSS_ASSERT_OK(mss_world_add_spring(w, &s, NULL));
+  assert_close(mss_world_rest_lengths(w)[MSS_TEST_CHAIN - 1], 0.7, 1e-15);
+  assert_close(mss_world_stiffnesses(w)[MSS_TEST_CHAIN - 1], 1.0 / 0.7, 1e-14);
+  mss_world_destroy(w);
+}
+
+/* Batch adds are all or none: a duplicate inside the batch refuses it whole,
+ * and afterwards the same pairs can still be added (the pair set was undone). */
+static void batch_springs_all_or_none(void** state) {
+  mss_world* w = mss_test_default_scene();
+  const uint64_t h = mss_world_hash(w);
+  const int32_t bad[] = {0, 2, 1, 3, 2, 0};
+  const int32_t good[] = {0, 2, 1, 3};
+  (void)state;
+  assert_int_equal(mss_world_add_springs(w, 3, bad, NULL, NULL, NULL), MSS_ERR_DUPLICATE);
+  assert_true(mss_world_hash(w) == h);
+  MSS_ASSERT_OK(mss_world_add_springs(w, 2, good, NULL, NULL, NULL));
+  assert_int_equal(mss_world_spring_count(w), MSS_TEST_CHAIN + 1);
+  mss_world_destroy(w);
+}
+
+/* Item 3: a nail toggles; the nailed particle stays put while the rest move. */
+static void nail_toggle_holds_particle(void** state) {
+  mss_world* w = mss_test_default_scene();
+  double x4[2];
+  int s;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_toggle_nail(w, 4));
+  assert_int_equal(mss_world_nailed(w)[4], 1);
+  memcpy(x4, &mss_world_positions(w)[8], sizeof x4);
+  for (s = 0; s < 300; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+  assert_memory_equal(&mss_world_positions(w)[8], x4, sizeof x4);
+  assert_true(fabs(mss_world_positions(w)[15] - 0.8) > 0.05); /* the end swung */
+  MSS_ASSERT_OK(mss_world_toggle_nail(w, 4));
+  assert_int_equal(mss_world_nailed(w)[4], 0);
+  MSS_ASSERT_OK(mss_world_remove_all_nails(w));
+  assert_int_equal(mss_world_nailed(w)[0], 0);
+  mss_world_destroy(w);
+}
+
+/* Item 4: drag adds a temporary nailed particle joined by a zero-length
+ * spring; pressing exactly on the particle is well defined (no NaN); moving
+ * the cursor pulls the particle toward it; release removes both, indices and
+ * the other particles stay valid; the world can be dragged when full. */
+static void drag_begin_move_end(void** state) {
+  mss_world* w = mss_test_default_scene();
+  const int32_t n = mss_world_particle_count(w), m = mss_world_spring_count(w);
+  const double px = mss_world_positions(w)[6], py = mss_world_positions(w)[7];
+  double d0, d1;
+  int s;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_set_drag_stiffness(w, 5.0));
+  MSS_ASSERT_OK(mss_world_begin_drag(w, 3, px, py));
+  assert_int_equal(mss_world_particle_count(w), n + 1);
+  assert_int_equal(mss_world_spring_count(w), m + 1);
+  assert_int_equal(mss_world_drag_target(w), 3);
+  assert_int_equal(mss_world_nailed(w)[n], 1);
+  MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+  MSS_ASSERT_OK(mss_world_drag_to(w, -0.5, 0.5));
+  d0 = hypot(mss_world_positions(w)[6] + 0.5, mss_world_positions(w)[7] - 0.5);
+  for (s = 0; s < 30; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+  d1 = hypot(mss_world_positions(w)[6] + 0.5, mss_world_positions(w)[7] - 0.5);
+  assert_true(d1 < 0.5 * d0);
+  /* editing during the drag is refused */
+  assert_int_equal(mss_world_add_particle(w, &(mss_particle_def){0, 0, 0, 0, 1, 0, 0}, NULL),
+                   MSS_ERR_DRAG_ACTIVE);
+  assert_int_equal(mss_world_toggle_nail(w, n), MSS_ERR_DRAG_ANCHOR);
+  assert_int_equal(mss_world_begin_drag(w, 2, 0, 0), MSS_ERR_DRAG_ACTIVE);
+  MSS_ASSERT_OK(mss_world_end_drag(w));
+  assert_int_equal(mss_world_particle_count(w), n);
+  assert_int_equal(mss_world_spring_count(w), m);
+  assert_int_equal(mss_world_drag_target(w), -1);
+  assert_int_equal(mss_world_end_drag(w), MSS_ERR_NO_DRAG);
+  assert_int_equal(mss_world_drag_to(w, 0, 0), MSS_ERR_NO_DRAG);
+  /* the pair set forgot the drag spring: the same pair can be dragged again */
+  for (s = 0; s < 50; s++) {
+    MSS_ASSERT_OK(mss_world_begin_drag(w, s % n, 0.0, 0.0));
+    MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+    MSS_ASSERT_OK(mss_world_end_drag(w));
+  }
+  mss_world_destroy(w);
+}
+
+static void drag_works_in_a_full_world(void** state) {
+  mss_world_def def = mss_default_world_def();
+  mss_world* w = NULL;
+  (void)state;
+  def.particle_capacity = 2;
+  def.spring_capacity = 1;
+  MSS_ASSERT_OK(mss_world_create(&def, &w));
+  mss_test_particle(w, 0.0, 0.0, 0.0, 0.0, 1.0, 0);
+  mss_test_particle(w, 0.1, 0.0, 0.0, 0.0, 1.0, 0);
+  assert_int_equal(mss_test_particle(w, 0.2, 0.0, 0.0, 0.0, 1.0, 0), -1);
+  mss_test_spring(w, 0, 1, -1.0);
+  MSS_ASSERT_OK(mss_world_begin_drag(w, 1, 0.5, 0.5));
+  MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+  MSS_ASSERT_OK(mss_world_end_drag(w));
+  mss_world_destroy(w);
+}
+
+/* B / U: undo restores every position and velocity of the backup bit-exactly;
+ * nails and springs stay as they are now; undo before any backup is an error. */
+static void backup_undo_bit_exact(void** state) {
+  mss_world* w = mss_test_default_scene();
+  double xs[2 * MSS_TEST_CHAIN], vs[2 * MSS_TEST_CHAIN];
+  int s;
+  (void)state;
+  assert_int_equal(mss_world_undo(w), MSS_ERR_NO_BACKUP);
+  for (s = 0; s < 40; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+  MSS_ASSERT_OK(mss_world_backup(w));
+  memcpy(xs, mss_world_positions(w), sizeof xs);
+  memcpy(vs, mss_world_velocities(w), sizeof vs);
+  for (s = 0; s < 100; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+  MSS_ASSERT_OK(mss_world_nail(w, 5));
+  mss_test_spring(w, 1, 5, -1.0);
+  MSS_ASSERT_OK(mss_world_undo(w));
+  assert_memory_equal(mss_world_positions(w), xs, sizeof xs);
+  /* particle 5 is nailed now: it keeps zero velocity, the rest are restored */
+  vs[10] = vs[11] = 0.0;
+  assert_memory_equal(mss_world_velocities(w), vs, sizeof vs);
+  assert_int_equal(mss_world_nailed(w)[5], 1);
+  assert_int_equal(mss_world_spring_count(w), MSS_TEST_CHAIN);
+  mss_world_destroy(w);
+}
+
+/* I: initialize returns to the scene as it was built (recorded by the first
+ * step), parameters included; with no scene recorded it empties the world. */
+static void initialize_restores_built_scene(void** state) {
+  mss_world* w = mss_test_default_scene();
+  const uint64_t built = mss_world_hash(w);
+  mss_world_def d;
+  int s;
+  (void)state;
+  for (s = 0; s < 100; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+  MSS_ASSERT_OK(mss_world_set_stiffness(w, 5.0));
+  MSS_ASSERT_OK(mss_world_remove_all_nails(w));
+  mss_test_particle(w, 0.0, 0.0, 0.0, 0.0, 1.0, 0);
+  MSS_ASSERT_OK(mss_world_initialize(w));
+  /* the hash differs only by the has-initial flag: compare the parts */
+  assert_int_equal(mss_world_particle_count(w), MSS_TEST_CHAIN);
+  assert_int_equal(mss_world_spring_count(w), MSS_TEST_CHAIN - 1);
+  assert_close(mss_world_positions(w)[14], 0.1 * 7, 0.0);
+  assert_int_equal(mss_world_nailed(w)[0], 1);
+  assert_close(mss_world_stiffnesses(w)[0], 1.0 / 0.1, 1e-12);
+  MSS_ASSERT_OK(mss_world_get_def(w, &d));
+  assert_close(d.stiffness, 1.0, 0.0);
+  mss_world_destroy(w);
+
+  w = mss_test_default_scene();
+  assert_true(mss_world_hash(w) == built);
+  MSS_ASSERT_OK(mss_world_initialize(w));
+  assert_int_equal(mss_world_particle_count(w), 0);
+  assert_int_equal(mss_world_spring_count(w), 0);
+  mss_world_destroy(w);
+}
+
+/* Pick: the nearest particle within the radius, or -1. */
+static void pick_nearest_within_radius(void** state) {
+  mss_world* w = mss_test_default_scene();
+  int32_t i = 99;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_pick(w, 0.31, 0.79, 0.25, &i));
+  assert_int_equal(i, 3);
+  MSS_ASSERT_OK(mss_world_pick(w, 0.0, -0.5, 0.25, &i));
+  assert_int_equal(i, -1);
+  MSS_ASSERT_OK(mss_world_pick(w, 0.35, 0.8, 0.05, &i));
+  assert_true(i == 3 || i == 4);
+  mss_world_destroy(w);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(attach_rejects_self_and_duplicate),
+    cmocka_unit_test(batch_springs_all_or_none),
+    cmocka_unit_test(nail_toggle_holds_particle),
+    cmocka_unit_test(drag_begin_move_end),
+    cmocka_unit_test(drag_works_in_a_full_world),
+    cmocka_unit_test(backup_undo_bit_exact),
+    cmocka_unit_test(initialize_restores_built_scene),
+    cmocka_unit_test(pick_nearest_within_radius),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,335 @@
+/* Bad input: every public function returns its error code for every kind of
+ * bad argument and leaves the world exactly as it was (its whole-state hash
+ * is unchanged). */
+#include <stdlib.h>
+#include <string.h>
+#include "support.h"
+
+/* r must equal `code`, and the hash of w must not move. */
+#define EXPECT_REFUSED(w, code, call)                                                      \
+  do {                                                                                     \
+    const uint64_t before_ = mss_world_hash(w);                                            \
+    const mss_result got_ = (call);                                                        \
+    if (got_ != (code)) fail_msg("%s returned %d (%s), expected %s", #call, (int)got_,     \
+                                 mss_result_string(got_), #code);                          \
+    if (mss_world_hash(w) != before_) fail_msg("%s changed the world", #call);             \
+  } while (0)
+
+static void create_rejects_bad_definitions(void** state) {
+  mss_world* w = NULL;
+  mss_world_def d;
+  (void)state;
+  d = mss_default_world_def();
+  assert_int_equal(mss_world_create(NULL, &w), MSS_ERR_NULL);
+  assert_int_equal(mss_world_create(&d, NULL), MSS_ERR_NULL);
+#define BAD_DEF(field, value, code)         \
+  d = mss_default_world_def();              \
+  d.field = (value);                        \
+  assert_int_equal(mss_world_create(&d, &w), code); \
+  assert_null(w)
+  BAD_DEF(particle_capacity, 0, MSS_ERR_BAD_VALUE);
+  BAD_DEF(particle_capacity, -5, MSS_ERR_BAD_VALUE);
+  BAD_DEF(particle_capacity, INT32_MAX, MSS_ERR_BAD_VALUE);
+  BAD_DEF(spring_capacity, -1, MSS_ERR_BAD_VALUE);
+  BAD_DEF(gravity[1], NAN, MSS_ERR_NOT_FINITE);
+  BAD_DEF(gravity[0], INFINITY, MSS_ERR_NOT_FINITE);
+  BAD_DEF(restitution, 1.5, MSS_ERR_BAD_VALUE);
+  BAD_DEF(restitution, -0.1, MSS_ERR_BAD_VALUE);
+  BAD_DEF(restitution, NAN, MSS_ERR_NOT_FINITE);
+  BAD_DEF(contact_epsilon, -1e-3, MSS_ERR_BAD_VALUE);
+  BAD_DEF(point_damping, -0.01, MSS_ERR_BAD_VALUE);
+  BAD_DEF(spring_damping, INFINITY, MSS_ERR_NOT_FINITE);
+  BAD_DEF(stiffness, 0.0, MSS_ERR_BAD_VALUE);
+  BAD_DEF(drag_stiffness, -1.0, MSS_ERR_BAD_VALUE);
+  BAD_DEF(walls.xmax, -2.0, MSS_ERR_BAD_WALLS);
+  BAD_DEF(walls.ymin, NAN, MSS_ERR_BAD_WALLS);
+  BAD_DEF(has_walls, 2, MSS_ERR_BAD_VALUE);
+  BAD_DEF(integrator, (mss_integrator)99, MSS_ERR_BAD_INTEGRATOR);
+  BAD_DEF(integrator, (mss_integrator)-1, MSS_ERR_BAD_INTEGRATOR);
+#undef BAD_DEF
+}
+
+static void setters_reject_bad_values(void** state) {
+  mss_world* w = mss_test_default_scene();
+  const mss_walls inverted = {1.0, -1.0, -1.0, 1.0};
+  const mss_walls nan_walls = {NAN, -1.0, 1.0, 1.0};
+  (void)state;
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_stiffness(w, 0.0));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_stiffness(w, -1.0));
+  EXPECT_REFUSED(w, MSS_ERR_NOT_FINITE, mss_world_set_stiffness(w, NAN));
+  EXPECT_REFUSED(w, MSS_ERR_NOT_FINITE, mss_world_set_stiffness(w, INFINITY));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_point_damping(w, -1.0));
+  EXPECT_REFUSED(w, MSS_ERR_NOT_FINITE, mss_world_set_point_damping(w, NAN));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_spring_damping(w, -1.0));
+  EXPECT_REFUSED(w, MSS_ERR_NOT_FINITE, mss_world_set_spring_damping(w, -INFINITY));
+  EXPECT_REFUSED(w, MSS_ERR_NOT_FINITE, mss_world_set_gravity(w, 0.0, NAN));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_INTEGRATOR, mss_world_set_integrator(w, (mss_integrator)7));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_WALLS, mss_world_set_walls(w, &inverted));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_WALLS, mss_world_set_walls(w, &nan_walls));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_restitution(w, 1.01));
+  EXPECT_REFUSED(w, MSS_ERR_NOT_FINITE, mss_world_set_restitution(w, NAN));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_contact_epsilon(w, -1.0));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_drag_stiffness(w, 0.0));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_energy_guard(w, 1, 1.0));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_energy_guard(w, 2, 10.0));
+  EXPECT_REFUSED(w, MSS_ERR_NOT_FINITE, mss_world_set_energy_guard(w, 1, NAN));
+  assert_int_equal(mss_world_set_stiffness(NULL, 1.0), MSS_ERR_NULL);
+  assert_int_equal(mss_world_get_def(w, NULL), MSS_ERR_NULL);
+  mss_world_destroy(w);
+}
+
+static void add_particle_rejects_bad_values_and_full_world(void** state) {
+  mss_world_def d = mss_default_world_def();
+  mss_world* w = mss_test_default_scene();
+  mss_particle_def p;
+  (void)state;
+#define BAD_PARTICLE(field, value, code)                     \
+  p = mss_default_particle_def();                            \
+  p.field = (value);                                         \
+  EXPECT_REFUSED(w, code, mss_world_add_particle(w, &p, NULL))
+  BAD_PARTICLE(x, NAN, MSS_ERR_NOT_FINITE);
+  BAD_PARTICLE(y, INFINITY, MSS_ERR_NOT_FINITE);
+  BAD_PARTICLE(vx, -INFINITY, MSS_ERR_NOT_FINITE);
+  BAD_PARTICLE(vy, NAN, MSS_ERR_NOT_FINITE);
+  BAD_PARTICLE(mass, 0.0, MSS_ERR_BAD_MASS);
+  BAD_PARTICLE(mass, -1.0, MSS_ERR_BAD_MASS);
+  BAD_PARTICLE(mass, NAN, MSS_ERR_BAD_MASS);
+  BAD_PARTICLE(mass, INFINITY, MSS_ERR_BAD_MASS);
+  BAD_PARTICLE(radius, -0.1, MSS_ERR_BAD_RADIUS);
+  BAD_PARTICLE(radius, INFINITY, MSS_ERR_BAD_RADIUS);
+  BAD_PARTICLE(nailed, 3, MSS_ERR_BAD_VALUE);
+#undef BAD_PARTICLE
+  EXPECT_REFUSED(w, MSS_ERR_NULL, mss_world_add_particle(w, NULL, NULL));
+  {
+    const double xy[4] = {0.0, 0.0, NAN, 0.0};
+    const double mass[2] = {1.0, -1.0};
+    EXPECT_REFUSED(w, MSS_ERR_NOT_FINITE, mss_world_add_particles(w, 2, xy, NULL, NULL, NULL, NULL, NULL));
+    EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_add_particles(w, -1, xy, NULL, NULL, NULL, NULL, NULL));
+    EXPECT_REFUSED(w, MSS_ERR_NULL, mss_world_add_particles(w, 2, NULL, NULL, NULL, NULL, NULL, NULL));
+    EXPECT_REFUSED(w, MSS_ERR_FULL, mss_world_add_particles(w, 1000, xy, NULL, NULL, NULL, NULL, NULL));
+    {
+      const double ok_xy[4] = {0.0, 0.0, 0.5, 0.0};
+      EXPECT_REFUSED(w, MSS_ERR_BAD_MASS, mss_world_add_particles(w, 2, ok_xy, NULL, mass, NULL, NULL, NULL));
+    }
+  }
+  mss_world_destroy(w);
+
+  d.particle_capacity = 1;
+  MSS_ASSERT_OK(mss_world_create(&d, &w));
+  p = mss_default_particle_def();
+  MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+  EXPECT_REFUSED(w, MSS_ERR_FULL, mss_world_add_particle(w, &p, NULL));
+  mss_world_destroy(w);
+}
+
+static void add_spring_rejects_bad_values(void** state) {
+  mss_world* w = mss_test_default_scene();
+  mss_spring_def s;
+  (void)state;
+#define BAD_SPRING(setup, code)                               \
+  s = mss_default_spring_def();                               \
+  s.a = 0;                                                    \
+  s.b = 5;                                                    \
+  setup;                                                      \
+  EXPECT_REFUSED(w, code, mss_world_add_spring(w, &s, NULL))
+  BAD_SPRING(s.a = -1, MSS_ERR_BAD_INDEX);
+  BAD_SPRING(s.b = MSS_TEST_CHAIN, MSS_ERR_BAD_INDEX);
+  BAD_SPRING(s.b = 0, MSS_ERR_SELF_SPRING);
+  BAD_SPRING(s.b = 1, MSS_ERR_DUPLICATE);
+  BAD_SPRING((s.rest_from_distance = 0, s.rest_length = NAN), MSS_ERR_NOT_FINITE);
+  BAD_SPRING((s.rest_from_distance = 0, s.rest_length = -0.5), MSS_ERR_BAD_VALUE);
+  BAD_SPRING((s.rest_from_distance = 0, s.rest_length = 0.0), MSS_ERR_ZERO_LENGTH);
+  BAD_SPRING((s.derived_stiffness = 0, s.stiffness = -2.0), MSS_ERR_BAD_VALUE);
+  BAD_SPRING((s.derived_stiffness = 0, s.stiffness = INFINITY), MSS_ERR_NOT_FINITE);
+  BAD_SPRING(s.derived_stiffness = 5, MSS_ERR_BAD_VALUE);
+#undef BAD_SPRING
+  EXPECT_REFUSED(w, MSS_ERR_NULL, mss_world_add_spring(w, NULL, NULL));
+  {
+    const int32_t ends[4] = {0, 2, 3, 99};
+    EXPECT_REFUSED(w, MSS_ERR_BAD_INDEX, mss_world_add_springs(w, 2, ends, NULL, NULL, NULL));
+  }
+  EXPECT_REFUSED(w, MSS_ERR_BAD_INDEX, mss_world_set_spring(w, 99, 1.0, 1, 0.0));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_spring(w, 0, -1.0, 1, 0.0));
+  EXPECT_REFUSED(w, MSS_ERR_ZERO_LENGTH, mss_world_set_spring(w, 0, 0.0, 1, 0.0));
+  mss_world_destroy(w);
+
+  /* coincident particles: a derived spring has no length to divide by */
+  w = mss_test_empty(0.0, 0);
+  mss_test_particle(w, 0.5, 0.5, 0.0, 0.0, 1.0, 0);
+  mss_test_particle(w, 0.5, 0.5, 0.0, 0.0, 1.0, 0);
+  s = mss_default_spring_def();
+  s.a = 0;
+  s.b = 1;
+  EXPECT_REFUSED(w, MSS_ERR_ZERO_LENGTH, mss_world_add_spring(w, &s, NULL));
+  mss_world_destroy(w);
+
+  {
+    mss_world_def d = mss_default_world_def();
+    d.spring_capacity = 1;
+    MSS_ASSERT_OK(mss_world_create(&d, &w));
+    mss_test_particle(w, 0.0, 0.0, 0.0, 0.0, 1.0, 0);
+    mss_test_particle(w, 0.1, 0.0, 0.0, 0.0, 1.0, 0);
+    mss_test_particle(w, 0.2, 0.0, 0.0, 0.0, 1.0, 0);
+    assert_true(mss_test_spring(w, 0, 1, -1.0) == 0);
+    s = mss_default_spring_def();
+    s.a = 1;
+    s.b = 2;
+    EXPECT_REFUSED(w, MSS_ERR_FULL, mss_world_add_spring(w, &s, NULL));
+    mss_world_destroy(w);
+  }
+}
+
+static void step_rejects_bad_arguments_and_bad_state(void** state) {
+  mss_world* w = mss_test_default_scene();
+  double saved;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STEP, mss_world_step(w, 0.0, 1));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STEP, mss_world_step(w, -0.01, 1));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STEP, mss_world_step(w, NAN, 1));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STEP, mss_world_step(w, INFINITY, 1));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STEP, mss_world_step(w, 0.01, 0));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STEP, mss_world_step(w, 0.01, -3));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STEP, mss_world_step(w, 1e-320, 1000000000));
+  assert_int_equal(mss_world_step(NULL, 0.01, 1), MSS_ERR_NULL);
+  /* values written through the state arrays are checked before integrating */
+  saved = mss_world_positions(w)[5];
+  mss_world_positions(w)[5] = NAN;
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STATE, mss_world_step(w, 0.01, 1));
+  mss_world_positions(w)[5] = saved;
+  saved = mss_world_velocities(w)[2];
+  mss_world_velocities(w)[2] = INFINITY;
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STATE, mss_world_step(w, 0.01, 1));
+  mss_world_velocities(w)[2] = saved;
+  mss_world_masses(w)[3] = 0.0;
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STATE, mss_world_step(w, 0.01, 1));
+  mss_world_masses(w)[3] = 0.01;
+  mss_world_radii(w)[3] = -1.0;
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STATE, mss_world_step(w, 0.01, 1));
+  mss_world_radii(w)[3] = 0.02;
+  mss_world_nailed(w)[3] = 7;
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STATE, mss_world_step(w, 0.01, 1));
+  mss_world_nailed(w)[3] = 0;
+  MSS_ASSERT_OK(mss_world_step(w, 0.01, 1));
+  /* auto sub-steps */
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_step_auto(w, 0.01, 0.0, 10, NULL));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_step_auto(w, 0.01, 1.5, 10, NULL));
+  EXPECT_REFUSED(w, MSS_ERR_NOT_FINITE, mss_world_step_auto(w, 0.01, NAN, 10, NULL));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_step_auto(w, 0.01, 0.9, 0, NULL));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STEP, mss_world_step_auto(w, -1.0, 0.9, 10, NULL));
+  MSS_ASSERT_OK(mss_world_set_stiffness(w, 10.0));
+  EXPECT_REFUSED(w, MSS_ERR_SUBSTEP_CAP, mss_world_step_auto(w, 1.0 / 60.0, 0.9, 1, NULL));
+  mss_world_destroy(w);
+}
+
+/* A step that goes non-finite returns UNSTABLE and restores the state from
+ * before that step: the specification's K = 10 at one sub-step, without walls
+ * (inside walls the blow-up stays finite: the box bounds every length). */
+static void unstable_step_restores_previous_state(void** state) {
+  mss_world* w = mss_test_default_scene();
+  int s, seen = 0;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_set_walls(w, NULL));
+  MSS_ASSERT_OK(mss_world_set_stiffness(w, 10.0));
+  for (s = 0; s < 20000 && !seen; s++) {
+    const uint64_t before = mss_world_hash(w);
+    const mss_result r = mss_world_step(w, 1.0 / 60.0, 1);
+    if (r == MSS_ERR_UNSTABLE) {
+      seen = 1;
+      assert_true(mss_world_hash(w) == before);
+    } else {
+      MSS_ASSERT_OK(r);
+    }
+  }
+  assert_true(seen);
+  mss_world_destroy(w);
+}
+
+/* The energy guard catches the runaway inside the walls, where no value ever
+ * goes non-finite: at K = 10 and one sub-step, omega_max h = 3.3 > 2, the
+ * energy grows every step and passes twice its start within a few seconds. */
+static void energy_guard_reports_runaway(void** state) {
+  mss_world* w = mss_test_default_scene();
+  int s, first = -1;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_set_stiffness(w, 10.0));
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, 1, 2.0));
+  for (s = 0; s < 20000 && first < 0; s++) {
+    const uint64_t before = mss_world_hash(w);
+    const mss_result r = mss_world_step(w, 1.0 / 60.0, 1);
+    if (r == MSS_ERR_UNSTABLE) {
+      first = s;
+      assert_true(mss_world_hash(w) == before);
+    }
+  }
+  assert_true(first >= 0 && first < 200);
+  mss_world_destroy(w);
+  /* and stays quiet on a stable run: the course's point damping at K = 1 */
+  w = mss_test_default_scene();
+  MSS_ASSERT_OK(mss_world_set_point_damping(w, 0.01));
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, 1, 2.0));
+  for (s = 0; s < 3000; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+  mss_world_destroy(w);
+}
+
+static void editing_rejects_bad_arguments(void** state) {
+  mss_world* w = mss_test_default_scene();
+  int32_t out = 0;
+  (void)state;
+  EXPECT_REFUSED(w, MSS_ERR_NOT_FINITE, mss_world_pick(w, NAN, 0.0, 0.25, &out));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_pick(w, 0.0, 0.0, -0.25, &out));
+  EXPECT_REFUSED(w, MSS_ERR_NULL, mss_world_pick(w, 0.0, 0.0, 0.25, NULL));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_INDEX, mss_world_nail(w, -1));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_INDEX, mss_world_unnail(w, MSS_TEST_CHAIN));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_INDEX, mss_world_toggle_nail(w, 1000));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_INDEX, mss_world_begin_drag(w, -2, 0.0, 0.0));
+  EXPECT_REFUSED(w, MSS_ERR_NOT_FINITE, mss_world_begin_drag(w, 2, NAN, 0.0));
+  EXPECT_REFUSED(w, MSS_ERR_NO_DRAG, mss_world_drag_to(w, 0.0, 0.0));
+  EXPECT_REFUSED(w, MSS_ERR_NO_DRAG, mss_world_end_drag(w));
+  EXPECT_REFUSED(w, MSS_ERR_NO_BACKUP, mss_world_undo(w));
+  MSS_ASSERT_OK(mss_world_begin_drag(w, 2, 0.0, 0.0));
+  EXPECT_REFUSED(w, MSS_ERR_NOT_FINITE, mss_world_drag_to(w, 0.0, INFINITY));
+  EXPECT_REFUSED(w, MSS_ERR_DRAG_ACTIVE, mss_world_backup(w));
+  EXPECT_REFUSED(w, MSS_ERR_DRAG_ACTIVE, mss_world_undo(w));
+  EXPECT_REFUSED(w, MSS_ERR_DRAG_ACTIVE, mss_world_initialize(w));
+  EXPECT_REFUSED(w, MSS_ERR_DRAG_ACTIVE, mss_world_begin_drag(w, 3, 0.0, 0.0));
+  {
+    mss_spring_def s = mss_default_spring_def();
+    s.a = 1;
+    s.b = 4;
+    EXPECT_REFUSED(w, MSS_ERR_DRAG_ACTIVE, mss_world_add_spring(w, &s, NULL));
+  }
+  EXPECT_REFUSED(w, MSS_ERR_DRAG_ANCHOR, mss_world_set_spring(w, MSS_TEST_CHAIN - 1, 1.0, 1, 0.0));
+  MSS_ASSERT_OK(mss_world_end_drag(w));
+  assert_int_equal(mss_world_energy(w, NULL), MSS_ERR_NULL);
+  mss_world_destroy(w);
+}
+
+/* Every code has its own message, from one table. */
+static void every_code_has_a_distinct_message(void** state) {
+  int a, b;
+  (void)state;
+  for (a = 0; a < MSS_RESULT_COUNT_; a++) {
+    assert_non_null(mss_result_string((mss_result)a));
+    assert_string_not_equal(mss_result_string((mss_result)a), "unknown status code");
+    for (b = 0; b < a; b++) {
+      assert_string_not_equal(mss_result_string((mss_result)a), mss_result_string((mss_result)b));
+    }
+  }
+  assert_string_equal(mss_result_string((mss_result)999), "unknown status code");
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(create_rejects_bad_definitions),
+    cmocka_unit_test(setters_reject_bad_values),
+    cmocka_unit_test(add_particle_rejects_bad_values_and_full_world),
+    cmocka_unit_test(add_spring_rejects_bad_values),
+    cmocka_unit_test(step_rejects_bad_arguments_and_bad_state),
+    cmocka_unit_test(unstable_step_restores_previous_state),
+    cmocka_unit_test(energy_guard_reports_runaway),
+    cmocka_unit_test(editing_rejects_bad_arguments),
+    cmocka_unit_test(every_code_has_a_distinct_message),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
