@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# The project's commands. Each sets the machine up first (scripts/setup.sh).
+#   ./run.sh main    the viewer on the default scene; with no display it runs
+#                    the demo of the specification's nine items headless and
+#                    writes screenshots and state dumps to out/
+#   ./run.sh test    every test: C (plain and ASan+UBSan), install, Python,
+#                    Box2D reference, viewer
+set -euo pipefail
+top=$(cd "$(dirname "$0")" && pwd)
+cd "$top"
+cmd=${1:-main}
+
+build_c() { # build dir, extra cmake args...
+  local dir=$1
+  shift
+  cmake -S . -B "$dir" -G Ninja -DMSS_WERROR=ON "$@" >/dev/null
+  cmake --build "$dir"
+}
+
+case "$cmd" in
+  main)
+    scripts/setup.sh
+    build_c build -DMSS_BUILD_VIEWER=ON
+    if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
+      exec build/viewer/mss-viewer "${@:2}"
+    fi
+    mkdir -p out
+    echo "main: no display: running the demo script headless (SDL_VIDEODRIVER=dummy)"
+    SDL_VIDEODRIVER=dummy build/viewer/mss-viewer --script viewer/scripts/demo.txt --out-dir out "${@:2}"
+    echo "main: screenshots and state dumps written to out/:"
+    ls out
+    ;;
+  test)
+    scripts/setup.sh
+    echo "== C tests (Release, -Werror)"
+    build_c build -DMSS_BUILD_VIEWER=ON
+    (cd build && ctest --output-on-failure)
+    echo "== C tests under AddressSanitizer and UndefinedBehaviorSanitizer"
+    build_c build-asan -DMSS_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug -DMSS_BUILD_BENCH=OFF
+    (cd build-asan && ctest --output-on-failure)
+    echo "== install: the example against the installed package (CMake and pkg-config)"
+    tests/install/check_install.sh
+    echo "== Python package, Box2D reference and viewer tests"
+    .venv/bin/python -m pip install -q .
+    MSS_VIEWER="$top/build/viewer/mss-viewer" SDL_VIDEODRIVER=dummy \
+      .venv/bin/python -m pytest -q tests/python tests/reference tests/viewer
+    ;;
+  *)
+    echo "usage: ./run.sh main|test" >&2
+    exit 2
+    ;;
+esac
