@@ -1,6 +1,7 @@
 /* Stable-step estimates. For every free particle i the Gershgorin bound on
  * the stiffness and damping rows gives
- *   omega_i^2 = (2 / m_i) sum_{springs at i} k,   gamma_i = (c_p + 2 c_s deg_i) / m_i
+ *   omega_i^2 = (1 / m_i) sum_{springs at i} k (1 + free_j),
+ *   gamma_i = (c_p + c_s sum_{springs at i} (1 + free_j)) / m_i
  * (gamma = 2 zeta omega for the model spring), and the integrator's stability
  * limit for that (omega, gamma) pair bounds the sub-step; the scene's limit is
  * the smallest over particles. See docs/physics and shared design notes:
@@ -37,24 +38,28 @@ static double mss__pair_limit(mss_integrator integrator, double w2, double g) {
   }
 }
 
-/* Per particle sums of the spring blocks' norms and of spring count, into
- * sk[i] and deg[i]. A spring's stiffness block k [u u^T + t (I - u u^T)],
+/* Gershgorin rows of the stiffness and damping matrices (divided by the
+ * mass later): a spring (a, b) puts its block norm on a's diagonal, and once
+ * more off the diagonal when b is free (a nailed b is no unknown), so
+ * sk[a] = sum norm (1 + free_b) and sc[a] = sum (1 + free_b), the damping
+ * row per unit c_s. A spring's stiffness block k [u u^T + t (I - u u^T)],
  * t = 1 - l / L, has norm k max(1, |t|): a spring compressed below half its
  * rest length is stiffer sideways than along itself, which is what makes a
  * folding chain blow up below the plain k bound. L is floored at l / 100. */
-static void mss__row_sums(const mss_world* w, double* sk, double* deg) {
+static void mss__row_sums(const mss_world* w, double* sk, double* sc) {
   int32_t j;
   memset(sk, 0, (size_t)w->n * sizeof(double));
-  memset(deg, 0, (size_t)w->n * sizeof(double));
+  memset(sc, 0, (size_t)w->n * sizeof(double));
   for (j = 0; j < w->m; j++) {
     const int32_t a = w->ends[2 * j], b = w->ends[2 * j + 1];
     const double len = mss__distance(w, a, b), rest = w->rest[j];
     const double t = rest > 0.0 ? 1.0 - rest / (len > 0.01 * rest ? len : 0.01 * rest) : 1.0;
     const double norm = w->k[j] * (fabs(t) > 1.0 ? fabs(t) : 1.0);
-    sk[a] += norm;
-    sk[b] += norm;
-    deg[a] += 1.0;
-    deg[b] += 1.0;
+    const double wa = w->nailed[b] ? 1.0 : 2.0, wb = w->nailed[a] ? 1.0 : 2.0;
+    sk[a] += norm * wa;
+    sk[b] += norm * wb;
+    sc[a] += wa;
+    sc[b] += wb;
   }
 }
 
@@ -66,7 +71,7 @@ double mss_world_omega_max(const mss_world* w) {
   mss__row_sums(w, w->f, w->f + w->pcap);
   for (i = 0; i < w->n; i++) {
     if (w->nailed[i]) continue;
-    if (2.0 * w->f[i] / w->mass[i] > best) best = 2.0 * w->f[i] / w->mass[i];
+    if (w->f[i] / w->mass[i] > best) best = w->f[i] / w->mass[i];
   }
   return sqrt(best);
 }
@@ -80,8 +85,8 @@ double mss_world_max_stable_dt(const mss_world* w) {
   for (i = 0; i < w->n; i++) {
     double w2, g, lim;
     if (w->nailed[i]) continue;
-    w2 = 2.0 * w->f[i] / w->mass[i];
-    g = (w->def.point_damping + 2.0 * w->def.spring_damping * w->f[w->pcap + i]) / w->mass[i];
+    w2 = w->f[i] / w->mass[i];
+    g = (w->def.point_damping + w->def.spring_damping * w->f[w->pcap + i]) / w->mass[i];
     lim = mss__pair_limit(w->def.integrator, w2, g);
     if (lim < best) best = lim;
   }

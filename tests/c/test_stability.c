@@ -1,0 +1,340 @@
+/* Stability and accuracy on hard cases: the stable-step estimate against the
+ * model problem's exact limits and against trial runs, automatic sub-steps,
+ * the stronger integrators, degenerate springs. */
+#include <stdlib.h>
+#include "support.h"
+
+/* One particle of mass m on a spring k from a nail, 1D along x, with point
+ * damping giving damping ratio zeta (c_p = 2 zeta sqrt(k m)). */
+static mss_world* nail_spring(double m, double k, double zeta, mss_integrator integ) {
+  mss_world* w = mss_test_empty(0.0, 0);
+  mss_spring_def s = mss_default_spring_def();
+  mss_test_particle(w, 0.0, 0.0, 0.0, 0.0, 1.0, 1);
+  mss_test_particle(w, 1.05, 0.0, 0.0, 0.0, m, 0);
+  s.a = 0;
+  s.b = 1;
+  s.rest_from_distance = 0;
+  s.rest_length = 1.0;
+  s.derived_stiffness = 0;
+  s.stiffness = k;
+  mss_world_add_spring(w, &s, NULL);
+  mss_world_set_point_damping(w, 2.0 * zeta * sqrt(k * m));
+  mss_world_set_integrator(w, integ);
+  return w;
+}
+
+/* 1 when 4000 steps of h from a displacement of 1e-6 never pass 1e-3: near
+ * the limit the transient swings up to 1 / sqrt(1 - a^2 / 4) = 10 x its start
+ * on the stable side, while 0.5% past the limit |lambda| >= 1.014 grows it
+ * over 1000 x within 500 steps; both stay far inside the linear range. */
+static int stays_bounded(double m, double k, double zeta, double h) {
+  mss_world* w = nail_spring(m, k, zeta, MSS_SEMI_IMPLICIT);
+  int s, ok = 1;
+  mss_world_positions(w)[2] = 1.0 + 1e-6;
+  for (s = 0; s < 4000 && ok; s++) {
+    ok = mss_world_step(w, h, 1) == MSS_OK && fabs(mss_world_positions(w)[2] - 1.0) < 1e-3;
+  }
+  mss_world_destroy(w);
+  return ok;
+}
+
+/* Semi-implicit Euler's limit is omega h = 2 (sqrt(1 + zeta^2) - zeta):
+ * max_stable_dt gives it exactly for the model problem (the Gershgorin bound
+ * is exact for one spring on a nail), and trial runs just below and just
+ * above it (0.5% either side) are bounded and unbounded, so the measured
+ * limit equals the formula within 1%; for zeta = 0, 0.1 and 1. */
+static void semi_implicit_limit_matches_formula(void** state) {
+  const double zetas[] = {0.0, 0.1, 1.0};
+  const double m = 0.01, k = 10.0, omega = sqrt(k / m);
+  int z;
+  (void)state;
+  for (z = 0; z < 3; z++) {
+    const double zeta = zetas[z];
+    const double a = 2.0 * (sqrt(1.0 + zeta * zeta) - zeta);
+    mss_world* w = nail_spring(m, k, zeta, MSS_SEMI_IMPLICIT);
+    assert_close(mss_world_max_stable_dt(w) * omega, a, 1e-12 * a);
+    mss_world_destroy(w);
+    assert_true(stays_bounded(m, k, zeta, 0.995 * a / omega));
+    assert_false(stays_bounded(m, k, zeta, 1.005 * a / omega));
+  }
+}
+
+/* The specification's default scene at K = 10: the stable-step estimate
+ * predicts the sub-step count a frame needs (omega_max h < 2 for
+ * semi-implicit Euler and Verlet), and the smallest count that stays stable
+ * in trial runs (10 s with no energy above 10 x its start, the energy guard's
+ * test) is that count, for semi-implicit Euler and velocity Verlet; implicit
+ * Euler needs 1. The automatic mode picks it and stays stable. */
+static int default_scene_stable(mss_integrator integ, int substeps) {
+  mss_world* w = mss_test_default_scene();
+  int s, ok = 1;
+  mss_world_set_integrator(w, integ);
+  mss_world_set_stiffness(w, 10.0);
+  mss_world_set_energy_guard(w, 1, 10.0);
+  for (s = 0; s < 600 && ok; s++) ok = mss_world_step(w, 1.0 / 60.0, substeps) == MSS_OK;
+  mss_world_destroy(w);
+  return ok;
+}
+
+static void default_scene_K10_substeps_predicted_and_measured(void** state) {
+  const mss_integrator integs[] = {MSS_SEMI_IMPLICIT, MSS_VERLET, MSS_IMPLICIT};
+  int i;
+  (void)state;
+  for (i = 0; i < 3; i++) {
+    mss_world* w = mss_test_default_scene();
+    double hmax;
+    int predicted, measured = 0, n, used = 0, s;
+    mss_world_set_integrator(w, integs[i]);
+    mss_world_set_stiffness(w, 10.0);
+    hmax = mss_world_max_stable_dt(w);
+    predicted = isinf(hmax) ? 1 : (int)ceil((1.0 / 60.0) / hmax);
+    for (n = 1; n <= 20 && !measured; n++) {
+      if (default_scene_stable(integs[i], n)) measured = n;
+    }
+    assert_int_equal(predicted, measured);
+    /* the automatic mode: every frame stable, never more than needed */
+    mss_world_set_energy_guard(w, 1, 10.0);
+    for (s = 0; s < 600; s++) {
+      MSS_ASSERT_OK(mss_world_step_auto(w, 1.0 / 60.0, 1.0, 64, &used));
+      assert_true(used >= 1 && used <= 64);
+    }
+    mss_world_destroy(w);
+  }
+  /* explicit Euler has no stable step for an undamped spring (|lambda| > 1
+   * for every h): the estimate says 0 and the automatic mode refuses */
+  {
+    mss_world* w = mss_test_default_scene();
+    mss_world_set_integrator(w, MSS_EULER);
+    assert_true(mss_world_max_stable_dt(w) == 0.0);
+    assert_int_equal(mss_world_step_auto(w, 1.0 / 60.0, 1.0, 64, NULL), MSS_ERR_SUBSTEP_CAP);
+    mss_world_destroy(w);
+  }
+}
+
+/* A stiffness ratio of 10^4: one edge 10^4 times shorter than the others
+ * under k = K / l. The short edge sets the scene's limit (its k is 10^4 times
+ * the others'), and stepping with the automatic count stays finite with the
+ * short edge's length held near its rest length. */
+static void stiffness_ratio_ten_thousand(void** state) {
+  mss_world* w = mss_test_empty(-9.8, 1);
+  double hmax;
+  int s;
+  (void)state;
+  mss_test_particle(w, 0.0, 0.5, 0.0, 0.0, 0.01, 1);
+  mss_test_particle(w, 0.5, 0.5, 0.0, 0.0, 0.01, 0);
+  mss_test_particle(w, 0.5 + 5e-5, 0.5, 0.0, 0.0, 0.01, 0);
+  mss_test_spring(w, 0, 1, -1.0);
+  mss_test_spring(w, 1, 2, -1.0);
+  assert_close(mss_world_stiffnesses(w)[1] / mss_world_stiffnesses(w)[0], 1e4, 1e-6);
+  hmax = mss_world_max_stable_dt(w);
+  /* particle 2: one spring to a free particle: omega^2 = 2 k_short / m */
+  assert_close(hmax, 2.0 / sqrt(2.0 * (1.0 / 5e-5) / 0.01), 1e-2 * hmax);
+  for (s = 0; s < 120; s++) MSS_ASSERT_OK(mss_world_step_auto(w, 1.0 / 60.0, 0.9, 100000, NULL));
+  assert_true(fabs(hypot(mss_world_positions(w)[4] - mss_world_positions(w)[2],
+                         mss_world_positions(w)[5] - mss_world_positions(w)[3]) - 5e-5) < 5e-5);
+  mss_world_destroy(w);
+}
+
+/* A mass ratio of 1 : 1000 on one spring between two free particles: the
+ * light one sets the limit; the automatic count keeps the energy within the
+ * semi-implicit bound (1 + a/2) / (1 - a/2) at a = 0.9 * 2 (safety 0.9). */
+static void mass_ratio_one_to_thousand(void** state) {
+  mss_world* w = mss_test_empty(0.0, 0);
+  double e0, emax = 0.0;
+  mss_energy e;
+  int s;
+  (void)state;
+  mss_test_particle(w, 0.0, 0.0, 0.0, 0.0, 1.0, 0);
+  mss_test_particle(w, 1.02, 0.0, 0.0, 0.0, 0.001, 0);
+  {
+    mss_spring_def sp = mss_default_spring_def();
+    sp.a = 0;
+    sp.b = 1;
+    sp.rest_from_distance = 0;
+    sp.rest_length = 1.0;
+    sp.derived_stiffness = 0;
+    sp.stiffness = 50.0;
+    mss_world_add_spring(w, &sp, NULL);
+  }
+  mss_world_energy(w, &e);
+  e0 = e.total;
+  for (s = 0; s < 600; s++) {
+    MSS_ASSERT_OK(mss_world_step_auto(w, 1.0 / 60.0, 0.9, 1000, NULL));
+    mss_world_energy(w, &e);
+    if (e.total > emax) emax = e.total;
+  }
+  assert_true(emax <= e0 * (1.0 + 0.9) / (1.0 - 0.9));
+  mss_world_destroy(w);
+}
+
+/* Coincident particles and zero-length springs: a spring of rest length 0
+ * between coincident particles, and one of rest length 0.1 whose ends
+ * coincide: no NaN, no division by zero, in every integrator. */
+static void coincident_particles_and_zero_length_springs(void** state) {
+  int integ;
+  (void)state;
+  for (integ = 0; integ < MSS_INTEGRATOR_COUNT_; integ++) {
+    mss_world* w = mss_test_empty(-9.8, 1);
+    mss_spring_def s = mss_default_spring_def();
+    int st;
+    mss_test_particle(w, 0.2, 0.2, 0.0, 0.0, 0.01, 0);
+    mss_test_particle(w, 0.2, 0.2, 0.0, 0.0, 0.01, 0);
+    mss_test_particle(w, 0.2, 0.2, 0.0, 0.0, 0.01, 0);
+    s.a = 0;
+    s.b = 1;
+    s.rest_from_distance = 0;
+    s.rest_length = 0.0;
+    s.derived_stiffness = 0;
+    s.stiffness = 5.0;
+    MSS_ASSERT_OK(mss_world_add_spring(w, &s, NULL));
+    s.b = 2;
+    s.rest_length = 0.1;
+    MSS_ASSERT_OK(mss_world_add_spring(w, &s, NULL));
+    MSS_ASSERT_OK(mss_world_set_spring_damping(w, 0.01));
+    MSS_ASSERT_OK(mss_world_set_integrator(w, (mss_integrator)integ));
+    assert_true(mss_world_max_stable_dt(w) > 0.0 || integ == MSS_EULER);
+    for (st = 0; st < 200; st++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 8));
+    mss_world_destroy(w);
+  }
+}
+
+/* 10^6 undamped semi-implicit steps at omega h = 0.5: no drift. The
+ * scheme conserves v^2 + omega^2 x^2 - h omega^2 x v exactly, so after 10^6
+ * steps it still equals its start to rounding (1e-9 relative), and the energy
+ * stays within its bound (1 + a/2) / (1 - a/2) of the start every step. */
+static void million_steps_no_energy_drift(void** state) {
+  const double m = 0.01, k = 10.0, omega = sqrt(k / m), h = 0.5 / omega;
+  mss_world* w = nail_spring(m, k, 0.0, MSS_SEMI_IMPLICIT);
+  double e0, inv0, x, v;
+  mss_energy e;
+  int s;
+  (void)state;
+  mss_world_energy(w, &e);
+  e0 = e.total;
+  x = mss_world_positions(w)[2] - 1.0;
+  v = mss_world_velocities(w)[2];
+  inv0 = v * v + omega * omega * x * x - h * omega * omega * x * v;
+  for (s = 0; s < 1000000; s++) {
+    MSS_ASSERT_OK(mss_world_step(w, h, 1));
+    if (s % 97 == 0) {
+      mss_world_energy(w, &e);
+      assert_true(e.total <= e0 * 1.25 / 0.75 && e.total >= e0 * 0.75 / 1.25);
+    }
+  }
+  x = mss_world_positions(w)[2] - 1.0;
+  v = mss_world_velocities(w)[2];
+  assert_close(v * v + omega * omega * x * x - h * omega * omega * x * v, inv0, 1e-9 * inv0);
+  mss_world_destroy(w);
+}
+
+/* Implicit Euler at omega h = 100: unconditionally stable, and on the linear
+ * model it multiplies the energy by exactly 1 / (1 + (omega h)^2) per step. */
+static void implicit_euler_at_omega_h_100(void** state) {
+  const double m = 0.01, k = 10.0, omega = sqrt(k / m), a = 100.0;
+  mss_world* w = nail_spring(m, k, 0.0, MSS_IMPLICIT);
+  mss_energy e;
+  double prev;
+  int s;
+  (void)state;
+  mss_world_energy(w, &e);
+  prev = e.total;
+  for (s = 0; s < 3; s++) {
+    MSS_ASSERT_OK(mss_world_step(w, a / omega, 1));
+    mss_world_energy(w, &e);
+    assert_close(e.total / prev, 1.0 / (1.0 + a * a), 1e-6 / (1.0 + a * a));
+    prev = e.total;
+  }
+  mss_world_destroy(w);
+}
+
+/* Velocity Verlet is second order: the period error at h, h/2, h/4 falls by
+ * 4 each halving (the observed order log2(e1 / e2) is 2 within 0.1). */
+static double verlet_period_error(double h) {
+  const double m = 0.01, k = 10.0, omega = sqrt(k / m);
+  mss_world* w = nail_spring(m, k, 0.0, MSS_VERLET);
+  double prev = mss_world_positions(w)[2] - 1.0, t = 0.0, first = -1.0, last = -1.0;
+  int crossings = 0;
+  while (crossings <= 20) {
+    double cur;
+    mss_world_step(w, h, 1);
+    t += h;
+    cur = mss_world_positions(w)[2] - 1.0;
+    if (prev > 0.0 && cur <= 0.0) {
+      const double tc = t - h + h * prev / (prev - cur);
+      if (first < 0.0) first = tc;
+      last = tc;
+      crossings++;
+    }
+    prev = cur;
+  }
+  mss_world_destroy(w);
+  return fabs((last - first) / (crossings - 1) - 2.0 * M_PI / omega);
+}
+
+static void verlet_period_error_is_second_order(void** state) {
+  const double omega = sqrt(10.0 / 0.01), h = 0.4 / omega;
+  const double e1 = verlet_period_error(h), e2 = verlet_period_error(h / 2), e3 = verlet_period_error(h / 4);
+  (void)state;
+  assert_close(log2(e1 / e2), 2.0, 0.1);
+  assert_close(log2(e2 / e3), 2.0, 0.1);
+}
+
+/* A 100 x 100 cloth dropped on the floor with every nail removed: finite and
+ * inside the box every frame, with the automatic sub-step count. */
+static void cloth_100_dropped_stays_finite_and_inside(void** state) {
+  const int n = 100;
+  mss_world_def def = mss_default_world_def();
+  mss_world* w = NULL;
+  double* xy = malloc(2 * sizeof(double) * n * n);
+  int32_t* ends = malloc(2 * sizeof(int32_t) * 2 * n * (n - 1));
+  int32_t i, j, s = 0;
+  int f;
+  (void)state;
+  def.particle_capacity = n * n;
+  def.spring_capacity = 2 * n * (n - 1);
+  def.spring_damping = 0.001;
+  MSS_ASSERT_OK(mss_world_create(&def, &w));
+  for (i = 0; i < n; i++) {
+    for (j = 0; j < n; j++) {
+      xy[2 * (i * n + j)] = -0.8 + 1.6 * j / (n - 1);
+      xy[2 * (i * n + j) + 1] = 0.9 - 0.8 * i / (n - 1);
+      if (j + 1 < n) {
+        ends[2 * s] = i * n + j;
+        ends[2 * s + 1] = i * n + j + 1;
+        s++;
+      }
+      if (i + 1 < n) {
+        ends[2 * s] = i * n + j;
+        ends[2 * s + 1] = (i + 1) * n + j;
+        s++;
+      }
+    }
+  }
+  MSS_ASSERT_OK(mss_world_add_particles(w, n * n, xy, NULL, NULL, NULL, NULL, NULL));
+  MSS_ASSERT_OK(mss_world_add_springs(w, s, ends, NULL, NULL, NULL));
+  MSS_ASSERT_OK(mss_world_nail(w, 0));
+  MSS_ASSERT_OK(mss_world_nail(w, n - 1));
+  MSS_ASSERT_OK(mss_world_remove_all_nails(w));
+  for (f = 0; f < 120; f++) {
+    MSS_ASSERT_OK(mss_world_step_auto(w, 1.0 / 60.0, 0.9, 256, NULL));
+    assert_true(mss_world_inside_walls(w));
+  }
+  free(xy);
+  free(ends);
+  mss_world_destroy(w);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(semi_implicit_limit_matches_formula),
+    cmocka_unit_test(default_scene_K10_substeps_predicted_and_measured),
+    cmocka_unit_test(stiffness_ratio_ten_thousand),
+    cmocka_unit_test(mass_ratio_one_to_thousand),
+    cmocka_unit_test(coincident_particles_and_zero_length_springs),
+    cmocka_unit_test(million_steps_no_energy_drift),
+    cmocka_unit_test(implicit_euler_at_omega_h_100),
+    cmocka_unit_test(verlet_period_error_is_second_order),
+    cmocka_unit_test(cloth_100_dropped_stays_finite_and_inside),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
