@@ -71,6 +71,7 @@ double mss_world_omega_max(const mss_world* w) {
   mss__row_sums(w, w->f, w->f + w->pcap);
   for (i = 0; i < w->n; i++) {
     if (w->nailed[i]) continue;
+    if (!(w->mass[i] > 0.0) || !mss__finite(w->mass[i])) return INFINITY;
     if (w->f[i] / w->mass[i] > best) best = w->f[i] / w->mass[i];
   }
   return sqrt(best);
@@ -85,6 +86,7 @@ double mss_world_max_stable_dt(const mss_world* w) {
   for (i = 0; i < w->n; i++) {
     double w2, g, lim;
     if (w->nailed[i]) continue;
+    if (!(w->mass[i] > 0.0) || !mss__finite(w->mass[i])) return 0.0; /* a bad mass written through the array */
     w2 = w->f[i] / w->mass[i];
     g = (w->def.point_damping + w->def.spring_damping * w->f[w->pcap + i]) / w->mass[i];
     lim = mss__pair_limit(w->def.integrator, w2, g);

@@ -166,6 +166,7 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   const size_t bytes = 2 * (size_t)(w ? w->n : 0) * sizeof(double);
   double h;
   int32_t s;
+  int was_initial;
   mss_result r;
   if (!w) return MSS_ERR_NULL;
   if (!mss__finite(dt) || !(dt > 0.0) || substeps < 1) return MSS_ERR_BAD_STEP;
@@ -173,6 +174,7 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   if (!(h > 0.0)) return MSS_ERR_BAD_STEP;
   r = mss__check_state(w);
   if (r != MSS_OK) return r;
+  was_initial = w->has_initial;
   if (!w->has_initial) {
     r = mss_world_mark_initial(w);
     if (r != MSS_OK) return r;
@@ -216,6 +218,7 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   if (r != MSS_OK) {
     memcpy(w->x, w->x0, bytes);
     memcpy(w->v, w->v0, bytes);
+    w->has_initial = was_initial; /* a failed first step records nothing */
   }
   return r;
 }

@@ -245,6 +245,19 @@ static void unstable_step_restores_previous_state(void** state) {
   mss_world_destroy(w);
 }
 
+/* A first step that fails records no initial scene either: a particle at
+ * 1e308 m/s overflows to infinity in its first step, and the world's hash,
+ * which includes whether an initial scene is recorded, is unchanged. */
+static void failed_first_step_leaves_world_unchanged(void** state) {
+  mss_world* w = mss_test_empty(0.0, 0);
+  (void)state;
+  mss_test_particle(w, 0.0, 0.0, 1e308, 0.0, 1.0, 0);
+  EXPECT_REFUSED(w, MSS_ERR_UNSTABLE, mss_world_step(w, 10.0, 1));
+  MSS_ASSERT_OK(mss_world_initialize(w));
+  assert_int_equal(mss_world_particle_count(w), 0); /* nothing was recorded */
+  mss_world_destroy(w);
+}
+
 /* The energy guard catches the runaway inside the walls, where no value ever
  * goes non-finite: at K = 10 and one sub-step, omega_max h = 3.3 > 2, the
  * energy grows every step and passes twice its start within a few seconds. */
@@ -327,6 +340,7 @@ int main(void) {
     cmocka_unit_test(add_spring_rejects_bad_values),
     cmocka_unit_test(step_rejects_bad_arguments_and_bad_state),
     cmocka_unit_test(unstable_step_restores_previous_state),
+    cmocka_unit_test(failed_first_step_leaves_world_unchanged),
     cmocka_unit_test(energy_guard_reports_runaway),
     cmocka_unit_test(editing_rejects_bad_arguments),
     cmocka_unit_test(every_code_has_a_distinct_message),

@@ -137,7 +137,10 @@ MSS_API mss_result mss_world_step_auto(mss_world* w, double dt, double safety, i
  * depends on the current state too: a spring compressed below half its rest
  * length is stiffer sideways (k (l / L - 1)) than along itself and counts so.
  * INFINITY for a scene with nothing that limits the step (or an integrator
- * that is unconditionally stable). Cost: one pass over springs and particles. */
+ * that is unconditionally stable); 0 when no step is stable (explicit Euler
+ * on an undamped spring) or a mass written through the array is invalid.
+ * Cost: one pass over springs and particles. It uses the world's force
+ * scratch, so it must not run concurrently with a step of the same world. */
 MSS_API double mss_world_max_stable_dt(const mss_world* w);
 
 /* The Gershgorin bound on the highest angular frequency, rad/s (0 for no springs). */
