@@ -1,0 +1,534 @@
+"""Translate a libmss scene into Box2D v3 (pyb2d3), the behavioural reference.
+
+A libmss scene (particles, Hooke springs, nails, walls, damping, gravity) is
+rebuilt as a rigid-body scene that should behave the same. The mapping, from
+/work/shared/design/physics.md, one rule per libmss concept:
+
+====================  =========================================================
+libmss                 Box2D v3.1 (pyb2d3)
+====================  =========================================================
+free particle          dynamic body, ``fixed_rotation``, one circle shape of the
+                       particle's radius; shape density ``m / (pi r^2)`` so the
+                       body mass equals the particle mass (checked after
+                       creation, to float32).
+nailed particle        static body at the particle's position, no shape (a nail
+                       never touches anything; it only anchors joints).
+spring (i, j, k, l)    distance joint between the two bodies' centres,
+                       ``enable_spring``, ``length = l``,
+                       ``hertz = sqrt(k / m_eff) / (2 pi)``,
+                       ``damping_ratio = c_s / (2 sqrt(k m_eff))``,
+                       ``m_eff = m_i m_j / (m_i + m_j)`` (a nailed end: the other
+                       particle's mass); limit and motor off.
+point damping c_p      ``linear_damping = c_p / m`` on each body (Box2D's linear
+                       damping is a rate in 1/s: dv/dt = -c v, while libmss
+                       applies the force -c_p v).
+walls                  one static body with four boxes just outside the wall
+                       lines, thickness ``WALL_THICKNESS``.
+restitution e          ``material.restitution = e`` on particles and walls
+                       (Box2D mixes with max, so the pair gets e) and the world's
+                       ``restitution_threshold = 0`` (else impacts slower than
+                       1 m/s do not bounce).
+tangent velocity kept  ``material.friction = 0`` on particles and walls (libmss
+                       walls are frictionless).
+no particle contacts   collision filter: particles are category ``CAT_PARTICLE``
+                       and collide only with ``CAT_WALL``; walls collide with
+                       particles only.
+gravity                the same vector.
+====================  =========================================================
+
+World settings: sleeping off (a resting libmss particle never freezes);
+``maximum_linear_speed`` raised from 400 m/s to ``MAX_LINEAR_SPEED`` (libmss
+has no speed cap); continuous collision off (see 4 below); contact hertz,
+contact damping ratio, push speed and the sub-step count are Box2D's defaults
+(4 sub-steps) unless a caller passes others.
+
+Where the mapping cannot be exact (each one is what a test tolerance is built
+from, see the tests and README.md):
+
+1. float32. Box2D stores positions, velocities and masses in float32
+   (relative 6e-8), so positions agree to ~1e-7 m at best and the body mass
+   is float32(m), not m. A body creeping to rest stops moving once its
+   sub-step displacement h |v| is below half an ulp of its position, so under
+   damping gamma its final position can be short by ulp(x) / (2 h gamma)
+   (1.4e-5 m at |x| < 1 m, h = 1/240 s, gamma = 1/s).
+2. Implicit soft springs. Box2D does not integrate the Hooke force; each
+   sub-step it solves the spring as a soft constraint (b2MakeSoft), an
+   implicit, backward-Euler-like spring-damper, solved twice per sub-step
+   (the solve and relax passes). It is stable at any stiffness and keeps the
+   undamped period to O((omega h)^2), but it dissipates energy even with
+   damping_ratio 0: the amplitude decays at ln(1 + (omega h)^2) / h, about
+   omega^2 h (twice backward Euler's omega^2 h / 2, once per pass), and with
+   damping its period error is first order, about +1.7 zeta omega h.
+   ``box2d_spring_mode`` models this step for one mass on a spring to a
+   static anchor; it reproduces Box2D's measured period and decay rate to
+   ~1e-4 (test_ref_translator.py). Periods, equilibria and bounce ratios can
+   be compared closely; amplitudes and energies only in a band.
+3. Speed cap. Box2D clamps every body's speed to ``maximum_linear_speed``;
+   libmss has no cap. Raised to ``MAX_LINEAR_SPEED`` here, so it only binds on
+   runs that are blowing up anyway.
+4. Contacts. Box2D's walls are soft speculative contacts (contact hertz 30,
+   push-out speed cap 3 m/s), with restitution applied once per step from the
+   normal velocity at the start of the step; libmss projects the particle out
+   of the wall and reflects the normal velocity every sub-step. Both give
+   rebound height e^2 H to first order in the step (see ref_runs.bounce for
+   the two first-order error bands). A resting Box2D contact sits a fraction
+   of a millimetre deep (a 30 Hz contact sinks by at most
+   g / (2 pi 30)^2 = 0.28 mm); libmss keeps it at r + contact_epsilon, and
+   its resting particle keeps a reflected velocity e g h / (1 + e) every
+   sub-step while its position never changes. Box2D's speculative contact
+   points start 4 linear slops (2 cm) from a wall, so a body moving more than
+   that per step penetrates before its contact exists (the soft contact then
+   pushes it out): scenes with fast impacts need a Box2D step with
+   |v| dt < 2 cm.
+   Continuous collision is turned off here: Box2D's moves a fast body back to
+   its time of impact, dropping the rest of that step's motion along the wall
+   too (measured: it moved a falling chain's final centre of mass 0.5 mm
+   sideways), while libmss moves a particle only along the wall normal.
+   Without it, a body could tunnel only by moving more than
+   ``WALL_THICKNESS`` (1 m) in one step.
+5. Zero radius. A libmss particle of radius 0 still touches the walls (at
+   distance contact_epsilon). Box2D needs a circle to have a contact, so it
+   gets radius ``MIN_RADIUS`` (Box2D's linear slop, 5 mm) and rests that far
+   from a wall; its density still gives the particle's mass. Only wall
+   contact is affected (particles never touch each other).
+6. Rest length 0. Box2D clamps a distance joint's length to at least its
+   linear slop (5 mm), so a libmss spring of rest length 0 (the drag spring)
+   becomes a 5 mm spring.
+7. Spring damping. libmss has one c_s for every spring; Box2D takes a damping
+   ratio per joint, so each joint gets c_s / (2 sqrt(k m_eff)) for its own k
+   and m_eff: exact in force, implicit in time like the spring itself.
+8. Point damping. Box2D applies it as v / (1 + h c) before the constraint
+   solve (a Pade step), libmss as the explicit force -c_p v: equal to first
+   order in h.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Optional, Sequence, Tuple
+
+import numpy as np
+import pyb2d3 as b2d
+
+# Collision categories: particles touch walls only, never each other.
+CAT_WALL = 0x0001
+CAT_PARTICLE = 0x0002
+# Box2D's B2_LINEAR_SLOP (m): the smallest circle and joint length it handles.
+MIN_RADIUS = 0.005
+# Thickness of the static wall boxes (m); thick so nothing tunnels through.
+WALL_THICKNESS = 1.0
+# Box2D's default speed cap is 400 m/s; libmss has none.
+MAX_LINEAR_SPEED = 1.0e5
+# Box2D's default sub-step count (b2World_Step's subStepCount in its samples).
+BOX2D_SUBSTEPS = 4
+
+Walls = Tuple[float, float, float, float]
+
+
+@dataclass
+class Scene:
+    """An engine-neutral libmss scene: flat arrays, as libmss stores them.
+
+    ``stiffnesses`` holds each spring's k (N/m). ``derived`` marks springs
+    whose k is K / l in libmss (so libmss is built with stiffness=None and a
+    change of K would change them); for Box2D only the resolved k matters.
+    """
+
+    positions: np.ndarray  # (n, 2) m
+    velocities: np.ndarray  # (n, 2) m/s
+    masses: np.ndarray  # (n,) kg
+    radii: np.ndarray  # (n,) m
+    nailed: np.ndarray  # (n,) bool
+    springs: np.ndarray  # (m, 2) int
+    rest_lengths: np.ndarray  # (m,) m
+    stiffnesses: np.ndarray  # (m,) N/m
+    derived: np.ndarray  # (m,) bool
+    gravity: Tuple[float, float] = (0.0, -9.8)
+    walls: Optional[Walls] = None
+    restitution: float = 0.75
+    point_damping: float = 0.0  # c_p, N s/m
+    spring_damping: float = 0.0  # c_s, N s/m
+    stiffness: float = 1.0  # global K, N
+
+    @property
+    def n(self) -> int:
+        return len(self.masses)
+
+    def copy(self, **changes) -> "Scene":
+        arrays = {
+            name: np.array(getattr(self, name), copy=True)
+            for name in (
+                "positions",
+                "velocities",
+                "masses",
+                "radii",
+                "nailed",
+                "springs",
+                "rest_lengths",
+                "stiffnesses",
+                "derived",
+            )
+        }
+        arrays.update(changes)
+        return replace(self, **arrays)
+
+    # ---- builders ----------------------------------------------------------
+
+    @classmethod
+    def build(
+        cls,
+        positions: Sequence[Sequence[float]],
+        springs: Sequence[Sequence[int]] = (),
+        *,
+        masses=0.01,
+        radii=0.02,
+        nailed: Sequence[int] = (),
+        velocities=None,
+        stiffnesses=None,
+        rest_lengths=None,
+        stiffness: float = 1.0,
+        gravity=(0.0, -9.8),
+        walls: Optional[Walls] = None,
+        restitution: float = 0.75,
+        point_damping: float = 0.0,
+        spring_damping: float = 0.0,
+    ) -> "Scene":
+        """A scene as libmss would hold it after add_particle / add_spring.
+
+        ``stiffnesses`` / ``rest_lengths``: None (all derived / all current
+        distance) or one value per spring, None entries meaning derived /
+        current distance, exactly like ``World.add_spring``.
+        """
+        pos = np.asarray(positions, dtype=float).reshape(-1, 2)
+        n = len(pos)
+        vel = np.zeros((n, 2)) if velocities is None else np.asarray(velocities, float).reshape(n, 2)
+        m = np.broadcast_to(np.asarray(masses, float), (n,)).copy()
+        r = np.broadcast_to(np.asarray(radii, float), (n,)).copy()
+        nail = np.zeros(n, bool)
+        nail[list(nailed)] = True
+        sp = np.asarray(springs, dtype=np.int64).reshape(-1, 2)
+        ns = len(sp)
+        rest_in = [None] * ns if rest_lengths is None else list(rest_lengths)
+        k_in = [None] * ns if stiffnesses is None else list(stiffnesses)
+        rest = np.empty(ns)
+        k = np.empty(ns)
+        der = np.zeros(ns, bool)
+        for s, (i, j) in enumerate(sp):
+            rest[s] = np.hypot(*(pos[j] - pos[i])) if rest_in[s] is None else float(rest_in[s])
+            if k_in[s] is None:
+                der[s] = True
+                k[s] = stiffness / rest[s]
+            else:
+                k[s] = float(k_in[s])
+        return cls(
+            pos, vel, m, r, nail, sp, rest, k, der,
+            gravity=tuple(map(float, gravity)),
+            walls=None if walls is None else tuple(map(float, walls)),
+            restitution=float(restitution),
+            point_damping=float(point_damping),
+            spring_damping=float(spring_damping),
+            stiffness=float(stiffness),
+        )
+
+    @classmethod
+    def from_libmss(cls, world, gravity=None, radii=None) -> "Scene":
+        """Reads any libmss.World into a Scene (the translator's input).
+
+        The Python surface may not expose gravity or radii; then pass them.
+        """
+        n = world.particle_count
+        m = world.spring_count
+        if radii is None:
+            radii = getattr(world, "radii", None)
+            if radii is None:
+                raise ValueError("libmss.World exposes no radii: pass radii=")
+        if gravity is None:
+            gravity = getattr(world, "gravity", None)
+            if gravity is None:
+                raise ValueError("libmss.World exposes no gravity: pass gravity=")
+        derived = getattr(world, "derived", None)
+        springs = np.array(world.springs, dtype=np.int64).reshape(-1, 2)[:m]
+        rest = np.array(world.rest_lengths, float)[:m]
+        k = np.array(world.stiffnesses, float)[:m]
+        if derived is None:
+            # Not exposed: a spring is derived when its k equals K / l.
+            K = float(world.stiffness)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                derived = np.isclose(k, K / rest, rtol=1e-12, atol=0.0)
+        walls = world.walls
+        return cls(
+            np.array(world.positions, float)[:n].copy(),
+            np.array(world.velocities, float)[:n].copy(),
+            np.array(world.masses, float)[:n].copy(),
+            np.broadcast_to(np.asarray(radii, float), (n,)).copy(),
+            np.array(world.nailed, bool)[:n].copy(),
+            springs,
+            rest,
+            k,
+            np.array(derived, bool)[:m].copy(),
+            gravity=tuple(map(float, gravity)),
+            walls=None if walls is None else tuple(map(float, walls)),
+            restitution=float(world.restitution),
+            point_damping=float(world.point_damping),
+            spring_damping=float(world.spring_damping),
+            stiffness=float(world.stiffness),
+        )
+
+    def to_libmss(self, integrator: str = "semi_implicit"):
+        """The same scene as a libmss.World (imported here, so the Box2D side
+        works without libmss)."""
+        import libmss
+
+        w = libmss.World(
+            capacity=max(self.n, 1),
+            spring_capacity=max(len(self.springs), 1),
+            gravity=tuple(self.gravity),
+            walls=self.walls,
+            restitution=self.restitution,
+            integrator=integrator,
+            point_damping=self.point_damping,
+            spring_damping=self.spring_damping,
+            stiffness=self.stiffness,
+        )
+        for i in range(self.n):
+            w.add_particle(
+                float(self.positions[i, 0]),
+                float(self.positions[i, 1]),
+                mass=float(self.masses[i]),
+                radius=float(self.radii[i]),
+                nailed=bool(self.nailed[i]),
+                vx=float(self.velocities[i, 0]),
+                vy=float(self.velocities[i, 1]),
+            )
+        for s, (i, j) in enumerate(self.springs):
+            w.add_spring(
+                int(i),
+                int(j),
+                stiffness=None if self.derived[s] else float(self.stiffnesses[s]),
+                rest_length=float(self.rest_lengths[s]),
+            )
+        return w
+
+    # ---- physics shared by both engines -------------------------------------
+
+    def effective_masses(self) -> np.ndarray:
+        """m_eff of each spring: m_i m_j / (m_i + m_j), or the free end's
+        mass when the other end is nailed (physics.md)."""
+        out = np.empty(len(self.springs))
+        for s, (i, j) in enumerate(self.springs):
+            if self.nailed[i] and self.nailed[j]:
+                out[s] = math.inf
+            elif self.nailed[i]:
+                out[s] = self.masses[j]
+            elif self.nailed[j]:
+                out[s] = self.masses[i]
+            else:
+                out[s] = self.masses[i] * self.masses[j] / (self.masses[i] + self.masses[j])
+        return out
+
+    def omega_max(self) -> float:
+        """Gershgorin bound on the highest angular frequency (physics.md):
+        omega_max^2 <= max_i (2 / m_i) sum_{springs at i} k."""
+        ksum = np.zeros(self.n)
+        for s, (i, j) in enumerate(self.springs):
+            ksum[i] += self.stiffnesses[s]
+            ksum[j] += self.stiffnesses[s]
+        free = ~self.nailed
+        if not free.any():
+            return 0.0
+        return float(np.sqrt(np.max(2.0 * ksum[free] / self.masses[free])))
+
+    def energy(self, positions, velocities) -> dict:
+        """libmss's energy definition (types.h): kinetic and gravity over free
+        particles, gravity potential -m g.x, spring 1/2 k (L - l)^2."""
+        p = np.asarray(positions, float)
+        v = np.asarray(velocities, float)
+        free = ~self.nailed
+        g = np.asarray(self.gravity, float)
+        kin = 0.5 * float(np.sum(self.masses[free] * np.sum(v[free] ** 2, axis=1)))
+        grav = -float(np.sum(self.masses[free] * (p[free] @ g)))
+        if len(self.springs):
+            d = p[self.springs[:, 1]] - p[self.springs[:, 0]]
+            L = np.hypot(d[:, 0], d[:, 1])
+            spr = 0.5 * float(np.sum(self.stiffnesses * (L - self.rest_lengths) ** 2))
+        else:
+            spr = 0.0
+        return {"kinetic": kin, "gravity": grav, "spring": spr, "total": kin + grav + spr}
+
+
+@dataclass
+class JointParams:
+    """What one spring became in Box2D (kept for checks and the report)."""
+
+    spring: int
+    length: float
+    hertz: float
+    damping_ratio: float
+    m_eff: float
+
+
+class Box2DScene:
+    """A Scene rebuilt in a pyb2d3 world, stepped like a libmss world.
+
+    ``step(dt, substeps)`` is one Box2D step of dt with its own sub-step
+    count (``substeps`` defaults to Box2D's 4); positions and velocities come
+    back as float64 (n, 2) arrays in particle order.
+    """
+
+    def __init__(self, scene: Scene, substeps: int = BOX2D_SUBSTEPS, **world_settings):
+        if isinstance(scene, Scene):
+            self.scene = scene.copy()
+        else:  # a libmss.World
+            self.scene = Scene.from_libmss(scene)
+        sc = self.scene
+        self.substeps = int(substeps)
+        settings = dict(
+            gravity=tuple(sc.gravity),
+            restitution_threshold=0.0,
+            maximum_linear_speed=MAX_LINEAR_SPEED,
+        )
+        settings.update(world_settings)
+        self.world = b2d.World(**settings)
+        self.world.sleeping_enabled = False
+        self.world.continuous_enabled = False
+        self.bodies = []
+        self.body_radii = np.empty(sc.n)
+        self.body_masses = np.empty(sc.n)
+        material = b2d.surface_material(restitution=sc.restitution, friction=0.0)
+        for i in range(sc.n):
+            x, y = (float(c) for c in sc.positions[i])
+            if sc.nailed[i]:
+                body = self.world.create_static_body(position=(x, y))
+                self.body_radii[i] = 0.0
+                self.body_masses[i] = math.inf
+            else:
+                body = self.world.create_dynamic_body(
+                    position=(x, y),
+                    linear_velocity=(float(sc.velocities[i, 0]), float(sc.velocities[i, 1])),
+                    fixed_rotation=True,
+                    enable_sleep=False,
+                    linear_damping=sc.point_damping / float(sc.masses[i]),
+                )
+                r = max(float(sc.radii[i]), MIN_RADIUS)
+                sd = b2d.shape_def(density=float(sc.masses[i]) / (math.pi * r * r))
+                sd.material = material
+                sd.filter = b2d.make_filter(category_bits=CAT_PARTICLE, mask_bits=CAT_WALL)
+                body.create_shape(sd, b2d.circle(radius=r))
+                self.body_radii[i] = r
+                self.body_masses[i] = body.mass
+                if not math.isclose(body.mass, sc.masses[i], rel_tol=1e-6):
+                    raise AssertionError(f"Box2D mass {body.mass} != particle mass {sc.masses[i]}")
+            self.bodies.append(body)
+
+        self.joints = []
+        self.joint_params = []
+        m_eff = sc.effective_masses()
+        for s, (i, j) in enumerate(sc.springs):
+            k = float(sc.stiffnesses[s])
+            me = float(m_eff[s])
+            if not math.isfinite(me) or k <= 0.0:
+                hertz = 0.0  # both ends nailed or k = 0: no spring force
+                zeta = 0.0
+            else:
+                hertz = math.sqrt(k / me) / (2.0 * math.pi)
+                zeta = sc.spring_damping / (2.0 * math.sqrt(k * me))
+            length = float(sc.rest_lengths[s])
+            jd = b2d.distance_joint_def(
+                body_a=self.bodies[int(i)],
+                body_b=self.bodies[int(j)],
+                local_anchor_a=(0.0, 0.0),
+                local_anchor_b=(0.0, 0.0),
+                length=length,
+                enable_spring=True,
+                hertz=hertz,
+                damping_ratio=zeta,
+                enable_limit=False,
+                enable_motor=False,
+                collide_connected=False,
+            )
+            self.joints.append(self.world.create_distance_joint(jd))
+            self.joint_params.append(JointParams(s, length, hertz, zeta, me))
+
+        if sc.walls is not None:
+            self._make_walls(sc.walls, material)
+        self.time = 0.0
+
+    def _make_walls(self, walls: Walls, material) -> None:
+        xmin, ymin, xmax, ymax = walls
+        t = WALL_THICKNESS
+        cx, cy = 0.5 * (xmin + xmax), 0.5 * (ymin + ymax)
+        hx, hy = 0.5 * (xmax - xmin), 0.5 * (ymax - ymin)
+        body = self.world.create_static_body(position=(0.0, 0.0))
+        sd = b2d.shape_def(density=0.0)
+        sd.material = material
+        sd.filter = b2d.make_filter(category_bits=CAT_WALL, mask_bits=CAT_PARTICLE)
+        boxes = [
+            (hx + t, 0.5 * t, (cx, ymin - 0.5 * t)),  # floor
+            (hx + t, 0.5 * t, (cx, ymax + 0.5 * t)),  # ceiling
+            (0.5 * t, hy + t, (xmin - 0.5 * t, cy)),  # left
+            (0.5 * t, hy + t, (xmax + 0.5 * t, cy)),  # right
+        ]
+        for bx, by, c in boxes:
+            body.create_shape(sd, b2d.box(bx, by, center=c))
+        self.wall_body = body
+
+    # ---- the libmss-like surface --------------------------------------------
+
+    def step(self, dt: float, substeps: Optional[int] = None) -> None:
+        self.world.step(float(dt), int(self.substeps if substeps is None else substeps))
+        self.time += dt
+
+    @property
+    def positions(self) -> np.ndarray:
+        return np.array([tuple(b.position) for b in self.bodies], dtype=float).reshape(-1, 2)
+
+    @property
+    def velocities(self) -> np.ndarray:
+        out = np.zeros((self.scene.n, 2))
+        for i, b in enumerate(self.bodies):
+            if not self.scene.nailed[i]:
+                out[i] = tuple(b.linear_velocity)
+        return out
+
+    def energy(self) -> dict:
+        return self.scene.energy(self.positions, self.velocities)
+
+    @property
+    def particle_count(self) -> int:
+        return self.scene.n
+
+
+def box2d_spring_mode(omega: float, zeta: float, h: float) -> dict:
+    """Period and envelope decay rate of Box2D v3's soft distance-joint
+    spring for one body on a static anchor (1-D along the joint axis), from
+    the eigenvalues of one sub-step of its solver as read in its source:
+    warm start (apply the accumulated impulse), solve (soft impulse), integrate
+    position, relax (the soft impulse again), with b2MakeSoft's coefficients
+        a1 = 2 zeta + h omega, a2 = h omega a1, bias = omega / a1,
+        mass scale = a2 / (1 + a2), impulse scale = 1 / (1 + a2),
+    and the impulse per step  -mass_scale m (Cdot + bias C) - impulse_scale J.
+    State (C, v, J/m); gravity only shifts the equilibrium. At zeta = 0 the
+    decay rate is ln(1 + (omega h)^2) / h ~ omega^2 h: twice backward Euler's,
+    one for each of the two soft solves per sub-step."""
+    a1 = 2.0 * zeta + h * omega
+    a2 = h * omega * a1
+    bias = omega / a1
+    mass_scale = a2 / (1.0 + a2)
+    impulse_scale = 1.0 / (1.0 + a2)
+
+    def substep(state):
+        C, v, j = state
+        v = v + j  # warm start
+        d = -mass_scale * (v + bias * C) - impulse_scale * j  # solve
+        j, v = j + d, v + d
+        C = C + h * v  # integrate positions
+        d = -mass_scale * (v + bias * C) - impulse_scale * j  # relax
+        j, v = j + d, v + d
+        return np.array([C, v, j])
+
+    M = np.column_stack([substep(e) for e in np.eye(3)])
+    lam = np.linalg.eigvals(M)
+    lam = lam[np.argmax(np.abs(lam.imag))]
+    phase = abs(math.atan2(lam.imag, lam.real))
+    return {"period": 2.0 * math.pi * h / phase, "omega": phase / h, "sigma": -math.log(abs(lam)) / h}
