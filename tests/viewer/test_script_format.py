@@ -1,0 +1,31 @@
+"""The script format (docs/viewer.md): errors are reported with the line
+before anything runs, and paths land inside --out-dir."""
+
+
+def test_unknown_command_fails_with_its_line_number(run_viewer):
+    run = run_viewer("wait 1\nfrobnicate 3\n", expect_rc=1)
+    assert "script.txt:2: unknown command 'frobnicate'" in run.proc.stderr
+
+
+def test_unknown_key_name_fails(run_viewer):
+    run = run_viewer("key NotAKey\n", expect_rc=1)
+    assert "unknown key name" in run.proc.stderr
+
+
+def test_bad_numbers_fail(run_viewer):
+    assert "needs one whole number" in run_viewer("wait -3\n", expect_rc=1).proc.stderr
+    assert "usage: click" in run_viewer("click 1\n", expect_rc=1).proc.stderr
+    assert "usage: resize" in run_viewer("resize 5 5\n", expect_rc=1).proc.stderr
+
+
+def test_comments_blank_lines_and_frame_command(run_viewer):
+    run = run_viewer("# a comment\n\nframe 25   # absolute frame\ndump a.json\nframe 10\ndump b.json\n")
+    assert run.dump("a.json")["frame"] == 25
+    assert run.dump("b.json")["frame"] == 25  # frame N never goes back
+
+
+def test_relative_paths_go_into_the_out_dir_and_subdirs_must_exist(run_viewer):
+    run = run_viewer("dump x.json\n")
+    assert run.exists("x.json")
+    bad = run_viewer("dump no/such/dir/x.json\n", expect_rc=1)
+    assert "cannot write state dump" in bad.proc.stderr

@@ -1,0 +1,98 @@
+"""Helpers shared by the viewer tests: the default scene's geometry, the
+screen-to-world map, reading dumps and screenshots, and motion measures.
+
+The geometry mirrors viewer/scene.h (SCENE_CHAIN_*): a nail at (-0.3, 0.6)
+and four free particles 0.15 m apart to its right, joined in a chain.
+"""
+
+import json
+import math
+from pathlib import Path
+
+from PIL import Image
+
+NAIL = (-0.3, 0.6)
+SPACING = 0.15
+FREE = 4
+CHAIN = [(NAIL[0] + SPACING * i, NAIL[1]) for i in range(FREE + 1)]
+END = FREE  # index of the free end of the chain
+MASS = 0.01  # kg, course default
+RADIUS = 0.02  # m, course default
+FRAME_DT = 1.0 / 60.0
+
+# viewer/render.h
+FREE_RGB = (40, 200, 60)
+NAILED_RGB = (240, 220, 30)
+SELECTED_RGB = (235, 40, 40)
+BACKGROUND_RGB = (18, 20, 28)
+WALL_RGB = (120, 124, 150)
+
+
+def world_to_px(x, y, width=800, height=600):
+    """Inverse of the specification's map x = 2 (sx/W - 0.5) aspect,
+    y = -2 (sy/H - 0.5), rounded to the pixel the viewer draws at."""
+    aspect = width / height
+    sx = (x / (2 * aspect) + 0.5) * width
+    sy = (0.5 - y / 2) * height
+    return int(math.floor(sx + 0.5)), int(math.floor(sy + 0.5))
+
+
+def px_to_world(sx, sy, width=800, height=600):
+    aspect = width / height
+    return 2 * (sx / width - 0.5) * aspect, -2 * (sy / height - 0.5)
+
+
+class ViewerRun:
+    def __init__(self, out, proc):
+        self.out = Path(out)
+        self.proc = proc
+
+    def dump(self, name):
+        with open(self.out / name) as f:
+            return json.load(f)
+
+    def image(self, name):
+        return Image.open(self.out / name).convert("RGB")
+
+    def exists(self, name):
+        return (self.out / name).exists()
+
+
+def spring_lengths(d):
+    p = d["positions"]
+    return [math.dist(p[a], p[b]) for a, b, _rest, _k in d["springs"]]
+
+
+def max_strain(d):
+    return max(abs(L - s[2]) / s[2] for L, s in zip(spring_lengths(d), d["springs"]))
+
+
+def dumps_every_frame(prefix, first_frame, count):
+    """Script lines that dump the state on each of `count` frames starting at
+    absolute frame `first_frame`: `frame N` then `dump prefixN.json`."""
+    lines = []
+    for k in range(count):
+        lines.append(f"frame {first_frame + k}")
+        lines.append(f"dump {prefix}{k}.json")
+    return "\n".join(lines) + "\n"
+
+
+def swing_and_jitter(dumps):
+    """Two measures over a window of per-frame dumps:
+    swing  = range of the free end's x (m): the pendulum motion;
+    jitter = mean |second difference| of the spring lengths per frame (m):
+             the fast stretching ("bouncing") along the springs, which a slow
+             swing hardly changes from one frame to the next."""
+    xs = [d["positions"][END][0] for d in dumps]
+    lengths = [spring_lengths(d) for d in dumps]
+    total = 0.0
+    n = 0
+    for k in range(1, len(lengths) - 1):
+        for s in range(len(lengths[k])):
+            total += abs(lengths[k + 1][s] - 2 * lengths[k][s] + lengths[k - 1][s])
+            n += 1
+    return max(xs) - min(xs), total / n
+
+
+def is_colour(rgb, want, tol=10):
+    return all(abs(a - b) <= tol for a, b in zip(rgb, want))

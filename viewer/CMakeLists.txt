@@ -1,0 +1,38 @@
+# mss-viewer: the SDL2 viewer (MSS_BUILD_VIEWER=ON). Needs SDL2, SDL2_ttf and
+# SDL2_image through pkg-config (Debian: libsdl2-dev libsdl2-ttf-dev
+# libsdl2-image-dev) and a monospace TTF font (fonts-dejavu-core).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MSS_SDL2 REQUIRED IMPORTED_TARGET sdl2)
+pkg_check_modules(MSS_SDL2_TTF REQUIRED IMPORTED_TARGET SDL2_ttf)
+pkg_check_modules(MSS_SDL2_IMAGE REQUIRED IMPORTED_TARGET SDL2_image)
+
+# The HUD font: found now so the binary knows where to look; $MSS_VIEWER_FONT
+# overrides it at run time.
+find_file(MSS_VIEWER_FONT DejaVuSansMono.ttf
+  PATHS /usr/share/fonts/truetype/dejavu /usr/share/fonts/dejavu /usr/share/fonts/TTF
+        /usr/local/share/fonts /opt/homebrew/share/fonts
+  DOC "Monospace TTF font for the viewer's HUD")
+if(NOT MSS_VIEWER_FONT)
+  message(WARNING "mss-viewer: DejaVuSansMono.ttf not found (install fonts-dejavu-core); "
+                  "set MSS_VIEWER_FONT at configure or run time, or the viewer will refuse to start")
+  set(MSS_VIEWER_FONT "")
+endif()
+
+add_executable(mss-viewer
+  main.c
+  app.c
+  input.c
+  view.c
+  render.c
+  hud.c
+  script.c
+  dump.c
+  scene.c
+)
+target_link_libraries(mss-viewer PRIVATE mss::mss PkgConfig::MSS_SDL2 PkgConfig::MSS_SDL2_TTF PkgConfig::MSS_SDL2_IMAGE)
+target_compile_options(mss-viewer PRIVATE ${MSS_WARNINGS})
+# _POSIX_C_SOURCE: mkdir() for --out-dir under strict C99
+target_compile_definitions(mss-viewer PRIVATE _POSIX_C_SOURCE=200809L
+  MSS_VIEWER_FONT_PATH="${MSS_VIEWER_FONT}")
+set_target_properties(mss-viewer PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+install(TARGETS mss-viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,367 @@
+/* app: viewer state and commands (see app.h). */
+#include "app.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+static const char* const mode_names[MODE_COUNT_] = {"CREATE", "ATTACH", "NAIL", "DRAG"};
+static const char* const integrator_names[MSS_INTEGRATOR_COUNT_] = {
+    "Euler", "modified Euler", "Verlet", "implicit", "RK4"};
+
+const char* app_mode_name(app_mode mode) {
+  return (mode >= 0 && mode < MODE_COUNT_) ? mode_names[mode] : "?";
+}
+
+const char* app_integrator_name(mss_integrator integrator) {
+  return (integrator >= 0 && integrator < MSS_INTEGRATOR_COUNT_) ? integrator_names[integrator] : "?";
+}
+
+const char* app_result_name(mss_result r) {
+  switch (r) {
+#define APP_RESULT_NAME_(name, value, text) \
+  case name: return #name;
+    MSS_RESULT_TABLE(APP_RESULT_NAME_)
+#undef APP_RESULT_NAME_
+    default: return "MSS_UNKNOWN";
+  }
+}
+
+void app_message(app* a, const char* fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(a->message, sizeof a->message, fmt, ap);
+  va_end(ap);
+}
+
+double app_stiffness(const app* a) { return (double)a->k_tenths / 10.0; }
+
+/* Pushes every viewer control into the world: used at start and after I,
+ * since mss_world_initialize() brings back the parameters of the initial
+ * scene, which may differ from the window's walls at that moment. */
+static void apply_controls(app* a) {
+  mss_walls walls = view_walls(&a->view);
+  mss_world_set_stiffness(a->world, app_stiffness(a));
+  mss_world_set_point_damping(a->world, a->point_damping ? APP_POINT_DAMPING : 0.0);
+  mss_world_set_spring_damping(a->world, a->spring_damping ? APP_SPRING_DAMPING : 0.0);
+  mss_world_set_gravity(a->world, 0.0, a->gravity ? APP_GRAVITY : 0.0);
+  mss_world_set_integrator(a->world, a->integrator);
+  mss_world_set_walls(a->world, &walls);
+  mss_world_set_drag_stiffness(a->world, APP_DRAG_STIFFNESS);
+  mss_world_set_energy_guard(a->world, a->energy_guard > 1.0, a->energy_guard > 1.0 ? a->energy_guard : 2.0);
+}
+
+static void reset_controls(app* a) {
+  a->k_tenths = a->scene == SCENE_CLOTH100 ? SCENE_CLOTH_K_TENTHS : APP_K_DEFAULT_TENTHS;
+  a->substeps = 1;
+  a->auto_substeps = (a->scene == SCENE_CLOTH100); /* the cloth needs more than one */
+  a->substeps_used = a->substeps;
+  a->integrator = MSS_SEMI_IMPLICIT;
+  a->point_damping = 0;
+  a->spring_damping = 0;
+  a->gravity = 1;
+  a->paused = 0;
+  a->step_once = 0;
+  a->selection_count = 0;
+  a->selection_done = 0;
+  a->last_status = MSS_OK;
+}
+
+mss_result app_init(app* a, scene_kind scene, int width, int height, double energy_guard) {
+  mss_world_def def = mss_default_world_def();
+  mss_result r;
+  memset(a, 0, sizeof *a);
+  a->scene = scene;
+  a->view.width = width;
+  a->view.height = height;
+  a->energy_guard = energy_guard;
+  a->mode = MODE_CREATE;
+  reset_controls(a);
+  scene_capacity(scene, &def.particle_capacity, &def.spring_capacity);
+  def.walls = view_walls(&a->view);
+  def.has_walls = 1;
+  r = mss_world_create(&def, &a->world);
+  if (r != MSS_OK) {
+    app_message(a, "mss_world_create: %s", mss_result_string(r));
+    return r;
+  }
+  apply_controls(a);
+  r = scene_build(scene, a->world);
+  if (r == MSS_OK) r = mss_world_mark_initial(a->world);
+  if (r != MSS_OK) {
+    app_message(a, "building scene %s: %s", scene_name(scene), mss_result_string(r));
+    return r;
+  }
+  app_message(a, "scene %s: H for help", scene_name(scene));
+  return MSS_OK;
+}
+
+void app_free(app* a) {
+  mss_world_destroy(a->world);
+  a->world = NULL;
+}
+
+double app_substep_h(const app* a) {
+  int n = a->auto_substeps ? a->substeps_used : a->substeps;
+  return APP_FRAME_DT / (double)(n > 0 ? n : 1);
+}
+
+int app_stability_warning(const app* a) {
+  /* automatic sub-steps re-check the bound every frame: only the cap can
+   * leave a frame above it */
+  if (a->auto_substeps) return a->auto_capped;
+  return app_substep_h(a) > mss_world_max_stable_dt(a->world);
+}
+
+void app_frame(app* a) {
+  mss_result r;
+  ++a->frame;
+  if (a->paused && !a->step_once) return;
+  a->step_once = 0;
+  if (a->auto_substeps) {
+    int32_t used = 0;
+    r = mss_world_step_auto(a->world, APP_FRAME_DT, APP_AUTO_SAFETY, APP_AUTO_MAX_SUBSTEPS, &used);
+    if (r == MSS_ERR_SUBSTEP_CAP) {
+      /* no count within the cap is stable (e.g. undamped Euler): step at the
+       * cap anyway so the scene keeps moving, and let the HUD warn */
+      used = APP_AUTO_MAX_SUBSTEPS;
+      r = mss_world_step(a->world, APP_FRAME_DT, used);
+      a->auto_capped = 1;
+    } else {
+      a->auto_capped = 0;
+    }
+    if (r == MSS_OK) a->substeps_used = used;
+  } else {
+    r = mss_world_step(a->world, APP_FRAME_DT, a->substeps);
+    a->substeps_used = a->substeps;
+  }
+  if (r != MSS_OK && r != a->last_status) {
+    app_message(a, "step: %s", mss_result_string(r));
+  } else if (r == MSS_OK && a->last_status == MSS_ERR_UNSTABLE) {
+    app_message(a, "stable again");
+  }
+  a->last_status = r;
+  if (r == MSS_OK) ++a->sim_frames;
+}
+
+/* ---- commands ------------------------------------------------------------ */
+
+/* A drag holds a temporary particle and spring; commands that edit the scene
+ * end it first, as releasing the button would. */
+static void end_drag_if_any(app* a) {
+  if (mss_world_drag_target(a->world) >= 0) mss_world_end_drag(a->world);
+}
+
+void app_set_mode(app* a, app_mode mode) {
+  end_drag_if_any(a);
+  a->mode = mode;
+  a->selection_count = 0;
+  a->selection_done = 0;
+  app_message(a, "mode %s", app_mode_name(mode));
+}
+
+void app_toggle_point_damping(app* a) {
+  a->point_damping = !a->point_damping;
+  a->last_edit = mss_world_set_point_damping(a->world, a->point_damping ? APP_POINT_DAMPING : 0.0);
+  app_message(a, "point damping %s", a->point_damping ? "on (0.01 N s/m)" : "off");
+}
+
+void app_toggle_spring_damping(app* a) {
+  a->spring_damping = !a->spring_damping;
+  a->last_edit = mss_world_set_spring_damping(a->world, a->spring_damping ? APP_SPRING_DAMPING : 0.0);
+  app_message(a, "spring damping %s", a->spring_damping ? "on (0.01 N s/m)" : "off");
+}
+
+void app_change_stiffness(app* a, int delta_tenths) {
+  int t = a->k_tenths + delta_tenths;
+  if (t < APP_K_MIN_TENTHS) t = APP_K_MIN_TENTHS;
+  if (t > APP_K_MAX_TENTHS) t = APP_K_MAX_TENTHS;
+  a->k_tenths = t;
+  a->last_edit = mss_world_set_stiffness(a->world, app_stiffness(a));
+  app_message(a, "K = %.1f N", app_stiffness(a));
+}
+
+void app_set_substeps(app* a, int n) {
+  if (n < 1 || n > 9) return;
+  a->substeps = n;
+  a->auto_substeps = 0;
+  app_message(a, "%d sub-step%s per frame, h = %.4g s", n, n == 1 ? "" : "s", APP_FRAME_DT / n);
+}
+
+void app_toggle_auto_substeps(app* a) {
+  a->auto_substeps = !a->auto_substeps;
+  app_message(a, "automatic sub-steps %s", a->auto_substeps ? "on" : "off");
+}
+
+void app_set_integrator(app* a, mss_integrator integrator) {
+  a->last_edit = mss_world_set_integrator(a->world, integrator);
+  if (a->last_edit == MSS_OK) a->integrator = integrator;
+  app_message(a, "integrator %s", app_integrator_name(a->integrator));
+}
+
+void app_cycle_integrator(app* a) {
+  app_set_integrator(a, (mss_integrator)((a->integrator + 1) % MSS_INTEGRATOR_COUNT_));
+}
+
+void app_toggle_gravity(app* a) {
+  a->gravity = !a->gravity;
+  a->last_edit = mss_world_set_gravity(a->world, 0.0, a->gravity ? APP_GRAVITY : 0.0);
+  app_message(a, "gravity %s", a->gravity ? "on" : "off");
+}
+
+void app_initialize(app* a) {
+  end_drag_if_any(a);
+  a->last_edit = mss_world_initialize(a->world);
+  reset_controls(a);
+  apply_controls(a);
+  a->sim_frames = 0;
+  app_message(a, "initialized: scene and controls reset");
+}
+
+void app_remove_nails(app* a) {
+  a->last_edit = mss_world_remove_all_nails(a->world);
+  app_message(a, "all nails removed");
+}
+
+void app_backup(app* a) {
+  end_drag_if_any(a);
+  a->last_edit = mss_world_backup(a->world);
+  app_message(a, a->last_edit == MSS_OK ? "backup taken (positions and velocities)" : "backup: %s",
+              mss_result_string(a->last_edit));
+}
+
+void app_undo(app* a) {
+  end_drag_if_any(a);
+  a->last_edit = mss_world_undo(a->world);
+  if (a->last_edit == MSS_OK) {
+    /* the restored state is the one we backed up, which stepped fine */
+    if (a->last_status == MSS_ERR_UNSTABLE) a->last_status = MSS_OK;
+    app_message(a, "undo: positions and velocities restored");
+  } else {
+    app_message(a, "undo: %s", mss_result_string(a->last_edit));
+  }
+}
+
+void app_toggle_pause(app* a) {
+  a->paused = !a->paused;
+  app_message(a, a->paused ? "paused (. steps one frame)" : "running");
+}
+
+void app_single_step(app* a) {
+  a->paused = 1;
+  a->step_once = 1;
+}
+
+void app_toggle_help(app* a) { a->show_help = !a->show_help; }
+
+/* ---- mouse --------------------------------------------------------------- */
+
+static int32_t pick(const app* a, double x, double y) {
+  int32_t i = -1;
+  if (mss_world_pick(a->world, x, y, APP_PICK_RADIUS, &i) != MSS_OK) return -1;
+  return i;
+}
+
+static void attach_click(app* a, double x, double y) {
+  int32_t i = pick(a, x, y);
+  mss_spring_def s;
+  if (i < 0) {
+    app_message(a, "attach: no particle within %.2f m", APP_PICK_RADIUS);
+    return;
+  }
+  if (a->selection_done) {
+    a->selection_count = 0;
+    a->selection_done = 0;
+  }
+  if (a->selection_count == 0) {
+    a->selection[0] = i;
+    a->selection_count = 1;
+    app_message(a, "attach: particle %d selected, pick a second one", (int)i);
+    return;
+  }
+  if (i == a->selection[0]) {
+    /* the specification: the second pick must differ from the first */
+    a->last_edit = MSS_ERR_SELF_SPRING;
+    app_message(a, "attach: same particle twice, no spring; pick a different one");
+    return;
+  }
+  s = mss_default_spring_def();
+  s.a = a->selection[0];
+  s.b = i;
+  a->selection[1] = i;
+  a->selection_count = 2;
+  a->selection_done = 1;
+  a->last_edit = mss_world_add_spring(a->world, &s, NULL);
+  if (a->last_edit == MSS_OK) {
+    app_message(a, "attach: spring %d-%d", (int)s.a, (int)s.b);
+  } else {
+    app_message(a, "attach: %s", mss_result_string(a->last_edit));
+  }
+}
+
+void app_mouse_press(app* a, double x, double y) {
+  int32_t i;
+  a->mouse_down = 1;
+  switch (a->mode) {
+    case MODE_CREATE: {
+      mss_particle_def p = mss_default_particle_def();
+      p.x = x;
+      p.y = y;
+      a->last_edit = mss_world_add_particle(a->world, &p, &i);
+      if (a->last_edit == MSS_OK) {
+        app_message(a, "create: particle %d at (%.3f, %.3f)", (int)i, x, y);
+      } else {
+        app_message(a, "create: %s", mss_result_string(a->last_edit));
+      }
+      break;
+    }
+    case MODE_ATTACH: attach_click(a, x, y); break;
+    case MODE_NAIL:
+      i = pick(a, x, y);
+      if (i < 0) {
+        app_message(a, "nail: no particle within %.2f m", APP_PICK_RADIUS);
+        break;
+      }
+      a->last_edit = mss_world_toggle_nail(a->world, i);
+      app_message(a, "nail: particle %d %s", (int)i, mss_world_nailed(a->world)[i] ? "nailed" : "free");
+      break;
+    case MODE_DRAG:
+      end_drag_if_any(a);
+      i = pick(a, x, y);
+      if (i < 0) {
+        app_message(a, "drag: no particle within %.2f m", APP_PICK_RADIUS);
+        break;
+      }
+      a->last_edit = mss_world_begin_drag(a->world, i, x, y);
+      app_message(a, "drag: particle %d", (int)i);
+      break;
+    default: break;
+  }
+}
+
+void app_mouse_move(app* a, double x, double y) {
+  if (a->mode == MODE_DRAG && mss_world_drag_target(a->world) >= 0) {
+    a->last_edit = mss_world_drag_to(a->world, x, y);
+  }
+}
+
+void app_mouse_release(app* a, double x, double y) {
+  a->mouse_down = 0;
+  if (a->mode == MODE_DRAG && mss_world_drag_target(a->world) >= 0) {
+    mss_world_drag_to(a->world, x, y);
+    /* back to ready: the temporary particle, its nail and spring go away */
+    a->last_edit = mss_world_end_drag(a->world);
+    app_message(a, "drag: released (ready for another drag)");
+  }
+}
+
+void app_resize(app* a, int width, int height) {
+  mss_walls walls;
+  if (width < 16) width = 16;
+  if (height < 16) height = 16;
+  a->view.width = width;
+  a->view.height = height;
+  walls = view_walls(&a->view);
+  a->last_edit = mss_world_set_walls(a->world, &walls);
+  app_message(a, "window %dx%d: walls x in [%.3f, %.3f]", width, height, walls.xmin, walls.xmax);
+}

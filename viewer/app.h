@@ -1,0 +1,122 @@
+/* app: the viewer's state and every command a key or a click can give.
+ *
+ * Live input and scripts both end in these functions (through input.c), so
+ * a script exercises exactly what a user does. Nothing here touches SDL
+ * except through the render target it owns; the simulation clock is the
+ * frame counter (one frame = 1/60 s simulated, whatever the wall clock). */
+#ifndef MSS_VIEWER_APP_H
+#define MSS_VIEWER_APP_H
+
+#include <SDL.h>
+#include <SDL_ttf.h>
+
+#include "mss/mss.h"
+#include "scene.h"
+#include "view.h"
+
+#define APP_FRAME_DT (1.0 / 60.0)   /* s simulated per frame */
+#define APP_PICK_RADIUS 0.25        /* m: the course's eps for picking */
+#define APP_POINT_DAMPING 0.01      /* N s/m when P is on */
+#define APP_SPRING_DAMPING 0.01     /* N s/m when S is on */
+#define APP_K_MIN_TENTHS 1          /* K is kept in tenths so 90 presses of Up give exactly 10 */
+#define APP_K_MAX_TENTHS 100
+#define APP_K_DEFAULT_TENTHS 10
+#define APP_GRAVITY (-9.8)          /* m/s^2 */
+#define APP_DRAG_STIFFNESS 5.0      /* N/m: pulls a 0.01 kg particle along within ~0.1 s */
+#define APP_ENERGY_GUARD 10.0       /* undo a step once the scene holds 10x the energy it had after the last edit */
+#define APP_AUTO_SAFETY 0.9         /* auto sub-steps keep h below 0.9 of the stable limit */
+#define APP_AUTO_MAX_SUBSTEPS 64
+#define APP_MESSAGE_LEN 160
+
+typedef enum app_mode { MODE_CREATE = 0, MODE_ATTACH, MODE_NAIL, MODE_DRAG, MODE_COUNT_ } app_mode;
+
+typedef struct app {
+  mss_world* world;
+  scene_kind scene;
+  view view;
+
+  /* controls (what the HUD shows) */
+  app_mode mode;
+  int k_tenths;          /* K = k_tenths / 10 */
+  int substeps;          /* 1..9 */
+  int auto_substeps;     /* T: mss_world_step_auto decides the count */
+  int substeps_used;     /* the count the last frame really used */
+  int auto_capped;       /* auto sub-steps hit APP_AUTO_MAX_SUBSTEPS last frame */
+  mss_integrator integrator;
+  int point_damping;     /* P */
+  int spring_damping;    /* S */
+  int gravity;           /* G */
+  int paused;            /* Space */
+  int step_once;         /* the single-step key: advance one frame while paused */
+  int show_help;         /* H */
+  double energy_guard;   /* factor; 0 = off (--no-energy-guard, see docs/viewer.md) */
+  int quit;
+
+  /* attach: up to two picks; after a spring both stay red until the next click */
+  int32_t selection[2];
+  int selection_count;
+  int selection_done;    /* the pair made a spring; the next click starts over */
+  int mouse_down;
+
+  /* observation */
+  mss_result last_status;   /* of the last step (or MSS_OK before any) */
+  mss_result last_edit;     /* of the last edit command */
+  long frame;               /* frames shown so far (paused or not): the script clock */
+  long sim_frames;          /* frames stepped successfully: simulated time = sim_frames / 60 */
+  double frame_ms;          /* wall time of the last frame (live only) */
+  int headless;             /* fixed HUD text, no window */
+  char message[APP_MESSAGE_LEN];
+
+  /* rendering target: everything draws into `surface`, live or headless */
+  SDL_Surface* surface;
+  SDL_Renderer* renderer;
+  TTF_Font* font;
+} app;
+
+/* Creates the world for `scene` with walls for a width x height window and
+ * the course's defaults. On failure returns the libmss status (message set). */
+mss_result app_init(app* a, scene_kind scene, int width, int height, double energy_guard);
+void app_free(app* a);
+
+/* One frame: step 1/60 s unless paused (or a pending single step). */
+void app_frame(app* a);
+
+/* The current sub-step h and whether it exceeds the stable limit. */
+double app_substep_h(const app* a);
+int app_stability_warning(const app* a);
+double app_stiffness(const app* a);
+
+/* Commands (keys). */
+void app_set_mode(app* a, app_mode mode);
+void app_toggle_point_damping(app* a);
+void app_toggle_spring_damping(app* a);
+void app_change_stiffness(app* a, int delta_tenths);
+void app_set_substeps(app* a, int n);
+void app_toggle_auto_substeps(app* a);
+void app_set_integrator(app* a, mss_integrator integrator);
+void app_cycle_integrator(app* a);
+void app_toggle_gravity(app* a);
+void app_initialize(app* a);
+void app_remove_nails(app* a);
+void app_backup(app* a);
+void app_undo(app* a);
+void app_toggle_pause(app* a);
+void app_single_step(app* a);
+void app_toggle_help(app* a);
+
+/* Mouse, in world coordinates (input.c converts pixels once, through view). */
+void app_mouse_press(app* a, double x, double y);
+void app_mouse_move(app* a, double x, double y);
+void app_mouse_release(app* a, double x, double y);
+
+/* The window changed size: new mapping, new walls. */
+void app_resize(app* a, int width, int height);
+
+const char* app_mode_name(app_mode mode);
+const char* app_integrator_name(mss_integrator integrator);
+const char* app_result_name(mss_result r);
+
+/* printf-style status line shown at the bottom of the window. */
+void app_message(app* a, const char* fmt, ...);
+
+#endif

@@ -1,0 +1,150 @@
+/* dump: JSON state dump (see dump.h). */
+#include "dump.h"
+
+#include <math.h>
+#include <stdio.h>
+
+#include "hud.h"
+
+static void put_double(FILE* f, double v) {
+  if (isfinite(v)) {
+    fprintf(f, "%.17g", v);
+  } else {
+    fputs("null", f);
+  }
+}
+
+static void put_pairs(FILE* f, const double* v, int32_t n) {
+  int32_t i;
+  fputc('[', f);
+  for (i = 0; i < n; ++i) {
+    if (i) fputc(',', f);
+    fputc('[', f);
+    put_double(f, v[2 * i]);
+    fputc(',', f);
+    put_double(f, v[2 * i + 1]);
+    fputc(']', f);
+  }
+  fputc(']', f);
+}
+
+/* Text we write ourselves (names, the HUD line) has no quotes or control
+ * characters except what this escapes. */
+static void put_string(FILE* f, const char* s) {
+  fputc('"', f);
+  for (; *s; ++s) {
+    if (*s == '"' || *s == '\\') fputc('\\', f);
+    if ((unsigned char)*s >= 0x20) fputc(*s, f);
+  }
+  fputc('"', f);
+}
+
+int dump_state(const app* a, const char* path) {
+  mss_world* w = a->world;
+  int32_t np = mss_world_particle_count(w);
+  int32_t ns = mss_world_spring_count(w);
+  const int32_t* ends = mss_world_spring_ends(w);
+  const double* rest = mss_world_rest_lengths(w);
+  const double* k = mss_world_stiffnesses(w);
+  const uint8_t* nailed = mss_world_nailed_const(w);
+  const double* radius = mss_world_radii_const(w);
+  mss_world_def def;
+  mss_energy e;
+  char hud[320];
+  int32_t i;
+  FILE* f = fopen(path, "w");
+  if (!f) return -1;
+  mss_world_get_def(w, &def);
+  if (mss_world_energy(w, &e) != MSS_OK) e.kinetic = e.gravity = e.spring = e.total = NAN;
+  hud_status_line(a, hud, sizeof hud);
+
+  fprintf(f, "{\n\"frame\": %ld,\n\"time\": ", a->frame);
+  put_double(f, (double)a->sim_frames * APP_FRAME_DT);
+  fprintf(f, ",\n\"scene\": ");
+  put_string(f, scene_name(a->scene));
+  fprintf(f, ",\n\"particle_count\": %d,\n\"spring_count\": %d,\n\"positions\": ", (int)np, (int)ns);
+  put_pairs(f, mss_world_positions_const(w), np);
+  fputs(",\n\"velocities\": ", f);
+  put_pairs(f, mss_world_velocities_const(w), np);
+  fputs(",\n\"radii\": [", f);
+  for (i = 0; i < np; ++i) {
+    if (i) fputc(',', f);
+    put_double(f, radius[i]);
+  }
+  fputs("],\n\"nailed\": [", f);
+  for (i = 0; i < np; ++i) fprintf(f, "%s%d", i ? "," : "", nailed[i] ? 1 : 0);
+  fputs("],\n\"springs\": [", f);
+  for (i = 0; i < ns; ++i) {
+    fprintf(f, "%s[%d,%d,", i ? "," : "", (int)ends[2 * i], (int)ends[2 * i + 1]);
+    put_double(f, rest[i]);
+    fputc(',', f);
+    put_double(f, k[i]);
+    fputc(']', f);
+  }
+  fputs("],\n\"K\": ", f);
+  put_double(f, app_stiffness(a));
+  fprintf(f, ",\n\"substeps\": %d,\n\"auto_substeps\": %s,\n\"substeps_used\": %d,\n", a->substeps,
+          a->auto_substeps ? "true" : "false", a->substeps_used);
+  fputs("\"substep_h\": ", f);
+  put_double(f, app_substep_h(a));
+  fputs(",\n\"integrator\": ", f);
+  put_string(f, app_integrator_name(a->integrator));
+  fprintf(f, ",\n\"integrator_id\": %d,\n\"mode\": ", (int)a->integrator);
+  put_string(f, app_mode_name(a->mode));
+  fprintf(f,
+          ",\n\"flags\": {\"point_damping\": %s, \"spring_damping\": %s, \"gravity\": %s, \"paused\": %s, "
+          "\"help\": %s, \"energy_guard\": %g},\n",
+          a->point_damping ? "true" : "false", a->spring_damping ? "true" : "false", a->gravity ? "true" : "false",
+          a->paused ? "true" : "false", a->show_help ? "true" : "false", a->energy_guard);
+  fputs("\"world\": {\"point_damping\": ", f);
+  put_double(f, def.point_damping);
+  fputs(", \"spring_damping\": ", f);
+  put_double(f, def.spring_damping);
+  fputs(", \"gravity\": [", f);
+  put_double(f, def.gravity[0]);
+  fputc(',', f);
+  put_double(f, def.gravity[1]);
+  fputs("], \"stiffness\": ", f);
+  put_double(f, def.stiffness);
+  fputs(", \"restitution\": ", f);
+  put_double(f, def.restitution);
+  fputs("},\n\"walls\": {\"xmin\": ", f);
+  put_double(f, def.walls.xmin);
+  fputs(", \"ymin\": ", f);
+  put_double(f, def.walls.ymin);
+  fputs(", \"xmax\": ", f);
+  put_double(f, def.walls.xmax);
+  fputs(", \"ymax\": ", f);
+  put_double(f, def.walls.ymax);
+  fprintf(f, "},\n\"window\": {\"width\": %d, \"height\": %d},\n", a->view.width, a->view.height);
+  fputs("\"last_status\": ", f);
+  put_string(f, app_result_name(a->last_status));
+  fprintf(f, ",\n\"last_status_code\": %d,\n\"unstable\": %s,\n\"stability_warning\": %s,\n",
+          (int)a->last_status, a->last_status == MSS_ERR_UNSTABLE ? "true" : "false",
+          app_stability_warning(a) ? "true" : "false");
+  fputs("\"last_edit\": ", f);
+  put_string(f, app_result_name(a->last_edit));
+  fputs(",\n\"max_stable_dt\": ", f);
+  put_double(f, mss_world_max_stable_dt(w));
+  fputs(",\n\"omega_max\": ", f);
+  put_double(f, mss_world_omega_max(w));
+  fputs(",\n\"energy\": {\"kinetic\": ", f);
+  put_double(f, e.kinetic);
+  fputs(", \"gravity\": ", f);
+  put_double(f, e.gravity);
+  fputs(", \"spring\": ", f);
+  put_double(f, e.spring);
+  fputs(", \"total\": ", f);
+  put_double(f, e.total);
+  fputs("},\n\"selection\": [", f);
+  for (i = 0; i < a->selection_count; ++i) fprintf(f, "%s%d", i ? "," : "", (int)a->selection[i]);
+  fprintf(f, "],\n\"drag_target\": %d,\n\"has_backup\": %s,\n\"inside_walls\": %s,\n",
+          (int)mss_world_drag_target(w), mss_world_has_backup(w) ? "true" : "false",
+          mss_world_inside_walls(w) ? "true" : "false");
+  fprintf(f, "\"hash\": \"%016llx\",\n\"hud\": ", (unsigned long long)mss_world_hash(w));
+  put_string(f, hud);
+  fputs(",\n\"message\": ", f);
+  put_string(f, a->message);
+  fputs("\n}\n", f);
+  return fclose(f) == 0 ? 0 : -1;
+}

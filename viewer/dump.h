@@ -1,0 +1,13 @@
+/* dump: the viewer's state as JSON, for tests and for scripted runs.
+ * Doubles are written with 17 significant digits so they read back
+ * bit-exactly; a non-finite value (e.g. an infinite stable step) is null.
+ * The fields are listed in docs/viewer.md. */
+#ifndef MSS_VIEWER_DUMP_H
+#define MSS_VIEWER_DUMP_H
+
+#include "app.h"
+
+/* Returns 0 on success, -1 (errno set) when the file cannot be written. */
+int dump_state(const app* a, const char* path);
+
+#endif

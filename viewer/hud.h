@@ -1,0 +1,21 @@
+/* hud: the heads-up text (mode, K, sub-steps, integrator, damping flags,
+ * energy, frame time, stability warnings), the status message and the help
+ * overlay, drawn with SDL2_ttf over the world picture. */
+#ifndef MSS_VIEWER_HUD_H
+#define MSS_VIEWER_HUD_H
+
+#include "app.h"
+
+/* Finds and opens the monospace font: $MSS_VIEWER_FONT, then the path found
+ * at configure time, then the usual Debian place. Returns NULL (and prints
+ * what to do) when none opens. */
+TTF_Font* hud_open_font(int point_size);
+
+/* Formats the first HUD line into buf (also used for the state dump's
+ * "hud" field, so tests can read what the user sees). */
+void hud_status_line(const app* a, char* buf, size_t size);
+
+/* Draws the HUD (and the help overlay when on) into a->renderer. */
+void hud_draw(app* a);
+
+#endif

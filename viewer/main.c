@@ -1,0 +1,391 @@
+/* mss-viewer: the SDL2 viewer of libmss.
+ *
+ * main.c: command line, SDL setup and the frame loop, live or headless.
+ * One frame always simulates 1/60 s (the wall clock only paces the live
+ * window), so a scripted run is the same on any machine. Keys, script format
+ * and dump fields: docs/viewer.md. */
+#define SDL_MAIN_HANDLED
+#include <SDL.h>
+#include <SDL_image.h>
+#include <SDL_ttf.h>
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "app.h"
+#include "dump.h"
+#include "hud.h"
+#include "input.h"
+#include "render.h"
+#include "script.h"
+
+#define HUD_FONT_SIZE 14
+
+typedef struct options {
+  const char* script;
+  const char* out_dir;
+  const char* screenshot;
+  const char* dump_state;
+  const char* scene;
+  long frames;        /* -1: not given */
+  long bench_frames;  /* 0: no benchmark */
+  int width, height;
+  int headless, window, energy_guard;
+  double guard_factor;
+} options;
+
+static void usage(FILE* f) {
+  fputs(
+      "usage: mss-viewer [options]\n"
+      "  --scene NAME         chain (default), cloth100, empty\n"
+      "  --width W --height H window size in pixels (default 800 x 600)\n"
+      "  --script FILE        replay timed input (format: docs/viewer.md); runs headless\n"
+      "  --out-dir DIR        where the script's relative screenshot/dump paths go (created)\n"
+      "  --frames N           run until N frames have passed (headless: then stop)\n"
+      "  --screenshot PATH    at the end, write the last frame as PNG\n"
+      "  --dump-state PATH    at the end, write the state as JSON\n"
+      "  --headless           no window (SDL's dummy video driver, software rendering)\n"
+      "  --window             show a window even with --script/--frames\n"
+      "  --no-energy-guard    let an unstable system blow up instead of being undone\n"
+      "  --energy-guard F     undo a frame that multiplies the energy by more than F (default 10)\n"
+      "  --bench-frames N     headless benchmark: step and draw N frames, print frames per second\n"
+      "  --help               this text; keys: press H in the viewer\n",
+      f);
+}
+
+static int parse_int_arg(const char* s, long lo, long hi, long* out) {
+  char* end = NULL;
+  long v;
+  errno = 0;
+  v = strtol(s, &end, 10);
+  if (errno || end == s || *end || v < lo || v > hi) return 0;
+  *out = v;
+  return 1;
+}
+
+/* Returns 0 on success, 1 to exit successfully (help), -1 on error. */
+static int parse_args(int argc, char** argv, options* o) {
+  int i;
+  memset(o, 0, sizeof *o);
+  o->frames = -1;
+  o->width = 800;
+  o->height = 600;
+  o->energy_guard = 1;
+  o->guard_factor = APP_ENERGY_GUARD;
+  o->scene = "chain";
+  for (i = 1; i < argc; ++i) {
+    const char* arg = argv[i];
+    const char* val = i + 1 < argc ? argv[i + 1] : NULL;
+    long v = 0;
+    if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+      usage(stdout);
+      return 1;
+    } else if (strcmp(arg, "--headless") == 0) {
+      o->headless = 1;
+    } else if (strcmp(arg, "--window") == 0) {
+      o->window = 1;
+    } else if (strcmp(arg, "--no-energy-guard") == 0) {
+      o->energy_guard = 0;
+    } else if (!val) {
+      fprintf(stderr, "mss-viewer: unknown option or missing value: %s (see --help)\n", arg);
+      return -1;
+    } else if (strcmp(arg, "--energy-guard") == 0) {
+      char* end = NULL;
+      o->guard_factor = strtod(val, &end);
+      if (end == val || *end || !(o->guard_factor > 1.0)) {
+        fprintf(stderr, "mss-viewer: --energy-guard needs a factor > 1\n");
+        return -1;
+      }
+      ++i;
+    } else if (strcmp(arg, "--script") == 0) {
+      o->script = argv[++i];
+    } else if (strcmp(arg, "--out-dir") == 0) {
+      o->out_dir = argv[++i];
+    } else if (strcmp(arg, "--screenshot") == 0) {
+      o->screenshot = argv[++i];
+    } else if (strcmp(arg, "--dump-state") == 0) {
+      o->dump_state = argv[++i];
+    } else if (strcmp(arg, "--scene") == 0) {
+      o->scene = argv[++i];
+    } else if (strcmp(arg, "--frames") == 0 && parse_int_arg(val, 0, 100000000L, &v)) {
+      o->frames = v;
+      ++i;
+    } else if (strcmp(arg, "--bench-frames") == 0 && parse_int_arg(val, 1, 100000000L, &v)) {
+      o->bench_frames = v;
+      ++i;
+    } else if (strcmp(arg, "--width") == 0 && parse_int_arg(val, 16, 16384, &v)) {
+      o->width = (int)v;
+      ++i;
+    } else if (strcmp(arg, "--height") == 0 && parse_int_arg(val, 16, 16384, &v)) {
+      o->height = (int)v;
+      ++i;
+    } else {
+      fprintf(stderr, "mss-viewer: bad option or value: %s %s (see --help)\n", arg, val);
+      return -1;
+    }
+  }
+  if (scene_from_name(o->scene) < 0) {
+    fprintf(stderr, "mss-viewer: unknown scene '%s' (chain, cloth100, empty)\n", o->scene);
+    return -1;
+  }
+  return 0;
+}
+
+/* mkdir -p: the demo's output directory may not exist yet. */
+static int make_dirs(const char* path) {
+  char buf[1024];
+  size_t i, n = strlen(path);
+  if (n == 0 || n >= sizeof buf) return n == 0 ? 0 : -1;
+  memcpy(buf, path, n + 1);
+  for (i = 1; i <= n; ++i) {
+    if (buf[i] == '/' || buf[i] == '\0') {
+      char c = buf[i];
+      buf[i] = '\0';
+      if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+      buf[i] = c;
+    }
+  }
+  return 0;
+}
+
+typedef struct viewer {
+  app app;
+  SDL_Window* window; /* NULL when headless */
+} viewer;
+
+static void draw_frame(app* a) {
+  render_world(a);
+  hud_draw(a);
+}
+
+static int host_after_resize(void* ctx) {
+  viewer* v = (viewer*)ctx;
+  if (v->window) {
+    int w = 0, h = 0;
+    SDL_GetWindowSize(v->window, &w, &h);
+    if (w != v->app.view.width || h != v->app.view.height) {
+      SDL_SetWindowSize(v->window, v->app.view.width, v->app.view.height);
+    }
+  }
+  return render_target_resize(&v->app);
+}
+
+static int host_screenshot(void* ctx, const char* path) {
+  viewer* v = (viewer*)ctx;
+  draw_frame(&v->app);
+  return render_save_png(&v->app, path);
+}
+
+static void present(viewer* v) {
+  SDL_Surface* ws = SDL_GetWindowSurface(v->window);
+  if (!ws) return;
+  SDL_RenderFlush(v->app.renderer);
+  SDL_BlitSurface(v->app.surface, NULL, ws, NULL);
+  SDL_UpdateWindowSurface(v->window);
+}
+
+/* Benchmark: step and draw every frame, timing each part; prints one table. */
+static int run_bench(viewer* v, long frames) {
+  app* a = &v->app;
+  Uint64 freq = SDL_GetPerformanceFrequency();
+  Uint64 t_step = 0, t_draw = 0, t0, t1, t2;
+  long i;
+  double total_s;
+  for (i = 0; i < frames && !a->quit; ++i) {
+    t0 = SDL_GetPerformanceCounter();
+    app_frame(a);
+    t1 = SDL_GetPerformanceCounter();
+    draw_frame(a);
+    SDL_RenderFlush(a->renderer);
+    t2 = SDL_GetPerformanceCounter();
+    t_step += t1 - t0;
+    t_draw += t2 - t1;
+  }
+  total_s = (double)(t_step + t_draw) / (double)freq;
+  printf("| scene | particles | springs | window | sub-steps | frames | fps | step ms/frame | draw ms/frame |\n");
+  printf("|---|---|---|---|---|---|---|---|---|\n");
+  printf("| %s | %d | %d | %dx%d | %s%d | %ld | %.1f | %.3f | %.3f |\n", scene_name(a->scene),
+         (int)mss_world_particle_count(a->world), (int)mss_world_spring_count(a->world), a->view.width,
+         a->view.height, a->auto_substeps ? "auto " : "", a->substeps_used, i, (double)i / total_s,
+         1000.0 * (double)t_step / (double)freq / (double)i, 1000.0 * (double)t_draw / (double)freq / (double)i);
+  printf("last step status: %s\n", app_result_name(a->last_status));
+  return 0;
+}
+
+static int run_headless(viewer* v, script* s, const options* o) {
+  app* a = &v->app;
+  script_host host;
+  long pending = 0;
+  char err[1024];
+  host.ctx = v;
+  host.after_resize = host_after_resize;
+  host.screenshot = host_screenshot;
+  while (!a->quit) {
+    if (s && pending == 0 && !script_done(s)) {
+      pending = script_tick(s, a, &host, err, sizeof err);
+      if (pending < 0) {
+        fprintf(stderr, "mss-viewer: script %s: %s\n", o->script, err);
+        return -1;
+      }
+    }
+    if (pending == 0) {
+      if (o->frames > a->frame) {
+        pending = o->frames - a->frame;
+      } else {
+        break;
+      }
+    }
+    /* headless draws only for screenshots: the picture is a function of the
+     * state alone, so skipping unseen frames changes no pixel */
+    app_frame(a);
+    --pending;
+  }
+  return 0;
+}
+
+static int run_live(viewer* v, script* s, const options* o) {
+  app* a = &v->app;
+  script_host host;
+  long pending = 0;
+  char err[1024];
+  const Uint64 freq = SDL_GetPerformanceFrequency();
+  host.ctx = v;
+  host.after_resize = host_after_resize;
+  host.screenshot = host_screenshot;
+  while (!a->quit) {
+    Uint64 start = SDL_GetPerformanceCounter();
+    SDL_Event e;
+    double elapsed_ms;
+    if (s && pending == 0 && !script_done(s)) {
+      pending = script_tick(s, a, &host, err, sizeof err);
+      if (pending < 0) {
+        fprintf(stderr, "mss-viewer: script %s: %s\n", o->script, err);
+        return -1;
+      }
+    }
+    while (SDL_PollEvent(&e)) {
+      if (input_handle_event(a, &e) && render_target_resize(a) != 0) {
+        fprintf(stderr, "mss-viewer: cannot resize the render target: %s\n", SDL_GetError());
+        return -1;
+      }
+    }
+    if (a->quit) break;
+    app_frame(a);
+    if (pending > 0) --pending;
+    draw_frame(a);
+    present(v);
+    if (o->frames >= 0 && a->frame >= o->frames) break;
+    elapsed_ms = 1000.0 * (double)(SDL_GetPerformanceCounter() - start) / (double)freq;
+    a->frame_ms = elapsed_ms;
+    /* pace to about 60 Hz; a slow machine just runs in slow motion */
+    if (elapsed_ms < 1000.0 / 60.0) SDL_Delay((Uint32)(1000.0 / 60.0 - elapsed_ms));
+  }
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  options o;
+  viewer v;
+  script* s = NULL;
+  char err[1024];
+  int rc = 0, headless;
+  const char* driver = getenv("SDL_VIDEODRIVER");
+  mss_result r;
+
+  SDL_SetMainReady();
+  rc = parse_args(argc, argv, &o);
+  if (rc != 0) return rc > 0 ? 0 : 2;
+  headless = o.headless || o.bench_frames > 0 ||
+             ((o.script || o.frames >= 0) && !o.window) ||
+             (driver && (strcmp(driver, "dummy") == 0 || strcmp(driver, "offscreen") == 0));
+  if (headless) SDL_SetHint(SDL_HINT_VIDEODRIVER, "dummy"); /* never touch a display */
+  if (o.out_dir && make_dirs(o.out_dir) != 0) {
+    fprintf(stderr, "mss-viewer: cannot create output directory %s: %s\n", o.out_dir, strerror(errno));
+    return 1;
+  }
+  if (o.script) {
+    s = script_load(o.script, o.out_dir, err, sizeof err);
+    if (!s) {
+      fprintf(stderr, "mss-viewer: %s\n", err);
+      return 1;
+    }
+  }
+  if (SDL_Init(SDL_INIT_VIDEO) != 0) {
+    fprintf(stderr, "mss-viewer: SDL_Init: %s%s\n", SDL_GetError(),
+            headless ? "" : " (no display? run with --headless or SDL_VIDEODRIVER=dummy)");
+    script_free(s);
+    return 1;
+  }
+  if (TTF_Init() != 0) {
+    fprintf(stderr, "mss-viewer: TTF_Init: %s\n", TTF_GetError());
+    SDL_Quit();
+    script_free(s);
+    return 1;
+  }
+  /* PNG writing: SDL_image loads its PNG backend here */
+  IMG_Init(IMG_INIT_PNG);
+  memset(&v, 0, sizeof v);
+  r = app_init(&v.app, (scene_kind)scene_from_name(o.scene), o.width, o.height, o.energy_guard ? o.guard_factor : 0.0);
+  v.app.headless = headless;
+  v.app.font = hud_open_font(HUD_FONT_SIZE);
+  if (r != MSS_OK || !v.app.font) {
+    if (r != MSS_OK) fprintf(stderr, "mss-viewer: %s\n", v.app.message);
+    rc = 1;
+    goto done;
+  }
+  if (!headless) {
+    const char* current = SDL_GetCurrentVideoDriver();
+    /* with no display SDL may fall back to an invisible driver: a live run
+     * there would spin forever unseen */
+    if (!current || strcmp(current, "offscreen") == 0 || strcmp(current, "dummy") == 0 ||
+        strcmp(current, "evdev") == 0) {
+      fprintf(stderr, "mss-viewer: no display (SDL video driver: %s); run with --headless or a --script\n",
+              current ? current : "none");
+      rc = 1;
+      goto done;
+    }
+    v.window = SDL_CreateWindow("mss-viewer", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, o.width, o.height,
+                                SDL_WINDOW_RESIZABLE);
+    if (!v.window) {
+      fprintf(stderr, "mss-viewer: cannot open a window: %s (run with --headless)\n", SDL_GetError());
+      rc = 1;
+      goto done;
+    }
+  }
+  if (render_target_resize(&v.app) != 0) {
+    fprintf(stderr, "mss-viewer: cannot create the render surface: %s\n", SDL_GetError());
+    rc = 1;
+    goto done;
+  }
+
+  if (o.bench_frames > 0) {
+    rc = run_bench(&v, o.bench_frames);
+  } else if (headless) {
+    rc = run_headless(&v, s, &o);
+  } else {
+    rc = run_live(&v, s, &o);
+  }
+  if (rc == 0 && o.screenshot && host_screenshot(&v, o.screenshot) != 0) {
+    fprintf(stderr, "mss-viewer: cannot write screenshot %s: %s\n", o.screenshot, SDL_GetError());
+    rc = 1;
+  }
+  if (rc == 0 && o.dump_state && dump_state(&v.app, o.dump_state) != 0) {
+    fprintf(stderr, "mss-viewer: cannot write state dump %s: %s\n", o.dump_state, strerror(errno));
+    rc = 1;
+  }
+  rc = rc != 0 ? 1 : 0;
+
+done:
+  render_target_free(&v.app);
+  if (v.app.font) TTF_CloseFont(v.app.font);
+  if (v.window) SDL_DestroyWindow(v.window);
+  app_free(&v.app);
+  script_free(s);
+  TTF_Quit();
+  IMG_Quit();
+  SDL_Quit();
+  return rc;
+}

@@ -1,0 +1,368 @@
+/* script: parse and replay timed input (format in script.h, docs/viewer.md). */
+#include "script.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dump.h"
+#include "input.h"
+
+typedef enum cmd_kind {
+  CMD_WAIT,
+  CMD_FRAME,
+  CMD_KEY,
+  CMD_PRESS,
+  CMD_MOVE,
+  CMD_RELEASE,
+  CMD_CLICK,
+  CMD_RESIZE,
+  CMD_SCREENSHOT,
+  CMD_DUMP,
+  CMD_QUIT
+} cmd_kind;
+
+#define SCRIPT_PATH_MAX 1024
+
+typedef struct cmd {
+  cmd_kind kind;
+  int line;
+  long n;             /* wait/frame count, key repeat */
+  SDL_Keycode key;
+  int pixels;         /* press/move/release/click: x, y are pixels, not metres */
+  double x, y;
+  int w, h;
+  char path[SCRIPT_PATH_MAX];
+} cmd;
+
+struct script {
+  cmd* cmds;
+  int count;
+  int next;
+  int button_down;    /* for the motion event's button state */
+  char out_dir[SCRIPT_PATH_MAX];
+};
+
+static const struct {
+  const char* name;
+  cmd_kind kind;
+} cmd_names[] = {{"wait", CMD_WAIT},       {"frame", CMD_FRAME},
+                 {"key", CMD_KEY},         {"press", CMD_PRESS},
+                 {"move", CMD_MOVE},       {"release", CMD_RELEASE},
+                 {"click", CMD_CLICK},     {"resize", CMD_RESIZE},
+                 {"screenshot", CMD_SCREENSHOT}, {"dump", CMD_DUMP},
+                 {"quit", CMD_QUIT}};
+
+void script_out_path(const char* out_dir, const char* path, char* buf, size_t size) {
+  if (path[0] == '/' || !out_dir || !out_dir[0]) {
+    snprintf(buf, size, "%s", path);
+  } else {
+    size_t n = strlen(out_dir);
+    snprintf(buf, size, "%s%s%s", out_dir, (n > 0 && out_dir[n - 1] == '/') ? "" : "/", path);
+  }
+}
+
+static int parse_long(const char* s, long* out) {
+  char* end = NULL;
+  long v;
+  if (!s) return 0;
+  errno = 0;
+  v = strtol(s, &end, 10);
+  if (errno || end == s || *end) return 0;
+  *out = v;
+  return 1;
+}
+
+static int parse_double(const char* s, double* out) {
+  char* end = NULL;
+  double v;
+  if (!s) return 0;
+  errno = 0;
+  v = strtod(s, &end);
+  if (errno || end == s || *end) return 0;
+  *out = v;
+  return 1;
+}
+
+static SDL_Keycode key_from_name(const char* name) {
+  /* single letters: SDL keycodes for letters are the lower-case characters */
+  if (name[0] && !name[1]) {
+    unsigned char c = (unsigned char)name[0];
+    if (isalpha(c)) return (SDL_Keycode)tolower(c);
+    return (SDL_Keycode)c;
+  }
+  if (SDL_strcasecmp(name, "Esc") == 0) return SDLK_ESCAPE;
+  return SDL_GetKeyFromName(name);
+}
+
+/* Splits a line into at most 8 whitespace-separated words, in place. */
+static int split(char* line, char** words, int max) {
+  int n = 0;
+  char* p = line;
+  while (*p && n < max) {
+    while (*p && isspace((unsigned char)*p)) ++p;
+    if (!*p) break;
+    words[n++] = p;
+    while (*p && !isspace((unsigned char)*p)) ++p;
+    if (*p) *p++ = '\0';
+  }
+  return n;
+}
+
+static int parse_line(char* text, int line, cmd* c, char* err, size_t err_size, const char* file) {
+  char* words[8];
+  char* hash = strchr(text, '#');
+  int n, i, found = 0;
+  if (hash) *hash = '\0';
+  n = split(text, words, 8);
+  if (n == 0) return 0; /* blank */
+  memset(c, 0, sizeof *c);
+  c->line = line;
+  for (i = 0; i < (int)(sizeof cmd_names / sizeof cmd_names[0]); ++i) {
+    if (strcmp(words[0], cmd_names[i].name) == 0) {
+      c->kind = cmd_names[i].kind;
+      found = 1;
+    }
+  }
+  if (!found) {
+    snprintf(err, err_size, "%s:%d: unknown command '%s'", file, line, words[0]);
+    return -1;
+  }
+  switch (c->kind) {
+    case CMD_WAIT:
+    case CMD_FRAME:
+      if (n != 2 || !parse_long(words[1], &c->n) || c->n < 0) {
+        snprintf(err, err_size, "%s:%d: %s needs one whole number >= 0", file, line, words[0]);
+        return -1;
+      }
+      return 1;
+    case CMD_KEY:
+      c->n = 1;
+      if (n < 2 || n > 3 || (n == 3 && (!parse_long(words[2], &c->n) || c->n < 1))) {
+        snprintf(err, err_size, "%s:%d: usage: key NAME [COUNT >= 1]", file, line);
+        return -1;
+      }
+      c->key = key_from_name(words[1]);
+      if (c->key == SDLK_UNKNOWN) {
+        snprintf(err, err_size, "%s:%d: unknown key name '%s' (use SDL names: Up, Space, Tab, C ...)", file,
+                 line, words[1]);
+        return -1;
+      }
+      return 1;
+    case CMD_PRESS:
+    case CMD_MOVE:
+    case CMD_RELEASE:
+    case CMD_CLICK: {
+      int k = 1;
+      if (n >= 2 && strcmp(words[1], "px") == 0) {
+        c->pixels = 1;
+        k = 2;
+      } else if (n >= 2 && strcmp(words[1], "world") == 0) {
+        k = 2;
+      }
+      if (n != k + 2 || !parse_double(words[k], &c->x) || !parse_double(words[k + 1], &c->y)) {
+        snprintf(err, err_size, "%s:%d: usage: %s [px|world] X Y", file, line, words[0]);
+        return -1;
+      }
+      return 1;
+    }
+    case CMD_RESIZE: {
+      long w = 0, h = 0;
+      if (n != 3 || !parse_long(words[1], &w) || !parse_long(words[2], &h) || w < 16 || h < 16 || w > 16384 ||
+          h > 16384) {
+        snprintf(err, err_size, "%s:%d: usage: resize W H (16 .. 16384 pixels)", file, line);
+        return -1;
+      }
+      c->w = (int)w;
+      c->h = (int)h;
+      return 1;
+    }
+    case CMD_SCREENSHOT:
+    case CMD_DUMP:
+      if (n != 2 || strlen(words[1]) >= SCRIPT_PATH_MAX) {
+        snprintf(err, err_size, "%s:%d: usage: %s PATH (no spaces)", file, line, words[0]);
+        return -1;
+      }
+      strcpy(c->path, words[1]);
+      return 1;
+    case CMD_QUIT:
+      if (n != 1) {
+        snprintf(err, err_size, "%s:%d: quit takes no arguments", file, line);
+        return -1;
+      }
+      return 1;
+  }
+  return -1;
+}
+
+script* script_load(const char* path, const char* out_dir, char* err, size_t err_size) {
+  FILE* f = fopen(path, "r");
+  script* s;
+  char line[2048];
+  int lineno = 0, cap = 64;
+  if (!f) {
+    snprintf(err, err_size, "%s: cannot open script: %s", path, strerror(errno));
+    return NULL;
+  }
+  s = (script*)calloc(1, sizeof *s);
+  if (s) s->cmds = (cmd*)malloc(sizeof(cmd) * (size_t)cap);
+  if (!s || !s->cmds) {
+    snprintf(err, err_size, "out of memory");
+    fclose(f);
+    script_free(s);
+    return NULL;
+  }
+  snprintf(s->out_dir, sizeof s->out_dir, "%s", out_dir ? out_dir : "");
+  while (fgets(line, sizeof line, f)) {
+    int r;
+    ++lineno;
+    if (s->count == cap) {
+      cmd* grown = (cmd*)realloc(s->cmds, sizeof(cmd) * (size_t)cap * 2);
+      if (!grown) {
+        snprintf(err, err_size, "out of memory");
+        fclose(f);
+        script_free(s);
+        return NULL;
+      }
+      s->cmds = grown;
+      cap *= 2;
+    }
+    r = parse_line(line, lineno, &s->cmds[s->count], err, err_size, path);
+    if (r < 0) {
+      fclose(f);
+      script_free(s);
+      return NULL;
+    }
+    s->count += r;
+  }
+  fclose(f);
+  return s;
+}
+
+void script_free(script* s) {
+  if (!s) return;
+  free(s->cmds);
+  free(s);
+}
+
+int script_done(const script* s) { return s->next >= s->count; }
+
+/* World metres to the integer pixel a mouse event carries. */
+static void event_position(const app* a, const cmd* c, int* sx, int* sy) {
+  double px = c->x, py = c->y;
+  if (!c->pixels) view_world_to_screen(&a->view, c->x, c->y, &px, &py);
+  *sx = (int)(px < 0 ? px - 0.5 : px + 0.5);
+  *sy = (int)(py < 0 ? py - 0.5 : py + 0.5);
+}
+
+static void send_button(app* a, script* s, Uint32 type, int sx, int sy) {
+  SDL_Event e;
+  memset(&e, 0, sizeof e);
+  e.type = type;
+  e.button.button = SDL_BUTTON_LEFT;
+  e.button.state = type == SDL_MOUSEBUTTONDOWN ? SDL_PRESSED : SDL_RELEASED;
+  e.button.clicks = 1;
+  e.button.x = sx;
+  e.button.y = sy;
+  s->button_down = type == SDL_MOUSEBUTTONDOWN;
+  input_handle_event(a, &e);
+}
+
+static void send_motion(app* a, script* s, int sx, int sy) {
+  SDL_Event e;
+  memset(&e, 0, sizeof e);
+  e.type = SDL_MOUSEMOTION;
+  e.motion.state = s->button_down ? SDL_BUTTON_LMASK : 0;
+  e.motion.x = sx;
+  e.motion.y = sy;
+  input_handle_event(a, &e);
+}
+
+static void send_key(app* a, SDL_Keycode key) {
+  SDL_Event e;
+  memset(&e, 0, sizeof e);
+  e.type = SDL_KEYDOWN;
+  e.key.state = SDL_PRESSED;
+  e.key.keysym.sym = key;
+  e.key.keysym.scancode = SDL_GetScancodeFromKey(key);
+  input_handle_event(a, &e);
+  e.type = SDL_KEYUP;
+  e.key.state = SDL_RELEASED;
+  input_handle_event(a, &e);
+}
+
+static int send_resize(app* a, const script_host* host, int w, int h) {
+  SDL_Event e;
+  memset(&e, 0, sizeof e);
+  e.type = SDL_WINDOWEVENT;
+  e.window.event = SDL_WINDOWEVENT_SIZE_CHANGED;
+  e.window.data1 = w;
+  e.window.data2 = h;
+  if (input_handle_event(a, &e) && host->after_resize) return host->after_resize(host->ctx);
+  return 0;
+}
+
+long script_tick(script* s, app* a, const script_host* host, char* err, size_t err_size) {
+  while (s->next < s->count && !a->quit) {
+    cmd* c = &s->cmds[s->next];
+    char path[2 * SCRIPT_PATH_MAX + 2];
+    int sx = 0, sy = 0;
+    long i;
+    ++s->next;
+    switch (c->kind) {
+      case CMD_WAIT:
+        if (c->n > 0) return c->n;
+        break;
+      case CMD_FRAME:
+        if (c->n > a->frame) return c->n - a->frame;
+        break;
+      case CMD_KEY:
+        for (i = 0; i < c->n; ++i) send_key(a, c->key);
+        break;
+      case CMD_PRESS:
+        event_position(a, c, &sx, &sy);
+        send_motion(a, s, sx, sy); /* the pointer gets there before the button goes down */
+        send_button(a, s, SDL_MOUSEBUTTONDOWN, sx, sy);
+        break;
+      case CMD_MOVE:
+        event_position(a, c, &sx, &sy);
+        send_motion(a, s, sx, sy);
+        break;
+      case CMD_RELEASE:
+        event_position(a, c, &sx, &sy);
+        send_motion(a, s, sx, sy);
+        send_button(a, s, SDL_MOUSEBUTTONUP, sx, sy);
+        break;
+      case CMD_CLICK:
+        event_position(a, c, &sx, &sy);
+        send_motion(a, s, sx, sy);
+        send_button(a, s, SDL_MOUSEBUTTONDOWN, sx, sy);
+        send_button(a, s, SDL_MOUSEBUTTONUP, sx, sy);
+        break;
+      case CMD_RESIZE:
+        if (send_resize(a, host, c->w, c->h) != 0) {
+          snprintf(err, err_size, "line %d: resize to %dx%d failed: %s", c->line, c->w, c->h, SDL_GetError());
+          return -1;
+        }
+        break;
+      case CMD_SCREENSHOT:
+        script_out_path(s->out_dir, c->path, path, sizeof path);
+        if (!host->screenshot || host->screenshot(host->ctx, path) != 0) {
+          snprintf(err, err_size, "line %d: cannot write screenshot %s: %s", c->line, path, SDL_GetError());
+          return -1;
+        }
+        break;
+      case CMD_DUMP:
+        script_out_path(s->out_dir, c->path, path, sizeof path);
+        if (dump_state(a, path) != 0) {
+          snprintf(err, err_size, "line %d: cannot write state dump %s: %s", c->line, path, strerror(errno));
+          return -1;
+        }
+        break;
+      case CMD_QUIT: a->quit = 1; break;
+    }
+  }
+  return 0;
+}
