@@ -91,4 +91,22 @@ static inline int32_t mss_test_spring(mss_world* w, int32_t a, int32_t b, double
   return j;
 }
 
+/* The model problem: a particle of mass m at 1 + x0 on the x axis, joined to
+ * a nail at the origin by a spring of rest length 1 and stiffness k; no
+ * gravity, no walls. */
+static inline mss_world* mss_test_nail_spring(double m, double k, double x0) {
+  mss_world* w = mss_test_empty(0.0, 0);
+  mss_spring_def s = mss_default_spring_def();
+  mss_test_particle(w, 0.0, 0.0, 0.0, 0.0, 1.0, 1);
+  mss_test_particle(w, 1.0 + x0, 0.0, 0.0, 0.0, m, 0);
+  s.a = 0;
+  s.b = 1;
+  s.rest_from_distance = 0;
+  s.rest_length = 1.0;
+  s.derived_stiffness = 0;
+  s.stiffness = k;
+  mss_world_add_spring(w, &s, NULL);
+  return w;
+}
+
 #endif

@@ -46,22 +46,10 @@ static void free_fall_euler_closed_form(void** state) {
  * period measured from upward zero crossings of the displacement, over
  * `periods` periods. */
 static double measured_period(mss_integrator integrator, double m, double k, double h, int periods) {
-  mss_world* w = mss_test_empty(0.0, 0);
-  const double rest = 1.0, amp = 0.1;
+  const double rest = 1.0;
+  mss_world* w = mss_test_nail_spring(m, k, 0.1);
   double prev, t = 0.0, first = -1.0, last = -1.0;
   int crossings = 0;
-  mss_test_particle(w, 0.0, 0.0, 0.0, 0.0, 1.0, 1);
-  mss_test_particle(w, rest + amp, 0.0, 0.0, 0.0, m, 0);
-  {
-    mss_spring_def s = mss_default_spring_def();
-    s.a = 0;
-    s.b = 1;
-    s.rest_from_distance = 0;
-    s.rest_length = rest;
-    s.derived_stiffness = 0;
-    s.stiffness = k;
-    mss_world_add_spring(w, &s, NULL);
-  }
   mss_world_set_integrator(w, integrator);
   prev = mss_world_positions(w)[2] - rest;
   while (crossings <= periods) {
@@ -123,19 +111,7 @@ static void static_stretch_under_gravity(void** state) {
 /* The model spring for the energy tests: mass m on spring k from a nail, 1D
  * along x, displaced by x0. Energy 1/2 m v^2 + 1/2 k x^2. */
 static mss_world* model_spring(mss_integrator integrator, double m, double k, double x0) {
-  mss_world* w = mss_test_empty(0.0, 0);
-  mss_test_particle(w, 0.0, 0.0, 0.0, 0.0, 1.0, 1);
-  mss_test_particle(w, 1.0 + x0, 0.0, 0.0, 0.0, m, 0);
-  {
-    mss_spring_def s = mss_default_spring_def();
-    s.a = 0;
-    s.b = 1;
-    s.rest_from_distance = 0;
-    s.rest_length = 1.0;
-    s.derived_stiffness = 0;
-    s.stiffness = k;
-    mss_world_add_spring(w, &s, NULL);
-  }
+  mss_world* w = mss_test_nail_spring(m, k, x0);
   mss_world_set_integrator(w, integrator);
   return w;
 }

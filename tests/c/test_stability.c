@@ -7,17 +7,7 @@
 /* One particle of mass m on a spring k from a nail, 1D along x, with point
  * damping giving damping ratio zeta (c_p = 2 zeta sqrt(k m)). */
 static mss_world* nail_spring(double m, double k, double zeta, mss_integrator integ) {
-  mss_world* w = mss_test_empty(0.0, 0);
-  mss_spring_def s = mss_default_spring_def();
-  mss_test_particle(w, 0.0, 0.0, 0.0, 0.0, 1.0, 1);
-  mss_test_particle(w, 1.05, 0.0, 0.0, 0.0, m, 0);
-  s.a = 0;
-  s.b = 1;
-  s.rest_from_distance = 0;
-  s.rest_length = 1.0;
-  s.derived_stiffness = 0;
-  s.stiffness = k;
-  mss_world_add_spring(w, &s, NULL);
+  mss_world* w = mss_test_nail_spring(m, k, 0.05);
   mss_world_set_point_damping(w, 2.0 * zeta * sqrt(k * m));
   mss_world_set_integrator(w, integ);
   return w;
