@@ -12,6 +12,7 @@ set(MSS_SOURCES
   src/edit.c
   src/snapshot.c
   src/observe.c
+  src/default_scene.c
 )
 set(MSS_PUBLIC_HEADERS
   include/mss/base.h

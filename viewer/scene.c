@@ -1,6 +1,6 @@
 /* scene: builders for the viewer's scenes (public libmss API only).
  *
- * The default chain is chosen so the specification's story holds with the
+ * The default chain is libmss's mss_world_add_default_chain(), chosen so the specification's story holds with the
  * course's values (m = 0.01 kg, K changed in [0.1, 10], k = K / l, h = 1/60/N):
  *  - 4 free particles 0.15 m apart, held out horizontally from a nailed one,
  *    so released they both swing (pendulum) and bounce (along the springs);
@@ -51,25 +51,8 @@ void scene_capacity(scene_kind kind, int32_t* particles, int32_t* springs) {
 }
 
 static mss_result build_chain(mss_world* w) {
-  double xy[2 * (SCENE_CHAIN_FREE + 1)];
-  uint8_t nailed[SCENE_CHAIN_FREE + 1];
-  int32_t ends[2 * SCENE_CHAIN_FREE];
-  int32_t first = 0;
-  int i;
-  mss_result r;
-  for (i = 0; i <= SCENE_CHAIN_FREE; ++i) {
-    xy[2 * i] = SCENE_CHAIN_NAIL_X + SCENE_CHAIN_SPACING * i;
-    xy[2 * i + 1] = SCENE_CHAIN_NAIL_Y;
-    nailed[i] = (uint8_t)(i == 0);
-  }
-  r = mss_world_add_particles(w, SCENE_CHAIN_FREE + 1, xy, NULL, NULL, NULL, nailed, &first);
-  if (r != MSS_OK) return r;
-  for (i = 0; i < SCENE_CHAIN_FREE; ++i) {
-    ends[2 * i] = first + i;
-    ends[2 * i + 1] = first + i + 1;
-  }
-  /* NULL rest lengths and stiffnesses: rest = current distance, k = K / l */
-  return mss_world_add_springs(w, SCENE_CHAIN_FREE, ends, NULL, NULL, NULL);
+  /* one definition for C, Python and the viewer: the library's */
+  return mss_world_add_default_chain(w, NULL);
 }
 
 static mss_result build_cloth(mss_world* w) {

@@ -13,10 +13,10 @@ typedef enum scene_kind {
 } scene_kind;
 
 /* Default-scene geometry, exposed so tests and docs can quote it. */
-#define SCENE_CHAIN_FREE 4          /* free particles below the nail */
-#define SCENE_CHAIN_SPACING 0.15    /* m, rest length of every spring */
-#define SCENE_CHAIN_NAIL_X (-0.3)   /* m */
-#define SCENE_CHAIN_NAIL_Y 0.6      /* m */
+#define SCENE_CHAIN_FREE MSS_DEFAULT_CHAIN_FREE /* free particles of the default chain */
+#define SCENE_CHAIN_SPACING MSS_DEFAULT_CHAIN_SPACING /* m, rest length of every spring */
+#define SCENE_CHAIN_NAIL_X MSS_DEFAULT_CHAIN_NAIL_X /* m */
+#define SCENE_CHAIN_NAIL_Y MSS_DEFAULT_CHAIN_NAIL_Y /* m */
 
 #define SCENE_CLOTH_MASS 0.001       /* kg per cloth particle */
 #define SCENE_CLOTH_K_TENTHS 100     /* the cloth opens at K = 10 */

@@ -169,9 +169,10 @@ def default_scene(capacity: int = 1000, **world_options: object) -> World:
     """The specification's default scene, identical in C, Python and the viewer.
 
     Walls (-4/3, -1, 4/3, 1) (aspect 4/3), restitution 0.75, gravity (0, -9.8),
-    K = 1, semi-implicit Euler, no damping; 8 particles of 0.01 kg and radius
-    0.02 m, particle 0 nailed at (0, 0.8) and particles 1..7 at (0.1 i, 0.8):
-    a horizontal chain that swings down, springs i-(i+1) with k = K / l.
+    K = 1, semi-implicit Euler, no damping, and the library's default chain
+    (``World.add_default_chain``): particle 0 nailed at (-0.3, 0.6), particles
+    1..4 of 0.01 kg and radius 0.02 m at (-0.3 + 0.15 i, 0.6), held out
+    horizontally so the chain swings and bounces, springs i-(i+1) with k = K / l.
     ``world_options`` override World's keyword arguments (e.g. point_damping).
     The scene is recorded as the initial one, so ``initialize()`` brings it back.
     """
@@ -184,6 +185,6 @@ def default_scene(capacity: int = 1000, **world_options: object) -> World:
     )
     options.update(world_options)
     world = World(capacity, **options)
-    add_chain(world, 8, start=(0.0, 0.8), spacing=(0.1, 0.0), mass=0.01, radius=0.02, nail=(0,))
+    world.add_default_chain()
     world.mark_initial()
     return world

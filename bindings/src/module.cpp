@@ -792,6 +792,16 @@ stable: the state from before the call is kept.)doc");
       "has_backup", [](const World& W) { return mss_world_has_backup(W.get()) != 0; },
       "True once backup() has been called.");
   world.def(
+      "add_default_chain",
+      [](World& W) {
+        int32_t first = 0;
+        check(mss_world_add_default_chain(W.get(), &first));
+        return first;
+      },
+      "Add the specification's default chain (the library's one definition, shared with C and the viewer): "
+      "a nail at (-0.3, 0.6) and 4 free particles of 0.01 kg and radius 0.02 m, 0.15 m apart to its right, "
+      "joined by springs with k = K / l. Returns the index of the nailed particle.");
+  world.def(
       "mark_initial", [](World& W) { check(mss_world_mark_initial(W.get())); },
       "Record the whole scene (particles, springs, nails, parameters) as the one initialize() restores; the "
       "first step records it by itself if this was never called.");

@@ -22,35 +22,21 @@
                                          a_, #b, b_, t_);                                    \
   } while (0)
 
-/* The specification's default scene: a short chain hanging from a nail.
- * Course values: mass 0.01 kg, radius 0.02 m, gravity (0, -9.8), K = 1,
- * restitution 0.75, box x in [-4/3, 4/3] (a 4:3 window), y in [-1, 1].
- * Particle 0 is nailed at (0, 0.8); particles 1..7 lie at (0.1 i, 0.8), so the
- * chain starts horizontal and swings down; springs i - (i + 1), k = K / l. */
-#define MSS_TEST_CHAIN 8
+/* The specification's default scene, from the library: course values (mass
+ * 0.01 kg, radius 0.02 m, gravity (0, -9.8), K = 1, restitution 0.75) in a box
+ * x in [-4/3, 4/3] (a 4:3 window), y in [-1, 1]; particle 0 nailed at
+ * (-0.3, 0.6), particles 1..4 at (-0.3 + 0.15 i, 0.6); springs i - (i + 1). */
+#define MSS_TEST_CHAIN (MSS_DEFAULT_CHAIN_FREE + 1)
 
 static inline mss_world* mss_test_default_scene(void) {
   mss_world_def def = mss_default_world_def();
   mss_world* w = NULL;
-  int32_t i;
   def.walls.xmin = -4.0 / 3.0;
   def.walls.xmax = 4.0 / 3.0;
   def.particle_capacity = 64;
   def.spring_capacity = 64;
   if (mss_world_create(&def, &w) != MSS_OK) return NULL;
-  for (i = 0; i < MSS_TEST_CHAIN; i++) {
-    mss_particle_def p = mss_default_particle_def();
-    p.x = 0.1 * i;
-    p.y = 0.8;
-    p.nailed = i == 0;
-    mss_world_add_particle(w, &p, NULL);
-  }
-  for (i = 0; i + 1 < MSS_TEST_CHAIN; i++) {
-    mss_spring_def s = mss_default_spring_def();
-    s.a = i;
-    s.b = i + 1;
-    mss_world_add_spring(w, &s, NULL);
-  }
+  if (mss_world_add_default_chain(w, NULL) != MSS_OK) return NULL;
   return w;
 }
 

@@ -24,10 +24,10 @@ static void attach_rejects_self_and_duplicate(void** state) {
   assert_int_equal(mss_world_spring_count(w), MSS_TEST_CHAIN - 1);
   /* a new pair is accepted, rest length = current distance, k = K / l */
   s.a = 0;
-  s.b = 7;
+  s.b = 4;
   MSS_ASSERT_OK(mss_world_add_spring(w, &s, NULL));
-  assert_close(mss_world_rest_lengths(w)[MSS_TEST_CHAIN - 1], 0.7, 1e-15);
-  assert_close(mss_world_stiffnesses(w)[MSS_TEST_CHAIN - 1], 1.0 / 0.7, 1e-14);
+  assert_close(mss_world_rest_lengths(w)[MSS_TEST_CHAIN - 1], 0.6, 1e-12);
+  assert_close(mss_world_stiffnesses(w)[MSS_TEST_CHAIN - 1], 1.0 / 0.6, 1e-11);
   mss_world_destroy(w);
 }
 
@@ -49,17 +49,17 @@ static void batch_springs_all_or_none(void** state) {
 /* Item 3: a nail toggles; the nailed particle stays put while the rest move. */
 static void nail_toggle_holds_particle(void** state) {
   mss_world* w = mss_test_default_scene();
-  double x4[2];
+  double x2[2];
   int s;
   (void)state;
-  MSS_ASSERT_OK(mss_world_toggle_nail(w, 4));
-  assert_int_equal(mss_world_nailed(w)[4], 1);
-  memcpy(x4, &mss_world_positions(w)[8], sizeof x4);
+  MSS_ASSERT_OK(mss_world_toggle_nail(w, 2));
+  assert_int_equal(mss_world_nailed(w)[2], 1);
+  memcpy(x2, &mss_world_positions(w)[4], sizeof x2);
   for (s = 0; s < 300; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
-  assert_memory_equal(&mss_world_positions(w)[8], x4, sizeof x4);
-  assert_true(fabs(mss_world_positions(w)[15] - 0.8) > 0.05); /* the end swung */
-  MSS_ASSERT_OK(mss_world_toggle_nail(w, 4));
-  assert_int_equal(mss_world_nailed(w)[4], 0);
+  assert_memory_equal(&mss_world_positions(w)[4], x2, sizeof x2);
+  assert_true(fabs(mss_world_positions(w)[9] - 0.6) > 0.05); /* the end swung */
+  MSS_ASSERT_OK(mss_world_toggle_nail(w, 2));
+  assert_int_equal(mss_world_nailed(w)[2], 0);
   MSS_ASSERT_OK(mss_world_remove_all_nails(w));
   assert_int_equal(mss_world_nailed(w)[0], 0);
   mss_world_destroy(w);
@@ -84,9 +84,14 @@ static void drag_begin_move_end(void** state) {
   assert_int_equal(mss_world_nailed(w)[n], 1);
   MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
   MSS_ASSERT_OK(mss_world_drag_to(w, -0.5, 0.5));
+  /* undamped, the particle swings about the cursor: within 30 frames it
+   * comes closer than half its starting distance */
   d0 = hypot(mss_world_positions(w)[6] + 0.5, mss_world_positions(w)[7] - 0.5);
-  for (s = 0; s < 30; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
-  d1 = hypot(mss_world_positions(w)[6] + 0.5, mss_world_positions(w)[7] - 0.5);
+  d1 = d0;
+  for (s = 0; s < 30; s++) {
+    MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+    d1 = fmin(d1, hypot(mss_world_positions(w)[6] + 0.5, mss_world_positions(w)[7] - 0.5));
+  }
   assert_true(d1 < 0.5 * d0);
   /* editing during the drag is refused */
   assert_int_equal(mss_world_add_particle(w, &(mss_particle_def){0, 0, 0, 0, 1, 0, 0}, NULL),
@@ -138,14 +143,14 @@ static void backup_undo_bit_exact(void** state) {
   memcpy(xs, mss_world_positions(w), sizeof xs);
   memcpy(vs, mss_world_velocities(w), sizeof vs);
   for (s = 0; s < 100; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
-  MSS_ASSERT_OK(mss_world_nail(w, 5));
-  mss_test_spring(w, 1, 5, -1.0);
+  MSS_ASSERT_OK(mss_world_nail(w, 3));
+  assert_int_equal(mss_test_spring(w, 1, 3, -1.0), MSS_TEST_CHAIN - 1);
   MSS_ASSERT_OK(mss_world_undo(w));
   assert_memory_equal(mss_world_positions(w), xs, sizeof xs);
-  /* particle 5 is nailed now: it keeps zero velocity, the rest are restored */
-  vs[10] = vs[11] = 0.0;
+  /* particle 3 is nailed now: it keeps zero velocity, the rest are restored */
+  vs[6] = vs[7] = 0.0;
   assert_memory_equal(mss_world_velocities(w), vs, sizeof vs);
-  assert_int_equal(mss_world_nailed(w)[5], 1);
+  assert_int_equal(mss_world_nailed(w)[3], 1);
   assert_int_equal(mss_world_spring_count(w), MSS_TEST_CHAIN);
   mss_world_destroy(w);
 }
@@ -166,9 +171,9 @@ static void initialize_restores_built_scene(void** state) {
   /* the hash differs only by the has-initial flag: compare the parts */
   assert_int_equal(mss_world_particle_count(w), MSS_TEST_CHAIN);
   assert_int_equal(mss_world_spring_count(w), MSS_TEST_CHAIN - 1);
-  assert_close(mss_world_positions(w)[14], 0.1 * 7, 0.0);
+  assert_close(mss_world_positions(w)[8], MSS_DEFAULT_CHAIN_NAIL_X + MSS_DEFAULT_CHAIN_SPACING * 4, 0.0);
   assert_int_equal(mss_world_nailed(w)[0], 1);
-  assert_close(mss_world_stiffnesses(w)[0], 1.0 / 0.1, 1e-12);
+  assert_close(mss_world_stiffnesses(w)[0], 1.0 / MSS_DEFAULT_CHAIN_SPACING, 1e-12);
   MSS_ASSERT_OK(mss_world_get_def(w, &d));
   assert_close(d.stiffness, 1.0, 0.0);
   mss_world_destroy(w);
@@ -186,12 +191,15 @@ static void pick_nearest_within_radius(void** state) {
   mss_world* w = mss_test_default_scene();
   int32_t i = 99;
   (void)state;
-  MSS_ASSERT_OK(mss_world_pick(w, 0.31, 0.79, 0.25, &i));
+  /* particle 3 is at (0.15, 0.6), particle 4 at (0.3, 0.6) */
+  MSS_ASSERT_OK(mss_world_pick(w, 0.16, 0.59, 0.25, &i));
   assert_int_equal(i, 3);
   MSS_ASSERT_OK(mss_world_pick(w, 0.0, -0.5, 0.25, &i));
   assert_int_equal(i, -1);
-  MSS_ASSERT_OK(mss_world_pick(w, 0.35, 0.8, 0.05, &i));
-  assert_true(i == 3 || i == 4);
+  MSS_ASSERT_OK(mss_world_pick(w, 0.28, 0.6, 0.05, &i));
+  assert_int_equal(i, 4);
+  MSS_ASSERT_OK(mss_world_pick(w, 0.225, 0.6, 0.05, &i));
+  assert_int_equal(i, -1);
   mss_world_destroy(w);
 }
 

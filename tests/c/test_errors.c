@@ -129,7 +129,7 @@ static void add_spring_rejects_bad_values(void** state) {
 #define BAD_SPRING(setup, code)                               \
   s = mss_default_spring_def();                               \
   s.a = 0;                                                    \
-  s.b = 5;                                                    \
+  s.b = 3;                                                    \
   setup;                                                      \
   EXPECT_REFUSED(w, code, mss_world_add_spring(w, &s, NULL))
   BAD_SPRING(s.a = -1, MSS_ERR_BAD_INDEX);

@@ -203,6 +203,22 @@ MSS_API int mss_world_has_backup(const mss_world* w);
 MSS_API mss_result mss_world_mark_initial(mss_world* w);
 MSS_API mss_result mss_world_initialize(mss_world* w);
 
+/* ---- The default scene ---------------------------------------------------- */
+
+/* The specification's default scene, the same in C, Python and the viewer:
+ * a nailed particle at (MSS_DEFAULT_CHAIN_NAIL_X, MSS_DEFAULT_CHAIN_NAIL_Y)
+ * and MSS_DEFAULT_CHAIN_FREE free particles MSS_DEFAULT_CHAIN_SPACING m apart
+ * to its right (held out horizontally, so it swings and bounces), each of the
+ * default mass and radius, joined in a chain by springs with k = K / l. Use it
+ * in a world with the default settings and walls (-aspect, -1, aspect, 1).
+ * The first index goes to *out_first (may be NULL). Errors: NULL, FULL,
+ * DRAG_ACTIVE; all or nothing. */
+#define MSS_DEFAULT_CHAIN_FREE 4
+#define MSS_DEFAULT_CHAIN_SPACING 0.15
+#define MSS_DEFAULT_CHAIN_NAIL_X (-0.3)
+#define MSS_DEFAULT_CHAIN_NAIL_Y 0.6
+MSS_API mss_result mss_world_add_default_chain(mss_world* w, int32_t* out_first);
+
 /* ---- Observing ------------------------------------------------------------ */
 
 MSS_API mss_result mss_world_energy(const mss_world* w, mss_energy* out);

@@ -1,0 +1,43 @@
+/* The specification's default scene, defined once for C, Python and the
+ * viewer: a short chain held out horizontally from a nail. Why these numbers
+ * (course values m = 0.01 kg, r = 0.02 m, k = K / l, h = 1/60/N):
+ *  - 4 free particles 0.15 m apart from a nail at (-0.3, 0.6): released, the
+ *    chain both swings (pendulum) and bounces (along its springs);
+ *  - K = 1: k = 6.7 N/m, omega_max h = 0.86 < 2 at one sub-step (stable);
+ *    K = 10: omega_max h = 2.7 > 2 at one sub-step (unstable), 0.30 at the
+ *    report's 9 (stable again);
+ *  - short enough to swing clear of the floor, and for spring damping 0.01 to
+ *    calm the stretching within seconds (the slowest stretching mode of a
+ *    longer chain is barely damped). */
+#include "world_internal.h"
+
+mss_result mss_world_add_default_chain(mss_world* w, int32_t* out_first) {
+  double xy[2 * (MSS_DEFAULT_CHAIN_FREE + 1)];
+  uint8_t nailed[MSS_DEFAULT_CHAIN_FREE + 1];
+  int32_t ends[2 * MSS_DEFAULT_CHAIN_FREE];
+  int32_t first = 0, i;
+  mss_result r;
+  if (!w) return MSS_ERR_NULL;
+  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
+  if (w->n + MSS_DEFAULT_CHAIN_FREE + 1 > w->def.particle_capacity ||
+      w->m + MSS_DEFAULT_CHAIN_FREE > w->def.spring_capacity) {
+    return MSS_ERR_FULL;
+  }
+  for (i = 0; i <= MSS_DEFAULT_CHAIN_FREE; i++) {
+    xy[2 * i] = MSS_DEFAULT_CHAIN_NAIL_X + MSS_DEFAULT_CHAIN_SPACING * i;
+    xy[2 * i + 1] = MSS_DEFAULT_CHAIN_NAIL_Y;
+    nailed[i] = (uint8_t)(i == 0);
+  }
+  /* NULL mass and radius: the particle defaults, 0.01 kg and 0.02 m */
+  r = mss_world_add_particles(w, MSS_DEFAULT_CHAIN_FREE + 1, xy, NULL, NULL, NULL, nailed, &first);
+  if (r != MSS_OK) return r;
+  for (i = 0; i < MSS_DEFAULT_CHAIN_FREE; i++) {
+    ends[2 * i] = first + i;
+    ends[2 * i + 1] = first + i + 1;
+  }
+  /* NULL rest lengths and stiffnesses: rest = current distance, k = K / l */
+  r = mss_world_add_springs(w, MSS_DEFAULT_CHAIN_FREE, ends, NULL, NULL, NULL);
+  if (r != MSS_OK) return r; /* cannot happen: capacity and indices were checked */
+  if (out_first) *out_first = first;
+  return MSS_OK;
+}
