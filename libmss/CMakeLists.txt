@@ -27,6 +27,11 @@ function(mss_configure_target tgt)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_options(${tgt} PRIVATE ${MSS_WARNINGS})
+  if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+    # sqrt() never sets errno here, so the compiler may inline it and
+    # vectorise around it; the library never reads errno
+    target_compile_options(${tgt} PRIVATE -fno-math-errno)
+  endif()
   target_compile_definitions(${tgt} PRIVATE MSS_BUILDING)
   set_target_properties(${tgt} PROPERTIES
     C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF

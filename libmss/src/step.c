@@ -9,16 +9,21 @@
  * them still in every integrator without a branch). */
 static mss_result mss__check_state(mss_world* w) {
   const int32_t n = w->n;
+  const double* restrict x = w->x;
+  const double* restrict v = w->v;
+  const double* restrict mass = w->mass;
+  const double* restrict radius = w->radius;
+  const uint8_t* restrict nailed = w->nailed;
+  double* restrict inv_mass = w->inv_mass;
   int32_t i;
   for (i = 0; i < n; i++) {
-    const double m = w->mass[i], r = w->radius[i];
-    const uint8_t nail = w->nailed[i];
-    /* x * 0 is 0 for finite x and NaN for NaN or infinity */
-    const double probe = (w->x[2 * i] + w->x[2 * i + 1] + w->v[2 * i] + w->v[2 * i + 1]) * 0.0;
-    if (probe != 0.0 || !mss__finite(m) || !(m > 0.0) || !mss__finite(r) || r < 0.0 || nail > 1) {
-      return MSS_ERR_BAD_STATE;
-    }
-    w->inv_mass[i] = nail ? 0.0 : 1.0 / m;
+    const double m = mass[i], r = radius[i];
+    const uint8_t nail = nailed[i];
+    /* q * 0 is 0 for finite q and NaN for NaN or infinity; m and r must also
+     * be finite, with m > 0 and r >= 0 (NaN fails both comparisons) */
+    const double probe = x[2 * i] * 0.0 + x[2 * i + 1] * 0.0 + v[2 * i] * 0.0 + v[2 * i + 1] * 0.0 + m * 0.0 + r * 0.0;
+    if (probe != 0.0 || !(m > 0.0) || !(r >= 0.0) || nail > 1) return MSS_ERR_BAD_STATE;
+    inv_mass[i] = nail ? 0.0 : 1.0 / m;
   }
   return MSS_OK;
 }
@@ -28,7 +33,7 @@ static int mss__state_finite(const mss_world* w) {
   const size_t count = 2 * (size_t)w->n;
   double acc = 0.0;
   size_t i;
-  for (i = 0; i < count; i++) acc += (w->x[i] + w->v[i]) * 0.0;
+  for (i = 0; i < count; i++) acc += w->x[i] * 0.0 + w->v[i] * 0.0;
   return acc == 0.0;
 }
 
@@ -64,33 +69,41 @@ static void mss__guard_arm(mss_world* w) {
   w->guard_armed = 1;
 }
 
+/* The integration loops run per particle, x and y together, so the compiler
+ * keeps each particle's pair in one vector register. */
 static void mss__substep_euler(mss_world* w, double h) {
-  const size_t count = 2 * (size_t)w->n;
-  double* x = w->x;
-  double* v = w->v;
-  const double* f = w->f;
-  const double* im = w->inv_mass;
-  size_t i;
+  const int32_t n = w->n;
+  double* restrict x = w->x;
+  double* restrict v = w->v;
+  const double* restrict f = w->f;
+  const double* restrict im = w->inv_mass;
+  int32_t i;
   mss__forces(w, x, v, w->f);
-  for (i = 0; i < count; i++) {
-    const double a = f[i] * im[i >> 1];
-    x[i] += h * v[i];
-    v[i] += h * a;
+  for (i = 0; i < n; i++) {
+    const double hm = h * im[i];
+    x[2 * i] += h * v[2 * i];
+    x[2 * i + 1] += h * v[2 * i + 1];
+    v[2 * i] += hm * f[2 * i];
+    v[2 * i + 1] += hm * f[2 * i + 1];
   }
   mss__walls(w, x, v);
 }
 
 static void mss__substep_semi_implicit(mss_world* w, double h) {
-  const size_t count = 2 * (size_t)w->n;
-  double* x = w->x;
-  double* v = w->v;
-  const double* f = w->f;
-  const double* im = w->inv_mass;
-  size_t i;
+  const int32_t n = w->n;
+  double* restrict x = w->x;
+  double* restrict v = w->v;
+  const double* restrict f = w->f;
+  const double* restrict im = w->inv_mass;
+  int32_t i;
   mss__forces(w, x, v, w->f);
-  for (i = 0; i < count; i++) {
-    v[i] += h * f[i] * im[i >> 1];
-    x[i] += h * v[i];
+  for (i = 0; i < n; i++) {
+    const double hm = h * im[i];
+    const double vx = v[2 * i] + hm * f[2 * i], vy = v[2 * i + 1] + hm * f[2 * i + 1];
+    v[2 * i] = vx;
+    v[2 * i + 1] = vy;
+    x[2 * i] += h * vx;
+    x[2 * i + 1] += h * vy;
   }
   mss__walls(w, x, v);
 }
