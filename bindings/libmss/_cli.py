@@ -16,7 +16,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     """Run the default scene and print positions, energies and stability; 0 when it stayed stable."""
     parser = argparse.ArgumentParser(
         prog="python -m libmss",
-        description="Run libmss's default scene (a chain of 8 hanging from a nail) headless and report.",
+        description="Run libmss's default scene (a chain of 5 held out from a nail) headless and report.",
     )
     parser.add_argument("--seconds", type=float, default=10.0, help="simulated time, s (default 10)")
     parser.add_argument("--hz", type=float, default=60.0, help="frames per second (default 60)")

@@ -21,5 +21,5 @@ def pytest_configure(config: pytest.Config) -> None:
 
 @pytest.fixture
 def scene() -> libmss.World:
-    """The specification's default scene (a horizontal chain of 8 hanging from a nail)."""
+    """The specification's default scene (a horizontal chain of 5, particle 0 nailed, held out from the nail)."""
     return libmss.default_scene()

@@ -84,23 +84,25 @@ def test_parameters_are_settable_and_read_back(scene: libmss.World) -> None:
 
 def test_add_particles_and_springs_vectorised(scene: libmss.World) -> None:
     """One call adds n particles (scalars broadcast, per-particle arrays taken as given) and one call
-    m springs (None: rest length = current distance, k = K / l); both return index ranges."""
+    m springs (None: rest length = current distance, k = K / l); both return index ranges. The
+    default scene holds 5 particles and 4 springs, so the new ones start at indices 5 and 4."""
+    assert (scene.particle_count, scene.spring_count) == (5, 4)
     xy = np.array([[0.0, 0.0], [0.3, 0.0], [0.3, 0.4]])
     ids = scene.add_particles(xy, velocities=np.ones((3, 2)), mass=[0.1, 0.2, 0.3], radius=0.01,
                               nailed=[True, False, False])
-    assert ids == range(8, 11)
-    assert np.array_equal(scene.positions[8:], xy)
-    assert scene.masses[8:].tolist() == [0.1, 0.2, 0.3] and np.all(scene.radii[8:] == 0.01)
-    assert scene.nailed[8:].tolist() == [True, False, False]
-    springs = scene.add_springs([[8, 9], [9, 10], [8, 10]])
-    assert springs == range(7, 10)
-    np.testing.assert_allclose(scene.rest_lengths[7:], [0.3, 0.4, 0.5], rtol=1e-15)
-    np.testing.assert_allclose(scene.stiffnesses[7:], 1.0 / np.array([0.3, 0.4, 0.5]), rtol=1e-15)
-    more = scene.add_springs(np.array([[0, 8], [1, 9]], dtype=np.int32), stiffness=[5.0, 6.0], rest_length=0.2)
-    assert more == range(10, 12)
-    assert scene.stiffnesses[10:].tolist() == [5.0, 6.0] and scene.rest_lengths[10:].tolist() == [0.2, 0.2]
-    assert scene.add_particles(np.zeros((0, 2))) == range(11, 11)
-    assert scene.add_springs([]) == range(12, 12)
+    assert ids == range(5, 8)
+    assert np.array_equal(scene.positions[5:], xy)
+    assert scene.masses[5:].tolist() == [0.1, 0.2, 0.3] and np.all(scene.radii[5:] == 0.01)
+    assert scene.nailed[5:].tolist() == [True, False, False]
+    springs = scene.add_springs([[5, 6], [6, 7], [5, 7]])
+    assert springs == range(4, 7)
+    np.testing.assert_allclose(scene.rest_lengths[4:], [0.3, 0.4, 0.5], rtol=1e-15)
+    np.testing.assert_allclose(scene.stiffnesses[4:], 1.0 / np.array([0.3, 0.4, 0.5]), rtol=1e-15)
+    more = scene.add_springs(np.array([[0, 5], [1, 6]], dtype=np.int32), stiffness=[5.0, 6.0], rest_length=0.2)
+    assert more == range(7, 9)
+    assert scene.stiffnesses[7:].tolist() == [5.0, 6.0] and scene.rest_lengths[7:].tolist() == [0.2, 0.2]
+    assert scene.add_particles(np.zeros((0, 2))) == range(8, 8)
+    assert scene.add_springs([]) == range(9, 9)
 
 
 def test_add_spring_explicit_values(scene: libmss.World) -> None:
@@ -112,22 +114,25 @@ def test_add_spring_explicit_values(scene: libmss.World) -> None:
 
 
 def test_pick_returns_the_nearest_within_radius_or_none(scene: libmss.World) -> None:
-    """pick: the nearest particle with distance <= radius, None when there is none."""
-    assert scene.pick(0.34, 0.8, 0.25) == 3
-    assert scene.pick(0.36, 0.8, 0.25) == 4
+    """pick: the nearest particle with distance <= radius, None when there is none. The default
+    chain's particles sit at x = -0.3, -0.15, 0, 0.15, 0.3 on y = 0.6 (0.15 m apart, so a pick
+    radius of 0.25 reaches two of them)."""
+    assert scene.pick(0.07, 0.6, 0.25) == 2
+    assert scene.pick(0.08, 0.6, 0.25) == 3
     assert scene.pick(0.0, -0.5, 0.25) is None
-    assert scene.pick(0.05, 0.8, 0.05) in (0, 1)
+    # halfway between particles 0 and 1, each 0.075 m (the radius) away to rounding: one of them
+    assert scene.pick(-0.225, 0.6, 0.075) in (0, 1)
 
 
 def test_nail_unnail_toggle_remove_all(scene: libmss.World) -> None:
     """Nail edits set the flag (and zero the velocity of a newly nailed particle)."""
-    scene.velocities[5] = (1.0, 2.0)
-    scene.nail(5)
-    assert scene.nailed[5] and np.all(scene.velocities[5] == 0.0)
-    scene.unnail(5)
-    assert not scene.nailed[5]
-    scene.toggle_nail(6)
-    assert scene.nailed[6]
+    scene.velocities[3] = (1.0, 2.0)
+    scene.nail(3)
+    assert scene.nailed[3] and np.all(scene.velocities[3] == 0.0)
+    scene.unnail(3)
+    assert not scene.nailed[3]
+    scene.toggle_nail(4)
+    assert scene.nailed[4]
     scene.remove_all_nails()
     assert not scene.nailed.any()
 
@@ -145,8 +150,8 @@ def test_backup_and_undo_restore_positions_and_velocities_only(scene: libmss.Wor
     scene.nail(4)
     scene.undo()
     assert np.array_equal(scene.positions, saved_x)
-    assert np.array_equal(scene.velocities[[i for i in range(8) if i != 4]],
-                          saved_v[[i for i in range(8) if i != 4]])
+    assert np.array_equal(scene.velocities[[i for i in range(5) if i != 4]],
+                          saved_v[[i for i in range(5) if i != 4]])
     assert scene.nailed[4] and np.all(scene.velocities[4] == 0.0)  # nails stay, nailed keep v = 0
     scene.step(FRAME)
     scene.undo()
@@ -164,15 +169,15 @@ def test_initialize_brings_back_the_default_scene(scene: libmss.World) -> None:
     scene.initialize()
     assert scene.state_hash() == initial
     assert np.array_equal(scene.positions, libmss.default_scene().positions)
-    assert scene.stiffness == 1.0 and scene.particle_count == 8
+    assert scene.stiffness == 1.0 and scene.particle_count == 5
 
 
 def test_energy_object(scene: libmss.World) -> None:
-    """energy(): kinetic 0 at rest, gravity -m g . x over free particles (7 particles at y = 0.8:
-    7 * 0.01 * 9.8 * 0.8), spring 0 at rest length, total their sum."""
+    """energy(): kinetic 0 at rest, gravity -m g . x over free particles (4 particles at y = 0.6:
+    4 * 0.01 * 9.8 * 0.6), spring 0 at rest length, total their sum."""
     e = scene.energy()
     assert e.kinetic == 0.0
-    assert abs(e.gravity - 7 * 0.01 * 9.8 * 0.8) <= 1e-12
+    assert abs(e.gravity - 4 * 0.01 * 9.8 * 0.6) <= 1e-12
     assert abs(e.spring) <= 1e-25
     assert e.total == e.kinetic + e.gravity + e.spring
     assert "kinetic=" in repr(e)
@@ -181,7 +186,7 @@ def test_energy_object(scene: libmss.World) -> None:
 def test_repr_says_what_the_world_holds(scene: libmss.World) -> None:
     """repr names the counts, capacities, integrator, K, gravity and walls."""
     text = repr(scene)
-    for part in ("8/1000 particles", "(1 nailed)", "7/4000 springs", "semi_implicit", "K=1", "walls=(-1.33333"):
+    for part in ("5/1000 particles", "(1 nailed)", "4/4000 springs", "semi_implicit", "K=1", "walls=(-1.33333"):
         assert part in text
     scene.begin_drag(3, 0.0, 0.0)
     assert "dragging 3" in repr(scene)
@@ -200,11 +205,12 @@ def test_state_hash_is_deterministic() -> None:
 
 
 def test_max_stable_dt_of_the_default_scene() -> None:
-    """Gershgorin on the chain: omega_max^2 = (2 / m) * 2 k = 4 * 10 / 0.01 for the interior particles,
-    so omega_max = 63.2 rad/s and the semi-implicit limit 2 / omega_max = 31.6 ms."""
+    """Gershgorin on the chain: omega_max^2 = (2 / m) * 2 k = 4 (1 / 0.15) / 0.01 for the interior
+    particles (k = K / l = 6.67 N/m), so omega_max = 51.6 rad/s and the semi-implicit limit
+    2 / omega_max = 38.7 ms (omega_max h = 0.86 at one 60 Hz sub-step)."""
     w = libmss.default_scene()
-    assert abs(w.omega_max() - math.sqrt(4000.0)) <= 1e-9
-    assert abs(w.max_stable_dt() - 2.0 / math.sqrt(4000.0)) <= 1e-12
+    assert abs(w.omega_max() - math.sqrt(4.0 / 0.15 / 0.01)) <= 1e-9
+    assert abs(w.max_stable_dt() - 2.0 / math.sqrt(4.0 / 0.15 / 0.01)) <= 1e-12
     w.integrator = "implicit"
     assert w.max_stable_dt() == math.inf
 

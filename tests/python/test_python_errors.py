@@ -18,13 +18,14 @@ Case = Callable[[libmss.World], object]
 
 
 def dragging(w: libmss.World) -> libmss.World:
-    w.begin_drag(7, 0.9, 0.9)
+    """Dragging the chain's end, particle 4; the anchor becomes particle 5."""
+    w.begin_drag(4, 0.9, 0.9)
     return w
 
 
 def full(w: libmss.World) -> libmss.World:
-    """A world at its capacity of 8 particles and 7 springs (the default scene, exactly)."""
-    return libmss.default_scene(capacity=8, spring_capacity=7)
+    """A world at its capacity of 5 particles and 4 springs (the default scene, exactly)."""
+    return libmss.default_scene(capacity=5, spring_capacity=4)
 
 
 def nan_velocity(w: libmss.World) -> libmss.World:
@@ -52,7 +53,7 @@ CASES = [
      "MSS_ERR_FULL"),
     # springs
     ("spring index -1", None, lambda w: w.add_spring(-1, 2), libmss.BadIndexError, "MSS_ERR_BAD_INDEX"),
-    ("spring index 8", None, lambda w: w.add_spring(0, 8), libmss.BadIndexError, "MSS_ERR_BAD_INDEX"),
+    ("spring index 5", None, lambda w: w.add_spring(0, 5), libmss.BadIndexError, "MSS_ERR_BAD_INDEX"),
     ("spring index 2**40", None, lambda w: w.add_spring(0, 2**40), libmss.BadIndexError, "MSS_ERR_BAD_INDEX"),
     ("spring self", None, lambda w: w.add_spring(3, 3), libmss.BadValueError, "MSS_ERR_SELF_SPRING"),
     ("spring duplicate", None, lambda w: w.add_spring(1, 2), libmss.BadValueError, "MSS_ERR_DUPLICATE"),
@@ -72,7 +73,7 @@ CASES = [
     ("springs one bad index", None, lambda w: w.add_springs([[0, 2], [0, 99]]), libmss.BadIndexError,
      "MSS_ERR_BAD_INDEX"),
     ("springs over capacity", full, lambda w: w.add_springs([[0, 2]]), libmss.CapacityError, "MSS_ERR_FULL"),
-    ("set_spring index", None, lambda w: w.set_spring(7, rest_length=0.1), libmss.BadIndexError,
+    ("set_spring index", None, lambda w: w.set_spring(4, rest_length=0.1), libmss.BadIndexError,
      "MSS_ERR_BAD_INDEX"),
     ("set_spring negative rest", None, lambda w: w.set_spring(0, rest_length=-1.0), libmss.BadValueError,
      "MSS_ERR_BAD_VALUE"),
@@ -115,12 +116,12 @@ CASES = [
     # editing
     ("pick radius < 0", None, lambda w: w.pick(0, 0, -1.0), libmss.BadValueError, "MSS_ERR_BAD_VALUE"),
     ("pick nan", None, lambda w: w.pick(np.nan, 0, 0.1), libmss.BadValueError, "MSS_ERR_NOT_FINITE"),
-    ("nail index", None, lambda w: w.nail(8), libmss.BadIndexError, "MSS_ERR_BAD_INDEX"),
+    ("nail index", None, lambda w: w.nail(5), libmss.BadIndexError, "MSS_ERR_BAD_INDEX"),
     ("unnail index", None, lambda w: w.unnail(-1), libmss.BadIndexError, "MSS_ERR_BAD_INDEX"),
     ("toggle index", None, lambda w: w.toggle_nail(100), libmss.BadIndexError, "MSS_ERR_BAD_INDEX"),
-    ("nail the drag anchor", dragging, lambda w: w.unnail(8), libmss.StateError, "MSS_ERR_DRAG_ANCHOR"),
+    ("nail the drag anchor", dragging, lambda w: w.unnail(5), libmss.StateError, "MSS_ERR_DRAG_ANCHOR"),
     ("begin drag twice", dragging, lambda w: w.begin_drag(3, 0, 0), libmss.StateError, "MSS_ERR_DRAG_ACTIVE"),
-    ("begin drag index", None, lambda w: w.begin_drag(8, 0, 0), libmss.BadIndexError, "MSS_ERR_BAD_INDEX"),
+    ("begin drag index", None, lambda w: w.begin_drag(5, 0, 0), libmss.BadIndexError, "MSS_ERR_BAD_INDEX"),
     ("begin drag nan", None, lambda w: w.begin_drag(3, np.nan, 0), libmss.BadValueError, "MSS_ERR_NOT_FINITE"),
     ("drag_to without drag", None, lambda w: w.drag_to(0, 0), libmss.StateError, "MSS_ERR_NO_DRAG"),
     ("drag_to nan", dragging, lambda w: w.drag_to(0, np.inf), libmss.BadValueError, "MSS_ERR_NOT_FINITE"),

@@ -265,6 +265,8 @@ def test_damping_decays_at_the_damped_rate(kind: str) -> None:
 
 
 def test_lengths_helper_matches_rest_lengths_at_creation(scene: libmss.World) -> None:
-    """Rest length from the current distance: at creation every spring has L = l = 0.1 m exactly."""
+    """Rest length from the current distance: at creation every spring has L = l = 0.15 m (the
+    default chain's spacing; l is the distance of the float positions -0.3 + 0.15 i, so 0.15 to
+    a few ulps)."""
     np.testing.assert_allclose(spring_lengths(scene), scene.rest_lengths, rtol=1e-15)
-    np.testing.assert_allclose(scene.rest_lengths, 0.1, rtol=1e-14)
+    np.testing.assert_allclose(scene.rest_lengths, 0.15, rtol=1e-14)

@@ -51,7 +51,7 @@ def test_writes_through_positions_reach_c(scene: libmss.World) -> None:
 def test_assigning_an_attribute_writes_in_place(scene: libmss.World) -> None:
     """w.velocities = array copies into the C array (as MuJoCo's bindings do), it does not rebind."""
     view = scene.velocities
-    scene.velocities = np.full((8, 2), 0.5)
+    scene.velocities = np.full((5, 2), 0.5)
     assert np.all(view == 0.5)
     scene.masses = 0.02  # broadcast
     assert np.all(scene.masses == 0.02)
@@ -73,7 +73,7 @@ def test_views_stay_valid_after_del_world() -> None:
     assert np.array_equal(positions, expected)
     positions[1, 0] = 0.123
     assert positions.base.positions[1, 0] == 0.123
-    assert springs.tolist() == [[i, i + 1] for i in range(7)]
+    assert springs.tolist() == [[i, i + 1] for i in range(4)]
     del positions, springs
     gc.collect()
     assert ref() is None
@@ -81,16 +81,17 @@ def test_views_stay_valid_after_del_world() -> None:
 
 def test_view_shape_follows_particle_count_on_a_fresh_read(scene: libmss.World) -> None:
     """Particles added later show up only in a fresh attribute read; the old view keeps its shape,
-    stays valid and shares the same memory (capacity is fixed, nothing moves)."""
+    stays valid and shares the same memory (capacity is fixed, nothing moves). The default scene
+    has 5 particles and 4 springs."""
     old = scene.positions
     scene.add_particle(-0.3, -0.3)
     scene.add_particles([[0.1, 0.1], [0.2, 0.2]])
     new = scene.positions
-    assert old.shape == (8, 2) and new.shape == (11, 2) and scene.particle_count == 11
+    assert old.shape == (5, 2) and new.shape == (8, 2) and scene.particle_count == 8
     assert np.shares_memory(old, new) and old.__array_interface__["data"] == new.__array_interface__["data"]
-    assert new[10].tolist() == [0.2, 0.2]
-    scene.add_spring(8, 9)
-    assert scene.springs.shape == (8, 2) and scene.rest_lengths.shape == (8,)
+    assert new[7].tolist() == [0.2, 0.2]
+    scene.add_spring(5, 6)
+    assert scene.springs.shape == (5, 2) and scene.rest_lengths.shape == (5,)
 
 
 def test_read_only_views_refuse_writes(scene: libmss.World) -> None:
@@ -101,7 +102,7 @@ def test_read_only_views_refuse_writes(scene: libmss.World) -> None:
     with pytest.raises(ValueError):
         scene.springs.flags.writeable = True
     with pytest.raises(AttributeError):
-        scene.stiffnesses = np.ones(7)  # type: ignore[misc]
+        scene.stiffnesses = np.ones(4)  # type: ignore[misc]
 
 
 def test_nan_written_into_a_view_is_refused_by_step(scene: libmss.World) -> None:
@@ -134,11 +135,12 @@ def test_bad_values_written_into_views_are_refused_by_step(scene: libmss.World, 
 
 
 def test_nailed_view_is_a_writable_bool_view(scene: libmss.World) -> None:
-    """Writing True into nailed fixes a particle for the next steps like nail() does."""
-    scene.nailed[7] = True
-    scene.velocities[7] = (1.0, 1.0)  # written by hand: step zeroes a nailed particle's velocity
-    before = scene.positions[7].copy()
+    """Writing True into nailed fixes a particle for the next steps like nail() does (here the
+    chain's end, particle 4)."""
+    scene.nailed[4] = True
+    scene.velocities[4] = (1.0, 1.0)  # written by hand: step zeroes a nailed particle's velocity
+    before = scene.positions[4].copy()
     for _ in range(60):
         scene.step(1 / 60)
-    assert np.array_equal(scene.positions[7], before)
-    assert np.all(scene.velocities[7] == 0.0)
+    assert np.array_equal(scene.positions[4], before)
+    assert np.all(scene.velocities[4] == 0.0)

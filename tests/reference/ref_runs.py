@@ -29,16 +29,26 @@ MASS = 0.01  # the course's particle mass (kg)
 RADIUS = 0.02  # and radius (m)
 WALLS = (-4.0 / 3.0, -1.0, 4.0 / 3.0, 1.0)  # the default scene's box (aspect 4:3)
 RESTITUTION = 0.75
+# The default chain (libmss's mss_world_add_default_chain, mss.h "The default
+# scene"): particle 0 nailed at CHAIN_NAIL, CHAIN_FREE free particles
+# CHAIN_SPACING m apart to its right, springs i-(i+1) of rest length
+# CHAIN_SPACING and k = K / l.
+CHAIN_FREE = 4
+CHAIN_N = CHAIN_FREE + 1
+CHAIN_SPACING = 0.15
+CHAIN_NAIL = (-0.3, 0.6)
 
 
 # ---- scenes -------------------------------------------------------------------
 
 
 def default_scene(K: float = 1.0, point_damping: float = 0.0, spring_damping: float = 0.0) -> Scene:
-    """The specification's default scene: particle 0 nailed at (0, 0.8),
-    particles 1..7 at (0.1 i, 0.8), springs i-(i+1) with k = K / l."""
-    positions = [(0.1 * i, 0.8) for i in range(8)]
-    springs = [(i, i + 1) for i in range(7)]
+    """The specification's default scene, built here independently of
+    libmss.default_scene (test_ref_translator.py checks they agree): particle
+    0 nailed at (-0.3, 0.6), particles 1..4 at (-0.3 + 0.15 i, 0.6) (the same
+    double expression as the C builder), springs i-(i+1) with k = K / l."""
+    positions = [(CHAIN_NAIL[0] + CHAIN_SPACING * i, CHAIN_NAIL[1]) for i in range(CHAIN_N)]
+    springs = [(i, i + 1) for i in range(CHAIN_N - 1)]
     return Scene.build(
         positions, springs, masses=MASS, radii=RADIUS, nailed=[0], stiffness=K,
         gravity=(0.0, -G), walls=WALLS, restitution=RESTITUTION,
@@ -181,13 +191,13 @@ HANG_POINT_DAMPING = 0.01  # the report's c_p: gamma = c_p / m = 1 /s
 
 def hanging_analytic() -> np.ndarray:
     """A chain hanging straight down from the nail: spring s (joining s-1
-    and s) carries the (8 - s) particles below it, so it is stretched by
-    (8 - s) m g / k (k = K / l = 10 N/m)."""
-    k = 1.0 / 0.1
-    y = [0.8]
-    for s in range(1, 8):
-        y.append(y[-1] - (0.1 + (8 - s) * MASS * G / k))
-    return np.column_stack([np.zeros(8), np.array(y)])
+    and s) carries the (5 - s) particles below it, so it is stretched by
+    (5 - s) m g / k (k = K / l = 6.67 N/m); x = -0.3, the nail's."""
+    k = 1.0 / CHAIN_SPACING
+    y = [CHAIN_NAIL[1]]
+    for s in range(1, CHAIN_N):
+        y.append(y[-1] - (CHAIN_SPACING + (CHAIN_N - s) * MASS * G / k))
+    return np.column_stack([np.full(CHAIN_N, CHAIN_NAIL[0]), np.array(y)])
 
 
 @functools.lru_cache(maxsize=None)
@@ -376,6 +386,7 @@ def pendulum(engine: str) -> Dict:
 FALL_RELEASE = 0.3  # s of swinging (libmss) before the nails are removed
 FALL_SECONDS = 30.0
 FALL_SUBSTEPS = 4  # libmss sub-steps, the same h as Box2D's 4
+FALL_STILL = 5.0  # s at the end of the run over which the final motion is measured
 
 
 @functools.lru_cache(maxsize=None)
@@ -420,6 +431,8 @@ def falling(engine: str) -> Dict:
         # closest approach of a circle to a side wall over the whole run
         "min_side_gap": min(float(pos[:, :, 0].min()) - xmin, xmax - float(pos[:, :, 0].max())) - RADIUS,
         "max_speed": float(np.max(np.hypot(*sim.velocities.T))),
+        # how far any particle moved over the last FALL_STILL s (0: the positions no longer change)
+        "final_motion": float(np.max(np.abs(pos[-1] - pos[-1 - int(round(FALL_STILL / sim.dt))]))),
         # libmss's resting contact: each sub-step gravity (and damping) takes
         # the speed u to u - h (g + gamma u) into the floor and the wall rule
         # reflects it, so it settles at u = e g h / (1 + e (1 - gamma h))
@@ -447,13 +460,13 @@ def stiff_stretch_cap() -> float:
     free = ~sc.nailed
     e0 = sc.energy(sc.positions, sc.velocities)["total"]
     e_floor = float(np.sum(sc.masses[free] * G * (WALLS[1] + RADIUS)))
-    k = STIFF_K / 0.1
-    return 1.0 + math.sqrt(2.0 * (e0 - e_floor) / k) / 0.1
+    k = STIFF_K / CHAIN_SPACING
+    return 1.0 + math.sqrt(2.0 * (e0 - e_floor) / k) / CHAIN_SPACING
 
 
 @functools.lru_cache(maxsize=None)
 def stiff(engine: str, integrator: str = "semi_implicit", substeps: int = 1) -> Dict:
-    """The default scene at K = 10 (k = 100 N/m), no damping, 10 s at 60 Hz.
+    """The default scene at K = 10 (k = 66.7 N/m), no damping, 10 s at 60 Hz.
     Measures the largest L / l reached and whether libmss raised UnstableError."""
     scene = default_scene(K=STIFF_K)
     sim = Sim(scene, engine, substeps=substeps, integrator=integrator)

@@ -196,7 +196,8 @@ def section_details() -> str:
     for eng in (M, B):
         r = R.falling(eng)
         rows.append([eng, f(r["com"][0], 7), f(r["predicted_x"], 7), f"{(r['com'][0] - r['predicted_x']) * 1e6:.3f}",
-                     f(r["com"][1], 6), f"{r['max_speed']:.2e}", f"{r['min_side_gap']:.3f}"])
+                     f(r["com"][1], 6), f"{r['max_speed']:.2e}", f"{r['final_motion']:.1e}",
+                     f"{r['min_side_gap']:.3f}"])
     parts.append("### Falling item (test_ref_falling.py)\n\n"
                  f"The default chain (K = 1, c_p = 0.01) swings {R.FALL_RELEASE} s in libmss, its nails are "
                  "removed, and both engines continue from that state for 30 s (Box2D from the translated libmss "
@@ -204,9 +205,12 @@ def section_details() -> str:
                  "springs), so it ends at x_r + V_r (1 - gamma h) / gamma in libmss and x_r + V_r / gamma in "
                  "Box2D (their damping steps). libmss's resting particle keeps the reflected speed "
                  "e g h / (1 + e (1 - gamma h)) = 0.0175 m/s that its wall rule hands back every sub-step, "
-                 "while its position stays at r + eps.\n\n"
+                 "while its position stays at r + eps; along the floor its folded chain still rings by under "
+                 "a micrometre (the stretching modes decay as exp(-gamma t / 2)). Box2D's float32 bodies stop moving altogether (no "
+                 f"coordinate changes over the last {R.FALL_STILL:g} s) with a residue in their velocities "
+                 "below the float32 stop speed F32 / (2 h).\n\n"
                  + table(["engine", "final x (m)", "predicted x (m)", "difference (um)", "final y (m)", "max speed (m/s)",
-                          "closest side-wall gap (m)"], rows))
+                          f"moved in the last {R.FALL_STILL:g} s (m)", "closest side-wall gap (m)"], rows))
 
     # stiff detail
     rows = []
@@ -217,14 +221,19 @@ def section_details() -> str:
         rows.append([eng, integ, n, f(r["omega_max_h"], 3), f"{r['max_length_ratio']:.3f}",
                      "yes" if r["unstable_error"] else "no", verdict])
     sc = R.default_scene(K=R.STIFF_K)
+    n_needed = R.substeps_needed(sc)
     parts.append("### The stiff case (test_ref_stiff.py)\n\n"
-                 f"Default chain at K = 10 (k = 100 N/m), no damping, 10 s of 60 Hz frames. Gershgorin: "
+                 f"Default chain ({R.CHAIN_N} particles, l = {R.CHAIN_SPACING} m) at K = {R.STIFF_K:g} "
+                 f"(k = {R.STIFF_K / R.CHAIN_SPACING:.1f} N/m), no damping, 10 s of 60 Hz frames. Gershgorin: "
                  f"omega_max = {sc.omega_max():.1f} rad/s (libmss's max_stable_dt = 2 / omega_max = "
                  f"{sc.to_libmss().max_stable_dt():.4f} s), so semi-implicit Euler needs "
-                 f"{R.substeps_needed(sc)} sub-steps (omega_max h = 1.67 < 2). Energy conservation caps any "
+                 f"{n_needed} sub-steps (omega_max h = {sc.omega_max() * R.FRAME_DT / n_needed:.2f} < 2). "
+                 "Energy conservation caps any "
                  f"spring at L / l = {R.stiff_stretch_cap():.2f}. Undamped explicit Euler is unstable at every h; "
-                 "with walls the blow-up stays finite (the walls clamp positions), so libmss's UnstableError "
-                 "does not fire within 10 s.\n\n"
+                 "with walls the blow-up stays finite (the walls clamp positions, so the largest L / l of a "
+                 "blown-up run is the box's diagonal between circle centres over l, "
+                 f"{math.hypot(R.WALLS[2] - R.WALLS[0] - 2 * R.RADIUS, R.WALLS[3] - R.WALLS[1] - 2 * R.RADIUS) / R.CHAIN_SPACING:.2f}), "
+                 "so libmss's UnstableError does not fire within 10 s.\n\n"
                  + table(["engine", "integrator", "sub-steps", "omega_max h", "largest L / l", "UnstableError",
                           "verdict"], rows))
     return "\n\n".join(parts)

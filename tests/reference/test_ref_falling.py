@@ -14,6 +14,15 @@ F32 = float(np.finfo(np.float32).eps)  # 1.19e-7
 BOX2D_SINK = R.G / (2 * np.pi * 30.0) ** 2
 
 
+def box2d_stop_speed(h):
+    """A float32 body at |x| < 1 m moves only if h |v| reaches half an ulp of
+    its coordinates (ulp < F32 there): below F32 / (2 h) its position cannot
+    change. Box2D's solvers leave such a residue in the velocities of bodies
+    that no longer move (float32 rounding of the joint lengths they see: about
+    1e-6 m/s for the folded chain the default scene lands as)."""
+    return F32 / (2 * h)
+
+
 def test_falling_chain_ends_at_rest_on_the_floor_inside_the_walls():
     """Physics: with point damping every motion dies out (gamma = c_p / m =
     1 /s, 30 s = 30 e-folds) and a frictionless floor holds the particles at
@@ -21,7 +30,9 @@ def test_falling_chain_ends_at_rest_on_the_floor_inside_the_walls():
     (eps = 1e-6, the contact epsilon), its resting contact leaving only the
     reflected speed e g h / (1 + e (1 - gamma h)) = 0.0175 m/s its wall rule
     hands back each sub-step; Box2D: within its resting sink (0.28 mm) and
-    truly at rest (< 1e-6 m/s, float32 noise)."""
+    truly at rest: not one coordinate changed over the last 5 s, and every
+    speed is under the float32 stop speed F32 / (2 h) = 1.4e-5 m/s (the
+    float32 residue the solver leaves in a stopped body's velocity)."""
     mss = R.falling(R.LIBMSS)
     b2 = R.falling(R.BOX2D)
     np.testing.assert_allclose(mss["final"][:, 1], R.WALLS[1] + R.RADIUS + 1e-6, rtol=0, atol=1e-12)
@@ -29,20 +40,21 @@ def test_falling_chain_ends_at_rest_on_the_floor_inside_the_walls():
     assert mss["max_speed"] <= mss["rest_speed"] + 1e-9
     np.testing.assert_allclose(b2["final"][:, 1], R.WALLS[1] + R.RADIUS, rtol=0, atol=BOX2D_SINK)
     assert b2["max_overlap"] <= BOX2D_SINK
-    assert b2["max_speed"] < 1e-6
+    assert b2["final_motion"] == 0.0
+    assert b2["max_speed"] < box2d_stop_speed(b2["h"])
 
 
 def test_falling_chain_final_centre_of_mass_matches():
     """Physics: horizontally the centre of mass feels only the point damping
     (frictionless floor, internal springs): dV/dt = -gamma V, so with no
     side-wall contact it stops at x_r + V_r / gamma (x_r, V_r at the release:
-    -0.0717 m, V_r = -0.383 m/s), in each engine's own discretisation:
+    -0.0498 m, V_r = -0.511 m/s), in each engine's own discretisation:
     libmss (v *= 1 - gamma h) x_r + V_r (1 - gamma h) / gamma, Box2D
     (v /= 1 + gamma h) exactly x_r + V_r / gamma. Vertically it rests on the
     floor: -1 + r."""
     mss = R.falling(R.LIBMSS)
     b2 = R.falling(R.BOX2D)
-    # the premise: no circle came near a side wall (0.62 m away at closest)
+    # the premise: no circle came near a side wall (0.60 m away at closest)
     assert mss["min_side_gap"] > 0.0 and b2["min_side_gap"] > 0.0
     # libmss: float64, 29000 sub-steps: rounding only
     assert mss["com"][0] == pytest.approx(mss["predicted_x"], abs=1e-9)
@@ -50,7 +62,7 @@ def test_falling_chain_final_centre_of_mass_matches():
     # its x (ulp < 1.2e-7 for |x| < 1 m), losing up to ulp / (2 h gamma)
     b2_tol = F32 / (2 * b2["h"] * b2["gamma"])
     assert b2["com"][0] == pytest.approx(b2["predicted_x"], abs=b2_tol)
-    # So the engines differ by the damping discretisation, |V_r| h = 1.6 mm,
+    # So the engines differ by the damping discretisation, |V_r| h = 2.1 mm,
     # plus Box2D's float32 loss.
     dx_tol = abs(mss["release_vx"]) * mss["h"] + b2_tol
     assert abs(mss["com"][0] - b2["com"][0]) <= dx_tol

@@ -17,11 +17,11 @@ F32 = float(np.finfo(np.float32).eps)  # 1.19e-7: float32's relative resolution
 
 def test_reads_a_libmss_world():
     """Scene.from_libmss copies a libmss world exactly (the translator's
-    input): libmss.default_scene() is the specification's chain, 8 particles
-    of 0.01 kg and 0.02 m, particle 0 nailed, 7 derived springs k = K / l = 10."""
+    input): libmss.default_scene() is the specification's chain, 5 particles
+    of 0.01 kg and 0.02 m, particle 0 nailed, 4 derived springs k = K / l = 6.67."""
     w = libmss.default_scene()
     sc = Scene.from_libmss(w)
-    assert sc.n == w.particle_count == 8
+    assert sc.n == w.particle_count == 5
     np.testing.assert_array_equal(sc.positions, w.positions)
     np.testing.assert_array_equal(sc.masses, w.masses)
     np.testing.assert_array_equal(sc.radii, w.radii)
@@ -37,7 +37,7 @@ def test_reads_a_libmss_world():
     for part in ("kinetic", "gravity", "spring", "total"):
         assert mine[part] == pytest.approx(getattr(e, part), rel=1e-12, abs=1e-15)
     # a libmss world can be handed to the translator directly
-    assert Box2DScene(w).particle_count == 8
+    assert Box2DScene(w).particle_count == 5
     # ref_runs.default_scene is the same scene, built independently
     ref = R.default_scene()
     np.testing.assert_allclose(ref.positions, sc.positions, rtol=0, atol=1e-15)
@@ -72,7 +72,7 @@ def test_to_libmss_round_trip():
     back = Scene.from_libmss(sc.to_libmss())
     for name in ("positions", "velocities", "masses", "radii", "nailed", "springs", "rest_lengths", "derived"):
         np.testing.assert_array_equal(getattr(back, name), getattr(sc, name), err_msg=name)
-    np.testing.assert_allclose(back.stiffnesses, 2.5 / 0.1, rtol=1e-12)
+    np.testing.assert_allclose(back.stiffnesses, 2.5 / 0.15, rtol=1e-12)
     assert (back.point_damping, back.spring_damping, back.stiffness) == (0.01, 0.02, 2.5)
 
 
