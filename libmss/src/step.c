@@ -40,8 +40,12 @@ static int mss__state_finite(const mss_world* w) {
 /* The energy the scene holds above the lowest gravity potential it can
  * reach: kinetic + spring + (gravity - floor). The sources cannot raise it
  * (walls only take energy away), so a step that multiplies it is a runaway.
- * The floor puts every free particle at the box corner furthest along g, or
- * with no walls at the lowest particle of the reference state. */
+ * With walls the floor puts every free particle at the box corner furthest
+ * along g. With no walls the fall is unbounded and the energy is only
+ * conserved: the floor is the lowest particle of the reference, and the
+ * reference adds the work gravity does over the scene's own size (the
+ * diagonal of the particles' bounding box, at least 1 m), so a scene that
+ * starts level and at rest still has a scale to compare with. */
 static double mss__available_energy(const mss_world* w) {
   mss_energy e;
   mss_world_energy(w, &e);
@@ -51,6 +55,7 @@ static double mss__available_energy(const mss_world* w) {
 static void mss__guard_arm(mss_world* w) {
   const double gx = w->def.gravity[0], gy = w->def.gravity[1];
   double lowest = INFINITY, free_mass = 0.0;
+  double bx0 = INFINITY, by0 = INFINITY, bx1 = -INFINITY, by1 = -INFINITY;
   int32_t i;
   for (i = 0; i < w->n; i++) {
     double u;
@@ -64,8 +69,18 @@ static void mss__guard_arm(mss_world* w) {
     }
     if (u < lowest) lowest = u;
   }
+  for (i = 0; i < w->n; i++) {
+    bx0 = fmin(bx0, w->x[2 * i]);
+    by0 = fmin(by0, w->x[2 * i + 1]);
+    bx1 = fmax(bx1, w->x[2 * i]);
+    by1 = fmax(by1, w->x[2 * i + 1]);
+  }
   w->guard_floor = free_mass > 0.0 ? free_mass * lowest : 0.0;
   w->guard_ref = mss__available_energy(w);
+  if (!w->def.has_walls && free_mass > 0.0) {
+    const double size = fmax(hypot(bx1 - bx0, by1 - by0), 1.0);
+    w->guard_ref += free_mass * hypot(gx, gy) * size;
+  }
   w->guard_armed = 1;
 }
 

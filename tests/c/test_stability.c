@@ -314,6 +314,38 @@ static void cloth_100_dropped_stays_finite_and_inside(void** state) {
   mss_world_destroy(w);
 }
 
+/* The energy guard with no walls: a level chain at rest has no energy above
+ * its lowest particle, yet its fall is no runaway (energy is conserved; the
+ * reference adds gravity's work over the scene's size), while the K = 10
+ * blow-up at one sub-step is caught before anything goes non-finite. */
+static void energy_guard_without_walls(void** state) {
+  mss_world* w = mss_test_default_scene();
+  int s;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_set_walls(w, NULL));
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, 1, 2.0));
+  for (s = 0; s < 120; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 4));
+  MSS_ASSERT_OK(mss_world_remove_all_nails(w)); /* free fall of the whole chain */
+  for (s = 0; s < 120; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 4));
+  mss_world_destroy(w);
+
+  w = mss_test_default_scene();
+  MSS_ASSERT_OK(mss_world_set_walls(w, NULL));
+  MSS_ASSERT_OK(mss_world_set_stiffness(w, 10.0));
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, 1, 10.0));
+  for (s = 0; s < 2000; s++) {
+    const mss_result r = mss_world_step(w, 1.0 / 60.0, 1);
+    if (r != MSS_OK) {
+      int32_t i;
+      assert_int_equal(r, MSS_ERR_UNSTABLE);
+      for (i = 0; i < 2 * mss_world_particle_count(w); i++) assert_true(isfinite(mss_world_positions(w)[i]));
+      break;
+    }
+  }
+  assert_true(s < 2000);
+  mss_world_destroy(w);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(semi_implicit_limit_matches_formula),
@@ -325,6 +357,7 @@ int main(void) {
     cmocka_unit_test(implicit_euler_at_omega_h_100),
     cmocka_unit_test(verlet_period_error_is_second_order),
     cmocka_unit_test(cloth_100_dropped_stays_finite_and_inside),
+    cmocka_unit_test(energy_guard_without_walls),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
