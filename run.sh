@@ -5,6 +5,8 @@
 #                    writes screenshots and state dumps to out/
 #   ./run.sh test    every test: C (plain and ASan+UBSan), install, Python,
 #                    Box2D reference, viewer
+#   ./run.sh bench   the benchmark suite (minutes): writes docs/benchmarks.md
+#                    and docs/img/bench-*.png (bench/run.py; --quick for a smoke run)
 set -euo pipefail
 top=$(cd "$(dirname "$0")" && pwd)
 cd "$top"
@@ -43,10 +45,16 @@ case "$cmd" in
     echo "== Python package, Box2D reference and viewer tests"
     .venv/bin/python -m pip install -q .
     MSS_VIEWER="$top/build/viewer/mss-viewer" SDL_VIDEODRIVER=dummy \
-      .venv/bin/python -m pytest -q tests/python tests/reference tests/viewer
+      .venv/bin/python -m pytest -q tests/python tests/reference tests/viewer tests/bench
+    ;;
+  bench)
+    scripts/setup.sh
+    build_c build
+    .venv/bin/python -m pip install -q .
+    .venv/bin/python bench/run.py --bin build/bench "${@:2}"
     ;;
   *)
-    echo "usage: ./run.sh main|test" >&2
+    echo "usage: ./run.sh main|test|bench" >&2
     exit 2
     ;;
 esac

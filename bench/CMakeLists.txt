@@ -1,4 +1,10 @@
+# The C side of the benchmark suite; bench/run.py drives them (./run.sh bench).
 add_executable(mss-bench-grid grid.c)
 target_link_libraries(mss-bench-grid PRIVATE mss::mss)
 target_compile_options(mss-bench-grid PRIVATE ${MSS_WARNINGS})
 set_target_properties(mss-bench-grid PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+
+# The machine's memory bandwidth (a STREAM-like triad); no libmss in it.
+add_executable(mss-bench-triad triad.c)
+target_compile_options(mss-bench-triad PRIVATE ${MSS_WARNINGS})
+set_target_properties(mss-bench-triad PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)

@@ -4,10 +4,18 @@
  * m_eff = m / 2), gravity -10, the two top corners nailed, 60 Hz frames with 4
  * sub-steps, semi-implicit Euler. Prints ns per spring per sub-step and us per
  * frame: the minimum and the median of `runs` runs, and the spread (max/min).
+ * Each run builds a fresh world, steps one untimed frame (it warms the caches
+ * and records the initial scene), then times `frames` frames.
  *
- *   mss-bench-grid [n ...] [--runs R] [--frames F] [--no-damping] [--walls]
- *   mss-bench-grid --position  prints the bottom-left particle after the run,
- *                              for checking that a peer computes the same physics */
+ *   mss-bench-grid [n ...] [--runs R] [--frames F] [--substeps S]
+ *                  [--integrator euler|semi_implicit|verlet|implicit|rk4]
+ *                  [--no-damping] [--walls] [--position] [--json]
+ *   --position  prints the bottom-left particle after the run (1 + F frames),
+ *               for checking that a peer computes the same physics
+ *   --json      one JSON object per size instead of the table (bench/run.py
+ *               reads it): every run's time, and that position
+ * Walls (--walls) make a box the grid never touches (x in [-1, n], y in
+ * [-3 n, 1]), so they cost their check and nothing else. */
 #define _DEFAULT_SOURCE
 #include <math.h>
 #include <stdio.h>
@@ -26,7 +34,7 @@ static double now(void) {
   return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
-static mss_world* grid(int n, int damping, int walls) {
+static mss_world* grid(int n, int damping, int walls, mss_integrator integrator) {
   const double m_eff = GRID_MASS / 2.0, omega = 2.0 * M_PI * GRID_HZ;
   const double k = m_eff * omega * omega, c = GRID_ZETA * 2.0 * sqrt(k * m_eff);
   mss_world_def def = mss_default_world_def();
@@ -38,7 +46,7 @@ static mss_world* grid(int n, int damping, int walls) {
   int32_t* ends = malloc(2 * sizeof(int32_t) * (size_t)(nsp > 0 ? nsp : 1));
   double* ks = malloc(sizeof(double) * (size_t)(nsp > 0 ? nsp : 1));
   def.particle_capacity = n * n;
-  def.spring_capacity = nsp;
+  def.spring_capacity = nsp > 0 ? nsp : 1;
   def.gravity[1] = -10.0;
   def.has_walls = walls;
   def.walls.xmin = -1.0;
@@ -47,7 +55,8 @@ static mss_world* grid(int n, int damping, int walls) {
   def.walls.ymax = 1.0;
   def.spring_damping = damping ? c : 0.0;
   def.restitution = 0.5;
-  if (mss_world_create(&def, &w) != MSS_OK) return NULL;
+  def.integrator = integrator;
+  if (!xy || !mass || !nailed || !ends || !ks || mss_world_create(&def, &w) != MSS_OK) return NULL;
   /* row-major, top row first; springs in the same order so both ends of
    * neighbouring springs sit close in memory */
   for (i = 0; i < n; i++) {
@@ -73,8 +82,11 @@ static mss_world* grid(int n, int damping, int walls) {
       }
     }
   }
-  mss_world_add_particles(w, n * n, xy, NULL, mass, NULL, nailed, NULL);
-  mss_world_add_springs(w, nsp, ends, NULL, ks, NULL);
+  if (mss_world_add_particles(w, n * n, xy, NULL, mass, NULL, nailed, NULL) != MSS_OK ||
+      (nsp > 0 && mss_world_add_springs(w, nsp, ends, NULL, ks, NULL) != MSS_OK)) {
+    mss_world_destroy(w);
+    w = NULL;
+  }
   free(xy);
   free(mass);
   free(nailed);
@@ -88,36 +100,73 @@ static int cmp_double(const void* a, const void* b) {
   return (x > y) - (x < y);
 }
 
+static int parse_integrator(const char* s, mss_integrator* out) {
+  static const char* names[] = {"euler", "semi_implicit", "verlet", "implicit", "rk4"};
+  int i;
+  for (i = 0; i < (int)(sizeof names / sizeof names[0]); i++) {
+    if (!strcmp(s, names[i])) {
+      *out = (mss_integrator)i;
+      return 1;
+    }
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
-  int sizes[16], nsizes = 0, runs = 7, frames = 0, damping = 1, walls = 0, position = 0, a, si;
+  int sizes[16], nsizes = 0, runs = 7, frames = 0, substeps = 4, damping = 1, walls = 0, position = 0, json = 0;
+  int a, si;
+  const char* integrator_name = "semi_implicit";
+  mss_integrator integrator = MSS_SEMI_IMPLICIT;
   for (a = 1; a < argc; a++) {
     if (!strcmp(argv[a], "--runs") && a + 1 < argc) runs = atoi(argv[++a]);
     else if (!strcmp(argv[a], "--frames") && a + 1 < argc) frames = atoi(argv[++a]);
-    else if (!strcmp(argv[a], "--no-damping")) damping = 0;
+    else if (!strcmp(argv[a], "--substeps") && a + 1 < argc) substeps = atoi(argv[++a]);
+    else if (!strcmp(argv[a], "--integrator") && a + 1 < argc) {
+      integrator_name = argv[++a];
+      if (!parse_integrator(integrator_name, &integrator)) {
+        fprintf(stderr, "unknown integrator %s\n", integrator_name);
+        return 2;
+      }
+    } else if (!strcmp(argv[a], "--no-damping")) damping = 0;
     else if (!strcmp(argv[a], "--walls")) walls = 1;
     else if (!strcmp(argv[a], "--position")) position = 1;
-    else if (nsizes < 16) sizes[nsizes++] = atoi(argv[a]);
+    else if (!strcmp(argv[a], "--json")) json = 1;
+    else if (argv[a][0] != '-' && atoi(argv[a]) >= 2 && nsizes < 16) sizes[nsizes++] = atoi(argv[a]);
+    else {
+      fprintf(stderr, "usage: %s [n ...] [--runs R] [--frames F] [--substeps S] [--integrator NAME] "
+                      "[--no-damping] [--walls] [--position] [--json]\n", argv[0]);
+      return 2;
+    }
   }
   if (nsizes == 0) {
     sizes[nsizes++] = 10;
     sizes[nsizes++] = 100;
   }
   if (runs < 1) runs = 1;
-  printf("| grid | springs | frames | ns/spring-substep min | median | spread max/min | us/frame min |\n");
-  printf("|---|---|---|---|---|---|---|\n");
+  if (substeps < 1) substeps = 1;
+  if (!json) {
+    printf("| grid | springs | frames | ns/spring-substep min | median | spread max/min | us/frame min |\n");
+    printf("|---|---|---|---|---|---|---|\n");
+  }
   for (si = 0; si < nsizes; si++) {
     const int n = sizes[si];
     const int f = frames > 0 ? frames : (n <= 10 ? 20000 : n <= 100 ? 200 : n <= 316 ? 20 : 3);
+    const double springs = 2.0 * n * (n - 1), per = 1e9 / (springs * substeps * f);
     double* t = malloc(sizeof(double) * (size_t)runs);
+    double* sorted = malloc(sizeof(double) * (size_t)runs);
     double px = 0.0, py = 0.0;
     int r, fr;
     for (r = 0; r < runs; r++) {
-      mss_world* w = grid(n, damping, walls);
+      mss_world* w = grid(n, damping, walls, integrator);
       double t0;
-      mss_world_step(w, 1.0 / 60.0, 4); /* warm the caches and the initial-scene copy */
+      if (!w) {
+        fprintf(stderr, "grid %d: could not build the scene\n", n);
+        return 1;
+      }
+      mss_world_step(w, 1.0 / 60.0, substeps); /* warm the caches and the initial-scene copy */
       t0 = now();
       for (fr = 0; fr < f; fr++) {
-        if (mss_world_step(w, 1.0 / 60.0, 4) != MSS_OK) {
+        if (mss_world_step(w, 1.0 / 60.0, substeps) != MSS_OK) {
           fprintf(stderr, "grid %d: step failed\n", n);
           return 1;
         }
@@ -127,14 +176,22 @@ int main(int argc, char** argv) {
       py = mss_world_positions(w)[2 * (n - 1) * n + 1];
       mss_world_destroy(w);
     }
-    qsort(t, (size_t)runs, sizeof(double), cmp_double);
-    {
-      const double springs = 2.0 * n * (n - 1), per = 1e9 / (springs * 4.0 * f);
-      printf("| %dx%d | %.0f | %d | %.2f | %.2f | %.2f | %.2f |\n", n, n, springs, f, t[0] * per,
-             t[runs / 2] * per, t[runs - 1] / t[0], 1e6 * t[0] / f);
+    memcpy(sorted, t, sizeof(double) * (size_t)runs);
+    qsort(sorted, (size_t)runs, sizeof(double), cmp_double);
+    if (json) {
+      printf("{\"n\": %d, \"particles\": %d, \"springs\": %.0f, \"frames\": %d, \"substeps\": %d, "
+             "\"integrator\": \"%s\", \"damping\": %d, \"walls\": %d, \"seconds\": [",
+             n, n * n, springs, f, substeps, integrator_name, damping, walls);
+      for (r = 0; r < runs; r++) printf("%s%.9g", r ? ", " : "", t[r]);
+      printf("], \"position\": [%.17g, %.17g]}\n", px, py);
+    } else {
+      printf("| %dx%d | %.0f | %d | %.2f | %.2f | %.2f | %.2f |\n", n, n, springs, f, sorted[0] * per,
+             sorted[runs / 2] * per, sorted[runs - 1] / sorted[0], 1e6 * sorted[0] / f);
+      if (position) printf("position of particle %d after %d+1 frames: %.9f %.9f\n", (n - 1) * n, f, px, py);
     }
-    if (position) printf("position of particle %d after %d+1 frames: %.9f %.9f\n", (n - 1) * n, f, px, py);
+    fflush(stdout);
     free(t);
+    free(sorted);
   }
   return 0;
 }

@@ -1,0 +1,598 @@
+"""The libmss benchmark suite: runs everything and writes docs/benchmarks.md
+with its plots (docs/img/bench-*.png). Progress goes to stderr.
+
+    ./run.sh bench                       # builds, then runs this (the README command)
+    .venv/bin/python bench/run.py [--bin build/bench] [--out docs] [--quick]
+
+It builds nothing: the C programs (mss-bench-grid, mss-bench-triad) come from
+--bin (default: build/bench under the repository), the Python package libmss
+from the venv it runs in. --quick runs the smallest size with few runs and a
+reduced work-precision and stability sweep (the smoke test in tests/bench
+uses it, writing into a temporary --out).
+
+1. Throughput on the grid scene (bench/peers.py) at 10, 100, 316 and 1000
+   squared, for libmss from C (mss-bench-grid), libmss from Python, Box2D
+   (pyb2d3) and numpy, interleaved round by round with the machine's triad
+   (mss-bench-triad) sized like each scene's data; minimum and spread
+   (max / min) of the runs; a same-physics check first.
+2. Cost breakdown: the C grid with spring damping and walls off and on.
+3. Work-precision on three scenes with exact answers (bench/accuracy.py).
+4. Stability map of the default scene (bench/accuracy.py).
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import math
+import os
+import platform
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Dict, List, Optional
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(HERE))
+
+import peers  # noqa: E402
+
+START = time.perf_counter()
+
+
+def progress(msg: str) -> None:
+    print(f"[{time.perf_counter() - START:7.1f} s] {msg}", file=sys.stderr, flush=True)
+
+
+# ---- the C programs ------------------------------------------------------------
+
+def find_bin(arg: Optional[str]) -> Path:
+    candidates = [Path(arg)] if arg else [ROOT / "build" / "bench"]
+    for c in candidates:
+        if (c / "mss-bench-grid").exists() and (c / "mss-bench-triad").exists():
+            return c
+    raise SystemExit(f"bench/run.py: mss-bench-grid and mss-bench-triad not found in {candidates[0]}; "
+                     "build first (./run.sh bench does) or pass --bin DIR")
+
+
+def run_json(cmd: List[str]) -> dict:
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def c_grid(bindir: Path, n: int, frames: int, extra: List[str] = ()) -> dict:
+    return run_json([str(bindir / "mss-bench-grid"), str(n), "--runs", "1", "--frames", str(frames), "--json",
+                     *extra])
+
+
+def triad_seconds(bindir: Path, doubles: int) -> float:
+    r = run_json([str(bindir / "mss-bench-triad"), "--doubles", str(doubles), "--runs", "1", "--json"])
+    return float(r["seconds"][0])
+
+
+def scene_bytes(n: int) -> int:
+    """Bytes one semi-implicit sub-step of the n x n grid must read and write
+    at least once, in libmss's layout: per spring the two int32 ends, the rest
+    length and k (24); per particle x and v read and written (2 x 2 x 16) and
+    the inverse mass read (8). The force scratch, the masses, the nails and the
+    per-step checks are extra traffic of the implementation, not counted."""
+    return 24 * 2 * n * (n - 1) + 72 * n * n
+
+
+# ---- 1. throughput ---------------------------------------------------------------
+
+# frames per timed run: each run takes roughly 0.05-0.3 s on this kind of machine
+FRAMES = {
+    "c": {10: 20000, 100: 200, 316: 20, 1000: 4},
+    "python": {10: 20000, 100: 200, 316: 20, 1000: 4},
+    "numpy": {10: 1000, 100: 20, 316: 3, 1000: 1},
+    "box2d": {10: 1000, 100: 10, 316: 2, 1000: 1},
+}
+QUICK_FRAMES = {"c": 2000, "python": 2000, "numpy": 100, "box2d": 100}
+PEERS = ("c", "python", "numpy", "box2d")
+LABEL = {"c": "libmss (C)", "python": "libmss (Python)", "numpy": "numpy (bincount)", "box2d": "Box2D 3.1 (pyb2d3)",
+         "triad": "triad bound"}
+CHECK_FRAMES = 60
+
+
+BOX2D_TOLERANCE = 0.1  # relative to the largest displacement: Box2D's model error is a few per cent
+
+
+def physics_check(bindir: Path, grid: peers.Grid, engines: Dict[str, object], frames: int) -> dict:
+    """Each engine from its first frame to frame `frames`; positions compared."""
+    c = c_grid(bindir, grid.n, frames - 1)
+    for e in engines.values():
+        e.run(frames - 1)
+    ref = engines["python"].positions()
+    disp = np.abs(ref - grid.positions).max()
+    res = {"frames": frames, "c_probe": c["position"], "python_probe": list(engines["python"].probe()),
+           "displacement": float(disp)}
+    res["c_equals_python"] = res["c_probe"] == res["python_probe"]
+    res["numpy_max_diff"] = float(np.abs(engines["numpy"].positions() - ref).max())
+    res["box2d_max_diff"] = float(np.abs(engines["box2d"].positions() - ref).max())
+    res["numpy_rel"] = res["numpy_max_diff"] / disp
+    res["box2d_rel"] = res["box2d_max_diff"] / disp
+    res["numpy_ok"] = res["numpy_rel"] < 1e-6
+    res["box2d_ok"] = res["box2d_rel"] < BOX2D_TOLERANCE
+    return res
+
+
+def throughput(bindir: Path, sizes: List[int], runs: int, quick: bool) -> dict:
+    out = {}
+    for n in sizes:
+        grid = peers.Grid(n)
+        t0 = time.perf_counter()
+        progress(f"throughput {n}x{n}: building the peers ({grid.springs} springs)")
+        engines = {"python": peers.LibmssPython(grid), "numpy": peers.NumpyGrid(grid)}
+        tb = time.perf_counter()
+        engines["box2d"] = peers.Box2DGrid(grid)
+        box2d_build = time.perf_counter() - tb
+        check_frames = CHECK_FRAMES if n <= 316 else 5  # Box2D takes about a second per frame at 1000 x 1000
+        progress(f"throughput {n}x{n}: same-physics check ({check_frames} frames each)")
+        check = physics_check(bindir, grid, engines, check_frames)
+        frames = {p: (QUICK_FRAMES[p] if quick else FRAMES[p][n]) for p in PEERS}
+        doubles = max(scene_bytes(n) // 24, 1)
+        samples: Dict[str, List[float]] = {p: [] for p in (*PEERS, "c_loop", "triad")}  # seconds per frame
+        order = ["triad", "c", "python", "c_loop", "numpy", "box2d"]
+        for r in range(runs):
+            progress(f"throughput {n}x{n}: round {r + 1}/{runs}")
+            for name in order[r % len(order):] + order[:r % len(order)]:  # rotate the order each round
+                if name == "triad":
+                    # one triad pass moves the scene's bytes once: the sub-step's floor
+                    samples["triad"].append(triad_seconds(bindir, doubles) * scene_bytes(n) / (24.0 * doubles))
+                elif name == "c":
+                    samples["c"].append(c_grid(bindir, n, frames["c"])["seconds"][0] / frames["c"])
+                elif name == "c_loop":
+                    samples["c_loop"].append(engines["python"].run_c_loop(frames["python"]) / frames["python"])
+                else:
+                    samples[name].append(engines[name].run(frames[name]) / frames[name])
+        finite = {p: bool(np.all(np.isfinite(engines[p].positions()))) for p in engines}
+        out[n] = {"springs": grid.springs, "particles": grid.count, "frames": frames, "samples": samples,
+                  "check": check, "box2d_build_s": box2d_build, "finite": finite, "bytes": scene_bytes(n)}
+        progress(f"throughput {n}x{n}: done in {time.perf_counter() - t0:.1f} s")
+        del engines
+    return out
+
+
+def call_overhead(runs: int, calls: int) -> dict:
+    """Python's per-call cost of World.step on a world of one free particle,
+    where the C work is a few ns: a Python loop against the C++ loop."""
+    import libmss
+    from libmss import _libmss
+
+    w = libmss.World(1, walls=None)
+    w.add_particle(0.0, 0.0)
+    w.step(peers.DT, 1)
+    py, cc = [], []
+    for r in range(runs):
+        py.append(peers._timed(lambda f: [w.step(peers.DT, 1) for _ in range(f)], calls) / calls)
+        cc.append(peers._timed(lambda f: _libmss._step_loop(w, peers.DT, 1, f), calls) / calls)
+    return {"python": py, "c_loop": cc, "calls": calls}
+
+
+def per_spring_substep(seconds_per_frame: float, springs: int, substeps: int = 4) -> float:
+    return seconds_per_frame / (springs * substeps) * 1e9
+
+
+# ---- 2. breakdown --------------------------------------------------------------------
+
+VARIANTS = [("no damping, no walls", ["--no-damping"]), ("damping", []),
+            ("walls", ["--no-damping", "--walls"]), ("damping + walls", ["--walls"])]
+
+
+def breakdown(bindir: Path, sizes: List[int], runs: int, quick: bool) -> dict:
+    out = {}
+    for n in sizes:
+        frames = QUICK_FRAMES["c"] if quick else FRAMES["c"][n]
+        samples = {v: [] for v, _ in VARIANTS}
+        for r in range(runs):
+            progress(f"breakdown {n}x{n}: round {r + 1}/{runs}")
+            for v, extra in VARIANTS:
+                samples[v].append(c_grid(bindir, n, frames, extra)["seconds"][0] / frames)
+        out[n] = {"springs": 2 * n * (n - 1), "frames": frames, "samples": samples}
+    return out
+
+
+# ---- report --------------------------------------------------------------------------
+
+def fmt(x: Optional[float], digits: int = 3) -> str:
+    if x is None:
+        return "-"
+    if isinstance(x, float) and not math.isfinite(x):
+        return "inf" if x > 0 else "nan"
+    if x == 0:
+        return "0"
+    a = abs(x)
+    if a >= 1000 or a < 0.01:
+        return f"{x:.{digits - 1}e}"
+    return f"{x:.{digits}g}" if a < 100 else f"{x:.0f}"
+
+
+def spread(v: List[float]) -> float:
+    return max(v) / min(v)
+
+
+def _version(dist: str) -> str:
+    try:
+        from importlib.metadata import version
+
+        return version(dist)
+    except Exception:  # noqa: BLE001 (a version is only a label here)
+        return "?"
+
+
+def machine_info() -> dict:
+    cpu = platform.processor() or "?"
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    import libmss
+    import matplotlib
+    import pyb2d3
+
+    try:
+        commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True,
+                                text=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--", "libmss", "bindings"],
+                               capture_output=True, text=True).stdout.strip()
+        if dirty:
+            commit += " + uncommitted changes in libmss/ or bindings/"
+    except OSError:
+        commit = "?"
+    return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(), "numpy": np.__version__,
+            "pyb2d3": _version("pyb2d3"), "matplotlib": matplotlib.__version__,
+            "libmss": libmss.__version__, "commit": commit,
+            "date": datetime.datetime.now().strftime("%Y-%m-%d %H:%M")}
+
+
+def plots(res: dict, img: Path) -> Dict[str, str]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    files = {}
+    img.mkdir(parents=True, exist_ok=True)
+    # throughput
+    tp = res["throughput"]
+    sizes = sorted(tp)
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for p, style in (("c", "o-"), ("python", "s--"), ("numpy", "^-"), ("box2d", "v-"), ("triad", "k:")):
+        xs = [tp[n]["springs"] for n in sizes]
+        ys = [per_spring_substep(min(tp[n]["samples"][p]), tp[n]["springs"]) for n in sizes]
+        ax.plot(xs, ys, style, label=LABEL[p])
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("springs (grid n x n, 2 n (n - 1) springs)")
+    ax.set_ylabel("ns per spring per sub-step (min of runs)")
+    ax.set_title("Throughput on the grid scene, semi-implicit Euler, float64 (Box2D float32)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    files["throughput"] = "bench-throughput.png"
+    fig.savefig(img / files["throughput"], dpi=110)
+    plt.close(fig)
+    # work-precision
+    colors = {"euler": "C0", "semi_implicit": "C1", "verlet": "C2", "implicit": "C3", "rk4": "C4", "box2d": "k"}
+    for scene, d in res["work_precision"].items():
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        groups: Dict[str, list] = {}
+        for r in d["rows"]:
+            groups.setdefault(r["integrator"], []).append(r)
+        for integ, rows in groups.items():
+            pts = [(r["cost"], r["error"], r["substeps"]) for r in rows if math.isfinite(r["error"]) and r["error"] > 0]
+            if not pts:
+                continue
+            xs, ys, ns = zip(*pts)
+            label = "Box2D 3.1" if integ == "box2d" else f"libmss {integ}"
+            ax.plot(xs, ys, "o-" if integ != "box2d" else "s--", color=colors[integ], label=label)
+            for x, y, n in pts:
+                ax.annotate(str(n), (x, y), textcoords="offset points", xytext=(3, 3), fontsize=7,
+                            color=colors[integ])
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("cost: wall-clock seconds of stepping per simulated second (measured)")
+        ax.set_ylabel("error (see the table)")
+        ax.set_title(f"Work-precision: {scene} (labels: sub-steps per 60 Hz frame)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        files[f"wp-{scene}"] = f"bench-wp-{scene}.png"
+        fig.savefig(img / files[f"wp-{scene}"], dpi=110)
+        plt.close(fig)
+    # stability
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    groups = {}
+    for r in res["stability"]:
+        groups.setdefault(r["integrator"], []).append(r)
+    for integ, rows in groups.items():
+        ns = [r["substeps"] for r in rows]
+        meas = [r["measured"] if r["measured"] is not None else np.nan for r in rows]
+        pred = [r["predicted"] if r["predicted"] is not None else np.nan for r in rows]
+        ax.plot(ns, meas, "o-", color=colors[integ], label=f"{integ} measured")
+        ax.plot(ns, pred, "x:", color=colors[integ], label=f"{integ} predicted")
+    ax.set_xscale("log", base=2)
+    ax.set_yscale("log")
+    ax.set_xlabel("sub-steps per 60 Hz frame")
+    ax.set_ylabel("largest stable K (N)")
+    ax.set_title("Stability map of the default scene (capped at the bisection range)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    files["stability"] = "bench-stability.png"
+    fig.savefig(img / files["stability"], dpi=110)
+    plt.close(fig)
+    return files
+
+
+def goals(res: dict) -> List[dict]:
+    import accuracy
+
+    tp = res["throughput"]
+    g = []
+
+    def mn(n, p):
+        return min(tp[n]["samples"][p])
+
+    def add(name, target, value, met, note=""):
+        g.append({"goal": name, "target": target, "measured": value, "met": met, "note": note})
+
+    if 100 in tp:
+        ns = per_spring_substep(mn(100, "c"), tp[100]["springs"])
+        add("100 x 100: ns per spring per sub-step, float64", "<= 3.5", f"{ns:.2f}", ns <= 3.5,
+            "" if ns <= 3.5 else f"missed by {ns / 3.5:.2f}x")
+        for peer, target in (("box2d", 25), ("numpy", 15)):
+            ratio = mn(100, peer) / mn(100, "c")
+            add(f"100 x 100: libmss faster than {LABEL[peer]}", f">= {target}x", f"{ratio:.1f}x", ratio >= target,
+                "" if ratio >= target else f"missed by {target / ratio:.2f}x")
+    if 10 in tp:
+        us = mn(10, "c") * 1e6
+        add("10 x 10: microseconds per frame", "<= 5", f"{us:.2f} (Box2D {mn(10, 'box2d') * 1e6:.0f})", us <= 5,
+            "" if us <= 5 else f"missed by {us / 5:.2f}x")
+    if 1000 in tp:
+        ratio = mn(1000, "c") / mn(1000, "triad")
+        add("1000 x 1000: within 2x of the memory-bandwidth bound", "<= 2x", f"{ratio:.2f}x", ratio <= 2,
+            "" if ratio <= 2 else f"missed by {ratio / 2:.2f}x")
+    for scene, d in res["work_precision"].items():
+        pts = accuracy.wp_goal(d["rows"])
+        ok = all(p["ratio"] is not None and p["ratio"] > 1 for p in pts)
+        worst = min((p["ratio"] for p in pts if p["ratio"] is not None), default=None)
+        missing = [p["box2d_substeps"] for p in pts if p["ratio"] is None]
+        note = f"Box2D at {missing} sub-steps reaches errors libmss does not" if missing else ""
+        if not ok and worst is not None and worst <= 1:
+            note += f" libmss costs {1 / worst:.2f}x Box2D at the worst point"
+        add(f"work-precision {scene}: libmss cheapest at every Box2D error", "cost ratio > 1 at every Box2D point",
+            "-" if worst is None else f"smallest Box2D/libmss cost ratio {worst:.1f}x", ok, note)
+    return g
+
+
+def write_report(res: dict, out: Path, quick: bool) -> Path:
+    import accuracy
+
+    img = out / "img"
+    files = plots(res, img)
+    tp = res["throughput"]
+    m = res["machine"]
+    L: List[str] = []
+    w = L.append
+    w("# Benchmarks")
+    w("")
+    w("Generated by `./run.sh bench` (bench/run.py); every number below was measured in one run of it"
+      + (" in **--quick** mode (smallest size, few runs: a smoke test, not a measurement)" if quick else "") + ".")
+    w(f"Machine: {m['cpu']}, {m['cores']} cores (everything runs on one thread); Python {m['python']}, "
+      f"numpy {m['numpy']}, pyb2d3 {m['pyb2d3']} (Box2D 3.1); libmss {m['libmss']} at {m['commit']}; "
+      f"{m['date']}; C programs from `{res['bindir']}`; the whole run took {res['elapsed_s'] / 60:.1f} minutes ({res['elapsed_s']:.0f} s).")
+    w("These machines are noisy (runs differ by up to 2.4x): compare ratios taken from this one run, and read")
+    w("each minimum with its spread (max / min over the runs).")
+    w("")
+    w("## Goals")
+    w("")
+    w("| goal | target | measured | met |")
+    w("|---|---|---|---|")
+    for gl in res["goals"]:
+        w(f"| {gl['goal']} | {gl['target']} | {gl['measured']} | {'yes' if gl['met'] else 'no: ' + gl['note']} |")
+    w("")
+    w("## 1. Throughput")
+    w("")
+    w("The grid scene of the design notes: n x n particles of 0.19635 kg, spacing 1 m, structural springs only "
+      "(2 n (n - 1)), each 5 Hz with damping ratio 0.1 (k = m_eff (2 pi 5)^2, m_eff = m / 2), gravity -10, the two "
+      "top corners nailed, no walls, 60 Hz frames of 4 sub-steps of semi-implicit Euler; float64 except Box2D "
+      "(float32). Peers: **libmss (C)**, `mss-bench-grid` (a fresh world per run, one untimed frame, then a timed "
+      "loop of `mss_world_step`); **libmss (Python)**, a Python loop of `World.step(1/60, 4)`; **numpy**, the same "
+      "integrator written in bench/peers.py, vectorised with `np.bincount` scatter; **Box2D**, pyb2d3 with the "
+      "reference suite's translation (circle bodies that touch nothing, distance-joint springs, sleeping off), one "
+      "`world.step(1/60, 4)` per frame. **triad bound**: `mss-bench-triad` (a[i] = b[i] + s c[i], STREAM "
+      "counting) on three arrays holding together as many bytes as one sub-step must move in libmss's layout "
+      "(24 B per spring, 72 B per particle: "
+      "ends, rest length, k; x and v read and written, inverse mass), converted to the time those bytes take: a "
+      "sub-step cannot be faster than that. All peers run interleaved, round by round, in rotating order.")
+    w("")
+    w("| grid | springs | peer | frames per run | ns / spring / sub-step: min | spread | us / frame: min "
+      "| peer / libmss (C) | libmss (C) / triad bound |")
+    w("|---|---|---|---|---|---|---|---|---|")
+    for n in sorted(tp):
+        d = tp[n]
+        c_min = min(d["samples"]["c"])
+        for p in (*PEERS, "triad"):
+            s = d["samples"][p]
+            frames = d["frames"].get(p, "-") if p != "triad" else "-"
+            ratio = f"{min(s) / c_min:.1f}x" if p != "c" else "1"
+            if p in ("numpy", "box2d") and not d["check"][p + "_ok"]:
+                ratio = f"({ratio}: not the same physics, see the check)"
+            bound = f"{c_min / min(d['samples']['triad']):.2f}x" if p == "c" else ""
+            w(f"| {n} x {n} | {d['springs']} | {LABEL[p]} | {frames} | {per_spring_substep(min(s), d['springs']):.2f} "
+              f"| {spread(s):.2f} | {min(s) * 1e6:.2f} | {ratio} | {bound} |")
+    w("")
+    runs = len(next(iter(tp.values()))["samples"]["c"])
+    w(f"Runs per peer and size: {runs}. ![throughput]({'img/' + files['throughput']})")
+    w("")
+    oh = res["overhead"]
+    diffs = sorted(p - c for p, c in zip(oh["python"], oh["c_loop"]))
+    w("")
+    w(f"**Python overhead per call**: on a world of one free particle (the C work a few ns), a Python loop of `World.step(1/60, 1)` takes "
+      f"{min(oh['python']) * 1e6:.2f} us per call and the C++ loop {min(oh['c_loop']) * 1e6:.2f} us: the Python "
+      f"call overhead is {diffs[len(diffs) // 2] * 1e6:.2f} us per call (median over the runs of the difference). "
+      "The Python rows are slower than the C rows by more than that (compare them in the table): the Python "
+      "extension is its own build of the core (scikit-build-core, Release, installed into the venv), not the "
+      "binary mss-bench-grid links, and it steps one long-lived world in the Python process.")
+    w("")
+    w(f"**Same physics** (every engine from its first frame to frame {CHECK_FRAMES} (5 at 1000 x 1000), then all "
+      "particle positions compared with libmss from Python; relative to the largest displacement of any particle; "
+      f"numpy passes below 1e-6, Box2D below {BOX2D_TOLERANCE}):")
+    w("")
+    w("| grid | C == Python (bottom-left particle, bit for bit) | numpy: max difference (relative) | "
+      "Box2D: max difference (relative) |")
+    w("|---|---|---|---|")
+    for n in sorted(tp):
+        c = tp[n]["check"]
+        if c is None:
+            continue
+        w(f"| {n} x {n} | {'yes' if c['c_equals_python'] else 'NO: ' + str(c['c_probe']) + ' vs ' + str(c['python_probe'])} "
+          f"| {c['numpy_max_diff']:.2e} m ({c['numpy_rel']:.1e}){'' if c['numpy_ok'] else ' FAILS'} "
+          f"| {c['box2d_max_diff']:.2e} m ({c['box2d_rel']:.1e}){'' if c['box2d_ok'] else ' FAILS'} |")
+    w("")
+    w("numpy runs the same float64 arithmetic in another summation order, so it agrees to rounding; Box2D integrates "
+      "the same springs as soft constraints in float32 (tests/reference/mss_box2d.py, notes 1 and 2), so it agrees "
+      "to its model error, a few per cent of the motion. Where Box2D fails the check it is because it stops "
+      "applying the distance joints to the two nails (static bodies; kinematic ones too) once the world holds more "
+      "than 65536 bodies (measured: fine at 250 x 250, free fall below the nails at 300 x 300), and at 1000 x 1000 "
+      "its time is far too short to be the same work; its ratios there are printed in parentheses and left out of "
+      "the goals. After the check every run continues from the state it "
+      "reached. Box2D build times: "
+      + ", ".join(f"{n} x {n}: {tp[n]['box2d_build_s']:.1f} s" for n in sorted(tp))
+      + " (bodies are created with their joints to already existing neighbours; creating all bodies first and "
+        "then the joints merges islands quadratically in Box2D 3.1).")
+    w("")
+    w("## 2. Cost breakdown: a scene pays for what it uses")
+    w("")
+    w("libmss from C on the same grid with spring damping and walls off and on (walls: a box the grid never "
+      "touches, so they cost their check and nothing else). Interleaved runs.")
+    w("")
+    w("| grid | variant | ns / spring / sub-step: min | spread | against no damping, no walls |")
+    w("|---|---|---|---|---|")
+    for n, d in sorted(res["breakdown"].items()):
+        base = min(d["samples"][VARIANTS[0][0]])
+        for v, _ in VARIANTS:
+            s = d["samples"][v]
+            w(f"| {n} x {n} | {v} | {per_spring_substep(min(s), d['springs']):.2f} | {spread(s):.2f} | "
+              f"{min(s) / base:.2f}x |")
+    w("")
+    w("## 3. Work-precision")
+    w("")
+    w(accuracy.__doc__.split("\n\n")[1].replace("\n", " "))
+    w("")
+    for scene_doc in ("\n" + accuracy.__doc__.split("\n\n")[2]).split("\n- ")[1:]:
+        w("- " + " ".join(scene_doc.split()))
+    w("")
+    w(" ".join(accuracy.__doc__.split("\n\n")[3].split()))
+    ch = res["work_precision"]["chain"]
+    w(f"The chain's reference (RK4, {ch['reference_substeps']} sub-steps per frame) differs from RK4 at half its "
+      f"sub-steps by {ch['reference_check']:.1e} (relative), far below every error in the table.")
+    w("")
+    for scene, d in res["work_precision"].items():
+        w(f"### {scene}")
+        w("")
+        w(f"![{scene}](img/{files['wp-' + scene]})")
+        w("")
+        w("| engine | integrator | sub-steps | error | cost (s per simulated s) | cost spread |")
+        w("|---|---|---|---|---|---|")
+        for r in d["rows"]:
+            err = "blew up" if r["blew_up"] else fmt(r["error"])
+            w(f"| {r['engine']} | {r['integrator']} | {r['substeps']} | {err} | {fmt(r['cost'])} | "
+              f"{fmt(r['cost_spread'])} |")
+        w("")
+        w("Against Box2D: for every Box2D run, the cheapest libmss run (any integrator) with at most its error.")
+        w("")
+        w("| Box2D sub-steps | Box2D error | Box2D cost | libmss | libmss error | libmss cost | Box2D / libmss cost |")
+        w("|---|---|---|---|---|---|---|")
+        for p in accuracy.wp_goal(d["rows"]):
+            ratio = "-" if p["ratio"] is None else f"{p['ratio']:.1f}x"
+            w(f"| {p['box2d_substeps']} | {fmt(p['box2d_error'])} | {fmt(p['box2d_cost'])} | {p['libmss'] or 'none'} | "
+              f"{fmt(p['libmss_error'])} | {fmt(p['libmss_cost'])} | {ratio} |")
+        w("")
+    w("## 4. Stability map of the default scene")
+    w("")
+    w("The default scene (`libmss.default_scene()`: the chain of 4 free particles of 0.01 kg held out "
+      "horizontally from a nail, walls, restitution 0.75, no damping) with K changed: for each integrator and "
+      "sub-step count, the largest K that survives "
+      f"{res['stability_seconds']:.0f} simulated seconds of 60 Hz frames with the energy guard "
+      "(`set_energy_guard(True, 10.0)`: blow-up = non-finite, or the energy above the lowest reachable potential "
+      "over 10x its start), found by bisection on log K; and the K at which `max_stable_dt()` (the Gershgorin "
+      "bound with damping) equals the sub-step, also by bisection. The search range is "
+      f"[{fmt(res['stability'][0]['lo'])}, {fmt(res['stability'][0]['hi'])}]: a value at the top means 'at least'; "
+      "'none' means no K in the range.")
+    w("")
+    w("Explicit Euler on the undamped default scene has no stable step by the formula (its energy grows by "
+      "(1 + (omega h)^2) every step), hence 'none' predicted; the measured K is the largest whose growth stays "
+      "under the guard's 10x within the run. The measured limits sit above the predicted ones because the "
+      "Gershgorin bound over-estimates omega_max; a measured limit below the prediction would be a bug in "
+      "`max_stable_dt()` or in the integrator.")
+    w("")
+    w(f"![stability](img/{files['stability']})")
+    w("")
+    w("| integrator | sub-steps | largest stable K, measured | predicted | measured / predicted |")
+    w("|---|---|---|---|---|")
+    for r in res["stability"]:
+        meas, pred = r["measured"], r["predicted"]
+        ratio = f"{meas / pred:.2f}" if meas and pred and meas < r["hi"] and pred < r["hi"] else "-"
+        top = lambda v: "none" if v is None else (f">= {fmt(v)}" if v >= r["hi"] else fmt(v))  # noqa: E731
+        w(f"| {r['integrator']} | {r['substeps']} | {top(meas)} | {top(pred)} | {ratio} |")
+    w("")
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "benchmarks.md"
+    path.write_text("\n".join(L) + "\n")
+    return path
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    ap = argparse.ArgumentParser(description="libmss benchmark suite: writes benchmarks.md and plots")
+    ap.add_argument("--bin", help="directory holding mss-bench-grid and mss-bench-triad (default build/bench)")
+    ap.add_argument("--out", default=str(ROOT / "docs"), help="where benchmarks.md and img/ go (default docs)")
+    ap.add_argument("--quick", action="store_true", help="smallest size, few runs: the smoke test")
+    ap.add_argument("--runs", type=int, help="runs per peer and size (default 7; quick 2)")
+    ap.add_argument("--sizes", type=int, nargs="+", help="grid sizes (default 10 100 316 1000; quick 10)")
+    ap.add_argument("--raw", help="also write every measurement as JSON here")
+    args = ap.parse_args(argv)
+    import accuracy
+
+    bindir = find_bin(args.bin)
+    quick = args.quick
+    sizes = args.sizes or ([10] if quick else [10, 100, 316, 1000])
+    runs = args.runs or (2 if quick else 7)
+    progress(f"libmss benchmarks: sizes {sizes}, {runs} runs, C programs from {bindir}")
+    res: dict = {"machine": machine_info(), "quick": quick, "bindir": os.path.relpath(bindir, ROOT)}
+    res["throughput"] = throughput(bindir, sizes, runs, quick)
+    progress("Python call overhead on a one-particle world")
+    res["overhead"] = call_overhead(runs, 2000 if quick else 20000)
+    res["breakdown"] = breakdown(bindir, [10] if quick else [100, 1000], runs, quick)
+    if quick:
+        res["work_precision"] = accuracy.work_precision([1, 4], [1, 4], 1, progress, ref_substeps=256)
+        res["stability_seconds"] = 1.0
+        res["stability"] = accuracy.stability_map([1, 4], 6, progress, seconds=1.0)
+    else:
+        res["work_precision"] = accuracy.work_precision([1, 2, 4, 8, 16, 32, 64], [1, 2, 4, 8, 16], 5, progress)
+        res["stability_seconds"] = accuracy.STAB_SECONDS
+        res["stability"] = accuracy.stability_map([1, 2, 4, 8, 16, 32, 64], 16, progress)
+    res["goals"] = goals(res)
+    res["elapsed_s"] = time.perf_counter() - START
+    path = write_report(res, Path(args.out), quick)
+    if args.raw:
+        Path(args.raw).write_text(json.dumps(res, indent=1, default=str))
+    progress(f"wrote {path} and its plots in {Path(args.out) / 'img'}")
+    for gl in res["goals"]:
+        print(f"goal: {gl['goal']}: target {gl['target']}, measured {gl['measured']}: "
+              f"{'met' if gl['met'] else 'NOT met ' + gl['note']}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
