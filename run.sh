@@ -4,7 +4,7 @@
 #                    the demo of the specification's nine items headless and
 #                    writes screenshots and state dumps to out/
 #   ./run.sh test    every test: C (plain and ASan+UBSan), install, Python,
-#                    Box2D reference, viewer
+#                    Box2D reference, viewer, and a short fuzz run
 #   ./run.sh bench   the benchmark suite (minutes): writes docs/benchmarks.md
 #                    and docs/img/bench-*.png (bench/run.py; --quick for a smoke run)
 set -euo pipefail
@@ -42,7 +42,9 @@ case "$cmd" in
     (cd build-asan && ctest --output-on-failure)
     echo "== install: the example against the installed package (CMake and pkg-config)"
     tests/install/check_install.sh
-    echo "== Python package, Box2D reference and viewer tests"
+    echo "== fuzz: scene loader and API sequences, 20 s each (clang, ASan+UBSan; tests/fuzz/README.md)"
+    tests/fuzz/run.sh 20
+    echo "== Python package, Box2D reference, viewer and benchmark smoke tests"
     .venv/bin/python -m pip install -q .
     MSS_VIEWER="$top/build/viewer/mss-viewer" SDL_VIDEODRIVER=dummy \
       .venv/bin/python -m pytest -q tests/python tests/reference tests/viewer tests/bench

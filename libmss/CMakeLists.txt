@@ -13,6 +13,8 @@ set(MSS_SOURCES
   src/snapshot.c
   src/observe.c
   src/default_scene.c
+  src/scene_file.c
+  src/history.c
 )
 set(MSS_PUBLIC_HEADERS
   include/mss/base.h

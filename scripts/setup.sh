@@ -11,6 +11,7 @@ packages=(
   python3 python3-venv python3-dev
   libcmocka-dev
   libsdl2-dev libsdl2-ttf-dev libsdl2-image-dev fonts-dejavu-core
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -13,8 +13,14 @@ package re-exports it and adds ready-made scene builders.
 Errors: every C status code is raised as a subclass of :class:`Error` with the
 C library's message: :class:`BadValueError` (also a ``ValueError``),
 :class:`BadIndexError` (also an ``IndexError``), :class:`CapacityError`,
-:class:`UnstableError`, :class:`StateError` (also a ``RuntimeError``) and
-:class:`OutOfMemoryError` (also a ``MemoryError``).
+:class:`UnstableError`, :class:`StateError` (also a ``RuntimeError``),
+:class:`OutOfMemoryError` (also a ``MemoryError``), and for scene files
+:class:`SceneFormatError` (also a ``ValueError``) and :class:`SceneFileError`
+(also an ``OSError``).
+
+Scene files: ``w.save(path)`` and ``libmss.load(path)`` (docs/scene-format.md).
+Edit history: ``w.undo_edit()`` / ``w.redo_edit()``; ``w.backup()`` /
+``w.undo()`` keep the specification's meaning.
 """
 
 from ._libmss import (
@@ -27,10 +33,14 @@ from ._libmss import (
     Energy,
     Error,
     OutOfMemoryError,
+    SceneFileError,
+    SceneFormatError,
     StateError,
     UnstableError,
     World,
     __version__,
+    load,
+    load_text,
     result_message,
 )
 from ._scenes import (
@@ -52,6 +62,8 @@ __all__ = [
     "Energy",
     "Error",
     "OutOfMemoryError",
+    "SceneFileError",
+    "SceneFormatError",
     "StateError",
     "UnstableError",
     "World",
@@ -60,5 +72,7 @@ __all__ = [
     "add_cloth",
     "add_rope",
     "default_scene",
+    "load",
+    "load_text",
     "result_message",
 ]

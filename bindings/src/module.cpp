@@ -56,6 +56,8 @@ struct ExceptionTypes {
   PyObject* unstable = nullptr;  // libmss.UnstableError(Error)
   PyObject* state = nullptr;     // libmss.StateError(Error, RuntimeError)
   PyObject* memory = nullptr;    // libmss.OutOfMemoryError(Error, MemoryError)
+  PyObject* file_format = nullptr;  // libmss.SceneFormatError(Error, ValueError)
+  PyObject* file_io = nullptr;      // libmss.SceneFileError(Error, OSError)
 };
 ExceptionTypes g_exc;
 
@@ -99,6 +101,14 @@ PyObject* exception_type_for(mss_result code) {
       return g_exc.state;
     case MSS_ERR_NO_MEMORY:
       return g_exc.memory;
+    case MSS_ERR_NO_UNDO:
+    case MSS_ERR_NO_REDO:
+    case MSS_ERR_HISTORY_BOUND:
+      return g_exc.state;
+    case MSS_ERR_FILE_FORMAT:
+      return g_exc.file_format;
+    case MSS_ERR_FILE_IO:
+      return g_exc.file_io;
     default:  // MSS_ERR_NULL (a binding bug) and codes newer than this table
       return g_exc.error;
   }
@@ -224,6 +234,8 @@ py::object make_range(int32_t first, int32_t n) {
 class World {
  public:
   explicit World(const mss_world_def& def) { check(mss_world_create(&def, &w_)); }
+  // Takes ownership of a world the C library made (mss_world_load).
+  explicit World(mss_world* adopted) : w_(adopted) {}
   ~World() { mss_world_destroy(w_); }
   World(const World&) = delete;
   World& operator=(const World&) = delete;
@@ -244,6 +256,46 @@ class World {
 };
 
 World& world_of(py::handle self) { return self.cast<World&>(); }
+
+// A str or os.PathLike as the C library's path.
+std::string to_path(py::handle path) {
+  py::object fs = py::module_::import("os").attr("fspath")(path);
+  if (!py::isinstance<py::str>(fs)) throw py::type_error("path must be a str or an os.PathLike of str");
+  return fs.cast<std::string>();
+}
+
+// Calls a scene-file function that reports details into an error buffer;
+// the detail (file, line, what) goes into the exception message.
+template <typename F>
+void check_with_detail(F&& call) {
+  char err[1024] = "";
+  const mss_result r = call(err, sizeof err);
+  if (r != MSS_OK) fail(r, err);
+}
+
+std::string scene_text(const World& W) {
+  size_t need = 0;
+  const mss_result r = mss_world_save_text(W.get(), nullptr, 0, &need);
+  if (r != MSS_ERR_FULL) check(r);
+  std::string text(need + 1, '\0');
+  size_t len = 0;
+  check(mss_world_save_text(W.get(), &text[0], text.size(), &len));
+  text.resize(len);
+  return text;
+}
+
+py::dict history_dict(const World& W) {
+  mss_history_info h{};
+  check(mss_world_history_info(W.get(), &h));
+  py::dict d;
+  d["undo_levels"] = h.undo_levels;
+  d["redo_levels"] = h.redo_levels;
+  d["max_levels"] = h.max_levels;
+  d["bytes"] = h.bytes;
+  d["max_bytes"] = h.max_bytes;
+  d["recording"] = h.recording != 0;
+  return d;
+}
 
 // A view of C memory owned by the world `self`: no copy; the array's base
 // holds a reference to `self`, so the world lives as long as any view.
@@ -341,6 +393,14 @@ PYBIND11_MODULE(_libmss, m) {
                               "or an edit while dragging. Also a RuntimeError.");
   g_exc.memory = new_exception(m, "OutOfMemoryError", py::make_tuple(err, py::handle(PyExc_MemoryError)),
                                "The C library could not allocate the world. Also a MemoryError.");
+  g_exc.file_format = new_exception(m, "SceneFormatError", py::make_tuple(err, py::handle(PyExc_ValueError)),
+                                    "A scene file is not valid (truncated, unknown version, bad syntax, absurd "
+                                    "sizes); the message names the file and the line. Also a ValueError. A bad "
+                                    "value on a line (NaN, a negative mass, a bad spring end) raises "
+                                    "BadValueError or BadIndexError with the same kind of message.");
+  g_exc.file_io = new_exception(m, "SceneFileError", py::make_tuple(err, py::handle(PyExc_OSError)),
+                                "A scene file could not be opened, read, written or renamed; the message says "
+                                "which and why. Also an OSError.");
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -825,6 +885,99 @@ stable: the state from before the call is kept.)doc");
   world.def(
       "inside_walls", [](const World& W) { return mss_world_inside_walls(W.get()) != 0; },
       "True when every particle is inside the walls by at least its radius (always True without walls).");
+
+  // -- scene files (docs/scene-format.md)
+  world.def(
+      "save",
+      [](const World& W, py::handle path) {
+        const std::string p = to_path(path);
+        check_with_detail([&](char* err, size_t n) { return mss_world_save(W.get(), p.c_str(), err, n); });
+      },
+      py::arg("path"),
+      R"doc(Write the scene (settings, particles, springs) to `path` as a versioned text file
+(mss_world_save). Every double is written as a hex float, so load() gives it
+back bit for bit. The text goes to "<path>.tmp" first and is renamed over
+`path`, so a crash mid-save never damages the previous file. During a drag the
+temporary anchor is left out. Raises BadValueError when a state array holds an
+invalid value (nothing written), SceneFileError when the file cannot be written.)doc");
+  world.def("scene_text", &scene_text,
+            "The scene file text that save() would write (mss_world_save_text).");
+  world.def(
+      "load_into",
+      [](World& W, py::handle path) {
+        const std::string p = to_path(path);
+        check_with_detail([&](char* err, size_t n) { return mss_world_load_into(W.get(), p.c_str(), err, n); });
+      },
+      py::arg("path"),
+      "Replace this world's scene and settings by the file's, keeping its capacity, backup, initial scene and "
+      "energy guard (mss_world_load_into); one undoable edit. The whole file is checked first: on any error "
+      "the world is unchanged. Raises as libmss.load, and CapacityError when the file does not fit.");
+  m.def(
+      "load",
+      [](py::handle path) {
+        const std::string p = to_path(path);
+        mss_world* w = nullptr;
+        check_with_detail([&](char* err, size_t n) { return mss_world_load(p.c_str(), &w, err, n); });
+        return new World(w);
+      },
+      py::arg("path"), py::return_value_policy::take_ownership,
+      R"doc(Read a scene file into a new World of the file's capacity (mss_world_load).
+
+The whole file is checked before the world is made. Raises SceneFormatError
+(truncated file, unknown version, bad syntax, absurd sizes), BadValueError (NaN
+or infinite numbers, negative masses, self or duplicate springs), BadIndexError
+(a spring end that is not a particle), CapacityError (more particles than the
+file's capacity) or SceneFileError (cannot open); the message names the file
+and the line.)doc");
+  m.def(
+      "load_text",
+      [](const std::string& text) {
+        mss_world* w = nullptr;
+        check_with_detail(
+            [&](char* err, size_t n) { return mss_world_load_text(text.data(), text.size(), &w, err, n); });
+        return new World(w);
+      },
+      py::arg("text"), py::return_value_policy::take_ownership,
+      "A new World from scene file text (mss_world_load_text); errors as load, the line named in 'scene text:N'.");
+
+  // -- edit history
+  world.def(
+      "undo_edit", [](World& W) { check(mss_world_undo_edit(W.get())); },
+      R"doc(Undo the last edit (mss_world_undo_edit): the scene comes back bit for bit as it
+was just before it, positions and velocities included (the motion since the
+edit is undone too). Edits: adding particles or springs, set_spring, nails,
+remove_all_nails, a whole drag, every parameter change, undo() (U),
+initialize() and load_into(); stepping is not an edit. backup()/undo() are
+separate and unchanged. Raises StateError when there is nothing to undo, during
+a drag, or when the scene is too large for the history's memory bound.)doc");
+  world.def(
+      "redo_edit", [](World& W) { check(mss_world_redo_edit(W.get())); },
+      "Redo the last undone edit (mss_world_redo_edit): back to the scene as it was at the undo, bit for bit. A "
+      "new edit clears the redo steps. Raises StateError when there is nothing to redo or during a drag.");
+  world.def(
+      "clear_history", [](World& W) { check(mss_world_clear_history(W.get())); },
+      "Forget every undo and redo step (mss_world_clear_history).");
+  world.def(
+      "set_history_limits",
+      [](World& W, long long max_levels, long long max_bytes) {
+        if (max_levels < 0 || max_levels > std::numeric_limits<int32_t>::max() || max_bytes < 0)
+          fail(MSS_ERR_BAD_VALUE, "max_levels and max_bytes must be >= 0");
+        check(mss_world_set_history_limits(W.get(), static_cast<int32_t>(max_levels),
+                                           static_cast<size_t>(max_bytes)));
+      },
+      py::arg("max_levels") = static_cast<long long>(MSS_HISTORY_DEFAULT_LEVELS),
+      py::arg("max_bytes") = static_cast<long long>(MSS_HISTORY_DEFAULT_BYTES),
+      "Bound the edit history (mss_world_set_history_limits): at most max_levels snapshots using at most "
+      "max_bytes in all (default 256 levels, 64 MiB); the oldest go first. max_levels=0 turns it off.");
+  world.def_property(
+      "history_recording",
+      [](const World& W) { return history_dict(W)["recording"].cast<bool>(); },
+      [](World& W, bool on) { check(mss_world_set_history_recording(W.get(), on ? 1 : 0)); },
+      "True while edits are recorded (mss_world_set_history_recording); False applies edits without recording "
+      "them and keeps the recorded steps.");
+  world.def_property_readonly("history", &history_dict,
+                              "The edit history now: a dict of undo_levels, redo_levels, max_levels, bytes, "
+                              "max_bytes and recording (mss_world_history_info).");
 
   // Benchmark aid (bench/python_overhead.py): the same step called `count`
   // times from C++, to separate the C cost from the Python call overhead.

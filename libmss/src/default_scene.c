@@ -28,15 +28,21 @@ mss_result mss_world_add_default_chain(mss_world* w, int32_t* out_first) {
     xy[2 * i + 1] = MSS_DEFAULT_CHAIN_NAIL_Y;
     nailed[i] = (uint8_t)(i == 0);
   }
+  /* one edit in the history, not two */
+  mss__history_begin(w);
   /* NULL mass and radius: the particle defaults, 0.01 kg and 0.02 m */
   r = mss_world_add_particles(w, MSS_DEFAULT_CHAIN_FREE + 1, xy, NULL, NULL, NULL, nailed, &first);
-  if (r != MSS_OK) return r;
+  if (r != MSS_OK) {
+    mss__history_end(w);
+    return r;
+  }
   for (i = 0; i < MSS_DEFAULT_CHAIN_FREE; i++) {
     ends[2 * i] = first + i;
     ends[2 * i + 1] = first + i + 1;
   }
   /* NULL rest lengths and stiffnesses: rest = current distance, k = K / l */
   r = mss_world_add_springs(w, MSS_DEFAULT_CHAIN_FREE, ends, NULL, NULL, NULL);
+  mss__history_end(w);
   if (r != MSS_OK) return r; /* cannot happen: capacity and indices were checked */
   if (out_first) *out_first = first;
   return MSS_OK;

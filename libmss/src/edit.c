@@ -31,11 +31,13 @@ static mss_result mss__check_editable(const mss_world* w, int32_t i) {
 static mss_result mss__set_nail(mss_world* w, int32_t i, int toggle, int value) {
   mss_result r = mss__check_editable(w, i);
   if (r != MSS_OK) return r;
+  mss__history_begin(w);
   if (toggle) value = !w->nailed[i];
   w->nailed[i] = (uint8_t)value;
   w->inv_mass[i] = value ? 0.0 : 1.0 / w->mass[i];
   if (value) w->v[2 * i] = w->v[2 * i + 1] = 0.0;
   mss__guard_reset(w);
+  mss__history_end(w);
   return MSS_OK;
 }
 
@@ -46,9 +48,11 @@ mss_result mss_world_toggle_nail(mss_world* w, int32_t i) { return mss__set_nail
 mss_result mss_world_remove_all_nails(mss_world* w) {
   int32_t i;
   if (!w) return MSS_ERR_NULL;
+  mss__history_begin(w); /* one edit, however many nails */
   for (i = 0; i < w->n; i++) {
     if (i != w->drag_anchor && w->nailed[i]) mss__set_nail(w, i, 0, 0);
   }
+  mss__history_end(w);
   return MSS_OK;
 }
 
@@ -58,6 +62,9 @@ mss_result mss_world_begin_drag(mss_world* w, int32_t i, double x, double y) {
   if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
   if (!mss__index_ok(w, i)) return MSS_ERR_BAD_INDEX;
   if (!mss__finite(x) || !mss__finite(y)) return MSS_ERR_NOT_FINITE;
+  /* the whole drag, begin to end, is one edit: recorded here, before the
+   * anchor exists (edits during the drag are not recorded on their own) */
+  mss__history_begin(w);
   /* the anchor and its spring use the slot kept free for them, so a full
    * world can be dragged too */
   a = w->n;
@@ -83,6 +90,7 @@ mss_result mss_world_begin_drag(mss_world* w, int32_t i, double x, double y) {
   w->drag_anchor = a;
   w->drag_spring = s;
   mss__guard_reset(w);
+  mss__history_end(w);
   return MSS_OK;
 }
 

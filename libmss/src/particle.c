@@ -43,10 +43,12 @@ mss_result mss_world_add_particle(mss_world* w, const mss_particle_def* p, int32
   r = mss__check_particle(p);
   if (r != MSS_OK) return r;
   if (w->n >= w->def.particle_capacity) return MSS_ERR_FULL;
+  mss__history_begin(w);
   mss__store_particle(w, w->n, p);
   if (out_index) *out_index = w->n;
   w->n++;
   mss__guard_reset(w);
+  mss__history_end(w);
   return MSS_OK;
 }
 
@@ -80,6 +82,7 @@ mss_result mss_world_add_particles(mss_world* w, int32_t n, const double* xy, co
     mss_result r = mss__check_particle(&p);
     if (r != MSS_OK) return r;
   }
+  mss__history_begin(w);
   for (i = 0; i < n; i++) {
     mss_particle_def p = mss__batch_particle(i, xy, vxy, mass, radius, nailed);
     mss__store_particle(w, w->n + i, &p);
@@ -87,6 +90,7 @@ mss_result mss_world_add_particles(mss_world* w, int32_t n, const double* xy, co
   if (out_first) *out_first = w->n;
   w->n += n;
   mss__guard_reset(w);
+  mss__history_end(w);
   return MSS_OK;
 }
 

@@ -18,12 +18,14 @@ mss_result mss_world_undo(mss_world* w) {
   if (w->backup_n < 0) return MSS_ERR_NO_BACKUP;
   /* particles added after the backup keep their state */
   count = w->backup_n < w->n ? w->backup_n : w->n;
+  mss__history_begin(w);
   memcpy(w->x, w->bx, 2 * (size_t)count * sizeof(double));
   memcpy(w->v, w->bv, 2 * (size_t)count * sizeof(double));
   for (i = 0; i < count; i++) {
     if (w->nailed[i]) w->v[2 * i] = w->v[2 * i + 1] = 0.0;
   }
   mss__guard_reset(w);
+  mss__history_end(w);
   return MSS_OK;
 }
 
@@ -59,12 +61,14 @@ mss_result mss_world_initialize(mss_world* w) {
   int32_t i;
   if (!w) return MSS_ERR_NULL;
   if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
+  mss__history_begin(w);
   if (!w->has_initial) {
     w->n = 0;
     w->m = 0;
     w->def = w->created;
     mss__pairs_rebuild(&w->pairs, w->ends, 0);
     mss__guard_reset(w);
+    mss__history_end(w);
     return MSS_OK;
   }
   c = &w->initial;
@@ -84,5 +88,6 @@ mss_result mss_world_initialize(mss_world* w) {
   for (i = 0; i < w->n; i++) w->inv_mass[i] = w->nailed[i] ? 0.0 : 1.0 / w->mass[i];
   mss__pairs_rebuild(&w->pairs, w->ends, w->m);
   mss__guard_reset(w);
+  mss__history_end(w);
   return MSS_OK;
 }

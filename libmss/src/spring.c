@@ -73,10 +73,12 @@ mss_result mss_world_add_spring(mss_world* w, const mss_spring_def* s, int32_t* 
   if (r != MSS_OK) return r;
   if (mss__pairs_has(&w->pairs, s->a, s->b)) return MSS_ERR_DUPLICATE;
   if (w->m >= w->def.spring_capacity) return MSS_ERR_FULL;
+  mss__history_begin(w);
   mss__store_spring(w, w->m, s->a, s->b, rest, k, s->derived_stiffness);
   if (out_index) *out_index = w->m;
   w->m++;
   mss__guard_reset(w);
+  mss__history_end(w);
   return MSS_OK;
 }
 
@@ -87,6 +89,9 @@ mss_result mss_world_add_springs(mss_world* w, int32_t n, const int32_t* ends, c
   if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
   if (n < 0) return MSS_ERR_BAD_VALUE;
   if (n > w->def.spring_capacity - w->m) return MSS_ERR_FULL;
+  /* the batch is stored past the last spring as it is checked: the scene
+   * (the first m springs) changes only when w->m moves at the end */
+  mss__history_begin(w);
   for (i = 0; i < n; i++) {
     mss_spring_def s = mss_default_spring_def();
     double rest = 0.0, k = 0.0;
@@ -107,6 +112,7 @@ mss_result mss_world_add_springs(mss_world* w, int32_t n, const int32_t* ends, c
       /* undo the batch so far: the world is as it was */
       int32_t j;
       for (j = 0; j < i; j++) mss__pairs_remove(&w->pairs, w->ends[2 * (w->m + j)], w->ends[2 * (w->m + j) + 1]);
+      mss__history_end(w);
       return r;
     }
     mss__store_spring(w, w->m + i, s.a, s.b, rest, k, s.derived_stiffness);
@@ -114,6 +120,7 @@ mss_result mss_world_add_springs(mss_world* w, int32_t n, const int32_t* ends, c
   if (out_first) *out_first = w->m;
   w->m += n;
   mss__guard_reset(w);
+  mss__history_end(w);
   return MSS_OK;
 }
 
@@ -132,10 +139,12 @@ mss_result mss_world_set_spring(mss_world* w, int32_t j, double rest_length, int
   s.stiffness = stiffness;
   r = mss__resolve_spring(w, &s, &rest, &k);
   if (r != MSS_OK) return r;
+  mss__history_begin(w);
   w->rest[j] = rest;
   w->k[j] = k;
   w->derived[j] = (uint8_t)derived;
   mss__guard_reset(w);
+  mss__history_end(w);
   return MSS_OK;
 }
 

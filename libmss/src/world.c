@@ -112,6 +112,7 @@ mss_result mss_world_create(const mss_world_def* def, mss_world** out) {
   if (r != MSS_OK) return r;
   w = calloc(1, sizeof *w);
   if (!w) return MSS_ERR_NO_MEMORY;
+  mss__history_init(w);
   w->def = *def;
   w->created = *def;
   w->pcap = def->particle_capacity + 1;
@@ -167,6 +168,7 @@ void mss_world_destroy(mss_world* w) {
   free(w->bv);
   mss__pairs_free(&w->pairs);
   mss__scene_free(&w->initial);
+  mss__history_free(w);
   free(w);
 }
 
@@ -195,8 +197,10 @@ int32_t mss_world_spring_capacity(const mss_world* w) { return w ? w->def.spring
 static mss_result mss__apply_def(mss_world* w, const mss_world_def* d) {
   mss_result r = mss__check_def(d);
   if (r != MSS_OK) return r;
+  mss__history_begin(w);
   w->def = *d;
   mss__guard_reset(w);
+  mss__history_end(w);
   return MSS_OK;
 }
 
@@ -210,8 +214,19 @@ mss_result mss_world_set_stiffness(mss_world* w, double K) {
   if (!w) return MSS_ERR_NULL;
   d = w->def;
   d.stiffness = K;
+  r = mss__check_def(&d);
+  if (r != MSS_OK) return r;
+  {
+    /* a huge K over a short rest length would give k = inf (found by tests/fuzz/fuzz_api) */
+    int32_t j;
+    for (j = 0; j < w->m; j++) {
+      if (w->derived[j] && !mss__finite(K / w->rest[j])) return MSS_ERR_BAD_VALUE;
+    }
+  }
+  mss__history_begin(w); /* one edit: K and the derived k = K / l */
   r = mss__apply_def(w, &d);
   if (r == MSS_OK) mss__refresh_derived(w);
+  mss__history_end(w);
   return r;
 }
 
@@ -250,8 +265,10 @@ mss_result mss_world_set_integrator(mss_world* w, mss_integrator integrator) {
   if (r != MSS_OK) return r;
   r = mss__ensure_scratch(w, integrator);
   if (r != MSS_OK) return r;
+  mss__history_begin(w);
   w->def = d;
   mss__guard_reset(w);
+  mss__history_end(w);
   return MSS_OK;
 }
 

@@ -24,6 +24,21 @@ typedef struct mss_scene_copy {
   mss_world_def def;
 } mss_scene_copy;
 
+/* The edit history (history.c): whole-scene snapshots in two bounded stacks. */
+typedef struct mss__snap mss__snap;
+typedef struct mss_history {
+  mss__snap** undo;      /* oldest first; max_levels slots, allocated at the first record */
+  mss__snap** redo;      /* the next redo last */
+  int32_t undo_n, redo_n;
+  int32_t max_levels;    /* 0: off */
+  size_t max_bytes;
+  size_t bytes;          /* snapshots plus the two index arrays */
+  int recording;         /* 0: edits are not recorded, the stacks are kept */
+  int depth;             /* nesting of mss__history_begin (batches call other edits) */
+  mss__snap* pending;    /* the scene before the outermost edit in progress */
+  int pending_skipped;   /* an edit is in progress but too large to snapshot */
+} mss_history;
+
 struct mss_world {
   mss_world_def def;       /* current settings; capacities as the user asked */
   mss_world_def created;   /* settings at creation, for initialize() with no initial scene */
@@ -73,6 +88,9 @@ struct mss_world {
   int guard_armed;     /* 0: the next step takes a new reference */
   double guard_ref;    /* available energy at the reference */
   double guard_floor;  /* lowest gravity potential of the reference */
+
+  /* edit history (history.c) */
+  mss_history history;
 };
 
 /* Any edit changes the energy the sources can give: the guard re-arms. */
@@ -108,6 +126,14 @@ void mss__implicit_substep(mss_world* w, double h);
 
 /* scratch for the higher integrators */
 mss_result mss__ensure_scratch(mss_world* w, mss_integrator integrator);
+
+/* edit history: every edit calls begin after its checks pass and before it
+ * changes anything, and end once it is done (also on a later failure: end
+ * sees that nothing changed and records nothing). Nested pairs count once. */
+void mss__history_init(mss_world* w);
+void mss__history_free(mss_world* w);
+void mss__history_begin(mss_world* w);
+void mss__history_end(mss_world* w);
 
 /* scene copies */
 mss_result mss__scene_alloc(mss_scene_copy* c, int32_t pcap, int32_t scap);

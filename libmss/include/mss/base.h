@@ -50,7 +50,12 @@ extern "C" {
   X(MSS_ERR_BAD_STATE,     18, "the world state holds an invalid value (NaN, infinity, or a bad mass or radius written through a state array); fix it before stepping") \
   X(MSS_ERR_SUBSTEP_CAP,   19, "no sub-step count within the cap keeps the step below the stable limit") \
   X(MSS_ERR_DRAG_ANCHOR,   20, "the drag anchor particle cannot be edited; end the drag first") \
-  X(MSS_ERR_ZERO_LENGTH,   21, "a spring with derived stiffness K / l needs a rest length > 0; give it an explicit stiffness")
+  X(MSS_ERR_ZERO_LENGTH,   21, "a spring with derived stiffness K / l needs a rest length > 0; give it an explicit stiffness") \
+  X(MSS_ERR_FILE_IO,       22, "a scene file could not be opened, read, written or renamed; the error text says which file and why") \
+  X(MSS_ERR_FILE_FORMAT,   23, "the scene file is not a valid libmss scene; the error text names the line and what is wrong") \
+  X(MSS_ERR_NO_UNDO,       24, "there is no recorded edit to undo") \
+  X(MSS_ERR_NO_REDO,       25, "there is no undone edit to redo: a new edit clears the redo steps") \
+  X(MSS_ERR_HISTORY_BOUND, 26, "the scene is too large for the edit history's memory bound; raise it with mss_world_set_history_limits")
 
 typedef enum mss_result {
 #define MSS_RESULT_ENUM_(name, value, text) name = value,

@@ -13,6 +13,7 @@
 #ifndef MSS_MSS_H
 #define MSS_MSS_H
 
+#include <stddef.h>
 #include <stdint.h>
 #include "mss/base.h"
 #include "mss/types.h"
@@ -36,7 +37,8 @@ MSS_API mss_spring_def mss_default_spring_def(void);
  * or too large, restitution outside [0, 1], negative damping or epsilon,
  * stiffness <= 0), NOT_FINITE, BAD_WALLS, BAD_INTEGRATOR, NO_MEMORY.
  * All memory the world will ever use is allocated here (scratch for the
- * implicit and RK4 integrators when they are first selected). */
+ * implicit and RK4 integrators when they are first selected, and the edit
+ * history's snapshots, within its bound: see "Edit history" below). */
 MSS_API mss_result mss_world_create(const mss_world_def* def, mss_world** out);
 
 /* Frees the world and all its arrays. NULL is allowed. */
@@ -52,7 +54,8 @@ MSS_API int32_t mss_world_spring_capacity(const mss_world* w);
 
 /* ---- Parameters (each validated; on error nothing changes) ---------------- */
 
-/* Global spring constant K > 0 (N); every derived spring gets k = K / l at once. */
+/* Global spring constant K > 0 (N); every derived spring gets k = K / l at once
+ * (BAD_VALUE when that k would overflow to infinity). */
 MSS_API mss_result mss_world_set_stiffness(mss_world* w, double K);
 MSS_API mss_result mss_world_set_point_damping(mss_world* w, double c_p);   /* >= 0, N s/m */
 MSS_API mss_result mss_world_set_spring_damping(mss_world* w, double c_s);  /* >= 0, N s/m */
@@ -153,8 +156,10 @@ MSS_API double mss_world_omega_max(const mss_world* w);
  * at the first step after the guard is set and again after every edit made
  * through the API (writes through the state arrays are not seen: set the guard
  * again after them). The floor puts every free particle at the box corner
- * furthest along gravity, or with no walls at the lowest particle of the
- * reference. Off by default, and then it costs nothing. factor > 1. */
+ * furthest along gravity; with no walls it is the lowest particle of the
+ * reference, and the reference adds the work gravity does over the scene's
+ * size (its bounding-box diagonal, at least 1 m), so a level scene at rest
+ * still has a scale. Off by default, and then it costs nothing. factor > 1. */
 MSS_API mss_result mss_world_set_energy_guard(mss_world* w, int on, double factor);
 
 /* ---- Editing -------------------------------------------------------------- */
@@ -230,6 +235,121 @@ MSS_API uint64_t mss_world_hash(const mss_world* w);
 /* 1 when every particle is inside the walls by at least its radius (always 1
  * with no walls). */
 MSS_API int mss_world_inside_walls(const mss_world* w);
+
+/* ---- Scene files (docs/scene-format.md) ---------------------------------- */
+
+/* A scene file is UTF-8 text: a version line "mss-scene 1", the world's
+ * settings, then every particle and spring, then "end". Doubles are written
+ * as C99 hex floats (%a), so a save and a load give back every value bit for
+ * bit. The functions below never change a world when they fail; `err`
+ * (err_size bytes, may be NULL with err_size 0) then receives a full sentence
+ * such as "scene.mss:12: particle 3: mass -1 must be > 0". */
+#define MSS_SCENE_VERSION 1
+/* Largest capacity a scene file may ask for (particles and springs each). */
+#define MSS_SCENE_MAX_CAPACITY (1 << 24)
+/* Longest line a scene file may have, in bytes, without its line break. */
+#define MSS_SCENE_MAX_LINE 4096
+
+/* Writes the scene of `w` (settings, particles, springs; during a drag the
+ * anchor and its spring are left out) to `path`. The text goes to the
+ * temporary file "<path>.tmp" first, which is flushed to disk and then
+ * renamed over `path`: a crash or a full disk mid-save never damages the
+ * previous file. Errors: NULL, BAD_STATE (a value written through a state
+ * array is invalid: the file would not load; nothing is written), FILE_IO. */
+MSS_API mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_t err_size);
+
+/* The same text into `buf` (size bytes, NUL-terminated when it fits). The
+ * length of the whole text (without the NUL) goes to *out_len, so a first
+ * call with size 0 tells how much to allocate. buf may be NULL when size is
+ * 0. Errors: NULL, BAD_STATE, FULL (buf too small; *out_len still set). */
+MSS_API mss_result mss_world_save_text(const mss_world* w, char* buf, size_t size, size_t* out_len);
+
+/* Reads a scene file into a new world of the file's capacities, to *out
+ * (set to NULL on error). The whole file is checked before the world is
+ * created. Errors: NULL, FILE_IO, FILE_FORMAT (syntax, truncation, unknown
+ * version, absurd sizes), NOT_FINITE, BAD_MASS, BAD_RADIUS, BAD_VALUE,
+ * BAD_INDEX, SELF_SPRING, DUPLICATE, ZERO_LENGTH, BAD_WALLS, BAD_INTEGRATOR,
+ * FULL (more particles or springs than the file's capacity), NO_MEMORY. */
+MSS_API mss_result mss_world_load(const char* path, mss_world** out, char* err, size_t err_size);
+MSS_API mss_result mss_world_load_text(const char* text, size_t len, mss_world** out, char* err,
+                                       size_t err_size);
+
+/* Replaces the scene and settings of an existing world by the file's,
+ * keeping the world's capacities (the file's `capacity` line is not used),
+ * its backup, its initial scene and its energy guard setting (the file's
+ * `energy_guard` line is used by mss_world_load only). The file is parsed and checked completely first: on any
+ * error the world is exactly as it was. The replacement is one edit in the
+ * edit history. Errors: those of mss_world_load, FULL (the file has more
+ * particles or springs than the world can hold), DRAG_ACTIVE. */
+MSS_API mss_result mss_world_load_into(mss_world* w, const char* path, char* err, size_t err_size);
+MSS_API mss_result mss_world_load_text_into(mss_world* w, const char* text, size_t len, char* err,
+                                            size_t err_size);
+
+/* ---- Edit history (undo / redo of edits) ---------------------------------- */
+
+/* Every successful call that changes the scene is an edit and is recorded:
+ * adding particles or springs, mss_world_set_spring, nail / unnail / toggle /
+ * remove all nails, a whole drag (begin to end is one edit), every parameter
+ * setter (K, damping, gravity, integrator, walls, restitution, contact
+ * epsilon, drag stiffness), mss_world_undo (U), mss_world_initialize and
+ * mss_world_load_into. A call that changes nothing (nailing a nailed
+ * particle, setting K to its value) records nothing. Stepping is not an edit,
+ * nor are writes through the state arrays, backup, mark_initial or the energy
+ * guard. Edits made during a drag belong to the drag's edit.
+ *
+ * An edit records a snapshot of the whole scene as it was just before it:
+ * particles (positions and velocities included), springs and parameters.
+ * mss_world_undo_edit() brings that scene back bit for bit (the motion since
+ * the edit is undone too) and keeps the scene it replaced for
+ * mss_world_redo_edit(), which brings it back bit for bit; undo and redo are
+ * exact inverses, and stepping between them changes nothing about that. A
+ * new edit clears the redo steps. The backup (B / U), the initial scene and
+ * the energy guard setting are not part of the history.
+ *
+ * Memory is bounded: at most `max_levels` snapshots (undo plus redo) using at
+ * most `max_bytes` in all (snapshots and their index); a snapshot takes
+ * 49 bytes per particle plus 25 per spring plus a small header. When a new
+ * snapshot does not fit, the oldest ones are dropped. An edit of a scene too
+ * large for even one snapshot is not recorded and clears the redo steps; an
+ * undo or redo that would have to drop the current scene because it does not
+ * fit is refused (HISTORY_BOUND), so nothing is ever lost to the bound. Each
+ * recorded edit copies the scene once, O(n + m).
+ * Defaults: MSS_HISTORY_DEFAULT_LEVELS levels, MSS_HISTORY_DEFAULT_BYTES. */
+#define MSS_HISTORY_DEFAULT_LEVELS 256
+#define MSS_HISTORY_DEFAULT_BYTES ((size_t)64 << 20) /* 64 MiB */
+#define MSS_HISTORY_MAX_LEVELS (1 << 20)
+
+typedef struct mss_history_info {
+  int32_t undo_levels;   /* edits that mss_world_undo_edit can undo now */
+  int32_t redo_levels;   /* undone edits that mss_world_redo_edit can redo now */
+  int32_t max_levels;
+  int recording;         /* 0 while recording is switched off */
+  size_t bytes;          /* memory the history holds now, <= max_bytes */
+  size_t max_bytes;
+} mss_history_info;
+
+/* Undo / redo one edit. Errors: NULL, DRAG_ACTIVE, NO_UNDO / NO_REDO,
+ * HISTORY_BOUND (the current scene is too large to keep for the way back),
+ * NO_MEMORY (its snapshot could not be allocated). On error nothing changed. */
+MSS_API mss_result mss_world_undo_edit(mss_world* w);
+MSS_API mss_result mss_world_redo_edit(mss_world* w);
+
+/* Sets the bounds; snapshots beyond them are dropped at once, oldest first.
+ * max_levels 0 turns the history off and frees it. Errors: NULL, BAD_VALUE
+ * (max_levels outside [0, MSS_HISTORY_MAX_LEVELS], or max_bytes smaller than
+ * the index of max_levels levels, 2 * max_levels * sizeof(void*)). */
+MSS_API mss_result mss_world_set_history_limits(mss_world* w, int32_t max_levels, size_t max_bytes);
+
+/* Recording on (1, the default) or off (0). While off, edits are applied but
+ * not recorded and the recorded steps are kept as they are: an application
+ * uses it for changes that are not the user's (the viewer's walls following
+ * its window). Errors: NULL, BAD_VALUE (not 0 or 1). */
+MSS_API mss_result mss_world_set_history_recording(mss_world* w, int on);
+
+/* Forgets every undo and redo step. Errors: NULL. */
+MSS_API mss_result mss_world_clear_history(mss_world* w);
+
+MSS_API mss_result mss_world_history_info(const mss_world* w, mss_history_info* out);
 
 #ifdef __cplusplus
 }

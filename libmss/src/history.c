@@ -1,0 +1,364 @@
+/* Edit history: undo / redo of edits by whole-scene snapshots.
+ *
+ * Why whole snapshots and not deltas: one restore path for every kind of
+ * edit (batches, drags, initialize, a loaded file), bit-exact by
+ * construction, and nothing to get wrong when edits nest. The cost is one
+ * O(n + m) copy per edit, at user speed; memory is bounded by a level count
+ * and a byte budget (mss.h). Stepping never touches the history, so the hot
+ * loop pays nothing. */
+#include <stdlib.h>
+#include <string.h>
+#include "world_internal.h"
+
+struct mss__snap {
+  size_t bytes; /* the whole block, header included */
+  int32_t n, m;
+  mss_world_def def;
+  double *x, *v, *mass, *radius, *rest, *k;
+  int32_t* ends;
+  uint8_t *nailed, *derived;
+};
+
+/* Header rounded up so the doubles after it are aligned. */
+#define MSS__SNAP_HEADER ((sizeof(mss__snap) + 15u) / 16u * 16u)
+
+/* Bytes of a snapshot of n particles and m springs, or 0 when it would not
+ * even fit a size_t. */
+static size_t mss__snap_size(int32_t n, int32_t m) {
+  const size_t per_p = 6 * sizeof(double) + 1; /* x, v (2 each), mass, radius, nailed */
+  const size_t per_s = 2 * sizeof(double) + 2 * sizeof(int32_t) + 1; /* rest, k, ends, derived */
+  if ((size_t)n > (SIZE_MAX / 4) / per_p || (size_t)m > (SIZE_MAX / 4) / per_s) return 0;
+  return MSS__SNAP_HEADER + per_p * (size_t)n + per_s * (size_t)m;
+}
+
+static size_t mss__index_bytes(int32_t levels) {
+  return 2 * (size_t)levels * sizeof(mss__snap*);
+}
+
+/* The scene of w, as one allocation; NULL when out of memory. Never called
+ * during a drag: begin skips those, undo and redo refuse them. */
+static mss__snap* mss__snap_take(const mss_world* w) {
+  const size_t bytes = mss__snap_size(w->n, w->m);
+  const size_t n = (size_t)w->n, m = (size_t)w->m;
+  unsigned char* p;
+  mss__snap* s;
+  if (bytes == 0) return NULL;
+  p = malloc(bytes);
+  if (!p) return NULL;
+  s = (mss__snap*)p;
+  s->bytes = bytes;
+  s->n = w->n;
+  s->m = w->m;
+  s->def = w->def;
+  p += MSS__SNAP_HEADER;
+  s->x = (double*)p;
+  s->v = s->x + 2 * n;
+  s->mass = s->v + 2 * n;
+  s->radius = s->mass + n;
+  s->rest = s->radius + n;
+  s->k = s->rest + m;
+  s->ends = (int32_t*)(s->k + m);
+  s->nailed = (uint8_t*)(s->ends + 2 * m);
+  s->derived = s->nailed + n;
+  memcpy(s->x, w->x, 2 * n * sizeof(double));
+  memcpy(s->v, w->v, 2 * n * sizeof(double));
+  memcpy(s->mass, w->mass, n * sizeof(double));
+  memcpy(s->radius, w->radius, n * sizeof(double));
+  memcpy(s->nailed, w->nailed, n);
+  memcpy(s->ends, w->ends, 2 * m * sizeof(int32_t));
+  memcpy(s->rest, w->rest, m * sizeof(double));
+  memcpy(s->k, w->k, m * sizeof(double));
+  memcpy(s->derived, w->derived, m);
+  return s;
+}
+
+/* Field by field: struct padding must not decide whether an edit changed anything. */
+static int mss__def_equal(const mss_world_def* a, const mss_world_def* b) {
+  return a->particle_capacity == b->particle_capacity && a->spring_capacity == b->spring_capacity &&
+         memcmp(a->gravity, b->gravity, sizeof a->gravity) == 0 && a->has_walls == b->has_walls &&
+         memcmp(&a->walls.xmin, &b->walls.xmin, sizeof(double)) == 0 &&
+         memcmp(&a->walls.ymin, &b->walls.ymin, sizeof(double)) == 0 &&
+         memcmp(&a->walls.xmax, &b->walls.xmax, sizeof(double)) == 0 &&
+         memcmp(&a->walls.ymax, &b->walls.ymax, sizeof(double)) == 0 &&
+         memcmp(&a->restitution, &b->restitution, sizeof(double)) == 0 &&
+         memcmp(&a->contact_epsilon, &b->contact_epsilon, sizeof(double)) == 0 &&
+         a->integrator == b->integrator && memcmp(&a->point_damping, &b->point_damping, sizeof(double)) == 0 &&
+         memcmp(&a->spring_damping, &b->spring_damping, sizeof(double)) == 0 &&
+         memcmp(&a->stiffness, &b->stiffness, sizeof(double)) == 0 &&
+         memcmp(&a->drag_stiffness, &b->drag_stiffness, sizeof(double)) == 0;
+}
+
+/* 1 when w holds exactly the scene of s, bit for bit. */
+static int mss__snap_equal(const mss__snap* s, const mss_world* w) {
+  const size_t n = (size_t)w->n, m = (size_t)w->m;
+  return s->n == w->n && s->m == w->m && mss__def_equal(&s->def, &w->def) &&
+         memcmp(s->x, w->x, 2 * n * sizeof(double)) == 0 && memcmp(s->v, w->v, 2 * n * sizeof(double)) == 0 &&
+         memcmp(s->mass, w->mass, n * sizeof(double)) == 0 &&
+         memcmp(s->radius, w->radius, n * sizeof(double)) == 0 && memcmp(s->nailed, w->nailed, n) == 0 &&
+         memcmp(s->ends, w->ends, 2 * m * sizeof(int32_t)) == 0 &&
+         memcmp(s->rest, w->rest, m * sizeof(double)) == 0 && memcmp(s->k, w->k, m * sizeof(double)) == 0 &&
+         memcmp(s->derived, w->derived, m) == 0;
+}
+
+/* Puts the scene of s into w. The integrator's scratch must exist already. */
+static void mss__snap_restore(mss_world* w, const mss__snap* s) {
+  const size_t n = (size_t)s->n, m = (size_t)s->m;
+  int32_t i;
+  w->n = s->n;
+  w->m = s->m;
+  w->def = s->def;
+  memcpy(w->x, s->x, 2 * n * sizeof(double));
+  memcpy(w->v, s->v, 2 * n * sizeof(double));
+  memcpy(w->mass, s->mass, n * sizeof(double));
+  memcpy(w->radius, s->radius, n * sizeof(double));
+  memcpy(w->nailed, s->nailed, n);
+  memcpy(w->ends, s->ends, 2 * m * sizeof(int32_t));
+  memcpy(w->rest, s->rest, m * sizeof(double));
+  memcpy(w->k, s->k, m * sizeof(double));
+  memcpy(w->derived, s->derived, m);
+  for (i = 0; i < w->n; i++) w->inv_mass[i] = w->nailed[i] ? 0.0 : 1.0 / w->mass[i];
+  mss__pairs_rebuild(&w->pairs, w->ends, w->m);
+  mss__guard_reset(w);
+}
+
+/* ---- the two stacks -------------------------------------------------------- */
+
+static void mss__drop_oldest_undo(mss_history* h) {
+  h->bytes -= h->undo[0]->bytes;
+  free(h->undo[0]);
+  memmove(h->undo, h->undo + 1, (size_t)(h->undo_n - 1) * sizeof(mss__snap*));
+  h->undo_n--;
+}
+
+/* The bottom of the redo stack is the scene furthest away from now. */
+static void mss__drop_furthest_redo(mss_history* h) {
+  h->bytes -= h->redo[0]->bytes;
+  free(h->redo[0]);
+  memmove(h->redo, h->redo + 1, (size_t)(h->redo_n - 1) * sizeof(mss__snap*));
+  h->redo_n--;
+}
+
+static void mss__clear_redo(mss_history* h) {
+  while (h->redo_n > 0) {
+    h->redo_n--;
+    h->bytes -= h->redo[h->redo_n]->bytes;
+    free(h->redo[h->redo_n]);
+  }
+}
+
+static void mss__clear_all(mss_history* h) {
+  mss__clear_redo(h);
+  while (h->undo_n > 0) {
+    h->undo_n--;
+    h->bytes -= h->undo[h->undo_n]->bytes;
+    free(h->undo[h->undo_n]);
+  }
+}
+
+/* Drops snapshots, oldest undo first, then the furthest redo, until the
+ * history is within its bounds; `keep` (the one just pushed) stays. */
+static void mss__enforce(mss_history* h, const mss__snap* keep) {
+  while (h->undo_n + h->redo_n > h->max_levels || h->bytes > h->max_bytes) {
+    if (h->undo_n > 0 && h->undo[0] != keep) {
+      mss__drop_oldest_undo(h);
+    } else if (h->redo_n > 0 && h->redo[0] != keep) {
+      mss__drop_furthest_redo(h);
+    } else {
+      break;
+    }
+  }
+}
+
+/* The index arrays, allocated at the first record so that a world which is
+ * never edited costs nothing. */
+static int mss__ensure_index(mss_history* h) {
+  if (h->undo) return 1;
+  h->undo = calloc((size_t)h->max_levels, sizeof(mss__snap*));
+  h->redo = calloc((size_t)h->max_levels, sizeof(mss__snap*));
+  if (!h->undo || !h->redo) {
+    free(h->undo);
+    free(h->redo);
+    h->undo = h->redo = NULL;
+    return 0;
+  }
+  h->bytes += mss__index_bytes(h->max_levels);
+  return 1;
+}
+
+static void mss__free_index(mss_history* h) {
+  mss__clear_all(h);
+  if (h->undo) h->bytes -= mss__index_bytes(h->max_levels);
+  free(h->undo);
+  free(h->redo);
+  h->undo = h->redo = NULL;
+}
+
+/* 1 when a snapshot of `bytes` can be held within the byte budget at all. */
+static int mss__fits(const mss_history* h, size_t bytes) {
+  const size_t index = mss__index_bytes(h->max_levels);
+  return bytes != 0 && h->max_bytes >= index && bytes <= h->max_bytes - index;
+}
+
+void mss__history_init(mss_world* w) {
+  mss_history* h = &w->history;
+  memset(h, 0, sizeof *h);
+  h->max_levels = MSS_HISTORY_DEFAULT_LEVELS;
+  h->max_bytes = MSS_HISTORY_DEFAULT_BYTES;
+  h->recording = 1;
+}
+
+void mss__history_free(mss_world* w) {
+  mss_history* h = &w->history;
+  mss__free_index(h);
+  free(h->pending);
+  h->pending = NULL;
+}
+
+void mss__history_begin(mss_world* w) {
+  mss_history* h = &w->history;
+  if (h->depth++ > 0) return;
+  h->pending = NULL;
+  h->pending_skipped = 0;
+  /* off, paused, or inside a drag (whose own edit covers what happens in it) */
+  if (!h->recording || h->max_levels == 0 || w->drag_target >= 0) return;
+  if (!mss__fits(h, mss__snap_size(w->n, w->m)) || !mss__ensure_index(h)) {
+    h->pending_skipped = 1;
+    return;
+  }
+  h->pending = mss__snap_take(w);
+  if (!h->pending) h->pending_skipped = 1;
+}
+
+void mss__history_end(mss_world* w) {
+  mss_history* h = &w->history;
+  mss__snap* s;
+  if (h->depth == 0 || --h->depth > 0) return;
+  s = h->pending;
+  h->pending = NULL;
+  if (!s) {
+    /* the scene before could not be kept: a redo would now skip this edit */
+    if (h->pending_skipped) mss__clear_redo(h);
+    h->pending_skipped = 0;
+    return;
+  }
+  if (mss__snap_equal(s, w)) {
+    free(s); /* nothing changed: nothing to undo, and the redo steps stay valid */
+    return;
+  }
+  mss__clear_redo(h);
+  if (h->undo_n == h->max_levels) mss__drop_oldest_undo(h);
+  h->undo[h->undo_n++] = s;
+  h->bytes += s->bytes;
+  mss__enforce(h, s);
+}
+
+/* Moves one step: the top of `from` becomes the scene, the scene goes on top
+ * of `to`. */
+static mss_result mss__travel(mss_world* w, int undo) {
+  mss_history* h;
+  mss__snap** from;
+  mss__snap** to;
+  int32_t* from_n;
+  int32_t* to_n;
+  mss__snap* target;
+  mss__snap* now;
+  mss_result r;
+  if (!w) return MSS_ERR_NULL;
+  h = &w->history;
+  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
+  from = undo ? h->undo : h->redo;
+  to = undo ? h->redo : h->undo;
+  from_n = undo ? &h->undo_n : &h->redo_n;
+  to_n = undo ? &h->redo_n : &h->undo_n;
+  if (*from_n == 0) return undo ? MSS_ERR_NO_UNDO : MSS_ERR_NO_REDO;
+  target = from[*from_n - 1];
+  r = mss__ensure_scratch(w, target->def.integrator);
+  if (r != MSS_OK) return r;
+  /* the scene now must be kept for the way back, or it would be lost */
+  if (!mss__fits(h, mss__snap_size(w->n, w->m))) return MSS_ERR_HISTORY_BOUND;
+  now = mss__snap_take(w);
+  if (!now) return MSS_ERR_NO_MEMORY;
+  mss__snap_restore(w, target);
+  (*from_n)--;
+  h->bytes -= target->bytes;
+  free(target);
+  /* undo_n + redo_n is unchanged, so there is a free slot */
+  to[(*to_n)++] = now;
+  h->bytes += now->bytes;
+  mss__enforce(h, now);
+  return MSS_OK;
+}
+
+mss_result mss_world_undo_edit(mss_world* w) { return mss__travel(w, 1); }
+mss_result mss_world_redo_edit(mss_world* w) { return mss__travel(w, 0); }
+
+mss_result mss_world_set_history_limits(mss_world* w, int32_t max_levels, size_t max_bytes) {
+  mss_history* h;
+  if (!w) return MSS_ERR_NULL;
+  if (max_levels < 0 || max_levels > MSS_HISTORY_MAX_LEVELS || max_bytes < mss__index_bytes(max_levels)) {
+    return MSS_ERR_BAD_VALUE;
+  }
+  h = &w->history;
+  if (max_levels != h->max_levels && h->undo) {
+    /* a new index: keep the newest undo steps and the nearest redo steps */
+    mss__snap** undo = NULL;
+    mss__snap** redo = NULL;
+    if (max_levels > 0) {
+      undo = calloc((size_t)max_levels, sizeof(mss__snap*));
+      redo = calloc((size_t)max_levels, sizeof(mss__snap*));
+      if (!undo || !redo) {
+        free(undo);
+        free(redo);
+        return MSS_ERR_NO_MEMORY;
+      }
+    }
+    while (h->undo_n + h->redo_n > max_levels) {
+      if (h->undo_n > 0) {
+        mss__drop_oldest_undo(h);
+      } else {
+        mss__drop_furthest_redo(h);
+      }
+    }
+    if (max_levels > 0) {
+      memcpy(undo, h->undo, (size_t)h->undo_n * sizeof(mss__snap*));
+      memcpy(redo, h->redo, (size_t)h->redo_n * sizeof(mss__snap*));
+    }
+    h->bytes -= mss__index_bytes(h->max_levels);
+    free(h->undo);
+    free(h->redo);
+    h->undo = undo;
+    h->redo = redo;
+    if (undo) h->bytes += mss__index_bytes(max_levels);
+  }
+  h->max_levels = max_levels;
+  h->max_bytes = max_bytes;
+  mss__enforce(h, NULL);
+  return MSS_OK;
+}
+
+mss_result mss_world_set_history_recording(mss_world* w, int on) {
+  if (!w) return MSS_ERR_NULL;
+  if (on != 0 && on != 1) return MSS_ERR_BAD_VALUE;
+  w->history.recording = on;
+  return MSS_OK;
+}
+
+mss_result mss_world_clear_history(mss_world* w) {
+  if (!w) return MSS_ERR_NULL;
+  mss__clear_all(&w->history);
+  return MSS_OK;
+}
+
+mss_result mss_world_history_info(const mss_world* w, mss_history_info* out) {
+  const mss_history* h;
+  if (!w || !out) return MSS_ERR_NULL;
+  h = &w->history;
+  memset(out, 0, sizeof *out);
+  out->undo_levels = h->undo_n;
+  out->redo_levels = h->redo_n;
+  out->max_levels = h->max_levels;
+  out->recording = h->recording;
+  out->bytes = h->bytes;
+  out->max_bytes = h->max_bytes;
+  return MSS_OK;
+}

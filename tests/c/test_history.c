@@ -1,0 +1,416 @@
+/* Edit history: every kind of edit is undone and redone bit for bit (the
+ * whole-state hash comes back), many levels deep and interleaved with
+ * stepping; a new edit clears the redo steps; memory stays within its bound. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "support.h"
+
+#define EXPECT_REFUSED(w, code, call)                                                      \
+  do {                                                                                     \
+    const uint64_t before_ = mss_world_hash(w);                                            \
+    const mss_result got_ = (call);                                                        \
+    if (got_ != (code)) fail_msg("%s returned %d (%s), expected %s", #call, (int)got_,     \
+                                 mss_result_string(got_), #code);                          \
+    if (mss_world_hash(w) != before_) fail_msg("%s changed the world", #call);             \
+  } while (0)
+
+#define DT (1.0 / 60.0)
+
+static mss_history_info info(const mss_world* w) {
+  mss_history_info h;
+  MSS_ASSERT_OK(mss_world_history_info(w, &h));
+  return h;
+}
+
+/* Runs `edit` (a statement) on w after a few steps, then checks: the edit
+ * changed the world and made one undo level; undo gives the hash before it,
+ * redo the hash after it; undo and redo again, with steps in between that are
+ * undone by the travel. */
+#define CHECK_EDIT(w, edit)                                                            \
+  do {                                                                                 \
+    uint64_t before_, after_;                                                          \
+    int32_t levels_;                                                                   \
+    MSS_ASSERT_OK(mss_world_step(w, DT, 2));                                           \
+    before_ = mss_world_hash(w);                                                       \
+    levels_ = info(w).undo_levels;                                                     \
+    edit;                                                                              \
+    after_ = mss_world_hash(w);                                                        \
+    if (after_ == before_) fail_msg("%s changed nothing", #edit);                      \
+    assert_int_equal(info(w).undo_levels, levels_ + 1);                                \
+    assert_int_equal(info(w).redo_levels, 0);                                          \
+    MSS_ASSERT_OK(mss_world_undo_edit(w));                                             \
+    if (mss_world_hash(w) != before_) fail_msg("undo of %s is not exact", #edit);      \
+    MSS_ASSERT_OK(mss_world_redo_edit(w));                                             \
+    if (mss_world_hash(w) != after_) fail_msg("redo of %s is not exact", #edit);       \
+    /* undo after stepping goes back to before the edit; redo comes back to  \
+     * the scene as it was at the undo, steps included */                    \
+    MSS_ASSERT_OK(mss_world_step(w, DT, 1));                                           \
+    after_ = mss_world_hash(w);                                                        \
+    MSS_ASSERT_OK(mss_world_undo_edit(w));                                             \
+    if (mss_world_hash(w) != before_) fail_msg("undo after a step of %s", #edit);      \
+    MSS_ASSERT_OK(mss_world_step(w, DT, 1));                                           \
+    MSS_ASSERT_OK(mss_world_redo_edit(w));                                             \
+    if (mss_world_hash(w) != after_) fail_msg("redo after a step of %s", #edit);       \
+  } while (0)
+
+static void every_edit_kind_is_undone_and_redone_exactly(void** state) {
+  mss_world* w = mss_test_default_scene();
+  mss_particle_def p = mss_default_particle_def();
+  mss_spring_def s = mss_default_spring_def();
+  const mss_walls box = {-2.0, -1.0, 2.0, 1.5};
+  (void)state;
+  /* the first step marks the initial scene; do it before comparing hashes */
+  MSS_ASSERT_OK(mss_world_step(w, DT, 1));
+  p.x = 0.4;
+  p.y = 0.2;
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL)));
+  {
+    const double xy[4] = {0.1, 0.1, 0.2, 0.1};
+    CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_add_particles(w, 2, xy, NULL, NULL, NULL, NULL, NULL)));
+  }
+  s.a = 5;
+  s.b = 6;
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_add_spring(w, &s, NULL)));
+  {
+    const int32_t ends[4] = {6, 7, 5, 7};
+    CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_add_springs(w, 2, ends, NULL, NULL, NULL)));
+  }
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_spring(w, 0, 0.3, 0, 2.5)));
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_nail(w, 2)));
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_unnail(w, 2)));
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_toggle_nail(w, 3)));
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_remove_all_nails(w)));
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_stiffness(w, 3.5)));
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_point_damping(w, 0.01)));
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_spring_damping(w, 0.01)));
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_gravity(w, 0.0, 0.0)));
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_integrator(w, MSS_RK4)));
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_walls(w, &box)));
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_walls(w, NULL)));
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_restitution(w, 0.5)));
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_contact_epsilon(w, 1e-3)));
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_drag_stiffness(w, 7.0)));
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_add_default_chain(w, NULL)));
+  /* a whole drag is one edit: begin, moves and steps, end */
+  CHECK_EDIT(w, {
+    MSS_ASSERT_OK(mss_world_begin_drag(w, 4, 0.5, 0.5));
+    MSS_ASSERT_OK(mss_world_step(w, DT, 1));
+    MSS_ASSERT_OK(mss_world_drag_to(w, 0.6, 0.2));
+    MSS_ASSERT_OK(mss_world_step(w, DT, 1));
+    MSS_ASSERT_OK(mss_world_end_drag(w));
+  });
+  MSS_ASSERT_OK(mss_world_backup(w));
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_undo(w)));       /* the specification's U */
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_initialize(w))); /* and I */
+  mss_world_destroy(w);
+}
+
+static void loading_a_file_into_a_world_is_one_undoable_edit(void** state) {
+  mss_world* w = mss_test_default_scene();
+  const char* text = "mss-scene 1\nparticles 1\np 0 0 0 0 1 0 0\nsprings 0\nend\n";
+  (void)state;
+  MSS_ASSERT_OK(mss_world_step(w, DT, 1));
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_load_text_into(w, text, strlen(text), NULL, 0)));
+  assert_int_equal(mss_world_particle_count(w), 1);
+  MSS_ASSERT_OK(mss_world_undo_edit(w));
+  assert_int_equal(mss_world_particle_count(w), MSS_TEST_CHAIN);
+  mss_world_destroy(w);
+}
+
+static void many_levels_interleaved_with_steps(void** state) {
+  enum { EDITS = 200 };
+  uint64_t before[EDITS], after[EDITS], now;
+  mss_world* w = mss_test_default_scene();
+  int k;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_set_history_limits(w, 1000, (size_t)64 << 20));
+  MSS_ASSERT_OK(mss_world_step(w, DT, 1));
+  MSS_ASSERT_OK(mss_world_clear_history(w)); /* building the scene was an edit too */
+  for (k = 0; k < EDITS; k++) {
+    MSS_ASSERT_OK(mss_world_step(w, DT, 1 + k % 3));
+    before[k] = mss_world_hash(w);
+    switch (k % 4) {
+      case 0: MSS_ASSERT_OK(mss_world_toggle_nail(w, 1 + k % 4)); break;
+      case 1: MSS_ASSERT_OK(mss_world_set_stiffness(w, 1.0 + 0.01 * k)); break;
+      case 2: {
+        mss_particle_def p = mss_default_particle_def();
+        p.x = -0.5 + 0.004 * k;
+        MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+        break;
+      }
+      default: MSS_ASSERT_OK(mss_world_set_point_damping(w, 0.001 * k)); break;
+    }
+    after[k] = mss_world_hash(w);
+  }
+  assert_int_equal(info(w).undo_levels, EDITS);
+  MSS_ASSERT_OK(mss_world_step(w, DT, 1));
+  now = mss_world_hash(w);
+  for (k = EDITS - 1; k >= 0; k--) {
+    MSS_ASSERT_OK(mss_world_undo_edit(w));
+    assert_true(mss_world_hash(w) == before[k]);
+  }
+  EXPECT_REFUSED(w, MSS_ERR_NO_UNDO, mss_world_undo_edit(w));
+  /* redo k comes back to where undo k started: the scene before edit k + 1
+   * (edit k and the steps after it), and at last to now */
+  for (k = 0; k < EDITS; k++) {
+    MSS_ASSERT_OK(mss_world_redo_edit(w));
+    assert_true(mss_world_hash(w) == (k + 1 < EDITS ? before[k + 1] : now));
+  }
+  /* without steps between the edits, redo gives each edit's result */
+  MSS_ASSERT_OK(mss_world_clear_history(w));
+  for (k = 0; k < 20; k++) {
+    before[k] = mss_world_hash(w);
+    MSS_ASSERT_OK(mss_world_set_gravity(w, 0.0, -1.0 - k));
+    after[k] = mss_world_hash(w);
+  }
+  for (k = 19; k >= 0; k--) MSS_ASSERT_OK(mss_world_undo_edit(w));
+  assert_true(mss_world_hash(w) == before[0]);
+  for (k = 0; k < 20; k++) {
+    MSS_ASSERT_OK(mss_world_redo_edit(w));
+    assert_true(mss_world_hash(w) == after[k]);
+  }
+  EXPECT_REFUSED(w, MSS_ERR_NO_REDO, mss_world_redo_edit(w));
+  assert_true(info(w).bytes <= info(w).max_bytes);
+  mss_world_destroy(w);
+}
+
+static void a_new_edit_clears_the_redo_steps(void** state) {
+  mss_world* w = mss_test_default_scene();
+  (void)state;
+  MSS_ASSERT_OK(mss_world_nail(w, 1));
+  MSS_ASSERT_OK(mss_world_nail(w, 2));
+  MSS_ASSERT_OK(mss_world_undo_edit(w));
+  assert_int_equal(info(w).redo_levels, 1);
+  MSS_ASSERT_OK(mss_world_nail(w, 3));
+  assert_int_equal(info(w).redo_levels, 0);
+  EXPECT_REFUSED(w, MSS_ERR_NO_REDO, mss_world_redo_edit(w));
+  assert_int_equal(mss_world_nailed(w)[2], 0);
+  assert_int_equal(mss_world_nailed(w)[3], 1);
+  /* stepping is not an edit: the redo step survives it */
+  MSS_ASSERT_OK(mss_world_undo_edit(w));
+  MSS_ASSERT_OK(mss_world_step(w, DT, 1));
+  assert_int_equal(info(w).redo_levels, 1);
+  mss_world_destroy(w);
+}
+
+static void edits_that_change_nothing_or_fail_record_nothing(void** state) {
+  mss_world* w = mss_test_default_scene();
+  mss_spring_def s = mss_default_spring_def();
+  int32_t levels;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_clear_history(w));
+  MSS_ASSERT_OK(mss_world_nail(w, 0)); /* already nailed */
+  MSS_ASSERT_OK(mss_world_set_stiffness(w, 1.0));
+  MSS_ASSERT_OK(mss_world_unnail(w, 2));
+  assert_int_equal(info(w).undo_levels, 0);
+  s.a = 0;
+  s.b = 1;
+  EXPECT_REFUSED(w, MSS_ERR_DUPLICATE, mss_world_add_spring(w, &s, NULL));
+  {
+    const int32_t ends[4] = {0, 2, 1, 3};
+    const int32_t dup[4] = {0, 2, 2, 0};
+    EXPECT_REFUSED(w, MSS_ERR_DUPLICATE, mss_world_add_springs(w, 2, dup, NULL, NULL, NULL));
+    assert_int_equal(info(w).undo_levels, 0);
+    MSS_ASSERT_OK(mss_world_add_springs(w, 2, ends, NULL, NULL, NULL));
+  }
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_stiffness(w, -1.0));
+  levels = info(w).undo_levels;
+  assert_int_equal(levels, 1);
+  /* stepping, backup, mark_initial and the energy guard are not edits */
+  MSS_ASSERT_OK(mss_world_step(w, DT, 1));
+  MSS_ASSERT_OK(mss_world_backup(w));
+  MSS_ASSERT_OK(mss_world_mark_initial(w));
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, 1, 5.0));
+  assert_int_equal(info(w).undo_levels, levels);
+  mss_world_destroy(w);
+}
+
+static void edits_during_a_drag_belong_to_the_drag(void** state) {
+  mss_world* w = mss_test_default_scene();
+  uint64_t before;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_step(w, DT, 1));
+  MSS_ASSERT_OK(mss_world_clear_history(w));
+  before = mss_world_hash(w);
+  MSS_ASSERT_OK(mss_world_begin_drag(w, 3, 0.0, 0.0));
+  MSS_ASSERT_OK(mss_world_nail(w, 1));
+  MSS_ASSERT_OK(mss_world_set_stiffness(w, 2.0));
+  EXPECT_REFUSED(w, MSS_ERR_DRAG_ACTIVE, mss_world_undo_edit(w));
+  EXPECT_REFUSED(w, MSS_ERR_DRAG_ACTIVE, mss_world_redo_edit(w));
+  MSS_ASSERT_OK(mss_world_step(w, DT, 1));
+  MSS_ASSERT_OK(mss_world_end_drag(w));
+  assert_int_equal(info(w).undo_levels, 1);
+  MSS_ASSERT_OK(mss_world_undo_edit(w));
+  assert_true(mss_world_hash(w) == before);
+  mss_world_destroy(w);
+}
+
+static void the_backup_is_not_part_of_the_history(void** state) {
+  mss_world* w = mss_test_default_scene();
+  double bx;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_step(w, DT, 1));
+  MSS_ASSERT_OK(mss_world_nail(w, 2));
+  MSS_ASSERT_OK(mss_world_step(w, DT, 5));
+  MSS_ASSERT_OK(mss_world_backup(w));
+  bx = mss_world_positions(w)[8];
+  MSS_ASSERT_OK(mss_world_undo_edit(w)); /* before the nail */
+  assert_true(mss_world_has_backup(w));
+  MSS_ASSERT_OK(mss_world_step(w, DT, 3));
+  MSS_ASSERT_OK(mss_world_undo(w)); /* U: the positions of the backup */
+  assert_true(mss_world_positions(w)[8] == bx);
+  mss_world_destroy(w);
+}
+
+static void memory_stays_within_the_bound_and_the_oldest_go_first(void** state) {
+  mss_world* w = mss_test_default_scene();
+  mss_history_info h;
+  const size_t budget = 8192;
+  uint64_t hashes[40];
+  int k;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_step(w, DT, 1));
+  MSS_ASSERT_OK(mss_world_set_history_limits(w, 5, (size_t)1 << 20));
+  for (k = 0; k < 20; k++) {
+    hashes[k] = mss_world_hash(w);
+    MSS_ASSERT_OK(mss_world_set_stiffness(w, 1.0 + 0.1 * k));
+    assert_true(info(w).undo_levels <= 5);
+  }
+  /* the five newest remain */
+  for (k = 19; k >= 15; k--) {
+    MSS_ASSERT_OK(mss_world_undo_edit(w));
+    assert_true(mss_world_hash(w) == hashes[k]);
+  }
+  EXPECT_REFUSED(w, MSS_ERR_NO_UNDO, mss_world_undo_edit(w));
+  /* a byte budget: many edits, the bound holds after every call */
+  MSS_ASSERT_OK(mss_world_set_history_limits(w, 100, budget));
+  for (k = 0; k < 40; k++) {
+    mss_particle_def p = mss_default_particle_def();
+    p.x = 0.01 * k;
+    MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+    h = info(w);
+    assert_true(h.bytes <= budget);
+    assert_true(h.undo_levels >= 1);
+  }
+  /* two 45-particle snapshots (2.5 KB each) fit in 8 KiB beside the index */
+  while (mss_world_undo_edit(w) == MSS_OK) {
+    h = info(w);
+    assert_true(h.bytes <= budget);
+  }
+  assert_true(info(w).redo_levels >= 1);
+  /* shrinking the bound drops snapshots at once */
+  MSS_ASSERT_OK(mss_world_set_history_limits(w, 2, budget));
+  h = info(w);
+  assert_true(h.undo_levels + h.redo_levels <= 2);
+  /* off: nothing is kept, nothing is recorded */
+  MSS_ASSERT_OK(mss_world_set_history_limits(w, 0, 0));
+  h = info(w);
+  assert_int_equal(h.undo_levels + h.redo_levels, 0);
+  assert_true(h.bytes == 0);
+  MSS_ASSERT_OK(mss_world_nail(w, 3));
+  EXPECT_REFUSED(w, MSS_ERR_NO_UNDO, mss_world_undo_edit(w));
+  /* and on again */
+  MSS_ASSERT_OK(mss_world_set_history_limits(w, MSS_HISTORY_DEFAULT_LEVELS, MSS_HISTORY_DEFAULT_BYTES));
+  MSS_ASSERT_OK(mss_world_unnail(w, 3));
+  MSS_ASSERT_OK(mss_world_undo_edit(w));
+  assert_int_equal(mss_world_nailed(w)[3], 1);
+  mss_world_destroy(w);
+}
+
+static void a_scene_too_large_for_the_budget_is_not_recorded(void** state) {
+  mss_world* w = mss_test_default_scene();
+  (void)state;
+  /* room for the index and a tiny snapshot only */
+  MSS_ASSERT_OK(mss_world_set_history_limits(w, 4, 4 * 2 * sizeof(void*) + 100));
+  MSS_ASSERT_OK(mss_world_nail(w, 2));
+  assert_int_equal(info(w).undo_levels, 0);
+  assert_true(info(w).bytes <= info(w).max_bytes);
+  /* a scene that fits, then one that does not: the undo that would lose the
+   * large scene (no room to keep it for redo) is refused */
+  {
+    mss_world* tiny = mss_test_empty(0.0, 0);
+    const size_t index = 4 * 2 * sizeof(void*);
+    mss_particle_def p = mss_default_particle_def();
+    int k;
+    MSS_ASSERT_OK(mss_world_set_history_limits(tiny, 4, index + 600));
+    MSS_ASSERT_OK(mss_world_add_particle(tiny, &p, NULL)); /* records the empty scene */
+    for (k = 0; k < 20; k++) MSS_ASSERT_OK(mss_world_add_particle(tiny, &p, NULL));
+    assert_true(info(tiny).undo_levels >= 1);
+    EXPECT_REFUSED(tiny, MSS_ERR_HISTORY_BOUND, mss_world_undo_edit(tiny));
+    assert_int_equal(mss_world_particle_count(tiny), 21);
+    mss_world_destroy(tiny);
+  }
+  mss_world_destroy(w);
+}
+
+static void recording_off_keeps_the_steps_as_they_are(void** state) {
+  mss_world* w = mss_test_default_scene();
+  uint64_t before;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_clear_history(w));
+  before = mss_world_hash(w);
+  MSS_ASSERT_OK(mss_world_nail(w, 2));
+  MSS_ASSERT_OK(mss_world_undo_edit(w));
+  MSS_ASSERT_OK(mss_world_set_history_recording(w, 0));
+  assert_int_equal(info(w).recording, 0);
+  MSS_ASSERT_OK(mss_world_set_gravity(w, 0.0, -1.0)); /* not recorded, redo kept */
+  assert_int_equal(info(w).redo_levels, 1);
+  assert_int_equal(info(w).undo_levels, 0);
+  MSS_ASSERT_OK(mss_world_set_history_recording(w, 1));
+  MSS_ASSERT_OK(mss_world_redo_edit(w));
+  assert_int_equal(mss_world_nailed(w)[2], 1);
+  /* the change made while recording was off is in the scene that redo
+   * replaced, so undo brings it back too: nothing is lost */
+  MSS_ASSERT_OK(mss_world_undo_edit(w));
+  assert_int_equal(mss_world_nailed(w)[2], 0);
+  {
+    mss_world_def d;
+    MSS_ASSERT_OK(mss_world_get_def(w, &d));
+    assert_true(d.gravity[1] == -1.0);
+  }
+  assert_true(mss_world_hash(w) != before);
+  mss_world_destroy(w);
+}
+
+static void history_functions_refuse_bad_arguments(void** state) {
+  mss_world* w = mss_test_default_scene();
+  mss_history_info h;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_clear_history(w));
+  EXPECT_REFUSED(w, MSS_ERR_NO_UNDO, mss_world_undo_edit(w));
+  EXPECT_REFUSED(w, MSS_ERR_NO_REDO, mss_world_redo_edit(w));
+  assert_int_equal(mss_world_undo_edit(NULL), MSS_ERR_NULL);
+  assert_int_equal(mss_world_redo_edit(NULL), MSS_ERR_NULL);
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_history_limits(w, -1, 1 << 20));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_history_limits(w, MSS_HISTORY_MAX_LEVELS + 1, (size_t)1 << 30));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_history_limits(w, 100, 10)); /* smaller than its index */
+  assert_int_equal(mss_world_set_history_limits(NULL, 1, 1 << 20), MSS_ERR_NULL);
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_history_recording(w, 2));
+  assert_int_equal(mss_world_set_history_recording(NULL, 1), MSS_ERR_NULL);
+  assert_int_equal(mss_world_clear_history(NULL), MSS_ERR_NULL);
+  assert_int_equal(mss_world_history_info(NULL, &h), MSS_ERR_NULL);
+  assert_int_equal(mss_world_history_info(w, NULL), MSS_ERR_NULL);
+  h = info(w);
+  assert_int_equal(h.max_levels, MSS_HISTORY_DEFAULT_LEVELS);
+  assert_true(h.max_bytes == MSS_HISTORY_DEFAULT_BYTES);
+  assert_int_equal(h.recording, 1);
+  mss_world_destroy(w);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(every_edit_kind_is_undone_and_redone_exactly),
+      cmocka_unit_test(loading_a_file_into_a_world_is_one_undoable_edit),
+      cmocka_unit_test(many_levels_interleaved_with_steps),
+      cmocka_unit_test(a_new_edit_clears_the_redo_steps),
+      cmocka_unit_test(edits_that_change_nothing_or_fail_record_nothing),
+      cmocka_unit_test(edits_during_a_drag_belong_to_the_drag),
+      cmocka_unit_test(the_backup_is_not_part_of_the_history),
+      cmocka_unit_test(memory_stays_within_the_bound_and_the_oldest_go_first),
+      cmocka_unit_test(a_scene_too_large_for_the_budget_is_not_recorded),
+      cmocka_unit_test(recording_off_keeps_the_steps_as_they_are),
+      cmocka_unit_test(history_functions_refuse_bad_arguments),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,638 @@
+/* Scene files: a save and a load give back every array bit for bit; every
+ * kind of bad file is refused with an error that names its line, and the
+ * world the user had stays exactly as it was; a failed save leaves the old
+ * file on disk as it was. Files live in the test's working directory (ctest
+ * runs it in the build tree). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "support.h"
+
+#define EXPECT_REFUSED(w, code, call)                                                      \
+  do {                                                                                     \
+    const uint64_t before_ = mss_world_hash(w);                                            \
+    const mss_result got_ = (call);                                                        \
+    if (got_ != (code)) fail_msg("%s returned %d (%s), expected %s", #call, (int)got_,     \
+                                 mss_result_string(got_), #code);                          \
+    if (mss_world_hash(w) != before_) fail_msg("%s changed the world", #call);             \
+  } while (0)
+
+/* A scene that uses every field: odd doubles (a subnormal, -0, 1/3, large
+ * and tiny values), velocities, nails, explicit and derived springs, and
+ * settings away from their defaults. */
+static mss_world* varied_world(void) {
+  mss_world_def d = mss_default_world_def();
+  mss_world* w = NULL;
+  mss_particle_def p = mss_default_particle_def();
+  mss_spring_def s = mss_default_spring_def();
+  int32_t i;
+  d.particle_capacity = 40;
+  d.spring_capacity = 50;
+  d.gravity[0] = 0.1;
+  d.gravity[1] = -9.81;
+  d.walls.xmin = -4.0 / 3.0;
+  d.walls.xmax = 4.0 / 3.0;
+  d.restitution = 1.0 / 3.0;
+  d.contact_epsilon = 1e-7;
+  d.integrator = MSS_RK4;
+  d.point_damping = 0.01;
+  d.spring_damping = 0.02;
+  d.stiffness = 1.7;
+  d.drag_stiffness = 5.0;
+  if (mss_world_create(&d, &w) != MSS_OK) return NULL;
+  for (i = 0; i < 12; i++) {
+    p.x = -1.0 + 0.17 * i + 1e-13 * i;
+    p.y = 0.5 - 0.3 / (i + 1);
+    p.vx = i == 3 ? -0.0 : 0.1 * i;
+    p.vy = i == 4 ? 4.9406564584124654e-324 : -1.0 / (i + 3);
+    p.mass = 0.01 * (1 + i % 3) + 1e-17;
+    p.radius = i == 5 ? 0.0 : 0.02 + 0.001 * i;
+    p.nailed = i % 5 == 0;
+    if (mss_world_add_particle(w, &p, NULL) != MSS_OK) return NULL;
+  }
+  for (i = 0; i + 1 < 12; i++) {
+    s.a = i;
+    s.b = i + 1;
+    s.derived_stiffness = i % 2;
+    s.stiffness = 3.0 + 1.0 / 7.0 * i;
+    s.rest_from_distance = i % 3 != 0;
+    s.rest_length = i == 9 ? 0.0 : 0.1 + 0.01 * i;
+    if (i == 9) s.derived_stiffness = 0;
+    if (mss_world_add_spring(w, &s, NULL) != MSS_OK) return NULL;
+  }
+  s.a = 0;
+  s.b = 11;
+  s.rest_from_distance = 1;
+  s.derived_stiffness = 1;
+  if (mss_world_add_spring(w, &s, NULL) != MSS_OK) return NULL;
+  return w;
+}
+
+static void assert_same_def(const mss_world* a, const mss_world* b, int capacities) {
+  mss_world_def da, db;
+  MSS_ASSERT_OK(mss_world_get_def(a, &da));
+  MSS_ASSERT_OK(mss_world_get_def(b, &db));
+  if (capacities) {
+    assert_int_equal(da.particle_capacity, db.particle_capacity);
+    assert_int_equal(da.spring_capacity, db.spring_capacity);
+  }
+  assert_memory_equal(da.gravity, db.gravity, sizeof da.gravity);
+  assert_int_equal(da.has_walls, db.has_walls);
+  assert_memory_equal(&da.walls, &db.walls, sizeof da.walls);
+  assert_memory_equal(&da.restitution, &db.restitution, sizeof(double));
+  assert_memory_equal(&da.contact_epsilon, &db.contact_epsilon, sizeof(double));
+  assert_int_equal(da.integrator, db.integrator);
+  assert_memory_equal(&da.point_damping, &db.point_damping, sizeof(double));
+  assert_memory_equal(&da.spring_damping, &db.spring_damping, sizeof(double));
+  assert_memory_equal(&da.stiffness, &db.stiffness, sizeof(double));
+  assert_memory_equal(&da.drag_stiffness, &db.drag_stiffness, sizeof(double));
+}
+
+/* Every particle and spring array, compared as bytes. */
+static void assert_same_scene(const mss_world* a, const mss_world* b) {
+  const int32_t n = mss_world_particle_count(a), m = mss_world_spring_count(a);
+  assert_int_equal(n, mss_world_particle_count(b));
+  assert_int_equal(m, mss_world_spring_count(b));
+  assert_memory_equal(mss_world_positions_const(a), mss_world_positions_const(b), 2 * (size_t)n * sizeof(double));
+  assert_memory_equal(mss_world_velocities_const(a), mss_world_velocities_const(b), 2 * (size_t)n * sizeof(double));
+  assert_memory_equal(mss_world_masses_const(a), mss_world_masses_const(b), (size_t)n * sizeof(double));
+  assert_memory_equal(mss_world_radii_const(a), mss_world_radii_const(b), (size_t)n * sizeof(double));
+  assert_memory_equal(mss_world_nailed_const(a), mss_world_nailed_const(b), (size_t)n);
+  if (m > 0) {
+    assert_memory_equal(mss_world_spring_ends(a), mss_world_spring_ends(b), 2 * (size_t)m * sizeof(int32_t));
+    assert_memory_equal(mss_world_rest_lengths(a), mss_world_rest_lengths(b), (size_t)m * sizeof(double));
+    assert_memory_equal(mss_world_stiffnesses(a), mss_world_stiffnesses(b), (size_t)m * sizeof(double));
+    assert_memory_equal(mss_world_derived(a), mss_world_derived(b), (size_t)m);
+  }
+  assert_same_def(a, b, 0);
+}
+
+static char* read_file(const char* path, size_t* len) {
+  FILE* f = fopen(path, "rb");
+  char* buf;
+  long size;
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  size = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  buf = malloc((size_t)size + 1);
+  if (fread(buf, 1, (size_t)size, f) != (size_t)size) size = 0;
+  buf[size] = '\0';
+  fclose(f);
+  if (len) *len = (size_t)size;
+  return buf;
+}
+
+static void write_file(const char* path, const char* text) {
+  FILE* f = fopen(path, "wb");
+  assert_non_null(f);
+  fputs(text, f);
+  fclose(f);
+}
+
+static int file_exists(const char* path) {
+  FILE* f = fopen(path, "rb");
+  if (f) fclose(f);
+  return f != NULL;
+}
+
+/* The text of the world's scene, from mss_world_save_text. */
+static char* scene_text(const mss_world* w) {
+  size_t len = 0, len2 = 0;
+  char* buf;
+  assert_int_equal(mss_world_save_text(w, NULL, 0, &len), MSS_ERR_FULL);
+  buf = malloc(len + 1);
+  MSS_ASSERT_OK(mss_world_save_text(w, buf, len + 1, &len2));
+  assert_int_equal(len, len2);
+  assert_int_equal(strlen(buf), len);
+  return buf;
+}
+
+static void save_then_load_gives_every_array_back_bit_for_bit(void** state) {
+  mss_world* w = varied_world();
+  mss_world* back = NULL;
+  char err[256] = "";
+  int k;
+  (void)state;
+  assert_non_null(w);
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, 1, 12.5));
+  MSS_ASSERT_OK(mss_world_save(w, "roundtrip.mss", err, sizeof err));
+  assert_string_equal(err, "");
+  assert_false(file_exists("roundtrip.mss.tmp")); /* renamed, not left behind */
+  MSS_ASSERT_OK(mss_world_load("roundtrip.mss", &back, err, sizeof err));
+  assert_same_scene(w, back);
+  assert_same_def(w, back, 1);
+  /* the hash covers every array and setting, the energy guard included */
+  assert_true(mss_world_hash(back) == mss_world_hash(w));
+  /* and both step to the same states */
+  for (k = 0; k < 30; k++) {
+    MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 4));
+    MSS_ASSERT_OK(mss_world_step(back, 1.0 / 60.0, 4));
+  }
+  assert_true(mss_world_hash(back) == mss_world_hash(w));
+  mss_world_destroy(back);
+  /* moving state too: save after stepping, load, compare */
+  MSS_ASSERT_OK(mss_world_save(w, "roundtrip.mss", err, sizeof err));
+  MSS_ASSERT_OK(mss_world_load("roundtrip.mss", &back, err, sizeof err));
+  assert_same_scene(w, back);
+  mss_world_destroy(back);
+  mss_world_destroy(w);
+  remove("roundtrip.mss");
+}
+
+static void text_round_trip_and_a_second_save_is_identical(void** state) {
+  mss_world* w = varied_world();
+  mss_world* back = NULL;
+  char* a;
+  char* b;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_set_walls(w, NULL));
+  MSS_ASSERT_OK(mss_world_set_integrator(w, MSS_VERLET));
+  a = scene_text(w);
+  assert_non_null(strstr(a, "mss-scene 1\n"));
+  assert_non_null(strstr(a, "walls off ")); /* the box is kept for when walls come back */
+  assert_non_null(strstr(a, "integrator verlet\n"));
+  MSS_ASSERT_OK(mss_world_load_text(a, strlen(a), &back, NULL, 0));
+  assert_same_scene(w, back);
+  b = scene_text(back);
+  assert_string_equal(a, b);
+  assert_true(mss_world_hash(back) == mss_world_hash(w));
+  free(a);
+  free(b);
+  mss_world_destroy(back);
+  mss_world_destroy(w);
+}
+
+static void a_file_with_decimal_numbers_and_comments_loads(void** state) {
+  const char* text =
+      "# written by hand\n"
+      "mss-scene 1\n"
+      "\n"
+      "gravity 0 -9.8   # m/s^2\n"
+      "stiffness 2\n"
+      "particles 2\r\n"
+      "p 0 0 0 0 0.01 0.02 1\n"
+      "p 0.5 0 0 0 0.01 0.02 0\n"
+      "springs 1\n"
+      "s 0 1 0.5 derived\n"
+      "end\n";
+  mss_world* w = NULL;
+  mss_world_def d;
+  char err[256] = "";
+  (void)state;
+  MSS_ASSERT_OK(mss_world_load_text(text, strlen(text), &w, err, sizeof err));
+  assert_int_equal(mss_world_particle_count(w), 2);
+  assert_int_equal(mss_world_spring_count(w), 1);
+  assert_true(mss_world_stiffnesses(w)[0] == 2.0 / 0.5);
+  MSS_ASSERT_OK(mss_world_get_def(w, &d));
+  /* missing settings keep their defaults; capacities too */
+  assert_int_equal(d.particle_capacity, mss_default_world_def().particle_capacity);
+  assert_true(d.restitution == mss_default_world_def().restitution);
+  assert_true(d.gravity[1] == -9.8);
+  mss_world_destroy(w);
+}
+
+static void load_into_replaces_the_scene_and_keeps_the_capacity(void** state) {
+  mss_world* src = varied_world();
+  mss_world* w = mss_test_default_scene();
+  char* text = scene_text(src);
+  (void)state;
+  MSS_ASSERT_OK(mss_world_load_text_into(w, text, strlen(text), NULL, 0));
+  assert_same_scene(src, w);
+  assert_int_equal(mss_world_particle_capacity(w), 64); /* the world's, not the file's 40 */
+  /* the pair set was rebuilt: a duplicate of a loaded spring is refused */
+  {
+    mss_spring_def s = mss_default_spring_def();
+    s.a = 1;
+    s.b = 0;
+    EXPECT_REFUSED(w, MSS_ERR_DUPLICATE, mss_world_add_spring(w, &s, NULL));
+  }
+  free(text);
+  mss_world_destroy(src);
+  mss_world_destroy(w);
+}
+
+static void save_during_a_drag_leaves_the_anchor_out(void** state) {
+  mss_world* w = mss_test_default_scene();
+  mss_world* back = NULL;
+  char* text;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_begin_drag(w, 4, 0.5, 0.5));
+  text = scene_text(w);
+  MSS_ASSERT_OK(mss_world_load_text(text, strlen(text), &back, NULL, 0));
+  assert_int_equal(mss_world_particle_count(back), MSS_TEST_CHAIN);
+  assert_int_equal(mss_world_spring_count(back), MSS_TEST_CHAIN - 1);
+  EXPECT_REFUSED(w, MSS_ERR_DRAG_ACTIVE, mss_world_load_text_into(w, text, strlen(text), NULL, 0));
+  free(text);
+  mss_world_destroy(back);
+  mss_world_destroy(w);
+}
+
+/* ---- bad files ------------------------------------------------------------ */
+
+static const char* const k_good =
+    "mss-scene 1\n"                        /* 1 */
+    "capacity 8 8\n"                       /* 2 */
+    "gravity 0x0p+0 -0x1.399999999999ap+3\n" /* 3 */
+    "walls -1 -1 1 1\n"                    /* 4 */
+    "stiffness 1\n"                        /* 5 */
+    "particles 3\n"                        /* 6 */
+    "p 0 0 0 0 0.01 0.02 1\n"              /* 7 */
+    "p 0.1 0 0 0 0.01 0.02 0\n"            /* 8 */
+    "p 0.2 0 0 0 0.01 0.02 0\n"            /* 9 */
+    "springs 2\n"                          /* 10 */
+    "s 0 1 0.1 derived\n"                  /* 11 */
+    "s 1 2 0.1 5\n"                        /* 12 */
+    "end\n";                               /* 13 */
+
+/* k_good with line `line` (1-based) replaced by `with` (NULL: removed). */
+static char* good_with(int line, const char* with) {
+  char* out = malloc(strlen(k_good) + (with ? strlen(with) : 0) + 2);
+  const char* p = k_good;
+  int l = 1;
+  out[0] = '\0';
+  while (*p) {
+    const char* nl = strchr(p, '\n');
+    size_t n = (size_t)(nl - p) + 1;
+    if (l == line) {
+      if (with) {
+        strcat(out, with);
+        strcat(out, "\n");
+      }
+    } else {
+      strncat(out, p, n);
+    }
+    p += n;
+    l++;
+  }
+  return out;
+}
+
+/* Loads `text` into a world holding the default scene and as a new world:
+ * both must fail with `code`, the error must name `line` and contain `what`,
+ * the world must be unchanged and no new world returned. */
+static void expect_bad(const char* text, size_t len, mss_result code, int line, const char* what) {
+  mss_world* w = mss_test_default_scene();
+  mss_world* fresh = (mss_world*)&fresh; /* must come back NULL */
+  char err[512];
+  char tag[32];
+  snprintf(tag, sizeof tag, ":%d: ", line);
+  EXPECT_REFUSED(w, code, mss_world_load_text_into(w, text, len, err, sizeof err));
+  if (!strstr(err, tag)) fail_msg("error '%s' does not name line %d", err, line);
+  if (what && !strstr(err, what)) fail_msg("error '%s' does not say '%s'", err, what);
+  assert_int_equal(mss_world_load_text(text, len, &fresh, err, sizeof err), code);
+  assert_null(fresh);
+  if (!strstr(err, tag)) fail_msg("error '%s' does not name line %d", err, line);
+  mss_world_destroy(w);
+}
+
+static void expect_bad_line(int line, const char* with, mss_result code, const char* what) {
+  char* text = good_with(line, with);
+  expect_bad(text, strlen(text), code, line, what);
+  free(text);
+}
+
+static void the_good_file_loads(void** state) {
+  mss_world* w = NULL;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_load_text(k_good, strlen(k_good), &w, NULL, 0));
+  assert_int_equal(mss_world_particle_count(w), 3);
+  mss_world_destroy(w);
+}
+
+static void every_truncation_is_refused_and_names_a_line(void** state) {
+  const size_t len = strlen(k_good);
+  size_t cut;
+  (void)state;
+  /* every prefix but the whole file (with or without its last line break) */
+  for (cut = 0; cut + 1 < len; cut++) {
+    mss_world* w = mss_test_default_scene();
+    const uint64_t before = mss_world_hash(w);
+    char err[512] = "";
+    mss_result r = mss_world_load_text_into(w, k_good, cut, err, sizeof err);
+    if (r == MSS_OK) fail_msg("a file cut after %zu of %zu bytes was accepted", cut, len);
+    assert_true(mss_world_hash(w) == before);
+    assert_non_null(strstr(err, "scene text:"));
+    mss_world_destroy(w);
+  }
+  /* a cut inside the particles is reported as a truncation, on the line after the last one */
+  expect_bad(k_good, (size_t)(strstr(k_good, "p 0.1") - k_good), MSS_ERR_FILE_FORMAT, 8, "truncated");
+}
+
+static void unknown_version_and_not_a_scene_file(void** state) {
+  (void)state;
+  expect_bad_line(1, "mss-scene 2", MSS_ERR_FILE_FORMAT, "unknown scene file version 2");
+  expect_bad_line(1, "mss-scene x", MSS_ERR_FILE_FORMAT, "version");
+  expect_bad_line(1, "hello world", MSS_ERR_FILE_FORMAT, "not a libmss scene file");
+  expect_bad("", 0, MSS_ERR_FILE_FORMAT, 1, "empty");
+}
+
+static void nan_and_infinite_numbers_are_refused(void** state) {
+  (void)state;
+  expect_bad_line(8, "p nan 0 0 0 0.01 0.02 0", MSS_ERR_NOT_FINITE, "particle 1: x");
+  expect_bad_line(8, "p 0 0 inf 0 0.01 0.02 0", MSS_ERR_NOT_FINITE, "vx");
+  expect_bad_line(8, "p 0 1e999 0 0 0.01 0.02 0", MSS_ERR_NOT_FINITE, "not a finite number");
+  expect_bad_line(3, "gravity 0 -infinity", MSS_ERR_NOT_FINITE, "gravity y");
+  expect_bad_line(11, "s 0 1 NAN derived", MSS_ERR_NOT_FINITE, "rest length");
+  expect_bad_line(12, "s 1 2 0.1 inf", MSS_ERR_NOT_FINITE, "stiffness");
+  expect_bad_line(4, "walls -1 -1 inf 1", MSS_ERR_NOT_FINITE, "walls");
+}
+
+static void negative_masses_and_bad_particle_values_are_refused(void** state) {
+  (void)state;
+  expect_bad_line(8, "p 0 0 0 0 -0.01 0.02 0", MSS_ERR_BAD_MASS, "mass -0.01 must be > 0");
+  expect_bad_line(8, "p 0 0 0 0 0 0.02 0", MSS_ERR_BAD_MASS, "mass");
+  expect_bad_line(8, "p 0 0 0 0 nan 0.02 0", MSS_ERR_BAD_MASS, "mass");
+  expect_bad_line(8, "p 0 0 0 0 0.01 -1 0", MSS_ERR_BAD_RADIUS, "radius");
+  expect_bad_line(8, "p 0 0 0 0 0.01 0.02 2", MSS_ERR_BAD_VALUE, "nailed");
+  expect_bad_line(8, "p 0 0 0 0 0.01 0.02", MSS_ERR_FILE_FORMAT, "needs 7 fields");
+  expect_bad_line(8, "p 0 0 0 0 0.01 0.02 0 9", MSS_ERR_FILE_FORMAT, "found 8");
+  expect_bad_line(8, "p 0 0 zero 0 0.01 0.02 0", MSS_ERR_FILE_FORMAT, "not a number");
+  expect_bad_line(8, "p 0 0 1.5.3 0 0.01 0.02 0", MSS_ERR_FILE_FORMAT, "not a number");
+}
+
+static void bad_spring_ends_are_refused(void** state) {
+  (void)state;
+  expect_bad_line(12, "s 1 3 0.1 5", MSS_ERR_BAD_INDEX, "end 3 is not a particle");
+  expect_bad_line(12, "s -1 2 0.1 5", MSS_ERR_BAD_INDEX, "end -1 is not a particle");
+  expect_bad_line(12, "s 1 99999999999999999999 0.1 5", MSS_ERR_BAD_INDEX, "spring 1: end b");
+  expect_bad_line(12, "s 2 2 0.1 5", MSS_ERR_SELF_SPRING, "to itself");
+  expect_bad_line(12, "s 1 2 -0.1 5", MSS_ERR_BAD_VALUE, "rest length");
+  expect_bad_line(12, "s 1 2 0.1 -5", MSS_ERR_BAD_VALUE, "stiffness");
+  expect_bad_line(12, "s 1 2 0 derived", MSS_ERR_ZERO_LENGTH, "rest length > 0");
+}
+
+static void duplicate_springs_are_refused_in_either_order(void** state) {
+  (void)state;
+  expect_bad_line(12, "s 1 0 0.1 5", MSS_ERR_DUPLICATE, "again (spring 0 on line 11");
+  expect_bad_line(12, "s 0 1 0.2 derived", MSS_ERR_DUPLICATE, "joins particles 0 and 1 again");
+}
+
+static void counts_over_capacity_are_refused(void** state) {
+  mss_world_def d = mss_default_world_def();
+  mss_world* small = NULL;
+  char err[512];
+  (void)state;
+  /* a new world gets the file's capacity: the counts must fit in it (a load
+   * into an existing world checks that world's capacity instead) */
+  {
+    char* text = good_with(2, "capacity 2 8");
+    mss_world* fresh = NULL;
+    assert_int_equal(mss_world_load_text(text, strlen(text), &fresh, err, sizeof err), MSS_ERR_FULL);
+    assert_null(fresh);
+    assert_non_null(strstr(err, ":6: 3 particles are more than the particle capacity 2 (line 2)"));
+    free(text);
+    text = good_with(2, "capacity 8 1");
+    assert_int_equal(mss_world_load_text(text, strlen(text), &fresh, err, sizeof err), MSS_ERR_FULL);
+    assert_non_null(strstr(err, ":10: 2 springs are more than the spring capacity 1"));
+    free(text);
+  }
+  /* into a world that holds fewer particles than the file has */
+  d.particle_capacity = 2;
+  MSS_ASSERT_OK(mss_world_create(&d, &small));
+  EXPECT_REFUSED(small, MSS_ERR_FULL, mss_world_load_text_into(small, k_good, strlen(k_good), err, sizeof err));
+  assert_non_null(strstr(err, ":6: 3 particles do not fit in this world, which holds at most 2"));
+  mss_world_destroy(small);
+}
+
+static void absurd_sizes_are_refused(void** state) {
+  char* long_line;
+  (void)state;
+  expect_bad_line(2, "capacity 99999999999 8", MSS_ERR_FILE_FORMAT, "particle capacity");
+  expect_bad_line(2, "capacity 8 -1", MSS_ERR_FILE_FORMAT, "spring capacity");
+  expect_bad_line(6, "particles 4000000000", MSS_ERR_FILE_FORMAT, "particles");
+  /* a count that promises far more lines than there are costs nothing */
+  {
+    char* text = good_with(2, "capacity 16000000 8");
+    char* p = strstr(text, "particles 3");
+    memcpy(p, "particles 9", 11);
+    /* the 'springs' line arrives where particle 3 should be */
+    expect_bad(text, strlen(text), MSS_ERR_FILE_FORMAT, 10, "promises more particles");
+    free(text);
+  }
+  long_line = malloc(MSS_SCENE_MAX_LINE + 100);
+  memset(long_line, ' ', MSS_SCENE_MAX_LINE + 50);
+  memcpy(long_line, "stiffness 1", 11);
+  long_line[MSS_SCENE_MAX_LINE + 50] = '\0';
+  expect_bad_line(5, long_line, MSS_ERR_FILE_FORMAT, "longer than");
+  free(long_line);
+  expect_bad_line(5, "stiffness 1 1 1 1 1 1 1 1 1 1 1 1 1 1 1 1 1", MSS_ERR_FILE_FORMAT, "more than 16 fields");
+}
+
+static void structure_errors_are_refused(void** state) {
+  (void)state;
+  expect_bad_line(5, "stiffnes 1", MSS_ERR_FILE_FORMAT, "unknown setting 'stiffnes'");
+  expect_bad_line(5, "gravity 0 -1", MSS_ERR_FILE_FORMAT, "given twice (first on line 3)");
+  expect_bad_line(5, "stiffness 0", MSS_ERR_BAD_VALUE, "stiffness 0 must be > 0");
+  expect_bad_line(5, "restitution 1.5", MSS_ERR_BAD_VALUE, "outside");
+  expect_bad_line(5, "integrator leapfrog", MSS_ERR_BAD_INTEGRATOR, "unknown integrator 'leapfrog'");
+  expect_bad_line(4, "walls 1 -1 -1 1", MSS_ERR_BAD_WALLS, "xmin < xmax");
+  expect_bad_line(5, "energy_guard 1 0.5", MSS_ERR_BAD_VALUE, "must be > 1");
+  expect_bad_line(10, "springs 2 extra", MSS_ERR_FILE_FORMAT, "'springs' needs 1 field");
+  expect_bad_line(13, "end now", MSS_ERR_FILE_FORMAT, "expected 'end'");
+  expect_bad_line(13, "s 0 2 0.2 5", MSS_ERR_FILE_FORMAT, "more spring lines than the 2");
+  {
+    const char* more = "p 0.3 0 0 0 0.01 0.02 0\nsprings 0\nend\n";
+    char* text = good_with(10, more);
+    /* line 10 is now an extra particle where 'springs' should be */
+    expect_bad(text, strlen(text), MSS_ERR_FILE_FORMAT, 10, "more particle lines than the 3");
+    free(text);
+  }
+  {
+    char* text = malloc(strlen(k_good) + 32);
+    strcpy(text, k_good);
+    strcat(text, "\n# fine\np 1 1 1 1 1 1 0\n");
+    expect_bad(text, strlen(text), MSS_ERR_FILE_FORMAT, 16, "text after 'end'");
+    free(text);
+  }
+  {
+    /* a NUL byte: not text */
+    char text[64] = "mss-scene 1\nstiff";
+    size_t n = strlen(text);
+    text[n] = '\0';
+    memcpy(text + n + 1, "ness 1\n", 8);
+    expect_bad(text, n + 8, MSS_ERR_FILE_FORMAT, 2, "NUL");
+  }
+}
+
+static void a_missing_file_is_an_io_error_naming_it(void** state) {
+  mss_world* w = mss_test_default_scene();
+  mss_world* fresh = NULL;
+  char err[512];
+  (void)state;
+  EXPECT_REFUSED(w, MSS_ERR_FILE_IO, mss_world_load_into(w, "no/such/dir/scene.mss", err, sizeof err));
+  assert_non_null(strstr(err, "no/such/dir/scene.mss"));
+  assert_int_equal(mss_world_load("no-such-scene.mss", &fresh, err, sizeof err), MSS_ERR_FILE_IO);
+  assert_null(fresh);
+  assert_non_null(strstr(err, "cannot open no-such-scene.mss"));
+  mss_world_destroy(w);
+}
+
+static void a_bad_file_on_disk_names_the_file_and_line(void** state) {
+  mss_world* w = mss_test_default_scene();
+  char* text = good_with(8, "p 0 0 0 0 -1 0.02 0");
+  char err[512];
+  (void)state;
+  write_file("bad-mass.mss", text);
+  EXPECT_REFUSED(w, MSS_ERR_BAD_MASS, mss_world_load_into(w, "bad-mass.mss", err, sizeof err));
+  assert_non_null(strstr(err, "bad-mass.mss:8: particle 1: mass -1 must be > 0"));
+  remove("bad-mass.mss");
+  free(text);
+  mss_world_destroy(w);
+}
+
+/* ---- saving --------------------------------------------------------------- */
+
+static void a_failed_save_leaves_the_old_file_intact(void** state) {
+  mss_world* w = mss_test_default_scene();
+  char* before;
+  char* after;
+  char err[512];
+  double saved;
+  (void)state;
+  write_file("keep.mss", "the old file\n");
+  before = read_file("keep.mss", NULL);
+  /* 1. an invalid state (NaN written through the array): nothing is written */
+  saved = mss_world_positions(w)[3];
+  mss_world_positions(w)[3] = NAN;
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STATE, mss_world_save(w, "keep.mss", err, sizeof err));
+  assert_non_null(strstr(err, "particle 1"));
+  mss_world_positions(w)[3] = saved;
+  after = read_file("keep.mss", NULL);
+  assert_string_equal(before, after);
+  free(after);
+  assert_false(file_exists("keep.mss.tmp"));
+  /* 2. the temporary file cannot be created (its name is taken by a directory) */
+  assert_int_equal(system("mkdir -p keep.mss.tmp"), 0);
+  EXPECT_REFUSED(w, MSS_ERR_FILE_IO, mss_world_save(w, "keep.mss", err, sizeof err));
+  assert_non_null(strstr(err, "keep.mss.tmp"));
+  assert_non_null(strstr(err, "keep.mss was not touched"));
+  after = read_file("keep.mss", NULL);
+  assert_string_equal(before, after);
+  free(after);
+  assert_int_equal(system("rmdir keep.mss.tmp"), 0);
+  /* 3. a directory that does not exist */
+  EXPECT_REFUSED(w, MSS_ERR_FILE_IO, mss_world_save(w, "no/such/dir/x.mss", err, sizeof err));
+#ifdef __linux__
+  /* 4. a full disk: the temporary file is a link to /dev/full, whose writes
+   * fail with ENOSPC; the rename never happens */
+  if (file_exists("/dev/full") && system("ln -sf /dev/full keep.mss.tmp") == 0) {
+    EXPECT_REFUSED(w, MSS_ERR_FILE_IO, mss_world_save(w, "keep.mss", err, sizeof err));
+    assert_non_null(strstr(err, "writing the temporary file"));
+    after = read_file("keep.mss", NULL);
+    assert_string_equal(before, after);
+    free(after);
+    assert_false(file_exists("keep.mss.tmp")); /* the failed temporary file is removed */
+  }
+#endif
+  /* then a good save replaces the old file */
+  MSS_ASSERT_OK(mss_world_save(w, "keep.mss", err, sizeof err));
+  after = read_file("keep.mss", NULL);
+  assert_non_null(strstr(after, "mss-scene 1"));
+  assert_false(file_exists("keep.mss.tmp"));
+  free(after);
+  free(before);
+  remove("keep.mss");
+  mss_world_destroy(w);
+}
+
+static void save_text_reports_the_length_it_needs(void** state) {
+  mss_world* w = mss_test_default_scene();
+  char small[16];
+  size_t len = 0;
+  (void)state;
+  assert_int_equal(mss_world_save_text(w, small, sizeof small, &len), MSS_ERR_FULL);
+  assert_true(len > sizeof small);
+  mss_world_destroy(w);
+}
+
+static void new_functions_refuse_null_arguments(void** state) {
+  mss_world* w = mss_test_default_scene();
+  mss_world* out = NULL;
+  size_t len = 0;
+  char buf[8];
+  (void)state;
+  assert_int_equal(mss_world_save(NULL, "x.mss", NULL, 0), MSS_ERR_NULL);
+  EXPECT_REFUSED(w, MSS_ERR_NULL, mss_world_save(w, NULL, NULL, 0));
+  EXPECT_REFUSED(w, MSS_ERR_FILE_IO, mss_world_save(w, "", NULL, 0));
+  EXPECT_REFUSED(w, MSS_ERR_NULL, mss_world_save_text(w, buf, sizeof buf, NULL));
+  EXPECT_REFUSED(w, MSS_ERR_NULL, mss_world_save_text(w, NULL, 5, &len));
+  assert_int_equal(mss_world_save_text(NULL, buf, sizeof buf, &len), MSS_ERR_NULL);
+  assert_int_equal(mss_world_load(NULL, &out, NULL, 0), MSS_ERR_NULL);
+  assert_int_equal(mss_world_load("x.mss", NULL, NULL, 0), MSS_ERR_NULL);
+  assert_int_equal(mss_world_load_text(NULL, 3, &out, NULL, 0), MSS_ERR_NULL);
+  assert_int_equal(mss_world_load_text("x", 1, NULL, NULL, 0), MSS_ERR_NULL);
+  EXPECT_REFUSED(w, MSS_ERR_NULL, mss_world_load_into(w, NULL, NULL, 0));
+  assert_int_equal(mss_world_load_into(NULL, "x.mss", NULL, 0), MSS_ERR_NULL);
+  EXPECT_REFUSED(w, MSS_ERR_NULL, mss_world_load_text_into(w, NULL, 4, NULL, 0));
+  assert_int_equal(mss_world_load_text_into(NULL, "x", 1, NULL, 0), MSS_ERR_NULL);
+  /* a NULL error buffer is fine: only the code comes back */
+  EXPECT_REFUSED(w, MSS_ERR_FILE_FORMAT, mss_world_load_text_into(w, "x", 1, NULL, 0));
+  mss_world_destroy(w);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(save_then_load_gives_every_array_back_bit_for_bit),
+      cmocka_unit_test(text_round_trip_and_a_second_save_is_identical),
+      cmocka_unit_test(a_file_with_decimal_numbers_and_comments_loads),
+      cmocka_unit_test(load_into_replaces_the_scene_and_keeps_the_capacity),
+      cmocka_unit_test(save_during_a_drag_leaves_the_anchor_out),
+      cmocka_unit_test(the_good_file_loads),
+      cmocka_unit_test(every_truncation_is_refused_and_names_a_line),
+      cmocka_unit_test(unknown_version_and_not_a_scene_file),
+      cmocka_unit_test(nan_and_infinite_numbers_are_refused),
+      cmocka_unit_test(negative_masses_and_bad_particle_values_are_refused),
+      cmocka_unit_test(bad_spring_ends_are_refused),
+      cmocka_unit_test(duplicate_springs_are_refused_in_either_order),
+      cmocka_unit_test(counts_over_capacity_are_refused),
+      cmocka_unit_test(absurd_sizes_are_refused),
+      cmocka_unit_test(structure_errors_are_refused),
+      cmocka_unit_test(a_missing_file_is_an_io_error_naming_it),
+      cmocka_unit_test(a_bad_file_on_disk_names_the_file_and_line),
+      cmocka_unit_test(a_failed_save_leaves_the_old_file_intact),
+      cmocka_unit_test(save_text_reports_the_length_it_needs),
+      cmocka_unit_test(new_functions_refuse_null_arguments),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,1 @@
+mss-scene 2
