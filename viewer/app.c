@@ -51,6 +51,34 @@ static void apply_controls(app* a) {
   mss_world_set_energy_guard(a->world, a->energy_guard > 1.0, a->energy_guard > 1.0 ? a->energy_guard : 2.0);
 }
 
+/* The viewer's own changes (its walls following the window, the controls
+ * after I or an open) are not the user's edits: they are applied without
+ * being recorded, so one key is one step in the edit history. */
+static void unrecorded_walls(app* a) {
+  mss_walls walls = view_walls(&a->view);
+  mss_world_set_history_recording(a->world, 0);
+  mss_world_set_walls(a->world, &walls);
+  mss_world_set_history_recording(a->world, 1);
+}
+
+/* The HUD's controls from what the world holds (after an undo, a redo or an
+ * open changed its parameters). */
+static void controls_from_world(app* a) {
+  mss_world_def d;
+  long t;
+  if (mss_world_get_def(a->world, &d) != MSS_OK) return;
+  t = (long)(d.stiffness * 10.0 + 0.5);
+  a->k_tenths = (int)(t < APP_K_MIN_TENTHS ? APP_K_MIN_TENTHS : t > APP_K_MAX_TENTHS ? APP_K_MAX_TENTHS : t);
+  a->integrator = d.integrator;
+  a->point_damping = d.point_damping != 0.0;
+  a->spring_damping = d.spring_damping != 0.0;
+  a->gravity = d.gravity[0] != 0.0 || d.gravity[1] != 0.0;
+  /* indices picked before may not exist any more */
+  a->selection_count = 0;
+  a->selection_done = 0;
+  if (a->last_status == MSS_ERR_UNSTABLE) a->last_status = MSS_OK;
+}
+
 static void reset_controls(app* a) {
   a->k_tenths = a->scene == SCENE_CLOTH100 ? SCENE_CLOTH_K_TENTHS : APP_K_DEFAULT_TENTHS;
   a->substeps = 1;
@@ -92,6 +120,9 @@ mss_result app_init(app* a, scene_kind scene, int width, int height, double ener
     app_message(a, "building scene %s: %s", scene_name(scene), mss_result_string(r));
     return r;
   }
+  /* the history starts with the opening scene */
+  mss_world_clear_history(a->world);
+  snprintf(a->scene_path, sizeof a->scene_path, "%s", APP_DEFAULT_SCENE_FILE);
   app_message(a, "scene %s: H for help", scene_name(scene));
   return MSS_OK;
 }
@@ -213,7 +244,10 @@ void app_initialize(app* a) {
   end_drag_if_any(a);
   a->last_edit = mss_world_initialize(a->world);
   reset_controls(a);
+  /* one edit for I: the controls it resets come with it */
+  mss_world_set_history_recording(a->world, 0);
   apply_controls(a);
+  mss_world_set_history_recording(a->world, 1);
   a->sim_frames = 0;
   app_message(a, "initialized: scene and controls reset");
 }
@@ -253,6 +287,64 @@ void app_single_step(app* a) {
 }
 
 void app_toggle_help(app* a) { a->show_help = !a->show_help; }
+
+/* ---- scene files and the edit history ------------------------------------- */
+
+static void set_scene_path(app* a, const char* path) {
+  if (path && path != a->scene_path) snprintf(a->scene_path, sizeof a->scene_path, "%s", path);
+}
+
+void app_save(app* a, const char* path) {
+  char err[APP_MESSAGE_LEN];
+  set_scene_path(a, path);
+  a->last_edit = mss_world_save(a->world, a->scene_path, err, sizeof err);
+  if (a->last_edit == MSS_OK) {
+    app_message(a, "saved %s", a->scene_path);
+  } else {
+    app_message(a, "save failed: %s", err[0] ? err : mss_result_string(a->last_edit));
+  }
+}
+
+int app_open(app* a, const char* path) {
+  char err[APP_MESSAGE_LEN];
+  end_drag_if_any(a);
+  set_scene_path(a, path);
+  a->last_edit = mss_world_load_into(a->world, a->scene_path, err, sizeof err);
+  if (a->last_edit != MSS_OK) {
+    /* the scene on screen is untouched */
+    app_message(a, "open failed: %s", err[0] ? err : mss_result_string(a->last_edit));
+    return -1;
+  }
+  /* the walls follow the window, as always; the opened scene is what I brings back */
+  unrecorded_walls(a);
+  mss_world_mark_initial(a->world);
+  controls_from_world(a);
+  a->sim_frames = 0;
+  app_message(a, "opened %s: %d particles, %d springs (Ctrl+Z undoes the open)", a->scene_path,
+              (int)mss_world_particle_count(a->world), (int)mss_world_spring_count(a->world));
+  return 0;
+}
+
+static void travel(app* a, int undo) {
+  mss_history_info h;
+  end_drag_if_any(a);
+  a->last_edit = undo ? mss_world_undo_edit(a->world) : mss_world_redo_edit(a->world);
+  if (a->last_edit == MSS_OK) {
+    /* a step recorded under another window size brings back its walls */
+    unrecorded_walls(a);
+    controls_from_world(a);
+  }
+  mss_world_history_info(a->world, &h);
+  if (a->last_edit == MSS_OK) {
+    app_message(a, "%s: %d more to undo, %d to redo", undo ? "undo edit" : "redo edit", (int)h.undo_levels,
+                (int)h.redo_levels);
+  } else {
+    app_message(a, "%s: %s", undo ? "undo edit" : "redo edit", mss_result_string(a->last_edit));
+  }
+}
+
+void app_undo_edit(app* a) { travel(a, 1); }
+void app_redo_edit(app* a) { travel(a, 0); }
 
 /* ---- mouse --------------------------------------------------------------- */
 
@@ -362,6 +454,9 @@ void app_resize(app* a, int width, int height) {
   a->view.width = width;
   a->view.height = height;
   walls = view_walls(&a->view);
+  /* the window's doing, not an edit of the user's */
+  mss_world_set_history_recording(a->world, 0);
   a->last_edit = mss_world_set_walls(a->world, &walls);
+  mss_world_set_history_recording(a->world, 1);
   app_message(a, "window %dx%d: walls x in [%.3f, %.3f]", width, height, walls.xmin, walls.xmax);
 }

@@ -26,7 +26,9 @@
 #define APP_ENERGY_GUARD 10.0       /* undo a step once the scene holds 10x the energy it had after the last edit */
 #define APP_AUTO_SAFETY 0.9         /* auto sub-steps keep h below 0.9 of the stable limit */
 #define APP_AUTO_MAX_SUBSTEPS 64
-#define APP_MESSAGE_LEN 160
+#define APP_MESSAGE_LEN 320
+#define APP_PATH_LEN 1024
+#define APP_DEFAULT_SCENE_FILE "scene.mss" /* Ctrl+S / Ctrl+O with no file on the command line */
 
 typedef enum app_mode { MODE_CREATE = 0, MODE_ATTACH, MODE_NAIL, MODE_DRAG, MODE_COUNT_ } app_mode;
 
@@ -66,6 +68,7 @@ typedef struct app {
   double frame_ms;          /* wall time of the last frame (live only) */
   int headless;             /* fixed HUD text, no window */
   char message[APP_MESSAGE_LEN];
+  char scene_path[APP_PATH_LEN]; /* the scene file Ctrl+S writes and Ctrl+O opens */
 
   /* rendering target: everything draws into `surface`, live or headless */
   SDL_Surface* surface;
@@ -103,6 +106,14 @@ void app_undo(app* a);
 void app_toggle_pause(app* a);
 void app_single_step(app* a);
 void app_toggle_help(app* a);
+
+/* Scene files and the edit history. path NULL: the current scene file
+ * (scene_path); otherwise path becomes the current one. A failed save or open
+ * changes nothing but the message; open returns 0 on success. */
+void app_save(app* a, const char* path);
+int app_open(app* a, const char* path);
+void app_undo_edit(app* a);
+void app_redo_edit(app* a);
 
 /* Mouse, in world coordinates (input.c converts pixels once, through view). */
 void app_mouse_press(app* a, double x, double y);

@@ -141,6 +141,14 @@ int dump_state(const app* a, const char* path) {
   fprintf(f, "],\n\"drag_target\": %d,\n\"has_backup\": %s,\n\"inside_walls\": %s,\n",
           (int)mss_world_drag_target(w), mss_world_has_backup(w) ? "true" : "false",
           mss_world_inside_walls(w) ? "true" : "false");
+  {
+    mss_history_info h;
+    mss_world_history_info(w, &h);
+    fprintf(f, "\"undo_levels\": %d,\n\"redo_levels\": %d,\n\"scene_file\": ", (int)h.undo_levels,
+            (int)h.redo_levels);
+    put_string(f, a->scene_path);
+    fputs(",\n", f);
+  }
   fprintf(f, "\"hash\": \"%016llx\",\n\"hud\": ", (unsigned long long)mss_world_hash(w));
   put_string(f, hud);
   fputs(",\n\"message\": ", f);

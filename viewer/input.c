@@ -17,6 +17,8 @@ static const input_key_help help_rows[] = {
     {"I", "initialize: the initial scene and controls"},
     {"R", "remove all nails"},
     {"B / U", "backup / undo positions and velocities"},
+    {"Ctrl+Z / Ctrl+Y", "undo / redo the last edit (also Ctrl+Shift+Z)"},
+    {"Ctrl+S / Ctrl+O", "save / open the scene file (the FILE argument)"},
     {"Space", "pause / run"},
     {". / Right", "step one frame (pauses)"},
     {"H", "this help on/off"},
@@ -25,7 +27,22 @@ static const input_key_help help_rows[] = {
 
 const input_key_help* input_help(void) { return help_rows; }
 
-static void handle_key(app* a, SDL_Keycode key) {
+static void handle_key(app* a, SDL_Keycode key, Uint16 mod) {
+  if (mod & KMOD_CTRL) {
+    switch (key) {
+      case SDLK_z:
+        if (mod & KMOD_SHIFT) {
+          app_redo_edit(a);
+        } else {
+          app_undo_edit(a);
+        }
+        return;
+      case SDLK_y: app_redo_edit(a); return;
+      case SDLK_s: app_save(a, NULL); return;
+      case SDLK_o: app_open(a, NULL); return;
+      default: break; /* any other Ctrl+key acts as the key alone */
+    }
+  }
   switch (key) {
     case SDLK_c: app_set_mode(a, MODE_CREATE); break;
     case SDLK_a: app_set_mode(a, MODE_ATTACH); break;
@@ -64,7 +81,7 @@ int input_handle_event(app* a, const SDL_Event* e) {
   double x = 0.0, y = 0.0;
   switch (e->type) {
     case SDL_QUIT: a->quit = 1; break;
-    case SDL_KEYDOWN: handle_key(a, e->key.keysym.sym); break;
+    case SDL_KEYDOWN: handle_key(a, e->key.keysym.sym, e->key.keysym.mod); break;
     case SDL_MOUSEBUTTONDOWN:
       if (e->button.button == SDL_BUTTON_LEFT) {
         to_world(a, e->button.x, e->button.y, &x, &y);

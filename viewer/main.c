@@ -30,6 +30,7 @@ typedef struct options {
   const char* screenshot;
   const char* dump_state;
   const char* scene;
+  const char* file;   /* the scene file: opened at start when it exists */
   long frames;        /* -1: not given */
   long bench_frames;  /* 0: no benchmark */
   int width, height;
@@ -39,7 +40,9 @@ typedef struct options {
 
 static void usage(FILE* f) {
   fputs(
-      "usage: mss-viewer [options]\n"
+      "usage: mss-viewer [options] [FILE]\n"
+      "  FILE                 scene file: opened at start if it exists; Ctrl+S saves to it,\n"
+      "                       Ctrl+O opens it again (default: scene.mss)\n"
       "  --scene NAME         chain (default), cloth100, empty\n"
       "  --width W --height H window size in pixels (default 800 x 600)\n"
       "  --script FILE        replay timed input (format: docs/viewer.md); runs headless\n"
@@ -89,6 +92,8 @@ static int parse_args(int argc, char** argv, options* o) {
       o->window = 1;
     } else if (strcmp(arg, "--no-energy-guard") == 0) {
       o->energy_guard = 0;
+    } else if (arg[0] != '-' && !o->file) {
+      o->file = arg;
     } else if (!val) {
       fprintf(stderr, "mss-viewer: unknown option or missing value: %s (see --help)\n", arg);
       return -1;
@@ -335,6 +340,20 @@ int main(int argc, char** argv) {
     if (r != MSS_OK) fprintf(stderr, "mss-viewer: %s\n", v.app.message);
     rc = 1;
     goto done;
+  }
+  if (o.file) {
+    FILE* probe = fopen(o.file, "rb");
+    if (probe) {
+      fclose(probe);
+      if (app_open(&v.app, o.file) != 0) {
+        fprintf(stderr, "mss-viewer: %s\n", v.app.message);
+        rc = 1;
+        goto done;
+      }
+    } else {
+      snprintf(v.app.scene_path, sizeof v.app.scene_path, "%s", o.file);
+      app_message(&v.app, "new scene file %s: Ctrl+S saves it", o.file);
+    }
   }
   if (!headless) {
     const char* current = SDL_GetCurrentVideoDriver();

@@ -21,6 +21,8 @@ typedef enum cmd_kind {
   CMD_RESIZE,
   CMD_SCREENSHOT,
   CMD_DUMP,
+  CMD_SAVE,
+  CMD_OPEN,
   CMD_QUIT
 } cmd_kind;
 
@@ -31,6 +33,7 @@ typedef struct cmd {
   int line;
   long n;             /* wait/frame count, key repeat */
   SDL_Keycode key;
+  Uint16 mod;         /* key: Ctrl / Shift held */
   int pixels;         /* press/move/release/click: x, y are pixels, not metres */
   double x, y;
   int w, h;
@@ -53,6 +56,7 @@ static const struct {
                  {"move", CMD_MOVE},       {"release", CMD_RELEASE},
                  {"click", CMD_CLICK},     {"resize", CMD_RESIZE},
                  {"screenshot", CMD_SCREENSHOT}, {"dump", CMD_DUMP},
+                 {"save", CMD_SAVE},       {"open", CMD_OPEN},
                  {"quit", CMD_QUIT}};
 
 void script_out_path(const char* out_dir, const char* path, char* buf, size_t size) {
@@ -86,6 +90,9 @@ static int parse_double(const char* s, double* out) {
   return 1;
 }
 
+/* "Ctrl+Z", "ctrl+shift+z", "Shift+Tab": the modifiers, then the key name. */
+static SDL_Keycode key_with_mods(const char* name, Uint16* mod);
+
 static SDL_Keycode key_from_name(const char* name) {
   /* single letters: SDL keycodes for letters are the lower-case characters */
   if (name[0] && !name[1]) {
@@ -95,6 +102,22 @@ static SDL_Keycode key_from_name(const char* name) {
   }
   if (SDL_strcasecmp(name, "Esc") == 0) return SDLK_ESCAPE;
   return SDL_GetKeyFromName(name);
+}
+
+static SDL_Keycode key_with_mods(const char* name, Uint16* mod) {
+  *mod = 0;
+  for (;;) {
+    if (SDL_strncasecmp(name, "Ctrl+", 5) == 0 && name[5]) {
+      *mod |= KMOD_LCTRL;
+      name += 5;
+    } else if (SDL_strncasecmp(name, "Shift+", 6) == 0 && name[6]) {
+      *mod |= KMOD_LSHIFT;
+      name += 6;
+    } else {
+      break;
+    }
+  }
+  return key_from_name(name);
 }
 
 /* Splits a line into at most 8 whitespace-separated words, in place. */
@@ -144,7 +167,7 @@ static int parse_line(char* text, int line, cmd* c, char* err, size_t err_size, 
         snprintf(err, err_size, "%s:%d: usage: key NAME [COUNT >= 1]", file, line);
         return -1;
       }
-      c->key = key_from_name(words[1]);
+      c->key = key_with_mods(words[1], &c->mod);
       if (c->key == SDLK_UNKNOWN) {
         snprintf(err, err_size, "%s:%d: unknown key name '%s' (use SDL names: Up, Space, Tab, C ...)", file,
                  line, words[1]);
@@ -181,6 +204,8 @@ static int parse_line(char* text, int line, cmd* c, char* err, size_t err_size, 
     }
     case CMD_SCREENSHOT:
     case CMD_DUMP:
+    case CMD_SAVE:
+    case CMD_OPEN:
       if (n != 2 || strlen(words[1]) >= SCRIPT_PATH_MAX) {
         snprintf(err, err_size, "%s:%d: usage: %s PATH (no spaces)", file, line, words[0]);
         return -1;
@@ -280,12 +305,13 @@ static void send_motion(app* a, script* s, int sx, int sy) {
   input_handle_event(a, &e);
 }
 
-static void send_key(app* a, SDL_Keycode key) {
+static void send_key(app* a, SDL_Keycode key, Uint16 mod) {
   SDL_Event e;
   memset(&e, 0, sizeof e);
   e.type = SDL_KEYDOWN;
   e.key.state = SDL_PRESSED;
   e.key.keysym.sym = key;
+  e.key.keysym.mod = mod;
   e.key.keysym.scancode = SDL_GetScancodeFromKey(key);
   input_handle_event(a, &e);
   e.type = SDL_KEYUP;
@@ -319,7 +345,7 @@ long script_tick(script* s, app* a, const script_host* host, char* err, size_t e
         if (c->n > a->frame) return c->n - a->frame;
         break;
       case CMD_KEY:
-        for (i = 0; i < c->n; ++i) send_key(a, c->key);
+        for (i = 0; i < c->n; ++i) send_key(a, c->key, c->mod);
         break;
       case CMD_PRESS:
         event_position(a, c, &sx, &sy);
@@ -359,6 +385,16 @@ long script_tick(script* s, app* a, const script_host* host, char* err, size_t e
         if (dump_state(a, path) != 0) {
           snprintf(err, err_size, "line %d: cannot write state dump %s: %s", c->line, path, strerror(errno));
           return -1;
+        }
+        break;
+      case CMD_SAVE:
+      case CMD_OPEN:
+        /* like Ctrl+S / Ctrl+O on that file; a failure is the viewer's message, not a script error */
+        script_out_path(s->out_dir, c->path, path, sizeof path);
+        if (c->kind == CMD_SAVE) {
+          app_save(a, path);
+        } else {
+          app_open(a, path);
         }
         break;
       case CMD_QUIT: a->quit = 1; break;

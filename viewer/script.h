@@ -9,7 +9,8 @@
  *   wait N              run N frames (N >= 0)
  *   frame N             run until N frames have been simulated in all
  *   key NAME [COUNT]    press and release a key COUNT times (SDL key names:
- *                       C, Up, Down, Space, Tab, Escape, Right, 9, . ...)
+ *                       C, Up, Down, Space, Tab, Escape, Right, 9, . ...;
+ *                       Ctrl+ and Shift+ prefixes hold modifiers: Ctrl+Z)
  *   press [px] X Y      left button down at world (X, Y) m, or pixels with px
  *   move [px] X Y       mouse motion to there (left button still held if down)
  *   release [px] X Y    left button up there
@@ -17,6 +18,8 @@
  *   resize W H          the window becomes W x H pixels
  *   screenshot PATH     draw the current frame and write it as PNG
  *   dump PATH           write the state as JSON (fields in docs/viewer.md)
+ *   save PATH           save the scene to PATH (as Ctrl+S; PATH becomes the scene file)
+ *   open PATH           open the scene file PATH (as Ctrl+O)
  *   quit                stop, as Esc would
  *
  * A relative PATH is taken inside the --out-dir directory (default: the
