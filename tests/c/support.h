@@ -14,6 +14,17 @@
 
 #define MSS_ASSERT_OK(expr) assert_int_equal((expr), MSS_OK)
 
+/* `call` must return `code` and leave the whole-state hash of w unchanged:
+ * a refused call changes nothing. */
+#define EXPECT_REFUSED(w, code, call)                                                      \
+  do {                                                                                     \
+    const uint64_t before_ = mss_world_hash(w);                                            \
+    const mss_result got_ = (call);                                                        \
+    if (got_ != (code)) fail_msg("%s returned %d (%s), expected %s", #call, (int)got_,     \
+                                 mss_result_string(got_), #code);                          \
+    if (mss_world_hash(w) != before_) fail_msg("%s changed the world", #call);             \
+  } while (0)
+
 /* |a - b| <= tol, with both values in the failure message. */
 #define assert_close(a, b, tol)                                                              \
   do {                                                                                       \

@@ -5,16 +5,6 @@
 #include <string.h>
 #include "support.h"
 
-/* r must equal `code`, and the hash of w must not move. */
-#define EXPECT_REFUSED(w, code, call)                                                      \
-  do {                                                                                     \
-    const uint64_t before_ = mss_world_hash(w);                                            \
-    const mss_result got_ = (call);                                                        \
-    if (got_ != (code)) fail_msg("%s returned %d (%s), expected %s", #call, (int)got_,     \
-                                 mss_result_string(got_), #code);                          \
-    if (mss_world_hash(w) != before_) fail_msg("%s changed the world", #call);             \
-  } while (0)
-
 static void create_rejects_bad_definitions(void** state) {
   mss_world* w = NULL;
   mss_world_def d;

@@ -8,15 +8,6 @@
 #include <string.h>
 #include "support.h"
 
-#define EXPECT_REFUSED(w, code, call)                                                      \
-  do {                                                                                     \
-    const uint64_t before_ = mss_world_hash(w);                                            \
-    const mss_result got_ = (call);                                                        \
-    if (got_ != (code)) fail_msg("%s returned %d (%s), expected %s", #call, (int)got_,     \
-                                 mss_result_string(got_), #code);                          \
-    if (mss_world_hash(w) != before_) fail_msg("%s changed the world", #call);             \
-  } while (0)
-
 /* A scene that uses every field: odd doubles (a subnormal, -0, 1/3, large
  * and tiny values), velocities, nails, explicit and derived springs, and
  * settings away from their defaults. */
