@@ -53,8 +53,9 @@ static void semi_implicit_limit_matches_formula(void** state) {
  * predicts the sub-step count a frame needs (omega_max h < 2 for
  * semi-implicit Euler and Verlet), and the smallest count that stays stable
  * in trial runs (10 s with no energy above 10 x its start, the energy guard's
- * test) is that count, for semi-implicit Euler and velocity Verlet; implicit
- * Euler needs 1. The automatic mode picks it and stays stable. */
+ * test) is that count: 2 for semi-implicit Euler and velocity Verlet, 1 for
+ * RK4 (|lambda| h <= 2 sqrt 2) and implicit Euler. The automatic mode picks
+ * it and stays stable. */
 static int default_scene_stable(mss_integrator integ, int substeps) {
   mss_world* w = mss_test_default_scene();
   int s, ok = 1;
@@ -67,10 +68,10 @@ static int default_scene_stable(mss_integrator integ, int substeps) {
 }
 
 static void default_scene_K10_substeps_predicted_and_measured(void** state) {
-  const mss_integrator integs[] = {MSS_SEMI_IMPLICIT, MSS_VERLET, MSS_IMPLICIT};
+  const mss_integrator integs[] = {MSS_SEMI_IMPLICIT, MSS_VERLET, MSS_IMPLICIT, MSS_RK4};
   int i;
   (void)state;
-  for (i = 0; i < 3; i++) {
+  for (i = 0; i < 4; i++) {
     mss_world* w = mss_test_default_scene();
     double hmax;
     int predicted, measured = 0, n, used = 0, s;
