@@ -1,6 +1,6 @@
 """Work-precision and stability runs for bench/run.py.
 
-Work-precision (/work/shared/design/benchmarks.md, "Speed against error"): three
+Work-precision (the shared design notes, design/benchmarks.md, "Speed against error"): three
 scenes with exact answers, each run for every libmss integrator at 1-64
 sub-steps per 60 Hz frame and Box2D at 1-16, error against the exact answer,
 cost measured (wall-clock seconds of the step calls per simulated second; each

@@ -1,6 +1,6 @@
 """The throughput scene and the engines that run it, for bench/run.py.
 
-The grid scene (/work/shared/design/benchmarks.md, "The scene used for
+The grid scene (the shared design notes, design/benchmarks.md, "The scene used for
 throughput"), exactly as bench/grid.c builds it: an n x n grid, spacing 1 m,
 row-major with the top row first (particle i n + j at (j, -i)), structural
 springs only, in grid.c's order (for each particle its right then its lower

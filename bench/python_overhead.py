@@ -1,6 +1,6 @@
 """Python call overhead of World.step against the same step called from C++.
 
-Scene (../shared/design/benchmarks.md, "The scene used for throughput"): a 10 x 10 grid, spacing
+Scene (the shared design notes, design/benchmarks.md, "The scene used for throughput"): a 10 x 10 grid, spacing
 1 m, structural springs only (180), each 5 Hz with damping ratio 0.1 for particle mass 0.19635 kg
 (k = m_eff (2 pi 5)^2, m_eff = m / 2, so c_s = 2 zeta sqrt(k m_eff)), gravity -10, the two top
 corners nailed, no walls, 60 Hz frames of 4 sub-steps, semi-implicit Euler.

@@ -2,7 +2,7 @@
 
 A libmss scene (particles, Hooke springs, nails, walls, damping, gravity) is
 rebuilt as a rigid-body scene that should behave the same. The mapping, from
-/work/shared/design/physics.md, one rule per libmss concept:
+the shared design notes (design/physics.md), one rule per libmss concept:
 
 ====================  =========================================================
 libmss                 Box2D v3.1 (pyb2d3)
