@@ -70,7 +70,10 @@ MSS_API mss_result mss_world_set_drag_stiffness(mss_world* w, double k);    /* >
 /* ---- Particles ------------------------------------------------------------ */
 
 /* Adds one particle; its index (0, 1, 2, ...) goes to *out_index (may be NULL).
- * Errors: NULL, NOT_FINITE, BAD_MASS, BAD_RADIUS, FULL, DRAG_ACTIVE. */
+ * Errors: NULL, NOT_FINITE, BAD_MASS, BAD_RADIUS, FULL, DRAG_ACTIVE.
+ * Each add is one edit of the history, which copies the scene (O(n + m)):
+ * build large scenes with the batch calls below, or switch the history off
+ * while building (mss_world_set_history_limits(w, 0, 0)). */
 MSS_API mss_result mss_world_add_particle(mss_world* w, const mss_particle_def* p, int32_t* out_index);
 
 /* Adds n particles at once, all or none. xy: 2n positions; vxy: 2n velocities
