@@ -23,6 +23,8 @@ mss_result mss_world_add_default_chain(mss_world* w, int32_t* out_first) {
       w->m + MSS_DEFAULT_CHAIN_FREE > w->def.spring_capacity) {
     return MSS_ERR_FULL;
   }
+  /* the springs cannot fail after the particles are in: check them first */
+  if (!mss__finite(w->def.stiffness / MSS_DEFAULT_CHAIN_SPACING)) return MSS_ERR_BAD_VALUE;
   for (i = 0; i <= MSS_DEFAULT_CHAIN_FREE; i++) {
     xy[2 * i] = MSS_DEFAULT_CHAIN_NAIL_X + MSS_DEFAULT_CHAIN_SPACING * i;
     xy[2 * i + 1] = MSS_DEFAULT_CHAIN_NAIL_Y;
@@ -43,7 +45,7 @@ mss_result mss_world_add_default_chain(mss_world* w, int32_t* out_first) {
   /* NULL rest lengths and stiffnesses: rest = current distance, k = K / l */
   r = mss_world_add_springs(w, MSS_DEFAULT_CHAIN_FREE, ends, NULL, NULL, NULL);
   mss__history_end(w);
-  if (r != MSS_OK) return r; /* cannot happen: capacity and indices were checked */
+  if (r != MSS_OK) return r; /* cannot happen: capacity, indices and K / l were checked */
   if (out_first) *out_first = first;
   return MSS_OK;
 }

@@ -44,83 +44,100 @@ static void mss__external(const mss_world* w, const double* v, double* f) {
 #define MSS_SIMD_PAIRS 0
 #endif
 
+/* The loops are written once, as macros, and instantiated with and without
+ * damping, so neither variant tests the option per spring. DAMPED is 0 or 1. */
+
 /* the scalar loop over springs [j0, m) */
-static void mss__springs_scalar(const mss_world* w, const double* restrict x, const double* restrict v,
-                                double* restrict f, int32_t j0, int damped) {
-  const int32_t m = w->m;
-  const int32_t* restrict e = w->ends;
-  const double* restrict rest = w->rest;
-  const double* restrict k = w->k;
-  const double cs = w->def.spring_damping;
-  int32_t j;
-  for (j = j0; j < m; j++) {
-    const int32_t a = e[2 * j], b = e[2 * j + 1];
-    const double dx = x[2 * b] - x[2 * a];
-    const double dy = x[2 * b + 1] - x[2 * a + 1];
-    const double len = sqrt(dx * dx + dy * dy);
-    const double inv = len > 0.0 ? 1.0 / len : 0.0;
-    double s = k[j] * (len - rest[j]) * inv;
-    if (damped) {
-      const double dvx = v[2 * b] - v[2 * a];
-      const double dvy = v[2 * b + 1] - v[2 * a + 1];
-      s += cs * (dvx * dx + dvy * dy) * inv * inv;
-    }
-    f[2 * a] += s * dx;
-    f[2 * a + 1] += s * dy;
-    f[2 * b] -= s * dx;
-    f[2 * b + 1] -= s * dy;
+#define MSS__SPRINGS_SCALAR(NAME, DAMPED)                                                               \
+  static void NAME(const mss_world* w, const double* restrict x, const double* restrict v,            \
+                   double* restrict f, int32_t j0) {                                                   \
+    const int32_t m = w->m;                                                                            \
+    const int32_t* restrict e = w->ends;                                                               \
+    const double* restrict rest = w->rest;                                                             \
+    const double* restrict k = w->k;                                                                   \
+    const double cs = w->def.spring_damping;                                                           \
+    int32_t j;                                                                                         \
+    (void)v;                                                                                           \
+    (void)cs;                                                                                          \
+    for (j = j0; j < m; j++) {                                                                         \
+      const int32_t a = e[2 * j], b = e[2 * j + 1];                                                    \
+      const double dx = x[2 * b] - x[2 * a];                                                           \
+      const double dy = x[2 * b + 1] - x[2 * a + 1];                                                   \
+      const double len = sqrt(dx * dx + dy * dy);                                                      \
+      const double inv = len > 0.0 ? 1.0 / len : 0.0;                                                  \
+      double s = k[j] * (len - rest[j]) * inv;                                                         \
+      if (DAMPED) {                                                                                    \
+        const double dvx = v[2 * b] - v[2 * a];                                                        \
+        const double dvy = v[2 * b + 1] - v[2 * a + 1];                                                \
+        s += cs * (dvx * dx + dvy * dy) * inv * inv;                                                   \
+      }                                                                                                \
+      f[2 * a] += s * dx;                                                                              \
+      f[2 * a + 1] += s * dy;                                                                          \
+      f[2 * b] -= s * dx;                                                                              \
+      f[2 * b + 1] -= s * dy;                                                                          \
+    }                                                                                                  \
   }
-}
+MSS__SPRINGS_SCALAR(mss__springs_scalar_plain, 0)
+MSS__SPRINGS_SCALAR(mss__springs_scalar_damped, 1)
 
 #if MSS_SIMD_PAIRS
 /* Two springs per iteration; returns the first spring it left for the scalar
- * loop. `damped` is a constant at each call site, so each variant compiles
- * without the branch. */
-static int32_t mss__springs_pairs(const mss_world* w, const double* restrict x, const double* restrict v,
-                                  double* restrict f, int damped) {
-  const int32_t m = w->m;
-  const int32_t* restrict e = w->ends;
-  const double* restrict rest = w->rest;
-  const double* restrict k = w->k;
-  const __m128d one = _mm_set1_pd(1.0), zero = _mm_setzero_pd();
-  const __m128d cs = _mm_set1_pd(w->def.spring_damping);
-  int32_t j;
-  for (j = 0; j + 1 < m; j += 2) {
-    const int32_t a0 = e[2 * j], b0 = e[2 * j + 1], a1 = e[2 * j + 2], b1 = e[2 * j + 3];
-    /* (dx, dy) of each spring, then transposed to (dx0, dx1), (dy0, dy1) */
-    const __m128d d0 = _mm_sub_pd(_mm_loadu_pd(x + 2 * b0), _mm_loadu_pd(x + 2 * a0));
-    const __m128d d1 = _mm_sub_pd(_mm_loadu_pd(x + 2 * b1), _mm_loadu_pd(x + 2 * a1));
-    const __m128d dx = _mm_unpacklo_pd(d0, d1), dy = _mm_unpackhi_pd(d0, d1);
-    const __m128d len = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)));
-    const __m128d inv = _mm_and_pd(_mm_cmpgt_pd(len, zero), _mm_div_pd(one, len));
-    __m128d s = _mm_mul_pd(_mm_mul_pd(_mm_loadu_pd(k + j), _mm_sub_pd(len, _mm_loadu_pd(rest + j))), inv);
-    __m128d f0, f1;
-    if (damped) {
-      const __m128d dv0 = _mm_sub_pd(_mm_loadu_pd(v + 2 * b0), _mm_loadu_pd(v + 2 * a0));
-      const __m128d dv1 = _mm_sub_pd(_mm_loadu_pd(v + 2 * b1), _mm_loadu_pd(v + 2 * a1));
-      const __m128d dot = _mm_add_pd(_mm_mul_pd(_mm_unpacklo_pd(dv0, dv1), dx), _mm_mul_pd(_mm_unpackhi_pd(dv0, dv1), dy));
-      s = _mm_add_pd(s, _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(cs, dot), inv), inv));
-    }
-    f0 = _mm_mul_pd(_mm_unpacklo_pd(s, s), d0);
-    f1 = _mm_mul_pd(_mm_unpackhi_pd(s, s), d1);
-    _mm_storeu_pd(f + 2 * a0, _mm_add_pd(_mm_loadu_pd(f + 2 * a0), f0));
-    _mm_storeu_pd(f + 2 * b0, _mm_sub_pd(_mm_loadu_pd(f + 2 * b0), f0));
-    _mm_storeu_pd(f + 2 * a1, _mm_add_pd(_mm_loadu_pd(f + 2 * a1), f1));
-    _mm_storeu_pd(f + 2 * b1, _mm_sub_pd(_mm_loadu_pd(f + 2 * b1), f1));
+ * loop. */
+#define MSS__SPRINGS_PAIRS(NAME, DAMPED)                                                                \
+  static int32_t NAME(const mss_world* w, const double* restrict x, const double* restrict v,         \
+                      double* restrict f) {                                                            \
+    const int32_t m = w->m;                                                                            \
+    const int32_t* restrict e = w->ends;                                                               \
+    const double* restrict rest = w->rest;                                                             \
+    const double* restrict k = w->k;                                                                   \
+    const __m128d one = _mm_set1_pd(1.0), zero = _mm_setzero_pd();                                     \
+    const __m128d cs = _mm_set1_pd(w->def.spring_damping);                                             \
+    int32_t j;                                                                                         \
+    (void)v;                                                                                           \
+    (void)cs;                                                                                          \
+    for (j = 0; j + 1 < m; j += 2) {                                                                   \
+      const int32_t a0 = e[2 * j], b0 = e[2 * j + 1], a1 = e[2 * j + 2], b1 = e[2 * j + 3];            \
+      /* (dx, dy) of each spring, then transposed to (dx0, dx1), (dy0, dy1) */                         \
+      const __m128d d0 = _mm_sub_pd(_mm_loadu_pd(x + 2 * b0), _mm_loadu_pd(x + 2 * a0));              \
+      const __m128d d1 = _mm_sub_pd(_mm_loadu_pd(x + 2 * b1), _mm_loadu_pd(x + 2 * a1));              \
+      const __m128d dx = _mm_unpacklo_pd(d0, d1), dy = _mm_unpackhi_pd(d0, d1);                        \
+      const __m128d len = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)));             \
+      const __m128d inv = _mm_and_pd(_mm_cmpgt_pd(len, zero), _mm_div_pd(one, len));                   \
+      __m128d s = _mm_mul_pd(_mm_mul_pd(_mm_loadu_pd(k + j), _mm_sub_pd(len, _mm_loadu_pd(rest + j))), \
+                             inv);                                                                     \
+      __m128d f0, f1;                                                                                  \
+      if (DAMPED) {                                                                                    \
+        const __m128d dv0 = _mm_sub_pd(_mm_loadu_pd(v + 2 * b0), _mm_loadu_pd(v + 2 * a0));           \
+        const __m128d dv1 = _mm_sub_pd(_mm_loadu_pd(v + 2 * b1), _mm_loadu_pd(v + 2 * a1));           \
+        const __m128d dot = _mm_add_pd(_mm_mul_pd(_mm_unpacklo_pd(dv0, dv1), dx),                      \
+                                       _mm_mul_pd(_mm_unpackhi_pd(dv0, dv1), dy));                     \
+        s = _mm_add_pd(s, _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(cs, dot), inv), inv));                      \
+      }                                                                                                \
+      f0 = _mm_mul_pd(_mm_unpacklo_pd(s, s), d0);                                                      \
+      f1 = _mm_mul_pd(_mm_unpackhi_pd(s, s), d1);                                                      \
+      _mm_storeu_pd(f + 2 * a0, _mm_add_pd(_mm_loadu_pd(f + 2 * a0), f0));                             \
+      _mm_storeu_pd(f + 2 * b0, _mm_sub_pd(_mm_loadu_pd(f + 2 * b0), f0));                             \
+      _mm_storeu_pd(f + 2 * a1, _mm_add_pd(_mm_loadu_pd(f + 2 * a1), f1));                             \
+      _mm_storeu_pd(f + 2 * b1, _mm_sub_pd(_mm_loadu_pd(f + 2 * b1), f1));                             \
+    }                                                                                                  \
+    return j;                                                                                          \
   }
-  return j;
-}
+MSS__SPRINGS_PAIRS(mss__springs_pairs_plain, 0)
+MSS__SPRINGS_PAIRS(mss__springs_pairs_damped, 1)
 #endif
 
 static void mss__springs(const mss_world* w, const double* x, const double* v, double* f, int damped) {
   int32_t j0 = 0;
-#if MSS_SIMD_PAIRS
-  j0 = damped ? mss__springs_pairs(w, x, v, f, 1) : mss__springs_pairs(w, x, v, f, 0);
-#endif
   if (damped) {
-    mss__springs_scalar(w, x, v, f, j0, 1);
+#if MSS_SIMD_PAIRS
+    j0 = mss__springs_pairs_damped(w, x, v, f);
+#endif
+    mss__springs_scalar_damped(w, x, v, f, j0);
   } else {
-    mss__springs_scalar(w, x, v, f, j0, 0);
+#if MSS_SIMD_PAIRS
+    j0 = mss__springs_pairs_plain(w, x, v, f);
+#endif
+    mss__springs_scalar_plain(w, x, v, f, j0);
   }
 }
 

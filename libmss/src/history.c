@@ -221,12 +221,11 @@ void mss__history_begin(mss_world* w) {
   h->pending_skipped = 0;
   /* off, paused, or inside a drag (whose own edit covers what happens in it) */
   if (!h->recording || h->max_levels == 0 || w->drag_target >= 0) return;
-  if (!mss__fits(h, mss__snap_size(w->n, w->m)) || !mss__ensure_index(h)) {
+  if (!mss__fits(h, mss__snap_size(w->n, w->m)) || !mss__ensure_index(h) || !(h->pending = mss__snap_take(w))) {
+    /* no snapshot: remember the hash, to tell at the end whether anything changed */
     h->pending_skipped = 1;
-    return;
+    h->pending_hash = mss_world_hash(w);
   }
-  h->pending = mss__snap_take(w);
-  if (!h->pending) h->pending_skipped = 1;
 }
 
 void mss__history_end(mss_world* w) {
@@ -236,8 +235,9 @@ void mss__history_end(mss_world* w) {
   s = h->pending;
   h->pending = NULL;
   if (!s) {
-    /* the scene before could not be kept: a redo would now skip this edit */
-    if (h->pending_skipped) mss__clear_redo(h);
+    /* the scene before could not be kept: if the edit changed it, a redo
+     * would now skip this edit; a refused or empty call keeps the redo steps */
+    if (h->pending_skipped && mss_world_hash(w) != h->pending_hash) mss__clear_redo(h);
     h->pending_skipped = 0;
     return;
   }

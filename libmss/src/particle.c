@@ -14,7 +14,7 @@ mss_result mss__check_particle(const mss_particle_def* p) {
   if (!mss__finite(p->x) || !mss__finite(p->y) || !mss__finite(p->vx) || !mss__finite(p->vy)) {
     return MSS_ERR_NOT_FINITE;
   }
-  if (!mss__finite(p->mass) || !(p->mass > 0.0)) return MSS_ERR_BAD_MASS;
+  if (!mss__mass_ok(p->mass)) return MSS_ERR_BAD_MASS;
   if (!mss__finite(p->radius) || p->radius < 0.0) return MSS_ERR_BAD_RADIUS;
   if (p->nailed != 0 && p->nailed != 1) return MSS_ERR_BAD_VALUE;
   return MSS_OK;

@@ -95,14 +95,21 @@ static void mss__put_setting(mss__out* o, const char* name, const double* v, int
  * the loader would refuse is never written. */
 static mss_result mss__check_saveable(const mss_world* w, int32_t n, char* err, size_t err_size) {
   int32_t i;
+  if (w->def.particle_capacity > MSS_SCENE_MAX_CAPACITY || w->def.spring_capacity > MSS_SCENE_MAX_CAPACITY) {
+    mss__set_err(err, err_size,
+                 "cannot save: the world's capacity (%ld particles, %ld springs) is over the scene format's limit "
+                 "of %ld; nothing was written",
+                 (long)w->def.particle_capacity, (long)w->def.spring_capacity, (long)MSS_SCENE_MAX_CAPACITY);
+    return MSS_ERR_BAD_VALUE;
+  }
   for (i = 0; i < n; ++i) {
     const char* what = NULL;
     if (!mss__finite(w->x[2 * i]) || !mss__finite(w->x[2 * i + 1])) {
       what = "its position is not finite";
     } else if (!mss__finite(w->v[2 * i]) || !mss__finite(w->v[2 * i + 1])) {
       what = "its velocity is not finite";
-    } else if (!mss__finite(w->mass[i]) || !(w->mass[i] > 0.0)) {
-      what = "its mass is not > 0";
+    } else if (!mss__mass_ok(w->mass[i])) {
+      what = "its mass is not > 0 with a finite inverse";
     } else if (!mss__finite(w->radius[i]) || w->radius[i] < 0.0) {
       what = "its radius is not >= 0";
     } else if (w->nailed[i] > 1) {
@@ -609,15 +616,19 @@ static mss_result mss__particle_line(mss__in* in, mss__scene_buf* b, int32_t i, 
     r = mss__parse_long(in, in->field[7], 0, 1, what, &nailed, MSS_ERR_BAD_VALUE);
   }
   if (r != MSS_OK) return r;
-  if (!(v[4] > 0.0)) return mss__fail(in, MSS_ERR_BAD_MASS, "particle %ld: mass %s must be > 0", (long)i, in->field[5]);
+  if (!mss__mass_ok(v[4])) {
+    return mss__fail(in, MSS_ERR_BAD_MASS, "particle %ld: mass %s must be > 0 with a finite inverse", (long)i,
+                     in->field[5]);
+  }
   if (!(v[5] >= 0.0)) {
     return mss__fail(in, MSS_ERR_BAD_RADIUS, "particle %ld: radius %s must be >= 0", (long)i, in->field[6]);
   }
   if (i >= b->pcap && !mss__grow_particles(b, i + 1)) return MSS_ERR_NO_MEMORY;
   b->x[2 * i] = v[0];
   b->x[2 * i + 1] = v[1];
-  b->v[2 * i] = v[2];
-  b->v[2 * i + 1] = v[3];
+  /* a nailed particle has no velocity, as when added through the API */
+  b->v[2 * i] = nailed ? 0.0 : v[2];
+  b->v[2 * i + 1] = nailed ? 0.0 : v[3];
   b->mass[i] = v[4];
   b->radius[i] = v[5];
   b->nailed[i] = (uint8_t)nailed;

@@ -46,7 +46,7 @@ static mss_result mss__resolve_spring(const mss_world* w, const mss_spring_def* 
   if (s->derived_stiffness) {
     if (!(*rest > 0.0)) return MSS_ERR_ZERO_LENGTH;
     *k = w->def.stiffness / *rest;
-    if (!mss__finite(*k)) return MSS_ERR_ZERO_LENGTH;
+    if (!mss__finite(*k)) return MSS_ERR_BAD_VALUE; /* K / l overflows */
   } else {
     if (!mss__finite(s->stiffness)) return MSS_ERR_NOT_FINITE;
     if (s->stiffness < 0.0) return MSS_ERR_BAD_VALUE;

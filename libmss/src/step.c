@@ -22,8 +22,9 @@ static mss_result mss__check_state(mss_world* w) {
     /* q * 0 is 0 for finite q and NaN for NaN or infinity; m and r must also
      * be finite, with m > 0 and r >= 0 (NaN fails both comparisons) */
     const double probe = x[2 * i] * 0.0 + x[2 * i + 1] * 0.0 + v[2 * i] * 0.0 + v[2 * i + 1] * 0.0 + m * 0.0 + r * 0.0;
-    if (probe != 0.0 || !(m > 0.0) || !(r >= 0.0) || nail > 1) return MSS_ERR_BAD_STATE;
-    inv_mass[i] = nail ? 0.0 : 1.0 / m;
+    const double im = 1.0 / m; /* infinite for a subnormal mass */
+    if (probe != 0.0 || !(m > 0.0) || im * 0.0 != 0.0 || !(r >= 0.0) || nail > 1) return MSS_ERR_BAD_STATE;
+    inv_mass[i] = nail ? 0.0 : im;
   }
   return MSS_OK;
 }
@@ -40,12 +41,13 @@ static int mss__state_finite(const mss_world* w) {
 /* The energy the scene holds above the lowest gravity potential it can
  * reach: kinetic + spring + (gravity - floor). The sources cannot raise it
  * (walls only take energy away), so a step that multiplies it is a runaway.
- * With walls the floor puts every free particle at the box corner furthest
- * along g. With no walls the fall is unbounded and the energy is only
- * conserved: the floor is the lowest particle of the reference, and the
- * reference adds the work gravity does over the scene's own size (the
- * diagonal of the particles' bounding box, at least 1 m), so a scene that
- * starts level and at rest still has a scale to compare with. */
+ * The floor puts every free particle at the lowest point it can reach: the
+ * box corner furthest along g, or where it is if that is lower (a particle
+ * placed outside the box); with no walls the fall is unbounded and the floor
+ * is the lowest particle of the reference. The reference adds the work
+ * gravity does over the scene's own size (the diagonal of the particles'
+ * bounding box, at least 1 m), so a scene at rest on its floor, or level with
+ * no walls, still has a scale to compare with. */
 static double mss__available_energy(const mss_world* w) {
   mss_energy e;
   mss_world_energy(w, &e);
@@ -54,33 +56,26 @@ static double mss__available_energy(const mss_world* w) {
 
 static void mss__guard_arm(mss_world* w) {
   const double gx = w->def.gravity[0], gy = w->def.gravity[1];
-  double lowest = INFINITY, free_mass = 0.0;
+  const double corner = -(gx * (gx > 0.0 ? w->def.walls.xmax : w->def.walls.xmin) +
+                          gy * (gy > 0.0 ? w->def.walls.ymax : w->def.walls.ymin));
+  double lowest = INFINITY, free_mass = 0.0, floor = 0.0;
   double bx0 = INFINITY, by0 = INFINITY, bx1 = -INFINITY, by1 = -INFINITY;
   int32_t i;
   for (i = 0; i < w->n; i++) {
-    double u;
-    if (w->nailed[i]) continue;
-    free_mass += w->mass[i];
-    if (w->def.has_walls) {
-      u = -(gx * (gx > 0.0 ? w->def.walls.xmax : w->def.walls.xmin) +
-            gy * (gy > 0.0 ? w->def.walls.ymax : w->def.walls.ymin));
-    } else {
-      u = -(gx * w->x[2 * i] + gy * w->x[2 * i + 1]);
-    }
-    if (u < lowest) lowest = u;
-  }
-  for (i = 0; i < w->n; i++) {
+    const double u = -(gx * w->x[2 * i] + gy * w->x[2 * i + 1]);
     bx0 = fmin(bx0, w->x[2 * i]);
     by0 = fmin(by0, w->x[2 * i + 1]);
     bx1 = fmax(bx1, w->x[2 * i]);
     by1 = fmax(by1, w->x[2 * i + 1]);
+    if (w->nailed[i]) continue;
+    free_mass += w->mass[i];
+    floor += w->mass[i] * fmin(corner, u);
+    lowest = fmin(lowest, u);
   }
-  w->guard_floor = free_mass > 0.0 ? free_mass * lowest : 0.0;
+  if (!w->def.has_walls) floor = free_mass > 0.0 ? free_mass * lowest : 0.0;
+  w->guard_floor = floor;
   w->guard_ref = mss__available_energy(w);
-  if (!w->def.has_walls && free_mass > 0.0) {
-    const double size = fmax(hypot(bx1 - bx0, by1 - by0), 1.0);
-    w->guard_ref += free_mass * hypot(gx, gy) * size;
-  }
+  if (free_mass > 0.0) w->guard_ref += free_mass * hypot(gx, gy) * fmax(hypot(bx1 - bx0, by1 - by0), 1.0);
   w->guard_armed = 1;
 }
 
@@ -90,10 +85,10 @@ static void mss__substep_euler(mss_world* w, double h) {
   const int32_t n = w->n;
   double* restrict x = w->x;
   double* restrict v = w->v;
-  const double* restrict f = w->f;
+  double* restrict f = w->f;
   const double* restrict im = w->inv_mass;
   int32_t i;
-  mss__forces(w, x, v, w->f);
+  mss__forces(w, x, v, f);
   for (i = 0; i < n; i++) {
     const double hm = h * im[i];
     x[2 * i] += h * v[2 * i];
@@ -108,10 +103,10 @@ static void mss__substep_semi_implicit(mss_world* w, double h) {
   const int32_t n = w->n;
   double* restrict x = w->x;
   double* restrict v = w->v;
-  const double* restrict f = w->f;
+  double* restrict f = w->f;
   const double* restrict im = w->inv_mass;
   int32_t i;
-  mss__forces(w, x, v, w->f);
+  mss__forces(w, x, v, f);
   for (i = 0; i < n; i++) {
     const double hm = h * im[i];
     const double vx = v[2 * i] + hm * f[2 * i], vy = v[2 * i + 1] + hm * f[2 * i + 1];

@@ -33,12 +33,25 @@ int mss__finite(double v) {
   return isfinite(v) != 0;
 }
 
+int mss__mass_ok(double m) {
+  return m > 0.0 && mss__finite(m) && mss__finite(1.0 / m);
+}
+
 mss_result mss__check_walls(const mss_walls* walls) {
   if (!mss__finite(walls->xmin) || !mss__finite(walls->ymin) || !mss__finite(walls->xmax) ||
       !mss__finite(walls->ymax) || !(walls->xmin < walls->xmax) || !(walls->ymin < walls->ymax)) {
     return MSS_ERR_BAD_WALLS;
   }
   return MSS_OK;
+}
+
+/* With no walls the box is only kept for when walls come back; one that is
+ * not a box is replaced by the default one, so every world holds a valid box
+ * (and a scene file can give it back). */
+static mss_world_def mss__normalized(const mss_world_def* d) {
+  mss_world_def out = *d;
+  if (!out.has_walls && mss__check_walls(&out.walls) != MSS_OK) out.walls = mss_default_world_def().walls;
+  return out;
 }
 
 mss_result mss__check_def(const mss_world_def* d) {
@@ -113,8 +126,8 @@ mss_result mss_world_create(const mss_world_def* def, mss_world** out) {
   w = calloc(1, sizeof *w);
   if (!w) return MSS_ERR_NO_MEMORY;
   mss__history_init(w);
-  w->def = *def;
-  w->created = *def;
+  w->def = mss__normalized(def);
+  w->created = w->def;
   w->pcap = def->particle_capacity + 1;
   w->scap = def->spring_capacity + 1;
   p2 = 2 * (size_t)w->pcap;
@@ -198,7 +211,7 @@ static mss_result mss__apply_def(mss_world* w, const mss_world_def* d) {
   mss_result r = mss__check_def(d);
   if (r != MSS_OK) return r;
   mss__history_begin(w);
-  w->def = *d;
+  w->def = mss__normalized(d);
   mss__guard_reset(w);
   mss__history_end(w);
   return MSS_OK;

@@ -37,6 +37,7 @@ typedef struct mss_history {
   int depth;             /* nesting of mss__history_begin (batches call other edits) */
   mss__snap* pending;    /* the scene before the outermost edit in progress */
   int pending_skipped;   /* an edit is in progress but too large to snapshot */
+  uint64_t pending_hash; /* the world's hash when a skipped edit began */
 } mss_history;
 
 struct mss_world {
@@ -98,6 +99,8 @@ void mss__guard_reset(mss_world* w);
 
 /* validation helpers */
 int mss__finite(double v);
+/* A usable mass: finite, > 0, and with a finite inverse (no subnormals). */
+int mss__mass_ok(double m);
 mss_result mss__check_def(const mss_world_def* def);
 mss_result mss__check_walls(const mss_walls* walls);
 mss_result mss__check_particle(const mss_particle_def* p);

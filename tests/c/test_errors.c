@@ -308,6 +308,42 @@ static void editing_rejects_bad_arguments(void** state) {
   mss_world_destroy(w);
 }
 
+/* Found in review: K = 1e308 is accepted while no spring derives from it,
+ * but then K / l overflows: the default chain and a derived spring are
+ * refused whole (no particles left behind), with BAD_VALUE. A subnormal mass
+ * (whose inverse is infinite) is refused too, when added and when written
+ * through the array. A world with no walls and a box that is not one keeps
+ * the default box, so every world holds a valid one. */
+static void review_overflow_subnormal_and_walls(void** state) {
+  mss_world_def d = mss_default_world_def();
+  mss_world* w = NULL;
+  mss_particle_def p = mss_default_particle_def();
+  mss_spring_def s = mss_default_spring_def();
+  (void)state;
+  MSS_ASSERT_OK(mss_world_create(&d, &w));
+  MSS_ASSERT_OK(mss_world_set_stiffness(w, 1e308));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_add_default_chain(w, NULL));
+  assert_int_equal(mss_world_particle_count(w), 0);
+  mss_test_particle(w, 0.0, 0.0, 0.0, 0.0, 1.0, 0);
+  mss_test_particle(w, 0.1, 0.0, 0.0, 0.0, 1.0, 0);
+  s.a = 0;
+  s.b = 1;
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_add_spring(w, &s, NULL));
+  p.mass = 1e-320;
+  EXPECT_REFUSED(w, MSS_ERR_BAD_MASS, mss_world_add_particle(w, &p, NULL));
+  mss_world_masses(w)[1] = 1e-320;
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STATE, mss_world_step(w, 0.01, 1));
+  mss_world_destroy(w);
+
+  d = mss_default_world_def();
+  d.has_walls = 0;
+  d.walls.xmin = d.walls.xmax = d.walls.ymin = d.walls.ymax = 0.0;
+  MSS_ASSERT_OK(mss_world_create(&d, &w));
+  MSS_ASSERT_OK(mss_world_get_def(w, &d));
+  assert_true(d.walls.xmin < d.walls.xmax && d.walls.ymin < d.walls.ymax);
+  mss_world_destroy(w);
+}
+
 /* Every code has its own message, from one table. */
 static void every_code_has_a_distinct_message(void** state) {
   int a, b;
@@ -333,6 +369,7 @@ int main(void) {
     cmocka_unit_test(failed_first_step_leaves_world_unchanged),
     cmocka_unit_test(energy_guard_reports_runaway),
     cmocka_unit_test(editing_rejects_bad_arguments),
+    cmocka_unit_test(review_overflow_subnormal_and_walls),
     cmocka_unit_test(every_code_has_a_distinct_message),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -217,6 +217,30 @@ static void edits_that_change_nothing_or_fail_record_nothing(void** state) {
   mss_world_destroy(w);
 }
 
+/* Found in review: when the scene is too large to snapshot, a refused call
+ * or one that changes nothing still keeps the redo steps (only an edit that
+ * changes the scene makes them stale). */
+static void refused_calls_keep_redo_when_the_scene_is_too_large(void** state) {
+  mss_world* w = mss_test_default_scene();
+  mss_spring_def s = mss_default_spring_def();
+  const size_t index = 2 * 256 * sizeof(void*);
+  (void)state;
+  MSS_ASSERT_OK(mss_world_clear_history(w));
+  MSS_ASSERT_OK(mss_world_initialize(w)); /* empties it: one edit */
+  MSS_ASSERT_OK(mss_world_undo_edit(w));  /* the chain again; redo holds the empty scene */
+  assert_int_equal(info(w).redo_levels, 1);
+  MSS_ASSERT_OK(mss_world_set_history_limits(w, 256, index + 300)); /* the chain no longer fits */
+  assert_int_equal(info(w).redo_levels, 1);
+  s.a = 0;
+  s.b = 1;
+  EXPECT_REFUSED(w, MSS_ERR_DUPLICATE, mss_world_add_spring(w, &s, NULL));
+  MSS_ASSERT_OK(mss_world_nail(w, 0)); /* already nailed: changes nothing */
+  assert_int_equal(info(w).redo_levels, 1);
+  MSS_ASSERT_OK(mss_world_unnail(w, 0)); /* a real change: redo is stale now */
+  assert_int_equal(info(w).redo_levels, 0);
+  mss_world_destroy(w);
+}
+
 static void edits_during_a_drag_belong_to_the_drag(void** state) {
   mss_world* w = mss_test_default_scene();
   uint64_t before;
@@ -396,6 +420,7 @@ int main(void) {
       cmocka_unit_test(many_levels_interleaved_with_steps),
       cmocka_unit_test(a_new_edit_clears_the_redo_steps),
       cmocka_unit_test(edits_that_change_nothing_or_fail_record_nothing),
+      cmocka_unit_test(refused_calls_keep_redo_when_the_scene_is_too_large),
       cmocka_unit_test(edits_during_a_drag_belong_to_the_drag),
       cmocka_unit_test(the_backup_is_not_part_of_the_history),
       cmocka_unit_test(memory_stays_within_the_bound_and_the_oldest_go_first),

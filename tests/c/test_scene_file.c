@@ -11,6 +11,8 @@
 /* A scene that uses every field: odd doubles (a subnormal, -0, 1/3, large
  * and tiny values), velocities, nails, explicit and derived springs, and
  * settings away from their defaults. */
+#define DT_SCENE (1.0 / 60.0)
+
 static mss_world* varied_world(void) {
   mss_world_def d = mss_default_world_def();
   mss_world* w = NULL;
@@ -220,6 +222,43 @@ static void a_file_with_decimal_numbers_and_comments_loads(void** state) {
   assert_int_equal(d.particle_capacity, mss_default_world_def().particle_capacity);
   assert_true(d.restitution == mss_default_world_def().restitution);
   assert_true(d.gravity[1] == -9.8);
+  mss_world_destroy(w);
+}
+
+/* Found in review: a nailed particle has no velocity however it comes in, so
+ * a file that gives one a velocity loads it at rest, as mss_world_add_particle
+ * would; and a world with no walls round-trips bit for bit (its kept box is
+ * always a valid one, saved with it). */
+static void nailed_particles_load_at_rest_and_no_walls_round_trip(void** state) {
+  const char* text =
+      "mss-scene 1\n"
+      "particles 2\n"
+      "p 0 0 5 -3 0.01 0.02 1\n"
+      "p 0.5 0 5 -3 0.01 0.02 0\n"
+      "springs 0\n"
+      "end\n";
+  mss_world_def d = mss_default_world_def();
+  mss_world* w = NULL;
+  mss_world* back = NULL;
+  char* saved;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_load_text(text, strlen(text), &w, NULL, 0));
+  assert_true(mss_world_velocities(w)[0] == 0.0 && mss_world_velocities(w)[1] == 0.0);
+  assert_true(mss_world_velocities(w)[2] == 5.0 && mss_world_velocities(w)[3] == -3.0);
+  mss_world_destroy(w);
+
+  d.has_walls = 0;
+  d.walls.xmin = d.walls.xmax = d.walls.ymin = d.walls.ymax = 0.0;
+  MSS_ASSERT_OK(mss_world_create(&d, &w));
+  mss_test_particle(w, 0.25, 0.5, 1.0, 0.0, 0.01, 0);
+  MSS_ASSERT_OK(mss_world_step(w, DT_SCENE, 1));
+  saved = scene_text(w);
+  MSS_ASSERT_OK(mss_world_load_text(saved, strlen(saved), &back, NULL, 0));
+  MSS_ASSERT_OK(mss_world_step(w, DT_SCENE, 1));
+  MSS_ASSERT_OK(mss_world_step(back, DT_SCENE, 1));
+  assert_true(mss_world_hash(w) == mss_world_hash(back));
+  free(saved);
+  mss_world_destroy(back);
   mss_world_destroy(w);
 }
 
@@ -607,6 +646,7 @@ int main(void) {
       cmocka_unit_test(save_then_load_gives_every_array_back_bit_for_bit),
       cmocka_unit_test(text_round_trip_and_a_second_save_is_identical),
       cmocka_unit_test(a_file_with_decimal_numbers_and_comments_loads),
+      cmocka_unit_test(nailed_particles_load_at_rest_and_no_walls_round_trip),
       cmocka_unit_test(load_into_replaces_the_scene_and_keeps_the_capacity),
       cmocka_unit_test(save_during_a_drag_leaves_the_anchor_out),
       cmocka_unit_test(the_good_file_loads),

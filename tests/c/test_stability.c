@@ -347,6 +347,33 @@ static void energy_guard_without_walls(void** state) {
   mss_world_destroy(w);
 }
 
+/* Found in review: with walls the guard's floor must be below every free
+ * particle, also one placed outside the box (the walls push it in: that is
+ * not a runaway), and a particle at rest on the floor with no gap (radius 0,
+ * epsilon 0) has a scale to compare its bounces with. */
+static void energy_guard_particle_outside_or_at_rest(void** state) {
+  mss_world* w = mss_test_empty(-9.8, 1);
+  int s;
+  (void)state;
+  mss_test_particle(w, 0.0, -5.0, 0.0, 0.0, 0.01, 0);
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, 1, 10.0));
+  for (s = 0; s < 60; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+  assert_true(mss_world_inside_walls(w));
+  mss_world_destroy(w);
+
+  w = mss_test_empty(-9.8, 1);
+  MSS_ASSERT_OK(mss_world_set_contact_epsilon(w, 0.0));
+  {
+    mss_particle_def p = mss_default_particle_def();
+    p.radius = 0.0;
+    p.y = -1.0;
+    MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+  }
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, 1, 10.0));
+  for (s = 0; s < 600; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+  mss_world_destroy(w);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(semi_implicit_limit_matches_formula),
@@ -359,6 +386,7 @@ int main(void) {
     cmocka_unit_test(verlet_period_error_is_second_order),
     cmocka_unit_test(cloth_100_dropped_stays_finite_and_inside),
     cmocka_unit_test(energy_guard_without_walls),
+    cmocka_unit_test(energy_guard_particle_outside_or_at_rest),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -32,7 +32,7 @@ extern "C" {
   X(MSS_OK,                 0, "success") \
   X(MSS_ERR_NULL,           1, "a required pointer argument is NULL") \
   X(MSS_ERR_NOT_FINITE,     2, "a value is NaN or infinite; pass finite numbers") \
-  X(MSS_ERR_BAD_MASS,       3, "mass must be finite and greater than zero") \
+  X(MSS_ERR_BAD_MASS,       3, "mass must be finite and greater than zero, with a finite inverse (no subnormal masses)") \
   X(MSS_ERR_BAD_RADIUS,     4, "radius must be finite and zero or greater") \
   X(MSS_ERR_BAD_VALUE,      5, "a parameter is out of its allowed range") \
   X(MSS_ERR_BAD_INDEX,      6, "particle or spring index is out of range") \

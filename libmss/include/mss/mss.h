@@ -159,10 +159,11 @@ MSS_API double mss_world_omega_max(const mss_world* w);
  * at the first step after the guard is set and again after every edit made
  * through the API (writes through the state arrays are not seen: set the guard
  * again after them). The floor puts every free particle at the box corner
- * furthest along gravity; with no walls it is the lowest particle of the
- * reference, and the reference adds the work gravity does over the scene's
- * size (its bounding-box diagonal, at least 1 m), so a level scene at rest
- * still has a scale. Off by default, and then it costs nothing. factor > 1. */
+ * furthest along gravity (or where it is, if lower); with no walls it is the
+ * lowest particle of the reference. The reference also adds the work gravity
+ * does over the scene's size (its bounding-box diagonal, at least 1 m), so a
+ * scene at rest still has a scale. Off by default, and then it costs
+ * nothing. factor > 1. */
 MSS_API mss_result mss_world_set_energy_guard(mss_world* w, int on, double factor);
 
 /* ---- Editing -------------------------------------------------------------- */
@@ -220,7 +221,7 @@ MSS_API mss_result mss_world_initialize(mss_world* w);
  * default mass and radius, joined in a chain by springs with k = K / l. Use it
  * in a world with the default settings and walls (-aspect, -1, aspect, 1).
  * The first index goes to *out_first (may be NULL). Errors: NULL, FULL,
- * DRAG_ACTIVE; all or nothing. */
+ * BAD_VALUE (K / l would overflow), DRAG_ACTIVE; all or nothing. */
 #define MSS_DEFAULT_CHAIN_FREE 4
 #define MSS_DEFAULT_CHAIN_SPACING 0.15
 #define MSS_DEFAULT_CHAIN_NAIL_X (-0.3)

@@ -39,7 +39,8 @@ typedef struct mss_world_def {
   int32_t spring_capacity;    /* springs the world can hold. Default 4096. */
   double gravity[2];          /* m/s^2. Default (0, -9.8). */
   int has_walls;              /* 1: particles stay inside `walls`. Default 1. */
-  mss_walls walls;            /* Default (-1, -1, 1, 1). */
+  mss_walls walls;            /* Default (-1, -1, 1, 1). With has_walls 0 it is kept for when
+                                 walls come back; one that is not a box becomes the default. */
   double restitution;         /* normal velocity kept (reversed) by a wall contact, in [0, 1]. Default 0.75. */
   double contact_epsilon;     /* extra gap kept between a particle's radius and a wall, m, >= 0. Default 1e-6. */
   mss_integrator integrator;  /* Default MSS_SEMI_IMPLICIT. */
