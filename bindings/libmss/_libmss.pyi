@@ -129,9 +129,9 @@ class World:
         self,
         positions: ArrayLike,
         velocities: Optional[ArrayLike] = None,
-        mass: ArrayLike = 1.0,
-        radius: ArrayLike = 0.0,
-        nailed: ArrayLike = False,
+        mass: Optional[ArrayLike] = 1.0,
+        radius: Optional[ArrayLike] = 0.0,
+        nailed: Optional[ArrayLike] = False,
     ) -> range: ...
     def add_spring(
         self, i: int, j: int, stiffness: Optional[float] = None, rest_length: Optional[float] = None

@@ -118,7 +118,12 @@ void set_python_error(const MssError& e) {
   PyObject* type = exception_type_for(e.code());
   std::string message = mss_result_string(e.code());
   if (!e.detail().empty()) message += " (" + e.detail() + ")";
-  PyObject* instance = PyObject_CallFunction(type, "s", message.c_str());
+  // a message may quote bytes from a file, or be cut inside a character:
+  // decode it leniently so the libmss error, not a UnicodeDecodeError, arrives
+  PyObject* text = PyUnicode_DecodeUTF8(message.data(), static_cast<Py_ssize_t>(message.size()), "replace");
+  if (text == nullptr) return;
+  PyObject* instance = PyObject_CallFunctionObjArgs(type, text, nullptr);
+  Py_DECREF(text);
   if (instance == nullptr) return;  // the failed call left its own error set
   PyObject* code = PyLong_FromLong(static_cast<long>(e.code()));
   PyObject* name = PyUnicode_FromString(result_name(e.code()));
@@ -664,11 +669,18 @@ Raises BadValueError, CapacityError, StateError (while dragging).)doc");
           vxy = to_pairs(velocities, "velocities");
           if (vxy->size() != xy.size()) throw py::value_error("velocities must have the shape of positions");
         }
-        const std::vector<double> masses = to_column(mass, n, "mass");
-        const std::vector<double> radii = to_column(radius, n, "radius");
-        const std::vector<double> flags = to_column(nailed, n, "nailed");
+        // None means the default, as for velocities (and NULL in C)
+        auto or_default = [](py::handle h, py::object fallback) {
+          return h.is_none() ? fallback : py::reinterpret_borrow<py::object>(h);
+        };
+        const std::vector<double> masses = to_column(or_default(mass, py::float_(1.0)), n, "mass");
+        const std::vector<double> radii = to_column(or_default(radius, py::float_(0.0)), n, "radius");
+        const std::vector<double> flags = to_column(or_default(nailed, py::float_(0.0)), n, "nailed");
         std::vector<uint8_t> nails(flags.size());
-        for (size_t i = 0; i < flags.size(); ++i) nails[i] = flags[i] != 0.0 ? 1 : 0;
+        for (size_t i = 0; i < flags.size(); ++i) {
+          if (flags[i] != 0.0 && flags[i] != 1.0) throw py::value_error("nailed must be True / False (or 1 / 0)");
+          nails[i] = flags[i] != 0.0 ? 1 : 0;
+        }
         int32_t first = -1;
         check(mss_world_add_particles(W.get(), n, xy.data(), vxy ? vxy->data() : nullptr, masses.data(),
                                       radii.data(), nails.data(), &first));
@@ -679,7 +691,7 @@ Raises BadValueError, CapacityError, StateError (while dragging).)doc");
       R"doc(Add n particles in one call, all or none (mss_world_add_particles).
 
 positions: (n, 2) in m; velocities: (n, 2) in m/s or None (at rest);
-mass, radius, nailed: a scalar for all or one value per particle.
+mass, radius, nailed: a scalar for all or one value per particle; None is the default (1 kg, 0 m, free).
 Returns the new indices as a range. Raises as add_particle.)doc");
 
   // -- springs

@@ -237,3 +237,29 @@ def test_error_hierarchy_is_catchable_by_base_and_builtin() -> None:
         assert issubclass(cls, libmss.Error) and cls.__module__ == "libmss"
     assert not issubclass(libmss.CapacityError, ValueError)
     assert libmss.result_message(9) == "the world is full: create it with a larger capacity"
+
+
+def test_error_message_with_bytes_from_a_file_still_raises_the_libmss_error(tmp_path):
+    """A scene file line holding bytes that are not UTF-8 is quoted in the C
+    message; the binding decodes it leniently, so the caller gets
+    SceneFormatError (with its code), not a UnicodeDecodeError (found in review)."""
+    path = tmp_path / "bad.mss"
+    path.write_bytes(b"mss-scene 1\nfoo\xe9\xff 1\nend\n")
+    with pytest.raises(libmss.SceneFormatError) as info:
+        libmss.load(str(path))
+    assert info.value.name == "MSS_ERR_FILE_FORMAT"
+    assert ":2:" in str(info.value)
+
+
+def test_add_particles_none_means_the_default_and_bad_flags_are_refused():
+    """None for mass, radius or nailed means the default, as for velocities
+    (a NaN from None used to nail every particle); a nailed flag that is not
+    0 / 1 is refused and adds nothing (found in review)."""
+    w = libmss.World(10)
+    w.add_particles([[0.0, 0.0], [0.1, 0.0]], mass=None, radius=None, nailed=None)
+    assert list(w.nailed) == [False, False]
+    assert list(w.masses) == [1.0, 1.0]
+    before = w.state_hash()
+    with pytest.raises(ValueError):
+        w.add_particles([[0.2, 0.0]], nailed=0.5)
+    assert w.state_hash() == before

@@ -12,13 +12,17 @@ import pytest
 
 import libmss
 
-VIEWER = os.environ.get("MSS_VIEWER")
-pytestmark = pytest.mark.skipif(not VIEWER, reason="MSS_VIEWER is not set (build the viewer; ./run.sh test sets it)")
+def viewer_path():
+    """The viewer under test: a viewer that was not built is a failure, not a skip."""
+    path = os.environ.get("MSS_VIEWER")
+    if not path:
+        pytest.fail("MSS_VIEWER is not set: build the viewer (./run.sh test sets it)", pytrace=False)
+    return path
 
 
 def run_viewer(tmp_path, script, *args):
     (tmp_path / "script.txt").write_text(script)
-    proc = subprocess.run([VIEWER, "--script", str(tmp_path / "script.txt"), "--out-dir", str(tmp_path), *args],
+    proc = subprocess.run([viewer_path(), "--script", str(tmp_path / "script.txt"), "--out-dir", str(tmp_path), *args],
                           capture_output=True, text=True, env=dict(os.environ, SDL_VIDEODRIVER="dummy"), timeout=120)
     return proc
 
@@ -101,5 +105,5 @@ def test_ctrl_z_and_ctrl_y_undo_and_redo_edits_bit_for_bit(tmp_path):
     assert d["r2"]["hash"] == d["s2"]["hash"]
     assert d["r3"]["hash"] == d["s3"]["hash"] and d["r3"]["K"] == 1.2
     assert dump(tmp_path, "r4.json")["last_edit"] == "MSS_ERR_NO_REDO"
-    help_text = subprocess.run([VIEWER, "--help"], capture_output=True, text=True).stdout
+    help_text = subprocess.run([viewer_path(), "--help"], capture_output=True, text=True).stdout
     assert "FILE" in help_text
