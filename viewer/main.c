@@ -368,6 +368,7 @@ int main(int argc, char** argv) {
     }
     v.window = SDL_CreateWindow("mss-viewer", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, o.width, o.height,
                                 SDL_WINDOW_RESIZABLE);
+    if (v.window) SDL_SetWindowMinimumSize(v.window, 16, 16); /* the view's own minimum */
     if (!v.window) {
       fprintf(stderr, "mss-viewer: cannot open a window: %s (run with --headless)\n", SDL_GetError());
       rc = 1;

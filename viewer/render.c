@@ -35,14 +35,20 @@ static void batch_flush(SDL_Renderer* r, rect_batch* b) {
   b->count = 0;
 }
 
-static void batch_disc(SDL_Renderer* r, rect_batch* b, int cx, int cy, int radius) {
-  int dy;
-  for (dy = -radius; dy <= radius; ++dy) {
+/* Only the rows inside the w x h surface are drawn, so a huge disc costs at
+ * most h rows. The caller keeps cx, cy and radius within a few surface sizes
+ * of it, so no int arithmetic here can overflow. */
+static void batch_disc(SDL_Renderer* r, rect_batch* b, int cx, int cy, int radius, int w, int h) {
+  int dy, lo = -radius, hi = radius;
+  if (cy + lo < 0) lo = -cy;
+  if (cy + hi > h - 1) hi = h - 1 - cy;
+  for (dy = lo; dy <= hi; ++dy) {
     /* +0.5: a disc of radius R covers pixel centres up to R + 1/2 away,
      * so a 1-pixel radius still draws a plus, not a dot */
     double span = (radius + 0.5) * (radius + 0.5) - (double)dy * dy;
     int half = (int)floor(sqrt(span > 0.0 ? span : 0.0));
     SDL_Rect* rc;
+    if (half > w) half = w; /* wider than the surface: the clip does the rest */
     if (b->count == RECT_BATCH) batch_flush(r, b);
     rc = &b->rects[b->count++];
     rc->x = cx - half;
@@ -147,9 +153,16 @@ static void draw_particles(app* a) {
       int rad;
       if (which != pass) continue;
       view_world_to_screen(&a->view, p[2 * i], p[2 * i + 1], &sx, &sy);
-      rad = round_px(radius[i] * scale);
+      {
+        /* in doubles first: a particle far off screen, or huge, is skipped or
+         * clamped before anything becomes an int */
+        const double rpx = radius[i] * scale;
+        const double wmax = a->view.width, hmax = a->view.height;
+        if (!(sx + rpx >= -1.0 && sx - rpx <= wmax + 1.0 && sy + rpx >= -1.0 && sy - rpx <= hmax + 1.0)) continue;
+        rad = rpx > 4.0 * (wmax + hmax) ? (int)(4.0 * (wmax + hmax)) : round_px(rpx);
+      }
       if (rad < 1) rad = 1;
-      batch_disc(r, &batch, round_px(sx), round_px(sy), rad);
+      batch_disc(r, &batch, round_px(sx), round_px(sy), rad, a->view.width, a->view.height);
     }
     batch_flush(r, &batch);
   }

@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <math.h>
 #include <string.h>
 
 #include "dump.h"
@@ -85,7 +86,7 @@ static int parse_double(const char* s, double* out) {
   if (!s) return 0;
   errno = 0;
   v = strtod(s, &end);
-  if (errno || end == s || *end) return 0;
+  if (errno || end == s || *end || !isfinite(v)) return 0; /* nan, inf and overflow are refused */
   *out = v;
   return 1;
 }
@@ -243,6 +244,13 @@ script* script_load(const char* path, const char* out_dir, char* err, size_t err
   while (fgets(line, sizeof line, f)) {
     int r;
     ++lineno;
+    if (!strchr(line, '\n') && !feof(f)) {
+      /* a cut line would run its tail as the next command */
+      snprintf(err, err_size, "%s:%d: line too long (over %d characters)", path, lineno, (int)sizeof line - 2);
+      fclose(f);
+      script_free(s);
+      return NULL;
+    }
     if (s->count == cap) {
       cmd* grown = (cmd*)realloc(s->cmds, sizeof(cmd) * (size_t)cap * 2);
       if (!grown) {
@@ -278,6 +286,9 @@ int script_done(const script* s) { return s->next >= s->count; }
 static void event_position(const app* a, const cmd* c, int* sx, int* sy) {
   double px = c->x, py = c->y;
   if (!c->pixels) view_world_to_screen(&a->view, c->x, c->y, &px, &py);
+  /* far off screen is far enough: keep the pixel an int */
+  px = px < -1e6 ? -1e6 : (px > 1e6 ? 1e6 : px);
+  py = py < -1e6 ? -1e6 : (py > 1e6 ? 1e6 : py);
   *sx = (int)(px < 0 ? px - 0.5 : px + 0.5);
   *sy = (int)(py < 0 ? py - 0.5 : py + 0.5);
 }

@@ -29,3 +29,17 @@ def test_relative_paths_go_into_the_out_dir_and_subdirs_must_exist(run_viewer):
     assert run.exists("x.json")
     bad = run_viewer("dump no/such/dir/x.json\n", expect_rc=1)
     assert "cannot write state dump" in bad.proc.stderr
+
+
+def test_a_line_too_long_fails_instead_of_running_its_tail(run_viewer):
+    # found in review: a cut line ran its tail (here a commented-out quit) as a command
+    run = run_viewer("#" + "x" * 2046 + "quit\nwait 10\ndump c.json\n", expect_rc=1)
+    assert "script.txt:1: line too long" in run.proc.stderr
+    assert not run.exists("c.json")
+
+
+def test_non_finite_coordinates_are_refused(run_viewer):
+    # found in review: nan and inf became INT_MIN pixels and created particles far away
+    for bad in ("nan nan", "inf 0", "0 -inf", "1e400 0"):
+        run = run_viewer("key C\nclick " + bad + "\n", expect_rc=1)
+        assert "script.txt:2: usage: click" in run.proc.stderr
