@@ -63,14 +63,14 @@ static void mss__guard_arm(mss_world* w) {
   int32_t i;
   for (i = 0; i < w->n; i++) {
     const double u = -(gx * w->x[2 * i] + gy * w->x[2 * i + 1]);
-    bx0 = fmin(bx0, w->x[2 * i]);
-    by0 = fmin(by0, w->x[2 * i + 1]);
-    bx1 = fmax(bx1, w->x[2 * i]);
-    by1 = fmax(by1, w->x[2 * i + 1]);
+    bx0 = mss__dmin(bx0, w->x[2 * i]);
+    by0 = mss__dmin(by0, w->x[2 * i + 1]);
+    bx1 = mss__dmax(bx1, w->x[2 * i]);
+    by1 = mss__dmax(by1, w->x[2 * i + 1]);
     if (w->nailed[i]) continue;
     free_mass += w->mass[i];
     floor += w->mass[i] * fmin(corner, u);
-    lowest = fmin(lowest, u);
+    lowest = mss__dmin(lowest, u);
   }
   if (!w->def.has_walls) floor = free_mass > 0.0 ? free_mass * lowest : 0.0;
   w->guard_floor = floor;
@@ -105,17 +105,41 @@ static void mss__substep_semi_implicit(mss_world* w, double h) {
   double* restrict v = w->v;
   double* restrict f = w->f;
   const double* restrict im = w->inv_mass;
+  const double* restrict r = w->radius;
   int32_t i;
   mss__forces(w, x, v, f);
-  for (i = 0; i < n; i++) {
-    const double hm = h * im[i];
-    const double vx = v[2 * i] + hm * f[2 * i], vy = v[2 * i + 1] + hm * f[2 * i + 1];
-    v[2 * i] = vx;
-    v[2 * i + 1] = vy;
-    x[2 * i] += h * vx;
-    x[2 * i + 1] += h * vy;
+  if (!w->def.has_walls) {
+    for (i = 0; i < n; i++) {
+      const double hm = h * im[i];
+      const double vx = v[2 * i] + hm * f[2 * i], vy = v[2 * i + 1] + hm * f[2 * i + 1];
+      v[2 * i] = vx;
+      v[2 * i + 1] = vy;
+      x[2 * i] += h * vx;
+      x[2 * i + 1] += h * vy;
+    }
+  } else {
+    /* the same loop, tracking each particle's clearance to the walls: the
+     * wall rule runs only when some particle reaches one, so walls nobody
+     * touches cost little */
+    const mss_walls b = w->def.walls;
+    const double eps = w->def.contact_epsilon;
+    double lox = INFINITY, loy = INFINITY, hix = INFINITY, hiy = INFINITY;
+    for (i = 0; i < n; i++) {
+      const double hm = h * im[i];
+      const double vx = v[2 * i] + hm * f[2 * i], vy = v[2 * i + 1] + hm * f[2 * i + 1];
+      const double px = x[2 * i] + h * vx, py = x[2 * i + 1] + h * vy;
+      v[2 * i] = vx;
+      v[2 * i + 1] = vy;
+      x[2 * i] = px;
+      x[2 * i + 1] = py;
+      const double gap = r[i] + eps;
+      lox = mss__dmin(lox, px - (b.xmin + gap));
+      loy = mss__dmin(loy, py - (b.ymin + gap));
+      hix = mss__dmin(hix, (b.xmax - gap) - px);
+      hiy = mss__dmin(hiy, (b.ymax - gap) - py);
+    }
+    if (!mss__walls_clear(w, lox, loy, hix, hiy)) mss__walls_apply(w, x, v);
   }
-  mss__walls(w, x, v);
 }
 
 /* Velocity Verlet, kick-drift-kick; f holds the force at the current state

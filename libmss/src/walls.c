@@ -5,6 +5,7 @@
  * the tangent part is kept. Applied after every sub-step, and a push-out puts
  * the particle at r + eps from the wall however far past it the step took it,
  * so no particle ends a sub-step outside the box. */
+#include <math.h>
 #include "world_internal.h"
 
 /* One axis: coordinate q, velocity u, the box [lo, hi] shrunk by r + eps. */
@@ -19,7 +20,11 @@ static void mss__wall_axis(double* q, double* u, double lo, double hi, double e)
   }
 }
 
-void mss__walls(const mss_world* w, double* x, double* v) {
+int mss__walls_clear(const mss_world* w, double lox, double loy, double hix, double hiy) {
+  return !w->def.has_walls || (lox >= 0.0 && loy >= 0.0 && hix >= 0.0 && hiy >= 0.0);
+}
+
+void mss__walls_apply(const mss_world* w, double* x, double* v) {
   const int32_t n = w->n;
   const mss_walls b = w->def.walls;
   const double e = w->def.restitution, eps = w->def.contact_epsilon;
@@ -33,6 +38,24 @@ void mss__walls(const mss_world* w, double* x, double* v) {
     mss__wall_axis(&x[2 * i], &v[2 * i], b.xmin + gap, b.xmax - gap, e);
     mss__wall_axis(&x[2 * i + 1], &v[2 * i + 1], b.ymin + gap, b.ymax - gap, e);
   }
+}
+
+void mss__walls(const mss_world* w, double* x, double* v) {
+  const int32_t n = w->n;
+  const double* r = w->radius;
+  const mss_walls b = w->def.walls;
+  const double eps = w->def.contact_epsilon;
+  double lox = INFINITY, loy = INFINITY, hix = INFINITY, hiy = INFINITY;
+  int32_t i;
+  if (!w->def.has_walls) return;
+  for (i = 0; i < n; i++) {
+    const double gap = r[i] + eps;
+    lox = mss__dmin(lox, x[2 * i] - (b.xmin + gap));
+    loy = mss__dmin(loy, x[2 * i + 1] - (b.ymin + gap));
+    hix = mss__dmin(hix, (b.xmax - gap) - x[2 * i]);
+    hiy = mss__dmin(hiy, (b.ymax - gap) - x[2 * i + 1]);
+  }
+  if (!mss__walls_clear(w, lox, loy, hix, hiy)) mss__walls_apply(w, x, v);
 }
 
 int mss_world_inside_walls(const mss_world* w) {

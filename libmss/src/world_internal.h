@@ -99,6 +99,10 @@ void mss__guard_reset(mss_world* w);
 
 /* validation helpers */
 int mss__finite(double v);
+/* min and max without libm's NaN rules, so they inline (and vectorise) */
+static inline double mss__dmin(double a, double b) { return b < a ? b : a; }
+static inline double mss__dmax(double a, double b) { return b > a ? b : a; }
+
 /* A usable mass: finite, > 0, and with a finite inverse (no subnormals). */
 int mss__mass_ok(double m);
 mss_result mss__check_def(const mss_world_def* def);
@@ -123,6 +127,14 @@ void mss__forces(const mss_world* w, const double* x, const double* v, double* f
 
 /* walls applied to (x, v) in place */
 void mss__walls(const mss_world* w, double* x, double* v);
+/* The walls in two parts, for loops that track the particles' clearances as
+ * they go: 1 when the smallest clearances to the four walls' contact lines,
+ * min over particles of x - (xmin + r + eps), y - (ymin + r + eps),
+ * (xmax - r - eps) - x and (ymax - r - eps) - y, are all >= 0, which is
+ * exactly when the rule would touch no particle (the sign of a difference is
+ * exact), or there are no walls; and the rule itself for every particle. */
+int mss__walls_clear(const mss_world* w, double lox, double loy, double hix, double hiy);
+void mss__walls_apply(const mss_world* w, double* x, double* v);
 
 /* one implicit-Euler sub-step */
 void mss__implicit_substep(mss_world* w, double h);
