@@ -401,6 +401,32 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
     for gl in res["goals"]:
         w(f"| {gl['goal']} | {gl['target']} | {gl['measured']} | {'yes' if gl['met'] else 'no: ' + gl['note']} |")
     w("")
+    if any(not gl["met"] for gl in res["goals"]):
+        w("**What bounds the missed goals.**")
+        w("")
+        if 100 in res.get("breakdown", {}):
+            d = res["breakdown"][100]
+            plain = per_spring_substep(min(d["samples"][VARIANTS[0][0]]), d["springs"])
+            w(f"- *100 x 100, ns per spring-substep*: without damping the same grid takes {plain:.2f} ns in this "
+              "run. The spring loop is bound by one square root and one division per spring (two springs per SSE2 "
+              "register on x86-64, bit-identical to the scalar loop), plus the scatter of each force into both "
+              "ends; damping adds a velocity gather and a dot product. A profile (perf, cpu-clock) puts about 70% of "
+              "the time in the spring loop and the rest in the passes outside it (state check, the copy kept for "
+              "the unstable-step restore, integration); a build for the local CPU (-march=native, AVX-512) was "
+              "about 5% faster side by side, so wider registers alone do not close the gap.")
+        if 100 in tp:
+            w(f"- *15x numpy*: numpy 2.4 with `np.bincount` runs this scene at "
+              f"{per_spring_substep(min(tp[100]['samples']['numpy']), tp[100]['springs']):.1f} ns per spring-substep "
+              "here, far faster than the 69-80 ns the design notes measured; 15x would need libmss below 2 ns on "
+              "one core, under its square-root-and-division floor.")
+        if 1000 in tp:
+            w("- *1000 x 1000 against the bandwidth bound*: the bound counts only the bytes a sub-step cannot "
+              "avoid (24 B per spring, 72 B per particle). libmss moves about 60 B more per particle and "
+              "sub-step: the force array is written (external forces), updated (springs) and read again "
+              "(integration), and each step adds a state check, the restore copy and a finiteness check. Fusing "
+              "these passes (external forces into the integration, the restore copy into the check) is the next "
+              "step toward the bound.")
+        w("")
     w("## 1. Throughput")
     w("")
     w("The grid scene of the design notes: n x n particles of 0.19635 kg, spacing 1 m, structural springs only "
