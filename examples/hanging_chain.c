@@ -1,5 +1,5 @@
-/* Embedding libmss: the specification's default scene, a chain hanging from
- * a nail, stepped for 10 s at 60 Hz. Prints the positions, the energy and
+/* Embedding libmss: the specification's default scene, a short chain held
+ * out from a nail, stepped for 10 s at 60 Hz. Prints the positions, the energy and
  * whether every step stayed stable; exits non-zero when one did not. */
 #include <stdio.h>
 #include <mss/mss.h>
@@ -20,18 +20,10 @@ int main(void) {
     fprintf(stderr, "mss_world_create: %s\n", mss_result_string(r));
     return 1;
   }
-  for (i = 0; i < 8; i++) {
-    mss_particle_def p = mss_default_particle_def(); /* 0.01 kg, r = 0.02 m */
-    p.x = 0.1 * i;
-    p.y = 0.8;
-    p.nailed = i == 0;
-    mss_world_add_particle(w, &p, NULL);
-    if (i > 0) {
-      mss_spring_def s = mss_default_spring_def(); /* rest = distance, k = K / l */
-      s.a = i - 1;
-      s.b = i;
-      mss_world_add_spring(w, &s, NULL);
-    }
+  r = mss_world_add_default_chain(w, NULL); /* a nail and 4 particles held out: it swings down */
+  if (r != MSS_OK) {
+    fprintf(stderr, "mss_world_add_default_chain: %s\n", mss_result_string(r));
+    return 1;
   }
   for (frame = 0; frame < 600; frame++) {
     r = mss_world_step(w, 1.0 / 60.0, 1);
