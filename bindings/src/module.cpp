@@ -152,19 +152,31 @@ int32_t to_index(long long i) {
   return static_cast<int32_t>(i);
 }
 
+// A Python number as a double, or a TypeError naming what it was for (not
+// pybind11's "Unable to cast" RuntimeError).
+double to_number(py::handle h, const char* what) {
+  const double v = PyFloat_AsDouble(h.ptr());
+  if (v == -1.0 && PyErr_Occurred()) {
+    PyErr_Clear();
+    throw py::type_error(std::string(what) + " must be numbers");
+  }
+  return v;
+}
+
 std::pair<double, double> to_vec2(py::handle obj, const char* what) {
-  if (!py::isinstance<py::sequence>(obj) || py::len(obj) != 2)
+  if (!py::isinstance<py::sequence>(obj) || py::isinstance<py::str>(obj) || py::len(obj) != 2)
     throw py::type_error(std::string(what) + " must be a sequence of two numbers (x, y)");
   py::sequence seq = py::reinterpret_borrow<py::sequence>(obj);
-  return {seq[0].cast<double>(), seq[1].cast<double>()};
+  return {to_number(seq[0], what), to_number(seq[1], what)};
 }
 
 std::optional<mss_walls> to_walls(py::handle obj) {
   if (obj.is_none()) return std::nullopt;
-  if (!py::isinstance<py::sequence>(obj) || py::len(obj) != 4)
+  if (!py::isinstance<py::sequence>(obj) || py::isinstance<py::str>(obj) || py::len(obj) != 4)
     throw py::type_error("walls must be None or a sequence (xmin, ymin, xmax, ymax)");
   py::sequence seq = py::reinterpret_borrow<py::sequence>(obj);
-  mss_walls walls{seq[0].cast<double>(), seq[1].cast<double>(), seq[2].cast<double>(), seq[3].cast<double>()};
+  mss_walls walls{to_number(seq[0], "walls"), to_number(seq[1], "walls"), to_number(seq[2], "walls"),
+                  to_number(seq[3], "walls")};
   return walls;
 }
 
@@ -772,7 +784,11 @@ or m values in m. Returns the new indices as a range. Raises as add_spring.)doc"
       [](World& W, double dt, py::handle substeps, double safety, long long max_substeps) -> long long {
         PyObject* obj = substeps.ptr();
         if (PyLong_Check(obj) || (!PyUnicode_Check(obj) && PyIndex_Check(obj))) {
-          const long long n = substeps.cast<long long>();
+          int overflow = 0;
+          py::object as_int = py::reinterpret_steal<py::object>(PyNumber_Index(obj));
+          if (!as_int) throw py::error_already_set();
+          const long long n = PyLong_AsLongLongAndOverflow(as_int.ptr(), &overflow);
+          if (overflow != 0) fail(MSS_ERR_BAD_STEP, "substeps does not fit in int32");
           if (n > std::numeric_limits<int32_t>::max() || n < std::numeric_limits<int32_t>::min())
             fail(MSS_ERR_BAD_STEP, "substeps " + std::to_string(n) + " does not fit in int32");
           check(mss_world_step(W.get(), dt, static_cast<int32_t>(n)));

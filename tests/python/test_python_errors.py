@@ -263,3 +263,21 @@ def test_add_particles_none_means_the_default_and_bad_flags_are_refused():
     with pytest.raises(ValueError):
         w.add_particles([[0.2, 0.0]], nailed=0.5)
     assert w.state_hash() == before
+
+
+def test_non_numbers_and_huge_counts_get_clear_errors_and_change_nothing():
+    """Non-numbers for gravity or walls raise TypeError naming the setting, and a
+    sub-step count past int64 is a BadValueError like any other bad count, not
+    pybind11's RuntimeError (found in review); the world is unchanged."""
+    w = libmss.World(10)
+    w.add_particle(0.0, 0.5)
+    before = w.state_hash()
+    with pytest.raises(TypeError, match="gravity"):
+        w.gravity = "ab"
+    with pytest.raises(TypeError, match="gravity"):
+        w.gravity = (1.0, None)
+    with pytest.raises(TypeError, match="walls"):
+        w.walls = (0.0, 0.0, "a", 1.0)
+    with pytest.raises(libmss.BadValueError):
+        w.step(0.01, 2**70)
+    assert w.state_hash() == before
