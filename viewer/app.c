@@ -36,6 +36,11 @@ void app_message(app* a, const char* fmt, ...) {
 
 double app_stiffness(const app* a) { return (double)a->k_tenths / 10.0; }
 
+double app_world_stiffness(const app* a) {
+  mss_world_def d;
+  return mss_world_get_def(a->world, &d) == MSS_OK ? d.stiffness : app_stiffness(a);
+}
+
 /* Pushes every viewer control into the world: used at start and after I,
  * since mss_world_initialize() brings back the parameters of the initial
  * scene, which may differ from the window's walls at that moment. */
@@ -204,12 +209,18 @@ void app_toggle_spring_damping(app* a) {
 }
 
 void app_change_stiffness(app* a, int delta_tenths) {
+  const double before = app_world_stiffness(a);
   int t = a->k_tenths + delta_tenths;
   if (t < APP_K_MIN_TENTHS) t = APP_K_MIN_TENTHS;
   if (t > APP_K_MAX_TENTHS) t = APP_K_MAX_TENTHS;
   a->k_tenths = t;
   a->last_edit = mss_world_set_stiffness(a->world, app_stiffness(a));
-  app_message(a, "K = %.1f N", app_stiffness(a));
+  if (before < APP_K_MIN_TENTHS / 10.0 || before > APP_K_MAX_TENTHS / 10.0) {
+    /* a scene opened with K outside the keys' range comes into it */
+    app_message(a, "K = %.1f N (was %.3g, outside the keys' range 0.1-10)", app_stiffness(a), before);
+  } else {
+    app_message(a, "K = %.1f N", app_stiffness(a));
+  }
 }
 
 void app_set_substeps(app* a, int n) {

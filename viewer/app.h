@@ -87,7 +87,8 @@ void app_frame(app* a);
 /* The current sub-step h and whether it exceeds the stable limit. */
 double app_substep_h(const app* a);
 int app_stability_warning(const app* a);
-double app_stiffness(const app* a);
+double app_stiffness(const app* a);        /* the K the keys control: 0.1 to 10 in steps of 0.1 */
+double app_world_stiffness(const app* a);  /* the K the world has (a scene opened may lie outside that range) */
 
 /* Commands (keys). */
 void app_set_mode(app* a, app_mode mode);

@@ -82,7 +82,7 @@ int dump_state(const app* a, const char* path) {
     fputc(']', f);
   }
   fputs("],\n\"K\": ", f);
-  put_double(f, app_stiffness(a));
+  put_double(f, app_world_stiffness(a));
   fprintf(f, ",\n\"substeps\": %d,\n\"auto_substeps\": %s,\n\"substeps_used\": %d,\n", a->substeps,
           a->auto_substeps ? "true" : "false", a->substeps_used);
   fputs("\"substep_h\": ", f);

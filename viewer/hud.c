@@ -33,11 +33,17 @@ void hud_status_line(const app* a, char* buf, size_t size) {
   mss_energy e;
   char steps[32];
   char frame_time[32];
+  char k_text[32];
   if (mss_world_energy(a->world, &e) != MSS_OK) e.total = 0.0;
   if (a->auto_substeps) {
     snprintf(steps, sizeof steps, "N auto(%d)", a->substeps_used);
   } else {
     snprintf(steps, sizeof steps, "N %d", a->substeps);
+  }
+  {
+    /* the world's K: in steps of 0.1 inside the keys' range, as it is outside it */
+    const double k = app_world_stiffness(a);
+    snprintf(k_text, sizeof k_text, k >= 0.1 && k <= 10.0 ? "%.1f" : "%.3g", k);
   }
   /* wall-clock frame time would make headless screenshots differ run to run */
   if (a->headless) {
@@ -45,8 +51,8 @@ void hud_status_line(const app* a, char* buf, size_t size) {
   } else {
     snprintf(frame_time, sizeof frame_time, "%.1f ms", a->frame_ms);
   }
-  snprintf(buf, size, "%s | K %.1f | %s | %s | P %s S %s G %s | E %.4g J | %s%s", app_mode_name(a->mode),
-           app_stiffness(a), steps, app_integrator_name(a->integrator), a->point_damping ? "on" : "off",
+  snprintf(buf, size, "%s | K %s | %s | %s | P %s S %s G %s | E %.4g J | %s%s", app_mode_name(a->mode),
+           k_text, steps, app_integrator_name(a->integrator), a->point_damping ? "on" : "off",
            a->spring_damping ? "on" : "off", a->gravity ? "on" : "off", e.total, frame_time,
            a->paused ? " | PAUSED" : "");
 }

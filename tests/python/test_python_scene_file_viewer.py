@@ -107,3 +107,19 @@ def test_ctrl_z_and_ctrl_y_undo_and_redo_edits_bit_for_bit(tmp_path):
     assert dump(tmp_path, "r4.json")["last_edit"] == "MSS_ERR_NO_REDO"
     help_text = subprocess.run([viewer_path(), "--help"], capture_output=True, text=True).stdout
     assert "FILE" in help_text
+
+
+def test_a_scene_with_k_outside_the_keys_range_shows_its_k_until_a_key_changes_it(tmp_path):
+    """The HUD and the dump show the world's K, also outside the keys' range
+    [0.1, 10] (found in review: they showed the clamped 10 for a scene saved
+    with K = 100); the first Up brings K into the range, saying so."""
+    src = libmss.default_scene()
+    src.stiffness = 100.0
+    scene = tmp_path / "stiff.mss"
+    src.save(scene)
+    proc = run_viewer(tmp_path, "key Space\ndump opened.json\nkey Up\ndump up.json\n", str(scene))
+    assert proc.returncode == 0, proc.stderr
+    opened, up = dump(tmp_path, "opened.json"), dump(tmp_path, "up.json")
+    assert opened["K"] == 100.0 and opened["world"]["stiffness"] == 100.0
+    assert up["K"] == 10.0 and up["world"]["stiffness"] == 10.0
+    assert "outside the keys' range" in up["message"]
