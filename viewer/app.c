@@ -29,9 +29,21 @@ const char* app_result_name(mss_result r) {
 
 void app_message(app* a, const char* fmt, ...) {
   va_list ap;
+  int full;
   va_start(ap, fmt);
-  vsnprintf(a->message, sizeof a->message, fmt, ap);
+  full = vsnprintf(a->message, sizeof a->message, fmt, ap);
   va_end(ap);
+  if (full >= (int)sizeof a->message) {
+    /* cut: drop a UTF-8 character left incomplete at the end, so the message
+     * (and the JSON dump that quotes it) stays valid UTF-8 */
+    size_t len = strlen(a->message), lead = len;
+    while (lead > 0 && ((unsigned char)a->message[lead - 1] & 0xC0) == 0x80) --lead;
+    if (lead > 0 && (unsigned char)a->message[lead - 1] >= 0xC0) {
+      const unsigned char c = (unsigned char)a->message[lead - 1];
+      const size_t need = c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : 2;
+      if (len - (lead - 1) < need) a->message[lead - 1] = '\0';
+    }
+  }
 }
 
 double app_stiffness(const app* a) { return (double)a->k_tenths / 10.0; }

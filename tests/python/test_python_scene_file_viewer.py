@@ -123,3 +123,14 @@ def test_a_scene_with_k_outside_the_keys_range_shows_its_k_until_a_key_changes_i
     assert opened["K"] == 100.0 and opened["world"]["stiffness"] == 100.0
     assert up["K"] == 10.0 and up["world"]["stiffness"] == 10.0
     assert "outside the keys' range" in up["message"]
+
+
+def test_a_long_message_cut_mid_character_keeps_the_dump_valid_utf8(tmp_path):
+    """Opening a missing file whose name is 160 two-byte characters makes a
+    message longer than the viewer's buffer; the cut drops the incomplete
+    character, so the dump still decodes as UTF-8 (found in review)."""
+    name = tmp_path / ("\u00e9" * 120 + "x.mss")
+    proc = run_viewer(tmp_path, f"open {name}\ndump u.json\n")
+    assert proc.returncode == 0, proc.stderr
+    text = (tmp_path / "u.json").read_bytes().decode("utf-8")  # raises if invalid
+    assert json.loads(text)["message"]
