@@ -89,7 +89,21 @@ def _timed(fn, frames: int) -> float:
             gc.enable()
 
 
-class LibmssPython:
+class _WorldPeer:
+    """A peer whose `world.step(dt, substeps)` advances one frame."""
+
+    world: object
+
+    def _loop(self, frames: int) -> None:
+        step = self.world.step
+        for _ in range(frames):
+            step(DT, SUBSTEPS)
+
+    def run(self, frames: int) -> float:
+        return _timed(self._loop, frames)
+
+
+class LibmssPython(_WorldPeer):
     name = "libmss (Python)"
 
     def __init__(self, grid: Grid, damping: bool = True, walls: bool = False):
@@ -109,14 +123,6 @@ class LibmssPython:
         self.world.add_particles(grid.positions, mass=MASS, radius=RADIUS, nailed=grid.nailed)
         self.world.add_springs(grid.ends, stiffness=grid.stiffnesses)
         self.world.step(DT, SUBSTEPS)  # the untimed first frame, as grid.c
-
-    def _loop(self, frames: int) -> None:
-        step = self.world.step
-        for _ in range(frames):
-            step(DT, SUBSTEPS)
-
-    def run(self, frames: int) -> float:
-        return _timed(self._loop, frames)
 
     def run_c_loop(self, frames: int) -> float:
         from libmss import _libmss
@@ -195,7 +201,7 @@ CAT_PARTICLE = 0x0002
 MAX_LINEAR_SPEED = 1.0e5
 
 
-class Box2DGrid:
+class Box2DGrid(_WorldPeer):
     name = "Box2D (pyb2d3)"
 
     def __init__(self, grid: Grid, damping: bool = True):
@@ -252,14 +258,6 @@ class Box2DGrid:
         if not math.isclose(self.bodies[n].mass, MASS, rel_tol=1e-6):
             raise AssertionError("Box2D body mass differs from the particle mass")
         self.world.step(DT, SUBSTEPS)  # the untimed first frame
-
-    def _loop(self, frames: int) -> None:
-        step = self.world.step
-        for _ in range(frames):
-            step(DT, SUBSTEPS)
-
-    def run(self, frames: int) -> float:
-        return _timed(self._loop, frames)
 
     def probe(self) -> Tuple[float, float]:
         p = self.batch.get_positions()[self.grid.probe_index]
