@@ -11,12 +11,8 @@
 #include "world_internal.h"
 
 struct mss__snap {
-  size_t bytes; /* the whole block, header included */
-  int32_t n, m;
-  mss_world_def def;
-  double *x, *v, *mass, *radius, *rest, *k;
-  int32_t* ends;
-  uint8_t *nailed, *derived;
+  size_t bytes;         /* the whole block, header included */
+  mss_scene_copy scene; /* its arrays point into the same block */
 };
 
 /* Header rounded up so the doubles after it are aligned. */
@@ -47,28 +43,17 @@ static mss__snap* mss__snap_take(const mss_world* w) {
   if (!p) return NULL;
   s = (mss__snap*)p;
   s->bytes = bytes;
-  s->n = w->n;
-  s->m = w->m;
-  s->def = w->def;
   p += MSS__SNAP_HEADER;
-  s->x = (double*)p;
-  s->v = s->x + 2 * n;
-  s->mass = s->v + 2 * n;
-  s->radius = s->mass + n;
-  s->rest = s->radius + n;
-  s->k = s->rest + m;
-  s->ends = (int32_t*)(s->k + m);
-  s->nailed = (uint8_t*)(s->ends + 2 * m);
-  s->derived = s->nailed + n;
-  memcpy(s->x, w->x, 2 * n * sizeof(double));
-  memcpy(s->v, w->v, 2 * n * sizeof(double));
-  memcpy(s->mass, w->mass, n * sizeof(double));
-  memcpy(s->radius, w->radius, n * sizeof(double));
-  memcpy(s->nailed, w->nailed, n);
-  memcpy(s->ends, w->ends, 2 * m * sizeof(int32_t));
-  memcpy(s->rest, w->rest, m * sizeof(double));
-  memcpy(s->k, w->k, m * sizeof(double));
-  memcpy(s->derived, w->derived, m);
+  s->scene.x = (double*)p;
+  s->scene.v = s->scene.x + 2 * n;
+  s->scene.mass = s->scene.v + 2 * n;
+  s->scene.radius = s->scene.mass + n;
+  s->scene.rest = s->scene.radius + n;
+  s->scene.k = s->scene.rest + m;
+  s->scene.ends = (int32_t*)(s->scene.k + m);
+  s->scene.nailed = (uint8_t*)(s->scene.ends + 2 * m);
+  s->scene.derived = s->scene.nailed + n;
+  mss__scene_save(w, &s->scene, w->n, w->m);
   return s;
 }
 
@@ -89,7 +74,8 @@ static int mss__def_equal(const mss_world_def* a, const mss_world_def* b) {
 }
 
 /* 1 when w holds exactly the scene of s, bit for bit. */
-static int mss__snap_equal(const mss__snap* s, const mss_world* w) {
+static int mss__snap_equal(const mss__snap* snap, const mss_world* w) {
+  const mss_scene_copy* s = &snap->scene;
   const size_t n = (size_t)w->n, m = (size_t)w->m;
   return s->n == w->n && s->m == w->m && mss__def_equal(&s->def, &w->def) &&
          memcmp(s->x, w->x, 2 * n * sizeof(double)) == 0 && memcmp(s->v, w->v, 2 * n * sizeof(double)) == 0 &&
@@ -102,23 +88,7 @@ static int mss__snap_equal(const mss__snap* s, const mss_world* w) {
 
 /* Puts the scene of s into w. The integrator's scratch must exist already. */
 static void mss__snap_restore(mss_world* w, const mss__snap* s) {
-  const size_t n = (size_t)s->n, m = (size_t)s->m;
-  int32_t i;
-  w->n = s->n;
-  w->m = s->m;
-  w->def = s->def;
-  memcpy(w->x, s->x, 2 * n * sizeof(double));
-  memcpy(w->v, s->v, 2 * n * sizeof(double));
-  memcpy(w->mass, s->mass, n * sizeof(double));
-  memcpy(w->radius, s->radius, n * sizeof(double));
-  memcpy(w->nailed, s->nailed, n);
-  memcpy(w->ends, s->ends, 2 * m * sizeof(int32_t));
-  memcpy(w->rest, s->rest, m * sizeof(double));
-  memcpy(w->k, s->k, m * sizeof(double));
-  memcpy(w->derived, s->derived, m);
-  for (i = 0; i < w->n; i++) w->inv_mass[i] = w->nailed[i] ? 0.0 : 1.0 / w->mass[i];
-  mss__pairs_rebuild(&w->pairs, w->ends, w->m);
-  mss__guard_reset(w);
+  mss__scene_load(w, &s->scene);
 }
 
 /* ---- the two stacks -------------------------------------------------------- */
@@ -272,7 +242,7 @@ static mss_result mss__travel(mss_world* w, int undo) {
   to_n = undo ? &h->redo_n : &h->undo_n;
   if (*from_n == 0) return undo ? MSS_ERR_NO_UNDO : MSS_ERR_NO_REDO;
   target = from[*from_n - 1];
-  r = mss__ensure_scratch(w, target->def.integrator);
+  r = mss__ensure_scratch(w, target->scene.def.integrator);
   if (r != MSS_OK) return r;
   /* the scene now must be kept for the way back, or it would be lost */
   if (!mss__fits(h, mss__snap_size(w->n, w->m))) return MSS_ERR_HISTORY_BOUND;

@@ -33,48 +33,26 @@ int mss_world_has_backup(const mss_world* w) {
   return w && w->backup_n >= 0;
 }
 
-mss_result mss_world_mark_initial(mss_world* w) {
-  mss_scene_copy* c;
-  int dragging;
-  if (!w) return MSS_ERR_NULL;
-  c = &w->initial;
-  /* the drag anchor and its spring are the last ones: leave them out */
-  dragging = w->drag_target >= 0;
-  c->n = w->n - dragging;
-  c->m = w->m - dragging;
-  memcpy(c->x, w->x, 2 * (size_t)c->n * sizeof(double));
-  memcpy(c->v, w->v, 2 * (size_t)c->n * sizeof(double));
-  memcpy(c->mass, w->mass, (size_t)c->n * sizeof(double));
-  memcpy(c->radius, w->radius, (size_t)c->n * sizeof(double));
-  memcpy(c->nailed, w->nailed, (size_t)c->n);
-  memcpy(c->ends, w->ends, 2 * (size_t)c->m * sizeof(int32_t));
-  memcpy(c->rest, w->rest, (size_t)c->m * sizeof(double));
-  memcpy(c->k, w->k, (size_t)c->m * sizeof(double));
-  memcpy(c->derived, w->derived, (size_t)c->m);
+void mss__scene_save(const mss_world* w, mss_scene_copy* c, int32_t n, int32_t m) {
+  c->n = n;
+  c->m = m;
   c->def = w->def;
-  w->has_initial = 1;
-  return MSS_OK;
+  memcpy(c->x, w->x, 2 * (size_t)n * sizeof(double));
+  memcpy(c->v, w->v, 2 * (size_t)n * sizeof(double));
+  memcpy(c->mass, w->mass, (size_t)n * sizeof(double));
+  memcpy(c->radius, w->radius, (size_t)n * sizeof(double));
+  memcpy(c->nailed, w->nailed, (size_t)n);
+  memcpy(c->ends, w->ends, 2 * (size_t)m * sizeof(int32_t));
+  memcpy(c->rest, w->rest, (size_t)m * sizeof(double));
+  memcpy(c->k, w->k, (size_t)m * sizeof(double));
+  memcpy(c->derived, w->derived, (size_t)m);
 }
 
-mss_result mss_world_initialize(mss_world* w) {
-  const mss_scene_copy* c;
+void mss__scene_load(mss_world* w, const mss_scene_copy* c) {
   int32_t i;
-  if (!w) return MSS_ERR_NULL;
-  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
-  mss__history_begin(w);
-  if (!w->has_initial) {
-    w->n = 0;
-    w->m = 0;
-    w->def = w->created;
-    mss__pairs_rebuild(&w->pairs, w->ends, 0);
-    mss__guard_reset(w);
-    mss__history_end(w);
-    return MSS_OK;
-  }
-  c = &w->initial;
-  /* the scratch for the saved integrator was allocated when it was selected */
   w->n = c->n;
   w->m = c->m;
+  w->def = c->def;
   memcpy(w->x, c->x, 2 * (size_t)c->n * sizeof(double));
   memcpy(w->v, c->v, 2 * (size_t)c->n * sizeof(double));
   memcpy(w->mass, c->mass, (size_t)c->n * sizeof(double));
@@ -84,10 +62,35 @@ mss_result mss_world_initialize(mss_world* w) {
   memcpy(w->rest, c->rest, (size_t)c->m * sizeof(double));
   memcpy(w->k, c->k, (size_t)c->m * sizeof(double));
   memcpy(w->derived, c->derived, (size_t)c->m);
-  w->def = c->def;
   for (i = 0; i < w->n; i++) w->inv_mass[i] = w->nailed[i] ? 0.0 : 1.0 / w->mass[i];
   mss__pairs_rebuild(&w->pairs, w->ends, w->m);
   mss__guard_reset(w);
+}
+
+mss_result mss_world_mark_initial(mss_world* w) {
+  int dragging;
+  if (!w) return MSS_ERR_NULL;
+  /* the drag anchor and its spring are the last ones: leave them out */
+  dragging = w->drag_target >= 0;
+  mss__scene_save(w, &w->initial, w->n - dragging, w->m - dragging);
+  w->has_initial = 1;
+  return MSS_OK;
+}
+
+mss_result mss_world_initialize(mss_world* w) {
+  if (!w) return MSS_ERR_NULL;
+  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
+  mss__history_begin(w);
+  if (!w->has_initial) {
+    w->n = 0;
+    w->m = 0;
+    w->def = w->created;
+    mss__pairs_rebuild(&w->pairs, w->ends, 0);
+    mss__guard_reset(w);
+  } else {
+    /* the scratch for the saved integrator was allocated when it was selected */
+    mss__scene_load(w, &w->initial);
+  }
   mss__history_end(w);
   return MSS_OK;
 }

@@ -153,5 +153,10 @@ void mss__history_end(mss_world* w);
 /* scene copies */
 mss_result mss__scene_alloc(mss_scene_copy* c, int32_t pcap, int32_t scap);
 void mss__scene_free(mss_scene_copy* c);
+/* Copies the first n particles and m springs of w, and its settings, into c;
+ * and puts a copy back into w (inverse masses, pair set and guard follow).
+ * Used by the initial scene and by the edit history. */
+void mss__scene_save(const mss_world* w, mss_scene_copy* c, int32_t n, int32_t m);
+void mss__scene_load(mss_world* w, const mss_scene_copy* c);
 
 #endif
