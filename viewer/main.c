@@ -220,21 +220,27 @@ static int run_bench(viewer* v, long frames) {
   return 0;
 }
 
-static int run_headless(viewer* v, script* s, const options* o) {
-  app* a = &v->app;
+/* Runs the script up to its next wait: the frames to run before the next
+ * command, or -1 (reported) on a script error. Headless and live share it. */
+static long next_script_frames(viewer* v, script* s, const options* o) {
   script_host host;
-  long pending = 0;
   char err[1024];
+  long pending;
   host.ctx = v;
   host.after_resize = host_after_resize;
   host.screenshot = host_screenshot;
+  pending = script_tick(s, &v->app, &host, err, sizeof err);
+  if (pending < 0) fprintf(stderr, "mss-viewer: script %s: %s\n", o->script, err);
+  return pending;
+}
+
+static int run_headless(viewer* v, script* s, const options* o) {
+  app* a = &v->app;
+  long pending = 0;
   while (!a->quit) {
     if (s && pending == 0 && !script_done(s)) {
-      pending = script_tick(s, a, &host, err, sizeof err);
-      if (pending < 0) {
-        fprintf(stderr, "mss-viewer: script %s: %s\n", o->script, err);
-        return -1;
-      }
+      pending = next_script_frames(v, s, o);
+      if (pending < 0) return -1;
     }
     if (pending == 0) {
       if (o->frames > a->frame) {
@@ -253,23 +259,15 @@ static int run_headless(viewer* v, script* s, const options* o) {
 
 static int run_live(viewer* v, script* s, const options* o) {
   app* a = &v->app;
-  script_host host;
   long pending = 0;
-  char err[1024];
   const Uint64 freq = SDL_GetPerformanceFrequency();
-  host.ctx = v;
-  host.after_resize = host_after_resize;
-  host.screenshot = host_screenshot;
   while (!a->quit) {
     Uint64 start = SDL_GetPerformanceCounter();
     SDL_Event e;
     double elapsed_ms;
     if (s && pending == 0 && !script_done(s)) {
-      pending = script_tick(s, a, &host, err, sizeof err);
-      if (pending < 0) {
-        fprintf(stderr, "mss-viewer: script %s: %s\n", o->script, err);
-        return -1;
-      }
+      pending = next_script_frames(v, s, o);
+      if (pending < 0) return -1;
     }
     while (SDL_PollEvent(&e)) {
       if (input_handle_event(a, &e) && render_target_resize(a) != 0) {
