@@ -1,5 +1,7 @@
 set(MSS_SOURCES
-  src/result.c
+  src/names.c
+  src/settings.c
+  src/scene.c
   src/world.c
   src/particle.c
   src/spring.c
@@ -13,7 +15,8 @@ set(MSS_SOURCES
   src/snapshot.c
   src/observe.c
   src/default_scene.c
-  src/scene_file.c
+  src/scene_write.c
+  src/scene_read.c
   src/history.c
 )
 set(MSS_PUBLIC_HEADERS

@@ -54,7 +54,7 @@ double app_world_stiffness(const app* a) {
 }
 
 /* Pushes every viewer control into the world: used at start and after I,
- * since mss_world_initialize() brings back the parameters of the initial
+ * since mss_world_restore_initial() brings back the parameters of the initial
  * scene, which may differ from the window's walls at that moment. */
 static void apply_controls(app* a) {
   mss_walls walls = view_walls(&a->view);
@@ -265,7 +265,7 @@ void app_toggle_gravity(app* a) {
 
 void app_initialize(app* a) {
   end_drag_if_any(a);
-  a->last_edit = mss_world_initialize(a->world);
+  a->last_edit = mss_world_restore_initial(a->world);
   reset_controls(a);
   /* one edit for I: the controls it resets come with it */
   mss_world_set_history_recording(a->world, 0);
@@ -289,7 +289,7 @@ void app_backup(app* a) {
 
 void app_undo(app* a) {
   end_drag_if_any(a);
-  a->last_edit = mss_world_undo(a->world);
+  a->last_edit = mss_world_restore_backup(a->world);
   if (a->last_edit == MSS_OK) {
     /* the restored state is the one we backed up, which stepped fine */
     if (a->last_status == MSS_ERR_UNSTABLE) a->last_status = MSS_OK;

@@ -582,7 +582,7 @@ Raises BadValueError for a bad value, OutOfMemoryError when allocation fails.)do
           [](py::object self) {
             World& W = world_of(self);
             static_assert(sizeof(bool) == sizeof(uint8_t), "numpy bool is one byte");
-            return view(self, reinterpret_cast<const bool*>(mss_world_derived(W.get())), W.springs(), 1, false);
+            return view(self, reinterpret_cast<const bool*>(mss_world_derived_flags(W.get())), W.springs(), 1, false);
           },
           "(m,) bool read-only view: True where k = K / rest_length follows the global K.");
 
@@ -772,7 +772,7 @@ or m values in m. Returns the new indices as a range. Raises as add_spring.)doc"
         } else if (index >= 0 && index < W.springs()) {
           rest = mss_world_rest_lengths(W.get())[index];
         }
-        check(mss_world_set_spring(W.get(), index, rest, stiffness ? 0 : 1, stiffness ? *stiffness : 0.0));
+        check(stiffness ? mss_world_set_spring_stiffness(W.get(), index, rest, *stiffness) : mss_world_set_spring_derived(W.get(), index, rest));
       },
       py::arg("s"), py::arg("rest_length") = py::none(), py::arg("stiffness") = py::none(),
       "Change spring s (mss_world_set_spring): rest_length in m (None keeps it) and stiffness k in N/m "
@@ -873,7 +873,7 @@ stable: the state from before the call is kept.)doc");
       "Back up every particle's position and velocity (not nails, not springs). Raises StateError while "
       "dragging.");
   world.def(
-      "undo", [](World& W) { check(mss_world_undo(W.get())); },
+      "undo", [](World& W) { check(mss_world_restore_backup(W.get())); },
       "Restore the positions and velocities of the last backup (nails and springs stay); the backup is kept. "
       "Raises StateError before any backup or while dragging.");
   world.def_property_readonly(
@@ -894,7 +894,7 @@ stable: the state from before the call is kept.)doc");
       "Record the whole scene (particles, springs, nails, parameters) as the one initialize() restores; the "
       "first step records it by itself if this was never called.");
   world.def(
-      "initialize", [](World& W) { check(mss_world_initialize(W.get())); },
+      "initialize", [](World& W) { check(mss_world_restore_initial(W.get())); },
       "Bring back the recorded initial scene (see mark_initial), or with none recorded empty the world and "
       "restore the creation parameters; the backup is kept. Raises StateError while dragging.");
 

@@ -19,12 +19,12 @@ mss_result mss_world_add_default_chain(mss_world* w, int32_t* out_first) {
   mss_result r;
   if (!w) return MSS_ERR_NULL;
   if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
-  if (w->n + MSS_DEFAULT_CHAIN_FREE + 1 > w->def.particle_capacity ||
-      w->m + MSS_DEFAULT_CHAIN_FREE > w->def.spring_capacity) {
+  if (w->s.n_particles + MSS_DEFAULT_CHAIN_FREE + 1 > w->s.def.particle_capacity ||
+      w->s.n_springs + MSS_DEFAULT_CHAIN_FREE > w->s.def.spring_capacity) {
     return MSS_ERR_FULL;
   }
   /* the springs cannot fail after the particles are in: check them first */
-  if (!mss__finite(w->def.stiffness / MSS_DEFAULT_CHAIN_SPACING)) return MSS_ERR_BAD_VALUE;
+  if (!mss__finite(w->s.def.stiffness / MSS_DEFAULT_CHAIN_SPACING)) return MSS_ERR_BAD_VALUE;
   for (i = 0; i <= MSS_DEFAULT_CHAIN_FREE; i++) {
     xy[2 * i] = MSS_DEFAULT_CHAIN_NAIL_X + MSS_DEFAULT_CHAIN_SPACING * i;
     xy[2 * i + 1] = MSS_DEFAULT_CHAIN_NAIL_Y;

@@ -8,8 +8,8 @@ mss_result mss_world_pick(const mss_world* w, double x, double y, double radius,
   if (!w || !out_index) return MSS_ERR_NULL;
   if (!mss__finite(x) || !mss__finite(y) || !mss__finite(radius)) return MSS_ERR_NOT_FINITE;
   if (radius < 0.0) return MSS_ERR_BAD_VALUE;
-  for (i = 0; i < w->n; i++) {
-    const double dx = w->x[2 * i] - x, dy = w->x[2 * i + 1] - y;
+  for (i = 0; i < w->s.n_particles; i++) {
+    const double dx = w->s.x[2 * i] - x, dy = w->s.x[2 * i + 1] - y;
     const double d2 = dx * dx + dy * dy;
     if (i == w->drag_anchor) continue;
     if (d2 <= radius * radius && d2 < best) {
@@ -28,29 +28,29 @@ static mss_result mss__check_editable(const mss_world* w, int32_t i) {
   return MSS_OK;
 }
 
-static mss_result mss__set_nail(mss_world* w, int32_t i, int toggle, int value) {
+static mss_result mss__set_nail(mss_world* w, int32_t i, bool toggle, bool value) {
   mss_result r = mss__check_editable(w, i);
   if (r != MSS_OK) return r;
   mss__history_begin(w);
-  if (toggle) value = !w->nailed[i];
-  w->nailed[i] = (uint8_t)value;
-  w->inv_mass[i] = value ? 0.0 : 1.0 / w->mass[i];
-  if (value) w->v[2 * i] = w->v[2 * i + 1] = 0.0;
+  if (toggle) value = !w->s.nailed[i];
+  w->s.nailed[i] = (uint8_t)value;
+  w->inv_mass[i] = value ? 0.0 : 1.0 / w->s.mass[i];
+  if (value) w->s.v[2 * i] = w->s.v[2 * i + 1] = 0.0;
   mss__guard_reset(w);
   mss__history_end(w);
   return MSS_OK;
 }
 
-mss_result mss_world_nail(mss_world* w, int32_t i) { return mss__set_nail(w, i, 0, 1); }
-mss_result mss_world_unnail(mss_world* w, int32_t i) { return mss__set_nail(w, i, 0, 0); }
-mss_result mss_world_toggle_nail(mss_world* w, int32_t i) { return mss__set_nail(w, i, 1, 0); }
+mss_result mss_world_nail(mss_world* w, int32_t i) { return mss__set_nail(w, i, false, true); }
+mss_result mss_world_unnail(mss_world* w, int32_t i) { return mss__set_nail(w, i, false, false); }
+mss_result mss_world_toggle_nail(mss_world* w, int32_t i) { return mss__set_nail(w, i, true, false); }
 
 mss_result mss_world_remove_all_nails(mss_world* w) {
   int32_t i;
   if (!w) return MSS_ERR_NULL;
   mss__history_begin(w); /* one edit, however many nails */
-  for (i = 0; i < w->n; i++) {
-    if (i != w->drag_anchor && w->nailed[i]) mss__set_nail(w, i, 0, 0);
+  for (i = 0; i < w->s.n_particles; i++) {
+    if (i != w->drag_anchor && w->s.nailed[i]) mss__set_nail(w, i, false, false);
   }
   mss__history_end(w);
   return MSS_OK;
@@ -67,25 +67,25 @@ mss_result mss_world_begin_drag(mss_world* w, int32_t i, double x, double y) {
   mss__history_begin(w);
   /* the anchor and its spring use the slot kept free for them, so a full
    * world can be dragged too */
-  a = w->n;
-  s = w->m;
-  w->x[2 * a] = x;
-  w->x[2 * a + 1] = y;
-  w->v[2 * a] = w->v[2 * a + 1] = 0.0;
-  w->mass[a] = w->mass[i]; /* any positive mass: a nailed particle never moves */
-  w->radius[a] = 0.0;
-  w->nailed[a] = 1;
+  a = w->s.n_particles;
+  s = w->s.n_springs;
+  w->s.x[2 * a] = x;
+  w->s.x[2 * a + 1] = y;
+  w->s.v[2 * a] = w->s.v[2 * a + 1] = 0.0;
+  w->s.mass[a] = w->s.mass[i]; /* any positive mass: a nailed particle never moves */
+  w->s.radius[a] = 0.0;
+  w->s.nailed[a] = 1;
   w->inv_mass[a] = 0.0;
-  w->n++;
+  w->s.n_particles++;
   /* rest length 0: the spring pulls the particle onto the cursor and stays
    * well-defined when the press is exactly on it (force k (anchor - p)) */
-  w->ends[2 * s] = i;
-  w->ends[2 * s + 1] = a;
-  w->rest[s] = 0.0;
-  w->k[s] = w->def.drag_stiffness;
-  w->derived[s] = 0;
+  w->s.ends[2 * s] = i;
+  w->s.ends[2 * s + 1] = a;
+  w->s.rest[s] = 0.0;
+  w->s.k[s] = w->s.def.drag_stiffness;
+  w->s.derived[s] = 0;
   mss__pairs_add(&w->pairs, i, a);
-  w->m++;
+  w->s.n_springs++;
   w->drag_target = i;
   w->drag_anchor = a;
   w->drag_spring = s;
@@ -98,8 +98,8 @@ mss_result mss_world_drag_to(mss_world* w, double x, double y) {
   if (!w) return MSS_ERR_NULL;
   if (w->drag_target < 0) return MSS_ERR_NO_DRAG;
   if (!mss__finite(x) || !mss__finite(y)) return MSS_ERR_NOT_FINITE;
-  w->x[2 * w->drag_anchor] = x;
-  w->x[2 * w->drag_anchor + 1] = y;
+  w->s.x[2 * w->drag_anchor] = x;
+  w->s.x[2 * w->drag_anchor + 1] = y;
   mss__guard_reset(w);
   return MSS_OK;
 }
@@ -108,14 +108,14 @@ mss_result mss_world_end_drag(mss_world* w) {
   if (!w) return MSS_ERR_NULL;
   if (w->drag_target < 0) return MSS_ERR_NO_DRAG;
   mss__pairs_remove(&w->pairs, w->drag_target, w->drag_anchor);
-  w->n--;
-  w->m--;
-  w->x[2 * w->n] = w->x[2 * w->n + 1] = 0.0;
-  w->v[2 * w->n] = w->v[2 * w->n + 1] = 0.0;
-  w->mass[w->n] = 0.0;
-  w->nailed[w->n] = 0;
-  w->ends[2 * w->m] = w->ends[2 * w->m + 1] = 0;
-  w->rest[w->m] = w->k[w->m] = 0.0;
+  w->s.n_particles--;
+  w->s.n_springs--;
+  w->s.x[2 * w->s.n_particles] = w->s.x[2 * w->s.n_particles + 1] = 0.0;
+  w->s.v[2 * w->s.n_particles] = w->s.v[2 * w->s.n_particles + 1] = 0.0;
+  w->s.mass[w->s.n_particles] = 0.0;
+  w->s.nailed[w->s.n_particles] = 0;
+  w->s.ends[2 * w->s.n_springs] = w->s.ends[2 * w->s.n_springs + 1] = 0;
+  w->s.rest[w->s.n_springs] = w->s.k[w->s.n_springs] = 0.0;
   w->drag_target = -1;
   w->drag_anchor = -1;
   w->drag_spring = -1;

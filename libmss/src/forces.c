@@ -7,10 +7,10 @@
 
 /* f_i = m_i g - c_p v_i for every particle. */
 static void mss__external(const mss_world* w, const double* v, double* f) {
-  const int32_t n = w->n;
-  const double gx = w->def.gravity[0], gy = w->def.gravity[1];
-  const double cp = w->def.point_damping;
-  const double* mass = w->mass;
+  const int32_t n = w->s.n_particles;
+  const double gx = w->s.def.gravity[0], gy = w->s.def.gravity[1];
+  const double cp = w->s.def.point_damping;
+  const double* mass = w->s.mass;
   int32_t i;
   if (cp > 0.0) {
     for (i = 0; i < n; i++) {
@@ -51,11 +51,11 @@ static void mss__external(const mss_world* w, const double* v, double* f) {
 #define MSS__SPRINGS_SCALAR(NAME, DAMPED)                                                               \
   static void NAME(const mss_world* w, const double* restrict x, const double* restrict v,            \
                    double* restrict f, int32_t j0) {                                                   \
-    const int32_t m = w->m;                                                                            \
-    const int32_t* restrict e = w->ends;                                                               \
-    const double* restrict rest = w->rest;                                                             \
-    const double* restrict k = w->k;                                                                   \
-    const double cs = w->def.spring_damping;                                                           \
+    const int32_t m = w->s.n_springs;                                                                            \
+    const int32_t* restrict e = w->s.ends;                                                               \
+    const double* restrict rest = w->s.rest;                                                             \
+    const double* restrict k = w->s.k;                                                                   \
+    const double cs = w->s.def.spring_damping;                                                           \
     int32_t j;                                                                                         \
     (void)v;                                                                                           \
     (void)cs;                                                                                          \
@@ -86,12 +86,12 @@ MSS__SPRINGS_SCALAR(mss__springs_scalar_damped, 1)
 #define MSS__SPRINGS_PAIRS(NAME, DAMPED)                                                                \
   static int32_t NAME(const mss_world* w, const double* restrict x, const double* restrict v,         \
                       double* restrict f) {                                                            \
-    const int32_t m = w->m;                                                                            \
-    const int32_t* restrict e = w->ends;                                                               \
-    const double* restrict rest = w->rest;                                                             \
-    const double* restrict k = w->k;                                                                   \
+    const int32_t m = w->s.n_springs;                                                                            \
+    const int32_t* restrict e = w->s.ends;                                                               \
+    const double* restrict rest = w->s.rest;                                                             \
+    const double* restrict k = w->s.k;                                                                   \
     const __m128d one = _mm_set1_pd(1.0), zero = _mm_setzero_pd();                                     \
-    const __m128d cs = _mm_set1_pd(w->def.spring_damping);                                             \
+    const __m128d cs = _mm_set1_pd(w->s.def.spring_damping);                                             \
     int32_t j;                                                                                         \
     (void)v;                                                                                           \
     (void)cs;                                                                                          \
@@ -143,6 +143,6 @@ static void mss__springs(const mss_world* w, const double* x, const double* v, d
 
 void mss__forces(const mss_world* w, const double* x, const double* v, double* f) {
   mss__external(w, v, f);
-  if (w->m == 0) return;
-  mss__springs(w, x, v, f, w->def.spring_damping > 0.0);
+  if (w->s.n_springs == 0) return;
+  mss__springs(w, x, v, f, w->s.def.spring_damping > 0.0);
 }

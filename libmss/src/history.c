@@ -11,91 +11,46 @@
 #include "world_internal.h"
 
 struct mss__snap {
-  size_t bytes;         /* the whole block, header included */
-  mss_scene_copy scene; /* its arrays point into the same block */
+  size_t bytes;     /* what it holds: the header and the scene's block */
+  mss_scene scene;  /* exactly as many rows as the scene uses */
 };
-
-/* Header rounded up so the doubles after it are aligned. */
-#define MSS__SNAP_HEADER ((sizeof(mss__snap) + 15u) / 16u * 16u)
 
 /* Bytes of a snapshot of n particles and m springs, or 0 when it would not
  * even fit a size_t. */
 static size_t mss__snap_size(int32_t n, int32_t m) {
-  const size_t per_p = 6 * sizeof(double) + 1; /* x, v (2 each), mass, radius, nailed */
-  const size_t per_s = 2 * sizeof(double) + 2 * sizeof(int32_t) + 1; /* rest, k, ends, derived */
-  if ((size_t)n > (SIZE_MAX / 4) / per_p || (size_t)m > (SIZE_MAX / 4) / per_s) return 0;
-  return MSS__SNAP_HEADER + per_p * (size_t)n + per_s * (size_t)m;
+  const size_t scene = mss__scene_bytes(n, m);
+  return scene == 0 ? 0 : sizeof(mss__snap) + scene;
 }
 
 static size_t mss__index_bytes(int32_t levels) {
   return 2 * (size_t)levels * sizeof(mss__snap*);
 }
 
-/* The scene of w, as one allocation; NULL when out of memory. Never called
- * during a drag: begin skips those, undo and redo refuse them. */
+static void mss__snap_free(mss__snap* s) {
+  if (!s) return;
+  mss__scene_free(&s->scene);
+  free(s);
+}
+
+/* The scene of w; NULL when out of memory. Never called during a drag:
+ * begin skips those, undo and redo refuse them. */
 static mss__snap* mss__snap_take(const mss_world* w) {
-  const size_t bytes = mss__snap_size(w->n, w->m);
-  const size_t n = (size_t)w->n, m = (size_t)w->m;
-  unsigned char* p;
-  mss__snap* s;
-  if (bytes == 0) return NULL;
-  p = malloc(bytes);
-  if (!p) return NULL;
-  s = (mss__snap*)p;
-  s->bytes = bytes;
-  p += MSS__SNAP_HEADER;
-  s->scene.x = (double*)p;
-  s->scene.v = s->scene.x + 2 * n;
-  s->scene.mass = s->scene.v + 2 * n;
-  s->scene.radius = s->scene.mass + n;
-  s->scene.rest = s->scene.radius + n;
-  s->scene.k = s->scene.rest + m;
-  s->scene.ends = (int32_t*)(s->scene.k + m);
-  s->scene.nailed = (uint8_t*)(s->scene.ends + 2 * m);
-  s->scene.derived = s->scene.nailed + n;
-  mss__scene_save(w, &s->scene, w->n, w->m);
+  mss__snap* s = malloc(sizeof *s);
+  if (!s) return NULL;
+  if (mss__scene_alloc(&s->scene, w->s.n_particles, w->s.n_springs) != MSS_OK) {
+    free(s);
+    return NULL;
+  }
+  s->bytes = mss__snap_size(w->s.n_particles, w->s.n_springs);
+  mss__scene_copy(&s->scene, &w->s);
   return s;
-}
-
-/* Field by field: struct padding must not decide whether an edit changed anything. */
-static int mss__def_equal(const mss_world_def* a, const mss_world_def* b) {
-  return a->particle_capacity == b->particle_capacity && a->spring_capacity == b->spring_capacity &&
-         memcmp(a->gravity, b->gravity, sizeof a->gravity) == 0 && a->has_walls == b->has_walls &&
-         memcmp(&a->walls.xmin, &b->walls.xmin, sizeof(double)) == 0 &&
-         memcmp(&a->walls.ymin, &b->walls.ymin, sizeof(double)) == 0 &&
-         memcmp(&a->walls.xmax, &b->walls.xmax, sizeof(double)) == 0 &&
-         memcmp(&a->walls.ymax, &b->walls.ymax, sizeof(double)) == 0 &&
-         memcmp(&a->restitution, &b->restitution, sizeof(double)) == 0 &&
-         memcmp(&a->contact_epsilon, &b->contact_epsilon, sizeof(double)) == 0 &&
-         a->integrator == b->integrator && memcmp(&a->point_damping, &b->point_damping, sizeof(double)) == 0 &&
-         memcmp(&a->spring_damping, &b->spring_damping, sizeof(double)) == 0 &&
-         memcmp(&a->stiffness, &b->stiffness, sizeof(double)) == 0 &&
-         memcmp(&a->drag_stiffness, &b->drag_stiffness, sizeof(double)) == 0;
-}
-
-/* 1 when w holds exactly the scene of s, bit for bit. */
-static int mss__snap_equal(const mss__snap* snap, const mss_world* w) {
-  const mss_scene_copy* s = &snap->scene;
-  const size_t n = (size_t)w->n, m = (size_t)w->m;
-  return s->n == w->n && s->m == w->m && mss__def_equal(&s->def, &w->def) &&
-         memcmp(s->x, w->x, 2 * n * sizeof(double)) == 0 && memcmp(s->v, w->v, 2 * n * sizeof(double)) == 0 &&
-         memcmp(s->mass, w->mass, n * sizeof(double)) == 0 &&
-         memcmp(s->radius, w->radius, n * sizeof(double)) == 0 && memcmp(s->nailed, w->nailed, n) == 0 &&
-         memcmp(s->ends, w->ends, 2 * m * sizeof(int32_t)) == 0 &&
-         memcmp(s->rest, w->rest, m * sizeof(double)) == 0 && memcmp(s->k, w->k, m * sizeof(double)) == 0 &&
-         memcmp(s->derived, w->derived, m) == 0;
-}
-
-/* Puts the scene of s into w. The integrator's scratch must exist already. */
-static void mss__snap_restore(mss_world* w, const mss__snap* s) {
-  mss__scene_load(w, &s->scene);
 }
 
 /* ---- the two stacks -------------------------------------------------------- */
 
 static void mss__drop_oldest_undo(mss_history* h) {
   h->bytes -= h->undo[0]->bytes;
-  free(h->undo[0]);
+  mss__snap_free(h->undo[0]);
   memmove(h->undo, h->undo + 1, (size_t)(h->undo_n - 1) * sizeof(mss__snap*));
   h->undo_n--;
 }
@@ -103,7 +58,7 @@ static void mss__drop_oldest_undo(mss_history* h) {
 /* The bottom of the redo stack is the scene furthest away from now. */
 static void mss__drop_furthest_redo(mss_history* h) {
   h->bytes -= h->redo[0]->bytes;
-  free(h->redo[0]);
+  mss__snap_free(h->redo[0]);
   memmove(h->redo, h->redo + 1, (size_t)(h->redo_n - 1) * sizeof(mss__snap*));
   h->redo_n--;
 }
@@ -112,7 +67,7 @@ static void mss__clear_redo(mss_history* h) {
   while (h->redo_n > 0) {
     h->redo_n--;
     h->bytes -= h->redo[h->redo_n]->bytes;
-    free(h->redo[h->redo_n]);
+    mss__snap_free(h->redo[h->redo_n]);
   }
 }
 
@@ -121,7 +76,7 @@ static void mss__clear_all(mss_history* h) {
   while (h->undo_n > 0) {
     h->undo_n--;
     h->bytes -= h->undo[h->undo_n]->bytes;
-    free(h->undo[h->undo_n]);
+    mss__snap_free(h->undo[h->undo_n]);
   }
 }
 
@@ -141,7 +96,7 @@ static void mss__enforce(mss_history* h, const mss__snap* keep) {
 
 /* The index arrays, allocated at the first record so that a world which is
  * never edited costs nothing. */
-static int mss__ensure_index(mss_history* h) {
+static bool mss__ensure_index(mss_history* h) {
   if (h->undo) return 1;
   h->undo = calloc((size_t)h->max_levels, sizeof(mss__snap*));
   h->redo = calloc((size_t)h->max_levels, sizeof(mss__snap*));
@@ -164,7 +119,7 @@ static void mss__free_index(mss_history* h) {
 }
 
 /* 1 when a snapshot of `bytes` can be held within the byte budget at all. */
-static int mss__fits(const mss_history* h, size_t bytes) {
+static bool mss__fits(const mss_history* h, size_t bytes) {
   const size_t index = mss__index_bytes(h->max_levels);
   return bytes != 0 && h->max_bytes >= index && bytes <= h->max_bytes - index;
 }
@@ -174,13 +129,13 @@ void mss__history_init(mss_world* w) {
   memset(h, 0, sizeof *h);
   h->max_levels = MSS_HISTORY_DEFAULT_LEVELS;
   h->max_bytes = MSS_HISTORY_DEFAULT_BYTES;
-  h->recording = 1;
+  h->recording = true;
 }
 
 void mss__history_free(mss_world* w) {
   mss_history* h = &w->history;
   mss__free_index(h);
-  free(h->pending);
+  mss__snap_free(h->pending);
   h->pending = NULL;
 }
 
@@ -188,12 +143,12 @@ void mss__history_begin(mss_world* w) {
   mss_history* h = &w->history;
   if (h->depth++ > 0) return;
   h->pending = NULL;
-  h->pending_skipped = 0;
+  h->pending_skipped = false;
   /* off, paused, or inside a drag (whose own edit covers what happens in it) */
   if (!h->recording || h->max_levels == 0 || w->drag_target >= 0) return;
-  if (!mss__fits(h, mss__snap_size(w->n, w->m)) || !mss__ensure_index(h) || !(h->pending = mss__snap_take(w))) {
+  if (!mss__fits(h, mss__snap_size(w->s.n_particles, w->s.n_springs)) || !mss__ensure_index(h) || !(h->pending = mss__snap_take(w))) {
     /* no snapshot: remember the hash, to tell at the end whether anything changed */
-    h->pending_skipped = 1;
+    h->pending_skipped = true;
     h->pending_hash = mss_world_hash(w);
   }
 }
@@ -208,11 +163,11 @@ void mss__history_end(mss_world* w) {
     /* the scene before could not be kept: if the edit changed it, a redo
      * would now skip this edit; a refused or empty call keeps the redo steps */
     if (h->pending_skipped && mss_world_hash(w) != h->pending_hash) mss__clear_redo(h);
-    h->pending_skipped = 0;
+    h->pending_skipped = false;
     return;
   }
-  if (mss__snap_equal(s, w)) {
-    free(s); /* nothing changed: nothing to undo, and the redo steps stay valid */
+  if (mss__scene_equal(&s->scene, &w->s)) {
+    mss__snap_free(s); /* nothing changed: nothing to undo, and the redo steps stay valid */
     return;
   }
   mss__clear_redo(h);
@@ -245,13 +200,13 @@ static mss_result mss__travel(mss_world* w, int undo) {
   r = mss__ensure_scratch(w, target->scene.def.integrator);
   if (r != MSS_OK) return r;
   /* the scene now must be kept for the way back, or it would be lost */
-  if (!mss__fits(h, mss__snap_size(w->n, w->m))) return MSS_ERR_HISTORY_BOUND;
+  if (!mss__fits(h, mss__snap_size(w->s.n_particles, w->s.n_springs))) return MSS_ERR_HISTORY_BOUND;
   now = mss__snap_take(w);
   if (!now) return MSS_ERR_NO_MEMORY;
-  mss__snap_restore(w, target);
+  mss__world_set_scene(w, &target->scene);
   (*from_n)--;
   h->bytes -= target->bytes;
-  free(target);
+  mss__snap_free(target);
   /* undo_n + redo_n is unchanged, so there is a free slot */
   to[(*to_n)++] = now;
   h->bytes += now->bytes;
@@ -306,9 +261,8 @@ mss_result mss_world_set_history_limits(mss_world* w, int32_t max_levels, size_t
   return MSS_OK;
 }
 
-mss_result mss_world_set_history_recording(mss_world* w, int on) {
+mss_result mss_world_set_history_recording(mss_world* w, bool on) {
   if (!w) return MSS_ERR_NULL;
-  if (on != 0 && on != 1) return MSS_ERR_BAD_VALUE;
   w->history.recording = on;
   return MSS_OK;
 }

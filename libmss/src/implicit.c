@@ -24,17 +24,17 @@ typedef struct mss__cg {
 } mss__cg;
 
 /* y = A p for the free particles (nailed rows stay 0). */
-static void mss__apply(const mss_world* w, const mss__cg* c, double h, const double* p, double* y) {
-  const int32_t n = w->n;
-  const double cp = h * w->def.point_damping;
+static void mss__cg_matvec(const mss_world* w, const mss__cg* c, double h, const double* p, double* y) {
+  const int32_t n = w->s.n_particles;
+  const double cp = h * w->s.def.point_damping;
   int32_t i, j;
   for (i = 0; i < n; i++) {
-    const double d = w->nailed[i] ? 0.0 : w->mass[i] + cp;
+    const double d = w->s.nailed[i] ? 0.0 : w->s.mass[i] + cp;
     y[2 * i] = d * p[2 * i];
     y[2 * i + 1] = d * p[2 * i + 1];
   }
-  for (j = 0; j < w->m; j++) {
-    const int32_t a = w->ends[2 * j], b = w->ends[2 * j + 1];
+  for (j = 0; j < w->s.n_springs; j++) {
+    const int32_t a = w->s.ends[2 * j], b = w->s.ends[2 * j + 1];
     const double dx = p[2 * a] - p[2 * b], dy = p[2 * a + 1] - p[2 * b + 1];
     const double ud = (c->alpha[j] - c->beta[j]) * (c->ux[j] * dx + c->uy[j] * dy);
     const double yx = c->beta[j] * dx + ud * c->ux[j];
@@ -45,7 +45,7 @@ static void mss__apply(const mss_world* w, const mss__cg* c, double h, const dou
     y[2 * b + 1] -= yy;
   }
   for (i = 0; i < n; i++) {
-    if (w->nailed[i]) y[2 * i] = y[2 * i + 1] = 0.0;
+    if (w->s.nailed[i]) y[2 * i] = y[2 * i + 1] = 0.0;
   }
 }
 
@@ -57,12 +57,12 @@ static double mss__dot(const double* a, const double* b, size_t count) {
 }
 
 void mss__implicit_substep(mss_world* w, double h) {
-  const int32_t n = w->n, m = w->m;
+  const int32_t n = w->s.n_particles, m = w->s.n_springs;
   const size_t count = 2 * (size_t)n;
-  const size_t stride = 2 * (size_t)w->pcap;
-  const double cs = w->def.spring_damping;
-  double* x = w->x;
-  double* v = w->v;
+  const size_t stride = 2 * (size_t)w->s.particle_rows;
+  const double cs = w->s.def.spring_damping;
+  double* x = w->s.x;
+  double* v = w->s.v;
   mss__cg c;
   double rz, bb;
   int32_t i, j, it;
@@ -76,28 +76,28 @@ void mss__implicit_substep(mss_world* w, double h) {
   c.diag = c.b + stride;
   /* per-spring data: four arrays of scap doubles after the seven vectors */
   c.ux = c.diag + stride;
-  c.uy = c.ux + w->scap;
-  c.alpha = c.uy + w->scap;
-  c.beta = c.alpha + w->scap;
+  c.uy = c.ux + w->s.spring_rows;
+  c.alpha = c.uy + w->s.spring_rows;
+  c.beta = c.alpha + w->s.spring_rows;
 
   /* f0 = f(x0, v0) */
   mss__forces(w, x, v, w->f);
 
   /* spring blocks, b = h (f0 + h K v0), and the Jacobi diagonal */
   for (i = 0; i < n; i++) {
-    const double d = w->mass[i] + h * w->def.point_damping;
+    const double d = w->s.mass[i] + h * w->s.def.point_damping;
     c.diag[2 * i] = d;
     c.diag[2 * i + 1] = d;
     c.b[2 * i] = h * w->f[2 * i];
     c.b[2 * i + 1] = h * w->f[2 * i + 1];
   }
   for (j = 0; j < m; j++) {
-    const int32_t a = w->ends[2 * j], b = w->ends[2 * j + 1];
+    const int32_t a = w->s.ends[2 * j], b = w->s.ends[2 * j + 1];
     const double dx = x[2 * b] - x[2 * a], dy = x[2 * b + 1] - x[2 * a + 1];
     const double len = sqrt(dx * dx + dy * dy);
     const double inv = len > 0.0 ? 1.0 / len : 0.0;
-    const double k = w->k[j];
-    const double trans = len > 0.0 && len > w->rest[j] ? 1.0 - w->rest[j] * inv : 0.0;
+    const double k = w->s.k[j];
+    const double trans = len > 0.0 && len > w->s.rest[j] ? 1.0 - w->s.rest[j] * inv : 0.0;
     double ux = dx * inv, uy = dy * inv, kvx, kvy, dvx, dvy, ud;
     if (len == 0.0) {
       /* coincident ends: no direction, the block is isotropic (beta = alpha) */
@@ -126,7 +126,7 @@ void mss__implicit_substep(mss_world* w, double h) {
     c.diag[2 * b + 1] += c.beta[j] + (c.alpha[j] - c.beta[j]) * uy * uy;
   }
   for (i = 0; i < n; i++) {
-    if (w->nailed[i]) c.b[2 * i] = c.b[2 * i + 1] = 0.0;
+    if (w->s.nailed[i]) c.b[2 * i] = c.b[2 * i + 1] = 0.0;
   }
 
   /* preconditioned CG from dv = 0 */
@@ -140,7 +140,7 @@ void mss__implicit_substep(mss_world* w, double h) {
     double pq, alpha, rz_new, beta;
     size_t q;
     if (mss__dot(c.r, c.r, count) <= MSS_CG_TOLERANCE * bb) break;
-    mss__apply(w, &c, h, c.p, c.q);
+    mss__cg_matvec(w, &c, h, c.p, c.q);
     pq = mss__dot(c.p, c.q, count);
     if (!(pq > 0.0)) break;
     alpha = rz / pq;
@@ -159,5 +159,5 @@ void mss__implicit_substep(mss_world* w, double h) {
     v[i] += c.dv[i];
     x[i] += h * v[i];
   }
-  mss__walls(w, x, v);
+  mss__walls_enforce(w, x, v);
 }

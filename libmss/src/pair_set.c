@@ -39,7 +39,7 @@ static size_t mss__pairs_find(const mss_pair_set* s, uint64_t key) {
   return i;
 }
 
-int mss__pairs_has(const mss_pair_set* s, int32_t a, int32_t b) {
+bool mss__pairs_has(const mss_pair_set* s, int32_t a, int32_t b) {
   uint64_t key = mss__pair_key(a, b);
   return s->keys[mss__pairs_find(s, key)] == key;
 }

@@ -16,23 +16,22 @@ mss_result mss__check_particle(const mss_particle_def* p) {
   }
   if (!mss__mass_ok(p->mass)) return MSS_ERR_BAD_MASS;
   if (!mss__finite(p->radius) || p->radius < 0.0) return MSS_ERR_BAD_RADIUS;
-  if (p->nailed != 0 && p->nailed != 1) return MSS_ERR_BAD_VALUE;
   return MSS_OK;
 }
 
-int mss__index_ok(const mss_world* w, int32_t i) {
-  return i >= 0 && i < w->n;
+bool mss__index_ok(const mss_world* w, int32_t i) {
+  return i >= 0 && i < w->s.n_particles;
 }
 
 static void mss__store_particle(mss_world* w, int32_t i, const mss_particle_def* p) {
-  w->x[2 * i] = p->x;
-  w->x[2 * i + 1] = p->y;
+  w->s.x[2 * i] = p->x;
+  w->s.x[2 * i + 1] = p->y;
   /* a nailed particle has no velocity */
-  w->v[2 * i] = p->nailed ? 0.0 : p->vx;
-  w->v[2 * i + 1] = p->nailed ? 0.0 : p->vy;
-  w->mass[i] = p->mass;
-  w->radius[i] = p->radius;
-  w->nailed[i] = (uint8_t)p->nailed;
+  w->s.v[2 * i] = p->nailed ? 0.0 : p->vx;
+  w->s.v[2 * i + 1] = p->nailed ? 0.0 : p->vy;
+  w->s.mass[i] = p->mass;
+  w->s.radius[i] = p->radius;
+  w->s.nailed[i] = (uint8_t)p->nailed;
   w->inv_mass[i] = p->nailed ? 0.0 : 1.0 / p->mass;
 }
 
@@ -42,11 +41,11 @@ mss_result mss_world_add_particle(mss_world* w, const mss_particle_def* p, int32
   if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
   r = mss__check_particle(p);
   if (r != MSS_OK) return r;
-  if (w->n >= w->def.particle_capacity) return MSS_ERR_FULL;
+  if (w->s.n_particles >= w->s.def.particle_capacity) return MSS_ERR_FULL;
   mss__history_begin(w);
-  mss__store_particle(w, w->n, p);
-  if (out_index) *out_index = w->n;
-  w->n++;
+  mss__store_particle(w, w->s.n_particles, p);
+  if (out_index) *out_index = w->s.n_particles;
+  w->s.n_particles++;
   mss__guard_reset(w);
   mss__history_end(w);
   return MSS_OK;
@@ -64,7 +63,7 @@ static mss_particle_def mss__batch_particle(int32_t i, const double* xy, const d
   }
   if (mass) p.mass = mass[i];
   if (radius) p.radius = radius[i];
-  if (nailed) p.nailed = nailed[i];
+  if (nailed) p.nailed = nailed[i] != 0;
   return p;
 }
 
@@ -75,32 +74,33 @@ mss_result mss_world_add_particles(mss_world* w, int32_t n, const double* xy, co
   if (!w || (!xy && n > 0)) return MSS_ERR_NULL;
   if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
   if (n < 0) return MSS_ERR_BAD_VALUE;
-  if (n > w->def.particle_capacity - w->n) return MSS_ERR_FULL;
+  if (n > w->s.def.particle_capacity - w->s.n_particles) return MSS_ERR_FULL;
   /* check everything first: all or none */
   for (i = 0; i < n; i++) {
     mss_particle_def p = mss__batch_particle(i, xy, vxy, mass, radius, nailed);
     mss_result r = mss__check_particle(&p);
     if (r != MSS_OK) return r;
+    if (nailed && nailed[i] > 1) return MSS_ERR_BAD_VALUE; /* a flag array holds 0 or 1 */
   }
   mss__history_begin(w);
   for (i = 0; i < n; i++) {
     mss_particle_def p = mss__batch_particle(i, xy, vxy, mass, radius, nailed);
-    mss__store_particle(w, w->n + i, &p);
+    mss__store_particle(w, w->s.n_particles + i, &p);
   }
-  if (out_first) *out_first = w->n;
-  w->n += n;
+  if (out_first) *out_first = w->s.n_particles;
+  w->s.n_particles += n;
   mss__guard_reset(w);
   mss__history_end(w);
   return MSS_OK;
 }
 
-double* mss_world_positions(mss_world* w) { return w ? w->x : NULL; }
-double* mss_world_velocities(mss_world* w) { return w ? w->v : NULL; }
-double* mss_world_masses(mss_world* w) { return w ? w->mass : NULL; }
-double* mss_world_radii(mss_world* w) { return w ? w->radius : NULL; }
-uint8_t* mss_world_nailed(mss_world* w) { return w ? w->nailed : NULL; }
-const double* mss_world_positions_const(const mss_world* w) { return w ? w->x : NULL; }
-const double* mss_world_velocities_const(const mss_world* w) { return w ? w->v : NULL; }
-const double* mss_world_masses_const(const mss_world* w) { return w ? w->mass : NULL; }
-const double* mss_world_radii_const(const mss_world* w) { return w ? w->radius : NULL; }
-const uint8_t* mss_world_nailed_const(const mss_world* w) { return w ? w->nailed : NULL; }
+double* mss_world_positions(mss_world* w) { return w ? w->s.x : NULL; }
+double* mss_world_velocities(mss_world* w) { return w ? w->s.v : NULL; }
+double* mss_world_masses(mss_world* w) { return w ? w->s.mass : NULL; }
+double* mss_world_radii(mss_world* w) { return w ? w->s.radius : NULL; }
+uint8_t* mss_world_nailed(mss_world* w) { return w ? w->s.nailed : NULL; }
+const double* mss_world_positions_const(const mss_world* w) { return w ? w->s.x : NULL; }
+const double* mss_world_velocities_const(const mss_world* w) { return w ? w->s.v : NULL; }
+const double* mss_world_masses_const(const mss_world* w) { return w ? w->s.mass : NULL; }
+const double* mss_world_radii_const(const mss_world* w) { return w ? w->s.radius : NULL; }
+const uint8_t* mss_world_nailed_const(const mss_world* w) { return w ? w->s.nailed : NULL; }

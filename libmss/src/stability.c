@@ -4,12 +4,13 @@
  *   gamma_i = (c_p + c_s sum_{springs at i} (1 + free_j)) / m_i
  * (gamma = 2 zeta omega for the model spring), and the integrator's stability
  * limit for that (omega, gamma) pair bounds the sub-step; the scene's limit is
- * the smallest over particles. See docs/physics and shared design notes:
+ * the smallest over particles (docs/physics.md, "The stable-step estimate"):
  *   semi-implicit Euler: a < 2 (sqrt(1 + zeta^2) - zeta)  <=>  h < 4 / (sqrt(4 w^2 + g^2) + g)
  *   explicit Euler:      h <= g / w^2 (zeta <= 1),  h <= 4 / (g + sqrt(g^2 - 4 w^2)) (zeta >= 1)
  *   RK4:                 |lambda| h <= 2 sqrt 2 on the imaginary axis (2.78 on the real one)
  *   implicit Euler:      unconditionally stable. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include "world_internal.h"
 
@@ -47,15 +48,16 @@ static double mss__pair_limit(mss_integrator integrator, double w2, double g) {
  * rest length is stiffer sideways than along itself, which is what makes a
  * folding chain blow up below the plain k bound. L is floored at l / 100. */
 static void mss__row_sums(const mss_world* w, double* sk, double* sc) {
+  const mss_scene* s = &w->s;
   int32_t j;
-  memset(sk, 0, (size_t)w->n * sizeof(double));
-  memset(sc, 0, (size_t)w->n * sizeof(double));
-  for (j = 0; j < w->m; j++) {
-    const int32_t a = w->ends[2 * j], b = w->ends[2 * j + 1];
-    const double len = mss__distance(w, a, b), rest = w->rest[j];
+  memset(sk, 0, (size_t)w->s.n_particles * sizeof(double));
+  memset(sc, 0, (size_t)w->s.n_particles * sizeof(double));
+  for (j = 0; j < w->s.n_springs; j++) {
+    const int32_t a = w->s.ends[2 * j], b = w->s.ends[2 * j + 1];
+    const double len = mss__distance(s, a, b), rest = w->s.rest[j];
     const double t = rest > 0.0 ? 1.0 - rest / (len > 0.01 * rest ? len : 0.01 * rest) : 1.0;
-    const double norm = w->k[j] * (fabs(t) > 1.0 ? fabs(t) : 1.0);
-    const double wa = w->nailed[b] ? 1.0 : 2.0, wb = w->nailed[a] ? 1.0 : 2.0;
+    const double norm = w->s.k[j] * (fabs(t) > 1.0 ? fabs(t) : 1.0);
+    const double wa = w->s.nailed[b] ? 1.0 : 2.0, wb = w->s.nailed[a] ? 1.0 : 2.0;
     sk[a] += norm * wa;
     sk[b] += norm * wb;
     sc[a] += wa;
@@ -63,34 +65,64 @@ static void mss__row_sums(const mss_world* w, double* sk, double* sc) {
   }
 }
 
-double mss_world_omega_max(const mss_world* w) {
+/* The rows need 2 n doubles of working memory: a caller that may write the
+ * world passes its force scratch, a reader gets its own (so readers on
+ * several threads never share it). */
+static double* mss__rows_memory(const mss_world* w) {
+  return malloc(2 * (size_t)(w->s.n_particles > 0 ? w->s.n_particles : 1) * sizeof(double));
+}
+
+static double mss__omega_max(const mss_world* w, double* rows) {
+  const double* sk = rows;
   double best = 0.0;
   int32_t i;
-  if (!w) return 0.0;
-  /* the force scratch is free between steps: use its two halves as rows */
-  mss__row_sums(w, w->f, w->f + w->pcap);
-  for (i = 0; i < w->n; i++) {
-    if (w->nailed[i]) continue;
-    if (!(w->mass[i] > 0.0) || !mss__finite(w->mass[i])) return INFINITY;
-    if (w->f[i] / w->mass[i] > best) best = w->f[i] / w->mass[i];
+  mss__row_sums(w, rows, rows + w->s.n_particles);
+  for (i = 0; i < w->s.n_particles; i++) {
+    if (w->s.nailed[i]) continue;
+    if (!(w->s.mass[i] > 0.0) || !mss__finite(w->s.mass[i])) return INFINITY;
+    if (sk[i] / w->s.mass[i] > best) best = sk[i] / w->s.mass[i];
   }
   return sqrt(best);
 }
 
-double mss_world_max_stable_dt(const mss_world* w) {
+double mss__max_stable_dt(const mss_world* w, double* rows) {
+  const double* sk = rows;
+  const double* sc = rows + w->s.n_particles;
   double best = INFINITY;
   int32_t i;
-  if (!w) return 0.0;
-  if (w->def.integrator == MSS_IMPLICIT) return INFINITY;
-  mss__row_sums(w, w->f, w->f + w->pcap);
-  for (i = 0; i < w->n; i++) {
+  if (w->s.def.integrator == MSS_IMPLICIT) return INFINITY;
+  mss__row_sums(w, rows, rows + w->s.n_particles);
+  for (i = 0; i < w->s.n_particles; i++) {
     double w2, g, lim;
-    if (w->nailed[i]) continue;
-    if (!(w->mass[i] > 0.0) || !mss__finite(w->mass[i])) return 0.0; /* a bad mass written through the array */
-    w2 = w->f[i] / w->mass[i];
-    g = (w->def.point_damping + w->def.spring_damping * w->f[w->pcap + i]) / w->mass[i];
-    lim = mss__pair_limit(w->def.integrator, w2, g);
+    if (w->s.nailed[i]) continue;
+    if (!(w->s.mass[i] > 0.0) || !mss__finite(w->s.mass[i])) return 0.0; /* a bad mass written through the array */
+    w2 = sk[i] / w->s.mass[i];
+    g = (w->s.def.point_damping + w->s.def.spring_damping * sc[i]) / w->s.mass[i];
+    lim = mss__pair_limit(w->s.def.integrator, w2, g);
     if (lim < best) best = lim;
   }
   return best;
+}
+
+double mss_world_omega_max(const mss_world* w) {
+  double* rows;
+  double r;
+  if (!w) return 0.0;
+  rows = mss__rows_memory(w);
+  if (!rows) return INFINITY; /* no bound known */
+  r = mss__omega_max(w, rows);
+  free(rows);
+  return r;
+}
+
+double mss_world_max_stable_dt(const mss_world* w) {
+  double* rows;
+  double r;
+  if (!w) return 0.0;
+  if (w->s.def.integrator == MSS_IMPLICIT) return INFINITY;
+  rows = mss__rows_memory(w);
+  if (!rows) return 0.0; /* no step is known to be stable */
+  r = mss__max_stable_dt(w, rows);
+  free(rows);
+  return r;
 }

@@ -5,15 +5,15 @@
 #include "world_internal.h"
 
 /* Checks every value a user can write through the state arrays, and
- * refreshes the inverse masses (0 for nailed particles, which is what keeps
- * them still in every integrator without a branch). */
-static mss_result mss__check_state(mss_world* w) {
-  const int32_t n = w->n;
-  const double* restrict x = w->x;
-  const double* restrict v = w->v;
-  const double* restrict mass = w->mass;
-  const double* restrict radius = w->radius;
-  const uint8_t* restrict nailed = w->nailed;
+ * refreshes the inverse masses from them (0 for nailed particles, which is
+ * what keeps them still in every integrator without a branch). */
+static mss_result mss__check_state_refresh_inv_mass(mss_world* w) {
+  const int32_t n = w->s.n_particles;
+  const double* restrict x = w->s.x;
+  const double* restrict v = w->s.v;
+  const double* restrict mass = w->s.mass;
+  const double* restrict radius = w->s.radius;
+  const uint8_t* restrict nailed = w->s.nailed;
   double* restrict inv_mass = w->inv_mass;
   int32_t i;
   for (i = 0; i < n; i++) {
@@ -30,11 +30,11 @@ static mss_result mss__check_state(mss_world* w) {
 }
 
 /* 1 when every position and velocity is finite. */
-static int mss__state_finite(const mss_world* w) {
-  const size_t count = 2 * (size_t)w->n;
+static bool mss__state_finite(const mss_world* w) {
+  const size_t count = 2 * (size_t)w->s.n_particles;
   double acc = 0.0;
   size_t i;
-  for (i = 0; i < count; i++) acc += w->x[i] * 0.0 + w->v[i] * 0.0;
+  for (i = 0; i < count; i++) acc += w->s.x[i] * 0.0 + w->s.v[i] * 0.0;
   return acc == 0.0;
 }
 
@@ -55,36 +55,36 @@ static double mss__available_energy(const mss_world* w) {
 }
 
 static void mss__guard_arm(mss_world* w) {
-  const double gx = w->def.gravity[0], gy = w->def.gravity[1];
-  const double corner = -(gx * (gx > 0.0 ? w->def.walls.xmax : w->def.walls.xmin) +
-                          gy * (gy > 0.0 ? w->def.walls.ymax : w->def.walls.ymin));
+  const double gx = w->s.def.gravity[0], gy = w->s.def.gravity[1];
+  const double corner = -(gx * (gx > 0.0 ? w->s.def.walls.xmax : w->s.def.walls.xmin) +
+                          gy * (gy > 0.0 ? w->s.def.walls.ymax : w->s.def.walls.ymin));
   double lowest = INFINITY, free_mass = 0.0, floor = 0.0;
   double bx0 = INFINITY, by0 = INFINITY, bx1 = -INFINITY, by1 = -INFINITY;
   int32_t i;
-  for (i = 0; i < w->n; i++) {
-    const double u = -(gx * w->x[2 * i] + gy * w->x[2 * i + 1]);
-    bx0 = mss__dmin(bx0, w->x[2 * i]);
-    by0 = mss__dmin(by0, w->x[2 * i + 1]);
-    bx1 = mss__dmax(bx1, w->x[2 * i]);
-    by1 = mss__dmax(by1, w->x[2 * i + 1]);
-    if (w->nailed[i]) continue;
-    free_mass += w->mass[i];
-    floor += w->mass[i] * fmin(corner, u);
+  for (i = 0; i < w->s.n_particles; i++) {
+    const double u = -(gx * w->s.x[2 * i] + gy * w->s.x[2 * i + 1]);
+    bx0 = mss__dmin(bx0, w->s.x[2 * i]);
+    by0 = mss__dmin(by0, w->s.x[2 * i + 1]);
+    bx1 = mss__dmax(bx1, w->s.x[2 * i]);
+    by1 = mss__dmax(by1, w->s.x[2 * i + 1]);
+    if (w->s.nailed[i]) continue;
+    free_mass += w->s.mass[i];
+    floor += w->s.mass[i] * fmin(corner, u);
     lowest = mss__dmin(lowest, u);
   }
-  if (!w->def.has_walls) floor = free_mass > 0.0 ? free_mass * lowest : 0.0;
+  if (!w->s.def.has_walls) floor = free_mass > 0.0 ? free_mass * lowest : 0.0;
   w->guard_floor = floor;
   w->guard_ref = mss__available_energy(w);
   if (free_mass > 0.0) w->guard_ref += free_mass * hypot(gx, gy) * fmax(hypot(bx1 - bx0, by1 - by0), 1.0);
-  w->guard_armed = 1;
+  w->guard_armed = true;
 }
 
 /* The integration loops run per particle, x and y together, so the compiler
  * keeps each particle's pair in one vector register. */
 static void mss__substep_euler(mss_world* w, double h) {
-  const int32_t n = w->n;
-  double* restrict x = w->x;
-  double* restrict v = w->v;
+  const int32_t n = w->s.n_particles;
+  double* restrict x = w->s.x;
+  double* restrict v = w->s.v;
   double* restrict f = w->f;
   const double* restrict im = w->inv_mass;
   int32_t i;
@@ -96,19 +96,19 @@ static void mss__substep_euler(mss_world* w, double h) {
     v[2 * i] += hm * f[2 * i];
     v[2 * i + 1] += hm * f[2 * i + 1];
   }
-  mss__walls(w, x, v);
+  mss__walls_enforce(w, x, v);
 }
 
 static void mss__substep_semi_implicit(mss_world* w, double h) {
-  const int32_t n = w->n;
-  double* restrict x = w->x;
-  double* restrict v = w->v;
+  const int32_t n = w->s.n_particles;
+  double* restrict x = w->s.x;
+  double* restrict v = w->s.v;
   double* restrict f = w->f;
   const double* restrict im = w->inv_mass;
-  const double* restrict r = w->radius;
+  const double* restrict r = w->s.radius;
   int32_t i;
   mss__forces(w, x, v, f);
-  if (!w->def.has_walls) {
+  if (!w->s.def.has_walls) {
     for (i = 0; i < n; i++) {
       const double hm = h * im[i];
       const double vx = v[2 * i] + hm * f[2 * i], vy = v[2 * i + 1] + hm * f[2 * i + 1];
@@ -121,8 +121,8 @@ static void mss__substep_semi_implicit(mss_world* w, double h) {
     /* the same loop, tracking each particle's clearance to the walls: the
      * wall rule runs only when some particle reaches one, so walls nobody
      * touches cost little */
-    const mss_walls b = w->def.walls;
-    const double eps = w->def.contact_epsilon;
+    const mss_walls b = w->s.def.walls;
+    const double eps = w->s.def.contact_epsilon;
     double lox = INFINITY, loy = INFINITY, hix = INFINITY, hiy = INFINITY;
     for (i = 0; i < n; i++) {
       const double hm = h * im[i];
@@ -138,7 +138,7 @@ static void mss__substep_semi_implicit(mss_world* w, double h) {
       hix = mss__dmin(hix, (b.xmax - gap) - px);
       hiy = mss__dmin(hiy, (b.ymax - gap) - py);
     }
-    if (!mss__walls_clear(w, lox, loy, hix, hiy)) mss__walls_apply(w, x, v);
+    if (!mss__walls_untouched(w, lox, loy, hix, hiy)) mss__walls_push_out(w, x, v);
   }
 }
 
@@ -146,10 +146,10 @@ static void mss__substep_semi_implicit(mss_world* w, double h) {
  * on entry and on exit, so each sub-step evaluates the force once. The
  * velocity-dependent (damping) forces use the half-step velocity. */
 static void mss__substep_verlet(mss_world* w, double h) {
-  const size_t count = 2 * (size_t)w->n;
+  const size_t count = 2 * (size_t)w->s.n_particles;
   const double hh = 0.5 * h;
-  double* x = w->x;
-  double* v = w->v;
+  double* x = w->s.x;
+  double* v = w->s.v;
   double* f = w->f;
   const double* im = w->inv_mass;
   size_t i;
@@ -157,7 +157,7 @@ static void mss__substep_verlet(mss_world* w, double h) {
     v[i] += hh * f[i] * im[i >> 1];
     x[i] += h * v[i];
   }
-  mss__walls(w, x, v);
+  mss__walls_enforce(w, x, v);
   mss__forces(w, x, v, f);
   for (i = 0; i < count; i++) v[i] += hh * f[i] * im[i >> 1];
 }
@@ -165,10 +165,10 @@ static void mss__substep_verlet(mss_world* w, double h) {
 /* Classical RK4 on (x, v). Scratch: xt, vt (the stage state), sx, sv (the
  * weighted sums of the stage derivatives). */
 static void mss__substep_rk4(mss_world* w, double h) {
-  const size_t count = 2 * (size_t)w->n;
-  const size_t stride = 2 * (size_t)w->pcap;
-  double* x = w->x;
-  double* v = w->v;
+  const size_t count = 2 * (size_t)w->s.n_particles;
+  const size_t stride = 2 * (size_t)w->s.particle_rows;
+  double* x = w->s.x;
+  double* v = w->s.v;
   double* f = w->f;
   double* xt = w->scratch;
   double* vt = xt + stride;
@@ -206,38 +206,38 @@ static void mss__substep_rk4(mss_world* w, double h) {
     x[i] += h / 6.0 * (sx[i] + vt[i]);
     v[i] += h / 6.0 * (sv[i] + a);
   }
-  mss__walls(w, x, v);
+  mss__walls_enforce(w, x, v);
 }
 
 mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
-  const size_t bytes = 2 * (size_t)(w ? w->n : 0) * sizeof(double);
+  const size_t bytes = 2 * (size_t)(w ? w->s.n_particles : 0) * sizeof(double);
   double h;
   int32_t s;
-  int was_initial;
+  bool was_initial;
   mss_result r;
   if (!w) return MSS_ERR_NULL;
   if (!mss__finite(dt) || !(dt > 0.0) || substeps < 1) return MSS_ERR_BAD_STEP;
   h = dt / substeps;
   if (!(h > 0.0)) return MSS_ERR_BAD_STEP;
-  r = mss__check_state(w);
+  r = mss__check_state_refresh_inv_mass(w);
   if (r != MSS_OK) return r;
   was_initial = w->has_initial;
   if (!w->has_initial) {
     r = mss_world_mark_initial(w);
     if (r != MSS_OK) return r;
   }
-  memcpy(w->x0, w->x, bytes);
-  memcpy(w->v0, w->v, bytes);
+  memcpy(w->x0, w->s.x, bytes);
+  memcpy(w->v0, w->s.v, bytes);
   if (w->guard_on && !w->guard_armed) mss__guard_arm(w);
   {
     /* a nailed particle has no velocity, whatever was written into it */
     int32_t i;
-    for (i = 0; i < w->n; i++) {
-      if (w->nailed[i]) w->v[2 * i] = w->v[2 * i + 1] = 0.0;
+    for (i = 0; i < w->s.n_particles; i++) {
+      if (w->s.nailed[i]) w->s.v[2 * i] = w->s.v[2 * i + 1] = 0.0;
     }
   }
 
-  switch (w->def.integrator) {
+  switch (w->s.def.integrator) {
     case MSS_EULER:
       for (s = 0; s < substeps; s++) mss__substep_euler(w, h);
       break;
@@ -245,7 +245,7 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
       for (s = 0; s < substeps; s++) mss__substep_semi_implicit(w, h);
       break;
     case MSS_VERLET:
-      mss__forces(w, w->x, w->v, w->f);
+      mss__forces(w, w->s.x, w->s.v, w->f);
       for (s = 0; s < substeps; s++) mss__substep_verlet(w, h);
       break;
     case MSS_IMPLICIT:
@@ -263,8 +263,8 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
     r = MSS_ERR_UNSTABLE;
   }
   if (r != MSS_OK) {
-    memcpy(w->x, w->x0, bytes);
-    memcpy(w->v, w->v0, bytes);
+    memcpy(w->s.x, w->x0, bytes);
+    memcpy(w->s.v, w->v0, bytes);
     w->has_initial = was_initial; /* a failed first step records nothing */
   }
   return r;
@@ -277,8 +277,8 @@ mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t m
   if (!mss__finite(dt) || !(dt > 0.0)) return MSS_ERR_BAD_STEP;
   if (!mss__finite(safety)) return MSS_ERR_NOT_FINITE;
   if (!(safety > 0.0) || safety > 1.0 || max_substeps < 1) return MSS_ERR_BAD_VALUE;
-  if (mss__check_state(w) != MSS_OK) return MSS_ERR_BAD_STATE;
-  hmax = safety * mss_world_max_stable_dt(w);
+  if (mss__check_state_refresh_inv_mass(w) != MSS_OK) return MSS_ERR_BAD_STATE;
+  hmax = safety * mss__max_stable_dt(w, w->f);
   if (!(hmax > 0.0)) return MSS_ERR_SUBSTEP_CAP;
   need = ceil(dt / hmax);
   if (need > (double)max_substeps) return MSS_ERR_SUBSTEP_CAP;

@@ -20,18 +20,18 @@ static void mss__wall_axis(double* q, double* u, double lo, double hi, double e)
   }
 }
 
-int mss__walls_clear(const mss_world* w, double lox, double loy, double hix, double hiy) {
-  return !w->def.has_walls || (lox >= 0.0 && loy >= 0.0 && hix >= 0.0 && hiy >= 0.0);
+bool mss__walls_untouched(const mss_world* w, double lox, double loy, double hix, double hiy) {
+  return !w->s.def.has_walls || (lox >= 0.0 && loy >= 0.0 && hix >= 0.0 && hiy >= 0.0);
 }
 
-void mss__walls_apply(const mss_world* w, double* x, double* v) {
-  const int32_t n = w->n;
-  const mss_walls b = w->def.walls;
-  const double e = w->def.restitution, eps = w->def.contact_epsilon;
-  const double* r = w->radius;
-  const uint8_t* nailed = w->nailed;
+void mss__walls_push_out(const mss_world* w, double* x, double* v) {
+  const int32_t n = w->s.n_particles;
+  const mss_walls b = w->s.def.walls;
+  const double e = w->s.def.restitution, eps = w->s.def.contact_epsilon;
+  const double* r = w->s.radius;
+  const uint8_t* nailed = w->s.nailed;
   int32_t i;
-  if (!w->def.has_walls) return;
+  if (!w->s.def.has_walls) return;
   for (i = 0; i < n; i++) {
     const double gap = r[i] + eps;
     if (nailed[i]) continue; /* a nail holds a particle wherever it is */
@@ -40,14 +40,14 @@ void mss__walls_apply(const mss_world* w, double* x, double* v) {
   }
 }
 
-void mss__walls(const mss_world* w, double* x, double* v) {
-  const int32_t n = w->n;
-  const double* r = w->radius;
-  const mss_walls b = w->def.walls;
-  const double eps = w->def.contact_epsilon;
+void mss__walls_enforce(const mss_world* w, double* x, double* v) {
+  const int32_t n = w->s.n_particles;
+  const double* r = w->s.radius;
+  const mss_walls b = w->s.def.walls;
+  const double eps = w->s.def.contact_epsilon;
   double lox = INFINITY, loy = INFINITY, hix = INFINITY, hiy = INFINITY;
   int32_t i;
-  if (!w->def.has_walls) return;
+  if (!w->s.def.has_walls) return;
   for (i = 0; i < n; i++) {
     const double gap = r[i] + eps;
     lox = mss__dmin(lox, x[2 * i] - (b.xmin + gap));
@@ -55,20 +55,20 @@ void mss__walls(const mss_world* w, double* x, double* v) {
     hix = mss__dmin(hix, (b.xmax - gap) - x[2 * i]);
     hiy = mss__dmin(hiy, (b.ymax - gap) - x[2 * i + 1]);
   }
-  if (!mss__walls_clear(w, lox, loy, hix, hiy)) mss__walls_apply(w, x, v);
+  if (!mss__walls_untouched(w, lox, loy, hix, hiy)) mss__walls_push_out(w, x, v);
 }
 
-int mss_world_inside_walls(const mss_world* w) {
+bool mss_world_inside_walls(const mss_world* w) {
   int32_t i;
-  if (!w) return 0;
-  if (!w->def.has_walls) return 1;
-  for (i = 0; i < w->n; i++) {
-    const double px = w->x[2 * i], py = w->x[2 * i + 1], r = w->radius[i];
-    if (w->nailed[i]) continue;
-    if (!(px - r >= w->def.walls.xmin && px + r <= w->def.walls.xmax && py - r >= w->def.walls.ymin &&
-          py + r <= w->def.walls.ymax)) {
-      return 0;
+  if (!w) return false;
+  if (!w->s.def.has_walls) return true;
+  for (i = 0; i < w->s.n_particles; i++) {
+    const double px = w->s.x[2 * i], py = w->s.x[2 * i + 1], r = w->s.radius[i];
+    if (w->s.nailed[i]) continue;
+    if (!(px - r >= w->s.def.walls.xmin && px + r <= w->s.def.walls.xmax && py - r >= w->s.def.walls.ymin &&
+          py + r <= w->s.def.walls.ymax)) {
+      return false;
     }
   }
-  return 1;
+  return true;
 }

@@ -1,39 +1,14 @@
-/* World: creation from a definition, destruction, settings and their checks. */
+/* World: creation from a definition, destruction, and the settings. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "world_internal.h"
 
-/* Largest capacity accepted: indices are int32 and 2 * capacity must fit too. */
-#define MSS_MAX_CAPACITY (INT32_MAX / 4)
-
-mss_world_def mss_default_world_def(void) {
-  mss_world_def d;
-  memset(&d, 0, sizeof d);
-  d.particle_capacity = 1024;
-  d.spring_capacity = 4096;
-  d.gravity[0] = 0.0;
-  d.gravity[1] = -9.8;
-  d.has_walls = 1;
-  d.walls.xmin = -1.0;
-  d.walls.ymin = -1.0;
-  d.walls.xmax = 1.0;
-  d.walls.ymax = 1.0;
-  d.restitution = 0.75;
-  d.contact_epsilon = 1e-6;
-  d.integrator = MSS_SEMI_IMPLICIT;
-  d.point_damping = 0.0;
-  d.spring_damping = 0.0;
-  d.stiffness = 1.0;
-  d.drag_stiffness = 1.0;
-  return d;
-}
-
-int mss__finite(double v) {
+bool mss__finite(double v) {
   return isfinite(v) != 0;
 }
 
-int mss__mass_ok(double m) {
+bool mss__mass_ok(double m) {
   return m > 0.0 && mss__finite(m) && mss__finite(1.0 / m);
 }
 
@@ -54,100 +29,41 @@ static mss_world_def mss__normalized(const mss_world_def* d) {
   return out;
 }
 
-mss_result mss__check_def(const mss_world_def* d) {
-  if (d->particle_capacity < 1 || d->particle_capacity > MSS_MAX_CAPACITY || d->spring_capacity < 0 ||
-      d->spring_capacity > MSS_MAX_CAPACITY) {
-    return MSS_ERR_BAD_VALUE;
-  }
-  if (!mss__finite(d->gravity[0]) || !mss__finite(d->gravity[1]) || !mss__finite(d->restitution) ||
-      !mss__finite(d->contact_epsilon) || !mss__finite(d->point_damping) || !mss__finite(d->spring_damping) ||
-      !mss__finite(d->stiffness) || !mss__finite(d->drag_stiffness)) {
-    return MSS_ERR_NOT_FINITE;
-  }
-  if (d->has_walls != 0 && d->has_walls != 1) return MSS_ERR_BAD_VALUE;
-  if (d->has_walls) {
-    mss_result r = mss__check_walls(&d->walls);
-    if (r != MSS_OK) return r;
-  }
-  if ((int)d->integrator < 0 || (int)d->integrator >= (int)MSS_INTEGRATOR_COUNT_) return MSS_ERR_BAD_INTEGRATOR;
-  if (d->restitution < 0.0 || d->restitution > 1.0 || d->contact_epsilon < 0.0 || d->point_damping < 0.0 ||
-      d->spring_damping < 0.0 || d->stiffness <= 0.0 || d->drag_stiffness <= 0.0) {
-    return MSS_ERR_BAD_VALUE;
-  }
-  return MSS_OK;
-}
-
-static void* mss__alloc(size_t count, size_t size, int* failed) {
+static void* mss__alloc(size_t count, size_t size, bool* failed) {
   void* p = calloc(count ? count : 1, size);
-  if (!p) *failed = 1;
+  if (!p) *failed = true;
   return p;
-}
-
-mss_result mss__scene_alloc(mss_scene_copy* c, int32_t pcap, int32_t scap) {
-  int failed = 0;
-  memset(c, 0, sizeof *c);
-  c->x = mss__alloc(2 * (size_t)pcap, sizeof(double), &failed);
-  c->v = mss__alloc(2 * (size_t)pcap, sizeof(double), &failed);
-  c->mass = mss__alloc((size_t)pcap, sizeof(double), &failed);
-  c->radius = mss__alloc((size_t)pcap, sizeof(double), &failed);
-  c->nailed = mss__alloc((size_t)pcap, 1, &failed);
-  c->ends = mss__alloc(2 * (size_t)scap, sizeof(int32_t), &failed);
-  c->rest = mss__alloc((size_t)scap, sizeof(double), &failed);
-  c->k = mss__alloc((size_t)scap, sizeof(double), &failed);
-  c->derived = mss__alloc((size_t)scap, 1, &failed);
-  if (failed) {
-    mss__scene_free(c);
-    return MSS_ERR_NO_MEMORY;
-  }
-  return MSS_OK;
-}
-
-void mss__scene_free(mss_scene_copy* c) {
-  free(c->x);
-  free(c->v);
-  free(c->mass);
-  free(c->radius);
-  free(c->nailed);
-  free(c->ends);
-  free(c->rest);
-  free(c->k);
-  free(c->derived);
-  memset(c, 0, sizeof *c);
 }
 
 mss_result mss_world_create(const mss_world_def* def, mss_world** out) {
   mss_world* w;
   mss_result r;
-  int failed = 0;
+  bool failed = false;
   size_t p2;
+  int32_t rows_p, rows_s;
   if (!def || !out) return MSS_ERR_NULL;
-  r = mss__check_def(def);
+  r = mss_def_check(def, NULL, 0);
   if (r != MSS_OK) return r;
   w = calloc(1, sizeof *w);
   if (!w) return MSS_ERR_NO_MEMORY;
   mss__history_init(w);
-  w->def = mss__normalized(def);
-  w->created = w->def;
-  w->pcap = def->particle_capacity + 1;
-  w->scap = def->spring_capacity + 1;
-  p2 = 2 * (size_t)w->pcap;
-  w->x = mss__alloc(p2, sizeof(double), &failed);
-  w->v = mss__alloc(p2, sizeof(double), &failed);
-  w->mass = mss__alloc((size_t)w->pcap, sizeof(double), &failed);
-  w->radius = mss__alloc((size_t)w->pcap, sizeof(double), &failed);
-  w->nailed = mss__alloc((size_t)w->pcap, 1, &failed);
-  w->inv_mass = mss__alloc((size_t)w->pcap, sizeof(double), &failed);
-  w->ends = mss__alloc(2 * (size_t)w->scap, sizeof(int32_t), &failed);
-  w->rest = mss__alloc((size_t)w->scap, sizeof(double), &failed);
-  w->k = mss__alloc((size_t)w->scap, sizeof(double), &failed);
-  w->derived = mss__alloc((size_t)w->scap, 1, &failed);
+  rows_p = def->particle_capacity + 1;
+  rows_s = def->spring_capacity + 1;
+  p2 = 2 * (size_t)rows_p;
+  if (mss__scene_alloc(&w->s, rows_p, rows_s) != MSS_OK) {
+    mss_world_destroy(w);
+    return MSS_ERR_NO_MEMORY;
+  }
+  w->s.def = mss__normalized(def);
+  w->created = w->s.def;
+  w->inv_mass = mss__alloc((size_t)rows_p, sizeof(double), &failed);
   w->f = mss__alloc(p2, sizeof(double), &failed);
   w->x0 = mss__alloc(p2, sizeof(double), &failed);
   w->v0 = mss__alloc(p2, sizeof(double), &failed);
   w->bx = mss__alloc(p2, sizeof(double), &failed);
   w->bv = mss__alloc(p2, sizeof(double), &failed);
-  if (failed || mss__pairs_init(&w->pairs, w->scap) != MSS_OK ||
-      mss__scene_alloc(&w->initial, w->pcap, w->scap) != MSS_OK ||
+  if (failed || mss__pairs_init(&w->pairs, rows_s) != MSS_OK ||
+      mss__scene_alloc(&w->initial, rows_p, rows_s) != MSS_OK ||
       mss__ensure_scratch(w, def->integrator) != MSS_OK) {
     mss_world_destroy(w);
     return MSS_ERR_NO_MEMORY;
@@ -163,16 +79,8 @@ mss_result mss_world_create(const mss_world_def* def, mss_world** out) {
 
 void mss_world_destroy(mss_world* w) {
   if (!w) return;
-  free(w->x);
-  free(w->v);
-  free(w->mass);
-  free(w->radius);
-  free(w->nailed);
+  mss__scene_free(&w->s);
   free(w->inv_mass);
-  free(w->ends);
-  free(w->rest);
-  free(w->k);
-  free(w->derived);
   free(w->f);
   free(w->x0);
   free(w->v0);
@@ -188,143 +96,95 @@ void mss_world_destroy(mss_world* w) {
 mss_result mss__ensure_scratch(mss_world* w, mss_integrator integrator) {
   if ((integrator == MSS_IMPLICIT || integrator == MSS_RK4) && !w->scratch) {
     /* eight state-sized vectors and four per-spring arrays */
-    w->scratch = calloc(8 * 2 * (size_t)w->pcap + 4 * (size_t)w->scap, sizeof(double));
+    w->scratch = calloc(8 * 2 * (size_t)w->s.particle_rows + 4 * (size_t)w->s.spring_rows, sizeof(double));
     if (!w->scratch) return MSS_ERR_NO_MEMORY;
   }
   return MSS_OK;
 }
 
+void mss__world_set_scene(mss_world* w, const mss_scene* scene) {
+  const int32_t pcap = w->s.def.particle_capacity, scap = w->s.def.spring_capacity;
+  int32_t i;
+  mss__scene_copy(&w->s, scene);
+  w->s.def.particle_capacity = pcap;
+  w->s.def.spring_capacity = scap;
+  for (i = 0; i < w->s.n_particles; i++) w->inv_mass[i] = w->s.nailed[i] ? 0.0 : 1.0 / w->s.mass[i];
+  mss__pairs_rebuild(&w->pairs, w->s.ends, w->s.n_springs);
+  mss__guard_reset(w);
+}
+
 mss_result mss_world_get_def(const mss_world* w, mss_world_def* out) {
   if (!w || !out) return MSS_ERR_NULL;
-  *out = w->def;
+  *out = w->s.def;
   return MSS_OK;
 }
 
-int32_t mss_world_particle_count(const mss_world* w) { return w ? w->n : 0; }
-int32_t mss_world_spring_count(const mss_world* w) { return w ? w->m : 0; }
-int32_t mss_world_particle_capacity(const mss_world* w) { return w ? w->def.particle_capacity : 0; }
-int32_t mss_world_spring_capacity(const mss_world* w) { return w ? w->def.spring_capacity : 0; }
-
-/* Every setter checks a candidate copy of the settings with the same rule as
- * creation, so the two can never disagree. */
-static mss_result mss__apply_def(mss_world* w, const mss_world_def* d) {
-  mss_result r = mss__check_def(d);
-  if (r != MSS_OK) return r;
-  mss__history_begin(w);
-  w->def = mss__normalized(d);
-  mss__guard_reset(w);
-  mss__history_end(w);
-  return MSS_OK;
-}
+int32_t mss_world_particle_count(const mss_world* w) { return w ? w->s.n_particles : 0; }
+int32_t mss_world_spring_count(const mss_world* w) { return w ? w->s.n_springs : 0; }
+int32_t mss_world_particle_capacity(const mss_world* w) { return w ? w->s.def.particle_capacity : 0; }
+int32_t mss_world_spring_capacity(const mss_world* w) { return w ? w->s.def.spring_capacity : 0; }
 
 void mss__guard_reset(mss_world* w) {
-  w->guard_armed = 0;
+  w->guard_armed = false;
 }
 
-mss_result mss_world_set_stiffness(mss_world* w, double K) {
-  mss_world_def d;
+/* Every setter is this: a candidate copy of the settings, checked with the
+ * same rule as creation, then applied with what follows from it (derived k,
+ * the integrator's scratch, the drag spring) as one edit. */
+mss_result mss_world_set_def(mss_world* w, const mss_world_def* def) {
   mss_result r;
-  if (!w) return MSS_ERR_NULL;
-  d = w->def;
-  d.stiffness = K;
-  r = mss__check_def(&d);
+  int32_t j;
+  if (!w || !def) return MSS_ERR_NULL;
+  r = mss_def_check(def, NULL, 0);
   if (r != MSS_OK) return r;
-  {
+  if (def->particle_capacity != w->s.def.particle_capacity || def->spring_capacity != w->s.def.spring_capacity) {
+    return MSS_ERR_BAD_VALUE; /* fixed at creation */
+  }
+  if (def->stiffness != w->s.def.stiffness) {
     /* a huge K over a short rest length would give k = inf (found by tests/fuzz/fuzz_api) */
-    int32_t j;
-    for (j = 0; j < w->m; j++) {
-      if (w->derived[j] && !mss__finite(K / w->rest[j])) return MSS_ERR_BAD_VALUE;
+    for (j = 0; j < w->s.n_springs; j++) {
+      if (w->s.derived[j] && !mss__finite(def->stiffness / w->s.rest[j])) return MSS_ERR_BAD_VALUE;
     }
   }
-  mss__history_begin(w); /* one edit: K and the derived k = K / l */
-  r = mss__apply_def(w, &d);
-  if (r == MSS_OK) mss__refresh_derived(w);
-  mss__history_end(w);
-  return r;
-}
-
-mss_result mss_world_set_point_damping(mss_world* w, double c_p) {
-  mss_world_def d;
-  if (!w) return MSS_ERR_NULL;
-  d = w->def;
-  d.point_damping = c_p;
-  return mss__apply_def(w, &d);
-}
-
-mss_result mss_world_set_spring_damping(mss_world* w, double c_s) {
-  mss_world_def d;
-  if (!w) return MSS_ERR_NULL;
-  d = w->def;
-  d.spring_damping = c_s;
-  return mss__apply_def(w, &d);
-}
-
-mss_result mss_world_set_gravity(mss_world* w, double gx, double gy) {
-  mss_world_def d;
-  if (!w) return MSS_ERR_NULL;
-  d = w->def;
-  d.gravity[0] = gx;
-  d.gravity[1] = gy;
-  return mss__apply_def(w, &d);
-}
-
-mss_result mss_world_set_integrator(mss_world* w, mss_integrator integrator) {
-  mss_world_def d;
-  mss_result r;
-  if (!w) return MSS_ERR_NULL;
-  d = w->def;
-  d.integrator = integrator;
-  r = mss__check_def(&d);
-  if (r != MSS_OK) return r;
-  r = mss__ensure_scratch(w, integrator);
+  r = mss__ensure_scratch(w, def->integrator);
   if (r != MSS_OK) return r;
   mss__history_begin(w);
-  w->def = d;
+  w->s.def = mss__normalized(def);
+  mss__refresh_derived(w);
+  if (w->drag_spring >= 0) w->s.k[w->drag_spring] = w->s.def.drag_stiffness;
   mss__guard_reset(w);
   mss__history_end(w);
   return MSS_OK;
 }
 
+/* One field of the settings, through mss_world_set_def. */
+#define MSS__SETTER(body)            \
+  mss_world_def d;                   \
+  if (!w) return MSS_ERR_NULL;       \
+  d = w->s.def;                      \
+  body;                              \
+  return mss_world_set_def(w, &d)
+
+mss_result mss_world_set_stiffness(mss_world* w, double K) { MSS__SETTER(d.stiffness = K); }
+mss_result mss_world_set_point_damping(mss_world* w, double c_p) { MSS__SETTER(d.point_damping = c_p); }
+mss_result mss_world_set_spring_damping(mss_world* w, double c_s) { MSS__SETTER(d.spring_damping = c_s); }
+mss_result mss_world_set_gravity(mss_world* w, double gx, double gy) {
+  MSS__SETTER(d.gravity[0] = gx; d.gravity[1] = gy);
+}
+mss_result mss_world_set_integrator(mss_world* w, mss_integrator integrator) {
+  MSS__SETTER(d.integrator = integrator);
+}
 mss_result mss_world_set_walls(mss_world* w, const mss_walls* walls) {
-  mss_world_def d;
-  if (!w) return MSS_ERR_NULL;
-  d = w->def;
-  d.has_walls = walls != NULL;
-  if (walls) d.walls = *walls;
-  return mss__apply_def(w, &d);
+  MSS__SETTER(d.has_walls = walls != NULL; if (walls) d.walls = *walls);
 }
+mss_result mss_world_set_restitution(mss_world* w, double e) { MSS__SETTER(d.restitution = e); }
+mss_result mss_world_set_contact_epsilon(mss_world* w, double eps) { MSS__SETTER(d.contact_epsilon = eps); }
+mss_result mss_world_set_drag_stiffness(mss_world* w, double k) { MSS__SETTER(d.drag_stiffness = k); }
 
-mss_result mss_world_set_restitution(mss_world* w, double e) {
-  mss_world_def d;
-  if (!w) return MSS_ERR_NULL;
-  d = w->def;
-  d.restitution = e;
-  return mss__apply_def(w, &d);
-}
-
-mss_result mss_world_set_contact_epsilon(mss_world* w, double eps) {
-  mss_world_def d;
-  if (!w) return MSS_ERR_NULL;
-  d = w->def;
-  d.contact_epsilon = eps;
-  return mss__apply_def(w, &d);
-}
-
-mss_result mss_world_set_drag_stiffness(mss_world* w, double k) {
-  mss_world_def d;
-  mss_result r;
-  if (!w) return MSS_ERR_NULL;
-  d = w->def;
-  d.drag_stiffness = k;
-  r = mss__apply_def(w, &d);
-  if (r == MSS_OK && w->drag_spring >= 0) w->k[w->drag_spring] = k;
-  return r;
-}
-
-mss_result mss_world_set_energy_guard(mss_world* w, int on, double factor) {
+mss_result mss_world_set_energy_guard(mss_world* w, bool on, double factor) {
   if (!w) return MSS_ERR_NULL;
   if (!mss__finite(factor)) return MSS_ERR_NOT_FINITE;
-  if ((on != 0 && on != 1) || factor <= 1.0) return MSS_ERR_BAD_VALUE;
+  if (factor <= 1.0) return MSS_ERR_BAD_VALUE;
   w->guard_on = on;
   w->guard_factor = factor;
   mss__guard_reset(w);

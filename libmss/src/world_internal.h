@@ -13,16 +13,65 @@ typedef struct mss_pair_set {
   size_t mask;      /* table size - 1 (a power of two) */
 } mss_pair_set;
 
-/* Everything one copy of the scene needs, for the initial-scene snapshot. */
-typedef struct mss_scene_copy {
-  int32_t n, m;
-  double *x, *v, *mass, *radius;
-  uint8_t* nailed;
-  int32_t* ends;
-  double *rest, *k;
-  uint8_t* derived;
+/* The scene: particles, springs and settings. One type for the world's own
+ * storage, the initial scene, every history snapshot and the loader's
+ * staging (scene.c writes its allocation, copy, equality, hash and free
+ * once). The arrays are listed once, below, with the numbers each row holds;
+ * all of them live in one allocation. */
+#define MSS__PARTICLE_ARRAYS(X) \
+  X(x, double, 2)      /* position, interleaved x, y */ \
+  X(v, double, 2)      /* velocity */ \
+  X(mass, double, 1) \
+  X(radius, double, 1) \
+  X(nailed, uint8_t, 1)
+#define MSS__SPRING_ARRAYS(X) \
+  X(ends, int32_t, 2)  /* a, b */ \
+  X(rest, double, 1)   /* rest length */ \
+  X(k, double, 1)      /* stiffness */ \
+  X(derived, uint8_t, 1) /* 1 when k = K / rest */
+
+typedef struct mss_scene {
+  int32_t n_particles, n_springs;     /* rows in use */
+  int32_t particle_rows, spring_rows; /* rows allocated */
+#define MSS__ARRAY_FIELD_(name, type, per_row) type* name;
+  MSS__PARTICLE_ARRAYS(MSS__ARRAY_FIELD_)
+  MSS__SPRING_ARRAYS(MSS__ARRAY_FIELD_)
+#undef MSS__ARRAY_FIELD_
   mss_world_def def;
-} mss_scene_copy;
+  void* block;                        /* the one allocation behind the arrays */
+} mss_scene;
+
+/* FNV-1a, for the world hash. */
+typedef struct mss__fnv {
+  uint64_t h;
+} mss__fnv;
+void mss__fnv_bytes(mss__fnv* s, const void* data, size_t size);
+void mss__fnv_int(mss__fnv* s, int64_t v);
+void mss__fnv_double(mss__fnv* s, double v);
+
+/* scene.c. alloc: rows for particle_rows particles and spring_rows springs,
+ * zeroed, counts 0, default settings. reserve: at least that many rows,
+ * keeping the content (NO_MEMORY leaves it as it was). copy: counts,
+ * settings and the rows in use of src into dst, which has the rows. equal:
+ * the same counts, settings and rows in use, bit for bit. bytes: the memory
+ * a scene of that many rows takes, or 0 when it would not fit a size_t. */
+mss_result mss__scene_alloc(mss_scene* s, int32_t particle_rows, int32_t spring_rows);
+mss_result mss__scene_reserve(mss_scene* s, int32_t particle_rows, int32_t spring_rows);
+void mss__scene_free(mss_scene* s);
+void mss__scene_copy(mss_scene* dst, const mss_scene* src);
+bool mss__scene_equal(const mss_scene* a, const mss_scene* b);
+void mss__scene_hash(mss__fnv* h, const mss_scene* s);
+size_t mss__scene_bytes(int32_t particle_rows, int32_t spring_rows);
+/* The first n particles and m springs of src (n, m <= its counts). */
+void mss__scene_copy_prefix(mss_scene* dst, const mss_scene* src, int32_t n, int32_t m);
+
+/* settings.c: the table's rows, and the settings of two defs compared and
+ * hashed row by row (struct padding never counts). */
+extern const mss_setting_info mss__settings[];
+bool mss__def_equal(const mss_world_def* a, const mss_world_def* b);
+/* The shortest text that reads back as v ("%.17g" at most), for messages. */
+void mss__format_number(char* buf, size_t size, double v);
+void mss__def_hash(mss__fnv* h, const mss_world_def* d);
 
 /* The edit history (history.c): whole-scene snapshots in two bounded stacks. */
 typedef struct mss__snap mss__snap;
@@ -33,41 +82,26 @@ typedef struct mss_history {
   int32_t max_levels;    /* 0: off */
   size_t max_bytes;
   size_t bytes;          /* snapshots plus the two index arrays */
-  int recording;         /* 0: edits are not recorded, the stacks are kept */
+  bool recording;        /* false: edits are not recorded, the stacks are kept */
   int depth;             /* nesting of mss__history_begin (batches call other edits) */
   mss__snap* pending;    /* the scene before the outermost edit in progress */
-  int pending_skipped;   /* an edit is in progress but too large to snapshot */
+  bool pending_skipped;  /* an edit is in progress but too large to snapshot */
   uint64_t pending_hash; /* the world's hash when a skipped edit began */
 } mss_history;
 
 struct mss_world {
-  mss_world_def def;       /* current settings; capacities as the user asked */
-  mss_world_def created;   /* settings at creation, for initialize() with no initial scene */
-  int32_t pcap, scap;      /* allocated: one more than asked, for the drag anchor */
-
-  /* particles */
-  int32_t n;
-  double* x;        /* 2 pcap, interleaved */
-  double* v;        /* 2 pcap */
-  double* mass;     /* pcap */
-  double* radius;   /* pcap */
-  uint8_t* nailed;  /* pcap */
-  double* inv_mass; /* pcap; 0 for nailed: refreshed by the state check of every step */
-
-  /* springs */
-  int32_t m;
-  int32_t* ends;    /* 2 scap */
-  double* rest;     /* scap */
-  double* k;        /* scap */
-  uint8_t* derived; /* scap: 1 when k = K / rest */
+  mss_scene s;             /* particles, springs and the current settings; one
+                              row more than asked of each, for the drag anchor */
+  mss_world_def created;   /* settings at creation, for restore_initial() with no initial scene */
+  double* inv_mass;        /* particle_rows; 0 for nailed: refreshed by the state check of every step */
   mss_pair_set pairs;
 
-  /* scratch, all 2 pcap: forces, the state before a step, and extra buffers
-   * for the higher integrators (allocated when one is first selected) */
+  /* scratch, all 2 particle_rows: forces, the state before a step, and extra
+   * buffers for the higher integrators (allocated when one is first selected) */
   double* f;
   double* x0;
   double* v0;
-  double* scratch;       /* 8 * 2 pcap doubles, or NULL */
+  double* scratch;       /* 8 * 2 particle_rows + 4 spring_rows doubles, or NULL */
 
   /* drag */
   int32_t drag_target;   /* -1: none */
@@ -80,13 +114,13 @@ struct mss_world {
   double* bv;
 
   /* initial scene */
-  int has_initial;
-  mss_scene_copy initial;
+  bool has_initial;
+  mss_scene initial;
 
   /* energy guard */
-  int guard_on;
+  bool guard_on;
   double guard_factor;
-  int guard_armed;     /* 0: the next step takes a new reference */
+  bool guard_armed;    /* false: the next step takes a new reference */
   double guard_ref;    /* available energy at the reference */
   double guard_floor;  /* lowest gravity potential of the reference */
 
@@ -98,26 +132,30 @@ struct mss_world {
 void mss__guard_reset(mss_world* w);
 
 /* validation helpers */
-int mss__finite(double v);
+bool mss__finite(double v);
 /* min and max without libm's NaN rules, so they inline (and vectorise) */
 static inline double mss__dmin(double a, double b) { return b < a ? b : a; }
 static inline double mss__dmax(double a, double b) { return b > a ? b : a; }
 
 /* A usable mass: finite, > 0, and with a finite inverse (no subnormals). */
-int mss__mass_ok(double m);
-mss_result mss__check_def(const mss_world_def* def);
+bool mss__mass_ok(double m);
 mss_result mss__check_walls(const mss_walls* walls);
+/* The particle's values, as add_particle checks them. */
 mss_result mss__check_particle(const mss_particle_def* p);
-int mss__index_ok(const mss_world* w, int32_t i);
+/* A spring definition against a scene (its particle count, positions and
+ * K): its rest length and stiffness, or why it is invalid; duplicates are
+ * not looked at. Used by add_spring, set_spring and the scene reader. */
+mss_result mss__resolve_spring(const mss_scene* s, const mss_spring_def* d, double* rest, double* k);
+bool mss__index_ok(const mss_world* w, int32_t i);
 
 /* springs */
-double mss__distance(const mss_world* w, int32_t a, int32_t b);
+double mss__distance(const mss_scene* s, int32_t a, int32_t b);
 void mss__refresh_derived(mss_world* w);
 
 /* pair set */
 mss_result mss__pairs_init(mss_pair_set* s, int32_t capacity);
 void mss__pairs_free(mss_pair_set* s);
-int mss__pairs_has(const mss_pair_set* s, int32_t a, int32_t b);
+bool mss__pairs_has(const mss_pair_set* s, int32_t a, int32_t b);
 void mss__pairs_add(mss_pair_set* s, int32_t a, int32_t b);
 void mss__pairs_remove(mss_pair_set* s, int32_t a, int32_t b);
 void mss__pairs_rebuild(mss_pair_set* s, const int32_t* ends, int32_t m);
@@ -125,16 +163,19 @@ void mss__pairs_rebuild(mss_pair_set* s, const int32_t* ends, int32_t m);
 /* forces: f = gravity + point damping + springs (+ spring damping), for state (x, v) */
 void mss__forces(const mss_world* w, const double* x, const double* v, double* f);
 
-/* walls applied to (x, v) in place */
-void mss__walls(const mss_world* w, double* x, double* v);
+/* The wall rule applied to (x, v) in place, where some particle needs it. */
+void mss__walls_enforce(const mss_world* w, double* x, double* v);
 /* The walls in two parts, for loops that track the particles' clearances as
- * they go: 1 when the smallest clearances to the four walls' contact lines,
- * min over particles of x - (xmin + r + eps), y - (ymin + r + eps),
- * (xmax - r - eps) - x and (ymax - r - eps) - y, are all >= 0, which is
+ * they go: untouched is true when the smallest clearances to the four walls'
+ * contact lines, min over particles of x - (xmin + r + eps), y - (ymin + r +
+ * eps), (xmax - r - eps) - x and (ymax - r - eps) - y, are all >= 0, which is
  * exactly when the rule would touch no particle (the sign of a difference is
- * exact), or there are no walls; and the rule itself for every particle. */
-int mss__walls_clear(const mss_world* w, double lox, double loy, double hix, double hiy);
-void mss__walls_apply(const mss_world* w, double* x, double* v);
+ * exact), or there are no walls; push_out is the rule for every particle. */
+bool mss__walls_untouched(const mss_world* w, double lox, double loy, double hix, double hiy);
+void mss__walls_push_out(const mss_world* w, double* x, double* v);
+
+/* The largest stable sub-step, with `rows` (2 n doubles) as working memory. */
+double mss__max_stable_dt(const mss_world* w, double* rows);
 
 /* one implicit-Euler sub-step */
 void mss__implicit_substep(mss_world* w, double h);
@@ -150,13 +191,10 @@ void mss__history_free(mss_world* w);
 void mss__history_begin(mss_world* w);
 void mss__history_end(mss_world* w);
 
-/* scene copies */
-mss_result mss__scene_alloc(mss_scene_copy* c, int32_t pcap, int32_t scap);
-void mss__scene_free(mss_scene_copy* c);
-/* Copies the first n particles and m springs of w, and its settings, into c;
- * and puts a copy back into w (inverse masses, pair set and guard follow).
- * Used by the initial scene and by the edit history. */
-void mss__scene_save(const mss_world* w, mss_scene_copy* c, int32_t n, int32_t m);
-void mss__scene_load(mss_world* w, const mss_scene_copy* c);
+/* Makes `scene` the world's scene (its capacities stay the world's); the
+ * inverse masses, the pair set and the guard follow. Used by the initial
+ * scene, the edit history and the scene reader. The integrator's scratch
+ * must exist already (mss__ensure_scratch). */
+void mss__world_set_scene(mss_world* w, const mss_scene* scene);
 
 #endif

@@ -137,7 +137,7 @@ static void backup_undo_bit_exact(void** state) {
   double xs[2 * MSS_TEST_CHAIN], vs[2 * MSS_TEST_CHAIN];
   int s;
   (void)state;
-  assert_int_equal(mss_world_undo(w), MSS_ERR_NO_BACKUP);
+  assert_int_equal(mss_world_restore_backup(w), MSS_ERR_NO_BACKUP);
   for (s = 0; s < 40; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
   MSS_ASSERT_OK(mss_world_backup(w));
   memcpy(xs, mss_world_positions(w), sizeof xs);
@@ -145,7 +145,7 @@ static void backup_undo_bit_exact(void** state) {
   for (s = 0; s < 100; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
   MSS_ASSERT_OK(mss_world_nail(w, 3));
   assert_int_equal(mss_test_spring(w, 1, 3, -1.0), MSS_TEST_CHAIN - 1);
-  MSS_ASSERT_OK(mss_world_undo(w));
+  MSS_ASSERT_OK(mss_world_restore_backup(w));
   assert_memory_equal(mss_world_positions(w), xs, sizeof xs);
   /* particle 3 is nailed now: it keeps zero velocity, the rest are restored */
   vs[6] = vs[7] = 0.0;
@@ -167,7 +167,7 @@ static void initialize_restores_built_scene(void** state) {
   MSS_ASSERT_OK(mss_world_set_stiffness(w, 5.0));
   MSS_ASSERT_OK(mss_world_remove_all_nails(w));
   mss_test_particle(w, 0.0, 0.0, 0.0, 0.0, 1.0, 0);
-  MSS_ASSERT_OK(mss_world_initialize(w));
+  MSS_ASSERT_OK(mss_world_restore_initial(w));
   /* the hash differs only by the has-initial flag: compare the parts */
   assert_int_equal(mss_world_particle_count(w), MSS_TEST_CHAIN);
   assert_int_equal(mss_world_spring_count(w), MSS_TEST_CHAIN - 1);
@@ -180,7 +180,7 @@ static void initialize_restores_built_scene(void** state) {
 
   w = mss_test_default_scene();
   assert_true(mss_world_hash(w) == built);
-  MSS_ASSERT_OK(mss_world_initialize(w));
+  MSS_ASSERT_OK(mss_world_restore_initial(w));
   assert_int_equal(mss_world_particle_count(w), 0);
   assert_int_equal(mss_world_spring_count(w), 0);
   mss_world_destroy(w);

@@ -33,7 +33,6 @@ static void create_rejects_bad_definitions(void** state) {
   BAD_DEF(drag_stiffness, -1.0, MSS_ERR_BAD_VALUE);
   BAD_DEF(walls.xmax, -2.0, MSS_ERR_BAD_WALLS);
   BAD_DEF(walls.ymin, NAN, MSS_ERR_BAD_WALLS);
-  BAD_DEF(has_walls, 2, MSS_ERR_BAD_VALUE);
   BAD_DEF(integrator, (mss_integrator)99, MSS_ERR_BAD_INTEGRATOR);
   BAD_DEF(integrator, (mss_integrator)-1, MSS_ERR_BAD_INTEGRATOR);
 #undef BAD_DEF
@@ -60,9 +59,8 @@ static void setters_reject_bad_values(void** state) {
   EXPECT_REFUSED(w, MSS_ERR_NOT_FINITE, mss_world_set_restitution(w, NAN));
   EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_contact_epsilon(w, -1.0));
   EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_drag_stiffness(w, 0.0));
-  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_energy_guard(w, 1, 1.0));
-  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_energy_guard(w, 2, 10.0));
-  EXPECT_REFUSED(w, MSS_ERR_NOT_FINITE, mss_world_set_energy_guard(w, 1, NAN));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_energy_guard(w, true, 1.0));
+  EXPECT_REFUSED(w, MSS_ERR_NOT_FINITE, mss_world_set_energy_guard(w, true, NAN));
   assert_int_equal(mss_world_set_stiffness(NULL, 1.0), MSS_ERR_NULL);
   assert_int_equal(mss_world_get_def(w, NULL), MSS_ERR_NULL);
   mss_world_destroy(w);
@@ -87,7 +85,6 @@ static void add_particle_rejects_bad_values_and_full_world(void** state) {
   BAD_PARTICLE(mass, INFINITY, MSS_ERR_BAD_MASS);
   BAD_PARTICLE(radius, -0.1, MSS_ERR_BAD_RADIUS);
   BAD_PARTICLE(radius, INFINITY, MSS_ERR_BAD_RADIUS);
-  BAD_PARTICLE(nailed, 3, MSS_ERR_BAD_VALUE);
 #undef BAD_PARTICLE
   EXPECT_REFUSED(w, MSS_ERR_NULL, mss_world_add_particle(w, NULL, NULL));
   {
@@ -126,21 +123,20 @@ static void add_spring_rejects_bad_values(void** state) {
   BAD_SPRING(s.b = MSS_TEST_CHAIN, MSS_ERR_BAD_INDEX);
   BAD_SPRING(s.b = 0, MSS_ERR_SELF_SPRING);
   BAD_SPRING(s.b = 1, MSS_ERR_DUPLICATE);
-  BAD_SPRING((s.rest_from_distance = 0, s.rest_length = NAN), MSS_ERR_NOT_FINITE);
-  BAD_SPRING((s.rest_from_distance = 0, s.rest_length = -0.5), MSS_ERR_BAD_VALUE);
-  BAD_SPRING((s.rest_from_distance = 0, s.rest_length = 0.0), MSS_ERR_ZERO_LENGTH);
-  BAD_SPRING((s.derived_stiffness = 0, s.stiffness = -2.0), MSS_ERR_BAD_VALUE);
-  BAD_SPRING((s.derived_stiffness = 0, s.stiffness = INFINITY), MSS_ERR_NOT_FINITE);
-  BAD_SPRING(s.derived_stiffness = 5, MSS_ERR_BAD_VALUE);
+  BAD_SPRING((s.rest_from_distance = false, s.rest_length = NAN), MSS_ERR_NOT_FINITE);
+  BAD_SPRING((s.rest_from_distance = false, s.rest_length = -0.5), MSS_ERR_BAD_VALUE);
+  BAD_SPRING((s.rest_from_distance = false, s.rest_length = 0.0), MSS_ERR_ZERO_LENGTH);
+  BAD_SPRING((s.derived_stiffness = false, s.stiffness = -2.0), MSS_ERR_BAD_VALUE);
+  BAD_SPRING((s.derived_stiffness = false, s.stiffness = INFINITY), MSS_ERR_NOT_FINITE);
 #undef BAD_SPRING
   EXPECT_REFUSED(w, MSS_ERR_NULL, mss_world_add_spring(w, NULL, NULL));
   {
     const int32_t ends[4] = {0, 2, 3, 99};
     EXPECT_REFUSED(w, MSS_ERR_BAD_INDEX, mss_world_add_springs(w, 2, ends, NULL, NULL, NULL));
   }
-  EXPECT_REFUSED(w, MSS_ERR_BAD_INDEX, mss_world_set_spring(w, 99, 1.0, 1, 0.0));
-  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_spring(w, 0, -1.0, 1, 0.0));
-  EXPECT_REFUSED(w, MSS_ERR_ZERO_LENGTH, mss_world_set_spring(w, 0, 0.0, 1, 0.0));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_INDEX, mss_world_set_spring_derived(w, 99, 1.0));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_spring_derived(w, 0, -1.0));
+  EXPECT_REFUSED(w, MSS_ERR_ZERO_LENGTH, mss_world_set_spring_derived(w, 0, 0.0));
   mss_world_destroy(w);
 
   /* coincident particles: a derived spring has no length to divide by */
@@ -243,7 +239,7 @@ static void failed_first_step_leaves_world_unchanged(void** state) {
   (void)state;
   mss_test_particle(w, 0.0, 0.0, 1e308, 0.0, 1.0, 0);
   EXPECT_REFUSED(w, MSS_ERR_UNSTABLE, mss_world_step(w, 10.0, 1));
-  MSS_ASSERT_OK(mss_world_initialize(w));
+  MSS_ASSERT_OK(mss_world_restore_initial(w));
   assert_int_equal(mss_world_particle_count(w), 0); /* nothing was recorded */
   mss_world_destroy(w);
 }
@@ -256,7 +252,7 @@ static void energy_guard_reports_runaway(void** state) {
   int s, first = -1;
   (void)state;
   MSS_ASSERT_OK(mss_world_set_stiffness(w, 10.0));
-  MSS_ASSERT_OK(mss_world_set_energy_guard(w, 1, 2.0));
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, true, 2.0));
   for (s = 0; s < 20000 && first < 0; s++) {
     const uint64_t before = mss_world_hash(w);
     const mss_result r = mss_world_step(w, 1.0 / 60.0, 1);
@@ -270,7 +266,7 @@ static void energy_guard_reports_runaway(void** state) {
   /* and stays quiet on a stable run: the course's point damping at K = 1 */
   w = mss_test_default_scene();
   MSS_ASSERT_OK(mss_world_set_point_damping(w, 0.01));
-  MSS_ASSERT_OK(mss_world_set_energy_guard(w, 1, 2.0));
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, true, 2.0));
   for (s = 0; s < 3000; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
   mss_world_destroy(w);
 }
@@ -289,12 +285,12 @@ static void editing_rejects_bad_arguments(void** state) {
   EXPECT_REFUSED(w, MSS_ERR_NOT_FINITE, mss_world_begin_drag(w, 2, NAN, 0.0));
   EXPECT_REFUSED(w, MSS_ERR_NO_DRAG, mss_world_drag_to(w, 0.0, 0.0));
   EXPECT_REFUSED(w, MSS_ERR_NO_DRAG, mss_world_end_drag(w));
-  EXPECT_REFUSED(w, MSS_ERR_NO_BACKUP, mss_world_undo(w));
+  EXPECT_REFUSED(w, MSS_ERR_NO_BACKUP, mss_world_restore_backup(w));
   MSS_ASSERT_OK(mss_world_begin_drag(w, 2, 0.0, 0.0));
   EXPECT_REFUSED(w, MSS_ERR_NOT_FINITE, mss_world_drag_to(w, 0.0, INFINITY));
   EXPECT_REFUSED(w, MSS_ERR_DRAG_ACTIVE, mss_world_backup(w));
-  EXPECT_REFUSED(w, MSS_ERR_DRAG_ACTIVE, mss_world_undo(w));
-  EXPECT_REFUSED(w, MSS_ERR_DRAG_ACTIVE, mss_world_initialize(w));
+  EXPECT_REFUSED(w, MSS_ERR_DRAG_ACTIVE, mss_world_restore_backup(w));
+  EXPECT_REFUSED(w, MSS_ERR_DRAG_ACTIVE, mss_world_restore_initial(w));
   EXPECT_REFUSED(w, MSS_ERR_DRAG_ACTIVE, mss_world_begin_drag(w, 3, 0.0, 0.0));
   {
     mss_spring_def s = mss_default_spring_def();
@@ -302,7 +298,7 @@ static void editing_rejects_bad_arguments(void** state) {
     s.b = 4;
     EXPECT_REFUSED(w, MSS_ERR_DRAG_ACTIVE, mss_world_add_spring(w, &s, NULL));
   }
-  EXPECT_REFUSED(w, MSS_ERR_DRAG_ANCHOR, mss_world_set_spring(w, MSS_TEST_CHAIN - 1, 1.0, 1, 0.0));
+  EXPECT_REFUSED(w, MSS_ERR_DRAG_ANCHOR, mss_world_set_spring_derived(w, MSS_TEST_CHAIN - 1, 1.0));
   MSS_ASSERT_OK(mss_world_end_drag(w));
   assert_int_equal(mss_world_energy(w, NULL), MSS_ERR_NULL);
   mss_world_destroy(w);

@@ -67,7 +67,7 @@ static void every_edit_kind_is_undone_and_redone_exactly(void** state) {
     const int32_t ends[4] = {6, 7, 5, 7};
     CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_add_springs(w, 2, ends, NULL, NULL, NULL)));
   }
-  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_spring(w, 0, 0.3, 0, 2.5)));
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_spring_stiffness(w, 0, 0.3, 2.5)));
   CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_nail(w, 2)));
   CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_unnail(w, 2)));
   CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_toggle_nail(w, 3)));
@@ -92,8 +92,8 @@ static void every_edit_kind_is_undone_and_redone_exactly(void** state) {
     MSS_ASSERT_OK(mss_world_end_drag(w));
   });
   MSS_ASSERT_OK(mss_world_backup(w));
-  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_undo(w)));       /* the specification's U */
-  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_initialize(w))); /* and I */
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_restore_backup(w)));       /* the specification's U */
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_restore_initial(w))); /* and I */
   mss_world_destroy(w);
 }
 
@@ -212,7 +212,7 @@ static void edits_that_change_nothing_or_fail_record_nothing(void** state) {
   MSS_ASSERT_OK(mss_world_step(w, DT, 1));
   MSS_ASSERT_OK(mss_world_backup(w));
   MSS_ASSERT_OK(mss_world_mark_initial(w));
-  MSS_ASSERT_OK(mss_world_set_energy_guard(w, 1, 5.0));
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, true, 5.0));
   assert_int_equal(info(w).undo_levels, levels);
   mss_world_destroy(w);
 }
@@ -226,7 +226,7 @@ static void refused_calls_keep_redo_when_the_scene_is_too_large(void** state) {
   const size_t index = 2 * 256 * sizeof(void*);
   (void)state;
   MSS_ASSERT_OK(mss_world_clear_history(w));
-  MSS_ASSERT_OK(mss_world_initialize(w)); /* empties it: one edit */
+  MSS_ASSERT_OK(mss_world_restore_initial(w)); /* empties it: one edit */
   MSS_ASSERT_OK(mss_world_undo_edit(w));  /* the chain again; redo holds the empty scene */
   assert_int_equal(info(w).redo_levels, 1);
   MSS_ASSERT_OK(mss_world_set_history_limits(w, 256, index + 300)); /* the chain no longer fits */
@@ -273,7 +273,7 @@ static void the_backup_is_not_part_of_the_history(void** state) {
   MSS_ASSERT_OK(mss_world_undo_edit(w)); /* before the nail */
   assert_true(mss_world_has_backup(w));
   MSS_ASSERT_OK(mss_world_step(w, DT, 3));
-  MSS_ASSERT_OK(mss_world_undo(w)); /* U: the positions of the backup */
+  MSS_ASSERT_OK(mss_world_restore_backup(w)); /* U: the positions of the backup */
   assert_true(mss_world_positions(w)[8] == bx);
   mss_world_destroy(w);
 }
@@ -367,12 +367,12 @@ static void recording_off_keeps_the_steps_as_they_are(void** state) {
   before = mss_world_hash(w);
   MSS_ASSERT_OK(mss_world_nail(w, 2));
   MSS_ASSERT_OK(mss_world_undo_edit(w));
-  MSS_ASSERT_OK(mss_world_set_history_recording(w, 0));
+  MSS_ASSERT_OK(mss_world_set_history_recording(w, false));
   assert_int_equal(info(w).recording, 0);
   MSS_ASSERT_OK(mss_world_set_gravity(w, 0.0, -1.0)); /* not recorded, redo kept */
   assert_int_equal(info(w).redo_levels, 1);
   assert_int_equal(info(w).undo_levels, 0);
-  MSS_ASSERT_OK(mss_world_set_history_recording(w, 1));
+  MSS_ASSERT_OK(mss_world_set_history_recording(w, true));
   MSS_ASSERT_OK(mss_world_redo_edit(w));
   assert_int_equal(mss_world_nailed(w)[2], 1);
   /* the change made while recording was off is in the scene that redo
@@ -401,8 +401,7 @@ static void history_functions_refuse_bad_arguments(void** state) {
   EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_history_limits(w, MSS_HISTORY_MAX_LEVELS + 1, (size_t)1 << 30));
   EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_history_limits(w, 100, 10)); /* smaller than its index */
   assert_int_equal(mss_world_set_history_limits(NULL, 1, 1 << 20), MSS_ERR_NULL);
-  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_history_recording(w, 2));
-  assert_int_equal(mss_world_set_history_recording(NULL, 1), MSS_ERR_NULL);
+  assert_int_equal(mss_world_set_history_recording(NULL, true), MSS_ERR_NULL);
   assert_int_equal(mss_world_clear_history(NULL), MSS_ERR_NULL);
   assert_int_equal(mss_world_history_info(NULL, &h), MSS_ERR_NULL);
   assert_int_equal(mss_world_history_info(w, NULL), MSS_ERR_NULL);

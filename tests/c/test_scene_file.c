@@ -95,7 +95,7 @@ static void assert_same_scene(const mss_world* a, const mss_world* b) {
     assert_memory_equal(mss_world_spring_ends(a), mss_world_spring_ends(b), 2 * (size_t)m * sizeof(int32_t));
     assert_memory_equal(mss_world_rest_lengths(a), mss_world_rest_lengths(b), (size_t)m * sizeof(double));
     assert_memory_equal(mss_world_stiffnesses(a), mss_world_stiffnesses(b), (size_t)m * sizeof(double));
-    assert_memory_equal(mss_world_derived(a), mss_world_derived(b), (size_t)m);
+    assert_memory_equal(mss_world_derived_flags(a), mss_world_derived_flags(b), (size_t)m);
   }
   assert_same_def(a, b, 0);
 }
@@ -148,7 +148,7 @@ static void save_then_load_gives_every_array_back_bit_for_bit(void** state) {
   int k;
   (void)state;
   assert_non_null(w);
-  MSS_ASSERT_OK(mss_world_set_energy_guard(w, 1, 12.5));
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, true, 12.5));
   MSS_ASSERT_OK(mss_world_save(w, "roundtrip.mss", err, sizeof err));
   assert_string_equal(err, "");
   assert_false(file_exists("roundtrip.mss.tmp")); /* renamed, not left behind */
@@ -182,8 +182,8 @@ static void text_round_trip_and_a_second_save_is_identical(void** state) {
   MSS_ASSERT_OK(mss_world_set_walls(w, NULL));
   MSS_ASSERT_OK(mss_world_set_integrator(w, MSS_VERLET));
   a = scene_text(w);
-  assert_non_null(strstr(a, "mss-scene 1\n"));
-  assert_non_null(strstr(a, "walls off ")); /* the box is kept for when walls come back */
+  assert_non_null(strstr(a, "mss-scene 2\n"));
+  assert_non_null(strstr(a, "has_walls 0\n")); /* the box is kept for when walls come back */
   assert_non_null(strstr(a, "integrator verlet\n"));
   MSS_ASSERT_OK(mss_world_load_text(a, strlen(a), &back, NULL, 0));
   assert_same_scene(w, back);
@@ -391,7 +391,8 @@ static void every_truncation_is_refused_and_names_a_line(void** state) {
 
 static void unknown_version_and_not_a_scene_file(void** state) {
   (void)state;
-  expect_bad_line(1, "mss-scene 2", MSS_ERR_FILE_FORMAT, "unknown scene file version 2");
+  expect_bad_line(1, "mss-scene 3", MSS_ERR_FILE_FORMAT, "unknown scene file version 3");
+  expect_bad_line(1, "mss-scene 0", MSS_ERR_FILE_FORMAT, "unknown scene file version 0");
   expect_bad_line(1, "mss-scene x", MSS_ERR_FILE_FORMAT, "version");
   expect_bad_line(1, "hello world", MSS_ERR_FILE_FORMAT, "not a libmss scene file");
   expect_bad("", 0, MSS_ERR_FILE_FORMAT, 1, "empty");
@@ -598,7 +599,7 @@ static void a_failed_save_leaves_the_old_file_intact(void** state) {
   /* then a good save replaces the old file */
   MSS_ASSERT_OK(mss_world_save(w, "keep.mss", err, sizeof err));
   after = read_file("keep.mss", NULL);
-  assert_non_null(strstr(after, "mss-scene 1"));
+  assert_non_null(strstr(after, "mss-scene 2"));
   assert_false(file_exists("keep.mss.tmp"));
   free(after);
   free(before);

@@ -61,7 +61,7 @@ static int default_scene_stable(mss_integrator integ, int substeps) {
   int s, ok = 1;
   mss_world_set_integrator(w, integ);
   mss_world_set_stiffness(w, 10.0);
-  mss_world_set_energy_guard(w, 1, 10.0);
+  mss_world_set_energy_guard(w, true, 10.0);
   for (s = 0; s < 600 && ok; s++) ok = mss_world_step(w, 1.0 / 60.0, substeps) == MSS_OK;
   mss_world_destroy(w);
   return ok;
@@ -84,7 +84,7 @@ static void default_scene_K10_substeps_predicted_and_measured(void** state) {
     }
     assert_int_equal(predicted, measured);
     /* the automatic mode: every frame stable, never more than needed */
-    mss_world_set_energy_guard(w, 1, 10.0);
+    mss_world_set_energy_guard(w, true, 10.0);
     for (s = 0; s < 600; s++) {
       MSS_ASSERT_OK(mss_world_step_auto(w, 1.0 / 60.0, 1.0, 64, &used));
       assert_true(used >= 1 && used <= 64);
@@ -324,7 +324,7 @@ static void energy_guard_without_walls(void** state) {
   int s;
   (void)state;
   MSS_ASSERT_OK(mss_world_set_walls(w, NULL));
-  MSS_ASSERT_OK(mss_world_set_energy_guard(w, 1, 2.0));
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, true, 2.0));
   for (s = 0; s < 120; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 4));
   MSS_ASSERT_OK(mss_world_remove_all_nails(w)); /* free fall of the whole chain */
   for (s = 0; s < 120; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 4));
@@ -333,7 +333,7 @@ static void energy_guard_without_walls(void** state) {
   w = mss_test_default_scene();
   MSS_ASSERT_OK(mss_world_set_walls(w, NULL));
   MSS_ASSERT_OK(mss_world_set_stiffness(w, 10.0));
-  MSS_ASSERT_OK(mss_world_set_energy_guard(w, 1, 10.0));
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, true, 10.0));
   for (s = 0; s < 2000; s++) {
     const mss_result r = mss_world_step(w, 1.0 / 60.0, 1);
     if (r != MSS_OK) {
@@ -356,7 +356,7 @@ static void energy_guard_particle_outside_or_at_rest(void** state) {
   int s;
   (void)state;
   mss_test_particle(w, 0.0, -5.0, 0.0, 0.0, 0.01, 0);
-  MSS_ASSERT_OK(mss_world_set_energy_guard(w, 1, 10.0));
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, true, 10.0));
   for (s = 0; s < 60; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
   assert_true(mss_world_inside_walls(w));
   mss_world_destroy(w);
@@ -369,7 +369,7 @@ static void energy_guard_particle_outside_or_at_rest(void** state) {
     p.y = -1.0;
     MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
   }
-  MSS_ASSERT_OK(mss_world_set_energy_guard(w, 1, 10.0));
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, true, 10.0));
   for (s = 0; s < 600; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
   mss_world_destroy(w);
 }

@@ -37,7 +37,7 @@ static inline void mss_fuzz_check_world(const mss_world* w) {
   const int32_t* ends = mss_world_spring_ends(w);
   const double* rest = mss_world_rest_lengths(w);
   const double* k = mss_world_stiffnesses(w);
-  const uint8_t* derived = mss_world_derived(w);
+  const uint8_t* derived = mss_world_derived_flags(w);
   mss_world_def d;
   mss_history_info h;
   int32_t i, j;

@@ -128,7 +128,7 @@ static mss_result one_call(mss_world* w, bytes* b) {
       const int32_t s = take_index(b, m);
       const double rest = take_double(b);
       const double k = take_double(b);
-      return mss_world_set_spring(w, s, rest, take_u8(b) % 3, k);
+      return (take_u8(b) & 1) ? mss_world_set_spring_derived(w, s, rest) : mss_world_set_spring_stiffness(w, s, rest, k);
     }
     case 7: return mss_world_set_stiffness(w, take_double(b));
     case 8: return mss_world_set_point_damping(w, take_double(b));
@@ -164,8 +164,8 @@ static mss_result one_call(mss_world* w, bytes* b) {
     }
     case 22: return mss_world_end_drag(w);
     case 23: return mss_world_backup(w);
-    case 24: return mss_world_undo(w);
-    case 25: return (op & 32) ? mss_world_mark_initial(w) : mss_world_initialize(w);
+    case 24: return mss_world_restore_backup(w);
+    case 25: return (op & 32) ? mss_world_mark_initial(w) : mss_world_restore_initial(w);
     case 26:
     case 27: {
       static const double dts[4] = {1.0 / 60.0, 1.0 / 240.0, 0.05, 1e-3};
@@ -180,7 +180,7 @@ static mss_result one_call(mss_world* w, bytes* b) {
     }
     case 29: {
       const double factor = take_double(b);
-      return mss_world_set_energy_guard(w, take_u8(b) % 3, factor);
+      return mss_world_set_energy_guard(w, take_u8(b) & 1, factor);
     }
     case 30: return mss_world_undo_edit(w);
     case 31: return mss_world_redo_edit(w);

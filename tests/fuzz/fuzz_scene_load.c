@@ -42,7 +42,7 @@ static void same_arrays(const mss_world* a, const mss_world* b) {
   MSS_FUZZ_REQUIRE(!memcmp(mss_world_spring_ends(a), mss_world_spring_ends(b), 2 * m * sizeof(int32_t)), "ends");
   MSS_FUZZ_REQUIRE(!memcmp(mss_world_rest_lengths(a), mss_world_rest_lengths(b), m * sizeof(double)), "rest");
   MSS_FUZZ_REQUIRE(!memcmp(mss_world_stiffnesses(a), mss_world_stiffnesses(b), m * sizeof(double)), "k");
-  MSS_FUZZ_REQUIRE(!memcmp(mss_world_derived(a), mss_world_derived(b), m), "derived");
+  MSS_FUZZ_REQUIRE(!memcmp(mss_world_derived_flags(a), mss_world_derived_flags(b), m), "derived");
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);

@@ -53,8 +53,8 @@ static void simd_and_scalar_forces_are_bit_identical(void** state) {
       s.stiffness = (next(&seed) % 1000) / 10.0;
       mss_world_add_spring(w, &s, NULL); /* self and duplicate picks are refused */
     }
-    mss__forces(w, w->x, w->v, f1);
-    mss__forces_scalar(w, w->x, w->v, f2);
+    mss__forces(w, w->s.x, w->s.v, f1);
+    mss__forces_scalar(w, w->s.x, w->s.v, f2);
     assert_memory_equal(f1, f2, 2 * (size_t)n * sizeof(double));
     mss_world_destroy(w);
   }

@@ -9,6 +9,14 @@
  * written through their arrays; mss_world_step() checks them before it
  * integrates (MSS_ERR_BAD_STATE) so a NaN written by a user never spreads.
  * Spring arrays are read-only; change springs through the functions.
+ *
+ * Threads: a function that takes a `const mss_world*` only reads the world,
+ * so any number of threads may call such functions on one world at the same
+ * time, as long as no thread is inside a function taking a non-const
+ * `mss_world*` of that world meanwhile (a step, an edit, a setter). Different
+ * worlds share nothing: each may be used by its own thread. The functions
+ * without a world (defaults, names, the settings table, messages) read only
+ * constant data and are safe from any thread.
  */
 #ifndef MSS_MSS_H
 #define MSS_MSS_H
@@ -22,14 +30,63 @@
 extern "C" {
 #endif
 
+/* Marks a name kept for one release after it was renamed. */
+#if defined(__GNUC__) || defined(__clang__)
+#  define MSS_DEPRECATED(msg) __attribute__((deprecated(msg)))
+#elif defined(_MSC_VER)
+#  define MSS_DEPRECATED(msg) __declspec(deprecated(msg))
+#else
+#  define MSS_DEPRECATED(msg)
+#endif
+
 typedef struct mss_world mss_world;
 
 /* ---- Definitions with defaults ------------------------------------------ */
 
-/* The defaults listed in types.h: the course's values. */
+/* The defaults: for the world, the rows of MSS_SETTINGS_TABLE (types.h);
+ * for particles 0.01 kg and 0.02 m; for springs the rest length from the
+ * current distance and k = K / l. The course's values. */
 MSS_API mss_world_def mss_default_world_def(void);
 MSS_API mss_particle_def mss_default_particle_def(void);
 MSS_API mss_spring_def mss_default_spring_def(void);
+
+/* ---- Names ----------------------------------------------------------------- */
+
+/* The C name of a status code ("MSS_ERR_FULL"), or "MSS_UNKNOWN". */
+MSS_API const char* mss_result_name(mss_result code);
+
+/* The name of an integrator as scene files and Python spell it ("euler",
+ * "semi_implicit", "verlet", "implicit", "rk4"), or NULL for a value that is
+ * not one. */
+MSS_API const char* mss_integrator_name(mss_integrator integrator);
+
+/* The integrator called `name` into *out: one of the names above, or
+ * "modified_euler", the specification's name for semi_implicit. Errors:
+ * NULL, BAD_INTEGRATOR (no such name; *out unchanged). */
+MSS_API mss_result mss_integrator_from_name(const char* name, mss_integrator* out);
+
+/* ---- The settings table (MSS_SETTINGS_TABLE in types.h) --------------------- */
+
+/* Number of settings, and row i (NULL outside [0, count)). */
+MSS_API int32_t mss_setting_count(void);
+MSS_API const mss_setting_info* mss_setting_at(int32_t i);
+/* The row called `name`, or NULL. */
+MSS_API const mss_setting_info* mss_setting_find(const char* name);
+
+/* Setting i of *def as `count` doubles into `values` (a bool or an
+ * integrator as 0 / 1 or its enum value). Errors: NULL, BAD_VALUE (no row i). */
+MSS_API mss_result mss_def_get_setting(const mss_world_def* def, int32_t i, double* values);
+
+/* Sets setting i of *def from `count` doubles, after checking them against
+ * the row's range and kind (whole numbers for INT32, BOOL and INTEGRATOR).
+ * err (err_size bytes, may be NULL) receives a sentence naming the setting
+ * and the value, such as "restitution 2 is outside [0, 1]". On error *def is
+ * unchanged. Errors: NULL, NOT_FINITE, BAD_VALUE, BAD_WALLS, BAD_INTEGRATOR. */
+MSS_API mss_result mss_def_set_setting(mss_world_def* def, int32_t i, const double* values, char* err,
+                                       size_t err_size);
+
+/* Checks every setting of *def as mss_world_create() does; err as above. */
+MSS_API mss_result mss_def_check(const mss_world_def* def, char* err, size_t err_size);
 
 /* ---- World --------------------------------------------------------------- */
 
@@ -53,6 +110,13 @@ MSS_API int32_t mss_world_particle_capacity(const mss_world* w);
 MSS_API int32_t mss_world_spring_capacity(const mss_world* w);
 
 /* ---- Parameters (each validated; on error nothing changes) ---------------- */
+
+/* Replaces every setting at once by *def, as one edit, checked as at
+ * creation; its capacities must equal the world's (BAD_VALUE otherwise).
+ * Derived springs follow a new K. The setters below are this call for one
+ * field. Errors: those of mss_world_create, BAD_VALUE (K / l of a derived
+ * spring would overflow), NO_MEMORY (the scratch of a new integrator). */
+MSS_API mss_result mss_world_set_def(mss_world* w, const mss_world_def* def);
 
 /* Global spring constant K > 0 (N); every derived spring gets k = K / l at once
  * (BAD_VALUE when that k would overflow to infinity). */
@@ -116,10 +180,16 @@ MSS_API mss_result mss_world_add_springs(mss_world* w, int32_t n, const int32_t*
 MSS_API const int32_t* mss_world_spring_ends(const mss_world* w);
 MSS_API const double* mss_world_rest_lengths(const mss_world* w);
 MSS_API const double* mss_world_stiffnesses(const mss_world* w);
+MSS_API const uint8_t* mss_world_derived_flags(const mss_world* w);
+MSS_DEPRECATED("renamed mss_world_derived_flags")
 MSS_API const uint8_t* mss_world_derived(const mss_world* w);
 
-/* Changes one spring: rest length >= 0 and an explicit stiffness >= 0, or
- * (derived = 1) k = K / rest_length. Errors as mss_world_add_spring. */
+/* Changes spring s: a rest length >= 0 (m) and an explicit stiffness k >= 0
+ * (N/m), or, with _derived, k = K / rest_length (which must then be > 0).
+ * Errors as mss_world_add_spring, and DRAG_ANCHOR (the drag spring). */
+MSS_API mss_result mss_world_set_spring_stiffness(mss_world* w, int32_t s, double rest_length, double stiffness);
+MSS_API mss_result mss_world_set_spring_derived(mss_world* w, int32_t s, double rest_length);
+MSS_DEPRECATED("use mss_world_set_spring_stiffness or mss_world_set_spring_derived")
 MSS_API mss_result mss_world_set_spring(mss_world* w, int32_t s, double rest_length, int derived, double stiffness);
 
 /* ---- Stepping ------------------------------------------------------------- */
@@ -145,8 +215,9 @@ MSS_API mss_result mss_world_step_auto(mss_world* w, double dt, double safety, i
  * INFINITY for a scene with nothing that limits the step (or an integrator
  * that is unconditionally stable); 0 when no step is stable (explicit Euler
  * on an undamped spring) or a mass written through the array is invalid.
- * Cost: one pass over springs and particles. It uses the world's force
- * scratch, so it must not run concurrently with a step of the same world. */
+ * Cost: one pass over springs and particles, with O(n) working memory of
+ * its own (0 is returned when that cannot be allocated), so several threads
+ * may ask at once. */
 MSS_API double mss_world_max_stable_dt(const mss_world* w);
 
 /* The Gershgorin bound on the highest angular frequency, rad/s (0 for no springs). */
@@ -164,7 +235,7 @@ MSS_API double mss_world_omega_max(const mss_world* w);
  * does over the scene's size (its bounding-box diagonal, at least 1 m), so a
  * scene at rest still has a scale. Off by default, and then it costs
  * nothing. factor > 1. */
-MSS_API mss_result mss_world_set_energy_guard(mss_world* w, int on, double factor);
+MSS_API mss_result mss_world_set_energy_guard(mss_world* w, bool on, double factor);
 
 /* ---- Editing -------------------------------------------------------------- */
 
@@ -194,22 +265,29 @@ MSS_API mss_result mss_world_end_drag(mss_world* w);
 /* The particle being dragged, or -1. */
 MSS_API int32_t mss_world_drag_target(const mss_world* w);
 
-/* Backup: copies every particle's position and velocity (not nails, not
- * springs). Undo: restores them for the particles that existed at the backup
- * (a nailed particle keeps zero velocity); the backup stays for another undo.
- * Errors: NULL, DRAG_ACTIVE, NO_BACKUP (undo before any backup). */
+/* Backup (the specification's B): copies every particle's position and
+ * velocity (not nails, not springs). Restore (its U): puts them back for the
+ * particles that existed at the backup (a nailed particle keeps zero
+ * velocity); the backup stays for another restore. Not to be confused with
+ * the edit history's mss_world_undo_edit. Errors: NULL, DRAG_ACTIVE,
+ * NO_BACKUP (restore before any backup). */
 MSS_API mss_result mss_world_backup(mss_world* w);
+MSS_API mss_result mss_world_restore_backup(mss_world* w);
+MSS_API bool mss_world_has_backup(const mss_world* w);
+MSS_DEPRECATED("renamed mss_world_restore_backup")
 MSS_API mss_result mss_world_undo(mss_world* w);
-MSS_API int mss_world_has_backup(const mss_world* w);
 
 /* The initial scene: mss_world_mark_initial() records the whole scene
  * (particles, springs, nails and every parameter); the first mss_world_step()
- * records it by itself if it was never marked. mss_world_initialize() brings
- * it back; with none recorded it empties the world and restores the
- * parameters the world was created with. The backup is kept. During a drag,
- * mark_initial leaves the anchor and its spring out; initialize is refused.
- * Errors: NULL, DRAG_ACTIVE (initialize only). */
+ * records it by itself if it was never marked. mss_world_restore_initial()
+ * (the specification's I, "initialize") brings it back; with none recorded it
+ * empties the world and restores the parameters the world was created with.
+ * The backup is kept. During a drag, mark_initial leaves the anchor and its
+ * spring out; restore_initial is refused. Errors: NULL, DRAG_ACTIVE
+ * (restore_initial only). */
 MSS_API mss_result mss_world_mark_initial(mss_world* w);
+MSS_API mss_result mss_world_restore_initial(mss_world* w);
+MSS_DEPRECATED("renamed mss_world_restore_initial")
 MSS_API mss_result mss_world_initialize(mss_world* w);
 
 /* ---- The default scene ---------------------------------------------------- */
@@ -236,9 +314,9 @@ MSS_API mss_result mss_world_energy(const mss_world* w, mss_energy* out);
  * array, every parameter, the drag and the backup. Equal worlds hash equal. */
 MSS_API uint64_t mss_world_hash(const mss_world* w);
 
-/* 1 when every particle is inside the walls by at least its radius (always 1
- * with no walls). */
-MSS_API int mss_world_inside_walls(const mss_world* w);
+/* true when every free particle is inside the walls by at least its radius
+ * (always true with no walls). */
+MSS_API bool mss_world_inside_walls(const mss_world* w);
 
 /* ---- Scene files (docs/scene-format.md) ---------------------------------- */
 
@@ -248,7 +326,7 @@ MSS_API int mss_world_inside_walls(const mss_world* w);
  * bit. The functions below never change a world when they fail; `err`
  * (err_size bytes, may be NULL with err_size 0) then receives a full sentence
  * such as "scene.mss:12: particle 3: mass -1 must be > 0". */
-#define MSS_SCENE_VERSION 1
+#define MSS_SCENE_VERSION 2
 /* Largest capacity a scene file may ask for (particles and springs each). */
 #define MSS_SCENE_MAX_CAPACITY (1 << 24)
 /* Longest line a scene file may have, in bytes, without its line break. */
@@ -292,10 +370,10 @@ MSS_API mss_result mss_world_load_text_into(mss_world* w, const char* text, size
 /* ---- Edit history (undo / redo of edits) ---------------------------------- */
 
 /* Every successful call that changes the scene is an edit and is recorded:
- * adding particles or springs, mss_world_set_spring, nail / unnail / toggle /
+ * adding particles or springs, mss_world_set_spring_*, nail / unnail / toggle /
  * remove all nails, a whole drag (begin to end is one edit), every parameter
  * setter (K, damping, gravity, integrator, walls, restitution, contact
- * epsilon, drag stiffness), mss_world_undo (U), mss_world_initialize and
+ * epsilon, drag stiffness), mss_world_restore_backup (U), mss_world_restore_initial and
  * mss_world_load_into. A call that changes nothing (nailing a nailed
  * particle, setting K to its value) records nothing. Stepping is not an edit,
  * nor are writes through the state arrays, backup, mark_initial or the energy
@@ -327,7 +405,7 @@ typedef struct mss_history_info {
   int32_t undo_levels;   /* edits that mss_world_undo_edit can undo now */
   int32_t redo_levels;   /* undone edits that mss_world_redo_edit can redo now */
   int32_t max_levels;
-  int recording;         /* 0 while recording is switched off */
+  bool recording;        /* false while recording is switched off */
   size_t bytes;          /* memory the history holds now, <= max_bytes */
   size_t max_bytes;
 } mss_history_info;
@@ -344,11 +422,11 @@ MSS_API mss_result mss_world_redo_edit(mss_world* w);
  * the index of max_levels levels, 2 * max_levels * sizeof(void*)). */
 MSS_API mss_result mss_world_set_history_limits(mss_world* w, int32_t max_levels, size_t max_bytes);
 
-/* Recording on (1, the default) or off (0). While off, edits are applied but
+/* Recording on (true, the default) or off. While off, edits are applied but
  * not recorded and the recorded steps are kept as they are: an application
  * uses it for changes that are not the user's (the viewer's walls following
- * its window). Errors: NULL, BAD_VALUE (not 0 or 1). */
-MSS_API mss_result mss_world_set_history_recording(mss_world* w, int on);
+ * its window). Errors: NULL. */
+MSS_API mss_result mss_world_set_history_recording(mss_world* w, bool on);
 
 /* Forgets every undo and redo step. Errors: NULL. */
 MSS_API mss_result mss_world_clear_history(mss_world* w);

@@ -3,6 +3,9 @@
 #ifndef MSS_TYPES_H
 #define MSS_TYPES_H
 
+#include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 #include "mss/base.h"
 
@@ -32,23 +35,97 @@ typedef struct mss_walls {
   double xmin, ymin, xmax, ymax;
 } mss_walls;
 
-/* Everything a world is created from. Get one from mss_default_world_def()
- * and change the fields you need; zero is a real value for every coefficient. */
+/* ---- The world's settings ------------------------------------------------
+ *
+ * MSS_SETTINGS_TABLE lists every setting of a world once. Each row drives the
+ * field of mss_world_def, its default (mss_default_world_def), its range
+ * check, equality and hash, its line in a scene file (written and read), the
+ * Python keyword and property of the same name, and the viewer's state dump:
+ * adding a setting is one row here plus the physics that uses it.
+ *
+ * X(name, kind, default, min, max, min_open, flags, unit, doc)
+ *   kind      MSS_SETTING_INT32, _BOOL, _DOUBLE, _VEC2 (two doubles), _BOX
+ *             (mss_walls) or _INTEGRATOR (an mss_integrator, named in files
+ *             and in Python by mss_integrator_name)
+ *   default   the course's value (an initializer; VEC2 and BOX take a macro)
+ *   min, max  the range of every number of the setting (finite numbers only;
+ *             max INFINITY for none); min_open 1 excludes min itself
+ *   flags     MSS_SETTING_FIXED: set at creation only (the capacities)
+ * The row order is the order of the hash, of the scene file and of the dump. */
+#define MSS_DEFAULT_GRAVITY {0.0, -9.8}
+#define MSS_DEFAULT_WALLS {-1.0, -1.0, 1.0, 1.0}
+#define MSS_MAX_CAPACITY (INT32_MAX / 4) /* indices are int32, and 2 * capacity must fit too */
+#define MSS_SETTING_FIXED 1
+
+#define MSS_SETTINGS_TABLE(X) \
+  X(particle_capacity, MSS_SETTING_INT32, 1024, 1, MSS_MAX_CAPACITY, 0, MSS_SETTING_FIXED, "", \
+    "particles the world can hold, fixed for its life (state pointers never move)") \
+  X(spring_capacity, MSS_SETTING_INT32, 4096, 0, MSS_MAX_CAPACITY, 0, MSS_SETTING_FIXED, "", \
+    "springs the world can hold, fixed for its life") \
+  X(gravity, MSS_SETTING_VEC2, MSS_DEFAULT_GRAVITY, -INFINITY, INFINITY, 0, 0, "m/s^2", \
+    "gravity (gx, gy)") \
+  X(has_walls, MSS_SETTING_BOOL, true, 0, 1, 0, 0, "", \
+    "whether particles are kept inside the walls") \
+  X(walls, MSS_SETTING_BOX, MSS_DEFAULT_WALLS, -INFINITY, INFINITY, 0, 0, "m", \
+    "the walls (xmin, ymin, xmax, ymax), xmin < xmax and ymin < ymax; kept while has_walls is off") \
+  X(restitution, MSS_SETTING_DOUBLE, 0.75, 0.0, 1.0, 0, 0, "", \
+    "share of the normal speed a wall contact gives back, reversed") \
+  X(contact_epsilon, MSS_SETTING_DOUBLE, 1e-6, 0.0, INFINITY, 0, 0, "m", \
+    "extra gap kept between a particle's radius and a wall") \
+  X(integrator, MSS_SETTING_INTEGRATOR, MSS_SEMI_IMPLICIT, 0, MSS_INTEGRATOR_COUNT_ - 1, 0, 0, "", \
+    "how a sub-step advances the state") \
+  X(point_damping, MSS_SETTING_DOUBLE, 0.0, 0.0, INFINITY, 0, 0, "N s/m", \
+    "c_p: force -c_p v on every particle") \
+  X(spring_damping, MSS_SETTING_DOUBLE, 0.0, 0.0, INFINITY, 0, 0, "N s/m", \
+    "c_s: damping force along each spring, c_s ((v_b - v_a) . u) u on a") \
+  X(stiffness, MSS_SETTING_DOUBLE, 1.0, 0.0, INFINITY, 1, 0, "N", \
+    "the global K: a derived spring has k = K / rest_length") \
+  X(drag_stiffness, MSS_SETTING_DOUBLE, 1.0, 0.0, INFINITY, 1, 0, "N/m", \
+    "k of the temporary drag spring")
+
+/* The C type of each kind of setting. */
+#define MSS_SETTING_CTYPE_MSS_SETTING_INT32 int32_t
+#define MSS_SETTING_CTYPE_MSS_SETTING_BOOL bool
+#define MSS_SETTING_CTYPE_MSS_SETTING_DOUBLE double
+#define MSS_SETTING_CTYPE_MSS_SETTING_VEC2 mss_vec2
+#define MSS_SETTING_CTYPE_MSS_SETTING_BOX mss_walls
+#define MSS_SETTING_CTYPE_MSS_SETTING_INTEGRATOR mss_integrator
+
+typedef enum mss_setting_kind {
+  MSS_SETTING_INT32 = 0,
+  MSS_SETTING_BOOL = 1,
+  MSS_SETTING_DOUBLE = 2,
+  MSS_SETTING_VEC2 = 3,
+  MSS_SETTING_BOX = 4,
+  MSS_SETTING_INTEGRATOR = 5
+} mss_setting_kind;
+
+/* Two doubles: a vector, m or m/s^2. */
+typedef double mss_vec2[2];
+
+/* Everything a world is created from: one field per row of
+ * MSS_SETTINGS_TABLE, with the type of its kind. Get one from
+ * mss_default_world_def() and change the fields you need; zero is a real
+ * value for every coefficient. */
 typedef struct mss_world_def {
-  int32_t particle_capacity;  /* particles the world can hold (fixed; state never moves). Default 1024. */
-  int32_t spring_capacity;    /* springs the world can hold. Default 4096. */
-  double gravity[2];          /* m/s^2. Default (0, -9.8). */
-  int has_walls;              /* 1: particles stay inside `walls`. Default 1. */
-  mss_walls walls;            /* Default (-1, -1, 1, 1). With has_walls 0 it is kept for when
-                                 walls come back; one that is not a box becomes the default. */
-  double restitution;         /* normal velocity kept (reversed) by a wall contact, in [0, 1]. Default 0.75. */
-  double contact_epsilon;     /* extra gap kept between a particle's radius and a wall, m, >= 0. Default 1e-6. */
-  mss_integrator integrator;  /* Default MSS_SEMI_IMPLICIT. */
-  double point_damping;       /* c_p in N s/m: force -c_p v on every particle, >= 0. Default 0. */
-  double spring_damping;      /* c_s in N s/m: damping along each spring, >= 0. Default 0. */
-  double stiffness;           /* global K in N: a derived spring has k = K / rest_length. > 0. Default 1. */
-  double drag_stiffness;      /* k of the temporary drag spring, N/m, > 0. Default 1. */
+#define MSS_SETTING_FIELD_(name, kind, def, lo, hi, open, flags, unit, doc) MSS_SETTING_CTYPE_##kind name;
+  MSS_SETTINGS_TABLE(MSS_SETTING_FIELD_)
+#undef MSS_SETTING_FIELD_
 } mss_world_def;
+
+/* What the table says about one setting, for code that handles every
+ * setting alike (the bindings, the viewer's dump, the scene file). */
+typedef struct mss_setting_info {
+  const char* name;       /* the field, the scene-file keyword and the Python name */
+  mss_setting_kind kind;
+  int32_t count;          /* numbers it holds: 1, 2 (VEC2) or 4 (BOX) */
+  double min, max;        /* range of each number; max INFINITY for none */
+  bool min_open;          /* min itself is excluded */
+  bool fixed;             /* set at creation only */
+  const char* unit;       /* "" for none */
+  const char* doc;        /* one line */
+  size_t offset;          /* offsetof(mss_world_def, name) */
+} mss_setting_info;
 
 /* One particle. Get one from mss_default_particle_def(). */
 typedef struct mss_particle_def {
@@ -56,16 +133,16 @@ typedef struct mss_particle_def {
   double vx, vy;   /* velocity, m/s */
   double mass;     /* kg, > 0. Default 0.01. */
   double radius;   /* m, >= 0 (wall contact only; particles do not collide). Default 0.02. */
-  int nailed;      /* 1: the particle never moves. Default 0. */
+  bool nailed;     /* the particle never moves. Default false. */
 } mss_particle_def;
 
 /* One spring. Get one from mss_default_spring_def(). */
 typedef struct mss_spring_def {
   int32_t a, b;              /* the two particle indices, different */
-  int rest_from_distance;    /* 1 (default): rest length = current distance of a and b */
-  double rest_length;        /* m, >= 0; used when rest_from_distance is 0 */
-  int derived_stiffness;     /* 1 (default): k = K / rest_length, recomputed when K changes */
-  double stiffness;          /* N/m, >= 0; used when derived_stiffness is 0 */
+  bool rest_from_distance;   /* true (default): rest length = current distance of a and b */
+  double rest_length;        /* m, >= 0; used when rest_from_distance is false */
+  bool derived_stiffness;    /* true (default): k = K / rest_length, recomputed when K changes */
+  double stiffness;          /* N/m, >= 0; used when derived_stiffness is false */
 } mss_spring_def;
 
 /* Energies of the current state, J. Gravity potential is -m g.x summed over

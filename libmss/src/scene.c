@@ -1,0 +1,126 @@
+/* The scene type (world_internal.h): one allocation holding every particle
+ * and spring array, and its copy, equality and hash, written once for the
+ * world, the initial scene, the history and the scene reader. */
+#include <stdlib.h>
+#include <string.h>
+#include "world_internal.h"
+
+/* Each array starts on a cache line. */
+#define MSS__ALIGN 64u
+
+static size_t mss__align(size_t bytes) { return (bytes + (MSS__ALIGN - 1)) / MSS__ALIGN * MSS__ALIGN; }
+
+size_t mss__scene_bytes(int32_t particle_rows, int32_t spring_rows) {
+  size_t total = MSS__ALIGN; /* room to align the first array */
+  const size_t p = particle_rows > 0 ? (size_t)particle_rows : 0, s = spring_rows > 0 ? (size_t)spring_rows : 0;
+  /* 64 bytes or less per row of either kind: refuse what could overflow */
+  if (p > SIZE_MAX / 256 || s > SIZE_MAX / 256) return 0;
+#define MSS__BYTES_P_(name, type, per_row) total += mss__align(p * (per_row) * sizeof(type));
+#define MSS__BYTES_S_(name, type, per_row) total += mss__align(s * (per_row) * sizeof(type));
+  MSS__PARTICLE_ARRAYS(MSS__BYTES_P_)
+  MSS__SPRING_ARRAYS(MSS__BYTES_S_)
+#undef MSS__BYTES_P_
+#undef MSS__BYTES_S_
+  return total;
+}
+
+mss_result mss__scene_alloc(mss_scene* s, int32_t particle_rows, int32_t spring_rows) {
+  const size_t bytes = mss__scene_bytes(particle_rows, spring_rows);
+  unsigned char* p;
+  memset(s, 0, sizeof *s);
+  s->def = mss_default_world_def();
+  if (bytes == 0) return MSS_ERR_NO_MEMORY;
+  s->block = calloc(1, bytes);
+  if (!s->block) return MSS_ERR_NO_MEMORY;
+  s->particle_rows = particle_rows;
+  s->spring_rows = spring_rows;
+  p = (unsigned char*)s->block;
+  p += (MSS__ALIGN - (uintptr_t)p % MSS__ALIGN) % MSS__ALIGN;
+#define MSS__CARVE_P_(name, type, per_row)                                 \
+  s->name = (type*)(void*)p;                                              \
+  p += mss__align((size_t)particle_rows * (per_row) * sizeof(type));
+#define MSS__CARVE_S_(name, type, per_row)                                 \
+  s->name = (type*)(void*)p;                                              \
+  p += mss__align((size_t)spring_rows * (per_row) * sizeof(type));
+  MSS__PARTICLE_ARRAYS(MSS__CARVE_P_)
+  MSS__SPRING_ARRAYS(MSS__CARVE_S_)
+#undef MSS__CARVE_P_
+#undef MSS__CARVE_S_
+  return MSS_OK;
+}
+
+void mss__scene_free(mss_scene* s) {
+  free(s->block);
+  memset(s, 0, sizeof *s);
+}
+
+void mss__scene_copy_prefix(mss_scene* dst, const mss_scene* src, int32_t n, int32_t m) {
+  dst->n_particles = n;
+  dst->n_springs = m;
+  dst->def = src->def;
+  if (n > 0) {
+#define MSS__COPY_P_(name, type, per_row) memcpy(dst->name, src->name, (size_t)n * (per_row) * sizeof(type));
+    MSS__PARTICLE_ARRAYS(MSS__COPY_P_)
+#undef MSS__COPY_P_
+  }
+  if (m > 0) {
+#define MSS__COPY_S_(name, type, per_row) memcpy(dst->name, src->name, (size_t)m * (per_row) * sizeof(type));
+    MSS__SPRING_ARRAYS(MSS__COPY_S_)
+#undef MSS__COPY_S_
+  }
+}
+
+void mss__scene_copy(mss_scene* dst, const mss_scene* src) {
+  mss__scene_copy_prefix(dst, src, src->n_particles, src->n_springs);
+}
+
+/* Rows for `want`, at least double `have` (so a caller growing one row at a
+ * time copies O(n) in all). */
+static int32_t mss__grown(int32_t have, int32_t want) {
+  int32_t g = have > INT32_MAX / 2 ? INT32_MAX : 2 * have;
+  if (g < 64) g = 64;
+  return want > g ? want : g;
+}
+
+mss_result mss__scene_reserve(mss_scene* s, int32_t particle_rows, int32_t spring_rows) {
+  mss_scene grown;
+  mss_result r;
+  if (particle_rows <= s->particle_rows && spring_rows <= s->spring_rows) return MSS_OK;
+  particle_rows = particle_rows > s->particle_rows ? mss__grown(s->particle_rows, particle_rows) : s->particle_rows;
+  spring_rows = spring_rows > s->spring_rows ? mss__grown(s->spring_rows, spring_rows) : s->spring_rows;
+  r = mss__scene_alloc(&grown, particle_rows, spring_rows);
+  if (r != MSS_OK) return r;
+  mss__scene_copy(&grown, s);
+  mss__scene_free(s);
+  *s = grown;
+  return MSS_OK;
+}
+
+bool mss__scene_equal(const mss_scene* a, const mss_scene* b) {
+  const size_t n = (size_t)a->n_particles, m = (size_t)a->n_springs;
+  if (a->n_particles != b->n_particles || a->n_springs != b->n_springs || !mss__def_equal(&a->def, &b->def)) {
+    return false;
+  }
+#define MSS__CMP_P_(name, type, per_row) \
+  if (n && memcmp(a->name, b->name, n * (per_row) * sizeof(type)) != 0) return false;
+#define MSS__CMP_S_(name, type, per_row) \
+  if (m && memcmp(a->name, b->name, m * (per_row) * sizeof(type)) != 0) return false;
+  MSS__PARTICLE_ARRAYS(MSS__CMP_P_)
+  MSS__SPRING_ARRAYS(MSS__CMP_S_)
+#undef MSS__CMP_P_
+#undef MSS__CMP_S_
+  return true;
+}
+
+void mss__scene_hash(mss__fnv* h, const mss_scene* s) {
+  const size_t n = (size_t)s->n_particles, m = (size_t)s->n_springs;
+  mss__fnv_int(h, s->n_particles);
+  mss__fnv_int(h, s->n_springs);
+#define MSS__HASH_P_(name, type, per_row) mss__fnv_bytes(h, s->name, n * (per_row) * sizeof(type));
+#define MSS__HASH_S_(name, type, per_row) mss__fnv_bytes(h, s->name, m * (per_row) * sizeof(type));
+  MSS__PARTICLE_ARRAYS(MSS__HASH_P_)
+  MSS__SPRING_ARRAYS(MSS__HASH_S_)
+#undef MSS__HASH_P_
+#undef MSS__HASH_S_
+  mss__def_hash(h, &s->def);
+}

@@ -1,0 +1,26 @@
+/* Private to the scene files (scene_write.c, scene_read.c): the text
+ * conventions both sides share. Not installed. */
+#ifndef MSS_SCENE_FILE_H
+#define MSS_SCENE_FILE_H
+
+#include <stddef.h>
+#include "world_internal.h"
+
+/* The oldest version the reader still reads: version 1 wrote the two
+ * capacities on one "capacity P S" line and the walls as "walls off ..." or
+ * "walls none" instead of the has_walls line. */
+#define MSS__SCENE_OLDEST_VERSION 1
+
+/* printf into err (size bytes; nothing when err is NULL or size 0). */
+void mss__set_err(char* err, size_t size, const char* fmt, ...);
+
+/* The decimal point of the current locale when it is not '.': printf and
+ * strtod follow LC_NUMERIC, the file format does not. */
+char mss__locale_point(void);
+
+/* The keyword of the energy guard's line: the guard is the world's own
+ * safety switch, not a setting of the scene (mss_world_set_energy_guard), but
+ * a file keeps it. */
+#define MSS__ENERGY_GUARD_KEY "energy_guard"
+
+#endif

@@ -1,0 +1,248 @@
+/* Scene files, writing: the text of a scene (docs/scene-format.md), into a
+ * caller's buffer or a file published atomically. Only the C library:
+ * stdio, rename. */
+#if defined(__unix__) || defined(__APPLE__)
+/* fileno() and fsync(): flush the temporary file to disk before the rename */
+#define _POSIX_C_SOURCE 200809L
+#include <unistd.h>
+#define MSS__HAVE_FSYNC 1
+#endif
+
+#include <errno.h>
+#include <locale.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "scene_file.h"
+
+void mss__set_err(char* err, size_t size, const char* fmt, ...) {
+  va_list ap;
+  if (!err || size == 0) return;
+  va_start(ap, fmt);
+  vsnprintf(err, size, fmt, ap);
+  va_end(ap);
+}
+
+char mss__locale_point(void) {
+  const struct lconv* lc = localeconv();
+  if (lc && lc->decimal_point && lc->decimal_point[0] && !lc->decimal_point[1] && lc->decimal_point[0] != '.') {
+    return lc->decimal_point[0];
+  }
+  return '.';
+}
+
+typedef struct mss__out {
+  FILE* f;        /* a file, or */
+  char* buf;      /* a caller's buffer of `size` bytes */
+  size_t size;
+  size_t len;     /* bytes produced so far */
+  bool failed;    /* a write to f failed */
+  char point;     /* the locale's decimal point */
+} mss__out;
+
+static void mss__put(mss__out* o, const char* s) {
+  const size_t n = strlen(s);
+  if (o->f) {
+    if (!o->failed && fwrite(s, 1, n, o->f) != n) o->failed = true;
+  } else if (o->buf && o->len + n < o->size) {
+    memcpy(o->buf + o->len, s, n + 1);
+  }
+  o->len += n;
+}
+
+/* A double as a C99 hex float, exact and independent of the locale. */
+static void mss__put_double(mss__out* o, double v) {
+  char tmp[64];
+  char* p;
+  snprintf(tmp, sizeof tmp, " %a", v);
+  if (o->point != '.') {
+    for (p = tmp; *p; ++p) {
+      if (*p == o->point) *p = '.';
+    }
+  }
+  mss__put(o, tmp);
+}
+
+static void mss__put_int(mss__out* o, long v) {
+  char tmp[32];
+  snprintf(tmp, sizeof tmp, " %ld", v);
+  mss__put(o, tmp);
+}
+
+/* One line per row of the settings table: the name, then its numbers. */
+static void mss__put_settings(mss__out* o, const mss_world_def* d) {
+  int32_t i, k;
+  for (i = 0; i < mss_setting_count(); ++i) {
+    const mss_setting_info* s = mss_setting_at(i);
+    double v[4];
+    mss_def_get_setting(d, i, v);
+    mss__put(o, s->name);
+    switch (s->kind) {
+      case MSS_SETTING_INT32:
+      case MSS_SETTING_BOOL: mss__put_int(o, (long)v[0]); break;
+      case MSS_SETTING_INTEGRATOR:
+        mss__put(o, " ");
+        mss__put(o, mss_integrator_name((mss_integrator)(int)v[0]));
+        break;
+      default:
+        for (k = 0; k < s->count; ++k) mss__put_double(o, v[k]);
+        break;
+    }
+    mss__put(o, "\n");
+  }
+}
+
+/* Checks what the user may have written through the state arrays: a file
+ * the loader would refuse is never written. */
+static mss_result mss__check_saveable(const mss_world* w, int32_t n, char* err, size_t err_size) {
+  int32_t i;
+  if (w->s.def.particle_capacity > MSS_SCENE_MAX_CAPACITY || w->s.def.spring_capacity > MSS_SCENE_MAX_CAPACITY) {
+    mss__set_err(err, err_size,
+                 "cannot save: the world's capacity (%ld particles, %ld springs) is over the scene format's limit "
+                 "of %ld; nothing was written",
+                 (long)w->s.def.particle_capacity, (long)w->s.def.spring_capacity, (long)MSS_SCENE_MAX_CAPACITY);
+    return MSS_ERR_BAD_VALUE;
+  }
+  for (i = 0; i < n; ++i) {
+    const char* what = NULL;
+    if (!mss__finite(w->s.x[2 * i]) || !mss__finite(w->s.x[2 * i + 1])) {
+      what = "its position is not finite";
+    } else if (!mss__finite(w->s.v[2 * i]) || !mss__finite(w->s.v[2 * i + 1])) {
+      what = "its velocity is not finite";
+    } else if (!mss__mass_ok(w->s.mass[i])) {
+      what = "its mass is not > 0 with a finite inverse";
+    } else if (!mss__finite(w->s.radius[i]) || w->s.radius[i] < 0.0) {
+      what = "its radius is not >= 0";
+    } else if (w->s.nailed[i] > 1) {
+      what = "its nailed flag is not 0 or 1";
+    }
+    if (what) {
+      mss__set_err(err, err_size,
+                   "cannot save: particle %ld is invalid (%s; was it written through a state array?); nothing "
+                   "was written",
+                   (long)i, what);
+      return MSS_ERR_BAD_STATE;
+    }
+  }
+  return MSS_OK;
+}
+
+static void mss__write_scene(const mss_world* w, mss__out* o) {
+  const int dragging = w->drag_target >= 0;
+  /* the anchor and its spring are last */
+  const int32_t n = w->s.n_particles - dragging, m = w->s.n_springs - dragging;
+  int32_t i;
+  mss__put(o, "# libmss scene (docs/scene-format.md). Numbers are C99 hex floats: 0x1.8p+1 = 3.\n");
+  mss__put(o, "mss-scene");
+  mss__put_int(o, MSS_SCENE_VERSION);
+  mss__put(o, "\n");
+  mss__put_settings(o, &w->s.def);
+  mss__put(o, MSS__ENERGY_GUARD_KEY);
+  mss__put_int(o, w->guard_on);
+  mss__put_double(o, w->guard_factor);
+  mss__put(o, "\nparticles");
+  mss__put_int(o, n);
+  mss__put(o, "\n# p x y vx vy mass radius nailed\n");
+  for (i = 0; i < n; ++i) {
+    mss__put(o, "p");
+    mss__put_double(o, w->s.x[2 * i]);
+    mss__put_double(o, w->s.x[2 * i + 1]);
+    mss__put_double(o, w->s.v[2 * i]);
+    mss__put_double(o, w->s.v[2 * i + 1]);
+    mss__put_double(o, w->s.mass[i]);
+    mss__put_double(o, w->s.radius[i]);
+    mss__put_int(o, w->s.nailed[i]);
+    mss__put(o, "\n");
+  }
+  mss__put(o, "springs");
+  mss__put_int(o, m);
+  mss__put(o, "\n# s a b rest_length stiffness (\"derived\": k = K / rest_length)\n");
+  for (i = 0; i < m; ++i) {
+    mss__put(o, "s");
+    mss__put_int(o, w->s.ends[2 * i]);
+    mss__put_int(o, w->s.ends[2 * i + 1]);
+    mss__put_double(o, w->s.rest[i]);
+    if (w->s.derived[i]) {
+      mss__put(o, " derived");
+    } else {
+      mss__put_double(o, w->s.k[i]);
+    }
+    mss__put(o, "\n");
+  }
+  mss__put(o, "end\n");
+}
+
+mss_result mss_world_save_text(const mss_world* w, char* buf, size_t size, size_t* out_len) {
+  mss__out o;
+  mss_result r;
+  if (!w || !out_len || (!buf && size > 0)) return MSS_ERR_NULL;
+  r = mss__check_saveable(w, w->s.n_particles - (w->drag_target >= 0), NULL, 0);
+  if (r != MSS_OK) return r;
+  memset(&o, 0, sizeof o);
+  o.buf = buf;
+  o.size = size;
+  o.point = mss__locale_point();
+  if (buf && size > 0) buf[0] = '\0';
+  mss__write_scene(w, &o);
+  *out_len = o.len;
+  return o.len < size ? MSS_OK : MSS_ERR_FULL;
+}
+
+mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_t err_size) {
+  mss__out o;
+  mss_result r;
+  char* tmp;
+  size_t plen;
+  FILE* f;
+  bool failed;
+  if (!w || !path) return MSS_ERR_NULL;
+  mss__set_err(err, err_size, "%s", "");
+  r = mss__check_saveable(w, w->s.n_particles - (w->drag_target >= 0), err, err_size);
+  if (r != MSS_OK) return r;
+  plen = strlen(path);
+  if (plen == 0) {
+    mss__set_err(err, err_size, "cannot save: the file name is empty");
+    return MSS_ERR_FILE_IO;
+  }
+  tmp = malloc(plen + 5);
+  if (!tmp) return MSS_ERR_NO_MEMORY;
+  memcpy(tmp, path, plen);
+  memcpy(tmp + plen, ".tmp", 5);
+  errno = 0;
+  f = fopen(tmp, "wb");
+  if (!f) {
+    mss__set_err(err, err_size, "cannot save %s: cannot create the temporary file %s: %s; %s was not touched",
+                 path, tmp, strerror(errno), path);
+    free(tmp);
+    return MSS_ERR_FILE_IO;
+  }
+  memset(&o, 0, sizeof o);
+  o.f = f;
+  o.point = mss__locale_point();
+  mss__write_scene(w, &o);
+  errno = 0;
+  failed = o.failed || fflush(f) != 0 || ferror(f);
+#ifdef MSS__HAVE_FSYNC
+  /* the data must be on disk before the rename makes it the file */
+  if (!failed && fsync(fileno(f)) != 0) failed = true;
+#endif
+  if (fclose(f) != 0) failed = true;
+  if (failed) {
+    mss__set_err(err, err_size, "cannot save %s: writing the temporary file %s failed: %s; %s was not touched",
+                 path, tmp, errno ? strerror(errno) : "write error", path);
+    remove(tmp);
+    free(tmp);
+    return MSS_ERR_FILE_IO;
+  }
+  errno = 0;
+  if (rename(tmp, path) != 0) {
+    mss__set_err(err, err_size, "cannot save %s: renaming %s to it failed: %s; %s was not touched", path, tmp,
+                 strerror(errno), path);
+    remove(tmp);
+    free(tmp);
+    return MSS_ERR_FILE_IO;
+  }
+  free(tmp);
+  return MSS_OK;
+}
