@@ -47,7 +47,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         peak = max(peak, world.energy().total)
     end = world.energy()
     finite = bool(np.all(np.isfinite(world.positions)) and np.all(np.isfinite(world.velocities)))
-    # The blow-up flag of the shared design notes (design/benchmarks.md): non-finite, or energy above 10x its start.
+    # The blow-up flag described in docs/physics.md (section 5): non-finite, or energy above 10x its start.
     blew_up = not finite or not math.isfinite(peak) or peak > 10.0 * abs(start.total)
     stable = failed_frame is None and not blew_up and world.inside_walls()
 

@@ -15,7 +15,7 @@ def one_spring(k: float, m: float, rest: float = 1.0, stretch: float = 0.0, inte
     """A mass m on a spring k: particle 0 nailed at the origin, particle 1 at (rest + stretch, 0).
 
     No gravity and no walls unless given, so the free particle moves along x
-    only and the model problem of the design notes (design/physics.md) holds with
+    only and the model problem of docs/physics.md (section 1.7) holds with
     omega = sqrt(k / m) (the other end never moves).
     """
     settings: dict = dict(gravity=(0.0, 0.0), walls=None, integrator=integrator)

@@ -1,6 +1,6 @@
 """Physics through the Python bindings, each against a closed form.
 
-The formulas are those of the shared design notes (design/physics.md) (re-derived where noted).
+The formulas are those of docs/physics.md (re-derived where noted).
 """
 
 from __future__ import annotations
