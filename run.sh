@@ -3,7 +3,7 @@
 #   ./run.sh main    the viewer on the default scene; with no display it runs
 #                    the demo of the specification's nine items headless and
 #                    writes screenshots and state dumps to out/
-#   ./run.sh test    every test: C (plain and ASan+UBSan), install, Python,
+#   ./run.sh test    every test: C (plain, ASan+UBSan, TSan), install, Python,
 #                    Box2D reference, viewer, and a short fuzz run
 #   ./run.sh bench   the benchmark suite (minutes): writes docs/benchmarks.md
 #                    and docs/img/bench-*.png (bench/run.py; --quick for a smoke run)
@@ -40,6 +40,9 @@ case "$cmd" in
     echo "== C tests under AddressSanitizer and UndefinedBehaviorSanitizer"
     build_c build-asan -DMSS_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug -DMSS_BUILD_BENCH=OFF
     (cd build-asan && ctest --output-on-failure)
+    echo "== C: the functions taking a const world, on four threads at once, under ThreadSanitizer"
+    build_c build-tsan -DMSS_SANITIZE=thread -DCMAKE_BUILD_TYPE=Debug -DMSS_BUILD_BENCH=OFF
+    (cd build-tsan && ctest --output-on-failure -R c_threads)
     echo "== install: the example against the installed package (CMake and pkg-config)"
     tests/install/check_install.sh
     echo "== fuzz: scene loader and API sequences, 20 s each (clang, ASan+UBSan; tests/fuzz/README.md)"

@@ -1,7 +1,7 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
-foreach(name physics editing errors determinism stability scene_file history fuzz_api_replay fuzz_scene_replay)
+foreach(name physics editing errors determinism stability scene_file history fuzz_api_replay fuzz_scene_replay threads)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.c)
     add_executable(test_${name} test_${name}.c)
     target_link_libraries(test_${name} PRIVATE mss::mss PkgConfig::CMOCKA)
@@ -11,3 +11,6 @@ foreach(name physics editing errors determinism stability scene_file history fuz
     add_test(NAME c_${name} COMMAND test_${name})
   endif()
 endforeach()
+
+find_package(Threads REQUIRED)
+target_link_libraries(test_threads PRIVATE Threads::Threads)

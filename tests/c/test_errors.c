@@ -354,8 +354,52 @@ static void every_code_has_a_distinct_message(void** state) {
   assert_string_equal(mss_result_string((mss_result)999), "unknown status code");
 }
 
+/* A refused setting names itself and the value (the sentence Python raises
+ * too) and leaves the definition as it was. */
+static void refused_settings_name_the_value(void** state) {
+  mss_world_def d = mss_default_world_def(), before;
+  const mss_setting_info* e = mss_setting_find("restitution");
+  const mss_setting_info* K = mss_setting_find("stiffness");
+  const mss_setting_info* box = mss_setting_find("walls");
+  const int32_t ie = (int32_t)(e - mss_setting_at(0)), iK = (int32_t)(K - mss_setting_at(0));
+  const int32_t ibox = (int32_t)(box - mss_setting_at(0));
+  const double two = 2.0, zero = 0.0, inverted[4] = {1.0, -1.0, -1.0, 1.0};
+  char err[256];
+  (void)state;
+  before = d;
+  assert_int_equal(mss_def_set_setting(&d, ie, &two, err, sizeof err), MSS_ERR_BAD_VALUE);
+  assert_string_equal(err, "restitution 2 is outside [0, 1]");
+  assert_int_equal(mss_def_set_setting(&d, iK, &zero, err, sizeof err), MSS_ERR_BAD_VALUE);
+  assert_string_equal(err, "stiffness 0 must be > 0");
+  assert_int_equal(mss_def_set_setting(&d, ibox, inverted, err, sizeof err), MSS_ERR_BAD_WALLS);
+  assert_string_equal(err, "walls (1, -1, -1, 1) need xmin < xmax and ymin < ymax");
+  assert_int_equal(mss_def_set_setting(&d, mss_setting_count(), &two, err, sizeof err), MSS_ERR_BAD_VALUE);
+  assert_memory_equal(&d, &before, sizeof d);
+  assert_null(mss_setting_at(-1));
+  assert_null(mss_setting_find("no_such_setting"));
+}
+
+/* The names the bindings, the viewer and the files use come from the core. */
+static void names_of_codes_and_integrators(void** state) {
+  mss_integrator it = MSS_EULER;
+  int i;
+  (void)state;
+  assert_string_equal(mss_result_name(MSS_ERR_FULL), "MSS_ERR_FULL");
+  assert_string_equal(mss_result_name((mss_result)999), "MSS_UNKNOWN");
+  for (i = 0; i < MSS_INTEGRATOR_COUNT_; i++) {
+    MSS_ASSERT_OK(mss_integrator_from_name(mss_integrator_name((mss_integrator)i), &it));
+    assert_int_equal(it, i);
+  }
+  MSS_ASSERT_OK(mss_integrator_from_name("modified_euler", &it));
+  assert_int_equal(it, MSS_SEMI_IMPLICIT);
+  assert_int_equal(mss_integrator_from_name("leapfrog", &it), MSS_ERR_BAD_INTEGRATOR);
+  assert_null(mss_integrator_name((mss_integrator)MSS_INTEGRATOR_COUNT_));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(refused_settings_name_the_value),
+      cmocka_unit_test(names_of_codes_and_integrators),
     cmocka_unit_test(create_rejects_bad_definitions),
     cmocka_unit_test(setters_reject_bad_values),
     cmocka_unit_test(add_particle_rejects_bad_values_and_full_world),

@@ -642,6 +642,91 @@ static void new_functions_refuse_null_arguments(void** state) {
   mss_world_destroy(w);
 }
 
+/* Every row of the settings table has its line in a saved file, and a
+ * value other than the default in every row survives a save and a load
+ * (expected: the same bits, as the format writes hex floats). */
+static void every_setting_of_the_table_round_trips(void** state) {
+  mss_world_def d = mss_default_world_def();
+  mss_world* w = NULL;
+  mss_world* back = NULL;
+  mss_world_def got;
+  char text[8192], line[64], err[256] = "";
+  size_t len = 0;
+  int32_t i, k;
+  (void)state;
+  for (i = 0; i < mss_setting_count(); i++) {
+    const mss_setting_info* s = mss_setting_at(i);
+    double v[4];
+    MSS_ASSERT_OK(mss_def_get_setting(&d, i, v));
+    for (k = 0; k < s->count; k++) {
+      /* a value inside the row's range that differs from the default */
+      if (s->kind == MSS_SETTING_BOOL) v[k] = 1.0 - v[k];
+      else if (s->kind == MSS_SETTING_INTEGRATOR) v[k] = MSS_RK4;
+      else if (s->kind == MSS_SETTING_INT32) v[k] = v[k] + 3;
+      else if (s->max < INFINITY) v[k] = 0.5 * (s->min + s->max) + 0.0625;
+      else v[k] = v[k] * 1.5 + 0.125 * (k + 1);
+    }
+    MSS_ASSERT_OK(mss_def_set_setting(&d, i, v, err, sizeof err));
+  }
+  MSS_ASSERT_OK(mss_world_create(&d, &w));
+  MSS_ASSERT_OK(mss_world_save_text(w, text, sizeof text, &len));
+  for (i = 0; i < mss_setting_count(); i++) {
+    snprintf(line, sizeof line, "\n%s ", mss_setting_at(i)->name);
+    if (!strstr(text, line)) fail_msg("no line for setting '%s' in:\n%s", mss_setting_at(i)->name, text);
+  }
+  MSS_ASSERT_OK(mss_world_load_text(text, len, &back, err, sizeof err));
+  MSS_ASSERT_OK(mss_world_get_def(back, &got));
+  for (i = 0; i < mss_setting_count(); i++) {
+    double a[4], b[4];
+    mss_def_get_setting(&d, i, a);
+    mss_def_get_setting(&got, i, b);
+    if (memcmp(a, b, sizeof(double) * (size_t)mss_setting_at(i)->count) != 0)
+      fail_msg("setting '%s' changed in a round trip", mss_setting_at(i)->name);
+  }
+  mss_world_destroy(back);
+  mss_world_destroy(w);
+}
+
+/* A version 1 file (one "capacity P S" line, "walls off BOX") loads as the
+ * version 2 file of the same scene does. */
+static void a_version_1_file_loads_as_its_version_2_twin(void** state) {
+  const char* v1 =
+      "mss-scene 1\n"
+      "capacity 8 6\n"
+      "walls off -2 -1 2 1\n"
+      "restitution 0.5\n"
+      "particles 2\n"
+      "p 0 0 0 0 0.01 0.02 1\n"
+      "p 0.5 0 1 0 0.01 0.02 0\n"
+      "springs 1\n"
+      "s 0 1 0.5 derived\n"
+      "end\n";
+  const char* v2 =
+      "mss-scene 2\n"
+      "particle_capacity 8\n"
+      "spring_capacity 6\n"
+      "has_walls 0\n"
+      "walls -2 -1 2 1\n"
+      "restitution 0.5\n"
+      "particles 2\n"
+      "p 0 0 0 0 0.01 0.02 1\n"
+      "p 0.5 0 1 0 0.01 0.02 0\n"
+      "springs 1\n"
+      "s 0 1 0.5 derived\n"
+      "end\n";
+  mss_world* a = NULL;
+  mss_world* b = NULL;
+  char err[256] = "";
+  (void)state;
+  MSS_ASSERT_OK(mss_world_load_text(v1, strlen(v1), &a, err, sizeof err));
+  MSS_ASSERT_OK(mss_world_load_text(v2, strlen(v2), &b, err, sizeof err));
+  assert_true(mss_world_hash(a) == mss_world_hash(b));
+  assert_int_equal(mss_world_particle_capacity(a), 8);
+  assert_int_equal(mss_world_spring_capacity(a), 6);
+  mss_world_destroy(a);
+  mss_world_destroy(b);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(save_then_load_gives_every_array_back_bit_for_bit),
@@ -653,6 +738,8 @@ int main(void) {
       cmocka_unit_test(the_good_file_loads),
       cmocka_unit_test(every_truncation_is_refused_and_names_a_line),
       cmocka_unit_test(unknown_version_and_not_a_scene_file),
+      cmocka_unit_test(every_setting_of_the_table_round_trips),
+      cmocka_unit_test(a_version_1_file_loads_as_its_version_2_twin),
       cmocka_unit_test(nan_and_infinite_numbers_are_refused),
       cmocka_unit_test(negative_masses_and_bad_particle_values_are_refused),
       cmocka_unit_test(bad_spring_ends_are_refused),

@@ -220,7 +220,8 @@ MSS_API mss_result mss_world_step_auto(mss_world* w, double dt, double safety, i
  * may ask at once. */
 MSS_API double mss_world_max_stable_dt(const mss_world* w);
 
-/* The Gershgorin bound on the highest angular frequency, rad/s (0 for no springs). */
+/* The Gershgorin bound on the highest angular frequency, rad/s (0 for no
+ * springs; INFINITY when its O(n) working memory cannot be allocated). */
 MSS_API double mss_world_omega_max(const mss_world* w);
 
 /* Energy guard: when on, a step is reported UNSTABLE and undone when the
@@ -320,8 +321,9 @@ MSS_API bool mss_world_inside_walls(const mss_world* w);
 
 /* ---- Scene files (docs/scene-format.md) ---------------------------------- */
 
-/* A scene file is UTF-8 text: a version line "mss-scene 1", the world's
- * settings, then every particle and spring, then "end". Doubles are written
+/* A scene file is UTF-8 text: a version line "mss-scene 2", one line per
+ * setting of MSS_SETTINGS_TABLE, then every particle and spring, then
+ * "end" (version 1 files load too). Doubles are written
  * as C99 hex floats (%a), so a save and a load give back every value bit for
  * bit. The functions below never change a world when they fail; `err`
  * (err_size bytes, may be NULL with err_size 0) then receives a full sentence
