@@ -21,7 +21,20 @@ if(NOT pybind11_DIR)
 endif()
 find_package(pybind11 CONFIG REQUIRED)
 
-pybind11_add_module(_libmss src/module.cpp)
+# One file a concept, each with an init function module.cpp calls (pybind11's
+# FAQ, "How can I reduce the build time?").
+pybind11_add_module(_libmss
+  src/module.cpp
+  src/errors.cpp
+  src/convert.cpp
+  src/world_settings.cpp
+  src/world_state.cpp
+  src/world_particles.cpp
+  src/world_step.cpp
+  src/world_edit.cpp
+  src/world_observe.cpp
+  src/world_files.cpp
+  src/world_history.cpp)
 target_link_libraries(_libmss PRIVATE mss::mss)
 set_target_properties(_libmss PROPERTIES
   CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)

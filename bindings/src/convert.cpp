@@ -1,0 +1,105 @@
+// Conversions from Python arguments to the C library's values (convert.hpp).
+#include "convert.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "errors.hpp"
+
+namespace mss_py {
+
+int32_t to_index(long long i) {
+  if (i < std::numeric_limits<int32_t>::min() || i > std::numeric_limits<int32_t>::max())
+    fail(MSS_ERR_BAD_INDEX, "index " + std::to_string(i) + " does not fit in int32");
+  return static_cast<int32_t>(i);
+}
+
+double to_number(py::handle h, const char* what) {
+  const double v = PyFloat_AsDouble(h.ptr());
+  if (v == -1.0 && PyErr_Occurred()) {
+    PyErr_Clear();
+    throw py::type_error(std::string(what) + " must be numbers");
+  }
+  return v;
+}
+
+std::pair<double, double> to_vec2(py::handle obj, const char* what) {
+  if (!py::isinstance<py::sequence>(obj) || py::isinstance<py::str>(obj) || py::len(obj) != 2)
+    throw py::type_error(std::string(what) + " must be a sequence of two numbers (x, y)");
+  py::sequence seq = py::reinterpret_borrow<py::sequence>(obj);
+  return {to_number(seq[0], what), to_number(seq[1], what)};
+}
+
+std::optional<mss_walls> to_walls(py::handle obj) {
+  if (obj.is_none()) return std::nullopt;
+  if (!py::isinstance<py::sequence>(obj) || py::isinstance<py::str>(obj) || py::len(obj) != 4)
+    throw py::type_error("walls must be None or a sequence (xmin, ymin, xmax, ymax)");
+  py::sequence seq = py::reinterpret_borrow<py::sequence>(obj);
+  mss_walls walls{to_number(seq[0], "walls"), to_number(seq[1], "walls"), to_number(seq[2], "walls"),
+                  to_number(seq[3], "walls")};
+  return walls;
+}
+
+namespace {
+
+std::string integrator_choices() {
+  std::string s;
+  for (const auto& entry : kIntegrators) {
+    if (!s.empty()) s += ", ";
+    s += std::string("'") + entry.name + "'";
+  }
+  return s;
+}
+
+}  // namespace
+
+mss_integrator to_integrator(py::handle obj) {
+  if (!py::isinstance<py::str>(obj)) throw py::type_error("integrator must be a string, one of " + integrator_choices());
+  const std::string name = obj.cast<std::string>();
+  for (const auto& entry : kIntegrators)
+    if (name == entry.name) return entry.value;
+  fail(MSS_ERR_BAD_INTEGRATOR, "got '" + name + "'; expected one of " + integrator_choices());
+}
+
+const char* integrator_name(mss_integrator value) {
+  for (const auto& entry : kIntegrators)
+    if (entry.value == value) return entry.name;
+  return "unknown";
+}
+
+std::vector<double> to_column(py::handle obj, py::ssize_t n, const char* what) {
+  DoubleArray a = DoubleArray(py::reinterpret_borrow<py::object>(obj));
+  std::vector<double> out(static_cast<size_t>(n));
+  if (a.ndim() == 0 || (a.ndim() == 1 && a.shape(0) == 1 && n != 1)) {
+    std::fill(out.begin(), out.end(), a.data()[0]);
+  } else if (a.ndim() == 1 && a.shape(0) == n) {
+    std::copy(a.data(), a.data() + n, out.begin());
+  } else {
+    throw py::value_error(std::string(what) + " must be a scalar or have shape (" + std::to_string(n) + ",)");
+  }
+  return out;
+}
+
+DoubleArray to_pairs(py::handle obj, const char* what) {
+  DoubleArray a = DoubleArray(py::reinterpret_borrow<py::object>(obj));
+  if (a.size() == 0) return a;
+  if (a.ndim() != 2 || a.shape(1) != 2) throw py::value_error(std::string(what) + " must have shape (n, 2)");
+  return a;
+}
+
+int32_t batch_size(py::ssize_t n) {
+  if (n > std::numeric_limits<int32_t>::max()) fail(MSS_ERR_FULL, std::to_string(n) + " items in one call");
+  return static_cast<int32_t>(n);
+}
+
+py::object make_range(int32_t first, int32_t n) {
+  return py::reinterpret_borrow<py::object>(reinterpret_cast<PyObject*>(&PyRange_Type))(first, first + n);
+}
+
+std::string to_path(py::handle path) {
+  py::object fs = py::module_::import("os").attr("fspath")(path);
+  if (!py::isinstance<py::str>(fs)) throw py::type_error("path must be a str or an os.PathLike of str");
+  return fs.cast<std::string>();
+}
+
+}  // namespace mss_py

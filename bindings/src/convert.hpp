@@ -1,0 +1,61 @@
+// Conversions from Python arguments to the C library's values: indices,
+// numbers, vectors, walls, integrator names, per-item columns and paths. A bad
+// argument raises TypeError or ValueError naming it, or an MssError.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "mss/mss.h"
+
+namespace mss_py {
+
+namespace py = pybind11;
+
+int32_t to_index(long long i);
+
+// A Python number as a double, or a TypeError naming what it was for (not
+// pybind11's "Unable to cast" RuntimeError).
+double to_number(py::handle h, const char* what);
+
+std::pair<double, double> to_vec2(py::handle obj, const char* what);
+
+std::optional<mss_walls> to_walls(py::handle obj);
+
+struct IntegratorName {
+  const char* name;
+  mss_integrator value;
+};
+// The first name of each integrator is its canonical one (what the getter returns).
+inline constexpr IntegratorName kIntegrators[] = {
+    {"euler", MSS_EULER},     {"semi_implicit", MSS_SEMI_IMPLICIT}, {"verlet", MSS_VERLET},
+    {"implicit", MSS_IMPLICIT}, {"rk4", MSS_RK4},                   {"modified_euler", MSS_SEMI_IMPLICIT},
+};
+
+mss_integrator to_integrator(py::handle obj);
+
+const char* integrator_name(mss_integrator value);
+
+using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// A per-item column: a scalar repeated n times, or exactly n values.
+std::vector<double> to_column(py::handle obj, py::ssize_t n, const char* what);
+
+// An (n, 2) float64 array (a list of pairs works too), or an empty one.
+DoubleArray to_pairs(py::handle obj, const char* what);
+
+int32_t batch_size(py::ssize_t n);
+
+py::object make_range(int32_t first, int32_t n);
+
+// A str or os.PathLike as the C library's path.
+std::string to_path(py::handle path);
+
+}  // namespace mss_py

@@ -1,0 +1,56 @@
+// The World class: one C++ object owning one mss_world*, and the functions
+// that bind its Python methods and properties, one file per concept.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstdint>
+
+#include "errors.hpp"
+#include "mss/mss.h"
+
+namespace mss_py {
+
+namespace py = pybind11;
+
+class World {
+ public:
+  explicit World(const mss_world_def& def) { check(mss_world_create(&def, &w_)); }
+  // Takes ownership of a world the C library made (mss_world_load).
+  explicit World(mss_world* adopted) : w_(adopted) {}
+  ~World() { mss_world_destroy(w_); }
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  mss_world* get() const { return w_; }
+
+  mss_world_def def() const {
+    mss_world_def d = mss_default_world_def();
+    check(mss_world_get_def(w_, &d));
+    return d;
+  }
+
+  int32_t particles() const { return mss_world_particle_count(w_); }
+  int32_t springs() const { return mss_world_spring_count(w_); }
+
+ private:
+  mss_world* w_ = nullptr;
+};
+
+inline World& world_of(py::handle self) { return self.cast<World&>(); }
+
+// Each binds one part of libmss.World (and the module functions that go with
+// it); module.cpp calls them in this order.
+void init_energy(py::module_& m);                                 // world_observe.cpp: the Energy class
+void init_world_settings(py::class_<World>& world);               // the constructor, the parameters
+void init_world_state(py::class_<World>& world);                  // counts, capacities, the numpy views
+void init_world_particles(py::class_<World>& world);              // adding particles and springs
+void init_world_step(py::module_& m, py::class_<World>& world);   // stepping, the stable step
+void init_world_edit(py::class_<World>& world);                   // pick, nails, drag, backup, initialize
+void init_world_observe(py::class_<World>& world);                // repr, energy, hash, inside_walls
+void init_world_files(py::module_& m, py::class_<World>& world);  // scene files: save, load
+void init_world_history(py::class_<World>& world);                // the edit history
+
+}  // namespace mss_py

@@ -1,0 +1,87 @@
+// libmss.World: picking, nails, dragging, backup/undo, the default chain and initialize.
+#include "world.hpp"
+
+#include <cstdint>
+
+#include "convert.hpp"
+
+namespace mss_py {
+
+void init_world_edit(py::class_<World>& world) {
+  world.def(
+      "pick",
+      [](const World& W, double x, double y, double radius) -> py::object {
+        int32_t index = -1;
+        check(mss_world_pick(W.get(), x, y, radius, &index));
+        if (index < 0) return py::none();
+        return py::int_(index);
+      },
+      py::arg("x"), py::arg("y"), py::arg("radius") = 0.25,
+      "The index of the particle nearest (x, y) within `radius` m, or None (mss_world_pick). The drag anchor "
+      "is never picked; 0.25 m is the course's pick radius.");
+  world.def(
+      "nail", [](World& W, long long i) { check(mss_world_nail(W.get(), to_index(i))); }, py::arg("i"),
+      "Nail particle i: it keeps its position and has zero velocity. Raises BadIndexError, StateError (the drag "
+      "anchor).");
+  world.def(
+      "unnail", [](World& W, long long i) { check(mss_world_unnail(W.get(), to_index(i))); }, py::arg("i"),
+      "Free particle i. Raises BadIndexError, StateError (the drag anchor).");
+  world.def(
+      "toggle_nail", [](World& W, long long i) { check(mss_world_toggle_nail(W.get(), to_index(i))); },
+      py::arg("i"), "Nail particle i if it is free, free it if it is nailed. Raises as nail.");
+  world.def(
+      "remove_all_nails", [](World& W) { check(mss_world_remove_all_nails(W.get())); },
+      "Free every particle (but the drag anchor).");
+  world.def(
+      "begin_drag",
+      [](World& W, long long i, double x, double y) { check(mss_world_begin_drag(W.get(), to_index(i), x, y)); },
+      py::arg("i"), py::arg("x"), py::arg("y"),
+      "Start dragging particle i toward (x, y) m: a temporary nailed anchor particle (always the last one) is "
+      "joined to i by a spring of rest length 0 and drag_stiffness. Adding particles or springs is refused "
+      "until end_drag. Raises BadIndexError, BadValueError, StateError (already dragging).");
+  world.def(
+      "drag_to", [](World& W, double x, double y) { check(mss_world_drag_to(W.get(), x, y)); }, py::arg("x"),
+      py::arg("y"), "Move the drag anchor to (x, y) m. Raises StateError with no drag, BadValueError.");
+  world.def(
+      "end_drag", [](World& W) { check(mss_world_end_drag(W.get())); },
+      "End the drag: remove the anchor particle and its spring. Raises StateError with no drag.");
+  world.def_property_readonly(
+      "drag_target",
+      [](const World& W) -> py::object {
+        const int32_t target = mss_world_drag_target(W.get());
+        if (target < 0) return py::none();
+        return py::int_(target);
+      },
+      "The particle being dragged, or None.");
+  world.def(
+      "backup", [](World& W) { check(mss_world_backup(W.get())); },
+      "Back up every particle's position and velocity (not nails, not springs). Raises StateError while "
+      "dragging.");
+  world.def(
+      "undo", [](World& W) { check(mss_world_undo(W.get())); },
+      "Restore the positions and velocities of the last backup (nails and springs stay); the backup is kept. "
+      "Raises StateError before any backup or while dragging.");
+  world.def_property_readonly(
+      "has_backup", [](const World& W) { return mss_world_has_backup(W.get()) != 0; },
+      "True once backup() has been called.");
+  world.def(
+      "add_default_chain",
+      [](World& W) {
+        int32_t first = 0;
+        check(mss_world_add_default_chain(W.get(), &first));
+        return first;
+      },
+      "Add the specification's default chain (the library's one definition, shared with C and the viewer): "
+      "a nail at (-0.3, 0.6) and 4 free particles of 0.01 kg and radius 0.02 m, 0.15 m apart to its right, "
+      "joined by springs with k = K / l. Returns the index of the nailed particle.");
+  world.def(
+      "mark_initial", [](World& W) { check(mss_world_mark_initial(W.get())); },
+      "Record the whole scene (particles, springs, nails, parameters) as the one initialize() restores; the "
+      "first step records it by itself if this was never called.");
+  world.def(
+      "initialize", [](World& W) { check(mss_world_initialize(W.get())); },
+      "Bring back the recorded initial scene (see mark_initial), or with none recorded empty the world and "
+      "restore the creation parameters; the backup is kept. Raises StateError while dragging.");
+}
+
+}  // namespace mss_py

@@ -1,0 +1,90 @@
+// Scene files (docs/scene-format.md): libmss.World.save, scene_text and load_into, libmss.load and load_text.
+#include "world.hpp"
+
+#include <cstddef>
+#include <string>
+
+#include "convert.hpp"
+
+namespace mss_py {
+
+namespace {
+
+// Calls a scene-file function that reports details into an error buffer;
+// the detail (file, line, what) goes into the exception message.
+template <typename F>
+void check_with_detail(F&& call) {
+  char err[1024] = "";
+  const mss_result r = call(err, sizeof err);
+  if (r != MSS_OK) fail(r, err);
+}
+
+std::string scene_text(const World& W) {
+  size_t need = 0;
+  const mss_result r = mss_world_save_text(W.get(), nullptr, 0, &need);
+  if (r != MSS_ERR_FULL) check(r);
+  std::string text(need + 1, '\0');
+  size_t len = 0;
+  check(mss_world_save_text(W.get(), &text[0], text.size(), &len));
+  text.resize(len);
+  return text;
+}
+
+}  // namespace
+
+void init_world_files(py::module_& m, py::class_<World>& world) {
+  world.def(
+      "save",
+      [](const World& W, py::handle path) {
+        const std::string p = to_path(path);
+        check_with_detail([&](char* err, size_t n) { return mss_world_save(W.get(), p.c_str(), err, n); });
+      },
+      py::arg("path"),
+      R"doc(Write the scene (settings, particles, springs) to `path` as a versioned text file
+(mss_world_save). Every double is written as a hex float, so load() gives it
+back bit for bit. The text goes to "<path>.tmp" first and is renamed over
+`path`, so a crash mid-save never damages the previous file. During a drag the
+temporary anchor is left out. Raises BadValueError when a state array holds an
+invalid value (nothing written), SceneFileError when the file cannot be written.)doc");
+  world.def("scene_text", &scene_text,
+            "The scene file text that save() would write (mss_world_save_text).");
+  world.def(
+      "load_into",
+      [](World& W, py::handle path) {
+        const std::string p = to_path(path);
+        check_with_detail([&](char* err, size_t n) { return mss_world_load_into(W.get(), p.c_str(), err, n); });
+      },
+      py::arg("path"),
+      "Replace this world's scene and settings by the file's, keeping its capacity, backup, initial scene and "
+      "energy guard (mss_world_load_into); one undoable edit. The whole file is checked first: on any error "
+      "the world is unchanged. Raises as libmss.load, and CapacityError when the file does not fit.");
+  m.def(
+      "load",
+      [](py::handle path) {
+        const std::string p = to_path(path);
+        mss_world* w = nullptr;
+        check_with_detail([&](char* err, size_t n) { return mss_world_load(p.c_str(), &w, err, n); });
+        return new World(w);
+      },
+      py::arg("path"), py::return_value_policy::take_ownership,
+      R"doc(Read a scene file into a new World of the file's capacity (mss_world_load).
+
+The whole file is checked before the world is made. Raises SceneFormatError
+(truncated file, unknown version, bad syntax, absurd sizes), BadValueError (NaN
+or infinite numbers, negative masses, self or duplicate springs), BadIndexError
+(a spring end that is not a particle), CapacityError (more particles than the
+file's capacity) or SceneFileError (cannot open); the message names the file
+and the line.)doc");
+  m.def(
+      "load_text",
+      [](const std::string& text) {
+        mss_world* w = nullptr;
+        check_with_detail(
+            [&](char* err, size_t n) { return mss_world_load_text(text.data(), text.size(), &w, err, n); });
+        return new World(w);
+      },
+      py::arg("text"), py::return_value_policy::take_ownership,
+      "A new World from scene file text (mss_world_load_text); errors as load, the line named in 'scene text:N'.");
+}
+
+}  // namespace mss_py

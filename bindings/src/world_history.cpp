@@ -1,0 +1,67 @@
+// libmss.World: the edit history (undo_edit, redo_edit, its limits and its state).
+#include "world.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+namespace mss_py {
+
+namespace {
+
+py::dict history_dict(const World& W) {
+  mss_history_info h{};
+  check(mss_world_history_info(W.get(), &h));
+  py::dict d;
+  d["undo_levels"] = h.undo_levels;
+  d["redo_levels"] = h.redo_levels;
+  d["max_levels"] = h.max_levels;
+  d["bytes"] = h.bytes;
+  d["max_bytes"] = h.max_bytes;
+  d["recording"] = h.recording != 0;
+  return d;
+}
+
+}  // namespace
+
+void init_world_history(py::class_<World>& world) {
+  world.def(
+      "undo_edit", [](World& W) { check(mss_world_undo_edit(W.get())); },
+      R"doc(Undo the last edit (mss_world_undo_edit): the scene comes back bit for bit as it
+was just before it, positions and velocities included (the motion since the
+edit is undone too). Edits: adding particles or springs, set_spring, nails,
+remove_all_nails, a whole drag, every parameter change, undo() (U),
+initialize() and load_into(); stepping is not an edit. backup()/undo() are
+separate and unchanged. Raises StateError when there is nothing to undo, during
+a drag, or when the scene is too large for the history's memory bound.)doc");
+  world.def(
+      "redo_edit", [](World& W) { check(mss_world_redo_edit(W.get())); },
+      "Redo the last undone edit (mss_world_redo_edit): back to the scene as it was at the undo, bit for bit. A "
+      "new edit clears the redo steps. Raises StateError when there is nothing to redo or during a drag.");
+  world.def(
+      "clear_history", [](World& W) { check(mss_world_clear_history(W.get())); },
+      "Forget every undo and redo step (mss_world_clear_history).");
+  world.def(
+      "set_history_limits",
+      [](World& W, long long max_levels, long long max_bytes) {
+        if (max_levels < 0 || max_levels > std::numeric_limits<int32_t>::max() || max_bytes < 0)
+          fail(MSS_ERR_BAD_VALUE, "max_levels and max_bytes must be >= 0");
+        check(mss_world_set_history_limits(W.get(), static_cast<int32_t>(max_levels),
+                                           static_cast<size_t>(max_bytes)));
+      },
+      py::arg("max_levels") = static_cast<long long>(MSS_HISTORY_DEFAULT_LEVELS),
+      py::arg("max_bytes") = static_cast<long long>(MSS_HISTORY_DEFAULT_BYTES),
+      "Bound the edit history (mss_world_set_history_limits): at most max_levels snapshots using at most "
+      "max_bytes in all (default 256 levels, 64 MiB); the oldest go first. max_levels=0 turns it off.");
+  world.def_property(
+      "history_recording",
+      [](const World& W) { return history_dict(W)["recording"].cast<bool>(); },
+      [](World& W, bool on) { check(mss_world_set_history_recording(W.get(), on ? 1 : 0)); },
+      "True while edits are recorded (mss_world_set_history_recording); False applies edits without recording "
+      "them and keeps the recorded steps.");
+  world.def_property_readonly("history", &history_dict,
+                              "The edit history now: a dict of undo_levels, redo_levels, max_levels, bytes, "
+                              "max_bytes and recording (mss_world_history_info).");
+}
+
+}  // namespace mss_py

@@ -1,0 +1,146 @@
+// libmss.World: adding particles and springs, one or many at a time, and changing a spring.
+#include "world.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "convert.hpp"
+
+namespace mss_py {
+
+void init_world_particles(py::class_<World>& world) {
+  // -- particles
+  world.def(
+      "add_particle",
+      [](World& W, double x, double y, double mass, double radius, bool nailed, double vx, double vy) {
+        mss_particle_def p = mss_default_particle_def();
+        p.x = x;
+        p.y = y;
+        p.vx = vx;
+        p.vy = vy;
+        p.mass = mass;
+        p.radius = radius;
+        p.nailed = nailed ? 1 : 0;
+        int32_t index = -1;
+        check(mss_world_add_particle(W.get(), &p, &index));
+        return index;
+      },
+      py::arg("x"), py::arg("y"), py::arg("mass") = 1.0, py::arg("radius") = 0.0, py::arg("nailed") = false,
+      py::arg("vx") = 0.0, py::arg("vy") = 0.0,
+      R"doc(Add one particle at (x, y) m with mass (kg, > 0), wall radius (m, >= 0),
+nailed flag and velocity (vx, vy) m/s; returns its index (mss_world_add_particle).
+Raises BadValueError, CapacityError, StateError (while dragging).)doc");
+
+  world.def(
+      "add_particles",
+      [](World& W, py::handle positions, py::handle velocities, py::handle mass, py::handle radius,
+         py::handle nailed) {
+        DoubleArray xy = to_pairs(positions, "positions");
+        const int32_t n = batch_size(xy.size() / 2);
+        if (n == 0) return make_range(W.particles(), 0);
+        std::optional<DoubleArray> vxy;
+        if (!velocities.is_none()) {
+          vxy = to_pairs(velocities, "velocities");
+          if (vxy->size() != xy.size()) throw py::value_error("velocities must have the shape of positions");
+        }
+        // None means the default, as for velocities (and NULL in C)
+        auto or_default = [](py::handle h, py::object fallback) {
+          return h.is_none() ? fallback : py::reinterpret_borrow<py::object>(h);
+        };
+        const std::vector<double> masses = to_column(or_default(mass, py::float_(1.0)), n, "mass");
+        const std::vector<double> radii = to_column(or_default(radius, py::float_(0.0)), n, "radius");
+        const std::vector<double> flags = to_column(or_default(nailed, py::float_(0.0)), n, "nailed");
+        std::vector<uint8_t> nails(flags.size());
+        for (size_t i = 0; i < flags.size(); ++i) {
+          if (flags[i] != 0.0 && flags[i] != 1.0) throw py::value_error("nailed must be True / False (or 1 / 0)");
+          nails[i] = flags[i] != 0.0 ? 1 : 0;
+        }
+        int32_t first = -1;
+        check(mss_world_add_particles(W.get(), n, xy.data(), vxy ? vxy->data() : nullptr, masses.data(),
+                                      radii.data(), nails.data(), &first));
+        return make_range(first, n);
+      },
+      py::arg("positions"), py::arg("velocities") = py::none(), py::arg("mass") = 1.0, py::arg("radius") = 0.0,
+      py::arg("nailed") = false,
+      R"doc(Add n particles in one call, all or none (mss_world_add_particles).
+
+positions: (n, 2) in m; velocities: (n, 2) in m/s or None (at rest);
+mass, radius, nailed: a scalar for all or one value per particle; None is the default (1 kg, 0 m, free).
+Returns the new indices as a range. Raises as add_particle.)doc");
+
+  // -- springs
+  world.def(
+      "add_spring",
+      [](World& W, long long i, long long j, std::optional<double> stiffness, std::optional<double> rest_length) {
+        mss_spring_def s = mss_default_spring_def();
+        s.a = to_index(i);
+        s.b = to_index(j);
+        if (rest_length) {
+          s.rest_from_distance = 0;
+          s.rest_length = *rest_length;
+        }
+        if (stiffness) {
+          s.derived_stiffness = 0;
+          s.stiffness = *stiffness;
+        }
+        int32_t index = -1;
+        check(mss_world_add_spring(W.get(), &s, &index));
+        return index;
+      },
+      py::arg("i"), py::arg("j"), py::arg("stiffness") = py::none(), py::arg("rest_length") = py::none(),
+      R"doc(Join particles i and j by a spring; returns its index (mss_world_add_spring).
+
+stiffness: k in N/m, or None for k = K / rest_length (follows the global K).
+rest_length: in m, or None for the current distance of i and j.
+Raises BadIndexError, BadValueError (self spring, duplicate, zero length with
+derived stiffness, negative values), CapacityError, StateError (while dragging).)doc");
+
+  world.def(
+      "add_springs",
+      [](World& W, py::handle ends, py::handle stiffness, py::handle rest_length) {
+        py::array raw = py::array::ensure(ends);
+        if (!raw) throw py::type_error("ends must be an (m, 2) array of particle indices");
+        if (raw.size() == 0) return make_range(W.springs(), 0);
+        const char kind = raw.dtype().kind();
+        if (kind != 'i' && kind != 'u') throw py::type_error("ends must hold integers (particle indices)");
+        if (raw.ndim() != 2 || raw.shape(1) != 2) throw py::value_error("ends must have shape (m, 2)");
+        auto wide = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(raw);
+        if (!wide) throw py::error_already_set();
+        const int32_t n = batch_size(wide.shape(0));
+        std::vector<int32_t> pairs(static_cast<size_t>(2) * n);
+        for (size_t k = 0; k < pairs.size(); ++k) pairs[k] = to_index(wide.data()[k]);
+        std::vector<double> rest, stiff;
+        if (!rest_length.is_none()) rest = to_column(rest_length, n, "rest_length");
+        if (!stiffness.is_none()) stiff = to_column(stiffness, n, "stiffness");
+        int32_t first = -1;
+        check(mss_world_add_springs(W.get(), n, pairs.data(), rest.empty() ? nullptr : rest.data(),
+                                    stiff.empty() ? nullptr : stiff.data(), &first));
+        return make_range(first, n);
+      },
+      py::arg("ends"), py::arg("stiffness") = py::none(), py::arg("rest_length") = py::none(),
+      R"doc(Add m springs in one call, all or none (mss_world_add_springs).
+
+ends: (m, 2) integer particle indices; stiffness: None (derived, K / l),
+a scalar or m values in N/m; rest_length: None (current distances), a scalar
+or m values in m. Returns the new indices as a range. Raises as add_spring.)doc");
+
+  world.def(
+      "set_spring",
+      [](World& W, long long s, std::optional<double> rest_length, std::optional<double> stiffness) {
+        const int32_t index = to_index(s);
+        double rest = 0.0;  // an out-of-range index is reported by the C call below
+        if (rest_length) {
+          rest = *rest_length;
+        } else if (index >= 0 && index < W.springs()) {
+          rest = mss_world_rest_lengths(W.get())[index];
+        }
+        check(mss_world_set_spring(W.get(), index, rest, stiffness ? 0 : 1, stiffness ? *stiffness : 0.0));
+      },
+      py::arg("s"), py::arg("rest_length") = py::none(), py::arg("stiffness") = py::none(),
+      "Change spring s (mss_world_set_spring): rest_length in m (None keeps it) and stiffness k in N/m "
+      "(None: derived, k = K / rest_length). Raises as add_spring.");
+}
+
+}  // namespace mss_py

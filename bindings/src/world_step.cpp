@@ -1,0 +1,66 @@
+// libmss.World: stepping, the stable step bound, and the benchmarks' step loop.
+#include "world.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <string>
+
+namespace mss_py {
+
+void init_world_step(py::module_& m, py::class_<World>& world) {
+  world.def(
+      "step",
+      [](World& W, double dt, py::handle substeps, double safety, long long max_substeps) -> long long {
+        PyObject* obj = substeps.ptr();
+        if (PyLong_Check(obj) || (!PyUnicode_Check(obj) && PyIndex_Check(obj))) {
+          int overflow = 0;
+          py::object as_int = py::reinterpret_steal<py::object>(PyNumber_Index(obj));
+          if (!as_int) throw py::error_already_set();
+          const long long n = PyLong_AsLongLongAndOverflow(as_int.ptr(), &overflow);
+          if (overflow != 0) fail(MSS_ERR_BAD_STEP, "substeps does not fit in int32");
+          if (n > std::numeric_limits<int32_t>::max() || n < std::numeric_limits<int32_t>::min())
+            fail(MSS_ERR_BAD_STEP, "substeps " + std::to_string(n) + " does not fit in int32");
+          check(mss_world_step(W.get(), dt, static_cast<int32_t>(n)));
+          return n;
+        }
+        if (PyUnicode_Check(obj) && substeps.cast<std::string>() == "auto") {
+          const long long cap = std::min<long long>(max_substeps, std::numeric_limits<int32_t>::max());
+          int32_t used = 0;
+          check(mss_world_step_auto(W.get(), dt, safety, static_cast<int32_t>(std::max<long long>(cap, -1)), &used));
+          return used;
+        }
+        throw py::type_error("substeps must be an int >= 1 or \"auto\"");
+      },
+      py::arg("dt"), py::arg("substeps") = 1, py::kw_only(), py::arg("safety") = 0.9,
+      py::arg("max_substeps") = 1000,
+      R"doc(Advance the world by dt seconds in `substeps` equal sub-steps (mss_world_step);
+returns the number of sub-steps used.
+
+substeps="auto" picks the fewest n <= max_substeps with dt / n <= safety *
+max_stable_dt() (mss_world_step_auto).
+Raises BadValueError for a bad dt or substeps, or an invalid state written
+through a view (NaN, mass <= 0, ...; nothing moved); UnstableError when the
+step went non-finite (or tripped the energy guard) or no n <= max_substeps is
+stable: the state from before the call is kept.)doc");
+
+  world.def(
+      "max_stable_dt", [](const World& W) { return mss_world_max_stable_dt(W.get()); },
+      "The largest stable sub-step in s for the current scene and integrator (mss_world_max_stable_dt), from "
+      "the Gershgorin bound on omega_max with damping; inf when nothing limits the step.");
+  world.def(
+      "omega_max", [](const World& W) { return mss_world_omega_max(W.get()); },
+      "The Gershgorin bound on the highest angular frequency in rad/s (mss_world_omega_max); 0 without springs.");
+
+  // Benchmark aid (bench/python_overhead.py): the same step called `count`
+  // times from C++, to separate the C cost from the Python call overhead.
+  m.def(
+      "_step_loop",
+      [](World& W, double dt, int32_t substeps, long long count) {
+        for (long long k = 0; k < count; ++k) check(mss_world_step(W.get(), dt, substeps));
+      },
+      py::arg("world"), py::arg("dt"), py::arg("substeps"), py::arg("count"),
+      "Call mss_world_step(world, dt, substeps) `count` times without returning to Python (benchmarks only).");
+}
+
+}  // namespace mss_py
