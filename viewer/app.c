@@ -53,17 +53,22 @@ double app_world_stiffness(const app* a) {
   return mss_world_get_def(a->world, &d) == MSS_OK ? d.stiffness : app_stiffness(a);
 }
 
+/* The world's walls are the window's box (view_walls). */
+static mss_result walls_from_view(app* a) {
+  const mss_walls walls = view_walls(&a->view);
+  return mss_world_set_walls(a->world, &walls);
+}
+
 /* Pushes every viewer control into the world: used at start and after I,
  * since mss_world_initialize() brings back the parameters of the initial
  * scene, which may differ from the window's walls at that moment. */
 static void apply_controls(app* a) {
-  mss_walls walls = view_walls(&a->view);
   mss_world_set_stiffness(a->world, app_stiffness(a));
   mss_world_set_point_damping(a->world, a->point_damping ? APP_POINT_DAMPING : 0.0);
   mss_world_set_spring_damping(a->world, a->spring_damping ? APP_SPRING_DAMPING : 0.0);
   mss_world_set_gravity(a->world, 0.0, a->gravity ? APP_GRAVITY : 0.0);
   mss_world_set_integrator(a->world, a->integrator);
-  mss_world_set_walls(a->world, &walls);
+  walls_from_view(a);
   mss_world_set_drag_stiffness(a->world, APP_DRAG_STIFFNESS);
   mss_world_set_energy_guard(a->world, a->energy_guard > 1.0, a->energy_guard > 1.0 ? a->energy_guard : 2.0);
 }
@@ -71,11 +76,12 @@ static void apply_controls(app* a) {
 /* The viewer's own changes (its walls following the window, the controls
  * after I or an open) are not the user's edits: they are applied without
  * being recorded, so one key is one step in the edit history. */
-static void unrecorded_walls(app* a) {
-  mss_walls walls = view_walls(&a->view);
+static mss_result unrecorded_walls(app* a) {
+  mss_result r;
   mss_world_set_history_recording(a->world, 0);
-  mss_world_set_walls(a->world, &walls);
+  r = walls_from_view(a);
   mss_world_set_history_recording(a->world, 1);
+  return r;
 }
 
 /* The HUD's controls from what the world holds (after an undo, a redo or an
@@ -476,10 +482,8 @@ void app_resize(app* a, int width, int height) {
   if (height < 16) height = 16;
   a->view.width = width;
   a->view.height = height;
-  walls = view_walls(&a->view);
   /* the window's doing, not an edit of the user's */
-  mss_world_set_history_recording(a->world, 0);
-  a->last_edit = mss_world_set_walls(a->world, &walls);
-  mss_world_set_history_recording(a->world, 1);
+  a->last_edit = unrecorded_walls(a);
+  walls = view_walls(&a->view);
   app_message(a, "window %dx%d: walls x in [%.3f, %.3f]", width, height, walls.xmin, walls.xmax);
 }
