@@ -1,14 +1,12 @@
 /* app: the viewer's state and every command a key or a click can give.
  *
  * Live input and scripts both end in these functions (through input.c), so
- * a script exercises exactly what a user does. Nothing here touches SDL
- * except through the render target it owns; the simulation clock is the
+ * a script exercises exactly what a user does. Nothing here touches SDL: the
+ * window, the render target (render.h) and the font (hud.h) belong to
+ * main.c, and drawing only reads a const app. The simulation clock is the
  * frame counter (one frame = 1/60 s simulated, whatever the wall clock). */
 #ifndef MSS_VIEWER_APP_H
 #define MSS_VIEWER_APP_H
-
-#include <SDL.h>
-#include <SDL_ttf.h>
 
 #include "mss/mss.h"
 #include "scene.h"
@@ -69,11 +67,6 @@ typedef struct app {
   int headless;             /* fixed HUD text, no window */
   char message[APP_MESSAGE_LEN];
   char scene_path[APP_PATH_LEN]; /* the scene file Ctrl+S writes and Ctrl+O opens */
-
-  /* rendering target: everything draws into `surface`, live or headless */
-  SDL_Surface* surface;
-  SDL_Renderer* renderer;
-  TTF_Font* font;
 } app;
 
 /* Creates the world for `scene` with walls for a width x height window and

@@ -58,14 +58,14 @@ void hud_status_line(const app* a, char* buf, size_t size) {
 }
 
 /* Draws one line of text at (x, y) over a dark box; returns its height. */
-static int draw_text(app* a, int x, int y, const char* text, SDL_Color colour) {
+static int draw_text(SDL_Renderer* r, TTF_Font* font, int x, int y, const char* text, SDL_Color colour) {
   SDL_Surface* s;
   SDL_Texture* t;
   SDL_Rect dst, box;
-  if (!a->font || !text[0]) return 0;
-  s = TTF_RenderUTF8_Blended(a->font, text, colour);
+  if (!font || !text[0]) return 0;
+  s = TTF_RenderUTF8_Blended(font, text, colour);
   if (!s) return 0;
-  t = SDL_CreateTextureFromSurface(a->renderer, s);
+  t = SDL_CreateTextureFromSurface(r, s);
   dst.x = x;
   dst.y = y;
   dst.w = s->w;
@@ -74,30 +74,30 @@ static int draw_text(app* a, int x, int y, const char* text, SDL_Color colour) {
   box.y = y;
   box.w = s->w + 6;
   box.h = s->h;
-  SDL_SetRenderDrawBlendMode(a->renderer, SDL_BLENDMODE_BLEND);
-  SDL_SetRenderDrawColor(a->renderer, 0, 0, 0, 160);
-  SDL_RenderFillRect(a->renderer, &box);
+  SDL_SetRenderDrawBlendMode(r, SDL_BLENDMODE_BLEND);
+  SDL_SetRenderDrawColor(r, 0, 0, 0, 160);
+  SDL_RenderFillRect(r, &box);
   if (t) {
-    SDL_RenderCopy(a->renderer, t, NULL, &dst);
+    SDL_RenderCopy(r, t, NULL, &dst);
     SDL_DestroyTexture(t);
   }
   SDL_FreeSurface(s);
   return dst.h;
 }
 
-static void draw_help(app* a) {
+static void draw_help(SDL_Renderer* r, TTF_Font* font, const app* a) {
   const input_key_help* rows = input_help();
   const SDL_Color key_colour = {255, 230, 120, 255};
   const SDL_Color text_colour = {230, 230, 230, 255};
-  int line = TTF_FontLineSkip(a->font);
+  int line = TTF_FontLineSkip(font);
   int n = 0, i, x0, y0;
   SDL_Rect box;
   int key_w = 0, text_w = 0;
   while (rows[n].keys) {
     int w = 0, h = 0;
-    TTF_SizeUTF8(a->font, rows[n].keys, &w, &h);
+    TTF_SizeUTF8(font, rows[n].keys, &w, &h);
     if (w > key_w) key_w = w;
-    TTF_SizeUTF8(a->font, rows[n].action, &w, &h);
+    TTF_SizeUTF8(font, rows[n].action, &w, &h);
     if (w > text_w) text_w = w;
     ++n;
   }
@@ -108,41 +108,41 @@ static void draw_help(app* a) {
   box.y = (a->view.height - box.h) / 2;
   if (box.x < 0) box.x = 0;
   if (box.y < 0) box.y = 0;
-  SDL_SetRenderDrawBlendMode(a->renderer, SDL_BLENDMODE_BLEND);
-  SDL_SetRenderDrawColor(a->renderer, 10, 10, 20, 220);
-  SDL_RenderFillRect(a->renderer, &box);
+  SDL_SetRenderDrawBlendMode(r, SDL_BLENDMODE_BLEND);
+  SDL_SetRenderDrawColor(r, 10, 10, 20, 220);
+  SDL_RenderFillRect(r, &box);
   x0 = box.x + 12;
   y0 = box.y + line / 2;
-  draw_text(a, x0, y0, "mss-viewer keys (mouse: left button)", text_colour);
+  draw_text(r, font, x0, y0, "mss-viewer keys (mouse: left button)", text_colour);
   for (i = 0; i < n; ++i) {
     int y = y0 + (i + 1) * line;
-    draw_text(a, x0, y, rows[i].keys, key_colour);
-    draw_text(a, x0 + key_w, y, rows[i].action, text_colour);
+    draw_text(r, font, x0, y, rows[i].keys, key_colour);
+    draw_text(r, font, x0 + key_w, y, rows[i].action, text_colour);
   }
 }
 
-void hud_draw(app* a) {
+void hud_draw(SDL_Renderer* r, TTF_Font* font, const app* a) {
   const SDL_Color white = {235, 235, 235, 255};
   const SDL_Color warn = {255, 90, 90, 255};
   const SDL_Color dim = {180, 190, 200, 255};
   char line[320];
   int y = 4;
-  if (!a->font) return;
+  if (!font) return;
   hud_status_line(a, line, sizeof line);
-  y += draw_text(a, 6, y, line, white);
+  y += draw_text(r, font, 6, y, line, white);
   if (app_stability_warning(a)) {
     snprintf(line, sizeof line, "WARNING: sub-step h = %.4g s > max stable %.4g s: raise N (1-9) or lower K",
              app_substep_h(a), mss_world_max_stable_dt(a->world));
-    y += draw_text(a, 6, y, line, warn);
+    y += draw_text(r, font, 6, y, line, warn);
   }
   if (a->last_status == MSS_ERR_UNSTABLE) {
-    y += draw_text(a, 6, y, "UNSTABLE: the step blew up; libmss restored the state before it", warn);
+    y += draw_text(r, font, 6, y, "UNSTABLE: the step blew up; libmss restored the state before it", warn);
   } else if (a->last_status != MSS_OK) {
     snprintf(line, sizeof line, "step failed: %s", app_result_name(a->last_status));
-    y += draw_text(a, 6, y, line, warn);
+    y += draw_text(r, font, 6, y, line, warn);
   }
   /* the message goes under the status lines: the floor, where particles
    * settle, stays uncovered */
-  draw_text(a, 6, y, a->message, dim);
-  if (a->show_help) draw_help(a);
+  draw_text(r, font, 6, y, a->message, dim);
+  if (a->show_help) draw_help(r, font, a);
 }

@@ -4,18 +4,22 @@
 #ifndef MSS_VIEWER_HUD_H
 #define MSS_VIEWER_HUD_H
 
+#include <SDL.h>
+#include <SDL_ttf.h>
+
 #include "app.h"
 
 /* Finds and opens the monospace font: $MSS_VIEWER_FONT, then the path found
  * at configure time, then the usual Debian place. Returns NULL (and prints
- * what to do) when none opens. */
+ * what to do) when none opens. The caller owns the font (TTF_CloseFont). */
 TTF_Font* hud_open_font(int point_size);
 
 /* Formats the first HUD line into buf (also used for the state dump's
  * "hud" field, so tests can read what the user sees). */
 void hud_status_line(const app* a, char* buf, size_t size);
 
-/* Draws the HUD (and the help overlay when on) into a->renderer. */
-void hud_draw(app* a);
+/* Draws the HUD (and the help overlay when on) with `font` into `r`; nothing
+ * without a font. */
+void hud_draw(SDL_Renderer* r, TTF_Font* font, const app* a);
 
 #endif

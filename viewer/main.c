@@ -156,14 +156,17 @@ static int make_dirs(const char* path) {
   return 0;
 }
 
+/* The app and the SDL handles around it: the app itself holds none. */
 typedef struct viewer {
   app app;
-  SDL_Window* window; /* NULL when headless */
+  SDL_Window* window;    /* NULL when headless */
+  render_target target;  /* the picture, live or headless */
+  TTF_Font* font;        /* the HUD's */
 } viewer;
 
-static void draw_frame(app* a) {
-  render_world(a);
-  hud_draw(a);
+static void draw_frame(viewer* v) {
+  render_world(&v->target, &v->app);
+  hud_draw(v->target.renderer, v->font, &v->app);
 }
 
 static int host_after_resize(void* ctx) {
@@ -175,20 +178,20 @@ static int host_after_resize(void* ctx) {
       SDL_SetWindowSize(v->window, v->app.view.width, v->app.view.height);
     }
   }
-  return render_target_resize(&v->app);
+  return render_target_resize(&v->target, &v->app.view);
 }
 
 static int host_screenshot(void* ctx, const char* path) {
   viewer* v = (viewer*)ctx;
-  draw_frame(&v->app);
-  return render_save_png(&v->app, path);
+  draw_frame(v);
+  return render_save_png(&v->target, path);
 }
 
 static void present(viewer* v) {
   SDL_Surface* ws = SDL_GetWindowSurface(v->window);
   if (!ws) return;
-  SDL_RenderFlush(v->app.renderer);
-  SDL_BlitSurface(v->app.surface, NULL, ws, NULL);
+  SDL_RenderFlush(v->target.renderer);
+  SDL_BlitSurface(v->target.surface, NULL, ws, NULL);
   SDL_UpdateWindowSurface(v->window);
 }
 
@@ -203,8 +206,8 @@ static int run_bench(viewer* v, long frames) {
     t0 = SDL_GetPerformanceCounter();
     app_frame(a);
     t1 = SDL_GetPerformanceCounter();
-    draw_frame(a);
-    SDL_RenderFlush(a->renderer);
+    draw_frame(v);
+    SDL_RenderFlush(v->target.renderer);
     t2 = SDL_GetPerformanceCounter();
     t_step += t1 - t0;
     t_draw += t2 - t1;
@@ -270,7 +273,7 @@ static int run_live(viewer* v, script* s, const options* o) {
       if (pending < 0) return -1;
     }
     while (SDL_PollEvent(&e)) {
-      if (input_handle_event(a, &e) && render_target_resize(a) != 0) {
+      if (input_handle_event(a, &e) && render_target_resize(&v->target, &a->view) != 0) {
         fprintf(stderr, "mss-viewer: cannot resize the render target: %s\n", SDL_GetError());
         return -1;
       }
@@ -278,7 +281,7 @@ static int run_live(viewer* v, script* s, const options* o) {
     if (a->quit) break;
     app_frame(a);
     if (pending > 0) --pending;
-    draw_frame(a);
+    draw_frame(v);
     present(v);
     if (o->frames >= 0 && a->frame >= o->frames) break;
     elapsed_ms = 1000.0 * (double)(SDL_GetPerformanceCounter() - start) / (double)freq;
@@ -333,8 +336,8 @@ int main(int argc, char** argv) {
   memset(&v, 0, sizeof v);
   r = app_init(&v.app, (scene_kind)scene_from_name(o.scene), o.width, o.height, o.energy_guard ? o.guard_factor : 0.0);
   v.app.headless = headless;
-  v.app.font = hud_open_font(HUD_FONT_SIZE);
-  if (r != MSS_OK || !v.app.font) {
+  v.font = hud_open_font(HUD_FONT_SIZE);
+  if (r != MSS_OK || !v.font) {
     if (r != MSS_OK) fprintf(stderr, "mss-viewer: %s\n", v.app.message);
     rc = 1;
     goto done;
@@ -373,7 +376,7 @@ int main(int argc, char** argv) {
       goto done;
     }
   }
-  if (render_target_resize(&v.app) != 0) {
+  if (render_target_resize(&v.target, &v.app.view) != 0) {
     fprintf(stderr, "mss-viewer: cannot create the render surface: %s\n", SDL_GetError());
     rc = 1;
     goto done;
@@ -397,8 +400,8 @@ int main(int argc, char** argv) {
   rc = rc != 0 ? 1 : 0;
 
 done:
-  render_target_free(&v.app);
-  if (v.app.font) TTF_CloseFont(v.app.font);
+  render_target_free(&v.target);
+  if (v.font) TTF_CloseFont(v.font);
   if (v.window) SDL_DestroyWindow(v.window);
   app_free(&v.app);
   script_free(s);

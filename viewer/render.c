@@ -1,25 +1,25 @@
-/* render: walls, springs and particles into the app's software surface. */
+/* render: walls, springs and particles into a render target's software surface. */
 #include "render.h"
 
 #include <SDL_image.h>
 #include <math.h>
 
-int render_target_resize(app* a) {
-  render_target_free(a);
+int render_target_resize(render_target* t, const view* v) {
+  render_target_free(t);
   /* ARGB8888 with opaque alpha everywhere: what the software renderer draws
    * fastest and what IMG_SavePNG writes without surprises */
-  a->surface = SDL_CreateRGBSurfaceWithFormat(0, a->view.width, a->view.height, 32, SDL_PIXELFORMAT_ARGB8888);
-  if (!a->surface) return -1;
-  a->renderer = SDL_CreateSoftwareRenderer(a->surface);
-  if (!a->renderer) return -1;
+  t->surface = SDL_CreateRGBSurfaceWithFormat(0, v->width, v->height, 32, SDL_PIXELFORMAT_ARGB8888);
+  if (!t->surface) return -1;
+  t->renderer = SDL_CreateSoftwareRenderer(t->surface);
+  if (!t->renderer) return -1;
   return 0;
 }
 
-void render_target_free(app* a) {
-  if (a->renderer) SDL_DestroyRenderer(a->renderer);
-  if (a->surface) SDL_FreeSurface(a->surface);
-  a->renderer = NULL;
-  a->surface = NULL;
+void render_target_free(render_target* t) {
+  if (t->renderer) SDL_DestroyRenderer(t->renderer);
+  if (t->surface) SDL_FreeSurface(t->surface);
+  t->renderer = NULL;
+  t->surface = NULL;
 }
 
 /* Filled discs are drawn as one rectangle per pixel row; rows are batched
@@ -78,8 +78,7 @@ static void spring_colour(double strain, Uint8* r, Uint8* g, Uint8* b) {
   }
 }
 
-static void draw_walls(app* a) {
-  SDL_Renderer* r = a->renderer;
+static void draw_walls(SDL_Renderer* r, const app* a) {
   mss_world_def def;
   double x0, y0, x1, y1;
   SDL_Rect rc[4];
@@ -100,8 +99,7 @@ static void draw_walls(app* a) {
   SDL_RenderFillRects(r, rc, 4);
 }
 
-static void draw_springs(app* a) {
-  SDL_Renderer* r = a->renderer;
+static void draw_springs(SDL_Renderer* r, const app* a) {
   const double* p = mss_world_positions_const(a->world);
   const int32_t* ends = mss_world_spring_ends(a->world);
   const double* rest = mss_world_rest_lengths(a->world);
@@ -133,9 +131,8 @@ static int is_selected(const app* a, int32_t i) {
 }
 
 /* Three passes, one per colour, so each colour is one batch of rects. */
-static void draw_particles(app* a) {
+static void draw_particles(SDL_Renderer* r, const app* a) {
   static rect_batch batch; /* 64 KiB: kept off the stack */
-  SDL_Renderer* r = a->renderer;
   const double* p = mss_world_positions_const(a->world);
   const double* radius = mss_world_radii_const(a->world);
   const uint8_t* nailed = mss_world_nailed_const(a->world);
@@ -168,18 +165,18 @@ static void draw_particles(app* a) {
   }
 }
 
-void render_world(app* a) {
-  SDL_Renderer* r = a->renderer;
+void render_world(render_target* t, const app* a) {
+  SDL_Renderer* r = t->renderer;
   SDL_SetRenderDrawBlendMode(r, SDL_BLENDMODE_NONE);
   SDL_SetRenderDrawColor(r, RENDER_BACKGROUND_RGB, 255);
   SDL_RenderClear(r);
-  draw_walls(a);
-  draw_springs(a);
-  draw_particles(a);
+  draw_walls(r, a);
+  draw_springs(r, a);
+  draw_particles(r, a);
 }
 
-int render_save_png(app* a, const char* path) {
+int render_save_png(render_target* t, const char* path) {
   /* the software renderer batches commands: flush them into the surface */
-  SDL_RenderFlush(a->renderer);
-  return IMG_SavePNG(a->surface, path) == 0 ? 0 : -1;
+  SDL_RenderFlush(t->renderer);
+  return IMG_SavePNG(t->surface, path) == 0 ? 0 : -1;
 }

@@ -1,9 +1,12 @@
 /* render: the picture of the world, drawn with SDL's software renderer into
- * an SDL_Surface that the app owns. One code path for live and headless runs:
+ * the SDL_Surface of a render target (main.c owns it; the app holds no SDL
+ * handle). One code path for live and headless runs:
  * a live window only gets the finished surface blitted onto it, so a
  * screenshot is the same pixels whether or not a display exists. */
 #ifndef MSS_VIEWER_RENDER_H
 #define MSS_VIEWER_RENDER_H
+
+#include <SDL.h>
 
 #include "app.h"
 
@@ -15,15 +18,21 @@
 #define RENDER_WALL_RGB 120, 124, 150
 #define RENDER_WALL_PX 3                 /* wall thickness drawn inside the box edge */
 
-/* (Re)creates the surface and software renderer for the app's view size.
- * Returns 0 on success, -1 with SDL_GetError() set. */
-int render_target_resize(app* a);
-void render_target_free(app* a);
+/* Everything draws into `surface` through `renderer`, live or headless. */
+typedef struct render_target {
+  SDL_Surface* surface;
+  SDL_Renderer* renderer;
+} render_target;
 
-/* Draws walls, springs and particles (not the HUD) into a->surface. */
-void render_world(app* a);
+/* (Re)creates the surface and software renderer for the view's size.
+ * Returns 0 on success, -1 with SDL_GetError() set. */
+int render_target_resize(render_target* t, const view* v);
+void render_target_free(render_target* t);
+
+/* Draws walls, springs and particles (not the HUD) into t->surface. */
+void render_world(render_target* t, const app* a);
 
 /* Writes the surface as PNG. Returns 0 on success. */
-int render_save_png(app* a, const char* path);
+int render_save_png(render_target* t, const char* path);
 
 #endif
