@@ -53,6 +53,15 @@ double app_world_stiffness(const app* a) {
   return mss_world_get_def(a->world, &d) == MSS_OK ? d.stiffness : app_stiffness(a);
 }
 
+int app_stiffness_in_key_range(double k) {
+  return k >= APP_K_MIN_TENTHS / 10.0 && k <= APP_K_MAX_TENTHS / 10.0;
+}
+
+/* The nearest K the keys can reach, in tenths. */
+static int clamp_k_tenths(long t) {
+  return (int)(t < APP_K_MIN_TENTHS ? APP_K_MIN_TENTHS : t > APP_K_MAX_TENTHS ? APP_K_MAX_TENTHS : t);
+}
+
 /* The world's walls are the window's box (view_walls). */
 static mss_result walls_from_view(app* a) {
   const mss_walls walls = view_walls(&a->view);
@@ -88,10 +97,8 @@ static mss_result unrecorded_walls(app* a) {
  * open changed its parameters). */
 static void controls_from_world(app* a) {
   mss_world_def d;
-  long t;
   if (mss_world_get_def(a->world, &d) != MSS_OK) return;
-  t = (long)(d.stiffness * 10.0 + 0.5);
-  a->k_tenths = (int)(t < APP_K_MIN_TENTHS ? APP_K_MIN_TENTHS : t > APP_K_MAX_TENTHS ? APP_K_MAX_TENTHS : t);
+  a->k_tenths = clamp_k_tenths((long)(d.stiffness * 10.0 + 0.5));
   a->integrator = d.integrator;
   a->point_damping = d.point_damping != 0.0;
   a->spring_damping = d.spring_damping != 0.0;
@@ -228,14 +235,12 @@ void app_toggle_spring_damping(app* a) {
 
 void app_change_stiffness(app* a, int delta_tenths) {
   const double before = app_world_stiffness(a);
-  int t = a->k_tenths + delta_tenths;
-  if (t < APP_K_MIN_TENTHS) t = APP_K_MIN_TENTHS;
-  if (t > APP_K_MAX_TENTHS) t = APP_K_MAX_TENTHS;
-  a->k_tenths = t;
+  a->k_tenths = clamp_k_tenths((long)a->k_tenths + delta_tenths);
   a->last_edit = mss_world_set_stiffness(a->world, app_stiffness(a));
-  if (before < APP_K_MIN_TENTHS / 10.0 || before > APP_K_MAX_TENTHS / 10.0) {
+  if (!app_stiffness_in_key_range(before)) {
     /* a scene opened with K outside the keys' range comes into it */
-    app_message(a, "K = %.1f N (was %.3g, outside the keys' range 0.1-10)", app_stiffness(a), before);
+    app_message(a, "K = %.1f N (was %.3g, outside the keys' range %g-%g)", app_stiffness(a), before,
+                APP_K_MIN_TENTHS / 10.0, APP_K_MAX_TENTHS / 10.0);
   } else {
     app_message(a, "K = %.1f N", app_stiffness(a));
   }

@@ -82,6 +82,7 @@ double app_substep_h(const app* a);
 int app_stability_warning(const app* a);
 double app_stiffness(const app* a);        /* the K the keys control: 0.1 to 10 in steps of 0.1 */
 double app_world_stiffness(const app* a);  /* the K the world has (a scene opened may lie outside that range) */
+int app_stiffness_in_key_range(double k);  /* k within the keys' range, APP_K_MIN_TENTHS to APP_K_MAX_TENTHS */
 
 /* Commands (keys). */
 void app_set_mode(app* a, app_mode mode);

@@ -43,7 +43,7 @@ void hud_status_line(const app* a, char* buf, size_t size) {
   {
     /* the world's K: in steps of 0.1 inside the keys' range, as it is outside it */
     const double k = app_world_stiffness(a);
-    snprintf(k_text, sizeof k_text, k >= 0.1 && k <= 10.0 ? "%.1f" : "%.3g", k);
+    snprintf(k_text, sizeof k_text, app_stiffness_in_key_range(k) ? "%.1f" : "%.3g", k);
   }
   /* wall-clock frame time would make headless screenshots differ run to run */
   if (a->headless) {
