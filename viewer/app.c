@@ -68,14 +68,25 @@ static mss_result walls_from_view(app* a) {
   return mss_world_set_walls(a->world, &walls);
 }
 
+/* The on/off controls' values, into the world. */
+static mss_result push_point_damping(app* a) {
+  return mss_world_set_point_damping(a->world, a->point_damping ? APP_POINT_DAMPING : 0.0);
+}
+
+static mss_result push_spring_damping(app* a) {
+  return mss_world_set_spring_damping(a->world, a->spring_damping ? APP_SPRING_DAMPING : 0.0);
+}
+
+static mss_result push_gravity(app* a) { return mss_world_set_gravity(a->world, 0.0, a->gravity ? APP_GRAVITY : 0.0); }
+
 /* Pushes every viewer control into the world: used at start and after I,
  * since mss_world_initialize() brings back the parameters of the initial
  * scene, which may differ from the window's walls at that moment. */
 static void apply_controls(app* a) {
   mss_world_set_stiffness(a->world, app_stiffness(a));
-  mss_world_set_point_damping(a->world, a->point_damping ? APP_POINT_DAMPING : 0.0);
-  mss_world_set_spring_damping(a->world, a->spring_damping ? APP_SPRING_DAMPING : 0.0);
-  mss_world_set_gravity(a->world, 0.0, a->gravity ? APP_GRAVITY : 0.0);
+  push_point_damping(a);
+  push_spring_damping(a);
+  push_gravity(a);
   mss_world_set_integrator(a->world, a->integrator);
   walls_from_view(a);
   mss_world_set_drag_stiffness(a->world, APP_DRAG_STIFFNESS);
@@ -223,14 +234,22 @@ void app_set_mode(app* a, app_mode mode) {
 
 void app_toggle_point_damping(app* a) {
   a->point_damping = !a->point_damping;
-  a->last_edit = mss_world_set_point_damping(a->world, a->point_damping ? APP_POINT_DAMPING : 0.0);
-  app_message(a, "point damping %s", a->point_damping ? "on (0.01 N s/m)" : "off");
+  a->last_edit = push_point_damping(a);
+  if (a->point_damping) {
+    app_message(a, "point damping on (%g N s/m)", APP_POINT_DAMPING);
+  } else {
+    app_message(a, "point damping off");
+  }
 }
 
 void app_toggle_spring_damping(app* a) {
   a->spring_damping = !a->spring_damping;
-  a->last_edit = mss_world_set_spring_damping(a->world, a->spring_damping ? APP_SPRING_DAMPING : 0.0);
-  app_message(a, "spring damping %s", a->spring_damping ? "on (0.01 N s/m)" : "off");
+  a->last_edit = push_spring_damping(a);
+  if (a->spring_damping) {
+    app_message(a, "spring damping on (%g N s/m)", APP_SPRING_DAMPING);
+  } else {
+    app_message(a, "spring damping off");
+  }
 }
 
 void app_change_stiffness(app* a, int delta_tenths) {
@@ -270,7 +289,7 @@ void app_cycle_integrator(app* a) {
 
 void app_toggle_gravity(app* a) {
   a->gravity = !a->gravity;
-  a->last_edit = mss_world_set_gravity(a->world, 0.0, a->gravity ? APP_GRAVITY : 0.0);
+  a->last_edit = push_gravity(a);
   app_message(a, "gravity %s", a->gravity ? "on" : "off");
 }
 
