@@ -401,19 +401,19 @@ void app_redo_edit(app* a) { travel(a, 0); }
 
 /* ---- mouse --------------------------------------------------------------- */
 
-static int32_t pick(const app* a, double x, double y) {
+/* The particle a click at (x, y) picks, or -1 after saying, for the command
+ * `what`, that there is none. */
+static int32_t pick(app* a, const char* what, double x, double y) {
   int32_t i = -1;
-  if (mss_world_pick(a->world, x, y, APP_PICK_RADIUS, &i) != MSS_OK) return -1;
+  if (mss_world_pick(a->world, x, y, APP_PICK_RADIUS, &i) != MSS_OK) i = -1;
+  if (i < 0) app_message(a, "%s: no particle within %.2f m", what, APP_PICK_RADIUS);
   return i;
 }
 
 static void attach_click(app* a, double x, double y) {
-  int32_t i = pick(a, x, y);
+  int32_t i = pick(a, "attach", x, y);
   mss_spring_def s;
-  if (i < 0) {
-    app_message(a, "attach: no particle within %.2f m", APP_PICK_RADIUS);
-    return;
-  }
+  if (i < 0) return;
   if (a->selection_done) {
     a->selection_count = 0;
     a->selection_done = 0;
@@ -462,21 +462,15 @@ void app_mouse_press(app* a, double x, double y) {
     }
     case MODE_ATTACH: attach_click(a, x, y); break;
     case MODE_NAIL:
-      i = pick(a, x, y);
-      if (i < 0) {
-        app_message(a, "nail: no particle within %.2f m", APP_PICK_RADIUS);
-        break;
-      }
+      i = pick(a, "nail", x, y);
+      if (i < 0) break;
       a->last_edit = mss_world_toggle_nail(a->world, i);
       app_message(a, "nail: particle %d %s", (int)i, mss_world_nailed(a->world)[i] ? "nailed" : "free");
       break;
     case MODE_DRAG:
       end_drag_if_any(a);
-      i = pick(a, x, y);
-      if (i < 0) {
-        app_message(a, "drag: no particle within %.2f m", APP_PICK_RADIUS);
-        break;
-      }
+      i = pick(a, "drag", x, y);
+      if (i < 0) break;
       a->last_edit = mss_world_begin_drag(a->world, i, x, y);
       app_message(a, "drag: particle %d", (int)i);
       break;
