@@ -104,6 +104,12 @@ static mss_result unrecorded_walls(app* a) {
   return r;
 }
 
+/* No particle picked: the attach mode starts over with its next click. */
+static void clear_selection(app* a) {
+  a->selection_count = 0;
+  a->selection_done = 0;
+}
+
 /* The HUD's controls from what the world holds (after an undo, a redo or an
  * open changed its parameters). */
 static void controls_from_world(app* a) {
@@ -115,8 +121,7 @@ static void controls_from_world(app* a) {
   a->spring_damping = d.spring_damping != 0.0;
   a->gravity = d.gravity[0] != 0.0 || d.gravity[1] != 0.0;
   /* indices picked before may not exist any more */
-  a->selection_count = 0;
-  a->selection_done = 0;
+  clear_selection(a);
   if (a->last_status == MSS_ERR_UNSTABLE) a->last_status = MSS_OK;
 }
 
@@ -131,8 +136,7 @@ static void reset_controls(app* a) {
   a->gravity = 1;
   a->paused = 0;
   a->step_once = 0;
-  a->selection_count = 0;
-  a->selection_done = 0;
+  clear_selection(a);
   a->last_status = MSS_OK;
 }
 
@@ -227,8 +231,7 @@ static void end_drag_if_any(app* a) {
 void app_set_mode(app* a, app_mode mode) {
   end_drag_if_any(a);
   a->mode = mode;
-  a->selection_count = 0;
-  a->selection_done = 0;
+  clear_selection(a);
   app_message(a, "mode %s", app_mode_name(mode));
 }
 
@@ -414,10 +417,7 @@ static void attach_click(app* a, double x, double y) {
   int32_t i = pick(a, "attach", x, y);
   mss_spring_def s;
   if (i < 0) return;
-  if (a->selection_done) {
-    a->selection_count = 0;
-    a->selection_done = 0;
-  }
+  if (a->selection_done) clear_selection(a);
   if (a->selection_count == 0) {
     a->selection[0] = i;
     a->selection_count = 1;
