@@ -222,10 +222,13 @@ void app_frame(app* a) {
 
 /* ---- commands ------------------------------------------------------------ */
 
+/* A drag is on: the world holds its temporary particle and spring. */
+static int dragging(const app* a) { return mss_world_drag_target(a->world) >= 0; }
+
 /* A drag holds a temporary particle and spring; commands that edit the scene
  * end it first, as releasing the button would. */
 static void end_drag_if_any(app* a) {
-  if (mss_world_drag_target(a->world) >= 0) mss_world_end_drag(a->world);
+  if (dragging(a)) mss_world_end_drag(a->world);
 }
 
 void app_set_mode(app* a, app_mode mode) {
@@ -479,14 +482,14 @@ void app_mouse_press(app* a, double x, double y) {
 }
 
 void app_mouse_move(app* a, double x, double y) {
-  if (a->mode == MODE_DRAG && mss_world_drag_target(a->world) >= 0) {
+  if (a->mode == MODE_DRAG && dragging(a)) {
     a->last_edit = mss_world_drag_to(a->world, x, y);
   }
 }
 
 void app_mouse_release(app* a, double x, double y) {
   a->mouse_down = 0;
-  if (a->mode == MODE_DRAG && mss_world_drag_target(a->world) >= 0) {
+  if (a->mode == MODE_DRAG && dragging(a)) {
     mss_world_drag_to(a->world, x, y);
     /* back to ready: the temporary particle, its nail and spring go away */
     a->last_edit = mss_world_end_drag(a->world);
