@@ -110,6 +110,12 @@ static void clear_selection(app* a) {
   a->selection_done = 0;
 }
 
+/* Another state replaced the one whose step blew up: the HUD stops saying
+ * UNSTABLE (other step errors stay until the next step). */
+static void forget_unstable(app* a) {
+  if (a->last_status == MSS_ERR_UNSTABLE) a->last_status = MSS_OK;
+}
+
 /* The HUD's controls from what the world holds (after an undo, a redo or an
  * open changed its parameters). */
 static void controls_from_world(app* a) {
@@ -122,7 +128,7 @@ static void controls_from_world(app* a) {
   a->gravity = d.gravity[0] != 0.0 || d.gravity[1] != 0.0;
   /* indices picked before may not exist any more */
   clear_selection(a);
-  if (a->last_status == MSS_ERR_UNSTABLE) a->last_status = MSS_OK;
+  forget_unstable(a);
 }
 
 static void reset_controls(app* a) {
@@ -328,7 +334,7 @@ void app_undo(app* a) {
   a->last_edit = mss_world_undo(a->world);
   if (a->last_edit == MSS_OK) {
     /* the restored state is the one we backed up, which stepped fine */
-    if (a->last_status == MSS_ERR_UNSTABLE) a->last_status = MSS_OK;
+    forget_unstable(a);
     app_message(a, "undo: positions and velocities restored");
   } else {
     app_message(a, "undo: %s", mss_result_string(a->last_edit));
