@@ -183,6 +183,8 @@ void app_free(app* a) {
   a->world = NULL;
 }
 
+double app_sim_time(const app* a) { return (double)a->sim_frames * APP_FRAME_DT; }
+
 double app_substep_h(const app* a) {
   int n = a->auto_substeps ? a->substeps_used : a->substeps;
   return APP_FRAME_DT / (double)(n > 0 ? n : 1);

@@ -62,7 +62,7 @@ typedef struct app {
   mss_result last_status;   /* of the last step (or MSS_OK before any) */
   mss_result last_edit;     /* of the last edit command */
   long frame;               /* frames shown so far (paused or not): the script clock */
-  long sim_frames;          /* frames stepped successfully: simulated time = sim_frames / 60 */
+  long sim_frames;          /* frames stepped successfully: simulated time app_sim_time() */
   double frame_ms;          /* wall time of the last frame (live only) */
   int headless;             /* fixed HUD text, no window */
   char message[APP_MESSAGE_LEN];
@@ -76,6 +76,9 @@ void app_free(app* a);
 
 /* One frame: step 1/60 s unless paused (or a pending single step). */
 void app_frame(app* a);
+
+/* Simulated time, s: the frames stepped successfully since the scene began. */
+double app_sim_time(const app* a);
 
 /* The current sub-step h and whether it exceeds the stable limit. */
 double app_substep_h(const app* a);

@@ -59,7 +59,7 @@ int dump_state(const app* a, const char* path) {
   hud_status_line(a, hud, sizeof hud);
 
   fprintf(f, "{\n\"frame\": %ld,\n\"time\": ", a->frame);
-  put_double(f, (double)a->sim_frames * APP_FRAME_DT);
+  put_double(f, app_sim_time(a));
   fprintf(f, ",\n\"scene\": ");
   put_string(f, scene_name(a->scene));
   fprintf(f, ",\n\"particle_count\": %d,\n\"spring_count\": %d,\n\"positions\": ", (int)np, (int)ns);

@@ -47,7 +47,7 @@ void hud_status_line(const app* a, char* buf, size_t size) {
   }
   /* wall-clock frame time would make headless screenshots differ run to run */
   if (a->headless) {
-    snprintf(frame_time, sizeof frame_time, "t %.2f s", (double)a->sim_frames * APP_FRAME_DT);
+    snprintf(frame_time, sizeof frame_time, "t %.2f s", app_sim_time(a));
   } else {
     snprintf(frame_time, sizeof frame_time, "%.1f ms", a->frame_ms);
   }
