@@ -185,10 +185,10 @@ void app_free(app* a) {
 
 double app_sim_time(const app* a) { return (double)a->sim_frames * APP_FRAME_DT; }
 
-double app_substep_h(const app* a) {
-  int n = a->auto_substeps ? a->substeps_used : a->substeps;
-  return APP_FRAME_DT / (double)(n > 0 ? n : 1);
-}
+/* The sub-step h for n sub-steps per frame. */
+static double substep_h(int n) { return APP_FRAME_DT / (double)(n > 0 ? n : 1); }
+
+double app_substep_h(const app* a) { return substep_h(a->auto_substeps ? a->substeps_used : a->substeps); }
 
 int app_stability_warning(const app* a) {
   /* automatic sub-steps re-check the bound every frame: only the cap can
@@ -283,7 +283,7 @@ void app_set_substeps(app* a, int n) {
   if (n < 1 || n > 9) return;
   a->substeps = n;
   a->auto_substeps = 0;
-  app_message(a, "%d sub-step%s per frame, h = %.4g s", n, n == 1 ? "" : "s", APP_FRAME_DT / n);
+  app_message(a, "%d sub-step%s per frame, h = %.4g s", n, n == 1 ? "" : "s", substep_h(n));
 }
 
 void app_toggle_auto_substeps(app* a) {
