@@ -507,8 +507,8 @@ void app_mouse_release(app* a, double x, double y) {
 
 void app_resize(app* a, int width, int height) {
   mss_walls walls;
-  if (width < 16) width = 16;
-  if (height < 16) height = 16;
+  if (width < VIEW_MIN_PX) width = VIEW_MIN_PX;
+  if (height < VIEW_MIN_PX) height = VIEW_MIN_PX;
   a->view.width = width;
   a->view.height = height;
   /* the window's doing, not an edit of the user's */

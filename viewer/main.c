@@ -121,10 +121,10 @@ static int parse_args(int argc, char** argv, options* o) {
     } else if (strcmp(arg, "--bench-frames") == 0 && parse_int_arg(val, 1, 100000000L, &v)) {
       o->bench_frames = v;
       ++i;
-    } else if (strcmp(arg, "--width") == 0 && parse_int_arg(val, 16, 16384, &v)) {
+    } else if (strcmp(arg, "--width") == 0 && parse_int_arg(val, VIEW_MIN_PX, VIEW_MAX_PX, &v)) {
       o->width = (int)v;
       ++i;
-    } else if (strcmp(arg, "--height") == 0 && parse_int_arg(val, 16, 16384, &v)) {
+    } else if (strcmp(arg, "--height") == 0 && parse_int_arg(val, VIEW_MIN_PX, VIEW_MAX_PX, &v)) {
       o->height = (int)v;
       ++i;
     } else {
@@ -369,7 +369,7 @@ int main(int argc, char** argv) {
     }
     v.window = SDL_CreateWindow("mss-viewer", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, o.width, o.height,
                                 SDL_WINDOW_RESIZABLE);
-    if (v.window) SDL_SetWindowMinimumSize(v.window, 16, 16); /* the view's own minimum */
+    if (v.window) SDL_SetWindowMinimumSize(v.window, VIEW_MIN_PX, VIEW_MIN_PX);
     if (!v.window) {
       fprintf(stderr, "mss-viewer: cannot open a window: %s (run with --headless)\n", SDL_GetError());
       rc = 1;

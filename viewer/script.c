@@ -194,9 +194,9 @@ static int parse_line(char* text, int line, cmd* c, char* err, size_t err_size, 
     }
     case CMD_RESIZE: {
       long w = 0, h = 0;
-      if (n != 3 || !parse_long(words[1], &w) || !parse_long(words[2], &h) || w < 16 || h < 16 || w > 16384 ||
-          h > 16384) {
-        snprintf(err, err_size, "%s:%d: usage: resize W H (16 .. 16384 pixels)", file, line);
+      if (n != 3 || !parse_long(words[1], &w) || !parse_long(words[2], &h) || w < VIEW_MIN_PX || h < VIEW_MIN_PX ||
+          w > VIEW_MAX_PX || h > VIEW_MAX_PX) {
+        snprintf(err, err_size, "%s:%d: usage: resize W H (%d .. %d pixels)", file, line, VIEW_MIN_PX, VIEW_MAX_PX);
         return -1;
       }
       c->w = (int)w;

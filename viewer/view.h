@@ -9,6 +9,11 @@
 
 #include "mss/types.h"
 
+/* Window sides in pixels: the view keeps at least VIEW_MIN_PX; the command
+ * line and scripts take up to VIEW_MAX_PX. */
+#define VIEW_MIN_PX 16
+#define VIEW_MAX_PX 16384
+
 typedef struct view {
   int width, height; /* window (and render surface) size in pixels */
 } view;
