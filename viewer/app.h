@@ -12,7 +12,8 @@
 #include "scene.h"
 #include "view.h"
 
-#define APP_FRAME_DT (1.0 / 60.0)   /* s simulated per frame */
+#define APP_FRAME_HZ 60             /* frames per simulated second, and the live window's pace */
+#define APP_FRAME_DT (1.0 / APP_FRAME_HZ) /* s simulated per frame */
 #define APP_PICK_RADIUS 0.25        /* m: the course's eps for picking */
 #define APP_POINT_DAMPING 0.01      /* N s/m when P is on */
 #define APP_SPRING_DAMPING 0.01     /* N s/m when S is on */

@@ -286,8 +286,8 @@ static int run_live(viewer* v, script* s, const options* o) {
     if (o->frames >= 0 && a->frame >= o->frames) break;
     elapsed_ms = 1000.0 * (double)(SDL_GetPerformanceCounter() - start) / (double)freq;
     a->frame_ms = elapsed_ms;
-    /* pace to about 60 Hz; a slow machine just runs in slow motion */
-    if (elapsed_ms < 1000.0 / 60.0) SDL_Delay((Uint32)(1000.0 / 60.0 - elapsed_ms));
+    /* pace to about APP_FRAME_HZ; a slow machine just runs in slow motion */
+    if (elapsed_ms < 1000.0 / APP_FRAME_HZ) SDL_Delay((Uint32)(1000.0 / APP_FRAME_HZ - elapsed_ms));
   }
   return 0;
 }
