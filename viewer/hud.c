@@ -6,8 +6,11 @@
 
 #include "input.h"
 
+/* the usual Debian place */
+#define HUD_DEBIAN_FONT "/usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf"
+
 #ifndef MSS_VIEWER_FONT_PATH
-#define MSS_VIEWER_FONT_PATH "/usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf"
+#define MSS_VIEWER_FONT_PATH HUD_DEBIAN_FONT
 #endif
 
 TTF_Font* hud_open_font(int point_size) {
@@ -15,7 +18,7 @@ TTF_Font* hud_open_font(int point_size) {
   int i;
   candidates[0] = getenv("MSS_VIEWER_FONT");
   candidates[1] = MSS_VIEWER_FONT_PATH;
-  candidates[2] = "/usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf";
+  candidates[2] = HUD_DEBIAN_FONT;
   for (i = 0; i < 3; ++i) {
     TTF_Font* f;
     if (!candidates[i] || !candidates[i][0]) continue;
