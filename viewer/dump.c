@@ -50,7 +50,7 @@ int dump_state(const app* a, const char* path) {
   const double* radius = mss_world_radii_const(w);
   mss_world_def def;
   mss_energy e;
-  char hud[320];
+  char hud[HUD_LINE_LEN];
   int32_t i;
   FILE* f = fopen(path, "w");
   if (!f) return -1;

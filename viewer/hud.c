@@ -128,7 +128,7 @@ void hud_draw(SDL_Renderer* r, TTF_Font* font, const app* a) {
   const SDL_Color white = {235, 235, 235, 255};
   const SDL_Color warn = {255, 90, 90, 255};
   const SDL_Color dim = {180, 190, 200, 255};
-  char line[320];
+  char line[HUD_LINE_LEN];
   int y = 4;
   if (!font) return;
   hud_status_line(a, line, sizeof line);

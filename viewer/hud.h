@@ -14,6 +14,9 @@
  * what to do) when none opens. The caller owns the font (TTF_CloseFont). */
 TTF_Font* hud_open_font(int point_size);
 
+/* Room for one HUD line, with its terminating NUL. */
+#define HUD_LINE_LEN 320
+
 /* Formats the first HUD line into buf (also used for the state dump's
  * "hud" field, so tests can read what the user sees). */
 void hud_status_line(const app* a, char* buf, size_t size);
