@@ -139,6 +139,11 @@ static int parse_args(int argc, char** argv, options* o) {
   return 0;
 }
 
+/* SDL video drivers that draw nowhere anyone can see. */
+static int invisible_driver(const char* name) {
+  return name && (strcmp(name, "dummy") == 0 || strcmp(name, "offscreen") == 0);
+}
+
 /* mkdir -p: the demo's output directory may not exist yet. */
 static int make_dirs(const char* path) {
   char buf[1024];
@@ -306,7 +311,7 @@ int main(int argc, char** argv) {
   if (rc != 0) return rc > 0 ? 0 : 2;
   headless = o.headless || o.bench_frames > 0 ||
              ((o.script || o.frames >= 0) && !o.window) ||
-             (driver && (strcmp(driver, "dummy") == 0 || strcmp(driver, "offscreen") == 0));
+             invisible_driver(driver);
   if (headless) SDL_SetHint(SDL_HINT_VIDEODRIVER, "dummy"); /* never touch a display */
   if (o.out_dir && make_dirs(o.out_dir) != 0) {
     fprintf(stderr, "mss-viewer: cannot create output directory %s: %s\n", o.out_dir, strerror(errno));
@@ -360,8 +365,7 @@ int main(int argc, char** argv) {
     const char* current = SDL_GetCurrentVideoDriver();
     /* with no display SDL may fall back to an invisible driver: a live run
      * there would spin forever unseen */
-    if (!current || strcmp(current, "offscreen") == 0 || strcmp(current, "dummy") == 0 ||
-        strcmp(current, "evdev") == 0) {
+    if (!current || invisible_driver(current) || strcmp(current, "evdev") == 0) {
       fprintf(stderr, "mss-viewer: no display (SDL video driver: %s); run with --headless or a --script\n",
               current ? current : "none");
       rc = 1;
