@@ -316,6 +316,13 @@ static void send_motion(app* a, script* s, int sx, int sy) {
   input_handle_event(a, &e);
 }
 
+/* Every mouse command first moves the pointer to its point; (sx, sy) is that
+ * pixel, for a button event there. */
+static void pointer_to(app* a, script* s, const cmd* c, int* sx, int* sy) {
+  event_position(a, c, sx, sy);
+  send_motion(a, s, *sx, *sy);
+}
+
 static void send_key(app* a, SDL_Keycode key, Uint16 mod) {
   SDL_Event e;
   memset(&e, 0, sizeof e);
@@ -359,22 +366,16 @@ long script_tick(script* s, app* a, const script_host* host, char* err, size_t e
         for (i = 0; i < c->n; ++i) send_key(a, c->key, c->mod);
         break;
       case CMD_PRESS:
-        event_position(a, c, &sx, &sy);
-        send_motion(a, s, sx, sy); /* the pointer gets there before the button goes down */
+        pointer_to(a, s, c, &sx, &sy); /* the pointer gets there before the button goes down */
         send_button(a, s, SDL_MOUSEBUTTONDOWN, sx, sy);
         break;
-      case CMD_MOVE:
-        event_position(a, c, &sx, &sy);
-        send_motion(a, s, sx, sy);
-        break;
+      case CMD_MOVE: pointer_to(a, s, c, &sx, &sy); break;
       case CMD_RELEASE:
-        event_position(a, c, &sx, &sy);
-        send_motion(a, s, sx, sy);
+        pointer_to(a, s, c, &sx, &sy);
         send_button(a, s, SDL_MOUSEBUTTONUP, sx, sy);
         break;
       case CMD_CLICK:
-        event_position(a, c, &sx, &sy);
-        send_motion(a, s, sx, sy);
+        pointer_to(a, s, c, &sx, &sy);
         send_button(a, s, SDL_MOUSEBUTTONDOWN, sx, sy);
         send_button(a, s, SDL_MOUSEBUTTONUP, sx, sy);
         break;
