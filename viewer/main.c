@@ -23,6 +23,7 @@
 #include "script.h"
 
 #define HUD_FONT_SIZE 14
+#define DEFAULT_SCENE SCENE_CHAIN
 
 typedef struct options {
   const char* script;
@@ -38,12 +39,25 @@ typedef struct options {
   double guard_factor;
 } options;
 
+/* The scene names (scene.c's table), the default one marked if asked. */
+static void put_scene_names(FILE* f, int mark_default) {
+  int i;
+  for (i = 0; i < SCENE_COUNT_; ++i) {
+    fprintf(f, "%s%s%s", i ? ", " : "", scene_name((scene_kind)i),
+            mark_default && i == DEFAULT_SCENE ? " (default)" : "");
+  }
+}
+
 static void usage(FILE* f) {
   fputs(
       "usage: mss-viewer [options] [FILE]\n"
       "  FILE                 scene file: opened at start if it exists; Ctrl+S saves to it,\n"
       "                       Ctrl+O opens it again (default: scene.mss)\n"
-      "  --scene NAME         chain (default), cloth100, empty\n"
+      "  --scene NAME         ",
+      f);
+  put_scene_names(f, 1);
+  fputs(
+      "\n"
       "  --width W --height H window size in pixels (default 800 x 600)\n"
       "  --script FILE        replay timed input (format: docs/viewer.md); runs headless\n"
       "  --out-dir DIR        where the script's relative screenshot/dump paths go (created)\n"
@@ -78,7 +92,7 @@ static int parse_args(int argc, char** argv, options* o) {
   o->height = 600;
   o->energy_guard = 1;
   o->guard_factor = APP_ENERGY_GUARD;
-  o->scene = "chain";
+  o->scene = scene_name(DEFAULT_SCENE);
   for (i = 1; i < argc; ++i) {
     const char* arg = argv[i];
     const char* val = i + 1 < argc ? argv[i + 1] : NULL;
@@ -133,7 +147,9 @@ static int parse_args(int argc, char** argv, options* o) {
     }
   }
   if (scene_from_name(o->scene) < 0) {
-    fprintf(stderr, "mss-viewer: unknown scene '%s' (chain, cloth100, empty)\n", o->scene);
+    fprintf(stderr, "mss-viewer: unknown scene '%s' (", o->scene);
+    put_scene_names(stderr, 0);
+    fputs(")\n", stderr);
     return -1;
   }
   return 0;
