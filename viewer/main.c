@@ -24,6 +24,8 @@
 
 #define HUD_FONT_SIZE 14
 #define DEFAULT_SCENE SCENE_CHAIN
+#define DEFAULT_WIDTH 800
+#define DEFAULT_HEIGHT 600
 
 typedef struct options {
   const char* script;
@@ -49,28 +51,28 @@ static void put_scene_names(FILE* f, int mark_default) {
 }
 
 static void usage(FILE* f) {
-  fputs(
-      "usage: mss-viewer [options] [FILE]\n"
-      "  FILE                 scene file: opened at start if it exists; Ctrl+S saves to it,\n"
-      "                       Ctrl+O opens it again (default: scene.mss)\n"
-      "  --scene NAME         ",
-      f);
+  fprintf(f,
+          "usage: mss-viewer [options] [FILE]\n"
+          "  FILE                 scene file: opened at start if it exists; Ctrl+S saves to it,\n"
+          "                       Ctrl+O opens it again (default: %s)\n"
+          "  --scene NAME         ",
+          APP_DEFAULT_SCENE_FILE);
   put_scene_names(f, 1);
-  fputs(
-      "\n"
-      "  --width W --height H window size in pixels (default 800 x 600)\n"
-      "  --script FILE        replay timed input (format: docs/viewer.md); runs headless\n"
-      "  --out-dir DIR        where the script's relative screenshot/dump paths go (created)\n"
-      "  --frames N           run until N frames have passed (headless: then stop)\n"
-      "  --screenshot PATH    at the end, write the last frame as PNG\n"
-      "  --dump-state PATH    at the end, write the state as JSON\n"
-      "  --headless           no window (SDL's dummy video driver, software rendering)\n"
-      "  --window             show a window even with --script/--frames\n"
-      "  --no-energy-guard    let an unstable system blow up instead of being undone\n"
-      "  --energy-guard F     undo a frame that multiplies the energy by more than F (default 10)\n"
-      "  --bench-frames N     headless benchmark: step and draw N frames, print frames per second\n"
-      "  --help               this text; keys: press H in the viewer\n",
-      f);
+  fprintf(f,
+          "\n"
+          "  --width W --height H window size in pixels (default %d x %d)\n"
+          "  --script FILE        replay timed input (format: docs/viewer.md); runs headless\n"
+          "  --out-dir DIR        where the script's relative screenshot/dump paths go (created)\n"
+          "  --frames N           run until N frames have passed (headless: then stop)\n"
+          "  --screenshot PATH    at the end, write the last frame as PNG\n"
+          "  --dump-state PATH    at the end, write the state as JSON\n"
+          "  --headless           no window (SDL's dummy video driver, software rendering)\n"
+          "  --window             show a window even with --script/--frames\n"
+          "  --no-energy-guard    let an unstable system blow up instead of being undone\n"
+          "  --energy-guard F     undo a frame that multiplies the energy by more than F (default %g)\n"
+          "  --bench-frames N     headless benchmark: step and draw N frames, print frames per second\n"
+          "  --help               this text; keys: press H in the viewer\n",
+          DEFAULT_WIDTH, DEFAULT_HEIGHT, APP_ENERGY_GUARD);
 }
 
 static int parse_int_arg(const char* s, long lo, long hi, long* out) {
@@ -88,8 +90,8 @@ static int parse_args(int argc, char** argv, options* o) {
   int i;
   memset(o, 0, sizeof *o);
   o->frames = -1;
-  o->width = 800;
-  o->height = 600;
+  o->width = DEFAULT_WIDTH;
+  o->height = DEFAULT_HEIGHT;
   o->energy_guard = 1;
   o->guard_factor = APP_ENERGY_GUARD;
   o->scene = scene_name(DEFAULT_SCENE);
