@@ -393,6 +393,7 @@ int app_open(app* a, const char* path) {
 }
 
 static void travel(app* a, int undo) {
+  const char* what = undo ? "undo edit" : "redo edit";
   mss_history_info h;
   end_drag_if_any(a);
   a->last_edit = undo ? mss_world_undo_edit(a->world) : mss_world_redo_edit(a->world);
@@ -403,10 +404,9 @@ static void travel(app* a, int undo) {
   }
   mss_world_history_info(a->world, &h);
   if (a->last_edit == MSS_OK) {
-    app_message(a, "%s: %d more to undo, %d to redo", undo ? "undo edit" : "redo edit", (int)h.undo_levels,
-                (int)h.redo_levels);
+    app_message(a, "%s: %d more to undo, %d to redo", what, (int)h.undo_levels, (int)h.redo_levels);
   } else {
-    app_message(a, "%s: %s", undo ? "undo edit" : "redo edit", mss_result_string(a->last_edit));
+    app_message(a, "%s: %s", what, mss_result_string(a->last_edit));
   }
 }
 
