@@ -361,6 +361,9 @@ static void set_scene_path(app* a, const char* path) {
   if (path && path != a->scene_path) snprintf(a->scene_path, sizeof a->scene_path, "%s", path);
 }
 
+/* Why a save or an open failed: libmss's words about the file, else the code's. */
+static const char* file_error(const char* err, mss_result r) { return err[0] ? err : mss_result_string(r); }
+
 void app_save(app* a, const char* path) {
   char err[APP_MESSAGE_LEN];
   set_scene_path(a, path);
@@ -368,7 +371,7 @@ void app_save(app* a, const char* path) {
   if (a->last_edit == MSS_OK) {
     app_message(a, "saved %s", a->scene_path);
   } else {
-    app_message(a, "save failed: %s", err[0] ? err : mss_result_string(a->last_edit));
+    app_message(a, "save failed: %s", file_error(err, a->last_edit));
   }
 }
 
@@ -379,7 +382,7 @@ int app_open(app* a, const char* path) {
   a->last_edit = mss_world_load_into(a->world, a->scene_path, err, sizeof err);
   if (a->last_edit != MSS_OK) {
     /* the scene on screen is untouched */
-    app_message(a, "open failed: %s", err[0] ? err : mss_result_string(a->last_edit));
+    app_message(a, "open failed: %s", file_error(err, a->last_edit));
     return -1;
   }
   /* the walls follow the window, as always; the opened scene is what I brings back */
