@@ -60,6 +60,13 @@ void hud_status_line(const app* a, char* buf, size_t size) {
            a->paused ? " | PAUSED" : "");
 }
 
+/* A translucent box under text. */
+static void fill_box(SDL_Renderer* r, const SDL_Rect* box, Uint8 red, Uint8 green, Uint8 blue, Uint8 alpha) {
+  SDL_SetRenderDrawBlendMode(r, SDL_BLENDMODE_BLEND);
+  SDL_SetRenderDrawColor(r, red, green, blue, alpha);
+  SDL_RenderFillRect(r, box);
+}
+
 /* Draws one line of text at (x, y) over a dark box; returns its height. */
 static int draw_text(SDL_Renderer* r, TTF_Font* font, int x, int y, const char* text, SDL_Color colour) {
   SDL_Surface* s;
@@ -77,9 +84,7 @@ static int draw_text(SDL_Renderer* r, TTF_Font* font, int x, int y, const char* 
   box.y = y;
   box.w = s->w + 6;
   box.h = s->h;
-  SDL_SetRenderDrawBlendMode(r, SDL_BLENDMODE_BLEND);
-  SDL_SetRenderDrawColor(r, 0, 0, 0, 160);
-  SDL_RenderFillRect(r, &box);
+  fill_box(r, &box, 0, 0, 0, 160);
   if (t) {
     SDL_RenderCopy(r, t, NULL, &dst);
     SDL_DestroyTexture(t);
@@ -111,9 +116,7 @@ static void draw_help(SDL_Renderer* r, TTF_Font* font, const app* a) {
   box.y = (a->view.height - box.h) / 2;
   if (box.x < 0) box.x = 0;
   if (box.y < 0) box.y = 0;
-  SDL_SetRenderDrawBlendMode(r, SDL_BLENDMODE_BLEND);
-  SDL_SetRenderDrawColor(r, 10, 10, 20, 220);
-  SDL_RenderFillRect(r, &box);
+  fill_box(r, &box, 10, 10, 20, 220);
   x0 = box.x + 12;
   y0 = box.y + line / 2;
   draw_text(r, font, x0, y0, "mss-viewer keys (mouse: left button)", text_colour);
