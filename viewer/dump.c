@@ -28,6 +28,8 @@ static void put_pairs(FILE* f, const double* v, int32_t n) {
   fputc(']', f);
 }
 
+static const char* json_bool(int b) { return b ? "true" : "false"; }
+
 /* Text we write ourselves (names, the HUD line) has no quotes or control
  * characters except what this escapes. */
 static void put_string(FILE* f, const char* s) {
@@ -84,7 +86,7 @@ int dump_state(const app* a, const char* path) {
   fputs("],\n\"K\": ", f);
   put_double(f, app_world_stiffness(a));
   fprintf(f, ",\n\"substeps\": %d,\n\"auto_substeps\": %s,\n\"substeps_used\": %d,\n", a->substeps,
-          a->auto_substeps ? "true" : "false", a->substeps_used);
+          json_bool(a->auto_substeps), a->substeps_used);
   fputs("\"substep_h\": ", f);
   put_double(f, app_substep_h(a));
   fputs(",\n\"integrator\": ", f);
@@ -94,8 +96,8 @@ int dump_state(const app* a, const char* path) {
   fprintf(f,
           ",\n\"flags\": {\"point_damping\": %s, \"spring_damping\": %s, \"gravity\": %s, \"paused\": %s, "
           "\"help\": %s, \"energy_guard\": %g},\n",
-          a->point_damping ? "true" : "false", a->spring_damping ? "true" : "false", a->gravity ? "true" : "false",
-          a->paused ? "true" : "false", a->show_help ? "true" : "false", a->energy_guard);
+          json_bool(a->point_damping), json_bool(a->spring_damping), json_bool(a->gravity),
+          json_bool(a->paused), json_bool(a->show_help), a->energy_guard);
   fputs("\"world\": {\"point_damping\": ", f);
   put_double(f, def.point_damping);
   fputs(", \"spring_damping\": ", f);
@@ -120,8 +122,8 @@ int dump_state(const app* a, const char* path) {
   fputs("\"last_status\": ", f);
   put_string(f, app_result_name(a->last_status));
   fprintf(f, ",\n\"last_status_code\": %d,\n\"unstable\": %s,\n\"stability_warning\": %s,\n",
-          (int)a->last_status, a->last_status == MSS_ERR_UNSTABLE ? "true" : "false",
-          app_stability_warning(a) ? "true" : "false");
+          (int)a->last_status, json_bool(a->last_status == MSS_ERR_UNSTABLE),
+          json_bool(app_stability_warning(a)));
   fputs("\"last_edit\": ", f);
   put_string(f, app_result_name(a->last_edit));
   fputs(",\n\"max_stable_dt\": ", f);
@@ -139,8 +141,8 @@ int dump_state(const app* a, const char* path) {
   fputs("},\n\"selection\": [", f);
   for (i = 0; i < a->selection_count; ++i) fprintf(f, "%s%d", i ? "," : "", (int)a->selection[i]);
   fprintf(f, "],\n\"drag_target\": %d,\n\"has_backup\": %s,\n\"inside_walls\": %s,\n",
-          (int)mss_world_drag_target(w), mss_world_has_backup(w) ? "true" : "false",
-          mss_world_inside_walls(w) ? "true" : "false");
+          (int)mss_world_drag_target(w), json_bool(mss_world_has_backup(w)),
+          json_bool(mss_world_inside_walls(w)));
   {
     mss_history_info h;
     mss_world_history_info(w, &h);
