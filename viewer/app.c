@@ -53,17 +53,42 @@ double app_world_stiffness(const app* a) {
   return mss_world_get_def(a->world, &d) == MSS_OK ? d.stiffness : app_stiffness(a);
 }
 
+int app_stiffness_in_key_range(double k) {
+  return k >= APP_K_MIN_TENTHS / 10.0 && k <= APP_K_MAX_TENTHS / 10.0;
+}
+
+/* The nearest K the keys can reach, in tenths. */
+static int clamp_k_tenths(long t) {
+  return (int)(t < APP_K_MIN_TENTHS ? APP_K_MIN_TENTHS : t > APP_K_MAX_TENTHS ? APP_K_MAX_TENTHS : t);
+}
+
+/* The world's walls are the window's box (view_walls). */
+static mss_result walls_from_view(app* a) {
+  const mss_walls walls = view_walls(&a->view);
+  return mss_world_set_walls(a->world, &walls);
+}
+
+/* The on/off controls' values, into the world. */
+static mss_result push_point_damping(app* a) {
+  return mss_world_set_point_damping(a->world, a->point_damping ? APP_POINT_DAMPING : 0.0);
+}
+
+static mss_result push_spring_damping(app* a) {
+  return mss_world_set_spring_damping(a->world, a->spring_damping ? APP_SPRING_DAMPING : 0.0);
+}
+
+static mss_result push_gravity(app* a) { return mss_world_set_gravity(a->world, 0.0, a->gravity ? APP_GRAVITY : 0.0); }
+
 /* Pushes every viewer control into the world: used at start and after I,
  * since mss_world_restore_initial() brings back the parameters of the initial
  * scene, which may differ from the window's walls at that moment. */
 static void apply_controls(app* a) {
-  mss_walls walls = view_walls(&a->view);
   mss_world_set_stiffness(a->world, app_stiffness(a));
-  mss_world_set_point_damping(a->world, a->point_damping ? APP_POINT_DAMPING : 0.0);
-  mss_world_set_spring_damping(a->world, a->spring_damping ? APP_SPRING_DAMPING : 0.0);
-  mss_world_set_gravity(a->world, 0.0, a->gravity ? APP_GRAVITY : 0.0);
+  push_point_damping(a);
+  push_spring_damping(a);
+  push_gravity(a);
   mss_world_set_integrator(a->world, a->integrator);
-  mss_world_set_walls(a->world, &walls);
+  walls_from_view(a);
   mss_world_set_drag_stiffness(a->world, APP_DRAG_STIFFNESS);
   mss_world_set_energy_guard(a->world, a->energy_guard > 1.0, a->energy_guard > 1.0 ? a->energy_guard : 2.0);
 }
@@ -71,29 +96,39 @@ static void apply_controls(app* a) {
 /* The viewer's own changes (its walls following the window, the controls
  * after I or an open) are not the user's edits: they are applied without
  * being recorded, so one key is one step in the edit history. */
-static void unrecorded_walls(app* a) {
-  mss_walls walls = view_walls(&a->view);
+static mss_result unrecorded_walls(app* a) {
+  mss_result r;
   mss_world_set_history_recording(a->world, 0);
-  mss_world_set_walls(a->world, &walls);
+  r = walls_from_view(a);
   mss_world_set_history_recording(a->world, 1);
+  return r;
+}
+
+/* No particle picked: the attach mode starts over with its next click. */
+static void clear_selection(app* a) {
+  a->selection_count = 0;
+  a->selection_done = 0;
+}
+
+/* Another state replaced the one whose step blew up: the HUD stops saying
+ * UNSTABLE (other step errors stay until the next step). */
+static void forget_unstable(app* a) {
+  if (a->last_status == MSS_ERR_UNSTABLE) a->last_status = MSS_OK;
 }
 
 /* The HUD's controls from what the world holds (after an undo, a redo or an
  * open changed its parameters). */
 static void controls_from_world(app* a) {
   mss_world_def d;
-  long t;
   if (mss_world_get_def(a->world, &d) != MSS_OK) return;
-  t = (long)(d.stiffness * 10.0 + 0.5);
-  a->k_tenths = (int)(t < APP_K_MIN_TENTHS ? APP_K_MIN_TENTHS : t > APP_K_MAX_TENTHS ? APP_K_MAX_TENTHS : t);
+  a->k_tenths = clamp_k_tenths((long)(d.stiffness * 10.0 + 0.5));
   a->integrator = d.integrator;
   a->point_damping = d.point_damping != 0.0;
   a->spring_damping = d.spring_damping != 0.0;
   a->gravity = d.gravity[0] != 0.0 || d.gravity[1] != 0.0;
   /* indices picked before may not exist any more */
-  a->selection_count = 0;
-  a->selection_done = 0;
-  if (a->last_status == MSS_ERR_UNSTABLE) a->last_status = MSS_OK;
+  clear_selection(a);
+  forget_unstable(a);
 }
 
 static void reset_controls(app* a) {
@@ -107,8 +142,7 @@ static void reset_controls(app* a) {
   a->gravity = 1;
   a->paused = 0;
   a->step_once = 0;
-  a->selection_count = 0;
-  a->selection_done = 0;
+  clear_selection(a);
   a->last_status = MSS_OK;
 }
 
@@ -149,10 +183,12 @@ void app_free(app* a) {
   a->world = NULL;
 }
 
-double app_substep_h(const app* a) {
-  int n = a->auto_substeps ? a->substeps_used : a->substeps;
-  return APP_FRAME_DT / (double)(n > 0 ? n : 1);
-}
+double app_sim_time(const app* a) { return (double)a->sim_frames * APP_FRAME_DT; }
+
+/* The sub-step h for n sub-steps per frame. */
+static double substep_h(int n) { return APP_FRAME_DT / (double)(n > 0 ? n : 1); }
+
+double app_substep_h(const app* a) { return substep_h(a->auto_substeps ? a->substeps_used : a->substeps); }
 
 int app_stability_warning(const app* a) {
   /* automatic sub-steps re-check the bound every frame: only the cap can
@@ -194,42 +230,50 @@ void app_frame(app* a) {
 
 /* ---- commands ------------------------------------------------------------ */
 
+/* A drag is on: the world holds its temporary particle and spring. */
+static int dragging(const app* a) { return mss_world_drag_target(a->world) >= 0; }
+
 /* A drag holds a temporary particle and spring; commands that edit the scene
  * end it first, as releasing the button would. */
 static void end_drag_if_any(app* a) {
-  if (mss_world_drag_target(a->world) >= 0) mss_world_end_drag(a->world);
+  if (dragging(a)) mss_world_end_drag(a->world);
 }
 
 void app_set_mode(app* a, app_mode mode) {
   end_drag_if_any(a);
   a->mode = mode;
-  a->selection_count = 0;
-  a->selection_done = 0;
+  clear_selection(a);
   app_message(a, "mode %s", app_mode_name(mode));
 }
 
 void app_toggle_point_damping(app* a) {
   a->point_damping = !a->point_damping;
-  a->last_edit = mss_world_set_point_damping(a->world, a->point_damping ? APP_POINT_DAMPING : 0.0);
-  app_message(a, "point damping %s", a->point_damping ? "on (0.01 N s/m)" : "off");
+  a->last_edit = push_point_damping(a);
+  if (a->point_damping) {
+    app_message(a, "point damping on (%g N s/m)", APP_POINT_DAMPING);
+  } else {
+    app_message(a, "point damping off");
+  }
 }
 
 void app_toggle_spring_damping(app* a) {
   a->spring_damping = !a->spring_damping;
-  a->last_edit = mss_world_set_spring_damping(a->world, a->spring_damping ? APP_SPRING_DAMPING : 0.0);
-  app_message(a, "spring damping %s", a->spring_damping ? "on (0.01 N s/m)" : "off");
+  a->last_edit = push_spring_damping(a);
+  if (a->spring_damping) {
+    app_message(a, "spring damping on (%g N s/m)", APP_SPRING_DAMPING);
+  } else {
+    app_message(a, "spring damping off");
+  }
 }
 
 void app_change_stiffness(app* a, int delta_tenths) {
   const double before = app_world_stiffness(a);
-  int t = a->k_tenths + delta_tenths;
-  if (t < APP_K_MIN_TENTHS) t = APP_K_MIN_TENTHS;
-  if (t > APP_K_MAX_TENTHS) t = APP_K_MAX_TENTHS;
-  a->k_tenths = t;
+  a->k_tenths = clamp_k_tenths((long)a->k_tenths + delta_tenths);
   a->last_edit = mss_world_set_stiffness(a->world, app_stiffness(a));
-  if (before < APP_K_MIN_TENTHS / 10.0 || before > APP_K_MAX_TENTHS / 10.0) {
+  if (!app_stiffness_in_key_range(before)) {
     /* a scene opened with K outside the keys' range comes into it */
-    app_message(a, "K = %.1f N (was %.3g, outside the keys' range 0.1-10)", app_stiffness(a), before);
+    app_message(a, "K = %.1f N (was %.3g, outside the keys' range %g-%g)", app_stiffness(a), before,
+                APP_K_MIN_TENTHS / 10.0, APP_K_MAX_TENTHS / 10.0);
   } else {
     app_message(a, "K = %.1f N", app_stiffness(a));
   }
@@ -239,7 +283,7 @@ void app_set_substeps(app* a, int n) {
   if (n < 1 || n > 9) return;
   a->substeps = n;
   a->auto_substeps = 0;
-  app_message(a, "%d sub-step%s per frame, h = %.4g s", n, n == 1 ? "" : "s", APP_FRAME_DT / n);
+  app_message(a, "%d sub-step%s per frame, h = %.4g s", n, n == 1 ? "" : "s", substep_h(n));
 }
 
 void app_toggle_auto_substeps(app* a) {
@@ -259,7 +303,7 @@ void app_cycle_integrator(app* a) {
 
 void app_toggle_gravity(app* a) {
   a->gravity = !a->gravity;
-  a->last_edit = mss_world_set_gravity(a->world, 0.0, a->gravity ? APP_GRAVITY : 0.0);
+  a->last_edit = push_gravity(a);
   app_message(a, "gravity %s", a->gravity ? "on" : "off");
 }
 
@@ -292,7 +336,7 @@ void app_undo(app* a) {
   a->last_edit = mss_world_restore_backup(a->world);
   if (a->last_edit == MSS_OK) {
     /* the restored state is the one we backed up, which stepped fine */
-    if (a->last_status == MSS_ERR_UNSTABLE) a->last_status = MSS_OK;
+    forget_unstable(a);
     app_message(a, "undo: positions and velocities restored");
   } else {
     app_message(a, "undo: %s", mss_result_string(a->last_edit));
@@ -317,6 +361,9 @@ static void set_scene_path(app* a, const char* path) {
   if (path && path != a->scene_path) snprintf(a->scene_path, sizeof a->scene_path, "%s", path);
 }
 
+/* Why a save or an open failed: libmss's words about the file, else the code's. */
+static const char* file_error(const char* err, mss_result r) { return err[0] ? err : mss_result_string(r); }
+
 void app_save(app* a, const char* path) {
   char err[APP_MESSAGE_LEN];
   set_scene_path(a, path);
@@ -324,7 +371,7 @@ void app_save(app* a, const char* path) {
   if (a->last_edit == MSS_OK) {
     app_message(a, "saved %s", a->scene_path);
   } else {
-    app_message(a, "save failed: %s", err[0] ? err : mss_result_string(a->last_edit));
+    app_message(a, "save failed: %s", file_error(err, a->last_edit));
   }
 }
 
@@ -335,7 +382,7 @@ int app_open(app* a, const char* path) {
   a->last_edit = mss_world_load_into(a->world, a->scene_path, err, sizeof err);
   if (a->last_edit != MSS_OK) {
     /* the scene on screen is untouched */
-    app_message(a, "open failed: %s", err[0] ? err : mss_result_string(a->last_edit));
+    app_message(a, "open failed: %s", file_error(err, a->last_edit));
     return -1;
   }
   /* the walls follow the window, as always; the opened scene is what I brings back */
@@ -349,6 +396,7 @@ int app_open(app* a, const char* path) {
 }
 
 static void travel(app* a, int undo) {
+  const char* what = undo ? "undo edit" : "redo edit";
   mss_history_info h;
   end_drag_if_any(a);
   a->last_edit = undo ? mss_world_undo_edit(a->world) : mss_world_redo_edit(a->world);
@@ -359,10 +407,9 @@ static void travel(app* a, int undo) {
   }
   mss_world_history_info(a->world, &h);
   if (a->last_edit == MSS_OK) {
-    app_message(a, "%s: %d more to undo, %d to redo", undo ? "undo edit" : "redo edit", (int)h.undo_levels,
-                (int)h.redo_levels);
+    app_message(a, "%s: %d more to undo, %d to redo", what, (int)h.undo_levels, (int)h.redo_levels);
   } else {
-    app_message(a, "%s: %s", undo ? "undo edit" : "redo edit", mss_result_string(a->last_edit));
+    app_message(a, "%s: %s", what, mss_result_string(a->last_edit));
   }
 }
 
@@ -371,23 +418,20 @@ void app_redo_edit(app* a) { travel(a, 0); }
 
 /* ---- mouse --------------------------------------------------------------- */
 
-static int32_t pick(const app* a, double x, double y) {
+/* The particle a click at (x, y) picks, or -1 after saying, for the command
+ * `what`, that there is none. */
+static int32_t pick(app* a, const char* what, double x, double y) {
   int32_t i = -1;
-  if (mss_world_pick(a->world, x, y, APP_PICK_RADIUS, &i) != MSS_OK) return -1;
+  if (mss_world_pick(a->world, x, y, APP_PICK_RADIUS, &i) != MSS_OK) i = -1;
+  if (i < 0) app_message(a, "%s: no particle within %.2f m", what, APP_PICK_RADIUS);
   return i;
 }
 
 static void attach_click(app* a, double x, double y) {
-  int32_t i = pick(a, x, y);
+  int32_t i = pick(a, "attach", x, y);
   mss_spring_def s;
-  if (i < 0) {
-    app_message(a, "attach: no particle within %.2f m", APP_PICK_RADIUS);
-    return;
-  }
-  if (a->selection_done) {
-    a->selection_count = 0;
-    a->selection_done = 0;
-  }
+  if (i < 0) return;
+  if (a->selection_done) clear_selection(a);
   if (a->selection_count == 0) {
     a->selection[0] = i;
     a->selection_count = 1;
@@ -432,21 +476,15 @@ void app_mouse_press(app* a, double x, double y) {
     }
     case MODE_ATTACH: attach_click(a, x, y); break;
     case MODE_NAIL:
-      i = pick(a, x, y);
-      if (i < 0) {
-        app_message(a, "nail: no particle within %.2f m", APP_PICK_RADIUS);
-        break;
-      }
+      i = pick(a, "nail", x, y);
+      if (i < 0) break;
       a->last_edit = mss_world_toggle_nail(a->world, i);
       app_message(a, "nail: particle %d %s", (int)i, mss_world_nailed(a->world)[i] ? "nailed" : "free");
       break;
     case MODE_DRAG:
       end_drag_if_any(a);
-      i = pick(a, x, y);
-      if (i < 0) {
-        app_message(a, "drag: no particle within %.2f m", APP_PICK_RADIUS);
-        break;
-      }
+      i = pick(a, "drag", x, y);
+      if (i < 0) break;
       a->last_edit = mss_world_begin_drag(a->world, i, x, y);
       app_message(a, "drag: particle %d", (int)i);
       break;
@@ -455,14 +493,14 @@ void app_mouse_press(app* a, double x, double y) {
 }
 
 void app_mouse_move(app* a, double x, double y) {
-  if (a->mode == MODE_DRAG && mss_world_drag_target(a->world) >= 0) {
+  if (a->mode == MODE_DRAG && dragging(a)) {
     a->last_edit = mss_world_drag_to(a->world, x, y);
   }
 }
 
 void app_mouse_release(app* a, double x, double y) {
   a->mouse_down = 0;
-  if (a->mode == MODE_DRAG && mss_world_drag_target(a->world) >= 0) {
+  if (a->mode == MODE_DRAG && dragging(a)) {
     mss_world_drag_to(a->world, x, y);
     /* back to ready: the temporary particle, its nail and spring go away */
     a->last_edit = mss_world_end_drag(a->world);
@@ -472,14 +510,12 @@ void app_mouse_release(app* a, double x, double y) {
 
 void app_resize(app* a, int width, int height) {
   mss_walls walls;
-  if (width < 16) width = 16;
-  if (height < 16) height = 16;
+  if (width < VIEW_MIN_PX) width = VIEW_MIN_PX;
+  if (height < VIEW_MIN_PX) height = VIEW_MIN_PX;
   a->view.width = width;
   a->view.height = height;
-  walls = view_walls(&a->view);
   /* the window's doing, not an edit of the user's */
-  mss_world_set_history_recording(a->world, 0);
-  a->last_edit = mss_world_set_walls(a->world, &walls);
-  mss_world_set_history_recording(a->world, 1);
+  a->last_edit = unrecorded_walls(a);
+  walls = view_walls(&a->view);
   app_message(a, "window %dx%d: walls x in [%.3f, %.3f]", width, height, walls.xmin, walls.xmax);
 }

@@ -1,20 +1,19 @@
 /* app: the viewer's state and every command a key or a click can give.
  *
  * Live input and scripts both end in these functions (through input.c), so
- * a script exercises exactly what a user does. Nothing here touches SDL
- * except through the render target it owns; the simulation clock is the
+ * a script exercises exactly what a user does. Nothing here touches SDL: the
+ * window, the render target (render.h) and the font (hud.h) belong to
+ * main.c, and drawing only reads a const app. The simulation clock is the
  * frame counter (one frame = 1/60 s simulated, whatever the wall clock). */
 #ifndef MSS_VIEWER_APP_H
 #define MSS_VIEWER_APP_H
-
-#include <SDL.h>
-#include <SDL_ttf.h>
 
 #include "mss/mss.h"
 #include "scene.h"
 #include "view.h"
 
-#define APP_FRAME_DT (1.0 / 60.0)   /* s simulated per frame */
+#define APP_FRAME_HZ 60             /* frames per simulated second, and the live window's pace */
+#define APP_FRAME_DT (1.0 / APP_FRAME_HZ) /* s simulated per frame */
 #define APP_PICK_RADIUS 0.25        /* m: the course's eps for picking */
 #define APP_POINT_DAMPING 0.01      /* N s/m when P is on */
 #define APP_SPRING_DAMPING 0.01     /* N s/m when S is on */
@@ -64,16 +63,11 @@ typedef struct app {
   mss_result last_status;   /* of the last step (or MSS_OK before any) */
   mss_result last_edit;     /* of the last edit command */
   long frame;               /* frames shown so far (paused or not): the script clock */
-  long sim_frames;          /* frames stepped successfully: simulated time = sim_frames / 60 */
+  long sim_frames;          /* frames stepped successfully: simulated time app_sim_time() */
   double frame_ms;          /* wall time of the last frame (live only) */
   int headless;             /* fixed HUD text, no window */
   char message[APP_MESSAGE_LEN];
   char scene_path[APP_PATH_LEN]; /* the scene file Ctrl+S writes and Ctrl+O opens */
-
-  /* rendering target: everything draws into `surface`, live or headless */
-  SDL_Surface* surface;
-  SDL_Renderer* renderer;
-  TTF_Font* font;
 } app;
 
 /* Creates the world for `scene` with walls for a width x height window and
@@ -84,11 +78,15 @@ void app_free(app* a);
 /* One frame: step 1/60 s unless paused (or a pending single step). */
 void app_frame(app* a);
 
+/* Simulated time, s: the frames stepped successfully since the scene began. */
+double app_sim_time(const app* a);
+
 /* The current sub-step h and whether it exceeds the stable limit. */
 double app_substep_h(const app* a);
 int app_stability_warning(const app* a);
 double app_stiffness(const app* a);        /* the K the keys control: 0.1 to 10 in steps of 0.1 */
 double app_world_stiffness(const app* a);  /* the K the world has (a scene opened may lie outside that range) */
+int app_stiffness_in_key_range(double k);  /* k within the keys' range, APP_K_MIN_TENTHS to APP_K_MAX_TENTHS */
 
 /* Commands (keys). */
 void app_set_mode(app* a, app_mode mode);

@@ -23,6 +23,9 @@
 #include "script.h"
 
 #define HUD_FONT_SIZE 14
+#define DEFAULT_SCENE SCENE_CHAIN
+#define DEFAULT_WIDTH 800
+#define DEFAULT_HEIGHT 600
 
 typedef struct options {
   const char* script;
@@ -38,25 +41,38 @@ typedef struct options {
   double guard_factor;
 } options;
 
+/* The scene names (scene.c's table), the default one marked if asked. */
+static void put_scene_names(FILE* f, int mark_default) {
+  int i;
+  for (i = 0; i < SCENE_COUNT_; ++i) {
+    fprintf(f, "%s%s%s", i ? ", " : "", scene_name((scene_kind)i),
+            mark_default && i == DEFAULT_SCENE ? " (default)" : "");
+  }
+}
+
 static void usage(FILE* f) {
-  fputs(
-      "usage: mss-viewer [options] [FILE]\n"
-      "  FILE                 scene file: opened at start if it exists; Ctrl+S saves to it,\n"
-      "                       Ctrl+O opens it again (default: scene.mss)\n"
-      "  --scene NAME         chain (default), cloth100, empty\n"
-      "  --width W --height H window size in pixels (default 800 x 600)\n"
-      "  --script FILE        replay timed input (format: docs/viewer.md); runs headless\n"
-      "  --out-dir DIR        where the script's relative screenshot/dump paths go (created)\n"
-      "  --frames N           run until N frames have passed (headless: then stop)\n"
-      "  --screenshot PATH    at the end, write the last frame as PNG\n"
-      "  --dump-state PATH    at the end, write the state as JSON\n"
-      "  --headless           no window (SDL's dummy video driver, software rendering)\n"
-      "  --window             show a window even with --script/--frames\n"
-      "  --no-energy-guard    let an unstable system blow up instead of being undone\n"
-      "  --energy-guard F     undo a frame that multiplies the energy by more than F (default 10)\n"
-      "  --bench-frames N     headless benchmark: step and draw N frames, print frames per second\n"
-      "  --help               this text; keys: press H in the viewer\n",
-      f);
+  fprintf(f,
+          "usage: mss-viewer [options] [FILE]\n"
+          "  FILE                 scene file: opened at start if it exists; Ctrl+S saves to it,\n"
+          "                       Ctrl+O opens it again (default: %s)\n"
+          "  --scene NAME         ",
+          APP_DEFAULT_SCENE_FILE);
+  put_scene_names(f, 1);
+  fprintf(f,
+          "\n"
+          "  --width W --height H window size in pixels (default %d x %d)\n"
+          "  --script FILE        replay timed input (format: docs/viewer.md); runs headless\n"
+          "  --out-dir DIR        where the script's relative screenshot/dump paths go (created)\n"
+          "  --frames N           run until N frames have passed (headless: then stop)\n"
+          "  --screenshot PATH    at the end, write the last frame as PNG\n"
+          "  --dump-state PATH    at the end, write the state as JSON\n"
+          "  --headless           no window (SDL's dummy video driver, software rendering)\n"
+          "  --window             show a window even with --script/--frames\n"
+          "  --no-energy-guard    let an unstable system blow up instead of being undone\n"
+          "  --energy-guard F     undo a frame that multiplies the energy by more than F (default %g)\n"
+          "  --bench-frames N     headless benchmark: step and draw N frames, print frames per second\n"
+          "  --help               this text; keys: press H in the viewer\n",
+          DEFAULT_WIDTH, DEFAULT_HEIGHT, APP_ENERGY_GUARD);
 }
 
 static int parse_int_arg(const char* s, long lo, long hi, long* out) {
@@ -74,11 +90,11 @@ static int parse_args(int argc, char** argv, options* o) {
   int i;
   memset(o, 0, sizeof *o);
   o->frames = -1;
-  o->width = 800;
-  o->height = 600;
+  o->width = DEFAULT_WIDTH;
+  o->height = DEFAULT_HEIGHT;
   o->energy_guard = 1;
   o->guard_factor = APP_ENERGY_GUARD;
-  o->scene = "chain";
+  o->scene = scene_name(DEFAULT_SCENE);
   for (i = 1; i < argc; ++i) {
     const char* arg = argv[i];
     const char* val = i + 1 < argc ? argv[i + 1] : NULL;
@@ -121,10 +137,10 @@ static int parse_args(int argc, char** argv, options* o) {
     } else if (strcmp(arg, "--bench-frames") == 0 && parse_int_arg(val, 1, 100000000L, &v)) {
       o->bench_frames = v;
       ++i;
-    } else if (strcmp(arg, "--width") == 0 && parse_int_arg(val, 16, 16384, &v)) {
+    } else if (strcmp(arg, "--width") == 0 && parse_int_arg(val, VIEW_MIN_PX, VIEW_MAX_PX, &v)) {
       o->width = (int)v;
       ++i;
-    } else if (strcmp(arg, "--height") == 0 && parse_int_arg(val, 16, 16384, &v)) {
+    } else if (strcmp(arg, "--height") == 0 && parse_int_arg(val, VIEW_MIN_PX, VIEW_MAX_PX, &v)) {
       o->height = (int)v;
       ++i;
     } else {
@@ -133,10 +149,17 @@ static int parse_args(int argc, char** argv, options* o) {
     }
   }
   if (scene_from_name(o->scene) < 0) {
-    fprintf(stderr, "mss-viewer: unknown scene '%s' (chain, cloth100, empty)\n", o->scene);
+    fprintf(stderr, "mss-viewer: unknown scene '%s' (", o->scene);
+    put_scene_names(stderr, 0);
+    fputs(")\n", stderr);
     return -1;
   }
   return 0;
+}
+
+/* SDL video drivers that draw nowhere anyone can see. */
+static int invisible_driver(const char* name) {
+  return name && (strcmp(name, "dummy") == 0 || strcmp(name, "offscreen") == 0);
 }
 
 /* mkdir -p: the demo's output directory may not exist yet. */
@@ -156,14 +179,17 @@ static int make_dirs(const char* path) {
   return 0;
 }
 
+/* The app and the SDL handles around it: the app itself holds none. */
 typedef struct viewer {
   app app;
-  SDL_Window* window; /* NULL when headless */
+  SDL_Window* window;    /* NULL when headless */
+  render_target target;  /* the picture, live or headless */
+  TTF_Font* font;        /* the HUD's */
 } viewer;
 
-static void draw_frame(app* a) {
-  render_world(a);
-  hud_draw(a);
+static void draw_frame(viewer* v) {
+  render_world(&v->target, &v->app);
+  hud_draw(v->target.renderer, v->font, &v->app);
 }
 
 static int host_after_resize(void* ctx) {
@@ -175,20 +201,20 @@ static int host_after_resize(void* ctx) {
       SDL_SetWindowSize(v->window, v->app.view.width, v->app.view.height);
     }
   }
-  return render_target_resize(&v->app);
+  return render_target_resize(&v->target, &v->app.view);
 }
 
 static int host_screenshot(void* ctx, const char* path) {
   viewer* v = (viewer*)ctx;
-  draw_frame(&v->app);
-  return render_save_png(&v->app, path);
+  draw_frame(v);
+  return render_save_png(&v->target, path);
 }
 
 static void present(viewer* v) {
   SDL_Surface* ws = SDL_GetWindowSurface(v->window);
   if (!ws) return;
-  SDL_RenderFlush(v->app.renderer);
-  SDL_BlitSurface(v->app.surface, NULL, ws, NULL);
+  SDL_RenderFlush(v->target.renderer);
+  SDL_BlitSurface(v->target.surface, NULL, ws, NULL);
   SDL_UpdateWindowSurface(v->window);
 }
 
@@ -203,8 +229,8 @@ static int run_bench(viewer* v, long frames) {
     t0 = SDL_GetPerformanceCounter();
     app_frame(a);
     t1 = SDL_GetPerformanceCounter();
-    draw_frame(a);
-    SDL_RenderFlush(a->renderer);
+    draw_frame(v);
+    SDL_RenderFlush(v->target.renderer);
     t2 = SDL_GetPerformanceCounter();
     t_step += t1 - t0;
     t_draw += t2 - t1;
@@ -270,7 +296,7 @@ static int run_live(viewer* v, script* s, const options* o) {
       if (pending < 0) return -1;
     }
     while (SDL_PollEvent(&e)) {
-      if (input_handle_event(a, &e) && render_target_resize(a) != 0) {
+      if (input_handle_event(a, &e) && render_target_resize(&v->target, &a->view) != 0) {
         fprintf(stderr, "mss-viewer: cannot resize the render target: %s\n", SDL_GetError());
         return -1;
       }
@@ -278,13 +304,13 @@ static int run_live(viewer* v, script* s, const options* o) {
     if (a->quit) break;
     app_frame(a);
     if (pending > 0) --pending;
-    draw_frame(a);
+    draw_frame(v);
     present(v);
     if (o->frames >= 0 && a->frame >= o->frames) break;
     elapsed_ms = 1000.0 * (double)(SDL_GetPerformanceCounter() - start) / (double)freq;
     a->frame_ms = elapsed_ms;
-    /* pace to about 60 Hz; a slow machine just runs in slow motion */
-    if (elapsed_ms < 1000.0 / 60.0) SDL_Delay((Uint32)(1000.0 / 60.0 - elapsed_ms));
+    /* pace to about APP_FRAME_HZ; a slow machine just runs in slow motion */
+    if (elapsed_ms < 1000.0 / APP_FRAME_HZ) SDL_Delay((Uint32)(1000.0 / APP_FRAME_HZ - elapsed_ms));
   }
   return 0;
 }
@@ -303,7 +329,7 @@ int main(int argc, char** argv) {
   if (rc != 0) return rc > 0 ? 0 : 2;
   headless = o.headless || o.bench_frames > 0 ||
              ((o.script || o.frames >= 0) && !o.window) ||
-             (driver && (strcmp(driver, "dummy") == 0 || strcmp(driver, "offscreen") == 0));
+             invisible_driver(driver);
   if (headless) SDL_SetHint(SDL_HINT_VIDEODRIVER, "dummy"); /* never touch a display */
   if (o.out_dir && make_dirs(o.out_dir) != 0) {
     fprintf(stderr, "mss-viewer: cannot create output directory %s: %s\n", o.out_dir, strerror(errno));
@@ -333,8 +359,8 @@ int main(int argc, char** argv) {
   memset(&v, 0, sizeof v);
   r = app_init(&v.app, (scene_kind)scene_from_name(o.scene), o.width, o.height, o.energy_guard ? o.guard_factor : 0.0);
   v.app.headless = headless;
-  v.app.font = hud_open_font(HUD_FONT_SIZE);
-  if (r != MSS_OK || !v.app.font) {
+  v.font = hud_open_font(HUD_FONT_SIZE);
+  if (r != MSS_OK || !v.font) {
     if (r != MSS_OK) fprintf(stderr, "mss-viewer: %s\n", v.app.message);
     rc = 1;
     goto done;
@@ -357,8 +383,7 @@ int main(int argc, char** argv) {
     const char* current = SDL_GetCurrentVideoDriver();
     /* with no display SDL may fall back to an invisible driver: a live run
      * there would spin forever unseen */
-    if (!current || strcmp(current, "offscreen") == 0 || strcmp(current, "dummy") == 0 ||
-        strcmp(current, "evdev") == 0) {
+    if (!current || invisible_driver(current) || strcmp(current, "evdev") == 0) {
       fprintf(stderr, "mss-viewer: no display (SDL video driver: %s); run with --headless or a --script\n",
               current ? current : "none");
       rc = 1;
@@ -366,14 +391,14 @@ int main(int argc, char** argv) {
     }
     v.window = SDL_CreateWindow("mss-viewer", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, o.width, o.height,
                                 SDL_WINDOW_RESIZABLE);
-    if (v.window) SDL_SetWindowMinimumSize(v.window, 16, 16); /* the view's own minimum */
+    if (v.window) SDL_SetWindowMinimumSize(v.window, VIEW_MIN_PX, VIEW_MIN_PX);
     if (!v.window) {
       fprintf(stderr, "mss-viewer: cannot open a window: %s (run with --headless)\n", SDL_GetError());
       rc = 1;
       goto done;
     }
   }
-  if (render_target_resize(&v.app) != 0) {
+  if (render_target_resize(&v.target, &v.app.view) != 0) {
     fprintf(stderr, "mss-viewer: cannot create the render surface: %s\n", SDL_GetError());
     rc = 1;
     goto done;
@@ -397,8 +422,8 @@ int main(int argc, char** argv) {
   rc = rc != 0 ? 1 : 0;
 
 done:
-  render_target_free(&v.app);
-  if (v.app.font) TTF_CloseFont(v.app.font);
+  render_target_free(&v.target);
+  if (v.font) TTF_CloseFont(v.font);
   if (v.window) SDL_DestroyWindow(v.window);
   app_free(&v.app);
   script_free(s);
