@@ -8,7 +8,7 @@ package re-exports it and adds ready-made scene builders.
 >>> w.step(1 / 60, substeps=1)
 1
 >>> w.positions.shape                   # a no-copy view of the C array
-(8, 2)
+(5, 2)
 
 Errors: every C status code is raised as a subclass of :class:`Error` with the
 C library's message: :class:`BadValueError` (also a ``ValueError``),
@@ -18,15 +18,20 @@ C library's message: :class:`BadValueError` (also a ``ValueError``),
 :class:`SceneFormatError` (also a ``ValueError``) and :class:`SceneFileError`
 (also an ``OSError``).
 
+Settings: every row of the C library's settings table is a ``World()``
+keyword and a property of the same name; :data:`SETTINGS` lists them with
+their defaults (the course's values) and ranges.
+
 Scene files: ``w.save(path)`` and ``libmss.load(path)`` (docs/scene-format.md).
-Edit history: ``w.undo_edit()`` / ``w.redo_edit()``; ``w.backup()`` /
-``w.undo()`` keep the specification's meaning.
+Edit history: ``w.undo()`` / ``w.redo()``. The specification's B and U are
+``w.backup()`` / ``w.restore_backup()``, and its I is ``w.restore_initial()``.
 """
 
 from ._libmss import (
     DEFAULT_PARTICLE_MASS,
     DEFAULT_PARTICLE_RADIUS,
     INTEGRATORS,
+    SETTINGS,
     BadIndexError,
     BadValueError,
     CapacityError,
@@ -56,6 +61,7 @@ __all__ = [
     "DEFAULT_PARTICLE_MASS",
     "DEFAULT_PARTICLE_RADIUS",
     "INTEGRATORS",
+    "SETTINGS",
     "BadIndexError",
     "BadValueError",
     "CapacityError",

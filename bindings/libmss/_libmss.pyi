@@ -10,6 +10,7 @@ __version__: str
 INTEGRATORS: Tuple[str, ...]
 DEFAULT_PARTICLE_MASS: float
 DEFAULT_PARTICLE_RADIUS: float
+SETTINGS: Tuple[Dict[str, object], ...]
 
 IntegratorName = Literal["semi_implicit", "modified_euler", "euler", "verlet", "implicit", "rk4"]
 Walls = Tuple[float, float, float, float]
@@ -49,19 +50,23 @@ class Energy:
 class World:
     """A 2D mass-spring world of fixed capacity (SI units)."""
 
+    # one keyword per row of the settings table (libmss.SETTINGS), with C's defaults;
+    # tests/python/test_python_settings.py checks this list against the table
     def __init__(
         self,
-        capacity: int = 1000,
+        capacity: Optional[int] = None,
         *,
+        particle_capacity: int = 1024,
         spring_capacity: Optional[int] = None,
         gravity: Tuple[float, float] = (0.0, -9.8),
+        has_walls: bool = True,
         walls: Optional[Walls] = (-1.0, -1.0, 1.0, 1.0),
-        restitution: float = 0.5,
+        restitution: float = 0.75,
+        contact_epsilon: float = 1e-6,
         integrator: IntegratorName = "semi_implicit",
         point_damping: float = 0.0,
         spring_damping: float = 0.0,
         stiffness: float = 1.0,
-        contact_epsilon: float = 1e-6,
         drag_stiffness: float = 1.0,
     ) -> None: ...
     # counts and capacities
@@ -71,8 +76,6 @@ class World:
     def spring_count(self) -> int: ...
     @property
     def capacity(self) -> int: ...
-    @property
-    def spring_capacity(self) -> int: ...
     # state views: no copy, writable; assigning writes in place
     @property
     def positions(self) -> npt.NDArray[np.float64]: ...
@@ -103,15 +106,20 @@ class World:
     def stiffnesses(self) -> npt.NDArray[np.float64]: ...
     @property
     def derived(self) -> npt.NDArray[np.bool_]: ...
-    # parameters
-    stiffness: float
-    point_damping: float
-    spring_damping: float
-    integrator: str
+    # settings: one property per row of the settings table (the capacities read-only)
+    @property
+    def particle_capacity(self) -> int: ...
+    @property
+    def spring_capacity(self) -> int: ...
+    gravity: Tuple[float, float]
+    has_walls: bool
     walls: Optional[Walls]
     restitution: float
-    gravity: Tuple[float, float]
     contact_epsilon: float
+    integrator: str
+    point_damping: float
+    spring_damping: float
+    stiffness: float
     drag_stiffness: float
     def set_energy_guard(self, on: bool = True, factor: float = 10.0) -> None: ...
     # building
@@ -119,8 +127,8 @@ class World:
         self,
         x: float,
         y: float,
-        mass: float = 1.0,
-        radius: float = 0.0,
+        mass: float = 0.01,
+        radius: float = 0.02,
         nailed: bool = False,
         vx: float = 0.0,
         vy: float = 0.0,
@@ -129,8 +137,8 @@ class World:
         self,
         positions: ArrayLike,
         velocities: Optional[ArrayLike] = None,
-        mass: Optional[ArrayLike] = 1.0,
-        radius: Optional[ArrayLike] = 0.0,
+        mass: Optional[ArrayLike] = 0.01,
+        radius: Optional[ArrayLike] = 0.02,
         nailed: Optional[ArrayLike] = False,
     ) -> range: ...
     def add_spring(
@@ -163,12 +171,14 @@ class World:
     @property
     def drag_target(self) -> Optional[int]: ...
     def backup(self) -> None: ...
-    def undo(self) -> None: ...
+    def restore_backup(self) -> None: ...
     @property
     def has_backup(self) -> bool: ...
     def add_default_chain(self) -> int: ...
     def mark_initial(self) -> None: ...
-    def initialize(self) -> None: ...
+    def restore_initial(self) -> None: ...
+    def initialize(self) -> None:
+        """Deprecated: restore_initial()."""
     # observing
     def energy(self) -> Energy: ...
     def state_hash(self) -> int: ...
@@ -178,8 +188,12 @@ class World:
     def scene_text(self) -> str: ...
     def load_into(self, path: PathLike) -> None: ...
     # edit history
-    def undo_edit(self) -> None: ...
-    def redo_edit(self) -> None: ...
+    def undo(self) -> None: ...
+    def redo(self) -> None: ...
+    def undo_edit(self) -> None:
+        """Deprecated: undo()."""
+    def redo_edit(self) -> None:
+        """Deprecated: redo()."""
     def clear_history(self) -> None: ...
     def set_history_limits(self, max_levels: int = 256, max_bytes: int = 67108864) -> None: ...
     @property

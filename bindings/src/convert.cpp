@@ -40,15 +40,21 @@ std::optional<mss_walls> to_walls(py::handle obj) {
   return walls;
 }
 
+py::tuple integrator_names() {
+  py::list names;
+  for (int i = 0; i < MSS_INTEGRATOR_COUNT_; ++i) names.append(mss_integrator_name(static_cast<mss_integrator>(i)));
+  return py::tuple(names);
+}
+
 namespace {
 
 std::string integrator_choices() {
   std::string s;
-  for (const auto& entry : kIntegrators) {
+  for (int i = 0; i < MSS_INTEGRATOR_COUNT_; ++i) {
     if (!s.empty()) s += ", ";
-    s += std::string("'") + entry.name + "'";
+    s += std::string("'") + mss_integrator_name(static_cast<mss_integrator>(i)) + "'";
   }
-  return s;
+  return s + " (or 'modified_euler' for 'semi_implicit')";
 }
 
 }  // namespace
@@ -56,15 +62,10 @@ std::string integrator_choices() {
 mss_integrator to_integrator(py::handle obj) {
   if (!py::isinstance<py::str>(obj)) throw py::type_error("integrator must be a string, one of " + integrator_choices());
   const std::string name = obj.cast<std::string>();
-  for (const auto& entry : kIntegrators)
-    if (name == entry.name) return entry.value;
-  fail(MSS_ERR_BAD_INTEGRATOR, "got '" + name + "'; expected one of " + integrator_choices());
-}
-
-const char* integrator_name(mss_integrator value) {
-  for (const auto& entry : kIntegrators)
-    if (entry.value == value) return entry.name;
-  return "unknown";
+  mss_integrator value = MSS_SEMI_IMPLICIT;
+  if (mss_integrator_from_name(name.c_str(), &value) != MSS_OK)
+    fail(MSS_ERR_BAD_INTEGRATOR, "got '" + name + "'; expected one of " + integrator_choices());
+  return value;
 }
 
 std::vector<double> to_column(py::handle obj, py::ssize_t n, const char* what) {

@@ -29,19 +29,12 @@ std::pair<double, double> to_vec2(py::handle obj, const char* what);
 
 std::optional<mss_walls> to_walls(py::handle obj);
 
-struct IntegratorName {
-  const char* name;
-  mss_integrator value;
-};
-// The first name of each integrator is its canonical one (what the getter returns).
-inline constexpr IntegratorName kIntegrators[] = {
-    {"euler", MSS_EULER},     {"semi_implicit", MSS_SEMI_IMPLICIT}, {"verlet", MSS_VERLET},
-    {"implicit", MSS_IMPLICIT}, {"rk4", MSS_RK4},                   {"modified_euler", MSS_SEMI_IMPLICIT},
-};
-
+// An integrator name (mss_integrator_from_name: the names of
+// mss_integrator_name, or 'modified_euler'), or TypeError / BadValueError.
 mss_integrator to_integrator(py::handle obj);
 
-const char* integrator_name(mss_integrator value);
+// The names of every integrator, as the core spells them.
+py::tuple integrator_names();
 
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 

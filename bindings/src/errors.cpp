@@ -19,18 +19,6 @@ struct ExceptionTypes {
 };
 ExceptionTypes g_exc;
 
-const char* result_name(mss_result code) {
-  switch (code) {
-#define MSS_PY_RESULT_NAME_(name, value, text) \
-  case name:                                   \
-    return #name;
-    MSS_RESULT_TABLE(MSS_PY_RESULT_NAME_)
-#undef MSS_PY_RESULT_NAME_
-    default:
-      return "MSS_UNKNOWN";
-  }
-}
-
 PyObject* exception_type_for(mss_result code) {
   switch (code) {
     case MSS_ERR_NOT_FINITE:
@@ -56,13 +44,12 @@ PyObject* exception_type_for(mss_result code) {
     case MSS_ERR_NO_DRAG:
     case MSS_ERR_DRAG_ACTIVE:
     case MSS_ERR_DRAG_ANCHOR:
-      return g_exc.state;
-    case MSS_ERR_NO_MEMORY:
-      return g_exc.memory;
     case MSS_ERR_NO_UNDO:
     case MSS_ERR_NO_REDO:
     case MSS_ERR_HISTORY_BOUND:
       return g_exc.state;
+    case MSS_ERR_NO_MEMORY:
+      return g_exc.memory;
     case MSS_ERR_FILE_FORMAT:
       return g_exc.file_format;
     case MSS_ERR_FILE_IO:
@@ -84,7 +71,7 @@ void set_python_error(const MssError& e) {
   Py_DECREF(text);
   if (instance == nullptr) return;  // the failed call left its own error set
   PyObject* code = PyLong_FromLong(static_cast<long>(e.code()));
-  PyObject* name = PyUnicode_FromString(result_name(e.code()));
+  PyObject* name = PyUnicode_FromString(mss_result_name(e.code()));
   if (code != nullptr) PyObject_SetAttrString(instance, "code", code);
   if (name != nullptr) PyObject_SetAttrString(instance, "name", name);
   Py_XDECREF(code);

@@ -35,6 +35,13 @@ inline void check(mss_result r) {
   if (r != MSS_OK) fail(r);
 }
 
+// A DeprecationWarning for a name kept for one release after a rename.
+inline void deprecated(const char* old_name, const char* new_name) {
+  const std::string message = std::string(old_name) + " is deprecated and will be removed in the next release; use " +
+                              new_name + " (CHANGELOG.md)";
+  if (PyErr_WarnEx(PyExc_DeprecationWarning, message.c_str(), 1) < 0) throw py::error_already_set();
+}
+
 // The exception classes (libmss.Error and its subclasses), their translator
 // and result_message.
 void init_errors(py::module_& m);

@@ -31,11 +31,8 @@ state arrays are numpy views of that memory. Every C error becomes a
 PYBIND11_MODULE(_libmss, m) {
   m.doc() = kModuleDoc;
   m.attr("__version__") = mss_version_string();
-  {
-    py::list names;
-    for (const auto& entry : mss_py::kIntegrators) names.append(entry.name);
-    m.attr("INTEGRATORS") = py::tuple(names);
-  }
+  m.attr("INTEGRATORS") = mss_py::integrator_names();
+  m.attr("SETTINGS") = mss_py::settings_table();
   {
     const mss_particle_def p = mss_default_particle_def();
     m.attr("DEFAULT_PARTICLE_MASS") = p.mass;      // the course's particle: 0.01 kg

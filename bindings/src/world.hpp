@@ -43,6 +43,9 @@ inline World& world_of(py::handle self) { return self.cast<World&>(); }
 
 // Each binds one part of libmss.World (and the module functions that go with
 // it); module.cpp calls them in this order.
+// libmss.SETTINGS: the settings table's rows as dicts (world_settings.cpp).
+py::tuple settings_table();
+
 void init_energy(py::module_& m);                                 // world_observe.cpp: the Energy class
 void init_world_settings(py::class_<World>& world);               // the constructor, the parameters
 void init_world_state(py::class_<World>& world);                  // counts, capacities, the numpy views

@@ -1,4 +1,5 @@
-// libmss.World: picking, nails, dragging, backup/undo, the default chain and initialize.
+// libmss.World: picking, nails, dragging, backup / restore_backup, the default
+// chain and restore_initial.
 #include "world.hpp"
 
 #include <cstdint>
@@ -16,7 +17,7 @@ void init_world_edit(py::class_<World>& world) {
         if (index < 0) return py::none();
         return py::int_(index);
       },
-      py::arg("x"), py::arg("y"), py::arg("radius") = 0.25,
+      py::arg("x"), py::arg("y"), py::arg("radius") = MSS_PICK_RADIUS_DEFAULT,
       "The index of the particle nearest (x, y) within `radius` m, or None (mss_world_pick). The drag anchor "
       "is never picked; 0.25 m is the course's pick radius.");
   world.def(
@@ -58,9 +59,10 @@ void init_world_edit(py::class_<World>& world) {
       "Back up every particle's position and velocity (not nails, not springs). Raises StateError while "
       "dragging.");
   world.def(
-      "undo", [](World& W) { check(mss_world_restore_backup(W.get())); },
-      "Restore the positions and velocities of the last backup (nails and springs stay); the backup is kept. "
-      "Raises StateError before any backup or while dragging.");
+      "restore_backup", [](World& W) { check(mss_world_restore_backup(W.get())); },
+      "Restore the positions and velocities of the last backup (the specification's U; nails and springs "
+      "stay); the backup is kept (mss_world_restore_backup). Raises StateError before any backup or while "
+      "dragging. Not the edit history's undo().");
   world.def_property_readonly(
       "has_backup", [](const World& W) { return mss_world_has_backup(W.get()) != 0; },
       "True once backup() has been called.");
@@ -76,12 +78,20 @@ void init_world_edit(py::class_<World>& world) {
       "joined by springs with k = K / l. Returns the index of the nailed particle.");
   world.def(
       "mark_initial", [](World& W) { check(mss_world_mark_initial(W.get())); },
-      "Record the whole scene (particles, springs, nails, parameters) as the one initialize() restores; the "
+      "Record the whole scene (particles, springs, nails, parameters) as the one restore_initial() brings back; the "
       "first step records it by itself if this was never called.");
   world.def(
-      "initialize", [](World& W) { check(mss_world_restore_initial(W.get())); },
-      "Bring back the recorded initial scene (see mark_initial), or with none recorded empty the world and "
-      "restore the creation parameters; the backup is kept. Raises StateError while dragging.");
+      "restore_initial", [](World& W) { check(mss_world_restore_initial(W.get())); },
+      "Bring back the recorded initial scene (the specification's I, 'initialize'; see mark_initial), or with "
+      "none recorded empty the world and restore the creation parameters; the backup is kept "
+      "(mss_world_restore_initial). Raises StateError while dragging.");
+  world.def(
+      "initialize",
+      [](World& W) {
+        deprecated("World.initialize()", "World.restore_initial()");
+        check(mss_world_restore_initial(W.get()));
+      },
+      "Deprecated name of restore_initial(), kept for one release.");
 }
 
 }  // namespace mss_py

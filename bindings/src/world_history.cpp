@@ -1,4 +1,4 @@
-// libmss.World: the edit history (undo_edit, redo_edit, its limits and its state).
+// libmss.World: the edit history (undo, redo, its limits and its state).
 #include "world.hpp"
 
 #include <cstddef>
@@ -26,18 +26,33 @@ py::dict history_dict(const World& W) {
 
 void init_world_history(py::class_<World>& world) {
   world.def(
-      "undo_edit", [](World& W) { check(mss_world_undo_edit(W.get())); },
+      "undo", [](World& W) { check(mss_world_undo_edit(W.get())); },
       R"doc(Undo the last edit (mss_world_undo_edit): the scene comes back bit for bit as it
 was just before it, positions and velocities included (the motion since the
 edit is undone too). Edits: adding particles or springs, set_spring, nails,
-remove_all_nails, a whole drag, every parameter change, undo() (U),
-initialize() and load_into(); stepping is not an edit. backup()/undo() are
-separate and unchanged. Raises StateError when there is nothing to undo, during
-a drag, or when the scene is too large for the history's memory bound.)doc");
+remove_all_nails, a whole drag, every setting change, restore_backup() (U),
+restore_initial() (I) and load_into(); stepping is not an edit. backup() and
+restore_backup() are the specification's B and U, separate from this. Raises
+StateError when there is nothing to undo, during a drag, or when the scene is
+too large for the history's memory bound.)doc");
   world.def(
-      "redo_edit", [](World& W) { check(mss_world_redo_edit(W.get())); },
+      "redo", [](World& W) { check(mss_world_redo_edit(W.get())); },
       "Redo the last undone edit (mss_world_redo_edit): back to the scene as it was at the undo, bit for bit. A "
       "new edit clears the redo steps. Raises StateError when there is nothing to redo or during a drag.");
+  world.def(
+      "undo_edit",
+      [](World& W) {
+        deprecated("World.undo_edit()", "World.undo()");
+        check(mss_world_undo_edit(W.get()));
+      },
+      "Deprecated name of undo(), kept for one release.");
+  world.def(
+      "redo_edit",
+      [](World& W) {
+        deprecated("World.redo_edit()", "World.redo()");
+        check(mss_world_redo_edit(W.get()));
+      },
+      "Deprecated name of redo(), kept for one release.");
   world.def(
       "clear_history", [](World& W) { check(mss_world_clear_history(W.get())); },
       "Forget every undo and redo step (mss_world_clear_history).");
@@ -56,7 +71,7 @@ a drag, or when the scene is too large for the history's memory bound.)doc");
   world.def_property(
       "history_recording",
       [](const World& W) { return history_dict(W)["recording"].cast<bool>(); },
-      [](World& W, bool on) { check(mss_world_set_history_recording(W.get(), on ? 1 : 0)); },
+      [](World& W, bool on) { check(mss_world_set_history_recording(W.get(), on)); },
       "True while edits are recorded (mss_world_set_history_recording); False applies edits without recording "
       "them and keeps the recorded steps.");
   world.def_property_readonly("history", &history_dict,

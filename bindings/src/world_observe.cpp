@@ -26,7 +26,7 @@ std::string world_repr(const World& W) {
   for (int32_t i = 0; i < n; ++i) nails += nailed[i] != 0;
   std::string s = "<libmss.World: " + std::to_string(n) + "/" + std::to_string(mss_world_particle_capacity(W.get())) +
                   " particles (" + std::to_string(nails) + " nailed), " + std::to_string(W.springs()) + "/" +
-                  std::to_string(mss_world_spring_capacity(W.get())) + " springs, " + integrator_name(d.integrator) +
+                  std::to_string(mss_world_spring_capacity(W.get())) + " springs, " + mss_integrator_name(d.integrator) +
                   ", K=" + format_number(d.stiffness) + ", gravity=(" + format_number(d.gravity[0]) + ", " +
                   format_number(d.gravity[1]) + ")";
   if (d.has_walls) {

@@ -27,7 +27,8 @@ void init_world_particles(py::class_<World>& world) {
         check(mss_world_add_particle(W.get(), &p, &index));
         return index;
       },
-      py::arg("x"), py::arg("y"), py::arg("mass") = 1.0, py::arg("radius") = 0.0, py::arg("nailed") = false,
+      py::arg("x"), py::arg("y"), py::arg("mass") = mss_default_particle_def().mass,
+      py::arg("radius") = mss_default_particle_def().radius, py::arg("nailed") = false,
       py::arg("vx") = 0.0, py::arg("vy") = 0.0,
       R"doc(Add one particle at (x, y) m with mass (kg, > 0), wall radius (m, >= 0),
 nailed flag and velocity (vx, vy) m/s; returns its index (mss_world_add_particle).
@@ -49,8 +50,8 @@ Raises BadValueError, CapacityError, StateError (while dragging).)doc");
         auto or_default = [](py::handle h, py::object fallback) {
           return h.is_none() ? fallback : py::reinterpret_borrow<py::object>(h);
         };
-        const std::vector<double> masses = to_column(or_default(mass, py::float_(1.0)), n, "mass");
-        const std::vector<double> radii = to_column(or_default(radius, py::float_(0.0)), n, "radius");
+        const std::vector<double> masses = to_column(or_default(mass, py::float_(mss_default_particle_def().mass)), n, "mass");
+        const std::vector<double> radii = to_column(or_default(radius, py::float_(mss_default_particle_def().radius)), n, "radius");
         const std::vector<double> flags = to_column(or_default(nailed, py::float_(0.0)), n, "nailed");
         std::vector<uint8_t> nails(flags.size());
         for (size_t i = 0; i < flags.size(); ++i) {
@@ -62,7 +63,8 @@ Raises BadValueError, CapacityError, StateError (while dragging).)doc");
                                       radii.data(), nails.data(), &first));
         return make_range(first, n);
       },
-      py::arg("positions"), py::arg("velocities") = py::none(), py::arg("mass") = 1.0, py::arg("radius") = 0.0,
+      py::arg("positions"), py::arg("velocities") = py::none(), py::arg("mass") = mss_default_particle_def().mass,
+      py::arg("radius") = mss_default_particle_def().radius,
       py::arg("nailed") = false,
       R"doc(Add n particles in one call, all or none (mss_world_add_particles).
 

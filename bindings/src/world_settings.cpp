@@ -1,121 +1,229 @@
-// libmss.World: the constructor and the parameter properties.
+// libmss.World: the constructor and one property per setting, all made from
+// the C library's settings table (MSS_SETTINGS_TABLE, read through
+// mss_setting_at): a new row of the table is a new keyword and property here
+// with no change to this file. libmss.SETTINGS describes the rows.
 #include "world.hpp"
 
+#include <cmath>
 #include <limits>
-#include <optional>
+#include <string>
+#include <vector>
 
 #include "convert.hpp"
 
 namespace mss_py {
 
+namespace {
+
+// Python's spelling of a number in a docstring: the shortest that reads back.
+std::string number_text(double v) {
+  if (v == std::numeric_limits<double>::infinity()) return "inf";
+  if (v == -std::numeric_limits<double>::infinity()) return "-inf";
+  char buffer[40];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
+    if (std::strtod(buffer, nullptr) == v) break;
+  }
+  return buffer;
+}
+
+int32_t row_index(const mss_setting_info* row) { return static_cast<int32_t>(row - mss_setting_at(0)); }
+
+const mss_setting_info& row_named(const char* name) {
+  const mss_setting_info* row = mss_setting_find(name);
+  if (row == nullptr) fail(MSS_ERR_BAD_VALUE, std::string("no setting '") + name + "' in the table");
+  return *row;
+}
+
+// The row's value in `d` as Python has it: int, bool, float, a tuple, an
+// integrator name; the walls are None while has_walls is off.
+py::object setting_value(const mss_world_def& d, const mss_setting_info& row) {
+  double v[4] = {0.0, 0.0, 0.0, 0.0};
+  check(mss_def_get_setting(&d, row_index(&row), v));
+  switch (row.kind) {
+    case MSS_SETTING_INT32: return py::int_(static_cast<long long>(v[0]));
+    case MSS_SETTING_BOOL: return py::bool_(v[0] != 0.0);
+    case MSS_SETTING_DOUBLE: return py::float_(v[0]);
+    case MSS_SETTING_INTEGRATOR: return py::str(mss_integrator_name(static_cast<mss_integrator>(v[0])));
+    case MSS_SETTING_BOX:
+      if (!d.has_walls) return py::none();
+      return py::make_tuple(v[0], v[1], v[2], v[3]);
+    default: return py::make_tuple(v[0], v[1]);
+  }
+}
+
+// A whole Python number for an INT32 row (a TypeError for anything else).
+double whole_number(py::handle value, const char* name) {
+  if (PyBool_Check(value.ptr()) || !PyIndex_Check(value.ptr()))
+    throw py::type_error(std::string(name) + " must be an int");
+  int overflow = 0;
+  py::object as_int = py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()));
+  if (!as_int) throw py::error_already_set();
+  const long long n = PyLong_AsLongLongAndOverflow(as_int.ptr(), &overflow);
+  if (overflow != 0) return overflow > 0 ? std::numeric_limits<double>::max() : -std::numeric_limits<double>::max();
+  return static_cast<double>(n);
+}
+
+// Sets row `row` of `d` from a Python value, with the table's check: a bad
+// value raises the libmss error whose message names the setting and the value.
+void set_setting(mss_world_def& d, const mss_setting_info& row, py::handle value) {
+  double v[4] = {0.0, 0.0, 0.0, 0.0};
+  switch (row.kind) {
+    case MSS_SETTING_INT32: v[0] = whole_number(value, row.name); break;
+    case MSS_SETTING_BOOL: {
+      const int truth = PyObject_IsTrue(value.ptr());
+      if (truth < 0) throw py::error_already_set();
+      v[0] = truth;
+      break;
+    }
+    case MSS_SETTING_DOUBLE: v[0] = to_number(value, row.name); break;
+    case MSS_SETTING_INTEGRATOR: v[0] = static_cast<double>(to_integrator(value)); break;
+    case MSS_SETTING_VEC2: {
+      const auto xy = to_vec2(value, row.name);
+      v[0] = xy.first;
+      v[1] = xy.second;
+      break;
+    }
+    case MSS_SETTING_BOX: {
+      // None is the shorthand for has_walls off (the box is kept)
+      const auto box = to_walls(value);
+      d.has_walls = box.has_value();
+      if (!box) return;
+      v[0] = box->xmin;
+      v[1] = box->ymin;
+      v[2] = box->xmax;
+      v[3] = box->ymax;
+      break;
+    }
+  }
+  char err[256] = "";
+  const mss_result r = mss_def_set_setting(&d, row_index(&row), v, err, sizeof err);
+  if (r != MSS_OK) fail(r, err);
+}
+
+// "doc, unit; default D; range" for a property or the constructor.
+std::string describe(const mss_setting_info& row, const mss_world_def& defaults) {
+  std::string s = row.doc;
+  if (row.unit[0] != '\0') s += " (" + std::string(row.unit) + ")";
+  s += "; default " + py::repr(setting_value(defaults, row)).cast<std::string>();
+  if (row.kind == MSS_SETTING_INT32 || row.kind == MSS_SETTING_DOUBLE || row.kind == MSS_SETTING_VEC2) {
+    if (row.min > -std::numeric_limits<double>::infinity()) {
+      s += row.max < std::numeric_limits<double>::infinity()
+               ? "; in " + std::string(row.min_open ? "(" : "[") + number_text(row.min) + ", " + number_text(row.max) + "]"
+               : std::string("; ") + (row.min_open ? "> " : ">= ") + number_text(row.min);
+    }
+  }
+  if (row.kind == MSS_SETTING_BOX) s += "; None sets has_walls to False and keeps the box";
+  if (row.kind == MSS_SETTING_INTEGRATOR) {
+    s += "; one of";
+    for (int i = 0; i < MSS_INTEGRATOR_COUNT_; ++i)
+      s += std::string(i ? ", '" : " '") + mss_integrator_name(static_cast<mss_integrator>(i)) + "'";
+    s += " ('modified_euler' is 'semi_implicit')";
+  }
+  if (row.fixed) s += "; fixed at creation";
+  return s;
+}
+
+std::string constructor_doc(const mss_world_def& defaults) {
+  std::string s =
+      "Create an empty world (mss_world_create). Every setting of the library's table is a keyword,\n"
+      "and a property of the same name; ``capacity`` is the particle capacity, and spring_capacity\n"
+      "defaults to 4 * capacity when only that is given. A bad value raises BadValueError naming\n"
+      "the setting and the value; an unknown keyword raises TypeError.\n\n";
+  for (int32_t i = 0; i < mss_setting_count(); ++i) {
+    const mss_setting_info& row = *mss_setting_at(i);
+    s += std::string(row.name) + ": " + describe(row, defaults) + ".\n";
+  }
+  return s;
+}
+
+// The settings a Python World starts from: C's, and spring_capacity 4 x the
+// particle capacity when only that is given.
+World* make_world(py::object capacity, py::kwargs kwargs) {
+  mss_world_def d = mss_default_world_def();
+  const mss_setting_info& particles = row_named("particle_capacity");
+  const mss_setting_info& springs = row_named("spring_capacity");
+  bool springs_given = false;
+  if (!capacity.is_none()) {
+    if (kwargs.contains("particle_capacity"))
+      throw py::type_error("give capacity or particle_capacity, not both (they are the same setting)");
+    set_setting(d, particles, capacity);
+  }
+  for (auto item : kwargs) {
+    const std::string name = py::str(item.first);
+    const mss_setting_info* row = mss_setting_find(name.c_str());
+    if (row == nullptr) {
+      std::string known;
+      for (int32_t i = 0; i < mss_setting_count(); ++i) known += std::string(i ? ", " : "") + mss_setting_at(i)->name;
+      throw py::type_error("World() got an unexpected keyword argument '" + name + "'; the settings are: " + known);
+    }
+    if (row == &springs) {
+      if (item.second.is_none()) continue;  // None: the 4 x rule below
+      springs_given = true;
+    }
+    set_setting(d, *row, item.second);
+  }
+  if (!springs_given) {
+    const long long four = 4LL * d.particle_capacity;
+    d.spring_capacity = static_cast<int32_t>(four < springs.max ? four : springs.max);
+  }
+  return new World(d);
+}
+
+}  // namespace
+
+py::tuple settings_table() {
+  const mss_world_def defaults = mss_default_world_def();
+  static const char* const kinds[] = {"int", "bool", "float", "vec2", "box", "integrator"};
+  py::list rows;
+  for (int32_t i = 0; i < mss_setting_count(); ++i) {
+    const mss_setting_info& row = *mss_setting_at(i);
+    py::dict d;
+    d["name"] = row.name;
+    d["kind"] = kinds[row.kind];
+    d["default"] = setting_value(defaults, row);
+    d["min"] = row.min;
+    d["max"] = row.max;
+    d["min_open"] = row.min_open;
+    d["fixed"] = row.fixed;
+    d["unit"] = row.unit;
+    d["doc"] = row.doc;
+    rows.append(d);
+  }
+  return py::tuple(rows);
+}
+
 void init_world_settings(py::class_<World>& world) {
-  const mss_world_def world_defaults = mss_default_world_def();
-  world.def(py::init([](long long capacity, std::optional<long long> spring_capacity, py::object gravity,
-                        py::object walls, double restitution, py::object integrator, double point_damping,
-                        double spring_damping, double stiffness, double contact_epsilon, double drag_stiffness) {
-              mss_world_def d = mss_default_world_def();
-              const long long springs = spring_capacity ? *spring_capacity : 4 * capacity;
-              const long long limit = std::numeric_limits<int32_t>::max();
-              if (capacity < 0 || capacity > limit || springs < 0 || springs > limit)
-                fail(MSS_ERR_BAD_VALUE, "a capacity is negative or does not fit in int32");
-              d.particle_capacity = static_cast<int32_t>(capacity);
-              d.spring_capacity = static_cast<int32_t>(springs);
-              const auto g = to_vec2(gravity, "gravity");
-              d.gravity[0] = g.first;
-              d.gravity[1] = g.second;
-              const auto box = to_walls(walls);
-              d.has_walls = box.has_value() ? 1 : 0;
-              if (box) d.walls = *box;
-              d.restitution = restitution;
-              d.integrator = to_integrator(integrator);
-              d.point_damping = point_damping;
-              d.spring_damping = spring_damping;
-              d.stiffness = stiffness;
-              d.contact_epsilon = contact_epsilon;
-              d.drag_stiffness = drag_stiffness;
-              return new World(d);
-            }),
-            py::arg("capacity") = 1000, py::kw_only(), py::arg("spring_capacity") = py::none(),
-            py::arg("gravity") = py::make_tuple(0.0, -9.8), py::arg("walls") = py::make_tuple(-1.0, -1.0, 1.0, 1.0),
-            py::arg("restitution") = 0.5, py::arg("integrator") = "semi_implicit", py::arg("point_damping") = 0.0,
-            py::arg("spring_damping") = 0.0, py::arg("stiffness") = 1.0,
-            py::arg("contact_epsilon") = world_defaults.contact_epsilon,
-            py::arg("drag_stiffness") = world_defaults.drag_stiffness,
-            R"doc(Create an empty world (mss_world_create).
+  const mss_world_def defaults = mss_default_world_def();
+  static const std::string init_doc = constructor_doc(defaults);
+  world.def(py::init(&make_world), py::arg("capacity") = py::none(), init_doc.c_str());
 
-capacity: particles the world can hold, fixed for its life.
-spring_capacity: springs it can hold; None means 4 * capacity.
-gravity: (gx, gy) in m/s^2.
-walls: (xmin, ymin, xmax, ymax) in m, or None for no walls.
-restitution: share of the normal speed a wall contact returns, in [0, 1].
-integrator: 'semi_implicit' (alias 'modified_euler'), 'euler', 'verlet', 'implicit' or 'rk4'.
-point_damping: c_p in N s/m, force -c_p v on every particle.
-spring_damping: c_s in N s/m, damping along each spring.
-stiffness: the global K in N; a derived spring has k = K / rest_length.
-contact_epsilon: extra gap (m) kept between a particle's radius and a wall.
-drag_stiffness: k (N/m) of the temporary spring a drag uses.
-Raises BadValueError for a bad value, OutOfMemoryError when allocation fails.)doc");
+  for (int32_t i = 0; i < mss_setting_count(); ++i) {
+    const mss_setting_info* row = mss_setting_at(i);
+    const std::string doc = describe(*row, defaults) + ".";
+    py::cpp_function getter([row](const World& W) { return setting_value(W.def(), *row); }, py::is_method(world));
+    if (row->fixed) {
+      world.def_property_readonly(row->name, getter, doc.c_str());
+      continue;
+    }
+    py::cpp_function setter(
+        [row](World& W, py::handle value) {
+          mss_world_def d = W.def();
+          set_setting(d, *row, value);
+          check(mss_world_set_def(W.get(), &d));
+        },
+        py::is_method(world));
+    world.def_property(row->name, getter, setter, doc.c_str());
+  }
 
-  // -- parameters
-  world
-      .def_property(
-          "stiffness", [](const World& W) { return W.def().stiffness; },
-          [](World& W, double K) { check(mss_world_set_stiffness(W.get(), K)); },
-          "The global spring constant K in N (> 0); setting it rescales every derived spring to k = K / l.")
-      .def_property(
-          "point_damping", [](const World& W) { return W.def().point_damping; },
-          [](World& W, double c) { check(mss_world_set_point_damping(W.get(), c)); },
-          "Point damping c_p in N s/m (>= 0): force -c_p v on every particle.")
-      .def_property(
-          "spring_damping", [](const World& W) { return W.def().spring_damping; },
-          [](World& W, double c) { check(mss_world_set_spring_damping(W.get(), c)); },
-          "Spring damping c_s in N s/m (>= 0): force c_s ((v_j - v_i) . u) u along each spring.")
-      .def_property(
-          "integrator", [](const World& W) { return std::string(integrator_name(W.def().integrator)); },
-          [](World& W, py::handle name) { check(mss_world_set_integrator(W.get(), to_integrator(name))); },
-          "The integrator: 'semi_implicit' (alias 'modified_euler'), 'euler', 'verlet', 'implicit' or 'rk4'.")
-      .def_property(
-          "walls",
-          [](const World& W) -> py::object {
-            const mss_world_def d = W.def();
-            if (!d.has_walls) return py::none();
-            return py::make_tuple(d.walls.xmin, d.walls.ymin, d.walls.xmax, d.walls.ymax);
-          },
-          [](World& W, py::handle value) {
-            const auto box = to_walls(value);
-            check(mss_world_set_walls(W.get(), box ? &*box : nullptr));
-          },
-          "The walls (xmin, ymin, xmax, ymax) in m, or None for no walls.")
-      .def_property(
-          "restitution", [](const World& W) { return W.def().restitution; },
-          [](World& W, double e) { check(mss_world_set_restitution(W.get(), e)); },
-          "Wall restitution in [0, 1]: the normal velocity of an impact is multiplied by -restitution.")
-      .def_property(
-          "gravity",
-          [](const World& W) {
-            const mss_world_def d = W.def();
-            return py::make_tuple(d.gravity[0], d.gravity[1]);
-          },
-          [](World& W, py::handle value) {
-            const auto g = to_vec2(value, "gravity");
-            check(mss_world_set_gravity(W.get(), g.first, g.second));
-          },
-          "Gravity (gx, gy) in m/s^2.")
-      .def_property(
-          "contact_epsilon", [](const World& W) { return W.def().contact_epsilon; },
-          [](World& W, double eps) { check(mss_world_set_contact_epsilon(W.get(), eps)); },
-          "Extra gap in m (>= 0) kept between a particle's radius and a wall.")
-      .def_property(
-          "drag_stiffness", [](const World& W) { return W.def().drag_stiffness; },
-          [](World& W, double k) { check(mss_world_set_drag_stiffness(W.get(), k)); },
-          "Spring constant in N/m (> 0) of the temporary spring used by begin_drag.")
-      .def(
-          "set_energy_guard",
-          [](World& W, bool on, double factor) { check(mss_world_set_energy_guard(W.get(), on ? 1 : 0, factor)); },
-          py::arg("on") = true, py::arg("factor") = 10.0,
-          "Turn the energy guard on or off (mss_world_set_energy_guard): when on, a step whose total energy "
-          "rises above `factor` (> 1) times the start energy plus the work gravity and the drag can add "
-          "raises UnstableError and is undone.");
+  world.def(
+      "set_energy_guard",
+      [](World& W, bool on, double factor) { check(mss_world_set_energy_guard(W.get(), on, factor)); },
+      py::arg("on") = true, py::arg("factor") = MSS_ENERGY_GUARD_DEFAULT_FACTOR,
+      "Turn the energy guard on or off (mss_world_set_energy_guard). When on, a step is undone and raises "
+      "UnstableError when the energy the scene holds above its lowest reachable gravity potential (kinetic + "
+      "spring + gravity - floor) exceeds `factor` (> 1) times its value at the reference, which is taken at the "
+      "first step after this call and again after every edit (docs/physics.md, \"The energy guard\").");
 }
 
 }  // namespace mss_py

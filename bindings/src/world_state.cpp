@@ -37,10 +37,7 @@ void init_world_state(py::class_<World>& world) {
       .def_property_readonly("spring_count", &World::springs, "Number of springs (mss_world_spring_count).")
       .def_property_readonly(
           "capacity", [](const World& W) { return mss_world_particle_capacity(W.get()); },
-          "Particles the world can hold (fixed at creation).")
-      .def_property_readonly(
-          "spring_capacity", [](const World& W) { return mss_world_spring_capacity(W.get()); },
-          "Springs the world can hold (fixed at creation).");
+          "Particles the world can hold: the particle_capacity setting, by its short name.");
 
   // -- state views (writable)
   world

@@ -32,8 +32,8 @@ void init_world_step(py::module_& m, py::class_<World>& world) {
         }
         throw py::type_error("substeps must be an int >= 1 or \"auto\"");
       },
-      py::arg("dt"), py::arg("substeps") = 1, py::kw_only(), py::arg("safety") = 0.9,
-      py::arg("max_substeps") = 1000,
+      py::arg("dt"), py::arg("substeps") = 1, py::kw_only(), py::arg("safety") = MSS_AUTO_SAFETY_DEFAULT,
+      py::arg("max_substeps") = MSS_AUTO_MAX_SUBSTEPS_DEFAULT,
       R"doc(Advance the world by dt seconds in `substeps` equal sub-steps (mss_world_step);
 returns the number of sub-steps used.
 

@@ -16,30 +16,36 @@ from libmss_helpers import FRAME, spring_lengths
 import libmss
 
 
-def test_world_defaults_are_the_documented_ones() -> None:
-    """World() with no arguments: 1000 particles, 4 x 1000 springs, gravity (0, -9.8), walls
-    (-1, -1, 1, 1), restitution 0.5, semi-implicit, no damping, K = 1 (the binding's signature)."""
+def test_world_defaults_are_the_courses_values() -> None:
+    """World() with no arguments has the course's values, the C defaults (mss_default_world_def):
+    1024 particles, 4096 springs, gravity (0, -9.8), walls (-1, -1, 1, 1), restitution 0.75,
+    semi-implicit, no damping, K = 1."""
     w = libmss.World()
-    assert (w.capacity, w.spring_capacity) == (1000, 4000)
-    assert w.gravity == (0.0, -9.8) and w.walls == (-1.0, -1.0, 1.0, 1.0)
+    assert (w.capacity, w.particle_capacity, w.spring_capacity) == (1024, 1024, 4096)
+    assert w.gravity == (0.0, -9.8) and w.walls == (-1.0, -1.0, 1.0, 1.0) and w.has_walls is True
     assert (w.restitution, w.integrator, w.point_damping, w.spring_damping, w.stiffness) == (
-        0.5, "semi_implicit", 0.0, 0.0, 1.0)
+        0.75, "semi_implicit", 0.0, 0.0, 1.0)
     assert (w.particle_count, w.spring_count) == (0, 0)
+    assert libmss.World(10).spring_capacity == 40  # 4 x the particle capacity when only that is given
     assert libmss.World(10, spring_capacity=3).spring_capacity == 3
-    assert libmss.World(walls=None).walls is None
+    assert libmss.World(walls=None).walls is None and libmss.World(walls=None).has_walls is False
 
 
 def test_add_particle_defaults_and_index() -> None:
-    """add_particle(x, y, mass=1, radius=0, nailed=False, vx=0, vy=0) returns 0, 1, 2, ..."""
+    """add_particle(x, y) gives the course's particle, 0.01 kg and radius 0.02 m
+    (mss_default_particle_def, also libmss.DEFAULT_PARTICLE_MASS / _RADIUS); indices 0, 1, 2, ..."""
     w = libmss.World(5, walls=None)
     assert w.add_particle(0.5, -0.5) == 0
     assert w.add_particle(1.0, 2.0, mass=0.3, radius=0.1, nailed=True, vx=4.0, vy=5.0) == 1
-    assert w.masses.tolist() == [1.0, 0.3] and w.radii.tolist() == [0.0, 0.1]
+    assert w.masses.tolist() == [0.01, 0.3] and w.radii.tolist() == [0.02, 0.1]
+    assert (libmss.DEFAULT_PARTICLE_MASS, libmss.DEFAULT_PARTICLE_RADIUS) == (0.01, 0.02)
     assert w.nailed.tolist() == [False, True]
     # a nailed particle has zero velocity whatever it was given (the header: 'keeps ... zero velocity')
     assert w.velocities.tolist() == [[0.0, 0.0], [0.0, 0.0]]
     assert w.add_particle(0.0, 0.0, vx=4.0, vy=5.0) == 2
     assert w.velocities[2].tolist() == [4.0, 5.0]
+    first = w.add_particles([[0.1, 0.1]]).start
+    assert (w.masses[first], w.radii[first]) == (0.01, 0.02)
 
 
 @pytest.mark.parametrize("name", ["semi_implicit", "euler", "verlet", "implicit", "rk4"])
@@ -148,13 +154,13 @@ def test_backup_and_undo_restore_positions_and_velocities_only(scene: libmss.Wor
     for _ in range(30):
         scene.step(FRAME)
     scene.nail(4)
-    scene.undo()
+    scene.restore_backup()
     assert np.array_equal(scene.positions, saved_x)
     assert np.array_equal(scene.velocities[[i for i in range(5) if i != 4]],
                           saved_v[[i for i in range(5) if i != 4]])
     assert scene.nailed[4] and np.all(scene.velocities[4] == 0.0)  # nails stay, nailed keep v = 0
     scene.step(FRAME)
-    scene.undo()
+    scene.restore_backup()
     assert np.array_equal(scene.positions, saved_x) and scene.has_backup
 
 
@@ -166,7 +172,7 @@ def test_initialize_brings_back_the_default_scene(scene: libmss.World) -> None:
     scene.stiffness = 5.0
     scene.add_particle(0.0, 0.0)
     scene.toggle_nail(3)
-    scene.initialize()
+    scene.restore_initial()
     assert scene.state_hash() == initial
     assert np.array_equal(scene.positions, libmss.default_scene().positions)
     assert scene.stiffness == 1.0 and scene.particle_count == 5

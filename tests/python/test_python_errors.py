@@ -126,10 +126,10 @@ CASES = [
     ("drag_to without drag", None, lambda w: w.drag_to(0, 0), libmss.StateError, "MSS_ERR_NO_DRAG"),
     ("drag_to nan", dragging, lambda w: w.drag_to(0, np.inf), libmss.BadValueError, "MSS_ERR_NOT_FINITE"),
     ("end_drag without drag", None, lambda w: w.end_drag(), libmss.StateError, "MSS_ERR_NO_DRAG"),
-    ("undo before backup", None, lambda w: w.undo(), libmss.StateError, "MSS_ERR_NO_BACKUP"),
+    ("undo before backup", None, lambda w: w.restore_backup(), libmss.StateError, "MSS_ERR_NO_BACKUP"),
     ("backup while dragging", dragging, lambda w: w.backup(), libmss.StateError, "MSS_ERR_DRAG_ACTIVE"),
-    ("undo while dragging", dragging, lambda w: w.undo(), libmss.StateError, "MSS_ERR_DRAG_ACTIVE"),
-    ("initialize while dragging", dragging, lambda w: w.initialize(), libmss.StateError, "MSS_ERR_DRAG_ACTIVE"),
+    ("undo while dragging", dragging, lambda w: w.restore_backup(), libmss.StateError, "MSS_ERR_DRAG_ACTIVE"),
+    ("initialize while dragging", dragging, lambda w: w.restore_initial(), libmss.StateError, "MSS_ERR_DRAG_ACTIVE"),
 ]
 
 BUILTIN = {libmss.BadValueError: ValueError, libmss.BadIndexError: IndexError, libmss.StateError: RuntimeError,
@@ -258,7 +258,8 @@ def test_add_particles_none_means_the_default_and_bad_flags_are_refused():
     w = libmss.World(10)
     w.add_particles([[0.0, 0.0], [0.1, 0.0]], mass=None, radius=None, nailed=None)
     assert list(w.nailed) == [False, False]
-    assert list(w.masses) == [1.0, 1.0]
+    assert list(w.masses) == [libmss.DEFAULT_PARTICLE_MASS] * 2  # the course's 0.01 kg
+    assert list(w.radii) == [libmss.DEFAULT_PARTICLE_RADIUS] * 2  # and 0.02 m
     before = w.state_hash()
     with pytest.raises(ValueError):
         w.add_particles([[0.2, 0.0]], nailed=0.5)

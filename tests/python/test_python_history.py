@@ -1,6 +1,6 @@
-"""The edit history from Python: w.undo_edit() / w.redo_edit() undo and redo
+"""The edit history from Python: w.undo() / w.redo() undo and redo
 every kind of edit bit for bit, many levels deep and between steps, while
-w.backup() / w.undo() keep the specification's meaning."""
+w.backup() / w.restore_backup() keep the specification's meaning."""
 
 import pytest
 
@@ -26,7 +26,7 @@ EDITS = [
     ("walls", lambda w: setattr(w, "walls", None)),
     ("restitution", lambda w: setattr(w, "restitution", 0.5)),
     ("drag", lambda w: (w.begin_drag(4, 0.5, 0.5), w.step(DT), w.drag_to(0.6, 0.1), w.step(DT), w.end_drag())),
-    ("initialize", lambda w: w.initialize()),
+    ("initialize", lambda w: w.restore_initial()),
 ]
 
 
@@ -43,9 +43,9 @@ def test_every_edit_kind_is_undone_and_redone_exactly(name, edit):
     after = w.state_hash()
     assert after != before
     assert w.history["undo_levels"] == levels + 1
-    w.undo_edit()
+    w.undo()
     assert w.state_hash() == before
-    w.redo_edit()
+    w.redo()
     assert w.state_hash() == after
 
 
@@ -65,10 +65,10 @@ def test_many_levels_interleaved_with_steps():
             w.add_particle(-0.5 + 0.004 * k, 0.0, mass=0.01)
     assert w.history["undo_levels"] == 120
     for k in reversed(range(120)):
-        w.undo_edit()
+        w.undo()
         assert w.state_hash() == hashes[k]
     with pytest.raises(libmss.StateError, match="no recorded edit to undo"):
-        w.undo_edit()
+        w.undo()
     assert w.particle_count == 5
 
 
@@ -77,15 +77,15 @@ def test_redo_is_cleared_by_a_new_edit_and_backup_undo_keep_their_meaning():
     w.step(DT)
     w.backup()
     w.nail(2)
-    w.undo_edit()
+    w.undo()
     assert w.history["redo_levels"] == 1
     w.nail(3)
     with pytest.raises(libmss.StateError, match="no undone edit to redo"):
-        w.redo_edit()
+        w.redo()
     # the specification's B / U: positions and velocities only, unchanged
     saved = w.positions.copy()
     w.step(DT, 5)
-    w.undo()
+    w.restore_backup()
     assert w.positions.tobytes() == saved.tobytes()
     assert w.nailed[3]
 
@@ -101,7 +101,7 @@ def test_memory_stays_within_the_bound():
     w.set_history_limits(0, 0)
     w.nail(1)
     with pytest.raises(libmss.StateError):
-        w.undo_edit()
+        w.undo()
     with pytest.raises(libmss.BadValueError):
         w.set_history_limits(-1, 0)
 
@@ -111,10 +111,10 @@ def test_undo_is_refused_during_a_drag():
     w.nail(3)
     w.begin_drag(4, 0.0, 0.0)
     with pytest.raises(libmss.StateError, match="drag"):
-        w.undo_edit()
+        w.undo()
     w.end_drag()
-    w.undo_edit()  # the drag
-    w.undo_edit()  # the nail
+    w.undo()  # the drag
+    w.undo()  # the nail
     assert not w.nailed[3]
 
 

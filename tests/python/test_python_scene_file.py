@@ -70,7 +70,7 @@ def test_load_into_keeps_the_world_and_is_one_undoable_edit(tmp_path):
     w.load_into(path)
     assert w.capacity == 1000 and w.particle_count == 10
     assert w.positions.tobytes() == src.positions.tobytes()
-    w.undo_edit()
+    w.undo()
     assert w.state_hash() == before
 
 

@@ -207,6 +207,10 @@ MSS_API mss_result mss_world_step(mss_world* w, double dt, int32_t substeps);
  * SUBSTEP_CAP (no n <= max_substeps suffices; nothing moved). */
 MSS_API mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t max_substeps,
                                        int32_t* out_substeps);
+/* The safety the bindings and the viewer use unless told otherwise, and the
+ * bindings' cap on the sub-step count. */
+#define MSS_AUTO_SAFETY_DEFAULT 0.9
+#define MSS_AUTO_MAX_SUBSTEPS_DEFAULT 1000
 
 /* The largest stable sub-step (s) of the world's integrator for the current
  * scene, from the Gershgorin bound on omega_max with damping included. It
@@ -236,6 +240,7 @@ MSS_API double mss_world_omega_max(const mss_world* w);
  * does over the scene's size (its bounding-box diagonal, at least 1 m), so a
  * scene at rest still has a scale. Off by default, and then it costs
  * nothing. factor > 1. */
+#define MSS_ENERGY_GUARD_DEFAULT_FACTOR 10.0 /* the factor of a world that never set one */
 MSS_API mss_result mss_world_set_energy_guard(mss_world* w, bool on, double factor);
 
 /* ---- Editing -------------------------------------------------------------- */
@@ -243,6 +248,7 @@ MSS_API mss_result mss_world_set_energy_guard(mss_world* w, bool on, double fact
 /* The index of the particle nearest (x, y) within `radius` (distance <=
  * radius) into *out_index, or -1 when none is. The drag anchor is never picked. */
 MSS_API mss_result mss_world_pick(const mss_world* w, double x, double y, double radius, int32_t* out_index);
+#define MSS_PICK_RADIUS_DEFAULT 0.25 /* m: the course's pick radius (eps) */
 
 /* Nail (fix), unnail, toggle one particle; a nailed particle keeps its
  * position and zero velocity. Errors: NULL, BAD_INDEX, DRAG_ANCHOR. */
