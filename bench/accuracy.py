@@ -35,17 +35,13 @@ w.max_stable_dt() equals the sub-step (bisection too).
 from __future__ import annotations
 
 import math
-import sys
 import time
-from pathlib import Path
 from typing import Callable, Dict, List, Optional
 
 import numpy as np
 
 import libmss
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "reference"))
-import mss_box2d  # noqa: E402  (the Box2D translator of the reference suite)
+from libmss import box2d  # the Box2D translator, shared with the reference suite
 
 DT = 1.0 / 60.0
 INTEGRATORS = ("euler", "semi_implicit", "verlet", "implicit", "rk4")
@@ -56,10 +52,10 @@ INTEGRATORS = ("euler", "semi_implicit", "verlet", "implicit", "rk4")
 SPRING_HZ, SPRING_ZETA, SPRING_A, SPRING_M, SPRING_T = 2.0, 0.1, 0.1, 1.0, 5.0
 
 
-def spring_scene() -> mss_box2d.Scene:
+def spring_scene() -> box2d.Scene:
     k = SPRING_M * (2 * math.pi * SPRING_HZ) ** 2
     c = SPRING_ZETA * 2 * math.sqrt(k * SPRING_M)
-    return mss_box2d.Scene.build(
+    return box2d.Scene.build(
         [(0.0, 0.0), (1.0 + SPRING_A, 0.0)], [(0, 1)], masses=SPRING_M, radii=0.02, nailed=[0],
         stiffnesses=[k], rest_lengths=[1.0], gravity=(0.0, 0.0), spring_damping=c)
 
@@ -77,10 +73,10 @@ def spring_exact(times: np.ndarray) -> np.ndarray:
 CHAIN_N, CHAIN_T = 10, 2.0
 
 
-def chain_scene() -> mss_box2d.Scene:
+def chain_scene() -> box2d.Scene:
     pos = [(0.1 * i, 0.0) for i in range(CHAIN_N + 1)]
     springs = [(i, i + 1) for i in range(CHAIN_N)]
-    return mss_box2d.Scene.build(pos, springs, masses=0.01, radii=0.02, nailed=[0], stiffness=1.0,
+    return box2d.Scene.build(pos, springs, masses=0.01, radii=0.02, nailed=[0], stiffness=1.0,
                                  gravity=(0.0, -9.8), spring_damping=0.005)
 
 
@@ -89,19 +85,19 @@ BOUNCE_E, BOUNCE_R, BOUNCE_T = 0.75, 0.02, 1.5
 BOUNCE_FLOOR = 0.0
 
 
-def bounce_scene() -> mss_box2d.Scene:
+def bounce_scene() -> box2d.Scene:
     pos = [(-0.6 + 0.4 * i, BOUNCE_FLOOR + BOUNCE_R + 1e-6 + h) for i, h in enumerate(BOUNCE_H)]
-    return mss_box2d.Scene.build(pos, [], masses=0.01, radii=BOUNCE_R, gravity=(0.0, -9.8),
+    return box2d.Scene.build(pos, [], masses=0.01, radii=BOUNCE_R, gravity=(0.0, -9.8),
                                  walls=(-1.0, BOUNCE_FLOOR, 1.0, 3.0), restitution=BOUNCE_E)
 
 
-def bounce_error(traj: np.ndarray, vel: np.ndarray, box2d: bool) -> float:
+def bounce_error(traj: np.ndarray, vel: np.ndarray, is_box2d: bool) -> float:
     """RMS over particles of (rebound height / (e^2 H) - 1), rebound from the
     first frame after the first bounce that is clear of the floor."""
     g = 9.8
     errs = []
     for p, h0 in enumerate(BOUNCE_H):
-        gap0 = BOUNCE_R + (0.0 if box2d else 1e-6)  # where each engine keeps a resting particle
+        gap0 = BOUNCE_R + (0.0 if is_box2d else 1e-6)  # where each engine keeps a resting particle
         y = traj[:, p, 1] - BOUNCE_FLOOR - gap0
         vy = vel[:, p, 1]
         bounced = np.nonzero(vy > 0.0)[0]
@@ -118,7 +114,7 @@ def bounce_error(traj: np.ndarray, vel: np.ndarray, box2d: bool) -> float:
 
 # ---- running an engine on a scene ---------------------------------------------
 
-def run_libmss(scene: mss_box2d.Scene, integrator: str, substeps: int, seconds: float):
+def run_libmss(scene: box2d.Scene, integrator: str, substeps: int, seconds: float):
     """Returns (positions per frame (F+1, n, 2), velocities, step seconds, blew_up);
     after a blow-up the seconds are extrapolated from the frames that ran."""
     w = scene.to_libmss(integrator)
@@ -148,8 +144,8 @@ def run_libmss(scene: mss_box2d.Scene, integrator: str, substeps: int, seconds: 
     return pos, vel, spent, False
 
 
-def run_box2d(scene: mss_box2d.Scene, substeps: int, seconds: float):
-    b = mss_box2d.Box2DScene(scene, substeps=substeps)
+def run_box2d(scene: box2d.Scene, substeps: int, seconds: float):
+    b = box2d.Box2DScene(scene, substeps=substeps)
     frames = int(round(seconds / DT))
     pos = np.empty((frames + 1, scene.n, 2))
     vel = np.empty((frames + 1, scene.n, 2))

@@ -18,7 +18,7 @@ run) and ``probe() -> (x, y)`` (the bottom-left particle, the physics check):
 - ``NumpyGrid``: the same semi-implicit Euler written here in numpy, float64,
   vectorised, with the spring forces scattered by ``np.bincount``.
 - ``Box2DGrid``: Box2D v3.1 through pyb2d3, translated as
-  tests/reference/mss_box2d.py does it (dynamic fixed-rotation bodies with a
+  libmss.box2d does it (dynamic fixed-rotation bodies with a
   circle of the particle's radius that touches nothing, static bodies for
   nails, distance joints with enable_spring, hertz and damping ratio from each
   spring's m_eff, sleeping and continuous collision off, restitution threshold
@@ -195,7 +195,7 @@ class NumpyGrid:
         return np.stack([self.x, self.y], axis=1)
 
 
-# Box2D collision categories, as tests/reference/mss_box2d.py: particles touch walls only.
+# Box2D collision categories, as libmss.box2d: particles touch walls only.
 CAT_WALL = 0x0001
 CAT_PARTICLE = 0x0002
 MAX_LINEAR_SPEED = 1.0e5

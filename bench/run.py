@@ -487,7 +487,7 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
           f"| {c['box2d_max_diff']:.2e} m ({c['box2d_rel']:.1e}){'' if c['box2d_ok'] else ' FAILS'} |")
     w("")
     w("numpy runs the same float64 arithmetic in another summation order, so it agrees to rounding; Box2D integrates "
-      "the same springs as soft constraints in float32 (tests/reference/mss_box2d.py, notes 1 and 2), so it agrees "
+      "the same springs as soft constraints in float32 (libmss.box2d, notes 1 and 2), so it agrees "
       "to its model error, a few per cent of the motion. Where Box2D fails the check it is because it stops "
       "applying the distance joints to the two nails (static bodies; kinematic ones too) once the world holds more "
       "than 65536 bodies (measured: fine at 250 x 250, free fall below the nails at 300 x 300), and at 1000 x 1000 "

@@ -4,7 +4,7 @@ README.md) both call these functions, so the report shows exactly what the
 tests check.
 
 Engines: ``"libmss"`` (the library under test, through its Python package)
-and ``"box2d"`` (the same scene translated by mss_box2d.Box2DScene).
+and ``"box2d"`` (the same scene translated by libmss.box2d.Box2DScene).
 Every runner is cached, so a scene that several tests look at runs once.
 Runners return plain dicts of floats / arrays; nobody may modify them.
 """
@@ -17,7 +17,7 @@ from typing import Dict, Optional
 
 import numpy as np
 
-from mss_box2d import BOX2D_SUBSTEPS, Box2DScene, Scene, box2d_spring_mode
+from libmss.box2d import BOX2D_SUBSTEPS, Box2DScene, Scene, box2d_spring_mode
 
 LIBMSS = "libmss"
 BOX2D = "box2d"

@@ -22,7 +22,7 @@ if HERE not in sys.path:
 import numpy as np  # noqa: E402
 
 import ref_runs as R  # noqa: E402
-from mss_box2d import BOX2D_SUBSTEPS, MAX_LINEAR_SPEED, MIN_RADIUS, WALL_THICKNESS  # noqa: E402
+from libmss.box2d import BOX2D_SUBSTEPS, MAX_LINEAR_SPEED, MIN_RADIUS, WALL_THICKNESS  # noqa: E402
 
 M, B = R.LIBMSS, R.BOX2D
 
@@ -239,7 +239,7 @@ def section_details() -> str:
     return "\n\n".join(parts)
 
 
-MAPPING = f"""## The translation (mss_box2d.py)
+MAPPING = f"""## The translation (libmss.box2d, bindings/libmss/box2d.py)
 
 | libmss | Box2D v3.1 (pyb2d3) |
 |---|---|

@@ -5,7 +5,7 @@ its envelope, in libmss and in Box2D.
 
 Each engine's own discrete model explains its deviation from the analytic
 value: semi-implicit Euler's amplification matrix for libmss (physics.md) and
-the soft-step model mss_box2d.box2d_spring_mode for Box2D."""
+the soft-step model libmss.box2d.box2d_spring_mode for Box2D."""
 
 import math
 

@@ -10,7 +10,7 @@ import pyb2d3 as b2d
 import pytest
 
 import ref_runs as R
-from mss_box2d import CAT_PARTICLE, CAT_WALL, MIN_RADIUS, Box2DScene, Scene, box2d_spring_mode
+from libmss.box2d import CAT_PARTICLE, CAT_WALL, MIN_RADIUS, Box2DScene, Scene, box2d_spring_mode
 
 F32 = float(np.finfo(np.float32).eps)  # 1.19e-7: float32's relative resolution
 

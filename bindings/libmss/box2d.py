@@ -1,8 +1,20 @@
 """Translate a libmss scene into Box2D v3 (pyb2d3), the behavioural reference.
 
+An optional module: it needs pyb2d3 (``pip install pyb2d3``), which libmss
+itself does not depend on. pyb2d3 is imported when a Box2D world is first
+built, so ``Scene`` and ``box2d_spring_mode`` work without it. The Box2D
+reference suite (tests/reference) and the benchmarks (bench/) both use it.
+
+    >>> import libmss
+    >>> from libmss import box2d
+    >>> b = box2d.Box2DScene(libmss.default_scene())   # the same scene in Box2D
+    >>> b.step(1 / 60)                                 # one frame of 4 sub-steps
+    >>> b.positions.shape
+    (5, 2)
+
 A libmss scene (particles, Hooke springs, nails, walls, damping, gravity) is
-rebuilt as a rigid-body scene that should behave the same. The mapping, from
-the shared design notes (design/physics.md), one rule per libmss concept:
+rebuilt as a rigid-body scene that should behave the same. The mapping
+(docs/physics.md, the Box2D mapping), one rule per libmss concept:
 
 ====================  =========================================================
 libmss                 Box2D v3.1 (pyb2d3)
@@ -43,7 +55,7 @@ contact damping ratio, push speed and the sub-step count are Box2D's defaults
 (4 sub-steps) unless a caller passes others.
 
 Where the mapping cannot be exact (each one is what a test tolerance is built
-from, see the tests and README.md):
+from, see tests/reference/test_ref_*.py and tests/reference/README.md):
 
 1. float32. Box2D stores positions, velocities and masses in float32
    (relative 6e-8), so positions agree to ~1e-7 m at best and the body mass
@@ -109,7 +121,8 @@ from dataclasses import dataclass, replace
 from typing import Optional, Sequence, Tuple
 
 import numpy as np
-import pyb2d3 as b2d
+
+from ._libmss import World
 
 # Collision categories: particles touch walls only, never each other.
 CAT_WALL = 0x0001
@@ -124,6 +137,106 @@ MAX_LINEAR_SPEED = 1.0e5
 BOX2D_SUBSTEPS = 4
 
 Walls = Tuple[float, float, float, float]
+
+
+def _b2d():
+    """pyb2d3, imported on first use, with a message that says how to get it."""
+    try:
+        import pyb2d3
+    except ImportError as e:
+        raise ImportError(
+            "libmss.box2d needs pyb2d3 (Box2D v3 for Python), an optional dependency of libmss: "
+            "pip install pyb2d3"
+        ) from e
+    return pyb2d3
+
+
+# ---- the mapping, one function per rule (Box2DScene and bench/peers.py use them) ----
+
+
+def make_world(gravity: Sequence[float], **world_settings):
+    """A pyb2d3 world set up as the mapping says: the same gravity, restitution
+    threshold 0, the speed cap raised to ``MAX_LINEAR_SPEED``, sleeping and
+    continuous collision off. ``world_settings`` override the b2d.World arguments."""
+    b2d = _b2d()
+    settings = dict(
+        gravity=tuple(gravity),
+        restitution_threshold=0.0,
+        maximum_linear_speed=MAX_LINEAR_SPEED,
+    )
+    settings.update(world_settings)
+    world = b2d.World(**settings)
+    world.sleeping_enabled = False
+    world.continuous_enabled = False
+    return world
+
+
+def surface_material(restitution: float):
+    """The material of particles and walls: restitution e, friction 0."""
+    return _b2d().surface_material(restitution=restitution, friction=0.0)
+
+
+def body_radius(radius: float) -> float:
+    """The circle's radius for a particle's: the same, but at least ``MIN_RADIUS``."""
+    return max(float(radius), MIN_RADIUS)
+
+
+def particle_shape(mass: float, radius: float, material):
+    """(shape definition, circle) of a free particle: a circle of
+    ``body_radius(radius)`` whose density gives the body the particle's mass,
+    touching walls only."""
+    b2d = _b2d()
+    r = body_radius(radius)
+    sd = b2d.shape_def(density=float(mass) / (math.pi * r * r))
+    sd.material = material
+    sd.filter = b2d.make_filter(category_bits=CAT_PARTICLE, mask_bits=CAT_WALL)
+    return sd, b2d.circle(radius=r)
+
+
+def check_body_mass(body, mass: float) -> None:
+    """Raises AssertionError unless the Box2D body's mass is the particle's, to float32."""
+    if not math.isclose(body.mass, mass, rel_tol=1e-6):
+        raise AssertionError(f"Box2D mass {body.mass} != particle mass {mass}")
+
+
+def effective_mass(m_a: float, m_b: float, nailed_a: bool, nailed_b: bool) -> float:
+    """m_eff of a spring: m_a m_b / (m_a + m_b), or the free end's mass when
+    the other end is nailed, inf when both are (docs/physics.md)."""
+    if nailed_a and nailed_b:
+        return math.inf
+    if nailed_a:
+        return m_b
+    if nailed_b:
+        return m_a
+    return m_a * m_b / (m_a + m_b)
+
+
+def spring_joint(k: float, m_eff: float, spring_damping: float) -> Tuple[float, float]:
+    """(hertz, damping_ratio) of the distance joint for a spring of k N/m with
+    effective mass m_eff under the world's spring damping c_s:
+    sqrt(k / m_eff) / (2 pi) and c_s / (2 sqrt(k m_eff)); (0, 0) when both ends
+    are nailed or k = 0 (no spring force)."""
+    if not math.isfinite(m_eff) or k <= 0.0:
+        return 0.0, 0.0
+    return math.sqrt(k / m_eff) / (2.0 * math.pi), spring_damping / (2.0 * math.sqrt(k * m_eff))
+
+
+def distance_joint_def(body_a, body_b, length: float, hertz: float, damping_ratio: float):
+    """The distance joint of one spring between two bodies' centres: spring
+    on, limit and motor off, the two bodies do not collide."""
+    return _b2d().distance_joint_def(
+        body_a=body_a,
+        body_b=body_b,
+        local_anchor_a=(0.0, 0.0),
+        local_anchor_b=(0.0, 0.0),
+        length=length,
+        enable_spring=True,
+        hertz=hertz,
+        damping_ratio=damping_ratio,
+        enable_limit=False,
+        enable_motor=False,
+        collide_connected=False,
+    )
 
 
 @dataclass
@@ -275,12 +388,9 @@ class Scene:
             stiffness=float(world.stiffness),
         )
 
-    def to_libmss(self, integrator: str = "semi_implicit"):
-        """The same scene as a libmss.World (imported here, so the Box2D side
-        works without libmss)."""
-        import libmss
-
-        w = libmss.World(
+    def to_libmss(self, integrator: str = "semi_implicit") -> World:
+        """The same scene as a libmss.World."""
+        w = World(
             capacity=max(self.n, 1),
             spring_capacity=max(len(self.springs), 1),
             gravity=tuple(self.gravity),
@@ -313,22 +423,14 @@ class Scene:
     # ---- physics shared by both engines -------------------------------------
 
     def effective_masses(self) -> np.ndarray:
-        """m_eff of each spring: m_i m_j / (m_i + m_j), or the free end's
-        mass when the other end is nailed (physics.md)."""
+        """m_eff of each spring (``effective_mass``)."""
         out = np.empty(len(self.springs))
         for s, (i, j) in enumerate(self.springs):
-            if self.nailed[i] and self.nailed[j]:
-                out[s] = math.inf
-            elif self.nailed[i]:
-                out[s] = self.masses[j]
-            elif self.nailed[j]:
-                out[s] = self.masses[i]
-            else:
-                out[s] = self.masses[i] * self.masses[j] / (self.masses[i] + self.masses[j])
+            out[s] = effective_mass(self.masses[i], self.masses[j], self.nailed[i], self.nailed[j])
         return out
 
     def omega_max(self) -> float:
-        """Gershgorin bound on the highest angular frequency (physics.md):
+        """Gershgorin bound on the highest angular frequency (docs/physics.md):
         omega_max^2 <= max_i (2 / m_i) sum_{springs at i} k."""
         ksum = np.zeros(self.n)
         for s, (i, j) in enumerate(self.springs):
@@ -340,7 +442,7 @@ class Scene:
         return float(np.sqrt(np.max(2.0 * ksum[free] / self.masses[free])))
 
     def energy(self, positions, velocities) -> dict:
-        """libmss's energy definition (types.h): kinetic and gravity over free
+        """libmss's energy definition (libmss/include/mss/types.h): kinetic and gravity over free
         particles, gravity potential -m g.x, spring 1/2 k (L - l)^2."""
         p = np.asarray(positions, float)
         v = np.asarray(velocities, float)
@@ -383,19 +485,11 @@ class Box2DScene:
             self.scene = Scene.from_libmss(scene)
         sc = self.scene
         self.substeps = int(substeps)
-        settings = dict(
-            gravity=tuple(sc.gravity),
-            restitution_threshold=0.0,
-            maximum_linear_speed=MAX_LINEAR_SPEED,
-        )
-        settings.update(world_settings)
-        self.world = b2d.World(**settings)
-        self.world.sleeping_enabled = False
-        self.world.continuous_enabled = False
+        self.world = make_world(sc.gravity, **world_settings)
         self.bodies = []
         self.body_radii = np.empty(sc.n)
         self.body_masses = np.empty(sc.n)
-        material = b2d.surface_material(restitution=sc.restitution, friction=0.0)
+        material = surface_material(sc.restitution)
         for i in range(sc.n):
             x, y = (float(c) for c in sc.positions[i])
             if sc.nailed[i]:
@@ -410,43 +504,21 @@ class Box2DScene:
                     enable_sleep=False,
                     linear_damping=sc.point_damping / float(sc.masses[i]),
                 )
-                r = max(float(sc.radii[i]), MIN_RADIUS)
-                sd = b2d.shape_def(density=float(sc.masses[i]) / (math.pi * r * r))
-                sd.material = material
-                sd.filter = b2d.make_filter(category_bits=CAT_PARTICLE, mask_bits=CAT_WALL)
-                body.create_shape(sd, b2d.circle(radius=r))
-                self.body_radii[i] = r
+                sd, circle = particle_shape(sc.masses[i], sc.radii[i], material)
+                body.create_shape(sd, circle)
+                self.body_radii[i] = body_radius(sc.radii[i])
                 self.body_masses[i] = body.mass
-                if not math.isclose(body.mass, sc.masses[i], rel_tol=1e-6):
-                    raise AssertionError(f"Box2D mass {body.mass} != particle mass {sc.masses[i]}")
+                check_body_mass(body, sc.masses[i])
             self.bodies.append(body)
 
         self.joints = []
         self.joint_params = []
         m_eff = sc.effective_masses()
         for s, (i, j) in enumerate(sc.springs):
-            k = float(sc.stiffnesses[s])
             me = float(m_eff[s])
-            if not math.isfinite(me) or k <= 0.0:
-                hertz = 0.0  # both ends nailed or k = 0: no spring force
-                zeta = 0.0
-            else:
-                hertz = math.sqrt(k / me) / (2.0 * math.pi)
-                zeta = sc.spring_damping / (2.0 * math.sqrt(k * me))
+            hertz, zeta = spring_joint(float(sc.stiffnesses[s]), me, sc.spring_damping)
             length = float(sc.rest_lengths[s])
-            jd = b2d.distance_joint_def(
-                body_a=self.bodies[int(i)],
-                body_b=self.bodies[int(j)],
-                local_anchor_a=(0.0, 0.0),
-                local_anchor_b=(0.0, 0.0),
-                length=length,
-                enable_spring=True,
-                hertz=hertz,
-                damping_ratio=zeta,
-                enable_limit=False,
-                enable_motor=False,
-                collide_connected=False,
-            )
+            jd = distance_joint_def(self.bodies[int(i)], self.bodies[int(j)], length, hertz, zeta)
             self.joints.append(self.world.create_distance_joint(jd))
             self.joint_params.append(JointParams(s, length, hertz, zeta, me))
 
@@ -459,6 +531,7 @@ class Box2DScene:
         t = WALL_THICKNESS
         cx, cy = 0.5 * (xmin + xmax), 0.5 * (ymin + ymax)
         hx, hy = 0.5 * (xmax - xmin), 0.5 * (ymax - ymin)
+        b2d = _b2d()
         body = self.world.create_static_body(position=(0.0, 0.0))
         sd = b2d.shape_def(density=0.0)
         sd.material = material
