@@ -1,19 +1,28 @@
-/* Throughput of the step on the benchmark grid scene (shared design notes):
- * an n x n grid, spacing 1, structural springs only (2 n (n - 1)), each 5 Hz
- * with damping ratio 0.1 for particle mass 0.19635 (k = m_eff (2 pi 5)^2,
- * m_eff = m / 2), gravity -10, the two top corners nailed, 60 Hz frames with 4
- * sub-steps, semi-implicit Euler. Prints ns per spring per sub-step and us per
- * frame: the minimum and the median of `runs` runs, and the spread (max/min).
- * Each run builds a fresh world, steps one untimed frame (it warms the caches
- * and records the initial scene), then times `frames` frames.
+/* Throughput of the step on the benchmark grid scene, the scene of
+ * docs/benchmarks.md. Its definition is libmss.benchmark_grid
+ * (bindings/libmss/_scenes.py, where every parameter is named once); grid()
+ * below builds the same world in C, and tests/bench/test_bench_scene.py checks
+ * that the two are equal bit for bit (--write-scene against Python's
+ * scene_text()). In short: an n x n grid, spacing 1, structural springs only
+ * (2 n (n - 1)), each 5 Hz with damping ratio 0.1 for particle mass 0.19635
+ * (k = m_eff (2 pi 5)^2, m_eff = m / 2), gravity -10, the two top corners
+ * nailed, 60 Hz frames with 4 sub-steps, semi-implicit Euler. Prints ns per
+ * spring per sub-step and us per frame: the minimum and the median of `runs`
+ * runs, and the spread (max/min). Each run builds a fresh world, steps one
+ * untimed frame (it warms the caches and records the initial scene), then
+ * times `frames` frames.
  *
  *   mss-bench-grid [n ...] [--runs R] [--frames F] [--substeps S]
  *                  [--integrator euler|semi_implicit|verlet|implicit|rk4]
  *                  [--no-damping] [--walls] [--position] [--json]
+ *                  [--write-scene FILE]
  *   --position  prints the bottom-left particle after the run (1 + F frames),
  *               for checking that a peer computes the same physics
  *   --json      one JSON object per size instead of the table (bench/run.py
  *               reads it): every run's time, and that position
+ *   --write-scene FILE  saves the scene of the one size given (with the
+ *               damping, walls and integrator options) as a scene file
+ *               (docs/scene-format.md) and exits without timing anything
  * Walls (--walls) make a box the grid never touches (x in [-1, n], y in
  * [-3 n, 1]), so they cost their check and nothing else. */
 #define _DEFAULT_SOURCE
@@ -49,10 +58,12 @@ static mss_world* grid(int n, int damping, int walls, mss_integrator integrator)
   def.spring_capacity = nsp > 0 ? nsp : 1;
   def.gravity[1] = -10.0;
   def.has_walls = walls;
-  def.walls.xmin = -1.0;
-  def.walls.xmax = n;
-  def.walls.ymin = -3.0 * n;
-  def.walls.ymax = 1.0;
+  if (walls) { /* without walls the world keeps the default box, as Python's walls=None */
+    def.walls.xmin = -1.0;
+    def.walls.xmax = n;
+    def.walls.ymin = -3.0 * n;
+    def.walls.ymax = 1.0;
+  }
   def.spring_damping = damping ? c : 0.0;
   def.restitution = 0.5;
   def.integrator = integrator;
@@ -116,6 +127,7 @@ int main(int argc, char** argv) {
   int sizes[16], nsizes = 0, runs = 7, frames = 0, substeps = 4, damping = 1, walls = 0, position = 0, json = 0;
   int a, si;
   const char* integrator_name = "semi_implicit";
+  const char* scene_path = NULL;
   mss_integrator integrator = MSS_SEMI_IMPLICIT;
   for (a = 1; a < argc; a++) {
     if (!strcmp(argv[a], "--runs") && a + 1 < argc) runs = atoi(argv[++a]);
@@ -131,12 +143,33 @@ int main(int argc, char** argv) {
     else if (!strcmp(argv[a], "--walls")) walls = 1;
     else if (!strcmp(argv[a], "--position")) position = 1;
     else if (!strcmp(argv[a], "--json")) json = 1;
+    else if (!strcmp(argv[a], "--write-scene") && a + 1 < argc) scene_path = argv[++a];
     else if (argv[a][0] != '-' && atoi(argv[a]) >= 2 && nsizes < 16) sizes[nsizes++] = atoi(argv[a]);
     else {
       fprintf(stderr, "usage: %s [n ...] [--runs R] [--frames F] [--substeps S] [--integrator NAME] "
-                      "[--no-damping] [--walls] [--position] [--json]\n", argv[0]);
+                      "[--no-damping] [--walls] [--position] [--json] [--write-scene FILE]\n", argv[0]);
       return 2;
     }
+  }
+  if (scene_path) {
+    char err[512];
+    mss_world* w;
+    if (nsizes != 1) {
+      fprintf(stderr, "--write-scene needs exactly one size n\n");
+      return 2;
+    }
+    w = grid(sizes[0], damping, walls, integrator);
+    if (!w) {
+      fprintf(stderr, "grid %d: could not build the scene\n", sizes[0]);
+      return 1;
+    }
+    if (mss_world_save(w, scene_path, err, sizeof err) != MSS_OK) {
+      fprintf(stderr, "%s\n", err);
+      mss_world_destroy(w);
+      return 1;
+    }
+    mss_world_destroy(w);
+    return 0;
   }
   if (nsizes == 0) {
     sizes[nsizes++] = 10;

@@ -1,4 +1,5 @@
-"""Ready-made scenes: a chain, a rope, a cloth grid, and the default scene.
+"""Ready-made scenes: a chain, a rope, a cloth grid, the default scene and
+the benchmark grid.
 
 Each builder adds its particles with one ``World.add_particles`` call and its
 springs with one ``World.add_springs`` call; each call is all-or-none. The
@@ -9,6 +10,8 @@ spring capacity is too small) the particles stay: size the world first.
 from __future__ import annotations
 
 from typing import Iterable, Optional, Sequence, Tuple, Union
+
+import math
 
 import numpy as np
 
@@ -187,4 +190,97 @@ def default_scene(capacity: int = 1000, **world_options: object) -> World:
     world = World(capacity, **options)
     world.add_default_chain()
     world.mark_initial()
+    return world
+
+
+# ---- the benchmark grid ------------------------------------------------------
+# One definition of the scene every benchmark runs (bench/: the C program, the
+# Python, numpy and Box2D peers, the call-overhead script); bench/grid.c builds
+# the same world in C and tests/bench checks the two bit for bit.
+
+#: Particle mass of the benchmark grid, kg.
+BENCHMARK_GRID_MASS = 0.19635
+#: Natural frequency of each spring for the two-body effective mass m / 2, Hz.
+BENCHMARK_GRID_HZ = 5.0
+#: Damping ratio of each spring (for the same effective mass).
+BENCHMARK_GRID_DAMPING_RATIO = 0.1
+#: Distance between neighbours, m (also every spring's rest length).
+BENCHMARK_GRID_SPACING = 1.0
+#: Gravity, m/s^2.
+BENCHMARK_GRID_GRAVITY = (0.0, -10.0)
+#: Wall restitution (the walls are off unless asked for, and never touched).
+BENCHMARK_GRID_RESTITUTION = 0.5
+#: The benchmarks step 60 Hz frames of 4 sub-steps.
+BENCHMARK_GRID_FRAME_DT = 1.0 / 60.0
+BENCHMARK_GRID_SUBSTEPS = 4
+_M_EFF = BENCHMARK_GRID_MASS / 2.0  # a spring between two free particles
+_OMEGA = 2.0 * math.pi * BENCHMARK_GRID_HZ
+#: Every spring's k, N/m: m_eff omega^2, m_eff = m / 2, omega = 2 pi f (the
+#: same floating-point expressions as bench/grid.c, so the same bits).
+BENCHMARK_GRID_STIFFNESS = _M_EFF * _OMEGA * _OMEGA
+#: The world's spring damping c_s, N s/m: 2 zeta sqrt(k m_eff).
+BENCHMARK_GRID_SPRING_DAMPING = BENCHMARK_GRID_DAMPING_RATIO * 2.0 * math.sqrt(BENCHMARK_GRID_STIFFNESS * _M_EFF)
+
+
+def benchmark_grid_walls(n: int) -> Tuple[float, float, float, float]:
+    """The box of ``benchmark_grid(n, walls=True)``: x in [-1, n], y in [-3 n, 1]
+    (in units of the spacing), which the falling, swinging grid never touches,
+    so walls cost their check and nothing else."""
+    s = BENCHMARK_GRID_SPACING
+    return (-1.0 * s, -3.0 * n * s, float(n) * s, 1.0 * s)
+
+
+def benchmark_grid(
+    n: int, *, damping: bool = True, walls: bool = False, integrator: str = "semi_implicit"
+) -> World:
+    """The benchmark grid: an n x n grid of particles, the scene of bench/ and docs/benchmarks.md.
+
+    Particles of mass ``BENCHMARK_GRID_MASS`` and the default radius,
+    ``BENCHMARK_GRID_SPACING`` apart, row-major with the top row first
+    (particle i n + j at (j, -i) times the spacing); the two top corners
+    nailed. Structural springs only, 2 n (n - 1) of them, in the order of the
+    particles, each particle's right neighbour then its lower one (so the two
+    ends of neighbouring springs sit close in memory); each has the spacing
+    as rest length and k = ``BENCHMARK_GRID_STIFFNESS`` (``BENCHMARK_GRID_HZ``
+    for m_eff = m / 2). Gravity ``BENCHMARK_GRID_GRAVITY``, restitution
+    ``BENCHMARK_GRID_RESTITUTION``. The benchmarks step it in frames of
+    ``BENCHMARK_GRID_FRAME_DT`` with ``BENCHMARK_GRID_SUBSTEPS`` sub-steps.
+
+    damping: spring damping ``BENCHMARK_GRID_SPRING_DAMPING`` (damping ratio
+    ``BENCHMARK_GRID_DAMPING_RATIO``), else none. walls: the box
+    ``benchmark_grid_walls(n)``, else none. integrator: a name of
+    ``libmss.INTEGRATORS``. The world's capacity is exactly n^2 particles and
+    2 n (n - 1) springs (at least 1). It is bit for bit the world bench/grid.c
+    builds (tests/bench/test_bench_scene.py checks it).
+    """
+    if n < 1:
+        raise ValueError("the benchmark grid needs n >= 1")
+    springs = 2 * n * (n - 1)
+    world = World(
+        n * n,
+        spring_capacity=max(springs, 1),
+        gravity=BENCHMARK_GRID_GRAVITY,
+        walls=benchmark_grid_walls(n) if walls else None,
+        restitution=BENCHMARK_GRID_RESTITUTION,
+        integrator=integrator,
+        spring_damping=BENCHMARK_GRID_SPRING_DAMPING if damping else 0.0,
+    )
+    i, j = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    # integer -i, so the top row gets y = +0.0 (not -0.0), as in C
+    positions = np.stack([j.ravel(), -i.ravel()], axis=1) * BENCHMARK_GRID_SPACING
+    nailed = np.zeros(n * n, dtype=bool)
+    nailed[0] = nailed[n - 1] = True
+    idx = np.arange(n * n, dtype=np.int64).reshape(n, n)
+    # for each particle: (p, right neighbour) if any, then (p, lower neighbour) if any
+    right = np.full((n, n, 2), -1, dtype=np.int64)
+    right[:, :-1, 0] = idx[:, :-1]
+    right[:, :-1, 1] = idx[:, 1:]
+    down = np.full((n, n, 2), -1, dtype=np.int64)
+    down[:-1, :, 0] = idx[:-1, :]
+    down[:-1, :, 1] = idx[1:, :]
+    ends = np.stack([right, down], axis=2).reshape(-1, 2)
+    ends = ends[ends[:, 0] >= 0]
+    world.add_particles(positions, mass=BENCHMARK_GRID_MASS, radius=DEFAULT_PARTICLE_RADIUS, nailed=nailed)
+    if springs:
+        world.add_springs(ends, stiffness=BENCHMARK_GRID_STIFFNESS)
     return world
