@@ -1,13 +1,10 @@
 """The throughput scene and the engines that run it, for bench/run.py.
 
-The grid scene (the shared design notes, design/benchmarks.md, "The scene used for
-throughput"), exactly as bench/grid.c builds it: an n x n grid, spacing 1 m,
-row-major with the top row first (particle i n + j at (j, -i)), structural
-springs only, in grid.c's order (for each particle its right then its lower
-neighbour), each 5 Hz with damping ratio 0.1 for particle mass 0.19635 kg
-(k = m_eff (2 pi 5)^2, m_eff = m / 2, c_s = 2 zeta sqrt(k m_eff)), gravity
-(0, -10), the two top corners nailed, no walls, 60 Hz frames of 4 sub-steps,
-semi-implicit Euler.
+The scene is the benchmark grid, ``libmss.benchmark_grid`` (its definition, in
+bindings/libmss/_scenes.py, with every parameter named once; bench/grid.c
+builds the same world in C, checked bit for bit by tests/bench). ``Grid``
+reads its arrays from that world for the peers that rebuild it elsewhere.
+docs/benchmarks.md (written by bench/run.py) describes it.
 
 Peers, each with ``run(frames) -> seconds`` (the state carries on from run to
 run) and ``probe() -> (x, y)`` (the bottom-left particle, the physics check):
@@ -17,63 +14,55 @@ run) and ``probe() -> (x, y)`` (the bottom-left particle, the physics check):
   the C++-side ``_libmss._step_loop``, for the per-call overhead).
 - ``NumpyGrid``: the same semi-implicit Euler written here in numpy, float64,
   vectorised, with the spring forces scattered by ``np.bincount``.
-- ``Box2DGrid``: Box2D v3.1 through pyb2d3, translated as
-  libmss.box2d does it (dynamic fixed-rotation bodies with a
-  circle of the particle's radius that touches nothing, static bodies for
-  nails, distance joints with enable_spring, hertz and damping ratio from each
-  spring's m_eff, sleeping and continuous collision off, restitution threshold
-  0, the speed cap raised); one ``world.step(dt, 4)`` per frame, single
-  threaded (no thread pool), float32. Built here with the same rules but
-  without the translator's per-body Python bookkeeping, so a million bodies
-  build in reasonable time.
+- ``Box2DGrid``: Box2D v3 through pyb2d3, translated by the rules of
+  ``libmss.box2d`` (dynamic fixed-rotation bodies with a circle of the
+  particle's radius that touches nothing, static bodies for nails, distance
+  joints with enable_spring, hertz and damping ratio from each spring's m_eff,
+  sleeping and continuous collision off, restitution threshold 0, the speed cap
+  raised); one ``world.step(dt, 4)`` per frame, single threaded (no thread
+  pool), float32. Built here from the translator's rule functions but without
+  its per-body Python bookkeeping, and in an order that keeps one island, so a
+  million bodies build in reasonable time. Observed with pyb2d3 0.11.1 (not
+  re-measured by run.py): Box2D stops applying the distance joints to the two
+  nails (static bodies; kinematic ones too) once the world holds more than
+  65536 bodies (fine at 250 x 250, free fall below the nails at 300 x 300), so
+  the physics check fails from 316 x 316 on.
 """
 
 from __future__ import annotations
 
 import gc
-import math
 import time
 from typing import Tuple
 
 import numpy as np
 
-MASS = 0.19635
-HZ = 5.0
-ZETA = 0.1
-RADIUS = 0.02  # libmss's default particle radius, which grid.c keeps
-GRAVITY = (0.0, -10.0)
-DT = 1.0 / 60.0
-SUBSTEPS = 4
-M_EFF = MASS / 2.0
-K = M_EFF * (2.0 * math.pi * HZ) ** 2
-C_S = ZETA * 2.0 * math.sqrt(K * M_EFF)
+from libmss import box2d
+from libmss._scenes import BENCHMARK_GRID_FRAME_DT as DT
+from libmss._scenes import BENCHMARK_GRID_SUBSTEPS as SUBSTEPS
+from libmss._scenes import benchmark_grid
 
 
 class Grid:
-    """The scene's arrays (float64, int32), the same as bench/grid.c's."""
+    """The benchmark grid's arrays (float64, int32), read from
+    ``benchmark_grid(n)`` (with spring damping, without walls)."""
 
     def __init__(self, n: int):
+        w = benchmark_grid(n)
         self.n = n
-        self.count = n * n
-        i, j = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
-        self.positions = np.stack([j.ravel(), -i.ravel()], axis=1).astype(np.float64)
-        self.masses = np.full(self.count, MASS)
-        self.nailed = np.zeros(self.count, dtype=bool)
-        self.nailed[0] = self.nailed[n - 1] = True
-        idx = np.arange(self.count).reshape(n, n)
-        # right neighbour (j + 1 < n) then lower neighbour (i + 1 < n), per particle
-        right = np.full((n, n, 2), -1, dtype=np.int64)
-        right[:, :-1, 0] = idx[:, :-1]
-        right[:, :-1, 1] = idx[:, 1:]
-        down = np.full((n, n, 2), -1, dtype=np.int64)
-        down[:-1, :, 0] = idx[:-1, :]
-        down[:-1, :, 1] = idx[1:, :]
-        both = np.stack([right, down], axis=2).reshape(-1, 2)
-        self.ends = both[both[:, 0] >= 0].astype(np.int32)
-        self.springs = len(self.ends)
+        self.count = w.particle_count
+        self.positions = np.array(w.positions, dtype=np.float64)
+        self.masses = np.array(w.masses, dtype=np.float64)
+        self.radii = np.array(w.radii, dtype=np.float64)
+        self.nailed = np.array(w.nailed, dtype=bool)
+        self.ends = np.array(w.springs, dtype=np.int32)
+        self.springs = w.spring_count
+        self.stiffnesses = np.array(w.stiffnesses, dtype=np.float64)
+        self.rest_lengths = np.array(w.rest_lengths, dtype=np.float64)
+        self.gravity = tuple(w.gravity)
+        self.restitution = w.restitution
+        self.spring_damping = w.spring_damping
         assert self.springs == 2 * n * (n - 1)
-        self.stiffnesses = np.full(self.springs, K)
-        self.rest_lengths = np.ones(self.springs)
         self.probe_index = (n - 1) * n  # the bottom-left particle, as grid.c --position
 
 
@@ -107,21 +96,8 @@ class LibmssPython(_WorldPeer):
     name = "libmss (Python)"
 
     def __init__(self, grid: Grid, damping: bool = True, walls: bool = False):
-        import libmss
-
-        self._libmss = libmss
-        n = grid.n
         self.grid = grid
-        self.world = libmss.World(
-            grid.count,
-            spring_capacity=max(grid.springs, 1),
-            gravity=GRAVITY,
-            walls=(-1.0, -3.0 * n, float(n), 1.0) if walls else None,
-            restitution=0.5,
-            spring_damping=C_S if damping else 0.0,
-        )
-        self.world.add_particles(grid.positions, mass=MASS, radius=RADIUS, nailed=grid.nailed)
-        self.world.add_springs(grid.ends, stiffness=grid.stiffnesses)
+        self.world = benchmark_grid(grid.n, damping=damping, walls=walls)
         self.world.step(DT, SUBSTEPS)  # the untimed first frame, as grid.c
 
     def run_c_loop(self, frames: int) -> float:
@@ -151,13 +127,13 @@ class NumpyGrid:
         self.vx = np.zeros(self.n)
         self.vy = np.zeros(self.n)
         self.inv_m = np.where(grid.nailed, 0.0, 1.0 / grid.masses)
-        self.gx = grid.masses * GRAVITY[0]
-        self.gy = grid.masses * GRAVITY[1]
+        self.gx = grid.masses * grid.gravity[0]
+        self.gy = grid.masses * grid.gravity[1]
         self.a = grid.ends[:, 0].astype(np.intp)
         self.b = grid.ends[:, 1].astype(np.intp)
         self.k = grid.stiffnesses.copy()
         self.rest = grid.rest_lengths.copy()
-        self.c = C_S if damping else 0.0
+        self.c = grid.spring_damping if damping else 0.0
         self._substeps(DT / SUBSTEPS, SUBSTEPS)  # the untimed first frame
 
     def _substeps(self, h: float, count: int) -> None:
@@ -195,43 +171,27 @@ class NumpyGrid:
         return np.stack([self.x, self.y], axis=1)
 
 
-# Box2D collision categories, as libmss.box2d: particles touch walls only.
-CAT_WALL = 0x0001
-CAT_PARTICLE = 0x0002
-MAX_LINEAR_SPEED = 1.0e5
-
-
 class Box2DGrid(_WorldPeer):
     name = "Box2D (pyb2d3)"
 
     def __init__(self, grid: Grid, damping: bool = True):
-        import pyb2d3 as b2d
+        import pyb2d3 as b2d  # for its batch of bodies; the rules come from libmss.box2d
 
         self.grid = grid
-        self.world = b2d.World(gravity=GRAVITY, restitution_threshold=0.0, maximum_linear_speed=MAX_LINEAR_SPEED)
-        self.world.sleeping_enabled = False
-        self.world.continuous_enabled = False
-        material = b2d.surface_material(restitution=0.5, friction=0.0)
-        sd = b2d.shape_def(density=MASS / (math.pi * RADIUS * RADIUS))
-        sd.material = material
-        sd.filter = b2d.make_filter(category_bits=CAT_PARTICLE, mask_bits=CAT_WALL)
-        circle = b2d.circle(radius=RADIUS)
-        c = C_S if damping else 0.0
-        # One joint definition per kind of spring: between two free bodies,
-        # or from a nail (m_eff is then the free body's mass).
+        # every particle, spring and nail of the grid is alike: one shape
+        # definition, and one joint definition per kind of spring
+        m, r, k, length = grid.masses[0], grid.radii[0], grid.stiffnesses[0], grid.rest_lengths[0]
+        for a, v in ((grid.masses, m), (grid.radii, r), (grid.stiffnesses, k), (grid.rest_lengths, length)):
+            assert np.all(a == v), "Box2DGrid builds a uniform grid only"
+        self.world = box2d.make_world(grid.gravity)
+        material = box2d.surface_material(grid.restitution)
+        sd, circle = box2d.particle_shape(m, r, material)
+        c = grid.spring_damping if damping else 0.0
+        # Between two free bodies, or from a nail (m_eff is then the free body's mass).
         joint_defs = {}
-        for nail_end, m_eff in ((False, M_EFF), (True, MASS)):
-            joint_defs[nail_end] = b2d.distance_joint_def(
-                local_anchor_a=(0.0, 0.0),
-                local_anchor_b=(0.0, 0.0),
-                length=1.0,
-                enable_spring=True,
-                hertz=math.sqrt(K / m_eff) / (2.0 * math.pi),
-                damping_ratio=c / (2.0 * math.sqrt(K * m_eff)),
-                enable_limit=False,
-                enable_motor=False,
-                collide_connected=False,
-            )
+        for nail_end in (False, True):
+            hertz, zeta = box2d.spring_joint(float(k), box2d.effective_mass(m, m, nail_end, False), c)
+            joint_defs[nail_end] = box2d.distance_joint_def(float(length), hertz, zeta)
         n = grid.n
         nailed = grid.nailed.tolist()
         self.bodies = []
@@ -255,8 +215,7 @@ class Box2DGrid(_WorldPeer):
                 jd.body_a = self.bodies[q]
                 jd.body_b = body
                 self.world.create_distance_joint(jd)
-        if not math.isclose(self.bodies[n].mass, MASS, rel_tol=1e-6):
-            raise AssertionError("Box2D body mass differs from the particle mass")
+        box2d.check_body_mass(self.bodies[n], grid.masses[n])
         self.world.step(DT, SUBSTEPS)  # the untimed first frame
 
     def probe(self) -> Tuple[float, float]:

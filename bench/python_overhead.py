@@ -1,9 +1,8 @@
 """Python call overhead of World.step against the same step called from C++.
 
-Scene (the shared design notes, design/benchmarks.md, "The scene used for throughput"): a 10 x 10 grid, spacing
-1 m, structural springs only (180), each 5 Hz with damping ratio 0.1 for particle mass 0.19635 kg
-(k = m_eff (2 pi 5)^2, m_eff = m / 2, so c_s = 2 zeta sqrt(k m_eff)), gravity -10, the two top
-corners nailed, no walls, 60 Hz frames of 4 sub-steps, semi-implicit Euler.
+Scene: the benchmark grid of docs/benchmarks.md at 10 x 10 (libmss.benchmark_grid(10), defined in
+bindings/libmss/_scenes.py: 180 structural springs, spring damping, no walls), stepped in its
+frames of 1/60 s with 4 sub-steps, semi-implicit Euler.
 
 Timings per run, interleaved, each over `--calls` frames:
   python  a Python loop calling w.step(1/60, 4)
@@ -21,7 +20,6 @@ from __future__ import annotations
 
 import argparse
 import gc
-import math
 import statistics
 import time
 
@@ -29,20 +27,15 @@ import numpy as np
 
 import libmss
 from libmss import _libmss
+from libmss._scenes import BENCHMARK_GRID_FRAME_DT as DT
+from libmss._scenes import BENCHMARK_GRID_SUBSTEPS as SUBSTEPS
+from libmss._scenes import benchmark_grid
 
-DT, SUBSTEPS, N = 1.0 / 60.0, 4, 10
+N = 10
 
 
 def throughput_scene() -> libmss.World:
-    m = 0.19635
-    m_eff = m / 2
-    k = m_eff * (2 * math.pi * 5.0) ** 2
-    c_s = 2 * 0.1 * math.sqrt(k * m_eff)
-    w = libmss.World(N * N, gravity=(0.0, -10.0), walls=None, spring_damping=c_s)
-    libmss.add_cloth(w, N, N, origin=(0.0, 0.0), spacing=1.0, mass=m, radius=0.0, shear=False,
-                     nail="top_corners", stiffness=k)
-    assert w.spring_count == 2 * N * (N - 1)
-    return w
+    return benchmark_grid(N)
 
 
 def tiny_world() -> libmss.World:
@@ -109,15 +102,15 @@ def main() -> None:
         us = [v * 1e6 for v in values]
         return f"{label:<46} {min(us):8.3f} {statistics.median(us):8.3f} {max(us):8.3f}"
 
-    print(f"libmss {libmss.__version__}: {N} x {N} grid, {2 * N * (N - 1)} springs, dt = 1/60 s, "
+    print(f"libmss {libmss.__version__}: {N} x {N} grid, {2 * N * (N - 1)} springs, dt = {DT:.6g} s, "
           f"{SUBSTEPS} sub-steps; {args.runs} runs x {args.calls} calls")
     print(f"{'per call, microseconds':<46} {'min':>8} {'median':>8} {'max':>8}")
-    print(row("w.step(1/60, 4) from Python", samples["python"]))
-    print(row("mss_world_step(w, 1/60, 4) from C++", samples["c"]))
+    print(row(f"w.step(dt, {SUBSTEPS}) from Python", samples["python"]))
+    print(row(f"mss_world_step(w, dt, {SUBSTEPS}) from C++", samples["c"]))
     print(row("  difference, per run", overhead))
-    print(row(f"w.step(1/60, 'auto') from Python (picks n = {chosen})", samples["auto"]))
-    print(row("1 particle: w.step(1/60, 1) from Python", samples["tiny_python"]))
-    print(row("1 particle: mss_world_step(w, 1/60, 1) from C++", samples["tiny_c"]))
+    print(row(f"w.step(dt, 'auto') from Python (picks n = {chosen})", samples["auto"]))
+    print(row("1 particle: w.step(dt, 1) from Python", samples["tiny_python"]))
+    print(row("1 particle: mss_world_step(w, dt, 1) from C++", samples["tiny_c"]))
     print(row("  difference = Python call overhead, per run", tiny_overhead))
     print(row("w.particle_count (a bare pybind11 call)", samples["attr"]))
     best_c = min(samples["c"])

@@ -221,12 +221,13 @@ def spring_joint(k: float, m_eff: float, spring_damping: float) -> Tuple[float, 
     return math.sqrt(k / m_eff) / (2.0 * math.pi), spring_damping / (2.0 * math.sqrt(k * m_eff))
 
 
-def distance_joint_def(body_a, body_b, length: float, hertz: float, damping_ratio: float):
+def distance_joint_def(length: float, hertz: float, damping_ratio: float, body_a=None, body_b=None):
     """The distance joint of one spring between two bodies' centres: spring
-    on, limit and motor off, the two bodies do not collide."""
+    on, limit and motor off, the two bodies do not collide. Without bodies the
+    definition can be reused: set ``body_a`` and ``body_b`` before each create."""
+    bodies = {} if body_a is None else dict(body_a=body_a, body_b=body_b)
     return _b2d().distance_joint_def(
-        body_a=body_a,
-        body_b=body_b,
+        **bodies,
         local_anchor_a=(0.0, 0.0),
         local_anchor_b=(0.0, 0.0),
         length=length,
@@ -518,7 +519,7 @@ class Box2DScene:
             me = float(m_eff[s])
             hertz, zeta = spring_joint(float(sc.stiffnesses[s]), me, sc.spring_damping)
             length = float(sc.rest_lengths[s])
-            jd = distance_joint_def(self.bodies[int(i)], self.bodies[int(j)], length, hertz, zeta)
+            jd = distance_joint_def(length, hertz, zeta, self.bodies[int(i)], self.bodies[int(j)])
             self.joints.append(self.world.create_distance_joint(jd))
             self.joint_params.append(JointParams(s, length, hertz, zeta, me))
 
