@@ -174,7 +174,7 @@ def decay_rate(t: np.ndarray, x: np.ndarray, floor: float) -> float:
 def semi_implicit_mode(omega: float, sigma: float, h: float) -> Dict[str, float]:
     """The numerical frequency and decay rate of semi-implicit Euler (damping
     explicit) on x'' = -omega^2 x - 2 sigma x', from the eigenvalues of its
-    amplification matrix (physics.md): v' = v + h (-omega^2 x - 2 sigma v),
+    amplification matrix (docs/physics.md): v' = v + h (-omega^2 x - 2 sigma v),
     x' = x + h v'."""
     M = np.array([[1.0 - (omega * h) ** 2, h * (1.0 - 2.0 * sigma * h)],
                   [-h * omega ** 2, 1.0 - 2.0 * sigma * h]])
@@ -496,5 +496,5 @@ def stiff(engine: str, integrator: str = "semi_implicit", substeps: int = 1) -> 
 
 def substeps_needed(scene: Scene, dt: float = FRAME_DT) -> int:
     """The fewest sub-steps that keep omega_max h < 2 (semi-implicit Euler's
-    undamped limit, physics.md)."""
+    undamped limit, docs/physics.md)."""
     return int(math.floor(scene.omega_max() * dt / 2.0)) + 1

@@ -8,7 +8,7 @@ import ref_runs as R
 
 def test_rebound_heights_fall_by_e_squared_in_both():
     """Physics: a wall reverses the normal speed times e, so the rebound
-    height is e^2 H (physics.md), here over five bounces (1.78 m down to
+    height is e^2 H (docs/physics.md), here over five bounces (1.78 m down to
     0.09 m). Tolerance: each engine's first-order error band, derived in
     ref_runs.bounce from its own step (semi-implicit Euler's exact free-flight
     invariant v^2 + 2 g y - g h v, and where each engine resolves the impact):

@@ -4,7 +4,7 @@ stretch m g / k = 4.9 cm: its period (undamped and damped) and the decay of
 its envelope, in libmss and in Box2D.
 
 Each engine's own discrete model explains its deviation from the analytic
-value: semi-implicit Euler's amplification matrix for libmss (physics.md) and
+value: semi-implicit Euler's amplification matrix for libmss (docs/physics.md) and
 the soft-step model libmss.box2d.box2d_spring_mode for Box2D."""
 
 import math
@@ -28,7 +28,7 @@ DECAY_MEASURE = 5e-4
 @pytest.mark.parametrize("zeta", R.PERIOD_ZETAS)
 def test_spring_period_matches_analytic_and_box2d(zeta):
     """Physics: a damped oscillator's period is T = 2 pi / omega_d,
-    omega_d = omega sqrt(1 - zeta^2) (physics.md): 0.4443 s undamped,
+    omega_d = omega sqrt(1 - zeta^2) (docs/physics.md): 0.4443 s undamped,
     0.4534 s at zeta = 0.2 (c_s = 0.057 N s/m). Both engines run with
     omega h <= 0.1 (libmss 0.039, Box2D 0.015) and must be within 1% of it
     and of each other."""
@@ -55,7 +55,7 @@ def test_spring_period_matches_analytic_and_box2d(zeta):
 def test_damped_envelope_decays_at_zeta_omega():
     """Physics: with spring damping c_s the envelope decays as
     exp(-zeta omega t), zeta omega = c_s / (2 m) = 0.5 /s for the report's
-    c_s = 0.01 (physics.md). libmss (semi-implicit Euler, damping explicit,
+    c_s = 0.01 (docs/physics.md). libmss (semi-implicit Euler, damping explicit,
     |lambda|^2 = 1 - 2 zeta omega h) decays at -ln(1 - 2 zeta omega h) / (2 h)
     = 0.5014 /s. Box2D's soft step dissipates even at zero damping, about
     omega^2 h = 0.83 /s at its 4 sub-steps (two backward-Euler-like passes per
@@ -77,7 +77,7 @@ def test_damped_envelope_decays_at_zeta_omega():
 def test_undamped_spring_keeps_its_amplitude_only_in_libmss():
     """Physics: an undamped spring conserves energy, so its envelope does not
     decay (rate 0). Semi-implicit Euler conserves a modified energy exactly
-    (physics.md): libmss's rate is 0 to the fit's resolution. Box2D's soft
+    (docs/physics.md): libmss's rate is 0 to the fit's resolution. Box2D's soft
     step decays at ln(1 + (omega h)^2) / h = 0.832 /s (4 sub-steps): at least
     half of its omega^2 h bound, at most all of it."""
     mss = R.damped_decay(R.LIBMSS, 0.0)

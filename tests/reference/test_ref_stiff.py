@@ -3,7 +3,7 @@ k = K / l = 66.7 N/m, m = 0.01 kg), no damping, 60 Hz frames. Gershgorin
 bounds its fastest mode by omega_max = sqrt(max_i (2 / m_i) sum_j k_ij) =
 sqrt(2 / 0.01 * 133.3) = 163.3 rad/s (an interior particle, two springs), so
 one sub-step gives omega_max h = 2.72: beyond semi-implicit Euler's limit 2,
-while explicit Euler is unstable at every h when undamped (physics.md).
+while explicit Euler is unstable at every h when undamped (docs/physics.md).
 "Blew up" and "bounded" are judged against energy conservation: no spring can
 stretch by more than sqrt(2 E_avail / k), E_avail the energy above the floor
 (4 m g (0.6 + 0.98) = 0.619 J), i.e. beyond L / l = 1.91
@@ -44,7 +44,7 @@ def test_box2d_stays_bounded_at_one_substep():
 @pytest.mark.parametrize("substeps", [1, 9])
 def test_libmss_explicit_euler_blows_up(substeps):
     """Explicit Euler, undamped, multiplies each mode's energy by
-    1 + (omega h)^2 every step (physics.md): it blows up at 1 sub-step and,
+    1 + (omega h)^2 every step (docs/physics.md): it blows up at 1 sub-step and,
     more slowly, at the report's 9: within 10 s some spring passes the
     energy-conservation cap (or libmss reports UnstableError)."""
     r = R.stiff(R.LIBMSS, "euler", substeps)

@@ -1,4 +1,4 @@
-"""The translator itself: each libmss concept lands in Box2D as physics.md's
+"""The translator itself: each libmss concept lands in Box2D as docs/physics.md's
 mapping says, and the Box2D side reproduces the analytic single-spring
 results it is later trusted for (static stretch, period, soft-step model)."""
 
@@ -77,7 +77,7 @@ def test_to_libmss_round_trip():
 
 
 def test_bodies_follow_the_mapping():
-    """physics.md's mapping, body by body: a free particle is a dynamic,
+    """docs/physics.md's mapping, body by body: a free particle is a dynamic,
     fixed-rotation circle of its radius whose mass is the particle's (to
     float32), with linear damping c_p / m; a nail is a static body; sleeping
     is off; circles collide with the walls only."""
