@@ -1,35 +1,17 @@
 """Work-precision and stability runs for bench/run.py.
 
-Work-precision (the shared design notes, design/benchmarks.md, "Speed against error"): three
-scenes with exact answers, each run for every libmss integrator at 1-64
-sub-steps per 60 Hz frame and Box2D at 1-16, error against the exact answer,
-cost measured (wall-clock seconds of the step calls per simulated second; each
-engine is called once per frame from Python, so both pay one Python call per
-frame; the state is read between the timed calls).
-
-- spring: one particle on a damped spring to a nail, no gravity (2 Hz, damping
-  ratio 0.1, 0.1 m initial stretch); error is the RMS over every frame of the
-  distance to the analytic solution, divided by the initial stretch.
-- chain: 10 particles of 0.01 kg on springs of k = 10 N/m (K = 1, l = 0.1 m)
-  with a little spring damping (c_s = 0.005 N s/m), nailed at one end and held
-  out horizontally, falling and swinging for 2 s under gravity 9.8, no walls;
-  the reference is the same scene under RK4 with 2048 sub-steps per frame
-  (checked against 1024); error is the RMS over every frame and particle of
-  the distance to the reference, divided by the chain's length (1 m).
-- bounce: 4 particles (radius 0.02 m) dropped from 0.4-1.6 m onto a floor of
-  restitution 0.75; after the first bounce the rebound height implied by the
-  first frame clear of the floor (gap + v^2 / 2 g) should be e^2 H; error is the
-  RMS over the particles of (rebound / (e^2 H) - 1).
-
-A run that blows up (a non-finite state, which libmss reports as UnstableError,
-or a particle 1 km away) gets error inf. (The energy guard is not used here:
-without walls its floor is the lowest particle at the start, so the level chain
-has no energy to compare with.)
+Work-precision: three scenes with exact answers (spring, chain, bounce), each
+run for every libmss integrator and for Box2D at several sub-step counts per
+60 Hz frame, error against the exact answer, cost measured.
+``work_precision_method`` writes the method, from the constants below and the
+sub-step counts of the run, into docs/benchmarks.md (section 3).
 
 Stability map: the default scene (libmss.default_scene()), for each integrator
-and sub-step count n, the largest K that survives 5 simulated seconds of 60 Hz
-frames with the energy guard at 10x (bisection on log K), against the K at which
-w.max_stable_dt() equals the sub-step (bisection too).
+and sub-step count n, the largest K that survives ``STAB_SECONDS`` simulated
+seconds of 60 Hz frames with the energy guard at ``STAB_GUARD``x (bisection on
+log K), against the K at which w.max_stable_dt() equals the sub-step
+(bisection too); docs/benchmarks.md, section 4. The formulas behind both
+(integrators, stable-step estimate, energy guard): docs/physics.md.
 """
 
 from __future__ import annotations
@@ -44,7 +26,13 @@ import libmss
 from libmss import box2d  # the Box2D translator, shared with the reference suite
 
 DT = 1.0 / 60.0
-INTEGRATORS = ("euler", "semi_implicit", "verlet", "implicit", "rk4")
+# libmss.INTEGRATORS, each integrator once under its own name (the getter's):
+# the tuple also holds aliases (modified_euler is semi_implicit).
+INTEGRATORS = tuple(name for name in libmss.INTEGRATORS if libmss.World(1, integrator=name).integrator == name)
+G = 9.8  # gravity of the chain and bounce scenes, m/s^2
+MASS, RADIUS = libmss.DEFAULT_PARTICLE_MASS, libmss.DEFAULT_PARTICLE_RADIUS  # the chain's and bounce's particles
+CONTACT_EPSILON = libmss.World(1).contact_epsilon  # libmss's default: a resting particle's gap beyond its radius
+BLOW_UP_DISTANCE = 1e3  # m: a particle this far away means the run blew up
 
 
 # ---- the scenes ----------------------------------------------------------------
@@ -56,7 +44,7 @@ def spring_scene() -> box2d.Scene:
     k = SPRING_M * (2 * math.pi * SPRING_HZ) ** 2
     c = SPRING_ZETA * 2 * math.sqrt(k * SPRING_M)
     return box2d.Scene.build(
-        [(0.0, 0.0), (1.0 + SPRING_A, 0.0)], [(0, 1)], masses=SPRING_M, radii=0.02, nailed=[0],
+        [(0.0, 0.0), (1.0 + SPRING_A, 0.0)], [(0, 1)], masses=SPRING_M, radii=RADIUS, nailed=[0],
         stiffnesses=[k], rest_lengths=[1.0], gravity=(0.0, 0.0), spring_damping=c)
 
 
@@ -71,33 +59,35 @@ def spring_exact(times: np.ndarray) -> np.ndarray:
 
 
 CHAIN_N, CHAIN_T = 10, 2.0
+CHAIN_L, CHAIN_K, CHAIN_C_S = 0.1, 1.0, 0.005  # spacing (m), K (N: k = K / l), spring damping (N s/m)
+CHAIN_REF_SUBSTEPS = 2048
 
 
 def chain_scene() -> box2d.Scene:
-    pos = [(0.1 * i, 0.0) for i in range(CHAIN_N + 1)]
+    pos = [(CHAIN_L * i, 0.0) for i in range(CHAIN_N + 1)]
     springs = [(i, i + 1) for i in range(CHAIN_N)]
-    return box2d.Scene.build(pos, springs, masses=0.01, radii=0.02, nailed=[0], stiffness=1.0,
-                                 gravity=(0.0, -9.8), spring_damping=0.005)
+    return box2d.Scene.build(pos, springs, masses=MASS, radii=RADIUS, nailed=[0], stiffness=CHAIN_K,
+                             gravity=(0.0, -G), spring_damping=CHAIN_C_S)
 
 
 BOUNCE_H = (0.4, 0.8, 1.2, 1.6)
-BOUNCE_E, BOUNCE_R, BOUNCE_T = 0.75, 0.02, 1.5
+BOUNCE_E, BOUNCE_R, BOUNCE_T = 0.75, RADIUS, 1.5
 BOUNCE_FLOOR = 0.0
 
 
 def bounce_scene() -> box2d.Scene:
-    pos = [(-0.6 + 0.4 * i, BOUNCE_FLOOR + BOUNCE_R + 1e-6 + h) for i, h in enumerate(BOUNCE_H)]
-    return box2d.Scene.build(pos, [], masses=0.01, radii=BOUNCE_R, gravity=(0.0, -9.8),
-                                 walls=(-1.0, BOUNCE_FLOOR, 1.0, 3.0), restitution=BOUNCE_E)
+    pos = [(-0.6 + 0.4 * i, BOUNCE_FLOOR + BOUNCE_R + CONTACT_EPSILON + h) for i, h in enumerate(BOUNCE_H)]
+    return box2d.Scene.build(pos, [], masses=MASS, radii=BOUNCE_R, gravity=(0.0, -G),
+                             walls=(-1.0, BOUNCE_FLOOR, 1.0, 3.0), restitution=BOUNCE_E)
 
 
 def bounce_error(traj: np.ndarray, vel: np.ndarray, is_box2d: bool) -> float:
     """RMS over particles of (rebound height / (e^2 H) - 1), rebound from the
     first frame after the first bounce that is clear of the floor."""
-    g = 9.8
+    g = G
     errs = []
     for p, h0 in enumerate(BOUNCE_H):
-        gap0 = BOUNCE_R + (0.0 if is_box2d else 1e-6)  # where each engine keeps a resting particle
+        gap0 = BOUNCE_R + (0.0 if is_box2d else CONTACT_EPSILON)  # where each engine keeps a resting particle
         y = traj[:, p, 1] - BOUNCE_FLOOR - gap0
         vy = vel[:, p, 1]
         bounced = np.nonzero(vy > 0.0)[0]
@@ -139,7 +129,7 @@ def run_libmss(scene: box2d.Scene, integrator: str, substeps: int, seconds: floa
         spent += clock() - t0
         pos[f] = w.positions
         vel[f] = w.velocities
-        if np.abs(pos[f]).max() > 1e3:
+        if np.abs(pos[f]).max() > BLOW_UP_DISTANCE:
             return pos, vel, spent / f * frames, True
     return pos, vel, spent, False
 
@@ -160,12 +150,12 @@ def run_box2d(scene: box2d.Scene, substeps: int, seconds: float):
         spent += clock() - t0
         pos[f] = b.positions
         vel[f] = b.velocities
-        if not np.all(np.isfinite(pos[f])) or np.abs(pos[f]).max() > 1e3:
+        if not np.all(np.isfinite(pos[f])) or np.abs(pos[f]).max() > BLOW_UP_DISTANCE:
             return pos, vel, spent / f * frames, True
     return pos, vel, spent, False
 
 
-def chain_reference(substeps: int = 2048) -> np.ndarray:
+def chain_reference(substeps: int = CHAIN_REF_SUBSTEPS) -> np.ndarray:
     pos, _, _, bad = run_libmss(chain_scene(), "rk4", substeps, CHAIN_T)
     assert not bad
     return pos
@@ -177,7 +167,7 @@ def rms_error(pos: np.ndarray, exact: np.ndarray, scale: float) -> float:
 
 
 def work_precision(libmss_substeps: List[int], box2d_substeps: List[int], repeats: int,
-                   progress: Callable[[str], None], ref_substeps: int = 2048) -> Dict[str, dict]:
+                   progress: Callable[[str], None], ref_substeps: int = CHAIN_REF_SUBSTEPS) -> Dict[str, dict]:
     """Every scene, every engine: {'scene': {'rows': [...], 'notes': {...}}}."""
     out: Dict[str, dict] = {}
     # the scenes and how each is scored
@@ -188,7 +178,7 @@ def work_precision(libmss_substeps: List[int], box2d_substeps: List[int], repeat
     spring_times = np.arange(int(round(SPRING_T / DT)) + 1) * DT
     scenes = {
         "spring": (spring_scene, SPRING_T, lambda p, v, b2: rms_error(p, spring_exact(spring_times), SPRING_A)),
-        "chain": (chain_scene, CHAIN_T, lambda p, v, b2: rms_error(p, ref, 0.1 * CHAIN_N)),
+        "chain": (chain_scene, CHAIN_T, lambda p, v, b2: rms_error(p, ref, CHAIN_L * CHAIN_N)),
         "bounce": (bounce_scene, BOUNCE_T, lambda p, v, b2: bounce_error(p, v, b2)),
     }
     for name, (make, seconds, score) in scenes.items():
@@ -233,14 +223,53 @@ def wp_goal(rows: List[dict]) -> List[dict]:
     return res
 
 
+def work_precision_method(libmss_substeps: List[int], box2d_substeps: List[int], repeats: int,
+                          ref_substeps: int) -> List[str]:
+    """The method of ``work_precision`` called with these arguments, as
+    markdown for the report: a paragraph, one item per scene, a paragraph.
+    Every number comes from this module's constants or the arguments."""
+    def counts(ns: List[int]) -> str:
+        return ", ".join(str(n) for n in ns)
+
+    k_chain = CHAIN_K / CHAIN_L
+    return [
+        f"Three scenes with exact answers, each run for every libmss integrator ({', '.join(INTEGRATORS)}) at "
+        f"{counts(libmss_substeps)} sub-steps per {1 / DT:.0f} Hz frame and for Box2D at {counts(box2d_substeps)}; "
+        "error against the exact answer; cost measured: wall-clock seconds of the step calls per simulated second, "
+        + ("from one run" if repeats == 1 else f"the smallest of {repeats} runs")
+        + " (each engine is called once per frame from "
+        "Python, so both pay one Python call per frame; the state is read between the timed calls).",
+        "",
+        f"- spring: one particle of {SPRING_M:g} kg on a damped spring to a nail, no gravity ({SPRING_HZ:g} Hz, "
+        f"damping ratio {SPRING_ZETA:g}, {SPRING_A:g} m initial stretch), {SPRING_T:g} s; error is the RMS over "
+        "every frame of the distance to the analytic solution, divided by the initial stretch.",
+        f"- chain: a nail and {CHAIN_N} particles of {MASS:g} kg on springs of k = {k_chain:g} N/m (K = {CHAIN_K:g}, "
+        f"l = {CHAIN_L:g} m) with spring damping c_s = {CHAIN_C_S:g} N s/m, in a row held out "
+        f"horizontally, falling and swinging for {CHAIN_T:g} s under gravity {G:g}, no walls; the reference is the "
+        f"same scene under RK4 with {ref_substeps} sub-steps per frame (checked against {ref_substeps // 2}); error "
+        "is the RMS over every frame and particle of the distance to the reference, divided by the chain's length "
+        f"({CHAIN_L * CHAIN_N:g} m).",
+        f"- bounce: {len(BOUNCE_H)} particles (radius {BOUNCE_R:g} m) dropped from "
+        f"{', '.join(f'{h:g}' for h in BOUNCE_H)} m onto a floor of restitution {BOUNCE_E:g}, {BOUNCE_T:g} s; after "
+        "the first bounce the rebound height implied by the first frame clear of the floor (gap + v^2 / 2 g) "
+        "should be e^2 H; error is the RMS over the particles of (rebound / (e^2 H) - 1).",
+        "",
+        "A run that blows up (a non-finite state, which libmss reports as UnstableError, or a particle "
+        f"{BLOW_UP_DISTANCE:g} m away) gets error inf. (The energy guard is not used here: without walls its floor "
+        "is the lowest particle at the start, so the level chain has no energy to compare with.)",
+    ]
+
+
 # ---- stability map -------------------------------------------------------------
 
 STAB_SECONDS = 5.0
+STAB_GUARD = 10.0  # the energy guard's factor: blow-up = non-finite or energy over this times its start
+STAB_LO, STAB_HI = 1e-3, 1e7  # the range of K searched, N
 
 
 def _stable(integrator: str, substeps: int, K: float, seconds: float) -> bool:
     w = libmss.default_scene(stiffness=K, integrator=integrator)
-    w.set_energy_guard(True, 10.0)
+    w.set_energy_guard(True, STAB_GUARD)
     try:
         libmss._libmss._step_loop(w, DT, substeps, int(round(seconds / DT)))
     except libmss.UnstableError:
@@ -276,7 +305,7 @@ def predicted_K(integrator: str, substeps: int, lo: float, hi: float, iters: int
 
 
 def stability_map(substeps: List[int], iters: int, progress: Callable[[str], None],
-                  lo: float = 1e-3, hi: float = 1e7, seconds: float = STAB_SECONDS) -> List[dict]:
+                  lo: float = STAB_LO, hi: float = STAB_HI, seconds: float = STAB_SECONDS) -> List[dict]:
     rows = []
     for integ in INTEGRATORS:
         progress(f"stability: {integ}: sub-steps {substeps}")
@@ -284,5 +313,5 @@ def stability_map(substeps: List[int], iters: int, progress: Callable[[str], Non
             meas = _bisect_log(lambda K: _stable(integ, n, K, seconds), lo, hi, iters)
             pred = predicted_K(integ, n, lo, hi, iters + 10)
             rows.append({"integrator": integ, "substeps": n, "measured": meas, "predicted": pred,
-                         "lo": lo, "hi": hi})
+                         "lo": lo, "hi": hi, "iters": iters, "predicted_iters": iters + 10})
     return rows

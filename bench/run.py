@@ -10,8 +10,8 @@ from the venv it runs in. --quick runs the smallest size with few runs and a
 reduced work-precision and stability sweep (the smoke test in tests/bench
 uses it, writing into a temporary --out).
 
-1. Throughput on the grid scene (bench/peers.py) at 10, 100, 316 and 1000
-   squared, for libmss from C (mss-bench-grid), libmss from Python, Box2D
+1. Throughput on the benchmark grid (libmss.benchmark_grid; bench/peers.py) at
+   10, 100, 316 and 1000 squared, for libmss from C (mss-bench-grid), libmss from Python, Box2D
    (pyb2d3) and numpy, interleaved round by round with the machine's triad
    (mss-bench-triad) sized like each scene's data; minimum and spread
    (max / min) of the runs; a same-physics check first.
@@ -81,7 +81,11 @@ def scene_bytes(n: int) -> int:
     length and k (24); per particle x and v read and written (2 x 2 x 16) and
     the inverse mass read (8). The force scratch, the masses, the nails and the
     per-step checks are extra traffic of the implementation, not counted."""
-    return 24 * 2 * n * (n - 1) + 72 * n * n
+    return BYTES_PER_SPRING * 2 * n * (n - 1) + BYTES_PER_PARTICLE * n * n
+
+
+BYTES_PER_SPRING = 4 + 4 + 8 + 8  # two int32 ends, rest length, k
+BYTES_PER_PARTICLE = 2 * 2 * 16 + 8  # x and v read and written, inverse mass read
 
 
 # ---- 1. throughput ---------------------------------------------------------------
@@ -95,11 +99,13 @@ FRAMES = {
 }
 QUICK_FRAMES = {"c": 2000, "python": 2000, "numpy": 100, "box2d": 100}
 PEERS = ("c", "python", "numpy", "box2d")
-LABEL = {"c": "libmss (C)", "python": "libmss (Python)", "numpy": "numpy (bincount)", "box2d": "Box2D 3.1 (pyb2d3)",
+LABEL = {"c": "libmss (C)", "python": "libmss (Python)", "numpy": "numpy (bincount)", "box2d": "Box2D (pyb2d3)",
          "triad": "triad bound"}
 CHECK_FRAMES = 60
+CHECK_FRAMES_LARGE, LARGE = 5, 316  # above 316 x 316: Box2D takes about a second per frame at 1000 x 1000
 
 
+NUMPY_TOLERANCE = 1e-6  # relative to the largest displacement: the same float64 arithmetic, another order
 BOX2D_TOLERANCE = 0.1  # relative to the largest displacement: Box2D's model error is a few per cent
 
 
@@ -117,7 +123,7 @@ def physics_check(bindir: Path, grid: peers.Grid, engines: Dict[str, object], fr
     res["box2d_max_diff"] = float(np.abs(engines["box2d"].positions() - ref).max())
     res["numpy_rel"] = res["numpy_max_diff"] / disp
     res["box2d_rel"] = res["box2d_max_diff"] / disp
-    res["numpy_ok"] = res["numpy_rel"] < 1e-6
+    res["numpy_ok"] = res["numpy_rel"] < NUMPY_TOLERANCE
     res["box2d_ok"] = res["box2d_rel"] < BOX2D_TOLERANCE
     return res
 
@@ -132,7 +138,7 @@ def throughput(bindir: Path, sizes: List[int], runs: int, quick: bool) -> dict:
         tb = time.perf_counter()
         engines["box2d"] = peers.Box2DGrid(grid)
         box2d_build = time.perf_counter() - tb
-        check_frames = CHECK_FRAMES if n <= 316 else 5  # Box2D takes about a second per frame at 1000 x 1000
+        check_frames = CHECK_FRAMES if n <= LARGE else CHECK_FRAMES_LARGE
         progress(f"throughput {n}x{n}: same-physics check ({check_frames} frames each)")
         check = physics_check(bindir, grid, engines, check_frames)
         frames = {p: (QUICK_FRAMES[p] if quick else FRAMES[p][n]) for p in PEERS}
@@ -175,7 +181,7 @@ def call_overhead(runs: int, calls: int) -> dict:
     return {"python": py, "c_loop": cc, "calls": calls}
 
 
-def per_spring_substep(seconds_per_frame: float, springs: int, substeps: int = 4) -> float:
+def per_spring_substep(seconds_per_frame: float, springs: int, substeps: int = peers.SUBSTEPS) -> float:
     return seconds_per_frame / (springs * substeps) * 1e9
 
 
@@ -248,8 +254,14 @@ def machine_info() -> dict:
             commit += " + uncommitted changes in libmss/ or bindings/"
     except OSError:
         commit = "?"
+    try:
+        from importlib.metadata import metadata
+
+        pyb2d3_summary = metadata("pyb2d3")["Summary"] or "?"
+    except Exception:  # noqa: BLE001 (a label only)
+        pyb2d3_summary = "?"
     return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(), "numpy": np.__version__,
-            "pyb2d3": _version("pyb2d3"), "matplotlib": matplotlib.__version__,
+            "pyb2d3": _version("pyb2d3"), "pyb2d3_summary": pyb2d3_summary, "matplotlib": matplotlib.__version__,
             "libmss": libmss.__version__, "commit": commit,
             "date": datetime.datetime.now().strftime("%Y-%m-%d %H:%M")}
 
@@ -293,7 +305,7 @@ def plots(res: dict, img: Path) -> Dict[str, str]:
             if not pts:
                 continue
             xs, ys, ns = zip(*pts)
-            label = "Box2D 3.1" if integ == "box2d" else f"libmss {integ}"
+            label = "Box2D" if integ == "box2d" else f"libmss {integ}"
             ax.plot(xs, ys, "o-" if integ != "box2d" else "s--", color=colors[integ], label=label)
             for x, y, n in pts:
                 ax.annotate(str(n), (x, y), textcoords="offset points", xytext=(3, 3), fontsize=7,
@@ -334,6 +346,13 @@ def plots(res: dict, img: Path) -> Dict[str, str]:
     return files
 
 
+# The goals (targets, not measurements): see the Goals table of docs/benchmarks.md.
+GOAL_NS_100 = 3.5  # ns per spring per sub-step at 100 x 100
+GOAL_FASTER = {"box2d": 25.0, "numpy": 15.0}  # libmss (C) at least this many times faster, 100 x 100
+GOAL_US_10 = 5.0  # us per frame at 10 x 10
+GOAL_BANDWIDTH = 2.0  # 1000 x 1000 within this factor of the triad bound
+
+
 def goals(res: dict) -> List[dict]:
     import accuracy
 
@@ -343,25 +362,26 @@ def goals(res: dict) -> List[dict]:
     def mn(n, p):
         return min(tp[n]["samples"][p])
 
-    def add(name, target, value, met, note=""):
-        g.append({"goal": name, "target": target, "measured": value, "met": met, "note": note})
+    def add(name, target, value, met, note="", key=""):
+        g.append({"goal": name, "target": target, "measured": value, "met": met, "note": note, "key": key})
 
     if 100 in tp:
         ns = per_spring_substep(mn(100, "c"), tp[100]["springs"])
-        add("100 x 100: ns per spring per sub-step, float64", "<= 3.5", f"{ns:.2f}", ns <= 3.5,
-            "" if ns <= 3.5 else f"missed by {ns / 3.5:.2f}x")
-        for peer, target in (("box2d", 25), ("numpy", 15)):
+        add("100 x 100: ns per spring per sub-step, float64", f"<= {GOAL_NS_100:g}", f"{ns:.2f}", ns <= GOAL_NS_100,
+            "" if ns <= GOAL_NS_100 else f"missed by {ns / GOAL_NS_100:.2f}x", key="ns_100")
+        for peer, target in GOAL_FASTER.items():
             ratio = mn(100, peer) / mn(100, "c")
-            add(f"100 x 100: libmss faster than {LABEL[peer]}", f">= {target}x", f"{ratio:.1f}x", ratio >= target,
-                "" if ratio >= target else f"missed by {target / ratio:.2f}x")
+            add(f"100 x 100: libmss faster than {LABEL[peer]}", f">= {target:g}x", f"{ratio:.1f}x", ratio >= target,
+                "" if ratio >= target else f"missed by {target / ratio:.2f}x", key="faster_" + peer)
     if 10 in tp:
         us = mn(10, "c") * 1e6
-        add("10 x 10: microseconds per frame", "<= 5", f"{us:.2f} (Box2D {mn(10, 'box2d') * 1e6:.0f})", us <= 5,
-            "" if us <= 5 else f"missed by {us / 5:.2f}x")
+        add("10 x 10: microseconds per frame", f"<= {GOAL_US_10:g}", f"{us:.2f} (Box2D {mn(10, 'box2d') * 1e6:.0f})",
+            us <= GOAL_US_10, "" if us <= GOAL_US_10 else f"missed by {us / GOAL_US_10:.2f}x", key="us_10")
     if 1000 in tp:
         ratio = mn(1000, "c") / mn(1000, "triad")
-        add("1000 x 1000: within 2x of the memory-bandwidth bound", "<= 2x", f"{ratio:.2f}x", ratio <= 2,
-            "" if ratio <= 2 else f"missed by {ratio / 2:.2f}x")
+        add(f"1000 x 1000: within {GOAL_BANDWIDTH:g}x of the memory-bandwidth bound", f"<= {GOAL_BANDWIDTH:g}x",
+            f"{ratio:.2f}x", ratio <= GOAL_BANDWIDTH,
+            "" if ratio <= GOAL_BANDWIDTH else f"missed by {ratio / GOAL_BANDWIDTH:.2f}x", key="bandwidth")
     for scene, d in res["work_precision"].items():
         pts = accuracy.wp_goal(d["rows"])
         ok = all(p["ratio"] is not None and p["ratio"] > 1 for p in pts)
@@ -375,24 +395,39 @@ def goals(res: dict) -> List[dict]:
     return g
 
 
+def bisect_factor(row: dict, key: str) -> float:
+    """How far above a bisection's answer the true limit can be: its bracket's
+    width on log K after row[key] halvings of [lo, hi]."""
+    return math.exp((math.log(row["hi"]) - math.log(row["lo"])) / 2 ** row[key])
+
+
 def write_report(res: dict, out: Path, quick: bool) -> Path:
+    """docs/benchmarks.md from one run's results: every number in it is either
+    measured in this run, read at run time (versions, machine), or a parameter
+    of what ran (the scenes' constants, sub-step counts, tolerances, goals)."""
     import accuracy
+    import libmss
+    from libmss import _scenes as scenes
 
     img = out / "img"
     files = plots(res, img)
     tp = res["throughput"]
     m = res["machine"]
+    all_samples = [s for d in tp.values() for s in d["samples"].values()]
+    all_samples += [s for d in res["breakdown"].values() for s in d["samples"].values()]
+    noise = max(spread(s) for s in all_samples if len(s) > 1) if any(len(s) > 1 for s in all_samples) else 1.0
     L: List[str] = []
     w = L.append
     w("# Benchmarks")
     w("")
     w("Generated by `./run.sh bench` (bench/run.py); every number below was measured in one run of it"
-      + (" in **--quick** mode (smallest size, few runs: a smoke test, not a measurement)" if quick else "") + ".")
+      + (" in **--quick** mode (smallest size, few runs: a smoke test, not a measurement)" if quick else "")
+      + ", or is a parameter of what it ran.")
     w(f"Machine: {m['cpu']}, {m['cores']} cores (everything runs on one thread); Python {m['python']}, "
-      f"numpy {m['numpy']}, pyb2d3 {m['pyb2d3']} (Box2D 3.1); libmss {m['libmss']} at {m['commit']}; "
+      f"numpy {m['numpy']}, pyb2d3 {m['pyb2d3']} (\"{m['pyb2d3_summary']}\"); libmss {m['libmss']} at {m['commit']}; "
       f"{m['date']}; C programs from `{res['bindir']}`; the whole run took {res['elapsed_s'] / 60:.1f} minutes ({res['elapsed_s']:.0f} s).")
-    w("These machines are noisy (runs differ by up to 2.4x): compare ratios taken from this one run, and read")
-    w("each minimum with its spread (max / min over the runs).")
+    w(f"The runs of one peer at one size differ by up to {noise:.2f}x in this run: compare ratios taken from this "
+      "one run, and read each minimum with its spread (max / min over the runs).")
     w("")
     w("## Goals")
     w("")
@@ -401,44 +436,50 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
     for gl in res["goals"]:
         w(f"| {gl['goal']} | {gl['target']} | {gl['measured']} | {'yes' if gl['met'] else 'no: ' + gl['note']} |")
     w("")
-    if any(not gl["met"] for gl in res["goals"]):
-        w("**What bounds the missed goals.**")
+    missed = {gl["key"] for gl in res["goals"] if not gl["met"]}
+    if missed & {"ns_100", "faster_numpy", "bandwidth"}:
+        w("**What this run says about the missed goals.**")
         w("")
-        if 100 in res.get("breakdown", {}):
+        if "ns_100" in missed and 100 in res.get("breakdown", {}):
             d = res["breakdown"][100]
             plain = per_spring_substep(min(d["samples"][VARIANTS[0][0]]), d["springs"])
-            w(f"- *100 x 100, ns per spring-substep*: without damping the same grid takes {plain:.2f} ns in this "
-              "run. The spring loop is bound by one square root and one division per spring (two springs per SSE2 "
-              "register on x86-64, bit-identical to the scalar loop), plus the scatter of each force into both "
-              "ends; damping adds a velocity gather and a dot product. A profile (perf, cpu-clock) puts about 70% of "
-              "the time in the spring loop and the rest in the passes outside it (state check, the copy kept for "
-              "the unstable-step restore, integration); a build for the local CPU (-march=native, AVX-512) was "
-              "about 5% faster side by side, so wider registers alone do not close the gap.")
-        if 100 in tp:
-            w(f"- *15x numpy*: numpy 2.4 with `np.bincount` runs this scene at "
-              f"{per_spring_substep(min(tp[100]['samples']['numpy']), tp[100]['springs']):.1f} ns per spring-substep "
-              "here, far faster than the 69-80 ns the design notes measured; 15x would need libmss below 2 ns on "
-              "one core, under its square-root-and-division floor.")
-        if 1000 in tp:
-            w("- *1000 x 1000 against the bandwidth bound*: the bound counts only the bytes a sub-step cannot "
-              "avoid (24 B per spring, 72 B per particle). libmss moves about 60 B more per particle and "
-              "sub-step: the force array is written (external forces), updated (springs) and read again "
-              "(integration), and each step adds a state check, the restore copy and a finiteness check. Fusing "
-              "these passes (external forces into the integration, the restore copy into the check) is the next "
-              "step toward the bound.")
+            damped = per_spring_substep(min(d["samples"]["damping"]), d["springs"])
+            w(f"- *100 x 100, ns per spring-substep*: in the cost breakdown (section 2) the same grid takes "
+              f"{plain:.2f} ns without spring damping and {damped:.2f} ns with it.")
+        if "faster_numpy" in missed:
+            numpy_ns = per_spring_substep(min(tp[100]["samples"]["numpy"]), tp[100]["springs"])
+            c_ns = per_spring_substep(min(tp[100]["samples"]["c"]), tp[100]["springs"])
+            f = GOAL_FASTER["numpy"]
+            w(f"- *{f:g}x numpy*: numpy {m['numpy']} with `np.bincount` runs this scene at {numpy_ns:.1f} ns per "
+              f"spring-substep here; {f:g}x would need libmss at {numpy_ns / f:.2f} ns, against its {c_ns:.2f} ns "
+              "in this run.")
+        if "bandwidth" in missed:
+            ratio = min(tp[1000]["samples"]["c"]) / min(tp[1000]["samples"]["triad"])
+            extra = (ratio - 1.0) * tp[1000]["bytes"] / tp[1000]["particles"]
+            w(f"- *1000 x 1000 against the bandwidth bound*: the bound counts only the bytes a sub-step cannot "
+              f"avoid ({BYTES_PER_SPRING} B per spring, {BYTES_PER_PARTICLE} B per particle). At the triad's "
+              f"bandwidth in this run, libmss's sub-step takes as long as moving {ratio:.2f}x those bytes, "
+              f"{extra:.0f} B more per particle and sub-step. Beyond the bound's bytes libmss's step writes its "
+              "force array (external forces), updates it (springs) and reads it again (integration), and each step "
+              "adds a state check, the copy kept to restore an unstable step and a finiteness check.")
         w("")
     w("## 1. Throughput")
     w("")
-    w("The grid scene of the design notes: n x n particles of 0.19635 kg, spacing 1 m, structural springs only "
-      "(2 n (n - 1)), each 5 Hz with damping ratio 0.1 (k = m_eff (2 pi 5)^2, m_eff = m / 2), gravity -10, the two "
-      "top corners nailed, no walls, 60 Hz frames of 4 sub-steps of semi-implicit Euler; float64 except Box2D "
+    k = scenes.BENCHMARK_GRID_STIFFNESS
+    w("The benchmark grid (`libmss.benchmark_grid`, bindings/libmss/_scenes.py; mss-bench-grid builds the same "
+      f"world in C, bit for bit, tests/bench/test_bench_scene.py): n x n particles of {scenes.BENCHMARK_GRID_MASS:g} "
+      f"kg, spacing {scenes.BENCHMARK_GRID_SPACING:g} m, structural springs only (2 n (n - 1)), each "
+      f"{scenes.BENCHMARK_GRID_HZ:g} Hz with damping ratio {scenes.BENCHMARK_GRID_DAMPING_RATIO:g} "
+      f"(k = m_eff (2 pi f)^2 = {k:.4g} N/m, m_eff = m / 2; c_s = {scenes.BENCHMARK_GRID_SPRING_DAMPING:.4g} N s/m), "
+      f"gravity {scenes.BENCHMARK_GRID_GRAVITY[1]:g} m/s^2, the two top corners nailed, no walls, "
+      f"{1 / peers.DT:.0f} Hz frames of {peers.SUBSTEPS} sub-steps of semi-implicit Euler; float64 except Box2D "
       "(float32). Peers: **libmss (C)**, `mss-bench-grid` (a fresh world per run, one untimed frame, then a timed "
-      "loop of `mss_world_step`); **libmss (Python)**, a Python loop of `World.step(1/60, 4)`; **numpy**, the same "
-      "integrator written in bench/peers.py, vectorised with `np.bincount` scatter; **Box2D**, pyb2d3 with the "
-      "reference suite's translation (circle bodies that touch nothing, distance-joint springs, sleeping off), one "
-      "`world.step(1/60, 4)` per frame. **triad bound**: `mss-bench-triad` (a[i] = b[i] + s c[i], STREAM "
-      "counting) on three arrays holding together as many bytes as one sub-step must move in libmss's layout "
-      "(24 B per spring, 72 B per particle: "
+      f"loop of `mss_world_step`); **libmss (Python)**, a Python loop of `World.step(dt, {peers.SUBSTEPS})`; "
+      "**numpy**, the same integrator written in bench/peers.py, vectorised with `np.bincount` scatter; **Box2D**, "
+      "pyb2d3 with libmss.box2d's translation (circle bodies that touch nothing, distance-joint springs, sleeping "
+      f"off), one `world.step(dt, {peers.SUBSTEPS})` per frame. **triad bound**: `mss-bench-triad` "
+      "(a[i] = b[i] + s c[i], STREAM counting) on three arrays holding together as many bytes as one sub-step must "
+      f"move in libmss's layout ({BYTES_PER_SPRING} B per spring, {BYTES_PER_PARTICLE} B per particle: "
       "ends, rest length, k; x and v read and written, inverse mass), converted to the time those bytes take: a "
       "sub-step cannot be faster than that. All peers run interleaved, round by round, in rotating order.")
     w("")
@@ -463,17 +504,24 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
     w("")
     oh = res["overhead"]
     diffs = sorted(p - c for p, c in zip(oh["python"], oh["c_loop"]))
+    overhead = diffs[len(diffs) // 2]
+    py_minus_c = ", ".join(f"{(min(tp[n]['samples']['python']) - min(tp[n]['samples']['c'])) * 1e6:+.2f} us at "
+                           f"{n} x {n}" for n in sorted(tp))
     w("")
-    w(f"**Python overhead per call**: on a world of one free particle (the C work a few ns), a Python loop of `World.step(1/60, 1)` takes "
+    w(f"**Python overhead per call**: on a world of one free particle, a Python loop of `World.step(dt, 1)` takes "
       f"{min(oh['python']) * 1e6:.2f} us per call and the C++ loop {min(oh['c_loop']) * 1e6:.2f} us: the Python "
-      f"call overhead is {diffs[len(diffs) // 2] * 1e6:.2f} us per call (median over the runs of the difference). "
-      "The Python rows are slower than the C rows by more than that (compare them in the table): the Python "
-      "extension is its own build of the core (scikit-build-core, Release, installed into the venv), not the "
-      "binary mss-bench-grid links, and it steps one long-lived world in the Python process.")
+      f"call overhead is {overhead * 1e6:.2f} us per call (median over the runs of the difference). Per frame, "
+      f"libmss (Python) minus libmss (C) (the minima in the table) is {py_minus_c}. The two are not the same "
+      "binary: the Python extension is its own build of the core (scikit-build-core, Release, installed into the "
+      "venv), not the one mss-bench-grid links, and it steps one long-lived world in the Python process, while "
+      "mss-bench-grid builds a fresh world per run.")
     w("")
-    w(f"**Same physics** (every engine from its first frame to frame {CHECK_FRAMES} (5 at 1000 x 1000), then all "
-      "particle positions compared with libmss from Python; relative to the largest displacement of any particle; "
-      f"numpy passes below 1e-6, Box2D below {BOX2D_TOLERANCE}):")
+    check_frames = sorted({tp[n]["check"]["frames"] for n in tp if tp[n]["check"] is not None})
+    w(f"**Same physics** (every engine from its first frame to frame "
+      + " or ".join(str(f) for f in check_frames)
+      + (f" ({CHECK_FRAMES_LARGE} above {LARGE} x {LARGE})" if len(check_frames) > 1 else "")
+      + ", then all particle positions compared with libmss from Python; relative to the largest displacement of "
+      f"any particle; numpy passes below {NUMPY_TOLERANCE:g}, Box2D below {BOX2D_TOLERANCE:g}):")
     w("")
     w("| grid | C == Python (bottom-left particle, bit for bit) | numpy: max difference (relative) | "
       "Box2D: max difference (relative) |")
@@ -486,22 +534,27 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
           f"| {c['numpy_max_diff']:.2e} m ({c['numpy_rel']:.1e}){'' if c['numpy_ok'] else ' FAILS'} "
           f"| {c['box2d_max_diff']:.2e} m ({c['box2d_rel']:.1e}){'' if c['box2d_ok'] else ' FAILS'} |")
     w("")
-    w("numpy runs the same float64 arithmetic in another summation order, so it agrees to rounding; Box2D integrates "
-      "the same springs as soft constraints in float32 (libmss.box2d, notes 1 and 2), so it agrees "
-      "to its model error, a few per cent of the motion. Where Box2D fails the check it is because it stops "
-      "applying the distance joints to the two nails (static bodies; kinematic ones too) once the world holds more "
-      "than 65536 bodies (measured: fine at 250 x 250, free fall below the nails at 300 x 300), and at 1000 x 1000 "
-      "its time is far too short to be the same work; its ratios there are printed in parentheses and left out of "
-      "the goals. After the check every run continues from the state it "
-      "reached. Box2D build times: "
+    passed = [tp[n]["check"]["box2d_rel"] for n in sorted(tp) if tp[n]["check"] and tp[n]["check"]["box2d_ok"]]
+    failed = [n for n in sorted(tp) if tp[n]["check"] and not (tp[n]["check"]["box2d_ok"] and tp[n]["check"]["numpy_ok"])]
+    text = ("numpy runs the same float64 arithmetic in another summation order, so it agrees to rounding; Box2D "
+            "integrates the same springs as soft constraints in float32 (libmss.box2d, bindings/libmss/box2d.py, "
+            "notes 1 and 2), so it agrees to its model error")
+    if passed:
+        span = f"{min(passed):.1e}" + (f" to {max(passed):.1e}" if len(passed) > 1 else "")
+        text += f", here {span} of the largest displacement where it passes"
+    text += "."
+    if failed:
+        text += (" Where an engine fails the check (" + ", ".join(f"{n} x {n}" for n in failed) + "), its ratios "
+                 "are printed in parentheses: it is not running the same physics there.")
+    w(text + " After the check every run continues from the state it reached. Box2D build times: "
       + ", ".join(f"{n} x {n}: {tp[n]['box2d_build_s']:.1f} s" for n in sorted(tp))
-      + " (bodies are created with their joints to already existing neighbours; creating all bodies first and "
-        "then the joints merges islands quadratically in Box2D 3.1).")
+      + " (each body is created with its joints to already existing neighbours, so the grid stays one island).")
     w("")
     w("## 2. Cost breakdown: a scene pays for what it uses")
     w("")
-    w("libmss from C on the same grid with spring damping and walls off and on (walls: a box the grid never "
-      "touches, so they cost their check and nothing else). Interleaved runs.")
+    w("libmss from C on the same grid with spring damping and walls off and on (walls: the box "
+      "`libmss._scenes.benchmark_grid_walls(n)`, x in [-1, n] and y in [-3 n, 1], set out of the grid's reach so "
+      "that they cost their check). Interleaved runs.")
     w("")
     w("| grid | variant | ns / spring / sub-step: min | spread | against no damping, no walls |")
     w("|---|---|---|---|---|")
@@ -514,15 +567,22 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
     w("")
     w("## 3. Work-precision")
     w("")
-    w(accuracy.__doc__.split("\n\n")[1].replace("\n", " "))
-    w("")
-    for scene_doc in ("\n" + accuracy.__doc__.split("\n\n")[2]).split("\n- ")[1:]:
-        w("- " + " ".join(scene_doc.split()))
-    w("")
-    w(" ".join(accuracy.__doc__.split("\n\n")[3].split()))
+    wc = res["wp_config"]
     ch = res["work_precision"]["chain"]
+    for line in accuracy.work_precision_method(wc["libmss_substeps"], wc["box2d_substeps"], wc["repeats"],
+                                               ch["reference_substeps"]):
+        w(line)
+    chain_errors = [r["error"] for r in ch["rows"] if math.isfinite(r["error"]) and r["error"] > 0]
+    smallest = min(chain_errors) if chain_errors else None
+    if smallest is None:
+        compare = ""
+    elif ch["reference_check"] < smallest:
+        compare = f", below the smallest error in its table ({smallest:.1e})"
+    else:
+        compare = f", NOT below the smallest error in its table ({smallest:.1e}): the reference is too coarse"
+    w("")
     w(f"The chain's reference (RK4, {ch['reference_substeps']} sub-steps per frame) differs from RK4 at half its "
-      f"sub-steps by {ch['reference_check']:.1e} (relative), far below every error in the table.")
+      f"sub-steps by {ch['reference_check']:.1e} (relative){compare}.")
     w("")
     for scene, d in res["work_precision"].items():
         w(f"### {scene}")
@@ -547,27 +607,48 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
         w("")
     w("## 4. Stability map of the default scene")
     w("")
-    w("The default scene (`libmss.default_scene()`: the chain of 4 free particles of 0.01 kg held out "
-      "horizontally from a nail, walls, restitution 0.75, no damping) with K changed: for each integrator and "
-      "sub-step count, the largest K that survives "
-      f"{res['stability_seconds']:.0f} simulated seconds of 60 Hz frames with the energy guard "
-      "(`set_energy_guard(True, 10.0)`: blow-up = non-finite, or the energy above the lowest reachable potential "
-      "over 10x its start), found by bisection on log K; and the K at which `max_stable_dt()` (the Gershgorin "
-      "bound with damping) equals the sub-step, also by bisection. The search range is "
-      f"[{fmt(res['stability'][0]['lo'])}, {fmt(res['stability'][0]['hi'])}]: a value at the top means 'at least'; "
-      "'none' means no K in the range.")
+    ds = libmss.default_scene()
+    free = ~np.asarray(ds.nailed, dtype=bool)
+    masses = sorted({float(x) for x in np.asarray(ds.masses)[free]})
+    damping = ("no damping" if ds.point_damping == 0 and ds.spring_damping == 0 else
+               f"point damping {ds.point_damping:g} N s/m, spring damping {ds.spring_damping:g} N s/m")
+    guard = accuracy.STAB_GUARD
+    st = res["stability"]
+    w(f"The default scene (`libmss.default_scene()`: {int(free.sum())} free particles of "
+      f"{', '.join(f'{x:g}' for x in masses)} kg in a chain from a nail, walls, restitution {ds.restitution:g}, "
+      f"{damping}) with K changed: for each integrator and sub-step count, the largest K that survives "
+      f"{res['stability_seconds']:g} s of simulated time in {1 / accuracy.DT:.0f} Hz frames with the energy guard "
+      f"(`set_energy_guard(True, {guard:g})`: blow-up = non-finite, or the energy above the lowest reachable "
+      f"potential over {guard:g}x its start), found by {st[0]['iters']} bisection steps on log K (so the largest "
+      f"K that survived is within a factor {bisect_factor(st[0], 'iters'):.4g} of the limit); and the K at which "
+      "`max_stable_dt()` "
+      "(the Gershgorin bound with damping, docs/physics.md) equals the sub-step, also by bisection. The search "
+      f"range is [{fmt(st[0]['lo'])}, {fmt(st[0]['hi'])}]: a value at the top means 'at least'; 'none' means no K "
+      "in the range.")
     w("")
-    w("Explicit Euler on the undamped default scene has no stable step by the formula (its energy grows by "
-      "(1 + (omega h)^2) every step), hence 'none' predicted; the measured K is the largest whose growth stays "
-      "under the guard's 10x within the run. The measured limits sit above the predicted ones because the "
-      "Gershgorin bound over-estimates omega_max; a measured limit below the prediction would be a bug in "
-      "`max_stable_dt()` or in the integrator.")
-    w("")
+    if any(r["integrator"] == "euler" for r in st) and all(r["predicted"] is None for r in st if r["integrator"] == "euler"):
+        w("Explicit Euler on an undamped scene has no stable step by the formula (its energy grows by "
+          "(1 + (omega h)^2) every step, docs/physics.md), hence 'none' predicted; the measured K is the largest "
+          f"whose growth stays under the guard's {guard:g}x within the run.")
+        w("")
+    both = [r for r in st if r["measured"] is not None and r["predicted"] is not None
+            and r["measured"] < r["hi"] and r["predicted"] < r["hi"]]
+    # below the prediction by more than the bisection can tell apart
+    below = [r for r in both if r["measured"] * bisect_factor(r, "iters") < r["predicted"]]
+    if both:
+        text = (f"Of the {len(both)} rows with both limits inside the range, {len(both) - len(below)} have the "
+                "measured limit at or above the predicted one, to the bisection's resolution")
+        if below:
+            text += (", and these below it: " + ", ".join(f"{r['integrator']} at {r['substeps']} sub-steps"
+                                                          for r in below))
+        w(text + ". The Gershgorin bound over-estimates omega_max, so the prediction should be on the safe side; "
+          "a measured limit below it points at `max_stable_dt()` or at the integrator.")
+        w("")
     w(f"![stability](img/{files['stability']})")
     w("")
     w("| integrator | sub-steps | largest stable K, measured | predicted | measured / predicted |")
     w("|---|---|---|---|---|")
-    for r in res["stability"]:
+    for r in st:
         meas, pred = r["measured"], r["predicted"]
         ratio = f"{meas / pred:.2f}" if meas and pred and meas < r["hi"] and pred < r["hi"] else "-"
         top = lambda v: "none" if v is None else (f">= {fmt(v)}" if v >= r["hi"] else fmt(v))  # noqa: E731
@@ -601,11 +682,14 @@ def main(argv: Optional[List[str]] = None) -> int:
     res["overhead"] = call_overhead(runs, 2000 if quick else 20000)
     res["breakdown"] = breakdown(bindir, [10] if quick else [100, 1000], runs, quick)
     if quick:
-        res["work_precision"] = accuracy.work_precision([1, 4], [1, 4], 1, progress, ref_substeps=256)
+        res["wp_config"] = {"libmss_substeps": [1, 4], "box2d_substeps": [1, 4], "repeats": 1}
+        res["work_precision"] = accuracy.work_precision(*res["wp_config"].values(), progress, ref_substeps=256)
         res["stability_seconds"] = 1.0
         res["stability"] = accuracy.stability_map([1, 4], 6, progress, seconds=1.0)
     else:
-        res["work_precision"] = accuracy.work_precision([1, 2, 4, 8, 16, 32, 64], [1, 2, 4, 8, 16], 5, progress)
+        res["wp_config"] = {"libmss_substeps": [1, 2, 4, 8, 16, 32, 64], "box2d_substeps": [1, 2, 4, 8, 16],
+                            "repeats": 5}
+        res["work_precision"] = accuracy.work_precision(*res["wp_config"].values(), progress)
         res["stability_seconds"] = accuracy.STAB_SECONDS
         res["stability"] = accuracy.stability_map([1, 2, 4, 8, 16, 32, 64], 16, progress)
     res["goals"] = goals(res)

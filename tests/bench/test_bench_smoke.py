@@ -64,7 +64,7 @@ def test_throughput_table_has_every_peer(quick_run):
     md = (out / "benchmarks.md").read_text()
     rows = table_rows(md, "| grid | springs | peer |")
     peers = [r[2] for r in rows]
-    for peer in ("libmss (C)", "libmss (Python)", "numpy (bincount)", "Box2D 3.1 (pyb2d3)", "triad bound"):
+    for peer in ("libmss (C)", "libmss (Python)", "numpy (bincount)", "Box2D (pyb2d3)", "triad bound"):
         assert peers.count(peer) == 1, peers
     for r in rows:
         assert r[0] == "10 x 10" and r[1] == "180"
