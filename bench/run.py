@@ -516,10 +516,9 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
       "venv), not the one mss-bench-grid links, and it steps one long-lived world in the Python process, while "
       "mss-bench-grid builds a fresh world per run.")
     w("")
-    check_frames = sorted({tp[n]["check"]["frames"] for n in tp if tp[n]["check"] is not None})
-    w(f"**Same physics** (every engine from its first frame to frame "
-      + " or ".join(str(f) for f in check_frames)
-      + (f" ({CHECK_FRAMES_LARGE} above {LARGE} x {LARGE})" if len(check_frames) > 1 else "")
+    large = [n for n in sorted(tp) if tp[n]["check"] is not None and tp[n]["check"]["frames"] != CHECK_FRAMES]
+    w(f"**Same physics** (every engine from its first frame to frame {CHECK_FRAMES}"
+      + (" (" + ", ".join(f"{tp[n]['check']['frames']} at {n} x {n}" for n in large) + ")" if large else "")
       + ", then all particle positions compared with libmss from Python; relative to the largest displacement of "
       f"any particle; numpy passes below {NUMPY_TOLERANCE:g}, Box2D below {BOX2D_TOLERANCE:g}):")
     w("")
@@ -540,7 +539,8 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
             "integrates the same springs as soft constraints in float32 (libmss.box2d, bindings/libmss/box2d.py, "
             "notes 1 and 2), so it agrees to its model error")
     if passed:
-        span = f"{min(passed):.1e}" + (f" to {max(passed):.1e}" if len(passed) > 1 else "")
+        lo, hi = f"{min(passed):.1e}", f"{max(passed):.1e}"
+        span = lo if lo == hi else f"{lo} to {hi}"
         text += f", here {span} of the largest displacement where it passes"
     text += "."
     if failed:
