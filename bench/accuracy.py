@@ -26,9 +26,8 @@ import libmss
 from libmss import box2d  # the Box2D translator, shared with the reference suite
 
 DT = 1.0 / 60.0
-# libmss.INTEGRATORS, each integrator once under its own name (the getter's):
-# the tuple also holds aliases (modified_euler is semi_implicit).
-INTEGRATORS = tuple(name for name in libmss.INTEGRATORS if libmss.World(1, integrator=name).integrator == name)
+# every integrator of the library, by the core's names
+INTEGRATORS = libmss.INTEGRATORS
 G = 9.8  # gravity of the chain and bounce scenes, m/s^2
 MASS, RADIUS = libmss.DEFAULT_PARTICLE_MASS, libmss.DEFAULT_PARTICLE_RADIUS  # the chain's and bounce's particles
 CONTACT_EPSILON = libmss.World(1).contact_epsilon  # libmss's default: a resting particle's gap beyond its radius

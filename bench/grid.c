@@ -111,18 +111,6 @@ static int cmp_double(const void* a, const void* b) {
   return (x > y) - (x < y);
 }
 
-static int parse_integrator(const char* s, mss_integrator* out) {
-  static const char* names[] = {"euler", "semi_implicit", "verlet", "implicit", "rk4"};
-  int i;
-  for (i = 0; i < (int)(sizeof names / sizeof names[0]); i++) {
-    if (!strcmp(s, names[i])) {
-      *out = (mss_integrator)i;
-      return 1;
-    }
-  }
-  return 0;
-}
-
 int main(int argc, char** argv) {
   int sizes[16], nsizes = 0, runs = 7, frames = 0, substeps = 4, damping = 1, walls = 0, position = 0, json = 0;
   int a, si;
@@ -135,7 +123,7 @@ int main(int argc, char** argv) {
     else if (!strcmp(argv[a], "--substeps") && a + 1 < argc) substeps = atoi(argv[++a]);
     else if (!strcmp(argv[a], "--integrator") && a + 1 < argc) {
       integrator_name = argv[++a];
-      if (!parse_integrator(integrator_name, &integrator)) {
+      if (mss_integrator_from_name(integrator_name, &integrator) != MSS_OK) {
         fprintf(stderr, "unknown integrator %s\n", integrator_name);
         return 2;
       }

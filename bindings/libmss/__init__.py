@@ -53,6 +53,8 @@ from ._scenes import (
     add_chain,
     add_cloth,
     add_rope,
+    benchmark_grid,
+    benchmark_grid_walls,
     default_scene,
 )
 
@@ -77,6 +79,8 @@ __all__ = [
     "add_chain",
     "add_cloth",
     "add_rope",
+    "benchmark_grid",
+    "benchmark_grid_walls",
     "default_scene",
     "load",
     "load_text",

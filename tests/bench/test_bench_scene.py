@@ -28,8 +28,8 @@ ROOT = Path(__file__).resolve().parents[2]
 BIN = Path(os.environ.get("MSS_BENCH_BIN", ROOT / "build" / "bench"))
 GRID = BIN / "mss-bench-grid"
 
-# the five integrators under their own names (INTEGRATORS also holds aliases)
-CANONICAL = [name for name in libmss.INTEGRATORS if libmss.World(1, integrator=name).integrator == name]
+# every integrator, by the core's names
+CANONICAL = list(libmss.INTEGRATORS)
 
 
 def c_scene(tmp_path: Path, n: int, *options: str) -> str:
