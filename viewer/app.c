@@ -1,30 +1,14 @@
 /* app: viewer state and commands (see app.h). */
 #include "app.h"
 
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
 static const char* const mode_names[MODE_COUNT_] = {"CREATE", "ATTACH", "NAIL", "DRAG"};
-static const char* const integrator_names[MSS_INTEGRATOR_COUNT_] = {
-    "Euler", "modified Euler", "Verlet", "implicit", "RK4"};
-
 const char* app_mode_name(app_mode mode) {
   return (mode >= 0 && mode < MODE_COUNT_) ? mode_names[mode] : "?";
-}
-
-const char* app_integrator_name(mss_integrator integrator) {
-  return (integrator >= 0 && integrator < MSS_INTEGRATOR_COUNT_) ? integrator_names[integrator] : "?";
-}
-
-const char* app_result_name(mss_result r) {
-  switch (r) {
-#define APP_RESULT_NAME_(name, value, text) \
-  case name: return #name;
-    MSS_RESULT_TABLE(APP_RESULT_NAME_)
-#undef APP_RESULT_NAME_
-    default: return "MSS_UNKNOWN";
-  }
 }
 
 void app_message(app* a, const char* fmt, ...) {
@@ -77,7 +61,11 @@ static mss_result push_spring_damping(app* a) {
   return mss_world_set_spring_damping(a->world, a->spring_damping ? APP_SPRING_DAMPING : 0.0);
 }
 
-static mss_result push_gravity(app* a) { return mss_world_set_gravity(a->world, 0.0, a->gravity ? APP_GRAVITY : 0.0); }
+/* G switches the library's gravity on and off */
+static mss_result push_gravity(app* a) {
+  const mss_world_def d = mss_default_world_def();
+  return mss_world_set_gravity(a->world, a->gravity ? d.gravity[0] : 0.0, a->gravity ? d.gravity[1] : 0.0);
+}
 
 /* Pushes every viewer control into the world: used at start and after I,
  * since mss_world_restore_initial() brings back the parameters of the initial
@@ -89,8 +77,8 @@ static void apply_controls(app* a) {
   push_gravity(a);
   mss_world_set_integrator(a->world, a->integrator);
   walls_from_view(a);
-  mss_world_set_drag_stiffness(a->world, APP_DRAG_STIFFNESS);
-  mss_world_set_energy_guard(a->world, a->energy_guard > 1.0, a->energy_guard > 1.0 ? a->energy_guard : 2.0);
+  mss_world_set_energy_guard(a->world, a->energy_guard > 1.0,
+                             a->energy_guard > 1.0 ? a->energy_guard : MSS_ENERGY_GUARD_DEFAULT_FACTOR);
 }
 
 /* The viewer's own changes (its walls following the window, the controls
@@ -98,9 +86,9 @@ static void apply_controls(app* a) {
  * being recorded, so one key is one step in the edit history. */
 static mss_result unrecorded_walls(app* a) {
   mss_result r;
-  mss_world_set_history_recording(a->world, 0);
+  mss_world_set_history_recording(a->world, false);
   r = walls_from_view(a);
-  mss_world_set_history_recording(a->world, 1);
+  mss_world_set_history_recording(a->world, true);
   return r;
 }
 
@@ -132,11 +120,12 @@ static void controls_from_world(app* a) {
 }
 
 static void reset_controls(app* a) {
-  a->k_tenths = a->scene == SCENE_CLOTH100 ? SCENE_CLOTH_K_TENTHS : APP_K_DEFAULT_TENTHS;
+  a->k_tenths = a->scene == SCENE_CLOTH100 ? SCENE_CLOTH_K_TENTHS
+                                           : clamp_k_tenths(lround(10.0 * mss_default_world_def().stiffness));
   a->substeps = 1;
   a->auto_substeps = (a->scene == SCENE_CLOTH100); /* the cloth needs more than one */
   a->substeps_used = a->substeps;
-  a->integrator = MSS_SEMI_IMPLICIT;
+  a->integrator = mss_default_world_def().integrator;
   a->point_damping = 0;
   a->spring_damping = 0;
   a->gravity = 1;
@@ -204,7 +193,7 @@ void app_frame(app* a) {
   a->step_once = 0;
   if (a->auto_substeps) {
     int32_t used = 0;
-    r = mss_world_step_auto(a->world, APP_FRAME_DT, APP_AUTO_SAFETY, APP_AUTO_MAX_SUBSTEPS, &used);
+    r = mss_world_step_auto(a->world, APP_FRAME_DT, MSS_AUTO_SAFETY_DEFAULT, APP_AUTO_MAX_SUBSTEPS, &used);
     if (r == MSS_ERR_SUBSTEP_CAP) {
       /* no count within the cap is stable (e.g. undamped Euler): step at the
        * cap anyway so the scene keeps moving, and let the HUD warn */
@@ -294,7 +283,7 @@ void app_toggle_auto_substeps(app* a) {
 void app_set_integrator(app* a, mss_integrator integrator) {
   a->last_edit = mss_world_set_integrator(a->world, integrator);
   if (a->last_edit == MSS_OK) a->integrator = integrator;
-  app_message(a, "integrator %s", app_integrator_name(a->integrator));
+  app_message(a, "integrator %s", mss_integrator_name(a->integrator));
 }
 
 void app_cycle_integrator(app* a) {
@@ -312,9 +301,9 @@ void app_initialize(app* a) {
   a->last_edit = mss_world_restore_initial(a->world);
   reset_controls(a);
   /* one edit for I: the controls it resets come with it */
-  mss_world_set_history_recording(a->world, 0);
+  mss_world_set_history_recording(a->world, false);
   apply_controls(a);
-  mss_world_set_history_recording(a->world, 1);
+  mss_world_set_history_recording(a->world, true);
   a->sim_frames = 0;
   app_message(a, "initialized: scene and controls reset");
 }
@@ -422,8 +411,8 @@ void app_redo_edit(app* a) { travel(a, 0); }
  * `what`, that there is none. */
 static int32_t pick(app* a, const char* what, double x, double y) {
   int32_t i = -1;
-  if (mss_world_pick(a->world, x, y, APP_PICK_RADIUS, &i) != MSS_OK) i = -1;
-  if (i < 0) app_message(a, "%s: no particle within %.2f m", what, APP_PICK_RADIUS);
+  if (mss_world_pick(a->world, x, y, MSS_PICK_RADIUS_DEFAULT, &i) != MSS_OK) i = -1;
+  if (i < 0) app_message(a, "%s: no particle within %.2f m", what, MSS_PICK_RADIUS_DEFAULT);
   return i;
 }
 

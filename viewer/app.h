@@ -14,17 +14,15 @@
 
 #define APP_FRAME_HZ 60             /* frames per simulated second, and the live window's pace */
 #define APP_FRAME_DT (1.0 / APP_FRAME_HZ) /* s simulated per frame */
-#define APP_PICK_RADIUS 0.25        /* m: the course's eps for picking */
-#define APP_POINT_DAMPING 0.01      /* N s/m when P is on */
-#define APP_SPRING_DAMPING 0.01     /* N s/m when S is on */
+/* The library's defaults (mss_default_world_def, mss.h) are the viewer's:
+ * gravity, K, the integrator, the drag stiffness, the capacities, the pick
+ * radius, the energy guard's factor and the auto sub-steps' safety. These are
+ * the viewer's own: */
+#define APP_POINT_DAMPING 0.01      /* N s/m when P is on: the course's coefficient */
+#define APP_SPRING_DAMPING 0.01     /* N s/m when S is on: the course's coefficient */
 #define APP_K_MIN_TENTHS 1          /* K is kept in tenths so 90 presses of Up give exactly 10 */
 #define APP_K_MAX_TENTHS 100
-#define APP_K_DEFAULT_TENTHS 10
-#define APP_GRAVITY (-9.8)          /* m/s^2 */
-#define APP_DRAG_STIFFNESS 5.0      /* N/m: pulls a 0.01 kg particle along within ~0.1 s */
-#define APP_ENERGY_GUARD 10.0       /* undo a step once the scene holds 10x the energy it had after the last edit */
-#define APP_AUTO_SAFETY 0.9         /* auto sub-steps keep h below 0.9 of the stable limit */
-#define APP_AUTO_MAX_SUBSTEPS 64
+#define APP_AUTO_MAX_SUBSTEPS 64    /* a frame's budget: 64 sub-steps still draw at 60 Hz on a 100 x 100 cloth */
 #define APP_MESSAGE_LEN 320
 #define APP_PATH_LEN 1024
 #define APP_DEFAULT_SCENE_FILE "scene.mss" /* Ctrl+S / Ctrl+O with no file on the command line */
@@ -123,8 +121,6 @@ void app_mouse_release(app* a, double x, double y);
 void app_resize(app* a, int width, int height);
 
 const char* app_mode_name(app_mode mode);
-const char* app_integrator_name(mss_integrator integrator);
-const char* app_result_name(mss_result r);
 
 /* printf-style status line shown at the bottom of the window. */
 void app_message(app* a, const char* fmt, ...);

@@ -41,6 +41,33 @@ static void put_string(FILE* f, const char* s) {
   fputc('"', f);
 }
 
+/* "world": every row of the library's settings table, by its name. */
+static void put_settings(FILE* f, const mss_world_def* def) {
+  int32_t i, k;
+  fputs("\"world\": {", f);
+  for (i = 0; i < mss_setting_count(); ++i) {
+    const mss_setting_info* s = mss_setting_at(i);
+    double v[4];
+    mss_def_get_setting(def, i, v);
+    fprintf(f, "%s\"%s\": ", i ? ", " : "", s->name);
+    switch (s->kind) {
+      case MSS_SETTING_INT32: fprintf(f, "%ld", (long)v[0]); break;
+      case MSS_SETTING_BOOL: fputs(json_bool(v[0] != 0.0), f); break;
+      case MSS_SETTING_INTEGRATOR: put_string(f, mss_integrator_name((mss_integrator)(int)v[0])); break;
+      case MSS_SETTING_DOUBLE: put_double(f, v[0]); break;
+      default:
+        fputc('[', f);
+        for (k = 0; k < s->count; ++k) {
+          if (k) fputc(',', f);
+          put_double(f, v[k]);
+        }
+        fputc(']', f);
+        break;
+    }
+  }
+  fputs("},\n", f);
+}
+
 int dump_state(const app* a, const char* path) {
   mss_world* w = a->world;
   int32_t np = mss_world_particle_count(w);
@@ -89,43 +116,22 @@ int dump_state(const app* a, const char* path) {
           json_bool(a->auto_substeps), a->substeps_used);
   fputs("\"substep_h\": ", f);
   put_double(f, app_substep_h(a));
-  fputs(",\n\"integrator\": ", f);
-  put_string(f, app_integrator_name(a->integrator));
-  fprintf(f, ",\n\"integrator_id\": %d,\n\"mode\": ", (int)a->integrator);
+  fputs(",\n\"mode\": ", f);
   put_string(f, app_mode_name(a->mode));
   fprintf(f,
           ",\n\"flags\": {\"point_damping\": %s, \"spring_damping\": %s, \"gravity\": %s, \"paused\": %s, "
           "\"help\": %s, \"energy_guard\": %g},\n",
           json_bool(a->point_damping), json_bool(a->spring_damping), json_bool(a->gravity),
           json_bool(a->paused), json_bool(a->show_help), a->energy_guard);
-  fputs("\"world\": {\"point_damping\": ", f);
-  put_double(f, def.point_damping);
-  fputs(", \"spring_damping\": ", f);
-  put_double(f, def.spring_damping);
-  fputs(", \"gravity\": [", f);
-  put_double(f, def.gravity[0]);
-  fputc(',', f);
-  put_double(f, def.gravity[1]);
-  fputs("], \"stiffness\": ", f);
-  put_double(f, def.stiffness);
-  fputs(", \"restitution\": ", f);
-  put_double(f, def.restitution);
-  fputs("},\n\"walls\": {\"xmin\": ", f);
-  put_double(f, def.walls.xmin);
-  fputs(", \"ymin\": ", f);
-  put_double(f, def.walls.ymin);
-  fputs(", \"xmax\": ", f);
-  put_double(f, def.walls.xmax);
-  fputs(", \"ymax\": ", f);
-  put_double(f, def.walls.ymax);
-  fprintf(f, "},\n\"window\": {\"width\": %d, \"height\": %d},\n", a->view.width, a->view.height);
+  put_settings(f, &def);
+  fprintf(f, "\"window\": {\"width\": %d, \"height\": %d},\n", a->view.width, a->view.height);
   fputs("\"last_status\": ", f);
-  put_string(f, app_result_name(a->last_status));
+  put_string(f, mss_result_name(a->last_status));
   fprintf(f, ",\n\"last_status_code\": %d,\n\"unstable\": %s,\n\"stability_warning\": %s,\n",
           (int)a->last_status, json_bool(a->last_status == MSS_ERR_UNSTABLE),
           json_bool(app_stability_warning(a)));
   fputs("\"last_edit\": ", f);
-  put_string(f, app_result_name(a->last_edit));
+  put_string(f, mss_result_name(a->last_edit));
   fputs(",\n\"max_stable_dt\": ", f);
   put_double(f, mss_world_max_stable_dt(w));
   fputs(",\n\"omega_max\": ", f);

@@ -55,7 +55,7 @@ void hud_status_line(const app* a, char* buf, size_t size) {
     snprintf(frame_time, sizeof frame_time, "%.1f ms", a->frame_ms);
   }
   snprintf(buf, size, "%s | K %s | %s | %s | P %s S %s G %s | E %.4g J | %s%s", app_mode_name(a->mode),
-           k_text, steps, app_integrator_name(a->integrator), a->point_damping ? "on" : "off",
+           k_text, steps, mss_integrator_name(a->integrator), a->point_damping ? "on" : "off",
            a->spring_damping ? "on" : "off", a->gravity ? "on" : "off", e.total, frame_time,
            a->paused ? " | PAUSED" : "");
 }
@@ -144,7 +144,7 @@ void hud_draw(SDL_Renderer* r, TTF_Font* font, const app* a) {
   if (a->last_status == MSS_ERR_UNSTABLE) {
     y += draw_text(r, font, 6, y, "UNSTABLE: the step blew up; libmss restored the state before it", warn);
   } else if (a->last_status != MSS_OK) {
-    snprintf(line, sizeof line, "step failed: %s", app_result_name(a->last_status));
+    snprintf(line, sizeof line, "step failed: %s", mss_result_name(a->last_status));
     y += draw_text(r, font, 6, y, line, warn);
   }
   /* the message goes under the status lines: the floor, where particles

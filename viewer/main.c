@@ -72,7 +72,7 @@ static void usage(FILE* f) {
           "  --energy-guard F     undo a frame that multiplies the energy by more than F (default %g)\n"
           "  --bench-frames N     headless benchmark: step and draw N frames, print frames per second\n"
           "  --help               this text; keys: press H in the viewer\n",
-          DEFAULT_WIDTH, DEFAULT_HEIGHT, APP_ENERGY_GUARD);
+          DEFAULT_WIDTH, DEFAULT_HEIGHT, MSS_ENERGY_GUARD_DEFAULT_FACTOR);
 }
 
 static int parse_int_arg(const char* s, long lo, long hi, long* out) {
@@ -93,7 +93,7 @@ static int parse_args(int argc, char** argv, options* o) {
   o->width = DEFAULT_WIDTH;
   o->height = DEFAULT_HEIGHT;
   o->energy_guard = 1;
-  o->guard_factor = APP_ENERGY_GUARD;
+  o->guard_factor = MSS_ENERGY_GUARD_DEFAULT_FACTOR;
   o->scene = scene_name(DEFAULT_SCENE);
   for (i = 1; i < argc; ++i) {
     const char* arg = argv[i];
@@ -242,7 +242,7 @@ static int run_bench(viewer* v, long frames) {
          (int)mss_world_particle_count(a->world), (int)mss_world_spring_count(a->world), a->view.width,
          a->view.height, a->auto_substeps ? "auto " : "", a->substeps_used, i, (double)i / total_s,
          1000.0 * (double)t_step / (double)freq / (double)i, 1000.0 * (double)t_draw / (double)freq / (double)i);
-  printf("last step status: %s\n", app_result_name(a->last_status));
+  printf("last step status: %s\n", mss_result_name(a->last_status));
   return 0;
 }
 

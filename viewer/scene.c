@@ -45,8 +45,9 @@ void scene_capacity(scene_kind kind, int32_t* particles, int32_t* springs) {
     *particles = CLOTH_N * CLOTH_N + 256;
     *springs = 2 * CLOTH_N * (CLOTH_N - 1) + 1024;
   } else {
-    *particles = 1024;
-    *springs = 4096;
+    const mss_world_def d = mss_default_world_def();
+    *particles = d.particle_capacity;
+    *springs = d.spring_capacity;
   }
 }
 

@@ -67,7 +67,7 @@ class World:
         point_damping: float = 0.0,
         spring_damping: float = 0.0,
         stiffness: float = 1.0,
-        drag_stiffness: float = 1.0,
+        drag_stiffness: float = 5.0,
     ) -> None: ...
     # counts and capacities
     @property

@@ -40,7 +40,7 @@ def test_screen_to_world_map_is_the_specifications_for_each_window_size(run_view
     assert p[1] == [-800 / 600, 1]
     assert p[2] == [2.0, -1.0]  # aspect 2 after the resize
     assert p[3] == [-1.0, 0.5]
-    assert d["walls"] == {"xmin": -2.0, "ymin": -1.0, "xmax": 2.0, "ymax": 1.0}
+    assert d["world"]["walls"] == [-2.0, -1.0, 2.0, 1.0]
 
 
 def test_attach_six_clicks_make_three_springs_with_rest_length_the_distance(run_viewer):

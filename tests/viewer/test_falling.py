@@ -12,21 +12,21 @@ def test_after_remove_nails_everything_falls_bounces_and_settles_on_the_floor(ru
     run = run_viewer(script)
     assert run.dump("r.json")["nailed"] == [0] * 5
     dumps = [run.dump(f"f{k}.json") for k in range(60)]
-    walls = dumps[0]["walls"]
+    xmin, ymin, xmax, ymax = dumps[0]["world"]["walls"]
     for d in dumps:
         # never outside the box: the push-out runs every sub-step
         assert d["inside_walls"]
         for x, y in d["positions"]:
-            assert walls["xmin"] + RADIUS - 1e-9 <= x <= walls["xmax"] - RADIUS + 1e-9
-            assert walls["ymin"] + RADIUS - 1e-9 <= y <= walls["ymax"] - RADIUS + 1e-9
+            assert xmin + RADIUS - 1e-9 <= x <= xmax - RADIUS + 1e-9
+            assert ymin + RADIUS - 1e-9 <= y <= ymax - RADIUS + 1e-9
     # it bounced: some particle went back up after the first floor contact
     assert any(v[1] > 1.0 for d in dumps[:10] for v in d["velocities"])
     # and reached a side wall (the swing carries it sideways)
-    assert any(abs(p[0]) > walls["xmax"] - 0.1 for d in dumps for p in d["positions"])
+    assert any(abs(p[0]) > xmax - 0.1 for d in dumps for p in d["positions"])
     # settled: from 10 s on every particle rests on the floor (y = ymin + r)
     for d in dumps[20:]:
         for _x, y in d["positions"]:
-            assert abs(y - (walls["ymin"] + RADIUS)) < 1e-3
+            assert abs(y - (ymin + RADIUS)) < 1e-3
         # the springs still act: the chain holds together near its rest lengths
         assert max_strain(d) < 0.5
 

@@ -44,7 +44,7 @@ def test_initialize_brings_back_the_initial_scene_and_controls(run_viewer):
     assert d["particle_count"] == FREE + 1  # the created particle is gone
     assert d["positions"] == [list(p) for p in CHAIN]
     assert d["velocities"] == [[0, 0]] * (FREE + 1)
-    assert d["K"] == 1 and d["substeps"] == 1 and d["integrator"] == "modified Euler"
+    assert d["K"] == 1 and d["substeps"] == 1 and d["world"]["integrator"] == "semi_implicit"
     assert d["flags"]["gravity"] and not d["flags"]["point_damping"] and not d["flags"]["spring_damping"]
     assert d["world"]["gravity"] == [0, -9.8] and d["world"]["stiffness"] == 1
 
@@ -73,10 +73,10 @@ def test_integrator_keys(run_viewer):
     script = "key E\ndump e.json\nkey M\ndump m.json\n"
     script += "".join(f"key Tab\ndump t{k}.json\n" for k in range(5))
     run = run_viewer(script)
-    assert run.dump("e.json")["integrator"] == "Euler"
-    assert run.dump("m.json")["integrator"] == "modified Euler"
-    names = [run.dump(f"t{k}.json")["integrator"] for k in range(5)]
-    assert names == ["Verlet", "implicit", "RK4", "Euler", "modified Euler"]
+    assert run.dump("e.json")["world"]["integrator"] == "euler"
+    assert run.dump("m.json")["world"]["integrator"] == "semi_implicit"
+    names = [run.dump(f"t{k}.json")["world"]["integrator"] for k in range(5)]
+    assert names == ["verlet", "implicit", "rk4", "euler", "semi_implicit"]  # libmss.INTEGRATORS, from semi_implicit on
 
 
 def test_every_integrator_runs_the_default_scene(run_viewer):
@@ -84,7 +84,7 @@ def test_every_integrator_runs_the_default_scene(run_viewer):
     # stable undamped, but 2 s at h = 1/540 stays far from a blow-up.
     for k in range(5):
         d = run_viewer("key 9\n" + "key Tab\n" * k + "wait 120\ndump s.json\n").dump("s.json")
-        assert d["last_status"] == "MSS_OK", d["integrator"]
+        assert d["last_status"] == "MSS_OK", d["world"]["integrator"]
         assert all(math.isfinite(c) for p in d["positions"] for c in p)
 
 

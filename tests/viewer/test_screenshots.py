@@ -59,7 +59,7 @@ def test_walls_move_with_the_window_after_a_resize(run_viewer):
     assert b.getpixel((1, 300)) == a.getpixel((1, 300))  # the left wall
     assert is_colour(b.getpixel(world_to_px(*CHAIN[0], width=1000, height=600)), NAILED_RGB)
     d = run.dump("b.json")
-    assert d["walls"]["xmax"] == 1000 / 600 and d["walls"]["xmin"] == -1000 / 600
+    assert d["world"]["walls"][2] == 1000 / 600 and d["world"]["walls"][0] == -1000 / 600
 
 
 def test_particle_disc_radius_follows_the_world_scale(run_viewer):

@@ -80,8 +80,8 @@ typedef struct mss_walls {
     "c_s: damping force along each spring, c_s ((v_b - v_a) . u) u on a") \
   X(stiffness, MSS_SETTING_DOUBLE, 1.0, 0.0, INFINITY, 1, 0, "N", \
     "the global K: a derived spring has k = K / rest_length") \
-  X(drag_stiffness, MSS_SETTING_DOUBLE, 1.0, 0.0, INFINITY, 1, 0, "N/m", \
-    "k of the temporary drag spring")
+  X(drag_stiffness, MSS_SETTING_DOUBLE, 5.0, 0.0, INFINITY, 1, 0, "N/m", \
+    "k of the temporary drag spring: 5 N/m pulls a 0.01 kg particle along within about 0.1 s")
 
 /* The C type of each kind of setting. */
 #define MSS_SETTING_CTYPE_MSS_SETTING_INT32 int32_t
