@@ -29,6 +29,34 @@ py::array view(py::handle self, const T* data, py::ssize_t rows, py::ssize_t col
 // Assigning to a writable view attribute writes in place (numpy broadcasting).
 void assign(py::object view_array, py::handle value) { view_array[py::ellipsis()] = value; }
 
+// numpy's bool is one byte: the C flag arrays are viewed as bool.
+static_assert(sizeof(bool) == sizeof(uint8_t), "numpy bool is one byte");
+const bool* as_bool(const uint8_t* flags) { return reinterpret_cast<const bool*>(flags); }
+
+// A writable view of a particle array: `data` gives its C pointer.
+template <typename Data>
+void particle_view(py::class_<World>& world, const char* name, Data data, py::ssize_t cols, const char* doc) {
+  world.def_property(
+      name,
+      [data, cols](py::object self) {
+        World& W = world_of(self);
+        return view(self, data(W.get()), W.particles(), cols, true);
+      },
+      [name](py::object self, py::handle value) { assign(self.attr(name), value); }, doc);
+}
+
+// A read-only view of a spring array.
+template <typename Data>
+void spring_view(py::class_<World>& world, const char* name, Data data, py::ssize_t cols, const char* doc) {
+  world.def_property_readonly(
+      name,
+      [data, cols](py::object self) {
+        World& W = world_of(self);
+        return view(self, data(W.get()), W.springs(), cols, false);
+      },
+      doc);
+}
+
 }  // namespace
 
 void init_world_state(py::class_<World>& world) {
@@ -39,83 +67,28 @@ void init_world_state(py::class_<World>& world) {
           "capacity", [](const World& W) { return mss_world_particle_capacity(W.get()); },
           "Particles the world can hold: the particle_capacity setting, by its short name.");
 
-  // -- state views (writable)
-  world
-      .def_property(
-          "positions",
-          [](py::object self) {
-            World& W = world_of(self);
-            return view(self, mss_world_positions(W.get()), W.particles(), 2, true);
-          },
-          [](py::object self, py::handle value) { assign(self.attr("positions"), value); },
-          "(n, 2) float64 view of the positions in m: no copy, writable; assigning writes in place.")
-      .def_property(
-          "velocities",
-          [](py::object self) {
-            World& W = world_of(self);
-            return view(self, mss_world_velocities(W.get()), W.particles(), 2, true);
-          },
-          [](py::object self, py::handle value) { assign(self.attr("velocities"), value); },
-          "(n, 2) float64 view of the velocities in m/s: no copy, writable.")
-      .def_property(
-          "masses",
-          [](py::object self) {
-            World& W = world_of(self);
-            return view(self, mss_world_masses(W.get()), W.particles(), 1, true);
-          },
-          [](py::object self, py::handle value) { assign(self.attr("masses"), value); },
-          "(n,) float64 view of the masses in kg: no copy, writable (step rejects a mass <= 0).")
-      .def_property(
-          "radii",
-          [](py::object self) {
-            World& W = world_of(self);
-            return view(self, mss_world_radii(W.get()), W.particles(), 1, true);
-          },
-          [](py::object self, py::handle value) { assign(self.attr("radii"), value); },
-          "(n,) float64 view of the wall-contact radii in m: no copy, writable.")
-      .def_property(
-          "nailed",
-          [](py::object self) {
-            World& W = world_of(self);
-            const uint8_t* flags = mss_world_nailed(W.get());
-            static_assert(sizeof(bool) == sizeof(uint8_t), "numpy bool is one byte");
-            return view(self, reinterpret_cast<const bool*>(flags), W.particles(), 1, true);
-          },
-          [](py::object self, py::handle value) { assign(self.attr("nailed"), value); },
-          "(n,) bool view of the nailed flags: no copy, writable. Prefer nail()/unnail(), which also zero the "
-          "velocity.");
+  // -- state views (writable): no copy; assigning writes in place
+  particle_view(world, "positions", [](mss_world* w) { return mss_world_positions(w); }, 2,
+                "(n, 2) float64 view of the positions in m: no copy, writable; assigning writes in place.");
+  particle_view(world, "velocities", [](mss_world* w) { return mss_world_velocities(w); }, 2,
+                "(n, 2) float64 view of the velocities in m/s: no copy, writable.");
+  particle_view(world, "masses", [](mss_world* w) { return mss_world_masses(w); }, 1,
+                "(n,) float64 view of the masses in kg: no copy, writable (step rejects a mass <= 0).");
+  particle_view(world, "radii", [](mss_world* w) { return mss_world_radii(w); }, 1,
+                "(n,) float64 view of the wall-contact radii in m: no copy, writable.");
+  particle_view(world, "nailed", [](mss_world* w) { return as_bool(mss_world_nailed(w)); }, 1,
+                "(n,) bool view of the nailed flags: no copy, writable. Prefer nail()/unnail(), which also zero "
+                "the velocity.");
 
   // -- spring views (read-only)
-  world
-      .def_property_readonly(
-          "springs",
-          [](py::object self) {
-            World& W = world_of(self);
-            return view(self, mss_world_spring_ends(W.get()), W.springs(), 2, false);
-          },
-          "(m, 2) int32 read-only view of the spring ends (particle indices).")
-      .def_property_readonly(
-          "rest_lengths",
-          [](py::object self) {
-            World& W = world_of(self);
-            return view(self, mss_world_rest_lengths(W.get()), W.springs(), 1, false);
-          },
-          "(m,) float64 read-only view of the rest lengths in m.")
-      .def_property_readonly(
-          "stiffnesses",
-          [](py::object self) {
-            World& W = world_of(self);
-            return view(self, mss_world_stiffnesses(W.get()), W.springs(), 1, false);
-          },
-          "(m,) float64 read-only view of the spring constants k in N/m (K / l for derived springs).")
-      .def_property_readonly(
-          "derived",
-          [](py::object self) {
-            World& W = world_of(self);
-            static_assert(sizeof(bool) == sizeof(uint8_t), "numpy bool is one byte");
-            return view(self, reinterpret_cast<const bool*>(mss_world_derived_flags(W.get())), W.springs(), 1, false);
-          },
-          "(m,) bool read-only view: True where k = K / rest_length follows the global K.");
+  spring_view(world, "springs", [](mss_world* w) { return mss_world_spring_ends(w); }, 2,
+              "(m, 2) int32 read-only view of the spring ends (particle indices).");
+  spring_view(world, "rest_lengths", [](mss_world* w) { return mss_world_rest_lengths(w); }, 1,
+              "(m,) float64 read-only view of the rest lengths in m.");
+  spring_view(world, "stiffnesses", [](mss_world* w) { return mss_world_stiffnesses(w); }, 1,
+              "(m,) float64 read-only view of the spring constants k in N/m (K / l for derived springs).");
+  spring_view(world, "derived", [](mss_world* w) { return as_bool(mss_world_derived_flags(w)); }, 1,
+              "(m,) bool read-only view: True where k = K / rest_length follows the global K.");
 }
 
 }  // namespace mss_py

@@ -1,5 +1,5 @@
 /* Physics of the core against closed forms. Each test names the formula it
- * checks and where it comes from (shared design notes, physics section). */
+ * checks and where it comes from (docs/physics.md). */
 #include <stdlib.h>
 #include "support.h"
 
