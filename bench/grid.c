@@ -14,7 +14,7 @@
  *
  *   mss-bench-grid [n ...] [--runs R] [--frames F] [--substeps S]
  *                  [--integrator euler|semi_implicit|verlet|implicit|rk4]
- *                  [--no-damping] [--walls] [--position] [--json]
+ *                  [--threads T] [--no-damping] [--walls] [--position] [--json]
  *                  [--write-scene FILE]
  *   --position  prints the bottom-left particle after the run (1 + F frames),
  *               for checking that a peer computes the same physics
@@ -43,7 +43,7 @@ static double now(void) {
   return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
-static mss_world* grid(int n, int damping, int walls, mss_integrator integrator) {
+static mss_world* grid(int n, int damping, int walls, mss_integrator integrator, int threads) {
   const double m_eff = GRID_MASS / 2.0, omega = 2.0 * M_PI * GRID_HZ;
   const double k = m_eff * omega * omega, c = GRID_ZETA * 2.0 * sqrt(k * m_eff);
   mss_world_def def = mss_default_world_def();
@@ -67,6 +67,7 @@ static mss_world* grid(int n, int damping, int walls, mss_integrator integrator)
   def.spring_damping = damping ? c : 0.0;
   def.restitution = 0.5;
   def.integrator = integrator;
+  def.threads = threads;
   if (!xy || !mass || !nailed || !ends || !ks || mss_world_create(&def, &w) != MSS_OK) return NULL;
   /* row-major, top row first; springs in the same order so both ends of
    * neighbouring springs sit close in memory */
@@ -113,7 +114,7 @@ static int cmp_double(const void* a, const void* b) {
 
 int main(int argc, char** argv) {
   int sizes[16], nsizes = 0, runs = 7, frames = 0, substeps = 4, damping = 1, walls = 0, position = 0, json = 0;
-  int a, si;
+  int a, si, threads = 1;
   const char* integrator_name = "semi_implicit";
   const char* scene_path = NULL;
   mss_integrator integrator = MSS_SEMI_IMPLICIT;
@@ -127,7 +128,8 @@ int main(int argc, char** argv) {
         fprintf(stderr, "unknown integrator %s\n", integrator_name);
         return 2;
       }
-    } else if (!strcmp(argv[a], "--no-damping")) damping = 0;
+    } else if (!strcmp(argv[a], "--threads") && a + 1 < argc) threads = atoi(argv[++a]);
+    else if (!strcmp(argv[a], "--no-damping")) damping = 0;
     else if (!strcmp(argv[a], "--walls")) walls = 1;
     else if (!strcmp(argv[a], "--position")) position = 1;
     else if (!strcmp(argv[a], "--json")) json = 1;
@@ -135,7 +137,7 @@ int main(int argc, char** argv) {
     else if (argv[a][0] != '-' && atoi(argv[a]) >= 2 && nsizes < 16) sizes[nsizes++] = atoi(argv[a]);
     else {
       fprintf(stderr, "usage: %s [n ...] [--runs R] [--frames F] [--substeps S] [--integrator NAME] "
-                      "[--no-damping] [--walls] [--position] [--json] [--write-scene FILE]\n", argv[0]);
+                      "[--threads T] [--no-damping] [--walls] [--position] [--json] [--write-scene FILE]\n", argv[0]);
       return 2;
     }
   }
@@ -146,7 +148,7 @@ int main(int argc, char** argv) {
       fprintf(stderr, "--write-scene needs exactly one size n\n");
       return 2;
     }
-    w = grid(sizes[0], damping, walls, integrator);
+    w = grid(sizes[0], damping, walls, integrator, threads);
     if (!w) {
       fprintf(stderr, "grid %d: could not build the scene\n", sizes[0]);
       return 1;
@@ -178,7 +180,7 @@ int main(int argc, char** argv) {
     double px = 0.0, py = 0.0;
     int r, fr;
     for (r = 0; r < runs; r++) {
-      mss_world* w = grid(n, damping, walls, integrator);
+      mss_world* w = grid(n, damping, walls, integrator, threads);
       double t0;
       if (!w) {
         fprintf(stderr, "grid %d: could not build the scene\n", n);
@@ -201,8 +203,8 @@ int main(int argc, char** argv) {
     qsort(sorted, (size_t)runs, sizeof(double), cmp_double);
     if (json) {
       printf("{\"n\": %d, \"particles\": %d, \"springs\": %.0f, \"frames\": %d, \"substeps\": %d, "
-             "\"integrator\": \"%s\", \"damping\": %d, \"walls\": %d, \"seconds\": [",
-             n, n * n, springs, f, substeps, integrator_name, damping, walls);
+             "\"integrator\": \"%s\", \"damping\": %d, \"walls\": %d, \"threads\": %d, \"seconds\": [",
+             n, n * n, springs, f, substeps, integrator_name, damping, walls, threads);
       for (r = 0; r < runs; r++) printf("%s%.9g", r ? ", " : "", t[r]);
       printf("], \"position\": [%.17g, %.17g]}\n", px, py);
     } else {

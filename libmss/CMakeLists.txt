@@ -8,6 +8,9 @@ set(MSS_SOURCES
   src/pair_set.c
   src/step.c
   src/forces.c
+  src/topology.c
+  src/pool.c
+  src/parallel.c
   src/walls.c
   src/implicit.c
   src/stability.c
@@ -26,6 +29,8 @@ set(MSS_PUBLIC_HEADERS
 )
 
 find_library(MSS_LIBM m)
+set(THREADS_PREFER_PTHREAD_FLAG ON)
+find_package(Threads REQUIRED)
 
 function(mss_configure_target tgt)
   target_include_directories(${tgt} PUBLIC
@@ -45,6 +50,7 @@ function(mss_configure_target tgt)
   if(MSS_LIBM)
     target_link_libraries(${tgt} PUBLIC ${MSS_LIBM})
   endif()
+  target_link_libraries(${tgt} PUBLIC Threads::Threads)
 endfunction()
 
 include(GNUInstallDirs)

@@ -68,6 +68,7 @@ class World:
         spring_damping: float = 0.0,
         stiffness: float = 1.0,
         drag_stiffness: float = 5.0,
+        threads: int = 1,
     ) -> None: ...
     # counts and capacities
     @property
@@ -121,6 +122,7 @@ class World:
     spring_damping: float
     stiffness: float
     drag_stiffness: float
+    threads: int
     def set_energy_guard(self, on: bool = True, factor: float = 10.0) -> None: ...
     # building
     def add_particle(

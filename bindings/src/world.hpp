@@ -7,6 +7,8 @@
 #include <pybind11/stl.h>
 
 #include <cstdint>
+#include <mutex>
+#include <utility>
 
 #include "errors.hpp"
 #include "mss/mss.h"
@@ -35,9 +37,26 @@ class World {
   int32_t particles() const { return mss_world_particle_count(w_); }
   int32_t springs() const { return mss_world_spring_count(w_); }
 
+  // Runs a long C call (a step, a save, a load) without the GIL, so other
+  // Python threads run meanwhile; calls of this kind on one world take turns.
+  template <typename F>
+  auto without_gil(F&& call) const -> decltype(call()) {
+    py::gil_scoped_release release;
+    std::lock_guard<std::mutex> turn(busy_);
+    return call();
+  }
+
  private:
   mss_world* w_ = nullptr;
+  mutable std::mutex busy_;
 };
+
+// A long C call that touches no world (a load into a new one), without the GIL.
+template <typename F>
+auto without_gil(F&& call) -> decltype(call()) {
+  py::gil_scoped_release release;
+  return call();
+}
 
 inline World& world_of(py::handle self) { return self.cast<World&>(); }
 

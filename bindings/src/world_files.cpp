@@ -10,12 +10,20 @@ namespace mss_py {
 
 namespace {
 
-// Calls a scene-file function that reports details into an error buffer;
-// the detail (file, line, what) goes into the exception message.
+// Calls a scene-file function that reports details into an error buffer,
+// without the GIL; the detail (file, line, what) goes into the exception
+// message.
 template <typename F>
 void check_with_detail(F&& call) {
   char err[1024] = "";
-  const mss_result r = call(err, sizeof err);
+  const mss_result r = without_gil([&] { return call(err, sizeof err); });
+  if (r != MSS_OK) fail(r, err);
+}
+
+template <typename F>
+void check_with_detail(const World& W, F&& call) {
+  char err[1024] = "";
+  const mss_result r = W.without_gil([&] { return call(err, sizeof err); });
   if (r != MSS_OK) fail(r, err);
 }
 
@@ -25,7 +33,7 @@ std::string scene_text(const World& W) {
   if (r != MSS_ERR_FULL) check(r);
   std::string text(need + 1, '\0');
   size_t len = 0;
-  check(mss_world_save_text(W.get(), &text[0], text.size(), &len));
+  check(W.without_gil([&] { return mss_world_save_text(W.get(), &text[0], text.size(), &len); }));
   text.resize(len);
   return text;
 }
@@ -37,7 +45,7 @@ void init_world_files(py::module_& m, py::class_<World>& world) {
       "save",
       [](const World& W, py::handle path) {
         const std::string p = to_path(path);
-        check_with_detail([&](char* err, size_t n) { return mss_world_save(W.get(), p.c_str(), err, n); });
+        check_with_detail(W, [&](char* err, size_t n) { return mss_world_save(W.get(), p.c_str(), err, n); });
       },
       py::arg("path"),
       R"doc(Write the scene (settings, particles, springs) to `path` as a versioned text file
@@ -52,7 +60,7 @@ invalid value (nothing written), SceneFileError when the file cannot be written.
       "load_into",
       [](World& W, py::handle path) {
         const std::string p = to_path(path);
-        check_with_detail([&](char* err, size_t n) { return mss_world_load_into(W.get(), p.c_str(), err, n); });
+        check_with_detail(W, [&](char* err, size_t n) { return mss_world_load_into(W.get(), p.c_str(), err, n); });
       },
       py::arg("path"),
       "Replace this world's scene and settings by the file's, keeping its capacity, backup, initial scene and "

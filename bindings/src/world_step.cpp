@@ -21,13 +21,15 @@ void init_world_step(py::module_& m, py::class_<World>& world) {
           if (overflow != 0) fail(MSS_ERR_BAD_STEP, "substeps does not fit in int32");
           if (n > std::numeric_limits<int32_t>::max() || n < std::numeric_limits<int32_t>::min())
             fail(MSS_ERR_BAD_STEP, "substeps " + std::to_string(n) + " does not fit in int32");
-          check(mss_world_step(W.get(), dt, static_cast<int32_t>(n)));
+          const auto count = static_cast<int32_t>(n);
+          check(W.without_gil([&] { return mss_world_step(W.get(), dt, count); }));
           return n;
         }
         if (PyUnicode_Check(obj) && substeps.cast<std::string>() == "auto") {
           const long long cap = std::min<long long>(max_substeps, std::numeric_limits<int32_t>::max());
           int32_t used = 0;
-          check(mss_world_step_auto(W.get(), dt, safety, static_cast<int32_t>(std::max<long long>(cap, -1)), &used));
+          const auto limit = static_cast<int32_t>(std::max<long long>(cap, -1));
+          check(W.without_gil([&] { return mss_world_step_auto(W.get(), dt, safety, limit, &used); }));
           return used;
         }
         throw py::type_error("substeps must be an int >= 1 or \"auto\"");
@@ -39,7 +41,9 @@ returns the number of sub-steps used.
 
 substeps="auto" picks the fewest n <= max_substeps with dt / n <= safety *
 max_stable_dt() (mss_world_step_auto).
-Raises BadValueError for a bad dt or substeps, or an invalid state written
+The GIL is released while the C library steps: other Python threads run
+meanwhile (steps and file calls on one world take turns; do not change a
+world from another thread while it steps). Raises BadValueError for a bad dt or substeps, or an invalid state written
 through a view (NaN, mass <= 0, ...; nothing moved); UnstableError when the
 step went non-finite (or tripped the energy guard) or no n <= max_substeps is
 stable: the state from before the call is kept.)doc");

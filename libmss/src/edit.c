@@ -85,6 +85,7 @@ mss_result mss_world_begin_drag(mss_world* w, int32_t i, double x, double y) {
   w->s.k[s] = w->s.def.drag_stiffness;
   w->s.derived[s] = 0;
   mss__pairs_add(&w->pairs, i, a);
+  mss__topology_changed(w);
   w->s.n_springs++;
   w->drag_target = i;
   w->drag_anchor = a;
@@ -108,6 +109,7 @@ mss_result mss_world_end_drag(mss_world* w) {
   if (!w) return MSS_ERR_NULL;
   if (w->drag_target < 0) return MSS_ERR_NO_DRAG;
   mss__pairs_remove(&w->pairs, w->drag_target, w->drag_anchor);
+  mss__topology_changed(w);
   w->s.n_particles--;
   w->s.n_springs--;
   w->s.x[2 * w->s.n_particles] = w->s.x[2 * w->s.n_particles + 1] = 0.0;

@@ -99,47 +99,108 @@ static void mss__substep_euler(mss_world* w, double h) {
   mss__walls_enforce(w, x, v);
 }
 
-static void mss__substep_semi_implicit(mss_world* w, double h) {
-  const int32_t n = w->s.n_particles;
+/* The smallest clearances of particles to the four walls' contact lines. */
+typedef struct mss__clearance {
+  double lox, loy, hix, hiy;
+} mss__clearance;
+
+/* Semi-implicit Euler for particles [i0, i1). The force comes from the force
+ * array (one thread) or, fused with the particle pass (several), is formed
+ * from the gathered spring forces, used and dropped. With walls the loop also
+ * tracks each particle's clearance to them: the wall rule runs only when some
+ * particle reaches one, so walls nobody touches cost little. */
+static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, int32_t i1, bool walls, bool gather,
+                                            mss__clearance* c) {
   double* restrict x = w->s.x;
   double* restrict v = w->s.v;
-  double* restrict f = w->f;
+  const double* restrict f = w->f;
   const double* restrict im = w->inv_mass;
   const double* restrict r = w->s.radius;
+  const mss__external ext = mss__external_of(w);
+  const mss_walls b = w->s.def.walls;
+  const double eps = w->s.def.contact_epsilon;
+  double lox = INFINITY, loy = INFINITY, hix = INFINITY, hiy = INFINITY;
   int32_t i;
-  mss__forces(w, x, v, f);
-  if (!w->s.def.has_walls) {
-    for (i = 0; i < n; i++) {
-      const double hm = h * im[i];
-      const double vx = v[2 * i] + hm * f[2 * i], vy = v[2 * i + 1] + hm * f[2 * i + 1];
-      v[2 * i] = vx;
-      v[2 * i + 1] = vy;
-      x[2 * i] += h * vx;
-      x[2 * i + 1] += h * vy;
+  for (i = i0; i < i1; i++) {
+    double fx, fy;
+    if (gather) {
+      mss__particle_force(w, &ext, w->he, v, i, &fx, &fy);
+    } else {
+      fx = f[2 * i];
+      fy = f[2 * i + 1];
     }
-  } else {
-    /* the same loop, tracking each particle's clearance to the walls: the
-     * wall rule runs only when some particle reaches one, so walls nobody
-     * touches cost little */
-    const mss_walls b = w->s.def.walls;
-    const double eps = w->s.def.contact_epsilon;
-    double lox = INFINITY, loy = INFINITY, hix = INFINITY, hiy = INFINITY;
-    for (i = 0; i < n; i++) {
+    {
       const double hm = h * im[i];
-      const double vx = v[2 * i] + hm * f[2 * i], vy = v[2 * i + 1] + hm * f[2 * i + 1];
+      const double vx = v[2 * i] + hm * fx, vy = v[2 * i + 1] + hm * fy;
       const double px = x[2 * i] + h * vx, py = x[2 * i + 1] + h * vy;
       v[2 * i] = vx;
       v[2 * i + 1] = vy;
       x[2 * i] = px;
       x[2 * i + 1] = py;
-      const double gap = r[i] + eps;
-      lox = mss__dmin(lox, px - (b.xmin + gap));
-      loy = mss__dmin(loy, py - (b.ymin + gap));
-      hix = mss__dmin(hix, (b.xmax - gap) - px);
-      hiy = mss__dmin(hiy, (b.ymax - gap) - py);
+      if (walls) {
+        const double gap = r[i] + eps;
+        lox = mss__dmin(lox, px - (b.xmin + gap));
+        loy = mss__dmin(loy, py - (b.ymin + gap));
+        hix = mss__dmin(hix, (b.xmax - gap) - px);
+        hiy = mss__dmin(hiy, (b.ymax - gap) - py);
+      }
     }
-    if (!mss__walls_untouched(w, lox, loy, hix, hiy)) mss__walls_push_out(w, x, v);
   }
+  c->lox = lox;
+  c->loy = loy;
+  c->hix = hix;
+  c->hiy = hiy;
+}
+
+typedef struct mss__semi_implicit_job {
+  mss_world* w;
+  double h;
+  mss__clearance part[MSS_THREADS_MAX];
+} mss__semi_implicit_job;
+
+static void mss__spring_part_si(void* context, int32_t part, int32_t parts) {
+  mss__semi_implicit_job* job = context;
+  int32_t j0, j1;
+  mss__part_range(job->w->s.n_springs, part, parts, &j0, &j1);
+  mss__spring_pass(job->w, job->w->s.x, job->w->s.v, job->w->he, j0, j1);
+}
+
+static void mss__particle_part_si(void* context, int32_t part, int32_t parts) {
+  mss__semi_implicit_job* job = context;
+  int32_t i0, i1;
+  mss__part_range(job->w->s.n_particles, part, parts, &i0, &i1);
+  if (job->w->s.def.has_walls) {
+    mss__semi_implicit_range(job->w, job->h, i0, i1, true, true, &job->part[part]);
+  } else {
+    mss__semi_implicit_range(job->w, job->h, i0, i1, false, true, &job->part[part]);
+  }
+}
+
+static void mss__substep_semi_implicit(mss_world* w, double h, mss__semi_implicit_job* job) {
+  const bool walls = w->s.def.has_walls;
+  mss__clearance c;
+  int32_t p;
+  if (w->step_threads <= 1) {
+    mss__forces_one_thread(w, w->s.x, w->s.v, w->f);
+    if (walls) {
+      mss__semi_implicit_range(w, h, 0, w->s.n_particles, true, false, &c);
+    } else {
+      mss__semi_implicit_range(w, h, 0, w->s.n_particles, false, false, &c);
+    }
+  } else {
+    job->h = h;
+    mss__threads_run(w, mss__spring_part_si, job);
+    mss__threads_run(w, mss__particle_part_si, job);
+    c = job->part[0];
+    for (p = 1; p < w->step_threads; p++) {
+      /* min is exact: the same clearances whatever the cut */
+      c.lox = mss__dmin(c.lox, job->part[p].lox);
+      c.loy = mss__dmin(c.loy, job->part[p].loy);
+      c.hix = mss__dmin(c.hix, job->part[p].hix);
+      c.hiy = mss__dmin(c.hiy, job->part[p].hiy);
+    }
+  }
+  if (walls && !mss__walls_untouched(w, c.lox, c.loy, c.hix, c.hiy)) mss__walls_push_out(w, w->s.x, w->s.v);
 }
 
 /* Velocity Verlet, kick-drift-kick; f holds the force at the current state
@@ -237,13 +298,18 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
     }
   }
 
+  mss__threads_prepare(w);
+  if (w->step_threads > 1) mss__topology_update(w);
   switch (w->s.def.integrator) {
     case MSS_EULER:
       for (s = 0; s < substeps; s++) mss__substep_euler(w, h);
       break;
-    case MSS_SEMI_IMPLICIT:
-      for (s = 0; s < substeps; s++) mss__substep_semi_implicit(w, h);
+    case MSS_SEMI_IMPLICIT: {
+      mss__semi_implicit_job job;
+      job.w = w;
+      for (s = 0; s < substeps; s++) mss__substep_semi_implicit(w, h, &job);
       break;
+    }
     case MSS_VERLET:
       mss__forces(w, w->s.x, w->s.v, w->f);
       for (s = 0; s < substeps; s++) mss__substep_verlet(w, h);

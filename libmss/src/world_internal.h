@@ -5,6 +5,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "mss/mss.h"
+#include "pool.h"
 
 /* Open-addressing set of unordered particle pairs, to refuse duplicate springs
  * in O(1). Sized at creation for the spring capacity; never grows. */
@@ -103,6 +104,19 @@ struct mss_world {
   double* v0;
   double* scratch;       /* 8 * 2 particle_rows + 4 spring_rows doubles, or NULL */
 
+  /* the force passes (forces.c): each spring's force on its two ends, and
+   * each particle's half-edges (2 j for end a of spring j, 2 j + 1 for end
+   * b) in spring order, rebuilt when the springs change */
+  double* he;            /* 2 spring_rows: spring j's force on end a; end b gets its negation */
+  int32_t* inc_off;      /* particle_rows + 1 */
+  int32_t* inc;          /* 2 spring_rows */
+  bool topology_valid;
+  int32_t topology_n, topology_m;
+
+  /* threads (parallel.c): the pool, made at the first step that uses it */
+  mss__pool* pool;
+  int32_t step_threads;  /* parts of the current step's passes: 1, or the pool's */
+
   /* drag */
   int32_t drag_target;   /* -1: none */
   int32_t drag_anchor;
@@ -160,8 +174,96 @@ void mss__pairs_add(mss_pair_set* s, int32_t a, int32_t b);
 void mss__pairs_remove(mss_pair_set* s, int32_t a, int32_t b);
 void mss__pairs_rebuild(mss_pair_set* s, const int32_t* ends, int32_t m);
 
-/* forces: f = gravity + point damping + springs (+ spring damping), for state (x, v) */
-void mss__forces(const mss_world* w, const double* x, const double* v, double* f);
+/* forces (forces.c): f = gravity + point damping + springs (+ spring
+ * damping), for state (x, v), in two passes (see forces.c). */
+void mss__forces(mss_world* w, const double* x, const double* v, double* f);
+/* The one-thread force: external forces, then every spring scattered in order. */
+void mss__forces_one_thread(const mss_world* w, const double* x, const double* v, double* f);
+/* The particle pass's two halves over particles [i0, i1): the external force
+ * alone, and the external force plus the gathered spring forces (from he). */
+void mss__external_forces(const mss_world* w, const double* v, double* f, int32_t i0, int32_t i1);
+void mss__gather_forces(const mss_world* w, const double* v, double* f, int32_t i0, int32_t i1);
+
+/* parallel.c: the threads of a step. prepare sets w->step_threads for this
+ * step (making the pool the first time); run runs task on them; range is
+ * part `part` of `parts` of [0, count). */
+void mss__threads_prepare(mss_world* w);
+void mss__threads_run(mss_world* w, mss__task task, void* context);
+void mss__part_range(int32_t count, int32_t part, int32_t parts, int32_t* lo, int32_t* hi);
+void mss__threads_free(mss_world* w);
+/* The springs changed (added, removed, replaced): the incidence lists are
+ * rebuilt before the next force pass; update does it now if needed. */
+void mss__topology_changed(mss_world* w);
+void mss__topology_update(mss_world* w);
+/* The spring pass for springs [j0, j1) into he. */
+void mss__spring_pass(const mss_world* w, const double* x, const double* v, double* he, int32_t j0, int32_t j1);
+
+/* The particle pass's external force, chosen once per pass: with point
+ * damping m g - c_p v, else m g (a world without gravity gets +0 exactly). */
+typedef struct mss__external {
+  double gx, gy, cp;
+  bool damped;
+} mss__external;
+
+static inline mss__external mss__external_of(const mss_world* w) {
+  mss__external e;
+  const double* g = w->s.def.gravity;
+  const bool none = g[0] == 0.0 && g[1] == 0.0;
+  e.cp = w->s.def.point_damping;
+  e.damped = e.cp > 0.0;
+  e.gx = !e.damped && none ? 0.0 : g[0];
+  e.gy = !e.damped && none ? 0.0 : g[1];
+  return e;
+}
+
+/* The force on particle i: its external force, then its half-edges in
+ * spring order. */
+#if defined(__SSE2__) && !defined(MSS_NO_SIMD)
+#include <emmintrin.h>
+/* (fx, fy) in one register: the same additions lane by lane. */
+static inline void mss__particle_force(const mss_world* w, const mss__external* e, const double* he,
+                                       const double* v, int32_t i, double* out_x, double* out_y) {
+  const int32_t* inc = w->inc;
+  const int32_t end = w->inc_off[i + 1];
+  const __m128d m = _mm_set1_pd(w->s.mass[i]);
+  __m128d f = _mm_mul_pd(m, _mm_set_pd(e->gy, e->gx));
+  int32_t k;
+  if (e->damped) f = _mm_sub_pd(f, _mm_mul_pd(_mm_set1_pd(e->cp), _mm_loadu_pd(v + 2 * i)));
+  for (k = w->inc_off[i]; k < end; k++) {
+    /* end b of a spring (odd half-edge) takes the force negated: the sign bit flipped */
+    const int32_t h = inc[k];
+    const __m128d sign = _mm_castsi128_pd(_mm_slli_epi64(_mm_set1_epi64x(h & 1), 63));
+    f = _mm_add_pd(f, _mm_xor_pd(_mm_loadu_pd(he + 2 * (h >> 1)), sign));
+  }
+  *out_x = _mm_cvtsd_f64(f);
+  *out_y = _mm_cvtsd_f64(_mm_unpackhi_pd(f, f));
+}
+#else
+static inline void mss__particle_force(const mss_world* w, const mss__external* e, const double* he,
+                                       const double* v, int32_t i, double* out_x, double* out_y) {
+  const int32_t* inc = w->inc;
+  const int32_t end = w->inc_off[i + 1];
+  const double m = w->s.mass[i];
+  double fx, fy;
+  int32_t k;
+  if (e->damped) {
+    fx = m * e->gx - e->cp * v[2 * i];
+    fy = m * e->gy - e->cp * v[2 * i + 1];
+  } else {
+    fx = m * e->gx;
+    fy = m * e->gy;
+  }
+  for (k = w->inc_off[i]; k < end; k++) {
+    /* end b of a spring (odd half-edge) takes the force negated: x - y is x + (-y) */
+    const int32_t h = inc[k];
+    const double sign = (h & 1) ? -1.0 : 1.0;
+    fx += sign * he[2 * (h >> 1)];
+    fy += sign * he[2 * (h >> 1) + 1];
+  }
+  *out_x = fx;
+  *out_y = fy;
+}
+#endif
 
 /* The wall rule applied to (x, v) in place, where some particle needs it. */
 void mss__walls_enforce(const mss_world* w, double* x, double* v);

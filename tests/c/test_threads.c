@@ -1,4 +1,4 @@
-/* const means const: every function that takes a const mss_world* may run on
+/* Threads. First, const means const: every function that takes a const mss_world* may run on
  * several threads at once over one world. Four threads call each of them
  * repeatedly on a 20,000-spring chain (compressed in places, so the stable
  * step has work to do) and compare every result with the value one thread
@@ -112,9 +112,80 @@ static void const_functions_agree_across_threads(void** state) {
   free(rest);
 }
 
+/* A cloth of 64 x 64 (8064 springs, over MSS_PARALLEL_MIN_SPRINGS), with
+ * walls it hits, point and spring damping, stepped with every integrator on
+ * 1, 2, 3 and all threads: the positions and velocities after 20 frames must
+ * be the same bits (each particle's force is summed in spring order whatever
+ * the cut, forces.c). Expected: identical to the one-thread run. */
+#define CLOTH 64
+static mss_world* cloth(mss_integrator integrator, int32_t threads) {
+  mss_world_def d = mss_default_world_def();
+  mss_world* w = NULL;
+  static double xy[2 * CLOTH * CLOTH];
+  static int32_t ends[2 * 2 * CLOTH * (CLOTH - 1)];
+  int32_t i, j, s = 0;
+  d.particle_capacity = CLOTH * CLOTH;
+  d.spring_capacity = 2 * CLOTH * (CLOTH - 1);
+  d.integrator = integrator;
+  d.threads = threads;
+  d.point_damping = 0.001;
+  d.spring_damping = 0.002;
+  d.stiffness = 5.0;
+  d.walls.xmin = -0.05;
+  d.walls.xmax = 1.5;
+  d.walls.ymin = -0.8;
+  d.walls.ymax = 0.5;
+  if (mss_world_create(&d, &w) != MSS_OK) return NULL;
+  for (i = 0; i < CLOTH; i++) {
+    for (j = 0; j < CLOTH; j++) {
+      xy[2 * (i * CLOTH + j)] = 0.015 * j + 0.001 * i;
+      xy[2 * (i * CLOTH + j) + 1] = 0.4 - 0.015 * i;
+      if (j + 1 < CLOTH) {
+        ends[2 * s] = i * CLOTH + j;
+        ends[2 * s++ + 1] = i * CLOTH + j + 1;
+      }
+      if (i + 1 < CLOTH) {
+        ends[2 * s] = i * CLOTH + j;
+        ends[2 * s++ + 1] = (i + 1) * CLOTH + j;
+      }
+    }
+  }
+  if (mss_world_add_particles(w, CLOTH * CLOTH, xy, NULL, NULL, NULL, NULL, NULL) != MSS_OK ||
+      mss_world_add_springs(w, s, ends, NULL, NULL, NULL) != MSS_OK || mss_world_nail(w, 0) != MSS_OK) {
+    mss_world_destroy(w);
+    return NULL;
+  }
+  return w;
+}
+
+static void every_thread_count_gives_the_same_bits(void** state) {
+  const int32_t counts[] = {2, 3, 0};
+  int integ;
+  size_t c;
+  (void)state;
+  for (integ = 0; integ < MSS_INTEGRATOR_COUNT_; integ++) {
+    mss_world* one = cloth((mss_integrator)integ, 1);
+    int f;
+    assert_non_null(one);
+    for (f = 0; f < 20; f++) mss_world_step(one, 1.0 / 60.0, 2);
+    for (c = 0; c < sizeof counts / sizeof counts[0]; c++) {
+      mss_world* many = cloth((mss_integrator)integ, counts[c]);
+      assert_non_null(many);
+      for (f = 0; f < 20; f++) mss_world_step(many, 1.0 / 60.0, 2);
+      if (memcmp(mss_world_positions(one), mss_world_positions(many), 2 * sizeof(double) * CLOTH * CLOTH) ||
+          memcmp(mss_world_velocities(one), mss_world_velocities(many), 2 * sizeof(double) * CLOTH * CLOTH)) {
+        fail_msg("integrator %d: %d threads differ from one", integ, (int)counts[c]);
+      }
+      mss_world_destroy(many);
+    }
+    mss_world_destroy(one);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(const_functions_agree_across_threads),
+    cmocka_unit_test(every_thread_count_gives_the_same_bits),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

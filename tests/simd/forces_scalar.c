@@ -1,5 +1,8 @@
-/* libmss's force loop compiled a second time without SIMD, under another
- * name, so one test program can compare the two paths. */
+/* libmss's force loops compiled a second time without SIMD, under other
+ * names, so one test program can compare the two paths. */
 #define MSS_NO_SIMD
-#define mss__forces mss__forces_scalar
+#define mss__forces_one_thread mss__forces_one_thread_scalar
+#define mss__spring_pass mss__spring_pass_scalar
+#define mss__external_forces mss__external_forces_scalar
+#define mss__gather_forces mss__gather_forces_scalar
 #include "../../libmss/src/forces.c"

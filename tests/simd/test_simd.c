@@ -1,8 +1,11 @@
-/* The SIMD spring loop (two springs per SSE2 register on x86-64) and the
- * scalar loop give bit-identical forces: each lane performs the scalar
- * operations in the same order. Checked on random spring networks, with and
- * without damping and point damping, with odd and even spring counts (the
- * last odd spring goes through the scalar remainder), with coincident ends. */
+/* The force is one sum formed four ways, which must agree bit for bit: the
+ * one-thread scatter and the two passes of the threaded step (springs into
+ * half-edges, then each particle's gathered in spring order), each with the
+ * SIMD loops (two springs per SSE2 register on x86-64) and with the scalar
+ * ones. Checked on random spring networks, with and without damping and
+ * point damping, with odd and even spring counts (the last odd spring goes
+ * through the scalar remainder), with coincident ends, and with the passes
+ * cut into 1 to 5 parts as threads cut them. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -11,7 +14,9 @@
 #include <cmocka.h>
 #include "../../libmss/src/world_internal.h"
 
-void mss__forces_scalar(const mss_world* w, const double* x, const double* v, double* f);
+void mss__forces_one_thread_scalar(const mss_world* w, const double* x, const double* v, double* f);
+void mss__spring_pass_scalar(const mss_world* w, const double* x, const double* v, double* he, int32_t j0, int32_t j1);
+void mss__gather_forces_scalar(const mss_world* w, const double* v, double* f, int32_t i0, int32_t i1);
 
 static unsigned next(unsigned* s) {
   *s = *s * 1664525u + 1013904223u;
@@ -27,7 +32,8 @@ static void simd_and_scalar_forces_are_bit_identical(void** state) {
     mss_world* w = NULL;
     const int32_t n = 2 + (int32_t)(next(&seed) % 60);
     const int32_t m = 1 + (int32_t)(next(&seed) % 150);
-    double f1[2 * 64], f2[2 * 64];
+    double f1[2 * 64], f2[2 * 64], f3[2 * 64], f4[2 * 64];
+    int32_t parts, part;
     int32_t i;
     d.particle_capacity = 64;
     d.spring_capacity = 256;
@@ -53,9 +59,25 @@ static void simd_and_scalar_forces_are_bit_identical(void** state) {
       s.stiffness = (next(&seed) % 1000) / 10.0;
       mss_world_add_spring(w, &s, NULL); /* self and duplicate picks are refused */
     }
-    mss__forces(w, w->s.x, w->s.v, f1);
-    mss__forces_scalar(w, w->s.x, w->s.v, f2);
+    mss__forces_one_thread(w, w->s.x, w->s.v, f1);
+    mss__forces_one_thread_scalar(w, w->s.x, w->s.v, f2);
     assert_memory_equal(f1, f2, 2 * (size_t)n * sizeof(double));
+    mss__topology_update(w);
+    parts = 1 + trial % 5;
+    for (part = 0; part < parts; part++) {
+      int32_t lo, hi;
+      mss__part_range(w->s.n_springs, part, parts, &lo, &hi);
+      mss__spring_pass(w, w->s.x, w->s.v, w->he, lo, hi);
+    }
+    for (part = 0; part < parts; part++) {
+      int32_t lo, hi;
+      mss__part_range(w->s.n_particles, parts - 1 - part, parts, &lo, &hi);
+      mss__gather_forces(w, w->s.v, f3, lo, hi);
+    }
+    assert_memory_equal(f1, f3, 2 * (size_t)n * sizeof(double));
+    mss__spring_pass_scalar(w, w->s.x, w->s.v, w->he, 0, w->s.n_springs);
+    mss__gather_forces_scalar(w, w->s.v, f4, 0, w->s.n_particles);
+    assert_memory_equal(f1, f4, 2 * (size_t)n * sizeof(double));
     mss_world_destroy(w);
   }
 }

@@ -201,6 +201,17 @@ MSS_API mss_result mss_world_set_spring(mss_world* w, int32_t s, double rest_len
  * ran away while the energy guard is on: the state before the call is restored). */
 MSS_API mss_result mss_world_step(mss_world* w, double dt, int32_t substeps);
 
+/* Threads: with the setting `threads` above 1 (0: one per core) a step cuts
+ * each force evaluation into two passes over springs and particles and runs
+ * each on that many threads, which the world creates at its first such step
+ * and keeps until it is destroyed (none is made per step). The result is the
+ * same, bit for bit, for every thread count: each particle's force is
+ * summed in spring order whatever the cut. A world of fewer springs than
+ * MSS_PARALLEL_MIN_SPRINGS steps on one thread, where it is faster; so does
+ * one whose threads could not be made, and one in a process forked from the
+ * one that made them. */
+#define MSS_PARALLEL_MIN_SPRINGS 4096
+
 /* Steps dt with the fewest sub-steps n <= max_substeps that keep dt / n at or
  * below safety * mss_world_max_stable_dt(); n goes to *out_substeps (may be
  * NULL). safety in (0, 1]. Errors: those of mss_world_step, BAD_VALUE, and

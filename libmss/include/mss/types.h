@@ -55,6 +55,7 @@ typedef struct mss_walls {
 #define MSS_DEFAULT_GRAVITY {0.0, -9.8}
 #define MSS_DEFAULT_WALLS {-1.0, -1.0, 1.0, 1.0}
 #define MSS_MAX_CAPACITY (INT32_MAX / 4) /* indices are int32, and 2 * capacity must fit too */
+#define MSS_THREADS_MAX 256
 #define MSS_SETTING_FIXED 1
 
 #define MSS_SETTINGS_TABLE(X) \
@@ -81,7 +82,9 @@ typedef struct mss_walls {
   X(stiffness, MSS_SETTING_DOUBLE, 1.0, 0.0, INFINITY, 1, 0, "N", \
     "the global K: a derived spring has k = K / rest_length") \
   X(drag_stiffness, MSS_SETTING_DOUBLE, 5.0, 0.0, INFINITY, 1, 0, "N/m", \
-    "k of the temporary drag spring: 5 N/m pulls a 0.01 kg particle along within about 0.1 s")
+    "k of the temporary drag spring: 5 N/m pulls a 0.01 kg particle along within about 0.1 s") \
+  X(threads, MSS_SETTING_INT32, 1, 0, MSS_THREADS_MAX, 0, 0, "", \
+    "threads a step uses (0: one per core); every count gives the same bits, and a world of fewer than MSS_PARALLEL_MIN_SPRINGS springs steps on one")
 
 /* The C type of each kind of setting. */
 #define MSS_SETTING_CTYPE_MSS_SETTING_INT32 int32_t

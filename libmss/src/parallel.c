@@ -1,0 +1,68 @@
+/* The threads of a step: how many a step uses, and the force evaluation cut
+ * into the two passes of forces.c, each run on them (pool.c). Any cut gives
+ * the same sums (forces.c), so the thread count never changes a result. */
+#include "world_internal.h"
+
+void mss__part_range(int32_t count, int32_t part, int32_t parts, int32_t* lo, int32_t* hi) {
+  *lo = (int32_t)((int64_t)count * part / parts);
+  *hi = (int32_t)((int64_t)count * (part + 1) / parts);
+}
+
+void mss__threads_prepare(mss_world* w) {
+  int32_t want = w->s.def.threads == 0 ? mss__cores() : w->s.def.threads;
+  if (w->s.n_springs < MSS_PARALLEL_MIN_SPRINGS) want = 1;
+  if (want > 1 && (!mss__pool_usable(w->pool) || mss__pool_threads(w->pool) != want)) {
+    mss__pool_destroy(w->pool);
+    w->pool = mss__pool_create(want); /* NULL when threads cannot be made: one thread, the same bits */
+  }
+  w->step_threads = want > 1 && mss__pool_usable(w->pool) ? mss__pool_threads(w->pool) : 1;
+}
+
+void mss__threads_run(mss_world* w, mss__task task, void* context) {
+  if (w->step_threads > 1) {
+    mss__pool_run(w->pool, task, context);
+  } else {
+    task(context, 0, 1);
+  }
+}
+
+void mss__threads_free(mss_world* w) {
+  mss__pool_destroy(w->pool);
+  w->pool = NULL;
+}
+
+typedef struct mss__force_job {
+  mss_world* w;
+  const double* x;
+  const double* v;
+  double* f;
+} mss__force_job;
+
+static void mss__spring_part(void* context, int32_t part, int32_t parts) {
+  const mss__force_job* job = context;
+  int32_t j0, j1;
+  mss__part_range(job->w->s.n_springs, part, parts, &j0, &j1);
+  mss__spring_pass(job->w, job->x, job->v, job->w->he, j0, j1);
+}
+
+static void mss__gather_part(void* context, int32_t part, int32_t parts) {
+  const mss__force_job* job = context;
+  int32_t i0, i1;
+  mss__part_range(job->w->s.n_particles, part, parts, &i0, &i1);
+  mss__gather_forces(job->w, job->v, job->f, i0, i1);
+}
+
+void mss__forces(mss_world* w, const double* x, const double* v, double* f) {
+  mss__force_job job;
+  if (w->step_threads <= 1) {
+    mss__forces_one_thread(w, x, v, f);
+    return;
+  }
+  job.w = w;
+  job.x = x;
+  job.v = v;
+  job.f = f;
+  mss__topology_update(w);
+  mss__threads_run(w, mss__spring_part, &job);
+  mss__threads_run(w, mss__gather_part, &job);
+}
