@@ -4,10 +4,20 @@
 #include <string.h>
 #include "world_internal.h"
 
-/* Checks every value a user can write through the state arrays, and
- * refreshes the inverse masses from them (0 for nailed particles, which is
- * what keeps them still in every integrator without a branch). */
-static mss_result mss__check_state_refresh_inv_mass(mss_world* w) {
+/* 1 for NaN and infinity: the exponent bits all set. */
+static inline uint64_t mss__nonfinite(double q) {
+  uint64_t u;
+  memcpy(&u, &q, sizeof u);
+  return ((u >> 52) & 0x7ffu) == 0x7ffu;
+}
+
+/* Checks every value a user can write through the state arrays, refreshes
+ * the inverse masses from them (0 for nailed particles, which is what keeps
+ * them still in every integrator without a branch) and, when keep is set,
+ * keeps the state in x0 / v0 for a step that has to be undone. One pass with
+ * no early exit, so the compiler can vectorise it; on BAD_STATE the state
+ * itself is untouched (x0, v0 and the inverse masses are scratch). */
+MSS__CLONES static mss_result mss__check_state_refresh_inv_mass_keep(mss_world* w, bool keep) {
   const int32_t n = w->s.n_particles;
   const double* restrict x = w->s.x;
   const double* restrict v = w->s.v;
@@ -15,27 +25,43 @@ static mss_result mss__check_state_refresh_inv_mass(mss_world* w) {
   const double* restrict radius = w->s.radius;
   const uint8_t* restrict nailed = w->s.nailed;
   double* restrict inv_mass = w->inv_mass;
+  double* restrict x0 = w->x0;
+  double* restrict v0 = w->v0;
+  uint64_t bad = 0;
   int32_t i;
   for (i = 0; i < n; i++) {
     const double m = mass[i], r = radius[i];
     const uint8_t nail = nailed[i];
-    /* q * 0 is 0 for finite q and NaN for NaN or infinity; m and r must also
-     * be finite, with m > 0 and r >= 0 (NaN fails both comparisons) */
-    const double probe = x[2 * i] * 0.0 + x[2 * i + 1] * 0.0 + v[2 * i] * 0.0 + v[2 * i + 1] * 0.0 + m * 0.0 + r * 0.0;
     const double im = 1.0 / m; /* infinite for a subnormal mass */
-    if (probe != 0.0 || !(m > 0.0) || im * 0.0 != 0.0 || !(r >= 0.0) || nail > 1) return MSS_ERR_BAD_STATE;
+    /* positions and velocities finite; m finite and > 0 with a finite
+     * inverse; r finite and >= 0 (NaN fails the comparisons); a flag 0 or 1 */
+    /* q * 0 is 0 for finite q and NaN for NaN or infinity */
+    const double probe = x[2 * i] * 0.0 + x[2 * i + 1] * 0.0 + v[2 * i] * 0.0 + v[2 * i + 1] * 0.0 + m * 0.0 +
+                         r * 0.0 + im * 0.0;
+    bad |= (uint64_t)(probe != 0.0) | (uint64_t)!(m > 0.0) | (uint64_t)!(r >= 0.0) | (uint64_t)(nail > 1);
     inv_mass[i] = nail ? 0.0 : im;
+  }
+  if (bad) return MSS_ERR_BAD_STATE;
+  if (keep) {
+    memcpy(x0, x, 2 * (size_t)n * sizeof(double));
+    memcpy(v0, v, 2 * (size_t)n * sizeof(double));
   }
   return MSS_OK;
 }
 
-/* 1 when every position and velocity is finite. */
-static bool mss__state_finite(const mss_world* w) {
+static mss_result mss__check_state_refresh_inv_mass(mss_world* w) {
+  return mss__check_state_refresh_inv_mass_keep(w, false);
+}
+
+/* true when every position and velocity is finite. */
+MSS__CLONES static bool mss__state_finite(const mss_world* w) {
   const size_t count = 2 * (size_t)w->s.n_particles;
-  double acc = 0.0;
+  const double* restrict x = w->s.x;
+  const double* restrict v = w->s.v;
+  uint64_t bad = 0;
   size_t i;
-  for (i = 0; i < count; i++) acc += w->s.x[i] * 0.0 + w->s.v[i] * 0.0;
-  return acc == 0.0;
+  for (i = 0; i < count; i++) bad |= mss__nonfinite(x[i]) | mss__nonfinite(v[i]);
+  return bad == 0;
 }
 
 /* The energy the scene holds above the lowest gravity potential it can
@@ -165,7 +191,7 @@ static void mss__spring_part_si(void* context, int32_t part, int32_t parts) {
   mss__spring_pass(job->w, job->w->s.x, job->w->s.v, job->w->he, j0, j1);
 }
 
-static void mss__particle_part_si(void* context, int32_t part, int32_t parts) {
+MSS__CLONES static void mss__particle_part_si(void* context, int32_t part, int32_t parts) {
   mss__semi_implicit_job* job = context;
   int32_t i0, i1;
   mss__part_range(job->w->s.n_particles, part, parts, &i0, &i1);
@@ -176,17 +202,22 @@ static void mss__particle_part_si(void* context, int32_t part, int32_t parts) {
   }
 }
 
+/* The one-thread integration, with or without walls. */
+MSS__CLONES static void mss__semi_implicit_forces_given(mss_world* w, double h, mss__clearance* c) {
+  if (w->s.def.has_walls) {
+    mss__semi_implicit_range(w, h, 0, w->s.n_particles, true, false, c);
+  } else {
+    mss__semi_implicit_range(w, h, 0, w->s.n_particles, false, false, c);
+  }
+}
+
 static void mss__substep_semi_implicit(mss_world* w, double h, mss__semi_implicit_job* job) {
   const bool walls = w->s.def.has_walls;
   mss__clearance c;
   int32_t p;
   if (w->step_threads <= 1) {
     mss__forces_one_thread(w, w->s.x, w->s.v, w->f);
-    if (walls) {
-      mss__semi_implicit_range(w, h, 0, w->s.n_particles, true, false, &c);
-    } else {
-      mss__semi_implicit_range(w, h, 0, w->s.n_particles, false, false, &c);
-    }
+    mss__semi_implicit_forces_given(w, h, &c);
   } else {
     job->h = h;
     mss__threads_run(w, mss__spring_part_si, job);
@@ -280,21 +311,22 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   if (!mss__finite(dt) || !(dt > 0.0) || substeps < 1) return MSS_ERR_BAD_STEP;
   h = dt / substeps;
   if (!(h > 0.0)) return MSS_ERR_BAD_STEP;
-  r = mss__check_state_refresh_inv_mass(w);
+  r = mss__check_state_refresh_inv_mass_keep(w, true);
   if (r != MSS_OK) return r;
   was_initial = w->has_initial;
   if (!w->has_initial) {
     r = mss_world_mark_initial(w);
     if (r != MSS_OK) return r;
   }
-  memcpy(w->x0, w->s.x, bytes);
-  memcpy(w->v0, w->s.v, bytes);
   if (w->guard_on && !w->guard_armed) mss__guard_arm(w);
   {
     /* a nailed particle has no velocity, whatever was written into it */
+    double* restrict v = w->s.v;
+    const uint8_t* restrict nailed = w->s.nailed;
     int32_t i;
     for (i = 0; i < w->s.n_particles; i++) {
-      if (w->s.nailed[i]) w->s.v[2 * i] = w->s.v[2 * i + 1] = 0.0;
+      v[2 * i] = nailed[i] ? 0.0 : v[2 * i];
+      v[2 * i + 1] = nailed[i] ? 0.0 : v[2 * i + 1];
     }
   }
 

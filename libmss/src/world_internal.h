@@ -145,6 +145,17 @@ struct mss_world {
 /* Any edit changes the energy the sources can give: the guard re-arms. */
 void mss__guard_reset(mss_world* w);
 
+/* The particle loops in clones for AVX2 as well as plain x86-64, the one
+ * this CPU runs chosen when the library loads (GCC and Clang on Linux). The
+ * compiler vectorises them wider; no clone fuses multiplies and adds or
+ * reorders a sum (ISO C mode: no contraction, no fast math), so every clone
+ * computes the same bits. */
+#if defined(__x86_64__) && defined(__linux__) && (defined(__GNUC__) || defined(__clang__)) && !defined(MSS_NO_SIMD)
+#define MSS__CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define MSS__CLONES
+#endif
+
 /* validation helpers */
 bool mss__finite(double v);
 /* min and max without libm's NaN rules, so they inline (and vectorise) */
@@ -195,6 +206,9 @@ void mss__threads_free(mss_world* w);
  * rebuilt before the next force pass; update does it now if needed. */
 void mss__topology_changed(mss_world* w);
 void mss__topology_update(mss_world* w);
+/* The widest spring loop the CPU runs is used (AVX2, else SSE2); tests force
+ * one with level 1 (SSE2) and restore the choice with 0. */
+void mss__set_simd_level(int level);
 /* The spring pass for springs [j0, j1) into he. */
 void mss__spring_pass(const mss_world* w, const double* x, const double* v, double* he, int32_t j0, int32_t j1);
 

@@ -5,4 +5,5 @@
 #define mss__spring_pass mss__spring_pass_scalar
 #define mss__external_forces mss__external_forces_scalar
 #define mss__gather_forces mss__gather_forces_scalar
+#define mss__set_simd_level mss__set_simd_level_scalar
 #include "../../libmss/src/forces.c"

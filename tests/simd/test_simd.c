@@ -27,7 +27,7 @@ static void simd_and_scalar_forces_are_bit_identical(void** state) {
   unsigned seed = 7u;
   int trial;
   (void)state;
-  for (trial = 0; trial < 200; trial++) {
+  for (trial = 0; trial < 400; trial++) {
     mss_world_def d = mss_default_world_def();
     mss_world* w = NULL;
     const int32_t n = 2 + (int32_t)(next(&seed) % 60);
@@ -59,6 +59,8 @@ static void simd_and_scalar_forces_are_bit_identical(void** state) {
       s.stiffness = (next(&seed) % 1000) / 10.0;
       mss_world_add_spring(w, &s, NULL); /* self and duplicate picks are refused */
     }
+    /* even trials on SSE2 pairs, odd ones with AVX2 quads where the CPU has them */
+    mss__set_simd_level(trial % 2 ? 0 : 1);
     mss__forces_one_thread(w, w->s.x, w->s.v, f1);
     mss__forces_one_thread_scalar(w, w->s.x, w->s.v, f2);
     assert_memory_equal(f1, f2, 2 * (size_t)n * sizeof(double));
@@ -78,6 +80,7 @@ static void simd_and_scalar_forces_are_bit_identical(void** state) {
     mss__spring_pass_scalar(w, w->s.x, w->s.v, w->he, 0, w->s.n_springs);
     mss__gather_forces_scalar(w, w->s.v, f4, 0, w->s.n_particles);
     assert_memory_equal(f1, f4, 2 * (size_t)n * sizeof(double));
+    mss__set_simd_level(0);
     mss_world_destroy(w);
   }
 }
