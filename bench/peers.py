@@ -224,3 +224,304 @@ class Box2DGrid(_WorldPeer):
 
     def positions(self) -> np.ndarray:
         return np.asarray(self.batch.get_positions(), dtype=np.float64)
+
+
+# ---- peers from other packages (each optional) ------------------------------------
+#
+# Each constructor raises Unavailable when its package is missing or does not
+# work here; bench/run.py then prints the reason in the peer's column.
+
+class Unavailable(RuntimeError):
+    """A peer's package is missing, or fails on this machine: the message says which."""
+
+
+def _need(module: str, dist: str):
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except Exception as e:  # noqa: BLE001 (ImportError, or a package that fails at import)
+        raise Unavailable(f"{dist} not installed ({type(e).__name__}: {e})".splitlines()[0]) from e
+
+
+class WarpGrid:
+    """NVIDIA Warp on its CPU device, float64 (wp.vec2d): three kernels per
+    sub-step (external force, springs scattered with atomic adds, integration),
+    twelve launches per frame, recorded once and replayed.
+
+    replay="launch": the twelve ``wp.launch(..., record_cmd=True)`` Launch
+    objects, replayed with ``Launch.launch()`` from a Python loop (Warp's own
+    way of launching without re-packing the arguments). replay="graph": the
+    frame captured once with ``wp.ScopedCapture(device="cpu")`` and replayed
+    with ``wp.capture_launch`` (Warp 1.15 and later replay CPU captures in C++;
+    earlier versions capture on CUDA only): Unavailable where the capture
+    fails. Warp's CPU kernels run their threads one after another, so the
+    atomic adds are plain adds in spring order."""
+
+    def __init__(self, grid: Grid, replay: str = "graph", damping: bool = True):
+        wp = _need("warp", "warp-lang")
+        self.wp = wp
+        self.name = f"warp ({'CPU graph' if replay == 'graph' else 'Launch replay'})"
+        self.grid = grid
+        wp.config.quiet = True
+        try:
+            wp.init()
+            from warp_kernels import external, integrate, springs
+            dev = self.device = "cpu"
+            self.x = wp.array(grid.positions, dtype=wp.vec2d, device=dev)
+            self.v = wp.zeros(grid.count, dtype=wp.vec2d, device=dev)
+            self.f = wp.zeros(grid.count, dtype=wp.vec2d, device=dev)
+            m = wp.array(grid.masses, dtype=wp.float64, device=dev)
+            inv_m = wp.array(np.where(grid.nailed, 0.0, 1.0 / grid.masses), dtype=wp.float64, device=dev)
+            ends = wp.array(grid.ends, dtype=wp.int32, device=dev)
+            k = wp.array(grid.stiffnesses, dtype=wp.float64, device=dev)
+            rest = wp.array(grid.rest_lengths, dtype=wp.float64, device=dev)
+            self._keep = (m, inv_m, ends, k, rest)  # the launches hold raw pointers to these
+            g = wp.vec2d(*grid.gravity)
+            h = wp.float64(DT / SUBSTEPS)
+            c = wp.float64(grid.spring_damping if damping else 0.0)
+            self.launches = []
+            for _ in range(SUBSTEPS):
+                self.launches.append(wp.launch(external, dim=grid.count, inputs=[self.f, m, g], device=dev,
+                                               record_cmd=True))
+                self.launches.append(wp.launch(springs, dim=grid.springs,
+                                               inputs=[self.x, self.v, ends, k, rest, c, self.f], device=dev,
+                                               record_cmd=True))
+                self.launches.append(wp.launch(integrate, dim=grid.count, inputs=[self.x, self.v, self.f, inv_m, h],
+                                               device=dev, record_cmd=True))
+            self._frame = self._launch_frame
+            if replay == "graph":
+                # the capture records the frame without running it
+                with wp.ScopedCapture(device=dev) as capture:
+                    self._launch_frame()
+                self.graph = capture.graph
+                self._frame = self._graph_frame
+        except Unavailable:
+            raise
+        except Exception as e:  # noqa: BLE001 (any failure of the package here is the peer's absence)
+            raise Unavailable(f"warp-lang {getattr(wp, '__version__', '?')}: {replay} replay failed on the CPU "
+                              f"device ({type(e).__name__}: {e})".splitlines()[0]) from e
+        self._frame()  # the untimed first frame
+        wp.synchronize_device(dev)
+
+    def _launch_frame(self) -> None:
+        for launch in self.launches:
+            launch.launch()
+
+    def _graph_frame(self) -> None:
+        self.wp.capture_launch(self.graph)
+
+    def _loop(self, frames: int) -> None:
+        frame = self._frame
+        for _ in range(frames):
+            frame()
+        self.wp.synchronize_device(self.device)
+
+    def run(self, frames: int) -> float:
+        return _timed(self._loop, frames)
+
+    def positions(self) -> np.ndarray:
+        return np.asarray(self.x.numpy(), dtype=np.float64).reshape(-1, 2)
+
+    def probe(self) -> Tuple[float, float]:
+        p = self.positions()[self.grid.probe_index]
+        return float(p[0]), float(p[1])
+
+
+_NUMBA_FUNCS = None
+
+
+def _numba_funcs():
+    """The serial and the parallel sub-step loops, compiled once per process
+    (fastmath off: IEEE float64 as libmss)."""
+    global _NUMBA_FUNCS
+    if _NUMBA_FUNCS is not None:
+        return _NUMBA_FUNCS
+    numba = _need("numba", "numba")
+    from numba import njit, prange
+
+    @njit(cache=False, fastmath=False)
+    def serial(x, v, f, gf, inv_m, ends, k, rest, c, h, substeps, frames):
+        n = x.shape[0]
+        for _ in range(frames * substeps):
+            for i in range(n):
+                f[i, 0] = gf[i, 0]
+                f[i, 1] = gf[i, 1]
+            for s in range(ends.shape[0]):
+                a = ends[s, 0]
+                b = ends[s, 1]
+                dx = x[b, 0] - x[a, 0]
+                dy = x[b, 1] - x[a, 1]
+                length = np.sqrt(dx * dx + dy * dy)
+                inv = 1.0 / length if length > 0.0 else 0.0
+                sc = k[s] * (length - rest[s]) * inv + c * ((v[b, 0] - v[a, 0]) * dx + (v[b, 1] - v[a, 1]) * dy) * inv * inv
+                f[a, 0] += sc * dx
+                f[a, 1] += sc * dy
+                f[b, 0] -= sc * dx
+                f[b, 1] -= sc * dy
+            for i in range(n):
+                v[i, 0] += h * inv_m[i] * f[i, 0]
+                v[i, 1] += h * inv_m[i] * f[i, 1]
+                x[i, 0] += h * v[i, 0]
+                x[i, 1] += h * v[i, 1]
+
+    @njit(cache=False, fastmath=False, parallel=True)
+    def parallel(x, v, sf, gf, inv_m, ends, k, rest, c, h, substeps, frames, start, incident, sign):
+        # race-free: the spring forces into sf (one row per spring), then each
+        # particle gathers its springs' forces (CSR start/incident, sign +1 at
+        # the first end, -1 at the second)
+        n = x.shape[0]
+        for _ in range(frames * substeps):
+            for s in prange(ends.shape[0]):
+                a = ends[s, 0]
+                b = ends[s, 1]
+                dx = x[b, 0] - x[a, 0]
+                dy = x[b, 1] - x[a, 1]
+                length = np.sqrt(dx * dx + dy * dy)
+                inv = 1.0 / length if length > 0.0 else 0.0
+                sc = k[s] * (length - rest[s]) * inv + c * ((v[b, 0] - v[a, 0]) * dx + (v[b, 1] - v[a, 1]) * dy) * inv * inv
+                sf[s, 0] = sc * dx
+                sf[s, 1] = sc * dy
+            for i in prange(n):
+                fx = gf[i, 0]
+                fy = gf[i, 1]
+                for j in range(start[i], start[i + 1]):
+                    fx += sign[j] * sf[incident[j], 0]
+                    fy += sign[j] * sf[incident[j], 1]
+                v[i, 0] += h * inv_m[i] * fx
+                v[i, 1] += h * inv_m[i] * fy
+                x[i, 0] += h * v[i, 0]
+                x[i, 1] += h * v[i, 1]
+
+    _NUMBA_FUNCS = (numba, serial, parallel)
+    return _NUMBA_FUNCS
+
+
+class NumbaGrid:
+    """The same semi-implicit Euler compiled by numba, float64, fastmath off,
+    arrays of (x, y) rows. parallel=False: one ``@njit`` loop over the springs
+    scattering into a force array, as libmss. parallel=True:
+    ``@njit(parallel=True)`` with ``prange`` over the springs (forces into a
+    per-spring array) and over the particles (each gathers its springs' forces
+    in spring order), on numba's default thread count (the machine's cores).
+    The first construction in a process compiles (seconds, untimed)."""
+
+    def __init__(self, grid: Grid, parallel: bool = False, damping: bool = True):
+        numba, self._serial, self._parallel = _numba_funcs()
+        self.parallel = parallel
+        self.threads = numba.get_num_threads() if parallel else 1
+        self.name = f"numba (parallel, {self.threads} threads)" if parallel else "numba (serial)"
+        self.grid = grid
+        self.x = grid.positions.copy()
+        self.v = np.zeros_like(self.x)
+        self.gf = grid.masses[:, None] * np.asarray(grid.gravity, dtype=np.float64)[None, :]
+        self.inv_m = np.where(grid.nailed, 0.0, 1.0 / grid.masses)
+        self.ends = grid.ends.astype(np.int64)
+        self.k = grid.stiffnesses.copy()
+        self.rest = grid.rest_lengths.copy()
+        self.c = float(grid.spring_damping if damping else 0.0)
+        self.h = DT / SUBSTEPS
+        if parallel:
+            self.sf = np.zeros((grid.springs, 2))
+            ends_flat = self.ends.reshape(-1)  # a0 b0 a1 b1 ...
+            order = np.argsort(ends_flat, kind="stable")  # per particle, its springs in spring order
+            self.incident = (order // 2).astype(np.int64)
+            self.sign = np.where(order % 2 == 0, 1.0, -1.0)
+            self.start = np.zeros(grid.count + 1, dtype=np.int64)
+            np.cumsum(np.bincount(ends_flat, minlength=grid.count), out=self.start[1:])
+        else:
+            self.f = np.zeros_like(self.x)
+        try:
+            self._loop(1)  # compiles (the first time in the process); the untimed first frame
+        except Exception as e:  # noqa: BLE001 (a numba that cannot compile here)
+            raise Unavailable(f"numba {numba.__version__}: compiling failed ({type(e).__name__}: {e})"
+                              .splitlines()[0]) from e
+
+    def _loop(self, frames: int) -> None:
+        if self.parallel:
+            self._parallel(self.x, self.v, self.sf, self.gf, self.inv_m, self.ends, self.k, self.rest, self.c,
+                           self.h, SUBSTEPS, frames, self.start, self.incident, self.sign)
+        else:
+            self._serial(self.x, self.v, self.f, self.gf, self.inv_m, self.ends, self.k, self.rest, self.c, self.h,
+                         SUBSTEPS, frames)
+
+    def run(self, frames: int) -> float:
+        return _timed(self._loop, frames)
+
+    def positions(self) -> np.ndarray:
+        return self.x.copy()
+
+    def probe(self) -> Tuple[float, float]:
+        p = self.x[self.grid.probe_index]
+        return float(p[0]), float(p[1])
+
+
+class PymunkGrid:
+    """Chipmunk2D through pymunk: a body per free particle (the grid's mass,
+    infinite moment: no rotation, no shape: nothing collides), the space's
+    static body for the two nails (each spring to a nail anchored at the
+    nail's position), a ``DampedSpring`` per spring (rest length, stiffness k
+    and damping c_s of the grid), the grid's gravity, 4 ``space.step(dt / 4)``
+    per frame, the space's defaults otherwise (10 solver iterations, no
+    sleeping, no velocity damping), single threaded. Chipmunk's model differs
+    from libmss's in two ways, which bench/run.py's tolerance for it is
+    derived from (PYMUNK_TOLERANCE there)."""
+
+    name = "pymunk (Chipmunk2D)"
+
+    def __init__(self, grid: Grid, damping: bool = True):
+        pymunk = _need("pymunk", "pymunk")
+        self.grid = grid
+        self.space = space = pymunk.Space()
+        space.gravity = tuple(float(g) for g in grid.gravity)
+        c = float(grid.spring_damping if damping else 0.0)
+        self.bodies = []
+        nailed = grid.nailed.tolist()
+        for p, (x, y) in enumerate(grid.positions.tolist()):
+            if nailed[p]:
+                self.bodies.append(None)
+                continue
+            body = pymunk.Body(float(grid.masses[p]), float("inf"))
+            body.position = (x, y)
+            self.bodies.append(body)
+        space.add(*[b for b in self.bodies if b is not None])
+        pos = grid.positions.tolist()
+        joints = []
+        for s, (a, b) in enumerate(grid.ends.tolist()):
+            ba, bb = self.bodies[a], self.bodies[b]
+            aa = bb_anchor = (0.0, 0.0)
+            if ba is None:
+                ba, aa = space.static_body, tuple(pos[a])
+            if bb is None:
+                bb, bb_anchor = space.static_body, tuple(pos[b])
+            joints.append(pymunk.DampedSpring(ba, bb, aa, bb_anchor, float(grid.rest_lengths[s]),
+                                              float(grid.stiffnesses[s]), c))
+        space.add(*joints)
+        self.h = DT / SUBSTEPS
+        self._loop(1)  # the untimed first frame
+
+    def _loop(self, frames: int) -> None:
+        step, h = self.space.step, self.h
+        for _ in range(frames * SUBSTEPS):
+            step(h)
+
+    def run(self, frames: int) -> float:
+        return _timed(self._loop, frames)
+
+    def positions(self, lead: bool = False) -> np.ndarray:
+        """Every particle's position (nails where they are). lead: x + h v
+        instead, Chipmunk's state one position update ahead (see
+        PYMUNK_TOLERANCE in bench/run.py)."""
+        out = self.grid.positions.copy()
+        for p, body in enumerate(self.bodies):
+            if body is not None:
+                x, y = body.position
+                if lead:
+                    vx, vy = body.velocity
+                    x, y = x + self.h * vx, y + self.h * vy
+                out[p] = (x, y)
+        return out
+
+    def probe(self) -> Tuple[float, float]:
+        p = self.positions()[self.grid.probe_index]
+        return float(p[0]), float(p[1])
