@@ -27,6 +27,16 @@ run) and ``probe() -> (x, y)`` (the bottom-left particle, the physics check):
   nails (static bodies; kinematic ones too) once the world holds more than
   65536 bodies (fine at 250 x 250, free fall below the nails at 300 x 300), so
   the physics check fails from 316 x 316 on.
+
+Peers from optional packages (each constructor raises ``Unavailable``, with
+the reason, when its package is missing or fails here):
+
+- ``WarpGrid``: NVIDIA Warp (warp-lang) on its CPU device, float64, the
+  kernels of bench/warp_kernels.py; a frame's launches recorded once and
+  replayed as a CPU graph or as ``wp.Launch`` objects.
+- ``NumbaGrid``: the same loops under numba ``@njit``, serial or
+  ``parallel=True`` with ``prange``.
+- ``PymunkGrid``: Chipmunk2D through pymunk, ``DampedSpring`` per spring.
 """
 
 from __future__ import annotations
@@ -240,8 +250,10 @@ def _need(module: str, dist: str):
 
     try:
         return importlib.import_module(module)
-    except Exception as e:  # noqa: BLE001 (ImportError, or a package that fails at import)
-        raise Unavailable(f"{dist} not installed ({type(e).__name__}: {e})".splitlines()[0]) from e
+    except ModuleNotFoundError as e:
+        raise Unavailable(f"{dist} not installed") from e
+    except Exception as e:  # noqa: BLE001 (a package that fails at import)
+        raise Unavailable(f"{dist} fails to import ({type(e).__name__}: {e})".splitlines()[0]) from e
 
 
 class WarpGrid:

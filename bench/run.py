@@ -2,7 +2,7 @@
 with its plots (docs/img/bench-*.png). Progress goes to stderr.
 
     ./run.sh bench                       # builds, then runs this (the README command)
-    .venv/bin/python bench/run.py [--bin build/bench] [--out docs] [--quick]
+    .venv/bin/python bench/run.py [--bin build/bench] [--out docs] [--quick] [--baseline-bin DIR]
 
 It builds nothing: the C programs (mss-bench-grid, mss-bench-triad) come from
 --bin (default: build/bench under the repository), the Python package libmss
@@ -12,12 +12,19 @@ uses it, writing into a temporary --out).
 
 1. Throughput on the benchmark grid (libmss.benchmark_grid; bench/peers.py) at
    10, 100, 316 and 1000 squared, for libmss from C (mss-bench-grid), libmss from Python, Box2D
-   (pyb2d3) and numpy, interleaved round by round with the machine's triad
-   (mss-bench-triad) sized like each scene's data; minimum and spread
-   (max / min) of the runs; a same-physics check first.
+   (pyb2d3), numpy, and where their packages are installed warp (CPU), numba
+   (serial and parallel) and pymunk (Chipmunk2D, up to 316 squared),
+   interleaved round by round with the machine's triad (mss-bench-triad)
+   sized like each scene's data; minimum and spread (max / min) of the runs;
+   a same-physics check first. --baseline-bin DIR adds DIR's mss-bench-grid
+   (an older build) to the same rounds: before and after in one run.
 2. Cost breakdown: the C grid with spring damping and walls off and on.
 3. Work-precision on three scenes with exact answers (bench/accuracy.py).
 4. Stability map of the default scene (bench/accuracy.py).
+5. Threads: mss-bench-grid --threads T and World(threads=T) for T = 1, 2 at
+   every size, speed-up and bit identity across T ("not available in this
+   build" where the C program or libmss.SETTINGS lacks the setting).
+6. Two Python threads at once against one after the other (bench/gil.py).
 """
 
 from __future__ import annotations
@@ -32,7 +39,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
@@ -96,39 +103,137 @@ FRAMES = {
     "python": {10: 20000, 100: 200, 316: 20, 1000: 4},
     "numpy": {10: 1000, 100: 20, 316: 3, 1000: 1},
     "box2d": {10: 1000, 100: 10, 316: 2, 1000: 1},
+    "warp": {10: 10000, 100: 100, 316: 10, 1000: 1},
+    "warp_launch": {10: 2000, 100: 100, 316: 10, 1000: 1},
+    "numba": {10: 10000, 100: 100, 316: 10, 1000: 2},
+    "numba_par": {10: 5000, 100: 100, 316: 10, 1000: 2},
+    "pymunk": {10: 1000, 100: 10, 316: 1},
 }
-QUICK_FRAMES = {"c": 2000, "python": 2000, "numpy": 100, "box2d": 100}
-PEERS = ("c", "python", "numpy", "box2d")
+FRAMES["c_base"] = FRAMES["c"]
+QUICK_FRAMES = {"c": 2000, "python": 2000, "numpy": 100, "box2d": 100, "warp": 1000, "warp_launch": 200,
+                "numba": 1000, "numba_par": 500, "pymunk": 100, "c_base": 2000}
+CORE = ("c", "python", "numpy", "box2d")
+# the peers from optional packages (bench/peers.py): each is left out, with the
+# reason in its row, when its package is missing or fails here
+OPTIONAL = ("warp", "warp_launch", "numba", "numba_par", "pymunk")
+PEERS = CORE + OPTIONAL
 LABEL = {"c": "libmss (C)", "python": "libmss (Python)", "numpy": "numpy (bincount)", "box2d": "Box2D (pyb2d3)",
+         "warp": "warp (CPU graph)", "warp_launch": "warp (Launch replay)", "numba": "numba (serial)",
+         "numba_par": "numba (parallel)", "pymunk": "pymunk (Chipmunk2D)", "c_base": "libmss (C), baseline",
          "triad": "triad bound"}
+MAKE = {
+    "warp": lambda g: peers.WarpGrid(g, replay="graph"),
+    "warp_launch": lambda g: peers.WarpGrid(g, replay="launch"),
+    "numba": lambda g: peers.NumbaGrid(g, parallel=False),
+    "numba_par": lambda g: peers.NumbaGrid(g, parallel=True),
+    "pymunk": lambda g: peers.PymunkGrid(g),
+}
+# pymunk costs a few hundred ns per spring-substep: not run above this size
+PYMUNK_MAX = 316
 CHECK_FRAMES = 60
 CHECK_FRAMES_LARGE, LARGE = 5, 316  # above 316 x 316: Box2D takes about a second per frame at 1000 x 1000
+# pymunk's own check length where 60 frames would take long (a fresh libmss reference is stepped as far)
+PYMUNK_CHECK_FRAMES = {316: 10}
 
 
 NUMPY_TOLERANCE = 1e-6  # relative to the largest displacement: the same float64 arithmetic, another order
 BOX2D_TOLERANCE = 0.1  # relative to the largest displacement: Box2D's model error is a few per cent
+# warp and numba: the same float64 arithmetic as numpy's tolerance says (in practice they do libmss's
+# operations in libmss's order and agree bit for bit; the table says when they do)
+JIT_TOLERANCE = NUMPY_TOLERANCE
+# pymunk (Chipmunk2D, float64) differs from libmss's semi-implicit Euler in two ways:
+#  1. The order of a step. Chipmunk's cpSpaceStep moves the bodies with their old velocities first, then
+#     applies the spring impulses computed at the new positions: y' = y + h u, u' = u + h a(y'). libmss
+#     updates the velocity first: v' = v + h a(x), x' = x + h v'. From the same start (u = v = 0) the two
+#     sequences are the same leapfrog with Chipmunk's positions one sub-step behind: y_{n+1} = x_n, so
+#     y_n + h u_n = x_n exactly for Hooke's springs and gravity. The check compares that "lead" position
+#     y + h u with libmss's x; the raw y differs by about h |v|, which for a grid falling from rest is
+#     about 2 h / t of the largest displacement after t seconds (0.8 % after one second), and is printed.
+#  2. The damping. libmss adds c (dv . d) / |d|^2 d explicitly from the sub-step's velocities; Chipmunk's
+#     DampedSpring removes the fraction 1 - exp(-c h / m_eff) of each spring's relative normal velocity
+#     implicitly, spring after spring (Gauss-Seidel, 10 solver iterations): the per-step damping differs
+#     by O(c h / (2 m_eff)) = 1.3 % of itself at this grid's c, h and m_eff.
+# Measured at 10 x 10 after 60 frames (pymunk 7.3.1): 1.3e-4 of the largest displacement for the lead
+# position; the same comparison gives 6.4e-3 with k off by 2 %, 6.9e-3 without the spring damping and
+# 7.6e-4 with c off by 10 %. 1e-3 passes the model difference with a margin of 7x and fails a wrong k or
+# a missing damping term.
+PYMUNK_TOLERANCE = 1e-3
+TOLERANCE = {"numpy": NUMPY_TOLERANCE, "box2d": BOX2D_TOLERANCE, "warp": JIT_TOLERANCE,
+             "warp_launch": JIT_TOLERANCE, "numba": JIT_TOLERANCE, "numba_par": JIT_TOLERANCE,
+             "pymunk": PYMUNK_TOLERANCE}
 
 
-def physics_check(bindir: Path, grid: peers.Grid, engines: Dict[str, object], frames: int) -> dict:
-    """Each engine from its first frame to frame `frames`; positions compared."""
+def _compare(name: str, engine, ref: np.ndarray, start: np.ndarray, frames: int) -> dict:
+    disp = float(np.abs(ref - start).max())
+    pos = engine.positions(lead=True) if name == "pymunk" else engine.positions()
+    diff = float(np.abs(pos - ref).max())
+    r = {"frames": frames, "max_diff": diff, "rel": diff / disp, "ok": diff / disp < TOLERANCE[name],
+         "bits": diff == 0.0}
+    if name == "pymunk":
+        raw = float(np.abs(engine.positions() - ref).max())
+        r["raw_max_diff"], r["raw_rel"] = raw, raw / disp
+    return r
+
+
+def physics_check(bindir: Path, grid: peers.Grid, engines: Dict[str, object], frames: int,
+                  baseline: Optional[Path] = None) -> dict:
+    """Each engine from its first frame to frame `frames` (pymunk at some sizes
+    to PYMUNK_CHECK_FRAMES, against a fresh libmss reference stepped as far);
+    positions compared with libmss from Python."""
     c = c_grid(bindir, grid.n, frames - 1)
-    for e in engines.values():
-        e.run(frames - 1)
+    own = {"pymunk": PYMUNK_CHECK_FRAMES.get(grid.n, frames)}
+    for name, e in engines.items():
+        if own.get(name, frames) == frames:
+            e.run(frames - 1)
     ref = engines["python"].positions()
     disp = np.abs(ref - grid.positions).max()
     res = {"frames": frames, "c_probe": c["position"], "python_probe": list(engines["python"].probe()),
            "displacement": float(disp)}
     res["c_equals_python"] = res["c_probe"] == res["python_probe"]
+    if baseline is not None:
+        res["c_base_probe"] = c_grid(baseline, grid.n, frames - 1)["position"]
+        res["c_base_equals_c"] = res["c_base_probe"] == res["c_probe"]
     res["numpy_max_diff"] = float(np.abs(engines["numpy"].positions() - ref).max())
     res["box2d_max_diff"] = float(np.abs(engines["box2d"].positions() - ref).max())
     res["numpy_rel"] = res["numpy_max_diff"] / disp
     res["box2d_rel"] = res["box2d_max_diff"] / disp
     res["numpy_ok"] = res["numpy_rel"] < NUMPY_TOLERANCE
     res["box2d_ok"] = res["box2d_rel"] < BOX2D_TOLERANCE
+    res["peers"] = {}
+    for name in OPTIONAL:
+        if name not in engines:
+            continue
+        f = own.get(name, frames)
+        if f == frames:
+            res["peers"][name] = _compare(name, engines[name], ref, grid.positions, f)
+        else:
+            other = peers.LibmssPython(grid)
+            other.run(f - 1)
+            engines[name].run(f - 1)
+            res["peers"][name] = _compare(name, engines[name], other.positions(), grid.positions, f)
+            del other
+        res[name + "_ok"] = res["peers"][name]["ok"]
     return res
 
 
-def throughput(bindir: Path, sizes: List[int], runs: int, quick: bool) -> dict:
+def build_optional(grid: peers.Grid) -> Tuple[Dict[str, object], Dict[str, str], Dict[str, float]]:
+    """The optional peers that run at this size; the reason for each that does not."""
+    engines, missing, build = {}, {}, {}
+    for name in OPTIONAL:
+        if name == "pymunk" and grid.n > PYMUNK_MAX:
+            missing[name] = f"not run above {PYMUNK_MAX} x {PYMUNK_MAX} (a few hundred ns per spring-substep)"
+            continue
+        t0 = time.perf_counter()
+        try:
+            engines[name] = MAKE[name](grid)
+        except peers.Unavailable as e:
+            missing[name] = f"not available: {e}"
+            continue
+        build[name] = time.perf_counter() - t0
+    return engines, missing, build
+
+
+def throughput(bindir: Path, sizes: List[int], runs: int, quick: bool, baseline: Optional[Path] = None) -> dict:
     out = {}
     for n in sizes:
         grid = peers.Grid(n)
@@ -138,13 +243,18 @@ def throughput(bindir: Path, sizes: List[int], runs: int, quick: bool) -> dict:
         tb = time.perf_counter()
         engines["box2d"] = peers.Box2DGrid(grid)
         box2d_build = time.perf_counter() - tb
+        optional, missing, build = build_optional(grid)
+        engines.update(optional)
+        for name, why in missing.items():
+            progress(f"throughput {n}x{n}: {LABEL[name]}: {why}")
         check_frames = CHECK_FRAMES if n <= LARGE else CHECK_FRAMES_LARGE
         progress(f"throughput {n}x{n}: same-physics check ({check_frames} frames each)")
-        check = physics_check(bindir, grid, engines, check_frames)
-        frames = {p: (QUICK_FRAMES[p] if quick else FRAMES[p][n]) for p in PEERS}
+        check = physics_check(bindir, grid, engines, check_frames, baseline)
+        timed = ["c", *engines] + (["c_base"] if baseline is not None else [])
+        frames = {p: (QUICK_FRAMES[p] if quick else FRAMES[p][n]) for p in timed}
         doubles = max(scene_bytes(n) // 24, 1)
-        samples: Dict[str, List[float]] = {p: [] for p in (*PEERS, "c_loop", "triad")}  # seconds per frame
-        order = ["triad", "c", "python", "c_loop", "numpy", "box2d"]
+        samples: Dict[str, List[float]] = {p: [] for p in (*timed, "c_loop", "triad")}  # seconds per frame
+        order = ["triad", "c", "python", "c_loop", *[p for p in timed if p not in ("c", "python")]]
         for r in range(runs):
             progress(f"throughput {n}x{n}: round {r + 1}/{runs}")
             for name in order[r % len(order):] + order[:r % len(order)]:  # rotate the order each round
@@ -153,15 +263,19 @@ def throughput(bindir: Path, sizes: List[int], runs: int, quick: bool) -> dict:
                     samples["triad"].append(triad_seconds(bindir, doubles) * scene_bytes(n) / (24.0 * doubles))
                 elif name == "c":
                     samples["c"].append(c_grid(bindir, n, frames["c"])["seconds"][0] / frames["c"])
+                elif name == "c_base":
+                    samples["c_base"].append(c_grid(baseline, n, frames["c_base"])["seconds"][0] / frames["c_base"])
                 elif name == "c_loop":
                     samples["c_loop"].append(engines["python"].run_c_loop(frames["python"]) / frames["python"])
                 else:
                     samples[name].append(engines[name].run(frames[name]) / frames[name])
         finite = {p: bool(np.all(np.isfinite(engines[p].positions()))) for p in engines}
+        labels = {p: getattr(engines[p], "name", LABEL[p]) for p in optional}
         out[n] = {"springs": grid.springs, "particles": grid.count, "frames": frames, "samples": samples,
-                  "check": check, "box2d_build_s": box2d_build, "finite": finite, "bytes": scene_bytes(n)}
+                  "check": check, "box2d_build_s": box2d_build, "finite": finite, "bytes": scene_bytes(n),
+                  "missing": missing, "build_s": build, "labels": labels}
         progress(f"throughput {n}x{n}: done in {time.perf_counter() - t0:.1f} s")
-        del engines
+        del engines, optional
     return out
 
 
@@ -185,6 +299,118 @@ def per_spring_substep(seconds_per_frame: float, springs: int, substeps: int = p
     return seconds_per_frame / (springs * substeps) * 1e9
 
 
+# ---- threads ------------------------------------------------------------------------
+
+THREADS = (1, 2)
+
+
+def threads_missing(bindir: Path) -> Tuple[Optional[str], Optional[str]]:
+    """Why the C program and the Python package cannot run on several threads
+    (None where they can): the world setting `threads` (C mss_world_def.threads,
+    Python World(threads=N), grid.c --threads N) is new, and older builds lack it."""
+    import libmss
+
+    p = subprocess.run([str(bindir / "mss-bench-grid"), "2", "--threads", "1", "--runs", "1", "--frames", "1",
+                        "--json"], capture_output=True, text=True)
+    c = None
+    if p.returncode != 0:
+        c = f"mss-bench-grid refuses --threads (exit {p.returncode}" + (", usage error)" if "usage" in p.stderr else ")")
+    else:
+        try:
+            json.loads(p.stdout.strip().splitlines()[-1])["position"]
+        except (ValueError, IndexError, KeyError):
+            c = "mss-bench-grid --threads 1 --json printed no result"
+    names = [r["name"] for r in libmss.SETTINGS]
+    py = None if "threads" in names else "libmss.SETTINGS has no 'threads' row"
+    return c, py
+
+
+def threaded_world(n: int, threads: int):
+    """libmss.benchmark_grid(n) on `threads` threads: the setting set on the
+    world, or, where it is fixed at creation, the same world built with
+    World(threads=...) (checked against benchmark_grid's scene text)."""
+    import libmss
+    from libmss import _scenes as sc
+
+    row = next(r for r in libmss.SETTINGS if r["name"] == "threads")
+    if not row.get("fixed"):
+        w = sc.benchmark_grid(n)
+        w.threads = threads
+        return w
+    grid = peers.Grid(n)
+    w = libmss.World(n * n, spring_capacity=max(grid.springs, 1), gravity=sc.BENCHMARK_GRID_GRAVITY, walls=None,
+                     restitution=sc.BENCHMARK_GRID_RESTITUTION, spring_damping=sc.BENCHMARK_GRID_SPRING_DAMPING,
+                     threads=threads)
+    w.add_particles(grid.positions, mass=sc.BENCHMARK_GRID_MASS, radius=float(grid.radii[0]), nailed=grid.nailed)
+    if grid.springs:
+        w.add_springs(grid.ends.astype(np.int64), stiffness=sc.BENCHMARK_GRID_STIFFNESS)
+
+    def text(world) -> str:
+        return "\n".join(line for line in world.scene_text().splitlines() if not line.startswith("threads"))
+
+    assert text(w) == text(sc.benchmark_grid(n)), "threaded_world: not the benchmark grid"
+    return w
+
+
+def thread_scaling(bindir: Path, sizes: List[int], runs: int, quick: bool) -> dict:
+    """mss-bench-grid --threads T and World(threads=T) for T in THREADS at
+    every size, interleaved; the final positions compared across T."""
+    c_missing, py_missing = threads_missing(bindir)
+    out = {"threads": list(THREADS), "c_missing": c_missing, "python_missing": py_missing, "sizes": {}}
+    if c_missing and py_missing:
+        progress(f"threads: not available in this build ({c_missing}; {py_missing})")
+        return out
+    for n in sizes:
+        frames = {p: (QUICK_FRAMES[p] if quick else FRAMES[p][n]) for p in ("c", "python")}
+        e = {"frames": frames}
+        c = {T: [] for T in THREADS}
+        cpos = {T: [] for T in THREADS}
+        worlds = {}
+        py = {T: [] for T in THREADS}
+        if not py_missing:
+            worlds = {T: threaded_world(n, T) for T in THREADS}
+            for w in worlds.values():
+                w.step(peers.DT, peers.SUBSTEPS)  # the untimed first frame
+        jobs = ([("c", T) for T in THREADS] if not c_missing else []) + \
+               ([("python", T) for T in THREADS] if not py_missing else [])
+        for r in range(runs):
+            progress(f"threads {n}x{n}: round {r + 1}/{runs}")
+            for kind, T in jobs[r % len(jobs):] + jobs[:r % len(jobs)]:
+                if kind == "c":
+                    j = c_grid(bindir, n, frames["c"], ["--threads", str(T)])
+                    c[T].append(j["seconds"][0] / frames["c"])
+                    cpos[T].append(j["position"])
+                else:
+                    step = worlds[T].step
+                    py[T].append(peers._timed(lambda f: [step(peers.DT, peers.SUBSTEPS) for _ in range(f)],
+                                              frames["python"]) / frames["python"])
+        if not c_missing:
+            first = cpos[THREADS[0]][0]
+            e["c"] = {"samples": c, "positions": cpos,
+                      "bits_equal": all(p == first for T in THREADS for p in cpos[T])}
+        if not py_missing:
+            ref = worlds[THREADS[0]]
+            e["python"] = {
+                "samples": py,
+                "positions_equal": all(np.array_equal(np.asarray(w.positions), np.asarray(ref.positions))
+                                       for w in worlds.values()),
+                "velocities_equal": all(np.array_equal(np.asarray(w.velocities), np.asarray(ref.velocities))
+                                        for w in worlds.values()),
+                "hash_equal": len({w.state_hash() for w in worlds.values()}) == 1,
+            }
+        out["sizes"][n] = e
+        del worlds
+    return out
+
+
+def gil_section(quick: bool, runs: int) -> dict:
+    import gil
+
+    if quick:
+        return gil.measure(frames=10, runs=runs, progress=progress, save_size=100)
+    return gil.measure(frames=50, runs=runs, progress=progress)
+
+
 # ---- 2. breakdown --------------------------------------------------------------------
 
 VARIANTS = [("no damping, no walls", ["--no-damping"]), ("damping", []),
@@ -205,6 +431,13 @@ def breakdown(bindir: Path, sizes: List[int], runs: int, quick: bool) -> dict:
 
 
 # ---- report --------------------------------------------------------------------------
+
+def label_dir(d: Path) -> str:
+    """A directory as the report names it: relative to the repository when
+    inside it, else by its last two parts only (no machine paths in the report)."""
+    rel = os.path.relpath(d.resolve(), ROOT)
+    return rel if not rel.startswith("..") else "/".join(d.resolve().parts[-2:])
+
 
 def fmt(x: Optional[float], digits: int = 3) -> str:
     if x is None:
@@ -263,6 +496,7 @@ def machine_info() -> dict:
     return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(), "numpy": np.__version__,
             "pyb2d3": _version("pyb2d3"), "pyb2d3_summary": pyb2d3_summary, "matplotlib": matplotlib.__version__,
             "libmss": libmss.__version__, "commit": commit,
+            "optional": {d: _version(d) for d in ("warp-lang", "numba", "pymunk")},
             "date": datetime.datetime.now().strftime("%Y-%m-%d %H:%M")}
 
 
@@ -278,17 +512,22 @@ def plots(res: dict, img: Path) -> Dict[str, str]:
     tp = res["throughput"]
     sizes = sorted(tp)
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    for p, style in (("c", "o-"), ("python", "s--"), ("numpy", "^-"), ("box2d", "v-"), ("triad", "k:")):
-        xs = [tp[n]["springs"] for n in sizes]
-        ys = [per_spring_substep(min(tp[n]["samples"][p]), tp[n]["springs"]) for n in sizes]
-        ax.plot(xs, ys, style, label=LABEL[p])
+    styles = (("c", "o-"), ("c_base", "o:"), ("python", "s--"), ("numpy", "^-"), ("box2d", "v-"), ("warp", "D-"),
+              ("warp_launch", "d--"), ("numba", "P-"), ("numba_par", "X--"), ("pymunk", "*-"), ("triad", "k:"))
+    for p, style in styles:
+        # a peer that did not run at a size (package missing, size cap) has no point there
+        pts = [(tp[n]["springs"], per_spring_substep(min(tp[n]["samples"][p]), tp[n]["springs"])) for n in sizes
+               if tp[n]["samples"].get(p)]
+        if pts:
+            xs, ys = zip(*pts)
+            ax.plot(xs, ys, style, label=LABEL[p])
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("springs (grid n x n, 2 n (n - 1) springs)")
     ax.set_ylabel("ns per spring per sub-step (min of runs)")
-    ax.set_title("Throughput on the grid scene, semi-implicit Euler, float64 (Box2D float32)")
+    ax.set_title("Throughput on the grid scene, semi-implicit Euler, float64 (Box2D float32)", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
+    ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()
     files["throughput"] = "bench-throughput.png"
     fig.savefig(img / files["throughput"], dpi=110)
@@ -347,10 +586,14 @@ def plots(res: dict, img: Path) -> Dict[str, str]:
 
 
 # The goals (targets, not measurements): see the Goals table of docs/benchmarks.md.
-GOAL_NS_100 = 3.5  # ns per spring per sub-step at 100 x 100
-GOAL_FASTER = {"box2d": 25.0, "numpy": 15.0}  # libmss (C) at least this many times faster, 100 x 100
-GOAL_US_10 = 5.0  # us per frame at 10 x 10
+# The issue "Speed" tightened the 100 x 100 (was 3.5 ns) and 10 x 10 (was 5 us) targets and added the
+# warp and numba ones; all are for libmss on one thread.
+GOAL_NS_100 = 2.0  # ns per spring per sub-step at 100 x 100
+GOAL_FASTER = {"box2d": 25.0, "numpy": 15.0, "warp": 2.5, "numba": 3.0}  # libmss (C) at least this many times
+# faster at 100 x 100; "warp" is the faster of its two replays (CPU graph, Launch objects) in the run
+GOAL_US_10 = 2.8  # us per frame at 10 x 10
 GOAL_BANDWIDTH = 2.0  # 1000 x 1000 within this factor of the triad bound
+GOAL_GIL = 1.7  # two Python threads stepping two worlds of equal work: at least this much faster than one
 
 
 def goals(res: dict) -> List[dict]:
@@ -367,21 +610,40 @@ def goals(res: dict) -> List[dict]:
 
     if 100 in tp:
         ns = per_spring_substep(mn(100, "c"), tp[100]["springs"])
-        add("100 x 100: ns per spring per sub-step, float64", f"<= {GOAL_NS_100:g}", f"{ns:.2f}", ns <= GOAL_NS_100,
-            "" if ns <= GOAL_NS_100 else f"missed by {ns / GOAL_NS_100:.2f}x", key="ns_100")
+        add("100 x 100, one thread: ns per spring per sub-step, float64", f"<= {GOAL_NS_100:g}", f"{ns:.2f}",
+            ns <= GOAL_NS_100, "" if ns <= GOAL_NS_100 else f"missed by {ns / GOAL_NS_100:.2f}x", key="ns_100")
         for peer, target in GOAL_FASTER.items():
-            ratio = mn(100, peer) / mn(100, "c")
-            add(f"100 x 100: libmss faster than {LABEL[peer]}", f">= {target:g}x", f"{ratio:.1f}x", ratio >= target,
-                "" if ratio >= target else f"missed by {target / ratio:.2f}x", key="faster_" + peer)
+            names = [p for p in ((peer, "warp_launch") if peer == "warp" else (peer,)) if tp[100]["samples"].get(p)]
+            label = "warp (the faster replay)" if peer == "warp" else LABEL[peer]
+            if not names:
+                why = tp[100].get("missing", {}).get(peer, "not run").removeprefix("not available: ")
+                add(f"100 x 100, one thread: libmss faster than {label}", f">= {target:g}x", "-", None, why,
+                    key="faster_" + peer)
+                continue
+            best = min(names, key=lambda p: mn(100, p))
+            ratio = mn(100, best) / mn(100, "c")
+            check_ok = tp[100]["check"].get(best + "_ok", True)
+            value = f"{ratio:.1f}x" + (f" ({LABEL[best]})" if peer == "warp" else "")
+            note = "" if ratio >= target else f"missed by {target / ratio:.2f}x"
+            if not check_ok:
+                note = (note + "; " if note else "") + "the peer fails the physics check"
+            add(f"100 x 100, one thread: libmss faster than {label}", f">= {target:g}x", value, ratio >= target,
+                note, key="faster_" + peer)
     if 10 in tp:
         us = mn(10, "c") * 1e6
-        add("10 x 10: microseconds per frame", f"<= {GOAL_US_10:g}", f"{us:.2f} (Box2D {mn(10, 'box2d') * 1e6:.0f})",
+        add("10 x 10, one thread: microseconds per frame", f"<= {GOAL_US_10:g}",
+            f"{us:.2f} (Box2D {mn(10, 'box2d') * 1e6:.0f})",
             us <= GOAL_US_10, "" if us <= GOAL_US_10 else f"missed by {us / GOAL_US_10:.2f}x", key="us_10")
     if 1000 in tp:
         ratio = mn(1000, "c") / mn(1000, "triad")
-        add(f"1000 x 1000: within {GOAL_BANDWIDTH:g}x of the memory-bandwidth bound", f"<= {GOAL_BANDWIDTH:g}x",
-            f"{ratio:.2f}x", ratio <= GOAL_BANDWIDTH,
+        add(f"1000 x 1000: within {GOAL_BANDWIDTH:g}x of the memory-bandwidth bound (triad)",
+            f"<= {GOAL_BANDWIDTH:g}x", f"{ratio:.2f}x", ratio <= GOAL_BANDWIDTH,
             "" if ratio <= GOAL_BANDWIDTH else f"missed by {ratio / GOAL_BANDWIDTH:.2f}x", key="bandwidth")
+    eq = next((p for p in res.get("gil", {}).get("pairs", []) if p["name"] == "step, equal work"), None)
+    if eq is not None:
+        add("two Python threads stepping two worlds of equal work (the GIL released)", f">= {GOAL_GIL:g}x",
+            f"{eq['ratio']:.2f}x (ideal {min(eq['ideal']):.2f}x)", eq["ratio"] >= GOAL_GIL,
+            "" if eq["ratio"] >= GOAL_GIL else f"missed by {GOAL_GIL / eq['ratio']:.2f}x", key="gil")
     for scene, d in res["work_precision"].items():
         pts = accuracy.wp_goal(d["rows"])
         ok = all(p["ratio"] is not None and p["ratio"] > 1 for p in pts)
@@ -393,6 +655,12 @@ def goals(res: dict) -> List[dict]:
         add(f"work-precision {scene}: libmss cheapest at every Box2D error", "cost ratio > 1 at every Box2D point",
             "-" if worst is None else f"smallest Box2D/libmss cost ratio {worst:.1f}x", ok, note)
     return g
+
+
+def goal_verdict(gl: dict, yes: str = "yes", no: str = "no") -> str:
+    if gl["met"] is None:
+        return f"not measured: {gl['note']}"
+    return yes if gl["met"] else f"{no}: {gl['note']}"
 
 
 def bisect_factor(row: dict, key: str) -> float:
@@ -423,8 +691,9 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
     w("Generated by `./run.sh bench` (bench/run.py); every number below was measured in one run of it"
       + (" in **--quick** mode (smallest size, few runs: a smoke test, not a measurement)" if quick else "")
       + ", or is a parameter of what it ran.")
-    w(f"Machine: {m['cpu']}, {m['cores']} cores (everything runs on one thread); Python {m['python']}, "
+    w(f"Machine: {m['cpu']}, {m['cores']} cores (everything runs on one thread but numba (parallel) and sections 5 and 6); Python {m['python']}, "
       f"numpy {m['numpy']}, pyb2d3 {m['pyb2d3']} (\"{m['pyb2d3_summary']}\"); libmss {m['libmss']} at {m['commit']}; "
+      + ", ".join(f"{d} {v if v != '?' else 'not installed'}" for d, v in m.get("optional", {}).items()) + "; "
       f"{m['date']}; C programs from `{res['bindir']}`; the whole run took {res['elapsed_s'] / 60:.1f} minutes ({res['elapsed_s']:.0f} s).")
     w(f"The runs of one peer at one size differ by up to {noise:.2f}x in this run: compare ratios taken from this "
       "one run, and read each minimum with its spread (max / min over the runs).")
@@ -434,9 +703,9 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
     w("| goal | target | measured | met |")
     w("|---|---|---|---|")
     for gl in res["goals"]:
-        w(f"| {gl['goal']} | {gl['target']} | {gl['measured']} | {'yes' if gl['met'] else 'no: ' + gl['note']} |")
+        w(f"| {gl['goal']} | {gl['target']} | {gl['measured']} | {goal_verdict(gl)} |")
     w("")
-    missed = {gl["key"] for gl in res["goals"] if not gl["met"]}
+    missed = {gl["key"] for gl in res["goals"] if gl["met"] is False}
     if missed & {"ns_100", "faster_numpy", "bandwidth"}:
         w("**What this run says about the missed goals.**")
         w("")
@@ -477,7 +746,18 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
       f"loop of `mss_world_step`); **libmss (Python)**, a Python loop of `World.step(dt, {peers.SUBSTEPS})`; "
       "**numpy**, the same integrator written in bench/peers.py, vectorised with `np.bincount` scatter; **Box2D**, "
       "pyb2d3 with libmss.box2d's translation (circle bodies that touch nothing, distance-joint springs, sleeping "
-      f"off), one `world.step(dt, {peers.SUBSTEPS})` per frame. **triad bound**: `mss-bench-triad` "
+      f"off), one `world.step(dt, {peers.SUBSTEPS})` per frame; **warp**, NVIDIA Warp's CPU device, float64: "
+      "three kernels per sub-step (external force, springs scattered with atomic adds, integration; "
+      "bench/warp_kernels.py), the frame's twelve launches recorded once and replayed, either as a CPU graph "
+      "(`wp.ScopedCapture(device=\"cpu\")`, replayed by `wp.capture_launch`) or as the `wp.Launch` objects of "
+      "`wp.launch(..., record_cmd=True)` called from a Python loop; **numba**, the same loops compiled with "
+      "`@njit` (fastmath off): serial, scattering into a force array as libmss, and `parallel=True` with "
+      "`prange` over the springs (into a per-spring force array) and over the particles (each gathering its "
+      "springs), on numba's default thread count; **pymunk**, Chipmunk2D (float64) with a body per particle "
+      "(the grid's mass, infinite moment, no shape), a `DampedSpring` per spring (the grid's rest length, k and "
+      f"c_s), the grid's gravity, {peers.SUBSTEPS} `space.step(dt / {peers.SUBSTEPS})` per frame, run up to "
+      f"{PYMUNK_MAX} x {PYMUNK_MAX}. The peers of optional packages (warp-lang, numba, pymunk) say so in their row "
+      "when their package is missing. **triad bound**: `mss-bench-triad` "
       "(a[i] = b[i] + s c[i], STREAM counting) on three arrays holding together as many bytes as one sub-step must "
       f"move in libmss's layout ({BYTES_PER_SPRING} B per spring, {BYTES_PER_PARTICLE} B per particle: "
       "ends, rest length, k; x and v read and written, inverse mass), converted to the time those bytes take: a "
@@ -489,14 +769,20 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
     for n in sorted(tp):
         d = tp[n]
         c_min = min(d["samples"]["c"])
-        for p in (*PEERS, "triad"):
+        for p in ("c", "c_base", *PEERS[1:], "triad"):
+            label = d.get("labels", {}).get(p, LABEL[p])
+            if p in d.get("missing", {}):
+                w(f"| {n} x {n} | {d['springs']} | {label} | - | - | - | - | {d['missing'][p]} | |")
+                continue
+            if p not in d["samples"]:
+                continue  # c_base without --baseline-bin
             s = d["samples"][p]
             frames = d["frames"].get(p, "-") if p != "triad" else "-"
             ratio = f"{min(s) / c_min:.1f}x" if p != "c" else "1"
-            if p in ("numpy", "box2d") and not d["check"][p + "_ok"]:
+            if p != "c" and not d["check"].get(p + "_ok", True):
                 ratio = f"({ratio}: not the same physics, see the check)"
             bound = f"{c_min / min(d['samples']['triad']):.2f}x" if p == "c" else ""
-            w(f"| {n} x {n} | {d['springs']} | {LABEL[p]} | {frames} | {per_spring_substep(min(s), d['springs']):.2f} "
+            w(f"| {n} x {n} | {d['springs']} | {label} | {frames} | {per_spring_substep(min(s), d['springs']):.2f} "
               f"| {spread(s):.2f} | {min(s) * 1e6:.2f} | {ratio} | {bound} |")
     w("")
     runs = len(next(iter(tp.values()))["samples"]["c"])
@@ -550,6 +836,49 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
       + ", ".join(f"{n} x {n}: {tp[n]['box2d_build_s']:.1f} s" for n in sorted(tp))
       + " (each body is created with its joints to already existing neighbours, so the grid stays one island).")
     w("")
+    w("The peers of optional packages, checked the same way (pymunk against a fresh libmss reference where "
+      "its check is shorter): warp and numba below "
+      f"{JIT_TOLERANCE:g} (the same float64 arithmetic), pymunk below {PYMUNK_TOLERANCE:g} on its lead position "
+      "y + h v (bench/run.py, PYMUNK_TOLERANCE: Chipmunk moves the bodies before it applies the springs, so its "
+      "positions trail libmss's by exactly one sub-step for Hooke's springs and gravity, and y + h v is libmss's "
+      "position; what remains is Chipmunk's implicit, spring-by-spring damping against libmss's explicit one). "
+      "The raw position y is printed too.")
+    w("")
+    w("| grid | peer | frames | max difference (relative) | |")
+    w("|---|---|---|---|---|")
+    for n in sorted(tp):
+        c = tp[n]["check"]
+        for p in OPTIONAL:
+            if p in tp[n].get("missing", {}):
+                w(f"| {n} x {n} | {LABEL[p]} | - | - | {tp[n]['missing'][p]} |")
+                continue
+            r = c["peers"][p]
+            verdict = ("bit for bit" if r["bits"] else "passes") if r["ok"] else "FAILS"
+            extra = ""
+            if p == "pymunk":
+                extra = f"; raw position y: {r['raw_max_diff']:.2e} m ({r['raw_rel']:.1e})"
+            w(f"| {n} x {n} | {tp[n].get('labels', {}).get(p, LABEL[p])} | {r['frames']} | {r['max_diff']:.2e} m "
+              f"({r['rel']:.1e}) | {verdict}{extra} |")
+    w("")
+    w("Build times of the optional peers (numba's and warp's include compiling, once per process): "
+      + "; ".join(f"{n} x {n}: " + ", ".join(f"{LABEL[p]} {t:.1f} s" for p, t in tp[n].get("build_s", {}).items())
+                  for n in sorted(tp)) + ".")
+    w("")
+    if res.get("baseline"):
+        w(f"**Before and after** (`--baseline-bin {res['baseline']}`): the baseline's mss-bench-grid ran "
+          "interleaved with the others in the same rounds; new / old is the ratio of the minima (below 1: the new "
+          "build is faster).")
+        w("")
+        w("| grid | libmss (C) us / frame: min | baseline us / frame: min | new / old | old / new | "
+          "same position after the check (bit for bit) |")
+        w("|---|---|---|---|---|---|")
+        for n in sorted(tp):
+            d = tp[n]
+            new_, old_ = min(d["samples"]["c"]), min(d["samples"]["c_base"])
+            same = "yes" if d["check"]["c_base_equals_c"] else (f"no: {d['check']['c_base_probe']} vs "
+                                                                  f"{d['check']['c_probe']}")
+            w(f"| {n} x {n} | {new_ * 1e6:.2f} | {old_ * 1e6:.2f} | {new_ / old_:.3f} | {old_ / new_:.2f}x | {same} |")
+        w("")
     w("## 2. Cost breakdown: a scene pays for what it uses")
     w("")
     w("libmss from C on the same grid with spring damping and walls off and on (walls: the box "
@@ -654,6 +983,71 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
         top = lambda v: "none" if v is None else (f">= {fmt(v)}" if v >= r["hi"] else fmt(v))  # noqa: E731
         w(f"| {r['integrator']} | {r['substeps']} | {top(meas)} | {top(pred)} | {ratio} |")
     w("")
+    w("## 5. Threads")
+    w("")
+    th = res["threads"]
+    w(f"The benchmark grid on {' and '.join(str(t) for t in th['threads'])} threads (the world setting `threads`: C "
+      "`mss_world_def.threads`, Python `World(threads=N)`, `mss-bench-grid --threads N`), at every size of "
+      "section 1: libmss (C) and libmss (Python), interleaved round by round; speed-up = the 1-thread minimum "
+      "over the 2-thread minimum. Bit identity: the C program's final position of the bottom-left particle, "
+      "every run and thread count; in Python the whole positions and velocities arrays and `state_hash()` of "
+      "the worlds stepped the same frames on each thread count.")
+    w("")
+    if th["c_missing"] and th["python_missing"]:
+        w(f"Threads: not available in this build ({th['c_missing']}; {th['python_missing']}).")
+    else:
+        for side, why in (("C", th["c_missing"]), ("Python", th["python_missing"])):
+            if why:
+                w(f"libmss ({side}) on threads: not available in this build ({why}).")
+                w("")
+        w("| grid | peer | frames per run | us / frame, 1 thread: min | 2 threads: min | spread (1, 2) | "
+          "speed-up | same result on 1 and 2 threads |")
+        w("|---|---|---|---|---|---|---|---|")
+        t1, t2 = th["threads"][0], th["threads"][-1]
+        for n, e in sorted(th["sizes"].items()):
+            for kind in ("c", "python"):
+                if kind not in e:
+                    continue
+                d = e[kind]
+                a, b = d["samples"][t1], d["samples"][t2]
+                if kind == "c":
+                    same = "yes, bit for bit" if d["bits_equal"] else "NO: " + ", ".join(
+                        f"{T} threads: {d['positions'][T][0]}" for T in th["threads"])
+                else:
+                    same = ("positions and velocities bit for bit" if d["positions_equal"] and d["velocities_equal"]
+                            else "NO: positions " + ("equal" if d["positions_equal"] else "differ") + ", velocities "
+                            + ("equal" if d["velocities_equal"] else "differ"))
+                    same += "; state_hash " + ("equal" if d["hash_equal"] else "differs")
+                w(f"| {n} x {n} | {LABEL[kind]} | {e['frames'][kind]} | {min(a) * 1e6:.2f} | {min(b) * 1e6:.2f} | "
+                  f"{spread(a):.2f}, {spread(b):.2f} | {min(a) / min(b):.2f}x | {same} |")
+    w("")
+    w("## 6. Two Python threads (the GIL)")
+    w("")
+    g = res["gil"]
+    sz = sorted(g["springs"])
+    w(f"bench/gil.py: two benchmark grids, {sz[0]} x {sz[0]} and {sz[1]} x {sz[1]}, stepped in two Python threads "
+      "at once against the same two one after the other in one thread (wall-clock; each world carries on from "
+      "run to run); and World.save of the "
+      f"{g['save_size']} x {g['save_size']} grid to two files ({g['file_bytes'] / 1e6:.1f} MB each), and "
+      "libmss.load of two such files, the same way. Ratio = one after the other / at once (minima): 1.0x while "
+      "the call holds the GIL; the ideal, (t_a + t_b) / max(t_a, t_b) from the one-after-the-other runs, is "
+      "what a perfect release would give. With the same frames the larger grid has "
+      f"{g['springs'][sz[1]] / g['springs'][sz[0]]:.0f}x the work, so the ideal stays near 1.1x; the equal-work "
+      f"pair gives the {sz[0]} x {sz[0]} world {g['frames_equal_work'][sz[0]]} frames to the "
+      f"{g['frames_equal_work'][sz[1]]} of the other. Goal: >= {GOAL_GIL:g}x on the equal-work pair once "
+      "World.step releases the GIL.")
+    w("")
+    w("| pair | frames | one after the other: min (s) | at once: min (s) | spread (after, at once) | ratio | ideal |")
+    w("|---|---|---|---|---|---|---|")
+    for pr in g["pairs"]:
+        frames = "-" if pr["frames"] is None else ", ".join(f"{v} at {k} x {k}" for k, v in sorted(pr["frames"].items()))
+        w(f"| {pr['name']} | {frames} | {min(pr['sequential']):.4f} | {min(pr['threads']):.4f} | "
+          f"{spread(pr['sequential']):.2f}, {spread(pr['threads']):.2f} | {pr['ratio']:.2f}x | "
+          f"{min(pr['ideal']):.2f}x |")
+    w("")
+    w(f"The loaded worlds equal the saved one (scene text): {'yes' if g['load_same_world'] else 'NO'}. "
+      f"The machine has {m['cores']} cores; whatever else runs on it takes from the 'at once' runs first.")
+    w("")
     out.mkdir(parents=True, exist_ok=True)
     path = out / "benchmarks.md"
     path.write_text("\n".join(L) + "\n")
@@ -668,6 +1062,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument("--runs", type=int, help="runs per peer and size (default 7; quick 2)")
     ap.add_argument("--sizes", type=int, nargs="+", help="grid sizes (default 10 100 316 1000; quick 10)")
     ap.add_argument("--raw", help="also write every measurement as JSON here")
+    ap.add_argument("--baseline-bin", metavar="DIR",
+                    help="an older build's mss-bench-grid directory: timed in the same rounds, new / old reported")
     args = ap.parse_args(argv)
     import accuracy
 
@@ -677,7 +1073,17 @@ def main(argv: Optional[List[str]] = None) -> int:
     runs = args.runs or (2 if quick else 7)
     progress(f"libmss benchmarks: sizes {sizes}, {runs} runs, C programs from {bindir}")
     res: dict = {"machine": machine_info(), "quick": quick, "bindir": os.path.relpath(bindir, ROOT)}
-    res["throughput"] = throughput(bindir, sizes, runs, quick)
+    baseline = None
+    if args.baseline_bin:
+        baseline = Path(args.baseline_bin)
+        if not (baseline / "mss-bench-grid").exists():
+            raise SystemExit(f"bench/run.py: no mss-bench-grid in --baseline-bin {baseline}")
+        res["baseline"] = label_dir(baseline)
+    res["throughput"] = throughput(bindir, sizes, runs, quick, baseline)
+    progress("threads")
+    res["threads"] = thread_scaling(bindir, sizes, runs, quick)
+    progress("two Python threads (the GIL)")
+    res["gil"] = gil_section(quick, runs)
     progress("Python call overhead on a one-particle world")
     res["overhead"] = call_overhead(runs, 2000 if quick else 20000)
     res["breakdown"] = breakdown(bindir, [10] if quick else [100, 1000], runs, quick)
@@ -699,8 +1105,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         Path(args.raw).write_text(json.dumps(res, indent=1, default=str))
     progress(f"wrote {path} and its plots in {Path(args.out) / 'img'}")
     for gl in res["goals"]:
-        print(f"goal: {gl['goal']}: target {gl['target']}, measured {gl['measured']}: "
-              f"{'met' if gl['met'] else 'NOT met ' + gl['note']}", file=sys.stderr)
+        print(f"goal: {gl['goal']}: target {gl['target']}, measured {gl['measured']}: {goal_verdict(gl, 'met', 'NOT met')}",
+              file=sys.stderr)
     return 0
 
 

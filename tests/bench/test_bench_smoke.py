@@ -1,6 +1,9 @@
 """Smoke test of the benchmark suite: bench/run.py --quick at the smallest size,
-into a temporary directory. It checks the shape of what the suite writes
-(every section, table and plot), never a time.
+into a temporary directory, with the same build as its own --baseline-bin. It
+checks the shape of what the suite writes (every section, table and plot),
+never a time. The peers of optional packages (warp-lang, numba, pymunk) either
+run or say in their row that they are not available; a test below removes
+them to check the second case.
 
 The C programs come from $MSS_BENCH_BIN or build/bench (./run.sh test builds
 them first)."""
@@ -27,7 +30,7 @@ def quick_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("bench")
     proc = subprocess.run(
         [sys.executable, str(ROOT / "bench" / "run.py"), "--quick", "--bin", str(BIN), "--out", str(out),
-         "--raw", str(out / "raw.json")],
+         "--raw", str(out / "raw.json"), "--baseline-bin", str(BIN)],
         capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr[-4000:]
     return out, proc
@@ -59,18 +62,76 @@ def test_writes_report_and_plots(quick_run):
         assert f"img/bench-{name}.png" in md
 
 
+OPTIONAL = ("warp (CPU graph)", "warp (Launch replay)", "numba (serial)", "numba (parallel", "pymunk (Chipmunk2D)")
+
+
 def test_throughput_table_has_every_peer(quick_run):
     out, _ = quick_run
     md = (out / "benchmarks.md").read_text()
     rows = table_rows(md, "| grid | springs | peer |")
     peers = [r[2] for r in rows]
-    for peer in ("libmss (C)", "libmss (Python)", "numpy (bincount)", "Box2D (pyb2d3)", "triad bound"):
+    for peer in ("libmss (C)", "libmss (C), baseline", "libmss (Python)", "numpy (bincount)", "Box2D (pyb2d3)",
+                 "triad bound"):
         assert peers.count(peer) == 1, peers
+    for peer in OPTIONAL:  # numba (parallel) names its thread count
+        assert sum(p.startswith(peer) for p in peers) == 1, peers
     for r in rows:
         assert r[0] == "10 x 10" and r[1] == "180"
+        if r[7].startswith("not available"):  # an optional package missing: its row says so
+            assert r[2].startswith(OPTIONAL) and r[4] == "-", r
+            continue
         assert float(r[4]) > 0 and float(r[5]) >= 1.0 and float(r[6]) > 0  # min, spread, us/frame
         assert re.fullmatch(r"1|[0-9.]+x", r[7])
     assert re.fullmatch(r"[0-9.]+x", rows[0][8])  # libmss against the triad bound
+
+
+def test_optional_peers_physics_check(quick_run):
+    out, _ = quick_run
+    rows = table_rows((out / "benchmarks.md").read_text(), "| grid | peer | frames | max difference")
+    assert len(rows) == len(OPTIONAL) and all(r[1].startswith(OPTIONAL) for r in rows)
+    for r in rows:
+        assert r[4].startswith(("bit for bit", "passes", "not available")), r
+
+
+def test_before_and_after_table(quick_run):
+    out, _ = quick_run
+    rows = table_rows((out / "benchmarks.md").read_text(), "| grid | libmss (C) us / frame: min | baseline")
+    assert len(rows) == 1 and rows[0][0] == "10 x 10"
+    assert float(rows[0][3]) > 0 and rows[0][5] == "yes"  # the same build: the same bits
+
+
+def test_threads_and_gil_sections(quick_run):
+    out, _ = quick_run
+    md = (out / "benchmarks.md").read_text()
+    assert "## 5. Threads" in md and "## 6. Two Python threads (the GIL)" in md
+    threads = md.split("## 5. Threads", 1)[1].split("## 6.", 1)[0]
+    if "not available in this build" not in threads:
+        rows = table_rows(threads, "| grid | peer | frames per run | us / frame, 1 thread")
+        assert rows and all(re.fullmatch(r"[0-9.]+x", r[6]) for r in rows)
+        assert all(r[7].startswith(("yes", "positions and velocities bit for bit")) for r in rows), rows
+    gil = table_rows(md, "| pair | frames | one after the other")
+    assert [r[0].split(" ")[0] for r in gil] == ["step,", "step,", "save", "load"]
+    assert all(re.fullmatch(r"[0-9.]+x", r[5]) for r in gil)
+    goals = [r[0] for r in table_rows(md, "| goal | target |")]
+    assert any("two Python threads" in g for g in goals)
+
+
+def test_missing_packages_degrade(monkeypatch):
+    """With warp, numba and pymunk unimportable, each optional peer gives a
+    reason instead of an engine (what run.py prints in its row)."""
+    monkeypatch.syspath_prepend(str(ROOT / "bench"))
+    for mod in ("warp", "numba", "pymunk"):
+        monkeypatch.setitem(sys.modules, mod, None)  # import raises ImportError
+    import peers
+    import run
+
+    monkeypatch.setattr(peers, "_NUMBA_FUNCS", None)
+    engines, missing, _ = run.build_optional(peers.Grid(3))
+    assert engines == {}
+    assert set(missing) == set(run.OPTIONAL)
+    for name, dist in (("warp", "warp-lang"), ("warp_launch", "warp-lang"), ("numba", "numba"),
+                       ("numba_par", "numba"), ("pymunk", "pymunk")):
+        assert missing[name].startswith(f"not available: {dist} not installed"), missing[name]
 
 
 def test_physics_check_passes(quick_run):
