@@ -9,7 +9,8 @@ releases it (the goal is >= 1.7x). Two pairs:
 
   same frames   both worlds N frames: the 316 x 316 world has ten times the
                 springs, so even a perfect release gives only about 1.1x
-  equal work    the 100 x 100 world N x (its springs ratio) frames, so both
+  equal work    the 100 x 100 world as many more frames as a short
+                calibration run says it takes less time per frame, so both
                 threads have about the same work and the ideal is about 2x
 
 and the same for World.save of the 316 x 316 world to two files, and
@@ -98,9 +99,12 @@ def measure(frames: int = 50, runs: int = 5, progress=lambda msg: None, save_siz
     for w in worlds.values():
         w.step(DT, SUBSTEPS)  # the untimed first frame
     springs = {n: worlds[n].spring_count for n in SIZES}
-    scale = round(springs[SIZES[1]] / springs[SIZES[0]])
-    frames_equal = {SIZES[0]: frames * scale, SIZES[1]: frames}
-    out = {"frames": frames, "frames_equal_work": frames_equal, "springs": springs,
+    # per-frame cost of each world (the best of three short runs), for the equal-work pair
+    calib = max(frames // 5, 2)
+    per_frame = {n: min(_stepper(worlds[n], calib)() for _ in range(3)) / calib for n in SIZES}
+    scale = max(per_frame[SIZES[1]] / per_frame[SIZES[0]], 1.0)
+    frames_equal = {SIZES[0]: max(round(frames * scale), 1), SIZES[1]: frames}
+    out = {"frames": frames, "frames_equal_work": frames_equal, "springs": springs, "per_frame_s": per_frame,
            "gil_released_by_step": None, "pairs": []}
     out["pairs"].append(dict(_pair("step, same frames", [_stepper(worlds[n], frames) for n in SIZES], runs,
                                    progress), frames={n: frames for n in SIZES}))

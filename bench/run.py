@@ -132,8 +132,9 @@ MAKE = {
 PYMUNK_MAX = 316
 CHECK_FRAMES = 60
 CHECK_FRAMES_LARGE, LARGE = 5, 316  # above 316 x 316: Box2D takes about a second per frame at 1000 x 1000
-# pymunk's own check length where 60 frames would take long (a fresh libmss reference is stepped as far)
-PYMUNK_CHECK_FRAMES = {316: 10}
+# pymunk's own check length where 60 frames would take long (a fresh libmss reference is stepped as far;
+# not below 30: see PYMUNK_TOLERANCE)
+PYMUNK_CHECK_FRAMES = {316: 30}
 
 
 NUMPY_TOLERANCE = 1e-6  # relative to the largest displacement: the same float64 arithmetic, another order
@@ -153,11 +154,13 @@ JIT_TOLERANCE = NUMPY_TOLERANCE
 #     DampedSpring removes the fraction 1 - exp(-c h / m_eff) of each spring's relative normal velocity
 #     implicitly, spring after spring (Gauss-Seidel, 10 solver iterations): the per-step damping differs
 #     by O(c h / (2 m_eff)) = 1.3 % of itself at this grid's c, h and m_eff.
-# Measured at 10 x 10 after 60 frames (pymunk 7.3.1): 1.3e-4 of the largest displacement for the lead
-# position; the same comparison gives 6.4e-3 with k off by 2 %, 6.9e-3 without the spring damping and
-# 7.6e-4 with c off by 10 %. 1e-3 passes the model difference with a margin of 7x and fails a wrong k or
-# a missing damping term.
-PYMUNK_TOLERANCE = 1e-3
+# Measured with pymunk 7.3.1, relative to the largest displacement, for the lead position: 1.3e-4 (10 x 10)
+# and 1.6e-4 (100 x 100) after 60 frames, 6.7e-4 and 4.1e-4 after 30, 1.6e-3 after 10 (the grid has moved
+# little then); the same comparison with pymunk given k off by 2 % gives 4.2e-3 to 6.4e-3 (10 to 60
+# frames), without the spring damping 2.0e-2 (30 frames) and 6.9e-3 (60), with c 1.5x 9.7e-3 and 3.5e-3.
+# 2e-3 passes the model difference from 30 frames on with a margin of 3x and fails a wrong k or c or a
+# missing damping term; hence pymunk's check runs at least 30 frames (PYMUNK_CHECK_FRAMES).
+PYMUNK_TOLERANCE = 2e-3
 TOLERANCE = {"numpy": NUMPY_TOLERANCE, "box2d": BOX2D_TOLERANCE, "warp": JIT_TOLERANCE,
              "warp_launch": JIT_TOLERANCE, "numba": JIT_TOLERANCE, "numba_par": JIT_TOLERANCE,
              "pymunk": PYMUNK_TOLERANCE}
@@ -1032,10 +1035,11 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
       "libmss.load of two such files, the same way. Ratio = one after the other / at once (minima): 1.0x while "
       "the call holds the GIL; the ideal, (t_a + t_b) / max(t_a, t_b) from the one-after-the-other runs, is "
       "what a perfect release would give. With the same frames the larger grid has "
-      f"{g['springs'][sz[1]] / g['springs'][sz[0]]:.0f}x the work, so the ideal stays near 1.1x; the equal-work "
+      f"{g['springs'][sz[1]] / g['springs'][sz[0]]:.0f}x the springs, so the ideal stays near 1.1x; the equal-work "
       f"pair gives the {sz[0]} x {sz[0]} world {g['frames_equal_work'][sz[0]]} frames to the "
-      f"{g['frames_equal_work'][sz[1]]} of the other. Goal: >= {GOAL_GIL:g}x on the equal-work pair once "
-      "World.step releases the GIL.")
+      f"{g['frames_equal_work'][sz[1]]} of the other (their per-frame times in a short calibration run first: "
+      f"{g['per_frame_s'][sz[0]] * 1e3:.2f} and {g['per_frame_s'][sz[1]] * 1e3:.2f} ms). Goal: >= {GOAL_GIL:g}x "
+      "on the equal-work pair once World.step releases the GIL.")
     w("")
     w("| pair | frames | one after the other: min (s) | at once: min (s) | spread (after, at once) | ratio | ideal |")
     w("|---|---|---|---|---|---|---|")
