@@ -275,6 +275,9 @@ class WarpGrid:
         self.wp = wp
         self.name = f"warp ({'CPU graph' if replay == 'graph' else 'Launch replay'})"
         self.grid = grid
+        # no greeting on stdout, no CUDA-driver warning (Warp 1.19 has log_level, older ones quiet)
+        if hasattr(wp, "LOG_ERROR"):
+            wp.config.log_level = wp.LOG_ERROR
         wp.config.quiet = True
         try:
             wp.init()
