@@ -260,10 +260,22 @@ static long next_script_frames(viewer* v, script* s, const options* o) {
   return pending;
 }
 
+/* SIGINT / SIGTERM: SDL turns them into a quit request. A headless run has
+ * no event loop, so it asks between frames: it stops on a frame boundary,
+ * never in the middle of a screenshot or a dump. */
+static int interrupted(const app* a) {
+  if (a->frame % 8 != 0) return 0;
+  return SDL_QuitRequested() ? 1 : 0;
+}
+
 static int run_headless(viewer* v, script* s, const options* o) {
   app* a = &v->app;
   long pending = 0;
   while (!a->quit) {
+    if (interrupted(a)) {
+      fprintf(stderr, "mss-viewer: interrupted at frame %ld\n", a->frame);
+      return 130;
+    }
     if (s && pending == 0 && !script_done(s)) {
       pending = next_script_frames(v, s, o);
       if (pending < 0) return -1;
@@ -419,7 +431,7 @@ int main(int argc, char** argv) {
     fprintf(stderr, "mss-viewer: cannot write state dump %s: %s\n", o.dump_state, strerror(errno));
     rc = 1;
   }
-  rc = rc != 0 ? 1 : 0;
+  rc = rc == 130 ? 130 : rc != 0 ? 1 : 0; /* 130: stopped by SIGINT or SIGTERM */
 
 done:
   render_target_free(&v.target);

@@ -157,15 +157,16 @@ static int parse_line(char* text, int line, cmd* c, char* err, size_t err_size, 
   switch (c->kind) {
     case CMD_WAIT:
     case CMD_FRAME:
-      if (n != 2 || !parse_long(words[1], &c->n) || c->n < 0) {
-        snprintf(err, err_size, "%s:%d: %s needs one whole number >= 0", file, line, words[0]);
+      if (n != 2 || !parse_long(words[1], &c->n) || c->n < 0 || c->n > SCRIPT_MAX_FRAMES) {
+        snprintf(err, err_size, "%s:%d: %s needs one whole number in [0, %ld]", file, line, words[0],
+                 (long)SCRIPT_MAX_FRAMES);
         return -1;
       }
       return 1;
     case CMD_KEY:
       c->n = 1;
-      if (n < 2 || n > 3 || (n == 3 && (!parse_long(words[2], &c->n) || c->n < 1))) {
-        snprintf(err, err_size, "%s:%d: usage: key NAME [COUNT >= 1]", file, line);
+      if (n < 2 || n > 3 || (n == 3 && (!parse_long(words[2], &c->n) || c->n < 1 || c->n > SCRIPT_MAX_KEYS))) {
+        snprintf(err, err_size, "%s:%d: usage: key NAME [COUNT in 1 .. %d]", file, line, SCRIPT_MAX_KEYS);
         return -1;
       }
       c->key = key_with_mods(words[1], &c->mod);
@@ -241,9 +242,21 @@ script* script_load(const char* path, const char* out_dir, char* err, size_t err
     return NULL;
   }
   snprintf(s->out_dir, sizeof s->out_dir, "%s", out_dir ? out_dir : "");
-  while (fgets(line, sizeof line, f)) {
+  for (;;) {
     int r;
+    memset(line, 1, sizeof line); /* so a NUL that fgets did not write marks a NUL byte read */
+    if (!fgets(line, sizeof line, f)) break;
     ++lineno;
+    {
+      const char* nl = (const char*)memchr(line, '\n', sizeof line);
+      const char* stop = (const char*)memchr(line, '\0', sizeof line);
+      if ((nl && nl > stop) || (!nl && stop && stop + 1 < line + sizeof line && stop[1] != 1)) {
+        snprintf(err, err_size, "%s:%d: the line holds a NUL byte: a script is text", path, lineno);
+        fclose(f);
+        script_free(s);
+        return NULL;
+      }
+    }
     if (!strchr(line, '\n') && !feof(f)) {
       /* a cut line would run its tail as the next command */
       snprintf(err, err_size, "%s:%d: line too long (over %d characters)", path, lineno, (int)sizeof line - 2);

@@ -29,6 +29,11 @@
 
 #include "app.h"
 
+/* The largest counts a script may ask for: 10^8 frames is 19 days of
+ * simulated time at 60 Hz, and a run stops on SIGINT or SIGTERM anyway. */
+#define SCRIPT_MAX_FRAMES 100000000L
+#define SCRIPT_MAX_KEYS 10000
+
 typedef struct script script;
 
 /* What the script needs from the program around it. */

@@ -186,6 +186,7 @@ py::tuple settings_table() {
     d["max"] = row.max;
     d["min_open"] = row.min_open;
     d["fixed"] = row.fixed;
+    d["runtime"] = row.runtime;
     d["unit"] = row.unit;
     d["doc"] = row.doc;
     rows.append(d);

@@ -25,6 +25,7 @@ mss_result mss_world_add_default_chain(mss_world* w, int32_t* out_first) {
   }
   /* the springs cannot fail after the particles are in: check them first */
   if (!mss__finite(w->s.def.stiffness / MSS_DEFAULT_CHAIN_SPACING)) return MSS_ERR_BAD_VALUE;
+  if (mss__pairs_reserve(&w->pairs, w->s.n_springs + MSS_DEFAULT_CHAIN_FREE) != MSS_OK) return MSS_ERR_NO_MEMORY;
   for (i = 0; i <= MSS_DEFAULT_CHAIN_FREE; i++) {
     xy[2 * i] = MSS_DEFAULT_CHAIN_NAIL_X + MSS_DEFAULT_CHAIN_SPACING * i;
     xy[2 * i + 1] = MSS_DEFAULT_CHAIN_NAIL_Y;

@@ -62,6 +62,7 @@ mss_result mss_world_begin_drag(mss_world* w, int32_t i, double x, double y) {
   if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
   if (!mss__index_ok(w, i)) return MSS_ERR_BAD_INDEX;
   if (!mss__finite(x) || !mss__finite(y)) return MSS_ERR_NOT_FINITE;
+  if (mss__pairs_reserve(&w->pairs, w->s.n_springs + 1) != MSS_OK) return MSS_ERR_NO_MEMORY;
   /* the whole drag, begin to end, is one edit: recorded here, before the
    * anchor exists (edits during the drag are not recorded on their own) */
   mss__history_begin(w);

@@ -197,7 +197,7 @@ static mss_result mss__travel(mss_world* w, int undo) {
   to_n = undo ? &h->redo_n : &h->undo_n;
   if (*from_n == 0) return undo ? MSS_ERR_NO_UNDO : MSS_ERR_NO_REDO;
   target = from[*from_n - 1];
-  r = mss__ensure_scratch(w, target->scene.def.integrator);
+  r = mss__world_prepare_scene(w, &target->scene);
   if (r != MSS_OK) return r;
   /* the scene now must be kept for the way back, or it would be lost */
   if (!mss__fits(h, mss__snap_size(w->s.n_particles, w->s.n_springs))) return MSS_ERR_HISTORY_BOUND;

@@ -23,4 +23,12 @@ char mss__locale_point(void);
  * a file keeps it. */
 #define MSS__ENERGY_GUARD_KEY "energy_guard"
 
+/* The line before "end" that saves write: "checksum H", H the 64-bit FNV-1a
+ * of every byte of the file before that line, in 16 hex digits. The reader
+ * refuses a file whose checksum does not match; a file without the line
+ * (written by hand) loads as before. */
+#define MSS__CHECKSUM_KEY "checksum"
+#define MSS__FNV_BASIS 0xcbf29ce484222325ull
+#define MSS__FNV_PRIME 0x100000001b3ull
+
 #endif

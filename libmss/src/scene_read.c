@@ -29,6 +29,8 @@ typedef struct mss__in {
   int nfields;
   char* err;
   size_t err_size;
+  uint64_t hash;        /* FNV-1a of every byte read so far */
+  uint64_t line_hash;   /* ... and of those before the current line */
 } mss__in;
 
 /* "NAME:LINE: what" into the error buffer; returns code. */
@@ -43,9 +45,17 @@ static mss_result mss__fail(mss__in* in, mss_result code, const char* fmt, ...) 
 }
 
 static int mss__getc(mss__in* in) {
-  if (in->f) return getc(in->f);
-  if (in->pos >= in->len) return EOF;
-  return (unsigned char)in->text[in->pos++];
+  int c;
+  if (in->f) {
+    c = getc(in->f);
+  } else {
+    c = in->pos >= in->len ? EOF : (unsigned char)in->text[in->pos++];
+  }
+  if (c != EOF) {
+    in->hash ^= (unsigned char)c;
+    in->hash *= MSS__FNV_PRIME;
+  }
+  return c;
 }
 
 /* Reads the next line that has fields (comments and blank lines skipped)
@@ -56,6 +66,7 @@ static mss_result mss__next_line(mss__in* in, int* got) {
     int c = 0, any = 0;
     char* p;
     in->line++;
+    in->line_hash = in->hash;
     while ((c = mss__getc(in)) != EOF && c != '\n') {
       any = 1;
       if (c == '\0') return mss__fail(in, MSS_ERR_FILE_FORMAT, "the line holds a NUL byte: this is not a text file");
@@ -558,6 +569,27 @@ static mss_result mss__parse(mss__in* in, mss__parsed* s, bool into, int32_t lim
 
   r = mss__need_line(in, "the 'end' line");
   if (r != MSS_OK) return r;
+  if (strcmp(in->field[0], MSS__CHECKSUM_KEY) == 0) {
+    /* the saved file's checksum of every byte before this line */
+    const uint64_t expected = in->line_hash;
+    char* end = NULL;
+    unsigned long long got_hash;
+    r = mss__expect_fields(in, 2, "16 hex digits");
+    if (r != MSS_OK) return r;
+    errno = 0;
+    got_hash = strtoull(in->field[1], &end, 16);
+    if (strlen(in->field[1]) != 16 || *end || errno) {
+      return mss__fail(in, MSS_ERR_FILE_FORMAT, "the checksum '%.40s' is not 16 hex digits", in->field[1]);
+    }
+    if ((uint64_t)got_hash != expected) {
+      return mss__fail(in, MSS_ERR_FILE_FORMAT,
+                       "the checksum %s does not match the file's content (%016llx): the file was changed or "
+                       "damaged after it was saved",
+                       in->field[1], (unsigned long long)expected);
+    }
+    r = mss__need_line(in, "the 'end' line");
+    if (r != MSS_OK) return r;
+  }
   if (strcmp(in->field[0], "end") != 0 || in->nfields != 1) {
     if (strcmp(in->field[0], "s") == 0) {
       return mss__fail(in, MSS_ERR_FILE_FORMAT, "more spring lines than the %ld the springs line announces", count);
@@ -584,7 +616,7 @@ static mss_result mss__parse(mss__in* in, mss__parsed* s, bool into, int32_t lim
 /* Makes a checked scene the world's, as one edit. Allocates nothing but the
  * integrator's scratch, which is asked for first. */
 static mss_result mss__commit(mss_world* w, const mss__parsed* s) {
-  mss_result r = mss__ensure_scratch(w, s->scene.def.integrator);
+  mss_result r = mss__world_prepare_scene(w, &s->scene);
   if (r != MSS_OK) return r;
   mss__history_begin(w);
   mss__world_set_scene(w, &s->scene);
@@ -599,6 +631,7 @@ static void mss__in_text(mss__in* in, const char* text, size_t len, char* err, s
   in->name = "scene text";
   in->err = err;
   in->err_size = err_size;
+  in->hash = MSS__FNV_BASIS;
 }
 
 static mss_result mss__in_file(mss__in* in, const char* path, char* err, size_t err_size) {
@@ -606,6 +639,7 @@ static mss_result mss__in_file(mss__in* in, const char* path, char* err, size_t 
   in->name = path;
   in->err = err;
   in->err_size = err_size;
+  in->hash = MSS__FNV_BASIS;
   errno = 0;
   in->f = fopen(path, "rb");
   if (!in->f) {

@@ -1,11 +1,17 @@
 /* Scene files, writing: the text of a scene (docs/scene-format.md), into a
- * caller's buffer or a file published atomically. Only the C library:
- * stdio, rename. */
+ * caller's buffer or a file published atomically. On POSIX systems a save
+ * writes a temporary file of its own (mkstemp: a fresh name, created
+ * exclusively, never through a link) beside the target, syncs it, gives it
+ * the target's permissions, renames it over the target and syncs the
+ * directory: every file a reader can open is a whole scene, however many
+ * processes save at once (the last rename wins). Elsewhere, stdio and
+ * rename(). */
 #if defined(__unix__) || defined(__APPLE__)
-/* fileno() and fsync(): flush the temporary file to disk before the rename */
 #define _POSIX_C_SOURCE 200809L
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
-#define MSS__HAVE_FSYNC 1
+#define MSS__POSIX_SAVE 1
 #endif
 
 #include <errno.h>
@@ -38,17 +44,33 @@ typedef struct mss__out {
   size_t size;
   size_t len;     /* bytes produced so far */
   bool failed;    /* a write to f failed */
+  int error;      /* errno of the first failed write */
   char point;     /* the locale's decimal point */
+  uint64_t hash;  /* FNV-1a of every byte so far, for the checksum line */
 } mss__out;
 
 static void mss__put(mss__out* o, const char* s) {
   const size_t n = strlen(s);
+  size_t i;
+  for (i = 0; i < n; i++) {
+    o->hash ^= (unsigned char)s[i];
+    o->hash *= MSS__FNV_PRIME;
+  }
   if (o->f) {
-    if (!o->failed && fwrite(s, 1, n, o->f) != n) o->failed = true;
+    if (!o->failed && fwrite(s, 1, n, o->f) != n) {
+      o->failed = true;
+      o->error = errno;
+    }
   } else if (o->buf && o->len + n < o->size) {
     memcpy(o->buf + o->len, s, n + 1);
   }
   o->len += n;
+}
+
+static void mss__out_init(mss__out* o) {
+  memset(o, 0, sizeof *o);
+  o->point = mss__locale_point();
+  o->hash = MSS__FNV_BASIS;
 }
 
 /* A double as a C99 hex float, exact and independent of the locale. */
@@ -170,6 +192,12 @@ static void mss__write_scene(const mss_world* w, mss__out* o) {
     }
     mss__put(o, "\n");
   }
+  {
+    /* the checksum of every byte above this line (the reader checks it) */
+    char line[64];
+    snprintf(line, sizeof line, "%s %016llx\n", MSS__CHECKSUM_KEY, (unsigned long long)o->hash);
+    mss__put(o, line);
+  }
   mss__put(o, "end\n");
 }
 
@@ -179,15 +207,141 @@ mss_result mss_world_save_text(const mss_world* w, char* buf, size_t size, size_
   if (!w || !out_len || (!buf && size > 0)) return MSS_ERR_NULL;
   r = mss__check_saveable(w, w->s.n_particles - (w->drag_target >= 0), NULL, 0);
   if (r != MSS_OK) return r;
-  memset(&o, 0, sizeof o);
+  mss__out_init(&o);
   o.buf = buf;
   o.size = size;
-  o.point = mss__locale_point();
   if (buf && size > 0) buf[0] = '\0';
   mss__write_scene(w, &o);
   *out_len = o.len;
   return o.len < size ? MSS_OK : MSS_ERR_FULL;
 }
+
+#ifdef MSS__POSIX_SAVE
+
+/* The permissions a new file gets here: 0666 less the process's umask, read
+ * from /proc where there is one (umask() itself would change it for every
+ * thread for a moment), else 0644. */
+static mode_t mss__new_file_mode(void) {
+  FILE* f = fopen("/proc/self/status", "r");
+  char line[128];
+  mode_t mode = 0644;
+  if (!f) return mode;
+  while (fgets(line, sizeof line, f)) {
+    unsigned int mask = 0;
+    if (sscanf(line, "Umask: %o", &mask) == 1) {
+      mode = (mode_t)(0666 & ~mask);
+      break;
+    }
+  }
+  fclose(f);
+  return mode;
+}
+
+/* The directory part of path ("." for none), into buf; false when too long. */
+static bool mss__dir_of(const char* path, char* buf, size_t size) {
+  const char* slash = strrchr(path, '/');
+  size_t n;
+  if (!slash) {
+    if (size < 2) return false;
+    memcpy(buf, ".", 2);
+    return true;
+  }
+  n = slash == path ? 1 : (size_t)(slash - path);
+  if (n + 1 > size) return false;
+  memcpy(buf, path, n);
+  buf[n] = '\0';
+  return true;
+}
+
+mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_t err_size) {
+  mss__out o;
+  mss_result r;
+  char* tmp;
+  size_t plen;
+  struct stat st;
+  mode_t mode;
+  FILE* f;
+  int fd, dir;
+  char dirname[4096];
+  if (!w || !path) return MSS_ERR_NULL;
+  mss__set_err(err, err_size, "%s", "");
+  r = mss__check_saveable(w, w->s.n_particles - (w->drag_target >= 0), err, err_size);
+  if (r != MSS_OK) return r;
+  plen = strlen(path);
+  if (plen == 0) {
+    mss__set_err(err, err_size, "cannot save: the file name is empty");
+    return MSS_ERR_FILE_IO;
+  }
+  /* the target keeps its permissions; a new one gets the usual ones */
+  mode = stat(path, &st) == 0 ? (st.st_mode & 07777) : mss__new_file_mode();
+  tmp = malloc(plen + 12);
+  if (!tmp) return MSS_ERR_NO_MEMORY;
+  memcpy(tmp, path, plen);
+  memcpy(tmp + plen, ".tmp.XXXXXX", 12);
+  fd = mkstemp(tmp);
+  if (fd < 0) {
+    mss__set_err(err, err_size, "cannot save %s: cannot create a temporary file beside it: %s; %s was not touched",
+                 path, strerror(errno), path);
+    free(tmp);
+    return MSS_ERR_FILE_IO;
+  }
+  f = fdopen(fd, "wb");
+  if (!f) {
+    const int e = errno;
+    close(fd);
+    unlink(tmp);
+    mss__set_err(err, err_size, "cannot save %s: %s; %s was not touched", path, strerror(e), path);
+    free(tmp);
+    return MSS_ERR_FILE_IO;
+  }
+  mss__out_init(&o);
+  o.f = f;
+  mss__write_scene(w, &o);
+  if (!o.failed && fflush(f) != 0) {
+    o.failed = true;
+    o.error = errno;
+  }
+  /* the data must be on disk before the rename makes it the file */
+  if (!o.failed && fsync(fd) != 0) {
+    o.failed = true;
+    o.error = errno;
+  }
+  if (!o.failed && fchmod(fd, mode) != 0) {
+    o.failed = true;
+    o.error = errno;
+  }
+  if (fclose(f) != 0 && !o.failed) {
+    o.failed = true;
+    o.error = errno;
+  }
+  if (o.failed) {
+    unlink(tmp);
+    mss__set_err(err, err_size, "cannot save %s: writing the temporary file %s failed: %s; %s was not touched",
+                 path, tmp, strerror(o.error), path);
+    free(tmp);
+    return MSS_ERR_FILE_IO;
+  }
+  if (rename(tmp, path) != 0) {
+    const int e = errno;
+    unlink(tmp);
+    mss__set_err(err, err_size, "cannot save %s: renaming %s to it failed: %s; %s was not touched", path, tmp,
+                 strerror(e), path);
+    free(tmp);
+    return MSS_ERR_FILE_IO;
+  }
+  free(tmp);
+  /* the rename itself must reach the disk too */
+  if (mss__dir_of(path, dirname, sizeof dirname)) {
+    dir = open(dirname, O_RDONLY);
+    if (dir >= 0) {
+      fsync(dir);
+      close(dir);
+    }
+  }
+  return MSS_OK;
+}
+
+#else
 
 mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_t err_size) {
   mss__out o;
@@ -217,9 +371,8 @@ mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_
     free(tmp);
     return MSS_ERR_FILE_IO;
   }
-  memset(&o, 0, sizeof o);
+  mss__out_init(&o);
   o.f = f;
-  o.point = mss__locale_point();
   mss__write_scene(w, &o);
   errno = 0;
   failed = o.failed || fflush(f) != 0 || ferror(f);
@@ -246,3 +399,5 @@ mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_
   free(tmp);
   return MSS_OK;
 }
+
+#endif

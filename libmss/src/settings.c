@@ -16,7 +16,8 @@
 
 const mss_setting_info mss__settings[] = {
 #define MSS__ROW_(name, kind, def, lo, hi, open, flags, unit, doc) \
-  {#name, kind, MSS__COUNT_##kind, lo, hi, open, ((flags) & MSS_SETTING_FIXED) != 0, unit, doc, offsetof(mss_world_def, name)},
+  {#name, kind, MSS__COUNT_##kind, lo, hi, open, ((flags) & MSS_SETTING_FIXED) != 0,                  \
+   ((flags) & MSS_SETTING_RUNTIME) != 0, unit, doc, offsetof(mss_world_def, name)},
     MSS_SETTINGS_TABLE(MSS__ROW_)
 #undef MSS__ROW_
 };
@@ -202,6 +203,7 @@ void mss__def_hash(mss__fnv* h, const mss_world_def* d) {
   for (i = 0; i < MSS__SETTING_COUNT; i++) {
     const mss_setting_info* s = &mss__settings[i];
     double v[4];
+    if (s->runtime) continue;
     mss__get(d, s, v);
     if (s->kind == MSS_SETTING_INT32 || s->kind == MSS_SETTING_BOOL || s->kind == MSS_SETTING_INTEGRATOR) {
       mss__fnv_int(h, (int64_t)v[0]);

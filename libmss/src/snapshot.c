@@ -48,6 +48,10 @@ mss_result mss_world_mark_initial(mss_world* w) {
 mss_result mss_world_restore_initial(mss_world* w) {
   if (!w) return MSS_ERR_NULL;
   if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
+  if (w->has_initial) {
+    const mss_result r = mss__world_prepare_scene(w, &w->initial);
+    if (r != MSS_OK) return r;
+  }
   mss__history_begin(w);
   if (!w->has_initial) {
     w->s.n_particles = 0;
@@ -57,7 +61,6 @@ mss_result mss_world_restore_initial(mss_world* w) {
     mss__topology_changed(w);
     mss__guard_reset(w);
   } else {
-    /* the scratch for the saved integrator was allocated when it was selected */
     mss__world_set_scene(w, &w->initial);
   }
   mss__history_end(w);

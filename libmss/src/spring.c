@@ -68,6 +68,7 @@ mss_result mss_world_add_spring(mss_world* w, const mss_spring_def* s, int32_t* 
   if (r != MSS_OK) return r;
   if (mss__pairs_has(&w->pairs, s->a, s->b)) return MSS_ERR_DUPLICATE;
   if (w->s.n_springs >= w->s.def.spring_capacity) return MSS_ERR_FULL;
+  if (mss__pairs_reserve(&w->pairs, w->s.n_springs + 1) != MSS_OK) return MSS_ERR_NO_MEMORY;
   mss__history_begin(w);
   mss__store_spring(w, w->s.n_springs, s->a, s->b, rest, k, s->derived_stiffness);
   if (out_index) *out_index = w->s.n_springs;
@@ -84,6 +85,7 @@ mss_result mss_world_add_springs(mss_world* w, int32_t n, const int32_t* ends, c
   if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
   if (n < 0) return MSS_ERR_BAD_VALUE;
   if (n > w->s.def.spring_capacity - w->s.n_springs) return MSS_ERR_FULL;
+  if (mss__pairs_reserve(&w->pairs, w->s.n_springs + n) != MSS_OK) return MSS_ERR_NO_MEMORY;
   /* the batch is stored past the last spring as it is checked: the scene
    * (the first m springs) changes only when w->s.n_springs moves at the end */
   mss__history_begin(w);

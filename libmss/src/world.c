@@ -109,6 +109,11 @@ mss_result mss__ensure_scratch(mss_world* w, mss_integrator integrator) {
   return MSS_OK;
 }
 
+mss_result mss__world_prepare_scene(mss_world* w, const mss_scene* scene) {
+  const mss_result r = mss__ensure_scratch(w, scene->def.integrator);
+  return r != MSS_OK ? r : mss__pairs_reserve(&w->pairs, scene->n_springs);
+}
+
 void mss__world_set_scene(mss_world* w, const mss_scene* scene) {
   const int32_t pcap = w->s.def.particle_capacity, scap = w->s.def.spring_capacity;
   int32_t i;

@@ -146,11 +146,14 @@ struct mss_world {
 void mss__guard_reset(mss_world* w);
 
 /* The particle loops in clones for AVX2 as well as plain x86-64, the one
- * this CPU runs chosen when the library loads (GCC and Clang on Linux). The
+ * this CPU runs chosen when the library loads (GCC on Linux; clang 14 drops
+ * the clones of functions other files call). The
  * compiler vectorises them wider; no clone fuses multiplies and adds or
  * reorders a sum (ISO C mode: no contraction, no fast math), so every clone
  * computes the same bits. */
-#if defined(__x86_64__) && defined(__linux__) && (defined(__GNUC__) || defined(__clang__)) && !defined(MSS_NO_SIMD)
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__) && \
+    !defined(MSS_NO_SIMD) && !defined(__SANITIZE_THREAD__)
+/* (not under ThreadSanitizer: it instruments the clones' resolver, which runs before its runtime) */
 #define MSS__CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define MSS__CLONES
@@ -183,7 +186,10 @@ void mss__pairs_free(mss_pair_set* s);
 bool mss__pairs_has(const mss_pair_set* s, int32_t a, int32_t b);
 void mss__pairs_add(mss_pair_set* s, int32_t a, int32_t b);
 void mss__pairs_remove(mss_pair_set* s, int32_t a, int32_t b);
+/* The pairs of ends[0 .. 2 m); the table must hold m (reserve first). */
 void mss__pairs_rebuild(mss_pair_set* s, const int32_t* ends, int32_t m);
+/* Room for `count` pairs, before an edit changes anything: NO_MEMORY leaves it as it was. */
+mss_result mss__pairs_reserve(mss_pair_set* s, int32_t count);
 
 /* forces (forces.c): f = gravity + point damping + springs (+ spring
  * damping), for state (x, v), in two passes (see forces.c). */
@@ -309,8 +315,10 @@ void mss__history_end(mss_world* w);
 
 /* Makes `scene` the world's scene (its capacities stay the world's); the
  * inverse masses, the pair set and the guard follow. Used by the initial
- * scene, the edit history and the scene reader. The integrator's scratch
- * must exist already (mss__ensure_scratch). */
+ * scene, the edit history and the scene reader, each after prepare, which
+ * allocates what the scene needs (the integrator's scratch, the pair table)
+ * and fails with NO_MEMORY before anything changed. */
+mss_result mss__world_prepare_scene(mss_world* w, const mss_scene* scene);
 void mss__world_set_scene(mss_world* w, const mss_scene* scene);
 
 #endif

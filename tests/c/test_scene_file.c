@@ -4,6 +4,7 @@
  * file on disk as it was. Files live in the test's working directory (ctest
  * runs it in the build tree). */
 #include <stdio.h>
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 #include "support.h"
@@ -561,6 +562,7 @@ static void a_failed_save_leaves_the_old_file_intact(void** state) {
   char err[512];
   double saved;
   (void)state;
+  assert_int_equal(system("rm -rf keep.mss.tmp*"), 0); /* what an interrupted earlier run left */
   write_file("keep.mss", "the old file\n");
   before = read_file("keep.mss", NULL);
   /* 1. an invalid state (NaN written through the array): nothing is written */
@@ -572,35 +574,38 @@ static void a_failed_save_leaves_the_old_file_intact(void** state) {
   after = read_file("keep.mss", NULL);
   assert_string_equal(before, after);
   free(after);
-  assert_false(file_exists("keep.mss.tmp"));
-  /* 2. the temporary file cannot be created (its name is taken by a directory) */
-  assert_int_equal(system("mkdir -p keep.mss.tmp"), 0);
-  EXPECT_REFUSED(w, MSS_ERR_FILE_IO, mss_world_save(w, "keep.mss", err, sizeof err));
-  assert_non_null(strstr(err, "keep.mss.tmp"));
-  assert_non_null(strstr(err, "keep.mss was not touched"));
+  assert_int_not_equal(system("ls keep.mss.tmp* >/dev/null 2>&1"), 0); /* no temporary file left */
+  /* 2. a symbolic link where the old saves put their temporary file is never
+   * written through (issue: a save followed it and overwrote its target) */
+  write_file("victim.txt", "not a scene\n");
+  assert_int_equal(system("ln -sf victim.txt keep.mss.tmp"), 0);
+  MSS_ASSERT_OK(mss_world_save(w, "keep.mss", err, sizeof err));
+  after = read_file("victim.txt", NULL);
+  assert_string_equal(after, "not a scene\n");
+  free(after);
+  assert_int_not_equal(system("test -L keep.mss"), 0); /* keep.mss is a file, not a link */
+  remove("keep.mss.tmp");
+  remove("victim.txt");
+  write_file("keep.mss", "the old file\n");
+  /* 3. a directory that does not exist, and one that is not a directory: the
+   * message gives errno's own words */
+  EXPECT_REFUSED(w, MSS_ERR_FILE_IO, mss_world_save(w, "no/such/dir/x.mss", err, sizeof err));
+  assert_non_null(strstr(err, strerror(ENOENT)));
+  assert_non_null(strstr(err, "was not touched"));
+  EXPECT_REFUSED(w, MSS_ERR_FILE_IO, mss_world_save(w, "keep.mss/x.mss", err, sizeof err));
+  assert_non_null(strstr(err, strerror(ENOTDIR)));
   after = read_file("keep.mss", NULL);
   assert_string_equal(before, after);
   free(after);
-  assert_int_equal(system("rmdir keep.mss.tmp"), 0);
-  /* 3. a directory that does not exist */
-  EXPECT_REFUSED(w, MSS_ERR_FILE_IO, mss_world_save(w, "no/such/dir/x.mss", err, sizeof err));
-#ifdef __linux__
-  /* 4. a full disk: the temporary file is a link to /dev/full, whose writes
-   * fail with ENOSPC; the rename never happens */
-  if (file_exists("/dev/full") && system("ln -sf /dev/full keep.mss.tmp") == 0) {
-    EXPECT_REFUSED(w, MSS_ERR_FILE_IO, mss_world_save(w, "keep.mss", err, sizeof err));
-    assert_non_null(strstr(err, "writing the temporary file"));
-    after = read_file("keep.mss", NULL);
-    assert_string_equal(before, after);
-    free(after);
-    assert_false(file_exists("keep.mss.tmp")); /* the failed temporary file is removed */
-  }
-#endif
+  /* 4. the target keeps its permissions */
+  assert_int_equal(system("chmod 600 keep.mss"), 0);
+  MSS_ASSERT_OK(mss_world_save(w, "keep.mss", err, sizeof err));
+  assert_int_equal(system("test \"$(stat -c %a keep.mss)\" = 600"), 0);
   /* then a good save replaces the old file */
   MSS_ASSERT_OK(mss_world_save(w, "keep.mss", err, sizeof err));
   after = read_file("keep.mss", NULL);
   assert_non_null(strstr(after, "mss-scene 2"));
-  assert_false(file_exists("keep.mss.tmp"));
+  assert_int_not_equal(system("ls keep.mss.tmp* >/dev/null 2>&1"), 0);
   free(after);
   free(before);
   remove("keep.mss");
@@ -727,6 +732,53 @@ static void a_version_1_file_loads_as_its_version_2_twin(void** state) {
   mss_world_destroy(b);
 }
 
+/* A saved file ends with a checksum of every byte before it: one changed
+ * byte is refused, naming the checksum's line; the same text without the
+ * checksum line (a hand-edited file) loads. */
+static void a_changed_byte_is_caught_by_the_checksum(void** state) {
+  mss_world* w = mss_test_default_scene();
+  mss_world* back = NULL;
+  char text[8192], err[512];
+  size_t len = 0;
+  char* p;
+  char* line;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_save_text(w, text, sizeof text, &len));
+  assert_non_null(strstr(text, "\nchecksum "));
+  MSS_ASSERT_OK(mss_world_load_text(text, len, &back, err, sizeof err));
+  mss_world_destroy(back);
+  /* change one hex digit of the first particle's x: still a valid number */
+  p = strstr(strstr(text, "\np "), "0x1.");
+  assert_non_null(p);
+  p[4] = p[4] == '1' ? '2' : '1';
+  assert_int_equal(mss_world_load_text(text, len, &back, err, sizeof err), MSS_ERR_FILE_FORMAT);
+  assert_null(back);
+  assert_non_null(strstr(err, "checksum"));
+  assert_non_null(strstr(err, "does not match"));
+  /* without the checksum line the changed file loads: nothing checks it */
+  line = strstr(text, "\nchecksum ");
+  memmove(line + 1, strchr(line + 1, '\n') + 1, strlen(strchr(line + 1, '\n') + 1) + 1);
+  MSS_ASSERT_OK(mss_world_load_text(text, strlen(text), &back, err, sizeof err));
+  mss_world_destroy(back);
+  mss_world_destroy(w);
+}
+
+/* A derived spring whose K / l overflows is BAD_VALUE in a file, as
+ * mss_world_add_spring says (it was ZERO_LENGTH). */
+static void an_overflowing_derived_spring_is_a_bad_value(void** state) {
+  const char* text =
+      "mss-scene 2\n"
+      "stiffness 0x1p+1023\n"
+      "particles 2\n"
+      "p 0 0 0 0 0.01 0.02 1\n"
+      "p 0x1p-10 0 0 0 0.01 0.02 0\n"
+      "springs 1\n"
+      "s 0 1 0x1p-10 derived\n"
+      "end\n";
+  (void)state;
+  expect_bad(text, strlen(text), MSS_ERR_BAD_VALUE, 7, "overflows");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(save_then_load_gives_every_array_back_bit_for_bit),
@@ -739,6 +791,8 @@ int main(void) {
       cmocka_unit_test(every_truncation_is_refused_and_names_a_line),
       cmocka_unit_test(unknown_version_and_not_a_scene_file),
       cmocka_unit_test(every_setting_of_the_table_round_trips),
+      cmocka_unit_test(a_changed_byte_is_caught_by_the_checksum),
+      cmocka_unit_test(an_overflowing_derived_spring_is_a_bad_value),
       cmocka_unit_test(a_version_1_file_loads_as_its_version_2_twin),
       cmocka_unit_test(nan_and_infinite_numbers_are_refused),
       cmocka_unit_test(negative_masses_and_bad_particle_values_are_refused),

@@ -131,11 +131,12 @@ def test_a_failed_save_leaves_the_old_file_intact(tmp_path):
         w.save(path)
     assert path.read_text() == "the old file\n"
     w.positions[1, 0] = 0.0
-    # the temporary file cannot be created: the old file stays
-    (tmp_path / "keep.mss.tmp").mkdir()
-    with pytest.raises(libmss.SceneFileError, match="was not touched"):
-        w.save(path)
+    # the temporary file cannot be created (its directory is a file): the error gives errno's
+    # words and nothing is touched
+    with pytest.raises(libmss.SceneFileError, match="Not a directory.*was not touched"):
+        w.save(path / "inside.mss")
     assert path.read_text() == "the old file\n"
-    os.rmdir(tmp_path / "keep.mss.tmp")
+    # the old fixed temporary name is taken: no matter, each save makes a fresh one
+    (tmp_path / "keep.mss.tmp").mkdir()
     w.save(path)
     assert libmss.load(path).particle_count == w.particle_count

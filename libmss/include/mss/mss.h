@@ -165,7 +165,8 @@ MSS_API const uint8_t* mss_world_nailed_const(const mss_world* w);
 /* Adds one spring; index to *out_index (may be NULL). Errors: NULL, BAD_INDEX,
  * SELF_SPRING, DUPLICATE (either order), NOT_FINITE, BAD_VALUE (negative rest
  * length or stiffness), ZERO_LENGTH (derived stiffness with rest length 0),
- * FULL, DRAG_ACTIVE. */
+ * FULL, DRAG_ACTIVE, NO_MEMORY (the duplicate table, which grows with the
+ * springs, could not grow). */
 MSS_API mss_result mss_world_add_spring(mss_world* w, const mss_spring_def* s, int32_t* out_index);
 
 /* Adds n springs at once, all or none. ends: 2n indices; rest_lengths: n
@@ -276,7 +277,7 @@ MSS_API mss_result mss_world_remove_all_nails(mss_world* w);
  * last particle, and adding particles or springs during a drag is refused
  * (DRAG_ACTIVE). The world keeps a slot free for the anchor, so a full world
  * can still be dragged. Errors: NULL, BAD_INDEX, NOT_FINITE, DRAG_ACTIVE
- * (begin while dragging), NO_DRAG (move or end with none). */
+ * (begin while dragging), NO_DRAG (move or end with none), NO_MEMORY. */
 MSS_API mss_result mss_world_begin_drag(mss_world* w, int32_t i, double x, double y);
 MSS_API mss_result mss_world_drag_to(mss_world* w, double x, double y);
 MSS_API mss_result mss_world_end_drag(mss_world* w);
@@ -302,7 +303,8 @@ MSS_API mss_result mss_world_undo(mss_world* w);
  * empties the world and restores the parameters the world was created with.
  * The backup is kept. During a drag, mark_initial leaves the anchor and its
  * spring out; restore_initial is refused. Errors: NULL, DRAG_ACTIVE
- * (restore_initial only). */
+ * (restore_initial only), NO_MEMORY (restore_initial: the scratch of its
+ * integrator or the duplicate table; nothing changed). */
 MSS_API mss_result mss_world_mark_initial(mss_world* w);
 MSS_API mss_result mss_world_restore_initial(mss_world* w);
 MSS_DEPRECATED("renamed mss_world_restore_initial")
@@ -329,7 +331,8 @@ MSS_API mss_result mss_world_add_default_chain(mss_world* w, int32_t* out_first)
 MSS_API mss_result mss_world_energy(const mss_world* w, mss_energy* out);
 
 /* A 64-bit FNV-1a hash of the whole world: counts, every state and spring
- * array, every parameter, the drag and the backup. Equal worlds hash equal. */
+ * array, every parameter (but the thread count, which changes no result),
+ * the drag and the backup. Equal worlds hash equal. */
 MSS_API uint64_t mss_world_hash(const mss_world* w);
 
 /* true when every free particle is inside the walls by at least its radius
@@ -342,7 +345,8 @@ MSS_API bool mss_world_inside_walls(const mss_world* w);
  * setting of MSS_SETTINGS_TABLE, then every particle and spring, then
  * "end" (version 1 files load too). Doubles are written
  * as C99 hex floats (%a), so a save and a load give back every value bit for
- * bit. The functions below never change a world when they fail; `err`
+ * bit; a saved file ends with a checksum line that the loader verifies
+ * (docs/scene-format.md). The functions below never change a world when they fail; `err`
  * (err_size bytes, may be NULL with err_size 0) then receives a full sentence
  * such as "scene.mss:12: particle 3: mass -1 must be > 0". */
 #define MSS_SCENE_VERSION 2
@@ -352,11 +356,17 @@ MSS_API bool mss_world_inside_walls(const mss_world* w);
 #define MSS_SCENE_MAX_LINE 4096
 
 /* Writes the scene of `w` (settings, particles, springs; during a drag the
- * anchor and its spring are left out) to `path`. The text goes to the
- * temporary file "<path>.tmp" first, which is flushed to disk and then
- * renamed over `path`: a crash or a full disk mid-save never damages the
- * previous file. Errors: NULL, BAD_STATE (a value written through a state
- * array is invalid: the file would not load; nothing is written), FILE_IO. */
+ * anchor and its spring are left out) to `path`. On POSIX systems the text
+ * goes to a temporary file of its own beside `path` ("<path>.tmp.XXXXXX",
+ * created exclusively, never through a link), which is synced, given the
+ * permissions of the file it replaces, renamed over `path`, and the
+ * directory synced: a crash, a kill, a full disk or another process saving
+ * the same path never leaves a torn file (each published file is whole; the
+ * last rename wins). A kill mid-save can leave that temporary file behind.
+ * Errors: NULL, BAD_STATE (a value written through a state array is invalid:
+ * the file would not load; nothing is written), BAD_VALUE (a capacity over
+ * MSS_SCENE_MAX_CAPACITY), FILE_IO (err says what failed and why, from
+ * errno), NO_MEMORY. */
 MSS_API mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_t err_size);
 
 /* The same text into `buf` (size bytes, NUL-terminated when it fits). The

@@ -50,13 +50,17 @@ typedef struct mss_walls {
  *   default   the course's value (an initializer; VEC2 and BOX take a macro)
  *   min, max  the range of every number of the setting (finite numbers only;
  *             max INFINITY for none); min_open 1 excludes min itself
- *   flags     MSS_SETTING_FIXED: set at creation only (the capacities)
+ *   flags     MSS_SETTING_FIXED: set at creation only (the capacities);
+ *             MSS_SETTING_RUNTIME: how a step runs, not what it computes
+ *             (the thread count): left out of the state hash, so worlds that
+ *             differ only in it hash alike
  * The row order is the order of the hash, of the scene file and of the dump. */
 #define MSS_DEFAULT_GRAVITY {0.0, -9.8}
 #define MSS_DEFAULT_WALLS {-1.0, -1.0, 1.0, 1.0}
 #define MSS_MAX_CAPACITY (INT32_MAX / 4) /* indices are int32, and 2 * capacity must fit too */
 #define MSS_THREADS_MAX 256
 #define MSS_SETTING_FIXED 1
+#define MSS_SETTING_RUNTIME 2
 
 #define MSS_SETTINGS_TABLE(X) \
   X(particle_capacity, MSS_SETTING_INT32, 1024, 1, MSS_MAX_CAPACITY, 0, MSS_SETTING_FIXED, "", \
@@ -83,7 +87,7 @@ typedef struct mss_walls {
     "the global K: a derived spring has k = K / rest_length") \
   X(drag_stiffness, MSS_SETTING_DOUBLE, 5.0, 0.0, INFINITY, 1, 0, "N/m", \
     "k of the temporary drag spring: 5 N/m pulls a 0.01 kg particle along within about 0.1 s") \
-  X(threads, MSS_SETTING_INT32, 1, 0, MSS_THREADS_MAX, 0, 0, "", \
+  X(threads, MSS_SETTING_INT32, 1, 0, MSS_THREADS_MAX, 0, MSS_SETTING_RUNTIME, "", \
     "threads a step uses (0: one per core); every count gives the same bits, and a world of fewer than MSS_PARALLEL_MIN_SPRINGS springs steps on one")
 
 /* The C type of each kind of setting. */
@@ -125,6 +129,7 @@ typedef struct mss_setting_info {
   double min, max;        /* range of each number; max INFINITY for none */
   bool min_open;          /* min itself is excluded */
   bool fixed;             /* set at creation only */
+  bool runtime;           /* not in the state hash (MSS_SETTING_RUNTIME) */
   const char* unit;       /* "" for none */
   const char* doc;        /* one line */
   size_t offset;          /* offsetof(mss_world_def, name) */
