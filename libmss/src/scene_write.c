@@ -216,6 +216,21 @@ mss_result mss_world_save_text(const mss_world* w, char* buf, size_t size, size_
   return o.len < size ? MSS_OK : MSS_ERR_FULL;
 }
 
+/* What every save checks first: the arguments, a state the loader would
+ * take, a file name. */
+static mss_result mss__save_checks(const mss_world* w, const char* path, char* err, size_t err_size) {
+  mss_result r;
+  if (!w || !path) return MSS_ERR_NULL;
+  mss__set_err(err, err_size, "%s", "");
+  r = mss__check_saveable(w, w->s.n_particles - (w->drag_target >= 0), err, err_size);
+  if (r != MSS_OK) return r;
+  if (path[0] == '\0') {
+    mss__set_err(err, err_size, "cannot save: the file name is empty");
+    return MSS_ERR_FILE_IO;
+  }
+  return MSS_OK;
+}
+
 #ifdef MSS__POSIX_SAVE
 
 /* The permissions a new file gets here: 0666 less the process's umask, read
@@ -263,15 +278,9 @@ mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_
   FILE* f;
   int fd, dir;
   char dirname[4096];
-  if (!w || !path) return MSS_ERR_NULL;
-  mss__set_err(err, err_size, "%s", "");
-  r = mss__check_saveable(w, w->s.n_particles - (w->drag_target >= 0), err, err_size);
+  r = mss__save_checks(w, path, err, err_size);
   if (r != MSS_OK) return r;
   plen = strlen(path);
-  if (plen == 0) {
-    mss__set_err(err, err_size, "cannot save: the file name is empty");
-    return MSS_ERR_FILE_IO;
-  }
   /* the target keeps its permissions; a new one gets the usual ones */
   mode = stat(path, &st) == 0 ? (st.st_mode & 07777) : mss__new_file_mode();
   tmp = malloc(plen + 12);
@@ -350,15 +359,9 @@ mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_
   size_t plen;
   FILE* f;
   bool failed;
-  if (!w || !path) return MSS_ERR_NULL;
-  mss__set_err(err, err_size, "%s", "");
-  r = mss__check_saveable(w, w->s.n_particles - (w->drag_target >= 0), err, err_size);
+  r = mss__save_checks(w, path, err, err_size);
   if (r != MSS_OK) return r;
   plen = strlen(path);
-  if (plen == 0) {
-    mss__set_err(err, err_size, "cannot save: the file name is empty");
-    return MSS_ERR_FILE_IO;
-  }
   tmp = malloc(plen + 5);
   if (!tmp) return MSS_ERR_NO_MEMORY;
   memcpy(tmp, path, plen);
