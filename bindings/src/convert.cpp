@@ -98,9 +98,24 @@ py::object make_range(int32_t first, int32_t n) {
 }
 
 std::string to_path(py::handle path) {
-  py::object fs = py::module_::import("os").attr("fspath")(path);
-  if (!py::isinstance<py::str>(fs)) throw py::type_error("path must be a str or an os.PathLike of str");
+  // str, bytes or os.PathLike, in the file system's own bytes (os.fsencode:
+  // names that are not UTF-8 come back as they were)
+  py::module_ os = py::module_::import("os");
+  py::object fs;
+  try {
+    fs = os.attr("fsencode")(os.attr("fspath")(path));
+  } catch (py::error_already_set& e) {
+    if (!e.matches(PyExc_TypeError)) throw;
+    throw py::type_error("path must be a str, bytes or os.PathLike");
+  }
   return fs.cast<std::string>();
+}
+
+void check_index(mss_result r, const char* what, long long i, int32_t count) {
+  if (r == MSS_ERR_BAD_INDEX) {
+    fail(r, std::string(what) + " " + std::to_string(i) + ": the world has " + std::to_string(count) + ", numbered from 0");
+  }
+  check(r);
 }
 
 }  // namespace mss_py

@@ -21,21 +21,25 @@ void init_world_edit(py::class_<World>& world) {
       "The index of the particle nearest (x, y) within `radius` m, or None (mss_world_pick). The drag anchor "
       "is never picked; 0.25 m is the course's pick radius.");
   world.def(
-      "nail", [](World& W, long long i) { check(mss_world_nail(W.get(), to_index(i))); }, py::arg("i"),
+      "nail", [](World& W, long long i) { check_index(mss_world_nail(W.get(), to_index(i)), "particle", i, W.particles()); }, py::arg("i"),
       "Nail particle i: it keeps its position and has zero velocity. Raises BadIndexError, StateError (the drag "
       "anchor).");
   world.def(
-      "unnail", [](World& W, long long i) { check(mss_world_unnail(W.get(), to_index(i))); }, py::arg("i"),
+      "unnail", [](World& W, long long i) { check_index(mss_world_unnail(W.get(), to_index(i)), "particle", i, W.particles()); }, py::arg("i"),
       "Free particle i. Raises BadIndexError, StateError (the drag anchor).");
   world.def(
-      "toggle_nail", [](World& W, long long i) { check(mss_world_toggle_nail(W.get(), to_index(i))); },
+      "toggle_nail", [](World& W, long long i) {
+        check_index(mss_world_toggle_nail(W.get(), to_index(i)), "particle", i, W.particles());
+      },
       py::arg("i"), "Nail particle i if it is free, free it if it is nailed. Raises as nail.");
   world.def(
       "remove_all_nails", [](World& W) { check(mss_world_remove_all_nails(W.get())); },
       "Free every particle (but the drag anchor).");
   world.def(
       "begin_drag",
-      [](World& W, long long i, double x, double y) { check(mss_world_begin_drag(W.get(), to_index(i), x, y)); },
+      [](World& W, long long i, double x, double y) {
+        check_index(mss_world_begin_drag(W.get(), to_index(i), x, y), "particle", i, W.particles());
+      },
       py::arg("i"), py::arg("x"), py::arg("y"),
       "Start dragging particle i toward (x, y) m: a temporary nailed anchor particle (always the last one) is "
       "joined to i by a spring of rest length 0 and drag_stiffness. Adding particles or springs is refused "

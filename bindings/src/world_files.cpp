@@ -66,6 +66,31 @@ invalid value (nothing written), SceneFileError when the file cannot be written.
       "Replace this world's scene and settings by the file's, keeping its capacity, backup, initial scene and "
       "energy guard (mss_world_load_into); one undoable edit. The whole file is checked first: on any error "
       "the world is unchanged. Raises as libmss.load, and CapacityError when the file does not fit.");
+  // pickle, copy and deepcopy: through the scene text, so bit for bit
+  world.def(py::pickle(
+      [](const World& W) { return py::make_tuple(py::bytes(scene_text(W))); },
+      [](py::tuple state) {
+        if (state.size() != 1) throw py::value_error("a pickled libmss.World holds one scene text");
+        const std::string text = state[0].cast<std::string>();
+        mss_world* w = nullptr;
+        check_with_detail(
+            [&](char* err, size_t n) { return mss_world_load_text(text.data(), text.size(), &w, err, n); });
+        return new World(w);
+      }));
+  world.def(
+      "__copy__",
+      [](const World& W) {
+        const std::string text = scene_text(W);
+        mss_world* w = nullptr;
+        check_with_detail(
+            [&](char* err, size_t n) { return mss_world_load_text(text.data(), text.size(), &w, err, n); });
+        return new World(w);
+      },
+      "A new World with this one's scene and settings, bit for bit (through the scene text, as pickle: the "
+      "backup, the initial scene and the edit history are not copied).");
+  world.def(
+      "__deepcopy__", [](py::object self, py::dict) { return self.attr("__copy__")(); }, py::arg("memo"),
+      "As __copy__: a World shares nothing with another.");
   m.def(
       "load",
       [](py::handle path) {

@@ -69,7 +69,7 @@ Raises BadValueError, CapacityError, StateError (while dragging).)doc");
       R"doc(Add n particles in one call, all or none (mss_world_add_particles).
 
 positions: (n, 2) in m; velocities: (n, 2) in m/s or None (at rest);
-mass, radius, nailed: a scalar for all or one value per particle; None is the default (1 kg, 0 m, free).
+mass, radius, nailed: a scalar for all or one value per particle; None is the default (0.01 kg, 0.02 m, free).
 Returns the new indices as a range. Raises as add_particle.)doc");
 
   // -- springs
@@ -80,15 +80,16 @@ Returns the new indices as a range. Raises as add_particle.)doc");
         s.a = to_index(i);
         s.b = to_index(j);
         if (rest_length) {
-          s.rest_from_distance = 0;
+          s.rest_from_distance = false;
           s.rest_length = *rest_length;
         }
         if (stiffness) {
-          s.derived_stiffness = 0;
+          s.derived_stiffness = false;
           s.stiffness = *stiffness;
         }
         int32_t index = -1;
-        check(mss_world_add_spring(W.get(), &s, &index));
+        check_index(mss_world_add_spring(W.get(), &s, &index), "particle", s.a < 0 || s.a >= W.particles() ? i : j,
+                    W.particles());
         return index;
       },
       py::arg("i"), py::arg("j"), py::arg("stiffness") = py::none(), py::arg("rest_length") = py::none(),
@@ -138,7 +139,9 @@ or m values in m. Returns the new indices as a range. Raises as add_spring.)doc"
         } else if (index >= 0 && index < W.springs()) {
           rest = mss_world_rest_lengths(W.get())[index];
         }
-        check(stiffness ? mss_world_set_spring_stiffness(W.get(), index, rest, *stiffness) : mss_world_set_spring_derived(W.get(), index, rest));
+        check_index(stiffness ? mss_world_set_spring_stiffness(W.get(), index, rest, *stiffness)
+                              : mss_world_set_spring_derived(W.get(), index, rest),
+                    "spring", s, W.springs());
       },
       py::arg("s"), py::arg("rest_length") = py::none(), py::arg("stiffness") = py::none(),
       "Change spring s (mss_world_set_spring): rest_length in m (None keeps it) and stiffness k in N/m "
