@@ -5,6 +5,10 @@
  * runs it in the build tree). */
 #include <stdio.h>
 #include <errno.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <stdlib.h>
 #include <string.h>
 #include "support.h"
@@ -779,6 +783,49 @@ static void an_overflowing_derived_spring_is_a_bad_value(void** state) {
   expect_bad(text, strlen(text), MSS_ERR_BAD_VALUE, 7, "overflows");
 }
 
+/* A write that fails half-way (here the file-size limit, RLIMIT_FSIZE, whose
+ * writes fail with EFBIG, as a full disk's fail with ENOSPC): the save says
+ * errno's own words, removes its temporary file and leaves the old file as
+ * it was. Run in a child process, which alone gets the limit. */
+static void a_write_that_fails_says_why_and_leaves_nothing(void** state) {
+  pid_t child;
+  int status = 0;
+  (void)state;
+  assert_int_equal(system("rm -rf big.mss big.mss.tmp*"), 0);
+  write_file("big.mss", "the old file\n");
+  child = fork();
+  assert_true(child >= 0);
+  if (child == 0) {
+    struct rlimit small = {4096, 4096};
+    mss_world_def d = mss_default_world_def();
+    mss_world* w = NULL;
+    char err[512] = "";
+    int32_t i;
+    signal(SIGXFSZ, SIG_IGN);
+    d.particle_capacity = 2000;
+    if (mss_world_create(&d, &w) != MSS_OK) _exit(10);
+    for (i = 0; i < 2000; i++) {
+      mss_particle_def p = mss_default_particle_def();
+      p.x = 0.0001 * i;
+      if (mss_world_add_particle(w, &p, NULL) != MSS_OK) _exit(11);
+    }
+    if (setrlimit(RLIMIT_FSIZE, &small) != 0) _exit(12);
+    if (mss_world_save(w, "big.mss", err, sizeof err) != MSS_ERR_FILE_IO) _exit(13);
+    if (!strstr(err, strerror(EFBIG)) || !strstr(err, "was not touched")) _exit(14);
+    _exit(0);
+  }
+  assert_int_equal(waitpid(child, &status, 0), child);
+  assert_true(WIFEXITED(status));
+  assert_int_equal(WEXITSTATUS(status), 0);
+  {
+    char* after = read_file("big.mss", NULL);
+    assert_string_equal(after, "the old file\n");
+    free(after);
+  }
+  assert_int_not_equal(system("ls big.mss.tmp* >/dev/null 2>&1"), 0);
+  remove("big.mss");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(save_then_load_gives_every_array_back_bit_for_bit),
@@ -792,6 +839,7 @@ int main(void) {
       cmocka_unit_test(unknown_version_and_not_a_scene_file),
       cmocka_unit_test(every_setting_of_the_table_round_trips),
       cmocka_unit_test(a_changed_byte_is_caught_by_the_checksum),
+      cmocka_unit_test(a_write_that_fails_says_why_and_leaves_nothing),
       cmocka_unit_test(an_overflowing_derived_spring_is_a_bad_value),
       cmocka_unit_test(a_version_1_file_loads_as_its_version_2_twin),
       cmocka_unit_test(nan_and_infinite_numbers_are_refused),
