@@ -7,12 +7,67 @@
  * the smallest over particles (docs/physics.md, "The stable-step estimate"):
  *   semi-implicit Euler: a < 2 (sqrt(1 + zeta^2) - zeta)  <=>  h < 4 / (sqrt(4 w^2 + g^2) + g)
  *   explicit Euler:      h <= g / w^2 (zeta <= 1),  h <= 4 / (g + sqrt(g^2 - 4 w^2)) (zeta >= 1)
- *   RK4:                 |lambda| h <= 2 sqrt 2 on the imaginary axis (2.78 on the real one)
+ *   RK4:                 h |lambda| inside R(z) = 1 + z + ... + z^4/24's region along the
+ *                        eigenvalue's ray (a table over zeta; 2 sqrt 2 undamped)
  *   implicit Euler:      unconditionally stable. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "world_internal.h"
+
+/* RK4's stability region along the ray of a damped oscillator's
+ * eigenvalues, lambda = omega (-zeta + i sqrt(1 - zeta^2)): the largest
+ * h |lambda| with |R(h lambda)| <= 1, R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24,
+ * for zeta = k / 128, k = 0 .. 128 (computed by bisection on |R| = 1). It is
+ * 2 sqrt 2 at zeta = 0, 2.9601 at its highest (zeta near 0.14), 2.6156 at
+ * its lowest (zeta near 0.54), and 2.7853 (the real axis) at zeta = 1. */
+#define MSS__RK4_TABLE_STEPS 128
+static const double mss__rk4_radius[MSS__RK4_TABLE_STEPS + 1] = {
+    2.8284271247461898, 2.8443484001607477, 2.8589730898022254, 2.8723854743724253,
+    2.8846568460563415, 2.8958480866957417, 2.9060116284779802, 2.9151929710441946,
+    2.9234318741998613, 2.9307633097035728, 2.9372182317652689, 2.9428242096314996,
+    2.9476059543506592, 2.9515857638463556, 2.9547839047212539, 2.9572189450701942,
+    2.9589080495336151, 2.9598672455518473, 2.9601116680660917, 2.9596557885950809,
+    2.9585136335827986, 2.9566989960757146, 2.9542256440808514, 2.9511075283240968,
+    2.9473589915257001, 2.9429949806966498, 2.9380312632996972, 2.9324846473803072,
+    2.9263732049285314, 2.9197164967624727, 2.9125357961173322, 2.9048543068853707,
+    2.8966973711059048, 2.8880926589014888, 2.879070332678932, 2.8696631761802101,
+    2.8599066780320275, 2.8498390589872304, 2.8395012322744879, 2.8289366875640569,
+    2.8181912911636595, 2.8073129982444334, 2.7963514771059739, 2.7853576505141064,
+    2.7743831646172574, 2.7634798013597739, 2.7526988550704705, 2.7420904974186757,
+    2.7317031567035266, 2.7215829371738374, 2.7117731017228999, 2.7023136370984822,
+    2.6932409151878303, 2.6845874576139344, 2.6763818044972272, 2.6686484824226806,
+    2.6614080618882583, 2.6546772910861658, 2.6484692908722285, 2.6427937951260394,
+    2.6376574211852364, 2.6330639563724803, 2.6290146485267147, 2.6255084906270123,
+    2.6225424918304832, 2.6201119293663049, 2.6182105776249327, 2.6168309123950024,
+    2.6159642895107753, 2.6156010981894227, 2.6157308900876544, 2.6163424856284241,
+    2.6174240594812326, 2.6189632072632274, 2.6209469955984366, 2.6233619976594102,
+    2.6261943162441228, 2.6294295963306511, 2.6330530289175611, 2.6370493478096946,
+    2.6414028208543114, 2.6460972369760989, 2.6511158902039385, 2.6564415617289532,
+    2.6620565008826018, 2.6679424057752903, 2.6740804041898452, 2.6804510351797211,
+    2.6870342316789202, 2.6938093042891094, 2.7007549262696715, 2.7078491196189303,
+    2.7150692420002209, 2.7223919741357969, 2.729793307165612, 2.7372485293477107,
+    2.7447322113629302, 2.7522181893792461, 2.7596795449303304, 2.7670885805682968,
+    2.7744167901609837, 2.7816348226180292, 2.7887124377451178, 2.7956184528395247,
+    2.8023206785493051, 2.8087858424197383, 2.8149794984404539, 2.820865920781511,
+    2.8264079797635762, 2.8315669979441305, 2.836302584017643, 2.8405724420247358,
+    2.8443321531491463, 2.8475349271632822, 2.8501313203836465, 2.8520689168501341,
+    2.8532919694018077, 2.8537409974697354, 2.8533523388727682, 2.8520576538781897,
+    2.8497833815660409, 2.8464501515445333, 2.8419721589383409, 2.8362565182347956,
+    2.8292026233487837, 2.8207015590164404, 2.8106356348893673, 2.7988781517820134,
+    2.7852935634052818};
+/* The real-axis limit: |R(-x)| <= 1 for x <= 2.785293563405282. */
+#define MSS__RK4_REAL 2.785293563405282
+
+/* The radius for zeta in [0, 1]: the smaller of the two nearest entries, less
+ * 1e-5 of it (the curve dips up to 5e-6 below that between entries). */
+static double mss__rk4_ray(double zeta) {
+  const double t = zeta * MSS__RK4_TABLE_STEPS;
+  int k = (int)t;
+  if (k < 0) k = 0;
+  if (k >= MSS__RK4_TABLE_STEPS) k = MSS__RK4_TABLE_STEPS - 1;
+  return (1.0 - 1e-5) * mss__dmin(mss__rk4_radius[k], mss__rk4_radius[k + 1]);
+}
 
 /* The limit of one (omega^2, gamma) pair for an integrator. */
 static double mss__pair_limit(mss_integrator integrator, double w2, double g) {
@@ -27,11 +82,15 @@ static double mss__pair_limit(mss_integrator integrator, double w2, double g) {
       if (g <= 2.0 * w) return g / w2;
       return 4.0 / (g + sqrt(g * g - 4.0 * w2));
     case MSS_RK4: {
-      /* the largest eigenvalue modulus of the 2x2 model system */
+      /* the eigenvalues of the 2x2 model system: a complex pair of modulus
+       * w at damping ratio zeta = g / (2 w), or two real ones of which the
+       * larger sets the limit */
       const double disc = g * g - 4.0 * w2;
-      const double lam = disc <= 0.0 ? w : 0.5 * (g + sqrt(disc));
-      if (lam == 0.0) return INFINITY;
-      return (disc <= 0.0 ? 2.0 * sqrt(2.0) : 2.78) / lam;
+      if (disc <= 0.0) {
+        if (w == 0.0) return INFINITY;
+        return mss__rk4_ray(mss__dmin(g / (2.0 * w), 1.0)) / w;
+      }
+      return (1.0 - 1e-12) * MSS__RK4_REAL / (0.5 * (g + sqrt(disc)));
     }
     case MSS_IMPLICIT:
     default:

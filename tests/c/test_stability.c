@@ -17,15 +17,41 @@ static mss_world* nail_spring(double m, double k, double zeta, mss_integrator in
  * the limit the transient swings up to 1 / sqrt(1 - a^2 / 4) = 10 x its start
  * on the stable side, while 0.5% past the limit |lambda| >= 1.014 grows it
  * over 1000 x within 500 steps; both stay far inside the linear range. */
-static int stays_bounded(double m, double k, double zeta, double h) {
-  mss_world* w = nail_spring(m, k, zeta, MSS_SEMI_IMPLICIT);
+static int stays_bounded_with(double m, double k, double zeta, double h, mss_integrator integ, int steps) {
+  mss_world* w = nail_spring(m, k, zeta, integ);
   int s, ok = 1;
   mss_world_positions(w)[2] = 1.0 + 1e-6;
-  for (s = 0; s < 4000 && ok; s++) {
+  for (s = 0; s < steps && ok; s++) {
     ok = mss_world_step(w, h, 1) == MSS_OK && fabs(mss_world_positions(w)[2] - 1.0) < 1e-3;
   }
   mss_world_destroy(w);
   return ok;
+}
+
+static int stays_bounded(double m, double k, double zeta, double h) {
+  return stays_bounded_with(m, k, zeta, h, MSS_SEMI_IMPLICIT, 4000);
+}
+
+/* RK4's limit is where h lambda leaves its stability region |R(z)| <= 1,
+ * R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24, along the ray of lambda: 2 sqrt 2
+ * on the imaginary axis (zeta = 0), as low as 2.6156 near zeta = 0.54 (the
+ * old estimate used 2 sqrt 2 for every underdamped pair, up to 8% too
+ * generous: 0.99 of it blew up at zeta = 0.5), 2.7853 on the real axis. For
+ * each zeta, 20000 steps at 0.99 of max_stable_dt stay bounded and at 1.02
+ * of it grow 1000 x: the estimate is within 2% of the measured limit and
+ * never above it. */
+static void rk4_limit_is_its_stability_region(void** state) {
+  const double zetas[] = {0.0, 0.2, 0.5, 0.54, 0.7, 0.9, 1.0, 1.5};
+  const double m = 0.01, k = 10.0;
+  size_t z;
+  (void)state;
+  for (z = 0; z < sizeof zetas / sizeof zetas[0]; z++) {
+    mss_world* w = nail_spring(m, k, zetas[z], MSS_RK4);
+    const double h = mss_world_max_stable_dt(w);
+    mss_world_destroy(w);
+    if (!stays_bounded_with(m, k, zetas[z], 0.99 * h, MSS_RK4, 20000)) fail_msg("zeta %g: 0.99 h grew", zetas[z]);
+    if (stays_bounded_with(m, k, zetas[z], 1.02 * h, MSS_RK4, 20000)) fail_msg("zeta %g: 1.02 h stayed", zetas[z]);
+  }
 }
 
 /* Semi-implicit Euler's limit is omega h = 2 (sqrt(1 + zeta^2) - zeta):
@@ -377,6 +403,7 @@ static void energy_guard_particle_outside_or_at_rest(void** state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(semi_implicit_limit_matches_formula),
+    cmocka_unit_test(rk4_limit_is_its_stability_region),
     cmocka_unit_test(default_scene_K10_substeps_predicted_and_measured),
     cmocka_unit_test(stiffness_ratio_ten_thousand),
     cmocka_unit_test(mass_ratio_one_to_thousand),

@@ -16,8 +16,9 @@ extern "C" {
 /* How a sub-step advances the state.
  * MSS_EULER:           explicit Euler, x += h v; v += h a, both from the old state.
  * MSS_SEMI_IMPLICIT:   semi-implicit ("modified", symplectic) Euler, v += h a; x += h v.
- * MSS_VERLET:          velocity Verlet (kick-drift-kick), second order, one force
- *                      evaluation per sub-step (the force is carried to the next one).
+ * MSS_VERLET:          velocity Verlet (kick-drift-kick), one force evaluation per
+ *                      sub-step (the force is carried to the next one); second order
+ *                      without damping, first order with it (docs/physics.md, 2.3).
  * MSS_IMPLICIT:        backward Euler, one Newton step with the spring Jacobian solved
  *                      by matrix-free conjugate gradients (Baraff and Witkin 1998).
  * MSS_RK4:             classical fourth-order Runge-Kutta. */
