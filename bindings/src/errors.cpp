@@ -39,6 +39,7 @@ PyObject* exception_type_for(mss_result code) {
       return g_exc.capacity;
     case MSS_ERR_UNSTABLE:
     case MSS_ERR_SUBSTEP_CAP:
+    case MSS_ERR_NOT_CONVERGED:
       return g_exc.unstable;
     case MSS_ERR_NO_BACKUP:
     case MSS_ERR_NO_DRAG:

@@ -53,6 +53,21 @@ stable: the state from before the call is kept.)doc");
       "The largest stable sub-step in s for the current scene and integrator (mss_world_max_stable_dt), from "
       "the Gershgorin bound on omega_max with damping; inf when nothing limits the step.");
   world.def(
+      "solver_info",
+      [](const World& W) {
+        mss_solver_info info{};
+        check(mss_world_solver_info(W.get(), &info));
+        py::dict d;
+        d["iterations"] = info.iterations;
+        d["max_iterations"] = info.max_iterations;
+        d["residual"] = info.residual;
+        d["converged"] = info.converged;
+        return d;
+      },
+      "How implicit Euler's conjugate-gradient solves went in the last step (mss_world_solver_info): a dict "
+      "of iterations (the most of any sub-step), max_iterations (the cap), residual (the largest |r| / |b|) "
+      "and converged. A step whose solve misses its tolerance raises UnstableError and is undone.");
+  world.def(
       "omega_max", [](const World& W) { return mss_world_omega_max(W.get()); },
       "The Gershgorin bound on the highest angular frequency in rad/s (mss_world_omega_max); 0 without springs.");
 

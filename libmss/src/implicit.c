@@ -15,7 +15,7 @@
 #include <string.h>
 #include "world_internal.h"
 
-#define MSS_CG_MAX_ITERATIONS 400
+#define MSS_CG_MIN_CAP 400     /* iterations a solve may take at least; twice the unknowns if more */
 #define MSS_CG_TOLERANCE 1e-12 /* relative to the right-hand side, squared norm */
 
 typedef struct mss__cg {
@@ -136,23 +136,38 @@ void mss__implicit_substep(mss_world* w, double h) {
   memcpy(c.p, c.z, count * sizeof(double));
   rz = mss__dot(c.r, c.z, count);
   bb = mss__dot(c.b, c.b, count);
-  for (it = 0; it < MSS_CG_MAX_ITERATIONS && bb > 0.0; it++) {
-    double pq, alpha, rz_new, beta;
-    size_t q;
-    if (mss__dot(c.r, c.r, count) <= MSS_CG_TOLERANCE * bb) break;
-    mss__cg_matvec(w, &c, h, c.p, c.q);
-    pq = mss__dot(c.p, c.q, count);
-    if (!(pq > 0.0)) break;
-    alpha = rz / pq;
-    for (q = 0; q < count; q++) {
-      c.dv[q] += alpha * c.p[q];
-      c.r[q] -= alpha * c.q[q];
-      c.z[q] = c.r[q] / c.diag[q];
+  {
+    /* in exact arithmetic CG ends within as many iterations as unknowns */
+    const int32_t cap = 2 * (int32_t)count > MSS_CG_MIN_CAP ? 2 * (int32_t)count : MSS_CG_MIN_CAP;
+    double rr = mss__dot(c.r, c.r, count);
+    bool converged = !(bb > 0.0) || rr <= MSS_CG_TOLERANCE * bb;
+    for (it = 0; it < cap && !converged; it++) {
+      double pq, alpha, rz_new, beta;
+      size_t q;
+      mss__cg_matvec(w, &c, h, c.p, c.q);
+      pq = mss__dot(c.p, c.q, count);
+      if (!(pq > 0.0)) break; /* not positive definite any more: reported below */
+      alpha = rz / pq;
+      for (q = 0; q < count; q++) {
+        c.dv[q] += alpha * c.p[q];
+        c.r[q] -= alpha * c.q[q];
+        c.z[q] = c.r[q] / c.diag[q];
+      }
+      rz_new = mss__dot(c.r, c.z, count);
+      beta = rz_new / rz;
+      rz = rz_new;
+      for (q = 0; q < count; q++) c.p[q] = c.z[q] + beta * c.p[q];
+      rr = mss__dot(c.r, c.r, count);
+      converged = rr <= MSS_CG_TOLERANCE * bb;
     }
-    rz_new = mss__dot(c.r, c.z, count);
-    beta = rz_new / rz;
-    rz = rz_new;
-    for (q = 0; q < count; q++) c.p[q] = c.z[q] + beta * c.p[q];
+    /* the worst solve of the step (mss_world_step resets this) */
+    if (it > w->solver.iterations) w->solver.iterations = it;
+    w->solver.max_iterations = cap;
+    {
+      const double rel = bb > 0.0 ? sqrt(rr / bb) : 0.0;
+      if (rel > w->solver.residual) w->solver.residual = rel;
+    }
+    if (!converged) w->solver.converged = false;
   }
 
   for (i = 0; i < (int32_t)count; i++) {

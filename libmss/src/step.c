@@ -330,6 +330,8 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
     }
   }
 
+  memset(&w->solver, 0, sizeof w->solver);
+  w->solver.converged = true;
   mss__threads_prepare(w);
   if (w->step_threads > 1) mss__topology_update(w);
   switch (w->s.def.integrator) {
@@ -357,6 +359,7 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   }
 
   if (!mss__state_finite(w)) r = MSS_ERR_UNSTABLE;
+  if (r == MSS_OK && !w->solver.converged) r = MSS_ERR_NOT_CONVERGED;
   if (r == MSS_OK && w->guard_on && mss__available_energy(w) > w->guard_factor * w->guard_ref + 1e-300) {
     r = MSS_ERR_UNSTABLE;
   }
@@ -386,4 +389,10 @@ mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t m
   if (dt / n > hmax) return MSS_ERR_SUBSTEP_CAP;
   if (out_substeps) *out_substeps = n;
   return mss_world_step(w, dt, n);
+}
+
+mss_result mss_world_solver_info(const mss_world* w, mss_solver_info* out) {
+  if (!w || !out) return MSS_ERR_NULL;
+  *out = w->solver;
+  return MSS_OK;
 }

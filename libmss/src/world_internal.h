@@ -113,6 +113,9 @@ struct mss_world {
   bool topology_valid;
   int32_t topology_n, topology_m;
 
+  /* the implicit solves of the last step (implicit.c) */
+  mss_solver_info solver;
+
   /* threads (parallel.c): the pool, made at the first step that uses it */
   mss__pool* pool;
   int32_t step_threads;  /* parts of the current step's passes: 1, or the pool's */

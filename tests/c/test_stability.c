@@ -400,10 +400,72 @@ static void energy_guard_particle_outside_or_at_rest(void** state) {
   mss_world_destroy(w);
 }
 
+/* Implicit Euler's solve converges or says so: a 40 x 40 cloth hanging
+ * from two corners at K = 1e5, 10 frames of one sub-step, needs more than
+ * the 400 iterations the solver used to stop at (a 100 x 100 one left
+ * relative residuals of 1e-5 to 1.7e-4, unreported); it now runs to its
+ * tolerance, |r| / |b| <= 1e-6, within its cap of twice the unknowns, and
+ * says how it went. */
+static void implicit_solve_converges_on_a_stiff_cloth(void** state) {
+  const int n = 40;
+  mss_world_def def = mss_default_world_def();
+  mss_world* w = NULL;
+  double* xy = malloc(2 * sizeof(double) * n * n);
+  int32_t* ends = malloc(2 * sizeof(int32_t) * 2 * n * (n - 1));
+  int32_t i, j, s = 0;
+  mss_solver_info info;
+  (void)state;
+  def.particle_capacity = n * n;
+  def.spring_capacity = 2 * n * (n - 1);
+  def.integrator = MSS_IMPLICIT;
+  def.stiffness = 1e5;
+  def.has_walls = false;
+  MSS_ASSERT_OK(mss_world_create(&def, &w));
+  for (i = 0; i < n; i++) {
+    for (j = 0; j < n; j++) {
+      xy[2 * (i * n + j)] = -0.8 + 1.6 * j / (n - 1);
+      xy[2 * (i * n + j) + 1] = 0.9 - 0.8 * i / (n - 1);
+      if (j + 1 < n) {
+        ends[2 * s] = i * n + j;
+        ends[2 * s + 1] = i * n + j + 1;
+        s++;
+      }
+      if (i + 1 < n) {
+        ends[2 * s] = i * n + j;
+        ends[2 * s + 1] = (i + 1) * n + j;
+        s++;
+      }
+    }
+  }
+  MSS_ASSERT_OK(mss_world_add_particles(w, n * n, xy, NULL, NULL, NULL, NULL, NULL));
+  MSS_ASSERT_OK(mss_world_add_springs(w, s, ends, NULL, NULL, NULL));
+  MSS_ASSERT_OK(mss_world_nail(w, 0));
+  MSS_ASSERT_OK(mss_world_nail(w, n - 1));
+  MSS_ASSERT_OK(mss_world_solver_info(w, &info));
+  assert_int_equal(info.iterations, 0);
+  {
+    int f, most = 0;
+    for (f = 0; f < 10; f++) {
+      MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+      MSS_ASSERT_OK(mss_world_solver_info(w, &info));
+      assert_true(info.converged);
+      assert_true(info.residual <= 1e-6);
+      if (info.iterations > most) most = info.iterations;
+    }
+    print_message("most CG iterations in a frame: %d\n", most);
+    assert_true(most > 400);
+  }
+  assert_int_equal(info.max_iterations, 2 * 2 * n * n);
+  free(xy);
+  free(ends);
+  mss_world_destroy(w);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(semi_implicit_limit_matches_formula),
     cmocka_unit_test(rk4_limit_is_its_stability_region),
+    cmocka_unit_test(implicit_solve_converges_on_a_stiff_cloth),
     cmocka_unit_test(default_scene_K10_substeps_predicted_and_measured),
     cmocka_unit_test(stiffness_ratio_ten_thousand),
     cmocka_unit_test(mass_ratio_one_to_thousand),

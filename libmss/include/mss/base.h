@@ -55,7 +55,8 @@ extern "C" {
   X(MSS_ERR_FILE_FORMAT,   23, "the scene file is not a valid libmss scene; the error text names the line and what is wrong") \
   X(MSS_ERR_NO_UNDO,       24, "there is no recorded edit to undo") \
   X(MSS_ERR_NO_REDO,       25, "there is no undone edit to redo: a new edit clears the redo steps") \
-  X(MSS_ERR_HISTORY_BOUND, 26, "the scene is too large for the edit history's memory bound; raise it with mss_world_set_history_limits")
+  X(MSS_ERR_HISTORY_BOUND, 26, "the scene is too large for the edit history's memory bound; raise it with mss_world_set_history_limits") \
+  X(MSS_ERR_NOT_CONVERGED, 27, "the implicit solver did not converge within its iteration cap; the state before the step was restored: use more sub-steps")
 
 typedef enum mss_result {
 #define MSS_RESULT_ENUM_(name, value, text) name = value,

@@ -199,7 +199,9 @@ MSS_API mss_result mss_world_set_spring(mss_world* w, int32_t s, double rest_len
  * world's integrator, applying the walls after every sub-step.
  * Errors: NULL, BAD_STEP, BAD_STATE (a value written through a state array is
  * invalid; nothing moved), UNSTABLE (a value went non-finite, or the energy
- * ran away while the energy guard is on: the state before the call is restored). */
+ * ran away while the energy guard is on: the state before the call is
+ * restored), NOT_CONVERGED (implicit Euler's solve did not reach its
+ * tolerance: restored too; see mss_world_solver_info). */
 MSS_API mss_result mss_world_step(mss_world* w, double dt, int32_t substeps);
 
 /* Threads: with the setting `threads` above 1 (0: one per core) a step cuts
@@ -235,6 +237,20 @@ MSS_API mss_result mss_world_step_auto(mss_world* w, double dt, double safety, i
  * its own (0 is returned when that cannot be allocated), so several threads
  * may ask at once. */
 MSS_API double mss_world_max_stable_dt(const mss_world* w);
+
+/* The implicit integrator's last step: how its conjugate-gradient solves
+ * went (the worst of its sub-steps). A solve ends when the residual's norm
+ * is below 1e-6 of the right-hand side's (1e-12 squared) or at the cap,
+ * 400 iterations or twice the unknowns if more; a step whose solve ends
+ * above the tolerance is undone and returns NOT_CONVERGED. Zero before any
+ * implicit step. */
+typedef struct mss_solver_info {
+  int32_t iterations;       /* the most any sub-step's solve took */
+  int32_t max_iterations;   /* the cap it had */
+  double residual;          /* the largest relative residual, |r| / |b|, at the end of a solve */
+  bool converged;           /* every solve of the step reached the tolerance */
+} mss_solver_info;
+MSS_API mss_result mss_world_solver_info(const mss_world* w, mss_solver_info* out);
 
 /* The Gershgorin bound on the highest angular frequency, rad/s (0 for no
  * springs; INFINITY when its O(n) working memory cannot be allocated). */
