@@ -74,13 +74,19 @@ MSS__CLONES static bool mss__state_finite(const mss_world* w) {
  * gravity does over the scene's own size (the diagonal of the particles'
  * bounding box, at least 1 m), so a scene at rest on its floor, or level with
  * no walls, still has a scale to compare with. */
-static double mss__available_energy(const mss_world* w) {
+static double mss__available_energy_above(const mss_world* w, double floor) {
   mss_energy e;
   mss_world_energy(w, &e);
-  return e.kinetic + e.spring + e.gravity - w->guard_floor;
+  return e.kinetic + e.spring + e.gravity - floor;
 }
 
-static void mss__guard_arm(mss_world* w) {
+static double mss__available_energy(const mss_world* w) {
+  return mss__available_energy_above(w, w->guard_floor);
+}
+
+/* The floor (lowest reachable gravity potential) of the scene now, and the
+ * work gravity does over its size (its scale). */
+static void mss__energy_floor(const mss_world* w, double* floor_out, double* scale_out) {
   const double gx = w->s.def.gravity[0], gy = w->s.def.gravity[1];
   const double corner = -(gx * (gx > 0.0 ? w->s.def.walls.xmax : w->s.def.walls.xmin) +
                           gy * (gy > 0.0 ? w->s.def.walls.ymax : w->s.def.walls.ymin));
@@ -99,9 +105,14 @@ static void mss__guard_arm(mss_world* w) {
     lowest = mss__dmin(lowest, u);
   }
   if (!w->s.def.has_walls) floor = free_mass > 0.0 ? free_mass * lowest : 0.0;
-  w->guard_floor = floor;
-  w->guard_ref = mss__available_energy(w);
-  if (free_mass > 0.0) w->guard_ref += free_mass * hypot(gx, gy) * fmax(hypot(bx1 - bx0, by1 - by0), 1.0);
+  *floor_out = floor;
+  *scale_out = free_mass > 0.0 ? free_mass * hypot(gx, gy) * fmax(hypot(bx1 - bx0, by1 - by0), 1.0) : 0.0;
+}
+
+static void mss__guard_arm(mss_world* w) {
+  double scale;
+  mss__energy_floor(w, &w->guard_floor, &scale);
+  w->guard_ref = mss__available_energy(w) + scale;
   w->guard_armed = true;
 }
 
@@ -371,8 +382,21 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   return r;
 }
 
+/* The automatic step's check of a frame. The energy the scene holds above
+ * its floor cannot rise within a frame (gravity is in it, damping and walls
+ * take from it), so a rise is the integrator heating the scene: a frame the
+ * estimate let through too coarse (springs compressed within it, a wall).
+ * A frame may raise it by at most MSS__AUTO_GROWTH of the larger of its
+ * value before and the reference (its value after the last edit, plus the
+ * work gravity does over the scene's size), and never above
+ * MSS__AUTO_CEILING times the reference; else it is taken back and run with
+ * twice the sub-steps, up to the cap, past which the step is UNSTABLE. */
+#define MSS__AUTO_GROWTH 0.05
+#define MSS__AUTO_CEILING 2.0
+
 mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t max_substeps, int32_t* out_substeps) {
-  double hmax, need;
+  const size_t bytes = 2 * (size_t)(w ? w->s.n_particles : 0) * sizeof(double);
+  double hmax, need, floor = 0.0, scale = 0.0, before;
   int32_t n;
   if (!w) return MSS_ERR_NULL;
   if (!mss__finite(dt) || !(dt > 0.0)) return MSS_ERR_BAD_STEP;
@@ -387,8 +411,31 @@ mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t m
   /* ceil() of a rounded quotient can land one short: make sure h <= hmax */
   while (n < max_substeps && dt / n > hmax) n++;
   if (dt / n > hmax) return MSS_ERR_SUBSTEP_CAP;
+  mss__energy_floor(w, &floor, &scale);
+  before = mss__available_energy_above(w, floor);
+  if (!w->auto_armed) {
+    w->auto_ref = before + scale;
+    w->auto_armed = true;
+  }
+  for (;;) {
+    const bool was_initial = w->has_initial;
+    const mss_result r = mss_world_step(w, dt, n);
+    double after;
+    if (r != MSS_OK) return r;
+    after = mss__available_energy_above(w, floor);
+    if (after <= before + MSS__AUTO_GROWTH * mss__dmax(fabs(before), w->auto_ref) &&
+        after <= MSS__AUTO_CEILING * w->auto_ref) {
+      break;
+    }
+    /* the frame heated the scene: take it back and run it finer */
+    memcpy(w->s.x, w->x0, bytes);
+    memcpy(w->s.v, w->v0, bytes);
+    w->has_initial = was_initial;
+    if (n >= max_substeps) return MSS_ERR_UNSTABLE;
+    n = n > max_substeps / 2 ? max_substeps : 2 * n;
+  }
   if (out_substeps) *out_substeps = n;
-  return mss_world_step(w, dt, n);
+  return MSS_OK;
 }
 
 mss_result mss_world_solver_info(const mss_world* w, mss_solver_info* out) {

@@ -139,6 +139,7 @@ int32_t mss_world_spring_capacity(const mss_world* w) { return w ? w->s.def.spri
 
 void mss__guard_reset(mss_world* w) {
   w->guard_armed = false;
+  w->auto_armed = false;
 }
 
 /* Every setter is this: a candidate copy of the settings, checked with the

@@ -140,6 +140,8 @@ struct mss_world {
   bool guard_armed;    /* false: the next step takes a new reference */
   double guard_ref;    /* available energy at the reference */
   double guard_floor;  /* lowest gravity potential of the reference */
+  bool auto_armed;     /* the automatic step's own reference (step.c), re-taken after edits too */
+  double auto_ref;
 
   /* edit history (history.c) */
   mss_history history;

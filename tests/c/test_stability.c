@@ -461,11 +461,42 @@ static void implicit_solve_converges_on_a_stiff_cloth(void** state) {
   mss_world_destroy(w);
 }
 
+/* Automatic sub-steps never heat a scene silently: the default scene at
+ * frames of 1/40 s chose 1 or 2 sub-steps from the estimate at each frame's
+ * start, and over 800 frames its energy climbed from 0.235 J to 27.95 J with
+ * no error (springs compressed within a frame). The energy cannot rise (no
+ * damping; the walls' restitution 0.75 only takes energy), so its maximum
+ * may pass its start only by the integrator's error; asserted below 2 x the
+ * start, which a frame that heats the scene would pass, and checked for
+ * every integrator the estimate limits. */
+static void automatic_substeps_never_heat_the_default_scene(void** state) {
+  const mss_integrator integrators[] = {MSS_SEMI_IMPLICIT, MSS_VERLET, MSS_RK4};
+  size_t k;
+  (void)state;
+  for (k = 0; k < sizeof integrators / sizeof integrators[0]; k++) {
+    mss_world* w = mss_test_default_scene();
+    mss_energy e;
+    double e0, emax;
+    int f;
+    MSS_ASSERT_OK(mss_world_set_integrator(w, integrators[k]));
+    mss_world_energy(w, &e);
+    e0 = emax = e.total;
+    for (f = 0; f < 800; f++) {
+      MSS_ASSERT_OK(mss_world_step_auto(w, 1.0 / 40.0, 0.9, 1000, NULL));
+      mss_world_energy(w, &e);
+      emax = e.total > emax ? e.total : emax;
+    }
+    if (!(emax < 2.0 * e0)) fail_msg("integrator %d: energy rose from %g J to %g J", (int)integrators[k], e0, emax);
+    mss_world_destroy(w);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(semi_implicit_limit_matches_formula),
     cmocka_unit_test(rk4_limit_is_its_stability_region),
     cmocka_unit_test(implicit_solve_converges_on_a_stiff_cloth),
+    cmocka_unit_test(automatic_substeps_never_heat_the_default_scene),
     cmocka_unit_test(default_scene_K10_substeps_predicted_and_measured),
     cmocka_unit_test(stiffness_ratio_ten_thousand),
     cmocka_unit_test(mass_ratio_one_to_thousand),

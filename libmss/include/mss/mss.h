@@ -216,9 +216,17 @@ MSS_API mss_result mss_world_step(mss_world* w, double dt, int32_t substeps);
 #define MSS_PARALLEL_MIN_SPRINGS 4096
 
 /* Steps dt with the fewest sub-steps n <= max_substeps that keep dt / n at or
- * below safety * mss_world_max_stable_dt(); n goes to *out_substeps (may be
- * NULL). safety in (0, 1]. Errors: those of mss_world_step, BAD_VALUE, and
- * SUBSTEP_CAP (no n <= max_substeps suffices; nothing moved). */
+ * below safety * mss_world_max_stable_dt(), and checks the frame: the energy
+ * the scene holds above its lowest reachable gravity potential cannot rise
+ * within a frame, so a frame that raises it by more than 5% (of itself, or
+ * of its value after the last edit if larger), or above twice that value,
+ * is taken back and run with twice the sub-steps, up to max_substeps. The
+ * estimate is linear and taken at the frame's start; the check catches what
+ * it misses (springs compressed within the frame). n goes to *out_substeps
+ * (may be NULL). safety in (0, 1]. Costs two energy passes per frame on top
+ * of the steps. Errors: those of mss_world_step, BAD_VALUE, SUBSTEP_CAP (no
+ * n <= max_substeps is below the estimate; nothing moved), UNSTABLE (even
+ * max_substeps heated the frame; the state before it was restored). */
 MSS_API mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t max_substeps,
                                        int32_t* out_substeps);
 /* The safety the bindings and the viewer use unless told otherwise, and the
