@@ -22,6 +22,11 @@ Settings: every row of the C library's settings table is a ``World()``
 keyword and a property of the same name; :data:`SETTINGS` lists them with
 their defaults (the course's values) and ranges.
 
+Running: ``w.run(frames, dt, substeps)`` steps and records positions, velocities,
+energies and sub-steps as numpy arrays (a :class:`Recording`); ``libmss.plot``
+draws worlds, energies and animations (matplotlib, the ``libmss[plot]`` extra).
+Pickle, ``copy`` and ``deepcopy`` carry a world bit for bit.
+
 Scene files: ``w.save(path)`` and ``libmss.load(path)`` (docs/scene-format.md).
 Edit history: ``w.undo()`` / ``w.redo()``. The specification's B and U are
 ``w.backup()`` / ``w.restore_backup()``, and its I is ``w.restore_initial()``.
@@ -48,6 +53,7 @@ from ._libmss import (
     load_text,
     result_message,
 )
+from ._run import Recording, run as _run
 from ._scenes import (
     DEFAULT_ASPECT,
     add_chain,
@@ -68,6 +74,7 @@ __all__ = [
     "BadValueError",
     "CapacityError",
     "Energy",
+    "Recording",
     "Error",
     "OutOfMemoryError",
     "SceneFileError",
@@ -86,3 +93,6 @@ __all__ = [
     "load_text",
     "result_message",
 ]
+
+# World.run, written in Python over World.step (the recording and the progress bar)
+World.run = _run

@@ -6,6 +6,8 @@ from typing import Dict, Literal, Optional, Tuple, Union
 import numpy as np
 import numpy.typing as npt
 
+from ._run import Recording
+
 __version__: str
 INTEGRATORS: Tuple[str, ...]
 DEFAULT_PARTICLE_MASS: float
@@ -159,6 +161,18 @@ class World:
         safety: float = 0.9,
         max_substeps: int = 1000,
     ) -> int: ...
+    def run(
+        self,
+        frames: int,
+        dt: float = ...,
+        substeps: Union[int, Literal["auto"]] = 1,
+        *,
+        record: Tuple[str, ...] = ...,
+        every: int = 1,
+        progress: bool = False,
+        safety: Optional[float] = None,
+        max_substeps: Optional[int] = None,
+    ) -> Recording: ...
     def max_stable_dt(self) -> float: ...
     def omega_max(self) -> float: ...
     def solver_info(self) -> Dict[str, Union[int, float, bool]]: ...

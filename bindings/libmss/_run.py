@@ -1,0 +1,129 @@
+"""World.run: step a world for many frames and record what it did, as numpy arrays.
+
+The recording is taken between frames from the world's own views (no copy of the scene is
+made), so stepping with run() gives exactly the bits of calling step() in a loop.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Iterable, Optional, Union
+
+import numpy as np
+
+from ._libmss import World
+
+#: What run() can record, one array each (the time is always recorded).
+RECORDABLE = ("positions", "velocities", "energy", "substeps")
+
+
+@dataclasses.dataclass
+class Recording:
+    """What World.run recorded: one row per recorded frame, the first row the state before the
+    first frame (frame 0).
+
+    times: (F,) s.  positions, velocities: (F, n, 2) m and m/s (None when not recorded).
+    energy: (F, 4) J, columns kinetic, gravity, spring, total (None when not recorded).
+    substeps: (F,) the sub-steps each frame used (0 for frame 0; None when not recorded).
+    frames: the frames stepped; interrupted: True when Ctrl+C stopped the run early (the rows
+    recorded so far are kept)."""
+
+    times: np.ndarray
+    positions: Optional[np.ndarray]
+    velocities: Optional[np.ndarray]
+    energy: Optional[np.ndarray]
+    substeps: Optional[np.ndarray]
+    frames: int
+    interrupted: bool = False
+
+    ENERGY_COLUMNS = ("kinetic", "gravity", "spring", "total")
+
+
+def _energy_row(w: World) -> np.ndarray:
+    e = w.energy()
+    return np.array([e.kinetic, e.gravity, e.spring, e.total])
+
+
+def run(
+    self: World,
+    frames: int,
+    dt: float = 1 / 60,
+    substeps: Union[int, str] = 1,
+    *,
+    record: Iterable[str] = RECORDABLE,
+    every: int = 1,
+    progress: bool = False,
+    safety: Optional[float] = None,
+    max_substeps: Optional[int] = None,
+) -> Recording:
+    """Step the world `frames` frames of `dt` seconds (World.step with `substeps`, an int or
+    "auto") and return a Recording of the state every `every` frames.
+
+    record: which arrays to keep, of "positions", "velocities", "energy", "substeps".
+    progress: show a progress bar (tqdm, the libmss[plot] extra).
+    Ctrl+C stops the run at the next frame boundary and returns what was recorded, with
+    interrupted=True. A step error (UnstableError, ...) is raised as step() raises it; the
+    frames before it stay stepped."""
+    record = tuple(record)
+    unknown = [r for r in record if r not in RECORDABLE]
+    if unknown:
+        raise ValueError(f"record: unknown {unknown}; choose from {RECORDABLE}")
+    if frames < 0 or every < 1:
+        raise ValueError(f"frames must be >= 0 and every >= 1 (got frames={frames}, every={every})")
+    step_options = {}
+    if safety is not None:
+        step_options["safety"] = safety
+    if max_substeps is not None:
+        step_options["max_substeps"] = max_substeps
+    rows = frames // every + 1
+    n = self.particle_count
+    times = np.zeros(rows)
+    pos = np.zeros((rows, n, 2)) if "positions" in record else None
+    vel = np.zeros((rows, n, 2)) if "velocities" in record else None
+    energy = np.zeros((rows, 4)) if "energy" in record else None
+    used = np.zeros(rows, dtype=np.int64) if "substeps" in record else None
+
+    def keep(row: int, t: float, count: int) -> None:
+        times[row] = t
+        if pos is not None:
+            pos[row] = self.positions
+        if vel is not None:
+            vel[row] = self.velocities
+        if energy is not None:
+            energy[row] = _energy_row(self)
+        if used is not None:
+            used[row] = count
+
+    bar = None
+    if progress:
+        try:
+            from tqdm.auto import tqdm
+        except ImportError as e:  # pragma: no cover - the message is the point
+            raise ImportError("progress=True needs tqdm: pip install 'libmss[plot]' (or tqdm)") from e
+        bar = tqdm(total=frames, unit="frame")
+    keep(0, 0.0, 0)
+    row, done, interrupted = 1, 0, False
+    try:
+        for f in range(1, frames + 1):
+            count = self.step(dt, substeps, **step_options)
+            done = f
+            if f % every == 0:
+                keep(row, f * dt, count)
+                row += 1
+            if bar is not None:
+                bar.update(1)
+    except KeyboardInterrupt:
+        interrupted = True
+    finally:
+        if bar is not None:
+            bar.close()
+    cut = slice(0, row)
+    return Recording(
+        times=times[cut],
+        positions=None if pos is None else pos[cut],
+        velocities=None if vel is None else vel[cut],
+        energy=None if energy is None else energy[cut],
+        substeps=None if used is None else used[cut],
+        frames=done,
+        interrupted=interrupted,
+    )
