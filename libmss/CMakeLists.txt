@@ -79,6 +79,13 @@ if(NOT MSS_BUILD_PYTHON)
     VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mssConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/mssConfigVersion.cmake
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mss)
+  # mss.pc finds the prefix from where it lies: as many ".." as LIBDIR/pkgconfig has parts
+  if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+    set(MSS_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+  else()
+    string(REGEX REPLACE "[^/]+" ".." MSS_PC_UP "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
+    set(MSS_PC_PREFIX "\${pcfiledir}/${MSS_PC_UP}")
+  endif()
   configure_file(${CMAKE_CURRENT_SOURCE_DIR}/mss.pc.in ${CMAKE_CURRENT_BINARY_DIR}/mss.pc @ONLY)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mss.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endif()
