@@ -65,6 +65,7 @@ class World:
         walls: Optional[Walls] = (-1.0, -1.0, 1.0, 1.0),
         restitution: float = 0.75,
         contact_epsilon: float = 1e-6,
+        friction: float = 0.0,
         integrator: IntegratorName = "semi_implicit",
         point_damping: float = 0.0,
         spring_damping: float = 0.0,
@@ -119,6 +120,7 @@ class World:
     walls: Optional[Walls]
     restitution: float
     contact_epsilon: float
+    friction: float
     integrator: str
     point_damping: float
     spring_damping: float

@@ -133,7 +133,7 @@ static void mss__substep_euler(mss_world* w, double h) {
     v[2 * i] += hm * f[2 * i];
     v[2 * i + 1] += hm * f[2 * i + 1];
   }
-  mss__walls_enforce(w, x, v);
+  mss__walls_enforce(w, x, v, h);
 }
 
 /* The smallest clearances of particles to the four walls' contact lines. */
@@ -242,7 +242,7 @@ static void mss__substep_semi_implicit(mss_world* w, double h, mss__semi_implici
       c.hiy = mss__dmin(c.hiy, job->part[p].hiy);
     }
   }
-  if (walls && !mss__walls_untouched(w, c.lox, c.loy, c.hix, c.hiy)) mss__walls_push_out(w, w->s.x, w->s.v);
+  if (walls && !mss__walls_untouched(w, c.lox, c.loy, c.hix, c.hiy)) mss__walls_push_out(w, w->s.x, w->s.v, h);
 }
 
 /* Velocity Verlet, kick-drift-kick; f holds the force at the current state
@@ -260,7 +260,7 @@ static void mss__substep_verlet(mss_world* w, double h) {
     v[i] += hh * f[i] * im[i >> 1];
     x[i] += h * v[i];
   }
-  mss__walls_enforce(w, x, v);
+  mss__walls_enforce(w, x, v, h);
   mss__forces(w, x, v, f);
   for (i = 0; i < count; i++) v[i] += hh * f[i] * im[i >> 1];
 }
@@ -309,7 +309,7 @@ static void mss__substep_rk4(mss_world* w, double h) {
     x[i] += h / 6.0 * (sx[i] + vt[i]);
     v[i] += h / 6.0 * (sv[i] + a);
   }
-  mss__walls_enforce(w, x, v);
+  mss__walls_enforce(w, x, v, h);
 }
 
 mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {

@@ -290,8 +290,9 @@ static inline void mss__particle_force(const mss_world* w, const mss__external* 
 }
 #endif
 
-/* The wall rule applied to (x, v) in place, where some particle needs it. */
-void mss__walls_enforce(const mss_world* w, double* x, double* v);
+/* The wall rule applied to (x, v) in place after a sub-step of h seconds,
+ * where some particle needs it. */
+void mss__walls_enforce(const mss_world* w, double* x, double* v, double h);
 /* The walls in two parts, for loops that track the particles' clearances as
  * they go: untouched is true when the smallest clearances to the four walls'
  * contact lines, min over particles of x - (xmin + r + eps), y - (ymin + r +
@@ -299,7 +300,7 @@ void mss__walls_enforce(const mss_world* w, double* x, double* v);
  * exactly when the rule would touch no particle (the sign of a difference is
  * exact), or there are no walls; push_out is the rule for every particle. */
 bool mss__walls_untouched(const mss_world* w, double lox, double loy, double hix, double hiy);
-void mss__walls_push_out(const mss_world* w, double* x, double* v);
+void mss__walls_push_out(const mss_world* w, double* x, double* v, double h);
 
 /* The largest stable sub-step, with `rows` (2 n doubles) as working memory. */
 double mss__max_stable_dt(const mss_world* w, double* rows);

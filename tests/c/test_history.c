@@ -229,7 +229,10 @@ static void refused_calls_keep_redo_when_the_scene_is_too_large(void** state) {
   MSS_ASSERT_OK(mss_world_restore_initial(w)); /* empties it: one edit */
   MSS_ASSERT_OK(mss_world_undo_edit(w));  /* the chain again; redo holds the empty scene */
   assert_int_equal(info(w).redo_levels, 1);
-  MSS_ASSERT_OK(mss_world_set_history_limits(w, 256, index + 300)); /* the chain no longer fits */
+  /* room for what is held now (the index and the empty scene's snapshot) and a
+   * little more, so the chain's snapshot no longer fits */
+  MSS_ASSERT_OK(mss_world_set_history_limits(w, 256, info(w).bytes + 64));
+  assert_true(info(w).bytes > index);
   assert_int_equal(info(w).redo_levels, 1);
   s.a = 0;
   s.b = 1;

@@ -304,8 +304,70 @@ static void changing_K_rescales_derived_springs_only(void** state) {
   mss_world_destroy(w);
 }
 
+/* Coulomb friction at the walls: a particle sliding on the floor at 1 m/s
+ * with mu = 0.5 stops after v0^2 / (2 mu g) = 0.10204 m (g = 9.8), within
+ * v0 h (the first sub-step moves before the floor brakes it: a first-order
+ * lag) at h = 1/960 s, and stays stopped (vx exactly 0); with mu = 0 the
+ * floor keeps the tangent speed exactly, as the specification's rule says. */
+static void friction_stops_a_slide_where_coulomb_puts_it(void** state) {
+  const double v0 = 1.0, mu = 0.5, g = 9.8, h = 1.0 / 960.0;
+  mss_world* w = mss_test_empty(-g, 1);
+  double x0;
+  int f;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_set_walls(w, &(mss_walls){-1.0, -1.0, 1.0, 1.0}));
+  {
+    mss_world_def d;
+    MSS_ASSERT_OK(mss_world_get_def(w, &d));
+    d.friction = mu;
+    MSS_ASSERT_OK(mss_world_set_def(w, &d));
+  }
+  mss_test_particle(w, -0.9, -1.0 + 0.02 + 1e-6, v0, 0.0, 0.01, 0);
+  x0 = mss_world_positions(w)[0];
+  for (f = 0; f < 120; f++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 16));
+  assert_close(mss_world_positions(w)[0] - x0, v0 * v0 / (2.0 * mu * g), v0 * h);
+  assert_true(mss_world_velocities(w)[0] == 0.0);
+  mss_world_destroy(w);
+  /* no friction: the slide keeps its speed */
+  w = mss_test_empty(-g, 1);
+  mss_test_particle(w, -0.9, -1.0 + 0.02 + 1e-6, 0.5, 0.0, 0.01, 0);
+  for (f = 0; f < 60; f++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+  assert_true(mss_world_velocities(w)[0] == 0.5);
+  mss_world_destroy(w);
+}
+
+/* The specification's falling item with wall friction 0.5: after the chain
+ * lands it comes to rest, kinetic energy below 1e-6 J within 5 s (an impact
+ * no faster than g h rests instead of bouncing, and friction stops the
+ * slide); without friction the tangential motion would go on. */
+static void fallen_chain_with_friction_comes_to_rest(void** state) {
+  mss_world* w = mss_test_default_scene();
+  mss_world_def d;
+  mss_energy e;
+  int f, landed = -1;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_get_def(w, &d));
+  d.friction = 0.5;
+  MSS_ASSERT_OK(mss_world_set_def(w, &d));
+  MSS_ASSERT_OK(mss_world_remove_all_nails(w));
+  for (f = 0; f < 600 && landed < 0; f++) {
+    int32_t i;
+    MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+    for (i = 0; i < mss_world_particle_count(w); i++) {
+      if (mss_world_positions(w)[2 * i + 1] < -1.0 + 0.02 + 1e-3) landed = f;
+    }
+  }
+  assert_true(landed >= 0);
+  for (f = 0; f < 300; f++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+  MSS_ASSERT_OK(mss_world_energy(w, &e));
+  if (!(e.kinetic < 1e-6)) fail_msg("kinetic energy %g J 5 s after landing", e.kinetic);
+  mss_world_destroy(w);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+    cmocka_unit_test(friction_stops_a_slide_where_coulomb_puts_it),
+    cmocka_unit_test(fallen_chain_with_friction_comes_to_rest),
     cmocka_unit_test(free_fall_semi_implicit_closed_form),
     cmocka_unit_test(free_fall_euler_closed_form),
     cmocka_unit_test(spring_period_semi_implicit),

@@ -274,8 +274,8 @@ def test_9_falling_without_nails_settles_on_the_floor(scene: libmss.World) -> No
     and settles on the floor with the springs still holding it together. The floor has no friction,
     so the tangential sliding dies only with damping: c_p = 0.01 (item 5's toggle) is on. After 60 s
     every particle rests at y = ymin + r + eps, stays inside the box all along, every spring is back
-    at its rest length, and the vertical velocity is the discrete resting cycle of a sub-step h:
-    v = e g h / (1 + e (1 - h c_p / m)) after each push-out (fixed point of v <- -e (v (1 - h c_p/m) - g h))."""
+    at its rest length, and the vertical velocity is 0: an impact no faster than the g h gravity
+    gave in the sub-step is a rest on the wall (docs/physics.md, the wall rule), not a bounce."""
     scene.point_damping = 0.01
     run(scene, 2.0)
     scene.remove_all_nails()
@@ -287,6 +287,4 @@ def test_9_falling_without_nails_settles_on_the_floor(scene: libmss.World) -> No
     np.testing.assert_allclose(scene.positions[:, 1], floor, atol=1e-12, rtol=0)
     np.testing.assert_allclose(spring_lengths(scene), L, atol=1e-9, rtol=0)
     assert np.max(np.abs(scene.velocities[:, 0])) < 1e-9
-    h, gamma = FRAME, 0.01 / M
-    resting = E * G * h / (1 + E * (1 - h * gamma))
-    np.testing.assert_allclose(scene.velocities[:, 1], resting, rtol=1e-9)
+    assert np.array_equal(scene.velocities[:, 1], np.zeros(len(scene.velocities)))

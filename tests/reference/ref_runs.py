@@ -433,11 +433,11 @@ def falling(engine: str) -> Dict:
         "max_speed": float(np.max(np.hypot(*sim.velocities.T))),
         # how far any particle moved over the last FALL_STILL s (0: the positions no longer change)
         "final_motion": float(np.max(np.abs(pos[-1] - pos[-1 - int(round(FALL_STILL / sim.dt))]))),
-        # libmss's resting contact: each sub-step gravity (and damping) takes
-        # the speed u to u - h (g + gamma u) into the floor and the wall rule
-        # reflects it, so it settles at u = e g h / (1 + e (1 - gamma h))
-        # upward while the position stays at r + eps
-        "rest_speed": RESTITUTION * G * h / (1.0 + RESTITUTION * (1.0 - gamma * h)),
+        # libmss's resting contact: each sub-step gravity takes a particle at
+        # rest into the floor at g h, which the wall rule treats as a rest (an
+        # impact no faster than g h): its normal speed becomes 0, its position
+        # r + eps. What is left is the horizontal motion's exp(-gamma t) residue.
+        "rest_speed": 0.0,
         "final": final,
         # how far the worst circle reaches past a wall (negative: inside)
         "max_overlap": float(max(np.max(xmin - (final[:, 0] - RADIUS)), np.max(final[:, 0] + RADIUS - xmax),

@@ -3,6 +3,8 @@ damping 0.01) swings for 0.3 s, all its nails are removed, and it falls,
 bounces on the floor and comes to rest there, inside the walls. Box2D starts
 from the same state: the translator reads the libmss world at the release."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -27,9 +29,13 @@ def test_falling_chain_ends_at_rest_on_the_floor_inside_the_walls():
     """Physics: with point damping every motion dies out (gamma = c_p / m =
     1 /s, 30 s = 30 e-folds) and a frictionless floor holds the particles at
     y = -1 + r. libmss: every particle at y = -1 + r + eps exactly
-    (eps = 1e-6, the contact epsilon), its resting contact leaving only the
-    reflected speed e g h / (1 + e (1 - gamma h)) = 0.0175 m/s its wall rule
-    hands back each sub-step; Box2D: within its resting sink (0.28 mm) and
+    (eps = 1e-6, the contact epsilon), at rest on it (an impact no faster than
+    the g h of a sub-step is a rest: normal speed 0); what moves is the folded
+    chain ringing along the floor, its stretching modes decaying as
+    exp(-gamma t / 2), under a micrometre by now, so every speed is under
+    omega_max x 1 um, omega_max = 2 sqrt(k / m) = 51.6 rad/s (k = K / l = 6.67
+    N/m): 5.2e-5 m/s (it was 0.0175 m/s while the floor bounced a resting
+    particle every sub-step); Box2D: within its resting sink (0.28 mm) and
     truly at rest: not one coordinate changed over the last 5 s, and every
     speed is under the float32 stop speed F32 / (2 h) = 1.4e-5 m/s (the
     float32 residue the solver leaves in a stopped body's velocity)."""
@@ -37,7 +43,8 @@ def test_falling_chain_ends_at_rest_on_the_floor_inside_the_walls():
     b2 = R.falling(R.BOX2D)
     np.testing.assert_allclose(mss["final"][:, 1], R.WALLS[1] + R.RADIUS + 1e-6, rtol=0, atol=1e-12)
     assert mss["max_overlap"] <= 0.0
-    assert mss["max_speed"] <= mss["rest_speed"] + 1e-9
+    assert mss["final_motion"] < 1e-6  # the ringing, under a micrometre
+    assert mss["max_speed"] <= 2.0 * math.sqrt((1.0 / 0.15) / 0.01) * 1e-6
     np.testing.assert_allclose(b2["final"][:, 1], R.WALLS[1] + R.RADIUS, rtol=0, atol=BOX2D_SINK)
     assert b2["max_overlap"] <= BOX2D_SINK
     assert b2["final_motion"] == 0.0

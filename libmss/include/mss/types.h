@@ -78,6 +78,8 @@ typedef struct mss_walls {
     "share of the normal speed a wall contact gives back, reversed") \
   X(contact_epsilon, MSS_SETTING_DOUBLE, 1e-6, 0.0, INFINITY, 0, 0, "m", \
     "extra gap kept between a particle's radius and a wall") \
+  X(friction, MSS_SETTING_DOUBLE, 0.0, 0.0, INFINITY, 0, 0, "", \
+    "Coulomb friction coefficient of the walls: a contact takes mu |dv_n| from the tangent speed") \
   X(integrator, MSS_SETTING_INTEGRATOR, MSS_SEMI_IMPLICIT, 0, MSS_INTEGRATOR_COUNT_ - 1, 0, 0, "", \
     "how a sub-step advances the state") \
   X(point_damping, MSS_SETTING_DOUBLE, 0.0, 0.0, INFINITY, 0, 0, "N s/m", \
