@@ -148,7 +148,6 @@ MSS__SPRINGS_PAIRS(mss__springs_pairs_damped_half, 1, MSS__OUT2_HALF)
  * so the result is bit-identical to the SSE2 and scalar loops. */
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
 #include <immintrin.h>
-#define MSS_SIMD_QUADS 1
 
 #define MSS__OUT4_SCATTER(j, e, f01, f23)                                                            \
   do {                                                                                               \
@@ -237,7 +236,6 @@ static int mss__simd_level(void) {
 }
 #define MSS__QUADS(name, w, x, v, out, j0, j1) (mss__simd_level() >= 2 ? name(w, x, v, out, j0, j1) : (j0))
 #else
-#define MSS_SIMD_QUADS 0
 void mss__set_simd_level(int level) { (void)level; }
 #define MSS__QUADS(name, w, x, v, out, j0, j1) (j0)
 #endif

@@ -49,10 +49,6 @@ MSS__CLONES static mss_result mss__check_state_refresh_inv_mass_keep(mss_world* 
   return MSS_OK;
 }
 
-static mss_result mss__check_state_refresh_inv_mass(mss_world* w) {
-  return mss__check_state_refresh_inv_mass_keep(w, false);
-}
-
 /* true when every position and velocity is finite. */
 MSS__CLONES static bool mss__state_finite(const mss_world* w) {
   const size_t count = 2 * (size_t)w->s.n_particles;
@@ -402,7 +398,7 @@ mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t m
   if (!mss__finite(dt) || !(dt > 0.0)) return MSS_ERR_BAD_STEP;
   if (!mss__finite(safety)) return MSS_ERR_NOT_FINITE;
   if (!(safety > 0.0) || safety > 1.0 || max_substeps < 1) return MSS_ERR_BAD_VALUE;
-  if (mss__check_state_refresh_inv_mass(w) != MSS_OK) return MSS_ERR_BAD_STATE;
+  if (mss__check_state_refresh_inv_mass_keep(w, false) != MSS_OK) return MSS_ERR_BAD_STATE;
   hmax = safety * mss__max_stable_dt(w, w->f);
   if (!(hmax > 0.0)) return MSS_ERR_SUBSTEP_CAP;
   need = ceil(dt / hmax);

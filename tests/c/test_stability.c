@@ -296,20 +296,17 @@ static void verlet_period_error_is_second_order(void** state) {
   assert_close(log2(e2 / e3), 2.0, 0.1);
 }
 
-/* A 100 x 100 cloth dropped on the floor with every nail removed: finite and
- * inside the box every frame, with the automatic sub-step count. */
-static void cloth_100_dropped_stays_finite_and_inside(void** state) {
-  const int n = 100;
-  mss_world_def def = mss_default_world_def();
+/* An n x n cloth of default particles over x in [-0.8, 0.8], y in [0.1, 0.9],
+ * structural springs (k = K / l), hanging from its two top corners. */
+static mss_world* hanging_cloth(int n, mss_world_def def) {
   mss_world* w = NULL;
   double* xy = malloc(2 * sizeof(double) * n * n);
   int32_t* ends = malloc(2 * sizeof(int32_t) * 2 * n * (n - 1));
   int32_t i, j, s = 0;
-  int f;
-  (void)state;
+  assert_non_null(xy);
+  assert_non_null(ends);
   def.particle_capacity = n * n;
   def.spring_capacity = 2 * n * (n - 1);
-  def.spring_damping = 0.001;
   MSS_ASSERT_OK(mss_world_create(&def, &w));
   for (i = 0; i < n; i++) {
     for (j = 0; j < n; j++) {
@@ -331,13 +328,25 @@ static void cloth_100_dropped_stays_finite_and_inside(void** state) {
   MSS_ASSERT_OK(mss_world_add_springs(w, s, ends, NULL, NULL, NULL));
   MSS_ASSERT_OK(mss_world_nail(w, 0));
   MSS_ASSERT_OK(mss_world_nail(w, n - 1));
+  free(xy);
+  free(ends);
+  return w;
+}
+
+/* A 100 x 100 cloth dropped on the floor with every nail removed: finite and
+ * inside the box every frame, with the automatic sub-step count. */
+static void cloth_100_dropped_stays_finite_and_inside(void** state) {
+  mss_world_def def = mss_default_world_def();
+  mss_world* w;
+  int f;
+  (void)state;
+  def.spring_damping = 0.001;
+  w = hanging_cloth(100, def);
   MSS_ASSERT_OK(mss_world_remove_all_nails(w));
   for (f = 0; f < 120; f++) {
     MSS_ASSERT_OK(mss_world_step_auto(w, 1.0 / 60.0, 0.9, 256, NULL));
     assert_true(mss_world_inside_walls(w));
   }
-  free(xy);
-  free(ends);
   mss_world_destroy(w);
 }
 
@@ -409,38 +418,13 @@ static void energy_guard_particle_outside_or_at_rest(void** state) {
 static void implicit_solve_converges_on_a_stiff_cloth(void** state) {
   const int n = 40;
   mss_world_def def = mss_default_world_def();
-  mss_world* w = NULL;
-  double* xy = malloc(2 * sizeof(double) * n * n);
-  int32_t* ends = malloc(2 * sizeof(int32_t) * 2 * n * (n - 1));
-  int32_t i, j, s = 0;
+  mss_world* w;
   mss_solver_info info;
   (void)state;
-  def.particle_capacity = n * n;
-  def.spring_capacity = 2 * n * (n - 1);
   def.integrator = MSS_IMPLICIT;
   def.stiffness = 1e5;
   def.has_walls = false;
-  MSS_ASSERT_OK(mss_world_create(&def, &w));
-  for (i = 0; i < n; i++) {
-    for (j = 0; j < n; j++) {
-      xy[2 * (i * n + j)] = -0.8 + 1.6 * j / (n - 1);
-      xy[2 * (i * n + j) + 1] = 0.9 - 0.8 * i / (n - 1);
-      if (j + 1 < n) {
-        ends[2 * s] = i * n + j;
-        ends[2 * s + 1] = i * n + j + 1;
-        s++;
-      }
-      if (i + 1 < n) {
-        ends[2 * s] = i * n + j;
-        ends[2 * s + 1] = (i + 1) * n + j;
-        s++;
-      }
-    }
-  }
-  MSS_ASSERT_OK(mss_world_add_particles(w, n * n, xy, NULL, NULL, NULL, NULL, NULL));
-  MSS_ASSERT_OK(mss_world_add_springs(w, s, ends, NULL, NULL, NULL));
-  MSS_ASSERT_OK(mss_world_nail(w, 0));
-  MSS_ASSERT_OK(mss_world_nail(w, n - 1));
+  w = hanging_cloth(n, def);
   MSS_ASSERT_OK(mss_world_solver_info(w, &info));
   assert_int_equal(info.iterations, 0);
   {
@@ -456,8 +440,6 @@ static void implicit_solve_converges_on_a_stiff_cloth(void** state) {
     assert_true(most > 400);
   }
   assert_int_equal(info.max_iterations, 2 * 2 * n * n);
-  free(xy);
-  free(ends);
   mss_world_destroy(w);
 }
 

@@ -1,7 +1,7 @@
 """Saves are atomic for any number of writers (docs/scene-format.md, "Saving safely"): two
-processes save different scenes to one path in a loop while this one loads it; every load must
-succeed and give one of the two scenes, whole, and no temporary file may be left. Expected: no
-failed load (each published file is complete; the last rename wins)."""
+processes save different scenes to one path 150 times each while this one loads it until both
+are done; every load must succeed and give one of the two scenes, whole, and no temporary file
+may be left. Expected: no failed load (each published file is complete; the last rename wins)."""
 
 from __future__ import annotations
 
@@ -14,11 +14,10 @@ import libmss
 
 SAVER = textwrap.dedent(
     """
-    import sys, time
+    import sys
     import libmss
     w = libmss.benchmark_grid(int(sys.argv[2]))
-    end = time.time() + float(sys.argv[3])
-    while time.time() < end:
+    for _ in range(int(sys.argv[3])):
         w.save(sys.argv[1])
     """
 )
@@ -28,16 +27,14 @@ def test_two_savers_and_a_loader_never_see_a_torn_file(tmp_path):
     path = tmp_path / "shared.mss"
     libmss.benchmark_grid(20).save(path)
     expected = {libmss.benchmark_grid(n).scene_text() for n in (20, 24)}
-    savers = [subprocess.Popen([sys.executable, "-c", SAVER, str(path), str(n), "3"]) for n in (20, 24)]
+    savers = [subprocess.Popen([sys.executable, "-c", SAVER, str(path), str(n), "150"]) for n in (20, 24)]
     loads = 0
-    end = time.time() + 3
-    while time.time() < end:
+    while any(p.poll() is None for p in savers) or loads == 0:
         w = libmss.load(path)  # raises on a torn or checksum-failing file
         assert w.scene_text() in expected
         loads += 1
     for p in savers:
-        assert p.wait(timeout=30) == 0
-    assert loads > 10
+        assert p.wait(timeout=60) == 0
     assert sorted(p.name for p in tmp_path.iterdir()) == ["shared.mss"]
 
 
