@@ -71,6 +71,8 @@ class World:
         spring_damping: float = 0.0,
         stiffness: float = 1.0,
         drag_stiffness: float = 5.0,
+        substeps: int = 1,
+        auto_substeps: bool = False,
         threads: int = 1,
     ) -> None: ...
     # counts and capacities
@@ -126,6 +128,8 @@ class World:
     spring_damping: float
     stiffness: float
     drag_stiffness: float
+    substeps: int
+    auto_substeps: bool
     threads: int
     def set_energy_guard(self, on: bool = True, factor: float = 10.0) -> None: ...
     # building
@@ -158,7 +162,7 @@ class World:
     def step(
         self,
         dt: float,
-        substeps: Union[int, Literal["auto"]] = 1,
+        substeps: Union[int, Literal["auto"], None] = None,
         *,
         safety: float = 0.9,
         max_substeps: int = 1000,

@@ -13,7 +13,17 @@ void init_world_step(py::module_& m, py::class_<World>& world) {
       "step",
       [](World& W, double dt, py::handle substeps, double safety, long long max_substeps) -> long long {
         PyObject* obj = substeps.ptr();
-        if (PyLong_Check(obj) || (!PyUnicode_Check(obj) && PyIndex_Check(obj))) {
+        if (substeps.is_none()) {
+          // the world's own settings (mss_world_step_frame), with this call's safety and cap
+          mss_world_def d{};
+          check(mss_world_get_def(W.get(), &d));
+          if (!d.auto_substeps) {
+            check(W.without_gil([&] { return mss_world_step(W.get(), dt, d.substeps); }));
+            return d.substeps;
+          }
+          obj = nullptr;
+        }
+        if (obj != nullptr && (PyLong_Check(obj) || (!PyUnicode_Check(obj) && PyIndex_Check(obj)))) {
           int overflow = 0;
           py::object as_int = py::reinterpret_steal<py::object>(PyNumber_Index(obj));
           if (!as_int) throw py::error_already_set();
@@ -25,7 +35,7 @@ void init_world_step(py::module_& m, py::class_<World>& world) {
           check(W.without_gil([&] { return mss_world_step(W.get(), dt, count); }));
           return n;
         }
-        if (PyUnicode_Check(obj) && substeps.cast<std::string>() == "auto") {
+        if (obj == nullptr || (PyUnicode_Check(obj) && substeps.cast<std::string>() == "auto")) {
           const long long cap = std::min<long long>(max_substeps, std::numeric_limits<int32_t>::max());
           int32_t used = 0;
           const auto limit = static_cast<int32_t>(std::max<long long>(cap, -1));
@@ -34,12 +44,14 @@ void init_world_step(py::module_& m, py::class_<World>& world) {
         }
         throw py::type_error("substeps must be an int >= 1 or \"auto\"");
       },
-      py::arg("dt"), py::arg("substeps") = 1, py::kw_only(), py::arg("safety") = MSS_AUTO_SAFETY_DEFAULT,
+      py::arg("dt"), py::arg("substeps") = py::none(), py::kw_only(), py::arg("safety") = MSS_AUTO_SAFETY_DEFAULT,
       py::arg("max_substeps") = MSS_AUTO_MAX_SUBSTEPS_DEFAULT,
       R"doc(Advance the world by dt seconds in `substeps` equal sub-steps (mss_world_step);
 returns the number of sub-steps used.
 
-substeps="auto" picks the fewest n <= max_substeps with dt / n <= safety *
+substeps=None (the default) steps as the world's settings say: `substeps`
+sub-steps, or "auto" when `auto_substeps` is on (mss_world_step_frame), so a
+scene file reopens stepping as it was saved. substeps="auto" picks the fewest n <= max_substeps with dt / n <= safety *
 max_stable_dt() (mss_world_step_auto).
 The GIL is released while the C library steps: other Python threads run
 meanwhile (steps and file calls on one world take turns; do not change a

@@ -434,6 +434,17 @@ mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t m
   return MSS_OK;
 }
 
+mss_result mss_world_step_frame(mss_world* w, double dt, int32_t* out_substeps) {
+  mss_result r;
+  if (!w) return MSS_ERR_NULL;
+  if (w->s.def.auto_substeps) {
+    return mss_world_step_auto(w, dt, MSS_AUTO_SAFETY_DEFAULT, MSS_AUTO_MAX_SUBSTEPS_DEFAULT, out_substeps);
+  }
+  r = mss_world_step(w, dt, w->s.def.substeps);
+  if (r == MSS_OK && out_substeps) *out_substeps = w->s.def.substeps;
+  return r;
+}
+
 mss_result mss_world_solver_info(const mss_world* w, mss_solver_info* out) {
   if (!w || !out) return MSS_ERR_NULL;
   *out = w->solver;

@@ -205,6 +205,9 @@ static void step_rejects_bad_arguments_and_bad_state(void** state) {
   EXPECT_REFUSED(w, MSS_ERR_BAD_STEP, mss_world_step_auto(w, -1.0, 0.9, 10, NULL));
   MSS_ASSERT_OK(mss_world_set_stiffness(w, 10.0));
   EXPECT_REFUSED(w, MSS_ERR_SUBSTEP_CAP, mss_world_step_auto(w, 1.0 / 60.0, 0.9, 1, NULL));
+  /* a frame by the world's settings: the step's own checks */
+  assert_int_equal(mss_world_step_frame(NULL, 0.01, NULL), MSS_ERR_NULL);
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STEP, mss_world_step_frame(w, -1.0, NULL));
   mss_world_destroy(w);
 }
 

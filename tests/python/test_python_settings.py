@@ -102,3 +102,27 @@ def test_the_scene_format_documents_every_setting() -> None:
     doc = (ROOT / "docs" / "scene-format.md").read_text()
     for name in NAMES:
         assert f"| `{name} " in doc, name
+
+
+def test_step_without_a_count_steps_as_the_settings_say(tmp_path: pathlib.Path) -> None:
+    """step(dt) with no count uses the world's `substeps` (3 here) and, with `auto_substeps` on,
+    picks the count as step(dt, "auto") does. Expected: bit-identical positions to the explicit
+    calls step(dt, 3) and step(dt, "auto") on a twin world, and a saved file reopens with both
+    settings, so it steps the same way again."""
+    w = libmss.default_scene()
+    w.substeps = 3
+    twin = libmss.default_scene()
+    for _ in range(30):
+        assert w.step(1 / 60) == 3
+        twin.step(1 / 60, 3)
+    assert w.positions.tobytes() == twin.positions.tobytes()
+    w.auto_substeps = True
+    w.stiffness = 400.0
+    twin.stiffness = 400.0
+    for _ in range(30):
+        assert w.step(1 / 60) == twin.step(1 / 60, "auto")
+    assert w.positions.tobytes() == twin.positions.tobytes()
+    path = tmp_path / "steps.mss"
+    w.save(str(path))
+    again = libmss.load(str(path))
+    assert (again.substeps, again.auto_substeps) == (3, True)

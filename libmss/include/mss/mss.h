@@ -234,6 +234,15 @@ MSS_API mss_result mss_world_step_auto(mss_world* w, double dt, double safety, i
 #define MSS_AUTO_SAFETY_DEFAULT 0.9
 #define MSS_AUTO_MAX_SUBSTEPS_DEFAULT 1000
 
+/* Steps one frame of dt seconds the way the world's settings say:
+ * mss_world_step_auto(w, dt, MSS_AUTO_SAFETY_DEFAULT,
+ * MSS_AUTO_MAX_SUBSTEPS_DEFAULT, out_substeps) when auto_substeps is on, else
+ * mss_world_step(w, dt, substeps). This is how the viewer and Python's
+ * World.step(dt) step, so a scene file that holds the settings reopens
+ * stepping as it was saved. The count used goes to *out_substeps (may be
+ * NULL). Errors: those of the call it makes. */
+MSS_API mss_result mss_world_step_frame(mss_world* w, double dt, int32_t* out_substeps);
+
 /* The largest stable sub-step (s) of the world's integrator for the current
  * scene, from the Gershgorin bound on omega_max with damping included. It
  * depends on the current state too: a spring compressed below half its rest

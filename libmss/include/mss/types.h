@@ -60,6 +60,7 @@ typedef struct mss_walls {
 #define MSS_DEFAULT_WALLS {-1.0, -1.0, 1.0, 1.0}
 #define MSS_MAX_CAPACITY (INT32_MAX / 4) /* indices are int32, and 2 * capacity must fit too */
 #define MSS_THREADS_MAX 256
+#define MSS_MAX_SUBSTEPS 1000000 /* the most sub-steps a frame of mss_world_step_frame takes */
 #define MSS_SETTING_FIXED 1
 #define MSS_SETTING_RUNTIME 2
 
@@ -90,6 +91,10 @@ typedef struct mss_walls {
     "the global K: a derived spring has k = K / rest_length") \
   X(drag_stiffness, MSS_SETTING_DOUBLE, 5.0, 0.0, INFINITY, 1, 0, "N/m", \
     "k of the temporary drag spring: 5 N/m pulls a 0.01 kg particle along within about 0.1 s") \
+  X(substeps, MSS_SETTING_INT32, 1, 1, MSS_MAX_SUBSTEPS, 0, 0, "", \
+    "sub-steps per frame of mss_world_step_frame (the viewer's N, Python's step(dt))") \
+  X(auto_substeps, MSS_SETTING_BOOL, false, 0, 1, 0, 0, "", \
+    "mss_world_step_frame picks the count itself (mss_world_step_auto at its default safety and cap)") \
   X(threads, MSS_SETTING_INT32, 1, 0, MSS_THREADS_MAX, 0, MSS_SETTING_RUNTIME, "", \
     "threads a step uses (0: one per core); every count gives the same bits, and a world of fewer than MSS_PARALLEL_MIN_SPRINGS springs steps on one")
 
