@@ -21,19 +21,21 @@ build_c() { # build dir, extra cmake args...
 
 case "$cmd" in
   main)
-    scripts/setup.sh
-    build_c build -DMSS_BUILD_VIEWER=ON
+    # only what the viewer needs: no tests, no benchmarks, no Python
+    scripts/setup.sh main
+    build_c build-viewer -DMSS_BUILD_VIEWER=ON -DMSS_BUILD_TESTS=OFF -DMSS_BUILD_BENCH=OFF
     if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
-      exec build/viewer/mss-viewer "${@:2}"
+      exec build-viewer/viewer/mss-viewer "${@:2}"
     fi
     mkdir -p out
     echo "main: no display: running the demo script headless (SDL_VIDEODRIVER=dummy)"
-    SDL_VIDEODRIVER=dummy build/viewer/mss-viewer --script viewer/scripts/demo.txt --out-dir out "${@:2}"
-    echo "main: screenshots and state dumps written to out/:"
-    ls out
+    SDL_VIDEODRIVER=dummy build-viewer/viewer/mss-viewer --script viewer/scripts/demo.txt --out-dir out "${@:2}"
+    # what each file shows: the demo script's own comments, one per output
+    echo "main: screenshots in out/ (each NN_name.png has its state dump NN_name.json beside it):"
+    sed -n 's/^screenshot \([^ ]*\) *# *\(.*\)$/  out\/\1: \2/p' viewer/scripts/demo.txt
     ;;
   test)
-    scripts/setup.sh
+    scripts/setup.sh test
     echo "== C tests (Release, -Werror)"
     build_c build -DMSS_BUILD_VIEWER=ON
     (cd build && ctest --output-on-failure)
@@ -53,7 +55,7 @@ case "$cmd" in
       .venv/bin/python -m pytest -q tests/python tests/reference tests/viewer tests/bench
     ;;
   bench)
-    scripts/setup.sh
+    scripts/setup.sh bench
     build_c build
     .venv/bin/python -m pip install -q .
     .venv/bin/python bench/run.py --bin build/bench "${@:2}"

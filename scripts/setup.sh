@@ -1,18 +1,30 @@
 #!/usr/bin/env bash
-# Sets up a Debian 12 machine for libmss: the Debian packages it builds with,
-# and a Python venv (.venv) with the test and benchmark packages. Safe to run
-# again: it installs only what is missing.
+# Sets up a Debian 12 machine for libmss. Safe to run again: it installs
+# only what is missing.
+#   scripts/setup.sh main   what the viewer builds and runs with (Debian packages)
+#   scripts/setup.sh test   and what the tests need: cmocka, clang for the
+#                           sanitizers and the fuzzers, and a Python venv (.venv)
+#                           with the test and benchmark packages (the default)
+#   scripts/setup.sh bench  the same as test
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top"
+profile=${1:-test}
 
+# the viewer: SDL2, its TTF and image add-ons, Dear ImGui for the panel,
+# a font, and ffmpeg for --record
 packages=(
   build-essential cmake ninja-build pkg-config git
-  python3 python3-venv python3-dev
-  libcmocka-dev
-  libsdl2-dev libsdl2-ttf-dev libsdl2-image-dev fonts-dejavu-core
-  clang libclang-rt-14-dev
+  libsdl2-dev libsdl2-ttf-dev libsdl2-image-dev libimgui-dev fonts-dejavu-core ffmpeg
 )
+case "$profile" in
+  main) ;;
+  test | bench) packages+=(python3 python3-venv python3-dev libcmocka-dev clang libclang-rt-14-dev) ;;
+  *)
+    echo "usage: scripts/setup.sh [main|test|bench]" >&2
+    exit 2
+    ;;
+esac
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
@@ -26,6 +38,8 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
+
+if [ "$profile" = main ]; then exit 0; fi
 
 # The venv is rebuilt when the requirements change.
 stamp=.venv/.requirements

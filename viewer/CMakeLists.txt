@@ -1,7 +1,22 @@
 # mss-viewer: the SDL2 viewer (MSS_BUILD_VIEWER=ON). Needs SDL2, SDL2_ttf and
 # SDL2_image through pkg-config (Debian: libsdl2-dev libsdl2-ttf-dev
-# libsdl2-image-dev) and a monospace TTF font (fonts-dejavu-core).
+# libsdl2-image-dev), Dear ImGui for the parameter panel (Debian:
+# libimgui-dev, which ships the SDL_Renderer backend's source among its
+# examples) and a monospace TTF font (fonts-dejavu-core). The panel is C++;
+# the rest of the viewer and the library stay C99.
+enable_language(CXX)
 find_package(PkgConfig REQUIRED)
+pkg_check_modules(MSS_IMGUI REQUIRED IMPORTED_TARGET imgui)
+find_file(MSS_IMGUI_SDLRENDERER imgui_impl_sdlrenderer.cpp
+  PATHS /usr/share/doc/libimgui-dev/examples/backends /usr/share/imgui/backends /usr/local/share/imgui/backends
+  DOC "Dear ImGui's SDL_Renderer backend source (Debian: libimgui-dev)")
+find_path(MSS_IMGUI_BACKENDS imgui_impl_sdlrenderer.h
+  PATHS /usr/include/imgui/backends /usr/local/include/imgui/backends
+  DOC "the directory of Dear ImGui's backend headers")
+if(NOT MSS_IMGUI_SDLRENDERER OR NOT MSS_IMGUI_BACKENDS)
+  message(FATAL_ERROR "mss-viewer: Dear ImGui's SDL_Renderer backend (imgui_impl_sdlrenderer.cpp/.h) not found: "
+                      "install libimgui-dev, or set MSS_IMGUI_SDLRENDERER and MSS_IMGUI_BACKENDS")
+endif()
 pkg_check_modules(MSS_SDL2 REQUIRED IMPORTED_TARGET sdl2)
 pkg_check_modules(MSS_SDL2_TTF REQUIRED IMPORTED_TARGET SDL2_ttf)
 pkg_check_modules(MSS_SDL2_IMAGE REQUIRED IMPORTED_TARGET SDL2_image)
@@ -28,9 +43,16 @@ add_executable(mss-viewer
   script.c
   dump.c
   scene.c
+  panel.cpp
 )
-target_link_libraries(mss-viewer PRIVATE mss::mss PkgConfig::MSS_SDL2 PkgConfig::MSS_SDL2_TTF PkgConfig::MSS_SDL2_IMAGE)
+# ImGui's backend is its code, built with its own warnings, not ours
+add_library(mss-imgui-sdlrenderer STATIC ${MSS_IMGUI_SDLRENDERER})
+target_include_directories(mss-imgui-sdlrenderer PUBLIC ${MSS_IMGUI_BACKENDS})
+target_link_libraries(mss-imgui-sdlrenderer PUBLIC PkgConfig::MSS_IMGUI PkgConfig::MSS_SDL2)
+target_link_libraries(mss-viewer PRIVATE mss::mss mss-imgui-sdlrenderer PkgConfig::MSS_SDL2 PkgConfig::MSS_SDL2_TTF
+                                         PkgConfig::MSS_SDL2_IMAGE)
 target_compile_options(mss-viewer PRIVATE ${MSS_WARNINGS})
+set_source_files_properties(panel.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 # _POSIX_C_SOURCE: mkdir() for --out-dir under strict C99
 target_compile_definitions(mss-viewer PRIVATE _POSIX_C_SOURCE=200809L
   MSS_VIEWER_FONT_PATH="${MSS_VIEWER_FONT}")

@@ -5,8 +5,9 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 
-static const char* const mode_names[MODE_COUNT_] = {"CREATE", "ATTACH", "NAIL", "DRAG"};
+static const char* const mode_names[MODE_COUNT_] = {"CREATE", "ATTACH", "NAIL", "DRAG", "DELETE"};
 const char* app_mode_name(app_mode mode) {
   return (mode >= 0 && mode < MODE_COUNT_) ? mode_names[mode] : "?";
 }
@@ -30,12 +31,14 @@ void app_message(app* a, const char* fmt, ...) {
   }
 }
 
-double app_stiffness(const app* a) { return (double)a->k_tenths / 10.0; }
-
-double app_world_stiffness(const app* a) {
+mss_world_def app_def(const app* a) {
   mss_world_def d;
-  return mss_world_get_def(a->world, &d) == MSS_OK ? d.stiffness : app_stiffness(a);
+  if (mss_world_get_def(a->world, &d) != MSS_OK) d = mss_default_world_def();
+  return d;
 }
+
+int app_substeps_set(const app* a) { return (int)app_def(a).substeps; }
+int app_auto_substeps(const app* a) { return app_def(a).auto_substeps ? 1 : 0; }
 
 int app_stiffness_in_key_range(double k) {
   return k >= APP_K_MIN_TENTHS / 10.0 && k <= APP_K_MAX_TENTHS / 10.0;
@@ -46,50 +49,21 @@ static int clamp_k_tenths(long t) {
   return (int)(t < APP_K_MIN_TENTHS ? APP_K_MIN_TENTHS : t > APP_K_MAX_TENTHS ? APP_K_MAX_TENTHS : t);
 }
 
-/* The world's walls are the window's box (view_walls). */
-static mss_result walls_from_view(app* a) {
-  const mss_walls walls = view_walls(&a->view);
-  return mss_world_set_walls(a->world, &walls);
-}
-
-/* The on/off controls' values, into the world. */
-static mss_result push_point_damping(app* a) {
-  return mss_world_set_point_damping(a->world, a->point_damping ? APP_POINT_DAMPING : 0.0);
-}
-
-static mss_result push_spring_damping(app* a) {
-  return mss_world_set_spring_damping(a->world, a->spring_damping ? APP_SPRING_DAMPING : 0.0);
-}
-
-/* G switches the library's gravity on and off */
-static mss_result push_gravity(app* a) {
-  const mss_world_def d = mss_default_world_def();
-  return mss_world_set_gravity(a->world, a->gravity ? d.gravity[0] : 0.0, a->gravity ? d.gravity[1] : 0.0);
-}
-
-/* Pushes every viewer control into the world: used at start and after I,
- * since mss_world_restore_initial() brings back the parameters of the initial
- * scene, which may differ from the window's walls at that moment. */
-static void apply_controls(app* a) {
-  mss_world_set_stiffness(a->world, app_stiffness(a));
-  push_point_damping(a);
-  push_spring_damping(a);
-  push_gravity(a);
-  mss_world_set_integrator(a->world, a->integrator);
-  walls_from_view(a);
-  mss_world_set_energy_guard(a->world, a->energy_guard > 1.0,
-                             a->energy_guard > 1.0 ? a->energy_guard : MSS_ENERGY_GUARD_DEFAULT_FACTOR);
-}
-
-/* The viewer's own changes (its walls following the window, the controls
- * after I or an open) are not the user's edits: they are applied without
- * being recorded, so one key is one step in the edit history. */
-static mss_result unrecorded_walls(app* a) {
+/* The viewer's own changes (its walls following the window, the guard, the
+ * state before a slider drag) are not the user's edits: they are applied
+ * without being recorded, so one key is one step in the edit history. */
+static mss_result unrecorded_def(app* a, const mss_world_def* d) {
   mss_result r;
   mss_world_set_history_recording(a->world, false);
-  r = walls_from_view(a);
+  r = mss_world_set_def(a->world, d);
   mss_world_set_history_recording(a->world, true);
   return r;
+}
+
+static mss_result unrecorded_walls(app* a) {
+  mss_world_def d = app_def(a);
+  d.walls = view_walls(&a->view);
+  return unrecorded_def(a, &d);
 }
 
 /* No particle picked: the attach mode starts over with its next click. */
@@ -104,48 +78,65 @@ static void forget_unstable(app* a) {
   if (a->last_status == MSS_ERR_UNSTABLE) a->last_status = MSS_OK;
 }
 
-/* The HUD's controls from what the world holds (after an undo, a redo or an
- * open changed its parameters). */
-static void controls_from_world(app* a) {
-  mss_world_def d;
-  if (mss_world_get_def(a->world, &d) != MSS_OK) return;
-  a->k_tenths = clamp_k_tenths((long)(d.stiffness * 10.0 + 0.5));
-  a->integrator = d.integrator;
-  a->point_damping = d.point_damping != 0.0;
-  a->spring_damping = d.spring_damping != 0.0;
-  a->gravity = d.gravity[0] != 0.0 || d.gravity[1] != 0.0;
+/* The switches' "on" values follow what the world holds (after an undo, a
+ * redo or an open changed its settings), so P after an open switches that
+ * scene's damping off and back on. */
+static void switches_from_world(app* a) {
+  const mss_world_def d = app_def(a);
+  if (d.point_damping != 0.0) a->point_damping_on = d.point_damping;
+  if (d.spring_damping != 0.0) a->spring_damping_on = d.spring_damping;
+  if (d.gravity[0] != 0.0 || d.gravity[1] != 0.0) {
+    a->gravity_on[0] = d.gravity[0];
+    a->gravity_on[1] = d.gravity[1];
+  }
   /* indices picked before may not exist any more */
   clear_selection(a);
   forget_unstable(a);
 }
 
+/* The viewer's controls at start and after I: create mode, running, the
+ * course's values for the switches and for new particles. */
 static void reset_controls(app* a) {
-  a->k_tenths = a->scene == SCENE_CLOTH100 ? SCENE_CLOTH_K_TENTHS
-                                           : clamp_k_tenths(lround(10.0 * mss_default_world_def().stiffness));
-  a->substeps = 1;
-  a->auto_substeps = (a->scene == SCENE_CLOTH100); /* the cloth needs more than one */
-  a->substeps_used = a->substeps;
-  a->integrator = mss_default_world_def().integrator;
-  a->point_damping = 0;
-  a->spring_damping = 0;
-  a->gravity = 1;
+  const mss_world_def d = mss_default_world_def();
+  const mss_particle_def p = mss_default_particle_def();
+  a->mode = MODE_CREATE;
+  a->point_damping_on = APP_POINT_DAMPING;
+  a->spring_damping_on = APP_SPRING_DAMPING;
+  a->gravity_on[0] = d.gravity[0];
+  a->gravity_on[1] = d.gravity[1];
+  a->new_mass = p.mass;
+  a->new_radius = p.radius;
   a->paused = 0;
   a->step_once = 0;
+  a->preview_open = 0;
+  a->auto_capped = 0;
   clear_selection(a);
   a->last_status = MSS_OK;
+  a->last_edit = MSS_OK;
 }
 
-mss_result app_init(app* a, scene_kind scene, int width, int height, double energy_guard) {
+static void set_scene_label(app* a, const char* label) {
+  const size_t n = strlen(label), room = sizeof a->scene_label - 1;
+  /* a long file name keeps its end, which tells it apart */
+  if (n <= room) {
+    memcpy(a->scene_label, label, n + 1);
+  } else {
+    memcpy(a->scene_label, "...", 3);
+    memcpy(a->scene_label + 3, label + n - (room - 3), room - 3 + 1);
+  }
+}
+
+mss_result app_init(app* a, scene_kind scene, int width, int height, int panel, double energy_guard) {
   mss_world_def def = mss_default_world_def();
   mss_result r;
   memset(a, 0, sizeof *a);
   a->scene = scene;
-  a->view.width = width;
-  a->view.height = height;
+  set_scene_label(a, scene_name(scene));
+  a->view = view_make(width, height);
+  a->view.panel = a->show_panel = panel;
   a->energy_guard = energy_guard;
-  a->mode = MODE_CREATE;
   reset_controls(a);
-  scene_capacity(scene, &def.particle_capacity, &def.spring_capacity);
+  scene_settings(scene, &def);
   def.walls = view_walls(&a->view);
   def.has_walls = 1;
   r = mss_world_create(&def, &a->world);
@@ -153,7 +144,8 @@ mss_result app_init(app* a, scene_kind scene, int width, int height, double ener
     app_message(a, "mss_world_create: %s", mss_result_string(r));
     return r;
   }
-  apply_controls(a);
+  mss_world_set_energy_guard(a->world, energy_guard > 1.0, energy_guard > 1.0 ? energy_guard : MSS_ENERGY_GUARD_DEFAULT_FACTOR);
+  a->substeps_used = def.substeps;
   r = scene_build(scene, a->world);
   if (r == MSS_OK) r = mss_world_mark_initial(a->world);
   if (r != MSS_OK) {
@@ -177,37 +169,77 @@ double app_sim_time(const app* a) { return (double)a->sim_frames * APP_FRAME_DT;
 /* The sub-step h for n sub-steps per frame. */
 static double substep_h(int n) { return APP_FRAME_DT / (double)(n > 0 ? n : 1); }
 
-double app_substep_h(const app* a) { return substep_h(a->auto_substeps ? a->substeps_used : a->substeps); }
+double app_substep_h(const app* a) { return substep_h(app_auto_substeps(a) ? a->substeps_used : app_substeps_set(a)); }
 
 int app_stability_warning(const app* a) {
   /* automatic sub-steps re-check the bound every frame: only the cap can
    * leave a frame above it */
-  if (a->auto_substeps) return a->auto_capped;
+  if (app_auto_substeps(a)) return a->auto_capped;
   return app_substep_h(a) > mss_world_max_stable_dt(a->world);
+}
+
+static double now_ms(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return 1e3 * (double)t.tv_sec + 1e-6 * (double)t.tv_nsec;
+}
+
+float app_plot_last(const app* a, app_series s) {
+  if (a->plot.count == 0) return 0.0f;
+  return a->plot.v[s][(a->plot.next + APP_PLOT_SAMPLES - 1) % APP_PLOT_SAMPLES];
+}
+
+/* One sample of every series: O(n + m), like drawing the frame. */
+static void plot_sample(app* a) {
+  app_plot* p = &a->plot;
+  mss_energy e;
+  float v[SERIES_COUNT_];
+  int s;
+  if (mss_world_energy(a->world, &e) != MSS_OK) e.kinetic = e.spring = e.gravity = e.total = 0.0;
+  v[SERIES_KINETIC] = (float)e.kinetic;
+  v[SERIES_SPRING] = (float)e.spring;
+  v[SERIES_GRAVITY] = (float)e.gravity;
+  v[SERIES_TOTAL] = (float)e.total;
+  v[SERIES_STEP_MS] = (float)a->step_ms;
+  v[SERIES_FRAME_MS] = (float)a->frame_ms;
+  v[SERIES_H] = (float)app_substep_h(a);
+  v[SERIES_H_MAX] = (float)mss_world_max_stable_dt(a->world);
+  for (s = 0; s < SERIES_COUNT_; ++s) p->v[s][p->next] = v[s];
+  p->next = (p->next + 1) % APP_PLOT_SAMPLES;
+  if (p->count < APP_PLOT_SAMPLES) p->count++;
+}
+
+static mss_result step_frame(app* a) {
+  mss_result r;
+  int32_t used = 0;
+  if (!app_auto_substeps(a)) {
+    r = mss_world_step_frame(a->world, APP_FRAME_DT, &used);
+    if (r == MSS_OK) a->substeps_used = used;
+    a->auto_capped = 0;
+    return r;
+  }
+  /* the viewer's own cap: a frame must still draw at 60 Hz */
+  r = mss_world_step_auto(a->world, APP_FRAME_DT, MSS_AUTO_SAFETY_DEFAULT, APP_AUTO_MAX_SUBSTEPS, &used);
+  a->auto_capped = r == MSS_ERR_SUBSTEP_CAP;
+  if (r == MSS_ERR_SUBSTEP_CAP) {
+    /* no count within the cap is stable (e.g. undamped Euler): step at the
+     * cap anyway so the scene keeps moving, and let the HUD warn */
+    used = APP_AUTO_MAX_SUBSTEPS;
+    r = mss_world_step(a->world, APP_FRAME_DT, used);
+  }
+  if (r == MSS_OK) a->substeps_used = used;
+  return r;
 }
 
 void app_frame(app* a) {
   mss_result r;
+  double t0;
   ++a->frame;
   if (a->paused && !a->step_once) return;
   a->step_once = 0;
-  if (a->auto_substeps) {
-    int32_t used = 0;
-    r = mss_world_step_auto(a->world, APP_FRAME_DT, MSS_AUTO_SAFETY_DEFAULT, APP_AUTO_MAX_SUBSTEPS, &used);
-    if (r == MSS_ERR_SUBSTEP_CAP) {
-      /* no count within the cap is stable (e.g. undamped Euler): step at the
-       * cap anyway so the scene keeps moving, and let the HUD warn */
-      used = APP_AUTO_MAX_SUBSTEPS;
-      r = mss_world_step(a->world, APP_FRAME_DT, used);
-      a->auto_capped = 1;
-    } else {
-      a->auto_capped = 0;
-    }
-    if (r == MSS_OK) a->substeps_used = used;
-  } else {
-    r = mss_world_step(a->world, APP_FRAME_DT, a->substeps);
-    a->substeps_used = a->substeps;
-  }
+  t0 = now_ms();
+  r = step_frame(a);
+  a->step_ms = now_ms() - t0;
   if (r != MSS_OK && r != a->last_status) {
     app_message(a, "step: %s", mss_result_string(r));
   } else if (r == MSS_OK && a->last_status == MSS_ERR_UNSTABLE) {
@@ -215,6 +247,7 @@ void app_frame(app* a) {
   }
   a->last_status = r;
   if (r == MSS_OK) ++a->sim_frames;
+  plot_sample(a);
 }
 
 /* ---- commands ------------------------------------------------------------ */
@@ -235,77 +268,144 @@ void app_set_mode(app* a, app_mode mode) {
   app_message(a, "mode %s", app_mode_name(mode));
 }
 
-void app_toggle_point_damping(app* a) {
-  a->point_damping = !a->point_damping;
-  a->last_edit = push_point_damping(a);
-  if (a->point_damping) {
-    app_message(a, "point damping on (%g N s/m)", APP_POINT_DAMPING);
-  } else {
-    app_message(a, "point damping off");
+/* What a settings edit changed, as "name value" for each row that differs. */
+static void describe_change(app* a, const mss_world_def* before, const mss_world_def* after) {
+  char text[APP_MESSAGE_LEN] = "";
+  size_t used = 0;
+  int32_t i, n = mss_setting_count();
+  for (i = 0; i < n; ++i) {
+    const mss_setting_info* s = mss_setting_at(i);
+    double x[4], y[4];
+    int k, differs = 0;
+    mss_def_get_setting(before, i, x);
+    mss_def_get_setting(after, i, y);
+    for (k = 0; k < s->count; ++k) differs |= x[k] != y[k];
+    if (!differs || used + 2 >= sizeof text) continue;
+    used += (size_t)snprintf(text + used, sizeof text - used, "%s%s", used ? ", " : "", s->name);
+    for (k = 0; k < s->count && used + 2 < sizeof text; ++k) {
+      if (s->kind == MSS_SETTING_INTEGRATOR) {
+        used += (size_t)snprintf(text + used, sizeof text - used, " %s", mss_integrator_name((mss_integrator)(int)y[k]));
+      } else {
+        used += (size_t)snprintf(text + used, sizeof text - used, " %.4g", y[k]);
+      }
+    }
   }
+  app_message(a, "%s", used ? text : "no change");
+}
+
+/* One recorded edit of the settings, reported. */
+static void edit_def(app* a, const mss_world_def* d) {
+  const mss_world_def before = app_def(a);
+  app_commit_preview(a);
+  a->last_edit = mss_world_set_def(a->world, d);
+  if (a->last_edit == MSS_OK) {
+    describe_change(a, &before, d);
+  } else {
+    app_message(a, "settings: %s", mss_result_string(a->last_edit));
+  }
+}
+
+void app_edit_def(app* a, const mss_world_def* d) { edit_def(a, d); }
+
+void app_preview_def(app* a, const mss_world_def* d) {
+  if (!a->preview_open) {
+    a->preview_before = app_def(a);
+    a->preview_open = 1;
+  }
+  a->last_edit = unrecorded_def(a, d);
+  if (a->last_edit != MSS_OK) app_message(a, "settings: %s", mss_result_string(a->last_edit));
+}
+
+void app_commit_preview(app* a) {
+  mss_world_def now;
+  if (!a->preview_open) return;
+  a->preview_open = 0;
+  now = app_def(a);
+  /* the edit's snapshot is the scene before the drag, its value the last one */
+  unrecorded_def(a, &a->preview_before);
+  a->last_edit = mss_world_set_def(a->world, &now);
+  if (a->last_edit == MSS_OK) describe_change(a, &a->preview_before, &now);
+}
+
+void app_toggle_point_damping(app* a) {
+  mss_world_def d = app_def(a);
+  d.point_damping = d.point_damping != 0.0 ? 0.0 : a->point_damping_on;
+  edit_def(a, &d);
 }
 
 void app_toggle_spring_damping(app* a) {
-  a->spring_damping = !a->spring_damping;
-  a->last_edit = push_spring_damping(a);
-  if (a->spring_damping) {
-    app_message(a, "spring damping on (%g N s/m)", APP_SPRING_DAMPING);
-  } else {
-    app_message(a, "spring damping off");
-  }
+  mss_world_def d = app_def(a);
+  d.spring_damping = d.spring_damping != 0.0 ? 0.0 : a->spring_damping_on;
+  edit_def(a, &d);
 }
 
 void app_change_stiffness(app* a, int delta_tenths) {
-  const double before = app_world_stiffness(a);
-  a->k_tenths = clamp_k_tenths((long)a->k_tenths + delta_tenths);
-  a->last_edit = mss_world_set_stiffness(a->world, app_stiffness(a));
-  if (!app_stiffness_in_key_range(before)) {
+  mss_world_def d = app_def(a);
+  const double before = d.stiffness;
+  d.stiffness = clamp_k_tenths(lround(before * 10.0) + delta_tenths) / 10.0;
+  edit_def(a, &d);
+  if (a->last_edit == MSS_OK && !app_stiffness_in_key_range(before)) {
     /* a scene opened with K outside the keys' range comes into it */
-    app_message(a, "K = %.1f N (was %.3g, outside the keys' range %g-%g)", app_stiffness(a), before,
+    app_message(a, "K = %.1f N (was %.3g, outside the keys' range %g-%g)", d.stiffness, before,
                 APP_K_MIN_TENTHS / 10.0, APP_K_MAX_TENTHS / 10.0);
-  } else {
-    app_message(a, "K = %.1f N", app_stiffness(a));
+  } else if (a->last_edit == MSS_OK) {
+    app_message(a, "K = %.1f N", d.stiffness);
   }
 }
 
 void app_set_substeps(app* a, int n) {
-  if (n < 1 || n > 9) return;
-  a->substeps = n;
-  a->auto_substeps = 0;
-  app_message(a, "%d sub-step%s per frame, h = %.4g s", n, n == 1 ? "" : "s", substep_h(n));
+  mss_world_def d = app_def(a);
+  if (n < 1 || n > APP_AUTO_MAX_SUBSTEPS) return;
+  d.substeps = n;
+  d.auto_substeps = false;
+  edit_def(a, &d);
+  if (a->last_edit == MSS_OK) {
+    a->substeps_used = n;
+    app_message(a, "%d sub-step%s per frame, h = %.4g s", n, n == 1 ? "" : "s", substep_h(n));
+  }
 }
 
 void app_toggle_auto_substeps(app* a) {
-  a->auto_substeps = !a->auto_substeps;
-  app_message(a, "automatic sub-steps %s", a->auto_substeps ? "on" : "off");
+  mss_world_def d = app_def(a);
+  d.auto_substeps = !d.auto_substeps;
+  edit_def(a, &d);
+  if (a->last_edit == MSS_OK) app_message(a, "automatic sub-steps %s", d.auto_substeps ? "on" : "off");
 }
 
 void app_set_integrator(app* a, mss_integrator integrator) {
-  a->last_edit = mss_world_set_integrator(a->world, integrator);
-  if (a->last_edit == MSS_OK) a->integrator = integrator;
-  app_message(a, "integrator %s", mss_integrator_name(a->integrator));
+  mss_world_def d = app_def(a);
+  d.integrator = integrator;
+  edit_def(a, &d);
+  app_message(a, "integrator %s", mss_integrator_name(app_def(a).integrator));
 }
 
 void app_cycle_integrator(app* a) {
-  app_set_integrator(a, (mss_integrator)((a->integrator + 1) % MSS_INTEGRATOR_COUNT_));
+  app_set_integrator(a, (mss_integrator)((app_def(a).integrator + 1) % MSS_INTEGRATOR_COUNT_));
 }
 
 void app_toggle_gravity(app* a) {
-  a->gravity = !a->gravity;
-  a->last_edit = push_gravity(a);
-  app_message(a, "gravity %s", a->gravity ? "on" : "off");
+  mss_world_def d = app_def(a);
+  const int on = d.gravity[0] != 0.0 || d.gravity[1] != 0.0;
+  d.gravity[0] = on ? 0.0 : a->gravity_on[0];
+  d.gravity[1] = on ? 0.0 : a->gravity_on[1];
+  edit_def(a, &d);
+  if (a->last_edit == MSS_OK) app_message(a, "gravity %s", on ? "off" : "on");
 }
 
 void app_initialize(app* a) {
   end_drag_if_any(a);
+  app_commit_preview(a);
+  /* the initial scene brings its settings back (K, sub-steps, integrator ...) */
   a->last_edit = mss_world_restore_initial(a->world);
   reset_controls(a);
-  /* one edit for I: the controls it resets come with it */
-  mss_world_set_history_recording(a->world, false);
-  apply_controls(a);
-  mss_world_set_history_recording(a->world, true);
+  switches_from_world(a);
+  /* one edit for I: the walls of this window come with it */
+  unrecorded_walls(a);
+  a->view = view_make(a->view.width, a->view.height);
+  a->view.panel = a->show_panel;
   a->sim_frames = 0;
-  app_message(a, "initialized: scene and controls reset");
+  a->substeps_used = app_substeps_set(a);
+  app_message(a, "initialized: the initial scene, its settings, create mode, the view");
 }
 
 void app_remove_nails(app* a) {
@@ -344,6 +444,32 @@ void app_single_step(app* a) {
 
 void app_toggle_help(app* a) { a->show_help = !a->show_help; }
 
+void app_toggle_panel(app* a) {
+  a->show_panel = !a->show_panel;
+  a->view.panel = a->show_panel;
+  /* the scene's room changed: its walls follow, as after a resize */
+  a->last_edit = unrecorded_walls(a);
+  app_message(a, "panel %s", a->show_panel ? "shown (F1 hides it)" : "hidden (F1 shows it)");
+}
+
+void app_reset_view(app* a) {
+  a->view.zoom = 1.0;
+  a->view.cx = a->view.cy = 0.0;
+  app_message(a, "view: zoom 1");
+}
+
+void app_zoom(app* a, double sx, double sy, double factor) {
+  view_zoom_at(&a->view, sx, sy, factor);
+  app_message(a, "view: zoom %.3g", a->view.zoom);
+}
+
+void app_zoom_centre(app* a, double factor) {
+  const view_rect b = view_box(&a->view);
+  app_zoom(a, b.x + 0.5 * b.w, b.y + 0.5 * b.h, factor);
+}
+
+void app_pan(app* a, double dx_px, double dy_px) { view_pan(&a->view, dx_px, dy_px); }
+
 /* ---- scene files and the edit history ------------------------------------- */
 
 static void set_scene_path(app* a, const char* path) {
@@ -377,7 +503,13 @@ int app_open(app* a, const char* path) {
   /* the walls follow the window, as always; the opened scene is what I brings back */
   unrecorded_walls(a);
   mss_world_mark_initial(a->world);
-  controls_from_world(a);
+  switches_from_world(a);
+  {
+    /* the dump and the panel name the file now, not the scene it replaced */
+    const char* base = strrchr(a->scene_path, '/');
+    set_scene_label(a, base ? base + 1 : a->scene_path);
+  }
+  a->substeps_used = app_substeps_set(a);
   a->sim_frames = 0;
   app_message(a, "opened %s: %d particles, %d springs (Ctrl+Z undoes the open)", a->scene_path,
               (int)mss_world_particle_count(a->world), (int)mss_world_spring_count(a->world));
@@ -392,7 +524,7 @@ static void travel(app* a, int undo) {
   if (a->last_edit == MSS_OK) {
     /* a step recorded under another window size brings back its walls */
     unrecorded_walls(a);
-    controls_from_world(a);
+    switches_from_world(a);
   }
   mss_world_history_info(a->world, &h);
   if (a->last_edit == MSS_OK) {
@@ -412,7 +544,11 @@ void app_redo_edit(app* a) { travel(a, 0); }
 static int32_t pick(app* a, const char* what, double x, double y) {
   int32_t i = -1;
   if (mss_world_pick(a->world, x, y, MSS_PICK_RADIUS_DEFAULT, &i) != MSS_OK) i = -1;
-  if (i < 0) app_message(a, "%s: no particle within %.2f m", what, MSS_PICK_RADIUS_DEFAULT);
+  if (i < 0) {
+    /* nothing was tried: the last edit's status is not this click's */
+    a->last_edit = MSS_OK;
+    app_message(a, "%s: no particle within %.2f m", what, MSS_PICK_RADIUS_DEFAULT);
+  }
   return i;
 }
 
@@ -455,6 +591,8 @@ void app_mouse_press(app* a, double x, double y) {
       mss_particle_def p = mss_default_particle_def();
       p.x = x;
       p.y = y;
+      p.mass = a->new_mass;
+      p.radius = a->new_radius;
       a->last_edit = mss_world_add_particle(a->world, &p, &i);
       if (a->last_edit == MSS_OK) {
         app_message(a, "create: particle %d at (%.3f, %.3f)", (int)i, x, y);

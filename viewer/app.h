@@ -12,65 +12,101 @@
 #include "scene.h"
 #include "view.h"
 
+#ifdef __cplusplus
+extern "C" { /* panel.cpp */
+#endif
+
 #define APP_FRAME_HZ 60             /* frames per simulated second, and the live window's pace */
 #define APP_FRAME_DT (1.0 / APP_FRAME_HZ) /* s simulated per frame */
 /* The library's defaults (mss_default_world_def, mss.h) are the viewer's:
  * gravity, K, the integrator, the drag stiffness, the capacities, the pick
  * radius, the energy guard's factor and the auto sub-steps' safety. These are
  * the viewer's own: */
-#define APP_POINT_DAMPING 0.01      /* N s/m when P is on: the course's coefficient */
-#define APP_SPRING_DAMPING 0.01     /* N s/m when S is on: the course's coefficient */
-#define APP_K_MIN_TENTHS 1          /* K is kept in tenths so 90 presses of Up give exactly 10 */
+#define APP_POINT_DAMPING 0.01      /* N s/m P switches on: the course's coefficient */
+#define APP_SPRING_DAMPING 0.01     /* N s/m S switches on: the course's coefficient */
+#define APP_K_MIN_TENTHS 1          /* the keys move K in tenths so 90 presses of Up give exactly 10 */
 #define APP_K_MAX_TENTHS 100
+#define APP_KEY_SUBSTEPS_MAX 9      /* the number keys 1-9; the panel goes up to APP_AUTO_MAX_SUBSTEPS */
 #define APP_AUTO_MAX_SUBSTEPS 64    /* a frame's budget: 64 sub-steps still draw at 60 Hz on a 100 x 100 cloth */
 #define APP_MESSAGE_LEN 320
 #define APP_PATH_LEN 1024
 #define APP_DEFAULT_SCENE_FILE "scene.mss" /* Ctrl+S / Ctrl+O with no file on the command line */
+#define APP_PLOT_SAMPLES 600        /* the panel's plots show the last 10 s (one sample a frame) */
 
-typedef enum app_mode { MODE_CREATE = 0, MODE_ATTACH, MODE_NAIL, MODE_DRAG, MODE_COUNT_ } app_mode;
+typedef enum app_mode { MODE_CREATE = 0, MODE_ATTACH, MODE_NAIL, MODE_DRAG, MODE_DELETE, MODE_COUNT_ } app_mode;
+
+/* What the panel's plots show: one sample per frame, the last
+ * APP_PLOT_SAMPLES of them in a ring. */
+typedef enum app_series {
+  SERIES_KINETIC = 0, /* J */
+  SERIES_SPRING,      /* J */
+  SERIES_GRAVITY,     /* J */
+  SERIES_TOTAL,       /* J */
+  SERIES_STEP_MS,     /* wall time of the frame's step, ms */
+  SERIES_FRAME_MS,    /* wall time of the whole frame (step, draw, wait), ms; live only */
+  SERIES_H,           /* the sub-step in use, s */
+  SERIES_H_MAX,       /* the largest stable sub-step, s */
+  SERIES_COUNT_
+} app_series;
+
+typedef struct app_plot {
+  float v[SERIES_COUNT_][APP_PLOT_SAMPLES];
+  int next;  /* where the next sample goes */
+  int count; /* samples held, <= APP_PLOT_SAMPLES */
+} app_plot;
 
 typedef struct app {
-  mss_world* world;
+  mss_world* world; /* its settings are the controls: K, damping, gravity, sub-steps, integrator ... */
   scene_kind scene;
-  view view;
+  char scene_label[64]; /* what the dump and the panel call the scene: its kind, or the file opened */
+  struct view view; /* "struct": a C++ file (panel.cpp) reads this header too */
 
-  /* controls (what the HUD shows) */
+  /* the viewer's own controls (the world holds the rest) */
   app_mode mode;
-  int k_tenths;          /* K = k_tenths / 10 */
-  int substeps;          /* 1..9 */
-  int auto_substeps;     /* T: mss_world_step_auto decides the count */
   int substeps_used;     /* the count the last frame really used */
   int auto_capped;       /* auto sub-steps hit APP_AUTO_MAX_SUBSTEPS last frame */
-  mss_integrator integrator;
-  int point_damping;     /* P */
-  int spring_damping;    /* S */
-  int gravity;           /* G */
+  double point_damping_on;   /* the c_p P switches on (the panel sets it), N s/m */
+  double spring_damping_on;  /* the c_s S switches on, N s/m */
+  double gravity_on[2];      /* the gravity G switches on, m/s^2 */
+  double new_mass;           /* kg, of a particle the create mode adds */
+  double new_radius;         /* m */
   int paused;            /* Space */
   int step_once;         /* the single-step key: advance one frame while paused */
   int show_help;         /* H */
+  int show_panel;        /* F1: the parameter panel */
+  int wall_clock;        /* show wall-clock times (live always; headless with --wall-clock) */
   double energy_guard;   /* factor; 0 = off (--no-energy-guard, see docs/viewer.md) */
   int quit;
+
+  /* a panel slider being dragged: its changes apply at once, unrecorded, and
+   * its release records them as one edit */
+  int preview_open;
+  mss_world_def preview_before;
 
   /* attach: up to two picks; after a spring both stay red until the next click */
   int32_t selection[2];
   int selection_count;
   int selection_done;    /* the pair made a spring; the next click starts over */
   int mouse_down;
+  int panning;           /* the right or middle button is down: motion pans */
+  int pointer_x, pointer_y; /* the pointer's last pixel */
 
   /* observation */
   mss_result last_status;   /* of the last step (or MSS_OK before any) */
-  mss_result last_edit;     /* of the last edit command */
+  mss_result last_edit;     /* of the last edit command (a click that picks nothing: MSS_OK, nothing done) */
   long frame;               /* frames shown so far (paused or not): the script clock */
   long sim_frames;          /* frames stepped successfully: simulated time app_sim_time() */
   double frame_ms;          /* wall time of the last frame (live only) */
+  double step_ms;           /* wall time of the last frame's step */
   int headless;             /* fixed HUD text, no window */
+  app_plot plot;
   char message[APP_MESSAGE_LEN];
   char scene_path[APP_PATH_LEN]; /* the scene file Ctrl+S writes and Ctrl+O opens */
 } app;
 
-/* Creates the world for `scene` with walls for a width x height window and
- * the course's defaults. On failure returns the libmss status (message set). */
-mss_result app_init(app* a, scene_kind scene, int width, int height, double energy_guard);
+/* Creates the world for `scene` with walls for a width x height window
+ * (with the panel shown or not) and the course's defaults. On failure returns the libmss status (message set). */
+mss_result app_init(app* a, scene_kind scene, int width, int height, int panel, double energy_guard);
 void app_free(app* a);
 
 /* One frame: step 1/60 s unless paused (or a pending single step). */
@@ -82,9 +118,21 @@ double app_sim_time(const app* a);
 /* The current sub-step h and whether it exceeds the stable limit. */
 double app_substep_h(const app* a);
 int app_stability_warning(const app* a);
-double app_stiffness(const app* a);        /* the K the keys control: 0.1 to 10 in steps of 0.1 */
-double app_world_stiffness(const app* a);  /* the K the world has (a scene opened may lie outside that range) */
+mss_world_def app_def(const app* a);       /* the world's settings: what every control shows */
 int app_stiffness_in_key_range(double k);  /* k within the keys' range, APP_K_MIN_TENTHS to APP_K_MAX_TENTHS */
+int app_substeps_set(const app* a);        /* the world's substeps setting (N) */
+int app_auto_substeps(const app* a);       /* the world's auto_substeps setting (T) */
+
+/* Settings changed from the panel. app_edit_def: one edit (a checkbox, a
+ * list). app_preview_def: a slider being dragged, applied at once but not
+ * recorded; app_commit_preview, at its release, records the whole drag as
+ * one edit (nothing when nothing changed). Both report what changed. */
+void app_edit_def(app* a, const mss_world_def* d);
+void app_preview_def(app* a, const mss_world_def* d);
+void app_commit_preview(app* a);
+
+/* The newest sample of a series, and sample k (0 = oldest held). */
+float app_plot_last(const app* a, app_series s);
 
 /* Commands (keys). */
 void app_set_mode(app* a, app_mode mode);
@@ -103,6 +151,11 @@ void app_undo(app* a);
 void app_toggle_pause(app* a);
 void app_single_step(app* a);
 void app_toggle_help(app* a);
+void app_toggle_panel(app* a);             /* the panel takes its room from the scene (walls follow) */
+void app_reset_view(app* a);               /* zoom 1, centred */
+void app_zoom(app* a, double sx, double sy, double factor); /* about the pixel (sx, sy) */
+void app_zoom_centre(app* a, double factor);                /* about the scene's centre */
+void app_pan(app* a, double dx_px, double dy_px);
 
 /* Scene files and the edit history. path NULL: the current scene file
  * (scene_path); otherwise path becomes the current one. A failed save or open
@@ -124,5 +177,9 @@ const char* app_mode_name(app_mode mode);
 
 /* printf-style status line shown at the bottom of the window. */
 void app_message(app* a, const char* fmt, ...);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "hud.h"
+#include "panel.h"
 
 static void put_double(FILE* f, double v) {
   if (isfinite(v)) {
@@ -90,7 +91,7 @@ int dump_state(const app* a, const char* path) {
   fprintf(f, "{\n\"frame\": %ld,\n\"time\": ", a->frame);
   put_double(f, app_sim_time(a));
   fprintf(f, ",\n\"scene\": ");
-  put_string(f, scene_name(a->scene));
+  put_string(f, a->scene_label);
   fprintf(f, ",\n\"particle_count\": %d,\n\"spring_count\": %d,\n\"positions\": ", (int)np, (int)ns);
   put_pairs(f, mss_world_positions_const(w), np);
   fputs(",\n\"velocities\": ", f);
@@ -111,9 +112,9 @@ int dump_state(const app* a, const char* path) {
     fputc(']', f);
   }
   fputs("],\n\"K\": ", f);
-  put_double(f, app_world_stiffness(a));
-  fprintf(f, ",\n\"substeps\": %d,\n\"auto_substeps\": %s,\n\"substeps_used\": %d,\n", a->substeps,
-          json_bool(a->auto_substeps), a->substeps_used);
+  put_double(f, def.stiffness);
+  fprintf(f, ",\n\"substeps\": %d,\n\"auto_substeps\": %s,\n\"substeps_used\": %d,\n", (int)def.substeps,
+          json_bool(def.auto_substeps), a->substeps_used);
   fputs("\"substep_h\": ", f);
   put_double(f, app_substep_h(a));
   fputs(",\n\"mode\": ", f);
@@ -121,8 +122,28 @@ int dump_state(const app* a, const char* path) {
   fprintf(f,
           ",\n\"flags\": {\"point_damping\": %s, \"spring_damping\": %s, \"gravity\": %s, \"paused\": %s, "
           "\"help\": %s, \"energy_guard\": %g},\n",
-          json_bool(a->point_damping), json_bool(a->spring_damping), json_bool(a->gravity),
-          json_bool(a->paused), json_bool(a->show_help), a->energy_guard);
+          json_bool(def.point_damping != 0.0), json_bool(def.spring_damping != 0.0),
+          json_bool(def.gravity[0] != 0.0 || def.gravity[1] != 0.0), json_bool(a->paused), json_bool(a->show_help),
+          a->energy_guard);
+  {
+    /* the map from metres to pixels, so tests find what they look for */
+    const view_rect b = view_box(&a->view), p = view_panel(&a->view);
+    fprintf(f, "\"view\": {\"box\": [%d, %d, %d, %d], \"panel\": [%d, %d, %d, %d], \"zoom\": ", b.x, b.y, b.w, b.h,
+            p.x, p.y, p.w, p.h);
+    put_double(f, a->view.zoom);
+    fputs(", \"centre\": [", f);
+    put_double(f, a->view.cx);
+    fputc(',', f);
+    put_double(f, a->view.cy);
+    fputs("], \"scale\": ", f);
+    put_double(f, view_scale(&a->view));
+    fputs("},\n\"new_particle\": {\"mass\": ", f);
+    put_double(f, a->new_mass);
+    fputs(", \"radius\": ", f);
+    put_double(f, a->new_radius);
+    fputs("},\n", f);
+    panel_dump(f);
+  }
   put_settings(f, &def);
   fprintf(f, "\"window\": {\"width\": %d, \"height\": %d},\n", a->view.width, a->view.height);
   fputs("\"last_status\": ", f);

@@ -1,6 +1,7 @@
 /* hud: heads-up text and help overlay (see hud.h). */
 #include "hud.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -13,18 +14,28 @@
 #define MSS_VIEWER_FONT_PATH HUD_DEBIAN_FONT
 #endif
 
-TTF_Font* hud_open_font(int point_size) {
+const char* hud_font_path(void) {
   const char* candidates[3];
   int i;
   candidates[0] = getenv("MSS_VIEWER_FONT");
   candidates[1] = MSS_VIEWER_FONT_PATH;
   candidates[2] = HUD_DEBIAN_FONT;
   for (i = 0; i < 3; ++i) {
-    TTF_Font* f;
+    FILE* f;
     if (!candidates[i] || !candidates[i][0]) continue;
-    f = TTF_OpenFont(candidates[i], point_size);
-    if (f) return f;
+    f = fopen(candidates[i], "rb");
+    if (f) {
+      fclose(f);
+      return candidates[i];
+    }
   }
+  return NULL;
+}
+
+TTF_Font* hud_open_font(int point_size) {
+  const char* path = hud_font_path();
+  TTF_Font* f = path ? TTF_OpenFont(path, point_size) : NULL;
+  if (f) return f;
   fprintf(stderr,
           "mss-viewer: cannot open a font (tried $MSS_VIEWER_FONT, %s): install fonts-dejavu-core "
           "or set MSS_VIEWER_FONT to a .ttf file\n",
@@ -33,31 +44,47 @@ TTF_Font* hud_open_font(int point_size) {
 }
 
 void hud_status_line(const app* a, char* buf, size_t size) {
+  const mss_world_def d = app_def(a);
   mss_energy e;
   char steps[32];
   char frame_time[32];
   char k_text[32];
   if (mss_world_energy(a->world, &e) != MSS_OK) e.total = 0.0;
-  if (a->auto_substeps) {
+  if (d.auto_substeps) {
     snprintf(steps, sizeof steps, "N auto(%d)", a->substeps_used);
   } else {
-    snprintf(steps, sizeof steps, "N %d", a->substeps);
+    snprintf(steps, sizeof steps, "N %d", (int)d.substeps);
   }
-  {
-    /* the world's K: in steps of 0.1 inside the keys' range, as it is outside it */
-    const double k = app_world_stiffness(a);
-    snprintf(k_text, sizeof k_text, app_stiffness_in_key_range(k) ? "%.1f" : "%.3g", k);
-  }
+  /* the world's K: in steps of 0.1 inside the keys' range, as it is outside it */
+  snprintf(k_text, sizeof k_text, app_stiffness_in_key_range(d.stiffness) ? "%.1f" : "%.3g", d.stiffness);
   /* wall-clock frame time would make headless screenshots differ run to run */
-  if (a->headless) {
+  if (!a->wall_clock) {
     snprintf(frame_time, sizeof frame_time, "t %.2f s", app_sim_time(a));
   } else {
     snprintf(frame_time, sizeof frame_time, "%.1f ms", a->frame_ms);
   }
   snprintf(buf, size, "%s | K %s | %s | %s | P %s S %s G %s | E %.4g J | %s%s", app_mode_name(a->mode),
-           k_text, steps, mss_integrator_name(a->integrator), a->point_damping ? "on" : "off",
-           a->spring_damping ? "on" : "off", a->gravity ? "on" : "off", e.total, frame_time,
-           a->paused ? " | PAUSED" : "");
+           k_text, steps, mss_integrator_name(d.integrator), d.point_damping != 0.0 ? "on" : "off",
+           d.spring_damping != 0.0 ? "on" : "off", d.gravity[0] != 0.0 || d.gravity[1] != 0.0 ? "on" : "off",
+           e.total, frame_time, a->paused ? " | PAUSED" : "");
+}
+
+void hud_warning_line(const app* a, char* buf, size_t size) {
+  const double hmax = mss_world_max_stable_dt(a->world);
+  buf[0] = '\0';
+  if (a->last_status == MSS_ERR_UNSTABLE) {
+    snprintf(buf, size, "UNSTABLE: the step blew up; libmss restored the state before it");
+  } else if (a->last_status != MSS_OK) {
+    snprintf(buf, size, "step failed: %s", mss_result_name(a->last_status));
+  } else if (app_stability_warning(a) && !(hmax > 0.0)) {
+    /* undamped explicit Euler: no sub-step is stable, so no N helps */
+    snprintf(buf, size, "WARNING: no sub-step is stable for %s here: add damping (P, S) or switch integrator (M, Tab)",
+             mss_integrator_name(app_def(a).integrator));
+  } else if (app_stability_warning(a)) {
+    const double need = ceil(APP_FRAME_DT / hmax);
+    snprintf(buf, size, "WARNING: sub-step h = %.4g s > max stable %.4g s: %s or lower K", app_substep_h(a), hmax,
+             need <= APP_KEY_SUBSTEPS_MAX ? "raise N (1-9)" : need <= APP_AUTO_MAX_SUBSTEPS ? "raise N (panel) or T" : "damp (P, S)");
+  }
 }
 
 /* A translucent box under text. */
@@ -94,20 +121,20 @@ static int draw_text(SDL_Renderer* r, TTF_Font* font, int x, int y, const char* 
 }
 
 static void draw_help(SDL_Renderer* r, TTF_Font* font, const app* a) {
-  const input_key_help* rows = input_help();
+  const int n = input_help_count();
   const SDL_Color key_colour = {255, 230, 120, 255};
   const SDL_Color text_colour = {230, 230, 230, 255};
   int line = TTF_FontLineSkip(font);
-  int n = 0, i, x0, y0;
+  int i, x0, y0;
   SDL_Rect box;
   int key_w = 0, text_w = 0;
-  while (rows[n].keys) {
+  for (i = 0; i < n; ++i) {
+    const input_key_help row = input_help_row(i);
     int w = 0, h = 0;
-    TTF_SizeUTF8(font, rows[n].keys, &w, &h);
+    TTF_SizeUTF8(font, row.keys, &w, &h);
     if (w > key_w) key_w = w;
-    TTF_SizeUTF8(font, rows[n].action, &w, &h);
+    TTF_SizeUTF8(font, row.action, &w, &h);
     if (w > text_w) text_w = w;
-    ++n;
   }
   key_w += 16;
   box.w = key_w + text_w + 24;
@@ -119,11 +146,12 @@ static void draw_help(SDL_Renderer* r, TTF_Font* font, const app* a) {
   fill_box(r, &box, 10, 10, 20, 220);
   x0 = box.x + 12;
   y0 = box.y + line / 2;
-  draw_text(r, font, x0, y0, "mss-viewer keys (mouse: left button)", text_colour);
+  draw_text(r, font, x0, y0, "mss-viewer keys (left button: the mode's action)", text_colour);
   for (i = 0; i < n; ++i) {
     int y = y0 + (i + 1) * line;
-    draw_text(r, font, x0, y, rows[i].keys, key_colour);
-    draw_text(r, font, x0 + key_w, y, rows[i].action, text_colour);
+    const input_key_help row = input_help_row(i);
+    draw_text(r, font, x0, y, row.keys, key_colour);
+    draw_text(r, font, x0 + key_w, y, row.action, text_colour);
   }
 }
 
@@ -131,24 +159,26 @@ void hud_draw(SDL_Renderer* r, TTF_Font* font, const app* a) {
   const SDL_Color white = {235, 235, 235, 255};
   const SDL_Color warn = {255, 90, 90, 255};
   const SDL_Color dim = {180, 190, 200, 255};
+  const view_rect top = view_hud(&a->view), bottom = view_message(&a->view);
   char line[HUD_LINE_LEN];
-  int y = 4;
+  SDL_Rect clip;
   if (!font) return;
+  /* each strip is its own room: text never spills onto the scene */
+  clip.x = top.x;
+  clip.y = top.y;
+  clip.w = top.w;
+  clip.h = top.h;
+  SDL_RenderSetClipRect(r, &clip);
   hud_status_line(a, line, sizeof line);
-  y += draw_text(r, font, 6, y, line, white);
-  if (app_stability_warning(a)) {
-    snprintf(line, sizeof line, "WARNING: sub-step h = %.4g s > max stable %.4g s: raise N (1-9) or lower K",
-             app_substep_h(a), mss_world_max_stable_dt(a->world));
-    y += draw_text(r, font, 6, y, line, warn);
-  }
-  if (a->last_status == MSS_ERR_UNSTABLE) {
-    y += draw_text(r, font, 6, y, "UNSTABLE: the step blew up; libmss restored the state before it", warn);
-  } else if (a->last_status != MSS_OK) {
-    snprintf(line, sizeof line, "step failed: %s", mss_result_name(a->last_status));
-    y += draw_text(r, font, 6, y, line, warn);
-  }
-  /* the message goes under the status lines: the floor, where particles
-   * settle, stays uncovered */
-  draw_text(r, font, 6, y, a->message, dim);
+  draw_text(r, font, 6, top.y + 2, line, white);
+  hud_warning_line(a, line, sizeof line);
+  draw_text(r, font, 6, top.y + 2 + TTF_FontLineSkip(font), line, warn);
+  clip.x = bottom.x;
+  clip.y = bottom.y;
+  clip.w = bottom.w;
+  clip.h = bottom.h;
+  SDL_RenderSetClipRect(r, &clip);
+  draw_text(r, font, 6, bottom.y + 2, a->message, dim);
+  SDL_RenderSetClipRect(r, NULL);
   if (a->show_help) draw_help(r, font, a);
 }

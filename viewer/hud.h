@@ -14,12 +14,19 @@
  * what to do) when none opens. The caller owns the font (TTF_CloseFont). */
 TTF_Font* hud_open_font(int point_size);
 
+/* The font file hud_open_font uses (the panel's too), or NULL. */
+const char* hud_font_path(void);
+
 /* Room for one HUD line, with its terminating NUL. */
 #define HUD_LINE_LEN 320
 
 /* Formats the first HUD line into buf (also used for the state dump's
  * "hud" field, so tests can read what the user sees). */
 void hud_status_line(const app* a, char* buf, size_t size);
+
+/* Formats the second line: the step's failure, or a stability warning with
+ * advice that can help, or nothing (buf ""). */
+void hud_warning_line(const app* a, char* buf, size_t size);
 
 /* Draws the HUD (and the help overlay when on) with `font` into `r`; nothing
  * without a font. */

@@ -8,6 +8,7 @@
 #define MSS_VIEWER_INPUT_H
 
 #include <SDL.h>
+#include <math.h>
 
 #include "app.h"
 
@@ -15,13 +16,20 @@
  * its render target), else 0. */
 int input_handle_event(app* a, const SDL_Event* e);
 
-/* One row of the key table: what docs/viewer.md and the help overlay list. */
+#define INPUT_ZOOM_STEP 1.25 /* one wheel step, one + or - */
+
+/* Whether the key with these modifiers does something (scripts refuse keys
+ * that do nothing). */
+int input_key_bound(SDL_Keycode key, Uint16 mod);
+
+/* One row of the key table: what the help overlay and `mss-viewer --keys`
+ * list (docs/viewer.md's table is checked against it). */
 typedef struct input_key_help {
   const char* keys;
   const char* action;
 } input_key_help;
 
-/* The help rows, terminated by a row of NULLs. */
-const input_key_help* input_help(void);
+int input_help_count(void);
+input_key_help input_help_row(int k);
 
 #endif

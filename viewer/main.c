@@ -19,13 +19,15 @@
 #include "dump.h"
 #include "hud.h"
 #include "input.h"
+#include "panel.h"
 #include "render.h"
 #include "script.h"
 
 #define HUD_FONT_SIZE 14
 #define DEFAULT_SCENE SCENE_CHAIN
-#define DEFAULT_WIDTH 800
-#define DEFAULT_HEIGHT 600
+/* with the panel shown, the box is 800 x 600 pixels: the specification's window */
+#define DEFAULT_WIDTH (800 + 2 * VIEW_WALL_PX + VIEW_PANEL_PX)
+#define DEFAULT_HEIGHT (600 + 2 * VIEW_WALL_PX + VIEW_HUD_PX + VIEW_MESSAGE_PX)
 
 typedef struct options {
   const char* script;
@@ -37,7 +39,7 @@ typedef struct options {
   long frames;        /* -1: not given */
   long bench_frames;  /* 0: no benchmark */
   int width, height;
-  int headless, window, energy_guard;
+  int headless, window, energy_guard, panel, wall_clock;
   double guard_factor;
 } options;
 
@@ -68,6 +70,8 @@ static void usage(FILE* f) {
           "  --dump-state PATH    at the end, write the state as JSON\n"
           "  --headless           no window (SDL's dummy video driver, software rendering)\n"
           "  --window             show a window even with --script/--frames\n"
+          "  --no-panel           start with the parameter panel hidden (F1 shows it)\n"
+          "  --wall-clock         show step and frame times headless too (screenshots then differ run to run)\n"
           "  --no-energy-guard    let an unstable system blow up instead of being undone\n"
           "  --energy-guard F     undo a frame that multiplies the energy by more than F (default %g)\n"
           "  --bench-frames N     headless benchmark: step and draw N frames, print frames per second\n"
@@ -93,6 +97,7 @@ static int parse_args(int argc, char** argv, options* o) {
   o->width = DEFAULT_WIDTH;
   o->height = DEFAULT_HEIGHT;
   o->energy_guard = 1;
+  o->panel = 1;
   o->guard_factor = MSS_ENERGY_GUARD_DEFAULT_FACTOR;
   o->scene = scene_name(DEFAULT_SCENE);
   for (i = 1; i < argc; ++i) {
@@ -106,6 +111,10 @@ static int parse_args(int argc, char** argv, options* o) {
       o->headless = 1;
     } else if (strcmp(arg, "--window") == 0) {
       o->window = 1;
+    } else if (strcmp(arg, "--no-panel") == 0) {
+      o->panel = 0;
+    } else if (strcmp(arg, "--wall-clock") == 0) {
+      o->wall_clock = 1;
     } else if (strcmp(arg, "--no-energy-guard") == 0) {
       o->energy_guard = 0;
     } else if (arg[0] != '-' && !o->file) {
@@ -190,6 +199,23 @@ typedef struct viewer {
 static void draw_frame(viewer* v) {
   render_world(&v->target, &v->app);
   hud_draw(v->target.renderer, v->font, &v->app);
+  if (v->app.show_panel) panel_render(v->target.renderer);
+}
+
+/* A new render target (start, resize): the panel draws with its renderer. */
+static int new_target(viewer* v) {
+  if (render_target_resize(&v->target, &v->app.view) != 0) return -1;
+  if (panel_attach(v->target.renderer) != 0) {
+    SDL_SetError("the panel cannot use the renderer");
+    return -1;
+  }
+  return 0;
+}
+
+/* One frame of the app and of its panel's UI. */
+static void frame(viewer* v) {
+  app_frame(&v->app);
+  panel_frame(&v->app);
 }
 
 static int host_after_resize(void* ctx) {
@@ -201,7 +227,7 @@ static int host_after_resize(void* ctx) {
       SDL_SetWindowSize(v->window, v->app.view.width, v->app.view.height);
     }
   }
-  return render_target_resize(&v->target, &v->app.view);
+  return new_target(v);
 }
 
 static int host_screenshot(void* ctx, const char* path) {
@@ -227,7 +253,7 @@ static int run_bench(viewer* v, long frames) {
   double total_s;
   for (i = 0; i < frames && !a->quit; ++i) {
     t0 = SDL_GetPerformanceCounter();
-    app_frame(a);
+    frame(v);
     t1 = SDL_GetPerformanceCounter();
     draw_frame(v);
     SDL_RenderFlush(v->target.renderer);
@@ -240,7 +266,7 @@ static int run_bench(viewer* v, long frames) {
   printf("|---|---|---|---|---|---|---|---|---|\n");
   printf("| %s | %d | %d | %dx%d | %s%d | %ld | %.1f | %.3f | %.3f |\n", scene_name(a->scene),
          (int)mss_world_particle_count(a->world), (int)mss_world_spring_count(a->world), a->view.width,
-         a->view.height, a->auto_substeps ? "auto " : "", a->substeps_used, i, (double)i / total_s,
+         a->view.height, app_auto_substeps(a) ? "auto " : "", a->substeps_used, i, (double)i / total_s,
          1000.0 * (double)t_step / (double)freq / (double)i, 1000.0 * (double)t_draw / (double)freq / (double)i);
   printf("last step status: %s\n", mss_result_name(a->last_status));
   return 0;
@@ -289,7 +315,7 @@ static int run_headless(viewer* v, script* s, const options* o) {
     }
     /* headless draws only for screenshots: the picture is a function of the
      * state alone, so skipping unseen frames changes no pixel */
-    app_frame(a);
+    frame(v);
     --pending;
   }
   return 0;
@@ -308,13 +334,13 @@ static int run_live(viewer* v, script* s, const options* o) {
       if (pending < 0) return -1;
     }
     while (SDL_PollEvent(&e)) {
-      if (input_handle_event(a, &e) && render_target_resize(&v->target, &a->view) != 0) {
+      if (input_handle_event(a, &e) && new_target(v) != 0) {
         fprintf(stderr, "mss-viewer: cannot resize the render target: %s\n", SDL_GetError());
         return -1;
       }
     }
     if (a->quit) break;
-    app_frame(a);
+    frame(v);
     if (pending > 0) --pending;
     draw_frame(v);
     present(v);
@@ -369,9 +395,15 @@ int main(int argc, char** argv) {
   /* PNG writing: SDL_image loads its PNG backend here */
   IMG_Init(IMG_INIT_PNG);
   memset(&v, 0, sizeof v);
-  r = app_init(&v.app, (scene_kind)scene_from_name(o.scene), o.width, o.height, o.energy_guard ? o.guard_factor : 0.0);
+  r = app_init(&v.app, (scene_kind)scene_from_name(o.scene), o.width, o.height, o.panel,
+               o.energy_guard ? o.guard_factor : 0.0);
   v.app.headless = headless;
+  v.app.wall_clock = !headless || o.wall_clock || o.bench_frames > 0;
   v.font = hud_open_font(HUD_FONT_SIZE);
+  if (v.font && panel_init(hud_font_path(), (float)HUD_FONT_SIZE) != 0) {
+    rc = 1;
+    goto done;
+  }
   if (r != MSS_OK || !v.font) {
     if (r != MSS_OK) fprintf(stderr, "mss-viewer: %s\n", v.app.message);
     rc = 1;
@@ -410,7 +442,7 @@ int main(int argc, char** argv) {
       goto done;
     }
   }
-  if (render_target_resize(&v.target, &v.app.view) != 0) {
+  if (new_target(&v) != 0) {
     fprintf(stderr, "mss-viewer: cannot create the render surface: %s\n", SDL_GetError());
     rc = 1;
     goto done;
@@ -434,6 +466,7 @@ int main(int argc, char** argv) {
   rc = rc == 130 ? 130 : rc != 0 ? 1 : 0; /* 130: stopped by SIGINT or SIGTERM */
 
 done:
+  panel_shutdown();
   render_target_free(&v.target);
   if (v.font) TTF_CloseFont(v.font);
   if (v.window) SDL_DestroyWindow(v.window);

@@ -60,6 +60,14 @@ static void batch_disc(SDL_Renderer* r, rect_batch* b, int cx, int cy, int radiu
 
 static int round_px(double v) { return (int)floor(v + 0.5); }
 
+/* A segment is drawn only when its box meets the window (zoomed in, most of
+ * a cloth is off screen) and its ends are small enough to become ints. */
+static int line_visible(const app* a, double x0, double y0, double x1, double y1) {
+  const double w = a->view.width, h = a->view.height, big = 4.0 * (w + h);
+  if ((x0 < 0.0 && x1 < 0.0) || (x0 > w && x1 > w) || (y0 < 0.0 && y1 < 0.0) || (y0 > h && y1 > h)) return 0;
+  return fabs(x0) < big && fabs(x1) < big && fabs(y0) < big && fabs(y1) < big;
+}
+
 /* Strain colour: grey at rest, towards orange stretched, towards blue
  * compressed; saturates at 50% strain. Hues chosen apart from the particle
  * colours so a screenshot test never confuses a spring with a particle. */
@@ -78,25 +86,35 @@ static void spring_colour(double strain, Uint8* r, Uint8* g, Uint8* b) {
   }
 }
 
+/* The walls, drawn in the margin outside the world's box, so a particle
+ * resting on one shows whole. From the world's walls (not the window), so a
+ * wall that failed to follow the window would show. */
 static void draw_walls(SDL_Renderer* r, const app* a) {
-  mss_world_def def;
+  const mss_world_def def = app_def(a);
+  const int t = VIEW_WALL_PX;
   double x0, y0, x1, y1;
   SDL_Rect rc[4];
-  int t = RENDER_WALL_PX;
-  if (mss_world_get_def(a->world, &def) != MSS_OK || !def.has_walls) return;
-  /* from the world's walls (not the window), so a wall that failed to follow
-   * the window would show */
+  if (!def.has_walls) return;
   view_world_to_screen(&a->view, def.walls.xmin, def.walls.ymax, &x0, &y0);
   view_world_to_screen(&a->view, def.walls.xmax, def.walls.ymin, &x1, &y1);
   {
-    int l = round_px(x0), top = round_px(y0), rgt = round_px(x1) - 1, bot = round_px(y1) - 1;
-    rc[0].x = l; rc[0].y = top; rc[0].w = rgt - l + 1; rc[0].h = t;           /* ceiling */
-    rc[1].x = l; rc[1].y = bot - t + 1; rc[1].w = rgt - l + 1; rc[1].h = t;   /* floor */
-    rc[2].x = l; rc[2].y = top; rc[2].w = t; rc[2].h = bot - top + 1;         /* left */
-    rc[3].x = rgt - t + 1; rc[3].y = top; rc[3].w = t; rc[3].h = bot - top + 1; /* right */
+    /* the box's pixels are [l, rgt) x [top, bot); the walls lie just outside */
+    const double big = 4.0 * (a->view.width + a->view.height);
+    const int l = round_px(x0 < -big ? -big : x0), top = round_px(y0 < -big ? -big : y0);
+    const int rgt = round_px(x1 > big ? big : x1), bot = round_px(y1 > big ? big : y1);
+    rc[0].x = l - t; rc[0].y = top - t; rc[0].w = rgt - l + 2 * t; rc[0].h = t; /* ceiling */
+    rc[1].x = l - t; rc[1].y = bot; rc[1].w = rgt - l + 2 * t; rc[1].h = t;     /* floor */
+    rc[2].x = l - t; rc[2].y = top; rc[2].w = t; rc[2].h = bot - top;           /* left */
+    rc[3].x = rgt; rc[3].y = top; rc[3].w = t; rc[3].h = bot - top;             /* right */
   }
   SDL_SetRenderDrawColor(r, RENDER_WALL_RGB, 255);
   SDL_RenderFillRects(r, rc, 4);
+}
+
+/* A spring's strain for its colour; a spring of rest length 0 (the drag's)
+ * counts its length against RENDER_ZERO_REST_SCALE_M. */
+static double strain_of(double len, double rest) {
+  return rest > 0.0 ? (len - rest) / rest : len / RENDER_ZERO_REST_SCALE_M;
 }
 
 static void draw_springs(SDL_Renderer* r, const app* a) {
@@ -108,16 +126,40 @@ static void draw_springs(SDL_Renderer* r, const app* a) {
   for (s = 0; s < n; ++s) {
     int32_t i = ends[2 * s], j = ends[2 * s + 1];
     double dx = p[2 * j] - p[2 * i], dy = p[2 * j + 1] - p[2 * i + 1];
-    double len = sqrt(dx * dx + dy * dy);
-    double strain = rest[s] > 0.0 ? (len - rest[s]) / rest[s] : 0.0;
     double x0, y0, x1, y1;
     Uint8 cr, cg, cb;
-    spring_colour(strain, &cr, &cg, &cb);
+    spring_colour(strain_of(sqrt(dx * dx + dy * dy), rest[s]), &cr, &cg, &cb);
     SDL_SetRenderDrawColor(r, cr, cg, cb, 255);
     view_world_to_screen(&a->view, p[2 * i], p[2 * i + 1], &x0, &y0);
     view_world_to_screen(&a->view, p[2 * j], p[2 * j + 1], &x1, &y1);
+    if (!line_visible(a, x0, y0, x1, y1)) continue;
     SDL_RenderDrawLine(r, round_px(x0), round_px(y0), round_px(x1), round_px(y1));
   }
+}
+
+/* The drag's anchor (the last particle while a drag is on): a ring with a
+ * cross, RENDER_ANCHOR_PX in radius, so it shows at any zoom. */
+static void draw_anchor(SDL_Renderer* r, const app* a) {
+  const int32_t n = mss_world_particle_count(a->world);
+  const double* p = mss_world_positions_const(a->world);
+  const int k = RENDER_ANCHOR_PX;
+  double sx, sy;
+  int cx, cy, step;
+  SDL_Point ring[33];
+  if (mss_world_drag_target(a->world) < 0 || n < 1) return;
+  view_world_to_screen(&a->view, p[2 * (n - 1)], p[2 * (n - 1) + 1], &sx, &sy);
+  if (!line_visible(a, sx, sy, sx, sy)) return;
+  cx = round_px(sx);
+  cy = round_px(sy);
+  for (step = 0; step <= 32; ++step) {
+    const double t = 6.283185307179586 * step / 32.0;
+    ring[step].x = cx + round_px(k * cos(t));
+    ring[step].y = cy + round_px(k * sin(t));
+  }
+  SDL_SetRenderDrawColor(r, RENDER_ANCHOR_RGB, 255);
+  SDL_RenderDrawLines(r, ring, 33);
+  SDL_RenderDrawLine(r, cx - k, cy, cx + k, cy);
+  SDL_RenderDrawLine(r, cx, cy - k, cx, cy + k);
 }
 
 static int is_selected(const app* a, int32_t i) {
@@ -167,12 +209,25 @@ static void draw_particles(SDL_Renderer* r, const app* a) {
 
 void render_world(render_target* t, const app* a) {
   SDL_Renderer* r = t->renderer;
+  const view_rect b = view_box(&a->view);
+  SDL_Rect room;
+  SDL_RenderSetClipRect(r, NULL);
   SDL_SetRenderDrawBlendMode(r, SDL_BLENDMODE_NONE);
-  SDL_SetRenderDrawColor(r, RENDER_BACKGROUND_RGB, 255);
+  SDL_SetRenderDrawColor(r, RENDER_STRIP_RGB, 255);
   SDL_RenderClear(r);
+  /* the scene's room: the box and its wall margin, nothing drawn beyond */
+  room.x = b.x - VIEW_WALL_PX;
+  room.y = b.y - VIEW_WALL_PX;
+  room.w = b.w + 2 * VIEW_WALL_PX;
+  room.h = b.h + 2 * VIEW_WALL_PX;
+  SDL_SetRenderDrawColor(r, RENDER_BACKGROUND_RGB, 255);
+  SDL_RenderFillRect(r, &room);
+  SDL_RenderSetClipRect(r, &room);
   draw_walls(r, a);
   draw_springs(r, a);
   draw_particles(r, a);
+  draw_anchor(r, a);
+  SDL_RenderSetClipRect(r, NULL);
 }
 
 int render_save_png(render_target* t, const char* path) {

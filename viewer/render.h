@@ -15,8 +15,11 @@
 #define RENDER_NAILED_RGB 240, 220, 30   /* nailed: yellow */
 #define RENDER_SELECTED_RGB 235, 40, 40  /* selected (attach, drag target): red */
 #define RENDER_BACKGROUND_RGB 18, 20, 28
-#define RENDER_WALL_RGB 120, 124, 150
-#define RENDER_WALL_PX 3                 /* wall thickness drawn inside the box edge */
+#define RENDER_STRIP_RGB 30, 33, 44      /* the HUD's and the message's strips */
+#define RENDER_WALL_RGB 120, 124, 150    /* VIEW_WALL_PX thick, outside the box */
+#define RENDER_ANCHOR_RGB 250, 250, 250  /* the drag's anchor: a ring and a cross */
+#define RENDER_ANCHOR_PX 6
+#define RENDER_ZERO_REST_SCALE_M 0.5     /* a spring of rest length 0 (the drag's) is coloured as strained by length / this */
 
 /* Everything draws into `surface` through `renderer`, live or headless. */
 typedef struct render_target {

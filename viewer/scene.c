@@ -39,15 +39,13 @@ const char* scene_name(scene_kind kind) {
 #define CLOTH_N 100
 #define CLOTH_SPACING 0.015
 
-void scene_capacity(scene_kind kind, int32_t* particles, int32_t* springs) {
+void scene_settings(scene_kind kind, mss_world_def* def) {
   if (kind == SCENE_CLOTH100) {
     /* headroom for a few particles and springs added by hand */
-    *particles = CLOTH_N * CLOTH_N + 256;
-    *springs = 2 * CLOTH_N * (CLOTH_N - 1) + 1024;
-  } else {
-    const mss_world_def d = mss_default_world_def();
-    *particles = d.particle_capacity;
-    *springs = d.spring_capacity;
+    def->particle_capacity = CLOTH_N * CLOTH_N + 256;
+    def->spring_capacity = 2 * CLOTH_N * (CLOTH_N - 1) + 1024;
+    def->stiffness = SCENE_CLOTH_K;
+    def->auto_substeps = true; /* the cloth needs more than one */
   }
 }
 

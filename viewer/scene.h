@@ -5,6 +5,10 @@
 
 #include "mss/mss.h"
 
+#ifdef __cplusplus
+extern "C" { /* panel.cpp */
+#endif
+
 typedef enum scene_kind {
   SCENE_CHAIN = 0, /* the specification's default: a short chain hanging from a nail */
   SCENE_CLOTH100,  /* a 100 x 100 cloth for the frame-rate benchmark */
@@ -19,17 +23,23 @@ typedef enum scene_kind {
 #define SCENE_CHAIN_NAIL_Y MSS_DEFAULT_CHAIN_NAIL_Y /* m */
 
 #define SCENE_CLOTH_MASS 0.001       /* kg per cloth particle */
-#define SCENE_CLOTH_K_TENTHS 100     /* the cloth opens at K = 10 */
+#define SCENE_CLOTH_K 10.0           /* N: the cloth opens at K = 10, with automatic sub-steps */
 
 /* Parses "chain", "cloth100", "empty"; returns -1 for anything else. */
 int scene_from_name(const char* name);
 const char* scene_name(scene_kind kind);
 
-/* Capacities a world needs to hold `kind` plus room for editing. */
-void scene_capacity(scene_kind kind, int32_t* particles, int32_t* springs);
+/* The settings `kind` opens with, over the library's defaults in *def: the
+ * capacities it needs plus room for editing, and the cloth's K and
+ * automatic sub-steps. */
+void scene_settings(scene_kind kind, mss_world_def* def);
 
 /* Adds the scene's particles and springs to an empty world `w` (whose walls
  * the caller has already set). */
 mss_result scene_build(scene_kind kind, mss_world* w);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

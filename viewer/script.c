@@ -19,6 +19,7 @@ typedef enum cmd_kind {
   CMD_MOVE,
   CMD_RELEASE,
   CMD_CLICK,
+  CMD_WHEEL,
   CMD_RESIZE,
   CMD_SCREENSHOT,
   CMD_DUMP,
@@ -35,7 +36,9 @@ typedef struct cmd {
   long n;             /* wait/frame count, key repeat */
   SDL_Keycode key;
   Uint16 mod;         /* key: Ctrl / Shift held */
-  int pixels;         /* press/move/release/click: x, y are pixels, not metres */
+  int pixels;         /* press/move/release/click/wheel: x, y are pixels, not metres */
+  Uint8 button;       /* press/release/click: SDL_BUTTON_LEFT, _RIGHT or _MIDDLE */
+  double steps;       /* wheel: notches, > 0 away from the user (zoom in) */
   double x, y;
   int w, h;
   char path[SCRIPT_PATH_MAX];
@@ -45,7 +48,8 @@ struct script {
   cmd* cmds;
   int count;
   int next;
-  int button_down;    /* for the motion event's button state */
+  Uint32 buttons;     /* held, for the motion event's button state */
+  int last_x, last_y; /* the pointer's pixel, for the motion's relative move */
   char out_dir[SCRIPT_PATH_MAX];
 };
 
@@ -55,7 +59,8 @@ static const struct {
 } cmd_names[] = {{"wait", CMD_WAIT},       {"frame", CMD_FRAME},
                  {"key", CMD_KEY},         {"press", CMD_PRESS},
                  {"move", CMD_MOVE},       {"release", CMD_RELEASE},
-                 {"click", CMD_CLICK},     {"resize", CMD_RESIZE},
+                 {"click", CMD_CLICK},     {"wheel", CMD_WHEEL},
+                 {"resize", CMD_RESIZE},
                  {"screenshot", CMD_SCREENSHOT}, {"dump", CMD_DUMP},
                  {"save", CMD_SAVE},       {"open", CMD_OPEN},
                  {"quit", CMD_QUIT}};
@@ -175,13 +180,33 @@ static int parse_line(char* text, int line, cmd* c, char* err, size_t err_size, 
                  line, words[1]);
         return -1;
       }
+      if (!input_key_bound(c->key, c->mod)) {
+        snprintf(err, err_size, "%s:%d: key '%s' does nothing in the viewer (H, or docs/viewer.md, lists the keys)",
+                 file, line, words[1]);
+        return -1;
+      }
       return 1;
     case CMD_PRESS:
     case CMD_MOVE:
     case CMD_RELEASE:
-    case CMD_CLICK: {
+    case CMD_CLICK:
+    case CMD_WHEEL: {
       int k = 1;
-      if (n >= 2 && strcmp(words[1], "px") == 0) {
+      c->button = SDL_BUTTON_LEFT;
+      if (c->kind == CMD_WHEEL) {
+        /* wheel STEPS [px|world] X Y */
+        if (n < 2 || !parse_double(words[1], &c->steps) || fabs(c->steps) > SCRIPT_MAX_WHEEL) {
+          snprintf(err, err_size, "%s:%d: usage: wheel STEPS [px|world] X Y (STEPS in [-%d, %d], > 0 zooms in)", file,
+                   line, SCRIPT_MAX_WHEEL, SCRIPT_MAX_WHEEL);
+          return -1;
+        }
+        k = 2;
+      } else if (n >= 2 && (strcmp(words[1], "right") == 0 || strcmp(words[1], "middle") == 0 ||
+                            strcmp(words[1], "left") == 0)) {
+        c->button = words[1][0] == 'r' ? SDL_BUTTON_RIGHT : words[1][0] == 'm' ? SDL_BUTTON_MIDDLE : SDL_BUTTON_LEFT;
+        k = 2;
+      }
+      if (n >= k + 1 && strcmp(words[k], "px") == 0) {
         c->pixels = 1;
         k = 2;
       } else if (n >= 2 && strcmp(words[1], "world") == 0) {
@@ -306,16 +331,20 @@ static void event_position(const app* a, const cmd* c, int* sx, int* sy) {
   *sy = (int)(py < 0 ? py - 0.5 : py + 0.5);
 }
 
-static void send_button(app* a, script* s, Uint32 type, int sx, int sy) {
+static void send_button(app* a, script* s, Uint32 type, Uint8 button, int sx, int sy) {
   SDL_Event e;
   memset(&e, 0, sizeof e);
   e.type = type;
-  e.button.button = SDL_BUTTON_LEFT;
+  e.button.button = button;
   e.button.state = type == SDL_MOUSEBUTTONDOWN ? SDL_PRESSED : SDL_RELEASED;
   e.button.clicks = 1;
   e.button.x = sx;
   e.button.y = sy;
-  s->button_down = type == SDL_MOUSEBUTTONDOWN;
+  if (type == SDL_MOUSEBUTTONDOWN) {
+    s->buttons |= SDL_BUTTON(button);
+  } else {
+    s->buttons &= ~SDL_BUTTON(button);
+  }
   input_handle_event(a, &e);
 }
 
@@ -323,9 +352,13 @@ static void send_motion(app* a, script* s, int sx, int sy) {
   SDL_Event e;
   memset(&e, 0, sizeof e);
   e.type = SDL_MOUSEMOTION;
-  e.motion.state = s->button_down ? SDL_BUTTON_LMASK : 0;
+  e.motion.state = s->buttons;
   e.motion.x = sx;
   e.motion.y = sy;
+  e.motion.xrel = sx - s->last_x;
+  e.motion.yrel = sy - s->last_y;
+  s->last_x = sx;
+  s->last_y = sy;
   input_handle_event(a, &e);
 }
 
@@ -380,18 +413,30 @@ long script_tick(script* s, app* a, const script_host* host, char* err, size_t e
         break;
       case CMD_PRESS:
         pointer_to(a, s, c, &sx, &sy); /* the pointer gets there before the button goes down */
-        send_button(a, s, SDL_MOUSEBUTTONDOWN, sx, sy);
+        send_button(a, s, SDL_MOUSEBUTTONDOWN, c->button, sx, sy);
         break;
       case CMD_MOVE: pointer_to(a, s, c, &sx, &sy); break;
       case CMD_RELEASE:
         pointer_to(a, s, c, &sx, &sy);
-        send_button(a, s, SDL_MOUSEBUTTONUP, sx, sy);
+        send_button(a, s, SDL_MOUSEBUTTONUP, c->button, sx, sy);
         break;
       case CMD_CLICK:
         pointer_to(a, s, c, &sx, &sy);
-        send_button(a, s, SDL_MOUSEBUTTONDOWN, sx, sy);
-        send_button(a, s, SDL_MOUSEBUTTONUP, sx, sy);
+        send_button(a, s, SDL_MOUSEBUTTONDOWN, c->button, sx, sy);
+        send_button(a, s, SDL_MOUSEBUTTONUP, c->button, sx, sy);
         break;
+      case CMD_WHEEL: {
+        SDL_Event e;
+        pointer_to(a, s, c, &sx, &sy);
+        memset(&e, 0, sizeof e);
+        e.type = SDL_MOUSEWHEEL;
+        e.wheel.y = (Sint32)c->steps;
+        e.wheel.preciseY = (float)c->steps;
+        e.wheel.mouseX = sx;
+        e.wheel.mouseY = sy;
+        input_handle_event(a, &e);
+        break;
+      }
       case CMD_RESIZE:
         if (send_resize(a, host, c->w, c->h) != 0) {
           snprintf(err, err_size, "line %d: resize to %dx%d failed: %s", c->line, c->w, c->h, SDL_GetError());

@@ -33,6 +33,7 @@
  * simulated time at 60 Hz, and a run stops on SIGINT or SIGTERM anyway. */
 #define SCRIPT_MAX_FRAMES 100000000L
 #define SCRIPT_MAX_KEYS 10000
+#define SCRIPT_MAX_WHEEL 100 /* notches of one wheel command */
 
 typedef struct script script;
 

@@ -30,17 +30,21 @@ def test_create_adds_one_free_particle_per_click_at_the_cursor(run_viewer):
 
 
 def test_screen_to_world_map_is_the_specifications_for_each_window_size(run_viewer):
-    # Pixel clicks at the corners and the centre: x = 2 (sx/W - 0.5) aspect,
-    # y = -2 (sy/H - 0.5), so (W/2, H/2) -> (0, 0) and (0, 0) -> (-aspect, 1).
-    script = "key Space\nkey C\nclick px 400 300\nclick px 0 0\n"
-    script += "resize 1000 500\nclick px 1000 500\nclick px 250 125\ndump s.json\n"
+    # The specification's map inside the scene's box (viewer/view.h): the box is the window less
+    # the panel (330 px), the HUD (40) and message (22) strips and a 3 px wall margin, at
+    # (3, 43); x = (sx - box centre) / (bh / 2), y = -(sy - box centre) / (bh / 2). Default
+    # window 1136 x 668: box 800 x 600, centre (403, 343), aspect 4/3. After resize 1000 x 500:
+    # box 664 x 432, centre (335, 259), aspect 664 / 432.
+    script = "key Space\nkey C\nclick px 403 343\nclick px 3 43\n"
+    script += "resize 1000 500\nclick px 667 475\nclick px 169 151\ndump s.json\n"
     d = run_viewer(script).dump("s.json")
     p = d["positions"][BASE_PARTICLES:]
     assert p[0] == [0, 0]
     assert p[1] == [-800 / 600, 1]
-    assert p[2] == [2.0, -1.0]  # aspect 2 after the resize
-    assert p[3] == [-1.0, 0.5]
-    assert d["world"]["walls"] == [-2.0, -1.0, 2.0, 1.0]
+    assert d["view"]["box"] == [3, 43, 664, 432]
+    assert p[2] == [(667 - 335) / 216, -(475 - 259) / 216]  # the box's bottom-right corner
+    assert p[3] == [(169 - 335) / 216, -(151 - 259) / 216]
+    assert d["world"]["walls"] == [-664 / 432, -1.0, 664 / 432, 1.0]
 
 
 def test_attach_six_clicks_make_three_springs_with_rest_length_the_distance(run_viewer):

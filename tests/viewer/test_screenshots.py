@@ -21,7 +21,7 @@ from viewer_helpers import (
 
 def test_default_scene_nailed_is_yellow_free_is_green(run_viewer):
     im = run_viewer("screenshot s.png\n").image("s.png")
-    assert im.size == (800, 600)
+    assert im.size == (1136, 668)  # a box of 800 x 600 with the panel and the strips (viewer/view.h)
     assert is_colour(im.getpixel(world_to_px(*CHAIN[0])), NAILED_RGB)
     for p in CHAIN[1:]:
         assert is_colour(im.getpixel(world_to_px(*p)), FREE_RGB)
@@ -47,26 +47,47 @@ def test_a_springs_midpoint_is_drawn(run_viewer):
 
 
 def test_walls_move_with_the_window_after_a_resize(run_viewer):
-    # The box is x in [-aspect, aspect]: the right wall sits at the window's
-    # right edge, so after resizing 800 -> 1000 px it moves from x = 797 to
-    # 997 (3 px thick), and the nail is drawn where the new map puts it.
-    run = run_viewer("key Space\nscreenshot a.png\nresize 1000 600\nscreenshot b.png\ndump b.json\n")
+    # The box is x in [-aspect, aspect] and the walls are drawn just outside it (3 px): the box
+    # of the default window spans pixels 3-802, so the right wall is 803-805; resizing the
+    # window 1136 -> 1200 px widens the box by 64 px and the wall moves to 867-869. The nail
+    # is drawn where the new map (the dump's "view") puts it.
+    run = run_viewer("key Space\nscreenshot a.png\nresize 1200 668\nscreenshot b.png\ndump b.json\n")
     a, b = run.image("a.png"), run.image("b.png")
-    assert a.size == (800, 600) and b.size == (1000, 600)
-    assert is_colour(a.getpixel((798, 300)), WALL_RGB)
-    assert is_colour(b.getpixel((998, 300)), WALL_RGB)
-    assert is_colour(b.getpixel((798, 300)), BACKGROUND_RGB)
+    assert a.size == (1136, 668) and b.size == (1200, 668)
+    assert is_colour(a.getpixel((804, 300)), WALL_RGB)
+    assert is_colour(a.getpixel((802, 300)), BACKGROUND_RGB)
+    assert is_colour(b.getpixel((868, 300)), WALL_RGB)
+    assert is_colour(b.getpixel((804, 300)), BACKGROUND_RGB)
     assert b.getpixel((1, 300)) == a.getpixel((1, 300))  # the left wall
-    assert is_colour(b.getpixel(world_to_px(*CHAIN[0], width=1000, height=600)), NAILED_RGB)
     d = run.dump("b.json")
-    assert d["world"]["walls"][2] == 1000 / 600 and d["world"]["walls"][0] == -1000 / 600
+    assert is_colour(b.getpixel(world_to_px(*CHAIN[0], d["view"])), NAILED_RGB)
+    assert d["world"]["walls"][2] == 864 / 600 and d["world"]["walls"][0] == -864 / 600
+
+
+def test_a_particle_resting_on_the_floor_shows_whole(run_viewer):
+    # The walls lie outside the box and are drawn first: a disc resting on the floor (centre
+    # 0.02 m above it, 6 px at 300 px/m) shows whole, its lowest row green and the wall's
+    # rows below it; the version before drew the wall over the disc's lower half-radius.
+    run = run_viewer("key C\nclick 0.5 -0.5\nwait 300\nscreenshot s.png\ndump s.json\n")
+    d = run.dump("s.json")
+    x, y = d["positions"][-1]
+    assert abs(y - (-1 + 0.02 + 1e-6)) < 1e-9, "the new particle did not come to rest on the floor"
+    im = run.image("s.png")
+    cx, cy = world_to_px(x, y, d["view"])
+    floor_row = d["view"]["box"][1] + d["view"]["box"][3]  # the wall's first row, below the box
+    assert floor_row - 1 <= cy + 6 <= floor_row  # the disc reaches the floor, within its rounding
+    assert is_colour(im.getpixel((cx, cy + 6)), FREE_RGB)
+    assert is_colour(im.getpixel((cx, cy + 7)), WALL_RGB)
 
 
 def test_particle_disc_radius_follows_the_world_scale(run_viewer):
-    # radius 0.02 m at H / 2 = 300 px per metre: 6 px. At 1200 x 900 (450 px/m): 9 px.
-    for (w, h), r_px in [((800, 600), 6), ((1200, 900), 9)]:
-        im = run_viewer("screenshot s.png\n", "--width", str(w), "--height", str(h)).image("s.png")
-        cx, cy = world_to_px(*CHAIN[2], width=w, height=h)
+    # radius 0.02 m at box height / 2 = 300 px per metre: 6 px. A 1236 x 968 window has a
+    # box of 900 x 900 (450 px/m): 9 px.
+    for (w, h), r_px in [((1136, 668), 6), ((1236, 968), 9)]:
+        run = run_viewer("screenshot s.png\ndump s.json\n", "--width", str(w), "--height", str(h))
+        im, d = run.image("s.png"), run.dump("s.json")
+        assert d["view"]["scale"] == r_px / 0.02
+        cx, cy = world_to_px(*CHAIN[2], d["view"])
         # vertically: the chain's springs run horizontally through the disc
         assert is_colour(im.getpixel((cx, cy + r_px)), FREE_RGB)
         assert is_colour(im.getpixel((cx, cy + r_px + 2)), BACKGROUND_RGB, tol=4)

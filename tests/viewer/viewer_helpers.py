@@ -28,18 +28,31 @@ BACKGROUND_RGB = (18, 20, 28)
 WALL_RGB = (120, 124, 150)
 
 
-def world_to_px(x, y, width=800, height=600):
-    """Inverse of the specification's map x = 2 (sx/W - 0.5) aspect,
-    y = -2 (sy/H - 0.5), rounded to the pixel the viewer draws at."""
-    aspect = width / height
-    sx = (x / (2 * aspect) + 0.5) * width
-    sy = (0.5 - y / 2) * height
+# The default window's scene box (viewer/view.h: the walls' margin VIEW_WALL_PX = 3 around it,
+# the HUD's strip VIEW_HUD_PX = 40 above): 800 x 600 pixels, the specification's window. A
+# dump's "view" gives the box of any other window, zoom and pan.
+DEFAULT_VIEW = {"box": [3, 43, 800, 600], "zoom": 1.0, "centre": [0.0, 0.0]}
+
+
+def _map(view):
+    v = view or DEFAULT_VIEW
+    bx, by, bw, bh = v["box"]
+    scale = 0.5 * bh * v["zoom"]
+    return bx + 0.5 * bw, by + 0.5 * bh, scale, v["centre"]
+
+
+def world_to_px(x, y, view=None):
+    """The pixel the viewer draws the world point (x, y) at: view.c's map (box centre, zoom,
+    pan), rounded to the nearest pixel. view: a dump's "view" (default: the default window)."""
+    cx, cy, s, c = _map(view)
+    sx = cx + (x - c[0]) * s
+    sy = cy - (y - c[1]) * s
     return int(math.floor(sx + 0.5)), int(math.floor(sy + 0.5))
 
 
-def px_to_world(sx, sy, width=800, height=600):
-    aspect = width / height
-    return 2 * (sx / width - 0.5) * aspect, -2 * (sy / height - 0.5)
+def px_to_world(sx, sy, view=None):
+    cx, cy, s, c = _map(view)
+    return c[0] + (sx - cx) / s, c[1] - (sy - cy) / s
 
 
 class ViewerRun:

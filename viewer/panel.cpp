@@ -1,0 +1,400 @@
+// panel: the parameter panel with Dear ImGui (see panel.h).
+#include "panel.h"
+
+#include <imgui.h>
+#include <imgui_impl_sdlrenderer.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct widget_rect {
+  std::string label;
+  int x, y, w, h;
+};
+
+struct panel_state {
+  bool ready = false;
+  SDL_Renderer* renderer = nullptr;
+  // input, from the events' own fields (never SDL_GetMouseState)
+  float mouse_x = -1.0f, mouse_y = -1.0f;
+  bool down[3] = {false, false, false};
+  bool pressed[3] = {false, false, false}; // latched until the next frame, so a click within one frame counts
+  float wheel = 0.0f;
+  bool captured = false;                   // a press on the panel: its drag and release are the panel's too
+  bool built = false;                      // a frame was built and rendered
+  std::vector<widget_rect> widgets;
+};
+
+panel_state P;
+
+int button_index(Uint8 b) {
+  return b == SDL_BUTTON_LEFT ? 0 : b == SDL_BUTTON_RIGHT ? 1 : b == SDL_BUTTON_MIDDLE ? 2 : -1;
+}
+
+bool inside_panel(const app* a, int x, int y) {
+  const view_rect r = view_panel(&a->view);
+  return a->show_panel && r.w > 0 && x >= r.x && x < r.x + r.w && y >= r.y && y < r.y + r.h;
+}
+
+void remember(const char* label) {
+  const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+  P.widgets.push_back({label, (int)lo.x, (int)lo.y, (int)(hi.x - lo.x), (int)(hi.y - lo.y)});
+}
+
+// ---- controls bound to the world's settings --------------------------------
+
+// The setting's unit from the library's table, for the label.
+std::string label_for(const char* setting, const char* shown) {
+  const mss_setting_info* s = mss_setting_find(setting);
+  std::string label = shown;
+  if (s && s->unit && s->unit[0]) label += std::string(" (") + s->unit + ")";
+  return label;
+}
+
+// A slider over a double of the settings copy d: live while dragged, one edit at release.
+void setting_slider(app* a, mss_world_def& d, const char* setting, const char* shown, double* v, double lo,
+                    double hi, const char* fmt, bool log_scale) {
+  const std::string label = label_for(setting, shown);
+  ImGuiSliderFlags flags = ImGuiSliderFlags_AlwaysClamp;
+  if (log_scale) flags |= ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_NoRoundToFormat;
+  const bool changed = ImGui::SliderScalar(label.c_str(), ImGuiDataType_Double, v, &lo, &hi, fmt, flags);
+  remember(setting);
+  if (changed) app_preview_def(a, &d);
+  if (ImGui::IsItemDeactivated()) app_commit_preview(a);
+}
+
+void setting_checkbox(app* a, mss_world_def& d, const char* setting, const char* shown, bool* v) {
+  if (ImGui::Checkbox(shown, v)) app_edit_def(a, &d);
+  remember(setting);
+}
+
+// A switch that keeps its "on" value elsewhere (P, S, G): the key's command.
+void switch_checkbox(app* a, const char* id, const char* shown, bool on, void (*toggle)(app*)) {
+  bool v = on;
+  if (ImGui::Checkbox(shown, &v)) toggle(a);
+  remember(id);
+}
+
+// ---- plots -----------------------------------------------------------------
+
+const ImU32 series_colour[SERIES_COUNT_] = {
+    IM_COL32(90, 200, 250, 255),  // kinetic
+    IM_COL32(250, 170, 60, 255),  // spring
+    IM_COL32(150, 230, 110, 255), // gravity
+    IM_COL32(240, 240, 240, 255), // total
+    IM_COL32(250, 120, 120, 255), // step
+    IM_COL32(170, 150, 250, 255), // frame
+    IM_COL32(250, 220, 90, 255),  // h
+    IM_COL32(120, 200, 160, 255), // h max
+};
+const char* const series_name[SERIES_COUNT_] = {"kin", "spr", "grav", "tot",
+                                                "step", "frame", "h", "h max"};
+
+float sample(const app_plot& p, app_series s, int k) {
+  const int first = (p.next - p.count + APP_PLOT_SAMPLES) % APP_PLOT_SAMPLES;
+  return p.v[s][(first + k) % APP_PLOT_SAMPLES];
+}
+
+// Several series in one box, sharing its scale (log10 when asked: the sub-steps span decades).
+void plot(const char* id, const app* a, const app_series* series, int n, const char* unit, bool log_scale,
+          float height) {
+  const app_plot& p = a->plot;
+  const float width = ImGui::GetContentRegionAvail().x;
+  const ImVec2 lo = ImGui::GetCursorScreenPos(), hi(lo.x + width, lo.y + height);
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  auto value = [&](app_series s, int k) {
+    const float v = sample(p, s, k);
+    return log_scale ? (v > 0.0f ? std::log10(v) : NAN) : v;
+  };
+  float vmin = INFINITY, vmax = -INFINITY;
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < p.count; ++k) {
+      const float v = value(series[i], k);
+      if (std::isfinite(v)) {
+        vmin = v < vmin ? v : vmin;
+        vmax = v > vmax ? v : vmax;
+      }
+    }
+  }
+  if (!(vmax >= vmin)) vmin = vmax = 0.0f;
+  if (vmax - vmin < 1e-12f) {
+    vmax += 0.5f;
+    vmin -= 0.5f;
+  }
+  dl->AddRectFilled(lo, hi, IM_COL32(20, 22, 30, 255));
+  dl->AddRect(lo, hi, IM_COL32(80, 84, 100, 255));
+  std::vector<ImVec2> pts;
+  for (int i = 0; i < n; ++i) {
+    pts.clear();
+    for (int k = 0; k < p.count; ++k) {
+      const float v = value(series[i], k);
+      const float x = lo.x + width * (float)(APP_PLOT_SAMPLES - p.count + k) / (float)(APP_PLOT_SAMPLES - 1);
+      if (!std::isfinite(v)) {
+        if (pts.size() > 1) dl->AddPolyline(pts.data(), (int)pts.size(), series_colour[series[i]], 0, 1.5f);
+        pts.clear();
+        continue;
+      }
+      pts.emplace_back(x, hi.y - 2.0f - (height - 4.0f) * (v - vmin) / (vmax - vmin));
+    }
+    if (pts.size() > 1) dl->AddPolyline(pts.data(), (int)pts.size(), series_colour[series[i]], 0, 1.5f);
+  }
+  ImGui::InvisibleButton(id, ImVec2(width, height));
+  remember(id);
+  // the scale, in the box's corners, and each series' newest value in its colour
+  char text[64];
+  std::snprintf(text, sizeof text, "%.3g %s%s", log_scale ? std::pow(10.0, vmax) : vmax, unit, log_scale ? " (log)" : "");
+  dl->AddText(ImVec2(lo.x + 3.0f, lo.y + 1.0f), IM_COL32(150, 150, 160, 255), text);
+  std::snprintf(text, sizeof text, "%.3g %s", log_scale ? std::pow(10.0, vmin) : vmin, unit);
+  dl->AddText(ImVec2(lo.x + 3.0f, hi.y - ImGui::GetTextLineHeight() - 1.0f), IM_COL32(150, 150, 160, 255), text);
+  for (int i = 0; i < n; ++i) {
+    if (i) ImGui::SameLine(0.0f, 6.0f);
+    ImGui::PushStyleColor(ImGuiCol_Text, series_colour[series[i]]);
+    ImGui::Text("%s %.3g", series_name[series[i]], app_plot_last(a, series[i]));
+    ImGui::PopStyleColor();
+  }
+}
+
+// ---- the panel -------------------------------------------------------------
+
+void toggle_point(app* a) { app_toggle_point_damping(a); }
+void toggle_spring(app* a) { app_toggle_spring_damping(a); }
+void toggle_gravity(app* a) { app_toggle_gravity(a); }
+
+bool button(const char* label) {
+  const bool hit = ImGui::Button(label);
+  remember(label);
+  return hit;
+}
+
+void build(app* a) {
+  const view_rect r = view_panel(&a->view);
+  mss_world_def d = app_def(a);
+  ImGui::SetNextWindowPos(ImVec2((float)r.x, (float)r.y));
+  ImGui::SetNextWindowSize(ImVec2((float)r.w, (float)r.h));
+  ImGui::Begin("libmss", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoTitleBar);
+  ImGui::PushItemWidth(r.w * 0.45f);
+  ImGui::Text("%s: %d particles, %d springs", a->scene_label, (int)mss_world_particle_count(a->world),
+              (int)mss_world_spring_count(a->world));
+  ImGui::Text("t = %.2f s%s", app_sim_time(a), a->paused ? "  (paused)" : "");
+
+  // the mode: the keys C A N D X
+  int mode = (int)a->mode;
+  for (int m = 0; m < MODE_COUNT_; ++m) {
+    if (m % 3) ImGui::SameLine();
+    const char* name = app_mode_name((app_mode)m);
+    if (ImGui::RadioButton(name, &mode, m) && mode != (int)a->mode) app_set_mode(a, (app_mode)mode);
+    remember(name);
+  }
+  if (button(a->paused ? "Run" : "Pause")) app_toggle_pause(a);
+  ImGui::SameLine();
+  if (button("Step")) app_single_step(a);
+  ImGui::SameLine();
+  if (button("Undo")) app_undo_edit(a);
+  ImGui::SameLine();
+  if (button("Redo")) app_redo_edit(a);
+  ImGui::SameLine();
+  if (button("Reset")) app_initialize(a);
+
+  if (ImGui::CollapsingHeader("Plots (last 10 s)", ImGuiTreeNodeFlags_DefaultOpen)) {
+    const app_series energies[] = {SERIES_KINETIC, SERIES_SPRING, SERIES_GRAVITY, SERIES_TOTAL};
+    const app_series times[] = {SERIES_STEP_MS, SERIES_FRAME_MS};
+    const app_series steps[] = {SERIES_H, SERIES_H_MAX};
+    plot("plot_energy", a, energies, 4, "J", false, 64.0f);
+    plot("plot_substep", a, steps, 2, "s", true, 40.0f);
+    if (a->wall_clock) {
+      plot("plot_time", a, times, a->headless ? 1 : 2, "ms", false, 40.0f);
+    } else {
+      ImGui::TextDisabled("step and frame times: live only (or --wall-clock)");
+    }
+  }
+  if (ImGui::CollapsingHeader("Springs and damping", ImGuiTreeNodeFlags_DefaultOpen)) {
+    setting_slider(a, d, "stiffness", "K", &d.stiffness, 0.01, 1000.0, "%.3g", true);
+    switch_checkbox(a, "point_damping_on", "##P", d.point_damping != 0.0, toggle_point);
+    ImGui::SameLine();
+    setting_slider(a, d, "point_damping", "point c_p", &d.point_damping, 0.0, 10.0, "%.3g", true);
+    switch_checkbox(a, "spring_damping_on", "##S", d.spring_damping != 0.0, toggle_spring);
+    ImGui::SameLine();
+    setting_slider(a, d, "spring_damping", "spring c_s", &d.spring_damping, 0.0, 10.0, "%.3g", true);
+  }
+  if (ImGui::CollapsingHeader("Stepping", ImGuiTreeNodeFlags_DefaultOpen)) {
+    int integrator = (int)d.integrator;
+    if (ImGui::BeginCombo("integrator", mss_integrator_name(d.integrator))) {
+      for (int i = 0; i < MSS_INTEGRATOR_COUNT_; ++i) {
+        const char* name = mss_integrator_name((mss_integrator)i);
+        if (ImGui::Selectable(name, i == integrator)) app_set_integrator(a, (mss_integrator)i);
+        remember(name);
+      }
+      ImGui::EndCombo();
+    }
+    remember("integrator");
+    int n = (int)d.substeps;
+    const int nlo = 1, nhi = APP_AUTO_MAX_SUBSTEPS;
+    const bool changed = ImGui::SliderScalar("sub-steps N", ImGuiDataType_S32, &n, &nlo, &nhi, "%d",
+                                             ImGuiSliderFlags_AlwaysClamp);
+    remember("substeps");
+    if (changed) {
+      d.substeps = n;
+      d.auto_substeps = false;
+      app_preview_def(a, &d);
+    }
+    if (ImGui::IsItemDeactivated()) app_commit_preview(a);
+    setting_checkbox(a, d, "auto_substeps", "automatic sub-steps (T)", &d.auto_substeps);
+    const double hmax = mss_world_max_stable_dt(a->world);
+    ImGui::Text("h = %.4g s, max stable %.4g s", app_substep_h(a), hmax);
+  }
+  if (ImGui::CollapsingHeader("Gravity and walls", ImGuiTreeNodeFlags_DefaultOpen)) {
+    switch_checkbox(a, "gravity_on", "##G", d.gravity[0] != 0.0 || d.gravity[1] != 0.0, toggle_gravity);
+    ImGui::SameLine();
+    setting_slider(a, d, "gravity", "g_y", &d.gravity[1], -30.0, 30.0, "%.3g", false);
+    setting_slider(a, d, "gravity_x", "g_x (m/s^2)", &d.gravity[0], -30.0, 30.0, "%.3g", false);
+    setting_checkbox(a, d, "has_walls", "walls", &d.has_walls);
+    setting_slider(a, d, "restitution", "restitution e", &d.restitution, 0.0, 1.0, "%.3f", false);
+    setting_slider(a, d, "friction", "friction mu", &d.friction, 0.0, 2.0, "%.3f", false);
+    setting_slider(a, d, "contact_epsilon", "contact gap", &d.contact_epsilon, 0.0, 0.01, "%.2g", true);
+  }
+  if (ImGui::CollapsingHeader("New particles", ImGuiTreeNodeFlags_DefaultOpen)) {
+    // the viewer's tools, not the scene: no edit until a click creates one
+    const double mlo = 1e-4, mhi = 1.0, rlo = 0.0, rhi = 0.2;
+    ImGui::SliderScalar("mass (kg)", ImGuiDataType_Double, &a->new_mass, &mlo, &mhi, "%.3g",
+                        ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+    remember("new_mass");
+    ImGui::SliderScalar("radius (m)", ImGuiDataType_Double, &a->new_radius, &rlo, &rhi, "%.3f",
+                        ImGuiSliderFlags_AlwaysClamp);
+    remember("new_radius");
+  }
+  ImGui::PopItemWidth();
+  ImGui::End();
+}
+
+} // namespace
+
+extern "C" int panel_init(const char* font_path, float size_px) {
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr; // nothing written beside the user's files
+  io.LogFilename = nullptr;
+  io.BackendPlatformName = "mss-viewer";
+  static const SDL_Scancode keys[][2] = {
+      {(SDL_Scancode)ImGuiKey_Tab, SDL_SCANCODE_TAB},         {(SDL_Scancode)ImGuiKey_LeftArrow, SDL_SCANCODE_LEFT},
+      {(SDL_Scancode)ImGuiKey_RightArrow, SDL_SCANCODE_RIGHT}, {(SDL_Scancode)ImGuiKey_Home, SDL_SCANCODE_HOME},
+      {(SDL_Scancode)ImGuiKey_End, SDL_SCANCODE_END},         {(SDL_Scancode)ImGuiKey_Delete, SDL_SCANCODE_DELETE},
+      {(SDL_Scancode)ImGuiKey_Backspace, SDL_SCANCODE_BACKSPACE}, {(SDL_Scancode)ImGuiKey_Enter, SDL_SCANCODE_RETURN},
+      {(SDL_Scancode)ImGuiKey_Escape, SDL_SCANCODE_ESCAPE},   {(SDL_Scancode)ImGuiKey_KeyPadEnter, SDL_SCANCODE_KP_ENTER},
+      {(SDL_Scancode)ImGuiKey_A, SDL_SCANCODE_A},             {(SDL_Scancode)ImGuiKey_C, SDL_SCANCODE_C},
+      {(SDL_Scancode)ImGuiKey_V, SDL_SCANCODE_V},             {(SDL_Scancode)ImGuiKey_X, SDL_SCANCODE_X}};
+  for (const auto& k : keys) io.KeyMap[(int)k[0]] = (int)k[1];
+  ImGui::StyleColorsDark();
+  ImGuiStyle& style = ImGui::GetStyle();
+  style.WindowRounding = 0.0f;
+  style.ItemSpacing = ImVec2(6.0f, 3.0f);
+  style.FramePadding = ImVec2(4.0f, 2.0f);
+  if (font_path && font_path[0] && !io.Fonts->AddFontFromFileTTF(font_path, size_px)) {
+    std::fprintf(stderr, "mss-viewer: the panel cannot load the font %s; using ImGui's own\n", font_path);
+  }
+  P.ready = true;
+  return 0;
+}
+
+extern "C" void panel_shutdown(void) {
+  if (!P.ready) return;
+  if (P.renderer) ImGui_ImplSDLRenderer_Shutdown();
+  ImGui::DestroyContext();
+  P = panel_state();
+}
+
+extern "C" int panel_attach(SDL_Renderer* r) {
+  if (!P.ready) return 0;
+  if (P.renderer) ImGui_ImplSDLRenderer_Shutdown();
+  P.renderer = r;
+  P.built = false;
+  return ImGui_ImplSDLRenderer_Init(r) ? 0 : -1;
+}
+
+extern "C" int panel_event(app* a, const SDL_Event* e) {
+  if (!P.ready) return 0;
+  ImGuiIO& io = ImGui::GetIO();
+  switch (e->type) {
+    case SDL_MOUSEMOTION:
+      P.mouse_x = (float)e->motion.x;
+      P.mouse_y = (float)e->motion.y;
+      return P.captured ? 1 : 0; // the scene still sees the pointer move, unless the panel holds it
+    case SDL_MOUSEBUTTONDOWN: {
+      const int b = button_index(e->button.button);
+      if (b < 0 || !inside_panel(a, e->button.x, e->button.y)) return 0;
+      P.mouse_x = (float)e->button.x;
+      P.mouse_y = (float)e->button.y;
+      P.down[b] = P.pressed[b] = true;
+      P.captured = true;
+      return 1;
+    }
+    case SDL_MOUSEBUTTONUP: {
+      const int b = button_index(e->button.button);
+      if (b < 0 || !P.down[b]) return 0;
+      P.down[b] = false;
+      P.captured = P.down[0] || P.down[1] || P.down[2];
+      return 1;
+    }
+    case SDL_MOUSEWHEEL:
+      if (!inside_panel(a, e->wheel.mouseX, e->wheel.mouseY)) return 0;
+      P.wheel += e->wheel.preciseY != 0.0f ? e->wheel.preciseY : (float)e->wheel.y;
+      return 1;
+    case SDL_TEXTINPUT:
+      if (!io.WantTextInput) return 0;
+      io.AddInputCharactersUTF8(e->text.text);
+      return 1;
+    case SDL_KEYDOWN:
+    case SDL_KEYUP: {
+      if (!io.WantTextInput) return 0; // the viewer's keys work while the pointer is over the panel
+      const int sc = (int)e->key.keysym.scancode;
+      if (sc >= 0 && sc < (int)IM_ARRAYSIZE(io.KeysDown)) io.KeysDown[sc] = e->type == SDL_KEYDOWN;
+      const Uint16 mod = e->key.keysym.mod;
+      io.KeyShift = (mod & KMOD_SHIFT) != 0;
+      io.KeyCtrl = (mod & KMOD_CTRL) != 0;
+      io.KeyAlt = (mod & KMOD_ALT) != 0;
+      return 1;
+    }
+    default: return 0;
+  }
+}
+
+extern "C" void panel_frame(app* a) {
+  if (!P.ready || !P.renderer || !a->show_panel) return;
+  ImGuiIO& io = ImGui::GetIO();
+  io.DisplaySize = ImVec2((float)a->view.width, (float)a->view.height);
+  io.DeltaTime = (float)APP_FRAME_DT; // the simulated frame: the same UI on every machine
+  io.MousePos = ImVec2(P.mouse_x, P.mouse_y);
+  for (int b = 0; b < 3; ++b) {
+    io.MouseDown[b] = P.down[b] || P.pressed[b];
+    P.pressed[b] = false;
+  }
+  io.MouseWheel = P.wheel;
+  P.wheel = 0.0f;
+  ImGui_ImplSDLRenderer_NewFrame();
+  ImGui::NewFrame();
+  P.widgets.clear();
+  build(a);
+  ImGui::Render();
+  P.built = true;
+}
+
+extern "C" void panel_render(SDL_Renderer* r) {
+  if (!P.ready || !P.built || r != P.renderer) return;
+  ImGui_ImplSDLRenderer_RenderDrawData(ImGui::GetDrawData());
+}
+
+extern "C" void panel_dump(FILE* f) {
+  std::fputs("\"panel_widgets\": {", f);
+  for (size_t i = 0; i < P.widgets.size(); ++i) {
+    const widget_rect& w = P.widgets[i];
+    std::fprintf(f, "%s\"%s\": [%d, %d, %d, %d]", i ? ", " : "", w.label.c_str(), w.x, w.y, w.w, w.h);
+  }
+  std::fputs("},\n", f);
+}
