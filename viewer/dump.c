@@ -142,7 +142,7 @@ int dump_state(const app* a, const char* path) {
     fputs(", \"radius\": ", f);
     put_double(f, a->new_radius);
     fputs("},\n", f);
-    panel_dump(f);
+    panel_dump(f, a);
   }
   put_settings(f, &def);
   fprintf(f, "\"window\": {\"width\": %d, \"height\": %d},\n", a->view.width, a->view.height);
@@ -179,6 +179,9 @@ int dump_state(const app* a, const char* path) {
     fputs(",\n", f);
   }
   fprintf(f, "\"hash\": \"%016llx\",\n\"hud\": ", (unsigned long long)mss_world_hash(w));
+  put_string(f, hud);
+  hud_warning_line(a, hud, sizeof hud);
+  fputs(",\n\"hud_warning\": ", f);
   put_string(f, hud);
   fputs(",\n\"message\": ", f);
   put_string(f, a->message);

@@ -24,6 +24,7 @@ struct panel_state {
   float mouse_x = -1.0f, mouse_y = -1.0f;
   bool down[3] = {false, false, false};
   bool pressed[3] = {false, false, false}; // latched until the next frame, so a click within one frame counts
+  bool held[3] = {false, false, false};    // a release waits one frame, so the UI sees where it happened
   float wheel = 0.0f;
   bool captured = false;                   // a press on the panel: its drag and release are the panel's too
   bool built = false;                      // a frame was built and rendered
@@ -46,6 +47,12 @@ void remember(const char* label) {
   P.widgets.push_back({label, (int)lo.x, (int)lo.y, (int)(hi.x - lo.x), (int)(hi.y - lo.y)});
 }
 
+// A labelled control's frame alone (a slider's track, a list's box), without its label.
+void remember_frame(const char* label, float frame_width) {
+  remember(label);
+  P.widgets.back().w = (int)frame_width;
+}
+
 // ---- controls bound to the world's settings --------------------------------
 
 // The setting's unit from the library's table, for the label.
@@ -62,8 +69,9 @@ void setting_slider(app* a, mss_world_def& d, const char* setting, const char* s
   const std::string label = label_for(setting, shown);
   ImGuiSliderFlags flags = ImGuiSliderFlags_AlwaysClamp;
   if (log_scale) flags |= ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_NoRoundToFormat;
+  const float frame = ImGui::CalcItemWidth();
   const bool changed = ImGui::SliderScalar(label.c_str(), ImGuiDataType_Double, v, &lo, &hi, fmt, flags);
-  remember(setting);
+  remember_frame(setting, frame);
   if (changed) app_preview_def(a, &d);
   if (ImGui::IsItemDeactivated()) app_commit_preview(a);
 }
@@ -224,21 +232,21 @@ void build(app* a) {
     setting_slider(a, d, "spring_damping", "spring c_s", &d.spring_damping, 0.0, 10.0, "%.3g", true);
   }
   if (ImGui::CollapsingHeader("Stepping", ImGuiTreeNodeFlags_DefaultOpen)) {
+    // the integrator: one button each (E, M and Tab on the keys)
     int integrator = (int)d.integrator;
-    if (ImGui::BeginCombo("integrator", mss_integrator_name(d.integrator))) {
-      for (int i = 0; i < MSS_INTEGRATOR_COUNT_; ++i) {
-        const char* name = mss_integrator_name((mss_integrator)i);
-        if (ImGui::Selectable(name, i == integrator)) app_set_integrator(a, (mss_integrator)i);
-        remember(name);
+    for (int i = 0; i < MSS_INTEGRATOR_COUNT_; ++i) {
+      if (i % 3) ImGui::SameLine();
+      const char* name = mss_integrator_name((mss_integrator)i);
+      if (ImGui::RadioButton(name, &integrator, i) && integrator != (int)d.integrator) {
+        app_set_integrator(a, (mss_integrator)integrator);
       }
-      ImGui::EndCombo();
+      remember(name);
     }
-    remember("integrator");
     int n = (int)d.substeps;
     const int nlo = 1, nhi = APP_AUTO_MAX_SUBSTEPS;
     const bool changed = ImGui::SliderScalar("sub-steps N", ImGuiDataType_S32, &n, &nlo, &nhi, "%d",
                                              ImGuiSliderFlags_AlwaysClamp);
-    remember("substeps");
+    remember_frame("substeps", ImGui::CalcItemWidth());
     if (changed) {
       d.substeps = n;
       d.auto_substeps = false;
@@ -264,10 +272,10 @@ void build(app* a) {
     const double mlo = 1e-4, mhi = 1.0, rlo = 0.0, rhi = 0.2;
     ImGui::SliderScalar("mass (kg)", ImGuiDataType_Double, &a->new_mass, &mlo, &mhi, "%.3g",
                         ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
-    remember("new_mass");
+    remember_frame("new_mass", ImGui::CalcItemWidth());
     ImGui::SliderScalar("radius (m)", ImGuiDataType_Double, &a->new_radius, &rlo, &rhi, "%.3f",
                         ImGuiSliderFlags_AlwaysClamp);
-    remember("new_radius");
+    remember_frame("new_radius", ImGui::CalcItemWidth());
   }
   ImGui::PopItemWidth();
   ImGui::End();
@@ -339,6 +347,9 @@ extern "C" int panel_event(app* a, const SDL_Event* e) {
       const int b = button_index(e->button.button);
       if (b < 0 || !P.down[b]) return 0;
       P.down[b] = false;
+      P.held[b] = true;
+      P.mouse_x = (float)e->button.x;
+      P.mouse_y = (float)e->button.y;
       P.captured = P.down[0] || P.down[1] || P.down[2];
       return 1;
     }
@@ -366,14 +377,20 @@ extern "C" int panel_event(app* a, const SDL_Event* e) {
 }
 
 extern "C" void panel_frame(app* a) {
-  if (!P.ready || !P.renderer || !a->show_panel) return;
+  if (!P.ready || !P.renderer) return;
+  if (!a->show_panel) {
+    P.widgets.clear();
+    P.built = false;
+    return;
+  }
   ImGuiIO& io = ImGui::GetIO();
   io.DisplaySize = ImVec2((float)a->view.width, (float)a->view.height);
   io.DeltaTime = (float)APP_FRAME_DT; // the simulated frame: the same UI on every machine
   io.MousePos = ImVec2(P.mouse_x, P.mouse_y);
   for (int b = 0; b < 3; ++b) {
-    io.MouseDown[b] = P.down[b] || P.pressed[b];
-    P.pressed[b] = false;
+    // a press seen for one frame at least, a release one frame after the pointer got there
+    io.MouseDown[b] = P.down[b] || P.pressed[b] || P.held[b];
+    P.pressed[b] = P.held[b] = false;
   }
   io.MouseWheel = P.wheel;
   P.wheel = 0.0f;
@@ -390,9 +407,9 @@ extern "C" void panel_render(SDL_Renderer* r) {
   ImGui_ImplSDLRenderer_RenderDrawData(ImGui::GetDrawData());
 }
 
-extern "C" void panel_dump(FILE* f) {
+extern "C" void panel_dump(FILE* f, const app* a) {
   std::fputs("\"panel_widgets\": {", f);
-  for (size_t i = 0; i < P.widgets.size(); ++i) {
+  for (size_t i = 0; a->show_panel && i < P.widgets.size(); ++i) {
     const widget_rect& w = P.widgets[i];
     std::fprintf(f, "%s\"%s\": [%d, %d, %d, %d]", i ? ", " : "", w.label.c_str(), w.x, w.y, w.w, w.h);
   }

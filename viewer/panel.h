@@ -47,8 +47,10 @@ void panel_frame(app* a);
 void panel_render(SDL_Renderer* r);
 
 /* Writes "panel_widgets": {label: [x, y, w, h], ...}, with a trailing
- * comma and newline, for the state dump (tests click on these). */
-void panel_dump(FILE* f);
+ * comma and newline, for the state dump (tests click on these): a
+ * slider's or a list's rectangle is its frame, without the label; {} when
+ * the panel is hidden. */
+void panel_dump(FILE* f, const app* a);
 
 #ifdef __cplusplus
 }
