@@ -15,6 +15,7 @@ set(MSS_SOURCES
   src/implicit.c
   src/stability.c
   src/edit.c
+  src/remove.c
   src/snapshot.c
   src/observe.c
   src/default_scene.c

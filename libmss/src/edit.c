@@ -2,23 +2,49 @@
 #include <math.h>
 #include "world_internal.h"
 
-mss_result mss_world_pick(const mss_world* w, double x, double y, double radius, int32_t* out_index) {
+/* The squared distance from (x, y) to the segment from a to b (to the point
+ * a when b is a). */
+static double mss__segment_d2(const double* a, const double* b, double x, double y) {
+  const double ex = b[0] - a[0], ey = b[1] - a[1];
+  const double len2 = ex * ex + ey * ey;
+  double t = len2 > 0.0 ? ((x - a[0]) * ex + (y - a[1]) * ey) / len2 : 0.0;
+  double dx, dy;
+  t = mss__dmin(mss__dmax(t, 0.0), 1.0);
+  dx = a[0] + t * ex - x;
+  dy = a[1] + t * ey - y;
+  return dx * dx + dy * dy;
+}
+
+/* Both picks: the particle (springs false) or spring nearest (x, y) within
+ * the radius, strictly nearer to replace the best (a tie keeps the lower
+ * index), never the drag anchor or the drag spring; -1 when none is. */
+static mss_result mss__pick(const mss_world* w, bool springs, double x, double y, double radius, int32_t* out_index) {
   double best = INFINITY;
-  int32_t i, found = -1;
+  int32_t k, count, skip, found = -1;
   if (!w || !out_index) return MSS_ERR_NULL;
   if (!mss__finite(x) || !mss__finite(y) || !mss__finite(radius)) return MSS_ERR_NOT_FINITE;
   if (radius < 0.0) return MSS_ERR_BAD_VALUE;
-  for (i = 0; i < w->s.n_particles; i++) {
-    const double dx = w->s.x[2 * i] - x, dy = w->s.x[2 * i + 1] - y;
-    const double d2 = dx * dx + dy * dy;
-    if (i == w->drag_anchor) continue;
-    if (d2 <= radius * radius && d2 < best) {
+  count = springs ? w->s.n_springs : w->s.n_particles;
+  skip = springs ? w->drag_spring : w->drag_anchor;
+  for (k = 0; k < count; k++) {
+    const double* a = w->s.x + 2 * (springs ? w->s.ends[2 * k] : k);
+    const double* b = springs ? w->s.x + 2 * w->s.ends[2 * k + 1] : a;
+    const double d2 = mss__segment_d2(a, b, x, y);
+    if (k != skip && d2 <= radius * radius && d2 < best) {
       best = d2;
-      found = i;
+      found = k;
     }
   }
   *out_index = found;
   return MSS_OK;
+}
+
+mss_result mss_world_pick(const mss_world* w, double x, double y, double radius, int32_t* out_index) {
+  return mss__pick(w, false, x, y, radius, out_index);
+}
+
+mss_result mss_world_pick_spring(const mss_world* w, double x, double y, double radius, int32_t* out_index) {
+  return mss__pick(w, true, x, y, radius, out_index);
 }
 
 static mss_result mss__check_editable(const mss_world* w, int32_t i) {

@@ -74,6 +74,19 @@ void mss__scene_copy(mss_scene* dst, const mss_scene* src) {
   mss__scene_copy_prefix(dst, src, src->n_particles, src->n_springs);
 }
 
+void mss__scene_move_rows(mss_scene* s, bool springs, int32_t to, int32_t from, int32_t count) {
+  if (count <= 0 || to == from) return;
+#define MSS__MOVE_(name, type, per_row)                                                      \
+  memmove(s->name + (size_t)to * (per_row), s->name + (size_t)from * (per_row),               \
+          (size_t)count * (per_row) * sizeof(type));
+  if (springs) {
+    MSS__SPRING_ARRAYS(MSS__MOVE_)
+  } else {
+    MSS__PARTICLE_ARRAYS(MSS__MOVE_)
+  }
+#undef MSS__MOVE_
+}
+
 /* Rows for `want`, at least double `have` (so a caller growing one row at a
  * time copies O(n) in all). */
 static int32_t mss__grown(int32_t have, int32_t want) {

@@ -57,9 +57,7 @@ mss_result mss_world_restore_initial(mss_world* w) {
     w->s.n_particles = 0;
     w->s.n_springs = 0;
     w->s.def = w->created;
-    mss__pairs_rebuild(&w->pairs, w->s.ends, 0);
-    mss__topology_changed(w);
-    mss__guard_reset(w);
+    mss__world_scene_changed(w);
   } else {
     mss__world_set_scene(w, &w->initial);
   }

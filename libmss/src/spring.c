@@ -19,6 +19,10 @@ double mss__distance(const mss_scene* s, int32_t a, int32_t b) {
   return sqrt(dx * dx + dy * dy);
 }
 
+bool mss__spring_index_ok(const mss_world* w, int32_t j) {
+  return j >= 0 && j < w->s.n_springs;
+}
+
 void mss__refresh_derived(mss_world* w) {
   int32_t j;
   for (j = 0; j < w->s.n_springs; j++) {
@@ -127,7 +131,7 @@ static mss_result mss__change_spring(mss_world* w, int32_t j, double rest_length
   double rest = 0.0, k = 0.0;
   mss_result r;
   if (!w) return MSS_ERR_NULL;
-  if (j < 0 || j >= w->s.n_springs) return MSS_ERR_BAD_INDEX;
+  if (!mss__spring_index_ok(w, j)) return MSS_ERR_BAD_INDEX;
   if (j == w->drag_spring) return MSS_ERR_DRAG_ANCHOR;
   s.a = w->s.ends[2 * j];
   s.b = w->s.ends[2 * j + 1];

@@ -114,16 +114,20 @@ mss_result mss__world_prepare_scene(mss_world* w, const mss_scene* scene) {
   return r != MSS_OK ? r : mss__pairs_reserve(&w->pairs, scene->n_springs);
 }
 
-void mss__world_set_scene(mss_world* w, const mss_scene* scene) {
-  const int32_t pcap = w->s.def.particle_capacity, scap = w->s.def.spring_capacity;
+void mss__world_scene_changed(mss_world* w) {
   int32_t i;
-  mss__scene_copy(&w->s, scene);
-  w->s.def.particle_capacity = pcap;
-  w->s.def.spring_capacity = scap;
   for (i = 0; i < w->s.n_particles; i++) w->inv_mass[i] = w->s.nailed[i] ? 0.0 : 1.0 / w->s.mass[i];
   mss__pairs_rebuild(&w->pairs, w->s.ends, w->s.n_springs);
   mss__topology_changed(w);
   mss__guard_reset(w);
+}
+
+void mss__world_set_scene(mss_world* w, const mss_scene* scene) {
+  const int32_t pcap = w->s.def.particle_capacity, scap = w->s.def.spring_capacity;
+  mss__scene_copy(&w->s, scene);
+  w->s.def.particle_capacity = pcap;
+  w->s.def.spring_capacity = scap;
+  mss__world_scene_changed(w);
 }
 
 mss_result mss_world_get_def(const mss_world* w, mss_world_def* out) {

@@ -65,6 +65,10 @@ void mss__scene_hash(mss__fnv* h, const mss_scene* s);
 size_t mss__scene_bytes(int32_t particle_rows, int32_t spring_rows);
 /* The first n particles and m springs of src (n, m <= its counts). */
 void mss__scene_copy_prefix(mss_scene* dst, const mss_scene* src, int32_t n, int32_t m);
+/* Rows [from, from + count) of every particle array (springs: of every
+ * spring array) moved to [to, to + count), overlapping or not: the one place
+ * a removal compacts the arrays, so none can be left behind. */
+void mss__scene_move_rows(mss_scene* s, bool springs, int32_t to, int32_t from, int32_t count);
 
 /* settings.c: the table's rows, and the settings of two defs compared and
  * hashed row by row (struct padding never counts). */
@@ -180,6 +184,7 @@ mss_result mss__check_particle(const mss_particle_def* p);
  * not looked at. Used by add_spring, set_spring and the scene reader. */
 mss_result mss__resolve_spring(const mss_scene* s, const mss_spring_def* d, double* rest, double* k);
 bool mss__index_ok(const mss_world* w, int32_t i);
+bool mss__spring_index_ok(const mss_world* w, int32_t j);
 
 /* springs */
 double mss__distance(const mss_scene* s, int32_t a, int32_t b);
@@ -326,5 +331,10 @@ void mss__history_end(mss_world* w);
  * and fails with NO_MEMORY before anything changed. */
 mss_result mss__world_prepare_scene(mss_world* w, const mss_scene* scene);
 void mss__world_set_scene(mss_world* w, const mss_scene* scene);
+/* What follows any change of the scene's particles or springs in place
+ * (set_scene, a removal): the inverse masses, the pair set and the thread
+ * topology rebuilt, the energy guards re-armed. O(n + m); the pair table must
+ * hold the springs (it does when they only became fewer). */
+void mss__world_scene_changed(mss_world* w);
 
 #endif

@@ -182,10 +182,45 @@ static void every_thread_count_gives_the_same_bits(void** state) {
   }
 }
 
+/* A removal on the cloth between frames (a middle particle with its four
+ * springs, then a spring far from it) on 2 threads, against the same on one:
+ * the incidence lists the threaded pass uses must be rebuilt for the
+ * compacted springs, or the bits differ. Expected: identical to one thread,
+ * which sums every force in spring order with no incidence lists. */
+static void removal_keeps_threads_bit_identical(void** state) {
+  mss_world* one = cloth(MSS_SEMI_IMPLICIT, 1);
+  mss_world* many = cloth(MSS_SEMI_IMPLICIT, 2);
+  mss_world* both[2];
+  const int32_t middle = CLOTH * (CLOTH / 2) + CLOTH / 2;
+  const int32_t n = CLOTH * CLOTH - 1;
+  int c, f;
+  (void)state;
+  assert_non_null(one);
+  assert_non_null(many);
+  both[0] = one;
+  both[1] = many;
+  for (c = 0; c < 2; c++) {
+    for (f = 0; f < 5; f++) MSS_ASSERT_OK(mss_world_step(both[c], 1.0 / 60.0, 2));
+    MSS_ASSERT_OK(mss_world_remove_particle(both[c], middle, NULL, 0, NULL, 0));
+    for (f = 0; f < 5; f++) MSS_ASSERT_OK(mss_world_step(both[c], 1.0 / 60.0, 2));
+    MSS_ASSERT_OK(mss_world_remove_spring(both[c], 10, NULL, 0));
+    assert_true(mss_world_spring_count(both[c]) > MSS_PARALLEL_MIN_SPRINGS);
+    for (f = 0; f < 10; f++) MSS_ASSERT_OK(mss_world_step(both[c], 1.0 / 60.0, 2));
+  }
+  assert_int_equal(mss_world_particle_count(many), n);
+  if (memcmp(mss_world_positions(one), mss_world_positions(many), 2 * sizeof(double) * (size_t)n) ||
+      memcmp(mss_world_velocities(one), mss_world_velocities(many), 2 * sizeof(double) * (size_t)n)) {
+    fail_msg("after the removals, 2 threads differ from one");
+  }
+  mss_world_destroy(many);
+  mss_world_destroy(one);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(const_functions_agree_across_threads),
     cmocka_unit_test(every_thread_count_gives_the_same_bits),
+    cmocka_unit_test(removal_keeps_threads_bit_identical),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -193,6 +193,41 @@ MSS_API mss_result mss_world_set_spring_derived(mss_world* w, int32_t s, double 
 MSS_DEPRECATED("use mss_world_set_spring_stiffness or mss_world_set_spring_derived")
 MSS_API mss_result mss_world_set_spring(mss_world* w, int32_t s, double rest_length, int derived, double stiffness);
 
+/* ---- Removing particles and springs -------------------------------------- */
+
+/* The index rule: a removal compacts the arrays and what stays keeps its
+ * order. Removing particle i moves every particle above i down by one
+ * (new = old - 1 for old > i) and removes every spring attached to i; each
+ * spring that stays moves down by the number of removed springs before it,
+ * and its ends are renumbered by the particle rule, its rest length,
+ * stiffness and derived flag carried along. Removing spring j moves the
+ * springs above j down by one; particles do not move. Indices held from
+ * before a removal are stale: translate them through the maps.
+ *
+ * The maps are optional outputs (NULL: not wanted): map[old] = new index, or
+ * -1 for a removed item, for every index before the call, so particle_map
+ * needs particle_map_len >= mss_world_particle_count() and spring_map
+ * spring_map_len >= mss_world_spring_count(), both as they were before the
+ * call (BAD_VALUE otherwise; the needed length is that count). They are
+ * written only when the call succeeds.
+ *
+ * Each removal is one edit of the history (mss_world_undo_edit brings the
+ * scene back bit for bit, redo removes again). It is refused during a drag
+ * (DRAG_ACTIVE, as undo is), so neither the drag anchor nor its spring can
+ * be removed, and the dragged particle cannot go while held. Removing the
+ * last particle leaves an empty world. The backup (B / U) and the initial
+ * scene are not changed: the backup holds rows by index, so after a removal
+ * restore_backup puts them on the particles now at those indices; take a
+ * new backup. Cost O(n + m), no allocation (the duplicate-spring table may
+ * shrink). Errors: NULL (w), DRAG_ACTIVE, BAD_INDEX (i outside [0,
+ * particle_count) or j outside [0, spring_count)), BAD_VALUE (a map shorter
+ * than its count); on error nothing changed. Not thread-safe: an edit (see
+ * "Threads" above). */
+MSS_API mss_result mss_world_remove_particle(mss_world* w, int32_t i, int32_t* particle_map,
+                                             int32_t particle_map_len, int32_t* spring_map,
+                                             int32_t spring_map_len);
+MSS_API mss_result mss_world_remove_spring(mss_world* w, int32_t j, int32_t* spring_map, int32_t spring_map_len);
+
 /* ---- Stepping ------------------------------------------------------------- */
 
 /* Advances the world by dt seconds in `substeps` equal sub-steps of the
@@ -286,6 +321,15 @@ MSS_API mss_result mss_world_set_energy_guard(mss_world* w, bool on, double fact
 MSS_API mss_result mss_world_pick(const mss_world* w, double x, double y, double radius, int32_t* out_index);
 #define MSS_PICK_RADIUS_DEFAULT 0.25 /* m: the course's pick radius (eps) */
 
+/* The index of the spring whose segment (between its two ends' current
+ * positions) is nearest (x, y) within `radius` m (distance <= radius) into
+ * *out_index, ties to the lower index, or -1 when none is. The drag spring
+ * is never picked. Errors (both picks): NULL (w, out_index), NOT_FINITE (x,
+ * y, radius), BAD_VALUE (radius < 0); *out_index is unchanged on error.
+ * Reads only: safe from several threads (see "Threads" above). O(m). */
+MSS_API mss_result mss_world_pick_spring(const mss_world* w, double x, double y, double radius,
+                                         int32_t* out_index);
+
 /* Nail (fix), unnail, toggle one particle; a nailed particle keeps its
  * position and zero velocity. Errors: NULL, BAD_INDEX, DRAG_ANCHOR. */
 MSS_API mss_result mss_world_nail(mss_world* w, int32_t i);
@@ -298,8 +342,8 @@ MSS_API mss_result mss_world_remove_all_nails(mss_world* w);
  * (the anchor) at (x, y) joined to particle i by a spring of rest length 0
  * and the drag stiffness; drag_to moves the anchor; end removes the anchor
  * and its spring. Indices the user holds stay valid: the anchor is always the
- * last particle, and adding particles or springs during a drag is refused
- * (DRAG_ACTIVE). The world keeps a slot free for the anchor, so a full world
+ * last particle, and adding or removing particles or springs during a drag
+ * is refused (DRAG_ACTIVE). The world keeps a slot free for the anchor, so a full world
  * can still be dragged. Errors: NULL, BAD_INDEX, NOT_FINITE, DRAG_ACTIVE
  * (begin while dragging), NO_DRAG (move or end with none), NO_MEMORY. */
 MSS_API mss_result mss_world_begin_drag(mss_world* w, int32_t i, double x, double y);
@@ -423,7 +467,7 @@ MSS_API mss_result mss_world_load_text_into(mss_world* w, const char* text, size
 /* ---- Edit history (undo / redo of edits) ---------------------------------- */
 
 /* Every successful call that changes the scene is an edit and is recorded:
- * adding particles or springs, mss_world_set_spring_*, nail / unnail / toggle /
+ * adding or removing particles or springs, mss_world_set_spring_*, nail / unnail / toggle /
  * remove all nails, a whole drag (begin to end is one edit), every parameter
  * setter (K, damping, gravity, integrator, walls, restitution, contact
  * epsilon, drag stiffness), mss_world_restore_backup (U), mss_world_restore_initial and
