@@ -60,13 +60,42 @@ static mss_world* make_world(bytes* b) {
   return w;
 }
 
+/* A removal's map (old index -> new, or -1) from `before` items to `after`:
+ * the kept ones numbered 0, 1, 2, ... in their old order. */
+static void check_map(const int32_t* map, int32_t before, int32_t after) {
+  int32_t k, next = 0;
+  for (k = 0; k < before; k++) {
+    if (map[k] == -1) continue;
+    MSS_FUZZ_REQUIRE(map[k] == next, "map[%d] = %d, expected %d", (int)k, (int)map[k], (int)next);
+    next++;
+  }
+  MSS_FUZZ_REQUIRE(next == after, "the map keeps %d of %d, the world %d", (int)next, (int)before, (int)after);
+}
+
+/* A removal: particle (remove_particle) or spring `index`, with the maps
+ * (unless op & 32) one row short, exact or one longer; the maps are checked
+ * after a success. */
+static mss_result remove_call(mss_world* w, bool particle, int32_t index, uint8_t op, int32_t slack) {
+  int32_t pmap[32], smap[48];
+  const int32_t n = mss_world_particle_count(w), m = mss_world_spring_count(w);
+  const bool maps = (op & 32) == 0;
+  const mss_result r =
+      particle ? mss_world_remove_particle(w, index, maps ? pmap : NULL, n + slack, maps ? smap : NULL, m + slack)
+               : mss_world_remove_spring(w, index, maps ? smap : NULL, m + slack);
+  if (r == MSS_OK && maps) {
+    if (particle) check_map(pmap, n, mss_world_particle_count(w));
+    check_map(smap, m, mss_world_spring_count(w));
+  }
+  return r;
+}
+
 /* One call chosen by the next byte; returns its status. `edit_like` is set for
  * calls after which undo/redo is tried. */
 static mss_result one_call(mss_world* w, bytes* b) {
   const int32_t n = mss_world_particle_count(w);
   const int32_t m = mss_world_spring_count(w);
   const uint8_t op = take_u8(b);
-  switch (op % 34) {
+  switch (op % 36) {
     case 0:
     case 1: {
       mss_particle_def p = mss_default_particle_def();
@@ -189,11 +218,17 @@ static mss_result one_call(mss_world* w, bytes* b) {
       const size_t budget = (size_t)take_u8(b) * 64;
       return (op & 32) ? mss_world_clear_history(w) : mss_world_set_history_limits(w, levels, budget);
     }
+    case 33:
+    case 34: {
+      const int32_t index = take_index(b, op % 36 == 33 ? n : m);
+      return remove_call(w, op % 36 == 33, index, op, (int32_t)(take_u8(b) % 3) - 1);
+    }
     default: {
       int32_t found = -1;
       const double x = take_double(b);
       const double y = take_double(b);
-      return mss_world_pick(w, x, y, take_double(b), &found);
+      const double radius = take_double(b);
+      return (op & 32) ? mss_world_pick_spring(w, x, y, radius, &found) : mss_world_pick(w, x, y, radius, &found);
     }
   }
 }
