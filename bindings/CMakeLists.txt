@@ -30,6 +30,7 @@ pybind11_add_module(_libmss
   src/world_settings.cpp
   src/world_state.cpp
   src/world_particles.cpp
+  src/world_remove.cpp
   src/world_step.cpp
   src/world_edit.cpp
   src/world_observe.cpp

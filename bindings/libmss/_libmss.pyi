@@ -1,7 +1,7 @@
 """Type stubs of the compiled core libmss._libmss (see its docstrings for the physics)."""
 
 import os
-from typing import Dict, Literal, Optional, Tuple, Union
+from typing import Dict, Literal, NamedTuple, Optional, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -48,6 +48,12 @@ class Energy:
     def spring(self) -> float: ...
     @property
     def total(self) -> float: ...
+
+class ParticleRemoval(NamedTuple):
+    """What World.remove_particle moved: one row per index before the call, holding its new index or -1."""
+
+    particle_map: npt.NDArray[np.int32]
+    spring_map: npt.NDArray[np.int32]
 
 class World:
     """A 2D mass-spring world of fixed capacity (SI units)."""
@@ -154,6 +160,15 @@ class World:
         self, ends: ArrayLike, stiffness: Optional[ArrayLike] = None, rest_length: Optional[ArrayLike] = None
     ) -> range: ...
     def set_spring(self, s: int, rest_length: Optional[float] = None, stiffness: Optional[float] = None) -> None: ...
+    # removing (one edit each; what stays keeps its order, indices above move down)
+    def remove_particle(self, i: int) -> ParticleRemoval:
+        """Remove particle i and every spring attached to it; the maps give each old index's new one, or -1.
+
+        Raises BadIndexError (naming i and the count) and StateError while dragging."""
+    def remove_spring(self, j: int) -> npt.NDArray[np.int32]:
+        """Remove spring j; returns spring_map (old index -> new index, or -1).
+
+        Raises BadIndexError (naming j and the count) and StateError while dragging."""
     # stepping
     def step(
         self,
@@ -180,6 +195,8 @@ class World:
     def solver_info(self) -> Dict[str, Union[int, float, bool]]: ...
     # editing
     def pick(self, x: float, y: float, radius: float = 0.25) -> Optional[int]: ...
+    def pick_spring(self, x: float, y: float, radius: float = 0.25) -> Optional[int]:
+        """The spring whose segment is nearest (x, y) within radius m (ties: the lower index), or None."""
     def nail(self, i: int) -> None: ...
     def unnail(self, i: int) -> None: ...
     def toggle_nail(self, i: int) -> None: ...

@@ -54,6 +54,7 @@ move; each attribute read returns a fresh no-copy numpy view of the first
   mss_py::init_world_settings(world);
   mss_py::init_world_state(world);
   mss_py::init_world_particles(world);
+  mss_py::init_world_remove(m, world);
   mss_py::init_world_step(m, world);
   mss_py::init_world_edit(world);
   mss_py::init_world_observe(world);

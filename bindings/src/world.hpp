@@ -69,8 +69,9 @@ void init_energy(py::module_& m);                                 // world_obser
 void init_world_settings(py::class_<World>& world);               // the constructor, the parameters
 void init_world_state(py::class_<World>& world);                  // counts, capacities, the numpy views
 void init_world_particles(py::class_<World>& world);              // adding particles and springs
+void init_world_remove(py::module_& m, py::class_<World>& world); // removing them, ParticleRemoval
 void init_world_step(py::module_& m, py::class_<World>& world);   // stepping, the stable step
-void init_world_edit(py::class_<World>& world);                   // pick, nails, drag, backup, initialize
+void init_world_edit(py::class_<World>& world);                   // picks, nails, drag, backup, initialize
 void init_world_observe(py::class_<World>& world);                // repr, energy, hash, inside_walls
 void init_world_files(py::module_& m, py::class_<World>& world);  // scene files: save, load
 void init_world_history(py::class_<World>& world);                // the edit history

@@ -1,4 +1,4 @@
-// libmss.World: picking, nails, dragging, backup / restore_backup, the default
+// libmss.World: picking particles and springs, nails, dragging, backup / restore_backup, the default
 // chain and restore_initial.
 #include "world.hpp"
 
@@ -8,18 +8,28 @@
 
 namespace mss_py {
 
+namespace {
+
+// Both picks: the index the C call found, or None for none within the radius.
+template <mss_result (*Pick)(const mss_world*, double, double, double, int32_t*)>
+py::object pick_index(const World& W, double x, double y, double radius) {
+  int32_t index = -1;
+  check(Pick(W.get(), x, y, radius, &index));
+  if (index < 0) return py::none();
+  return py::int_(index);
+}
+
+}  // namespace
+
 void init_world_edit(py::class_<World>& world) {
-  world.def(
-      "pick",
-      [](const World& W, double x, double y, double radius) -> py::object {
-        int32_t index = -1;
-        check(mss_world_pick(W.get(), x, y, radius, &index));
-        if (index < 0) return py::none();
-        return py::int_(index);
-      },
-      py::arg("x"), py::arg("y"), py::arg("radius") = MSS_PICK_RADIUS_DEFAULT,
-      "The index of the particle nearest (x, y) within `radius` m, or None (mss_world_pick). The drag anchor "
-      "is never picked; 0.25 m is the course's pick radius.");
+  world.def("pick", &pick_index<mss_world_pick>, py::arg("x"), py::arg("y"),
+            py::arg("radius") = MSS_PICK_RADIUS_DEFAULT,
+            "The index of the particle nearest (x, y) within `radius` m, or None (mss_world_pick). The drag anchor "
+            "is never picked; 0.25 m is the course's pick radius.");
+  world.def("pick_spring", &pick_index<mss_world_pick_spring>, py::arg("x"), py::arg("y"),
+            py::arg("radius") = MSS_PICK_RADIUS_DEFAULT,
+            "The index of the spring whose segment is nearest (x, y) within `radius` m, ties to the lower index, "
+            "or None (mss_world_pick_spring). The drag spring is never picked; the default radius is pick's.");
   world.def(
       "nail", [](World& W, long long i) { check_index(mss_world_nail(W.get(), to_index(i)), "particle", i, W.particles()); }, py::arg("i"),
       "Nail particle i: it keeps its position and has zero velocity. Raises BadIndexError, StateError (the drag "

@@ -14,6 +14,8 @@ EDITS = [
     ("add_spring", lambda w: w.add_spring(0, 2)),
     ("add_springs", lambda w: w.add_springs([[0, 3], [1, 4]])),
     ("set_spring", lambda w: w.set_spring(0, rest_length=0.3, stiffness=2.5)),
+    ("remove_particle", lambda w: w.remove_particle(2)),
+    ("remove_spring", lambda w: w.remove_spring(1)),
     ("nail", lambda w: w.nail(2)),
     ("unnail", lambda w: w.unnail(0)),
     ("toggle_nail", lambda w: w.toggle_nail(3)),
