@@ -20,7 +20,7 @@ typedef struct expected {
   mss_energy energy;
   uint64_t hash;
   size_t text_len;
-  int32_t picked;
+  int32_t picked, picked_spring;
   bool inside;
   mss_world_def def;
 } expected;
@@ -40,6 +40,7 @@ static void observe(const mss_world* w, expected* e, char* text) {
   e->hash = mss_world_hash(w);
   mss_world_save_text(w, text, text ? (size_t)8 << 20 : 0, &e->text_len);
   mss_world_pick(w, 3.0, 0.0, 0.5, &e->picked);
+  mss_world_pick_spring(w, 3.005, 0.001, 0.5, &e->picked_spring);
   e->inside = mss_world_inside_walls(w);
   mss_world_get_def(w, &e->def);
 }
@@ -52,7 +53,8 @@ static void* worker(void* arg) {
     observe(j->w, &got, j->text);
     if (memcmp(&got.max_dt, &j->e->max_dt, sizeof got.max_dt) || memcmp(&got.omega, &j->e->omega, sizeof got.omega) ||
         memcmp(&got.energy, &j->e->energy, sizeof got.energy) || got.hash != j->e->hash ||
-        got.text_len != j->e->text_len || got.picked != j->e->picked || got.inside != j->e->inside ||
+        got.text_len != j->e->text_len || got.picked != j->e->picked ||
+        got.picked_spring != j->e->picked_spring || got.inside != j->e->inside ||
         memcmp(&got.def, &j->e->def, sizeof got.def)) {
       j->mismatches++;
     }
@@ -93,6 +95,7 @@ static void const_functions_agree_across_threads(void** state) {
   texts[0] = malloc((size_t)8 << 20);
   observe(w, &e, texts[0]);
   assert_true(e.max_dt > 0.0 && e.max_dt < INFINITY);
+  assert_true(e.picked_spring >= 0); /* a spring is within the radius: the pick has work to do */
   for (i = 0; i < THREADS; i++) {
     if (i > 0) texts[i] = malloc((size_t)8 << 20);
     jobs[i].w = w;
