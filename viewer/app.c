@@ -583,6 +583,43 @@ static void attach_click(app* a, double x, double y) {
   }
 }
 
+/* Delete: the particle under the cursor, else the spring within
+ * APP_DELETE_SPRING_PX of it, else the particle within the pick radius. */
+static void delete_click(app* a, double x, double y) {
+  const double px = 1.0 / view_scale(&a->view); /* metres per pixel */
+  const double* p = mss_world_positions_const(a->world);
+  const double* radius = mss_world_radii_const(a->world);
+  int32_t i = -1, j = -1;
+  double d = INFINITY;
+  if (mss_world_pick(a->world, x, y, MSS_PICK_RADIUS_DEFAULT, &i) == MSS_OK && i >= 0) {
+    d = hypot(p[2 * i] - x, p[2 * i + 1] - y);
+  }
+  if (!(i >= 0 && d <= radius[i] + APP_DELETE_SPRING_PX * px) &&
+      mss_world_pick_spring(a->world, x, y, APP_DELETE_SPRING_PX * px, &j) == MSS_OK && j >= 0) {
+    const int32_t* ends = mss_world_spring_ends(a->world);
+    const int32_t ea = ends[2 * j], eb = ends[2 * j + 1];
+    a->last_edit = mss_world_remove_spring(a->world, j, NULL, 0);
+    if (a->last_edit == MSS_OK) {
+      app_message(a, "delete: spring %d (%d-%d); springs above it moved down one", (int)j, (int)ea, (int)eb);
+    } else {
+      app_message(a, "delete: %s", mss_result_string(a->last_edit));
+    }
+  } else if (i >= 0) {
+    const int32_t before = mss_world_spring_count(a->world);
+    a->last_edit = mss_world_remove_particle(a->world, i, NULL, 0, NULL, 0);
+    if (a->last_edit == MSS_OK) {
+      app_message(a, "delete: particle %d and its %d spring(s); particles above it moved down one", (int)i,
+                  (int)(before - mss_world_spring_count(a->world)));
+    } else {
+      app_message(a, "delete: %s", mss_result_string(a->last_edit));
+    }
+  } else {
+    a->last_edit = MSS_OK; /* nothing was tried */
+    app_message(a, "delete: no particle within %.2f m and no spring under the cursor", MSS_PICK_RADIUS_DEFAULT);
+  }
+  clear_selection(a);
+}
+
 void app_mouse_press(app* a, double x, double y) {
   int32_t i;
   a->mouse_down = 1;
@@ -602,6 +639,7 @@ void app_mouse_press(app* a, double x, double y) {
       break;
     }
     case MODE_ATTACH: attach_click(a, x, y); break;
+    case MODE_DELETE: delete_click(a, x, y); break;
     case MODE_NAIL:
       i = pick(a, "nail", x, y);
       if (i < 0) break;

@@ -31,6 +31,7 @@ extern "C" { /* panel.cpp */
 #define APP_MESSAGE_LEN 320
 #define APP_PATH_LEN 1024
 #define APP_DEFAULT_SCENE_FILE "scene.mss" /* Ctrl+S / Ctrl+O with no file on the command line */
+#define APP_DELETE_SPRING_PX 6      /* the delete mode takes a spring this close to the cursor */
 #define APP_PLOT_SAMPLES 600        /* the panel's plots show the last 10 s (one sample a frame) */
 
 typedef enum app_mode { MODE_CREATE = 0, MODE_ATTACH, MODE_NAIL, MODE_DRAG, MODE_DELETE, MODE_COUNT_ } app_mode;

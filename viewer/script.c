@@ -208,12 +208,13 @@ static int parse_line(char* text, int line, cmd* c, char* err, size_t err_size, 
       }
       if (n >= k + 1 && strcmp(words[k], "px") == 0) {
         c->pixels = 1;
-        k = 2;
-      } else if (n >= 2 && strcmp(words[1], "world") == 0) {
-        k = 2;
+        k++;
+      } else if (n >= k + 1 && strcmp(words[k], "world") == 0) {
+        k++;
       }
       if (n != k + 2 || !parse_double(words[k], &c->x) || !parse_double(words[k + 1], &c->y)) {
-        snprintf(err, err_size, "%s:%d: usage: %s [px|world] X Y", file, line, words[0]);
+        snprintf(err, err_size, "%s:%d: usage: %s %s[px|world] X Y", file, line, words[0],
+                 c->kind == CMD_WHEEL ? "STEPS " : "[left|right|middle] ");
         return -1;
       }
       return 1;
