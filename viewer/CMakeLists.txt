@@ -28,6 +28,7 @@ add_executable(mss-viewer
   script.c
   dump.c
   scene.c
+  record.c
 )
 target_link_libraries(mss-viewer PRIVATE mss::mss PkgConfig::MSS_SDL2 PkgConfig::MSS_SDL2_TTF PkgConfig::MSS_SDL2_IMAGE)
 target_compile_options(mss-viewer PRIVATE ${MSS_WARNINGS})

@@ -19,6 +19,7 @@
 #include "dump.h"
 #include "hud.h"
 #include "input.h"
+#include "record.h"
 #include "render.h"
 #include "script.h"
 
@@ -32,6 +33,7 @@ typedef struct options {
   const char* out_dir;
   const char* screenshot;
   const char* dump_state;
+  const char* record;  /* --record: the video file */
   const char* scene;
   const char* file;   /* the scene file: opened at start when it exists */
   long frames;        /* -1: not given */
@@ -66,6 +68,7 @@ static void usage(FILE* f) {
           "  --frames N           run until N frames have passed (headless: then stop)\n"
           "  --screenshot PATH    at the end, write the last frame as PNG\n"
           "  --dump-state PATH    at the end, write the state as JSON\n"
+          "  --record PATH        record every frame as a video through ffmpeg: .mp4, .mkv, .webm, .gif\n"
           "  --headless           no window (SDL's dummy video driver, software rendering)\n"
           "  --window             show a window even with --script/--frames\n"
           "  --no-energy-guard    let an unstable system blow up instead of being undone\n"
@@ -129,6 +132,8 @@ static int parse_args(int argc, char** argv, options* o) {
       o->screenshot = argv[++i];
     } else if (strcmp(arg, "--dump-state") == 0) {
       o->dump_state = argv[++i];
+    } else if (strcmp(arg, "--record") == 0) {
+      o->record = argv[++i];
     } else if (strcmp(arg, "--scene") == 0) {
       o->scene = argv[++i];
     } else if (strcmp(arg, "--frames") == 0 && parse_int_arg(val, 0, 100000000L, &v)) {
@@ -153,6 +158,13 @@ static int parse_args(int argc, char** argv, options* o) {
     put_scene_names(stderr, 0);
     fputs(")\n", stderr);
     return -1;
+  }
+  if (o->record) {
+    char err[512];
+    if (o->bench_frames > 0 || record_check(o->record, err, sizeof err) != 0) {
+      fprintf(stderr, "mss-viewer: %s\n", o->bench_frames > 0 ? "--record does not go with --bench-frames" : err);
+      return -1;
+    }
   }
   return 0;
 }
@@ -185,6 +197,7 @@ typedef struct viewer {
   SDL_Window* window;    /* NULL when headless */
   render_target target;  /* the picture, live or headless */
   TTF_Font* font;        /* the HUD's */
+  recorder* rec;         /* --record, while recording */
 } viewer;
 
 static void draw_frame(viewer* v) {
@@ -208,6 +221,21 @@ static int host_screenshot(void* ctx, const char* path) {
   viewer* v = (viewer*)ctx;
   draw_frame(v);
   return render_save_png(&v->target, path);
+}
+
+/* --record: the frame just drawn into the video. A failure (ffmpeg died)
+ * ends the recording, reported, and returns -1: a headless run then stops
+ * with exit status 1, a live window stays. Never a SIGPIPE death. */
+static int record_drawn_frame(viewer* v) {
+  char err[1024];
+  if (!v->rec) return 0;
+  SDL_RenderFlush(v->target.renderer);
+  if (record_frame(v->rec, v->target.surface, err, sizeof err) == 0) return 0;
+  fprintf(stderr, "mss-viewer: %s\n", err);
+  app_message(&v->app, "recording stopped: ffmpeg failed");
+  record_abort(v->rec);
+  v->rec = NULL;
+  return -1;
 }
 
 static void present(viewer* v) {
@@ -287,10 +315,14 @@ static int run_headless(viewer* v, script* s, const options* o) {
         break;
       }
     }
-    /* headless draws only for screenshots: the picture is a function of the
-     * state alone, so skipping unseen frames changes no pixel */
+    /* headless draws only for screenshots and recordings: the picture is a
+     * function of the state alone, so skipping unseen frames changes no pixel */
     app_frame(a);
     --pending;
+    if (v->rec) {
+      draw_frame(v);
+      if (record_drawn_frame(v) != 0) return -1;
+    }
   }
   return 0;
 }
@@ -318,6 +350,7 @@ static int run_live(viewer* v, script* s, const options* o) {
     if (pending > 0) --pending;
     draw_frame(v);
     present(v);
+    record_drawn_frame(v); /* a failed recording is reported; the window stays */
     if (o->frames >= 0 && a->frame >= o->frames) break;
     elapsed_ms = 1000.0 * (double)(SDL_GetPerformanceCounter() - start) / (double)freq;
     a->frame_ms = elapsed_ms;
@@ -416,6 +449,16 @@ int main(int argc, char** argv) {
     goto done;
   }
 
+  if (o.record) {
+    v.rec = record_open(o.record, v.target.surface->w, v.target.surface->h, v.target.surface->format->format, err,
+                        sizeof err);
+    if (!v.rec) {
+      fprintf(stderr, "mss-viewer: %s\n", err);
+      rc = 1;
+      goto done;
+    }
+  }
+
   if (o.bench_frames > 0) {
     rc = run_bench(&v, o.bench_frames);
   } else if (headless) {
@@ -431,9 +474,18 @@ int main(int argc, char** argv) {
     fprintf(stderr, "mss-viewer: cannot write state dump %s: %s\n", o.dump_state, strerror(errno));
     rc = 1;
   }
+  if (o.record && !v.rec) rc = rc == 130 ? 130 : 1; /* the recording failed on the way (reported) */
+  if (v.rec) {
+    /* every way a run ends, SIGINT and SIGTERM too, ends with a complete video */
+    int closed = record_close(v.rec, err, sizeof err);
+    v.rec = NULL;
+    fprintf(closed == 0 ? stdout : stderr, "mss-viewer: %s\n", err);
+    if (closed != 0 && rc == 0) rc = 1;
+  }
   rc = rc == 130 ? 130 : rc != 0 ? 1 : 0; /* 130: stopped by SIGINT or SIGTERM */
 
 done:
+  record_abort(v.rec);
   render_target_free(&v.target);
   if (v.font) TTF_CloseFont(v.font);
   if (v.window) SDL_DestroyWindow(v.window);
