@@ -384,7 +384,8 @@ recorder* record_open(const char* path, int width, int height, Uint32 format, ch
   if (spec->gif) {
     /* one palette per frame: streams (a palette for the whole video would keep every frame until the end) */
     snprintf(filter, sizeof filter,
-             "setpts=N/%d/TB,split[a][b];[a]palettegen=stats_mode=single[p];[b][p]paletteuse=new=1", GIF_FPS);
+             "setpts=N/%d/TB,split[a][b];[a]palettegen=stats_mode=single[p];[b][p]paletteuse=new=1:dither=none",
+             GIF_FPS);
   } else if (r->out_width != width || r->out_height != height) {
     snprintf(filter, sizeof filter, "pad=%d:%d", r->out_width, r->out_height);
   }
