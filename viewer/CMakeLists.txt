@@ -44,6 +44,7 @@ add_executable(mss-viewer
   dump.c
   scene.c
   panel.cpp
+  record.c
 )
 # ImGui's backend is its code, built with its own warnings, not ours
 add_library(mss-imgui-sdlrenderer STATIC ${MSS_IMGUI_SDLRENDERER})

@@ -25,6 +25,7 @@ typedef enum cmd_kind {
   CMD_DUMP,
   CMD_SAVE,
   CMD_OPEN,
+  CMD_SET,
   CMD_QUIT
 } cmd_kind;
 
@@ -42,6 +43,8 @@ typedef struct cmd {
   double x, y;
   int w, h;
   char path[SCRIPT_PATH_MAX];
+  int setting;        /* set: the row of the settings table */
+  double values[4];   /* set: its numbers */
 } cmd;
 
 struct script {
@@ -63,6 +66,7 @@ static const struct {
                  {"resize", CMD_RESIZE},
                  {"screenshot", CMD_SCREENSHOT}, {"dump", CMD_DUMP},
                  {"save", CMD_SAVE},       {"open", CMD_OPEN},
+                 {"set", CMD_SET},
                  {"quit", CMD_QUIT}};
 
 void script_out_path(const char* out_dir, const char* path, char* buf, size_t size) {
@@ -240,6 +244,37 @@ static int parse_line(char* text, int line, cmd* c, char* err, size_t err_size, 
       }
       strcpy(c->path, words[1]);
       return 1;
+    case CMD_SET: {
+      /* set NAME VALUE...: a row of the library's settings table, checked by its rule */
+      const mss_setting_info* info = n >= 2 ? mss_setting_find(words[1]) : NULL;
+      mss_world_def probe = mss_default_world_def();
+      char why[256] = "";
+      int k;
+      if (!info || info->fixed || n != 2 + info->count) {
+        snprintf(err, err_size, "%s:%d: usage: set NAME VALUE... (a setting of the world that can change, with %s)",
+                 file, line, info ? (info->count == 1 ? "one value" : "its values") : "its values");
+        return -1;
+      }
+      c->setting = (int)(info - mss_setting_at(0));
+      for (k = 0; k < info->count; ++k) {
+        if (info->kind == MSS_SETTING_INTEGRATOR) {
+          mss_integrator it;
+          if (mss_integrator_from_name(words[2 + k], &it) != MSS_OK) {
+            snprintf(err, err_size, "%s:%d: set %s: unknown integrator '%s'", file, line, words[1], words[2 + k]);
+            return -1;
+          }
+          c->values[k] = (double)it;
+        } else if (!parse_double(words[2 + k], &c->values[k])) {
+          snprintf(err, err_size, "%s:%d: set %s: '%s' is not a number", file, line, words[1], words[2 + k]);
+          return -1;
+        }
+      }
+      if (mss_def_set_setting(&probe, c->setting, c->values, why, sizeof why) != MSS_OK) {
+        snprintf(err, err_size, "%s:%d: set: %s", file, line, why);
+        return -1;
+      }
+      return 1;
+    }
     case CMD_QUIT:
       if (n != 1) {
         snprintf(err, err_size, "%s:%d: quit takes no arguments", file, line);
@@ -468,6 +503,13 @@ long script_tick(script* s, app* a, const script_host* host, char* err, size_t e
           app_open(a, path);
         }
         break;
+      case CMD_SET: {
+        /* as the panel would: one edit */
+        mss_world_def d = app_def(a);
+        mss_def_set_setting(&d, c->setting, c->values, NULL, 0);
+        app_edit_def(a, &d);
+        break;
+      }
       case CMD_QUIT: a->quit = 1; break;
     }
   }
