@@ -78,7 +78,8 @@ static void usage(FILE* f) {
           "  --no-energy-guard    let an unstable system blow up instead of being undone\n"
           "  --energy-guard F     undo a frame that multiplies the energy by more than F (default %g)\n"
           "  --bench-frames N     headless benchmark: step and draw N frames, print frames per second\n"
-          "  --help               this text; keys: press H in the viewer\n",
+          "  --keys               the key table (as in docs/viewer.md); in the viewer: press H\n"
+          "  --help               this text\n",
           DEFAULT_WIDTH, DEFAULT_HEIGHT, MSS_ENERGY_GUARD_DEFAULT_FACTOR);
 }
 
@@ -109,6 +110,11 @@ static int parse_args(int argc, char** argv, options* o) {
     long v = 0;
     if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
       usage(stdout);
+      return 1;
+    } else if (strcmp(arg, "--keys") == 0) {
+      int k;
+      printf("| key | action |\n|---|---|\n");
+      for (k = 0; k < input_help_count(); ++k) printf("| `%s` | %s |\n", input_help_row(k).keys, input_help_row(k).action);
       return 1;
     } else if (strcmp(arg, "--headless") == 0) {
       o->headless = 1;

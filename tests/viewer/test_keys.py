@@ -109,3 +109,15 @@ def test_escape_quits_before_the_rest_of_the_script(run_viewer):
 def test_mode_keys(run_viewer):
     run = run_viewer("".join(f"key {k}\ndump {k}.json\n" for k in "CAND"))
     assert [run.dump(f"{k}.json")["mode"] for k in "CAND"] == ["CREATE", "ATTACH", "NAIL", "DRAG"]
+
+
+def test_the_documented_key_table_is_the_viewers(viewer_bin):
+    """docs/viewer.md's key table is the one `mss-viewer --keys` prints from viewer/input.c's
+    bindings: every row, in order, word for word."""
+    import pathlib
+    import subprocess
+
+    table = subprocess.run([viewer_bin, "--keys"], capture_output=True, text=True, check=True).stdout
+    docs = (pathlib.Path(__file__).resolve().parents[2] / "docs" / "viewer.md").read_text()
+    assert table.strip() in docs
+    assert table.count("\n") > 20
