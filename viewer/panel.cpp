@@ -200,7 +200,8 @@ void build(app* a) {
     if (ImGui::RadioButton(name, &mode, m) && mode != (int)a->mode) app_set_mode(a, (app_mode)mode);
     remember(name);
   }
-  if (button(a->paused ? "Run" : "Pause")) app_toggle_pause(a);
+  if (ImGui::Button(a->paused ? "Run###pause" : "Pause###pause")) app_toggle_pause(a);
+  remember("Pause");
   ImGui::SameLine();
   if (button("Step")) app_single_step(a);
   ImGui::SameLine();

@@ -119,3 +119,66 @@ def test_the_panel_is_drawn_into_the_screenshot(run_viewer):
     room = (1136 - 330, 0, 1136, 668)
     assert len(shown.crop(room).getcolors(1 << 16)) > 10  # text, frames and plots: many colours
     assert hidden.crop(room).tobytes() != shown.crop(room).tobytes()
+
+
+# every slider of a setting: (its widget, the setting in the dump's "world", its maximum in
+# panel.cpp, the default it comes back to after Ctrl+Z: the library's, mss_default_world_def)
+SLIDERS = [
+    ("stiffness", "stiffness", 1000.0, 1.0),
+    ("point_damping", "point_damping", 10.0, 0.0),
+    ("spring_damping", "spring_damping", 10.0, 0.0),
+    ("restitution", "restitution", 1.0, 0.75),
+    ("friction", "friction", 2.0, 0.0),
+    ("contact_epsilon", "contact_epsilon", 0.01, 1e-6),
+]
+
+
+@pytest.mark.parametrize("widget, setting, top, default", SLIDERS)
+def test_every_setting_slider_reaches_its_maximum_in_one_edit(run_viewer, widget, setting, top, default):
+    """A click at the slider's right end sets the slider's maximum (panel.cpp), as one edit;
+    Ctrl+Z gives the default back. The window is tall enough for the whole panel."""
+    tall = run_viewer("key Space\nwait 1\ndump w.json\n", "--height", "1000").dump("w.json")["panel_widgets"]
+    script = "key Space\nwait 1\ndump a.json\n" + click(right_end(tall[widget])) + "dump b.json\n"
+    script += "key Ctrl+Z\ndump c.json\n"
+    run = run_viewer(script, "--height", "1000")
+    a, b, c = run.dump("a.json"), run.dump("b.json"), run.dump("c.json")
+    assert b["world"][setting] == top
+    assert b["undo_levels"] == a["undo_levels"] + 1
+    assert c["world"][setting] == default
+
+
+def test_the_gravity_sliders_and_the_walls_switch(run_viewer):
+    tall = run_viewer("key Space\nwait 1\ndump w.json\n", "--height", "1000").dump("w.json")["panel_widgets"]
+    script = "key Space\nwait 1\n" + click(left_end(tall["gravity"])) + click(right_end(tall["gravity_x"]))
+    script += click(centre(tall["has_walls"])) + "dump a.json\n"
+    a = run_viewer(script, "--height", "1000").dump("a.json")
+    assert a["world"]["gravity"] == [30.0, -30.0]  # the sliders' ends: g_x at +30, g_y at -30 m/s^2
+    assert a["world"]["has_walls"] is False
+    assert a["undo_levels"] == 3
+
+
+def test_the_pause_step_and_reset_buttons(run_viewer, rects):
+    """Pause pauses (and reads Run), Step advances exactly one frame (1/60 s) while paused,
+    Reset is I: create mode, the clock back to 0, running."""
+    script = "key D\nwait 1\n" + click(centre(rects["Pause"])) + "dump a.json\n"
+    script += click(centre(rects["Step"])) + "wait 1\ndump b.json\n"  # the step runs in the next frame
+    script += click(centre(rects["Reset"])) + "dump c.json\n"
+    run = run_viewer(script)
+    a, b, c = run.dump("a.json"), run.dump("b.json"), run.dump("c.json")
+    assert a["flags"]["paused"] is True
+    assert b["flags"]["paused"] is True and abs(b["time"] - a["time"] - 1 / 60) < 1e-12
+    assert c["mode"] == "CREATE" and c["flags"]["paused"] is False and c["time"] < b["time"]
+
+
+def test_undo_and_redo_buttons_walk_the_edit_history(run_viewer, rects):
+    script = "key Space\nwait 1\nkey Up\ndump a.json\n" + click(centre(rects["Undo"])) + "dump b.json\n"
+    script += click(centre(rects["Redo"])) + "dump c.json\n"
+    run = run_viewer(script)
+    a, b, c = run.dump("a.json"), run.dump("b.json"), run.dump("c.json")
+    assert (a["K"], b["K"], c["K"]) == (1.1, 1.0, 1.1)
+
+
+@pytest.mark.parametrize("mode", ["CREATE", "ATTACH", "NAIL", "DRAG", "DELETE"])
+def test_the_mode_buttons(run_viewer, rects, mode):
+    d = run_viewer("key Space\nwait 1\nkey N\n" + click(centre(rects[mode])) + "dump a.json\n").dump("a.json")
+    assert d["mode"] == mode

@@ -103,9 +103,16 @@ def test_under_undamped_euler_the_hud_does_not_advise_more_sub_steps(run_viewer)
     assert "raise N" not in d["hud_warning"] and "add damping" in d["hud_warning"]
 
 
-def test_the_dump_names_the_scene_file_opened(run_viewer, tmp_path):
-    path = tmp_path / "mine.mss"
-    run = run_viewer(f"key 5\nsave {path}\nkey I\nopen {path}\ndump a.json\n")
-    a = run.dump("a.json")
-    assert a["scene"] == "mine.mss"
-    assert a["substeps"] == 5  # the file kept the sub-steps (a row of the settings table)
+def test_a_saved_scene_reopens_as_it_was_and_the_dump_names_it(run_viewer, tmp_path):
+    """Sub-steps, automatic sub-steps and the integrator are rows of the settings table, so a
+    scene file keeps them: K = 10 with N = 9 under Verlet reopens so (the version before reopened
+    at N = 1 and blew up); then T saved reopens with automatic sub-steps."""
+    one, two = tmp_path / "nine.mss", tmp_path / "auto.mss"
+    script = f"key Up 90\nkey 9\nkey Tab\nsave {one}\nkey I\nopen {one}\nwait 60\ndump a.json\n"
+    script += f"key T\nsave {two}\nkey I\nopen {two}\ndump b.json\n"
+    run = run_viewer(script)
+    a, b = run.dump("a.json"), run.dump("b.json")
+    assert a["scene"] == "nine.mss"
+    assert (a["K"], a["substeps"], a["auto_substeps"], a["world"]["integrator"]) == (10.0, 9, False, "verlet")
+    assert a["last_status"] == "MSS_OK" and a["unstable"] is False
+    assert b["auto_substeps"] is True and b["scene"] == "auto.mss"
