@@ -116,3 +116,10 @@ def test_a_saved_scene_reopens_as_it_was_and_the_dump_names_it(run_viewer, tmp_p
     assert (a["K"], a["substeps"], a["auto_substeps"], a["world"]["integrator"]) == (10.0, 9, False, "verlet")
     assert a["last_status"] == "MSS_OK" and a["unstable"] is False
     assert b["auto_substeps"] is True and b["scene"] == "auto.mss"
+
+
+def test_plus_and_minus_zoom_about_the_box_centre(run_viewer):
+    run = run_viewer("key +\ndump a.json\nkey -\nkey -\ndump b.json\n")
+    a, b = run.dump("a.json"), run.dump("b.json")
+    assert a["view"]["zoom"] == 1.25 and a["view"]["centre"] == [0.0, 0.0]  # the box's centre stays
+    assert b["view"]["zoom"] == 1 / 1.25
