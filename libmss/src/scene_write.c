@@ -4,12 +4,18 @@
  * exclusively, never through a link) beside the target, syncs it, gives it
  * the target's permissions, renames it over the target and syncs the
  * directory: every file a reader can open is a whole scene, however many
- * processes save at once (the last rename wins). Elsewhere, stdio and
- * rename(). */
+ * processes save at once (the last rename wins). A saver holds a write
+ * lock on its temporary file while it writes; a save that was killed
+ * (SIGKILL, a power cut) leaves its temporary file behind, and the next
+ * successful save of the same path removes each such file that nobody holds
+ * and that has not changed for MSS__STALE_TMP_S seconds. Elsewhere, stdio
+ * and rename(). */
 #if defined(__unix__) || defined(__APPLE__)
 #define _POSIX_C_SOURCE 200809L
+#include <dirent.h>
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 #define MSS__POSIX_SAVE 1
 #endif
@@ -268,6 +274,47 @@ static bool mss__dir_of(const char* path, char* buf, size_t size) {
   return true;
 }
 
+#define MSS__TMP_SUFFIX ".tmp.XXXXXX" /* mkstemp's template, after the target's name */
+#define MSS__STALE_TMP_S 60           /* a temporary file unchanged this long, unlocked, is a dead save's */
+
+/* Whole-file write lock on fd, or false when another process holds one. */
+static bool mss__lock(int fd) {
+  struct flock l;
+  memset(&l, 0, sizeof l);
+  l.l_type = F_WRLCK;
+  l.l_whence = SEEK_SET;
+  return fcntl(fd, F_SETLK, &l) == 0;
+}
+
+/* Removes the temporary files of dead saves of `path`: PATH.tmp.XXXXXX,
+ * regular files (never a link), unchanged for MSS__STALE_TMP_S and not
+ * locked by a live saver. Best effort: a file that cannot be examined stays. */
+static void mss__sweep_dead_saves(const char* path, const char* dirname) {
+  const char* slash = strrchr(path, '/');
+  const char* base = slash ? slash + 1 : path;
+  const size_t blen = strlen(base), nlen = blen + sizeof MSS__TMP_SUFFIX - 1;
+  const time_t now = time(NULL);
+  DIR* d = opendir(dirname);
+  struct dirent* e;
+  char full[4096];
+  if (!d) return;
+  while ((e = readdir(d)) != NULL) {
+    struct stat st;
+    int fd;
+    if (strlen(e->d_name) != nlen || strncmp(e->d_name, base, blen) != 0 ||
+        strncmp(e->d_name + blen, MSS__TMP_SUFFIX, 5) != 0) {
+      continue;
+    }
+    if ((size_t)snprintf(full, sizeof full, "%s/%s", dirname, e->d_name) >= sizeof full) continue;
+    if (lstat(full, &st) != 0 || !S_ISREG(st.st_mode) || now - st.st_mtime < MSS__STALE_TMP_S) continue;
+    fd = open(full, O_RDWR | O_NOFOLLOW);
+    if (fd < 0) continue;
+    if (mss__lock(fd)) unlink(full);
+    close(fd);
+  }
+  closedir(d);
+}
+
 mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_t err_size) {
   mss__out o;
   mss_result r;
@@ -283,10 +330,10 @@ mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_
   plen = strlen(path);
   /* the target keeps its permissions; a new one gets the usual ones */
   mode = stat(path, &st) == 0 ? (st.st_mode & 07777) : mss__new_file_mode();
-  tmp = malloc(plen + 12);
+  tmp = malloc(plen + sizeof MSS__TMP_SUFFIX);
   if (!tmp) return MSS_ERR_NO_MEMORY;
   memcpy(tmp, path, plen);
-  memcpy(tmp + plen, ".tmp.XXXXXX", 12);
+  memcpy(tmp + plen, MSS__TMP_SUFFIX, sizeof MSS__TMP_SUFFIX);
   fd = mkstemp(tmp);
   if (fd < 0) {
     mss__set_err(err, err_size, "cannot save %s: cannot create a temporary file beside it: %s; %s was not touched",
@@ -294,6 +341,8 @@ mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_
     free(tmp);
     return MSS_ERR_FILE_IO;
   }
+  /* held until the file is closed: a sweep never takes a live save's file */
+  mss__lock(fd);
   f = fdopen(fd, "wb");
   if (!f) {
     const int e = errno;
@@ -346,11 +395,53 @@ mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_
       fsync(dir);
       close(dir);
     }
+    mss__sweep_dead_saves(path, dirname);
   }
   return MSS_OK;
 }
 
 #else
+
+#define MSS__TMP_SUFFIX ".tmp.XXXXXX" /* mkstemp's template, after the target's name */
+#define MSS__STALE_TMP_S 60           /* a temporary file unchanged this long, unlocked, is a dead save's */
+
+/* Whole-file write lock on fd, or false when another process holds one. */
+static bool mss__lock(int fd) {
+  struct flock l;
+  memset(&l, 0, sizeof l);
+  l.l_type = F_WRLCK;
+  l.l_whence = SEEK_SET;
+  return fcntl(fd, F_SETLK, &l) == 0;
+}
+
+/* Removes the temporary files of dead saves of `path`: PATH.tmp.XXXXXX,
+ * regular files (never a link), unchanged for MSS__STALE_TMP_S and not
+ * locked by a live saver. Best effort: a file that cannot be examined stays. */
+static void mss__sweep_dead_saves(const char* path, const char* dirname) {
+  const char* slash = strrchr(path, '/');
+  const char* base = slash ? slash + 1 : path;
+  const size_t blen = strlen(base), nlen = blen + sizeof MSS__TMP_SUFFIX - 1;
+  const time_t now = time(NULL);
+  DIR* d = opendir(dirname);
+  struct dirent* e;
+  char full[4096];
+  if (!d) return;
+  while ((e = readdir(d)) != NULL) {
+    struct stat st;
+    int fd;
+    if (strlen(e->d_name) != nlen || strncmp(e->d_name, base, blen) != 0 ||
+        strncmp(e->d_name + blen, MSS__TMP_SUFFIX, 5) != 0) {
+      continue;
+    }
+    if ((size_t)snprintf(full, sizeof full, "%s/%s", dirname, e->d_name) >= sizeof full) continue;
+    if (lstat(full, &st) != 0 || !S_ISREG(st.st_mode) || now - st.st_mtime < MSS__STALE_TMP_S) continue;
+    fd = open(full, O_RDWR | O_NOFOLLOW);
+    if (fd < 0) continue;
+    if (mss__lock(fd)) unlink(full);
+    close(fd);
+  }
+  closedir(d);
+}
 
 mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_t err_size) {
   mss__out o;
