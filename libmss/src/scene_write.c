@@ -402,47 +402,6 @@ mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_
 
 #else
 
-#define MSS__TMP_SUFFIX ".tmp.XXXXXX" /* mkstemp's template, after the target's name */
-#define MSS__STALE_TMP_S 60           /* a temporary file unchanged this long, unlocked, is a dead save's */
-
-/* Whole-file write lock on fd, or false when another process holds one. */
-static bool mss__lock(int fd) {
-  struct flock l;
-  memset(&l, 0, sizeof l);
-  l.l_type = F_WRLCK;
-  l.l_whence = SEEK_SET;
-  return fcntl(fd, F_SETLK, &l) == 0;
-}
-
-/* Removes the temporary files of dead saves of `path`: PATH.tmp.XXXXXX,
- * regular files (never a link), unchanged for MSS__STALE_TMP_S and not
- * locked by a live saver. Best effort: a file that cannot be examined stays. */
-static void mss__sweep_dead_saves(const char* path, const char* dirname) {
-  const char* slash = strrchr(path, '/');
-  const char* base = slash ? slash + 1 : path;
-  const size_t blen = strlen(base), nlen = blen + sizeof MSS__TMP_SUFFIX - 1;
-  const time_t now = time(NULL);
-  DIR* d = opendir(dirname);
-  struct dirent* e;
-  char full[4096];
-  if (!d) return;
-  while ((e = readdir(d)) != NULL) {
-    struct stat st;
-    int fd;
-    if (strlen(e->d_name) != nlen || strncmp(e->d_name, base, blen) != 0 ||
-        strncmp(e->d_name + blen, MSS__TMP_SUFFIX, 5) != 0) {
-      continue;
-    }
-    if ((size_t)snprintf(full, sizeof full, "%s/%s", dirname, e->d_name) >= sizeof full) continue;
-    if (lstat(full, &st) != 0 || !S_ISREG(st.st_mode) || now - st.st_mtime < MSS__STALE_TMP_S) continue;
-    fd = open(full, O_RDWR | O_NOFOLLOW);
-    if (fd < 0) continue;
-    if (mss__lock(fd)) unlink(full);
-    close(fd);
-  }
-  closedir(d);
-}
-
 mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_t err_size) {
   mss__out o;
   mss_result r;
