@@ -1,8 +1,9 @@
 """Helpers shared by the viewer tests: the default scene's geometry, the
 screen-to-world map, reading dumps and screenshots, and motion measures.
 
-The geometry mirrors viewer/scene.h (SCENE_CHAIN_*): a nail at (-0.3, 0.6)
-and four free particles 0.15 m apart to its right, joined in a chain.
+The geometry is the library's own (mss_world_add_default_chain, which the viewer's default
+scene is built from): a nail at (-0.3, 0.6) and four free particles 0.15 m apart to its
+right, joined in a chain; read here from libmss, not restated.
 """
 
 import json
@@ -11,13 +12,16 @@ from pathlib import Path
 
 from PIL import Image
 
-NAIL = (-0.3, 0.6)
-SPACING = 0.15
-FREE = 4
-CHAIN = [(NAIL[0] + SPACING * i, NAIL[1]) for i in range(FREE + 1)]
+import libmss
+
+_chain = libmss.default_scene()
+CHAIN = [tuple(float(c) for c in p) for p in _chain.positions]
+NAIL = CHAIN[0]
+SPACING = CHAIN[1][0] - CHAIN[0][0]
+FREE = len(CHAIN) - 1
 END = FREE  # index of the free end of the chain
-MASS = 0.01  # kg, course default
-RADIUS = 0.02  # m, course default
+MASS = float(_chain.masses[1])  # kg, the course's default
+RADIUS = float(_chain.radii[1])  # m, the course's default
 FRAME_DT = 1.0 / 60.0
 
 # viewer/render.h
