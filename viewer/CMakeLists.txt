@@ -43,6 +43,7 @@ add_executable(mss-viewer
   script.c
   dump.c
   scene.c
+  parse.c
   panel.cpp
   record.c
 )

@@ -20,6 +20,7 @@
 #include "hud.h"
 #include "input.h"
 #include "panel.h"
+#include "parse.h"
 #include "record.h"
 #include "render.h"
 #include "script.h"
@@ -84,11 +85,8 @@ static void usage(FILE* f) {
 }
 
 static int parse_int_arg(const char* s, long lo, long hi, long* out) {
-  char* end = NULL;
   long v;
-  errno = 0;
-  v = strtol(s, &end, 10);
-  if (errno || end == s || *end || v < lo || v > hi) return 0;
+  if (!parse_long(s, &v) || v < lo || v > hi) return 0;
   *out = v;
   return 1;
 }
@@ -132,10 +130,8 @@ static int parse_args(int argc, char** argv, options* o) {
       fprintf(stderr, "mss-viewer: unknown option or missing value: %s (see --help)\n", arg);
       return -1;
     } else if (strcmp(arg, "--energy-guard") == 0) {
-      char* end = NULL;
-      o->guard_factor = strtod(val, &end);
-      if (end == val || *end || !(o->guard_factor > 1.0)) {
-        fprintf(stderr, "mss-viewer: --energy-guard needs a factor > 1\n");
+      if (!parse_double(val, &o->guard_factor) || !(o->guard_factor > 1.0)) {
+        fprintf(stderr, "mss-viewer: --energy-guard needs a finite factor > 1, not %s\n", val);
         return -1;
       }
       ++i;

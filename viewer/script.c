@@ -10,6 +10,7 @@
 
 #include "dump.h"
 #include "input.h"
+#include "parse.h"
 
 typedef enum cmd_kind {
   CMD_WAIT,
@@ -76,28 +77,6 @@ void script_out_path(const char* out_dir, const char* path, char* buf, size_t si
     size_t n = strlen(out_dir);
     snprintf(buf, size, "%s%s%s", out_dir, (n > 0 && out_dir[n - 1] == '/') ? "" : "/", path);
   }
-}
-
-static int parse_long(const char* s, long* out) {
-  char* end = NULL;
-  long v;
-  if (!s) return 0;
-  errno = 0;
-  v = strtol(s, &end, 10);
-  if (errno || end == s || *end) return 0;
-  *out = v;
-  return 1;
-}
-
-static int parse_double(const char* s, double* out) {
-  char* end = NULL;
-  double v;
-  if (!s) return 0;
-  errno = 0;
-  v = strtod(s, &end);
-  if (errno || end == s || *end || !isfinite(v)) return 0; /* nan, inf and overflow are refused */
-  *out = v;
-  return 1;
 }
 
 /* "Ctrl+Z", "ctrl+shift+z", "Shift+Tab": the modifiers, then the key name. */

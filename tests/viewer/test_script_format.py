@@ -43,3 +43,14 @@ def test_non_finite_coordinates_are_refused(run_viewer):
     for bad in ("nan nan", "inf 0", "0 -inf", "1e400 0"):
         run = run_viewer("key C\nclick " + bad + "\n", expect_rc=1)
         assert "script.txt:2: usage: click" in run.proc.stderr
+
+
+def test_the_command_line_reads_numbers_as_scripts_do(viewer_bin):
+    """--energy-guard inf (and nan, 1e999) is refused as a script's numbers are (viewer/parse.c:
+    finite numbers only), with exit 2 and the value named; the version before took inf."""
+    import subprocess
+
+    for bad in ("inf", "nan", "1e999", "2x"):
+        p = subprocess.run([viewer_bin, "--headless", "--frames", "1", "--energy-guard", bad],
+                           capture_output=True, text=True)
+        assert p.returncode == 2 and f"not {bad}" in p.stderr, (bad, p.stderr)
