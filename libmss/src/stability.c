@@ -6,6 +6,7 @@
  * limit for that (omega, gamma) pair bounds the sub-step; the scene's limit is
  * the smallest over particles (docs/physics.md, "The stable-step estimate"):
  *   semi-implicit Euler: a < 2 (sqrt(1 + zeta^2) - zeta)  <=>  h < 4 / (sqrt(4 w^2 + g^2) + g)
+ *   velocity Verlet:     h < 2 / g and, when 4 w^2 >= 3 g^2, h < 4 / (g + sqrt(4 w^2 - 3 g^2))
  *   explicit Euler:      h <= g / w^2 (zeta <= 1),  h <= 4 / (g + sqrt(g^2 - 4 w^2)) (zeta >= 1)
  *   RK4:                 h |lambda| inside R(z) = 1 + z + ... + z^4/24's region along the
  *                        eigenvalue's ray (a table over zeta; 2 sqrt 2 undamped)
@@ -74,9 +75,16 @@ static double mss__pair_limit(mss_integrator integrator, double w2, double g) {
   const double w = sqrt(w2);
   switch (integrator) {
     case MSS_SEMI_IMPLICIT:
-    case MSS_VERLET:
       if (w2 == 0.0 && g == 0.0) return INFINITY;
       return 4.0 / (sqrt(4.0 * w2 + g * g) + g);
+    case MSS_VERLET: {
+      /* trace 2 - a^2 - b + a^2 b / 4 + b^2 / 2, det 1 - b + b^2 / 2 - a^2 b / 4
+       * (a = w h, b = g h): Jury's 1 + D - T > 0 is b < 2, 1 + D + T > 0 is
+       * a^2 < 4 - 2 b + b^2, and |D| < 1 then holds */
+      const double q = 4.0 * w2 - 3.0 * g * g;
+      const double by_damping = g > 0.0 ? 2.0 / g : INFINITY;
+      return mss__dmin(by_damping, q >= 0.0 && (w2 > 0.0 || g > 0.0) ? 4.0 / (g + sqrt(q)) : INFINITY);
+    }
     case MSS_EULER:
       if (w2 == 0.0) return g > 0.0 ? 2.0 / g : INFINITY;
       if (g <= 2.0 * w) return g / w2;

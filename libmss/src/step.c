@@ -241,23 +241,40 @@ static void mss__substep_semi_implicit(mss_world* w, double h, mss__semi_implici
   if (walls && !mss__walls_untouched(w, c.lox, c.loy, c.hix, c.hiy)) mss__walls_push_out(w, w->s.x, w->s.v, h);
 }
 
-/* Velocity Verlet, kick-drift-kick; f holds the force at the current state
- * on entry and on exit, so each sub-step evaluates the force once. The
- * velocity-dependent (damping) forces use the half-step velocity. */
-static void mss__substep_verlet(mss_world* w, double h) {
+/* Velocity Verlet, kick-drift-kick, with the damping forces made second
+ * order (docs/physics.md, 2.3):
+ *   v' = v_n + (h/2) a(x_n, v_n);  x_{n+1} = x_n + h v' (then the walls);
+ *   v~ = v' + (h/2) a(x_n, v_n);   v_{n+1} = v' + (h/2) a(x_{n+1}, v~).
+ * v~ (= v_n + h a_n before a contact) is v_{n+1} to O(h^2), so the damping
+ * in the last kick is right to O(h^2) and the local error is O(h^3). Each
+ * sub-step depends on (x_n, v_n) alone, so how sub-steps are grouped into
+ * calls never changes a bit. Undamped, the force reads no velocity: v~ is
+ * not formed, a(x_{n+1}) is kept for the next sub-step's first kick (the same
+ * bits a new call computes), one force evaluation per sub-step, and this is
+ * the Stormer-Verlet method. Damped, a(x_n, v_n) is evaluated at the start of
+ * every sub-step: two evaluations. On entry f holds a(x_n, v_n) when
+ * undamped; vt is scratch for v~. */
+static void mss__substep_verlet(mss_world* w, double h, bool damped) {
   const size_t count = 2 * (size_t)w->s.n_particles;
   const double hh = 0.5 * h;
   double* x = w->s.x;
   double* v = w->s.v;
   double* f = w->f;
+  double* vt = w->scratch;
   const double* im = w->inv_mass;
   size_t i;
+  if (damped) mss__forces(w, x, v, f);
   for (i = 0; i < count; i++) {
     v[i] += hh * f[i] * im[i >> 1];
     x[i] += h * v[i];
   }
   mss__walls_enforce(w, x, v, h);
-  mss__forces(w, x, v, f);
+  if (damped) {
+    for (i = 0; i < count; i++) vt[i] = v[i] + hh * f[i] * im[i >> 1];
+    mss__forces(w, x, vt, f);
+  } else {
+    mss__forces(w, x, v, f);
+  }
   for (i = 0; i < count; i++) v[i] += hh * f[i] * im[i >> 1];
 }
 
@@ -351,10 +368,12 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
       for (s = 0; s < substeps; s++) mss__substep_semi_implicit(w, h, &job);
       break;
     }
-    case MSS_VERLET:
-      mss__forces(w, w->s.x, w->s.v, w->f);
-      for (s = 0; s < substeps; s++) mss__substep_verlet(w, h);
+    case MSS_VERLET: {
+      const bool damped = w->s.def.point_damping > 0.0 || w->s.def.spring_damping > 0.0;
+      if (!damped) mss__forces(w, w->s.x, w->s.v, w->f);
+      for (s = 0; s < substeps; s++) mss__substep_verlet(w, h, damped);
       break;
+    }
     case MSS_IMPLICIT:
       for (s = 0; s < substeps; s++) mss__implicit_substep(w, h);
       break;

@@ -364,6 +364,94 @@ static void fallen_chain_with_friction_comes_to_rest(void** state) {
   mss_world_destroy(w);
 }
 
+/* The damped model problem x'' = -omega^2 x - 2 zeta omega x' (a particle
+ * of 1 kg on a spring of k = 1 N/m from a nail, omega = 1 rad/s, released
+ * at rest from x0 = 0.05 m; the motion stays on the spring's axis, so the
+ * forces are exactly linear), damped by point damping (c_p = 2 zeta) or by
+ * spring damping (c_s = 2 zeta: on one spring from a nail the same force).
+ * Returns the error hypot(dx, dv / omega) at t = 4 s after steps of h
+ * against the closed form of the damped oscillator (docs/physics.md, 1.7):
+ * zeta < 1: x = x0 e^(-zeta t) (cos(wd t) + zeta / wd sin(wd t)), wd =
+ * sqrt(1 - zeta^2); zeta = 1: x = x0 (1 + t) e^(-t). */
+static double damped_spring_error(mss_integrator integ, double zeta, int spring_damping, double h) {
+  const double x0 = 0.05, t = 4.0;
+  mss_world* w = mss_test_nail_spring(1.0, 1.0, x0);
+  double x, v, xe, ve;
+  int32_t n, steps = (int32_t)lround(t / h);
+  MSS_ASSERT_OK(mss_world_set_integrator(w, integ));
+  if (spring_damping) {
+    MSS_ASSERT_OK(mss_world_set_spring_damping(w, 2.0 * zeta));
+  } else {
+    MSS_ASSERT_OK(mss_world_set_point_damping(w, 2.0 * zeta));
+  }
+  for (n = 0; n < steps; n++) MSS_ASSERT_OK(mss_world_step(w, h, 1));
+  x = mss_world_positions(w)[2] - 1.0;
+  v = mss_world_velocities(w)[2];
+  if (zeta < 1.0) {
+    const double wd = sqrt(1.0 - zeta * zeta), d = exp(-zeta * t);
+    xe = x0 * d * (cos(wd * t) + zeta / wd * sin(wd * t));
+    ve = -x0 * d * sin(wd * t) / wd;
+  } else {
+    xe = x0 * (1.0 + t) * exp(-t);
+    ve = -x0 * t * exp(-t);
+  }
+  mss_world_destroy(w);
+  return hypot(x - xe, v - ve);
+}
+
+/* Velocity Verlet is second order with damping too (docs/physics.md, 2.3):
+ * the observed order log2(e(h) / e(h / 2)) at h = 1/64 s (omega h = 0.016)
+ * is at least 1.95 for damping ratios 0.05, 0.2 and 1, point and spring
+ * damping, against the closed form. (The old scheme, which evaluated the
+ * damping at the half-step velocity, measured 1.00.) */
+static void verlet_second_order_with_damping(void** state) {
+  const double zetas[] = {0.05, 0.2, 1.0};
+  const double h = 1.0 / 64.0;
+  int z, kind;
+  (void)state;
+  for (kind = 0; kind < 2; kind++) {
+    for (z = 0; z < 3; z++) {
+      const double e1 = damped_spring_error(MSS_VERLET, zetas[z], kind, h);
+      const double e2 = damped_spring_error(MSS_VERLET, zetas[z], kind, h / 2);
+      if (!(log2(e1 / e2) >= 1.95)) {
+        fail_msg("zeta %g (%s damping): errors %.3g, %.3g, order %.3f", zetas[z], kind ? "spring" : "point", e1, e2,
+                 log2(e1 / e2));
+      }
+    }
+  }
+}
+
+/* How sub-steps are grouped into calls changes nothing: 1000 calls of
+ * step(1e-3, 1) and 10 of step(0.1, 100) (the same h, 0.1 / 100 == 1e-3 in
+ * doubles) give bit-identical states, for every integrator, on the default
+ * scene with walls, point and spring damping (damping ratio about 0.2 on its
+ * springs) and on the undamped one. */
+static void substep_grouping_is_bit_identical(void** state) {
+  int integ, damped, i;
+  (void)state;
+  assert_true(0.1 / 100 == 1e-3);
+  for (damped = 0; damped < 2; damped++) {
+    for (integ = 0; integ < MSS_INTEGRATOR_COUNT_; integ++) {
+      mss_world* a = mss_test_default_scene();
+      mss_world* b = mss_test_default_scene();
+      mss_world* ws[2];
+      int k;
+      ws[0] = a;
+      ws[1] = b;
+      for (k = 0; k < 2; k++) {
+        MSS_ASSERT_OK(mss_world_set_integrator(ws[k], (mss_integrator)integ));
+        MSS_ASSERT_OK(mss_world_set_point_damping(ws[k], damped ? 0.004 : 0.0));
+        MSS_ASSERT_OK(mss_world_set_spring_damping(ws[k], damped ? 0.004 : 0.0));
+      }
+      for (i = 0; i < 1000; i++) MSS_ASSERT_OK(mss_world_step(a, 1e-3, 1));
+      for (i = 0; i < 10; i++) MSS_ASSERT_OK(mss_world_step(b, 0.1, 100));
+      if (mss_world_hash(a) != mss_world_hash(b)) fail_msg("integrator %d, damped %d: the states differ", integ, damped);
+      mss_world_destroy(a);
+      mss_world_destroy(b);
+    }
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(friction_stops_a_slide_where_coulomb_puts_it),
@@ -381,6 +469,8 @@ int main(void) {
     cmocka_unit_test(resting_particle_stays_on_floor),
     cmocka_unit_test(nailed_particle_never_moves),
     cmocka_unit_test(changing_K_rescales_derived_springs_only),
+    cmocka_unit_test(verlet_second_order_with_damping),
+    cmocka_unit_test(substep_grouping_is_bit_identical),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

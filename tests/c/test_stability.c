@@ -75,6 +75,32 @@ static void semi_implicit_limit_matches_formula(void** state) {
   }
 }
 
+/* Velocity Verlet with the damping predictor (docs/physics.md, 2.3) has,
+ * on the model problem (a = omega h, b = gamma h = 2 zeta a), trace
+ * 2 - a^2 - b + a^2 b / 4 + b^2 / 2 and determinant 1 - b + b^2 / 2 - a^2 b / 4;
+ * Jury's conditions give h < 2 / gamma and, when 4 omega^2 >= 3 gamma^2,
+ * h < 4 / (gamma + sqrt(4 omega^2 - 3 gamma^2)): omega h < 2 undamped, 1.75734
+ * at zeta = 0.2, 2 at zeta = 0.5 (both bounds meet), 1 / zeta above. The
+ * values are the spectral radius's limit found by bisection (an independent
+ * check: the eigenvalues of the step's 2x2 matrix). max_stable_dt gives it
+ * to 1e-12 (one spring on a nail: the Gershgorin bound is exact) and trial
+ * runs 0.5% either side are bounded and unbounded. */
+static void verlet_limit_matches_its_stability_region(void** state) {
+  const double zetas[] = {0.0, 0.2, 0.3, 0.5, 1.0, 2.0};
+  const double limits[] = {2.0, 1.757340838011157, 1.73250117041173, 2.0, 1.0, 0.5};
+  const double m = 0.01, k = 10.0, omega = sqrt(k / m);
+  size_t z;
+  (void)state;
+  for (z = 0; z < sizeof zetas / sizeof zetas[0]; z++) {
+    const double a = limits[z];
+    mss_world* w = nail_spring(m, k, zetas[z], MSS_VERLET);
+    assert_close(mss_world_max_stable_dt(w) * omega, a, 1e-9 * a);
+    mss_world_destroy(w);
+    if (!stays_bounded_with(m, k, zetas[z], 0.995 * a / omega, MSS_VERLET, 4000)) fail_msg("zeta %g: 0.995 grew", zetas[z]);
+    if (stays_bounded_with(m, k, zetas[z], 1.005 * a / omega, MSS_VERLET, 4000)) fail_msg("zeta %g: 1.005 stayed", zetas[z]);
+  }
+}
+
 /* The specification's default scene at K = 10: the stable-step estimate
  * predicts the sub-step count a frame needs (omega_max h < 2 for
  * semi-implicit Euler and Verlet), and the smallest count that stays stable
@@ -476,6 +502,7 @@ static void automatic_substeps_never_heat_the_default_scene(void** state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(semi_implicit_limit_matches_formula),
+    cmocka_unit_test(verlet_limit_matches_its_stability_region),
     cmocka_unit_test(rk4_limit_is_its_stability_region),
     cmocka_unit_test(implicit_solve_converges_on_a_stiff_cloth),
     cmocka_unit_test(automatic_substeps_never_heat_the_default_scene),

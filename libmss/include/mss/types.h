@@ -16,9 +16,12 @@ extern "C" {
 /* How a sub-step advances the state.
  * MSS_EULER:           explicit Euler, x += h v; v += h a, both from the old state.
  * MSS_SEMI_IMPLICIT:   semi-implicit ("modified", symplectic) Euler, v += h a; x += h v.
- * MSS_VERLET:          velocity Verlet (kick-drift-kick), one force evaluation per
- *                      sub-step (the force is carried to the next one); second order
- *                      without damping, first order with it (docs/physics.md, 2.3).
+ * MSS_VERLET:          velocity Verlet (kick-drift-kick), second order with and
+ *                      without damping: the last kick's damping is evaluated at the
+ *                      predicted velocity v' + (h/2) a_n. One force evaluation per
+ *                      sub-step undamped, two with damping; each sub-step depends
+ *                      on (x, v) alone, so grouping sub-steps into calls changes no
+ *                      bit (docs/physics.md, 2.3).
  * MSS_IMPLICIT:        backward Euler, one Newton step with the spring Jacobian solved
  *                      by matrix-free conjugate gradients (Baraff and Witkin 1998).
  * MSS_RK4:             classical fourth-order Runge-Kutta. */
