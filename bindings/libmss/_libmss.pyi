@@ -15,6 +15,7 @@ DEFAULT_PARTICLE_RADIUS: float
 SETTINGS: Tuple[Dict[str, object], ...]
 
 IntegratorName = Literal["semi_implicit", "modified_euler", "euler", "verlet", "implicit", "rk4"]
+WallContactName = Literal["clamp", "exact"]
 Walls = Tuple[float, float, float, float]
 ArrayLike = npt.ArrayLike
 
@@ -72,6 +73,7 @@ class World:
         restitution: float = 0.75,
         contact_epsilon: float = 1e-6,
         friction: float = 0.0,
+        wall_contact: WallContactName = "clamp",
         integrator: IntegratorName = "semi_implicit",
         point_damping: float = 0.0,
         spring_damping: float = 0.0,
@@ -129,6 +131,7 @@ class World:
     restitution: float
     contact_epsilon: float
     friction: float
+    wall_contact: str
     integrator: str
     point_damping: float
     spring_damping: float

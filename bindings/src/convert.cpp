@@ -48,24 +48,31 @@ py::tuple integrator_names() {
 
 namespace {
 
-std::string integrator_choices() {
+// "'a', 'b'" from an enumerated row's table of names.
+std::string enum_choices(const mss_setting_info& row) {
   std::string s;
-  for (int i = 0; i < MSS_INTEGRATOR_COUNT_; ++i) {
+  for (int32_t i = 0; i < row.name_count; ++i) {
     if (!s.empty()) s += ", ";
-    s += std::string("'") + mss_integrator_name(static_cast<mss_integrator>(i)) + "'";
+    s += std::string("'") + row.names[i] + "'";
   }
-  return s + " (or 'modified_euler' for 'semi_implicit')";
+  if (row.kind == MSS_SETTING_INTEGRATOR) s += " (or 'modified_euler' for 'semi_implicit')";
+  return s;
 }
 
 }  // namespace
 
-mss_integrator to_integrator(py::handle obj) {
-  if (!py::isinstance<py::str>(obj)) throw py::type_error("integrator must be a string, one of " + integrator_choices());
+int32_t to_enum(const mss_setting_info& row, py::handle obj) {
+  if (!py::isinstance<py::str>(obj))
+    throw py::type_error(std::string(row.name) + " must be a string, one of " + enum_choices(row));
   const std::string name = obj.cast<std::string>();
-  mss_integrator value = MSS_SEMI_IMPLICIT;
-  if (mss_integrator_from_name(name.c_str(), &value) != MSS_OK)
-    fail(MSS_ERR_BAD_INTEGRATOR, "got '" + name + "'; expected one of " + integrator_choices());
+  int32_t value = 0;
+  const mss_result r = mss_setting_value_from_name(&row, name.c_str(), &value);
+  if (r != MSS_OK) fail(r, "got '" + name + "'; expected one of " + enum_choices(row));
   return value;
+}
+
+mss_integrator to_integrator(py::handle obj) {
+  return static_cast<mss_integrator>(to_enum(*mss_setting_find("integrator"), obj));
 }
 
 std::vector<double> to_column(py::handle obj, py::ssize_t n, const char* what) {

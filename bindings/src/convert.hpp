@@ -31,6 +31,9 @@ std::optional<mss_walls> to_walls(py::handle obj);
 
 // An integrator name (mss_integrator_from_name: the names of
 // mss_integrator_name, or 'modified_euler'), or TypeError / BadValueError.
+// A name of an enumerated row of the settings table (its value), or the
+// row's error naming the choices; to_integrator for the integrator row.
+int32_t to_enum(const mss_setting_info& row, py::handle obj);
 mss_integrator to_integrator(py::handle obj);
 
 // The names of every integrator, as the core spells them.

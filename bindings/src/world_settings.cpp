@@ -44,7 +44,8 @@ py::object setting_value(const mss_world_def& d, const mss_setting_info& row) {
     case MSS_SETTING_INT32: return py::int_(static_cast<long long>(v[0]));
     case MSS_SETTING_BOOL: return py::bool_(v[0] != 0.0);
     case MSS_SETTING_DOUBLE: return py::float_(v[0]);
-    case MSS_SETTING_INTEGRATOR: return py::str(mss_integrator_name(static_cast<mss_integrator>(v[0])));
+    case MSS_SETTING_INTEGRATOR:
+    case MSS_SETTING_WALL_CONTACT: return py::str(mss_setting_value_name(&row, static_cast<int32_t>(v[0])));
     case MSS_SETTING_BOX:
       if (!d.has_walls) return py::none();
       return py::make_tuple(v[0], v[1], v[2], v[3]);
@@ -77,7 +78,8 @@ void set_setting(mss_world_def& d, const mss_setting_info& row, py::handle value
       break;
     }
     case MSS_SETTING_DOUBLE: v[0] = to_number(value, row.name); break;
-    case MSS_SETTING_INTEGRATOR: v[0] = static_cast<double>(to_integrator(value)); break;
+    case MSS_SETTING_INTEGRATOR:
+    case MSS_SETTING_WALL_CONTACT: v[0] = static_cast<double>(to_enum(row, value)); break;
     case MSS_SETTING_VEC2: {
       const auto xy = to_vec2(value, row.name);
       v[0] = xy.first;
@@ -114,11 +116,10 @@ std::string describe(const mss_setting_info& row, const mss_world_def& defaults)
     }
   }
   if (row.kind == MSS_SETTING_BOX) s += "; None sets has_walls to False and keeps the box";
-  if (row.kind == MSS_SETTING_INTEGRATOR) {
+  if (row.names != nullptr) {
     s += "; one of";
-    for (int i = 0; i < MSS_INTEGRATOR_COUNT_; ++i)
-      s += std::string(i ? ", '" : " '") + mss_integrator_name(static_cast<mss_integrator>(i)) + "'";
-    s += " ('modified_euler' is 'semi_implicit')";
+    for (int32_t i = 0; i < row.name_count; ++i) s += std::string(i ? ", '" : " '") + row.names[i] + "'";
+    if (row.kind == MSS_SETTING_INTEGRATOR) s += " ('modified_euler' is 'semi_implicit')";
   }
   if (row.fixed) s += "; fixed at creation";
   return s;
@@ -174,7 +175,7 @@ World* make_world(py::object capacity, py::kwargs kwargs) {
 
 py::tuple settings_table() {
   const mss_world_def defaults = mss_default_world_def();
-  static const char* const kinds[] = {"int", "bool", "float", "vec2", "box", "integrator"};
+  static const char* const kinds[] = {"int", "bool", "float", "vec2", "box", "integrator", "wall_contact"};
   py::list rows;
   for (int32_t i = 0; i < mss_setting_count(); ++i) {
     const mss_setting_info& row = *mss_setting_at(i);
@@ -189,6 +190,9 @@ py::tuple settings_table() {
     d["runtime"] = row.runtime;
     d["unit"] = row.unit;
     d["doc"] = row.doc;
+    py::list names;  // an enumeration's names, in value order; empty for other kinds
+    for (int32_t k = 0; k < row.name_count; ++k) names.append(row.names[k]);
+    d["names"] = py::tuple(names);
     rows.append(d);
   }
   return py::tuple(rows);

@@ -174,5 +174,5 @@ void mss__implicit_substep(mss_world* w, double h) {
     v[i] += c.dv[i];
     x[i] += h * v[i];
   }
-  mss__walls_enforce(w, x, v, h);
+  mss__walls_enforce(w, x, v, h, 1.0);
 }

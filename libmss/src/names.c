@@ -22,29 +22,46 @@ const char* mss_result_name(mss_result code) {
   return "MSS_UNKNOWN";
 }
 
-/* Indexed by mss_integrator. */
-static const char* const mss__integrator_names[MSS_INTEGRATOR_COUNT_] = {"euler", "semi_implicit", "verlet",
-                                                                        "implicit", "rk4"};
+/* The names of each enumeration of the settings table, indexed by its value:
+ * one table per enum, shared by the settings rows (mss_setting_info.names),
+ * the scene file and the bindings. */
+const char* const mss__integrator_names[MSS_INTEGRATOR_COUNT_] = {"euler", "semi_implicit", "verlet", "implicit",
+                                                                  "rk4"};
+const char* const mss__wall_contact_names[MSS_WALL_CONTACT_COUNT_] = {"clamp", "exact"};
 
-const char* mss_integrator_name(mss_integrator integrator) {
-  if ((int)integrator < 0 || (int)integrator >= (int)MSS_INTEGRATOR_COUNT_) return NULL;
-  return mss__integrator_names[integrator];
+const char* mss_setting_value_name(const mss_setting_info* row, int32_t value) {
+  if (!row || !row->names || value < 0 || value >= row->name_count) return NULL;
+  return row->names[value];
 }
 
-mss_result mss_integrator_from_name(const char* name, mss_integrator* out) {
-  int i;
-  if (!name || !out) return MSS_ERR_NULL;
-  for (i = 0; i < (int)MSS_INTEGRATOR_COUNT_; i++) {
-    if (strcmp(name, mss__integrator_names[i]) == 0) {
-      *out = (mss_integrator)i;
+mss_result mss_setting_value_from_name(const mss_setting_info* row, const char* name, int32_t* out) {
+  int32_t i;
+  if (!row || !name || !out) return MSS_ERR_NULL;
+  if (!row->names) return MSS_ERR_BAD_VALUE;
+  for (i = 0; i < row->name_count; i++) {
+    if (strcmp(name, row->names[i]) == 0) {
+      *out = i;
       return MSS_OK;
     }
   }
-  if (strcmp(name, "modified_euler") == 0) { /* the specification's name */
+  if (row->kind == MSS_SETTING_INTEGRATOR && strcmp(name, "modified_euler") == 0) { /* the specification's name */
     *out = MSS_SEMI_IMPLICIT;
     return MSS_OK;
   }
-  return MSS_ERR_BAD_INTEGRATOR;
+  return row->kind == MSS_SETTING_INTEGRATOR ? MSS_ERR_BAD_INTEGRATOR : MSS_ERR_BAD_VALUE;
+}
+
+const char* mss_integrator_name(mss_integrator integrator) {
+  return mss_setting_value_name(mss_setting_find("integrator"), (int32_t)integrator);
+}
+
+mss_result mss_integrator_from_name(const char* name, mss_integrator* out) {
+  int32_t v = 0;
+  mss_result r;
+  if (!name || !out) return MSS_ERR_NULL;
+  r = mss_setting_value_from_name(mss_setting_find("integrator"), name, &v);
+  if (r == MSS_OK) *out = (mss_integrator)v;
+  return r;
 }
 
 #define MSS_STR_(x) #x

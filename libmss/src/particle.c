@@ -10,12 +10,13 @@ mss_particle_def mss_default_particle_def(void) {
   return p;
 }
 
-mss_result mss__check_particle(const mss_particle_def* p) {
+mss_result mss__check_particle(const mss_world_def* d, const mss_particle_def* p) {
+  const mss__limits l = mss__limits_of(d);
   if (!mss__finite(p->x) || !mss__finite(p->y) || !mss__finite(p->vx) || !mss__finite(p->vy)) {
     return MSS_ERR_NOT_FINITE;
   }
-  if (!mss__mass_ok(p->mass)) return MSS_ERR_BAD_MASS;
-  if (!mss__finite(p->radius) || p->radius < 0.0) return MSS_ERR_BAD_RADIUS;
+  if (!mss__mass_ok(p->mass) || !mss__weight_ok(&l, p->mass)) return MSS_ERR_BAD_MASS;
+  if (!mss__finite(p->radius) || p->radius < 0.0 || !mss__radius_fits(&l, p->radius)) return MSS_ERR_BAD_RADIUS;
   return MSS_OK;
 }
 
@@ -39,7 +40,7 @@ mss_result mss_world_add_particle(mss_world* w, const mss_particle_def* p, int32
   mss_result r;
   if (!w || !p) return MSS_ERR_NULL;
   if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
-  r = mss__check_particle(p);
+  r = mss__check_particle(&w->s.def, p);
   if (r != MSS_OK) return r;
   if (w->s.n_particles >= w->s.def.particle_capacity) return MSS_ERR_FULL;
   mss__history_begin(w);
@@ -78,7 +79,7 @@ mss_result mss_world_add_particles(mss_world* w, int32_t n, const double* xy, co
   /* check everything first: all or none */
   for (i = 0; i < n; i++) {
     mss_particle_def p = mss__batch_particle(i, xy, vxy, mass, radius, nailed);
-    mss_result r = mss__check_particle(&p);
+    mss_result r = mss__check_particle(&w->s.def, &p);
     if (r != MSS_OK) return r;
     if (nailed && nailed[i] > 1) return MSS_ERR_BAD_VALUE; /* a flag array holds 0 or 1 */
   }

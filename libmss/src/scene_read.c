@@ -270,16 +270,23 @@ static mss_result mss__setting_line(mss__in* in, mss__parsed* s) {
     return mss__fail(in, MSS_ERR_FILE_FORMAT, "unknown setting '%.40s' (before the 'particles' line)", in->field[0]);
   }
   r = mss__mark_seen(in, s, row->name);
-  if (r == MSS_OK) r = mss__expect_fields(in, 1 + row->count, row->kind == MSS_SETTING_INTEGRATOR ? "a name" : row->count == 1 ? "one number" : row->count == 2 ? "two numbers" : "four numbers");
+  if (r == MSS_OK) r = mss__expect_fields(in, 1 + row->count, row->names ? "a name" : row->count == 1 ? "one number" : row->count == 2 ? "two numbers" : "four numbers");
   if (r != MSS_OK) return r;
   for (k = 0; k < row->count; ++k) {
     const char* f = in->field[1 + k];
-    if (row->kind == MSS_SETTING_INTEGRATOR) {
-      mss_integrator it = MSS_SEMI_IMPLICIT;
-      if (mss_integrator_from_name(f, &it) != MSS_OK) {
-        return mss__fail(in, MSS_ERR_BAD_INTEGRATOR, "unknown integrator '%.40s' (euler, semi_implicit, verlet, implicit, rk4)", f);
+    if (row->names) {
+      int32_t value = 0;
+      const mss_result named = mss_setting_value_from_name(row, f, &value);
+      if (named != MSS_OK) {
+        char choices[128] = "";
+        int32_t c;
+        for (c = 0; c < row->name_count; c++) {
+          if (c) strncat(choices, ", ", sizeof choices - strlen(choices) - 1);
+          strncat(choices, row->names[c], sizeof choices - strlen(choices) - 1);
+        }
+        return mss__fail(in, named, "unknown %s '%.40s' (%s)", row->name, f, choices);
       }
-      v[k] = (double)it;
+      v[k] = (double)value;
     } else if (row->kind == MSS_SETTING_INT32 || row->kind == MSS_SETTING_BOOL) {
       r = mss__parse_long(in, f, LONG_MIN, LONG_MAX, row->name, &whole, MSS_ERR_FILE_FORMAT);
       if (r != MSS_OK) return r;
@@ -328,7 +335,14 @@ static mss_result mss__particle_line(mss__in* in, mss__parsed* s, int32_t i, lon
   p.mass = v[4];
   p.radius = v[5];
   p.nailed = nailed != 0;
-  r = mss__check_particle(&p);
+  r = mss__check_particle(&sc->def, &p);
+  if (r != MSS_OK && mss__finite(v[4]) && mss__mass_ok(v[4]) && mss__finite(v[5]) && v[5] >= 0.0 &&
+      (r == MSS_ERR_BAD_MASS || r == MSS_ERR_BAD_RADIUS)) {
+    /* a good value the settings cannot simulate */
+    return mss__fail(in, r, "particle %ld: %s %s %s", (long)i, names[r == MSS_ERR_BAD_MASS ? 4 : 5],
+                     in->field[r == MSS_ERR_BAD_MASS ? 5 : 6],
+                     r == MSS_ERR_BAD_MASS ? "times the gravity overflows" : "does not fit the walls (2 (r + eps) >= a side)");
+  }
   if (r != MSS_OK) {
     /* the field the check refused, quoted as the file has it */
     k = r == MSS_ERR_BAD_MASS ? 4 : r == MSS_ERR_BAD_RADIUS ? 5 : 0;

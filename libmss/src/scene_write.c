@@ -103,11 +103,12 @@ static void mss__put_settings(mss__out* o, const mss_world_def* d) {
     switch (s->kind) {
       case MSS_SETTING_INT32:
       case MSS_SETTING_BOOL: mss__put_int(o, (long)v[0]); break;
-      case MSS_SETTING_INTEGRATOR:
-        mss__put(o, " ");
-        mss__put(o, mss_integrator_name((mss_integrator)(int)v[0]));
-        break;
       default:
+        if (s->names) {
+          mss__put(o, " ");
+          mss__put(o, mss_setting_value_name(s, (int32_t)v[0]));
+          break;
+        }
         for (k = 0; k < s->count; ++k) mss__put_double(o, v[k]);
         break;
     }

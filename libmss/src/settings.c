@@ -13,11 +13,24 @@
 #define MSS__COUNT_MSS_SETTING_VEC2 2
 #define MSS__COUNT_MSS_SETTING_BOX 4
 #define MSS__COUNT_MSS_SETTING_INTEGRATOR 1
+#define MSS__COUNT_MSS_SETTING_WALL_CONTACT 1
+
+/* An enumeration's table of names and its count; NULL, 0 for other kinds. */
+#define MSS__NAMES_MSS_SETTING_INT32 NULL, 0
+#define MSS__NAMES_MSS_SETTING_BOOL NULL, 0
+#define MSS__NAMES_MSS_SETTING_DOUBLE NULL, 0
+#define MSS__NAMES_MSS_SETTING_VEC2 NULL, 0
+#define MSS__NAMES_MSS_SETTING_BOX NULL, 0
+#define MSS__NAMES_MSS_SETTING_INTEGRATOR mss__integrator_names, MSS_INTEGRATOR_COUNT_
+#define MSS__NAMES_MSS_SETTING_WALL_CONTACT mss__wall_contact_names, MSS_WALL_CONTACT_COUNT_
+
+/* Every enumeration is stored as an int (read and written as one below). */
+typedef char mss__enums_are_ints[(sizeof(mss_integrator) == sizeof(int) && sizeof(mss_wall_contact) == sizeof(int)) ? 1 : -1];
 
 const mss_setting_info mss__settings[] = {
 #define MSS__ROW_(name, kind, def, lo, hi, open, flags, unit, doc) \
   {#name, kind, MSS__COUNT_##kind, lo, hi, open, ((flags) & MSS_SETTING_FIXED) != 0,                  \
-   ((flags) & MSS_SETTING_RUNTIME) != 0, unit, doc, offsetof(mss_world_def, name)},
+   ((flags) & MSS_SETTING_RUNTIME) != 0, unit, doc, offsetof(mss_world_def, name), MSS__NAMES_##kind},
     MSS_SETTINGS_TABLE(MSS__ROW_)
 #undef MSS__ROW_
 };
@@ -52,18 +65,22 @@ static size_t mss__field_size(const mss_setting_info* s) {
   switch (s->kind) {
     case MSS_SETTING_INT32: return sizeof(int32_t);
     case MSS_SETTING_BOOL: return sizeof(bool);
-    case MSS_SETTING_INTEGRATOR: return sizeof(mss_integrator);
-    default: return (size_t)s->count * sizeof(double);
+    default: return s->names ? sizeof(int) : (size_t)s->count * sizeof(double);
   }
 }
 
 static void mss__get(const mss_world_def* d, const mss_setting_info* s, double* v) {
   const char* p = (const char*)d + s->offset;
   int32_t i;
+  if (s->names) {
+    int e;
+    memcpy(&e, p, sizeof e);
+    v[0] = (double)e;
+    return;
+  }
   switch (s->kind) {
     case MSS_SETTING_INT32: v[0] = *(const int32_t*)(const void*)p; break;
     case MSS_SETTING_BOOL: v[0] = *(const bool*)(const void*)p ? 1.0 : 0.0; break;
-    case MSS_SETTING_INTEGRATOR: v[0] = (double)*(const mss_integrator*)(const void*)p; break;
     default:
       for (i = 0; i < s->count; i++) v[i] = ((const double*)(const void*)p)[i];
       break;
@@ -73,10 +90,14 @@ static void mss__get(const mss_world_def* d, const mss_setting_info* s, double* 
 static void mss__put(mss_world_def* d, const mss_setting_info* s, const double* v) {
   char* p = (char*)d + s->offset;
   int32_t i;
+  if (s->names) {
+    const int e = (int)v[0];
+    memcpy(p, &e, sizeof e);
+    return;
+  }
   switch (s->kind) {
     case MSS_SETTING_INT32: *(int32_t*)(void*)p = (int32_t)v[0]; break;
     case MSS_SETTING_BOOL: *(bool*)(void*)p = v[0] != 0.0; break;
-    case MSS_SETTING_INTEGRATOR: *(mss_integrator*)(void*)p = (mss_integrator)(int)v[0]; break;
     default:
       for (i = 0; i < s->count; i++) ((double*)(void*)p)[i] = v[i];
       break;
@@ -123,7 +144,7 @@ static mss_result mss__validate(const mss_setting_info* s, const double* v, char
     return MSS_OK;
   }
   for (i = 0; i < s->count; i++) {
-    const bool whole = s->kind == MSS_SETTING_INT32 || s->kind == MSS_SETTING_BOOL || s->kind == MSS_SETTING_INTEGRATOR;
+    const bool whole = s->kind == MSS_SETTING_INT32 || s->kind == MSS_SETTING_BOOL || s->names;
     const bool low = s->min_open ? !(v[i] > s->min) : !(v[i] >= s->min);
     if (low || v[i] > s->max || (whole && v[i] != floor(v[i]))) {
       const mss_result code = s->kind == MSS_SETTING_INTEGRATOR ? MSS_ERR_BAD_INTEGRATOR : MSS_ERR_BAD_VALUE;
@@ -205,7 +226,7 @@ void mss__def_hash(mss__fnv* h, const mss_world_def* d) {
     double v[4];
     if (s->runtime) continue;
     mss__get(d, s, v);
-    if (s->kind == MSS_SETTING_INT32 || s->kind == MSS_SETTING_BOOL || s->kind == MSS_SETTING_INTEGRATOR) {
+    if (s->kind == MSS_SETTING_INT32 || s->kind == MSS_SETTING_BOOL || s->names) {
       mss__fnv_int(h, (int64_t)v[0]);
     } else {
       for (k = 0; k < s->count; k++) mss__fnv_double(h, v[k]);

@@ -50,6 +50,10 @@ mss_result mss__resolve_spring(const mss_scene* sc, const mss_spring_def* s, dou
     if (s->stiffness < 0.0) return MSS_ERR_BAD_VALUE;
     *k = s->stiffness;
   }
+  {
+    const mss__limits l = mss__limits_of(&sc->def);
+    if (!mss__spring_fits(&l, *k, *rest)) return MSS_ERR_BAD_VALUE; /* its energy in the box overflows */
+  }
   return MSS_OK;
 }
 

@@ -27,6 +27,7 @@ MSS__CLONES static mss_result mss__check_state_refresh_inv_mass_keep(mss_world* 
   double* restrict inv_mass = w->inv_mass;
   double* restrict x0 = w->x0;
   double* restrict v0 = w->v0;
+  const mss__limits lim = mss__limits_of(&w->s.def);
   uint64_t bad = 0;
   int32_t i;
   for (i = 0; i < n; i++) {
@@ -39,6 +40,8 @@ MSS__CLONES static mss_result mss__check_state_refresh_inv_mass_keep(mss_world* 
     const double probe = x[2 * i] * 0.0 + x[2 * i + 1] * 0.0 + v[2 * i] * 0.0 + v[2 * i + 1] * 0.0 + m * 0.0 +
                          r * 0.0 + im * 0.0;
     bad |= (uint64_t)(probe != 0.0) | (uint64_t)!(m > 0.0) | (uint64_t)!(r >= 0.0) | (uint64_t)(nail > 1);
+    /* what the settings can simulate (mss__limits_of): the weight, the fit in the box */
+    bad |= (uint64_t)!mss__weight_ok(&lim, m) | (uint64_t)!mss__radius_fits(&lim, r);
     inv_mass[i] = nail ? 0.0 : im;
   }
   if (bad) return MSS_ERR_BAD_STATE;
@@ -49,14 +52,24 @@ MSS__CLONES static mss_result mss__check_state_refresh_inv_mass_keep(mss_world* 
   return MSS_OK;
 }
 
-/* true when every position and velocity is finite. */
+/* true when every position and velocity is finite and so are each
+ * particle's kinetic and gravity energies, m |v|^2 and m g . x: a state of
+ * infinite energy is no state to step on. (With walls the springs' energy is
+ * then finite too: mss__spring_fits bounds it; without walls a spring's
+ * energy is not looked at.) */
 MSS__CLONES static bool mss__state_finite(const mss_world* w) {
-  const size_t count = 2 * (size_t)w->s.n_particles;
+  const int32_t n = w->s.n_particles;
   const double* restrict x = w->s.x;
   const double* restrict v = w->s.v;
+  const double* restrict mass = w->s.mass;
+  const double gx = w->s.def.gravity[0], gy = w->s.def.gravity[1];
   uint64_t bad = 0;
-  size_t i;
-  for (i = 0; i < count; i++) bad |= mss__nonfinite(x[i]) | mss__nonfinite(v[i]);
+  int32_t i;
+  for (i = 0; i < n; i++) {
+    const double vx = v[2 * i], vy = v[2 * i + 1], px = x[2 * i], py = x[2 * i + 1], m = mass[i];
+    bad |= mss__nonfinite(px) | mss__nonfinite(py) | mss__nonfinite(vx) | mss__nonfinite(vy) |
+           mss__nonfinite(m * (vx * vx + vy * vy)) | mss__nonfinite(m * (gx * px + gy * py));
+  }
   return bad == 0;
 }
 
@@ -129,7 +142,7 @@ static void mss__substep_euler(mss_world* w, double h) {
     v[2 * i] += hm * f[2 * i];
     v[2 * i + 1] += hm * f[2 * i + 1];
   }
-  mss__walls_enforce(w, x, v, h);
+  mss__walls_enforce(w, x, v, h, 1.0);
 }
 
 /* The smallest clearances of particles to the four walls' contact lines. */
@@ -238,7 +251,9 @@ static void mss__substep_semi_implicit(mss_world* w, double h, mss__semi_implici
       c.hiy = mss__dmin(c.hiy, job->part[p].hiy);
     }
   }
-  if (walls && !mss__walls_untouched(w, c.lox, c.loy, c.hix, c.hiy)) mss__walls_push_out(w, w->s.x, w->s.v, h);
+  if (walls && (w->s.def.wall_contact == MSS_WALL_EXACT || !mss__walls_untouched(w, c.lox, c.loy, c.hix, c.hiy))) {
+    mss__walls_contact(w, w->s.x, w->s.v, h, 1.0);
+  }
 }
 
 /* Velocity Verlet, kick-drift-kick, with the damping forces made second
@@ -268,7 +283,7 @@ static void mss__substep_verlet(mss_world* w, double h, bool damped) {
     v[i] += hh * f[i] * im[i >> 1];
     x[i] += h * v[i];
   }
-  mss__walls_enforce(w, x, v, h);
+  mss__walls_enforce(w, x, v, h, 0.5);
   if (damped) {
     for (i = 0; i < count; i++) vt[i] = v[i] + hh * f[i] * im[i >> 1];
     mss__forces(w, x, vt, f);
@@ -322,14 +337,14 @@ static void mss__substep_rk4(mss_world* w, double h) {
     x[i] += h / 6.0 * (sx[i] + vt[i]);
     v[i] += h / 6.0 * (sv[i] + a);
   }
-  mss__walls_enforce(w, x, v, h);
+  mss__walls_enforce(w, x, v, h, 1.0);
 }
 
 mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   const size_t bytes = 2 * (size_t)(w ? w->s.n_particles : 0) * sizeof(double);
   double h;
   int32_t s;
-  bool was_initial;
+  bool was_initial, exact;
   mss_result r;
   if (!w) return MSS_ERR_NULL;
   if (!mss__finite(dt) || !(dt > 0.0) || substeps < 1) return MSS_ERR_BAD_STEP;
@@ -358,31 +373,39 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   w->solver.converged = true;
   mss__threads_prepare(w);
   if (w->step_threads > 1) mss__topology_update(w);
+  exact = w->s.def.has_walls && w->s.def.wall_contact == MSS_WALL_EXACT;
+  /* the exact wall contact needs each sub-step's start */
+#define MSS__SUBSTEPS(call)        \
+  for (s = 0; s < substeps; s++) { \
+    if (exact) mss__walls_keep(w); \
+    call;                          \
+  }
   switch (w->s.def.integrator) {
     case MSS_EULER:
-      for (s = 0; s < substeps; s++) mss__substep_euler(w, h);
+      MSS__SUBSTEPS(mss__substep_euler(w, h))
       break;
     case MSS_SEMI_IMPLICIT: {
       mss__semi_implicit_job job;
       job.w = w;
-      for (s = 0; s < substeps; s++) mss__substep_semi_implicit(w, h, &job);
+      MSS__SUBSTEPS(mss__substep_semi_implicit(w, h, &job))
       break;
     }
     case MSS_VERLET: {
       const bool damped = w->s.def.point_damping > 0.0 || w->s.def.spring_damping > 0.0;
       if (!damped) mss__forces(w, w->s.x, w->s.v, w->f);
-      for (s = 0; s < substeps; s++) mss__substep_verlet(w, h, damped);
+      MSS__SUBSTEPS(mss__substep_verlet(w, h, damped))
       break;
     }
     case MSS_IMPLICIT:
-      for (s = 0; s < substeps; s++) mss__implicit_substep(w, h);
+      MSS__SUBSTEPS(mss__implicit_substep(w, h))
       break;
     case MSS_RK4:
-      for (s = 0; s < substeps; s++) mss__substep_rk4(w, h);
+      MSS__SUBSTEPS(mss__substep_rk4(w, h))
       break;
     default:
       return MSS_ERR_BAD_INTEGRATOR;
   }
+#undef MSS__SUBSTEPS
 
   if (!mss__state_finite(w)) r = MSS_ERR_UNSTABLE;
   if (r == MSS_OK && !w->solver.converged) r = MSS_ERR_NOT_CONVERGED;

@@ -60,6 +60,8 @@ mss_result mss_world_create(const mss_world_def* def, mss_world** out) {
   w->f = mss__alloc(p2, sizeof(double), &failed);
   w->x0 = mss__alloc(p2, sizeof(double), &failed);
   w->v0 = mss__alloc(p2, sizeof(double), &failed);
+  w->wall_xs = mss__alloc(p2, sizeof(double), &failed);
+  w->wall_vs = mss__alloc(p2, sizeof(double), &failed);
   w->bx = mss__alloc(p2, sizeof(double), &failed);
   w->bv = mss__alloc(p2, sizeof(double), &failed);
   w->he = mss__alloc(2 * (size_t)rows_s, sizeof(double), &failed);
@@ -87,6 +89,8 @@ void mss_world_destroy(mss_world* w) {
   free(w->f);
   free(w->x0);
   free(w->v0);
+  free(w->wall_xs);
+  free(w->wall_vs);
   free(w->scratch);
   free(w->bx);
   free(w->bv);
@@ -158,11 +162,24 @@ mss_result mss_world_set_def(mss_world* w, const mss_world_def* def) {
   if (def->particle_capacity != w->s.def.particle_capacity || def->spring_capacity != w->s.def.spring_capacity) {
     return MSS_ERR_BAD_VALUE; /* fixed at creation */
   }
-  if (def->stiffness != w->s.def.stiffness) {
-    /* a huge K over a short rest length would give k = inf (found by tests/fuzz/fuzz_api) */
-    for (j = 0; j < w->s.n_springs; j++) {
-      if (w->s.derived[j] && !mss__finite(def->stiffness / w->s.rest[j])) return MSS_ERR_BAD_VALUE;
+  {
+    /* what the new settings can simulate of the scene (mss__limits_of):
+     * a huge K over a short rest length would give k = inf (found by
+     * tests/fuzz/fuzz_api); gravity against the masses, the walls and the
+     * epsilon against the radii, the walls against the springs' energy */
+    const mss__limits l = mss__limits_of(def);
+    int32_t i;
+    for (i = 0; i < w->s.n_particles; i++) {
+      if (!mss__weight_ok(&l, w->s.mass[i])) return MSS_ERR_BAD_VALUE;
+      if (!mss__radius_fits(&l, w->s.radius[i])) return MSS_ERR_BAD_WALLS;
     }
+    for (j = 0; j < w->s.n_springs; j++) {
+      const double k = j == w->drag_spring ? def->drag_stiffness
+                       : w->s.derived[j]   ? def->stiffness / w->s.rest[j]
+                                           : w->s.k[j];
+      if (!mss__finite(k) || !mss__spring_fits(&l, k, w->s.rest[j])) return MSS_ERR_BAD_VALUE;
+    }
+    if (!mss__spring_fits(&l, def->drag_stiffness, 0.0)) return MSS_ERR_BAD_VALUE;
   }
   r = mss__ensure_scratch(w, def->integrator);
   if (r != MSS_OK) return r;

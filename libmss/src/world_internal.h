@@ -2,6 +2,7 @@
 #ifndef MSS_WORLD_INTERNAL_H
 #define MSS_WORLD_INTERNAL_H
 
+#include <math.h>
 #include <stddef.h>
 #include <stdint.h>
 #include "mss/mss.h"
@@ -73,6 +74,9 @@ void mss__scene_move_rows(mss_scene* s, bool springs, int32_t to, int32_t from, 
 /* settings.c: the table's rows, and the settings of two defs compared and
  * hashed row by row (struct padding never counts). */
 extern const mss_setting_info mss__settings[];
+/* names.c: the names of each enumeration of the table, indexed by value. */
+extern const char* const mss__integrator_names[MSS_INTEGRATOR_COUNT_];
+extern const char* const mss__wall_contact_names[MSS_WALL_CONTACT_COUNT_];
 bool mss__def_equal(const mss_world_def* a, const mss_world_def* b);
 /* The shortest text that reads back as v ("%.17g" at most), for messages. */
 void mss__format_number(char* buf, size_t size, double v);
@@ -107,6 +111,8 @@ struct mss_world {
   double* x0;
   double* v0;
   double* scratch;       /* 8 * 2 particle_rows + 4 spring_rows doubles, or NULL */
+  double* wall_xs;       /* the sub-step's start, for the exact wall contact (walls.c) */
+  double* wall_vs;
 
   /* the force passes (forces.c): each spring's force on its two ends, and
    * each particle's half-edges (2 j for end a of spring j, 2 j + 1 for end
@@ -177,8 +183,44 @@ static inline double mss__dmax(double a, double b) { return b > a ? b : a; }
 /* A usable mass: finite, > 0, and with a finite inverse (no subnormals). */
 bool mss__mass_ok(double m);
 mss_result mss__check_walls(const mss_walls* walls);
-/* The particle's values, as add_particle checks them. */
-mss_result mss__check_particle(const mss_particle_def* p);
+
+/* What a world of settings d can simulate, beyond each value's own range:
+ * the one rule of add_particle(s), add_spring(s), set_spring, set_def, the
+ * scene reader and the step's state check (docs/physics.md, 1.8).
+ *  - a particle's weight m g is finite (each of m |g_x|, m |g_y|);
+ *  - with walls, a particle's contact lines leave room: 2 (r + eps) is less
+ *    than the box's width and its height;
+ *  - with walls, a spring's energy is bounded: k (D + l)^2 is finite, D the
+ *    box's diagonal (1/2 k (L - l)^2 <= 1/2 k (D + l)^2 for L <= D).
+ * Then, with walls, the energy is finite while the velocities are; the
+ * step reports a state whose kinetic or gravity energy overflows as UNSTABLE. */
+typedef struct mss__limits {
+  double gmax;  /* max(|g_x|, |g_y|) */
+  double room;  /* the box's smaller side less 2 eps; INFINITY without walls */
+  double diag;  /* the box's diagonal; INFINITY without walls (no spring bound) */
+} mss__limits;
+
+static inline mss__limits mss__limits_of(const mss_world_def* d) {
+  mss__limits l;
+  const double gx = d->gravity[0] < 0.0 ? -d->gravity[0] : d->gravity[0];
+  const double gy = d->gravity[1] < 0.0 ? -d->gravity[1] : d->gravity[1];
+  const double wx = d->walls.xmax - d->walls.xmin, wy = d->walls.ymax - d->walls.ymin;
+  l.gmax = gx > gy ? gx : gy;
+  l.room = d->has_walls ? (wx < wy ? wx : wy) - 2.0 * d->contact_epsilon : INFINITY;
+  l.diag = d->has_walls ? sqrt(wx * wx + wy * wy) : INFINITY;
+  return l;
+}
+/* DBL_MAX, spelled so that this header needs no float.h */
+#define MSS__DBL_MAX 1.7976931348623157e308
+static inline bool mss__weight_ok(const mss__limits* l, double m) { return m * l->gmax <= MSS__DBL_MAX; }
+static inline bool mss__radius_fits(const mss__limits* l, double r) { return 2.0 * r < l->room; }
+static inline bool mss__spring_fits(const mss__limits* l, double k, double rest) {
+  return l->diag == INFINITY || k * ((l->diag + rest) * (l->diag + rest)) <= MSS__DBL_MAX;
+}
+/* The particle's values, as add_particle checks them in a world of settings
+ * d: NOT_FINITE, BAD_MASS (also a weight that overflows), BAD_RADIUS (also
+ * one that does not fit the walls). */
+mss_result mss__check_particle(const mss_world_def* d, const mss_particle_def* p);
 /* A spring definition against a scene (its particle count, positions and
  * K): its rest length and stiffness, or why it is invalid; duplicates are
  * not looked at. Used by add_spring, set_spring and the scene reader. */
@@ -296,8 +338,17 @@ static inline void mss__particle_force(const mss_world* w, const mss__external* 
 #endif
 
 /* The wall rule applied to (x, v) in place after a sub-step of h seconds,
- * where some particle needs it. */
-void mss__walls_enforce(const mss_world* w, double* x, double* v, double h);
+ * where some particle needs it. v is the integrator's velocity at that point:
+ * v - v_s is vscale h times the sub-step's mean acceleration (1, or 0.5 for
+ * velocity Verlet's half-step velocity); only the exact contact reads it and
+ * the sub-step's start, kept by mss__walls_keep before the sub-step. */
+void mss__walls_enforce(const mss_world* w, double* x, double* v, double h, double vscale);
+/* The contact rule of the world's wall_contact for every particle (the
+ * semi-implicit loop's call once a clearance says a wall is reached, or at
+ * once for the exact contact). */
+void mss__walls_contact(const mss_world* w, double* x, double* v, double h, double vscale);
+/* Keeps x and v as the sub-step's start, for the exact contact. */
+void mss__walls_keep(mss_world* w);
 /* The walls in two parts, for loops that track the particles' clearances as
  * they go: untouched is true when the smallest clearances to the four walls'
  * contact lines, min over particles of x - (xmin + r + eps), y - (ymin + r +

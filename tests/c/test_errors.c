@@ -399,6 +399,116 @@ static void names_of_codes_and_integrators(void** state) {
   assert_null(mss_integrator_name((mss_integrator)MSS_INTEGRATOR_COUNT_));
 }
 
+/* Values each in range whose products cannot be simulated are refused, each
+ * leaving the state hash unchanged (EXPECT_REFUSED), by the one rule of
+ * mss__limits_of (docs/physics.md, 1.8): a weight m g that overflows
+ * (1.7e308 kg under 9.8 m/s^2 is 1.67e309 N), a radius whose contact lines
+ * leave no room in the box (2 (r + eps) >= its side: 2 m high here), a
+ * spring whose energy in the box overflows (k (D + l)^2, D the diagonal);
+ * the same values are accepted where they can be simulated (no gravity, no
+ * walls). */
+static void refuses_what_cannot_be_simulated(void** state) {
+  mss_world* w = mss_test_default_scene();
+  mss_particle_def p = mss_default_particle_def();
+  mss_spring_def sd = mss_default_spring_def();
+  double xy[4] = {0.0, 0.0, 0.1, 0.0}, masses[2] = {0.01, 1.7e308};
+  mss_walls small = {-0.5, -0.5, 0.5, 0.5};
+  (void)state;
+  p.mass = 1.7e308;
+  EXPECT_REFUSED(w, MSS_ERR_BAD_MASS, mss_world_add_particle(w, &p, NULL));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_MASS, mss_world_add_particles(w, 2, xy, NULL, masses, NULL, NULL, NULL));
+  p = mss_default_particle_def();
+  p.radius = 1.0; /* 2 (1 + 1e-6) >= 2, the box's height */
+  EXPECT_REFUSED(w, MSS_ERR_BAD_RADIUS, mss_world_add_particle(w, &p, NULL));
+  p.radius = 0.999;
+  MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+  /* the settings against the scene: walls too small for that radius, an
+   * epsilon that takes the room, gravity that overflows a weight */
+  EXPECT_REFUSED(w, MSS_ERR_BAD_WALLS, mss_world_set_walls(w, &small));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_WALLS, mss_world_set_contact_epsilon(w, 0.01));
+  p = mss_default_particle_def();
+  p.mass = 1e300;
+  MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL)); /* 9.8e300 N */
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_gravity(w, 0.0, -1e10));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_gravity(w, 1e10, 0.0));
+  /* a spring of k = 1e308 in a box of diagonal 3.33 m */
+  sd.a = 1;
+  sd.b = 2;
+  sd.derived_stiffness = 0;
+  sd.stiffness = 1e308;
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_add_spring(w, &sd, NULL));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_drag_stiffness(w, 1e308));
+  mss_world_destroy(w);
+  /* where they can be simulated they are accepted: no gravity, no walls */
+  w = mss_test_empty(0.0, 0);
+  p = mss_default_particle_def();
+  p.mass = 1.7e308;
+  p.radius = 5.0;
+  MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+  p.x = 1.0;
+  MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+  sd.a = 0;
+  sd.b = 1;
+  MSS_ASSERT_OK(mss_world_add_spring(w, &sd, NULL));
+  /* and the walls or gravity that would make them unsimulatable are refused */
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_gravity(w, 0.0, -9.8));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_WALLS, mss_world_set_walls(w, &small));
+  mss_world_destroy(w);
+}
+
+/* What the state arrays are written with goes through the same rule at the
+ * next step: a mass whose weight overflows, a radius that does not fit, is
+ * BAD_STATE and nothing moves. */
+static void state_arrays_that_cannot_be_simulated_are_refused(void** state) {
+  mss_world* w = mss_test_default_scene();
+  (void)state;
+  mss_world_masses(w)[2] = 1.7e308;
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STATE, mss_world_step(w, 1.0 / 60.0, 1));
+  mss_world_masses(w)[2] = 0.01;
+  mss_world_radii(w)[2] = 1.0;
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STATE, mss_world_step(w, 1.0 / 60.0, 1));
+  mss_world_radii(w)[2] = 0.02;
+  MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+  mss_world_destroy(w);
+}
+
+/* Infinite energy is UNSTABLE, with walls and the guard off: every step
+ * either succeeds with a finite energy or returns UNSTABLE with the state as
+ * before it. The default scene at K = 1e300 (omega h about 1e149: the first
+ * steps fling the particles, which the walls keep in the box at speeds whose
+ * kinetic energy overflows) goes UNSTABLE within 50 steps. At gravity -1e307
+ * the chain falls onto the floor within the first step and rests there (the
+ * resting contact stops the normal speed g h = 1.7e305 m/s): its energy stays
+ * finite (-3.9e305 J, all gravity), so stepping on is right. */
+static void infinite_energy_is_unstable(void** state) {
+  int scene;
+  (void)state;
+  for (scene = 0; scene < 2; scene++) {
+    mss_world* w = mss_test_default_scene();
+    int s, unstable = 0;
+    if (scene == 0) {
+      MSS_ASSERT_OK(mss_world_set_stiffness(w, 1e300));
+    } else {
+      MSS_ASSERT_OK(mss_world_set_gravity(w, 0.0, -1e307));
+    }
+    for (s = 0; s < 50 && !unstable; s++) {
+      const uint64_t before = mss_world_hash(w);
+      const mss_result r = mss_world_step(w, 1.0 / 60.0, 1);
+      mss_energy e;
+      if (r == MSS_ERR_UNSTABLE) {
+        assert_true(mss_world_hash(w) == before);
+        unstable = 1;
+        continue;
+      }
+      MSS_ASSERT_OK(r);
+      MSS_ASSERT_OK(mss_world_energy(w, &e));
+      if (!isfinite(e.total)) fail_msg("scene %d: step %d returned OK with energy %g", scene, s, e.total);
+    }
+    if (scene == 0 && !unstable) fail_msg("K = 1e300: never UNSTABLE");
+    mss_world_destroy(w);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(refused_settings_name_the_value),
@@ -414,6 +524,9 @@ int main(void) {
     cmocka_unit_test(editing_rejects_bad_arguments),
     cmocka_unit_test(review_overflow_subnormal_and_walls),
     cmocka_unit_test(every_code_has_a_distinct_message),
+    cmocka_unit_test(refuses_what_cannot_be_simulated),
+    cmocka_unit_test(state_arrays_that_cannot_be_simulated_are_refused),
+    cmocka_unit_test(infinite_energy_is_unstable),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

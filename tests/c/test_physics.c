@@ -235,39 +235,131 @@ static void wall_rebound_is_restitution_times_impact(void** state) {
   mss_world_destroy(w);
 }
 
+/* The world's wall contact rule (the wall_contact row). */
+static void set_wall_contact(mss_world* w, mss_wall_contact mode) {
+  mss_world_def d;
+  MSS_ASSERT_OK(mss_world_get_def(w, &d));
+  d.wall_contact = mode;
+  MSS_ASSERT_OK(mss_world_set_def(w, &d));
+}
+
 /* A particle fired at any speed (up to 1e7 m/s, crossing the box many times
- * per sub-step) never ends a step outside the box. */
+ * per sub-step) never ends a step outside the box, with either wall
+ * contact (exact: up to 64 impacts are followed within a sub-step, then the
+ * clamp rule), for every integrator. */
 static void fast_particles_never_leave_the_box(void** state) {
-  mss_world* w = mss_test_empty(-9.8, 1);
-  unsigned seed = 12345u;
-  int i, s;
+  int mode, integ;
   (void)state;
-  for (i = 0; i < 500; i++) {
-    double speed = pow(10.0, (i % 8)), ang;
-    seed = seed * 1103515245u + 12345u;
-    ang = (seed >> 8) * (2.0 * M_PI / 16777216.0);
-    mss_test_particle(w, 0.0, 0.0, speed * cos(ang), speed * sin(ang), 0.01, 0);
+  for (mode = 0; mode < MSS_WALL_CONTACT_COUNT_; mode++) {
+    for (integ = 0; integ < MSS_INTEGRATOR_COUNT_; integ++) {
+      mss_world* w = mss_test_empty(-9.8, 1);
+      unsigned seed = 12345u;
+      int i, s;
+      set_wall_contact(w, (mss_wall_contact)mode);
+      MSS_ASSERT_OK(mss_world_set_integrator(w, (mss_integrator)integ));
+      for (i = 0; i < 500; i++) {
+        double speed = pow(10.0, (i % 8)), ang;
+        seed = seed * 1103515245u + 12345u;
+        ang = (seed >> 8) * (2.0 * M_PI / 16777216.0);
+        mss_test_particle(w, 0.0, 0.0, speed * cos(ang), speed * sin(ang), 0.01, 0);
+      }
+      for (s = 0; s < 200; s++) {
+        MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+        if (!mss_world_inside_walls(w)) fail_msg("wall_contact %d, integrator %d: outside at step %d", mode, integ, s);
+      }
+      mss_world_destroy(w);
+    }
   }
-  for (s = 0; s < 200; s++) {
-    MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
-    assert_true(mss_world_inside_walls(w));
+}
+
+/* Exact wall contact: a lone particle (radius 0.02 m, eps 1e-6 m) dropped
+ * from rest at y = 0.5 m onto the floor of the default box under g = 9.8,
+ * e = 0.75. Its contact line is y_c = -1 + r + eps, the drop H = 0.5 - y_c,
+ * the impact at T1 = sqrt(2 H / g) at speed v1 = sqrt(2 g H). After it, the
+ * closed form is y = y_c + e v1 s - g s^2 / 2, v = e v1 - g s (s = t - T1),
+ * up to the second impact, and the rebound's apex y + v^2 / (2 g) - y_c is
+ * e^2 H. Velocity Verlet and RK4 are exact on free flight and the contact
+ * finds T1 inside the sub-step, so every step after the bounce matches the
+ * closed form to rounding: 1e-12 m and m/s (measured below 2e-13), the apex
+ * to 1e-12 relative; at h = 1/100 and 1/400 s, neither a divisor of T1. The
+ * clamp rule, at the same steps, misses the apex by 0.9% to 4% (first order). */
+static void exact_contact_bounces_to_e_squared_H(void** state) {
+  const mss_integrator integs[] = {MSS_VERLET, MSS_RK4};
+  const double hs[] = {1.0 / 100.0, 1.0 / 400.0};
+  const double g = 9.8, e = 0.75, yc = -1.0 + 0.02 + 1e-6, H = 0.5 - yc;
+  const double v1 = sqrt(2.0 * g * H), T1 = sqrt(2.0 * H / g), T2 = T1 + 2.0 * e * v1 / g;
+  int i, k;
+  (void)state;
+  for (i = 0; i < 2; i++) {
+    for (k = 0; k < 2; k++) {
+      const double h = hs[k];
+      mss_world* w = mss_test_empty(-g, 1);
+      int n, checked = 0;
+      set_wall_contact(w, MSS_WALL_EXACT);
+      MSS_ASSERT_OK(mss_world_set_integrator(w, integs[i]));
+      MSS_ASSERT_OK(mss_world_set_restitution(w, e));
+      mss_test_particle(w, 0.0, 0.5, 0.0, 0.0, 0.01, 0);
+      for (n = 1; n * h < T2 - h; n++) {
+        const double t = n * h;
+        double y, v;
+        MSS_ASSERT_OK(mss_world_step(w, h, 1));
+        y = mss_world_positions(w)[1];
+        v = mss_world_velocities(w)[1];
+        if (t <= T1) continue;
+        assert_close(y, yc + e * v1 * (t - T1) - 0.5 * g * (t - T1) * (t - T1), 1e-12);
+        assert_close(v, e * v1 - g * (t - T1), 1e-12);
+        assert_close((y + v * v / (2.0 * g) - yc) / (e * e * H), 1.0, 1e-12);
+        checked++;
+      }
+      assert_true(checked > 50);
+      mss_world_destroy(w);
+    }
   }
-  mss_world_destroy(w);
+}
+
+/* Exact wall contact in a corner: with no gravity a particle at (0.9, 0.95)
+ * moving at (2, 1) m/s toward the corner (1, 1) of the box reaches x's
+ * contact line at tx = (1 - gap - 0.9) / 2 and y's at ty = (1 - gap - 0.95)
+ * / 1 (gap = r + eps), both within one sub-step of 0.1 s, and each axis
+ * reflects at its own time: x = xc - e 2 (h - tx), vx = -2 e, likewise for
+ * y; to 1e-15, for every integrator (the flight is uniform). */
+static void exact_contact_hits_two_walls_in_one_substep(void** state) {
+  const double e = 0.5, h = 0.1, gap = 0.02 + 1e-6, xc = 1.0 - gap, tx = (xc - 0.9) / 2.0, ty = (xc - 0.95) / 1.0;
+  int integ;
+  (void)state;
+  assert_true(tx < h && ty < h && tx != ty);
+  for (integ = 0; integ < MSS_INTEGRATOR_COUNT_; integ++) {
+    mss_world* w = mss_test_empty(0.0, 1);
+    set_wall_contact(w, MSS_WALL_EXACT);
+    MSS_ASSERT_OK(mss_world_set_integrator(w, (mss_integrator)integ));
+    MSS_ASSERT_OK(mss_world_set_restitution(w, e));
+    mss_test_particle(w, 0.9, 0.95, 2.0, 1.0, 0.01, 0);
+    MSS_ASSERT_OK(mss_world_step(w, h, 1));
+    assert_close(mss_world_positions(w)[0], xc - e * 2.0 * (h - tx), 1e-14);
+    assert_close(mss_world_positions(w)[1], xc - e * 1.0 * (h - ty), 1e-14);
+    assert_close(mss_world_velocities(w)[0], -2.0 * e, 1e-14);
+    assert_close(mss_world_velocities(w)[1], -1.0 * e, 1e-14);
+    mss_world_destroy(w);
+  }
 }
 
 /* A particle resting on the floor stays on it: y stays at ymin + r + eps
- * within rounding, never below ymin + r. */
+ * within rounding, never below ymin + r; with either wall contact. */
 static void resting_particle_stays_on_floor(void** state) {
-  mss_world* w = mss_test_empty(-9.8, 1);
-  int s;
+  int mode;
   (void)state;
-  mss_test_particle(w, 0.3, -1.0 + 0.02 + 1e-6, 0.0, 0.0, 0.01, 0);
-  for (s = 0; s < 10000; s++) {
-    MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
-    assert_true(mss_world_positions(w)[1] >= -1.0 + 0.02);
+  for (mode = 0; mode < MSS_WALL_CONTACT_COUNT_; mode++) {
+    mss_world* w = mss_test_empty(-9.8, 1);
+    int s;
+    set_wall_contact(w, (mss_wall_contact)mode);
+    mss_test_particle(w, 0.3, -1.0 + 0.02 + 1e-6, 0.0, 0.0, 0.01, 0);
+    for (s = 0; s < 10000; s++) {
+      MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+      assert_true(mss_world_positions(w)[1] >= -1.0 + 0.02);
+    }
+    assert_close(mss_world_positions(w)[1], -1.0 + 0.02 + 1e-6, 1e-3);
+    mss_world_destroy(w);
   }
-  assert_close(mss_world_positions(w)[1], -1.0 + 0.02 + 1e-6, 1e-3);
-  mss_world_destroy(w);
 }
 
 /* A nailed particle's position is bit-identical after 10,000 steps of the
@@ -309,12 +401,12 @@ static void changing_K_rescales_derived_springs_only(void** state) {
  * v0 h (the first sub-step moves before the floor brakes it: a first-order
  * lag) at h = 1/960 s, and stays stopped (vx exactly 0); with mu = 0 the
  * floor keeps the tangent speed exactly, as the specification's rule says. */
-static void friction_stops_a_slide_where_coulomb_puts_it(void** state) {
+static void friction_slide(mss_wall_contact mode) {
   const double v0 = 1.0, mu = 0.5, g = 9.8, h = 1.0 / 960.0;
   mss_world* w = mss_test_empty(-g, 1);
   double x0;
   int f;
-  (void)state;
+  set_wall_contact(w, mode);
   MSS_ASSERT_OK(mss_world_set_walls(w, &(mss_walls){-1.0, -1.0, 1.0, 1.0}));
   {
     mss_world_def d;
@@ -330,10 +422,19 @@ static void friction_stops_a_slide_where_coulomb_puts_it(void** state) {
   mss_world_destroy(w);
   /* no friction: the slide keeps its speed */
   w = mss_test_empty(-g, 1);
+  set_wall_contact(w, mode);
   mss_test_particle(w, -0.9, -1.0 + 0.02 + 1e-6, 0.5, 0.0, 0.01, 0);
   for (f = 0; f < 60; f++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
   assert_true(mss_world_velocities(w)[0] == 0.5);
   mss_world_destroy(w);
+}
+
+/* ... with either wall contact: the exact one brakes from the contact's
+ * time (0 for a resting particle), the same Coulomb law. */
+static void friction_stops_a_slide_where_coulomb_puts_it(void** state) {
+  (void)state;
+  friction_slide(MSS_WALL_CLAMP);
+  friction_slide(MSS_WALL_EXACT);
 }
 
 /* The specification's falling item with wall friction 0.5: after the chain
@@ -471,6 +572,8 @@ int main(void) {
     cmocka_unit_test(changing_K_rescales_derived_springs_only),
     cmocka_unit_test(verlet_second_order_with_damping),
     cmocka_unit_test(substep_grouping_is_bit_identical),
+    cmocka_unit_test(exact_contact_bounces_to_e_squared_H),
+    cmocka_unit_test(exact_contact_hits_two_walls_in_one_substep),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

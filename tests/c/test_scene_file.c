@@ -670,7 +670,7 @@ static void every_setting_of_the_table_round_trips(void** state) {
     for (k = 0; k < s->count; k++) {
       /* a value inside the row's range that differs from the default */
       if (s->kind == MSS_SETTING_BOOL) v[k] = 1.0 - v[k];
-      else if (s->kind == MSS_SETTING_INTEGRATOR) v[k] = MSS_RK4;
+      else if (s->names) v[k] = v[k] + 1 < s->name_count ? s->name_count - 1 : 0; /* the integrator: rk4 */
       else if (s->kind == MSS_SETTING_INT32) v[k] = v[k] + 3;
       else if (s->max < INFINITY) v[k] = 0.5 * (s->min + s->max) + 0.0625;
       else v[k] = v[k] * 1.5 + 0.125 * (k + 1);

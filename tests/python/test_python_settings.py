@@ -40,8 +40,8 @@ def value_other_than_default(row: dict) -> object:
     d = row["default"]
     if row["kind"] == "bool":
         return not d
-    if row["kind"] == "integrator":
-        return "rk4"
+    if row["names"]:  # an enumeration: another of its names (the integrator: rk4)
+        return "rk4" if row["kind"] == "integrator" else next(n for n in row["names"] if n != d)
     if row["kind"] == "int":
         return d + 3
     if row["kind"] == "vec2":

@@ -67,6 +67,18 @@ MSS_API mss_result mss_integrator_from_name(const char* name, mss_integrator* ou
 
 /* ---- The settings table (MSS_SETTINGS_TABLE in types.h) --------------------- */
 
+/* The name of value `value` of an enumerated row (row->names: the
+ * integrator, wall_contact), as scene files and Python spell it, or NULL for
+ * a row that is no enumeration or a value outside it. Thread safe. */
+MSS_API const char* mss_setting_value_name(const mss_setting_info* row, int32_t value);
+
+/* The value of an enumerated row called `name` into *out (for the
+ * integrator also "modified_euler", as mss_integrator_from_name). Errors:
+ * NULL; BAD_INTEGRATOR (the integrator row) or BAD_VALUE (any other) for no
+ * such name or a row that is no enumeration; *out unchanged on error.
+ * Thread safe. */
+MSS_API mss_result mss_setting_value_from_name(const mss_setting_info* row, const char* name, int32_t* out);
+
 /* Number of settings, and row i (NULL outside [0, count)). */
 MSS_API int32_t mss_setting_count(void);
 MSS_API const mss_setting_info* mss_setting_at(int32_t i);
@@ -115,7 +127,11 @@ MSS_API int32_t mss_world_spring_capacity(const mss_world* w);
  * creation; its capacities must equal the world's (BAD_VALUE otherwise).
  * Derived springs follow a new K. The setters below are this call for one
  * field. Errors: those of mss_world_create, BAD_VALUE (K / l of a derived
- * spring would overflow), NO_MEMORY (the scratch of a new integrator). */
+ * spring would overflow; the new gravity times a particle's mass would
+ * overflow; with walls, a spring's k (D + l)^2 would, D the box's diagonal,
+ * the drag stiffness's k D^2 too), BAD_WALLS (with walls, a particle's
+ * radius would not fit the box: 2 (r + eps) >= its width or height),
+ * NO_MEMORY (the scratch of a new integrator). Thread safety: an edit. */
 MSS_API mss_result mss_world_set_def(mss_world* w, const mss_world_def* def);
 
 /* Global spring constant K > 0 (N); every derived spring gets k = K / l at once
@@ -134,7 +150,10 @@ MSS_API mss_result mss_world_set_drag_stiffness(mss_world* w, double k);    /* >
 /* ---- Particles ------------------------------------------------------------ */
 
 /* Adds one particle; its index (0, 1, 2, ...) goes to *out_index (may be NULL).
- * Errors: NULL, NOT_FINITE, BAD_MASS, BAD_RADIUS, FULL, DRAG_ACTIVE.
+ * Errors: NULL, NOT_FINITE, BAD_MASS (also a mass whose weight m g would
+ * overflow under the world's gravity), BAD_RADIUS (also, with walls, one that
+ * does not fit the box: 2 (r + eps) >= its width or height), FULL,
+ * DRAG_ACTIVE.
  * Each add is one edit of the history, which copies the scene (O(n + m)):
  * build large scenes with the batch calls below, or switch the history off
  * while building (mss_world_set_history_limits(w, 0, 0)). */
@@ -164,7 +183,8 @@ MSS_API const uint8_t* mss_world_nailed_const(const mss_world* w);
 
 /* Adds one spring; index to *out_index (may be NULL). Errors: NULL, BAD_INDEX,
  * SELF_SPRING, DUPLICATE (either order), NOT_FINITE, BAD_VALUE (negative rest
- * length or stiffness), ZERO_LENGTH (derived stiffness with rest length 0),
+ * length or stiffness; with walls, a k whose energy bound k (D + l)^2 in the
+ * box overflows, D its diagonal), ZERO_LENGTH (derived stiffness with rest length 0),
  * FULL, DRAG_ACTIVE, NO_MEMORY (the duplicate table, which grows with the
  * springs, could not grow). */
 MSS_API mss_result mss_world_add_spring(mss_world* w, const mss_spring_def* s, int32_t* out_index);
@@ -233,9 +253,10 @@ MSS_API mss_result mss_world_remove_spring(mss_world* w, int32_t j, int32_t* spr
 /* Advances the world by dt seconds in `substeps` equal sub-steps of the
  * world's integrator, applying the walls after every sub-step.
  * Errors: NULL, BAD_STEP, BAD_STATE (a value written through a state array is
- * invalid; nothing moved), UNSTABLE (a value went non-finite, or the energy
- * ran away while the energy guard is on: the state before the call is
- * restored), NOT_CONVERGED (implicit Euler's solve did not reach its
+ * invalid, or one the settings cannot simulate, as add_particle refuses it;
+ * nothing moved), UNSTABLE (a value went non-finite, a particle's kinetic or
+ * gravity energy overflowed, or the energy ran away while the energy guard
+ * is on: the state before the call is restored), NOT_CONVERGED (implicit Euler's solve did not reach its
  * tolerance: restored too; see mss_world_solver_info). */
 MSS_API mss_result mss_world_step(mss_world* w, double dt, int32_t substeps);
 

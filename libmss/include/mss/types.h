@@ -34,6 +34,22 @@ typedef enum mss_integrator {
   MSS_INTEGRATOR_COUNT_
 } mss_integrator;
 
+/* How a particle meets a wall within a sub-step (docs/physics.md, 3).
+ * MSS_WALL_CLAMP: the specification's rule: after the sub-step a particle past
+ *                 a wall is put back on it and its normal speed reversed and
+ *                 scaled by the restitution; first order in h on a bounce.
+ * MSS_WALL_EXACT: the sub-step's motion of each particle is taken at its
+ *                 mean acceleration; the impact time is found inside the
+ *                 sub-step, the particle flies to the wall, reflects and flies
+ *                 on for the rest of it (several impacts, two walls in a
+ *                 corner); exact to rounding for a lone particle under gravity
+ *                 with velocity Verlet or RK4. */
+typedef enum mss_wall_contact {
+  MSS_WALL_CLAMP = 0,
+  MSS_WALL_EXACT = 1,
+  MSS_WALL_CONTACT_COUNT_
+} mss_wall_contact;
+
 /* An axis-aligned box: the four walls. */
 typedef struct mss_walls {
   double xmin, ymin, xmax, ymax;
@@ -49,8 +65,11 @@ typedef struct mss_walls {
  *
  * X(name, kind, default, min, max, min_open, flags, unit, doc)
  *   kind      MSS_SETTING_INT32, _BOOL, _DOUBLE, _VEC2 (two doubles), _BOX
- *             (mss_walls) or _INTEGRATOR (an mss_integrator, named in files
- *             and in Python by mss_integrator_name)
+ *             (mss_walls), or an enumeration: _INTEGRATOR (mss_integrator),
+ *             _WALL_CONTACT (mss_wall_contact). An enumeration is named in
+ *             files and in Python by its table of names (mss_setting_info's
+ *             names; mss_setting_value_name), one table per enum; min and max
+ *             are 0 and its count - 1
  *   default   the course's value (an initializer; VEC2 and BOX take a macro)
  *   min, max  the range of every number of the setting (finite numbers only;
  *             max INFINITY for none); min_open 1 excludes min itself
@@ -84,6 +103,8 @@ typedef struct mss_walls {
     "extra gap kept between a particle's radius and a wall") \
   X(friction, MSS_SETTING_DOUBLE, 0.0, 0.0, INFINITY, 0, 0, "", \
     "Coulomb friction coefficient of the walls: a contact takes mu |dv_n| from the tangent speed") \
+  X(wall_contact, MSS_SETTING_WALL_CONTACT, MSS_WALL_CLAMP, 0, MSS_WALL_CONTACT_COUNT_ - 1, 0, 0, "", \
+    "how a particle meets a wall within a sub-step: clamp (the specification's projection after it) or exact (at the impact time)") \
   X(integrator, MSS_SETTING_INTEGRATOR, MSS_SEMI_IMPLICIT, 0, MSS_INTEGRATOR_COUNT_ - 1, 0, 0, "", \
     "how a sub-step advances the state") \
   X(point_damping, MSS_SETTING_DOUBLE, 0.0, 0.0, INFINITY, 0, 0, "N s/m", \
@@ -108,6 +129,7 @@ typedef struct mss_walls {
 #define MSS_SETTING_CTYPE_MSS_SETTING_VEC2 mss_vec2
 #define MSS_SETTING_CTYPE_MSS_SETTING_BOX mss_walls
 #define MSS_SETTING_CTYPE_MSS_SETTING_INTEGRATOR mss_integrator
+#define MSS_SETTING_CTYPE_MSS_SETTING_WALL_CONTACT mss_wall_contact
 
 typedef enum mss_setting_kind {
   MSS_SETTING_INT32 = 0,
@@ -115,7 +137,8 @@ typedef enum mss_setting_kind {
   MSS_SETTING_DOUBLE = 2,
   MSS_SETTING_VEC2 = 3,
   MSS_SETTING_BOX = 4,
-  MSS_SETTING_INTEGRATOR = 5
+  MSS_SETTING_INTEGRATOR = 5,
+  MSS_SETTING_WALL_CONTACT = 6
 } mss_setting_kind;
 
 /* Two doubles: a vector, m or m/s^2. */
@@ -144,6 +167,8 @@ typedef struct mss_setting_info {
   const char* unit;       /* "" for none */
   const char* doc;        /* one line */
   size_t offset;          /* offsetof(mss_world_def, name) */
+  const char* const* names; /* an enumeration's names, indexed by its value; NULL for other kinds */
+  int32_t name_count;     /* how many (0 for other kinds) */
 } mss_setting_info;
 
 /* One particle. Get one from mss_default_particle_def(). */
