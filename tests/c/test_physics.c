@@ -553,6 +553,58 @@ static void substep_grouping_is_bit_identical(void** state) {
   }
 }
 
+/* Free fall without walls from (0, 0) at (0.5, 1) m/s under g = 9.8 for 1 s
+ * in steps of h: the error hypot(dy, dv) at t = 1 s against the parabola
+ * y = t - 4.9 t^2, v = 1 - 9.8 t. */
+static double free_fall_error(mss_integrator integ, double h) {
+  mss_world* w = mss_test_empty(-9.8, 0);
+  const int32_t steps = (int32_t)lround(1.0 / h);
+  int32_t n;
+  double t, y, v;
+  MSS_ASSERT_OK(mss_world_set_integrator(w, integ));
+  mss_test_particle(w, 0.0, 0.0, 0.5, 1.0, 0.01, 0);
+  for (n = 0; n < steps; n++) MSS_ASSERT_OK(mss_world_step(w, h, 1));
+  t = steps * h;
+  y = mss_world_positions(w)[1];
+  v = mss_world_velocities(w)[1];
+  mss_world_destroy(w);
+  return hypot(y - (t - 4.9 * t * t), v - (1.0 - 9.8 * t));
+}
+
+/* The observed order log2(e(h) / e(h / 2)) of every integrator, the
+ * numbers docs/physics.md (2.6) quotes: on the damped spring against its
+ * closed form (damped_spring_error; damping ratios 0 and 0.2, point
+ * damping; h = 1/64 s, RK4 1/16 s: small enough to be in the asymptotic
+ * range, large enough to stay above rounding) explicit, semi-implicit and
+ * implicit Euler are within 0.05 of 1 (measured 0.988 to 1.012), Verlet of 2
+ * (2.000 to 2.004), RK4 of 4 (4.000); on free fall the three Eulers
+ * are first order (1.000: their error is exactly linear in h), Verlet and RK4
+ * exact to rounding (below 1e-12; measured 2e-14). */
+static void observed_order_of_every_integrator(void** state) {
+  const double expect[MSS_INTEGRATOR_COUNT_] = {1.0, 1.0, 2.0, 1.0, 4.0};
+  const double zetas[] = {0.0, 0.2};
+  int integ, z;
+  (void)state;
+  for (integ = 0; integ < MSS_INTEGRATOR_COUNT_; integ++) {
+    const double h = integ == MSS_RK4 ? 1.0 / 16.0 : 1.0 / 64.0;
+    for (z = 0; z < 2; z++) {
+      const double e1 = damped_spring_error((mss_integrator)integ, zetas[z], 0, h);
+      const double e2 = damped_spring_error((mss_integrator)integ, zetas[z], 0, h / 2);
+      if (!(fabs(log2(e1 / e2) - expect[integ]) <= 0.05)) {
+        fail_msg("integrator %d, zeta %g: order %.3f, expected %g", integ, zetas[z], log2(e1 / e2), expect[integ]);
+      }
+    }
+    if (integ == MSS_VERLET || integ == MSS_RK4) {
+      assert_true(free_fall_error((mss_integrator)integ, 1.0 / 64.0) < 1e-12);
+      assert_true(free_fall_error((mss_integrator)integ, 1.0 / 128.0) < 1e-12);
+    } else {
+      const double e1 = free_fall_error((mss_integrator)integ, 1.0 / 64.0);
+      const double e2 = free_fall_error((mss_integrator)integ, 1.0 / 128.0);
+      assert_close(log2(e1 / e2), 1.0, 0.01);
+    }
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(friction_stops_a_slide_where_coulomb_puts_it),
@@ -573,6 +625,7 @@ int main(void) {
     cmocka_unit_test(verlet_second_order_with_damping),
     cmocka_unit_test(substep_grouping_is_bit_identical),
     cmocka_unit_test(exact_contact_bounces_to_e_squared_H),
+    cmocka_unit_test(observed_order_of_every_integrator),
     cmocka_unit_test(exact_contact_hits_two_walls_in_one_substep),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
