@@ -502,6 +502,10 @@ static void structure_errors_are_refused(void** state) {
   expect_bad_line(5, "stiffness 0", MSS_ERR_BAD_VALUE, "stiffness 0 must be > 0");
   expect_bad_line(5, "restitution 1.5", MSS_ERR_BAD_VALUE, "outside");
   expect_bad_line(5, "integrator leapfrog", MSS_ERR_BAD_INTEGRATOR, "unknown integrator 'leapfrog'");
+  expect_bad_line(5, "wall_contact bounce", MSS_ERR_BAD_VALUE, "unknown wall_contact 'bounce' (clamp, exact)");
+  /* values in range that the settings cannot simulate (docs/physics.md, 1.8) */
+  expect_bad_line(8, "p 0.1 0 0 0 1.7e308 0.02 0", MSS_ERR_BAD_MASS, "mass 1.7e308 times the gravity overflows");
+  expect_bad_line(8, "p 0.1 0 0 0 0.01 1 0", MSS_ERR_BAD_RADIUS, "radius 1 does not fit the walls");
   expect_bad_line(4, "walls 1 -1 -1 1", MSS_ERR_BAD_WALLS, "xmin < xmax");
   expect_bad_line(5, "energy_guard 1 0.5", MSS_ERR_BAD_VALUE, "must be > 1");
   expect_bad_line(10, "springs 2 extra", MSS_ERR_FILE_FORMAT, "'springs' needs 1 field");

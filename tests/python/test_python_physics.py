@@ -210,6 +210,32 @@ def test_bounce_height_ratio_is_restitution_squared() -> None:
     assert abs((apex - floor) / 1.5 - e * e) <= 1e-3
 
 
+@pytest.mark.parametrize("integrator", ["verlet", "rk4"])
+def test_exact_wall_contact_bounces_to_restitution_squared_to_rounding(integrator: str) -> None:
+    """With wall_contact="exact" the impact time is found inside the sub-step (physics.md 3.1):
+    under Verlet and RK4, exact on free flight, a ball dropped from H = 1.5 m with e = 0.75 at a
+    coarse h = 1/60 s rebounds to e^2 H, its apex y + v^2 / (2 g) taken from any step between the
+    first two impacts, within 1e-12 relative (the clamp rule misses by percents at this h)."""
+    e, r, h, H = 0.75, 0.02, 1 / 60, 1.5
+    floor = -1.0 + r + 1e-6  # the contact line: ymin + radius + contact epsilon
+    w = libmss.World(4, gravity=(0.0, -G), walls=(-1.0, -1.0, 1.0, 1.0), restitution=e,
+                     integrator=integrator, wall_contact="exact")
+    assert w.wall_contact == "exact"
+    w.add_particle(0.0, floor + H, radius=r)
+    t1 = math.sqrt(2 * H / G)
+    t2 = t1 + 2 * e * math.sqrt(2 * G * H) / G
+    checked = 0
+    for n in range(1, int(t2 / h)):
+        w.step(h)
+        if n * h > t1:
+            y, vy = w.positions[0, 1], w.velocities[0, 1]
+            assert abs((y + vy * vy / (2 * G) - floor) / (e * e * H) - 1) <= 1e-12
+            checked += 1
+    assert checked > 20
+    with pytest.raises(libmss.BadValueError, match="expected one of 'clamp', 'exact'"):
+        w.wall_contact = "bounce"
+
+
 @pytest.mark.parametrize("integrator", libmss.INTEGRATORS)
 def test_nailed_particle_is_bit_identical_after_many_steps(integrator: str) -> None:
     """A nailed particle is left out of the integration: after 600 frames of the swinging default
