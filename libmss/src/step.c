@@ -263,34 +263,68 @@ static void mss__substep_semi_implicit(mss_world* w, double h, mss__semi_implici
  * v~ (= v_n + h a_n before a contact) is v_{n+1} to O(h^2), so the damping
  * in the last kick is right to O(h^2) and the local error is O(h^3). Each
  * sub-step depends on (x_n, v_n) alone, so how sub-steps are grouped into
- * calls never changes a bit. Undamped, the force reads no velocity: v~ is
- * not formed, a(x_{n+1}) is kept for the next sub-step's first kick (the same
- * bits a new call computes), one force evaluation per sub-step, and this is
- * the Stormer-Verlet method. Damped, a(x_n, v_n) is evaluated at the start of
- * every sub-step: two evaluations. On entry f holds a(x_n, v_n) when
- * undamped; vt is scratch for v~. */
-static void mss__substep_verlet(mss_world* w, double h, bool damped) {
+ * calls never changes a bit. What f carries from one sub-step to the next is
+ * a function of the positions alone, the same bits a new call computes:
+ *  - undamped (MSS__VERLET_PLAIN) the force reads no velocity: f = a(x) M,
+ *    one force evaluation per sub-step, the Stormer-Verlet method;
+ *  - with point damping only (MSS__VERLET_POINT) the force is f(x, 0) - c_p v
+ *    with f(x, 0) = gravity + springs: f carries f(x, 0) (the force at a
+ *    zero velocity, `zero`), the damping is added per particle, one force
+ *    evaluation per sub-step;
+ *  - with spring damping (MSS__VERLET_SPRING) the springs' damping needs the
+ *    springs' directions: a(x_n, v_n) is evaluated at the start of every
+ *    sub-step, two evaluations.
+ * vt is scratch for a_n and then v~. */
+enum { MSS__VERLET_PLAIN, MSS__VERLET_POINT, MSS__VERLET_SPRING };
+
+static int mss__verlet_kind(const mss_world* w) {
+  if (w->s.def.spring_damping > 0.0) return MSS__VERLET_SPRING;
+  return w->s.def.point_damping > 0.0 ? MSS__VERLET_POINT : MSS__VERLET_PLAIN;
+}
+
+static void mss__substep_verlet(mss_world* w, double h, int kind, const double* zero) {
   const size_t count = 2 * (size_t)w->s.n_particles;
-  const double hh = 0.5 * h;
+  const double hh = 0.5 * h, cp = w->s.def.point_damping;
   double* x = w->s.x;
   double* v = w->s.v;
   double* f = w->f;
   double* vt = w->scratch;
   const double* im = w->inv_mass;
   size_t i;
-  if (damped) mss__forces(w, x, v, f);
-  for (i = 0; i < count; i++) {
-    v[i] += hh * f[i] * im[i >> 1];
-    x[i] += h * v[i];
+  switch (kind) {
+    case MSS__VERLET_PLAIN:
+      for (i = 0; i < count; i++) {
+        v[i] += hh * f[i] * im[i >> 1];
+        x[i] += h * v[i];
+      }
+      mss__walls_enforce(w, x, v, h, 0.5);
+      mss__forces(w, x, v, f);
+      for (i = 0; i < count; i++) v[i] += hh * f[i] * im[i >> 1];
+      break;
+    case MSS__VERLET_POINT:
+      for (i = 0; i < count; i++) {
+        const double fi = f[i] - cp * v[i];
+        vt[i] = fi;
+        v[i] += hh * fi * im[i >> 1];
+        x[i] += h * v[i];
+      }
+      mss__walls_enforce(w, x, v, h, 0.5);
+      for (i = 0; i < count; i++) vt[i] = v[i] + hh * vt[i] * im[i >> 1];
+      mss__forces(w, x, zero, f);
+      for (i = 0; i < count; i++) v[i] += hh * (f[i] - cp * vt[i]) * im[i >> 1];
+      break;
+    default:
+      mss__forces(w, x, v, f);
+      for (i = 0; i < count; i++) {
+        v[i] += hh * f[i] * im[i >> 1];
+        x[i] += h * v[i];
+      }
+      mss__walls_enforce(w, x, v, h, 0.5);
+      for (i = 0; i < count; i++) vt[i] = v[i] + hh * f[i] * im[i >> 1];
+      mss__forces(w, x, vt, f);
+      for (i = 0; i < count; i++) v[i] += hh * f[i] * im[i >> 1];
+      break;
   }
-  mss__walls_enforce(w, x, v, h, 0.5);
-  if (damped) {
-    for (i = 0; i < count; i++) vt[i] = v[i] + hh * f[i] * im[i >> 1];
-    mss__forces(w, x, vt, f);
-  } else {
-    mss__forces(w, x, v, f);
-  }
-  for (i = 0; i < count; i++) v[i] += hh * f[i] * im[i >> 1];
 }
 
 /* Classical RK4 on (x, v). Scratch: xt, vt (the stage state), sx, sv (the
@@ -391,9 +425,17 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
       break;
     }
     case MSS_VERLET: {
-      const bool damped = w->s.def.point_damping > 0.0 || w->s.def.spring_damping > 0.0;
-      if (!damped) mss__forces(w, w->s.x, w->s.v, w->f);
-      MSS__SUBSTEPS(mss__substep_verlet(w, h, damped))
+      const int kind = mss__verlet_kind(w);
+      /* a zero velocity for the point-damped force f(x, 0): the scratch's
+       * second row, which no step writes while Verlet runs */
+      double* zero = w->scratch + 2 * (size_t)w->s.particle_rows;
+      if (kind == MSS__VERLET_POINT) {
+        memset(zero, 0, 2 * (size_t)w->s.n_particles * sizeof(double));
+        mss__forces(w, w->s.x, zero, w->f);
+      } else if (kind == MSS__VERLET_PLAIN) {
+        mss__forces(w, w->s.x, w->s.v, w->f);
+      }
+      MSS__SUBSTEPS(mss__substep_verlet(w, h, kind, zero))
       break;
     }
     case MSS_IMPLICIT:

@@ -525,13 +525,14 @@ static void verlet_second_order_with_damping(void** state) {
 /* How sub-steps are grouped into calls changes nothing: 1000 calls of
  * step(1e-3, 1) and 10 of step(0.1, 100) (the same h, 0.1 / 100 == 1e-3 in
  * doubles) give bit-identical states, for every integrator, on the default
- * scene with walls, point and spring damping (damping ratio about 0.2 on its
- * springs) and on the undamped one. */
+ * scene with walls undamped, with point damping alone, and with point and
+ * spring damping (damping ratio about 0.2 on its springs): velocity Verlet's
+ * three paths (step.c). */
 static void substep_grouping_is_bit_identical(void** state) {
   int integ, damped, i;
   (void)state;
   assert_true(0.1 / 100 == 1e-3);
-  for (damped = 0; damped < 2; damped++) {
+  for (damped = 0; damped < 3; damped++) {
     for (integ = 0; integ < MSS_INTEGRATOR_COUNT_; integ++) {
       mss_world* a = mss_test_default_scene();
       mss_world* b = mss_test_default_scene();
@@ -542,7 +543,7 @@ static void substep_grouping_is_bit_identical(void** state) {
       for (k = 0; k < 2; k++) {
         MSS_ASSERT_OK(mss_world_set_integrator(ws[k], (mss_integrator)integ));
         MSS_ASSERT_OK(mss_world_set_point_damping(ws[k], damped ? 0.004 : 0.0));
-        MSS_ASSERT_OK(mss_world_set_spring_damping(ws[k], damped ? 0.004 : 0.0));
+        MSS_ASSERT_OK(mss_world_set_spring_damping(ws[k], damped == 2 ? 0.004 : 0.0));
       }
       for (i = 0; i < 1000; i++) MSS_ASSERT_OK(mss_world_step(a, 1e-3, 1));
       for (i = 0; i < 10; i++) MSS_ASSERT_OK(mss_world_step(b, 0.1, 100));

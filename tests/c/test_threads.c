@@ -183,6 +183,27 @@ static void every_thread_count_gives_the_same_bits(void** state) {
     }
     mss_world_destroy(one);
   }
+  /* velocity Verlet with point damping alone takes its own path (the force at
+   * a zero velocity, the damping per particle, step.c): the same bits too */
+  {
+    mss_world* one = cloth(MSS_VERLET, 1);
+    mss_world* many = cloth(MSS_VERLET, 3);
+    int f;
+    assert_non_null(one);
+    assert_non_null(many);
+    MSS_ASSERT_OK(mss_world_set_spring_damping(one, 0.0));
+    MSS_ASSERT_OK(mss_world_set_spring_damping(many, 0.0));
+    for (f = 0; f < 20; f++) {
+      MSS_ASSERT_OK(mss_world_step(one, 1.0 / 60.0, 2));
+      MSS_ASSERT_OK(mss_world_step(many, 1.0 / 60.0, 2));
+    }
+    if (memcmp(mss_world_positions(one), mss_world_positions(many), 2 * sizeof(double) * CLOTH * CLOTH) ||
+        memcmp(mss_world_velocities(one), mss_world_velocities(many), 2 * sizeof(double) * CLOTH * CLOTH)) {
+      fail_msg("verlet with point damping: 3 threads differ from one");
+    }
+    mss_world_destroy(one);
+    mss_world_destroy(many);
+  }
 }
 
 /* A removal on the cloth between frames (a middle particle with its four

@@ -55,7 +55,12 @@ static mss_world* make_world(bytes* b) {
   d.particle_capacity = 1 + take_u8(b) % 24;
   d.spring_capacity = take_u8(b) % 40;
   d.integrator = (mss_integrator)(take_u8(b) % MSS_INTEGRATOR_COUNT_);
-  d.has_walls = take_u8(b) & 1;
+  {
+    /* one byte: the walls, and which contact rule (the same bytes as before the rule existed) */
+    const uint8_t walls = take_u8(b);
+    d.has_walls = walls & 1;
+    d.wall_contact = (mss_wall_contact)((walls >> 1) & 1);
+  }
   MSS_FUZZ_REQUIRE(mss_world_create(&d, &w) == MSS_OK, "create");
   return w;
 }

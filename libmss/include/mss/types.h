@@ -19,7 +19,8 @@ extern "C" {
  * MSS_VERLET:          velocity Verlet (kick-drift-kick), second order with and
  *                      without damping: the last kick's damping is evaluated at the
  *                      predicted velocity v' + (h/2) a_n. One force evaluation per
- *                      sub-step undamped, two with damping; each sub-step depends
+ *                      sub-step undamped or with point damping alone, two with
+ *                      spring damping; each sub-step depends
  *                      on (x, v) alone, so grouping sub-steps into calls changes no
  *                      bit (docs/physics.md, 2.3).
  * MSS_IMPLICIT:        backward Euler, one Newton step with the spring Jacobian solved
