@@ -27,6 +27,7 @@ MSS__CLONES static mss_result mss__check_state_refresh_inv_mass_keep(mss_world* 
   double* restrict inv_mass = w->inv_mass;
   double* restrict x0 = w->x0;
   double* restrict v0 = w->v0;
+  const mss__limits lim = mss__limits_of(&w->s.def);
   uint64_t bad = 0;
   int32_t i;
   for (i = 0; i < n; i++) {
@@ -39,6 +40,8 @@ MSS__CLONES static mss_result mss__check_state_refresh_inv_mass_keep(mss_world* 
     const double probe = x[2 * i] * 0.0 + x[2 * i + 1] * 0.0 + v[2 * i] * 0.0 + v[2 * i + 1] * 0.0 + m * 0.0 +
                          r * 0.0 + im * 0.0;
     bad |= (uint64_t)(probe != 0.0) | (uint64_t)!(m > 0.0) | (uint64_t)!(r >= 0.0) | (uint64_t)(nail > 1);
+    /* what the settings can simulate (mss__limits_of): the weight, the fit in the box */
+    bad |= (uint64_t)!mss__weight_ok(&lim, m) | (uint64_t)!mss__radius_fits(&lim, r);
     inv_mass[i] = nail ? 0.0 : im;
   }
   if (bad) return MSS_ERR_BAD_STATE;
@@ -49,14 +52,24 @@ MSS__CLONES static mss_result mss__check_state_refresh_inv_mass_keep(mss_world* 
   return MSS_OK;
 }
 
-/* true when every position and velocity is finite. */
+/* true when every position and velocity is finite and so are each
+ * particle's kinetic and gravity energies, m |v|^2 and m g . x: a state of
+ * infinite energy is no state to step on. (With walls the springs' energy is
+ * then finite too: mss__spring_fits bounds it; without walls a spring's
+ * energy is not looked at.) */
 MSS__CLONES static bool mss__state_finite(const mss_world* w) {
-  const size_t count = 2 * (size_t)w->s.n_particles;
+  const int32_t n = w->s.n_particles;
   const double* restrict x = w->s.x;
   const double* restrict v = w->s.v;
+  const double* restrict mass = w->s.mass;
+  const double gx = w->s.def.gravity[0], gy = w->s.def.gravity[1];
   uint64_t bad = 0;
-  size_t i;
-  for (i = 0; i < count; i++) bad |= mss__nonfinite(x[i]) | mss__nonfinite(v[i]);
+  int32_t i;
+  for (i = 0; i < n; i++) {
+    const double vx = v[2 * i], vy = v[2 * i + 1], px = x[2 * i], py = x[2 * i + 1], m = mass[i];
+    bad |= mss__nonfinite(px) | mss__nonfinite(py) | mss__nonfinite(vx) | mss__nonfinite(vy) |
+           mss__nonfinite(m * (vx * vx + vy * vy)) | mss__nonfinite(m * (gx * px + gy * py));
+  }
   return bad == 0;
 }
 
@@ -129,7 +142,7 @@ static void mss__substep_euler(mss_world* w, double h) {
     v[2 * i] += hm * f[2 * i];
     v[2 * i + 1] += hm * f[2 * i + 1];
   }
-  mss__walls_enforce(w, x, v, h);
+  mss__walls_enforce(w, x, v, h, 1.0);
 }
 
 /* The smallest clearances of particles to the four walls' contact lines. */
@@ -238,27 +251,80 @@ static void mss__substep_semi_implicit(mss_world* w, double h, mss__semi_implici
       c.hiy = mss__dmin(c.hiy, job->part[p].hiy);
     }
   }
-  if (walls && !mss__walls_untouched(w, c.lox, c.loy, c.hix, c.hiy)) mss__walls_push_out(w, w->s.x, w->s.v, h);
+  if (walls && (w->s.def.wall_contact == MSS_WALL_EXACT || !mss__walls_untouched(w, c.lox, c.loy, c.hix, c.hiy))) {
+    mss__walls_contact(w, w->s.x, w->s.v, h, 1.0);
+  }
 }
 
-/* Velocity Verlet, kick-drift-kick; f holds the force at the current state
- * on entry and on exit, so each sub-step evaluates the force once. The
- * velocity-dependent (damping) forces use the half-step velocity. */
-static void mss__substep_verlet(mss_world* w, double h) {
+/* Velocity Verlet, kick-drift-kick, with the damping forces made second
+ * order (docs/physics.md, 2.3):
+ *   v' = v_n + (h/2) a(x_n, v_n);  x_{n+1} = x_n + h v' (then the walls);
+ *   v~ = v' + (h/2) a(x_n, v_n);   v_{n+1} = v' + (h/2) a(x_{n+1}, v~).
+ * v~ (= v_n + h a_n before a contact) is v_{n+1} to O(h^2), so the damping
+ * in the last kick is right to O(h^2) and the local error is O(h^3). Each
+ * sub-step depends on (x_n, v_n) alone, so how sub-steps are grouped into
+ * calls never changes a bit. What f carries from one sub-step to the next is
+ * a function of the positions alone, the same bits a new call computes:
+ *  - undamped (MSS__VERLET_PLAIN) the force reads no velocity: f = a(x) M,
+ *    one force evaluation per sub-step, the Stormer-Verlet method;
+ *  - with point damping only (MSS__VERLET_POINT) the force is f(x, 0) - c_p v
+ *    with f(x, 0) = gravity + springs: f carries f(x, 0) (the force at a
+ *    zero velocity, `zero`), the damping is added per particle, one force
+ *    evaluation per sub-step;
+ *  - with spring damping (MSS__VERLET_SPRING) the springs' damping needs the
+ *    springs' directions: a(x_n, v_n) is evaluated at the start of every
+ *    sub-step, two evaluations.
+ * vt is scratch for a_n and then v~. */
+enum { MSS__VERLET_PLAIN, MSS__VERLET_POINT, MSS__VERLET_SPRING };
+
+static int mss__verlet_kind(const mss_world* w) {
+  if (w->s.def.spring_damping > 0.0) return MSS__VERLET_SPRING;
+  return w->s.def.point_damping > 0.0 ? MSS__VERLET_POINT : MSS__VERLET_PLAIN;
+}
+
+static void mss__substep_verlet(mss_world* w, double h, int kind, const double* zero) {
   const size_t count = 2 * (size_t)w->s.n_particles;
-  const double hh = 0.5 * h;
+  const double hh = 0.5 * h, cp = w->s.def.point_damping;
   double* x = w->s.x;
   double* v = w->s.v;
   double* f = w->f;
+  double* vt = w->scratch;
   const double* im = w->inv_mass;
   size_t i;
-  for (i = 0; i < count; i++) {
-    v[i] += hh * f[i] * im[i >> 1];
-    x[i] += h * v[i];
+  switch (kind) {
+    case MSS__VERLET_PLAIN:
+      for (i = 0; i < count; i++) {
+        v[i] += hh * f[i] * im[i >> 1];
+        x[i] += h * v[i];
+      }
+      mss__walls_enforce(w, x, v, h, 0.5);
+      mss__forces(w, x, v, f);
+      for (i = 0; i < count; i++) v[i] += hh * f[i] * im[i >> 1];
+      break;
+    case MSS__VERLET_POINT:
+      for (i = 0; i < count; i++) {
+        const double fi = f[i] - cp * v[i];
+        vt[i] = fi;
+        v[i] += hh * fi * im[i >> 1];
+        x[i] += h * v[i];
+      }
+      mss__walls_enforce(w, x, v, h, 0.5);
+      for (i = 0; i < count; i++) vt[i] = v[i] + hh * vt[i] * im[i >> 1];
+      mss__forces(w, x, zero, f);
+      for (i = 0; i < count; i++) v[i] += hh * (f[i] - cp * vt[i]) * im[i >> 1];
+      break;
+    default:
+      mss__forces(w, x, v, f);
+      for (i = 0; i < count; i++) {
+        v[i] += hh * f[i] * im[i >> 1];
+        x[i] += h * v[i];
+      }
+      mss__walls_enforce(w, x, v, h, 0.5);
+      for (i = 0; i < count; i++) vt[i] = v[i] + hh * f[i] * im[i >> 1];
+      mss__forces(w, x, vt, f);
+      for (i = 0; i < count; i++) v[i] += hh * f[i] * im[i >> 1];
+      break;
   }
-  mss__walls_enforce(w, x, v, h);
-  mss__forces(w, x, v, f);
-  for (i = 0; i < count; i++) v[i] += hh * f[i] * im[i >> 1];
 }
 
 /* Classical RK4 on (x, v). Scratch: xt, vt (the stage state), sx, sv (the
@@ -305,14 +371,14 @@ static void mss__substep_rk4(mss_world* w, double h) {
     x[i] += h / 6.0 * (sx[i] + vt[i]);
     v[i] += h / 6.0 * (sv[i] + a);
   }
-  mss__walls_enforce(w, x, v, h);
+  mss__walls_enforce(w, x, v, h, 1.0);
 }
 
 mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   const size_t bytes = 2 * (size_t)(w ? w->s.n_particles : 0) * sizeof(double);
   double h;
   int32_t s;
-  bool was_initial;
+  bool was_initial, exact;
   mss_result r;
   if (!w) return MSS_ERR_NULL;
   if (!mss__finite(dt) || !(dt > 0.0) || substeps < 1) return MSS_ERR_BAD_STEP;
@@ -341,29 +407,47 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   w->solver.converged = true;
   mss__threads_prepare(w);
   if (w->step_threads > 1) mss__topology_update(w);
+  exact = w->s.def.has_walls && w->s.def.wall_contact == MSS_WALL_EXACT;
+  /* the exact wall contact needs each sub-step's start */
+#define MSS__SUBSTEPS(call)        \
+  for (s = 0; s < substeps; s++) { \
+    if (exact) mss__walls_keep(w); \
+    call;                          \
+  }
   switch (w->s.def.integrator) {
     case MSS_EULER:
-      for (s = 0; s < substeps; s++) mss__substep_euler(w, h);
+      MSS__SUBSTEPS(mss__substep_euler(w, h))
       break;
     case MSS_SEMI_IMPLICIT: {
       mss__semi_implicit_job job;
       job.w = w;
-      for (s = 0; s < substeps; s++) mss__substep_semi_implicit(w, h, &job);
+      MSS__SUBSTEPS(mss__substep_semi_implicit(w, h, &job))
       break;
     }
-    case MSS_VERLET:
-      mss__forces(w, w->s.x, w->s.v, w->f);
-      for (s = 0; s < substeps; s++) mss__substep_verlet(w, h);
+    case MSS_VERLET: {
+      const int kind = mss__verlet_kind(w);
+      /* a zero velocity for the point-damped force f(x, 0): the scratch's
+       * second row, which no step writes while Verlet runs */
+      double* zero = w->scratch + 2 * (size_t)w->s.particle_rows;
+      if (kind == MSS__VERLET_POINT) {
+        memset(zero, 0, 2 * (size_t)w->s.n_particles * sizeof(double));
+        mss__forces(w, w->s.x, zero, w->f);
+      } else if (kind == MSS__VERLET_PLAIN) {
+        mss__forces(w, w->s.x, w->s.v, w->f);
+      }
+      MSS__SUBSTEPS(mss__substep_verlet(w, h, kind, zero))
       break;
+    }
     case MSS_IMPLICIT:
-      for (s = 0; s < substeps; s++) mss__implicit_substep(w, h);
+      MSS__SUBSTEPS(mss__implicit_substep(w, h))
       break;
     case MSS_RK4:
-      for (s = 0; s < substeps; s++) mss__substep_rk4(w, h);
+      MSS__SUBSTEPS(mss__substep_rk4(w, h))
       break;
     default:
       return MSS_ERR_BAD_INTEGRATOR;
   }
+#undef MSS__SUBSTEPS
 
   if (!mss__state_finite(w)) r = MSS_ERR_UNSTABLE;
   if (r == MSS_OK && !w->solver.converged) r = MSS_ERR_NOT_CONVERGED;

@@ -502,6 +502,10 @@ static void structure_errors_are_refused(void** state) {
   expect_bad_line(5, "stiffness 0", MSS_ERR_BAD_VALUE, "stiffness 0 must be > 0");
   expect_bad_line(5, "restitution 1.5", MSS_ERR_BAD_VALUE, "outside");
   expect_bad_line(5, "integrator leapfrog", MSS_ERR_BAD_INTEGRATOR, "unknown integrator 'leapfrog'");
+  expect_bad_line(5, "wall_contact bounce", MSS_ERR_BAD_VALUE, "unknown wall_contact 'bounce' (clamp, exact)");
+  /* values in range that the settings cannot simulate (docs/physics.md, 1.8) */
+  expect_bad_line(8, "p 0.1 0 0 0 1.7e308 0.02 0", MSS_ERR_BAD_MASS, "mass 1.7e308 times the gravity overflows");
+  expect_bad_line(8, "p 0.1 0 0 0 0.01 1 0", MSS_ERR_BAD_RADIUS, "radius 1 does not fit the walls");
   expect_bad_line(4, "walls 1 -1 -1 1", MSS_ERR_BAD_WALLS, "xmin < xmax");
   expect_bad_line(5, "energy_guard 1 0.5", MSS_ERR_BAD_VALUE, "must be > 1");
   expect_bad_line(10, "springs 2 extra", MSS_ERR_FILE_FORMAT, "'springs' needs 1 field");
@@ -670,7 +674,7 @@ static void every_setting_of_the_table_round_trips(void** state) {
     for (k = 0; k < s->count; k++) {
       /* a value inside the row's range that differs from the default */
       if (s->kind == MSS_SETTING_BOOL) v[k] = 1.0 - v[k];
-      else if (s->kind == MSS_SETTING_INTEGRATOR) v[k] = MSS_RK4;
+      else if (s->names) v[k] = v[k] + 1 < s->name_count ? s->name_count - 1 : 0; /* the integrator: rk4 */
       else if (s->kind == MSS_SETTING_INT32) v[k] = v[k] + 3;
       else if (s->max < INFINITY) v[k] = 0.5 * (s->min + s->max) + 0.0625;
       else v[k] = v[k] * 1.5 + 0.125 * (k + 1);
