@@ -283,8 +283,8 @@ static void describe_change(app* a, const mss_world_def* before, const mss_world
     if (!differs || used + 2 >= sizeof text) continue;
     used += (size_t)snprintf(text + used, sizeof text - used, "%s%s", used ? ", " : "", s->name);
     for (k = 0; k < s->count && used + 2 < sizeof text; ++k) {
-      if (s->kind == MSS_SETTING_INTEGRATOR) {
-        used += (size_t)snprintf(text + used, sizeof text - used, " %s", mss_integrator_name((mss_integrator)(int)y[k]));
+      if (s->names) {
+        used += (size_t)snprintf(text + used, sizeof text - used, " %s", mss_setting_value_name(s, (int32_t)y[k]));
       } else {
         used += (size_t)snprintf(text + used, sizeof text - used, " %.4g", y[k]);
       }

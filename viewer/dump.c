@@ -51,10 +51,14 @@ static void put_settings(FILE* f, const mss_world_def* def) {
     double v[4];
     mss_def_get_setting(def, i, v);
     fprintf(f, "%s\"%s\": ", i ? ", " : "", s->name);
+    if (s->names) {
+      /* an enumeration (the integrator, the wall contact): by its name */
+      put_string(f, mss_setting_value_name(s, (int32_t)v[0]));
+      continue;
+    }
     switch (s->kind) {
       case MSS_SETTING_INT32: fprintf(f, "%ld", (long)v[0]); break;
       case MSS_SETTING_BOOL: fputs(json_bool(v[0] != 0.0), f); break;
-      case MSS_SETTING_INTEGRATOR: put_string(f, mss_integrator_name((mss_integrator)(int)v[0])); break;
       case MSS_SETTING_DOUBLE: put_double(f, v[0]); break;
       default:
         fputc('[', f);

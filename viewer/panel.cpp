@@ -88,6 +88,26 @@ void switch_checkbox(app* a, const char* id, const char* shown, bool on, void (*
   remember(id);
 }
 
+// One radio button per value of an enumerated row (its names from the library's table),
+// per_row to a line; a choice is one edit.
+void enum_buttons(app* a, mss_world_def& d, const char* setting, int per_row) {
+  const mss_setting_info* row = mss_setting_find(setting);
+  const int32_t index = (int32_t)(row - mss_setting_at(0));
+  double now[4] = {0.0, 0.0, 0.0, 0.0};
+  mss_def_get_setting(&d, index, now);
+  int value = (int)now[0];
+  for (int32_t i = 0; i < row->name_count; ++i) {
+    if (i % per_row) ImGui::SameLine();
+    const char* name = row->names[i];
+    if (ImGui::RadioButton(name, &value, (int)i) && value != (int)now[0]) {
+      const double chosen[4] = {(double)value, 0.0, 0.0, 0.0};
+      mss_def_set_setting(&d, index, chosen, nullptr, 0);
+      app_edit_def(a, &d);
+    }
+    remember(name);
+  }
+}
+
 // ---- plots -----------------------------------------------------------------
 
 const ImU32 series_colour[SERIES_COUNT_] = {
@@ -234,15 +254,7 @@ void build(app* a) {
   }
   if (ImGui::CollapsingHeader("Stepping", ImGuiTreeNodeFlags_DefaultOpen)) {
     // the integrator: one button each (E, M and Tab on the keys)
-    int integrator = (int)d.integrator;
-    for (int i = 0; i < MSS_INTEGRATOR_COUNT_; ++i) {
-      if (i % 3) ImGui::SameLine();
-      const char* name = mss_integrator_name((mss_integrator)i);
-      if (ImGui::RadioButton(name, &integrator, i) && integrator != (int)d.integrator) {
-        app_set_integrator(a, (mss_integrator)integrator);
-      }
-      remember(name);
-    }
+    enum_buttons(a, d, "integrator", 3);
     int n = (int)d.substeps;
     const int nlo = 1, nhi = APP_AUTO_MAX_SUBSTEPS;
     const bool changed = ImGui::SliderScalar("sub-steps N", ImGuiDataType_S32, &n, &nlo, &nhi, "%d",
@@ -264,6 +276,9 @@ void build(app* a) {
     setting_slider(a, d, "gravity", "g_y", &d.gravity[1], -30.0, 30.0, "%.3g", false);
     setting_slider(a, d, "gravity_x", "g_x (m/s^2)", &d.gravity[0], -30.0, 30.0, "%.3g", false);
     setting_checkbox(a, d, "has_walls", "walls", &d.has_walls);
+    ImGui::TextUnformatted("wall contact");
+    ImGui::SameLine();
+    enum_buttons(a, d, "wall_contact", 4);
     setting_slider(a, d, "restitution", "restitution e", &d.restitution, 0.0, 1.0, "%.3f", false);
     setting_slider(a, d, "friction", "friction mu", &d.friction, 0.0, 2.0, "%.3f", false);
     setting_slider(a, d, "contact_epsilon", "contact gap", &d.contact_epsilon, 0.0, 0.01, "%.2g", true);

@@ -236,13 +236,13 @@ static int parse_line(char* text, int line, cmd* c, char* err, size_t err_size, 
       }
       c->setting = (int)(info - mss_setting_at(0));
       for (k = 0; k < info->count; ++k) {
-        if (info->kind == MSS_SETTING_INTEGRATOR) {
-          mss_integrator it;
-          if (mss_integrator_from_name(words[2 + k], &it) != MSS_OK) {
-            snprintf(err, err_size, "%s:%d: set %s: unknown integrator '%s'", file, line, words[1], words[2 + k]);
+        if (info->names) {
+          int32_t value;
+          if (mss_setting_value_from_name(info, words[2 + k], &value) != MSS_OK) {
+            snprintf(err, err_size, "%s:%d: set %s: unknown value '%s'", file, line, words[1], words[2 + k]);
             return -1;
           }
-          c->values[k] = (double)it;
+          c->values[k] = (double)value;
         } else if (!parse_double(words[2 + k], &c->values[k])) {
           snprintf(err, err_size, "%s:%d: set %s: '%s' is not a number", file, line, words[1], words[2 + k]);
           return -1;

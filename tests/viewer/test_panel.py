@@ -182,3 +182,16 @@ def test_undo_and_redo_buttons_walk_the_edit_history(run_viewer, rects):
 def test_the_mode_buttons(run_viewer, rects, mode):
     d = run_viewer("key Space\nwait 1\nkey N\n" + click(centre(rects[mode])) + "dump a.json\n").dump("a.json")
     assert d["mode"] == mode
+
+
+def test_the_wall_contact_buttons_and_the_scripts_set(run_viewer):
+    """The wall contact is an enumerated row (clamp, the specification's rule and the default,
+    or exact): the panel's buttons and the script's `set` take its names from the library's
+    table, and the dump shows the name."""
+    tall = run_viewer("key Space\nwait 1\ndump w.json\n", "--height", "1000").dump("w.json")["panel_widgets"]
+    run = run_viewer("key Space\nwait 1\ndump a.json\n" + click(centre(tall["exact"])) + "dump b.json\n"
+                     "set wall_contact clamp\ndump c.json\n", "--height", "1000")
+    a, b, c = run.dump("a.json"), run.dump("b.json"), run.dump("c.json")
+    assert a["world"]["wall_contact"] == "clamp"
+    assert b["world"]["wall_contact"] == "exact" and b["undo_levels"] == a["undo_levels"] + 1
+    assert c["world"]["wall_contact"] == "clamp"
