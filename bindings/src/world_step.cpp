@@ -80,6 +80,22 @@ stable: the state from before the call is kept.)doc");
       "of iterations (the most of any sub-step), max_iterations (the cap), residual (the largest |r| / |b|) "
       "and converged. A step whose solve misses its tolerance raises UnstableError and is undone.");
   world.def(
+      "auto_info",
+      [](const World& W) {
+        mss_auto_info info{};
+        check(mss_world_auto_info(W.get(), &info));
+        py::dict d;
+        d["estimated"] = info.estimated;
+        d["retries"] = info.retries;
+        d["substeps"] = info.substeps;
+        d["energy_ratio"] = info.energy_ratio;
+        return d;
+      },
+      "How the last automatic step went (mss_world_auto_info): a dict of estimated (the sub-steps the "
+      "stable-step estimate picked), retries (reruns with twice the sub-steps after a frame heated the scene), "
+      "substeps (what the frame used; 0 if it ended UNSTABLE) and energy_ratio (the scene's energy above its "
+      "lowest gravity potential after the frame over before it).");
+  world.def(
       "omega_max", [](const World& W) { return mss_world_omega_max(W.get()); },
       "The Gershgorin bound on the highest angular frequency in rad/s (mss_world_omega_max); 0 without springs.");
 

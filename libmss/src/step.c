@@ -497,12 +497,16 @@ mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t m
     w->auto_ref = before + scale;
     w->auto_armed = true;
   }
+  w->auto_last.estimated = n;
+  w->auto_last.retries = 0;
+  w->auto_last.substeps = 0;
   for (;;) {
     const bool was_initial = w->has_initial;
     const mss_result r = mss_world_step(w, dt, n);
     double after;
     if (r != MSS_OK) return r;
     after = mss__available_energy_above(w, floor);
+    w->auto_last.energy_ratio = before > 0.0 ? after / before : 1.0;
     if (after <= before + MSS__AUTO_GROWTH * mss__dmax(fabs(before), w->auto_ref) &&
         after <= MSS__AUTO_CEILING * w->auto_ref) {
       break;
@@ -513,7 +517,9 @@ mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t m
     w->has_initial = was_initial;
     if (n >= max_substeps) return MSS_ERR_UNSTABLE;
     n = n > max_substeps / 2 ? max_substeps : 2 * n;
+    w->auto_last.retries++;
   }
+  w->auto_last.substeps = n;
   if (out_substeps) *out_substeps = n;
   return MSS_OK;
 }
@@ -527,6 +533,12 @@ mss_result mss_world_step_frame(mss_world* w, double dt, int32_t* out_substeps) 
   r = mss_world_step(w, dt, w->s.def.substeps);
   if (r == MSS_OK && out_substeps) *out_substeps = w->s.def.substeps;
   return r;
+}
+
+mss_result mss_world_auto_info(const mss_world* w, mss_auto_info* out) {
+  if (!w || !out) return MSS_ERR_NULL;
+  *out = w->auto_last;
+  return MSS_OK;
 }
 
 mss_result mss_world_solver_info(const mss_world* w, mss_solver_info* out) {

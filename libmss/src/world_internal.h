@@ -152,6 +152,7 @@ struct mss_world {
   double guard_floor;  /* lowest gravity potential of the reference */
   bool auto_armed;     /* the automatic step's own reference (step.c), re-taken after edits too */
   double auto_ref;
+  mss_auto_info auto_last; /* the last automatic step (mss_world_auto_info) */
 
   /* edit history (history.c) */
   mss_history history;

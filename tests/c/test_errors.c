@@ -207,6 +207,8 @@ static void step_rejects_bad_arguments_and_bad_state(void** state) {
   EXPECT_REFUSED(w, MSS_ERR_SUBSTEP_CAP, mss_world_step_auto(w, 1.0 / 60.0, 0.9, 1, NULL));
   /* a frame by the world's settings: the step's own checks */
   assert_int_equal(mss_world_step_frame(NULL, 0.01, NULL), MSS_ERR_NULL);
+  assert_int_equal(mss_world_auto_info(NULL, NULL), MSS_ERR_NULL);
+  assert_int_equal(mss_world_auto_info(w, NULL), MSS_ERR_NULL);
   EXPECT_REFUSED(w, MSS_ERR_BAD_STEP, mss_world_step_frame(w, -1.0, NULL));
   mss_world_destroy(w);
 }

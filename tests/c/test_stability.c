@@ -489,12 +489,23 @@ static void automatic_substeps_never_heat_the_default_scene(void** state) {
     MSS_ASSERT_OK(mss_world_set_integrator(w, integrators[k]));
     mss_world_energy(w, &e);
     e0 = emax = e.total;
+    int retries = 0;
     for (f = 0; f < 800; f++) {
-      MSS_ASSERT_OK(mss_world_step_auto(w, 1.0 / 40.0, 0.9, 1000, NULL));
+      mss_auto_info info;
+      int32_t used = 0;
+      MSS_ASSERT_OK(mss_world_step_auto(w, 1.0 / 40.0, 0.9, 1000, &used));
       mss_world_energy(w, &e);
       emax = e.total > emax ? e.total : emax;
+      /* the report: each rerun doubles the estimate's count, and the frame used what it says */
+      MSS_ASSERT_OK(mss_world_auto_info(w, &info));
+      assert_int_equal(info.substeps, used);
+      assert_int_equal(info.substeps, info.estimated << info.retries);
+      retries += info.retries;
     }
     if (!(emax < 2.0 * e0)) fail_msg("integrator %d: energy rose from %g J to %g J", (int)integrators[k], e0, emax);
+    /* the estimate alone is what heated this scene before (semi-implicit and Verlet): the
+     * check must have rerun some frames there (measured: 7 each; RK4 none) */
+    if (integrators[k] != MSS_RK4) assert_true(retries > 0);
     mss_world_destroy(w);
   }
 }

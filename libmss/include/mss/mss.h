@@ -325,6 +325,22 @@ typedef struct mss_solver_info {
 } mss_solver_info;
 MSS_API mss_result mss_world_solver_info(const mss_world* w, mss_solver_info* out);
 
+/* How the last mss_world_step_auto call went (also through
+ * mss_world_step_frame with auto_substeps on): the count the estimate picked
+ * at the frame's start, the reruns with twice the sub-steps after a frame
+ * heated the scene, the count the frame finally used, and the ratio of the
+ * scene's energy above its lowest reachable gravity potential after the
+ * frame to before it (1 for a frame that kept it; above 1 only within the
+ * 5% the check allows). Zero before any automatic step; a refused call
+ * (BAD_VALUE, SUBSTEP_CAP before stepping) leaves it as it was. */
+typedef struct mss_auto_info {
+  int32_t estimated;  /* sub-steps from the stable-step estimate */
+  int32_t retries;    /* reruns with twice the sub-steps */
+  int32_t substeps;   /* sub-steps the frame used (0 when it ended UNSTABLE) */
+  double energy_ratio; /* energy after / before the frame, of the run that was kept */
+} mss_auto_info;
+MSS_API mss_result mss_world_auto_info(const mss_world* w, mss_auto_info* out);
+
 /* The Gershgorin bound on the highest angular frequency, rad/s (0 for no
  * springs; INFINITY when its O(n) working memory cannot be allocated). */
 MSS_API double mss_world_omega_max(const mss_world* w);
