@@ -672,6 +672,57 @@ def bisect_factor(row: dict, key: str) -> float:
     return math.exp((math.log(row["hi"]) - math.log(row["lo"])) / 2 ** row[key])
 
 
+def _order_cell(v: float) -> str:
+    return "exact" if v == float("inf") else f"{v:.2f}"
+
+
+def guarantees_section(w, g: dict) -> None:
+    """Section 7: the numbers behind docs/physics.md's guarantees (bench/guarantees.py)."""
+    import guarantees
+
+    w("## 7. Guarantees: orders, limits, automatic sub-steps, implicit solves")
+    w("")
+    w("bench/guarantees.py; every number below comes from libmss through its Python API. "
+      + " ".join(guarantees.observed_orders.__doc__.split()))
+    w("")
+    cols = [c for c in g["orders"][0] if c != "integrator"]
+    w("| integrator | " + " | ".join(cols) + " |")
+    w("|---|" + "---|" * len(cols))
+    for row in g["orders"]:
+        w(f"| {row['integrator']} | " + " | ".join(_order_cell(row[c]) for c in cols) + " |")
+    w("")
+    w(" ".join(guarantees.stability_limits.__doc__.split()) + " A ratio above 1 by more than the bisection's "
+      "1e-9 would be a limit the estimate overstates.")
+    w("")
+    zetas = sorted({r["zeta"] for r in g["limits"]})
+    w("| integrator | " + " | ".join(f"zeta {z:g}: predicted / true (s)" for z in zetas) + " |")
+    w("|---|" + "---|" * len(zetas))
+    for integ in dict.fromkeys(r["integrator"] for r in g["limits"]):
+        cells = []
+        for z in zetas:
+            r = next(r for r in g["limits"] if r["integrator"] == integ and r["zeta"] == z)
+            cells.append("none stable (0 / 0)" if r["true"] == 0 else
+                         f"{r['predicted']:.6g} / {r['true']:.6g} ({r['ratio']:.6f})")
+        w(f"| {integ} | " + " | ".join(cells) + " |")
+    w("")
+    w(" ".join(guarantees.auto_hard_cases.__doc__.split()))
+    w("")
+    w("| case | frame (s) | largest energy rise over the start | most sub-steps | reruns | UNSTABLE frames |")
+    w("|---|---|---|---|---|---|")
+    for r in g["auto"]:
+        w(f"| {r['case']} | {r['frame']} | {r['energy_max_over_start']:.3g} | {r['most_substeps']} | "
+          f"{r['retries']} | {r['unstable']} |")
+    w("")
+    w(" ".join(guarantees.implicit_solves.__doc__.split()))
+    w("")
+    w("| cloth | K (N) | most CG iterations | cap | largest residual | converged |")
+    w("|---|---|---|---|---|---|")
+    for r in g["implicit"]:
+        w(f"| {r['grid']} | {r['K']:g} | {r['iterations']} | {r['cap']} | {r['residual']:.2g} | "
+          f"{'yes' if r['converged'] else 'NO'} |")
+    w("")
+
+
 def write_report(res: dict, out: Path, quick: bool) -> Path:
     """docs/benchmarks.md from one run's results: every number in it is either
     measured in this run, read at run time (versions, machine), or a parameter
@@ -1052,6 +1103,7 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
     w(f"The loaded worlds equal the saved one (scene text): {'yes' if g['load_same_world'] else 'NO'}. "
       f"The machine has {m['cores']} cores; whatever else runs on it takes from the 'at once' runs first.")
     w("")
+    guarantees_section(w, res["guarantees"])
     out.mkdir(parents=True, exist_ok=True)
     path = out / "benchmarks.md"
     path.write_text("\n".join(L) + "\n")
@@ -1102,6 +1154,12 @@ def main(argv: Optional[List[str]] = None) -> int:
         res["work_precision"] = accuracy.work_precision(*res["wp_config"].values(), progress)
         res["stability_seconds"] = accuracy.STAB_SECONDS
         res["stability"] = accuracy.stability_map([1, 2, 4, 8, 16, 32, 64], 16, progress)
+    progress("guarantees: orders, limits, automatic sub-steps, implicit solves")
+    import guarantees
+
+    res["guarantees"] = {"orders": guarantees.observed_orders(), "limits": guarantees.stability_limits(),
+                         "auto": guarantees.auto_hard_cases(60 if quick else 600),
+                         "implicit": guarantees.implicit_solves(1 if quick else 3)}
     res["goals"] = goals(res)
     res["elapsed_s"] = time.perf_counter() - START
     path = write_report(res, Path(args.out), quick)
