@@ -272,6 +272,61 @@ static void million_steps_no_energy_drift(void** state) {
 
 /* Implicit Euler at omega h = 100: unconditionally stable, and on the linear
  * model it multiplies the energy by exactly 1 / (1 + (omega h)^2) per step. */
+/* Implicit Euler is one Newton step of backward Euler (docs/physics.md 2.4),
+ * not backward Euler iterated to convergence. The residual of backward
+ * Euler's equations, v1 - v0 - h F(x1) / m with x1 = x0 + h v1, tells them
+ * apart: on a linear system (a spring of rest length 0) one Newton step IS
+ * backward Euler, so it vanishes (to the CG tolerance; measured 5e-15 of a
+ * change of 13.6 m/s); on a spring of rest length 1 whose particle circles the
+ * nail (nonlinear: the direction turns within the step) it does not
+ * (measured 6.3e-3 m/s, the linearisation's error, of 4.5). */
+static double implicit_residual(double rest, double vy) {
+  const double h = 0.01, m = 0.01, k = 10.0;
+  mss_world_def def = mss_default_world_def();
+  mss_particle_def p = mss_default_particle_def();
+  mss_spring_def sp = mss_default_spring_def();
+  mss_world* w;
+  double x1, y1, vx1, vy1, len, fx, fy, rx, ry;
+  def.has_walls = false;
+  def.gravity[0] = def.gravity[1] = 0.0;
+  def.integrator = MSS_IMPLICIT;
+  MSS_ASSERT_OK(mss_world_create(&def, &w));
+  p.nailed = 1;
+  MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+  p.nailed = 0;
+  p.x = 1.5;
+  p.mass = m;
+  p.vy = vy;
+  MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+  sp.a = 0;
+  sp.b = 1;
+  sp.rest_from_distance = false;
+  sp.rest_length = rest;
+  sp.derived_stiffness = false;
+  sp.stiffness = k;
+  MSS_ASSERT_OK(mss_world_add_spring(w, &sp, NULL));
+  MSS_ASSERT_OK(mss_world_step(w, h, 1));
+  x1 = mss_world_positions(w)[2];
+  y1 = mss_world_positions(w)[3];
+  vx1 = mss_world_velocities(w)[2];
+  vy1 = mss_world_velocities(w)[3];
+  /* the position update is backward Euler's exactly */
+  assert_true(fabs(x1 - (1.5 + h * vx1)) < 1e-15 && fabs(y1 - h * vy1) < 1e-15);
+  len = sqrt(x1 * x1 + y1 * y1);
+  fx = -k * (len - rest) * x1 / len;
+  fy = -k * (len - rest) * y1 / len;
+  rx = vx1 - h * fx / m;
+  ry = vy1 - vy - h * fy / m;
+  mss_world_destroy(w);
+  return sqrt(rx * rx + ry * ry);
+}
+
+static void implicit_euler_is_one_newton_step(void** state) {
+  (void)state;
+  assert_true(implicit_residual(0.0, 3.0) < 1e-9);
+  assert_true(implicit_residual(1.0, 3.0) > 1e-3);
+}
+
 static void implicit_euler_at_omega_h_100(void** state) {
   const double m = 0.01, k = 10.0, omega = sqrt(k / m), a = 100.0;
   mss_world* w = nail_spring(m, k, 0.0, MSS_IMPLICIT);
@@ -523,6 +578,7 @@ int main(void) {
     cmocka_unit_test(coincident_particles_and_zero_length_springs),
     cmocka_unit_test(million_steps_no_energy_drift),
     cmocka_unit_test(implicit_euler_at_omega_h_100),
+    cmocka_unit_test(implicit_euler_is_one_newton_step),
     cmocka_unit_test(verlet_period_error_is_second_order),
     cmocka_unit_test(cloth_100_dropped_stays_finite_and_inside),
     cmocka_unit_test(energy_guard_without_walls),
