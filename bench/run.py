@@ -500,7 +500,8 @@ def machine_info() -> dict:
             "pyb2d3": _version("pyb2d3"), "pyb2d3_summary": pyb2d3_summary, "matplotlib": matplotlib.__version__,
             "libmss": libmss.__version__, "commit": commit,
             "optional": {d: _version(d) for d in ("warp-lang", "numba", "pymunk")},
-            "date": datetime.datetime.now().strftime("%Y-%m-%d %H:%M")}
+            "date": datetime.datetime.now().strftime("%Y-%m-%d %H:%M"),
+            "load_start": os.getloadavg()[0] if hasattr(os, "getloadavg") else None}
 
 
 def plots(res: dict, img: Path) -> Dict[str, str]:
@@ -749,6 +750,10 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
       f"numpy {m['numpy']}, pyb2d3 {m['pyb2d3']} (\"{m['pyb2d3_summary']}\"); libmss {m['libmss']} at {m['commit']}; "
       + ", ".join(f"{d} {v if v != '?' else 'not installed'}" for d, v in m.get("optional", {}).items()) + "; "
       f"{m['date']}; C programs from `{res['bindir']}`; the whole run took {res['elapsed_s'] / 60:.1f} minutes ({res['elapsed_s']:.0f} s).")
+    if m.get("load_start") is not None:
+        w(f"Load average (1 min) at the start: {m['load_start']:.2f}, at the end: {res['load_end']:.2f}, on "
+          f"{m['cores']} cores: above about {m['cores'] - 1} something else was running, and the sections that use "
+          "two threads at once (5 and 6) measure what was left.")
     w(f"The runs of one peer at one size differ by up to {noise:.2f}x in this run: compare ratios taken from this "
       "one run, and read each minimum with its spread (max / min over the runs).")
     w("")
@@ -1162,6 +1167,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                          "implicit": guarantees.implicit_solves(1 if quick else 3)}
     res["goals"] = goals(res)
     res["elapsed_s"] = time.perf_counter() - START
+    res["load_end"] = os.getloadavg()[0] if hasattr(os, "getloadavg") else 0.0
     path = write_report(res, Path(args.out), quick)
     if args.raw:
         Path(args.raw).write_text(json.dumps(res, indent=1, default=str))
