@@ -1,5 +1,6 @@
 set(MSS_SOURCES
   src/names.c
+  src/errors.c
   src/settings.c
   src/scene.c
   src/world.c

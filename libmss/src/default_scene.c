@@ -17,15 +17,21 @@ mss_result mss_world_add_default_chain(mss_world* w, int32_t* out_first) {
   int32_t ends[2 * MSS_DEFAULT_CHAIN_FREE];
   int32_t first = 0, i;
   mss_result r;
-  if (!w) return MSS_ERR_NULL;
-  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (w->drag_target >= 0) return mss__refuse(w, MSS_ERR_DRAG_ACTIVE, NULL);
   if (w->s.n_particles + MSS_DEFAULT_CHAIN_FREE + 1 > w->s.def.particle_capacity ||
       w->s.n_springs + MSS_DEFAULT_CHAIN_FREE > w->s.def.spring_capacity) {
-    return MSS_ERR_FULL;
+    return mss__refuse(w, MSS_ERR_FULL, "the default chain needs room for %d particles and %d springs: %ld and %ld are free",
+                       MSS_DEFAULT_CHAIN_FREE + 1, MSS_DEFAULT_CHAIN_FREE,
+                       (long)(w->s.def.particle_capacity - w->s.n_particles), (long)(w->s.def.spring_capacity - w->s.n_springs));
   }
   /* the springs cannot fail after the particles are in: check them first */
-  if (!mss__finite(w->s.def.stiffness / MSS_DEFAULT_CHAIN_SPACING)) return MSS_ERR_BAD_VALUE;
-  if (mss__pairs_reserve(&w->pairs, w->s.n_springs + MSS_DEFAULT_CHAIN_FREE) != MSS_OK) return MSS_ERR_NO_MEMORY;
+  if (!mss__finite(w->s.def.stiffness / MSS_DEFAULT_CHAIN_SPACING)) {
+    char k[32];
+    return mss__refuse(w, MSS_ERR_BAD_VALUE, "the default chain's K / l = %s / %g overflows", MSS__NUM(k, w->s.def.stiffness),
+                       MSS_DEFAULT_CHAIN_SPACING);
+  }
+  if (mss__pairs_reserve(&w->pairs, w->s.n_springs + MSS_DEFAULT_CHAIN_FREE) != MSS_OK) return mss__refuse(w, MSS_ERR_NO_MEMORY, NULL);
   for (i = 0; i <= MSS_DEFAULT_CHAIN_FREE; i++) {
     xy[2 * i] = MSS_DEFAULT_CHAIN_NAIL_X + MSS_DEFAULT_CHAIN_SPACING * i;
     xy[2 * i + 1] = MSS_DEFAULT_CHAIN_NAIL_Y;

@@ -21,9 +21,13 @@ static double mss__segment_d2(const double* a, const double* b, double x, double
 static mss_result mss__pick(const mss_world* w, bool springs, double x, double y, double radius, int32_t* out_index) {
   double best = INFINITY;
   int32_t k, count, skip, found = -1;
-  if (!w || !out_index) return MSS_ERR_NULL;
-  if (!mss__finite(x) || !mss__finite(y) || !mss__finite(radius)) return MSS_ERR_NOT_FINITE;
-  if (radius < 0.0) return MSS_ERR_BAD_VALUE;
+  if (!w || !out_index) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
+  if (!mss__finite(x) || !mss__finite(y) || !mss__finite(radius) || radius < 0.0) {
+    char a[32], b[32], c[32];
+    return mss__refuse(NULL, mss__finite(x) && mss__finite(y) && mss__finite(radius) ? MSS_ERR_BAD_VALUE : MSS_ERR_NOT_FINITE,
+                       "pick at (%s, %s) within radius %s: finite numbers, radius >= 0", MSS__NUM(a, x),
+                       MSS__NUM(b, y), MSS__NUM(c, radius));
+  }
   count = springs ? w->s.n_springs : w->s.n_particles;
   skip = springs ? w->drag_spring : w->drag_anchor;
   for (k = 0; k < count; k++) {
@@ -47,11 +51,17 @@ mss_result mss_world_pick_spring(const mss_world* w, double x, double y, double 
   return mss__pick(w, true, x, y, radius, out_index);
 }
 
-static mss_result mss__check_editable(const mss_world* w, int32_t i) {
-  if (!w) return MSS_ERR_NULL;
-  if (!mss__index_ok(w, i)) return MSS_ERR_BAD_INDEX;
-  if (i == w->drag_anchor) return MSS_ERR_DRAG_ANCHOR;
+static mss_result mss__check_editable(mss_world* w, int32_t i) {
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (!mss__index_ok(w, i)) return mss__refuse_index(w, "particle", i, w->s.n_particles);
+  if (i == w->drag_anchor) return mss__refuse(w, MSS_ERR_DRAG_ANCHOR, "particle %ld is the drag anchor", (long)i);
   return MSS_OK;
+}
+
+/* A drag point that is not finite. */
+static mss_result mss__refuse_point(mss_world* w, double x, double y) {
+  char a[32], b[32];
+  return mss__refuse(w, MSS_ERR_NOT_FINITE, "the drag point (%s, %s)", MSS__NUM(a, x), MSS__NUM(b, y));
 }
 
 static mss_result mss__set_nail(mss_world* w, int32_t i, bool toggle, bool value) {
@@ -73,7 +83,7 @@ mss_result mss_world_toggle_nail(mss_world* w, int32_t i) { return mss__set_nail
 
 mss_result mss_world_remove_all_nails(mss_world* w) {
   int32_t i;
-  if (!w) return MSS_ERR_NULL;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
   mss__history_begin(w); /* one edit, however many nails */
   for (i = 0; i < w->s.n_particles; i++) {
     if (i != w->drag_anchor && w->s.nailed[i]) mss__set_nail(w, i, false, false);
@@ -84,11 +94,11 @@ mss_result mss_world_remove_all_nails(mss_world* w) {
 
 mss_result mss_world_begin_drag(mss_world* w, int32_t i, double x, double y) {
   int32_t a, s;
-  if (!w) return MSS_ERR_NULL;
-  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
-  if (!mss__index_ok(w, i)) return MSS_ERR_BAD_INDEX;
-  if (!mss__finite(x) || !mss__finite(y)) return MSS_ERR_NOT_FINITE;
-  if (mss__pairs_reserve(&w->pairs, w->s.n_springs + 1) != MSS_OK) return MSS_ERR_NO_MEMORY;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (w->drag_target >= 0) return mss__refuse(w, MSS_ERR_DRAG_ACTIVE, NULL);
+  if (!mss__index_ok(w, i)) return mss__refuse_index(w, "particle", i, w->s.n_particles);
+  if (!mss__finite(x) || !mss__finite(y)) return mss__refuse_point(w, x, y);
+  if (mss__pairs_reserve(&w->pairs, w->s.n_springs + 1) != MSS_OK) return mss__refuse(w, MSS_ERR_NO_MEMORY, NULL);
   /* the whole drag, begin to end, is one edit: recorded here, before the
    * anchor exists (edits during the drag are not recorded on their own) */
   mss__history_begin(w);
@@ -123,9 +133,9 @@ mss_result mss_world_begin_drag(mss_world* w, int32_t i, double x, double y) {
 }
 
 mss_result mss_world_drag_to(mss_world* w, double x, double y) {
-  if (!w) return MSS_ERR_NULL;
-  if (w->drag_target < 0) return MSS_ERR_NO_DRAG;
-  if (!mss__finite(x) || !mss__finite(y)) return MSS_ERR_NOT_FINITE;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (w->drag_target < 0) return mss__refuse(w, MSS_ERR_NO_DRAG, NULL);
+  if (!mss__finite(x) || !mss__finite(y)) return mss__refuse_point(w, x, y);
   w->s.x[2 * w->drag_anchor] = x;
   w->s.x[2 * w->drag_anchor + 1] = y;
   mss__guard_reset(w);
@@ -133,8 +143,8 @@ mss_result mss_world_drag_to(mss_world* w, double x, double y) {
 }
 
 mss_result mss_world_end_drag(mss_world* w) {
-  if (!w) return MSS_ERR_NULL;
-  if (w->drag_target < 0) return MSS_ERR_NO_DRAG;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (w->drag_target < 0) return mss__refuse(w, MSS_ERR_NO_DRAG, NULL);
   mss__pairs_remove(&w->pairs, w->drag_target, w->drag_anchor);
   mss__topology_changed(w);
   w->s.n_particles--;

@@ -188,21 +188,24 @@ static mss_result mss__travel(mss_world* w, int undo) {
   mss__snap* target;
   mss__snap* now;
   mss_result r;
-  if (!w) return MSS_ERR_NULL;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
   h = &w->history;
-  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
+  if (w->drag_target >= 0) return mss__refuse(w, MSS_ERR_DRAG_ACTIVE, NULL);
   from = undo ? h->undo : h->redo;
   to = undo ? h->redo : h->undo;
   from_n = undo ? &h->undo_n : &h->redo_n;
   to_n = undo ? &h->redo_n : &h->undo_n;
-  if (*from_n == 0) return undo ? MSS_ERR_NO_UNDO : MSS_ERR_NO_REDO;
+  if (*from_n == 0) return mss__refuse(w, undo ? MSS_ERR_NO_UNDO : MSS_ERR_NO_REDO, NULL);
   target = from[*from_n - 1];
   r = mss__world_prepare_scene(w, &target->scene);
-  if (r != MSS_OK) return r;
+  if (r != MSS_OK) return mss__refused(w, r);
   /* the scene now must be kept for the way back, or it would be lost */
-  if (!mss__fits(h, mss__snap_size(w->s.n_particles, w->s.n_springs))) return MSS_ERR_HISTORY_BOUND;
+  if (!mss__fits(h, mss__snap_size(w->s.n_particles, w->s.n_springs))) {
+    return mss__refuse(w, MSS_ERR_HISTORY_BOUND, "the scene's snapshot takes %lu bytes, the bound is %lu",
+                       (unsigned long)mss__snap_size(w->s.n_particles, w->s.n_springs), (unsigned long)h->max_bytes);
+  }
   now = mss__snap_take(w);
-  if (!now) return MSS_ERR_NO_MEMORY;
+  if (!now) return mss__refuse(w, MSS_ERR_NO_MEMORY, NULL);
   mss__world_set_scene(w, &target->scene);
   (*from_n)--;
   h->bytes -= target->bytes;
@@ -219,9 +222,11 @@ mss_result mss_world_redo_edit(mss_world* w) { return mss__travel(w, 0); }
 
 mss_result mss_world_set_history_limits(mss_world* w, int32_t max_levels, size_t max_bytes) {
   mss_history* h;
-  if (!w) return MSS_ERR_NULL;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
   if (max_levels < 0 || max_levels > MSS_HISTORY_MAX_LEVELS || max_bytes < mss__index_bytes(max_levels)) {
-    return MSS_ERR_BAD_VALUE;
+    return mss__refuse(w, MSS_ERR_BAD_VALUE, "max_levels %ld (0 to %d), max_bytes %lu (at least %lu for that index)",
+                       (long)max_levels, MSS_HISTORY_MAX_LEVELS, (unsigned long)max_bytes,
+                       (unsigned long)mss__index_bytes(max_levels < 0 ? 0 : max_levels));
   }
   h = &w->history;
   if (max_levels != h->max_levels && h->undo) {
@@ -234,7 +239,7 @@ mss_result mss_world_set_history_limits(mss_world* w, int32_t max_levels, size_t
       if (!undo || !redo) {
         free(undo);
         free(redo);
-        return MSS_ERR_NO_MEMORY;
+        return mss__refuse(w, MSS_ERR_NO_MEMORY, NULL);
       }
     }
     while (h->undo_n + h->redo_n > max_levels) {
@@ -262,20 +267,20 @@ mss_result mss_world_set_history_limits(mss_world* w, int32_t max_levels, size_t
 }
 
 mss_result mss_world_set_history_recording(mss_world* w, bool on) {
-  if (!w) return MSS_ERR_NULL;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
   w->history.recording = on;
   return MSS_OK;
 }
 
 mss_result mss_world_clear_history(mss_world* w) {
-  if (!w) return MSS_ERR_NULL;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
   mss__clear_all(&w->history);
   return MSS_OK;
 }
 
 mss_result mss_world_history_info(const mss_world* w, mss_history_info* out) {
   const mss_history* h;
-  if (!w || !out) return MSS_ERR_NULL;
+  if (!w || !out) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
   h = &w->history;
   memset(out, 0, sizeof *out);
   out->undo_levels = h->undo_n;

@@ -33,7 +33,7 @@ const char* mss_integrator_name(mss_integrator integrator) {
 
 mss_result mss_integrator_from_name(const char* name, mss_integrator* out) {
   int i;
-  if (!name || !out) return MSS_ERR_NULL;
+  if (!name || !out) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
   for (i = 0; i < (int)MSS_INTEGRATOR_COUNT_; i++) {
     if (strcmp(name, mss__integrator_names[i]) == 0) {
       *out = (mss_integrator)i;
@@ -44,7 +44,7 @@ mss_result mss_integrator_from_name(const char* name, mss_integrator* out) {
     *out = MSS_SEMI_IMPLICIT;
     return MSS_OK;
   }
-  return MSS_ERR_BAD_INTEGRATOR;
+  return mss__refuse(NULL, MSS_ERR_BAD_INTEGRATOR, "'%.40s' (" MSS__INTEGRATOR_CHOICES ")", name);
 }
 
 #define MSS_STR_(x) #x

@@ -6,7 +6,7 @@
 mss_result mss_world_energy(const mss_world* w, mss_energy* out) {
   double kin = 0.0, grav = 0.0, spr = 0.0;
   int32_t i, j;
-  if (!w || !out) return MSS_ERR_NULL;
+  if (!w || !out) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
   for (i = 0; i < w->s.n_particles; i++) {
     const double vx = w->s.v[2 * i], vy = w->s.v[2 * i + 1];
     if (w->s.nailed[i]) continue;

@@ -33,7 +33,7 @@ mss_result mss__pairs_init(mss_pair_set* s, int32_t capacity) {
   (void)capacity; /* grown as springs come */
   s->keys = calloc(16, sizeof(uint64_t));
   s->mask = 15;
-  return s->keys ? MSS_OK : MSS_ERR_NO_MEMORY;
+  return s->keys ? MSS_OK : mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
 }
 
 static void mss__pairs_insert_key(mss_pair_set* s, uint64_t key);
@@ -43,7 +43,7 @@ static mss_result mss__pairs_resize(mss_pair_set* s, size_t size) {
   mss_pair_set grown;
   size_t i;
   grown.keys = calloc(size, sizeof(uint64_t));
-  if (!grown.keys) return MSS_ERR_NO_MEMORY;
+  if (!grown.keys) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   grown.mask = size - 1;
   for (i = 0; i <= s->mask; i++) {
     if (s->keys[i] != 0) mss__pairs_insert_key(&grown, s->keys[i]);

@@ -10,12 +10,16 @@ mss_particle_def mss_default_particle_def(void) {
   return p;
 }
 
-mss_result mss__check_particle(const mss_particle_def* p) {
+mss_result mss__check_particle(const mss_particle_def* p, long index) {
+  char a[32], b[32], c[32], d[32];
   if (!mss__finite(p->x) || !mss__finite(p->y) || !mss__finite(p->vx) || !mss__finite(p->vy)) {
-    return MSS_ERR_NOT_FINITE;
+    return mss__refuse(NULL, MSS_ERR_NOT_FINITE, "particle %ld: position (%s, %s), velocity (%s, %s)", index,
+                       MSS__NUM(a, p->x), MSS__NUM(b, p->y), MSS__NUM(c, p->vx), MSS__NUM(d, p->vy));
   }
-  if (!mss__mass_ok(p->mass)) return MSS_ERR_BAD_MASS;
-  if (!mss__finite(p->radius) || p->radius < 0.0) return MSS_ERR_BAD_RADIUS;
+  if (!mss__mass_ok(p->mass)) return mss__refuse(NULL, MSS_ERR_BAD_MASS, "particle %ld: mass %s", index, MSS__NUM(a, p->mass));
+  if (!mss__finite(p->radius) || p->radius < 0.0) {
+    return mss__refuse(NULL, MSS_ERR_BAD_RADIUS, "particle %ld: radius %s", index, MSS__NUM(a, p->radius));
+  }
   return MSS_OK;
 }
 
@@ -37,11 +41,13 @@ static void mss__store_particle(mss_world* w, int32_t i, const mss_particle_def*
 
 mss_result mss_world_add_particle(mss_world* w, const mss_particle_def* p, int32_t* out_index) {
   mss_result r;
-  if (!w || !p) return MSS_ERR_NULL;
-  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
-  r = mss__check_particle(p);
-  if (r != MSS_OK) return r;
-  if (w->s.n_particles >= w->s.def.particle_capacity) return MSS_ERR_FULL;
+  if (!w || !p) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (w->drag_target >= 0) return mss__refuse(w, MSS_ERR_DRAG_ACTIVE, NULL);
+  r = mss__check_particle(p, (long)w->s.n_particles);
+  if (r != MSS_OK) return mss__refused(w, r);
+  if (w->s.n_particles >= w->s.def.particle_capacity) {
+    return mss__refuse_full(w, "particles", (long long)w->s.n_particles + 1, w->s.def.particle_capacity);
+  }
   mss__history_begin(w);
   mss__store_particle(w, w->s.n_particles, p);
   if (out_index) *out_index = w->s.n_particles;
@@ -71,16 +77,21 @@ mss_result mss_world_add_particles(mss_world* w, int32_t n, const double* xy, co
                                    const double* mass, const double* radius, const uint8_t* nailed,
                                    int32_t* out_first) {
   int32_t i;
-  if (!w || (!xy && n > 0)) return MSS_ERR_NULL;
-  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
-  if (n < 0) return MSS_ERR_BAD_VALUE;
-  if (n > w->s.def.particle_capacity - w->s.n_particles) return MSS_ERR_FULL;
+  if (!w || (!xy && n > 0)) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (w->drag_target >= 0) return mss__refuse(w, MSS_ERR_DRAG_ACTIVE, NULL);
+  if (n < 0) return mss__refuse_batch(w, "particles", n);
+  if (n > w->s.def.particle_capacity - w->s.n_particles) {
+    return mss__refuse_full(w, "particles", (long long)w->s.n_particles + n, w->s.def.particle_capacity);
+  }
   /* check everything first: all or none */
   for (i = 0; i < n; i++) {
     mss_particle_def p = mss__batch_particle(i, xy, vxy, mass, radius, nailed);
-    mss_result r = mss__check_particle(&p);
-    if (r != MSS_OK) return r;
-    if (nailed && nailed[i] > 1) return MSS_ERR_BAD_VALUE; /* a flag array holds 0 or 1 */
+    mss_result r = mss__check_particle(&p, (long)w->s.n_particles + i);
+    if (r != MSS_OK) return mss__refused(w, r);
+    if (nailed && nailed[i] > 1) { /* a flag array holds 0 or 1 */
+      return mss__refuse(w, MSS_ERR_BAD_VALUE, "particle %ld: nailed flag %u must be 0 or 1", (long)w->s.n_particles + i,
+                         (unsigned)nailed[i]);
+    }
   }
   mss__history_begin(w);
   for (i = 0; i < n; i++) {
@@ -104,3 +115,24 @@ const double* mss_world_velocities_const(const mss_world* w) { return w ? w->s.v
 const double* mss_world_masses_const(const mss_world* w) { return w ? w->s.mass : NULL; }
 const double* mss_world_radii_const(const mss_world* w) { return w ? w->s.radius : NULL; }
 const uint8_t* mss_world_nailed_const(const mss_world* w) { return w ? w->s.nailed : NULL; }
+
+mss_result mss__refuse_bad_state(const mss_world* w, mss_world* target) {
+  int32_t i;
+  for (i = 0; i < w->s.n_particles; i++) {
+    mss_particle_def p = mss_default_particle_def();
+    p.x = w->s.x[2 * i];
+    p.y = w->s.x[2 * i + 1];
+    p.vx = w->s.v[2 * i];
+    p.vy = w->s.v[2 * i + 1];
+    p.mass = w->s.mass[i];
+    p.radius = w->s.radius[i];
+    if (mss__check_particle(&p, (long)i) != MSS_OK) {
+      return mss__refuse(target, MSS_ERR_BAD_STATE, "%s, written through a state array", mss__last_detail());
+    }
+    if (w->s.nailed[i] > 1) {
+      return mss__refuse(target, MSS_ERR_BAD_STATE, "particle %ld: nailed flag %u, written through a state array",
+                         (long)i, (unsigned)w->s.nailed[i]);
+    }
+  }
+  return mss__refuse(target, MSS_ERR_BAD_STATE, NULL);
+}

@@ -42,12 +42,18 @@ static void mss__compact(mss_world* w, int32_t i, int32_t j, int32_t* particle_m
  * (particle) or spring `index` as one edit. */
 static mss_result mss__remove(mss_world* w, bool particle, int32_t index, int32_t* particle_map,
                               int32_t particle_map_len, int32_t* spring_map, int32_t spring_map_len) {
-  if (!w) return MSS_ERR_NULL;
-  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
-  if (particle ? !mss__index_ok(w, index) : !mss__spring_index_ok(w, index)) return MSS_ERR_BAD_INDEX;
-  if (mss__map_short(particle_map, particle_map_len, w->s.n_particles) ||
-      mss__map_short(spring_map, spring_map_len, w->s.n_springs)) {
-    return MSS_ERR_BAD_VALUE;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (w->drag_target >= 0) return mss__refuse(w, MSS_ERR_DRAG_ACTIVE, NULL);
+  if (particle ? !mss__index_ok(w, index) : !mss__spring_index_ok(w, index)) {
+    return mss__refuse_index(w, particle ? "particle" : "spring", index, particle ? w->s.n_particles : w->s.n_springs);
+  }
+  if (mss__map_short(particle_map, particle_map_len, w->s.n_particles)) {
+    return mss__refuse(w, MSS_ERR_BAD_VALUE, "particle_map_len %ld is shorter than the %ld particles", (long)particle_map_len,
+                       (long)w->s.n_particles);
+  }
+  if (mss__map_short(spring_map, spring_map_len, w->s.n_springs)) {
+    return mss__refuse(w, MSS_ERR_BAD_VALUE, "spring_map_len %ld is shorter than the %ld springs", (long)spring_map_len,
+                       (long)w->s.n_springs);
   }
   mss__history_begin(w);
   mss__compact(w, particle ? index : -1, particle ? -1 : index, particle_map, spring_map);

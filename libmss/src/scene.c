@@ -29,9 +29,9 @@ mss_result mss__scene_alloc(mss_scene* s, int32_t particle_rows, int32_t spring_
   unsigned char* p;
   memset(s, 0, sizeof *s);
   s->def = mss_default_world_def();
-  if (bytes == 0) return MSS_ERR_NO_MEMORY;
+  if (bytes == 0) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   s->block = calloc(1, bytes);
-  if (!s->block) return MSS_ERR_NO_MEMORY;
+  if (!s->block) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   s->particle_rows = particle_rows;
   s->spring_rows = spring_rows;
   p = (unsigned char*)s->block;

@@ -277,7 +277,7 @@ static mss_result mss__setting_line(mss__in* in, mss__parsed* s) {
     if (row->kind == MSS_SETTING_INTEGRATOR) {
       mss_integrator it = MSS_SEMI_IMPLICIT;
       if (mss_integrator_from_name(f, &it) != MSS_OK) {
-        return mss__fail(in, MSS_ERR_BAD_INTEGRATOR, "unknown integrator '%.40s' (euler, semi_implicit, verlet, implicit, rk4)", f);
+        return mss__fail(in, MSS_ERR_BAD_INTEGRATOR, "unknown integrator '%.40s' (" MSS__INTEGRATOR_CHOICES ")", f);
       }
       v[k] = (double)it;
     } else if (row->kind == MSS_SETTING_INT32 || row->kind == MSS_SETTING_BOOL) {
@@ -328,7 +328,7 @@ static mss_result mss__particle_line(mss__in* in, mss__parsed* s, int32_t i, lon
   p.mass = v[4];
   p.radius = v[5];
   p.nailed = nailed != 0;
-  r = mss__check_particle(&p);
+  r = mss__check_particle(&p, (long)i);
   if (r != MSS_OK) {
     /* the field the check refused, quoted as the file has it */
     k = r == MSS_ERR_BAD_MASS ? 4 : r == MSS_ERR_BAD_RADIUS ? 5 : 0;
@@ -340,7 +340,7 @@ static mss_result mss__particle_line(mss__in* in, mss__parsed* s, int32_t i, lon
     return mss__fail(in, r, "particle %ld: %s %s must be %s", (long)i, names[k], in->field[k + 1],
                      k == 4 ? "> 0 with a finite inverse" : ">= 0");
   }
-  if (i >= sc->particle_rows && mss__scene_reserve(sc, i + 1, sc->spring_rows) != MSS_OK) return MSS_ERR_NO_MEMORY;
+  if (i >= sc->particle_rows && mss__scene_reserve(sc, i + 1, sc->spring_rows) != MSS_OK) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   sc->x[2 * i] = p.x;
   sc->x[2 * i + 1] = p.y;
   /* a nailed particle has no velocity, as when added through the API */
@@ -386,7 +386,7 @@ static mss_result mss__spring_line(mss__in* in, mss__parsed* s, int32_t j) {
   d.a = (int32_t)ends[0];
   d.b = (int32_t)ends[1];
   d.rest_from_distance = false;
-  r = mss__resolve_spring(sc, &d, &rest, &k);
+  r = mss__resolve_spring(sc, &d, (long)j, &rest, &k);
   switch (r) {
     case MSS_OK: break;
     case MSS_ERR_BAD_INDEX:
@@ -413,11 +413,11 @@ static mss_result mss__spring_line(mss__in* in, mss__parsed* s, int32_t j) {
       return mss__fail(in, r, "spring %ld: %s %s must be >= 0", (long)j, what, text);
     }
   }
-  if (j >= sc->spring_rows && mss__scene_reserve(sc, sc->particle_rows, j + 1) != MSS_OK) return MSS_ERR_NO_MEMORY;
+  if (j >= sc->spring_rows && mss__scene_reserve(sc, sc->particle_rows, j + 1) != MSS_OK) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   if (j >= s->spring_lines) {
     const int32_t rows = sc->spring_rows;
     long* grown = realloc(s->spring_line, (size_t)rows * sizeof(long));
-    if (!grown) return MSS_ERR_NO_MEMORY;
+    if (!grown) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
     s->spring_line = grown;
     s->spring_lines = rows;
   }
@@ -451,7 +451,7 @@ static mss_result mss__check_duplicates(mss__in* in, const mss__parsed* s) {
   int32_t g, first = -1, second = -1;
   if (b->n_springs < 2) return MSS_OK;
   refs = malloc((size_t)b->n_springs * sizeof *refs);
-  if (!refs) return MSS_ERR_NO_MEMORY;
+  if (!refs) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   for (g = 0; g < b->n_springs; ++g) {
     const int32_t a = b->ends[2 * g], c = b->ends[2 * g + 1];
     refs[g].lo = a < c ? a : c;
@@ -644,7 +644,7 @@ static mss_result mss__in_file(mss__in* in, const char* path, char* err, size_t 
   in->f = fopen(path, "rb");
   if (!in->f) {
     mss__set_err(err, err_size, "cannot open %s: %s", path, strerror(errno));
-    return MSS_ERR_FILE_IO;
+    return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
   }
   return MSS_OK;
 }
@@ -690,10 +690,10 @@ static mss_result mss__load_into(mss__in* in, mss_world* w) {
   return r;
 }
 
-mss_result mss_world_load(const char* path, mss_world** out, char* err, size_t err_size) {
+static mss_result mss__load(const char* path, mss_world** out, char* err, size_t err_size) {
   mss__in in;
   mss_result r;
-  if (!path || !out) return MSS_ERR_NULL;
+  if (!path || !out) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
   *out = NULL;
   mss__set_err(err, err_size, "%s", "");
   r = mss__in_file(&in, path, err, err_size);
@@ -703,23 +703,23 @@ mss_result mss_world_load(const char* path, mss_world** out, char* err, size_t e
   return r;
 }
 
-mss_result mss_world_load_text(const char* text, size_t len, mss_world** out, char* err, size_t err_size) {
+static mss_result mss__load_text(const char* text, size_t len, mss_world** out, char* err, size_t err_size) {
   mss__in in;
-  if (!out || (!text && len > 0)) return MSS_ERR_NULL;
+  if (!out || (!text && len > 0)) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
   *out = NULL;
   mss__set_err(err, err_size, "%s", "");
   mss__in_text(&in, text, len, err, err_size);
   return mss__load_new(&in, out);
 }
 
-mss_result mss_world_load_into(mss_world* w, const char* path, char* err, size_t err_size) {
+static mss_result mss__load_file_into(mss_world* w, const char* path, char* err, size_t err_size) {
   mss__in in;
   mss_result r;
-  if (!w || !path) return MSS_ERR_NULL;
+  if (!w || !path) return mss__refuse(w, MSS_ERR_NULL, NULL);
   mss__set_err(err, err_size, "%s", "");
   if (w->drag_target >= 0) {
     mss__set_err(err, err_size, "cannot open %s during a drag: end the drag first", path);
-    return MSS_ERR_DRAG_ACTIVE;
+    return mss__refuse(w, MSS_ERR_DRAG_ACTIVE, NULL);
   }
   r = mss__in_file(&in, path, err, err_size);
   if (r != MSS_OK) return r;
@@ -728,14 +728,34 @@ mss_result mss_world_load_into(mss_world* w, const char* path, char* err, size_t
   return r;
 }
 
-mss_result mss_world_load_text_into(mss_world* w, const char* text, size_t len, char* err, size_t err_size) {
+static mss_result mss__load_text_into(mss_world* w, const char* text, size_t len, char* err, size_t err_size) {
   mss__in in;
-  if (!w || (!text && len > 0)) return MSS_ERR_NULL;
+  if (!w || (!text && len > 0)) return mss__refuse(w, MSS_ERR_NULL, NULL);
   mss__set_err(err, err_size, "%s", "");
   if (w->drag_target >= 0) {
     mss__set_err(err, err_size, "cannot load a scene during a drag: end the drag first");
-    return MSS_ERR_DRAG_ACTIVE;
+    return mss__refuse(w, MSS_ERR_DRAG_ACTIVE, NULL);
   }
   mss__in_text(&in, text, len, err, err_size);
   return mss__load_into(&in, w);
+}
+
+mss_result mss_world_load(const char* path, mss_world** out, char* err, size_t err_size) {
+  char why[MSS__FILE_ERROR_MAX] = "";
+  return mss__refuse_text(NULL, mss__load(path, out, why, sizeof why), why, err, err_size);
+}
+
+mss_result mss_world_load_text(const char* text, size_t len, mss_world** out, char* err, size_t err_size) {
+  char why[MSS__FILE_ERROR_MAX] = "";
+  return mss__refuse_text(NULL, mss__load_text(text, len, out, why, sizeof why), why, err, err_size);
+}
+
+mss_result mss_world_load_into(mss_world* w, const char* path, char* err, size_t err_size) {
+  char why[MSS__FILE_ERROR_MAX] = "";
+  return mss__refuse_text(w, mss__load_file_into(w, path, why, sizeof why), why, err, err_size);
+}
+
+mss_result mss_world_load_text_into(mss_world* w, const char* text, size_t len, char* err, size_t err_size) {
+  char why[MSS__FILE_ERROR_MAX] = "";
+  return mss__refuse_text(w, mss__load_text_into(w, text, len, why, sizeof why), why, err, err_size);
 }

@@ -124,7 +124,7 @@ static mss_result mss__check_saveable(const mss_world* w, int32_t n, char* err, 
                  "cannot save: the world's capacity (%ld particles, %ld springs) is over the scene format's limit "
                  "of %ld; nothing was written",
                  (long)w->s.def.particle_capacity, (long)w->s.def.spring_capacity, (long)MSS_SCENE_MAX_CAPACITY);
-    return MSS_ERR_BAD_VALUE;
+    return mss__refuse(NULL, MSS_ERR_BAD_VALUE, NULL);
   }
   for (i = 0; i < n; ++i) {
     const char* what = NULL;
@@ -144,7 +144,7 @@ static mss_result mss__check_saveable(const mss_world* w, int32_t n, char* err, 
                    "cannot save: particle %ld is invalid (%s; was it written through a state array?); nothing "
                    "was written",
                    (long)i, what);
-      return MSS_ERR_BAD_STATE;
+      return mss__refuse(NULL, MSS_ERR_BAD_STATE, NULL);
     }
   }
   return MSS_OK;
@@ -204,29 +204,34 @@ static void mss__write_scene(const mss_world* w, mss__out* o) {
 mss_result mss_world_save_text(const mss_world* w, char* buf, size_t size, size_t* out_len) {
   mss__out o;
   mss_result r;
-  if (!w || !out_len || (!buf && size > 0)) return MSS_ERR_NULL;
-  r = mss__check_saveable(w, w->s.n_particles - (w->drag_target >= 0), NULL, 0);
-  if (r != MSS_OK) return r;
+  char why[MSS__FILE_ERROR_MAX] = "";
+  if (!w || !out_len || (!buf && size > 0)) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
+  r = mss__check_saveable(w, w->s.n_particles - (w->drag_target >= 0), why, sizeof why);
+  if (r != MSS_OK) return mss__refuse_text(NULL, r, why, NULL, 0);
   mss__out_init(&o);
   o.buf = buf;
   o.size = size;
   if (buf && size > 0) buf[0] = '\0';
   mss__write_scene(w, &o);
   *out_len = o.len;
-  return o.len < size ? MSS_OK : MSS_ERR_FULL;
+  if (o.len >= size) {
+    return mss__refuse(NULL, MSS_ERR_FULL, "the scene text takes %lu bytes and a NUL; the buffer has %lu",
+                       (unsigned long)o.len, (unsigned long)size);
+  }
+  return MSS_OK;
 }
 
 /* What every save checks first: the arguments, a state the loader would
  * take, a file name. */
 static mss_result mss__save_checks(const mss_world* w, const char* path, char* err, size_t err_size) {
   mss_result r;
-  if (!w || !path) return MSS_ERR_NULL;
+  if (!w || !path) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
   mss__set_err(err, err_size, "%s", "");
   r = mss__check_saveable(w, w->s.n_particles - (w->drag_target >= 0), err, err_size);
   if (r != MSS_OK) return r;
   if (path[0] == '\0') {
     mss__set_err(err, err_size, "cannot save: the file name is empty");
-    return MSS_ERR_FILE_IO;
+    return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
   }
   return MSS_OK;
 }
@@ -268,7 +273,7 @@ static bool mss__dir_of(const char* path, char* buf, size_t size) {
   return true;
 }
 
-mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_t err_size) {
+static mss_result mss__save_file(const mss_world* w, const char* path, char* err, size_t err_size) {
   mss__out o;
   mss_result r;
   char* tmp;
@@ -284,7 +289,7 @@ mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_
   /* the target keeps its permissions; a new one gets the usual ones */
   mode = stat(path, &st) == 0 ? (st.st_mode & 07777) : mss__new_file_mode();
   tmp = malloc(plen + 12);
-  if (!tmp) return MSS_ERR_NO_MEMORY;
+  if (!tmp) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   memcpy(tmp, path, plen);
   memcpy(tmp + plen, ".tmp.XXXXXX", 12);
   fd = mkstemp(tmp);
@@ -292,7 +297,7 @@ mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_
     mss__set_err(err, err_size, "cannot save %s: cannot create a temporary file beside it: %s; %s was not touched",
                  path, strerror(errno), path);
     free(tmp);
-    return MSS_ERR_FILE_IO;
+    return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
   }
   f = fdopen(fd, "wb");
   if (!f) {
@@ -301,7 +306,7 @@ mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_
     unlink(tmp);
     mss__set_err(err, err_size, "cannot save %s: %s; %s was not touched", path, strerror(e), path);
     free(tmp);
-    return MSS_ERR_FILE_IO;
+    return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
   }
   mss__out_init(&o);
   o.f = f;
@@ -328,7 +333,7 @@ mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_
     mss__set_err(err, err_size, "cannot save %s: writing the temporary file %s failed: %s; %s was not touched",
                  path, tmp, strerror(o.error), path);
     free(tmp);
-    return MSS_ERR_FILE_IO;
+    return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
   }
   if (rename(tmp, path) != 0) {
     const int e = errno;
@@ -336,7 +341,7 @@ mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_
     mss__set_err(err, err_size, "cannot save %s: renaming %s to it failed: %s; %s was not touched", path, tmp,
                  strerror(e), path);
     free(tmp);
-    return MSS_ERR_FILE_IO;
+    return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
   }
   free(tmp);
   /* the rename itself must reach the disk too */
@@ -352,7 +357,7 @@ mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_
 
 #else
 
-mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_t err_size) {
+static mss_result mss__save_file(const mss_world* w, const char* path, char* err, size_t err_size) {
   mss__out o;
   mss_result r;
   char* tmp;
@@ -363,7 +368,7 @@ mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_
   if (r != MSS_OK) return r;
   plen = strlen(path);
   tmp = malloc(plen + 5);
-  if (!tmp) return MSS_ERR_NO_MEMORY;
+  if (!tmp) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   memcpy(tmp, path, plen);
   memcpy(tmp + plen, ".tmp", 5);
   errno = 0;
@@ -372,7 +377,7 @@ mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_
     mss__set_err(err, err_size, "cannot save %s: cannot create the temporary file %s: %s; %s was not touched",
                  path, tmp, strerror(errno), path);
     free(tmp);
-    return MSS_ERR_FILE_IO;
+    return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
   }
   mss__out_init(&o);
   o.f = f;
@@ -389,7 +394,7 @@ mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_
                  path, tmp, errno ? strerror(errno) : "write error", path);
     remove(tmp);
     free(tmp);
-    return MSS_ERR_FILE_IO;
+    return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
   }
   errno = 0;
   if (rename(tmp, path) != 0) {
@@ -397,10 +402,15 @@ mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_
                  strerror(errno), path);
     remove(tmp);
     free(tmp);
-    return MSS_ERR_FILE_IO;
+    return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
   }
   free(tmp);
   return MSS_OK;
 }
 
 #endif
+
+mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_t err_size) {
+  char why[MSS__FILE_ERROR_MAX] = "";
+  return mss__refuse_text(NULL, mss__save_file(w, path, why, sizeof why), why, err, err_size);
+}

@@ -143,30 +143,37 @@ static mss_result mss__validate(const mss_setting_info* s, const double* v, char
   return MSS_OK;
 }
 
+#define MSS__NO_SETTING "there is no setting %ld (there are %ld)"
+
 mss_result mss_def_get_setting(const mss_world_def* def, int32_t i, double* values) {
-  if (!def || !values) return MSS_ERR_NULL;
-  if (i < 0 || i >= MSS__SETTING_COUNT) return MSS_ERR_BAD_VALUE;
+  if (!def || !values) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
+  if (i < 0 || i >= MSS__SETTING_COUNT) {
+    return mss__refuse(NULL, MSS_ERR_BAD_VALUE, MSS__NO_SETTING, (long)i, (long)MSS__SETTING_COUNT);
+  }
   mss__get(def, &mss__settings[i], values);
   return MSS_OK;
 }
 
 mss_result mss_def_set_setting(mss_world_def* def, int32_t i, const double* values, char* err, size_t err_size) {
+  char why[MSS_ERROR_MESSAGE_MAX];
   mss_result r;
   mss__say(err, err_size, "%s", "");
-  if (!def || !values) return MSS_ERR_NULL;
+  if (!def || !values) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
   if (i < 0 || i >= MSS__SETTING_COUNT) {
-    mss__say(err, err_size, "there is no setting %ld (there are %ld)", (long)i, (long)MSS__SETTING_COUNT);
-    return MSS_ERR_BAD_VALUE;
+    mss__say(why, sizeof why, MSS__NO_SETTING, (long)i, (long)MSS__SETTING_COUNT);
+    return mss__refuse_text(NULL, MSS_ERR_BAD_VALUE, why, err, err_size);
   }
-  r = mss__validate(&mss__settings[i], values, err, err_size);
-  if (r == MSS_OK) mss__put(def, &mss__settings[i], values);
-  return r;
+  r = mss__validate(&mss__settings[i], values, why, sizeof why);
+  if (r != MSS_OK) return mss__refuse_text(NULL, r, why, err, err_size);
+  mss__put(def, &mss__settings[i], values);
+  return MSS_OK;
 }
 
 mss_result mss_def_check(const mss_world_def* def, char* err, size_t err_size) {
+  char why[MSS_ERROR_MESSAGE_MAX];
   int32_t i;
   mss__say(err, err_size, "%s", "");
-  if (!def) return MSS_ERR_NULL;
+  if (!def) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
   for (i = 0; i < MSS__SETTING_COUNT; i++) {
     const mss_setting_info* s = &mss__settings[i];
     double v[4];
@@ -179,12 +186,12 @@ mss_result mss_def_check(const mss_world_def* def, char* err, size_t err_size) {
       unsigned char byte;
       memcpy(&byte, (const char*)def + s->offset, 1);
       if (byte > 1) {
-        mss__say(err, err_size, "%s holds %u, not a bool", s->name, (unsigned)byte);
-        return MSS_ERR_BAD_VALUE;
+        mss__say(why, sizeof why, "%s holds %u, not a bool", s->name, (unsigned)byte);
+        return mss__refuse_text(NULL, MSS_ERR_BAD_VALUE, why, err, err_size);
       }
     }
-    r = mss__validate(s, v, err, err_size);
-    if (r != MSS_OK) return r;
+    r = mss__validate(s, v, why, sizeof why);
+    if (r != MSS_OK) return mss__refuse_text(NULL, r, why, err, err_size);
   }
   return MSS_OK;
 }

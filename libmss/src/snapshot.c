@@ -3,8 +3,8 @@
 #include "world_internal.h"
 
 mss_result mss_world_backup(mss_world* w) {
-  if (!w) return MSS_ERR_NULL;
-  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (w->drag_target >= 0) return mss__refuse(w, MSS_ERR_DRAG_ACTIVE, NULL);
   memcpy(w->bx, w->s.x, 2 * (size_t)w->s.n_particles * sizeof(double));
   memcpy(w->bv, w->s.v, 2 * (size_t)w->s.n_particles * sizeof(double));
   w->backup_n = w->s.n_particles;
@@ -13,9 +13,9 @@ mss_result mss_world_backup(mss_world* w) {
 
 mss_result mss_world_restore_backup(mss_world* w) {
   int32_t i, count;
-  if (!w) return MSS_ERR_NULL;
-  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
-  if (w->backup_n < 0) return MSS_ERR_NO_BACKUP;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (w->drag_target >= 0) return mss__refuse(w, MSS_ERR_DRAG_ACTIVE, NULL);
+  if (w->backup_n < 0) return mss__refuse(w, MSS_ERR_NO_BACKUP, NULL);
   /* particles added after the backup keep their state */
   count = w->backup_n < w->s.n_particles ? w->backup_n : w->s.n_particles;
   mss__history_begin(w);
@@ -37,7 +37,7 @@ bool mss_world_has_backup(const mss_world* w) {
 
 mss_result mss_world_mark_initial(mss_world* w) {
   int dragging;
-  if (!w) return MSS_ERR_NULL;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
   /* the drag anchor and its spring are the last ones: leave them out */
   dragging = w->drag_target >= 0;
   mss__scene_copy_prefix(&w->initial, &w->s, w->s.n_particles - dragging, w->s.n_springs - dragging);
@@ -46,8 +46,8 @@ mss_result mss_world_mark_initial(mss_world* w) {
 }
 
 mss_result mss_world_restore_initial(mss_world* w) {
-  if (!w) return MSS_ERR_NULL;
-  if (w->drag_target >= 0) return MSS_ERR_DRAG_ACTIVE;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (w->drag_target >= 0) return mss__refuse(w, MSS_ERR_DRAG_ACTIVE, NULL);
   if (w->has_initial) {
     const mss_result r = mss__world_prepare_scene(w, &w->initial);
     if (r != MSS_OK) return r;

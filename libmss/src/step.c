@@ -41,7 +41,7 @@ MSS__CLONES static mss_result mss__check_state_refresh_inv_mass_keep(mss_world* 
     bad |= (uint64_t)(probe != 0.0) | (uint64_t)!(m > 0.0) | (uint64_t)!(r >= 0.0) | (uint64_t)(nail > 1);
     inv_mass[i] = nail ? 0.0 : im;
   }
-  if (bad) return MSS_ERR_BAD_STATE;
+  if (bad) return mss__refuse_bad_state(w, w);
   if (keep) {
     memcpy(x0, x, 2 * (size_t)n * sizeof(double));
     memcpy(v0, v, 2 * (size_t)n * sizeof(double));
@@ -314,10 +314,12 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   int32_t s;
   bool was_initial;
   mss_result r;
-  if (!w) return MSS_ERR_NULL;
-  if (!mss__finite(dt) || !(dt > 0.0) || substeps < 1) return MSS_ERR_BAD_STEP;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (!mss__finite(dt) || !(dt > 0.0) || substeps < 1 || substeps > MSS_MAX_SUBSTEPS) {
+    return mss__refuse_step(w, MSS_ERR_BAD_STEP, dt, substeps);
+  }
   h = dt / substeps;
-  if (!(h > 0.0)) return MSS_ERR_BAD_STEP;
+  if (!(h > 0.0)) return mss__refuse_step(w, MSS_ERR_BAD_STEP, dt, substeps);
   r = mss__check_state_refresh_inv_mass_keep(w, true);
   if (r != MSS_OK) return r;
   was_initial = w->has_initial;
@@ -362,7 +364,7 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
       for (s = 0; s < substeps; s++) mss__substep_rk4(w, h);
       break;
     default:
-      return MSS_ERR_BAD_INTEGRATOR;
+      return mss__refuse(w, MSS_ERR_BAD_INTEGRATOR, "integrator %d", (int)w->s.def.integrator);
   }
 
   if (!mss__state_finite(w)) r = MSS_ERR_UNSTABLE;
@@ -374,6 +376,7 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
     memcpy(w->s.x, w->x0, bytes);
     memcpy(w->s.v, w->v0, bytes);
     w->has_initial = was_initial; /* a failed first step records nothing */
+    return mss__refuse_step(w, r, dt, substeps);
   }
   return r;
 }
@@ -394,19 +397,21 @@ mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t m
   const size_t bytes = 2 * (size_t)(w ? w->s.n_particles : 0) * sizeof(double);
   double hmax, need, floor = 0.0, scale = 0.0, before;
   int32_t n;
-  if (!w) return MSS_ERR_NULL;
-  if (!mss__finite(dt) || !(dt > 0.0)) return MSS_ERR_BAD_STEP;
-  if (!mss__finite(safety)) return MSS_ERR_NOT_FINITE;
-  if (!(safety > 0.0) || safety > 1.0 || max_substeps < 1) return MSS_ERR_BAD_VALUE;
-  if (mss__check_state_refresh_inv_mass_keep(w, false) != MSS_OK) return MSS_ERR_BAD_STATE;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (!mss__finite(dt) || !(dt > 0.0)) return mss__refuse_auto(w, MSS_ERR_BAD_STEP, dt, safety, max_substeps, 0.0);
+  if (!mss__finite(safety)) return mss__refuse_auto(w, MSS_ERR_NOT_FINITE, dt, safety, max_substeps, 0.0);
+  if (!(safety > 0.0) || safety > 1.0 || max_substeps < 1 || max_substeps > MSS_MAX_SUBSTEPS) {
+    return mss__refuse_auto(w, MSS_ERR_BAD_VALUE, dt, safety, max_substeps, 0.0);
+  }
+  if (mss__check_state_refresh_inv_mass_keep(w, false) != MSS_OK) return mss__refused(w, MSS_ERR_BAD_STATE);
   hmax = safety * mss__max_stable_dt(w, w->f);
-  if (!(hmax > 0.0)) return MSS_ERR_SUBSTEP_CAP;
+  if (!(hmax > 0.0)) return mss__refuse_auto(w, MSS_ERR_SUBSTEP_CAP, dt, safety, max_substeps, hmax);
   need = ceil(dt / hmax);
-  if (need > (double)max_substeps) return MSS_ERR_SUBSTEP_CAP;
+  if (need > (double)max_substeps) return mss__refuse_auto(w, MSS_ERR_SUBSTEP_CAP, dt, safety, max_substeps, hmax);
   n = need < 1.0 ? 1 : (int32_t)need;
   /* ceil() of a rounded quotient can land one short: make sure h <= hmax */
   while (n < max_substeps && dt / n > hmax) n++;
-  if (dt / n > hmax) return MSS_ERR_SUBSTEP_CAP;
+  if (dt / n > hmax) return mss__refuse_auto(w, MSS_ERR_SUBSTEP_CAP, dt, safety, max_substeps, hmax);
   mss__energy_floor(w, &floor, &scale);
   before = mss__available_energy_above(w, floor);
   if (!w->auto_armed) {
@@ -427,7 +432,7 @@ mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t m
     memcpy(w->s.x, w->x0, bytes);
     memcpy(w->s.v, w->v0, bytes);
     w->has_initial = was_initial;
-    if (n >= max_substeps) return MSS_ERR_UNSTABLE;
+    if (n >= max_substeps) return mss__refuse_step(w, MSS_ERR_UNSTABLE, dt, n);
     n = n > max_substeps / 2 ? max_substeps : 2 * n;
   }
   if (out_substeps) *out_substeps = n;
@@ -436,7 +441,7 @@ mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t m
 
 mss_result mss_world_step_frame(mss_world* w, double dt, int32_t* out_substeps) {
   mss_result r;
-  if (!w) return MSS_ERR_NULL;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
   if (w->s.def.auto_substeps) {
     return mss_world_step_auto(w, dt, MSS_AUTO_SAFETY_DEFAULT, MSS_AUTO_MAX_SUBSTEPS_DEFAULT, out_substeps);
   }
@@ -446,7 +451,7 @@ mss_result mss_world_step_frame(mss_world* w, double dt, int32_t* out_substeps) 
 }
 
 mss_result mss_world_solver_info(const mss_world* w, mss_solver_info* out) {
-  if (!w || !out) return MSS_ERR_NULL;
+  if (!w || !out) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
   *out = w->solver;
   return MSS_OK;
 }

@@ -15,7 +15,7 @@ bool mss__mass_ok(double m) {
 mss_result mss__check_walls(const mss_walls* walls) {
   if (!mss__finite(walls->xmin) || !mss__finite(walls->ymin) || !mss__finite(walls->xmax) ||
       !mss__finite(walls->ymax) || !(walls->xmin < walls->xmax) || !(walls->ymin < walls->ymax)) {
-    return MSS_ERR_BAD_WALLS;
+    return MSS_ERR_BAD_WALLS; /* a test, not a refusal: mss__normalized asks it */
   }
   return MSS_OK;
 }
@@ -41,18 +41,18 @@ mss_result mss_world_create(const mss_world_def* def, mss_world** out) {
   bool failed = false;
   size_t p2;
   int32_t rows_p, rows_s;
-  if (!def || !out) return MSS_ERR_NULL;
+  if (!def || !out) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
   r = mss_def_check(def, NULL, 0);
   if (r != MSS_OK) return r;
   w = calloc(1, sizeof *w);
-  if (!w) return MSS_ERR_NO_MEMORY;
+  if (!w) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   mss__history_init(w);
   rows_p = def->particle_capacity + 1;
   rows_s = def->spring_capacity + 1;
   p2 = 2 * (size_t)rows_p;
   if (mss__scene_alloc(&w->s, rows_p, rows_s) != MSS_OK) {
     mss_world_destroy(w);
-    return MSS_ERR_NO_MEMORY;
+    return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   }
   w->s.def = mss__normalized(def);
   w->created = w->s.def;
@@ -69,7 +69,7 @@ mss_result mss_world_create(const mss_world_def* def, mss_world** out) {
       mss__scene_alloc(&w->initial, rows_p, rows_s) != MSS_OK ||
       mss__ensure_scratch(w, def->integrator) != MSS_OK) {
     mss_world_destroy(w);
-    return MSS_ERR_NO_MEMORY;
+    return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   }
   w->drag_target = -1;
   w->drag_anchor = -1;
@@ -104,7 +104,7 @@ mss_result mss__ensure_scratch(mss_world* w, mss_integrator integrator) {
   if ((integrator == MSS_IMPLICIT || integrator == MSS_RK4) && !w->scratch) {
     /* eight state-sized vectors and four per-spring arrays */
     w->scratch = calloc(8 * 2 * (size_t)w->s.particle_rows + 4 * (size_t)w->s.spring_rows, sizeof(double));
-    if (!w->scratch) return MSS_ERR_NO_MEMORY;
+    if (!w->scratch) return mss__refuse(w, MSS_ERR_NO_MEMORY, NULL);
   }
   return MSS_OK;
 }
@@ -131,7 +131,7 @@ void mss__world_set_scene(mss_world* w, const mss_scene* scene) {
 }
 
 mss_result mss_world_get_def(const mss_world* w, mss_world_def* out) {
-  if (!w || !out) return MSS_ERR_NULL;
+  if (!w || !out) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
   *out = w->s.def;
   return MSS_OK;
 }
@@ -152,16 +152,23 @@ void mss__guard_reset(mss_world* w) {
 mss_result mss_world_set_def(mss_world* w, const mss_world_def* def) {
   mss_result r;
   int32_t j;
-  if (!w || !def) return MSS_ERR_NULL;
+  if (!w || !def) return mss__refuse(w, MSS_ERR_NULL, NULL);
   r = mss_def_check(def, NULL, 0);
-  if (r != MSS_OK) return r;
+  if (r != MSS_OK) return mss__refused(w, r);
   if (def->particle_capacity != w->s.def.particle_capacity || def->spring_capacity != w->s.def.spring_capacity) {
-    return MSS_ERR_BAD_VALUE; /* fixed at creation */
+    return mss__refuse(w, MSS_ERR_BAD_VALUE,
+                       "capacities %ld and %ld: they are fixed at creation, and this world has %ld and %ld",
+                       (long)def->particle_capacity, (long)def->spring_capacity, (long)w->s.def.particle_capacity,
+                       (long)w->s.def.spring_capacity);
   }
   if (def->stiffness != w->s.def.stiffness) {
     /* a huge K over a short rest length would give k = inf (found by tests/fuzz/fuzz_api) */
     for (j = 0; j < w->s.n_springs; j++) {
-      if (w->s.derived[j] && !mss__finite(def->stiffness / w->s.rest[j])) return MSS_ERR_BAD_VALUE;
+      if (w->s.derived[j] && !mss__finite(def->stiffness / w->s.rest[j])) {
+        char k[32], l[32];
+        return mss__refuse(w, MSS_ERR_BAD_VALUE, "stiffness %s over the rest length %s of spring %ld gives k = K / l = inf",
+                           MSS__NUM(k, def->stiffness), MSS__NUM(l, w->s.rest[j]), (long)j);
+      }
     }
   }
   r = mss__ensure_scratch(w, def->integrator);
@@ -178,7 +185,7 @@ mss_result mss_world_set_def(mss_world* w, const mss_world_def* def) {
 /* One field of the settings, through mss_world_set_def. */
 #define MSS__SETTER(body)            \
   mss_world_def d;                   \
-  if (!w) return MSS_ERR_NULL;       \
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);          \
   d = w->s.def;                      \
   body;                              \
   return mss_world_set_def(w, &d)
@@ -200,9 +207,12 @@ mss_result mss_world_set_contact_epsilon(mss_world* w, double eps) { MSS__SETTER
 mss_result mss_world_set_drag_stiffness(mss_world* w, double k) { MSS__SETTER(d.drag_stiffness = k); }
 
 mss_result mss_world_set_energy_guard(mss_world* w, bool on, double factor) {
-  if (!w) return MSS_ERR_NULL;
-  if (!mss__finite(factor)) return MSS_ERR_NOT_FINITE;
-  if (factor <= 1.0) return MSS_ERR_BAD_VALUE;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (!mss__finite(factor) || factor <= 1.0) {
+    char f[32];
+    return mss__refuse(w, mss__finite(factor) ? MSS_ERR_BAD_VALUE : MSS_ERR_NOT_FINITE,
+                       "energy guard factor %s must be finite and > 1", MSS__NUM(f, factor));
+  }
   w->guard_on = on;
   w->guard_factor = factor;
   mss__guard_reset(w);

@@ -39,7 +39,7 @@ extern "C" {
   X(MSS_ERR_SELF_SPRING,    7, "a spring must join two different particles") \
   X(MSS_ERR_DUPLICATE,      8, "a spring already joins these two particles") \
   X(MSS_ERR_FULL,           9, "the world is full: create it with a larger capacity") \
-  X(MSS_ERR_BAD_STEP,      10, "dt must be finite and > 0 and substeps must be >= 1") \
+  X(MSS_ERR_BAD_STEP,      10, "dt must be finite and > 0, and substeps from 1 to MSS_MAX_SUBSTEPS") \
   X(MSS_ERR_UNSTABLE,      11, "the step went unstable (non-finite or runaway energy); the state before the step was restored") \
   X(MSS_ERR_NO_BACKUP,     12, "undo needs a backup first: call backup before undo") \
   X(MSS_ERR_NO_DRAG,       13, "no drag is in progress: begin a drag first") \
@@ -68,6 +68,26 @@ typedef enum mss_result {
 /* The message of a status code: a full sentence, never NULL ("unknown status
  * code" for a value outside the table). */
 MSS_API const char* mss_result_string(mss_result code);
+
+/* Messages that name the value. Every call that fails writes a sentence
+ * into a buffer of the calling thread: the code's message (mss_result_string)
+ * and, in parentheses, what was refused with its value, such as "particle or
+ * spring index is out of range (particle 7: the world has 5, numbered from
+ * 0)" or "a parameter is out of its allowed range (restitution 2 is outside
+ * [0, 1])"; a refusal with no value to name (a NULL pointer, a drag in
+ * progress, out of memory) gives the sentence alone. mss_last_error()
+ * returns this thread's message of its last failed call, of any function,
+ * with or without a world (creation, loading, the settings table): read it
+ * right after the call. A successful call leaves it as it was (as errno);
+ * it is "" before the thread's first failure. Never NULL, at most
+ * MSS_ERROR_MESSAGE_MAX bytes with the NUL (longer text is cut). The
+ * buffer is thread-local (C11 _Thread_local, __thread or
+ * __declspec(thread)); a library built with MSS_NO_THREAD_LOCAL defined, or
+ * by a compiler with none of these, shares one buffer between threads, and
+ * then only mss_world_last_error() (mss.h) is exact while threads fail at
+ * once. The pointer stays valid for the thread's life. */
+#define MSS_ERROR_MESSAGE_MAX 1024
+MSS_API const char* mss_last_error(void);
 
 /* The library's version as "MAJOR.MINOR.PATCH". */
 MSS_API const char* mss_version_string(void);

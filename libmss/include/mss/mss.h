@@ -101,6 +101,17 @@ MSS_API mss_result mss_world_create(const mss_world_def* def, mss_world** out);
 /* Frees the world and all its arrays. NULL is allowed. */
 MSS_API void mss_world_destroy(mss_world* w);
 
+/* The message (base.h: mss_last_error) of the last call on w that failed
+ * among the calls that take a non-const `mss_world*` w (those that change
+ * it: setters, edits, steps, loads into it); a successful call leaves it as
+ * it was, and it is "" until the first failure. Calls that only read w
+ * (`const mss_world*`) write only the thread's mss_last_error(), since
+ * several threads may run them at once. Never NULL; valid until w is
+ * destroyed, and overwritten by w's next failure. NULL w: mss_last_error().
+ * Threads: it reads w; call it as the other reading calls (not while
+ * another thread changes w). */
+MSS_API const char* mss_world_last_error(const mss_world* w);
+
 /* The world's current settings (capacities and every parameter) into *out. */
 MSS_API mss_result mss_world_get_def(const mss_world* w, mss_world_def* out);
 
@@ -232,7 +243,9 @@ MSS_API mss_result mss_world_remove_spring(mss_world* w, int32_t j, int32_t* spr
 
 /* Advances the world by dt seconds in `substeps` equal sub-steps of the
  * world's integrator, applying the walls after every sub-step.
- * Errors: NULL, BAD_STEP, BAD_STATE (a value written through a state array is
+ * Errors: NULL, BAD_STEP (dt not finite or <= 0, substeps outside [1,
+ * MSS_MAX_SUBSTEPS]: one call does at most a million sub-steps, so a call
+ * has a bound on its time; call again for more), BAD_STATE (a value written through a state array is
  * invalid; nothing moved), UNSTABLE (a value went non-finite, or the energy
  * ran away while the energy guard is on: the state before the call is
  * restored), NOT_CONVERGED (implicit Euler's solve did not reach its
@@ -259,7 +272,8 @@ MSS_API mss_result mss_world_step(mss_world* w, double dt, int32_t substeps);
  * estimate is linear and taken at the frame's start; the check catches what
  * it misses (springs compressed within the frame). n goes to *out_substeps
  * (may be NULL). safety in (0, 1]. Costs two energy passes per frame on top
- * of the steps. Errors: those of mss_world_step, BAD_VALUE, SUBSTEP_CAP (no
+ * of the steps. Errors: those of mss_world_step, BAD_VALUE (safety, or
+ * max_substeps outside [1, MSS_MAX_SUBSTEPS]), SUBSTEP_CAP (no
  * n <= max_substeps is below the estimate; nothing moved), UNSTABLE (even
  * max_substeps heated the frame; the state before it was restored). */
 MSS_API mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t max_substeps,

@@ -60,7 +60,7 @@ typedef struct mss_walls {
 #define MSS_DEFAULT_WALLS {-1.0, -1.0, 1.0, 1.0}
 #define MSS_MAX_CAPACITY (INT32_MAX / 4) /* indices are int32, and 2 * capacity must fit too */
 #define MSS_THREADS_MAX 256
-#define MSS_MAX_SUBSTEPS 1000000 /* the most sub-steps a frame of mss_world_step_frame takes */
+#define MSS_MAX_SUBSTEPS 1000000 /* the most sub-steps one call takes (mss_world_step, _step_auto, _step_frame) */
 #define MSS_SETTING_FIXED 1
 #define MSS_SETTING_RUNTIME 2
 

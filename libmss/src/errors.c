@@ -1,0 +1,106 @@
+/* Error messages: the one place a refusal is worded and stored. Every
+ * `return MSS_ERR_...` of the library goes through mss__refuse (or a helper
+ * below that calls it), which writes "<the code's sentence> (<what was
+ * refused, with its value>)" into the calling thread's buffer
+ * (mss_last_error) and, for a call on a world, into that world's
+ * (mss_world_last_error). */
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+#include "world_internal.h"
+
+/* The thread's buffer: C99 has no thread_local; C11's _Thread_local, GCC's
+ * and clang's __thread, or MSVC's __declspec(thread). Without any of them
+ * (MSS_NO_THREAD_LOCAL) one buffer is shared by every thread, so a message
+ * of another thread's failure may replace this thread's (base.h). */
+#if defined(MSS_NO_THREAD_LOCAL)
+#  define MSS__THREAD_LOCAL
+#elif defined(__STDC_VERSION__) && __STDC_VERSION__ >= 201112L && !defined(__STDC_NO_THREADS__)
+#  define MSS__THREAD_LOCAL _Thread_local
+#elif defined(__GNUC__) || defined(__clang__)
+#  define MSS__THREAD_LOCAL __thread
+#elif defined(_MSC_VER)
+#  define MSS__THREAD_LOCAL __declspec(thread)
+#else
+#  define MSS__THREAD_LOCAL
+#endif
+
+static MSS__THREAD_LOCAL char mss__thread_error[MSS_ERROR_MESSAGE_MAX];
+static MSS__THREAD_LOCAL char mss__thread_detail[MSS_ERROR_MESSAGE_MAX]; /* the part in parentheses */
+
+const char* mss_last_error(void) { return mss__thread_error; }
+
+const char* mss_world_last_error(const mss_world* w) { return w ? w->last_error : mss__thread_error; }
+
+mss_result mss__refuse(mss_world* w, mss_result code, const char* fmt, ...) {
+  char detail[MSS_ERROR_MESSAGE_MAX];
+  detail[0] = '\0';
+  if (fmt) {
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(detail, sizeof detail, fmt, ap);
+    va_end(ap);
+  }
+  memcpy(mss__thread_detail, detail, sizeof detail);
+  if (detail[0]) {
+    snprintf(mss__thread_error, sizeof mss__thread_error, "%s (%s)", mss_result_string(code), detail);
+  } else {
+    snprintf(mss__thread_error, sizeof mss__thread_error, "%s", mss_result_string(code));
+  }
+  if (w) memcpy(w->last_error, mss__thread_error, sizeof w->last_error);
+  return code;
+}
+
+mss_result mss__refused(mss_world* w, mss_result code) {
+  if (w && code != MSS_OK) memcpy(w->last_error, mss__thread_error, sizeof w->last_error);
+  return code;
+}
+
+mss_result mss__refuse_index(mss_world* w, const char* what, long long i, long long count) {
+  return mss__refuse(w, MSS_ERR_BAD_INDEX, "%s %lld: the world has %lld, numbered from 0", what, i, count);
+}
+
+const char* mss__last_detail(void) { return mss__thread_detail; }
+
+const char* mss__num(char* buf, size_t size, double v) {
+  mss__format_number(buf, size, v);
+  return buf;
+}
+
+mss_result mss__refuse_full(mss_world* w, const char* what, long long count, long long capacity) {
+  return mss__refuse(w, MSS_ERR_FULL, "%lld %s would not fit: the capacity is %lld", count, what, capacity);
+}
+
+mss_result mss__refuse_batch(mss_world* w, const char* what, long long n) {
+  return mss__refuse(w, MSS_ERR_BAD_VALUE, "a batch of %lld %s: the count must be >= 0", n, what);
+}
+
+mss_result mss__refuse_step(mss_world* w, mss_result code, double dt, long substeps) {
+  char t[32];
+  const mss_solver_info* s = w ? &w->solver : NULL;
+  if (code == MSS_ERR_BAD_STEP) {
+    return mss__refuse(w, code, "dt %s, substeps %ld; MSS_MAX_SUBSTEPS is %d", MSS__NUM(t, dt), substeps, MSS_MAX_SUBSTEPS);
+  }
+  if (code == MSS_ERR_NOT_CONVERGED && s) {
+    char r[32];
+    return mss__refuse(w, code, "dt %s in %ld sub-steps: residual %s after %ld iterations (the cap)", MSS__NUM(t, dt),
+                       substeps, MSS__NUM(r, s->residual), (long)s->iterations);
+  }
+  return mss__refuse(w, code, "dt %s in %ld sub-steps", MSS__NUM(t, dt), substeps);
+}
+
+mss_result mss__refuse_auto(mss_world* w, mss_result code, double dt, double safety, long max_substeps, double hmax) {
+  char a[32], b[32], c[32];
+  if (code == MSS_ERR_SUBSTEP_CAP) {
+    return mss__refuse(w, code, "dt %s needs sub-steps of at most %s s, more than max_substeps %ld", MSS__NUM(a, dt),
+                       MSS__NUM(b, hmax), max_substeps);
+  }
+  return mss__refuse(w, code, "dt %s, safety %s, max_substeps %ld: dt finite and > 0, safety in (0, 1], max_substeps in [1, %d]",
+                     MSS__NUM(a, dt), MSS__NUM(c, safety), max_substeps, MSS_MAX_SUBSTEPS);
+}
+
+mss_result mss__refuse_text(mss_world* w, mss_result code, const char* why, char* err, size_t err_size) {
+  if (code == MSS_OK) return code;
+  if (err && err_size > 0) snprintf(err, err_size, "%s", why);
+  return mss__refuse(w, code, why[0] ? "%s" : NULL, why);
+}
