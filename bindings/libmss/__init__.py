@@ -11,7 +11,8 @@ package re-exports it and adds ready-made scene builders.
 (5, 2)
 
 Errors: every C status code is raised as a subclass of :class:`Error` with the
-C library's message: :class:`BadValueError` (also a ``ValueError``),
+C library's message, which names what was refused and its value (the text of
+``w.last_error`` and :func:`last_error`): :class:`BadValueError` (also a ``ValueError``),
 :class:`BadIndexError` (also an ``IndexError``), :class:`CapacityError`,
 :class:`UnstableError`, :class:`StateError` (also a ``RuntimeError``),
 :class:`OutOfMemoryError` (also a ``MemoryError``), and for scene files
@@ -50,6 +51,7 @@ from ._libmss import (
     UnstableError,
     World,
     __version__,
+    last_error,
     load,
     load_text,
     result_message,
@@ -94,6 +96,7 @@ __all__ = [
     "load",
     "load_text",
     "result_message",
+    "last_error",
 ]
 
 # World.run, written in Python over World.step (the recording and the progress bar)

@@ -111,11 +111,4 @@ std::string to_path(py::handle path) {
   return fs.cast<std::string>();
 }
 
-void check_index(mss_result r, const char* what, long long i, int32_t count) {
-  if (r == MSS_ERR_BAD_INDEX) {
-    fail(r, std::string(what) + " " + std::to_string(i) + ": the world has " + std::to_string(count) + ", numbered from 0");
-  }
-  check(r);
-}
-
 }  // namespace mss_py

@@ -51,8 +51,4 @@ py::object make_range(int32_t first, int32_t n);
 // A str, bytes or os.PathLike as the C library's path (the file system's bytes).
 std::string to_path(py::handle path);
 
-// check(), and for BAD_INDEX a message naming the index and the count:
-// "particle 7: the world has 5, numbered from 0".
-void check_index(mss_result r, const char* what, long long i, int32_t count);
-
 }  // namespace mss_py

@@ -62,8 +62,7 @@ PyObject* exception_type_for(mss_result code) {
 
 void set_python_error(const MssError& e) {
   PyObject* type = exception_type_for(e.code());
-  std::string message = mss_result_string(e.code());
-  if (!e.detail().empty()) message += " (" + e.detail() + ")";
+  const std::string& message = e.message();
   // a message may quote bytes from a file, or be cut inside a character:
   // decode it leniently so the libmss error, not a UnicodeDecodeError, arrives
   PyObject* text = PyUnicode_DecodeUTF8(message.data(), static_cast<Py_ssize_t>(message.size()), "replace");
@@ -97,7 +96,8 @@ void init_errors(py::module_& m) {
   g_exc.error = new_exception(
       m, "Error", py::make_tuple(exc_base),
       "Base class of every error libmss raises. `code` is the C status code (an int) and `name` its C name "
-      "(e.g. 'MSS_ERR_FULL'); the message is the C library's (mss_result_string).");
+      "(e.g. 'MSS_ERR_FULL'); the message is the C library's (mss_last_error): the code's sentence "
+      "(mss_result_string) and, in parentheses, what was refused with its value.");
   py::handle err(g_exc.error);
   g_exc.value = new_exception(m, "BadValueError", py::make_tuple(err, py::handle(PyExc_ValueError)),
                               "A value was rejected: NaN or infinity, a bad mass, radius, step, stiffness, "
@@ -131,6 +131,10 @@ void init_errors(py::module_& m) {
     }
   });
 
+  m.def(
+      "last_error", [] { return std::string(mss_last_error()); },
+      "The C library's message of this thread's last failed call (mss_last_error): the text of the "
+      "exception it raised. '' before the first failure; a success leaves it as it was.");
   m.def("result_message", [](int code) { return std::string(mss_result_string(static_cast<mss_result>(code))); },
         py::arg("code"), "The C library's message for status code `code` (mss_result_string).");
 }

@@ -31,15 +31,15 @@ void init_world_edit(py::class_<World>& world) {
             "The index of the spring whose segment is nearest (x, y) within `radius` m, ties to the lower index, "
             "or None (mss_world_pick_spring). The drag spring is never picked; the default radius is pick's.");
   world.def(
-      "nail", [](World& W, long long i) { check_index(mss_world_nail(W.get(), to_index(i)), "particle", i, W.particles()); }, py::arg("i"),
+      "nail", [](World& W, long long i) { check(mss_world_nail(W.get(), to_index(i))); }, py::arg("i"),
       "Nail particle i: it keeps its position and has zero velocity. Raises BadIndexError, StateError (the drag "
       "anchor).");
   world.def(
-      "unnail", [](World& W, long long i) { check_index(mss_world_unnail(W.get(), to_index(i)), "particle", i, W.particles()); }, py::arg("i"),
+      "unnail", [](World& W, long long i) { check(mss_world_unnail(W.get(), to_index(i))); }, py::arg("i"),
       "Free particle i. Raises BadIndexError, StateError (the drag anchor).");
   world.def(
       "toggle_nail", [](World& W, long long i) {
-        check_index(mss_world_toggle_nail(W.get(), to_index(i)), "particle", i, W.particles());
+        check(mss_world_toggle_nail(W.get(), to_index(i)));
       },
       py::arg("i"), "Nail particle i if it is free, free it if it is nailed. Raises as nail.");
   world.def(
@@ -48,7 +48,7 @@ void init_world_edit(py::class_<World>& world) {
   world.def(
       "begin_drag",
       [](World& W, long long i, double x, double y) {
-        check_index(mss_world_begin_drag(W.get(), to_index(i), x, y), "particle", i, W.particles());
+        check(mss_world_begin_drag(W.get(), to_index(i), x, y));
       },
       py::arg("i"), py::arg("x"), py::arg("y"),
       "Start dragging particle i toward (x, y) m: a temporary nailed anchor particle (always the last one) is "

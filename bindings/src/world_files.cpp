@@ -10,21 +10,17 @@ namespace mss_py {
 
 namespace {
 
-// Calls a scene-file function that reports details into an error buffer,
-// without the GIL; the detail (file, line, what) goes into the exception
-// message.
+// Calls a scene-file function without the GIL; its detail (file, line,
+// what) is in the C message the exception carries (mss_last_error), so the
+// error buffer is not needed.
 template <typename F>
 void check_with_detail(F&& call) {
-  char err[1024] = "";
-  const mss_result r = without_gil([&] { return call(err, sizeof err); });
-  if (r != MSS_OK) fail(r, err);
+  check(without_gil([&] { return call(nullptr, 0); }));
 }
 
 template <typename F>
 void check_with_detail(const World& W, F&& call) {
-  char err[1024] = "";
-  const mss_result r = W.without_gil([&] { return call(err, sizeof err); });
-  if (r != MSS_OK) fail(r, err);
+  check(W.without_gil([&] { return call(nullptr, 0); }));
 }
 
 std::string scene_text(const World& W) {

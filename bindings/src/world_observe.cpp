@@ -58,6 +58,11 @@ void init_energy(py::module_& m) {
 
 void init_world_observe(py::class_<World>& world) {
   world.def("__repr__", [](const World& W) { return world_repr(W); });
+  world.def_property_readonly(
+      "last_error", [](const World& W) { return std::string(mss_world_last_error(W.get())); },
+      "The C library's message of the last call that failed among those that change this world "
+      "(mss_world_last_error): the text of the exception it raised. '' before the first failure; a "
+      "success leaves it as it was. Calls that only read the world (pick, save) set libmss.last_error().");
 
   // -- observing
   world.def(

@@ -88,8 +88,7 @@ Returns the new indices as a range. Raises as add_particle.)doc");
           s.stiffness = *stiffness;
         }
         int32_t index = -1;
-        check_index(mss_world_add_spring(W.get(), &s, &index), "particle", s.a < 0 || s.a >= W.particles() ? i : j,
-                    W.particles());
+        check(mss_world_add_spring(W.get(), &s, &index));
         return index;
       },
       py::arg("i"), py::arg("j"), py::arg("stiffness") = py::none(), py::arg("rest_length") = py::none(),
@@ -139,9 +138,8 @@ or m values in m. Returns the new indices as a range. Raises as add_spring.)doc"
         } else if (index >= 0 && index < W.springs()) {
           rest = mss_world_rest_lengths(W.get())[index];
         }
-        check_index(stiffness ? mss_world_set_spring_stiffness(W.get(), index, rest, *stiffness)
-                              : mss_world_set_spring_derived(W.get(), index, rest),
-                    "spring", s, W.springs());
+        check(stiffness ? mss_world_set_spring_stiffness(W.get(), index, rest, *stiffness)
+                              : mss_world_set_spring_derived(W.get(), index, rest));
       },
       py::arg("s"), py::arg("rest_length") = py::none(), py::arg("stiffness") = py::none(),
       "Change spring s (mss_world_set_spring): rest_length in m (None keeps it) and stiffness k in N/m "

@@ -34,9 +34,8 @@ void init_world_remove(py::module_& m, py::class_<World>& world) {
       [](World& W, long long i) {
         const int32_t n = W.particles(), springs = W.springs();
         IndexMap particle_map(n), spring_map(springs);
-        check_index(mss_world_remove_particle(W.get(), to_index(i), particle_map.mutable_data(), n,
-                                              spring_map.mutable_data(), springs),
-                    "particle", i, n);
+        check(mss_world_remove_particle(W.get(), to_index(i), particle_map.mutable_data(), n,
+                                              spring_map.mutable_data(), springs));
         return py::reinterpret_borrow<py::object>(g_particle_removal)(particle_map, spring_map);
       },
       py::arg("i"),
@@ -54,8 +53,7 @@ the count), StateError (while dragging: the anchor cannot be removed).)doc");
       [](World& W, long long j) {
         const int32_t springs = W.springs();
         IndexMap spring_map(springs);
-        check_index(mss_world_remove_spring(W.get(), to_index(j), spring_map.mutable_data(), springs), "spring", j,
-                    springs);
+        check(mss_world_remove_spring(W.get(), to_index(j), spring_map.mutable_data(), springs));
         return spring_map;
       },
       py::arg("j"),

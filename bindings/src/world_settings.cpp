@@ -96,9 +96,7 @@ void set_setting(mss_world_def& d, const mss_setting_info& row, py::handle value
       break;
     }
   }
-  char err[256] = "";
-  const mss_result r = mss_def_set_setting(&d, row_index(&row), v, err, sizeof err);
-  if (r != MSS_OK) fail(r, err);
+  check(mss_def_set_setting(&d, row_index(&row), v, nullptr, 0));
 }
 
 // "doc, unit; default D; range" for a property or the constructor.

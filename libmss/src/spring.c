@@ -32,9 +32,9 @@ void mss__refresh_derived(mss_world* w) {
 }
 
 mss_result mss__resolve_spring(const mss_scene* sc, const mss_spring_def* s, long index, double* rest, double* k) {
-  char a[32], b[32];
+  char a[48], b[32];
   if (s->a < 0 || s->a >= sc->n_particles || s->b < 0 || s->b >= sc->n_particles) {
-    snprintf(a, sizeof a, "spring %ld: end", index);
+    snprintf(a, sizeof a, "spring %ld: end particle", index);
     return mss__refuse_index(NULL, a, s->a < 0 || s->a >= sc->n_particles ? s->a : s->b, sc->n_particles);
   }
   if (s->a == s->b) return mss__refuse(NULL, MSS_ERR_SELF_SPRING, "spring %ld joins particle %ld to itself", index, (long)s->a);

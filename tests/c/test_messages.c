@@ -46,7 +46,7 @@ static void indices_name_the_index_and_the_count(void** state) {
     s.a = 1;
     s.b = 12;
     EXPECT_MESSAGE(w, MSS_ERR_BAD_INDEX, mss_world_add_spring(w, &s, NULL),
-                   "spring 4: end 12: the world has 5, numbered from 0");
+                   "spring 4: end particle 12: the world has 5, numbered from 0");
   }
   /* the maps of a removal: their lengths and the counts they must reach */
   EXPECT_MESSAGE(w, MSS_ERR_BAD_VALUE, mss_world_remove_particle(w, 0, map, 3, NULL, 0),

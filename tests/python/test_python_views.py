@@ -107,13 +107,18 @@ def test_read_only_views_refuse_writes(scene: libmss.World) -> None:
 
 def test_nan_written_into_a_view_is_refused_by_step(scene: libmss.World) -> None:
     """C cannot stop a NaN written through a view, so step checks the state first: BadValueError
-    (a ValueError) with the C message of MSS_ERR_BAD_STATE, nothing moved; fixed, it steps again."""
+    (a ValueError) with the C message of MSS_ERR_BAD_STATE naming the particle and its values (the
+    position (0.3, 0.6) of the default scene's particle 4, the NaN written here), nothing moved;
+    fixed, it steps again."""
     scene.velocities[4, 0] = np.nan
     before = scene.state_hash()
     with pytest.raises(ValueError) as info:
         scene.step(1 / 60)
     assert isinstance(info.value, libmss.BadValueError) and info.value.name == "MSS_ERR_BAD_STATE"
-    assert str(info.value) == libmss.result_message(info.value.code)
+    assert str(info.value) == libmss.result_message(info.value.code) + (
+        " (particle 4: position (0.3, 0.6), velocity (nan, 0), written through a state array)"
+    )
+    assert str(info.value) == scene.last_error
     assert scene.state_hash() == before
     scene.velocities[4, 0] = 0.0
     assert scene.step(1 / 60) == 1
