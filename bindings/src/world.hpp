@@ -7,7 +7,9 @@
 #include <pybind11/stl.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <mutex>
+#include <new>
 #include <utility>
 
 #include "errors.hpp"
@@ -26,21 +28,44 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  mss_world* get() const { return w_; }
+  // Zeroed storage: pybind11 allocates a World's memory with this operator
+  // when a method is called on an instance whose __init__ never ran
+  // (World.__new__(World)) and passes it, unconstructed, as `self`; zeroed,
+  // its w_ is nullptr, which get() refuses with a TypeError instead of
+  // following a garbage pointer.
+  static void* operator new(std::size_t size) {
+    void* p = std::calloc(1, size);
+    if (p == nullptr) throw std::bad_alloc();
+    return p;
+  }
+  static void operator delete(void* p) noexcept { std::free(p); }
+
+  // The C world; every method reaches it through here (TypeError for a
+  // World whose __init__ never ran).
+  mss_world* get() const {
+    if (w_ == nullptr) {
+      throw py::type_error(
+          "this libmss.World was never initialised (World.__new__ without __init__): make one with "
+          "libmss.World(...), libmss.load(...) or libmss.default_scene()");
+    }
+    return w_;
+  }
 
   mss_world_def def() const {
     mss_world_def d = mss_default_world_def();
-    check(mss_world_get_def(w_, &d));
+    check(mss_world_get_def(get(), &d));
     return d;
   }
 
-  int32_t particles() const { return mss_world_particle_count(w_); }
-  int32_t springs() const { return mss_world_spring_count(w_); }
+  int32_t particles() const { return mss_world_particle_count(get()); }
+  int32_t springs() const { return mss_world_spring_count(get()); }
 
   // Runs a long C call (a step, a save, a load) without the GIL, so other
   // Python threads run meanwhile; calls of this kind on one world take turns.
+  // An uninitialised World is refused before the GIL is let go.
   template <typename F>
   auto without_gil(F&& call) const -> decltype(call()) {
+    get();
     py::gil_scoped_release release;
     std::lock_guard<std::mutex> turn(busy_);
     return call();
