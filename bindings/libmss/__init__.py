@@ -37,6 +37,7 @@ from ._libmss import (
     DEFAULT_PARTICLE_MASS,
     DEFAULT_PARTICLE_RADIUS,
     INTEGRATORS,
+    MAX_SUBSTEPS,
     SETTINGS,
     BadIndexError,
     BadValueError,
@@ -97,6 +98,7 @@ __all__ = [
     "load_text",
     "result_message",
     "last_error",
+    "MAX_SUBSTEPS",
 ]
 
 # World.run, written in Python over World.step (the recording and the progress bar)

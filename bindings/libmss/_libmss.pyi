@@ -12,6 +12,7 @@ __version__: str
 INTEGRATORS: Tuple[str, ...]
 DEFAULT_PARTICLE_MASS: float
 DEFAULT_PARTICLE_RADIUS: float
+MAX_SUBSTEPS: int
 SETTINGS: Tuple[Dict[str, object], ...]
 
 IntegratorName = Literal["semi_implicit", "modified_euler", "euler", "verlet", "implicit", "rk4"]

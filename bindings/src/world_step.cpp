@@ -8,7 +8,54 @@
 
 namespace mss_py {
 
+namespace {
+
+// Ctrl+C in a long step: the C step asks check_signals every `every`
+// sub-steps (mss_world_set_interrupt), which takes the GIL back for a
+// moment and runs Python's signal handlers (PyErr_CheckSignals). When one
+// raises (KeyboardInterrupt for Ctrl+C) the step stops after the last whole
+// sub-step, and that exception is raised once the GIL is held again.
+// `every` keeps a check to about kInterruptWork particle-and-spring updates
+// (a few milliseconds), whatever the scene's size.
+constexpr long long kInterruptWork = 1LL << 20;
+
+struct PendingSignal {
+  PyObject* type = nullptr;
+  PyObject* value = nullptr;
+  PyObject* traceback = nullptr;
+};
+
+bool check_signals(void* user) {
+  py::gil_scoped_acquire gil;
+  if (PyErr_CheckSignals() == 0) return false;
+  auto* pending = static_cast<PendingSignal*>(user);
+  PyErr_Fetch(&pending->type, &pending->value, &pending->traceback);
+  return true;
+}
+
+template <typename F>
+void step_checking_signals(World& W, F&& call) {
+  PendingSignal pending;
+  const long long work = static_cast<long long>(W.particles()) + W.springs() + 1;
+  const auto every = static_cast<int32_t>(std::max<long long>(1, kInterruptWork / work));
+  const mss_result r = W.without_gil([&] {
+    mss_result set = mss_world_set_interrupt(W.get(), check_signals, &pending, every);
+    if (set != MSS_OK) return set;
+    const mss_result stepped = call();
+    mss_world_set_interrupt(W.get(), nullptr, nullptr, 0);
+    return stepped;
+  });
+  if (pending.type != nullptr) {
+    PyErr_Restore(pending.type, pending.value, pending.traceback);
+    throw py::error_already_set();
+  }
+  check(r);
+}
+
+}  // namespace
+
 void init_world_step(py::module_& m, py::class_<World>& world) {
+  m.attr("MAX_SUBSTEPS") = MSS_MAX_SUBSTEPS;  // the most sub-steps one step call takes
   world.def(
       "step",
       [](World& W, double dt, py::handle substeps, double safety, long long max_substeps) -> long long {
@@ -18,7 +65,7 @@ void init_world_step(py::module_& m, py::class_<World>& world) {
           mss_world_def d{};
           check(mss_world_get_def(W.get(), &d));
           if (!d.auto_substeps) {
-            check(W.without_gil([&] { return mss_world_step(W.get(), dt, d.substeps); }));
+            step_checking_signals(W, [&] { return mss_world_step(W.get(), dt, d.substeps); });
             return d.substeps;
           }
           obj = nullptr;
@@ -32,14 +79,14 @@ void init_world_step(py::module_& m, py::class_<World>& world) {
           if (n > std::numeric_limits<int32_t>::max() || n < std::numeric_limits<int32_t>::min())
             fail(MSS_ERR_BAD_STEP, "substeps " + std::to_string(n) + " does not fit in int32");
           const auto count = static_cast<int32_t>(n);
-          check(W.without_gil([&] { return mss_world_step(W.get(), dt, count); }));
+          step_checking_signals(W, [&] { return mss_world_step(W.get(), dt, count); });
           return n;
         }
         if (obj == nullptr || (PyUnicode_Check(obj) && substeps.cast<std::string>() == "auto")) {
           const long long cap = std::min<long long>(max_substeps, std::numeric_limits<int32_t>::max());
           int32_t used = 0;
           const auto limit = static_cast<int32_t>(std::max<long long>(cap, -1));
-          check(W.without_gil([&] { return mss_world_step_auto(W.get(), dt, safety, limit, &used); }));
+          step_checking_signals(W, [&] { return mss_world_step_auto(W.get(), dt, safety, limit, &used); });
           return used;
         }
         throw py::type_error("substeps must be an int >= 1 or \"auto\"");
@@ -55,7 +102,12 @@ scene file reopens stepping as it was saved. substeps="auto" picks the fewest n 
 max_stable_dt() (mss_world_step_auto).
 The GIL is released while the C library steps: other Python threads run
 meanwhile (steps and file calls on one world take turns; do not change a
-world from another thread while it steps). Raises BadValueError for a bad dt or substeps, or an invalid state written
+world from another thread while it steps). One call does at most
+libmss.MAX_SUBSTEPS sub-steps (C's MSS_MAX_SUBSTEPS): call again for more. Ctrl+C (any
+signal handler that raises) is honoured within a few milliseconds: the step
+stops after its last whole sub-step, the world keeps that state (as if the
+call had asked for that many sub-steps of dt / substeps; w.last_error says
+how many) and KeyboardInterrupt is raised. Raises BadValueError for a bad dt or substeps, or an invalid state written
 through a view (NaN, mass <= 0, ...; nothing moved); UnstableError when the
 step went non-finite (or tripped the energy guard) or no n <= max_substeps is
 stable: the state from before the call is kept.)doc");

@@ -104,3 +104,8 @@ mss_result mss__refuse_text(mss_world* w, mss_result code, const char* why, char
   if (err && err_size > 0) snprintf(err, err_size, "%s", why);
   return mss__refuse(w, code, why[0] ? "%s" : NULL, why);
 }
+
+mss_result mss__refuse_interrupted(mss_world* w, double dt, long done, long substeps) {
+  char t[32];
+  return mss__refuse(w, MSS_ERR_INTERRUPTED, "after sub-step %ld of %ld of a step of dt %s", done, substeps, MSS__NUM(t, dt));
+}

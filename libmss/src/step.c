@@ -345,28 +345,29 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   if (w->step_threads > 1) mss__topology_update(w);
   switch (w->s.def.integrator) {
     case MSS_EULER:
-      for (s = 0; s < substeps; s++) mss__substep_euler(w, h);
+      for (s = 0; s < substeps && !mss__interrupted(w, s); s++) mss__substep_euler(w, h);
       break;
     case MSS_SEMI_IMPLICIT: {
       mss__semi_implicit_job job;
       job.w = w;
-      for (s = 0; s < substeps; s++) mss__substep_semi_implicit(w, h, &job);
+      for (s = 0; s < substeps && !mss__interrupted(w, s); s++) mss__substep_semi_implicit(w, h, &job);
       break;
     }
     case MSS_VERLET:
       mss__forces(w, w->s.x, w->s.v, w->f);
-      for (s = 0; s < substeps; s++) mss__substep_verlet(w, h);
+      for (s = 0; s < substeps && !mss__interrupted(w, s); s++) mss__substep_verlet(w, h);
       break;
     case MSS_IMPLICIT:
-      for (s = 0; s < substeps; s++) mss__implicit_substep(w, h);
+      for (s = 0; s < substeps && !mss__interrupted(w, s); s++) mss__implicit_substep(w, h);
       break;
     case MSS_RK4:
-      for (s = 0; s < substeps; s++) mss__substep_rk4(w, h);
+      for (s = 0; s < substeps && !mss__interrupted(w, s); s++) mss__substep_rk4(w, h);
       break;
     default:
       return mss__refuse(w, MSS_ERR_BAD_INTEGRATOR, "integrator %d", (int)w->s.def.integrator);
   }
 
+  if (s < substeps && mss__state_finite(w)) return mss__refuse_interrupted(w, dt, s, substeps);
   if (!mss__state_finite(w)) r = MSS_ERR_UNSTABLE;
   if (r == MSS_OK && !w->solver.converged) r = MSS_ERR_NOT_CONVERGED;
   if (r == MSS_OK && w->guard_on && mss__available_energy(w) > w->guard_factor * w->guard_ref + 1e-300) {

@@ -206,6 +206,15 @@ mss_result mss_world_set_restitution(mss_world* w, double e) { MSS__SETTER(d.res
 mss_result mss_world_set_contact_epsilon(mss_world* w, double eps) { MSS__SETTER(d.contact_epsilon = eps); }
 mss_result mss_world_set_drag_stiffness(mss_world* w, double k) { MSS__SETTER(d.drag_stiffness = k); }
 
+mss_result mss_world_set_interrupt(mss_world* w, mss_interrupt_fn fn, void* user, int32_t every) {
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (fn && every < 1) return mss__refuse(w, MSS_ERR_BAD_VALUE, "interrupt every %ld sub-steps: must be >= 1", (long)every);
+  w->interrupt_fn = fn;
+  w->interrupt_user = fn ? user : NULL;
+  w->interrupt_every = fn ? every : 0;
+  return MSS_OK;
+}
+
 mss_result mss_world_set_energy_guard(mss_world* w, bool on, double factor) {
   if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
   if (!mss__finite(factor) || factor <= 1.0) {

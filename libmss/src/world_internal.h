@@ -150,9 +150,21 @@ struct mss_world {
   /* edit history (history.c) */
   mss_history history;
 
+  /* mss_world_set_interrupt: asked every interrupt_every sub-steps */
+  mss_interrupt_fn interrupt_fn;
+  void* interrupt_user;
+  int32_t interrupt_every;
+
   /* the message of the last call on this world that failed (errors.c) */
   char last_error[MSS_ERROR_MESSAGE_MAX];
 };
+
+/* The sub-step loops of step.c: true when the interrupt callback, asked
+ * before sub-step s whenever s is a positive multiple of interrupt_every,
+ * says stop. */
+static inline bool mss__interrupted(const mss_world* w, int32_t s) {
+  return w->interrupt_fn && s > 0 && s % w->interrupt_every == 0 && w->interrupt_fn(w->interrupt_user);
+}
 
 /* Any edit changes the energy the sources can give: the guard re-arms. */
 void mss__guard_reset(mss_world* w);
@@ -195,6 +207,8 @@ const char* mss__last_detail(void);
 /* A step's refusal: BAD_STEP names dt and substeps and the bound,
  * UNSTABLE and NOT_CONVERGED the step (and the solve). */
 mss_result mss__refuse_step(mss_world* w, mss_result code, double dt, long substeps);
+/* INTERRUPTED after `done` of `substeps` sub-steps of a step of dt. */
+mss_result mss__refuse_interrupted(mss_world* w, double dt, long done, long substeps);
 /* mss_world_step_auto's: SUBSTEP_CAP names dt, the sub-step it needs
  * (hmax) and the cap; any other code its arguments. */
 mss_result mss__refuse_auto(mss_world* w, mss_result code, double dt, double safety, long max_substeps, double hmax);

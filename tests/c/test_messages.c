@@ -156,6 +156,36 @@ static void reading_calls_and_files_use_the_thread_message(void** state) {
   mss_world_destroy(w);
 }
 
+/* An interrupt callback that says stop at its third call. */
+static bool stop_at_third_call(void* user) {
+  int* calls = (int*)user;
+  return ++*calls == 3;
+}
+
+static void an_interrupted_step_keeps_the_last_whole_sub_step(void** state) {
+  mss_world* w = mss_test_default_scene();
+  mss_world* same = mss_test_default_scene();
+  const double h = 1.0 / 1024.0; /* dt / 100 and 12 h are exact, so both worlds step by the same h */
+  int calls = 0;
+  (void)state;
+  EXPECT_MESSAGE(w, MSS_ERR_BAD_VALUE, mss_world_set_interrupt(w, stop_at_third_call, &calls, 0),
+                 "interrupt every 0 sub-steps: must be >= 1");
+  MSS_ASSERT_OK(mss_world_set_interrupt(w, stop_at_third_call, &calls, 4));
+  /* asked before sub-steps 4, 8 and 12: the third says stop, so 12 sub-steps were done */
+  assert_int_equal(mss_world_step(w, 100.0 * h, 100), MSS_ERR_INTERRUPTED);
+  assert_int_equal(calls, 3);
+  assert_string_equal(mss_world_last_error(w),
+                      expected(MSS_ERR_INTERRUPTED, "after sub-step 12 of 100 of a step of dt 0.09765625"));
+  MSS_ASSERT_OK(mss_world_step(same, 12.0 * h, 12));
+  assert_true(mss_world_hash(w) == mss_world_hash(same));
+  /* off again: a whole step */
+  MSS_ASSERT_OK(mss_world_set_interrupt(w, NULL, NULL, 0));
+  MSS_ASSERT_OK(mss_world_step(w, 100.0 * h, 100));
+  assert_int_equal(calls, 3);
+  mss_world_destroy(w);
+  mss_world_destroy(same);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(indices_name_the_index_and_the_count),
@@ -163,6 +193,7 @@ int main(void) {
     cmocka_unit_test(steps_name_dt_and_substeps),
     cmocka_unit_test(edits_name_the_value),
     cmocka_unit_test(reading_calls_and_files_use_the_thread_message),
+    cmocka_unit_test(an_interrupted_step_keeps_the_last_whole_sub_step),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

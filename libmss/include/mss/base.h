@@ -56,7 +56,8 @@ extern "C" {
   X(MSS_ERR_NO_UNDO,       24, "there is no recorded edit to undo") \
   X(MSS_ERR_NO_REDO,       25, "there is no undone edit to redo: a new edit clears the redo steps") \
   X(MSS_ERR_HISTORY_BOUND, 26, "the scene is too large for the edit history's memory bound; raise it with mss_world_set_history_limits") \
-  X(MSS_ERR_NOT_CONVERGED, 27, "the implicit solver did not converge within its iteration cap; the state before the step was restored: use more sub-steps")
+  X(MSS_ERR_NOT_CONVERGED, 27, "the implicit solver did not converge within its iteration cap; the state before the step was restored: use more sub-steps") \
+  X(MSS_ERR_INTERRUPTED,   28, "the step was interrupted by its interrupt callback; the world holds the state of the last whole sub-step")
 
 typedef enum mss_result {
 #define MSS_RESULT_ENUM_(name, value, text) name = value,

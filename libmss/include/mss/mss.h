@@ -252,6 +252,22 @@ MSS_API mss_result mss_world_remove_spring(mss_world* w, int32_t j, int32_t* spr
  * tolerance: restored too; see mss_world_solver_info). */
 MSS_API mss_result mss_world_step(mss_world* w, double dt, int32_t substeps);
 
+/* Interrupting a long step: fn(user) is called from within mss_world_step
+ * (and so mss_world_step_auto and mss_world_step_frame), on the stepping
+ * thread, before every sub-step whose number is a positive multiple of
+ * `every` (every >= 1); when it returns true the step stops there and
+ * returns INTERRUPTED, the one error that does not leave the world as it
+ * was: it holds the state of the last whole sub-step (as if the call had
+ * asked for that many sub-steps of the same length dt / substeps), unless
+ * that state is not finite (then UNSTABLE, the state before the call
+ * restored). The message names the sub-steps done. fn NULL (the default)
+ * turns it off and costs nothing. An application uses it to honour Ctrl+C
+ * (the Python bindings check for signals); fn must not call into w.
+ * Errors: NULL (w), BAD_VALUE (fn with every < 1). Not thread-safe: a
+ * setter (see "Threads" above). */
+typedef bool (*mss_interrupt_fn)(void* user);
+MSS_API mss_result mss_world_set_interrupt(mss_world* w, mss_interrupt_fn fn, void* user, int32_t every);
+
 /* Threads: with the setting `threads` above 1 (0: one per core) a step cuts
  * each force evaluation into two passes over springs and particles and runs
  * each on that many threads, which the world creates at its first such step
