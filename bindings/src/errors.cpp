@@ -1,5 +1,6 @@
 // The libmss exception classes and the translator from MssError to them.
 #include "errors.hpp"
+#include "typed.hpp"
 
 namespace mss_py {
 
@@ -135,7 +136,7 @@ void init_errors(py::module_& m) {
       "last_error", [] { return std::string(mss_last_error()); },
       "The C library's message of this thread's last failed call (mss_last_error): the text of the "
       "exception it raised. '' before the first failure; a success leaves it as it was.");
-  m.def("result_message", [](int code) { return std::string(mss_result_string(static_cast<mss_result>(code))); },
+  m.def("result_message", [](Integer code) { return std::string(mss_result_string(static_cast<mss_result>(code.value))); },
         py::arg("code"), "The C library's message for status code `code` (mss_result_string).");
 }
 

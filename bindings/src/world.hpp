@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "errors.hpp"
+#include "typed.hpp"
 #include "mss/mss.h"
 
 namespace mss_py {

@@ -3,6 +3,7 @@
 #include "world.hpp"
 
 #include <cstdint>
+#include <optional>
 
 #include "convert.hpp"
 
@@ -12,11 +13,11 @@ namespace {
 
 // Both picks: the index the C call found, or None for none within the radius.
 template <mss_result (*Pick)(const mss_world*, double, double, double, int32_t*)>
-py::object pick_index(const World& W, double x, double y, double radius) {
+std::optional<int32_t> pick_index(const World& W, Real x, Real y, Real radius) {
   int32_t index = -1;
   check(Pick(W.get(), x, y, radius, &index));
-  if (index < 0) return py::none();
-  return py::int_(index);
+  if (index < 0) return std::nullopt;
+  return index;
 }
 
 }  // namespace
@@ -31,14 +32,14 @@ void init_world_edit(py::class_<World>& world) {
             "The index of the spring whose segment is nearest (x, y) within `radius` m, ties to the lower index, "
             "or None (mss_world_pick_spring). The drag spring is never picked; the default radius is pick's.");
   world.def(
-      "nail", [](World& W, long long i) { check(mss_world_nail(W.get(), to_index(i))); }, py::arg("i"),
+      "nail", [](World& W, Integer i) { check(mss_world_nail(W.get(), to_index(i))); }, py::arg("i"),
       "Nail particle i: it keeps its position and has zero velocity. Raises BadIndexError, StateError (the drag "
       "anchor).");
   world.def(
-      "unnail", [](World& W, long long i) { check(mss_world_unnail(W.get(), to_index(i))); }, py::arg("i"),
+      "unnail", [](World& W, Integer i) { check(mss_world_unnail(W.get(), to_index(i))); }, py::arg("i"),
       "Free particle i. Raises BadIndexError, StateError (the drag anchor).");
   world.def(
-      "toggle_nail", [](World& W, long long i) {
+      "toggle_nail", [](World& W, Integer i) {
         check(mss_world_toggle_nail(W.get(), to_index(i)));
       },
       py::arg("i"), "Nail particle i if it is free, free it if it is nailed. Raises as nail.");
@@ -47,7 +48,7 @@ void init_world_edit(py::class_<World>& world) {
       "Free every particle (but the drag anchor).");
   world.def(
       "begin_drag",
-      [](World& W, long long i, double x, double y) {
+      [](World& W, Integer i, Real x, Real y) {
         check(mss_world_begin_drag(W.get(), to_index(i), x, y));
       },
       py::arg("i"), py::arg("x"), py::arg("y"),
@@ -55,7 +56,7 @@ void init_world_edit(py::class_<World>& world) {
       "joined to i by a spring of rest length 0 and drag_stiffness. Adding particles or springs is refused "
       "until end_drag. Raises BadIndexError, BadValueError, StateError (already dragging).");
   world.def(
-      "drag_to", [](World& W, double x, double y) { check(mss_world_drag_to(W.get(), x, y)); }, py::arg("x"),
+      "drag_to", [](World& W, Real x, Real y) { check(mss_world_drag_to(W.get(), x, y)); }, py::arg("x"),
       py::arg("y"), "Move the drag anchor to (x, y) m. Raises StateError with no drag, BadValueError.");
   world.def(
       "end_drag", [](World& W) { check(mss_world_end_drag(W.get())); },

@@ -34,12 +34,20 @@ std::string scene_text(const World& W) {
   return text;
 }
 
+// A new World with W's scene and settings, through the scene text.
+World* copy_world(const World& W) {
+  const std::string text = scene_text(W);
+  mss_world* w = nullptr;
+  check_with_detail([&](char* err, size_t n) { return mss_world_load_text(text.data(), text.size(), &w, err, n); });
+  return new World(w);
+}
+
 }  // namespace
 
 void init_world_files(py::module_& m, py::class_<World>& world) {
   world.def(
       "save",
-      [](const World& W, py::handle path) {
+      [](const World& W, PathArg path) {
         const std::string p = to_path(path);
         check_with_detail(W, [&](char* err, size_t n) { return mss_world_save(W.get(), p.c_str(), err, n); });
       },
@@ -54,7 +62,7 @@ invalid value (nothing written), SceneFileError when the file cannot be written.
             "The scene file text that save() would write (mss_world_save_text).");
   world.def(
       "load_into",
-      [](World& W, py::handle path) {
+      [](World& W, PathArg path) {
         const std::string p = to_path(path);
         check_with_detail(W, [&](char* err, size_t n) { return mss_world_load_into(W.get(), p.c_str(), err, n); });
       },
@@ -74,22 +82,15 @@ invalid value (nothing written), SceneFileError when the file cannot be written.
         return new World(w);
       }));
   world.def(
-      "__copy__",
-      [](const World& W) {
-        const std::string text = scene_text(W);
-        mss_world* w = nullptr;
-        check_with_detail(
-            [&](char* err, size_t n) { return mss_world_load_text(text.data(), text.size(), &w, err, n); });
-        return new World(w);
-      },
+      "__copy__", &copy_world,
       "A new World with this one's scene and settings, bit for bit (through the scene text, as pickle: the "
       "backup, the initial scene and the edit history are not copied).");
   world.def(
-      "__deepcopy__", [](py::object self, py::dict) { return self.attr("__copy__")(); }, py::arg("memo"),
+      "__deepcopy__", [](const World& W, py::dict) { return copy_world(W); }, py::arg("memo"),
       "As __copy__: a World shares nothing with another.");
   m.def(
       "load",
-      [](py::handle path) {
+      [](PathArg path) {
         const std::string p = to_path(path);
         mss_world* w = nullptr;
         check_with_detail([&](char* err, size_t n) { return mss_world_load(p.c_str(), &w, err, n); });

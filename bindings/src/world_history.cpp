@@ -58,7 +58,7 @@ too large for the history's memory bound.)doc");
       "Forget every undo and redo step (mss_world_clear_history).");
   world.def(
       "set_history_limits",
-      [](World& W, long long max_levels, long long max_bytes) {
+      [](World& W, Integer max_levels, Integer max_bytes) {
         if (max_levels < 0 || max_levels > std::numeric_limits<int32_t>::max() || max_bytes < 0)
           fail(MSS_ERR_BAD_VALUE, "max_levels and max_bytes must be >= 0");
         check(mss_world_set_history_limits(W.get(), static_cast<int32_t>(max_levels),

@@ -62,7 +62,14 @@ void init_world_observe(py::class_<World>& world) {
       "last_error", [](const World& W) { return std::string(mss_world_last_error(W.get())); },
       "The C library's message of the last call that failed among those that change this world "
       "(mss_world_last_error): the text of the exception it raised. '' before the first failure; a "
-      "success leaves it as it was. Calls that only read the world (pick, save) set libmss.last_error().");
+      "success leaves it as it was. Calls that only read the world (pick, save) set libmss.last_error().\n\n"
+      ">>> w = libmss.default_scene()\n"
+      ">>> w.nail(7)\n"
+      "Traceback (most recent call last):\n"
+      "    ...\n"
+      "libmss.BadIndexError: particle or spring index is out of range (particle 7: the world has 5, numbered from 0)\n"
+      ">>> w.last_error\n"
+      "'particle or spring index is out of range (particle 7: the world has 5, numbered from 0)'\n");
 
   // -- observing
   world.def(

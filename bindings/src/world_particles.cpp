@@ -14,7 +14,7 @@ void init_world_particles(py::class_<World>& world) {
   // -- particles
   world.def(
       "add_particle",
-      [](World& W, double x, double y, double mass, double radius, bool nailed, double vx, double vy) {
+      [](World& W, Real x, Real y, Real mass, Real radius, bool nailed, Real vx, Real vy) {
         mss_particle_def p = mss_default_particle_def();
         p.x = x;
         p.y = y;
@@ -36,11 +36,11 @@ Raises BadValueError, CapacityError, StateError (while dragging).)doc");
 
   world.def(
       "add_particles",
-      [](World& W, py::handle positions, py::handle velocities, py::handle mass, py::handle radius,
-         py::handle nailed) {
+      [](World& W, ArrayLike positions, ArrayLike velocities, ArrayLike mass, ArrayLike radius,
+         ArrayLike nailed) -> RangeResult {
         DoubleArray xy = to_pairs(positions, "positions");
         const int32_t n = batch_size(xy.size() / 2);
-        if (n == 0) return make_range(W.particles(), 0);
+        if (n == 0) return RangeResult(make_range(W.particles(), 0));
         std::optional<DoubleArray> vxy;
         if (!velocities.is_none()) {
           vxy = to_pairs(velocities, "velocities");
@@ -61,7 +61,7 @@ Raises BadValueError, CapacityError, StateError (while dragging).)doc");
         int32_t first = -1;
         check(mss_world_add_particles(W.get(), n, xy.data(), vxy ? vxy->data() : nullptr, masses.data(),
                                       radii.data(), nails.data(), &first));
-        return make_range(first, n);
+        return RangeResult(make_range(first, n));
       },
       py::arg("positions"), py::arg("velocities") = py::none(), py::arg("mass") = mss_default_particle_def().mass,
       py::arg("radius") = mss_default_particle_def().radius,
@@ -75,7 +75,7 @@ Returns the new indices as a range. Raises as add_particle.)doc");
   // -- springs
   world.def(
       "add_spring",
-      [](World& W, long long i, long long j, std::optional<double> stiffness, std::optional<double> rest_length) {
+      [](World& W, Integer i, Integer j, std::optional<Real> stiffness, std::optional<Real> rest_length) {
         mss_spring_def s = mss_default_spring_def();
         s.a = to_index(i);
         s.b = to_index(j);
@@ -101,10 +101,10 @@ derived stiffness, negative values), CapacityError, StateError (while dragging).
 
   world.def(
       "add_springs",
-      [](World& W, py::handle ends, py::handle stiffness, py::handle rest_length) {
+      [](World& W, ArrayLike ends, ArrayLike stiffness, ArrayLike rest_length) -> RangeResult {
         py::array raw = py::array::ensure(ends);
         if (!raw) throw py::type_error("ends must be an (m, 2) array of particle indices");
-        if (raw.size() == 0) return make_range(W.springs(), 0);
+        if (raw.size() == 0) return RangeResult(make_range(W.springs(), 0));
         const char kind = raw.dtype().kind();
         if (kind != 'i' && kind != 'u') throw py::type_error("ends must hold integers (particle indices)");
         if (raw.ndim() != 2 || raw.shape(1) != 2) throw py::value_error("ends must have shape (m, 2)");
@@ -119,7 +119,7 @@ derived stiffness, negative values), CapacityError, StateError (while dragging).
         int32_t first = -1;
         check(mss_world_add_springs(W.get(), n, pairs.data(), rest.empty() ? nullptr : rest.data(),
                                     stiff.empty() ? nullptr : stiff.data(), &first));
-        return make_range(first, n);
+        return RangeResult(make_range(first, n));
       },
       py::arg("ends"), py::arg("stiffness") = py::none(), py::arg("rest_length") = py::none(),
       R"doc(Add m springs in one call, all or none (mss_world_add_springs).
@@ -130,7 +130,7 @@ or m values in m. Returns the new indices as a range. Raises as add_spring.)doc"
 
   world.def(
       "set_spring",
-      [](World& W, long long s, std::optional<double> rest_length, std::optional<double> stiffness) {
+      [](World& W, Integer s, std::optional<Real> rest_length, std::optional<Real> stiffness) {
         const int32_t index = to_index(s);
         double rest = 0.0;  // an out-of-range index is reported by the C call below
         if (rest_length) {

@@ -31,12 +31,12 @@ void init_world_remove(py::module_& m, py::class_<World>& world) {
 
   world.def(
       "remove_particle",
-      [](World& W, long long i) {
+      [](World& W, Integer i) {
         const int32_t n = W.particles(), springs = W.springs();
         IndexMap particle_map(n), spring_map(springs);
         check(mss_world_remove_particle(W.get(), to_index(i), particle_map.mutable_data(), n,
                                               spring_map.mutable_data(), springs));
-        return py::reinterpret_borrow<py::object>(g_particle_removal)(particle_map, spring_map);
+        return RemovalResult(py::reinterpret_borrow<py::object>(g_particle_removal)(particle_map, spring_map));
       },
       py::arg("i"),
       R"doc(Remove particle i and every spring attached to it, as one edit (mss_world_remove_particle).
@@ -50,7 +50,7 @@ the count), StateError (while dragging: the anchor cannot be removed).)doc");
 
   world.def(
       "remove_spring",
-      [](World& W, long long j) {
+      [](World& W, Integer j) {
         const int32_t springs = W.springs();
         IndexMap spring_map(springs);
         check(mss_world_remove_spring(W.get(), to_index(j), spring_map.mutable_data(), springs));

@@ -137,7 +137,7 @@ std::string constructor_doc(const mss_world_def& defaults) {
 
 // The settings a Python World starts from: C's, and spring_capacity 4 x the
 // particle capacity when only that is given.
-World* make_world(py::object capacity, py::kwargs kwargs) {
+World* make_world(OptionalInt capacity, py::kwargs kwargs) {
   mss_world_def d = mss_default_world_def();
   const mss_setting_info& particles = row_named("particle_capacity");
   const mss_setting_info& springs = row_named("spring_capacity");
@@ -217,7 +217,7 @@ void init_world_settings(py::class_<World>& world) {
 
   world.def(
       "set_energy_guard",
-      [](World& W, bool on, double factor) { check(mss_world_set_energy_guard(W.get(), on, factor)); },
+      [](World& W, bool on, Real factor) { check(mss_world_set_energy_guard(W.get(), on, factor)); },
       py::arg("on") = true, py::arg("factor") = MSS_ENERGY_GUARD_DEFAULT_FACTOR,
       "Turn the energy guard on or off (mss_world_set_energy_guard). When on, a step is undone and raises "
       "UnstableError when the energy the scene holds above its lowest reachable gravity potential (kinetic + "

@@ -58,7 +58,7 @@ void init_world_step(py::module_& m, py::class_<World>& world) {
   m.attr("MAX_SUBSTEPS") = MSS_MAX_SUBSTEPS;  // the most sub-steps one step call takes
   world.def(
       "step",
-      [](World& W, double dt, py::handle substeps, double safety, long long max_substeps) -> long long {
+      [](World& W, Real dt, SubstepsArg substeps, Real safety, Integer max_substeps) -> long long {
         PyObject* obj = substeps.ptr();
         if (substeps.is_none()) {
           // the world's own settings (mss_world_step_frame), with this call's safety and cap
@@ -110,7 +110,17 @@ call had asked for that many sub-steps of dt / substeps; w.last_error says
 how many) and KeyboardInterrupt is raised. Raises BadValueError for a bad dt or substeps, or an invalid state written
 through a view (NaN, mass <= 0, ...; nothing moved); UnstableError when the
 step went non-finite (or tripped the energy guard) or no n <= max_substeps is
-stable: the state from before the call is kept.)doc");
+stable: the state from before the call is kept.
+
+>>> w = libmss.default_scene()
+>>> w.step(1 / 60)
+1
+>>> w.step(1 / 60, 4)
+4
+>>> w.step(1 / 60, libmss.MAX_SUBSTEPS + 1)
+Traceback (most recent call last):
+    ...
+libmss.BadValueError: dt must be finite and > 0, and substeps from 1 to MSS_MAX_SUBSTEPS (dt 0.016666666666666666, substeps 1000001; MSS_MAX_SUBSTEPS is 1000000))doc");
 
   world.def(
       "max_stable_dt", [](const World& W) { return mss_world_max_stable_dt(W.get()); },

@@ -324,7 +324,8 @@ def test_stubs_match_the_compiled_module() -> None:
     stub_public = {n for n in stubs if n not in ("IntegratorName", "Walls", "ArrayLike")}
     assert stub_public == module_names
     world_members = {n for n in dir(_libmss.World) if not n.startswith("_")} | {"__init__"}
-    assert stubs["World"] == world_members
+    # the stubs' other dunders (__copy__, __deepcopy__) are checked by test_python_signatures.py
+    assert {n for n in stubs["World"] if not n.startswith("__") or n == "__init__"} == world_members
 
 
 def test_every_public_name_has_a_docstring() -> None:

@@ -1,5 +1,6 @@
 """Ctrl+C in a long step: a child interpreter starts a step long enough to take seconds (a chain of
-2000 particles, 2^19 sub-steps), says so, and the test sends it SIGINT. The step must stop within
+2000 particles, 2^19 sub-steps); a thread of the child says so once the positions have moved (the
+step is under way: nothing else moves them), and the test sends the child SIGINT. The step must stop within
 its next signal check and raise KeyboardInterrupt, leaving the world in the state of its last
 whole sub-step: the child steps a fresh copy of the scene by the k sub-steps World.last_error
 names and compares the two bit for bit (dt = 2^-6 over 2^19 sub-steps gives h = 2^-25 exactly,
@@ -14,7 +15,7 @@ import libmss
 
 CHILD = textwrap.dedent(
     """
-    import re, sys
+    import re, sys, threading
     import numpy as np
     import libmss
 
@@ -29,13 +30,22 @@ CHILD = textwrap.dedent(
 
     w = chain()
     substeps = 2**19
-    print("stepping", flush=True)
+    start = w.positions.copy()
+
+    def report_when_stepping():
+        while np.array_equal(w.positions, start):
+            pass
+        print("stepping", flush=True)
+
+    watcher = threading.Thread(target=report_when_stepping)
+    watcher.start()
     try:
         w.step(2.0**-6, substeps)
     except KeyboardInterrupt:
         pass
     else:
         sys.exit("the step ran to its end: SIGINT was not honoured")
+    watcher.join()
     done = re.search(r"after sub-step ([0-9]+) of ([0-9]+)", w.last_error)
     assert done is not None and int(done.group(2)) == substeps, w.last_error
     k = int(done.group(1))

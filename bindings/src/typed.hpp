@@ -1,0 +1,108 @@
+// Argument types whose signature reads as Python users write it: pybind11
+// renders a double argument "typing.SupportsFloat | typing.SupportsIndex" and
+// an integer one "typing.SupportsInt | typing.SupportsIndex" (what its
+// implicit conversion accepts). Real and Integer accept exactly the same
+// values through pybind11's own casters, and sign as "float" and "int"
+// (help(), the .pyi). Binding lambdas take them where they took double and
+// long long; both convert back implicitly.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include <utility>
+
+namespace py = pybind11;
+
+namespace mss_py {
+
+struct Real {
+  double value = 0.0;
+  operator double() const { return value; }  // NOLINT(google-explicit-constructor)
+};
+
+struct Integer {
+  long long value = 0;
+  operator long long() const { return value; }  // NOLINT(google-explicit-constructor)
+};
+
+}  // namespace mss_py
+
+namespace pybind11 {
+namespace detail {
+
+// Loads as the caster of Inner (the same conversions and errors), named `Name`.
+template <typename Wrapper, typename Inner>
+struct renamed_caster {
+  bool load(handle src, bool convert) {
+    make_caster<Inner> inner;
+    if (!inner.load(src, convert)) return false;
+    value.value = cast_op<Inner>(inner);
+    return true;
+  }
+  static handle cast(const Wrapper& v, return_value_policy policy, handle parent) {
+    return make_caster<Inner>::cast(v.value, policy, parent);
+  }
+
+ protected:
+  Wrapper value;
+};
+
+template <>
+struct type_caster<mss_py::Real> : renamed_caster<mss_py::Real, double> {
+  static constexpr auto name = const_name("float");
+  template <typename T>
+  using cast_op_type = mss_py::Real;
+  operator mss_py::Real() { return value; }  // NOLINT(google-explicit-constructor)
+};
+
+template <>
+struct type_caster<mss_py::Integer> : renamed_caster<mss_py::Integer, long long> {
+  static constexpr auto name = const_name("int");
+  template <typename T>
+  using cast_op_type = mss_py::Integer;
+  operator mss_py::Integer() { return value; }  // NOLINT(google-explicit-constructor)
+};
+
+}  // namespace detail
+}  // namespace pybind11
+
+namespace mss_py {
+
+// A Python object taken as it is, whose signature reads as Tag::text says
+// (the binding converts it itself: an array-like, a path, "auto").
+template <typename Tag>
+class Named : public py::object {
+ public:
+  using py::object::object;
+  Named() = default;
+  explicit Named(py::object o) : py::object(std::move(o)) {}
+  static bool check_(py::handle) { return true; }
+};
+
+// Alias: a Named type whose signature reads `text`.
+#define MSS_PY_NAMED(Alias, text_)                \
+  struct Alias##Tag {                             \
+    static constexpr char text[] = text_;         \
+  };                                              \
+  using Alias = Named<Alias##Tag>
+
+MSS_PY_NAMED(ArrayLike, "numpy.typing.ArrayLike");
+MSS_PY_NAMED(PathArg, "str | bytes | os.PathLike[str] | os.PathLike[bytes]");
+MSS_PY_NAMED(SubstepsArg, "int | typing.Literal['auto'] | None");
+MSS_PY_NAMED(OptionalInt, "int | None");
+MSS_PY_NAMED(RangeResult, "range");
+MSS_PY_NAMED(RemovalResult, "ParticleRemoval");
+#undef MSS_PY_NAMED
+
+}  // namespace mss_py
+
+namespace pybind11 {
+namespace detail {
+
+template <typename Tag>
+struct handle_type_name<mss_py::Named<Tag>> {
+  static constexpr auto name = const_name(Tag::text);
+};
+
+}  // namespace detail
+}  // namespace pybind11
