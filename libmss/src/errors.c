@@ -42,10 +42,10 @@ mss_result mss__refuse(mss_world* w, mss_result code, const char* fmt, ...) {
     va_end(ap);
   }
   memcpy(mss__thread_detail, detail, sizeof detail);
-  if (detail[0]) {
-    snprintf(mss__thread_error, sizeof mss__thread_error, "%s (%s)", mss_result_string(code), detail);
-  } else {
-    snprintf(mss__thread_error, sizeof mss__thread_error, "%s", mss_result_string(code));
+  /* a message longer than the buffer is cut (the return value says so) */
+  if (snprintf(mss__thread_error, sizeof mss__thread_error, detail[0] ? "%s (%s)" : "%s", mss_result_string(code),
+               detail) >= (int)sizeof mss__thread_error) {
+    mss__thread_error[sizeof mss__thread_error - 1] = '\0';
   }
   if (w) memcpy(w->last_error, mss__thread_error, sizeof w->last_error);
   return code;
