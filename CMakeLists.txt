@@ -67,3 +67,22 @@ endif()
 if(MSS_BUILD_PYTHON)
   add_subdirectory(bindings)
 endif()
+
+# The Debian package for C users: `cpack -G DEB` in a build directory makes
+# libmss-dev_<version>_<arch>.deb with what `cmake --install` puts under /usr
+# (headers, the static and the shared library, the CMake package, mss.pc);
+# tests/install/check_deb.sh builds it and the example against it.
+if(MSS_IS_TOP)
+  set(CPACK_PACKAGE_NAME libmss-dev)
+  set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+  set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "small, fast, exact 2D mass-spring simulation library (C development files)")
+  set(CPACK_PACKAGE_DESCRIPTION
+      "libmss simulates particles joined by springs in 2D, with walls, five integrators and an edit history. This package holds its C headers, static and shared library, CMake package (find_package(mss)) and pkg-config file (mss).")
+  set(CPACK_PACKAGE_CONTACT "libmss developers <libmss@localhost>")
+  set(CPACK_GENERATOR DEB)
+  set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+  set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+  set(CPACK_DEBIAN_PACKAGE_SECTION libdevel)
+  set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+  include(CPack)
+endif()
