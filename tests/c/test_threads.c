@@ -6,6 +6,7 @@
  * result, and under ThreadSanitizer (./run.sh test builds this test with
  * -fsanitize=thread too) as a reported race. */
 #include <pthread.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -219,8 +220,54 @@ static void removal_keeps_threads_bit_identical(void** state) {
   mss_world_destroy(one);
 }
 
+/* The thread's message: each of THREADS threads makes a pick that fails with
+ * its own radius, -(1 + k), on the same world, ROUNDS times, and must read
+ * back its own refusal from mss_last_error (a buffer per thread: a shared
+ * one would show another thread's radius here, and a race under TSan). */
+typedef struct message_job {
+  const mss_world* w;
+  int k;
+  int mismatches;
+} message_job;
+
+static void* message_worker(void* arg) {
+  message_job* job = (message_job*)arg;
+  char want[MSS_ERROR_MESSAGE_MAX];
+  int32_t index = 0;
+  int round;
+  snprintf(want, sizeof want, "%s (pick at (0, 0) within radius -%d: finite numbers, radius >= 0)",
+           mss_result_string(MSS_ERR_BAD_VALUE), job->k + 1);
+  for (round = 0; round < ROUNDS; round++) {
+    if (mss_world_pick(job->w, 0.0, 0.0, -(double)(job->k + 1), &index) != MSS_ERR_BAD_VALUE ||
+        strcmp(mss_last_error(), want) != 0) {
+      job->mismatches++;
+    }
+  }
+  return NULL;
+}
+
+static void each_thread_reads_its_own_message(void** state) {
+  mss_world* w = mss_test_default_scene();
+  pthread_t t[THREADS];
+  message_job jobs[THREADS];
+  int i;
+  (void)state;
+  for (i = 0; i < THREADS; i++) {
+    jobs[i].w = w;
+    jobs[i].k = i;
+    jobs[i].mismatches = 0;
+    assert_int_equal(pthread_create(&t[i], NULL, message_worker, &jobs[i]), 0);
+  }
+  for (i = 0; i < THREADS; i++) {
+    assert_int_equal(pthread_join(t[i], NULL), 0);
+    assert_int_equal(jobs[i].mismatches, 0);
+  }
+  mss_world_destroy(w);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+    cmocka_unit_test(each_thread_reads_its_own_message),
     cmocka_unit_test(const_functions_agree_across_threads),
     cmocka_unit_test(every_thread_count_gives_the_same_bits),
     cmocka_unit_test(removal_keeps_threads_bit_identical),
