@@ -50,7 +50,7 @@ mss_result mss_world_restore_initial(mss_world* w) {
   if (w->drag_target >= 0) return mss__refuse(w, MSS_ERR_DRAG_ACTIVE, NULL);
   if (w->has_initial) {
     const mss_result r = mss__world_prepare_scene(w, &w->initial);
-    if (r != MSS_OK) return r;
+    if (r != MSS_OK) return mss__refused(w, r);
   }
   mss__history_begin(w);
   if (!w->has_initial) {
