@@ -4,7 +4,8 @@
 #                    the demo of the specification's nine items headless and
 #                    writes screenshots and state dumps to out/
 #   ./run.sh test    every test: C (plain, ASan+UBSan, TSan), install, Python,
-#                    Box2D reference, viewer, and a short fuzz run
+#                    Box2D reference, viewer, a short fuzz run, the wheel, the
+#                    sdist and the Debian package
 #   ./run.sh bench   the benchmark suite (minutes): writes docs/benchmarks.md
 #                    and docs/img/bench-*.png (bench/run.py; --quick for a smoke run)
 set -euo pipefail
@@ -53,6 +54,10 @@ case "$cmd" in
     .venv/bin/python -m pip install -q .
     MSS_VIEWER="$top/build/viewer/mss-viewer" SDL_VIDEODRIVER=dummy \
       .venv/bin/python -m pytest -q tests/python tests/reference tests/viewer tests/bench
+    echo "== wheel and sdist: the manylinux wheel in a fresh venv with no compiler on PATH, and the sdist"
+    MSS_VIEWER="$top/build/viewer/mss-viewer" tests/install/check_wheel.sh
+    echo "== Debian package: cpack -G DEB and the example against it"
+    tests/install/check_deb.sh
     ;;
   bench)
     scripts/setup.sh bench

@@ -1,4 +1,5 @@
 /* Names: status codes (from the table in base.h), integrators, the version. */
+#include <stdio.h>
 #include <string.h>
 #include "world_internal.h"
 
@@ -34,10 +35,24 @@ const char* mss_setting_value_name(const mss_setting_info* row, int32_t value) {
   return row->names[value];
 }
 
+/* The names of an enumerated row, ", "-separated, for a refusal's message. */
+static const char* mss__choices(const mss_setting_info* row, char* buf, size_t size) {
+  size_t used = 0;
+  int32_t i;
+  buf[0] = '\0';
+  for (i = 0; i < row->name_count && used + 1 < size; i++) {
+    const int n = snprintf(buf + used, size - used, "%s%s", i ? ", " : "", row->names[i]);
+    if (n < 0) break;
+    used += (size_t)n;
+  }
+  return buf;
+}
+
 mss_result mss_setting_value_from_name(const mss_setting_info* row, const char* name, int32_t* out) {
   int32_t i;
-  if (!row || !name || !out) return MSS_ERR_NULL;
-  if (!row->names) return MSS_ERR_BAD_VALUE;
+  char choices[256];
+  if (!row || !name || !out) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
+  if (!row->names) return mss__refuse(NULL, MSS_ERR_BAD_VALUE, "%s is not an enumerated setting", row->name);
   for (i = 0; i < row->name_count; i++) {
     if (strcmp(name, row->names[i]) == 0) {
       *out = i;
@@ -48,7 +63,8 @@ mss_result mss_setting_value_from_name(const mss_setting_info* row, const char* 
     *out = MSS_SEMI_IMPLICIT;
     return MSS_OK;
   }
-  return row->kind == MSS_SETTING_INTEGRATOR ? MSS_ERR_BAD_INTEGRATOR : MSS_ERR_BAD_VALUE;
+  return mss__refuse(NULL, row->kind == MSS_SETTING_INTEGRATOR ? MSS_ERR_BAD_INTEGRATOR : MSS_ERR_BAD_VALUE,
+                     "%s '%.40s' (%s)", row->name, name, mss__choices(row, choices, sizeof choices));
 }
 
 const char* mss_integrator_name(mss_integrator integrator) {
@@ -58,7 +74,7 @@ const char* mss_integrator_name(mss_integrator integrator) {
 mss_result mss_integrator_from_name(const char* name, mss_integrator* out) {
   int32_t v = 0;
   mss_result r;
-  if (!name || !out) return MSS_ERR_NULL;
+  if (!name || !out) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
   r = mss_setting_value_from_name(mss_setting_find("integrator"), name, &v);
   if (r == MSS_OK) *out = (mss_integrator)v;
   return r;

@@ -44,7 +44,7 @@ MSS__CLONES static mss_result mss__check_state_refresh_inv_mass_keep(mss_world* 
     bad |= (uint64_t)!mss__weight_ok(&lim, m) | (uint64_t)!mss__radius_fits(&lim, r);
     inv_mass[i] = nail ? 0.0 : im;
   }
-  if (bad) return MSS_ERR_BAD_STATE;
+  if (bad) return mss__refuse_bad_state(w, w);
   if (keep) {
     memcpy(x0, x, 2 * (size_t)n * sizeof(double));
     memcpy(v0, v, 2 * (size_t)n * sizeof(double));
@@ -380,10 +380,12 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   int32_t s;
   bool was_initial, exact;
   mss_result r;
-  if (!w) return MSS_ERR_NULL;
-  if (!mss__finite(dt) || !(dt > 0.0) || substeps < 1) return MSS_ERR_BAD_STEP;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (!mss__finite(dt) || !(dt > 0.0) || substeps < 1 || substeps > MSS_MAX_SUBSTEPS) {
+    return mss__refuse_step(w, MSS_ERR_BAD_STEP, dt, substeps);
+  }
   h = dt / substeps;
-  if (!(h > 0.0)) return MSS_ERR_BAD_STEP;
+  if (!(h > 0.0)) return mss__refuse_step(w, MSS_ERR_BAD_STEP, dt, substeps);
   r = mss__check_state_refresh_inv_mass_keep(w, true);
   if (r != MSS_OK) return r;
   was_initial = w->has_initial;
@@ -409,10 +411,10 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   if (w->step_threads > 1) mss__topology_update(w);
   exact = w->s.def.has_walls && w->s.def.wall_contact == MSS_WALL_EXACT;
   /* the exact wall contact needs each sub-step's start */
-#define MSS__SUBSTEPS(call)        \
-  for (s = 0; s < substeps; s++) { \
-    if (exact) mss__walls_keep(w); \
-    call;                          \
+#define MSS__SUBSTEPS(call)                                     \
+  for (s = 0; s < substeps && !mss__interrupted(w, s); s++) { \
+    if (exact) mss__walls_keep(w);                              \
+    call;                                                       \
   }
   switch (w->s.def.integrator) {
     case MSS_EULER:
@@ -445,10 +447,11 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
       MSS__SUBSTEPS(mss__substep_rk4(w, h))
       break;
     default:
-      return MSS_ERR_BAD_INTEGRATOR;
+      return mss__refuse(w, MSS_ERR_BAD_INTEGRATOR, "integrator %d", (int)w->s.def.integrator);
   }
 #undef MSS__SUBSTEPS
 
+  if (s < substeps && mss__state_finite(w)) return mss__refuse_interrupted(w, dt, s, substeps);
   if (!mss__state_finite(w)) r = MSS_ERR_UNSTABLE;
   if (r == MSS_OK && !w->solver.converged) r = MSS_ERR_NOT_CONVERGED;
   if (r == MSS_OK && w->guard_on && mss__available_energy(w) > w->guard_factor * w->guard_ref + 1e-300) {
@@ -458,6 +461,7 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
     memcpy(w->s.x, w->x0, bytes);
     memcpy(w->s.v, w->v0, bytes);
     w->has_initial = was_initial; /* a failed first step records nothing */
+    return mss__refuse_step(w, r, dt, substeps);
   }
   return r;
 }
@@ -478,19 +482,21 @@ mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t m
   const size_t bytes = 2 * (size_t)(w ? w->s.n_particles : 0) * sizeof(double);
   double hmax, need, floor = 0.0, scale = 0.0, before;
   int32_t n;
-  if (!w) return MSS_ERR_NULL;
-  if (!mss__finite(dt) || !(dt > 0.0)) return MSS_ERR_BAD_STEP;
-  if (!mss__finite(safety)) return MSS_ERR_NOT_FINITE;
-  if (!(safety > 0.0) || safety > 1.0 || max_substeps < 1) return MSS_ERR_BAD_VALUE;
-  if (mss__check_state_refresh_inv_mass_keep(w, false) != MSS_OK) return MSS_ERR_BAD_STATE;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (!mss__finite(dt) || !(dt > 0.0)) return mss__refuse_auto(w, MSS_ERR_BAD_STEP, dt, safety, max_substeps, 0.0);
+  if (!mss__finite(safety)) return mss__refuse_auto(w, MSS_ERR_NOT_FINITE, dt, safety, max_substeps, 0.0);
+  if (!(safety > 0.0) || safety > 1.0 || max_substeps < 1 || max_substeps > MSS_MAX_SUBSTEPS) {
+    return mss__refuse_auto(w, MSS_ERR_BAD_VALUE, dt, safety, max_substeps, 0.0);
+  }
+  if (mss__check_state_refresh_inv_mass_keep(w, false) != MSS_OK) return mss__refused(w, MSS_ERR_BAD_STATE);
   hmax = safety * mss__max_stable_dt(w, w->f);
-  if (!(hmax > 0.0)) return MSS_ERR_SUBSTEP_CAP;
+  if (!(hmax > 0.0)) return mss__refuse_auto(w, MSS_ERR_SUBSTEP_CAP, dt, safety, max_substeps, hmax);
   need = ceil(dt / hmax);
-  if (need > (double)max_substeps) return MSS_ERR_SUBSTEP_CAP;
+  if (need > (double)max_substeps) return mss__refuse_auto(w, MSS_ERR_SUBSTEP_CAP, dt, safety, max_substeps, hmax);
   n = need < 1.0 ? 1 : (int32_t)need;
   /* ceil() of a rounded quotient can land one short: make sure h <= hmax */
   while (n < max_substeps && dt / n > hmax) n++;
-  if (dt / n > hmax) return MSS_ERR_SUBSTEP_CAP;
+  if (dt / n > hmax) return mss__refuse_auto(w, MSS_ERR_SUBSTEP_CAP, dt, safety, max_substeps, hmax);
   mss__energy_floor(w, &floor, &scale);
   before = mss__available_energy_above(w, floor);
   if (!w->auto_armed) {
@@ -515,7 +521,7 @@ mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t m
     memcpy(w->s.x, w->x0, bytes);
     memcpy(w->s.v, w->v0, bytes);
     w->has_initial = was_initial;
-    if (n >= max_substeps) return MSS_ERR_UNSTABLE;
+    if (n >= max_substeps) return mss__refuse_step(w, MSS_ERR_UNSTABLE, dt, n);
     n = n > max_substeps / 2 ? max_substeps : 2 * n;
     w->auto_last.retries++;
   }
@@ -526,7 +532,7 @@ mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t m
 
 mss_result mss_world_step_frame(mss_world* w, double dt, int32_t* out_substeps) {
   mss_result r;
-  if (!w) return MSS_ERR_NULL;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
   if (w->s.def.auto_substeps) {
     return mss_world_step_auto(w, dt, MSS_AUTO_SAFETY_DEFAULT, MSS_AUTO_MAX_SUBSTEPS_DEFAULT, out_substeps);
   }
@@ -536,13 +542,13 @@ mss_result mss_world_step_frame(mss_world* w, double dt, int32_t* out_substeps) 
 }
 
 mss_result mss_world_auto_info(const mss_world* w, mss_auto_info* out) {
-  if (!w || !out) return MSS_ERR_NULL;
+  if (!w || !out) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
   *out = w->auto_last;
   return MSS_OK;
 }
 
 mss_result mss_world_solver_info(const mss_world* w, mss_solver_info* out) {
-  if (!w || !out) return MSS_ERR_NULL;
+  if (!w || !out) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
   *out = w->solver;
   return MSS_OK;
 }
