@@ -241,7 +241,7 @@ void app_frame(app* a) {
   r = step_frame(a);
   a->step_ms = now_ms() - t0;
   if (r != MSS_OK && r != a->last_status) {
-    app_message(a, "step: %s", mss_result_string(r));
+    app_message(a, "step: %s", mss_world_last_error(a->world));
   } else if (r == MSS_OK && a->last_status == MSS_ERR_UNSTABLE) {
     app_message(a, "stable again");
   }
@@ -301,7 +301,7 @@ static void edit_def(app* a, const mss_world_def* d) {
   if (a->last_edit == MSS_OK) {
     describe_change(a, &before, d);
   } else {
-    app_message(a, "settings: %s", mss_result_string(a->last_edit));
+    app_message(a, "settings: %s", mss_world_last_error(a->world));
   }
 }
 
@@ -313,7 +313,7 @@ void app_preview_def(app* a, const mss_world_def* d) {
     a->preview_open = 1;
   }
   a->last_edit = unrecorded_def(a, d);
-  if (a->last_edit != MSS_OK) app_message(a, "settings: %s", mss_result_string(a->last_edit));
+  if (a->last_edit != MSS_OK) app_message(a, "settings: %s", mss_world_last_error(a->world));
 }
 
 void app_commit_preview(app* a) {
@@ -417,7 +417,7 @@ void app_backup(app* a) {
   end_drag_if_any(a);
   a->last_edit = mss_world_backup(a->world);
   app_message(a, a->last_edit == MSS_OK ? "backup taken (positions and velocities)" : "backup: %s",
-              mss_result_string(a->last_edit));
+              mss_world_last_error(a->world));
 }
 
 void app_undo(app* a) {
@@ -428,7 +428,7 @@ void app_undo(app* a) {
     forget_unstable(a);
     app_message(a, "undo: positions and velocities restored");
   } else {
-    app_message(a, "undo: %s", mss_result_string(a->last_edit));
+    app_message(a, "undo: %s", mss_world_last_error(a->world));
   }
 }
 
@@ -530,7 +530,7 @@ static void travel(app* a, int undo) {
   if (a->last_edit == MSS_OK) {
     app_message(a, "%s: %d more to undo, %d to redo", what, (int)h.undo_levels, (int)h.redo_levels);
   } else {
-    app_message(a, "%s: %s", what, mss_result_string(a->last_edit));
+    app_message(a, "%s: %s", what, mss_world_last_error(a->world));
   }
 }
 
@@ -579,7 +579,7 @@ static void attach_click(app* a, double x, double y) {
   if (a->last_edit == MSS_OK) {
     app_message(a, "attach: spring %d-%d", (int)s.a, (int)s.b);
   } else {
-    app_message(a, "attach: %s", mss_result_string(a->last_edit));
+    app_message(a, "attach: %s", mss_world_last_error(a->world));
   }
 }
 
@@ -602,7 +602,7 @@ static void delete_click(app* a, double x, double y) {
     if (a->last_edit == MSS_OK) {
       app_message(a, "delete: spring %d (%d-%d); springs above it moved down one", (int)j, (int)ea, (int)eb);
     } else {
-      app_message(a, "delete: %s", mss_result_string(a->last_edit));
+      app_message(a, "delete: %s", mss_world_last_error(a->world));
     }
   } else if (i >= 0) {
     const int32_t before = mss_world_spring_count(a->world);
@@ -611,7 +611,7 @@ static void delete_click(app* a, double x, double y) {
       app_message(a, "delete: particle %d and its %d spring(s); particles above it moved down one", (int)i,
                   (int)(before - mss_world_spring_count(a->world)));
     } else {
-      app_message(a, "delete: %s", mss_result_string(a->last_edit));
+      app_message(a, "delete: %s", mss_world_last_error(a->world));
     }
   } else {
     a->last_edit = MSS_OK; /* nothing was tried */
@@ -634,7 +634,7 @@ void app_mouse_press(app* a, double x, double y) {
       if (a->last_edit == MSS_OK) {
         app_message(a, "create: particle %d at (%.3f, %.3f)", (int)i, x, y);
       } else {
-        app_message(a, "create: %s", mss_result_string(a->last_edit));
+        app_message(a, "create: %s", mss_world_last_error(a->world));
       }
       break;
     }
