@@ -10,7 +10,7 @@
 #   tests/install/check_deb.sh --install  install it with apt-get (a fresh
 #                                         machine only, as root), build against /usr
 # On a new Debian 12 (the tools first; the package itself needs only libc):
-#   ../shared/tools/fresh-machine 'apt-get update -qq && apt-get install -y -qq cmake ninja-build gcc libc6-dev pkg-config dpkg-dev file >/dev/null && tests/install/check_deb.sh --install'
+#   apt-get update -qq && apt-get install -y -qq cmake ninja-build gcc libc6-dev pkg-config dpkg-dev file && tests/install/check_deb.sh --install
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
 mode=${1:-unpack}
