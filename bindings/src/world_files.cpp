@@ -54,8 +54,9 @@ void init_world_files(py::module_& m, py::class_<World>& world) {
       py::arg("path"),
       R"doc(Write the scene (settings, particles, springs) to `path` as a versioned text file
 (mss_world_save). Every double is written as a hex float, so load() gives it
-back bit for bit. The text goes to "<path>.tmp" first and is renamed over
-`path`, so a crash mid-save never damages the previous file. During a drag the
+back bit for bit. The text goes to a temporary file of its own beside `path`
+first (PATH.tmp.XXXXXX, created exclusively, synced) and is renamed over it,
+so a crash or a second saver never leaves a torn file (docs/scene-format.md). During a drag the
 temporary anchor is left out. Raises BadValueError when a state array holds an
 invalid value (nothing written), SceneFileError when the file cannot be written.)doc");
   world.def("scene_text", &scene_text,
