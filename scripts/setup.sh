@@ -19,7 +19,9 @@ packages=(
 )
 case "$profile" in
   main) ;;
-  test | bench) packages+=(python3 python3-venv python3-dev libcmocka-dev clang libclang-rt-14-dev) ;;
+  # the tests: cmocka, clang for the sanitizers and the fuzzers, Python, and
+  # file and dpkg-dev for cpack's Debian package (its shared-library depends)
+  test | bench) packages+=(python3 python3-venv python3-dev libcmocka-dev clang libclang-rt-14-dev file dpkg-dev) ;;
   *)
     echo "usage: scripts/setup.sh [main|test|bench]" >&2
     exit 2
