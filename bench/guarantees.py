@@ -198,8 +198,8 @@ def auto_hard_cases(frames: int = 600) -> List[dict]:
     1/240 s: the largest rise of the total energy over its start, relative to it (the scenes
     have no source of energy, so a rise is the integrator's error, which the automatic step
     bounds: at most 5% a frame and twice its reference, docs/physics.md), the most sub-steps a
-    frame used, the reruns after a frame heated the scene (World.auto_info), and the frames
-    that ended UNSTABLE."""
+    frame used, the reruns (World.auto_info: after a frame heated the scene, or when the
+    estimate at the frame's end asked for a finer step), and the frames that ended UNSTABLE."""
     rows = []
     for name, make in _hard_cases().items():
         for hz in (20, 60, 240):
@@ -213,7 +213,7 @@ def auto_hard_cases(frames: int = 600) -> List[dict]:
                     unstable += 1
                 info = w.auto_info()
                 most = max(most, info["substeps"])
-                retries += info["retries"]
+                retries += info["retries"] + info["reestimates"]
                 emax = max(emax, _energy(w))
             scale = max(abs(e0), 1e-300)
             rows.append({"case": name, "frame": f"1/{hz}", "energy_max_over_start": (emax - e0) / scale,

@@ -149,12 +149,14 @@ libmss.BadValueError: dt must be finite and > 0, and substeps from 1 to MSS_MAX_
         py::dict d;
         d["estimated"] = info.estimated;
         d["retries"] = info.retries;
+        d["reestimates"] = info.reestimates;
         d["substeps"] = info.substeps;
         d["energy_ratio"] = info.energy_ratio;
         return d;
       },
       "How the last automatic step went (mss_world_auto_info): a dict of estimated (the sub-steps the "
       "stable-step estimate picked), retries (reruns with twice the sub-steps after a frame heated the scene), "
+      "reestimates (reruns because the estimate at the frame's end asked for a finer step), "
       "substeps (what the frame used; 0 if it ended UNSTABLE) and energy_ratio (the scene's energy above its "
       "lowest gravity potential after the frame over before it).");
   world.def(

@@ -505,6 +505,7 @@ mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t m
   }
   w->auto_last.estimated = n;
   w->auto_last.retries = 0;
+  w->auto_last.reestimates = 0;
   w->auto_last.substeps = 0;
   for (;;) {
     const bool was_initial = w->has_initial;
@@ -515,7 +516,17 @@ mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t m
     w->auto_last.energy_ratio = before > 0.0 ? after / before : 1.0;
     if (after <= before + MSS__AUTO_GROWTH * mss__dmax(fabs(before), w->auto_ref) &&
         after <= MSS__AUTO_CEILING * w->auto_ref) {
-      break;
+      /* the estimate again, at the state the frame reached: springs
+       * compressed within it may need a finer step than its start did */
+      const double hend = safety * mss__max_stable_dt(w, w->f);
+      if (n >= max_substeps || !(hend > 0.0) || dt / n <= hend) break;
+      memcpy(w->s.x, w->x0, bytes);
+      memcpy(w->s.v, w->v0, bytes);
+      w->has_initial = was_initial;
+      need = ceil(dt / hend);
+      n = need >= (double)max_substeps ? max_substeps : (int32_t)need > n ? (int32_t)need : n + 1;
+      w->auto_last.reestimates++;
+      continue;
     }
     /* the frame heated the scene: take it back and run it finer */
     memcpy(w->s.x, w->x0, bytes);

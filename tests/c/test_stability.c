@@ -554,12 +554,20 @@ static void automatic_substeps_never_heat_the_default_scene(void** state) {
       /* the report: each rerun doubles the estimate's count, and the frame used what it says */
       MSS_ASSERT_OK(mss_world_auto_info(w, &info));
       assert_int_equal(info.substeps, used);
-      assert_int_equal(info.substeps, info.estimated << info.retries);
-      retries += info.retries;
+      if (info.reestimates == 0) {
+        assert_int_equal(info.substeps, info.estimated << info.retries);
+      } else {
+        assert_true(info.substeps > info.estimated);
+      }
+      /* a kept frame ends where its sub-step is stable (the estimate at its end) */
+      assert_true(1.0 / 40.0 / info.substeps <= 0.9 * mss_world_max_stable_dt(w) * (1.0 + 1e-12) ||
+                  info.substeps == 1000);
+      retries += info.retries + info.reestimates;
     }
     if (!(emax < 2.0 * e0)) fail_msg("integrator %d: energy rose from %g J to %g J", (int)integrators[k], e0, emax);
     /* the estimate alone is what heated this scene before (semi-implicit and Verlet): the
-     * check must have rerun some frames there (measured: 7 each; RK4 none) */
+     * checks must have rerun some frames there (measured: 7 and 9, counting both kinds of
+     * rerun; RK4 none) */
     if (integrators[k] != MSS_RK4) assert_true(retries > 0);
     mss_world_destroy(w);
   }

@@ -307,10 +307,14 @@ MSS_API mss_result mss_world_set_interrupt(mss_world* w, mss_interrupt_fn fn, vo
  * within a frame, so a frame that raises it by more than 5% (of itself, or
  * of its value after the last edit if larger), or above twice that value,
  * is taken back and run with twice the sub-steps, up to max_substeps. The
- * estimate is linear and taken at the frame's start; the check catches what
- * it misses (springs compressed within the frame). n goes to *out_substeps
- * (may be NULL). safety in (0, 1]. Costs two energy passes per frame on top
- * of the steps. Errors: those of mss_world_step, BAD_VALUE (safety, or
+ * estimate is linear; it is taken at the frame's start and again at the
+ * state the frame reached, and when that one asks for a finer step (springs
+ * compressed within the frame) the frame is taken back and run with the
+ * count it asks for. So a kept frame ends at a state its sub-step is stable
+ * for, and never heats the scene past the check. n goes to *out_substeps
+ * (may be NULL). safety in (0, 1]. Costs two energy passes and one more
+ * estimate per frame on top of the steps (mss_world_auto_info reports the
+ * reruns). Errors: those of mss_world_step, BAD_VALUE (safety, or
  * max_substeps outside [1, MSS_MAX_SUBSTEPS]), SUBSTEP_CAP (no
  * n <= max_substeps is below the estimate; nothing moved), UNSTABLE (even
  * max_substeps heated the frame; the state before it was restored). */
@@ -359,14 +363,17 @@ MSS_API mss_result mss_world_solver_info(const mss_world* w, mss_solver_info* ou
 /* How the last mss_world_step_auto call went (also through
  * mss_world_step_frame with auto_substeps on): the count the estimate picked
  * at the frame's start, the reruns with twice the sub-steps after a frame
- * heated the scene, the count the frame finally used, and the ratio of the
+ * heated the scene, the reruns because the estimate taken again at the state
+ * the frame reached asked for more sub-steps (springs compressed within the
+ * frame), the count the frame finally used, and the ratio of the
  * scene's energy above its lowest reachable gravity potential after the
  * frame to before it (1 for a frame that kept it; above 1 only within the
  * 5% the check allows). Zero before any automatic step; a refused call
  * (BAD_VALUE, SUBSTEP_CAP before stepping) leaves it as it was. */
 typedef struct mss_auto_info {
-  int32_t estimated;  /* sub-steps from the stable-step estimate */
-  int32_t retries;    /* reruns with twice the sub-steps */
+  int32_t estimated;  /* sub-steps from the stable-step estimate at the frame's start */
+  int32_t retries;    /* reruns with twice the sub-steps after the frame heated the scene */
+  int32_t reestimates; /* reruns because the estimate at the frame's end asked for a finer step */
   int32_t substeps;   /* sub-steps the frame used (0 when it ended UNSTABLE) */
   double energy_ratio; /* energy after / before the frame, of the run that was kept */
 } mss_auto_info;
