@@ -158,56 +158,82 @@ static void default_scene_K10_substeps_predicted_and_measured(void** state) {
  * under k = K / l. The short edge sets the scene's limit (its k is 10^4 times
  * the others'), and stepping with the automatic count stays finite with the
  * short edge's length held near its rest length. */
+/* Automatic sub-steps on it at frames of 1/20, 1/60 and 1/240 s (2 s each):
+ * every frame stepped (none UNSTABLE) and the energy, which has no source,
+ * stays below twice its start (the automatic step's ceiling, mss.h; measured
+ * at most 1.04x); at 1/60 s the short spring also stays within its rest
+ * length of it (at 1/20 s the stiff mode, resolved by about 2 sub-steps a
+ * period, rings up to ten rest lengths: stable, not accurate). */
 static void stiffness_ratio_ten_thousand(void** state) {
-  mss_world* w = mss_test_empty(-9.8, 1);
-  double hmax;
-  int s;
+  const int hz[] = {20, 60, 240};
+  int k;
   (void)state;
-  mss_test_particle(w, 0.0, 0.5, 0.0, 0.0, 0.01, 1);
-  mss_test_particle(w, 0.5, 0.5, 0.0, 0.0, 0.01, 0);
-  mss_test_particle(w, 0.5 + 5e-5, 0.5, 0.0, 0.0, 0.01, 0);
-  mss_test_spring(w, 0, 1, -1.0);
-  mss_test_spring(w, 1, 2, -1.0);
-  assert_close(mss_world_stiffnesses(w)[1] / mss_world_stiffnesses(w)[0], 1e4, 1e-6);
-  hmax = mss_world_max_stable_dt(w);
-  /* particle 2: one spring to a free particle: omega^2 = 2 k_short / m */
-  assert_close(hmax, 2.0 / sqrt(2.0 * (1.0 / 5e-5) / 0.01), 1e-2 * hmax);
-  for (s = 0; s < 120; s++) MSS_ASSERT_OK(mss_world_step_auto(w, 1.0 / 60.0, 0.9, 100000, NULL));
-  assert_true(fabs(hypot(mss_world_positions(w)[4] - mss_world_positions(w)[2],
-                         mss_world_positions(w)[5] - mss_world_positions(w)[3]) - 5e-5) < 5e-5);
-  mss_world_destroy(w);
+  for (k = 0; k < 3; k++) {
+    mss_world* w = mss_test_empty(-9.8, 1);
+    double hmax;
+    int s;
+    mss_test_particle(w, 0.0, 0.5, 0.0, 0.0, 0.01, 1);
+    mss_test_particle(w, 0.5, 0.5, 0.0, 0.0, 0.01, 0);
+    mss_test_particle(w, 0.5 + 5e-5, 0.5, 0.0, 0.0, 0.01, 0);
+    mss_test_spring(w, 0, 1, -1.0);
+    mss_test_spring(w, 1, 2, -1.0);
+    assert_close(mss_world_stiffnesses(w)[1] / mss_world_stiffnesses(w)[0], 1e4, 1e-6);
+    hmax = mss_world_max_stable_dt(w);
+    /* particle 2: one spring to a free particle: omega^2 = 2 k_short / m */
+    assert_close(hmax, 2.0 / sqrt(2.0 * (1.0 / 5e-5) / 0.01), 1e-2 * hmax);
+    {
+      mss_energy e;
+      double e0, emax;
+      mss_world_energy(w, &e);
+      e0 = emax = e.total;
+      for (s = 0; s < 2 * hz[k]; s++) {
+        MSS_ASSERT_OK(mss_world_step_auto(w, 1.0 / hz[k], 0.9, 100000, NULL));
+        mss_world_energy(w, &e);
+        if (e.total > emax) emax = e.total;
+      }
+      assert_true(emax < 2.0 * e0);
+    }
+    if (hz[k] == 60) {
+      assert_true(fabs(hypot(mss_world_positions(w)[4] - mss_world_positions(w)[2],
+                             mss_world_positions(w)[5] - mss_world_positions(w)[3]) - 5e-5) < 5e-5);
+    }
+    mss_world_destroy(w);
+  }
 }
 
 /* A mass ratio of 1 : 1000 on one spring between two free particles: the
  * light one sets the limit; the automatic count keeps the energy within the
- * semi-implicit bound (1 + a/2) / (1 - a/2) at a = 0.9 * 2 (safety 0.9). */
+ * semi-implicit bound (1 + a/2) / (1 - a/2) at a = 0.9 * 2 (safety 0.9), at
+ * frames of 1/20, 1/60 and 1/240 s (600 frames each). */
 static void mass_ratio_one_to_thousand(void** state) {
-  mss_world* w = mss_test_empty(0.0, 0);
-  double e0, emax = 0.0;
-  mss_energy e;
-  int s;
+  const int hz[] = {20, 60, 240};
+  int k;
   (void)state;
-  mss_test_particle(w, 0.0, 0.0, 0.0, 0.0, 1.0, 0);
-  mss_test_particle(w, 1.02, 0.0, 0.0, 0.0, 0.001, 0);
-  {
+  for (k = 0; k < 3; k++) {
+    mss_world* w = mss_test_empty(0.0, 0);
+    double e0, emax = 0.0;
+    mss_energy e;
     mss_spring_def sp = mss_default_spring_def();
+    int s;
+    mss_test_particle(w, 0.0, 0.0, 0.0, 0.0, 1.0, 0);
+    mss_test_particle(w, 1.02, 0.0, 0.0, 0.0, 0.001, 0);
     sp.a = 0;
     sp.b = 1;
     sp.rest_from_distance = 0;
     sp.rest_length = 1.0;
     sp.derived_stiffness = 0;
     sp.stiffness = 50.0;
-    mss_world_add_spring(w, &sp, NULL);
-  }
-  mss_world_energy(w, &e);
-  e0 = e.total;
-  for (s = 0; s < 600; s++) {
-    MSS_ASSERT_OK(mss_world_step_auto(w, 1.0 / 60.0, 0.9, 1000, NULL));
+    MSS_ASSERT_OK(mss_world_add_spring(w, &sp, NULL));
     mss_world_energy(w, &e);
-    if (e.total > emax) emax = e.total;
+    e0 = e.total;
+    for (s = 0; s < 600; s++) {
+      MSS_ASSERT_OK(mss_world_step_auto(w, 1.0 / hz[k], 0.9, 1000, NULL));
+      mss_world_energy(w, &e);
+      if (e.total > emax) emax = e.total;
+    }
+    assert_true(emax <= e0 * (1.0 + 0.9) / (1.0 - 0.9));
+    mss_world_destroy(w);
   }
-  assert_true(emax <= e0 * (1.0 + 0.9) / (1.0 - 0.9));
-  mss_world_destroy(w);
 }
 
 /* Coincident particles and zero-length springs: a spring of rest length 0
