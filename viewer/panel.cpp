@@ -235,10 +235,10 @@ void build(app* a) {
     const app_series energies[] = {SERIES_KINETIC, SERIES_SPRING, SERIES_GRAVITY, SERIES_TOTAL};
     const app_series times[] = {SERIES_STEP_MS, SERIES_FRAME_MS};
     const app_series steps[] = {SERIES_H, SERIES_H_MAX};
-    plot("plot_energy", a, energies, 4, "J", false, 64.0f);
-    plot("plot_substep", a, steps, 2, "s", true, 40.0f);
+    plot("plot_energy", a, energies, 4, "J", false, 52.0f);
+    plot("plot_substep", a, steps, 2, "s", true, 32.0f);
     if (a->wall_clock) {
-      plot("plot_time", a, times, a->headless ? 1 : 2, "ms", false, 40.0f);
+      plot("plot_time", a, times, a->headless ? 1 : 2, "ms", false, 32.0f);
     } else {
       ImGui::TextDisabled("step and frame times: live only (or --wall-clock)");
     }
@@ -318,8 +318,9 @@ extern "C" int panel_init(const char* font_path, float size_px) {
   ImGui::StyleColorsDark();
   ImGuiStyle& style = ImGui::GetStyle();
   style.WindowRounding = 0.0f;
-  style.ItemSpacing = ImVec2(6.0f, 3.0f);
-  style.FramePadding = ImVec2(4.0f, 2.0f);
+  // compact, so the whole panel fits the default window (668 px) without scrolling
+  style.ItemSpacing = ImVec2(6.0f, 2.0f);
+  style.FramePadding = ImVec2(4.0f, 1.0f);
   if (font_path && font_path[0] && !io.Fonts->AddFontFromFileTTF(font_path, size_px)) {
     std::fprintf(stderr, "mss-viewer: the panel cannot load the font %s; using ImGui's own\n", font_path);
   }
