@@ -60,8 +60,8 @@ def _order(error: Callable[[float], float], h: float, halvings: int = 4) -> floa
 
 
 def _run(w: libmss.World, t: float, h: float) -> None:
-    steps = int(round(t / h))
-    w.step(t, steps) if steps > 0 else None
+    """Steps w through t seconds in sub-steps of h (t / h of them)."""
+    w.step(t, int(round(t / h)))
 
 
 def observed_orders() -> List[dict]:

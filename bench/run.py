@@ -677,6 +677,17 @@ def _order_cell(v: float) -> str:
     return "exact" if v == float("inf") else f"{v:.2f}"
 
 
+def _doc_table(w, fn, header: List[str], rows: List[list]) -> None:
+    """fn's docstring as a paragraph (what the table measures), then the table."""
+    w(" ".join(fn.__doc__.split()))
+    w("")
+    w("| " + " | ".join(header) + " |")
+    w("|" + "---|" * len(header))
+    for row in rows:
+        w("| " + " | ".join(str(c) for c in row) + " |")
+    w("")
+
+
 def guarantees_section(w, g: dict) -> None:
     """Section 7: the numbers behind docs/physics.md's guarantees (bench/guarantees.py)."""
     import guarantees
@@ -706,22 +717,14 @@ def guarantees_section(w, g: dict) -> None:
                          f"{r['predicted']:.6g} / {r['true']:.6g} ({r['ratio']:.6f})")
         w(f"| {integ} | " + " | ".join(cells) + " |")
     w("")
-    w(" ".join(guarantees.auto_hard_cases.__doc__.split()))
-    w("")
-    w("| case | frame (s) | largest energy rise over the start | most sub-steps | reruns | UNSTABLE frames |")
-    w("|---|---|---|---|---|---|")
-    for r in g["auto"]:
-        w(f"| {r['case']} | {r['frame']} | {r['energy_max_over_start']:.3g} | {r['most_substeps']} | "
-          f"{r['retries']} | {r['unstable']} |")
-    w("")
-    w(" ".join(guarantees.implicit_solves.__doc__.split()))
-    w("")
-    w("| cloth | K (N) | most CG iterations | cap | largest residual | converged |")
-    w("|---|---|---|---|---|---|")
-    for r in g["implicit"]:
-        w(f"| {r['grid']} | {r['K']:g} | {r['iterations']} | {r['cap']} | {r['residual']:.2g} | "
-          f"{'yes' if r['converged'] else 'NO'} |")
-    w("")
+    _doc_table(w, guarantees.auto_hard_cases,
+               ["case", "frame (s)", "largest energy rise over the start", "most sub-steps", "reruns", "UNSTABLE frames"],
+               [[r["case"], r["frame"], f"{r['energy_max_over_start']:.3g}", r["most_substeps"], r["retries"],
+                 r["unstable"]] for r in g["auto"]])
+    _doc_table(w, guarantees.implicit_solves,
+               ["cloth", "K (N)", "most CG iterations", "cap", "largest residual", "converged"],
+               [[r["grid"], f"{r['K']:g}", r["iterations"], r["cap"], f"{r['residual']:.2g}",
+                 "yes" if r["converged"] else "NO"] for r in g["implicit"]])
 
 
 def write_report(res: dict, out: Path, quick: bool) -> Path:

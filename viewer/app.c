@@ -294,7 +294,7 @@ static void describe_change(app* a, const mss_world_def* before, const mss_world
 }
 
 /* One recorded edit of the settings, reported. */
-static void edit_def(app* a, const mss_world_def* d) {
+void app_edit_def(app* a, const mss_world_def* d) {
   const mss_world_def before = app_def(a);
   app_commit_preview(a);
   a->last_edit = mss_world_set_def(a->world, d);
@@ -305,7 +305,6 @@ static void edit_def(app* a, const mss_world_def* d) {
   }
 }
 
-void app_edit_def(app* a, const mss_world_def* d) { edit_def(a, d); }
 
 void app_preview_def(app* a, const mss_world_def* d) {
   if (!a->preview_open) {
@@ -330,20 +329,20 @@ void app_commit_preview(app* a) {
 void app_toggle_point_damping(app* a) {
   mss_world_def d = app_def(a);
   d.point_damping = d.point_damping != 0.0 ? 0.0 : a->point_damping_on;
-  edit_def(a, &d);
+  app_edit_def(a, &d);
 }
 
 void app_toggle_spring_damping(app* a) {
   mss_world_def d = app_def(a);
   d.spring_damping = d.spring_damping != 0.0 ? 0.0 : a->spring_damping_on;
-  edit_def(a, &d);
+  app_edit_def(a, &d);
 }
 
 void app_change_stiffness(app* a, int delta_tenths) {
   mss_world_def d = app_def(a);
   const double before = d.stiffness;
   d.stiffness = clamp_k_tenths(lround(before * 10.0) + delta_tenths) / 10.0;
-  edit_def(a, &d);
+  app_edit_def(a, &d);
   if (a->last_edit == MSS_OK && !app_stiffness_in_key_range(before)) {
     /* a scene opened with K outside the keys' range comes into it */
     app_message(a, "K = %.1f N (was %.3g, outside the keys' range %g-%g)", d.stiffness, before,
@@ -358,7 +357,7 @@ void app_set_substeps(app* a, int n) {
   if (n < 1 || n > APP_AUTO_MAX_SUBSTEPS) return;
   d.substeps = n;
   d.auto_substeps = false;
-  edit_def(a, &d);
+  app_edit_def(a, &d);
   if (a->last_edit == MSS_OK) {
     a->substeps_used = n;
     app_message(a, "%d sub-step%s per frame, h = %.4g s", n, n == 1 ? "" : "s", substep_h(n));
@@ -368,14 +367,14 @@ void app_set_substeps(app* a, int n) {
 void app_toggle_auto_substeps(app* a) {
   mss_world_def d = app_def(a);
   d.auto_substeps = !d.auto_substeps;
-  edit_def(a, &d);
+  app_edit_def(a, &d);
   if (a->last_edit == MSS_OK) app_message(a, "automatic sub-steps %s", d.auto_substeps ? "on" : "off");
 }
 
 void app_set_integrator(app* a, mss_integrator integrator) {
   mss_world_def d = app_def(a);
   d.integrator = integrator;
-  edit_def(a, &d);
+  app_edit_def(a, &d);
   app_message(a, "integrator %s", mss_integrator_name(app_def(a).integrator));
 }
 
@@ -388,7 +387,7 @@ void app_toggle_gravity(app* a) {
   const int on = d.gravity[0] != 0.0 || d.gravity[1] != 0.0;
   d.gravity[0] = on ? 0.0 : a->gravity_on[0];
   d.gravity[1] = on ? 0.0 : a->gravity_on[1];
-  edit_def(a, &d);
+  app_edit_def(a, &d);
   if (a->last_edit == MSS_OK) app_message(a, "gravity %s", on ? "off" : "on");
 }
 

@@ -38,7 +38,8 @@ static void k_zoom_out(app* a, int arg) { (void)arg; app_zoom_centre(a, 1.0 / IN
 static void k_quit(app* a, int arg) { (void)arg; a->quit = 1; }
 
 /* A key (or a range of keys, first to last) with the modifiers it needs; a
- * row with keys NULL shares the help row above it. */
+ * row with keys NULL is listed under another row's label. The first row that
+ * matches wins, so a Shift row comes before the plain row of its key. */
 typedef struct binding {
   SDL_Keycode first, last;
   int ctrl, shift; /* 1: must be held; 0: must not (for Ctrl) / either (for Shift) */
@@ -67,9 +68,9 @@ static const binding bindings[] = {
     {SDLK_r, SDLK_r, 0, 0, k_unnail, "R", "remove all nails"},
     {SDLK_b, SDLK_b, 0, 0, k_backup, "B / U", "backup / undo positions and velocities"},
     {SDLK_u, SDLK_u, 0, 0, k_restore, NULL, NULL},
+    {SDLK_z, SDLK_z, 1, 1, k_redo_edit, NULL, NULL},
     {SDLK_z, SDLK_z, 1, 0, k_undo_edit, "Ctrl+Z / Ctrl+Y", "undo / redo the last edit (also Ctrl+Shift+Z)"},
     {SDLK_y, SDLK_y, 1, 0, k_redo_edit, NULL, NULL},
-    {SDLK_z, SDLK_z, 1, 1, k_redo_edit, NULL, NULL},
     {SDLK_s, SDLK_s, 1, 0, k_save, "Ctrl+S / Ctrl+O", "save / open the scene file (the FILE argument)"},
     {SDLK_o, SDLK_o, 1, 0, k_open, NULL, NULL},
     {SDLK_SPACE, SDLK_SPACE, 0, 0, k_pause, "Space", "pause / run"},
@@ -93,14 +94,6 @@ static const binding* find_binding(SDL_Keycode key, Uint16 mod, int ctrl) {
     const binding* b = &bindings[i];
     if (key < b->first || key > b->last || b->ctrl != ctrl) continue;
     if (b->shift && !(mod & KMOD_SHIFT)) continue;
-    /* a Shift binding wins over the plain one for the same key */
-    if (!b->shift && (mod & KMOD_SHIFT) && ctrl) {
-      int j, better = 0;
-      for (j = i + 1; j < BINDING_COUNT; ++j) {
-        better |= bindings[j].shift && key >= bindings[j].first && key <= bindings[j].last && bindings[j].ctrl == ctrl;
-      }
-      if (better) continue;
-    }
     return b;
   }
   return NULL;

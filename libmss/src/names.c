@@ -35,8 +35,7 @@ const char* mss_setting_value_name(const mss_setting_info* row, int32_t value) {
   return row->names[value];
 }
 
-/* The names of an enumerated row, ", "-separated, for a refusal's message. */
-static const char* mss__choices(const mss_setting_info* row, char* buf, size_t size) {
+const char* mss__choices(const mss_setting_info* row, char* buf, size_t size) {
   size_t used = 0;
   int32_t i;
   buf[0] = '\0';

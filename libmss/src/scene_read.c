@@ -278,13 +278,8 @@ static mss_result mss__setting_line(mss__in* in, mss__parsed* s) {
       int32_t value = 0;
       const mss_result named = mss_setting_value_from_name(row, f, &value);
       if (named != MSS_OK) {
-        char choices[128] = "";
-        int32_t c;
-        for (c = 0; c < row->name_count; c++) {
-          if (c) strncat(choices, ", ", sizeof choices - strlen(choices) - 1);
-          strncat(choices, row->names[c], sizeof choices - strlen(choices) - 1);
-        }
-        return mss__fail(in, named, "unknown %s '%.40s' (%s)", row->name, f, choices);
+        char choices[256];
+        return mss__fail(in, named, "unknown %s '%.40s' (%s)", row->name, f, mss__choices(row, choices, sizeof choices));
       }
       v[k] = (double)value;
     } else if (row->kind == MSS_SETTING_INT32 || row->kind == MSS_SETTING_BOOL) {

@@ -69,10 +69,7 @@ mss_result mss__resolve_spring(const mss_scene* sc, const mss_spring_def* s, lon
   }
   {
     const mss__limits l = mss__limits_of(&sc->def);
-    if (!mss__spring_fits(&l, *k, *rest)) {
-      return mss__refuse(NULL, MSS_ERR_BAD_VALUE, "spring %ld: k %s: its energy in the box, k (D + l)^2, overflows",
-                         index, MSS__NUM(a, *k));
-    }
+    if (!mss__spring_fits(&l, *k, *rest)) return mss__refuse_spring_energy(NULL, index, *k);
   }
   return MSS_OK;
 }

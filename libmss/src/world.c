@@ -192,15 +192,9 @@ mss_result mss_world_set_def(mss_world* w, const mss_world_def* def) {
         return mss__refuse(w, MSS_ERR_BAD_VALUE, "stiffness %s over the rest length %s of spring %ld gives k = K / l = inf",
                            MSS__NUM(a, def->stiffness), MSS__NUM(b, w->s.rest[j]), (long)j);
       }
-      if (!mss__spring_fits(&l, k, w->s.rest[j])) {
-        return mss__refuse(w, MSS_ERR_BAD_VALUE, "spring %ld: k %s: its energy in the box, k (D + l)^2, overflows",
-                           (long)j, MSS__NUM(a, k));
-      }
+      if (!mss__spring_fits(&l, k, w->s.rest[j])) return mss__refuse_spring_energy(w, (long)j, k);
     }
-    if (!mss__spring_fits(&l, def->drag_stiffness, 0.0)) {
-      return mss__refuse(w, MSS_ERR_BAD_VALUE, "drag_stiffness %s: its energy in the box overflows",
-                         MSS__NUM(a, def->drag_stiffness));
-    }
+    if (!mss__spring_fits(&l, def->drag_stiffness, 0.0)) return mss__refuse_spring_energy(w, -1, def->drag_stiffness);
   }
   r = mss__ensure_scratch(w, def->integrator);
   if (r != MSS_OK) return r;

@@ -232,6 +232,10 @@ mss_result mss__refuse_text(mss_world* w, mss_result code, const char* why, char
 #define MSS__FILE_ERROR_MAX 8192
 /* BAD_VALUE for a batch of n < 0 items. */
 mss_result mss__refuse_batch(mss_world* w, const char* what, long long n);
+/* A spring (the drag's: spring -1) whose energy in the box overflows (mss__spring_fits). */
+mss_result mss__refuse_spring_energy(mss_world* w, long spring, double k);
+/* The names of an enumerated row, ", "-separated, into buf: for a refusal's message. */
+const char* mss__choices(const mss_setting_info* row, char* buf, size_t size);
 #define MSS__NUM(buf, v) mss__num(buf, sizeof buf, v)
 
 /* validation helpers */
