@@ -75,9 +75,9 @@ def test_kill_9_at_any_moment_of_a_save_leaves_a_whole_file(tmp_path):
         p.wait(timeout=30)
         assert libmss.load(path).particle_count == 3600
     assert all(q.name == "killed.mss" or q.name.startswith("killed.mss.tmp.") for q in tmp_path.iterdir())
-    old = time.time() - 120
+    stale = time.time() - 120  # an mtime past the sweep's 60 s: the files of long-dead saves
     for q in tmp_path.iterdir():
-        os.utime(q, (old, old))
+        os.utime(q, (stale, stale))
     left = sum(1 for q in tmp_path.iterdir()) - 1
     libmss.benchmark_grid(60).save(path)
     assert sorted(q.name for q in tmp_path.iterdir()) == ["killed.mss"]
@@ -110,10 +110,10 @@ def test_a_save_sweeps_only_the_dead_saves_temporary_files(tmp_path):
     link.symlink_to(victim)
     other = tmp_path / "t.mss.tmp.dead02"
     other.write_text("partial")
-    old = time.time() - 120
+    stale = time.time() - 120  # an mtime past the sweep's 60 s
     for f in (names["dead01"], names["held01"], other):
-        os.utime(f, (old, old))
-    os.utime(link, (old, old), follow_symlinks=False)
+        os.utime(f, (stale, stale))
+    os.utime(link, (stale, stale), follow_symlinks=False)
     holder = subprocess.Popen([sys.executable, "-c", HOLDER, str(names["held01"])],
                               stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
     try:

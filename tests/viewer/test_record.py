@@ -114,20 +114,17 @@ def test_an_unknown_extension_is_refused(viewer_bin, tmp_path, name, shown):
     assert os.listdir(tmp_path) == []
 
 
-@pytest.mark.parametrize("case", ["missing", "not_a_directory", "read_only"])
+# (a read-only directory is not among them: the test command runs as root, who writes
+# there anyway, so that case could never fail)
+@pytest.mark.parametrize("case", ["missing", "not_a_directory"])
 def test_an_unwritable_directory_is_refused_with_errnos_text(viewer_bin, tmp_path, ffmpeg, case):
     """The temporary file cannot be created: exit 1 (a run-time error, docs/viewer.md) with
     strerror of the errno that creating it gives, before a frame runs; nothing left behind."""
     if case == "missing":
         target, code = "nodir/x.mp4", errno.ENOENT
-    elif case == "not_a_directory":
+    else:
         (tmp_path / "afile").write_text("")
         target, code = "afile/x.mp4", errno.ENOTDIR
-    else:
-        if os.geteuid() == 0:
-            pytest.skip("root may write into a read-only directory")
-        (tmp_path / "ro").mkdir(mode=0o555)
-        target, code = "ro/x.mp4", errno.EACCES
     proc = run(viewer_bin, tmp_path, "--frames", "3", "--record", target, expect_rc=1)
     assert f"cannot record to {target}" in proc.stderr and os.strerror(code) in proc.stderr
     assert temporaries(tmp_path) == [] and not os.path.exists(tmp_path / target)
