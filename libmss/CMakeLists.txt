@@ -9,7 +9,7 @@ set(MSS_SOURCES
   src/pair_set.c
   src/step.c
   src/forces.c
-  src/topology.c
+  src/plan.c
   src/pool.c
   src/parallel.c
   src/walls.c

@@ -122,7 +122,7 @@ mss_result mss_world_begin_drag(mss_world* w, int32_t i, double x, double y) {
   w->s.k[s] = w->s.def.drag_stiffness;
   w->s.derived[s] = 0;
   mss__pairs_add(&w->pairs, i, a);
-  mss__topology_changed(w);
+  mss__plan_changed(w);
   w->s.n_springs++;
   w->drag_target = i;
   w->drag_anchor = a;
@@ -146,7 +146,7 @@ mss_result mss_world_end_drag(mss_world* w) {
   if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
   if (w->drag_target < 0) return mss__refuse(w, MSS_ERR_NO_DRAG, NULL);
   mss__pairs_remove(&w->pairs, w->drag_target, w->drag_anchor);
-  mss__topology_changed(w);
+  mss__plan_changed(w);
   w->s.n_particles--;
   w->s.n_springs--;
   w->s.x[2 * w->s.n_particles] = w->s.x[2 * w->s.n_particles + 1] = 0.0;

@@ -1,6 +1,6 @@
-/* The threads of a step: how many a step uses, and the force evaluation cut
- * into the two passes of forces.c, each run on them (pool.c). Any cut gives
- * the same sums (forces.c), so the thread count never changes a result. */
+/* The threads of a step: how many a step uses (pool.c), and the force
+ * evaluation on them by the plan (plan.c), which gives the same sums on any
+ * count, so the thread count never changes a result. */
 #include "world_internal.h"
 
 void mss__part_range(int32_t count, int32_t part, int32_t parts, int32_t* lo, int32_t* hi) {
@@ -16,6 +16,8 @@ void mss__threads_prepare(mss_world* w) {
     w->pool = mss__pool_create(want); /* NULL when threads cannot be made: one thread, the same bits */
   }
   w->step_threads = want > 1 && mss__pool_usable(w->pool) ? mss__pool_threads(w->pool) : 1;
+  /* the plan may have fewer parts (memory, or fewer springs than threads) */
+  w->step_threads = mss__plan_update(w, w->step_threads);
 }
 
 void mss__threads_run(mss_world* w, mss__task task, void* context) {
@@ -38,22 +40,31 @@ typedef struct mss__force_job {
   double* f;
 } mss__force_job;
 
-static void mss__spring_part(void* context, int32_t part, int32_t parts) {
-  const mss__force_job* job = context;
-  int32_t j0, j1;
-  mss__part_range(job->w->s.n_springs, part, parts, &j0, &j1);
-  mss__spring_pass(job->w, job->x, job->v, job->w->he, j0, j1);
-}
-
-static void mss__gather_part(void* context, int32_t part, int32_t parts) {
+static void mss__external_part(void* context, int32_t part, int32_t parts) {
   const mss__force_job* job = context;
   int32_t i0, i1;
   mss__part_range(job->w->s.n_particles, part, parts, &i0, &i1);
-  mss__gather_forces(job->w, job->v, job->f, i0, i1);
+  mss__external_forces(job->w, job->v, job->f, i0, i1);
+}
+
+static void mss__spring_part(void* context, int32_t part, int32_t parts) {
+  const mss__force_job* job = context;
+  (void)parts;
+  mss__forces_part(job->w, job->x, job->v, job->f, part);
+}
+
+void mss__external_forces_threads(mss_world* w, const double* v, double* f) {
+  mss__force_job job;
+  job.w = w;
+  job.x = NULL;
+  job.v = v;
+  job.f = f;
+  mss__threads_run(w, mss__external_part, &job);
 }
 
 void mss__forces(mss_world* w, const double* x, const double* v, double* f) {
   mss__force_job job;
+  int32_t k;
   if (w->step_threads <= 1) {
     mss__forces_one_thread(w, x, v, f);
     return;
@@ -62,7 +73,7 @@ void mss__forces(mss_world* w, const double* x, const double* v, double* f) {
   job.x = x;
   job.v = v;
   job.f = f;
-  mss__topology_update(w);
+  mss__threads_run(w, mss__external_part, &job);
   mss__threads_run(w, mss__spring_part, &job);
-  mss__threads_run(w, mss__gather_part, &job);
+  for (k = 0; k < w->plan.n_boundary; k++) mss__forces_boundary(w, f, k);
 }

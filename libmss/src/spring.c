@@ -87,7 +87,7 @@ static void mss__store_spring(mss_world* w, int32_t j, int32_t a, int32_t b, dou
   w->s.k[j] = k;
   w->s.derived[j] = (uint8_t)derived;
   mss__pairs_add(&w->pairs, a, b);
-  mss__topology_changed(w);
+  mss__plan_changed(w);
 }
 
 mss_result mss_world_add_spring(mss_world* w, const mss_spring_def* s, int32_t* out_index) {

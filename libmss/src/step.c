@@ -4,21 +4,25 @@
 #include <string.h>
 #include "world_internal.h"
 
-/* 1 for NaN and infinity: the exponent bits all set. */
-static inline uint64_t mss__nonfinite(double q) {
-  uint64_t u;
-  memcpy(&u, &q, sizeof u);
-  return ((u >> 52) & 0x7ffu) == 0x7ffu;
-}
+/* The check of every value a user can write through the state arrays, for
+ * particles [i0, i1): it refreshes the inverse masses (0 for nailed
+ * particles, which is what keeps them still in every integrator without a
+ * branch) and, when keep is set, keeps the state in x0 / v0 for a step that
+ * has to be undone and writes the external forces into f (the first half of
+ * the first sub-step's force). One pass with no early exit, so the compiler
+ * can vectorise it; the state itself is only read (x0, v0, f and the inverse
+ * masses are scratch). */
+typedef struct mss__check_job {
+  mss_world* w;
+  bool keep;
+  uint64_t bad[MSS_THREADS_MAX];
+  uint64_t moving_nail[MSS_THREADS_MAX]; /* a nailed particle with a velocity other than +0 */
+} mss__check_job;
 
-/* Checks every value a user can write through the state arrays, refreshes
- * the inverse masses from them (0 for nailed particles, which is what keeps
- * them still in every integrator without a branch) and, when keep is set,
- * keeps the state in x0 / v0 for a step that has to be undone. One pass with
- * no early exit, so the compiler can vectorise it; on BAD_STATE the state
- * itself is untouched (x0, v0 and the inverse masses are scratch). */
-MSS__CLONES static mss_result mss__check_state_refresh_inv_mass_keep(mss_world* w, bool keep) {
-  const int32_t n = w->s.n_particles;
+/* keep and damped (ext.damped) are constants of each instance */
+static inline void mss__check_range(mss__check_job* job, int32_t part, int32_t i0, int32_t i1, bool keep,
+                                    bool damped) {
+  const mss_world* w = job->w;
   const double* restrict x = w->s.x;
   const double* restrict v = w->s.v;
   const double* restrict mass = w->s.mass;
@@ -27,10 +31,12 @@ MSS__CLONES static mss_result mss__check_state_refresh_inv_mass_keep(mss_world* 
   double* restrict inv_mass = w->inv_mass;
   double* restrict x0 = w->x0;
   double* restrict v0 = w->v0;
+  double* restrict f = w->f;
   const mss__limits lim = mss__limits_of(&w->s.def);
-  uint64_t bad = 0;
+  const mss__external ext = mss__external_of(w);
+  uint64_t bad = 0, moving = 0;
   int32_t i;
-  for (i = 0; i < n; i++) {
+  for (i = i0; i < i1; i++) {
     const double m = mass[i], r = radius[i];
     const uint8_t nail = nailed[i];
     const double im = 1.0 / m; /* infinite for a subnormal mass */
@@ -39,37 +45,96 @@ MSS__CLONES static mss_result mss__check_state_refresh_inv_mass_keep(mss_world* 
     /* q * 0 is 0 for finite q and NaN for NaN or infinity */
     const double probe = x[2 * i] * 0.0 + x[2 * i + 1] * 0.0 + v[2 * i] * 0.0 + v[2 * i + 1] * 0.0 + m * 0.0 +
                          r * 0.0 + im * 0.0;
+    uint64_t ux, uy;
     bad |= (uint64_t)(probe != 0.0) | (uint64_t)!(m > 0.0) | (uint64_t)!(r >= 0.0) | (uint64_t)(nail > 1);
     /* what the settings can simulate (mss__limits_of): the weight, the fit in the box */
     bad |= (uint64_t)!mss__weight_ok(&lim, m) | (uint64_t)!mss__radius_fits(&lim, r);
     inv_mass[i] = nail ? 0.0 : im;
+    memcpy(&ux, &v[2 * i], sizeof ux);
+    memcpy(&uy, &v[2 * i + 1], sizeof uy);
+    moving |= (uint64_t)(nail != 0) & (uint64_t)((ux | uy) != 0);
+    if (keep) {
+      x0[2 * i] = x[2 * i];
+      x0[2 * i + 1] = x[2 * i + 1];
+      v0[2 * i] = v[2 * i];
+      v0[2 * i + 1] = v[2 * i + 1];
+      f[2 * i] = damped ? m * ext.gx - ext.cp * v[2 * i] : m * ext.gx;
+      f[2 * i + 1] = damped ? m * ext.gy - ext.cp * v[2 * i + 1] : m * ext.gy;
+    }
+  }
+  job->bad[part] = bad;
+  job->moving_nail[part] = moving;
+}
+
+MSS__CLONES static void mss__check_part(void* context, int32_t part, int32_t parts) {
+  mss__check_job* job = context;
+  int32_t i0, i1;
+  mss__part_range(job->w->s.n_particles, part, parts, &i0, &i1);
+  if (!job->keep) {
+    mss__check_range(job, part, i0, i1, false, false);
+  } else if (mss__external_of(job->w).damped) {
+    mss__check_range(job, part, i0, i1, true, true);
+  } else {
+    mss__check_range(job, part, i0, i1, true, false);
+  }
+}
+
+/* The check on the step's threads (mss__threads_prepare first): BAD_STATE
+ * leaves the state untouched. *moving_nail: some nailed particle has a
+ * velocity to be zeroed. */
+static mss_result mss__check_state(mss_world* w, bool keep, bool* moving_nail) {
+  mss__check_job job;
+  uint64_t bad = 0, moving = 0;
+  int32_t p;
+  job.w = w;
+  job.keep = keep;
+  mss__threads_run(w, mss__check_part, &job);
+  for (p = 0; p < w->step_threads; p++) {
+    bad |= job.bad[p];
+    moving |= job.moving_nail[p];
   }
   if (bad) return mss__refuse_bad_state(w, w);
-  if (keep) {
-    memcpy(x0, x, 2 * (size_t)n * sizeof(double));
-    memcpy(v0, v, 2 * (size_t)n * sizeof(double));
-  }
+  if (moving_nail) *moving_nail = moving != 0;
   return MSS_OK;
 }
 
-/* true when every position and velocity is finite and so are each
- * particle's kinetic and gravity energies, m |v|^2 and m g . x: a state of
- * infinite energy is no state to step on. (With walls the springs' energy is
- * then finite too: mss__spring_fits bounds it; without walls a spring's
- * energy is not looked at.) */
-MSS__CLONES static bool mss__state_finite(const mss_world* w) {
-  const int32_t n = w->s.n_particles;
+/* Every position and velocity finite, and so are each particle's kinetic
+ * and gravity energies, m |v|^2 and m g . x: a state of infinite energy is
+ * no state to step on. (With walls the springs' energy is then finite too:
+ * mss__spring_fits bounds it; without walls a spring's energy is not looked
+ * at.) */
+typedef struct mss__finite_job {
+  const mss_world* w;
+  uint64_t bad[MSS_THREADS_MAX];
+} mss__finite_job;
+
+MSS__CLONES static void mss__finite_part(void* context, int32_t part, int32_t parts) {
+  mss__finite_job* job = context;
+  const mss_world* w = job->w;
   const double* restrict x = w->s.x;
   const double* restrict v = w->s.v;
   const double* restrict mass = w->s.mass;
   const double gx = w->s.def.gravity[0], gy = w->s.def.gravity[1];
   uint64_t bad = 0;
-  int32_t i;
-  for (i = 0; i < n; i++) {
+  int32_t i, i0, i1;
+  mss__part_range(w->s.n_particles, part, parts, &i0, &i1);
+  for (i = i0; i < i1; i++) {
     const double vx = v[2 * i], vy = v[2 * i + 1], px = x[2 * i], py = x[2 * i + 1], m = mass[i];
-    bad |= mss__nonfinite(px) | mss__nonfinite(py) | mss__nonfinite(vx) | mss__nonfinite(vy) |
-           mss__nonfinite(m * (vx * vx + vy * vy)) | mss__nonfinite(m * (gx * px + gy * py));
+    /* q * 0 is 0 for finite q and NaN for NaN or infinity */
+    const double probe =
+        px * 0.0 + py * 0.0 + vx * 0.0 + vy * 0.0 + (m * (vx * vx + vy * vy)) * 0.0 + (m * (gx * px + gy * py)) * 0.0;
+    bad |= (uint64_t)(probe != 0.0);
   }
+  job->bad[part] = bad;
+}
+
+static bool mss__state_finite(mss_world* w) {
+  mss__finite_job job;
+  uint64_t bad = 0;
+  int32_t p;
+  job.w = w;
+  mss__threads_run(w, mss__finite_part, &job);
+  for (p = 0; p < w->step_threads; p++) bad |= job.bad[p];
   return bad == 0;
 }
 
@@ -150,46 +215,42 @@ typedef struct mss__clearance {
   double lox, loy, hix, hiy;
 } mss__clearance;
 
-/* Semi-implicit Euler for particles [i0, i1). The force comes from the force
- * array (one thread) or, fused with the particle pass (several), is formed
- * from the gathered spring forces, used and dropped. With walls the loop also
- * tracks each particle's clearance to them: the wall rule runs only when some
- * particle reaches one, so walls nobody touches cost little. */
-static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, int32_t i1, bool walls, bool gather,
+/* Semi-implicit Euler for particles [i0, i1), whose forces in f are
+ * complete. The loop also writes each particle's external force at its new
+ * velocity into f (mss__external_forces, the same expressions), the first
+ * half of the next sub-step's force, so that sub-step needs no pass of its
+ * own for it. With walls it also tracks each particle's clearance to them
+ * (the minima go into c): the wall rule runs only when some particle
+ * reaches one, so walls nobody touches cost little. */
+static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, int32_t i1, bool walls,
                                             mss__clearance* c) {
   double* restrict x = w->s.x;
   double* restrict v = w->s.v;
-  const double* restrict f = w->f;
+  double* restrict f = w->f;
   const double* restrict im = w->inv_mass;
   const double* restrict r = w->s.radius;
+  const double* restrict mass = w->s.mass;
   const mss__external ext = mss__external_of(w);
   const mss_walls b = w->s.def.walls;
   const double eps = w->s.def.contact_epsilon;
-  double lox = INFINITY, loy = INFINITY, hix = INFINITY, hiy = INFINITY;
+  double lox = c->lox, loy = c->loy, hix = c->hix, hiy = c->hiy;
   int32_t i;
   for (i = i0; i < i1; i++) {
-    double fx, fy;
-    if (gather) {
-      mss__particle_force(w, &ext, w->he, v, i, &fx, &fy);
-    } else {
-      fx = f[2 * i];
-      fy = f[2 * i + 1];
-    }
-    {
-      const double hm = h * im[i];
-      const double vx = v[2 * i] + hm * fx, vy = v[2 * i + 1] + hm * fy;
-      const double px = x[2 * i] + h * vx, py = x[2 * i + 1] + h * vy;
-      v[2 * i] = vx;
-      v[2 * i + 1] = vy;
-      x[2 * i] = px;
-      x[2 * i + 1] = py;
-      if (walls) {
-        const double gap = r[i] + eps;
-        lox = mss__dmin(lox, px - (b.xmin + gap));
-        loy = mss__dmin(loy, py - (b.ymin + gap));
-        hix = mss__dmin(hix, (b.xmax - gap) - px);
-        hiy = mss__dmin(hiy, (b.ymax - gap) - py);
-      }
+    const double hm = h * im[i];
+    const double vx = v[2 * i] + hm * f[2 * i], vy = v[2 * i + 1] + hm * f[2 * i + 1];
+    const double px = x[2 * i] + h * vx, py = x[2 * i + 1] + h * vy;
+    v[2 * i] = vx;
+    v[2 * i + 1] = vy;
+    x[2 * i] = px;
+    x[2 * i + 1] = py;
+    f[2 * i] = ext.damped ? mass[i] * ext.gx - ext.cp * vx : mass[i] * ext.gx;
+    f[2 * i + 1] = ext.damped ? mass[i] * ext.gy - ext.cp * vy : mass[i] * ext.gy;
+    if (walls) {
+      const double gap = r[i] + eps;
+      lox = mss__dmin(lox, px - (b.xmin + gap));
+      loy = mss__dmin(loy, py - (b.ymin + gap));
+      hix = mss__dmin(hix, (b.xmax - gap) - px);
+      hiy = mss__dmin(hiy, (b.ymax - gap) - py);
     }
   }
   c->lox = lox;
@@ -201,58 +262,68 @@ static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, 
 typedef struct mss__semi_implicit_job {
   mss_world* w;
   double h;
+  bool primed; /* f holds the external forces at the current velocities */
   mss__clearance part[MSS_THREADS_MAX];
 } mss__semi_implicit_job;
 
-static void mss__spring_part_si(void* context, int32_t part, int32_t parts) {
+/* One part of the plan's sub-step (one thread's): its springs in blocks
+ * (MSS__BLOCK), each followed by the integration of the interior particles
+ * it completed, while their rows are in the cache. Each particle's force is
+ * the one-pass scatter's sum, so neither the blocks nor the parts change a
+ * bit (plan.c). */
+MSS__CLONES static void mss__semi_implicit_part(void* context, int32_t part, int32_t parts) {
   mss__semi_implicit_job* job = context;
-  int32_t j0, j1;
-  mss__part_range(job->w->s.n_springs, part, parts, &j0, &j1);
-  mss__spring_pass(job->w, job->w->s.x, job->w->s.v, job->w->he, j0, j1);
+  mss_world* w = job->w;
+  const mss__plan* pl = &w->plan;
+  const int32_t* targets = pl->parts > 1 ? pl->targets : NULL;
+  const bool walls = w->s.def.has_walls;
+  mss__clearance c;
+  int32_t g, k;
+  (void)parts;
+  c.lox = c.loy = c.hix = c.hiy = INFINITY;
+  mss__slots_clear(w, w->f, part);
+  for (g = pl->part_block[part]; g < pl->part_block[part + 1]; g++) {
+    mss__spring_scatter(w, w->s.x, w->s.v, w->f, targets, pl->block_j[g], pl->block_j[g + 1]);
+    for (k = pl->block_iv[g]; k < pl->block_iv[g + 1]; k++) {
+      if (walls) {
+        mss__semi_implicit_range(w, job->h, pl->iv[2 * k], pl->iv[2 * k + 1], true, &c);
+      } else {
+        mss__semi_implicit_range(w, job->h, pl->iv[2 * k], pl->iv[2 * k + 1], false, &c);
+      }
+    }
+  }
+  job->part[part] = c;
 }
 
-MSS__CLONES static void mss__particle_part_si(void* context, int32_t part, int32_t parts) {
-  mss__semi_implicit_job* job = context;
-  int32_t i0, i1;
-  mss__part_range(job->w->s.n_particles, part, parts, &i0, &i1);
-  if (job->w->s.def.has_walls) {
-    mss__semi_implicit_range(job->w, job->h, i0, i1, true, true, &job->part[part]);
-  } else {
-    mss__semi_implicit_range(job->w, job->h, i0, i1, false, true, &job->part[part]);
-  }
-}
-
-/* The one-thread integration, with or without walls. */
-MSS__CLONES static void mss__semi_implicit_forces_given(mss_world* w, double h, mss__clearance* c) {
-  if (w->s.def.has_walls) {
-    mss__semi_implicit_range(w, h, 0, w->s.n_particles, true, false, c);
-  } else {
-    mss__semi_implicit_range(w, h, 0, w->s.n_particles, false, false, c);
-  }
+static void mss__clearance_merge(mss__clearance* c, const mss__clearance* part) {
+  /* min is exact: the same clearances whatever the cut */
+  c->lox = mss__dmin(c->lox, part->lox);
+  c->loy = mss__dmin(c->loy, part->loy);
+  c->hix = mss__dmin(c->hix, part->hix);
+  c->hiy = mss__dmin(c->hiy, part->hiy);
 }
 
 static void mss__substep_semi_implicit(mss_world* w, double h, mss__semi_implicit_job* job) {
+  const mss__plan* pl = &w->plan;
   const bool walls = w->s.def.has_walls;
   mss__clearance c;
-  int32_t p;
-  if (w->step_threads <= 1) {
-    mss__forces_one_thread(w, w->s.x, w->s.v, w->f);
-    mss__semi_implicit_forces_given(w, h, &c);
-  } else {
-    job->h = h;
-    mss__threads_run(w, mss__spring_part_si, job);
-    mss__threads_run(w, mss__particle_part_si, job);
-    c = job->part[0];
-    for (p = 1; p < w->step_threads; p++) {
-      /* min is exact: the same clearances whatever the cut */
-      c.lox = mss__dmin(c.lox, job->part[p].lox);
-      c.loy = mss__dmin(c.loy, job->part[p].loy);
-      c.hix = mss__dmin(c.hix, job->part[p].hix);
-      c.hiy = mss__dmin(c.hiy, job->part[p].hiy);
-    }
+  int32_t p, k;
+  if (!job->primed) mss__external_forces_threads(w, w->s.v, w->f);
+  job->h = h;
+  mss__threads_run(w, mss__semi_implicit_part, job);
+  c = job->part[0];
+  for (p = 1; p < w->step_threads; p++) mss__clearance_merge(&c, &job->part[p]);
+  /* the boundary particles, once every part is done */
+  for (k = 0; k < pl->n_boundary; k++) {
+    const int32_t i = pl->boundary[k];
+    mss__forces_boundary(w, w->f, k);
+    mss__semi_implicit_range(w, h, i, i + 1, walls, &c);
   }
+  job->primed = true;
   if (walls && (w->s.def.wall_contact == MSS_WALL_EXACT || !mss__walls_untouched(w, c.lox, c.loy, c.hix, c.hiy))) {
     mss__walls_contact(w, w->s.x, w->s.v, h, 1.0);
+    /* the rule changed velocities: a point-damped external force is stale */
+    if (w->s.def.point_damping > 0.0) job->primed = false;
   }
 }
 
@@ -378,7 +449,7 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   const size_t bytes = 2 * (size_t)(w ? w->s.n_particles : 0) * sizeof(double);
   double h;
   int32_t s;
-  bool was_initial, exact;
+  bool was_initial, exact, moving_nail = false;
   mss_result r;
   if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
   if (!mss__finite(dt) || !(dt > 0.0) || substeps < 1 || substeps > MSS_MAX_SUBSTEPS) {
@@ -386,7 +457,8 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   }
   h = dt / substeps;
   if (!(h > 0.0)) return mss__refuse_step(w, MSS_ERR_BAD_STEP, dt, substeps);
-  r = mss__check_state_refresh_inv_mass_keep(w, true);
+  mss__threads_prepare(w);
+  r = mss__check_state(w, true, &moving_nail);
   if (r != MSS_OK) return r;
   was_initial = w->has_initial;
   if (!w->has_initial) {
@@ -394,7 +466,7 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
     if (r != MSS_OK) return r;
   }
   if (w->guard_on && !w->guard_armed) mss__guard_arm(w);
-  {
+  if (moving_nail) {
     /* a nailed particle has no velocity, whatever was written into it */
     double* restrict v = w->s.v;
     const uint8_t* restrict nailed = w->s.nailed;
@@ -407,8 +479,6 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
 
   memset(&w->solver, 0, sizeof w->solver);
   w->solver.converged = true;
-  mss__threads_prepare(w);
-  if (w->step_threads > 1) mss__topology_update(w);
   exact = w->s.def.has_walls && w->s.def.wall_contact == MSS_WALL_EXACT;
   /* the exact wall contact needs each sub-step's start */
 #define MSS__SUBSTEPS(call)                                     \
@@ -423,6 +493,7 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
     case MSS_SEMI_IMPLICIT: {
       mss__semi_implicit_job job;
       job.w = w;
+      job.primed = !moving_nail; /* the check's external forces, unless a velocity was zeroed since */
       MSS__SUBSTEPS(mss__substep_semi_implicit(w, h, &job))
       break;
     }
@@ -488,7 +559,8 @@ mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t m
   if (!(safety > 0.0) || safety > 1.0 || max_substeps < 1 || max_substeps > MSS_MAX_SUBSTEPS) {
     return mss__refuse_auto(w, MSS_ERR_BAD_VALUE, dt, safety, max_substeps, 0.0);
   }
-  if (mss__check_state_refresh_inv_mass_keep(w, false) != MSS_OK) return mss__refused(w, MSS_ERR_BAD_STATE);
+  mss__threads_prepare(w);
+  if (mss__check_state(w, false, NULL) != MSS_OK) return mss__refused(w, MSS_ERR_BAD_STATE);
   hmax = safety * mss__max_stable_dt(w, w->f);
   if (!(hmax > 0.0)) return mss__refuse_auto(w, MSS_ERR_SUBSTEP_CAP, dt, safety, max_substeps, hmax);
   need = ceil(dt / hmax);

@@ -64,10 +64,8 @@ mss_result mss_world_create(const mss_world_def* def, mss_world** out) {
   w->wall_vs = mss__alloc(p2, sizeof(double), &failed);
   w->bx = mss__alloc(p2, sizeof(double), &failed);
   w->bv = mss__alloc(p2, sizeof(double), &failed);
-  w->he = mss__alloc(2 * (size_t)rows_s, sizeof(double), &failed);
-  w->inc_off = mss__alloc((size_t)rows_p + 1, sizeof(int32_t), &failed);
-  w->inc = mss__alloc(2 * (size_t)rows_s, sizeof(int32_t), &failed);
-  if (failed || mss__pairs_init(&w->pairs, rows_s) != MSS_OK ||
+  w->f_rows = (size_t)rows_p;
+  if (failed || !mss__plan_alloc(w) || mss__pairs_init(&w->pairs, rows_s) != MSS_OK ||
       mss__scene_alloc(&w->initial, rows_p, rows_s) != MSS_OK ||
       mss__ensure_scratch(w, def->integrator) != MSS_OK) {
     mss_world_destroy(w);
@@ -94,9 +92,7 @@ void mss_world_destroy(mss_world* w) {
   free(w->scratch);
   free(w->bx);
   free(w->bv);
-  free(w->he);
-  free(w->inc_off);
-  free(w->inc);
+  mss__plan_free(w);
   mss__threads_free(w);
   mss__pairs_free(&w->pairs);
   mss__scene_free(&w->initial);
@@ -122,7 +118,7 @@ void mss__world_scene_changed(mss_world* w) {
   int32_t i;
   for (i = 0; i < w->s.n_particles; i++) w->inv_mass[i] = w->s.nailed[i] ? 0.0 : 1.0 / w->s.mass[i];
   mss__pairs_rebuild(&w->pairs, w->s.ends, w->s.n_springs);
-  mss__topology_changed(w);
+  mss__plan_changed(w);
   mss__guard_reset(w);
 }
 

@@ -98,6 +98,35 @@ typedef struct mss_history {
   uint64_t pending_hash; /* the world's hash when a skipped edit began */
 } mss_history;
 
+/* The plan of the force passes (plan.c): the springs cut into parts (one
+ * per thread) and blocks, the interior particles each block completes, and,
+ * with several parts, where each spring's force goes. */
+#define MSS__BLOCK 256
+typedef struct mss__plan {
+  bool valid;
+  int32_t n, m, parts;          /* what it was built for */
+  /* part r's blocks are [part_block[r], part_block[r + 1]); block g covers
+   * springs [block_j[g], block_j[g + 1]) and then completes the particle
+   * intervals [block_iv[g], block_iv[g + 1]), each [iv[2 k], iv[2 k + 1]) */
+  int32_t part_block[MSS_THREADS_MAX + 1];
+  int32_t* block_j;
+  int32_t* block_iv;
+  int32_t* iv;
+  int32_t* first;               /* each particle's first and last spring (-1: none) */
+  int32_t* last;
+  int32_t* scratch;             /* 2 (particle_rows + 1) */
+  /* several parts: the row each spring end's force goes to (the particle,
+   * or a slot, row n + s), the slots of part r [part_slot[r],
+   * part_slot[r + 1]), and the boundary particles, k-th with its slots
+   * slots[slot_off[k] .. slot_off[k + 1]) in spring order */
+  int32_t part_slot[MSS_THREADS_MAX + 1];
+  int32_t n_slots, n_boundary;
+  int32_t* targets;
+  int32_t* slots;
+  int32_t* slot_off;
+  int32_t* boundary;
+} mss__plan;
+
 struct mss_world {
   mss_scene s;             /* particles, springs and the current settings; one
                               row more than asked of each, for the drag anchor */
@@ -114,14 +143,9 @@ struct mss_world {
   double* wall_xs;       /* the sub-step's start, for the exact wall contact (walls.c) */
   double* wall_vs;
 
-  /* the force passes (forces.c): each spring's force on its two ends, and
-   * each particle's half-edges (2 j for end a of spring j, 2 j + 1 for end
-   * b) in spring order, rebuilt when the springs change */
-  double* he;            /* 2 spring_rows: spring j's force on end a; end b gets its negation */
-  int32_t* inc_off;      /* particle_rows + 1 */
-  int32_t* inc;          /* 2 spring_rows */
-  bool topology_valid;
-  int32_t topology_n, topology_m;
+  /* the plan of the force passes (plan.c) */
+  mss__plan plan;
+  size_t f_rows;         /* rows of f: particle_rows, more when a plan of several parts needs slots */
 
   /* the implicit solves of the last step (implicit.c) */
   mss_solver_info solver;
@@ -308,32 +332,46 @@ void mss__pairs_rebuild(mss_pair_set* s, const int32_t* ends, int32_t m);
 /* Room for `count` pairs, before an edit changes anything: NO_MEMORY leaves it as it was. */
 mss_result mss__pairs_reserve(mss_pair_set* s, int32_t count);
 
-/* forces (forces.c): f = gravity + point damping + springs (+ spring
- * damping), for state (x, v), in two passes (see forces.c). */
+/* forces: f = gravity + point damping + springs (+ spring damping), for
+ * state (x, v), on the step's threads by the plan (parallel.c); f is w->f,
+ * which has the rows of the plan's slots. */
 void mss__forces(mss_world* w, const double* x, const double* v, double* f);
 /* The one-thread force: external forces, then every spring scattered in order. */
 void mss__forces_one_thread(const mss_world* w, const double* x, const double* v, double* f);
-/* The particle pass's two halves over particles [i0, i1): the external force
- * alone, and the external force plus the gathered spring forces (from he). */
+/* The external forces alone of particles [i0, i1): m g - c_p v. */
 void mss__external_forces(const mss_world* w, const double* v, double* f, int32_t i0, int32_t i1);
-void mss__gather_forces(const mss_world* w, const double* v, double* f, int32_t i0, int32_t i1);
 
 /* parallel.c: the threads of a step. prepare sets w->step_threads for this
- * step (making the pool the first time); run runs task on them; range is
- * part `part` of `parts` of [0, count). */
+ * step (making the pool the first time) and the plan for them; run runs
+ * task on them; range is part `part` of `parts` of [0, count). */
 void mss__threads_prepare(mss_world* w);
+/* The external forces of every particle into f, on the step's threads. */
+void mss__external_forces_threads(mss_world* w, const double* v, double* f);
 void mss__threads_run(mss_world* w, mss__task task, void* context);
 void mss__part_range(int32_t count, int32_t part, int32_t parts, int32_t* lo, int32_t* hi);
 void mss__threads_free(mss_world* w);
-/* The springs changed (added, removed, replaced): the incidence lists are
- * rebuilt before the next force pass; update does it now if needed. */
-void mss__topology_changed(mss_world* w);
-void mss__topology_update(mss_world* w);
-/* The widest spring loop the CPU runs is used (AVX2, else SSE2); tests force
- * one with level 1 (SSE2) and restore the choice with 0. */
+/* plan.c. The springs changed (added, removed, replaced): the plan is
+ * rebuilt before the next step. update builds it for `parts` parts if
+ * needed and returns the parts it has (1 when a plan of several cannot get
+ * its memory, or with fewer springs than parts). alloc and free: its arrays
+ * sized by the world's rows, at creation. */
+void mss__plan_changed(mss_world* w);
+int32_t mss__plan_update(mss_world* w, int32_t parts);
+bool mss__plan_alloc(mss_world* w);
+void mss__plan_free(mss_world* w);
+/* The widest spring loop the CPU runs is used (AVX2, else SSE2); tests cap
+ * it with level 1 (SSE2) and restore the CPU's choice with 0. */
 void mss__set_simd_level(int level);
-/* The spring pass for springs [j0, j1) into he. */
-void mss__spring_pass(const mss_world* w, const double* x, const double* v, double* he, int32_t j0, int32_t j1);
+/* The forces of springs [j0, j1) added into f, in spring order: at both
+ * ends (targets NULL), or at the rows targets gives (the plan's). */
+void mss__spring_scatter(const mss_world* w, const double* x, const double* v, double* f, const int32_t* targets,
+                         int32_t j0, int32_t j1);
+/* Part `part` of the plan's force pass: its slots set to -0, its springs
+ * scattered into f (external forces already there); then, when every part
+ * is done, boundary particle k adds its slots (mss__forces_boundary). */
+void mss__forces_part(const mss_world* w, const double* x, const double* v, double* f, int32_t part);
+void mss__slots_clear(const mss_world* w, double* f, int32_t part);
+void mss__forces_boundary(const mss_world* w, double* f, int32_t k);
 
 /* The particle pass's external force, chosen once per pass: with point
  * damping m g - c_p v, else m g (a world without gravity gets +0 exactly). */
@@ -352,55 +390,6 @@ static inline mss__external mss__external_of(const mss_world* w) {
   e.gy = !e.damped && none ? 0.0 : g[1];
   return e;
 }
-
-/* The force on particle i: its external force, then its half-edges in
- * spring order. */
-#if defined(__SSE2__) && !defined(MSS_NO_SIMD)
-#include <emmintrin.h>
-/* (fx, fy) in one register: the same additions lane by lane. */
-static inline void mss__particle_force(const mss_world* w, const mss__external* e, const double* he,
-                                       const double* v, int32_t i, double* out_x, double* out_y) {
-  const int32_t* inc = w->inc;
-  const int32_t end = w->inc_off[i + 1];
-  const __m128d m = _mm_set1_pd(w->s.mass[i]);
-  __m128d f = _mm_mul_pd(m, _mm_set_pd(e->gy, e->gx));
-  int32_t k;
-  if (e->damped) f = _mm_sub_pd(f, _mm_mul_pd(_mm_set1_pd(e->cp), _mm_loadu_pd(v + 2 * i)));
-  for (k = w->inc_off[i]; k < end; k++) {
-    /* end b of a spring (odd half-edge) takes the force negated: the sign bit flipped */
-    const int32_t h = inc[k];
-    const __m128d sign = _mm_castsi128_pd(_mm_slli_epi64(_mm_set1_epi64x(h & 1), 63));
-    f = _mm_add_pd(f, _mm_xor_pd(_mm_loadu_pd(he + 2 * (h >> 1)), sign));
-  }
-  *out_x = _mm_cvtsd_f64(f);
-  *out_y = _mm_cvtsd_f64(_mm_unpackhi_pd(f, f));
-}
-#else
-static inline void mss__particle_force(const mss_world* w, const mss__external* e, const double* he,
-                                       const double* v, int32_t i, double* out_x, double* out_y) {
-  const int32_t* inc = w->inc;
-  const int32_t end = w->inc_off[i + 1];
-  const double m = w->s.mass[i];
-  double fx, fy;
-  int32_t k;
-  if (e->damped) {
-    fx = m * e->gx - e->cp * v[2 * i];
-    fy = m * e->gy - e->cp * v[2 * i + 1];
-  } else {
-    fx = m * e->gx;
-    fy = m * e->gy;
-  }
-  for (k = w->inc_off[i]; k < end; k++) {
-    /* end b of a spring (odd half-edge) takes the force negated: x - y is x + (-y) */
-    const int32_t h = inc[k];
-    const double sign = (h & 1) ? -1.0 : 1.0;
-    fx += sign * he[2 * (h >> 1)];
-    fy += sign * he[2 * (h >> 1) + 1];
-  }
-  *out_x = fx;
-  *out_y = fy;
-}
-#endif
 
 /* The wall rule applied to (x, v) in place after a sub-step of h seconds,
  * where some particle needs it. v is the integrator's velocity at that point:
@@ -448,8 +437,8 @@ void mss__history_end(mss_world* w);
 mss_result mss__world_prepare_scene(mss_world* w, const mss_scene* scene);
 void mss__world_set_scene(mss_world* w, const mss_scene* scene);
 /* What follows any change of the scene's particles or springs in place
- * (set_scene, a removal): the inverse masses, the pair set and the thread
- * topology rebuilt, the energy guards re-armed. O(n + m); the pair table must
+ * (set_scene, a removal): the inverse masses, the pair set and the force
+ * plan rebuilt, the energy guards re-armed. O(n + m); the pair table must
  * hold the springs (it does when they only became fewer). */
 void mss__world_scene_changed(mss_world* w);
 

@@ -120,7 +120,7 @@ static void const_functions_agree_across_threads(void** state) {
  * walls it hits, point and spring damping, stepped with every integrator on
  * 1, 2, 3 and all threads: the positions and velocities after 20 frames must
  * be the same bits (each particle's force is summed in spring order whatever
- * the cut, forces.c). Expected: identical to the one-thread run. */
+ * the cut, plan.c). Expected: identical to the one-thread run. */
 #define CLOTH 64
 static mss_world* cloth(mss_integrator integrator, int32_t threads) {
   mss_world_def d = mss_default_world_def();
@@ -209,9 +209,9 @@ static void every_thread_count_gives_the_same_bits(void** state) {
 
 /* A removal on the cloth between frames (a middle particle with its four
  * springs, then a spring far from it) on 2 threads, against the same on one:
- * the incidence lists the threaded pass uses must be rebuilt for the
- * compacted springs, or the bits differ. Expected: identical to one thread,
- * which sums every force in spring order with no incidence lists. */
+ * the plan the threaded pass uses (plan.c: parts, slots, boundary particles)
+ * must be rebuilt for the compacted springs, or the bits differ. Expected:
+ * identical to one thread. */
 static void removal_keeps_threads_bit_identical(void** state) {
   mss_world* one = cloth(MSS_SEMI_IMPLICIT, 1);
   mss_world* many = cloth(MSS_SEMI_IMPLICIT, 2);

@@ -2,8 +2,10 @@
  * names, so one test program can compare the two paths. */
 #define MSS_NO_SIMD
 #define mss__forces_one_thread mss__forces_one_thread_scalar
-#define mss__spring_pass mss__spring_pass_scalar
+#define mss__spring_scatter mss__spring_scatter_scalar
 #define mss__external_forces mss__external_forces_scalar
-#define mss__gather_forces mss__gather_forces_scalar
+#define mss__slots_clear mss__slots_clear_scalar
+#define mss__forces_part mss__forces_part_scalar
+#define mss__forces_boundary mss__forces_boundary_scalar
 #define mss__set_simd_level mss__set_simd_level_scalar
 #include "../../libmss/src/forces.c"

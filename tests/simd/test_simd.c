@@ -1,11 +1,16 @@
-/* The force is one sum formed four ways, which must agree bit for bit: the
- * one-thread scatter and the two passes of the threaded step (springs into
- * half-edges, then each particle's gathered in spring order), each with the
- * SIMD loops (two springs per SSE2 register on x86-64) and with the scalar
- * ones. Checked on random spring networks, with and without damping and
- * point damping, with odd and even spring counts (the last odd spring goes
- * through the scalar remainder), with coincident ends, and with the passes
- * cut into 1 to 5 parts as threads cut them. */
+/* The force is one sum, the external force and then each spring's force in
+ * spring order, formed several ways that must agree bit for bit:
+ *  - the one-thread scatter with the SIMD loops (two springs per SSE2
+ *    register on x86-64, four per AVX2 register where the CPU has them)
+ *    and with the scalar ones;
+ *  - the plan of several threads (plan.c): the springs cut into 1 to 5
+ *    parts, each scattered on its own (here one after the other, in reverse
+ *    order, as threads may finish), then the boundary particles' slots.
+ * Checked on random spring networks, with and without spring damping and
+ * point damping, with odd and even spring counts (remainders go through the
+ * narrower loops), and with coincident ends. The plan itself is checked
+ * too: every particle is integrated once, by the part that formed its whole
+ * sum, after the block of its last spring. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -15,12 +20,47 @@
 #include "../../libmss/src/world_internal.h"
 
 void mss__forces_one_thread_scalar(const mss_world* w, const double* x, const double* v, double* f);
-void mss__spring_pass_scalar(const mss_world* w, const double* x, const double* v, double* he, int32_t j0, int32_t j1);
-void mss__gather_forces_scalar(const mss_world* w, const double* v, double* f, int32_t i0, int32_t i1);
+void mss__forces_part_scalar(const mss_world* w, const double* x, const double* v, double* f, int32_t part);
+void mss__forces_boundary_scalar(const mss_world* w, double* f, int32_t k);
+void mss__external_forces_scalar(const mss_world* w, const double* v, double* f, int32_t i0, int32_t i1);
 
 static unsigned next(unsigned* s) {
   *s = *s * 1664525u + 1013904223u;
   return *s >> 8;
+}
+
+/* A random network: n particles (every seventh at one point), m springs
+ * asked for (self and duplicate picks are refused); `clustered` picks most
+ * springs between near indices, as meshes do, so parts have interiors. */
+static mss_world* network(unsigned* seed, int trial, int32_t n, int32_t m, int clustered) {
+  mss_world_def d = mss_default_world_def();
+  mss_world* w = NULL;
+  int32_t i;
+  d.particle_capacity = 512;
+  d.spring_capacity = 2048;
+  d.spring_damping = trial % 2 ? 0.0 : 0.03;
+  d.point_damping = trial % 3 ? 0.0 : 0.01;
+  assert_int_equal(mss_world_create(&d, &w), MSS_OK);
+  for (i = 0; i < n; i++) {
+    mss_particle_def p = mss_default_particle_def();
+    p.x = (next(seed) % 1000) / 500.0 - 1.0;
+    p.y = i % 7 == 0 ? 0.25 : (next(seed) % 1000) / 500.0 - 1.0; /* some coincide */
+    if (i % 7 == 0) p.x = 0.25;
+    p.vx = (next(seed) % 1000) / 100.0 - 5.0;
+    p.vy = (next(seed) % 1000) / 100.0 - 5.0;
+    mss_world_add_particle(w, &p, NULL);
+  }
+  for (i = 0; i < m; i++) {
+    mss_spring_def s = mss_default_spring_def();
+    s.a = (int32_t)(next(seed) % (unsigned)n);
+    s.b = clustered && i % 8 ? (s.a + 1 + (int32_t)(next(seed) % 5)) % n : (int32_t)(next(seed) % (unsigned)n);
+    s.rest_from_distance = 0;
+    s.rest_length = (next(seed) % 100) / 100.0;
+    s.derived_stiffness = 0;
+    s.stiffness = (next(seed) % 1000) / 10.0;
+    mss_world_add_spring(w, &s, NULL);
+  }
+  return w;
 }
 
 static void simd_and_scalar_forces_are_bit_identical(void** state) {
@@ -28,58 +68,84 @@ static void simd_and_scalar_forces_are_bit_identical(void** state) {
   int trial;
   (void)state;
   for (trial = 0; trial < 400; trial++) {
-    mss_world_def d = mss_default_world_def();
-    mss_world* w = NULL;
     const int32_t n = 2 + (int32_t)(next(&seed) % 60);
-    const int32_t m = 1 + (int32_t)(next(&seed) % 150);
-    double f1[2 * 64], f2[2 * 64], f3[2 * 64], f4[2 * 64];
-    int32_t parts, part;
-    int32_t i;
-    d.particle_capacity = 64;
-    d.spring_capacity = 256;
-    d.spring_damping = trial % 2 ? 0.0 : 0.03;
-    d.point_damping = trial % 3 ? 0.0 : 0.01;
-    assert_int_equal(mss_world_create(&d, &w), MSS_OK);
-    for (i = 0; i < n; i++) {
-      mss_particle_def p = mss_default_particle_def();
-      p.x = (next(&seed) % 1000) / 500.0 - 1.0;
-      p.y = i % 7 == 0 ? 0.25 : (next(&seed) % 1000) / 500.0 - 1.0; /* some coincide */
-      if (i % 7 == 0) p.x = 0.25;
-      p.vx = (next(&seed) % 1000) / 100.0 - 5.0;
-      p.vy = (next(&seed) % 1000) / 100.0 - 5.0;
-      mss_world_add_particle(w, &p, NULL);
-    }
-    for (i = 0; i < m; i++) {
-      mss_spring_def s = mss_default_spring_def();
-      s.a = (int32_t)(next(&seed) % (unsigned)n);
-      s.b = (int32_t)(next(&seed) % (unsigned)n);
-      s.rest_from_distance = 0;
-      s.rest_length = (next(&seed) % 100) / 100.0;
-      s.derived_stiffness = 0;
-      s.stiffness = (next(&seed) % 1000) / 10.0;
-      mss_world_add_spring(w, &s, NULL); /* self and duplicate picks are refused */
-    }
+    mss_world* w = network(&seed, trial, n, 1 + (int32_t)(next(&seed) % 150), 0);
+    double f1[2 * 64], f2[2 * 64];
     /* even trials on SSE2 pairs, odd ones with AVX2 quads where the CPU has them */
     mss__set_simd_level(trial % 2 ? 0 : 1);
     mss__forces_one_thread(w, w->s.x, w->s.v, f1);
     mss__forces_one_thread_scalar(w, w->s.x, w->s.v, f2);
     assert_memory_equal(f1, f2, 2 * (size_t)n * sizeof(double));
-    mss__topology_update(w);
-    parts = 1 + trial % 5;
-    for (part = 0; part < parts; part++) {
-      int32_t lo, hi;
-      mss__part_range(w->s.n_springs, part, parts, &lo, &hi);
-      mss__spring_pass(w, w->s.x, w->s.v, w->he, lo, hi);
+    mss__set_simd_level(0);
+    mss_world_destroy(w);
+  }
+}
+
+/* The plan's sums for `parts` parts, into w->f, SIMD or scalar loops. */
+static void plan_forces(mss_world* w, int32_t parts, int scalar) {
+  int32_t r, k;
+  assert_int_equal(mss__plan_update(w, parts), w->s.n_springs < parts ? 1 : parts);
+  if (scalar) {
+    mss__external_forces_scalar(w, w->s.v, w->f, 0, w->s.n_particles);
+    for (r = w->plan.parts - 1; r >= 0; r--) mss__forces_part_scalar(w, w->s.x, w->s.v, w->f, r);
+    for (k = 0; k < w->plan.n_boundary; k++) mss__forces_boundary_scalar(w, w->f, k);
+  } else {
+    mss__external_forces(w, w->s.v, w->f, 0, w->s.n_particles);
+    for (r = w->plan.parts - 1; r >= 0; r--) mss__forces_part(w, w->s.x, w->s.v, w->f, r);
+    for (k = 0; k < w->plan.n_boundary; k++) mss__forces_boundary(w, w->f, k);
+  }
+}
+
+/* Every particle once: in an interval of a block of its owner's part at or
+ * after its last spring, or in the boundary list (with a spring outside the
+ * owner's part). */
+static void check_plan(const mss_world* w) {
+  const mss__plan* pl = &w->plan;
+  const int32_t n = w->s.n_particles, m = w->s.n_springs;
+  int seen[512] = {0};
+  int32_t r, g, k, i, j;
+  for (r = 0; r < pl->parts; r++) {
+    int32_t lo, hi;
+    mss__part_range(m, r, pl->parts, &lo, &hi);
+    assert_int_equal(pl->block_j[pl->part_block[r]], lo);
+    for (g = pl->part_block[r]; g < pl->part_block[r + 1]; g++) {
+      assert_true(pl->block_j[g + 1] - pl->block_j[g] <= MSS__BLOCK);
+      for (k = pl->block_iv[g]; k < pl->block_iv[g + 1]; k++) {
+        for (i = pl->iv[2 * k]; i < pl->iv[2 * k + 1]; i++) {
+          seen[i]++;
+          for (j = 0; j < m; j++) {
+            if (w->s.ends[2 * j] == i || w->s.ends[2 * j + 1] == i) {
+              assert_true(j >= lo && j < pl->block_j[g + 1]); /* in this part, done by this block */
+            }
+          }
+        }
+      }
     }
-    for (part = 0; part < parts; part++) {
-      int32_t lo, hi;
-      mss__part_range(w->s.n_particles, parts - 1 - part, parts, &lo, &hi);
-      mss__gather_forces(w, w->s.v, f3, lo, hi);
+  }
+  for (k = 0; k < pl->n_boundary; k++) seen[pl->boundary[k]]++;
+  for (i = 0; i < n; i++) assert_int_equal(seen[i], 1);
+}
+
+static void every_cut_of_the_plan_gives_the_one_thread_sum(void** state) {
+  unsigned seed = 11u;
+  int trial;
+  (void)state;
+  for (trial = 0; trial < 300; trial++) {
+    /* up to 500 particles and 2000 springs: several blocks per part */
+    const int32_t n = 2 + (int32_t)(next(&seed) % 498);
+    const int32_t m = 1 + (int32_t)(next(&seed) % 2000);
+    mss_world* w = network(&seed, trial, n, m, trial % 3 != 0);
+    double f1[2 * 512];
+    int32_t parts;
+    mss__set_simd_level(trial % 2 ? 0 : 1);
+    mss__forces_one_thread(w, w->s.x, w->s.v, f1);
+    for (parts = 1; parts <= 5; parts++) {
+      plan_forces(w, parts, 0);
+      assert_memory_equal(f1, w->f, 2 * (size_t)n * sizeof(double));
+      check_plan(w);
+      plan_forces(w, parts, 1);
+      assert_memory_equal(f1, w->f, 2 * (size_t)n * sizeof(double));
     }
-    assert_memory_equal(f1, f3, 2 * (size_t)n * sizeof(double));
-    mss__spring_pass_scalar(w, w->s.x, w->s.v, w->he, 0, w->s.n_springs);
-    mss__gather_forces_scalar(w, w->s.v, f4, 0, w->s.n_particles);
-    assert_memory_equal(f1, f4, 2 * (size_t)n * sizeof(double));
     mss__set_simd_level(0);
     mss_world_destroy(w);
   }
@@ -88,6 +154,7 @@ static void simd_and_scalar_forces_are_bit_identical(void** state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(simd_and_scalar_forces_are_bit_identical),
+    cmocka_unit_test(every_cut_of_the_plan_gives_the_one_thread_sum),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

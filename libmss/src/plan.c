@@ -1,0 +1,231 @@
+/* The plan of the force passes: how a step's springs are cut into parts, one
+ * per thread, and into blocks within each part, and where each spring's
+ * force goes. Rebuilt, O(n + m), at the first step after the springs or the
+ * thread count changed.
+ *
+ * The force on a particle is its external force, then the forces of its
+ * springs added in spring order (forces.c). Part r takes the springs
+ * [S_r, S_r+1) (mss__part_range) and goes through them in blocks of
+ * MSS__BLOCK, scattering each spring's force into its two ends. A particle's
+ * owner is the part of its first spring (part 0 for a particle without
+ * springs); it is interior when all its springs are in that part, and then
+ * its whole sum is formed by that one thread, in spring order, and the step
+ * integrates it right after the block of its last spring, while its rows
+ * are in the cache (the block's intervals).
+ *
+ * The other particles, boundary ones, have springs in later parts too. Those
+ * later parts add such a force into a slot of its own, a row of the force
+ * array after the particle rows, which starts at -0 (so the slot holds the
+ * force exactly: -0 + F is F, -0 - F is -F); after all parts are done each
+ * boundary particle adds its slots in spring order to what its owner formed.
+ * As the owner's springs all come before the later parts' springs, that is
+ * again the one sum in spring order: every cut, every thread count and the
+ * one-thread step give the same bits. */
+#include <stdlib.h>
+#include <string.h>
+#include "world_internal.h"
+
+void mss__plan_changed(mss_world* w) { w->plan.valid = false; }
+
+/* the part of spring j (the parts' ranges as mss__part_range cuts them) */
+static int32_t mss__part_of(int32_t j, int32_t m, int32_t parts) {
+  int32_t r = (int32_t)((int64_t)j * parts / m), lo, hi;
+  for (;;) {
+    mss__part_range(m, r, parts, &lo, &hi);
+    if (j < lo) {
+      r--;
+    } else if (j >= hi) {
+      r++;
+    } else {
+      return r;
+    }
+  }
+}
+
+/* The slot rows of several parts: the targets of each spring's ends, the
+ * boundary particles and their slots; false when memory runs out (the plan
+ * then has one part). first[p] and last[p] are p's first and last spring
+ * (-1: none). */
+static bool mss__plan_slots(mss_world* w, int32_t parts, const int32_t* first) {
+  mss__plan* pl = &w->plan;
+  const int32_t n = w->s.n_particles, m = w->s.n_springs;
+  const int32_t* ends = w->s.ends;
+  int32_t* count = pl->scratch + n; /* slots per particle, then their cursors */
+  int32_t j, p, s, r = 0, lo = 0, hi = 0;
+  size_t rows;
+  double* force;
+  if (!pl->targets) {
+    pl->targets = malloc(2 * (size_t)w->s.spring_rows * sizeof(int32_t));
+    pl->slots = malloc(2 * (size_t)w->s.spring_rows * sizeof(int32_t));
+    pl->slot_off = malloc(((size_t)w->s.particle_rows + 1) * sizeof(int32_t));
+    pl->boundary = malloc((size_t)w->s.particle_rows * sizeof(int32_t));
+    if (!pl->targets || !pl->slots || !pl->slot_off || !pl->boundary) return false;
+  }
+  /* number the slots in spring order: each part's are consecutive */
+  memset(count, 0, (size_t)n * sizeof(int32_t));
+  s = 0;
+  for (j = 0; j < m; j++) {
+    int32_t e;
+    while (j >= hi) {
+      pl->part_slot[r] = s;
+      mss__part_range(m, r, parts, &lo, &hi);
+      r++;
+    }
+    for (e = 0; e < 2; e++) {
+      p = ends[2 * j + e];
+      if (mss__part_of(first[p], m, parts) == r - 1) {
+        pl->targets[2 * j + e] = p;
+      } else {
+        pl->targets[2 * j + e] = n + s++;
+        count[p]++;
+      }
+    }
+  }
+  for (; r <= parts; r++) pl->part_slot[r] = s;
+  pl->n_slots = s;
+  rows = (size_t)n + (size_t)s;
+  if (rows > w->f_rows) {
+    force = realloc(w->f, 2 * rows * sizeof(double));
+    if (!force) return false;
+    w->f = force;
+    w->f_rows = rows;
+  }
+  /* the boundary particles, each with its slots in spring order */
+  pl->n_boundary = 0;
+  pl->slot_off[0] = 0;
+  for (p = 0; p < n; p++) {
+    if (!count[p]) continue;
+    pl->boundary[pl->n_boundary] = p;
+    pl->slot_off[pl->n_boundary + 1] = pl->slot_off[pl->n_boundary] + count[p];
+    count[p] = pl->slot_off[pl->n_boundary++]; /* the cursor of p's slots */
+  }
+  for (j = 0; j < m; j++) {
+    int32_t e;
+    for (e = 0; e < 2; e++) {
+      const int32_t t = pl->targets[2 * j + e];
+      if (t >= n) pl->slots[count[ends[2 * j + e]]++] = t;
+    }
+  }
+  return true;
+}
+
+/* The blocks of each part and the intervals of interior particles each one
+ * completes. */
+static void mss__plan_blocks(mss_world* w, int32_t parts, const int32_t* first, const int32_t* last) {
+  mss__plan* pl = &w->plan;
+  const int32_t n = w->s.n_particles, m = w->s.n_springs;
+  int32_t* order = pl->scratch + n; /* interior particles by the block that completes them */
+  int32_t* at = pl->block_iv;       /* first the count per block, then the cursors */
+  int32_t r, g = 0, p, k, blocks;
+  for (r = 0; r < parts; r++) {
+    int32_t lo, hi, j;
+    mss__part_range(m, r, parts, &lo, &hi);
+    pl->part_block[r] = g;
+    j = lo;
+    do { /* at least one block per part, so a part without springs still has one */
+      pl->block_j[g++] = j;
+      j = hi - j > MSS__BLOCK ? j + MSS__BLOCK : hi;
+    } while (j < hi);
+  }
+  pl->part_block[parts] = g;
+  pl->block_j[g] = m;
+  blocks = g;
+  /* the completing block of each interior particle (-1: boundary), counted */
+  memset(at, 0, ((size_t)blocks + 1) * sizeof(int32_t));
+  for (p = 0; p < n; p++) {
+    int32_t b = 0;
+    if (last[p] >= 0) {
+      const int32_t owner = mss__part_of(first[p], m, parts);
+      if (mss__part_of(last[p], m, parts) != owner) {
+        pl->scratch[p] = -1;
+        continue;
+      }
+      b = pl->part_block[owner] + (last[p] - pl->block_j[pl->part_block[owner]]) / MSS__BLOCK;
+    }
+    pl->scratch[p] = b;
+    at[b + 1]++;
+  }
+  for (g = 0; g < blocks; g++) at[g + 1] += at[g];
+  /* a stable counting sort, then each block's particles as runs of
+   * consecutive indices */
+  {
+    int32_t* cursor = pl->iv; /* borrowed: the intervals are written after */
+    memcpy(cursor, at, (size_t)blocks * sizeof(int32_t));
+    for (p = 0; p < n; p++) {
+      if (pl->scratch[p] >= 0) order[cursor[pl->scratch[p]]++] = p;
+    }
+  }
+  k = 0;
+  for (g = 0; g < blocks; g++) {
+    const int32_t end = at[g + 1];
+    int32_t i = at[g];
+    at[g] = k;
+    while (i < end) {
+      const int32_t start = order[i];
+      while (i + 1 < end && order[i + 1] == order[i] + 1) i++;
+      pl->iv[2 * k] = start;
+      pl->iv[2 * k + 1] = order[i] + 1;
+      k++;
+      i++;
+    }
+  }
+  at[blocks] = k;
+}
+
+int32_t mss__plan_update(mss_world* w, int32_t parts) {
+  mss__plan* pl = &w->plan;
+  const int32_t n = w->s.n_particles, m = w->s.n_springs;
+  int32_t* first = pl->first;
+  int32_t* last = pl->last;
+  int32_t j, p;
+  if (parts > 1 && m < parts) parts = 1;
+  if (pl->valid && pl->n == n && pl->m == m && pl->parts == parts) return parts;
+  for (p = 0; p < n; p++) first[p] = last[p] = -1;
+  for (j = m - 1; j >= 0; j--) {
+    first[w->s.ends[2 * j]] = first[w->s.ends[2 * j + 1]] = j;
+  }
+  for (j = 0; j < m; j++) {
+    last[w->s.ends[2 * j]] = last[w->s.ends[2 * j + 1]] = j;
+  }
+  /* a particle without springs: owned by part 0, done after its first block */
+  if (parts > 1 && !mss__plan_slots(w, parts, first)) parts = 1;
+  if (parts == 1) {
+    pl->n_slots = pl->n_boundary = 0;
+    pl->part_slot[0] = pl->part_slot[1] = 0;
+  }
+  mss__plan_blocks(w, parts, first, last);
+  pl->valid = true;
+  pl->n = n;
+  pl->m = m;
+  pl->parts = parts;
+  return parts;
+}
+
+void mss__plan_free(mss_world* w) {
+  mss__plan* pl = &w->plan;
+  free(pl->block_j);
+  free(pl->block_iv);
+  free(pl->iv);
+  free(pl->first);
+  free(pl->last);
+  free(pl->scratch);
+  free(pl->targets);
+  free(pl->slots);
+  free(pl->slot_off);
+  free(pl->boundary);
+  memset(pl, 0, sizeof *pl);
+}
+
+bool mss__plan_alloc(mss_world* w) {
+  mss__plan* pl = &w->plan;
+  const size_t rows_p = (size_t)w->s.particle_rows;
+  const size_t blocks = (size_t)w->s.spring_rows / MSS__BLOCK + MSS_THREADS_MAX + 2;
+  memset(pl, 0, sizeof *pl);
+  pl->block_j = malloc((blocks + 1) * sizeof(int32_t));
+  pl->block_iv = malloc((blocks + 1) * sizeof(int32_t));
+  pl->iv = malloc(2 * (rows_p + blocks) * sizeof(int32_t));
+  pl->first = malloc((rows_p + 1) * sizeof(int32_t));
+  pl->last = malloc((rows_p + 1) * sizeof(int32_t));
+  pl->scratch = malloc(2 * (rows_p + 1) * sizeof(int32_t));
+  return pl->block_j && pl->block_iv && pl->iv && pl->first && pl->last && pl->scratch;
+}
