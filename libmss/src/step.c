@@ -3,6 +3,9 @@
 #include <math.h>
 #include <string.h>
 #include "world_internal.h"
+#if defined(__SSE2__) && !defined(MSS_NO_SIMD)
+#include <emmintrin.h>
+#endif
 
 /* The check of every value a user can write through the state arrays, for
  * particles [i0, i1): it refreshes the inverse masses (0 for nailed
@@ -54,14 +57,24 @@ static inline void mss__check_range(mss__check_job* job, int32_t part, int32_t i
     memcpy(&uy, &v[2 * i + 1], sizeof uy);
     moving |= (uint64_t)(nail != 0) & (uint64_t)((ux | uy) != 0);
     if (keep) {
+#if defined(__SSE2__) && !defined(MSS_NO_SIMD)
+      /* the copy is read back only after a failed step: streaming stores
+       * keep it out of the cache (the rows are 16-byte aligned) */
+      _mm_stream_pd(x0 + 2 * i, _mm_loadu_pd(x + 2 * i));
+      _mm_stream_pd(v0 + 2 * i, _mm_loadu_pd(v + 2 * i));
+#else
       x0[2 * i] = x[2 * i];
       x0[2 * i + 1] = x[2 * i + 1];
       v0[2 * i] = v[2 * i];
       v0[2 * i + 1] = v[2 * i + 1];
+#endif
       f[2 * i] = damped ? m * ext.gx - ext.cp * v[2 * i] : m * ext.gx;
       f[2 * i + 1] = damped ? m * ext.gy - ext.cp * v[2 * i + 1] : m * ext.gy;
     }
   }
+#if defined(__SSE2__) && !defined(MSS_NO_SIMD)
+  if (keep) _mm_sfence(); /* the streamed copy visible before the step goes on */
+#endif
   job->bad[part] = bad;
   job->moving_nail[part] = moving;
 }
@@ -222,6 +235,45 @@ typedef struct mss__clearance {
  * own for it. With walls it also tracks each particle's clearance to them
  * (the minima go into c): the wall rule runs only when some particle
  * reaches one, so walls nobody touches cost little. */
+#if defined(__SSE2__) && !defined(MSS_NO_SIMD)
+/* On x86-64 each particle's (x, y) pair in one SSE2 register: both lanes do
+ * the scalar loop's operations, so the bits are the same. */
+static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, int32_t i1, bool walls,
+                                            mss__clearance* c) {
+  double* restrict x = w->s.x;
+  double* restrict v = w->s.v;
+  double* restrict f = w->f;
+  const double* restrict im = w->inv_mass;
+  const double* restrict r = w->s.radius;
+  const double* restrict mass = w->s.mass;
+  const mss__external ext = mss__external_of(w);
+  const mss_walls b = w->s.def.walls;
+  const __m128d hh = _mm_set1_pd(h), g = _mm_set_pd(ext.gy, ext.gx), cp = _mm_set1_pd(ext.cp);
+  const __m128d eps = _mm_set1_pd(w->s.def.contact_epsilon);
+  const __m128d bmin = _mm_set_pd(b.ymin, b.xmin), bmax = _mm_set_pd(b.ymax, b.xmax);
+  __m128d lo = _mm_set_pd(c->loy, c->lox), hi = _mm_set_pd(c->hiy, c->hix);
+  int32_t i;
+  for (i = i0; i < i1; i++) {
+    const __m128d hm = _mm_mul_pd(hh, _mm_set1_pd(im[i]));
+    const __m128d vn = _mm_add_pd(_mm_loadu_pd(v + 2 * i), _mm_mul_pd(hm, _mm_loadu_pd(f + 2 * i)));
+    const __m128d xn = _mm_add_pd(_mm_loadu_pd(x + 2 * i), _mm_mul_pd(hh, vn));
+    const __m128d mg = _mm_mul_pd(_mm_set1_pd(mass[i]), g);
+    _mm_storeu_pd(v + 2 * i, vn);
+    _mm_storeu_pd(x + 2 * i, xn);
+    _mm_storeu_pd(f + 2 * i, ext.damped ? _mm_sub_pd(mg, _mm_mul_pd(cp, vn)) : mg);
+    if (walls) {
+      const __m128d gap = _mm_add_pd(_mm_set1_pd(r[i]), eps);
+      /* mss__dmin(a, q) is q < a ? q : a, which is _mm_min_pd(q, a) */
+      lo = _mm_min_pd(_mm_sub_pd(xn, _mm_add_pd(bmin, gap)), lo);
+      hi = _mm_min_pd(_mm_sub_pd(_mm_sub_pd(bmax, gap), xn), hi);
+    }
+  }
+  c->lox = _mm_cvtsd_f64(lo);
+  c->loy = _mm_cvtsd_f64(_mm_unpackhi_pd(lo, lo));
+  c->hix = _mm_cvtsd_f64(hi);
+  c->hiy = _mm_cvtsd_f64(_mm_unpackhi_pd(hi, hi));
+}
+#else
 static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, int32_t i1, bool walls,
                                             mss__clearance* c) {
   double* restrict x = w->s.x;
@@ -258,6 +310,7 @@ static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, 
   c->hix = hix;
   c->hiy = hiy;
 }
+#endif
 
 typedef struct mss__semi_implicit_job {
   mss_world* w;
