@@ -33,9 +33,9 @@
 #define MSS__SPRINGS_SCALAR(NAME, DAMPED, TO)                                                           \
   static void NAME(const mss_world* w, const double* restrict x, const double* restrict v,            \
                    double* restrict out, const int32_t* restrict targets, int32_t j0, int32_t j1) {    \
-    const int32_t* restrict ends = w->s.ends;                                                          \
-    const double* restrict rest = w->s.rest;                                                           \
-    const double* restrict k = w->s.k;                                                                 \
+    const int32_t* restrict ends = w->plan.ends;                                                       \
+    const double* restrict rest = w->plan.rest;                                                        \
+    const double* restrict k = w->plan.k;                                                              \
     const double cs = w->s.def.spring_damping;                                                         \
     int32_t j;                                                                                         \
     (void)v;                                                                                           \
@@ -82,9 +82,9 @@ MSS__SPRINGS_SCALAR(mss__springs_scalar_damped_to, 1, t)
 #define MSS__SPRINGS_PAIRS(NAME, DAMPED, TO)                                                            \
   static int32_t NAME(const mss_world* w, const double* restrict x, const double* restrict v,         \
                       double* restrict out, const int32_t* restrict targets, int32_t j0, int32_t j1) { \
-    const int32_t* restrict ends = w->s.ends;                                                          \
-    const double* restrict rest = w->s.rest;                                                           \
-    const double* restrict k = w->s.k;                                                                 \
+    const int32_t* restrict ends = w->plan.ends;                                                       \
+    const double* restrict rest = w->plan.rest;                                                        \
+    const double* restrict k = w->plan.k;                                                              \
     const __m128d one = _mm_set1_pd(1.0), zero = _mm_setzero_pd();                                     \
     const __m128d cs = _mm_set1_pd(w->s.def.spring_damping);                                           \
     int32_t j;                                                                                         \
@@ -141,9 +141,9 @@ MSS__SPRINGS_PAIRS(mss__springs_pairs_damped_to, 1, t)
                                                       const double* restrict v, double* restrict out,  \
                                                       const int32_t* restrict targets, int32_t j0,     \
                                                       int32_t j1) {                                    \
-    const int32_t* restrict ends = w->s.ends;                                                          \
-    const double* restrict rest = w->s.rest;                                                           \
-    const double* restrict k = w->s.k;                                                                 \
+    const int32_t* restrict ends = w->plan.ends;                                                       \
+    const double* restrict rest = w->plan.rest;                                                        \
+    const double* restrict k = w->plan.k;                                                              \
     const __m256d one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();                               \
     const __m256d cs = _mm256_set1_pd(w->s.def.spring_damping);                                        \
     int32_t j;                                                                                         \
@@ -191,16 +191,76 @@ MSS__SPRINGS_QUADS(mss__springs_quads_plain, 0, e)
 MSS__SPRINGS_QUADS(mss__springs_quads_damped, 1, e)
 MSS__SPRINGS_QUADS(mss__springs_quads_plain_to, 0, t)
 MSS__SPRINGS_QUADS(mss__springs_quads_damped_to, 1, t)
+
+/* A run, eight springs per iteration in AVX-512 registers: plan springs
+ * [j0, j1) with ends a0 + t and a0 + d + t (t = j - j0), so their rows are
+ * contiguous and are read and written as such, four rows per register.
+ * Unpacking the two registers of a group gives the lanes springs (0, 4, 1,
+ * 5, 2, 6, 3, 7). Where the b rows of a group overlap its a rows (d < 8)
+ * the b rows are written first: a particle that is end b of spring t - d
+ * and end a of spring t gets the two forces in spring order, as the scalar
+ * loop adds them. Returns the first spring it left. */
+#define MSS__TARGET512 __attribute__((target("avx512f")))
+#define MSS__ROWS_RMW(q, op, f)                                        \
+  do {                                                                 \
+    _mm512_storeu_pd(q, op(_mm512_loadu_pd(q), (f)[0]));               \
+    _mm512_storeu_pd((q) + 8, op(_mm512_loadu_pd((q) + 8), (f)[1]));   \
+  } while (0)
+#define MSS__SPRINGS_RUN(NAME, DAMPED)                                                                  \
+  MSS__TARGET512 static int32_t NAME(const mss_world* w, const double* restrict x,                      \
+                                     const double* restrict v, double* restrict out, int32_t j0,        \
+                                     int32_t j1) {                                                     \
+    const double* restrict rest = w->plan.rest;                                                        \
+    const double* restrict k = w->plan.k;                                                              \
+    const int32_t a0 = w->plan.ends[2 * j0], d = w->plan.ends[2 * j0 + 1] - a0;                        \
+    const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();                               \
+    const __m512d cs = _mm512_set1_pd(w->s.def.spring_damping);                                        \
+    const __m512i lanes = _mm512_set_epi64(7, 3, 6, 2, 5, 1, 4, 0);                                    \
+    int32_t j;                                                                                         \
+    (void)v;                                                                                           \
+    (void)cs;                                                                                          \
+    for (j = j0; j + 7 < j1; j += 8) {                                                                 \
+      const size_t ra = 2 * ((size_t)a0 + (size_t)(j - j0)), rb = ra + 2 * (size_t)d;                  \
+      const __m512d d0 = _mm512_sub_pd(_mm512_loadu_pd(x + rb), _mm512_loadu_pd(x + ra));              \
+      const __m512d d1 = _mm512_sub_pd(_mm512_loadu_pd(x + rb + 8), _mm512_loadu_pd(x + ra + 8));      \
+      const __m512d dx = _mm512_unpacklo_pd(d0, d1), dy = _mm512_unpackhi_pd(d0, d1);                  \
+      const __m512d len = _mm512_sqrt_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy))); \
+      const __m512d inv = _mm512_maskz_div_pd(_mm512_cmp_pd_mask(len, zero, _CMP_GT_OQ), one, len);    \
+      const __m512d kk = _mm512_permutexvar_pd(lanes, _mm512_loadu_pd(k + j));                         \
+      const __m512d rr = _mm512_permutexvar_pd(lanes, _mm512_loadu_pd(rest + j));                      \
+      __m512d s = _mm512_mul_pd(_mm512_mul_pd(kk, _mm512_sub_pd(len, rr)), inv);                       \
+      __m512d f[2];                                                                                    \
+      if (DAMPED) {                                                                                    \
+        const __m512d v0 = _mm512_sub_pd(_mm512_loadu_pd(v + rb), _mm512_loadu_pd(v + ra));            \
+        const __m512d v1 = _mm512_sub_pd(_mm512_loadu_pd(v + rb + 8), _mm512_loadu_pd(v + ra + 8));    \
+        const __m512d dot = _mm512_add_pd(_mm512_mul_pd(_mm512_unpacklo_pd(v0, v1), dx),               \
+                                          _mm512_mul_pd(_mm512_unpackhi_pd(v0, v1), dy));              \
+        s = _mm512_add_pd(s, _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(cs, dot), inv), inv));          \
+      }                                                                                                \
+      f[0] = _mm512_mul_pd(_mm512_unpacklo_pd(s, s), d0);                                              \
+      f[1] = _mm512_mul_pd(_mm512_unpackhi_pd(s, s), d1);                                              \
+      if (d < 8) {                                                                                     \
+        MSS__ROWS_RMW(out + rb, _mm512_sub_pd, f);                                                     \
+        MSS__ROWS_RMW(out + ra, _mm512_add_pd, f);                                                     \
+      } else {                                                                                         \
+        MSS__ROWS_RMW(out + ra, _mm512_add_pd, f);                                                     \
+        MSS__ROWS_RMW(out + rb, _mm512_sub_pd, f);                                                     \
+      }                                                                                                \
+    }                                                                                                  \
+    return j;                                                                                          \
+  }
+MSS__SPRINGS_RUN(mss__springs_run_plain, 0)
+MSS__SPRINGS_RUN(mss__springs_run_damped, 1)
 #endif
 #endif
 
-/* 2 when this CPU runs AVX2 and the library may use it, 1 for SSE2, 0 for the
+/* 3 when this CPU runs AVX-512 (the runs' loop), 2 AVX2, 1 SSE2, 0 the
  * scalar loop alone; tests cap it to compare the paths (mss__set_simd_level). */
 static int mss__simd_cap = 0;
 void mss__set_simd_level(int level) { mss__simd_cap = level; }
 static int mss__simd_level(void) {
 #if defined(MSS__HAVE_QUADS)
-  const int cpu = __builtin_cpu_supports("avx2") ? 2 : 1;
+  const int cpu = __builtin_cpu_supports("avx512f") ? 3 : __builtin_cpu_supports("avx2") ? 2 : 1;
 #elif defined(__SSE2__) && !defined(MSS_NO_SIMD)
   const int cpu = 1;
 #else
@@ -246,6 +306,27 @@ void mss__spring_scatter(const mss_world* w, const double* x, const double* v, d
   }
 }
 
+void mss__spring_segments(const mss_world* w, const double* x, const double* v, double* f, const int32_t* targets,
+                          int32_t s0, int32_t s1) {
+  const mss__plan* pl = &w->plan;
+  int32_t s;
+#if defined(MSS__HAVE_QUADS)
+  const bool damped = w->s.def.spring_damping > 0.0, wide = mss__simd_level() >= 3;
+  for (s = s0; s < s1; s++) {
+    int32_t j0 = pl->seg_j[s];
+    const int32_t j1 = pl->seg_j[s + 1];
+    if (pl->seg_run[s] && wide) {
+      j0 = damped ? mss__springs_run_damped(w, x, v, f, j0, j1) : mss__springs_run_plain(w, x, v, f, j0, j1);
+      mss__spring_scatter(w, x, v, f, NULL, j0, j1); /* the run's last springs */
+    } else {
+      mss__spring_scatter(w, x, v, f, pl->seg_run[s] ? NULL : targets, j0, j1);
+    }
+  }
+#else
+  for (s = s0; s < s1; s++) mss__spring_scatter(w, x, v, f, pl->seg_run[s] ? NULL : targets, pl->seg_j[s], pl->seg_j[s + 1]);
+#endif
+}
+
 /* ---- the external forces --------------------------------------------------- */
 
 MSS__CLONES void mss__external_forces(const mss_world* w, const double* v, double* f, int32_t i0, int32_t i1) {
@@ -279,10 +360,9 @@ void mss__slots_clear(const mss_world* w, double* f, int32_t part) {
 
 void mss__forces_part(const mss_world* w, const double* x, const double* v, double* f, int32_t part) {
   const mss__plan* pl = &w->plan;
-  int32_t lo, hi;
-  mss__part_range(w->s.n_springs, part, pl->parts, &lo, &hi);
   mss__slots_clear(w, f, part);
-  mss__spring_scatter(w, x, v, f, pl->parts > 1 ? pl->targets : NULL, lo, hi);
+  mss__spring_segments(w, x, v, f, pl->parts > 1 ? pl->targets : NULL, pl->block_seg[pl->part_block[part]],
+                       pl->block_seg[pl->part_block[part + 1]]);
 }
 
 void mss__forces_boundary(const mss_world* w, double* f, int32_t k) {
@@ -300,5 +380,5 @@ void mss__forces_boundary(const mss_world* w, double* f, int32_t k) {
 
 void mss__forces_one_thread(const mss_world* w, const double* x, const double* v, double* f) {
   mss__external_forces(w, v, f, 0, w->s.n_particles);
-  mss__spring_scatter(w, x, v, f, NULL, 0, w->s.n_springs);
+  mss__spring_segments(w, x, v, f, NULL, 0, w->plan.block_seg[w->plan.part_block[w->plan.parts]]);
 }

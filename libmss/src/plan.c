@@ -4,7 +4,17 @@
  * thread count changed.
  *
  * The force on a particle is its external force, then the forces of its
- * springs added in spring order (forces.c). Part r takes the springs
+ * springs added in the plan's order of the springs (forces.c), the same on
+ * every path and every thread count. That order is the loop's layout, not
+ * the user's: the springs are sorted by chunk of MSS__CHUNK particles of
+ * their lower end, then by their ends' index offset d = b - a, then by a
+ * (each spring with a < b: flipping a spring's ends negates its force
+ * exactly), so that the springs of a mesh built by loops come in runs, ends
+ * a, a + 1, a + 2, ... against a + d, a + d + 1, ..., which the loop reads
+ * and writes as contiguous rows (forces.c). The indices a user sees never
+ * change: the plan keeps its own copy of the ends, and of the stiffness and
+ * rest length, taken again from the world's arrays after every edit
+ * (mss__plan_refresh). Part r takes the springs
  * [S_r, S_r+1) (mss__part_range) and goes through them in blocks of
  * MSS__BLOCK, scattering each spring's force into its two ends. A particle's
  * owner is the part of its first spring (part 0 for a particle without
@@ -49,7 +59,7 @@ static int32_t mss__part_of(int32_t j, int32_t m, int32_t parts) {
 static bool mss__plan_slots(mss_world* w, int32_t parts, const int32_t* first) {
   mss__plan* pl = &w->plan;
   const int32_t n = w->s.n_particles, m = w->s.n_springs;
-  const int32_t* ends = w->s.ends;
+  const int32_t* ends = pl->ends;
   int32_t* count = pl->scratch + n; /* slots per particle, then their cursors */
   int32_t j, p, s, r = 0, lo = 0, hi = 0;
   size_t rows;
@@ -172,6 +182,104 @@ static void mss__plan_blocks(mss_world* w, int32_t parts, const int32_t* first, 
   at[blocks] = k;
 }
 
+/* One pass of a stable counting sort of the springs in src by key (values
+ * in [0, keys)) into dst; count has keys + 1 entries. */
+static void mss__sort_pass(const mss_world* w, const int32_t* src, int32_t* dst, int32_t* count, int32_t keys,
+                           int pass) {
+  const int32_t m = w->s.n_springs;
+  const int32_t* e = w->s.ends;
+  int32_t j, key;
+  memset(count, 0, ((size_t)keys + 1) * sizeof(int32_t));
+  for (j = 0; j < m; j++) {
+    const int32_t a = mss__imin(e[2 * src[j]], e[2 * src[j] + 1]), b = mss__imax(e[2 * src[j]], e[2 * src[j] + 1]);
+    key = pass == 0 ? a : pass == 1 ? b - a : a / MSS__CHUNK;
+    count[key + 1]++;
+  }
+  for (key = 0; key < keys; key++) count[key + 1] += count[key];
+  for (j = 0; j < m; j++) {
+    const int32_t a = mss__imin(e[2 * src[j]], e[2 * src[j] + 1]), b = mss__imax(e[2 * src[j]], e[2 * src[j] + 1]);
+    key = pass == 0 ? a : pass == 1 ? b - a : a / MSS__CHUNK;
+    dst[count[key]++] = src[j];
+  }
+}
+
+/* The plan's order of the springs (perm: plan index -> world index) and its
+ * ends, lower end first: a radix sort by a, then d, then chunk, so the order
+ * is (chunk, d, a); two springs never share both, as a world has no
+ * duplicate pairs. */
+static void mss__plan_order(mss_world* w) {
+  mss__plan* pl = &w->plan;
+  const int32_t n = w->s.n_particles, m = w->s.n_springs;
+  int32_t* tmp = pl->ends; /* 2 m: free until the ends are written */
+  int32_t j;
+  for (j = 0; j < m; j++) pl->perm[j] = j;
+  mss__sort_pass(w, pl->perm, tmp, pl->scratch, n, 0);
+  mss__sort_pass(w, tmp, pl->perm, pl->scratch, n, 1);
+  mss__sort_pass(w, pl->perm, tmp, pl->scratch, n / MSS__CHUNK + 1, 2);
+  memcpy(pl->perm, tmp, (size_t)m * sizeof(int32_t));
+  for (j = 0; j < m; j++) {
+    const int32_t a = w->s.ends[2 * pl->perm[j]], b = w->s.ends[2 * pl->perm[j] + 1];
+    pl->ends[2 * j] = mss__imin(a, b);
+    pl->ends[2 * j + 1] = mss__imax(a, b);
+  }
+}
+
+/* Each block's springs as segments: runs (at least MSS__RUN springs with
+ * ends a + t and a + d + t, written straight into their rows) and the
+ * springs between them. */
+static void mss__plan_segments(mss_world* w) {
+  mss__plan* pl = &w->plan;
+  const int32_t* e = pl->ends;
+  const int32_t* t = pl->parts > 1 ? pl->targets : NULL;
+  int32_t g, s = 0;
+  for (g = 0; g < pl->part_block[pl->parts]; g++) {
+    const int32_t j1 = pl->block_j[g + 1];
+    int32_t j = pl->block_j[g], single = -1;
+    pl->block_seg[g] = s;
+    while (j < j1) {
+      int32_t r = j + 1;
+      /* the run starting at j: unit steps of both ends, each end written
+       * into its own row (not a slot) */
+      if (!t || (t[2 * j] == e[2 * j] && t[2 * j + 1] == e[2 * j + 1])) {
+        while (r < j1 && e[2 * r] == e[2 * r - 2] + 1 && e[2 * r + 1] == e[2 * r - 1] + 1 &&
+               (!t || (t[2 * r] == e[2 * r] && t[2 * r + 1] == e[2 * r + 1]))) {
+          r++;
+        }
+      }
+      if (r - j >= MSS__RUN) {
+        if (single >= 0) {
+          pl->seg_j[s] = single;
+          pl->seg_run[s++] = 0;
+          single = -1;
+        }
+        pl->seg_j[s] = j;
+        pl->seg_run[s++] = 1;
+        j = r;
+      } else {
+        if (single < 0) single = j;
+        j = r;
+      }
+    }
+    if (single >= 0) {
+      pl->seg_j[s] = single;
+      pl->seg_run[s++] = 0;
+    }
+  }
+  pl->block_seg[pl->part_block[pl->parts]] = s;
+  pl->seg_j[s] = w->s.n_springs;
+}
+
+void mss__plan_refresh(mss_world* w, int32_t j0, int32_t j1) {
+  mss__plan* pl = &w->plan;
+  const double* k = w->s.k;
+  const double* rest = w->s.rest;
+  int32_t j;
+  for (j = j0; j < j1; j++) {
+    pl->k[j] = k[pl->perm[j]];
+    pl->rest[j] = rest[pl->perm[j]];
+  }
+}
+
 int32_t mss__plan_update(mss_world* w, int32_t parts) {
   mss__plan* pl = &w->plan;
   const int32_t n = w->s.n_particles, m = w->s.n_springs;
@@ -179,13 +287,20 @@ int32_t mss__plan_update(mss_world* w, int32_t parts) {
   int32_t* last = pl->last;
   int32_t j, p;
   if (parts > 1 && m < parts) parts = 1;
-  if (pl->valid && pl->n == n && pl->m == m && pl->parts == parts) return parts;
+  if (pl->valid && pl->n == n && pl->m == m && pl->parts == parts) {
+    if (!pl->values_valid) {
+      mss__plan_refresh(w, 0, m);
+      pl->values_valid = true;
+    }
+    return parts;
+  }
+  if (!(pl->valid && pl->n == n && pl->m == m)) mss__plan_order(w); /* the order does not depend on parts */
   for (p = 0; p < n; p++) first[p] = last[p] = -1;
   for (j = m - 1; j >= 0; j--) {
-    first[w->s.ends[2 * j]] = first[w->s.ends[2 * j + 1]] = j;
+    first[pl->ends[2 * j]] = first[pl->ends[2 * j + 1]] = j;
   }
   for (j = 0; j < m; j++) {
-    last[w->s.ends[2 * j]] = last[w->s.ends[2 * j + 1]] = j;
+    last[pl->ends[2 * j]] = last[pl->ends[2 * j + 1]] = j;
   }
   /* a particle without springs: owned by part 0, done after its first block */
   if (parts > 1 && !mss__plan_slots(w, parts, first)) parts = 1;
@@ -193,11 +308,14 @@ int32_t mss__plan_update(mss_world* w, int32_t parts) {
     pl->n_slots = pl->n_boundary = 0;
     pl->part_slot[0] = pl->part_slot[1] = 0;
   }
+  pl->parts = parts;
   mss__plan_blocks(w, parts, first, last);
+  mss__plan_segments(w);
+  mss__plan_refresh(w, 0, m);
+  pl->values_valid = true;
   pl->valid = true;
   pl->n = n;
   pl->m = m;
-  pl->parts = parts;
   return parts;
 }
 
@@ -213,13 +331,20 @@ void mss__plan_free(mss_world* w) {
   free(pl->slots);
   free(pl->slot_off);
   free(pl->boundary);
+  free(pl->perm);
+  free(pl->ends);
+  free(pl->k);
+  free(pl->rest);
+  free(pl->seg_j);
+  free(pl->seg_run);
+  free(pl->block_seg);
   memset(pl, 0, sizeof *pl);
 }
 
 bool mss__plan_alloc(mss_world* w) {
   mss__plan* pl = &w->plan;
-  const size_t rows_p = (size_t)w->s.particle_rows;
-  const size_t blocks = (size_t)w->s.spring_rows / MSS__BLOCK + MSS_THREADS_MAX + 2;
+  const size_t rows_p = (size_t)w->s.particle_rows, rows_s = (size_t)w->s.spring_rows;
+  const size_t blocks = rows_s / MSS__BLOCK + MSS_THREADS_MAX + 2;
   memset(pl, 0, sizeof *pl);
   pl->block_j = malloc((blocks + 1) * sizeof(int32_t));
   pl->block_iv = malloc((blocks + 1) * sizeof(int32_t));
@@ -227,5 +352,13 @@ bool mss__plan_alloc(mss_world* w) {
   pl->first = malloc((rows_p + 1) * sizeof(int32_t));
   pl->last = malloc((rows_p + 1) * sizeof(int32_t));
   pl->scratch = malloc(2 * (rows_p + 1) * sizeof(int32_t));
-  return pl->block_j && pl->block_iv && pl->iv && pl->first && pl->last && pl->scratch;
+  pl->perm = malloc(rows_s * sizeof(int32_t));
+  pl->ends = malloc(2 * rows_s * sizeof(int32_t));
+  pl->k = malloc(rows_s * sizeof(double));
+  pl->rest = malloc(rows_s * sizeof(double));
+  pl->seg_j = malloc((rows_s + blocks + 1) * sizeof(int32_t));
+  pl->seg_run = malloc(rows_s + blocks + 1);
+  pl->block_seg = malloc((blocks + 1) * sizeof(int32_t));
+  return pl->block_j && pl->block_iv && pl->iv && pl->first && pl->last && pl->scratch && pl->perm && pl->ends &&
+         pl->k && pl->rest && pl->seg_j && pl->seg_run && pl->block_seg;
 }

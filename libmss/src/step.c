@@ -336,7 +336,7 @@ MSS__CLONES static void mss__semi_implicit_part(void* context, int32_t part, int
   c.lox = c.loy = c.hix = c.hiy = INFINITY;
   mss__slots_clear(w, w->f, part);
   for (g = pl->part_block[part]; g < pl->part_block[part + 1]; g++) {
-    mss__spring_scatter(w, w->s.x, w->s.v, w->f, targets, pl->block_j[g], pl->block_j[g + 1]);
+    mss__spring_segments(w, w->s.x, w->s.v, w->f, targets, pl->block_seg[g], pl->block_seg[g + 1]);
     for (k = pl->block_iv[g]; k < pl->block_iv[g + 1]; k++) {
       if (walls) {
         mss__semi_implicit_range(w, job->h, pl->iv[2 * k], pl->iv[2 * k + 1], true, &c);

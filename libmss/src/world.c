@@ -144,6 +144,9 @@ int32_t mss_world_spring_capacity(const mss_world* w) { return w ? w->s.def.spri
 void mss__guard_reset(mss_world* w) {
   w->guard_armed = false;
   w->auto_armed = false;
+  /* every edit comes here: the plan's copies of the springs' stiffness and
+   * rest length are taken again before the next step */
+  w->plan.values_valid = false;
 }
 
 /* Every setter is this: a candidate copy of the settings, checked with the

@@ -102,9 +102,23 @@ typedef struct mss_history {
  * per thread) and blocks, the interior particles each block completes, and,
  * with several parts, where each spring's force goes. */
 #define MSS__BLOCK 256
+#define MSS__CHUNK 4096 /* particles whose springs are ordered together */
+#define MSS__RUN 8     /* the shortest run written as contiguous rows */
 typedef struct mss__plan {
   bool valid;
+  bool values_valid;            /* k and rest below are the world's (an edit clears it) */
   int32_t n, m, parts;          /* what it was built for */
+  /* the plan's order of the springs: perm[j] is the world's index of plan
+   * spring j; its ends (lower first), stiffness and rest length */
+  int32_t* perm;
+  int32_t* ends;
+  double* k;
+  double* rest;
+  /* block g's segments are [block_seg[g], block_seg[g + 1]); segment s
+   * covers springs [seg_j[s], seg_j[s + 1]), a run when seg_run[s] */
+  int32_t* block_seg;
+  int32_t* seg_j;
+  uint8_t* seg_run;
   /* part r's blocks are [part_block[r], part_block[r + 1]); block g covers
    * springs [block_j[g], block_j[g + 1]) and then completes the particle
    * intervals [block_iv[g], block_iv[g + 1]), each [iv[2 k], iv[2 k + 1]) */
@@ -267,6 +281,8 @@ bool mss__finite(double v);
 /* min and max without libm's NaN rules, so they inline (and vectorise) */
 static inline double mss__dmin(double a, double b) { return b < a ? b : a; }
 static inline double mss__dmax(double a, double b) { return b > a ? b : a; }
+static inline int32_t mss__imin(int32_t a, int32_t b) { return b < a ? b : a; }
+static inline int32_t mss__imax(int32_t a, int32_t b) { return b > a ? b : a; }
 
 /* A usable mass: finite, > 0, and with a finite inverse (no subnormals). */
 bool mss__mass_ok(double m);
@@ -359,13 +375,21 @@ void mss__plan_changed(mss_world* w);
 int32_t mss__plan_update(mss_world* w, int32_t parts);
 bool mss__plan_alloc(mss_world* w);
 void mss__plan_free(mss_world* w);
+/* The plan's stiffnesses and rest lengths of plan springs [j0, j1) copied
+ * from the world's arrays; update does it for all after any edit
+ * (mss__guard_reset, which every edit calls, marks them stale). */
+void mss__plan_refresh(mss_world* w, int32_t j0, int32_t j1);
 /* The widest spring loop the CPU runs is used (AVX2, else SSE2); tests cap
  * it with level 1 (SSE2) and restore the CPU's choice with 0. */
 void mss__set_simd_level(int level);
-/* The forces of springs [j0, j1) added into f, in spring order: at both
- * ends (targets NULL), or at the rows targets gives (the plan's). */
+/* The forces of plan springs [j0, j1) added into f, in the plan's order: at
+ * both ends (targets NULL), or at the rows targets gives (the plan's). */
 void mss__spring_scatter(const mss_world* w, const double* x, const double* v, double* f, const int32_t* targets,
                          int32_t j0, int32_t j1);
+/* Plan segments [s0, s1): the runs on the runs' loop where the CPU has it,
+ * the other springs by mss__spring_scatter (with targets). */
+void mss__spring_segments(const mss_world* w, const double* x, const double* v, double* f, const int32_t* targets,
+                          int32_t s0, int32_t s1);
 /* Part `part` of the plan's force pass: its slots set to -0, its springs
  * scattered into f (external forces already there); then, when every part
  * is done, boundary particle k adds its slots (mss__forces_boundary). */

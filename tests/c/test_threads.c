@@ -251,6 +251,43 @@ typedef struct message_job {
   int mismatches;
 } message_job;
 
+/* The step reads springs in its own order from its own copies of their
+ * stiffness and rest length (plan.c), taken again after every edit. A
+ * cloth stepped 5 frames, then K changed and one spring given its own rest
+ * length and k, then 3 frames more; against a cloth given the same values
+ * and the first one's state before its first step, so its plan is built
+ * from them: the same bits, on one thread and on two. Without the new copy
+ * the first cloth would step on the old values. */
+static void edits_of_spring_values_reach_the_next_step(void** state) {
+  int32_t threads;
+  (void)state;
+  for (threads = 1; threads <= 2; threads++) {
+    mss_world* a = cloth(MSS_SEMI_IMPLICIT, threads);
+    mss_world* b = cloth(MSS_SEMI_IMPLICIT, threads);
+    const size_t bytes = 2 * sizeof(double) * CLOTH * CLOTH;
+    int f;
+    assert_non_null(a);
+    assert_non_null(b);
+    for (f = 0; f < 5; f++) MSS_ASSERT_OK(mss_world_step(a, 1.0 / 60.0, 2));
+    MSS_ASSERT_OK(mss_world_set_stiffness(a, 7.0));
+    MSS_ASSERT_OK(mss_world_set_spring_stiffness(a, 100, 0.02, 40.0));
+    MSS_ASSERT_OK(mss_world_set_stiffness(b, 7.0));
+    MSS_ASSERT_OK(mss_world_set_spring_stiffness(b, 100, 0.02, 40.0));
+    memcpy(mss_world_positions(b), mss_world_positions(a), bytes);
+    memcpy(mss_world_velocities(b), mss_world_velocities(a), bytes);
+    for (f = 0; f < 3; f++) {
+      MSS_ASSERT_OK(mss_world_step(a, 1.0 / 60.0, 2));
+      MSS_ASSERT_OK(mss_world_step(b, 1.0 / 60.0, 2));
+    }
+    if (memcmp(mss_world_positions(a), mss_world_positions(b), bytes) ||
+        memcmp(mss_world_velocities(a), mss_world_velocities(b), bytes)) {
+      fail_msg("%d threads: the step after the edit did not use the new values", (int)threads);
+    }
+    mss_world_destroy(a);
+    mss_world_destroy(b);
+  }
+}
+
 static void* message_worker(void* arg) {
   message_job* job = (message_job*)arg;
   char want[MSS_ERROR_MESSAGE_MAX];
@@ -292,6 +329,7 @@ int main(void) {
     cmocka_unit_test(const_functions_agree_across_threads),
     cmocka_unit_test(every_thread_count_gives_the_same_bits),
     cmocka_unit_test(removal_keeps_threads_bit_identical),
+    cmocka_unit_test(edits_of_spring_values_reach_the_next_step),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

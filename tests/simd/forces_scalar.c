@@ -3,6 +3,7 @@
 #define MSS_NO_SIMD
 #define mss__forces_one_thread mss__forces_one_thread_scalar
 #define mss__spring_scatter mss__spring_scatter_scalar
+#define mss__spring_segments mss__spring_segments_scalar
 #define mss__external_forces mss__external_forces_scalar
 #define mss__slots_clear mss__slots_clear_scalar
 #define mss__forces_part mss__forces_part_scalar

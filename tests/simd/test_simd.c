@@ -30,8 +30,11 @@ static unsigned next(unsigned* s) {
 }
 
 /* A random network: n particles (every seventh at one point), m springs
- * asked for (self and duplicate picks are refused); `clustered` picks most
- * springs between near indices, as meshes do, so parts have interiors. */
+ * asked for (self and duplicate picks are refused); `clustered` 1 picks most
+ * springs between near indices, as meshes do, so parts have interiors; 2
+ * makes a grid of rows of 5 to 20 (horizontal springs with d = 1, vertical
+ * ones with d = the row), in a random one of two spring orders and with
+ * some springs left out, so the plan finds runs of both kinds. */
 static mss_world* network(unsigned* seed, int trial, int32_t n, int32_t m, int clustered) {
   mss_world_def d = mss_default_world_def();
   mss_world* w = NULL;
@@ -52,8 +55,21 @@ static mss_world* network(unsigned* seed, int trial, int32_t n, int32_t m, int c
   }
   for (i = 0; i < m; i++) {
     mss_spring_def s = mss_default_spring_def();
-    s.a = (int32_t)(next(seed) % (unsigned)n);
-    s.b = clustered && i % 8 ? (s.a + 1 + (int32_t)(next(seed) % 5)) % n : (int32_t)(next(seed) % (unsigned)n);
+    if (clustered == 2) {
+      const int32_t row = 5 + trial % 16, q = i / 2;
+      /* springs per particle (right, down), or the reverse orientation */
+      s.a = q % n;
+      s.b = i % 2 ? s.a + row : (s.a % row + 1 < row ? s.a + 1 : n);
+      if (trial % 4 == 1) {
+        const int32_t t = s.a;
+        s.a = s.b;
+        s.b = t;
+      }
+      if (s.a >= n || s.b >= n || next(seed) % 50 == 0) continue;
+    } else {
+      s.a = (int32_t)(next(seed) % (unsigned)n);
+      s.b = clustered && i % 8 ? (s.a + 1 + (int32_t)(next(seed) % 5)) % n : (int32_t)(next(seed) % (unsigned)n);
+    }
     s.rest_from_distance = 0;
     s.rest_length = (next(seed) % 100) / 100.0;
     s.derived_stiffness = 0;
@@ -63,16 +79,25 @@ static mss_world* network(unsigned* seed, int trial, int32_t n, int32_t m, int c
   return w;
 }
 
+/* The plan for `parts` parts, with its copies of the springs' values (as the
+ * state check of a step makes them); returns the parts it has. */
+static int32_t plan(mss_world* w, int32_t parts) {
+  const int32_t got = mss__plan_update(w, parts);
+  mss__plan_refresh(w, 0, w->s.n_springs);
+  return got;
+}
+
 static void simd_and_scalar_forces_are_bit_identical(void** state) {
   unsigned seed = 7u;
   int trial;
   (void)state;
   for (trial = 0; trial < 400; trial++) {
     const int32_t n = 2 + (int32_t)(next(&seed) % 60);
-    mss_world* w = network(&seed, trial, n, 1 + (int32_t)(next(&seed) % 150), 0);
+    mss_world* w = network(&seed, trial, n, 1 + (int32_t)(next(&seed) % 150), trial % 2 ? 2 : 0);
     double f1[2 * 64], f2[2 * 64];
-    /* even trials on SSE2 pairs, odd ones with AVX2 quads where the CPU has them */
-    mss__set_simd_level(trial % 2 ? 0 : 1);
+    /* trials on SSE2 pairs, AVX2 quads and AVX-512 runs, where the CPU has them */
+    mss__set_simd_level(trial % 3 + 1);
+    plan(w, 1);
     mss__forces_one_thread(w, w->s.x, w->s.v, f1);
     mss__forces_one_thread_scalar(w, w->s.x, w->s.v, f2);
     assert_memory_equal(f1, f2, 2 * (size_t)n * sizeof(double));
@@ -84,7 +109,7 @@ static void simd_and_scalar_forces_are_bit_identical(void** state) {
 /* The plan's sums for `parts` parts, into w->f, SIMD or scalar loops. */
 static void plan_forces(mss_world* w, int32_t parts, int scalar) {
   int32_t r, k;
-  assert_int_equal(mss__plan_update(w, parts), w->s.n_springs < parts ? 1 : parts);
+  assert_int_equal(plan(w, parts), w->s.n_springs < parts ? 1 : parts);
   if (scalar) {
     mss__external_forces_scalar(w, w->s.v, w->f, 0, w->s.n_particles);
     for (r = w->plan.parts - 1; r >= 0; r--) mss__forces_part_scalar(w, w->s.x, w->s.v, w->f, r);
@@ -96,6 +121,8 @@ static void plan_forces(mss_world* w, int32_t parts, int scalar) {
   }
 }
 
+static long runs_seen = 0;
+
 /* Every particle once: in an interval of a block of its owner's part at or
  * after its last spring, or in the boundary list (with a spring outside the
  * owner's part). */
@@ -104,6 +131,7 @@ static void check_plan(const mss_world* w) {
   const int32_t n = w->s.n_particles, m = w->s.n_springs;
   int seen[512] = {0};
   int32_t r, g, k, i, j;
+
   for (r = 0; r < pl->parts; r++) {
     int32_t lo, hi;
     mss__part_range(m, r, pl->parts, &lo, &hi);
@@ -114,7 +142,7 @@ static void check_plan(const mss_world* w) {
         for (i = pl->iv[2 * k]; i < pl->iv[2 * k + 1]; i++) {
           seen[i]++;
           for (j = 0; j < m; j++) {
-            if (w->s.ends[2 * j] == i || w->s.ends[2 * j + 1] == i) {
+            if (pl->ends[2 * j] == i || pl->ends[2 * j + 1] == i) {
               assert_true(j >= lo && j < pl->block_j[g + 1]); /* in this part, done by this block */
             }
           }
@@ -123,6 +151,23 @@ static void check_plan(const mss_world* w) {
     }
   }
   for (k = 0; k < pl->n_boundary; k++) seen[pl->boundary[k]]++;
+  /* each run: at least MSS__RUN springs, both ends stepping by one, every
+   * end written into its own row */
+  for (k = 0; k < pl->block_seg[pl->part_block[pl->parts]]; k++) {
+    if (!pl->seg_run[k]) continue;
+    runs_seen++;
+    assert_true(pl->seg_j[k + 1] - pl->seg_j[k] >= MSS__RUN);
+    for (j = pl->seg_j[k]; j < pl->seg_j[k + 1]; j++) {
+      if (j > pl->seg_j[k]) {
+        assert_int_equal(pl->ends[2 * j], pl->ends[2 * j - 2] + 1);
+        assert_int_equal(pl->ends[2 * j + 1], pl->ends[2 * j - 1] + 1);
+      }
+      if (pl->parts > 1) {
+        assert_int_equal(pl->targets[2 * j], pl->ends[2 * j]);
+        assert_int_equal(pl->targets[2 * j + 1], pl->ends[2 * j + 1]);
+      }
+    }
+  }
   for (i = 0; i < n; i++) assert_int_equal(seen[i], 1);
 }
 
@@ -134,10 +179,11 @@ static void every_cut_of_the_plan_gives_the_one_thread_sum(void** state) {
     /* up to 500 particles and 2000 springs: several blocks per part */
     const int32_t n = 2 + (int32_t)(next(&seed) % 498);
     const int32_t m = 1 + (int32_t)(next(&seed) % 2000);
-    mss_world* w = network(&seed, trial, n, m, trial % 3 != 0);
+    mss_world* w = network(&seed, trial, n, m, trial % 3);
     double f1[2 * 512];
     int32_t parts;
-    mss__set_simd_level(trial % 2 ? 0 : 1);
+    mss__set_simd_level(trial % 3 + 1);
+    plan(w, 1);
     mss__forces_one_thread(w, w->s.x, w->s.v, f1);
     for (parts = 1; parts <= 5; parts++) {
       plan_forces(w, parts, 0);
@@ -149,6 +195,7 @@ static void every_cut_of_the_plan_gives_the_one_thread_sum(void** state) {
     mss__set_simd_level(0);
     mss_world_destroy(w);
   }
+  assert_true(runs_seen > 100); /* the grids' runs were planned and checked */
 }
 
 int main(void) {
