@@ -269,6 +269,8 @@ static int mss__simd_level(void) {
   return mss__simd_cap && mss__simd_cap < cpu ? mss__simd_cap : cpu;
 }
 
+bool mss__simd_wide(void) { return mss__simd_level() >= 3; }
+
 /* Springs [j0, j1) of one variant (plain, damped, plain_to, damped_to) on
  * the widest loop the level allows, each leaving its remainder to the next
  * narrower one. */

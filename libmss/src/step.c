@@ -236,8 +236,64 @@ typedef struct mss__clearance {
  * (the minima go into c): the wall rule runs only when some particle
  * reaches one, so walls nobody touches cost little. */
 #if defined(__SSE2__) && !defined(MSS_NO_SIMD)
-/* On x86-64 each particle's (x, y) pair in one SSE2 register: both lanes do
- * the scalar loop's operations, so the bits are the same. */
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+/* Four particles at a time in AVX-512 registers, where the CPU has them:
+ * each particle's inverse mass, mass and radius spread over its two lanes.
+ * Returns the first particle it left. The clearances' minima are exact
+ * whatever the grouping (no lane can hold a NaN: min keeps the old value). */
+__attribute__((target("avx512f"))) static int32_t mss__semi_implicit_quads(mss_world* w, double h, int32_t i0,
+                                                                          int32_t i1, bool walls, mss__clearance* c) {
+  double* restrict x = w->s.x;
+  double* restrict v = w->s.v;
+  double* restrict f = w->f;
+  const double* restrict im = w->inv_mass;
+  const double* restrict r = w->s.radius;
+  const double* restrict mass = w->s.mass;
+  const mss__external ext = mss__external_of(w);
+  const mss_walls b = w->s.def.walls;
+  const __m512i spread = _mm512_set_epi64(3, 3, 2, 2, 1, 1, 0, 0);
+  const __m512d hh = _mm512_set1_pd(h), cp = _mm512_set1_pd(ext.cp), eps = _mm512_set1_pd(w->s.def.contact_epsilon);
+  const __m512d g = _mm512_set_pd(ext.gy, ext.gx, ext.gy, ext.gx, ext.gy, ext.gx, ext.gy, ext.gx);
+  const __m512d bmin = _mm512_set_pd(b.ymin, b.xmin, b.ymin, b.xmin, b.ymin, b.xmin, b.ymin, b.xmin);
+  const __m512d bmax = _mm512_set_pd(b.ymax, b.xmax, b.ymax, b.xmax, b.ymax, b.xmax, b.ymax, b.xmax);
+  __m512d lo = _mm512_set_pd(c->loy, c->lox, c->loy, c->lox, c->loy, c->lox, c->loy, c->lox);
+  __m512d hi = _mm512_set_pd(c->hiy, c->hix, c->hiy, c->hix, c->hiy, c->hix, c->hiy, c->hix);
+  int32_t i;
+#define MSS__SPREAD4(q) _mm512_permutexvar_pd(spread, _mm512_castpd256_pd512(_mm256_loadu_pd(q)))
+  for (i = i0; i + 3 < i1; i += 4) {
+    const __m512d hm = _mm512_mul_pd(hh, MSS__SPREAD4(im + i));
+    const __m512d vn = _mm512_add_pd(_mm512_loadu_pd(v + 2 * i), _mm512_mul_pd(hm, _mm512_loadu_pd(f + 2 * i)));
+    const __m512d xn = _mm512_add_pd(_mm512_loadu_pd(x + 2 * i), _mm512_mul_pd(hh, vn));
+    const __m512d mg = _mm512_mul_pd(MSS__SPREAD4(mass + i), g);
+    _mm512_storeu_pd(v + 2 * i, vn);
+    _mm512_storeu_pd(x + 2 * i, xn);
+    _mm512_storeu_pd(f + 2 * i, ext.damped ? _mm512_sub_pd(mg, _mm512_mul_pd(cp, vn)) : mg);
+    if (walls) {
+      const __m512d gap = _mm512_add_pd(MSS__SPREAD4(r + i), eps);
+      lo = _mm512_min_pd(_mm512_sub_pd(xn, _mm512_add_pd(bmin, gap)), lo);
+      hi = _mm512_min_pd(_mm512_sub_pd(_mm512_sub_pd(bmax, gap), xn), hi);
+    }
+  }
+#undef MSS__SPREAD4
+  {
+    /* the four (x, y) pairs of each minimum folded into one */
+    const __m256d lo4 = _mm256_min_pd(_mm512_castpd512_pd256(lo), _mm512_extractf64x4_pd(lo, 1));
+    const __m256d hi4 = _mm256_min_pd(_mm512_castpd512_pd256(hi), _mm512_extractf64x4_pd(hi, 1));
+    const __m128d lo2 = _mm_min_pd(_mm256_castpd256_pd128(lo4), _mm256_extractf128_pd(lo4, 1));
+    const __m128d hi2 = _mm_min_pd(_mm256_castpd256_pd128(hi4), _mm256_extractf128_pd(hi4, 1));
+    c->lox = _mm_cvtsd_f64(lo2);
+    c->loy = _mm_cvtsd_f64(_mm_unpackhi_pd(lo2, lo2));
+    c->hix = _mm_cvtsd_f64(hi2);
+    c->hiy = _mm_cvtsd_f64(_mm_unpackhi_pd(hi2, hi2));
+  }
+  return i;
+}
+#endif
+
+/* On x86-64 each particle's (x, y) pair in one SSE2 register (after the
+ * AVX-512 groups of four, where the CPU has them): every lane does the
+ * scalar loop's operations, so the bits are the same. */
 static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, int32_t i1, bool walls,
                                             mss__clearance* c) {
   double* restrict x = w->s.x;
@@ -251,9 +307,14 @@ static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, 
   const __m128d hh = _mm_set1_pd(h), g = _mm_set_pd(ext.gy, ext.gx), cp = _mm_set1_pd(ext.cp);
   const __m128d eps = _mm_set1_pd(w->s.def.contact_epsilon);
   const __m128d bmin = _mm_set_pd(b.ymin, b.xmin), bmax = _mm_set_pd(b.ymax, b.xmax);
-  __m128d lo = _mm_set_pd(c->loy, c->lox), hi = _mm_set_pd(c->hiy, c->hix);
-  int32_t i;
-  for (i = i0; i < i1; i++) {
+  __m128d lo, hi;
+  int32_t i = i0;
+#if defined(__GNUC__) && defined(__x86_64__)
+  if (i1 - i0 >= 4 && mss__simd_wide()) i = mss__semi_implicit_quads(w, h, i0, i1, walls, c);
+#endif
+  lo = _mm_set_pd(c->loy, c->lox);
+  hi = _mm_set_pd(c->hiy, c->hix);
+  for (; i < i1; i++) {
     const __m128d hm = _mm_mul_pd(hh, _mm_set1_pd(im[i]));
     const __m128d vn = _mm_add_pd(_mm_loadu_pd(v + 2 * i), _mm_mul_pd(hm, _mm_loadu_pd(f + 2 * i)));
     const __m128d xn = _mm_add_pd(_mm_loadu_pd(x + 2 * i), _mm_mul_pd(hh, vn));

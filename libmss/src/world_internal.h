@@ -223,7 +223,7 @@ void mss__guard_reset(mss_world* w);
 #if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__) && \
     !defined(MSS_NO_SIMD) && !defined(__SANITIZE_THREAD__)
 /* (not under ThreadSanitizer: it instruments the clones' resolver, which runs before its runtime) */
-#define MSS__CLONES __attribute__((target_clones("avx2", "default")))
+#define MSS__CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define MSS__CLONES
 #endif
@@ -382,6 +382,8 @@ void mss__plan_refresh(mss_world* w, int32_t j0, int32_t j1);
 /* The widest spring loop the CPU runs is used (AVX2, else SSE2); tests cap
  * it with level 1 (SSE2) and restore the CPU's choice with 0. */
 void mss__set_simd_level(int level);
+/* true where the AVX-512 loops run (the CPU has them, no test cap below 3) */
+bool mss__simd_wide(void);
 /* The forces of plan springs [j0, j1) added into f, in the plan's order: at
  * both ends (targets NULL), or at the rows targets gives (the plan's). */
 void mss__spring_scatter(const mss_world* w, const double* x, const double* v, double* f, const int32_t* targets,

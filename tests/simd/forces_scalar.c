@@ -9,4 +9,5 @@
 #define mss__forces_part mss__forces_part_scalar
 #define mss__forces_boundary mss__forces_boundary_scalar
 #define mss__set_simd_level mss__set_simd_level_scalar
+#define mss__simd_wide mss__simd_wide_scalar
 #include "../../libmss/src/forces.c"
