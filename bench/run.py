@@ -598,6 +598,8 @@ GOAL_FASTER = {"box2d": 25.0, "numpy": 15.0, "warp": 2.5, "numba": 3.0}  # libms
 GOAL_US_10 = 2.8  # us per frame at 10 x 10
 GOAL_BANDWIDTH = 2.0  # 1000 x 1000 within this factor of the triad bound
 GOAL_GIL = 1.7  # two Python threads stepping two worlds of equal work: at least this much faster than one
+GOAL_THREADS = 1.8  # one world on 2 threads at 316 x 316 and 1000 x 1000: at least this much faster than on 1
+GOAL_THREADS_SIZES = (316, 1000)
 
 
 def goals(res: dict) -> List[dict]:
@@ -643,6 +645,22 @@ def goals(res: dict) -> List[dict]:
         add(f"1000 x 1000: within {GOAL_BANDWIDTH:g}x of the memory-bandwidth bound (triad)",
             f"<= {GOAL_BANDWIDTH:g}x", f"{ratio:.2f}x", ratio <= GOAL_BANDWIDTH,
             "" if ratio <= GOAL_BANDWIDTH else f"missed by {ratio / GOAL_BANDWIDTH:.2f}x", key="bandwidth")
+    th = res.get("threads", {}).get("sizes", {})
+    t1, t2 = (res["threads"]["threads"][0], res["threads"]["threads"][-1]) if th else (1, 2)
+    for n in GOAL_THREADS_SIZES:
+        if n in th and "c" in th[n]:
+            c = th[n]["c"]["samples"]
+            up = min(c[t1]) / min(c[t2])
+            bits = th[n]["c"]["bits_equal"] and th[n].get("python", {}).get("hash_equal", True)
+            add(f"{n} x {n}: one world on {t2} threads faster than on {t1} (libmss C), the same bits",
+                f">= {GOAL_THREADS:g}x", f"{up:.2f}x" + ("" if bits else ", bits differ"),
+                up >= GOAL_THREADS and bits, "" if up >= GOAL_THREADS else f"missed by {GOAL_THREADS / up:.2f}x",
+                key=f"threads_{n}")
+    if 10 in th and "c" in th[10]:
+        c = th[10]["c"]["samples"]
+        up = min(c[t1]) / min(c[t2])
+        add(f"10 x 10: no loss on {t2} threads (a small world stays on one)", ">= 0.95x (noise)",
+            f"{up:.2f}x", up >= 0.95, "" if up >= 0.95 else f"missed by {0.95 / up:.2f}x", key="threads_10")
     eq = next((p for p in res.get("gil", {}).get("pairs", []) if p["name"] == "step, equal work"), None)
     if eq is not None:
         add("two Python threads stepping two worlds of equal work (the GIL released)", f">= {GOAL_GIL:g}x",
@@ -790,9 +808,10 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
             w(f"- *1000 x 1000 against the bandwidth bound*: the bound counts only the bytes a sub-step cannot "
               f"avoid ({BYTES_PER_SPRING} B per spring, {BYTES_PER_PARTICLE} B per particle). At the triad's "
               f"bandwidth in this run, libmss's sub-step takes as long as moving {ratio:.2f}x those bytes, "
-              f"{extra:.0f} B more per particle and sub-step. Beyond the bound's bytes libmss's step writes its "
-              "force array (external forces), updates it (springs) and reads it again (integration), and each step "
-              "adds a state check, the copy kept to restore an unstable step and a finiteness check.")
+              f"{extra:.0f} B more per particle and sub-step. Beyond the bound's bytes libmss's sub-step writes and "
+              "reads its force array (the springs scatter into it, the integration reads it right after and writes "
+              "the next sub-step's external forces), and each step adds the state check (which also keeps the copy "
+              "for an unstable step) and a finiteness check.")
         w("")
     w("## 1. Throughput")
     w("")

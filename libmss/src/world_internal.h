@@ -103,7 +103,7 @@ typedef struct mss_history {
  * with several parts, where each spring's force goes. */
 #define MSS__BLOCK 256
 #define MSS__CHUNK 4096 /* particles whose springs are ordered together */
-#define MSS__RUN 8     /* the shortest run written as contiguous rows */
+#define MSS__RUN 16    /* the shortest run written as contiguous rows (shorter ones cost more than they save) */
 typedef struct mss__plan {
   bool valid;
   bool values_valid;            /* k and rest below are the world's (an edit clears it) */

@@ -291,13 +291,15 @@ typedef bool (*mss_interrupt_fn)(void* user);
 MSS_API mss_result mss_world_set_interrupt(mss_world* w, mss_interrupt_fn fn, void* user, int32_t every);
 
 /* Threads: with the setting `threads` above 1 (0: one per core) a step cuts
- * each force evaluation into two passes over springs and particles and runs
- * each on that many threads, which the world creates at its first such step
- * and keeps until it is destroyed (none is made per step). The result is the
- * same, bit for bit, for every thread count: each particle's force is
- * summed in spring order whatever the cut. A world of fewer springs than
- * MSS_PARALLEL_MIN_SPRINGS steps on one thread, where it is faster; so does
- * one whose threads could not be made, and one in a process forked from the
+ * the springs into that many parts, one per thread, which the world creates
+ * at its first such step and keeps until it is destroyed (none is made per
+ * step). The result is the same, bit for bit, for every thread count and on
+ * every SIMD width: each particle's force is its external force plus its
+ * springs' forces summed in one order, fixed by the springs alone (the
+ * step's own order of them, docs/physics.md 2.0), whatever the cut. A world
+ * of fewer springs than MSS_PARALLEL_MIN_SPRINGS steps on one thread, where
+ * it is faster; so does one whose threads could not be made, or whose plan
+ * for them could not get its memory, and one in a process forked from the
  * one that made them. */
 #define MSS_PARALLEL_MIN_SPRINGS 4096
 
