@@ -6,20 +6,20 @@
  * The force on a particle is its external force, then the forces of its
  * springs added in the plan's order of the springs (forces.c), the same on
  * every path and every thread count. That order is the loop's layout, not
- * the user's: the springs are sorted by chunk of MSS__CHUNK particles of
- * their lower end, then by their ends' index offset d = b - a, then by a
+ * the user's: the springs are sorted by chunk (about n / 64 particles, set
+ * by the particle count alone) of their lower end, then by their ends' index offset d = b - a, then by a
  * (each spring with a < b: flipping a spring's ends negates its force
  * exactly), so that the springs of a mesh built by loops come in runs, ends
  * a, a + 1, a + 2, ... against a + d, a + d + 1, ..., which the loop reads
  * and writes as contiguous rows (forces.c). The indices a user sees never
  * change: the plan keeps its own copy of the ends, and of the stiffness and
  * rest length, taken again from the world's arrays after every edit
- * (mss__plan_refresh). Part r takes the springs
- * [S_r, S_r+1) (mss__part_range) and goes through them in blocks of
+ * (mss__plan_refresh). Part r takes the springs [part_j[r], part_j[r + 1]),
+ * cut at chunk starts near an even split, and goes through them in blocks of
  * MSS__BLOCK, scattering each spring's force into its two ends. A particle's
  * owner is the part of its first spring (part 0 for a particle without
  * springs); it is interior when all its springs are in that part, and then
- * its whole sum is formed by that one thread, in spring order, and the step
+ * its whole sum is formed by that one thread, in the plan's order, and the step
  * integrates it right after the block of its last spring, while its rows
  * are in the cache (the block's intervals).
  *
@@ -27,9 +27,9 @@
  * later parts add such a force into a slot of its own, a row of the force
  * array after the particle rows, which starts at -0 (so the slot holds the
  * force exactly: -0 + F is F, -0 - F is -F); after all parts are done each
- * boundary particle adds its slots in spring order to what its owner formed.
- * As the owner's springs all come before the later parts' springs, that is
- * again the one sum in spring order: every cut, every thread count and the
+ * boundary particle adds its slots in the plan's order to what its owner
+ * formed. As the owner's springs all come before the later parts' springs,
+ * that is again the one sum in the plan's order: every cut, every thread count and the
  * one-thread step give the same bits. */
 #include <stdlib.h>
 #include <string.h>
@@ -37,19 +37,44 @@
 
 void mss__plan_changed(mss_world* w) { w->plan.valid = false; }
 
-/* the part of spring j (the parts' ranges as mss__part_range cuts them) */
-static int32_t mss__part_of(int32_t j, int32_t m, int32_t parts) {
-  int32_t r = (int32_t)((int64_t)j * parts / m), lo, hi;
-  for (;;) {
-    mss__part_range(m, r, parts, &lo, &hi);
-    if (j < lo) {
-      r--;
-    } else if (j >= hi) {
-      r++;
+/* the part of plan spring j: the last part starting at or before it (a
+ * binary search of part_j; empty parts are skipped over) */
+static int32_t mss__part_of(const mss__plan* pl, int32_t j) {
+  int32_t lo = 0, hi = pl->parts; /* part_j[lo] <= j < part_j[hi] */
+  while (hi - lo > 1) {
+    const int32_t mid = lo + (hi - lo) / 2;
+    if (pl->part_j[mid] <= j) {
+      lo = mid;
     } else {
-      return r;
+      hi = mid;
     }
   }
+  return lo;
+}
+
+/* The parts' first springs: cut at the chunk starts nearest to an even
+ * split, so that only particles near a cut have springs in two parts (a
+ * chunk's springs reach back from it by their offsets d alone). */
+static void mss__plan_cuts(mss_world* w, int32_t parts) {
+  mss__plan* pl = &w->plan;
+  const int32_t m = w->s.n_springs;
+  int32_t r, j = 0;
+  pl->part_j[0] = 0;
+  for (r = 1; r < parts; r++) {
+    int32_t lo, hi, target, before, after;
+    mss__part_range(m, r, parts, &target, &hi);
+    /* the chunk starts around target: the one at or before it, the one after */
+    lo = target;
+    while (lo > 0 && pl->ends[2 * lo] / pl->chunk == pl->ends[2 * (lo - 1)] / pl->chunk) lo--;
+    before = lo;
+    hi = target;
+    while (hi < m && (hi == 0 || pl->ends[2 * hi] / pl->chunk == pl->ends[2 * (hi - 1)] / pl->chunk)) hi++;
+    after = hi;
+    j = target - before <= after - target ? before : after;
+    if (j < pl->part_j[r - 1]) j = pl->part_j[r - 1];
+    pl->part_j[r] = j;
+  }
+  pl->part_j[parts] = m;
 }
 
 /* The slot rows of several parts: the targets of each spring's ends, the
@@ -74,16 +99,17 @@ static bool mss__plan_slots(mss_world* w, int32_t parts, const int32_t* first) {
   /* number the slots in spring order: each part's are consecutive */
   memset(count, 0, (size_t)n * sizeof(int32_t));
   s = 0;
+  (void)lo;
   for (j = 0; j < m; j++) {
     int32_t e;
     while (j >= hi) {
       pl->part_slot[r] = s;
-      mss__part_range(m, r, parts, &lo, &hi);
+      hi = pl->part_j[r + 1];
       r++;
     }
     for (e = 0; e < 2; e++) {
       p = ends[2 * j + e];
-      if (mss__part_of(first[p], m, parts) == r - 1) {
+      if (mss__part_of(pl, first[p]) == r - 1) {
         pl->targets[2 * j + e] = p;
       } else {
         pl->targets[2 * j + e] = n + s++;
@@ -128,8 +154,8 @@ static void mss__plan_blocks(mss_world* w, int32_t parts, const int32_t* first, 
   int32_t* at = pl->block_iv;       /* first the count per block, then the cursors */
   int32_t r, g = 0, p, k, blocks;
   for (r = 0; r < parts; r++) {
-    int32_t lo, hi, j;
-    mss__part_range(m, r, parts, &lo, &hi);
+    const int32_t lo = pl->part_j[r], hi = pl->part_j[r + 1];
+    int32_t j;
     pl->part_block[r] = g;
     j = lo;
     do { /* at least one block per part, so a part without springs still has one */
@@ -145,8 +171,8 @@ static void mss__plan_blocks(mss_world* w, int32_t parts, const int32_t* first, 
   for (p = 0; p < n; p++) {
     int32_t b = 0;
     if (last[p] >= 0) {
-      const int32_t owner = mss__part_of(first[p], m, parts);
-      if (mss__part_of(last[p], m, parts) != owner) {
+      const int32_t owner = mss__part_of(pl, first[p]);
+      if (mss__part_of(pl, last[p]) != owner) {
         pl->scratch[p] = -1;
         continue;
       }
@@ -192,13 +218,13 @@ static void mss__sort_pass(const mss_world* w, const int32_t* src, int32_t* dst,
   memset(count, 0, ((size_t)keys + 1) * sizeof(int32_t));
   for (j = 0; j < m; j++) {
     const int32_t a = mss__imin(e[2 * src[j]], e[2 * src[j] + 1]), b = mss__imax(e[2 * src[j]], e[2 * src[j] + 1]);
-    key = pass == 0 ? a : pass == 1 ? b - a : a / MSS__CHUNK;
+    key = pass == 0 ? a : pass == 1 ? b - a : a / w->plan.chunk;
     count[key + 1]++;
   }
   for (key = 0; key < keys; key++) count[key + 1] += count[key];
   for (j = 0; j < m; j++) {
     const int32_t a = mss__imin(e[2 * src[j]], e[2 * src[j] + 1]), b = mss__imax(e[2 * src[j]], e[2 * src[j] + 1]);
-    key = pass == 0 ? a : pass == 1 ? b - a : a / MSS__CHUNK;
+    key = pass == 0 ? a : pass == 1 ? b - a : a / w->plan.chunk;
     dst[count[key]++] = src[j];
   }
 }
@@ -212,10 +238,16 @@ static void mss__plan_order(mss_world* w) {
   const int32_t n = w->s.n_particles, m = w->s.n_springs;
   int32_t* tmp = pl->ends; /* 2 m: free until the ends are written */
   int32_t j;
+  /* chunks of about n / 64 particles, a multiple of 256 in [256, 4096]: fine
+   * enough to cut the springs near evenly for threads, long enough for runs;
+   * the count of particles alone sets it, so the order (and every sum) is
+   * the same whatever the thread count */
+  pl->chunk = (n / 64 + 255) / 256 * 256;
+  pl->chunk = pl->chunk < 256 ? 256 : pl->chunk > 4096 ? 4096 : pl->chunk;
   for (j = 0; j < m; j++) pl->perm[j] = j;
   mss__sort_pass(w, pl->perm, tmp, pl->scratch, n, 0);
   mss__sort_pass(w, tmp, pl->perm, pl->scratch, n, 1);
-  mss__sort_pass(w, pl->perm, tmp, pl->scratch, n / MSS__CHUNK + 1, 2);
+  mss__sort_pass(w, pl->perm, tmp, pl->scratch, n / pl->chunk + 1, 2);
   memcpy(pl->perm, tmp, (size_t)m * sizeof(int32_t));
   for (j = 0; j < m; j++) {
     const int32_t a = w->s.ends[2 * pl->perm[j]], b = w->s.ends[2 * pl->perm[j] + 1];
@@ -303,7 +335,12 @@ int32_t mss__plan_update(mss_world* w, int32_t parts) {
     last[pl->ends[2 * j]] = last[pl->ends[2 * j + 1]] = j;
   }
   /* a particle without springs: owned by part 0, done after its first block */
-  if (parts > 1 && !mss__plan_slots(w, parts, first)) parts = 1;
+  pl->parts = parts;
+  mss__plan_cuts(w, parts);
+  if (parts > 1 && !mss__plan_slots(w, parts, first)) {
+    parts = pl->parts = 1;
+    mss__plan_cuts(w, 1);
+  }
   if (parts == 1) {
     pl->n_slots = pl->n_boundary = 0;
     pl->part_slot[0] = pl->part_slot[1] = 0;

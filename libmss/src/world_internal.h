@@ -102,12 +102,13 @@ typedef struct mss_history {
  * per thread) and blocks, the interior particles each block completes, and,
  * with several parts, where each spring's force goes. */
 #define MSS__BLOCK 256
-#define MSS__CHUNK 4096 /* particles whose springs are ordered together */
 #define MSS__RUN 16    /* the shortest run written as contiguous rows (shorter ones cost more than they save) */
 typedef struct mss__plan {
   bool valid;
   bool values_valid;            /* k and rest below are the world's (an edit clears it) */
   int32_t n, m, parts;          /* what it was built for */
+  int32_t chunk;                /* particles whose springs are ordered together (plan.c) */
+  int32_t part_j[MSS_THREADS_MAX + 1]; /* part r: plan springs [part_j[r], part_j[r + 1]) */
   /* the plan's order of the springs: perm[j] is the world's index of plan
    * spring j; its ends (lower first), stiffness and rest length */
   int32_t* perm;

@@ -133,8 +133,7 @@ static void check_plan(const mss_world* w) {
   int32_t r, g, k, i, j;
 
   for (r = 0; r < pl->parts; r++) {
-    int32_t lo, hi;
-    mss__part_range(m, r, pl->parts, &lo, &hi);
+    const int32_t lo = pl->part_j[r];
     assert_int_equal(pl->block_j[pl->part_block[r]], lo);
     for (g = pl->part_block[r]; g < pl->part_block[r + 1]; g++) {
       assert_true(pl->block_j[g + 1] - pl->block_j[g] <= MSS__BLOCK);
