@@ -291,11 +291,14 @@ bool mss__simd_wide(void) { return mss__simd_level() >= 3; }
 #define MSS__SPRINGS(NAME) ((void)mss__simd_level(), mss__springs_scalar_##NAME(w, x, v, f, targets, j0, j1))
 #endif
 
-void mss__spring_scatter(const mss_world* w, const double* x, const double* v, double* f, const int32_t* targets,
+void mss__spring_scatter(const mss_world* w, const double* x, const double* v, double* f, const int32_t* to,
                          int32_t j0, int32_t j1) {
   const bool damped = w->s.def.spring_damping > 0.0;
+  /* the loops writing to the ends never read targets; they get the ends, so
+   * no offset is ever taken from a null pointer */
+  const int32_t* targets = to ? to : w->plan.ends;
   if (j1 <= j0) return;
-  if (!targets) {
+  if (!to) {
     if (damped) {
       MSS__SPRINGS(damped);
     } else {
