@@ -22,6 +22,87 @@ typedef struct mss__check_job {
   uint64_t moving_nail[MSS_THREADS_MAX]; /* a nailed particle with a velocity other than +0 */
 } mss__check_job;
 
+#if defined(__SSE2__) && !defined(MSS_NO_SIMD) && defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#define MSS__CHECK_WIDE 1
+/* The check, four particles at a time in AVX-512 (rows) and AVX (the
+ * particles' own values) registers, where the CPU has them; the same
+ * results as the scalar loop: the same refusals, inverse masses, copies and
+ * external forces (the same operations, lane by lane). Returns the first
+ * particle it left. */
+__attribute__((target("avx512f"))) static int32_t mss__check_quads(const mss_world* w, int32_t i0, int32_t i1,
+                                                                  bool keep, bool damped, uint64_t* bad_out,
+                                                                  uint64_t* moving_out) {
+  const double* restrict x = w->s.x;
+  const double* restrict v = w->s.v;
+  const double* restrict mass = w->s.mass;
+  const double* restrict radius = w->s.radius;
+  const uint8_t* restrict nailed = w->s.nailed;
+  double* restrict inv_mass = w->inv_mass;
+  double* restrict x0 = w->x0;
+  double* restrict v0 = w->v0;
+  double* restrict f = w->f;
+  const mss__limits lim = mss__limits_of(&w->s.def);
+  const mss__external ext = mss__external_of(w);
+  const __m512i spread = _mm512_set_epi64(3, 3, 2, 2, 1, 1, 0, 0);
+  const __m256d zero4 = _mm256_setzero_pd(), one4 = _mm256_set1_pd(1.0), two4 = _mm256_set1_pd(2.0);
+  const __m256d gmax = _mm256_set1_pd(lim.gmax), dmax = _mm256_set1_pd(MSS__DBL_MAX), room = _mm256_set1_pd(lim.room);
+  const __m512d zero8 = _mm512_setzero_pd(), cp = _mm512_set1_pd(ext.cp);
+  const __m512d g = _mm512_set_pd(ext.gy, ext.gx, ext.gy, ext.gx, ext.gy, ext.gx, ext.gy, ext.gx);
+  const __m256i one_i = _mm256_set1_epi64x(1), zero_i = _mm256_setzero_si256();
+  __m256d badv = _mm256_setzero_pd();
+  __m256i badi = _mm256_setzero_si256();
+  __mmask8 badk = 0;
+  uint64_t moving = 0;
+  int32_t i;
+  for (i = i0; i + 3 < i1; i += 4) {
+    const __m512d X = _mm512_loadu_pd(x + 2 * i), V = _mm512_loadu_pd(v + 2 * i);
+    const __m256d m = _mm256_loadu_pd(mass + i), r = _mm256_loadu_pd(radius + i);
+    const __m256d im = _mm256_div_pd(one4, m); /* infinite for a subnormal mass */
+    uint32_t nb;
+    __m256i nail;
+    unsigned vm, nm, q;
+    memcpy(&nb, nailed + i, sizeof nb);
+    nail = _mm256_cvtepu8_epi64(_mm_cvtsi32_si128((int)nb));
+    /* q * 0 is 0 for finite q and NaN for NaN or infinity */
+    badk |= _mm512_cmp_pd_mask(_mm512_add_pd(_mm512_mul_pd(X, zero8), _mm512_mul_pd(V, zero8)), zero8, _CMP_NEQ_UQ);
+    badv = _mm256_or_pd(badv, _mm256_cmp_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(m, zero4), _mm256_mul_pd(r, zero4)),
+                                                          _mm256_mul_pd(im, zero4)),
+                                            zero4, _CMP_NEQ_UQ));
+    /* m > 0, r >= 0 (NaN fails both), the weight, the fit in the box */
+    badv = _mm256_or_pd(badv, _mm256_cmp_pd(m, zero4, _CMP_NGT_UQ));
+    badv = _mm256_or_pd(badv, _mm256_cmp_pd(r, zero4, _CMP_NGE_UQ));
+    badv = _mm256_or_pd(badv, _mm256_cmp_pd(_mm256_mul_pd(m, gmax), dmax, _CMP_NLE_UQ));
+    badv = _mm256_or_pd(badv, _mm256_cmp_pd(_mm256_mul_pd(two4, r), room, _CMP_NLT_UQ));
+    badi = _mm256_or_si256(badi, _mm256_cmpgt_epi64(nail, one_i)); /* a flag 0 or 1 */
+    _mm256_storeu_pd(inv_mass + i, _mm256_and_pd(im, _mm256_castsi256_pd(_mm256_cmpeq_epi64(nail, zero_i))));
+    /* a nailed particle with a velocity other than +0 */
+    vm = _mm512_test_epi64_mask(_mm512_castpd_si512(V), _mm512_castpd_si512(V));
+    nm = (unsigned)_mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(nail, zero_i)));
+    for (q = 0; q < 4; q++) moving |= (uint64_t)((nm >> q) & ((vm >> (2 * q)) | (vm >> (2 * q + 1))) & 1u);
+    if (keep) {
+      const __m512d mg = _mm512_mul_pd(_mm512_permutexvar_pd(spread, _mm512_castpd256_pd512(m)), g);
+      const __m256d xl = _mm512_castpd512_pd256(X), xh = _mm512_extractf64x4_pd(X, 1);
+      const __m256d vl = _mm512_castpd512_pd256(V), vh = _mm512_extractf64x4_pd(V, 1);
+      /* the copy in streaming stores, as the scalar loop (16-byte rows) */
+      _mm_stream_pd(x0 + 2 * i, _mm256_castpd256_pd128(xl));
+      _mm_stream_pd(x0 + 2 * i + 2, _mm256_extractf128_pd(xl, 1));
+      _mm_stream_pd(x0 + 2 * i + 4, _mm256_castpd256_pd128(xh));
+      _mm_stream_pd(x0 + 2 * i + 6, _mm256_extractf128_pd(xh, 1));
+      _mm_stream_pd(v0 + 2 * i, _mm256_castpd256_pd128(vl));
+      _mm_stream_pd(v0 + 2 * i + 2, _mm256_extractf128_pd(vl, 1));
+      _mm_stream_pd(v0 + 2 * i + 4, _mm256_castpd256_pd128(vh));
+      _mm_stream_pd(v0 + 2 * i + 6, _mm256_extractf128_pd(vh, 1));
+      _mm512_storeu_pd(f + 2 * i, damped ? _mm512_sub_pd(mg, _mm512_mul_pd(cp, V)) : mg);
+    }
+  }
+  *bad_out |= (uint64_t)(badk != 0) | (uint64_t)(_mm256_movemask_pd(badv) != 0) |
+              (uint64_t)(_mm256_movemask_pd(_mm256_castsi256_pd(badi)) != 0);
+  *moving_out |= moving;
+  return i;
+}
+#endif
+
 /* keep and damped (ext.damped) are constants of each instance */
 static inline void mss__check_range(mss__check_job* job, int32_t part, int32_t i0, int32_t i1, bool keep,
                                     bool damped) {
@@ -38,8 +119,11 @@ static inline void mss__check_range(mss__check_job* job, int32_t part, int32_t i
   const mss__limits lim = mss__limits_of(&w->s.def);
   const mss__external ext = mss__external_of(w);
   uint64_t bad = 0, moving = 0;
-  int32_t i;
-  for (i = i0; i < i1; i++) {
+  int32_t i = i0;
+#if defined(MSS__CHECK_WIDE)
+  if (i1 - i0 >= 4 && mss__simd_wide()) i = mss__check_quads(w, i0, i1, keep, damped, &bad, &moving);
+#endif
+  for (; i < i1; i++) {
     const double m = mass[i], r = radius[i];
     const uint8_t nail = nailed[i];
     const double im = 1.0 / m; /* infinite for a subnormal mass */

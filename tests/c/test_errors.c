@@ -216,6 +216,80 @@ static void step_rejects_bad_arguments_and_bad_state(void** state) {
 /* A step that goes non-finite returns UNSTABLE and restores the state from
  * before that step: the specification's K = 10 at one sub-step, without walls
  * (inside walls the blow-up stays finite: the box bounds every length). */
+/* The state check runs four particles at a time where the CPU has AVX-512,
+ * and one at a time for the rest (step.c): each bad value a user can write
+ * through the state arrays, at every index of a 13-particle world (three
+ * groups of four and one left over), is refused with the world's hash
+ * unchanged, and the world steps again once it is put back. A nailed
+ * particle's velocity, even -0, is made +0 by the step. Expected: BAD_STATE
+ * for every case (step.c's rules: finite x and v, m > 0 with a finite
+ * inverse and a finite weight, r >= 0 fitting the walls, a flag 0 or 1). */
+static void every_bad_value_at_every_index_is_refused(void** state) {
+  enum { N = 13 };
+  mss_world_def d = mss_default_world_def();
+  mss_world* w = NULL;
+  int32_t i, kind;
+  (void)state;
+  d.particle_capacity = N;
+  MSS_ASSERT_OK(mss_world_create(&d, &w));
+  for (i = 0; i < N; i++) {
+    mss_particle_def p = mss_default_particle_def();
+    p.x = -1.0 + 0.15 * i;
+    p.y = 0.5;
+    MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+  }
+  MSS_ASSERT_OK(mss_world_step(w, 0.01, 1));
+  for (i = 0; i < N; i++) {
+    for (kind = 0; kind < 14; kind++) {
+      double* x = mss_world_positions(w);
+      double* v = mss_world_velocities(w);
+      double* m = mss_world_masses(w);
+      double* r = mss_world_radii(w);
+      uint8_t* nailed = mss_world_nailed(w);
+      const double sx = x[2 * i], sy = x[2 * i + 1], svx = v[2 * i], svy = v[2 * i + 1], sm = m[i], sr = r[i];
+      uint64_t before;
+      switch (kind) {
+        case 0: x[2 * i] = NAN; break;
+        case 1: x[2 * i + 1] = INFINITY; break;
+        case 2: v[2 * i] = NAN; break;
+        case 3: v[2 * i + 1] = -INFINITY; break;
+        case 4: m[i] = 0.0; break;
+        case 5: m[i] = -1.0; break;
+        case 6: m[i] = NAN; break;
+        case 7: m[i] = 1e-310; break;   /* subnormal: an infinite inverse */
+        case 8: m[i] = 1e308; break;    /* its weight m g overflows */
+        case 9: r[i] = -1.0; break;
+        case 10: r[i] = NAN; break;
+        case 11: r[i] = INFINITY; break;
+        case 12: r[i] = 1.5; break;     /* does not fit between the walls */
+        default: nailed[i] = 2; break;
+      }
+      before = mss_world_hash(w);
+      if (mss_world_step(w, 0.01, 1) != MSS_ERR_BAD_STATE) fail_msg("particle %d, bad value %d: not refused", i, kind);
+      assert_true(mss_world_hash(w) == before);
+      x[2 * i] = sx;
+      x[2 * i + 1] = sy;
+      v[2 * i] = svx;
+      v[2 * i + 1] = svy;
+      m[i] = sm;
+      r[i] = sr;
+      nailed[i] = 0;
+      MSS_ASSERT_OK(mss_world_step(w, 0.01, 1));
+    }
+  }
+  for (i = 0; i < N; i++) {
+    uint64_t bits[2];
+    mss_world_nailed(w)[i] = 1;
+    mss_world_velocities(w)[2 * i] = i % 2 ? -0.0 : 0.0;
+    mss_world_velocities(w)[2 * i + 1] = i % 2 ? 0.0 : 3.0;
+    MSS_ASSERT_OK(mss_world_step(w, 0.01, 1));
+    memcpy(bits, mss_world_velocities(w) + 2 * i, sizeof bits);
+    assert_true(bits[0] == 0 && bits[1] == 0); /* +0 exactly */
+    mss_world_nailed(w)[i] = 0;
+  }
+  mss_world_destroy(w);
+}
+
 static void unstable_step_restores_previous_state(void** state) {
   mss_world* w = mss_test_default_scene();
   int s, seen = 0;
@@ -520,6 +594,7 @@ int main(void) {
     cmocka_unit_test(add_particle_rejects_bad_values_and_full_world),
     cmocka_unit_test(add_spring_rejects_bad_values),
     cmocka_unit_test(step_rejects_bad_arguments_and_bad_state),
+    cmocka_unit_test(every_bad_value_at_every_index_is_refused),
     cmocka_unit_test(unstable_step_restores_previous_state),
     cmocka_unit_test(failed_first_step_leaves_world_unchanged),
     cmocka_unit_test(energy_guard_reports_runaway),
