@@ -89,13 +89,13 @@ static bool mss__plan_slots(mss_world* w, int32_t parts, const int32_t* first) {
   int32_t j, p, s, r = 0, lo = 0, hi = 0;
   size_t rows;
   double* force;
-  if (!pl->targets) {
-    pl->targets = malloc(2 * (size_t)w->s.spring_rows * sizeof(int32_t));
-    pl->slots = malloc(2 * (size_t)w->s.spring_rows * sizeof(int32_t));
-    pl->slot_off = malloc(((size_t)w->s.particle_rows + 1) * sizeof(int32_t));
-    pl->boundary = malloc((size_t)w->s.particle_rows * sizeof(int32_t));
-    if (!pl->targets || !pl->slots || !pl->slot_off || !pl->boundary) return false;
-  }
+  /* made at the first plan of several parts; any that could not be made
+   * is tried again at the next */
+  if (!pl->targets) pl->targets = malloc(2 * (size_t)w->s.spring_rows * sizeof(int32_t));
+  if (!pl->slots) pl->slots = malloc(2 * (size_t)w->s.spring_rows * sizeof(int32_t));
+  if (!pl->slot_off) pl->slot_off = malloc(((size_t)w->s.particle_rows + 1) * sizeof(int32_t));
+  if (!pl->boundary) pl->boundary = malloc((size_t)w->s.particle_rows * sizeof(int32_t));
+  if (!pl->targets || !pl->slots || !pl->slot_off || !pl->boundary) return false;
   /* number the slots in spring order: each part's are consecutive */
   memset(count, 0, (size_t)n * sizeof(int32_t));
   s = 0;
