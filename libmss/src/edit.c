@@ -138,7 +138,13 @@ mss_result mss_world_drag_to(mss_world* w, double x, double y) {
   if (!mss__finite(x) || !mss__finite(y)) return mss__refuse_point(w, x, y);
   w->s.x[2 * w->drag_anchor] = x;
   w->s.x[2 * w->drag_anchor + 1] = y;
-  mss__guard_reset(w);
+  {
+    /* the anchor moves, no spring's stiffness or rest length changes: the
+     * plan's copies of them stay (a drag is many of these, one a frame) */
+    const bool values = w->plan.values_valid;
+    mss__guard_reset(w);
+    w->plan.values_valid = values;
+  }
   return MSS_OK;
 }
 

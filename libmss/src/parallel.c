@@ -8,8 +8,24 @@ void mss__part_range(int32_t count, int32_t part, int32_t parts, int32_t* lo, in
   *hi = (int32_t)((int64_t)count * (part + 1) / parts);
 }
 
+/* The cores online, asked once per process (a system call each time
+ * otherwise, at every step of a world with threads 0). */
+static int32_t mss__cores_once(void) {
+#if defined(__GNUC__)
+  static int32_t cores = 0;
+  int32_t n = __atomic_load_n(&cores, __ATOMIC_RELAXED);
+  if (n == 0) {
+    n = mss__cores();
+    __atomic_store_n(&cores, n, __ATOMIC_RELAXED);
+  }
+  return n;
+#else
+  return mss__cores();
+#endif
+}
+
 void mss__threads_prepare(mss_world* w) {
-  int32_t want = w->s.def.threads == 0 ? mss__cores() : w->s.def.threads;
+  int32_t want = w->s.def.threads == 0 ? mss__cores_once() : w->s.def.threads;
   if (w->s.n_springs < MSS_PARALLEL_MIN_SPRINGS) want = 1;
   if (want > 1 && (!mss__pool_usable(w->pool) || mss__pool_threads(w->pool) != want)) {
     mss__pool_destroy(w->pool);
