@@ -251,60 +251,6 @@ MSS__SPRINGS_QUADS(mss__springs_quads_damped_to, 1, t)
   }
 MSS__SPRINGS_RUN(mss__springs_run_plain, 0)
 MSS__SPRINGS_RUN(mss__springs_run_damped, 1)
-
-/* A run in AVX2 registers, four springs per iteration, for CPUs without
- * AVX-512: two rows per register, the lanes springs (0, 2, 1, 3) as in the
- * quads loop; where the b rows overlap the a rows (d < 4) the b rows are
- * written first, as above. */
-#define MSS__ROWS_RMW4(q, op, f)                                      \
-  do {                                                                \
-    _mm256_storeu_pd(q, op(_mm256_loadu_pd(q), (f)[0]));              \
-    _mm256_storeu_pd((q) + 4, op(_mm256_loadu_pd((q) + 4), (f)[1]));  \
-  } while (0)
-#define MSS__SPRINGS_RUN4(NAME, DAMPED)                                                                 \
-  __attribute__((target("avx2"))) static int32_t NAME(const mss_world* w, const double* restrict x,   \
-                                                      const double* restrict v, double* restrict out,  \
-                                                      int32_t j0, int32_t j1) {                        \
-    const double* restrict rest = w->plan.rest;                                                        \
-    const double* restrict k = w->plan.k;                                                              \
-    const int32_t a0 = w->plan.ends[2 * j0], d = w->plan.ends[2 * j0 + 1] - a0;                        \
-    const __m256d one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();                               \
-    const __m256d cs = _mm256_set1_pd(w->s.def.spring_damping);                                        \
-    int32_t j;                                                                                         \
-    (void)v;                                                                                           \
-    (void)cs;                                                                                          \
-    for (j = j0; j + 3 < j1; j += 4) {                                                                 \
-      const size_t ra = 2 * ((size_t)a0 + (size_t)(j - j0)), rb = ra + 2 * (size_t)d;                  \
-      const __m256d d01 = _mm256_sub_pd(_mm256_loadu_pd(x + rb), _mm256_loadu_pd(x + ra));             \
-      const __m256d d23 = _mm256_sub_pd(_mm256_loadu_pd(x + rb + 4), _mm256_loadu_pd(x + ra + 4));     \
-      const __m256d dx = _mm256_unpacklo_pd(d01, d23), dy = _mm256_unpackhi_pd(d01, d23);              \
-      const __m256d len = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy))); \
-      const __m256d inv = _mm256_and_pd(_mm256_cmp_pd(len, zero, _CMP_GT_OQ), _mm256_div_pd(one, len)); \
-      const __m256d kk = _mm256_permute4x64_pd(_mm256_loadu_pd(k + j), 0xD8);                          \
-      const __m256d rr = _mm256_permute4x64_pd(_mm256_loadu_pd(rest + j), 0xD8);                       \
-      __m256d s = _mm256_mul_pd(_mm256_mul_pd(kk, _mm256_sub_pd(len, rr)), inv);                       \
-      __m256d f[2];                                                                                    \
-      if (DAMPED) {                                                                                    \
-        const __m256d v01 = _mm256_sub_pd(_mm256_loadu_pd(v + rb), _mm256_loadu_pd(v + ra));           \
-        const __m256d v23 = _mm256_sub_pd(_mm256_loadu_pd(v + rb + 4), _mm256_loadu_pd(v + ra + 4));   \
-        const __m256d dot = _mm256_add_pd(_mm256_mul_pd(_mm256_unpacklo_pd(v01, v23), dx),             \
-                                          _mm256_mul_pd(_mm256_unpackhi_pd(v01, v23), dy));            \
-        s = _mm256_add_pd(s, _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(cs, dot), inv), inv));          \
-      }                                                                                                \
-      f[0] = _mm256_mul_pd(_mm256_unpacklo_pd(s, s), d01);                                             \
-      f[1] = _mm256_mul_pd(_mm256_unpackhi_pd(s, s), d23);                                             \
-      if (d < 4) {                                                                                     \
-        MSS__ROWS_RMW4(out + rb, _mm256_sub_pd, f);                                                    \
-        MSS__ROWS_RMW4(out + ra, _mm256_add_pd, f);                                                    \
-      } else {                                                                                         \
-        MSS__ROWS_RMW4(out + ra, _mm256_add_pd, f);                                                    \
-        MSS__ROWS_RMW4(out + rb, _mm256_sub_pd, f);                                                    \
-      }                                                                                                \
-    }                                                                                                  \
-    return j;                                                                                          \
-  }
-MSS__SPRINGS_RUN4(mss__springs_run4_plain, 0)
-MSS__SPRINGS_RUN4(mss__springs_run4_damped, 1)
 #endif
 #endif
 
@@ -375,12 +321,8 @@ void mss__spring_segments(const mss_world* w, const double* x, const double* v, 
   for (s = s0; s < s1; s++) {
     int32_t j0 = pl->seg_j[s];
     const int32_t j1 = pl->seg_j[s + 1];
-    if (pl->seg_run[s] && level >= 2) {
-      if (level >= 3) {
-        j0 = damped ? mss__springs_run_damped(w, x, v, f, j0, j1) : mss__springs_run_plain(w, x, v, f, j0, j1);
-      } else {
-        j0 = damped ? mss__springs_run4_damped(w, x, v, f, j0, j1) : mss__springs_run4_plain(w, x, v, f, j0, j1);
-      }
+    if (pl->seg_run[s] && level >= 3) {
+      j0 = damped ? mss__springs_run_damped(w, x, v, f, j0, j1) : mss__springs_run_plain(w, x, v, f, j0, j1);
       mss__spring_scatter(w, x, v, f, NULL, j0, j1); /* the run's last springs */
     } else {
       mss__spring_scatter(w, x, v, f, pl->seg_run[s] ? NULL : targets, j0, j1);

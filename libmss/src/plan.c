@@ -86,7 +86,7 @@ static bool mss__plan_slots(mss_world* w, int32_t parts, const int32_t* first) {
   const int32_t n = w->s.n_particles, m = w->s.n_springs;
   const int32_t* ends = pl->ends;
   int32_t* count = pl->scratch + n; /* slots per particle, then their cursors */
-  int32_t j, p, s, r = 0, lo = 0, hi = 0;
+  int32_t j, p, s, r = 0, hi = 0;
   size_t rows;
   double* force;
   /* made at the first plan of several parts; any that could not be made
@@ -99,7 +99,6 @@ static bool mss__plan_slots(mss_world* w, int32_t parts, const int32_t* first) {
   /* number the slots in spring order: each part's are consecutive */
   memset(count, 0, (size_t)n * sizeof(int32_t));
   s = 0;
-  (void)lo;
   for (j = 0; j < m; j++) {
     int32_t e;
     while (j >= hi) {

@@ -5,6 +5,12 @@
 #include "world_internal.h"
 #if defined(__SSE2__) && !defined(MSS_NO_SIMD)
 #include <emmintrin.h>
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+/* the AVX-512 loops of the check and the integration (used where the CPU
+ * has AVX-512, mss__simd_wide) */
+#define MSS__WIDE 1
+#endif
 #endif
 
 /* The check of every value a user can write through the state arrays, for
@@ -22,9 +28,7 @@ typedef struct mss__check_job {
   uint64_t moving_nail[MSS_THREADS_MAX]; /* a nailed particle with a velocity other than +0 */
 } mss__check_job;
 
-#if defined(__SSE2__) && !defined(MSS_NO_SIMD) && defined(__GNUC__) && defined(__x86_64__)
-#include <immintrin.h>
-#define MSS__CHECK_WIDE 1
+#if defined(MSS__WIDE)
 /* The check, four particles at a time in AVX-512 (rows) and AVX (the
  * particles' own values) registers, where the CPU has them; the same
  * results as the scalar loop: the same refusals, inverse masses, copies and
@@ -120,7 +124,7 @@ static inline void mss__check_range(mss__check_job* job, int32_t part, int32_t i
   const mss__external ext = mss__external_of(w);
   uint64_t bad = 0, moving = 0;
   int32_t i = i0;
-#if defined(MSS__CHECK_WIDE)
+#if defined(MSS__WIDE)
   if (i1 - i0 >= 4 && mss__simd_wide()) i = mss__check_quads(w, i0, i1, keep, damped, &bad, &moving);
 #endif
   for (; i < i1; i++) {
@@ -312,16 +316,7 @@ typedef struct mss__clearance {
   double lox, loy, hix, hiy;
 } mss__clearance;
 
-/* Semi-implicit Euler for particles [i0, i1), whose forces in f are
- * complete. The loop also writes each particle's external force at its new
- * velocity into f (mss__external_forces, the same expressions), the first
- * half of the next sub-step's force, so that sub-step needs no pass of its
- * own for it. With walls it also tracks each particle's clearance to them
- * (the minima go into c): the wall rule runs only when some particle
- * reaches one, so walls nobody touches cost little. */
-#if defined(__SSE2__) && !defined(MSS_NO_SIMD)
-#if defined(__GNUC__) && defined(__x86_64__)
-#include <immintrin.h>
+#if defined(MSS__WIDE)
 /* Four particles at a time in AVX-512 registers, where the CPU has them:
  * each particle's inverse mass, mass and radius spread over its two lanes.
  * Returns the first particle it left. The clearances' minima are exact
@@ -375,50 +370,15 @@ __attribute__((target("avx512f"))) static int32_t mss__semi_implicit_quads(mss_w
 }
 #endif
 
-/* On x86-64 each particle's (x, y) pair in one SSE2 register (after the
- * AVX-512 groups of four, where the CPU has them): every lane does the
- * scalar loop's operations, so the bits are the same. */
-static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, int32_t i1, bool walls,
-                                            mss__clearance* c) {
-  double* restrict x = w->s.x;
-  double* restrict v = w->s.v;
-  double* restrict f = w->f;
-  const double* restrict im = w->inv_mass;
-  const double* restrict r = w->s.radius;
-  const double* restrict mass = w->s.mass;
-  const mss__external ext = mss__external_of(w);
-  const mss_walls b = w->s.def.walls;
-  const __m128d hh = _mm_set1_pd(h), g = _mm_set_pd(ext.gy, ext.gx), cp = _mm_set1_pd(ext.cp);
-  const __m128d eps = _mm_set1_pd(w->s.def.contact_epsilon);
-  const __m128d bmin = _mm_set_pd(b.ymin, b.xmin), bmax = _mm_set_pd(b.ymax, b.xmax);
-  __m128d lo, hi;
-  int32_t i = i0;
-#if defined(__GNUC__) && defined(__x86_64__)
-  if (i1 - i0 >= 4 && mss__simd_wide()) i = mss__semi_implicit_quads(w, h, i0, i1, walls, c);
-#endif
-  lo = _mm_set_pd(c->loy, c->lox);
-  hi = _mm_set_pd(c->hiy, c->hix);
-  for (; i < i1; i++) {
-    const __m128d hm = _mm_mul_pd(hh, _mm_set1_pd(im[i]));
-    const __m128d vn = _mm_add_pd(_mm_loadu_pd(v + 2 * i), _mm_mul_pd(hm, _mm_loadu_pd(f + 2 * i)));
-    const __m128d xn = _mm_add_pd(_mm_loadu_pd(x + 2 * i), _mm_mul_pd(hh, vn));
-    const __m128d mg = _mm_mul_pd(_mm_set1_pd(mass[i]), g);
-    _mm_storeu_pd(v + 2 * i, vn);
-    _mm_storeu_pd(x + 2 * i, xn);
-    _mm_storeu_pd(f + 2 * i, ext.damped ? _mm_sub_pd(mg, _mm_mul_pd(cp, vn)) : mg);
-    if (walls) {
-      const __m128d gap = _mm_add_pd(_mm_set1_pd(r[i]), eps);
-      /* mss__dmin(a, q) is q < a ? q : a, which is _mm_min_pd(q, a) */
-      lo = _mm_min_pd(_mm_sub_pd(xn, _mm_add_pd(bmin, gap)), lo);
-      hi = _mm_min_pd(_mm_sub_pd(_mm_sub_pd(bmax, gap), xn), hi);
-    }
-  }
-  c->lox = _mm_cvtsd_f64(lo);
-  c->loy = _mm_cvtsd_f64(_mm_unpackhi_pd(lo, lo));
-  c->hix = _mm_cvtsd_f64(hi);
-  c->hiy = _mm_cvtsd_f64(_mm_unpackhi_pd(hi, hi));
-}
-#else
+/* Semi-implicit Euler for particles [i0, i1), whose forces in f are
+ * complete. The loop also writes each particle's external force at its new
+ * velocity into f (mss__external_forces, the same expressions), the first
+ * half of the next sub-step's force, so that sub-step needs no pass of its
+ * own for it. With walls it also tracks each particle's clearance to them
+ * (the minima go into c): the wall rule runs only when some particle
+ * reaches one, so walls nobody touches cost little. Where the CPU has
+ * AVX-512 the particles go four at a time (mss__semi_implicit_quads), the
+ * rest one by one; both do the same operations. */
 static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, int32_t i1, bool walls,
                                             mss__clearance* c) {
   double* restrict x = w->s.x;
@@ -430,9 +390,16 @@ static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, 
   const mss__external ext = mss__external_of(w);
   const mss_walls b = w->s.def.walls;
   const double eps = w->s.def.contact_epsilon;
-  double lox = c->lox, loy = c->loy, hix = c->hix, hiy = c->hiy;
-  int32_t i;
-  for (i = i0; i < i1; i++) {
+  double lox, loy, hix, hiy;
+  int32_t i = i0;
+#if defined(MSS__WIDE)
+  if (i1 - i0 >= 4 && mss__simd_wide()) i = mss__semi_implicit_quads(w, h, i0, i1, walls, c);
+#endif
+  lox = c->lox;
+  loy = c->loy;
+  hix = c->hix;
+  hiy = c->hiy;
+  for (; i < i1; i++) {
     const double hm = h * im[i];
     const double vx = v[2 * i] + hm * f[2 * i], vy = v[2 * i + 1] + hm * f[2 * i + 1];
     const double px = x[2 * i] + h * vx, py = x[2 * i + 1] + h * vy;
@@ -455,7 +422,6 @@ static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, 
   c->hix = hix;
   c->hiy = hiy;
 }
-#endif
 
 typedef struct mss__semi_implicit_job {
   mss_world* w;

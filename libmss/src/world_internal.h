@@ -215,9 +215,9 @@ static inline bool mss__interrupted(const mss_world* w, int32_t s) {
 /* Any edit changes the energy the sources can give: the guard re-arms. */
 void mss__guard_reset(mss_world* w);
 
-/* The particle loops in clones for AVX2 as well as plain x86-64, the one
- * this CPU runs chosen when the library loads (GCC on Linux; clang 14 drops
- * the clones of functions other files call). The
+/* The particle loops in clones for AVX-512 and AVX2 as well as plain
+ * x86-64, the one this CPU runs chosen when the library loads (GCC on
+ * Linux; clang 14 drops the clones of functions other files call). The
  * compiler vectorises them wider; no clone fuses multiplies and adds or
  * reorders a sum (ISO C mode: no contraction, no fast math), so every clone
  * computes the same bits. */

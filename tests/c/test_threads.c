@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "support.h"
+#include "cloth.h"
 
 #define CHAIN 20001
 #define THREADS 4
@@ -116,68 +117,26 @@ static void const_functions_agree_across_threads(void** state) {
   free(rest);
 }
 
-/* A cloth of 64 x 64 (8064 springs, over MSS_PARALLEL_MIN_SPRINGS), with
- * walls it hits, point and spring damping, stepped with every integrator on
- * 1, 2, 3 and all threads: the positions and velocities after 20 frames must
- * be the same bits (each particle's force is summed in spring order whatever
+/* The test cloth (cloth.h), stepped with every integrator on 1, 2, 3 and
+ * all threads: the positions and velocities after 20 frames must be the
+ * same bits (each particle's force is summed in the plan's order whatever
  * the cut, plan.c). Expected: identical to the one-thread run. */
-#define CLOTH 64
-static mss_world* cloth(mss_integrator integrator, int32_t threads) {
-  mss_world_def d = mss_default_world_def();
-  mss_world* w = NULL;
-  static double xy[2 * CLOTH * CLOTH];
-  static int32_t ends[2 * 2 * CLOTH * (CLOTH - 1)];
-  int32_t i, j, s = 0;
-  d.particle_capacity = CLOTH * CLOTH;
-  d.spring_capacity = 2 * CLOTH * (CLOTH - 1);
-  d.integrator = integrator;
-  d.threads = threads;
-  d.point_damping = 0.001;
-  d.spring_damping = 0.002;
-  d.stiffness = 5.0;
-  d.walls.xmin = -0.05;
-  d.walls.xmax = 1.5;
-  d.walls.ymin = -0.8;
-  d.walls.ymax = 0.5;
-  if (mss_world_create(&d, &w) != MSS_OK) return NULL;
-  for (i = 0; i < CLOTH; i++) {
-    for (j = 0; j < CLOTH; j++) {
-      xy[2 * (i * CLOTH + j)] = 0.015 * j + 0.001 * i;
-      xy[2 * (i * CLOTH + j) + 1] = 0.4 - 0.015 * i;
-      if (j + 1 < CLOTH) {
-        ends[2 * s] = i * CLOTH + j;
-        ends[2 * s++ + 1] = i * CLOTH + j + 1;
-      }
-      if (i + 1 < CLOTH) {
-        ends[2 * s] = i * CLOTH + j;
-        ends[2 * s++ + 1] = (i + 1) * CLOTH + j;
-      }
-    }
-  }
-  if (mss_world_add_particles(w, CLOTH * CLOTH, xy, NULL, NULL, NULL, NULL, NULL) != MSS_OK ||
-      mss_world_add_springs(w, s, ends, NULL, NULL, NULL) != MSS_OK || mss_world_nail(w, 0) != MSS_OK) {
-    mss_world_destroy(w);
-    return NULL;
-  }
-  return w;
-}
-
 static void every_thread_count_gives_the_same_bits(void** state) {
   const int32_t counts[] = {2, 3, 0};
   int integ;
   size_t c;
   (void)state;
   for (integ = 0; integ < MSS_INTEGRATOR_COUNT_; integ++) {
-    mss_world* one = cloth((mss_integrator)integ, 1);
+    mss_world* one = mss_test_cloth((mss_integrator)integ, 1, MSS_WALL_CLAMP);
     int f;
     assert_non_null(one);
     for (f = 0; f < 20; f++) mss_world_step(one, 1.0 / 60.0, 2);
     for (c = 0; c < sizeof counts / sizeof counts[0]; c++) {
-      mss_world* many = cloth((mss_integrator)integ, counts[c]);
+      mss_world* many = mss_test_cloth((mss_integrator)integ, counts[c], MSS_WALL_CLAMP);
       assert_non_null(many);
       for (f = 0; f < 20; f++) mss_world_step(many, 1.0 / 60.0, 2);
-      if (memcmp(mss_world_positions(one), mss_world_positions(many), 2 * sizeof(double) * CLOTH * CLOTH) ||
-          memcmp(mss_world_velocities(one), mss_world_velocities(many), 2 * sizeof(double) * CLOTH * CLOTH)) {
+      if (memcmp(mss_world_positions(one), mss_world_positions(many), 2 * sizeof(double) * MSS_TEST_CLOTH * MSS_TEST_CLOTH) ||
+          memcmp(mss_world_velocities(one), mss_world_velocities(many), 2 * sizeof(double) * MSS_TEST_CLOTH * MSS_TEST_CLOTH)) {
         fail_msg("integrator %d: %d threads differ from one", integ, (int)counts[c]);
       }
       mss_world_destroy(many);
@@ -187,8 +146,8 @@ static void every_thread_count_gives_the_same_bits(void** state) {
   /* velocity Verlet with point damping alone takes its own path (the force at
    * a zero velocity, the damping per particle, step.c): the same bits too */
   {
-    mss_world* one = cloth(MSS_VERLET, 1);
-    mss_world* many = cloth(MSS_VERLET, 3);
+    mss_world* one = mss_test_cloth(MSS_VERLET, 1, MSS_WALL_CLAMP);
+    mss_world* many = mss_test_cloth(MSS_VERLET, 3, MSS_WALL_CLAMP);
     int f;
     assert_non_null(one);
     assert_non_null(many);
@@ -198,8 +157,8 @@ static void every_thread_count_gives_the_same_bits(void** state) {
       MSS_ASSERT_OK(mss_world_step(one, 1.0 / 60.0, 2));
       MSS_ASSERT_OK(mss_world_step(many, 1.0 / 60.0, 2));
     }
-    if (memcmp(mss_world_positions(one), mss_world_positions(many), 2 * sizeof(double) * CLOTH * CLOTH) ||
-        memcmp(mss_world_velocities(one), mss_world_velocities(many), 2 * sizeof(double) * CLOTH * CLOTH)) {
+    if (memcmp(mss_world_positions(one), mss_world_positions(many), 2 * sizeof(double) * MSS_TEST_CLOTH * MSS_TEST_CLOTH) ||
+        memcmp(mss_world_velocities(one), mss_world_velocities(many), 2 * sizeof(double) * MSS_TEST_CLOTH * MSS_TEST_CLOTH)) {
       fail_msg("verlet with point damping: 3 threads differ from one");
     }
     mss_world_destroy(one);
@@ -213,11 +172,11 @@ static void every_thread_count_gives_the_same_bits(void** state) {
  * must be rebuilt for the compacted springs, or the bits differ. Expected:
  * identical to one thread. */
 static void removal_keeps_threads_bit_identical(void** state) {
-  mss_world* one = cloth(MSS_SEMI_IMPLICIT, 1);
-  mss_world* many = cloth(MSS_SEMI_IMPLICIT, 2);
+  mss_world* one = mss_test_cloth(MSS_SEMI_IMPLICIT, 1, MSS_WALL_CLAMP);
+  mss_world* many = mss_test_cloth(MSS_SEMI_IMPLICIT, 2, MSS_WALL_CLAMP);
   mss_world* both[2];
-  const int32_t middle = CLOTH * (CLOTH / 2) + CLOTH / 2;
-  const int32_t n = CLOTH * CLOTH - 1;
+  const int32_t middle = MSS_TEST_CLOTH * (MSS_TEST_CLOTH / 2) + MSS_TEST_CLOTH / 2;
+  const int32_t n = MSS_TEST_CLOTH * MSS_TEST_CLOTH - 1;
   int c, f;
   (void)state;
   assert_non_null(one);
@@ -262,9 +221,9 @@ static void edits_of_spring_values_reach_the_next_step(void** state) {
   int32_t threads;
   (void)state;
   for (threads = 1; threads <= 2; threads++) {
-    mss_world* a = cloth(MSS_SEMI_IMPLICIT, threads);
-    mss_world* b = cloth(MSS_SEMI_IMPLICIT, threads);
-    const size_t bytes = 2 * sizeof(double) * CLOTH * CLOTH;
+    mss_world* a = mss_test_cloth(MSS_SEMI_IMPLICIT, threads, MSS_WALL_CLAMP);
+    mss_world* b = mss_test_cloth(MSS_SEMI_IMPLICIT, threads, MSS_WALL_CLAMP);
+    const size_t bytes = 2 * sizeof(double) * MSS_TEST_CLOTH * MSS_TEST_CLOTH;
     int f;
     assert_non_null(a);
     assert_non_null(b);
