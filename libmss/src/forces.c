@@ -199,7 +199,12 @@ MSS__SPRINGS_QUADS(mss__springs_quads_damped_to, 1, t)
  * 5, 2, 6, 3, 7). Where the b rows of a group overlap its a rows (d < 8)
  * the b rows are written first: a particle that is end b of spring t - d
  * and end a of spring t gets the two forces in spring order, as the scalar
- * loop adds them. Returns the first spring it left. */
+ * loop adds them. For d = 1 (a chain: each spring's end b is the next
+ * one's end a) the group's b forces are its a forces shifted by one row,
+ * the row shifted out carried to the next group, so each row of the group
+ * is read and written once: (f - F[t - 1]) + F[t], the same two additions
+ * in the same order, and no load waits on the store before it. Returns the
+ * first spring it left (its rows complete: the carry is added). */
 #define MSS__TARGET512 __attribute__((target("avx512f")))
 #define MSS__ROWS_RMW(q, op, f)                                        \
   do {                                                                 \
@@ -216,6 +221,7 @@ MSS__SPRINGS_QUADS(mss__springs_quads_damped_to, 1, t)
     const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();                               \
     const __m512d cs = _mm512_set1_pd(w->s.def.spring_damping);                                        \
     const __m512i lanes = _mm512_set_epi64(7, 3, 6, 2, 5, 1, 4, 0);                                    \
+    __m512d carry = _mm512_setzero_pd(); /* d = 1: the last row's b force, +0 before the first group */ \
     int32_t j;                                                                                         \
     (void)v;                                                                                           \
     (void)cs;                                                                                          \
@@ -239,13 +245,26 @@ MSS__SPRINGS_QUADS(mss__springs_quads_damped_to, 1, t)
       }                                                                                                \
       f[0] = _mm512_mul_pd(_mm512_unpacklo_pd(s, s), d0);                                              \
       f[1] = _mm512_mul_pd(_mm512_unpackhi_pd(s, s), d1);                                              \
-      if (d < 8) {                                                                                     \
+      if (d == 1) {                                                                                    \
+        const __m512i c_ = _mm512_castpd_si512(carry);                                                 \
+        const __m512i f0_ = _mm512_castpd_si512(f[0]), f1_ = _mm512_castpd_si512(f[1]);                 \
+        const __m512d b[2] = {_mm512_castsi512_pd(_mm512_alignr_epi64(f0_, c_, 6)),                     \
+                              _mm512_castsi512_pd(_mm512_alignr_epi64(f1_, f0_, 6))};                   \
+        _mm512_storeu_pd(out + ra, _mm512_add_pd(_mm512_sub_pd(_mm512_loadu_pd(out + ra), b[0]), f[0])); \
+        _mm512_storeu_pd(out + ra + 8, _mm512_add_pd(_mm512_sub_pd(_mm512_loadu_pd(out + ra + 8), b[1]), f[1])); \
+        carry = f[1];                                                                                  \
+      } else if (d < 8) {                                                                              \
         MSS__ROWS_RMW(out + rb, _mm512_sub_pd, f);                                                     \
         MSS__ROWS_RMW(out + ra, _mm512_add_pd, f);                                                     \
       } else {                                                                                         \
         MSS__ROWS_RMW(out + ra, _mm512_add_pd, f);                                                     \
         MSS__ROWS_RMW(out + rb, _mm512_sub_pd, f);                                                     \
       }                                                                                                \
+    }                                                                                                  \
+    if (d == 1 && j > j0) {                                                                            \
+      /* the last group's last spring on its end b, the row after the group */                        \
+      double* q = out + 2 * ((size_t)a0 + (size_t)(j - j0));                                           \
+      _mm_storeu_pd(q, _mm_sub_pd(_mm_loadu_pd(q), _mm256_extractf128_pd(_mm512_extractf64x4_pd(carry, 1), 1))); \
     }                                                                                                  \
     return j;                                                                                          \
   }
