@@ -209,6 +209,14 @@ typedef struct mss__finite_job {
   uint64_t bad[MSS_THREADS_MAX];
 } mss__finite_job;
 
+/* 0 for a particle that passes, NaN for one that does not (q * 0 is 0 for
+ * finite q and NaN for NaN or infinity); the last sub-step of semi-implicit
+ * Euler takes it in its integration (mss__semi_implicit_range), every other
+ * step in a pass of its own. */
+static inline double mss__finite_probe(double px, double py, double vx, double vy, double m, double gx, double gy) {
+  return px * 0.0 + py * 0.0 + vx * 0.0 + vy * 0.0 + (m * (vx * vx + vy * vy)) * 0.0 + (m * (gx * px + gy * py)) * 0.0;
+}
+
 MSS__CLONES static void mss__finite_part(void* context, int32_t part, int32_t parts) {
   mss__finite_job* job = context;
   const mss_world* w = job->w;
@@ -220,11 +228,7 @@ MSS__CLONES static void mss__finite_part(void* context, int32_t part, int32_t pa
   int32_t i, i0, i1;
   mss__part_range(w->s.n_particles, part, parts, &i0, &i1);
   for (i = i0; i < i1; i++) {
-    const double vx = v[2 * i], vy = v[2 * i + 1], px = x[2 * i], py = x[2 * i + 1], m = mass[i];
-    /* q * 0 is 0 for finite q and NaN for NaN or infinity */
-    const double probe =
-        px * 0.0 + py * 0.0 + vx * 0.0 + vy * 0.0 + (m * (vx * vx + vy * vy)) * 0.0 + (m * (gx * px + gy * py)) * 0.0;
-    bad |= (uint64_t)(probe != 0.0);
+    bad |= (uint64_t)(mss__finite_probe(x[2 * i], x[2 * i + 1], v[2 * i], v[2 * i + 1], mass[i], gx, gy) != 0.0);
   }
   job->bad[part] = bad;
 }
@@ -322,7 +326,8 @@ typedef struct mss__clearance {
  * Returns the first particle it left. The clearances' minima are exact
  * whatever the grouping (no lane can hold a NaN: min keeps the old value). */
 __attribute__((target("avx512f"))) static int32_t mss__semi_implicit_quads(mss_world* w, double h, int32_t i0,
-                                                                          int32_t i1, bool walls, mss__clearance* c) {
+                                                                          int32_t i1, bool walls, mss__clearance* c,
+                                                                          uint64_t* bad) {
   double* restrict x = w->s.x;
   double* restrict v = w->s.v;
   double* restrict f = w->f;
@@ -338,16 +343,29 @@ __attribute__((target("avx512f"))) static int32_t mss__semi_implicit_quads(mss_w
   const __m512d bmax = _mm512_set_pd(b.ymax, b.xmax, b.ymax, b.xmax, b.ymax, b.xmax, b.ymax, b.xmax);
   __m512d lo = _mm512_set_pd(c->loy, c->lox, c->loy, c->lox, c->loy, c->lox, c->loy, c->lox);
   __m512d hi = _mm512_set_pd(c->hiy, c->hix, c->hiy, c->hix, c->hiy, c->hix, c->hiy, c->hix);
+  const double* gd = w->s.def.gravity;
+  const __m512d gf = _mm512_set_pd(gd[1], gd[0], gd[1], gd[0], gd[1], gd[0], gd[1], gd[0]), zero = _mm512_setzero_pd();
+  __mmask8 badk = 0;
   int32_t i;
 #define MSS__SPREAD4(q) _mm512_permutexvar_pd(spread, _mm512_castpd256_pd512(_mm256_loadu_pd(q)))
   for (i = i0; i + 3 < i1; i += 4) {
     const __m512d hm = _mm512_mul_pd(hh, MSS__SPREAD4(im + i));
     const __m512d vn = _mm512_add_pd(_mm512_loadu_pd(v + 2 * i), _mm512_mul_pd(hm, _mm512_loadu_pd(f + 2 * i)));
     const __m512d xn = _mm512_add_pd(_mm512_loadu_pd(x + 2 * i), _mm512_mul_pd(hh, vn));
-    const __m512d mg = _mm512_mul_pd(MSS__SPREAD4(mass + i), g);
+    const __m512d mm = MSS__SPREAD4(mass + i), mg = _mm512_mul_pd(mm, g);
     _mm512_storeu_pd(v + 2 * i, vn);
     _mm512_storeu_pd(x + 2 * i, xn);
     _mm512_storeu_pd(f + 2 * i, ext.damped ? _mm512_sub_pd(mg, _mm512_mul_pd(cp, vn)) : mg);
+    if (bad) {
+      /* mss__finite_probe, lane by lane: each particle's sums (vx^2 + vy^2,
+       * gx x + gy y) in both its lanes, in either order (the same value) */
+      const __m512d v2 = _mm512_mul_pd(vn, vn), gx = _mm512_mul_pd(gf, xn);
+      const __m512d ke = _mm512_mul_pd(mm, _mm512_add_pd(v2, _mm512_permute_pd(v2, 0x55)));
+      const __m512d pe = _mm512_mul_pd(mm, _mm512_add_pd(gx, _mm512_permute_pd(gx, 0x55)));
+      badk |= _mm512_cmp_pd_mask(_mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(xn, zero), _mm512_mul_pd(vn, zero)),
+                                               _mm512_add_pd(_mm512_mul_pd(ke, zero), _mm512_mul_pd(pe, zero))),
+                                 zero, _CMP_NEQ_UQ);
+    }
     if (walls) {
       const __m512d gap = _mm512_add_pd(MSS__SPREAD4(r + i), eps);
       lo = _mm512_min_pd(_mm512_sub_pd(xn, _mm512_add_pd(bmin, gap)), lo);
@@ -366,6 +384,7 @@ __attribute__((target("avx512f"))) static int32_t mss__semi_implicit_quads(mss_w
     c->hix = _mm_cvtsd_f64(hi2);
     c->hiy = _mm_cvtsd_f64(_mm_unpackhi_pd(hi2, hi2));
   }
+  if (bad) *bad |= (uint64_t)(badk != 0);
   return i;
 }
 #endif
@@ -376,11 +395,13 @@ __attribute__((target("avx512f"))) static int32_t mss__semi_implicit_quads(mss_w
  * half of the next sub-step's force, so that sub-step needs no pass of its
  * own for it. With walls it also tracks each particle's clearance to them
  * (the minima go into c): the wall rule runs only when some particle
- * reaches one, so walls nobody touches cost little. Where the CPU has
- * AVX-512 the particles go four at a time (mss__semi_implicit_quads), the
- * rest one by one; both do the same operations. */
+ * reaches one, so walls nobody touches cost little. Given bad (the step's
+ * last sub-step), it also takes each particle's finite probe of the new
+ * state (mss__finite_probe), a 1 in *bad for one that fails. Where the CPU
+ * has AVX-512 the particles go four at a time (mss__semi_implicit_quads),
+ * the rest one by one; both do the same operations. */
 static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, int32_t i1, bool walls,
-                                            mss__clearance* c) {
+                                            mss__clearance* c, uint64_t* bad) {
   double* restrict x = w->s.x;
   double* restrict v = w->s.v;
   double* restrict f = w->f;
@@ -390,10 +411,12 @@ static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, 
   const mss__external ext = mss__external_of(w);
   const mss_walls b = w->s.def.walls;
   const double eps = w->s.def.contact_epsilon;
+  const double gx = w->s.def.gravity[0], gy = w->s.def.gravity[1];
   double lox, loy, hix, hiy;
+  uint64_t failed = 0;
   int32_t i = i0;
 #if defined(MSS__WIDE)
-  if (i1 - i0 >= 4 && mss__simd_wide()) i = mss__semi_implicit_quads(w, h, i0, i1, walls, c);
+  if (i1 - i0 >= 4 && mss__simd_wide()) i = mss__semi_implicit_quads(w, h, i0, i1, walls, c, bad);
 #endif
   lox = c->lox;
   loy = c->loy;
@@ -409,6 +432,7 @@ static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, 
     x[2 * i + 1] = py;
     f[2 * i] = ext.damped ? mass[i] * ext.gx - ext.cp * vx : mass[i] * ext.gx;
     f[2 * i + 1] = ext.damped ? mass[i] * ext.gy - ext.cp * vy : mass[i] * ext.gy;
+    if (bad) failed |= (uint64_t)(mss__finite_probe(px, py, vx, vy, mass[i], gx, gy) != 0.0);
     if (walls) {
       const double gap = r[i] + eps;
       lox = mss__dmin(lox, px - (b.xmin + gap));
@@ -421,13 +445,18 @@ static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, 
   c->loy = loy;
   c->hix = hix;
   c->hiy = hiy;
+  if (bad) *bad |= failed;
 }
 
 typedef struct mss__semi_implicit_job {
   mss_world* w;
   double h;
   bool primed; /* f holds the external forces at the current velocities */
+  bool probe;  /* this sub-step takes the finite probe (the step's last) */
+  bool probed; /* the state is the probed one: finite says whether it passed */
+  bool finite;
   mss__clearance part[MSS_THREADS_MAX];
+  uint64_t bad[MSS_THREADS_MAX];
 } mss__semi_implicit_job;
 
 /* One part of the plan's sub-step (one thread's): its springs in blocks
@@ -442,6 +471,8 @@ MSS__CLONES static void mss__semi_implicit_part(void* context, int32_t part, int
   const int32_t* targets = pl->parts > 1 ? pl->targets : NULL;
   const bool walls = w->s.def.has_walls;
   mss__clearance c;
+  uint64_t bad = 0;
+  uint64_t* probe = job->probe ? &bad : NULL;
   int32_t g, k;
   (void)parts;
   c.lox = c.loy = c.hix = c.hiy = INFINITY;
@@ -450,13 +481,14 @@ MSS__CLONES static void mss__semi_implicit_part(void* context, int32_t part, int
     mss__spring_segments(w, w->s.x, w->s.v, w->f, targets, pl->block_seg[g], pl->block_seg[g + 1]);
     for (k = pl->block_iv[g]; k < pl->block_iv[g + 1]; k++) {
       if (walls) {
-        mss__semi_implicit_range(w, job->h, pl->iv[2 * k], pl->iv[2 * k + 1], true, &c);
+        mss__semi_implicit_range(w, job->h, pl->iv[2 * k], pl->iv[2 * k + 1], true, &c, probe);
       } else {
-        mss__semi_implicit_range(w, job->h, pl->iv[2 * k], pl->iv[2 * k + 1], false, &c);
+        mss__semi_implicit_range(w, job->h, pl->iv[2 * k], pl->iv[2 * k + 1], false, &c, probe);
       }
     }
   }
   job->part[part] = c;
+  job->bad[part] = bad;
 }
 
 static void mss__clearance_merge(mss__clearance* c, const mss__clearance* part) {
@@ -467,25 +499,34 @@ static void mss__clearance_merge(mss__clearance* c, const mss__clearance* part) 
   c->hiy = mss__dmin(c->hiy, part->hiy);
 }
 
-static void mss__substep_semi_implicit(mss_world* w, double h, mss__semi_implicit_job* job) {
+/* One sub-step; last: the step's last, which takes the finite probe of the
+ * state it leaves (job->probed and job->finite), unless the wall rule then
+ * changes that state. */
+static void mss__substep_semi_implicit(mss_world* w, double h, mss__semi_implicit_job* job, bool last) {
   const mss__plan* pl = &w->plan;
   const bool walls = w->s.def.has_walls;
   mss__clearance c;
+  uint64_t bad = 0;
   int32_t p, k;
   if (!job->primed) mss__external_forces_threads(w, w->s.v, w->f);
   job->h = h;
+  job->probe = last;
   mss__threads_run(w, mss__semi_implicit_part, job);
   c = job->part[0];
   for (p = 1; p < w->step_threads; p++) mss__clearance_merge(&c, &job->part[p]);
+  for (p = 0; p < w->step_threads; p++) bad |= job->bad[p];
   /* the boundary particles, once every part is done */
   for (k = 0; k < pl->n_boundary; k++) {
     const int32_t i = pl->boundary[k];
     mss__forces_boundary(w, w->f, k);
-    mss__semi_implicit_range(w, h, i, i + 1, walls, &c);
+    mss__semi_implicit_range(w, h, i, i + 1, walls, &c, last ? &bad : NULL);
   }
   job->primed = true;
+  job->probed = last;
+  job->finite = bad == 0;
   if (walls && (w->s.def.wall_contact == MSS_WALL_EXACT || !mss__walls_untouched(w, c.lox, c.loy, c.hix, c.hiy))) {
     mss__walls_contact(w, w->s.x, w->s.v, h, 1.0);
+    job->probed = false; /* the rule moved particles after the probe */
     /* the rule changed velocities: a point-damped external force is stale */
     if (w->s.def.point_damping > 0.0) job->primed = false;
   }
@@ -614,6 +655,7 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   double h;
   int32_t s;
   bool was_initial, exact, moving_nail = false;
+  bool probed = false, finite = false; /* the last sub-step's finite probe, where it took one */
   mss_result r;
   if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
   if (!mss__finite(dt) || !(dt > 0.0) || substeps < 1 || substeps > MSS_MAX_SUBSTEPS) {
@@ -658,7 +700,11 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
       mss__semi_implicit_job job;
       job.w = w;
       job.primed = !moving_nail; /* the check's external forces, unless a velocity was zeroed since */
-      MSS__SUBSTEPS(mss__substep_semi_implicit(w, h, &job))
+      job.probed = false;
+      job.finite = false;
+      MSS__SUBSTEPS(mss__substep_semi_implicit(w, h, &job, s + 1 == substeps))
+      probed = job.probed;
+      finite = job.finite;
       break;
     }
     case MSS_VERLET: {
@@ -687,7 +733,7 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
 #undef MSS__SUBSTEPS
 
   if (s < substeps && mss__state_finite(w)) return mss__refuse_interrupted(w, dt, s, substeps);
-  if (!mss__state_finite(w)) r = MSS_ERR_UNSTABLE;
+  if (!(probed ? finite : mss__state_finite(w))) r = MSS_ERR_UNSTABLE;
   if (r == MSS_OK && !w->solver.converged) r = MSS_ERR_NOT_CONVERGED;
   if (r == MSS_OK && w->guard_on && mss__available_energy(w) > w->guard_factor * w->guard_ref + 1e-300) {
     r = MSS_ERR_UNSTABLE;

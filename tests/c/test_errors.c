@@ -290,6 +290,73 @@ static void every_bad_value_at_every_index_is_refused(void** state) {
   mss_world_destroy(w);
 }
 
+/* A step whose end state has an infinite kinetic or gravity energy, m |v|^2
+ * or m g . x, though every position and velocity in it is finite, returns
+ * UNSTABLE with the state put back. Semi-implicit Euler takes this probe in
+ * its last sub-step's integration, four particles at a time where the CPU
+ * has AVX-512 (step.c); Euler takes it in a pass of its own after the
+ * sub-steps, the reference here. Each case at every index of 13 free
+ * particles without walls (three groups of four and one left over; no
+ * springs, whose lengths would overflow first):
+ * vx = vy = 1e154, each square finite (1e308) and their sum not (2e308 >
+ * DBL_MAX), so the energy must be taken of the sum, as the pass does; and
+ * x = y = 1e308 under g = (-1.5, -1.5), each of gx x and gy y finite and
+ * their sum not. Expected: UNSTABLE and
+ * the hash unchanged for both integrators, and an OK step once the value is
+ * put back. */
+static void an_infinite_energy_after_the_step_is_undone_at_every_index(void** state) {
+  enum { N = 13 };
+  const mss_integrator integrators[2] = {MSS_SEMI_IMPLICIT, MSS_EULER};
+  int32_t g, i, kind;
+  (void)state;
+  for (g = 0; g < 2; g++) {
+    mss_world_def d = mss_default_world_def();
+    mss_world* w = NULL;
+    d.particle_capacity = N;
+    d.has_walls = false;
+    d.gravity[0] = -1.5;
+    d.gravity[1] = -1.5;
+    d.integrator = integrators[g];
+    MSS_ASSERT_OK(mss_world_create(&d, &w));
+    for (i = 0; i < N; i++) {
+      mss_particle_def p = mss_default_particle_def();
+      p.x = -1.0 + 0.15 * i;
+      p.y = 0.5;
+      MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+    }
+    MSS_ASSERT_OK(mss_world_step(w, 0.01, 2));
+    for (i = 0; i < N; i++) {
+      for (kind = 0; kind < 2; kind++) {
+        double* x = mss_world_positions(w);
+        double* v = mss_world_velocities(w);
+        const double sx = x[2 * i], sy = x[2 * i + 1], svx = v[2 * i], svy = v[2 * i + 1];
+        uint64_t before;
+        mss_result r;
+        if (kind == 0) {
+          v[2 * i] = 1e154;
+          v[2 * i + 1] = 1e154;
+        } else {
+          x[2 * i] = 1e308;
+          x[2 * i + 1] = 1e308;
+        }
+        before = mss_world_hash(w);
+        r = mss_world_step(w, 0.01, 2);
+        if (r != MSS_ERR_UNSTABLE) {
+          fail_msg("%s, particle %d, case %d: %s, not UNSTABLE", mss_integrator_name(integrators[g]), i, kind,
+                   mss_result_name(r));
+        }
+        assert_true(mss_world_hash(w) == before);
+        x[2 * i] = sx;
+        x[2 * i + 1] = sy;
+        v[2 * i] = svx;
+        v[2 * i + 1] = svy;
+        MSS_ASSERT_OK(mss_world_step(w, 0.01, 2));
+      }
+    }
+    mss_world_destroy(w);
+  }
+}
+
 static void unstable_step_restores_previous_state(void** state) {
   mss_world* w = mss_test_default_scene();
   int s, seen = 0;
@@ -595,6 +662,7 @@ int main(void) {
     cmocka_unit_test(add_spring_rejects_bad_values),
     cmocka_unit_test(step_rejects_bad_arguments_and_bad_state),
     cmocka_unit_test(every_bad_value_at_every_index_is_refused),
+    cmocka_unit_test(an_infinite_energy_after_the_step_is_undone_at_every_index),
     cmocka_unit_test(unstable_step_restores_previous_state),
     cmocka_unit_test(failed_first_step_leaves_world_unchanged),
     cmocka_unit_test(energy_guard_reports_runaway),

@@ -247,6 +247,49 @@ static void edits_of_spring_values_reach_the_next_step(void** state) {
   }
 }
 
+/* Masses written through the state array between steps reach the next
+ * step: the state check takes every inverse mass again (step.c), so a world
+ * that stepped with the old masses must step exactly as a fresh one that
+ * never saw them. Every third particle's mass changes, so groups of four of
+ * the wide check have changed and unchanged lanes together; the last change
+ * writes back a mass seen two steps before. Expected: the same bits as the
+ * fresh world, on one and two threads. */
+static void masses_written_between_steps_reach_the_next_step(void** state) {
+  int32_t threads;
+  (void)state;
+  for (threads = 1; threads <= 2; threads++) {
+    const int32_t n = MSS_TEST_CLOTH * MSS_TEST_CLOTH;
+    const size_t bytes = 2 * sizeof(double) * (size_t)n;
+    mss_world* a = mss_test_cloth(MSS_SEMI_IMPLICIT, threads, MSS_WALL_CLAMP);
+    double* ma;
+    int32_t i;
+    int round, f;
+    assert_non_null(a);
+    ma = mss_world_masses(a);
+    for (round = 0; round < 3; round++) {
+      mss_world* b = mss_test_cloth(MSS_SEMI_IMPLICIT, threads, MSS_WALL_CLAMP);
+      assert_non_null(b);
+      for (f = 0; f < 2; f++) MSS_ASSERT_OK(mss_world_step(a, 1.0 / 60.0, 2));
+      /* round 0 and 1 scale the masses, round 2 undoes round 1 */
+      for (i = 0; i < n; i += 3) ma[i] = round == 2 ? ma[i] / 1.25 : ma[i] * (round == 0 ? 1.5 : 1.25);
+      memcpy(mss_world_positions(b), mss_world_positions(a), bytes);
+      memcpy(mss_world_velocities(b), mss_world_velocities(a), bytes);
+      memcpy(mss_world_masses(b), ma, sizeof(double) * (size_t)n);
+      for (f = 0; f < 3; f++) {
+        MSS_ASSERT_OK(mss_world_step(a, 1.0 / 60.0, 2));
+        MSS_ASSERT_OK(mss_world_step(b, 1.0 / 60.0, 2));
+      }
+      if (memcmp(mss_world_positions(a), mss_world_positions(b), bytes) ||
+          memcmp(mss_world_velocities(a), mss_world_velocities(b), bytes)) {
+        fail_msg("%d threads, round %d: the step after the mass change did not use the new masses", (int)threads,
+                 round);
+      }
+      mss_world_destroy(b);
+    }
+    mss_world_destroy(a);
+  }
+}
+
 static void* message_worker(void* arg) {
   message_job* job = (message_job*)arg;
   char want[MSS_ERROR_MESSAGE_MAX];
@@ -289,6 +332,7 @@ int main(void) {
     cmocka_unit_test(every_thread_count_gives_the_same_bits),
     cmocka_unit_test(removal_keeps_threads_bit_identical),
     cmocka_unit_test(edits_of_spring_values_reach_the_next_step),
+    cmocka_unit_test(masses_written_between_steps_reach_the_next_step),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
