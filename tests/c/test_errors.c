@@ -213,6 +213,22 @@ static void step_rejects_bad_arguments_and_bad_state(void** state) {
   mss_world_destroy(w);
 }
 
+/* n default particles in a row at y = 0.5, x = -1 + 0.15 i, in a world of
+ * the settings d with room for exactly them */
+static mss_world* row_of_particles(mss_world_def d, int32_t n) {
+  mss_world* w = NULL;
+  int32_t i;
+  d.particle_capacity = n;
+  MSS_ASSERT_OK(mss_world_create(&d, &w));
+  for (i = 0; i < n; i++) {
+    mss_particle_def p = mss_default_particle_def();
+    p.x = -1.0 + 0.15 * i;
+    p.y = 0.5;
+    MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+  }
+  return w;
+}
+
 /* A step that goes non-finite returns UNSTABLE and restores the state from
  * before that step: the specification's K = 10 at one sub-step, without walls
  * (inside walls the blow-up stays finite: the box bounds every length). */
@@ -226,18 +242,9 @@ static void step_rejects_bad_arguments_and_bad_state(void** state) {
  * inverse and a finite weight, r >= 0 fitting the walls, a flag 0 or 1). */
 static void every_bad_value_at_every_index_is_refused(void** state) {
   enum { N = 13 };
-  mss_world_def d = mss_default_world_def();
-  mss_world* w = NULL;
+  mss_world* w = row_of_particles(mss_default_world_def(), N);
   int32_t i, kind;
   (void)state;
-  d.particle_capacity = N;
-  MSS_ASSERT_OK(mss_world_create(&d, &w));
-  for (i = 0; i < N; i++) {
-    mss_particle_def p = mss_default_particle_def();
-    p.x = -1.0 + 0.15 * i;
-    p.y = 0.5;
-    MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
-  }
   MSS_ASSERT_OK(mss_world_step(w, 0.01, 1));
   for (i = 0; i < N; i++) {
     for (kind = 0; kind < 14; kind++) {
@@ -311,19 +318,12 @@ static void an_infinite_energy_after_the_step_is_undone_at_every_index(void** st
   (void)state;
   for (g = 0; g < 2; g++) {
     mss_world_def d = mss_default_world_def();
-    mss_world* w = NULL;
-    d.particle_capacity = N;
+    mss_world* w;
     d.has_walls = false;
     d.gravity[0] = -1.5;
     d.gravity[1] = -1.5;
     d.integrator = integrators[g];
-    MSS_ASSERT_OK(mss_world_create(&d, &w));
-    for (i = 0; i < N; i++) {
-      mss_particle_def p = mss_default_particle_def();
-      p.x = -1.0 + 0.15 * i;
-      p.y = 0.5;
-      MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
-    }
+    w = row_of_particles(d, N);
     MSS_ASSERT_OK(mss_world_step(w, 0.01, 2));
     for (i = 0; i < N; i++) {
       for (kind = 0; kind < 2; kind++) {
