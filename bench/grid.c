@@ -19,7 +19,9 @@
  *   --position  prints the bottom-left particle after the run (1 + F frames),
  *               for checking that a peer computes the same physics
  *   --json      one JSON object per size instead of the table (bench/run.py
- *               reads it): every run's time, and that position
+ *               reads it): every run's time, that position, and the hash
+ *               of the whole final state (mss_world_hash, which leaves out
+ *               the thread count) of each run
  *   --write-scene FILE  saves the scene of the one size given (with the
  *               damping, walls and integrator options) as a scene file
  *               (docs/scene-format.md) and exits without timing anything
@@ -178,7 +180,12 @@ int main(int argc, char** argv) {
     double* t = malloc(sizeof(double) * (size_t)runs);
     double* sorted = malloc(sizeof(double) * (size_t)runs);
     double px = 0.0, py = 0.0;
+    uint64_t* hash = malloc(sizeof(uint64_t) * (size_t)runs);
     int r, fr;
+    if (!t || !sorted || !hash) {
+      fprintf(stderr, "grid %d: out of memory for %d runs\n", n, runs);
+      return 1;
+    }
     for (r = 0; r < runs; r++) {
       mss_world* w = grid(n, damping, walls, integrator, threads);
       double t0;
@@ -197,6 +204,7 @@ int main(int argc, char** argv) {
       t[r] = now() - t0;
       px = mss_world_positions(w)[2 * (n - 1) * n];
       py = mss_world_positions(w)[2 * (n - 1) * n + 1];
+      hash[r] = mss_world_hash(w);
       mss_world_destroy(w);
     }
     memcpy(sorted, t, sizeof(double) * (size_t)runs);
@@ -206,7 +214,9 @@ int main(int argc, char** argv) {
              "\"integrator\": \"%s\", \"damping\": %d, \"walls\": %d, \"threads\": %d, \"seconds\": [",
              n, n * n, springs, f, substeps, integrator_name, damping, walls, threads);
       for (r = 0; r < runs; r++) printf("%s%.9g", r ? ", " : "", t[r]);
-      printf("], \"position\": [%.17g, %.17g]}\n", px, py);
+      printf("], \"position\": [%.17g, %.17g], \"hashes\": [", px, py);
+      for (r = 0; r < runs; r++) printf("%s\"%016llx\"", r ? ", " : "", (unsigned long long)hash[r]);
+      printf("]}\n");
     } else {
       printf("| %dx%d | %.0f | %d | %.2f | %.2f | %.2f | %.2f |\n", n, n, springs, f, sorted[0] * per,
              sorted[runs / 2] * per, sorted[runs - 1] / sorted[0], 1e6 * sorted[0] / f);
@@ -215,6 +225,7 @@ int main(int argc, char** argv) {
     fflush(stdout);
     free(t);
     free(sorted);
+    free(hash);
   }
   return 0;
 }

@@ -368,6 +368,7 @@ def thread_scaling(bindir: Path, sizes: List[int], runs: int, quick: bool) -> di
         e = {"frames": frames}
         c = {T: [] for T in THREADS}
         cpos = {T: [] for T in THREADS}
+        chash = {T: [] for T in THREADS}
         worlds = {}
         py = {T: [] for T in THREADS}
         if not py_missing:
@@ -383,14 +384,15 @@ def thread_scaling(bindir: Path, sizes: List[int], runs: int, quick: bool) -> di
                     j = c_grid(bindir, n, frames["c"], ["--threads", str(T)])
                     c[T].append(j["seconds"][0] / frames["c"])
                     cpos[T].append(j["position"])
+                    chash[T].extend(j["hashes"])
                 else:
                     step = worlds[T].step
                     py[T].append(peers._timed(lambda f: [step(peers.DT, peers.SUBSTEPS) for _ in range(f)],
                                               frames["python"]) / frames["python"])
         if not c_missing:
-            first = cpos[THREADS[0]][0]
-            e["c"] = {"samples": c, "positions": cpos,
-                      "bits_equal": all(p == first for T in THREADS for p in cpos[T])}
+            first = chash[THREADS[0]][0]
+            e["c"] = {"samples": c, "positions": cpos, "hashes": chash,
+                      "bits_equal": all(h == first for T in THREADS for h in chash[T])}
         if not py_missing:
             ref = worlds[THREADS[0]]
             e["python"] = {
@@ -1070,9 +1072,10 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
     w(f"The benchmark grid on {' and '.join(str(t) for t in th['threads'])} threads (the world setting `threads`: C "
       "`mss_world_def.threads`, Python `World(threads=N)`, `mss-bench-grid --threads N`), at every size of "
       "section 1: libmss (C) and libmss (Python), interleaved round by round; speed-up = the 1-thread minimum "
-      "over the 2-thread minimum. Bit identity: the C program's final position of the bottom-left particle, "
-      "every run and thread count; in Python the whole positions and velocities arrays and `state_hash()` of "
-      "the worlds stepped the same frames on each thread count.")
+      "over the 2-thread minimum. Bit identity: in C the hash of the whole final state (`mss_world_hash`: every "
+      "position, velocity, mass and spring value, which leaves out the thread count) of every run on every thread "
+      "count; in Python the whole positions and velocities arrays and `state_hash()` of the worlds stepped the "
+      "same frames on each thread count.")
     w("")
     if th["c_missing"] and th["python_missing"]:
         w(f"Threads: not available in this build ({th['c_missing']}; {th['python_missing']}).")
@@ -1093,7 +1096,7 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
                 a, b = d["samples"][t1], d["samples"][t2]
                 if kind == "c":
                     same = "yes, bit for bit" if d["bits_equal"] else "NO: " + ", ".join(
-                        f"{T} threads: {d['positions'][T][0]}" for T in th["threads"])
+                        f"{T} threads: hash {d['hashes'][T][0]}" for T in th["threads"])
                 else:
                     same = ("positions and velocities bit for bit" if d["positions_equal"] and d["velocities_equal"]
                             else "NO: positions " + ("equal" if d["positions_equal"] else "differ") + ", velocities "
