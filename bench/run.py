@@ -77,6 +77,16 @@ def c_grid(bindir: Path, n: int, frames: int, extra: List[str] = ()) -> dict:
                      *extra])
 
 
+def divider_floor(bindir: Path, runs: int) -> Optional[dict]:
+    """mss-bench-divider: the seconds of one float64 square root and division,
+    the pair every spring of every sub-step needs, on the width of the
+    library's widest spring loop (None for a build without the program)."""
+    exe = bindir / "mss-bench-divider"
+    if not exe.exists():
+        return None
+    return run_json([str(exe), "--runs", str(max(runs, 3)), "--json"])
+
+
 def triad_seconds(bindir: Path, doubles: int) -> float:
     r = run_json([str(bindir / "mss-bench-triad"), "--doubles", str(doubles), "--runs", "1", "--json"])
     return float(r["seconds"][0])
@@ -788,9 +798,30 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
         w(f"| {gl['goal']} | {gl['target']} | {gl['measured']} | {goal_verdict(gl)} |")
     w("")
     missed = {gl["key"] for gl in res["goals"] if gl["met"] is False}
-    if missed & {"ns_100", "faster_numpy", "bandwidth"}:
+    if missed & {"ns_100", "faster_numpy", "faster_numba", "bandwidth"}:
         w("**What this run says about the missed goals.**")
         w("")
+        dv = res.get("divider")
+        if dv and 100 in tp and missed & {"ns_100", "faster_numba", "bandwidth"}:
+            floor = 1e9 * min(dv["seconds_per_pair"])
+            c_ns = per_spring_substep(min(tp[100]["samples"]["c"]), tp[100]["springs"])
+            w(f"- *The spring loop's floor*: every spring of every sub-step needs a float64 square root and a "
+              f"division (its length and 1 / length), both correctly rounded, which is what gives every path the "
+              f"same bits. On this CPU that pair alone takes {floor:.2f} ns (`mss-bench-divider`, {dv['lanes']} "
+              f"lanes, the library's widest loop), {floor / c_ns:.0%} of libmss's {c_ns:.2f} ns per spring-substep "
+              "at 100 x 100; the rest of the sub-step (the spring's other arithmetic and its scatter, the "
+              f"integration, the check before the sub-steps) has to fit in what is left of a goal.")
+            if "ns_100" in missed:
+                w(f"- *{GOAL_NS_100:g} ns at 100 x 100*: leaves {GOAL_NS_100 - floor:.2f} ns per spring-substep "
+                  f"beside the square root and division; libmss spends {c_ns - floor:.2f} ns there.")
+            if "faster_numba" in missed and tp[100]["samples"].get("numba"):
+                need = per_spring_substep(min(tp[100]["samples"]["numba"]), tp[100]["springs"]) / GOAL_FASTER["numba"]
+                w(f"- *{GOAL_FASTER['numba']:g}x numba*: would need libmss at {need:.2f} ns per spring-substep, "
+                  f"{need - floor:.2f} ns beside the square root and division.")
+            if "bandwidth" in missed and 1000 in tp:
+                bound = GOAL_BANDWIDTH * per_spring_substep(min(tp[1000]["samples"]["triad"]), tp[1000]["springs"])
+                w(f"- *{GOAL_BANDWIDTH:g}x the triad bound at 1000 x 1000*: {bound:.2f} ns per spring-substep, "
+                  f"{bound - floor:.2f} ns beside the square root and division.")
         if "ns_100" in missed and 100 in res.get("breakdown", {}):
             d = res["breakdown"][100]
             plain = per_spring_substep(min(d["samples"][VARIANTS[0][0]]), d["springs"])
@@ -846,6 +877,13 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
       "ends, rest length, k; x and v read and written, inverse mass), converted to the time those bytes take: a "
       "sub-step cannot be faster than that. All peers run interleaved, round by round, in rotating order.")
     w("")
+    if res.get("divider"):
+        dv = res["divider"]
+        w(f"**The spring loop's floor**: `mss-bench-divider` times the float64 square root and division every "
+          f"spring needs, alone, {dv['lanes']} lanes at a time (the library's widest spring loop on this CPU) on data "
+          f"in the L1 cache: {1e9 * min(dv['seconds_per_pair']):.2f} ns per spring (best of {len(dv['seconds_per_pair'])} "
+          "runs), a time no sub-step can beat per spring.")
+        w("")
     w("| grid | springs | peer | frames per run | ns / spring / sub-step: min | spread | us / frame: min "
       "| peer / libmss (C) | libmss (C) / triad bound |")
     w("|---|---|---|---|---|---|---|---|---|")
@@ -1166,6 +1204,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             raise SystemExit(f"bench/run.py: no mss-bench-grid in --baseline-bin {baseline}")
         res["baseline"] = label_dir(baseline)
     res["throughput"] = throughput(bindir, sizes, runs, quick, baseline)
+    res["divider"] = divider_floor(bindir, runs)
     progress("threads")
     res["threads"] = thread_scaling(bindir, sizes, runs, quick)
     progress("two Python threads (the GIL)")

@@ -10,6 +10,7 @@ them first)."""
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import subprocess
@@ -18,6 +19,8 @@ from pathlib import Path
 
 import pytest
 
+from libmss._scenes import BENCHMARK_GRID_SUBSTEPS
+
 ROOT = Path(__file__).resolve().parents[2]
 BIN = Path(os.environ.get("MSS_BENCH_BIN", ROOT / "build" / "bench"))
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -25,7 +28,7 @@ PNG = b"\x89PNG\r\n\x1a\n"
 
 @pytest.fixture(scope="module")
 def quick_run(tmp_path_factory):
-    for exe in ("mss-bench-grid", "mss-bench-triad"):
+    for exe in ("mss-bench-grid", "mss-bench-triad", "mss-bench-divider"):
         assert (BIN / exe).exists(), f"{BIN / exe} is missing: build the C benchmarks (cmake --build build)"
     out = tmp_path_factory.mktemp("bench")
     proc = subprocess.run(
@@ -98,6 +101,21 @@ def test_before_and_after_table(quick_run):
     rows = table_rows((out / "benchmarks.md").read_text(), "| grid | libmss (C) us / frame: min | baseline")
     assert len(rows) == 1 and rows[0][0] == "10 x 10"
     assert float(rows[0][3]) > 0 and rows[0][5] == "yes"  # the same build: the same bits
+
+
+def test_divider_floor_is_reported_and_below_libmss(quick_run):
+    """The spring loop's floor (mss-bench-divider: one float64 square root
+    and division per spring) is in the report, and it is a floor: libmss (C)
+    does that pair and more for every spring, so its time per spring-substep
+    at the quick size is at least the floor (a floor above it would time
+    something else than the pair's throughput)."""
+    out, _ = quick_run
+    raw = json.loads((out / "raw.json").read_text())
+    floor = min(raw["divider"]["seconds_per_pair"])
+    tp = raw["throughput"]["10"]
+    c = min(tp["samples"]["c"]) / (tp["springs"] * BENCHMARK_GRID_SUBSTEPS)  # seconds per frame -> per spring-substep
+    assert 0 < floor <= c, (floor, c)
+    assert f"{1e9 * floor:.2f} ns per spring" in (out / "benchmarks.md").read_text()
 
 
 def test_threads_and_gil_sections(quick_run):
