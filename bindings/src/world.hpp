@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <mutex>
 #include <new>
+#include <shared_mutex>
 #include <utility>
 
 #include "errors.hpp"
@@ -61,20 +62,33 @@ class World {
   int32_t particles() const { return mss_world_particle_count(get()); }
   int32_t springs() const { return mss_world_spring_count(get()); }
 
-  // Runs a long C call (a step, a save, a load) without the GIL, so other
-  // Python threads run meanwhile; calls of this kind on one world take turns.
-  // An uninitialised World is refused before the GIL is let go.
+  // Runs a long C call that changes the world (a step, a load into it)
+  // without the GIL, so other Python threads run meanwhile; it takes turns
+  // with every other long call on this world. An uninitialised World is
+  // refused before the GIL is let go.
   template <typename F>
   auto without_gil(F&& call) const -> decltype(call()) {
     get();
     py::gil_scoped_release release;
-    std::lock_guard<std::mutex> turn(busy_);
+    std::unique_lock<std::shared_mutex> turn(busy_);
+    return call();
+  }
+
+  // The same for a long C call that only reads the world (a save, its scene
+  // text: functions of a const mss_world*, which may run on several threads
+  // at once, mss.h): such calls run at once with each other, and take turns
+  // with the calls that change it.
+  template <typename F>
+  auto without_gil_reading(F&& call) const -> decltype(call()) {
+    get();
+    py::gil_scoped_release release;
+    std::shared_lock<std::shared_mutex> turn(busy_);
     return call();
   }
 
  private:
   mss_world* w_ = nullptr;
-  mutable std::mutex busy_;
+  mutable std::shared_mutex busy_;
 };
 
 // A long C call that touches no world (a load into a new one), without the GIL.

@@ -19,8 +19,13 @@ void check_with_detail(F&& call) {
 }
 
 template <typename F>
-void check_with_detail(const World& W, F&& call) {
+void check_with_detail(World& W, F&& call) {
   check(W.without_gil([&] { return call(nullptr, 0); }));
+}
+
+template <typename F>
+void check_reading_with_detail(const World& W, F&& call) {
+  check(W.without_gil_reading([&] { return call(nullptr, 0); }));
 }
 
 std::string scene_text(const World& W) {
@@ -29,7 +34,7 @@ std::string scene_text(const World& W) {
   if (r != MSS_ERR_FULL) check(r);
   std::string text(need + 1, '\0');
   size_t len = 0;
-  check(W.without_gil([&] { return mss_world_save_text(W.get(), &text[0], text.size(), &len); }));
+  check(W.without_gil_reading([&] { return mss_world_save_text(W.get(), &text[0], text.size(), &len); }));
   text.resize(len);
   return text;
 }
@@ -49,7 +54,7 @@ void init_world_files(py::module_& m, py::class_<World>& world) {
       "save",
       [](const World& W, PathArg path) {
         const std::string p = to_path(path);
-        check_with_detail(W, [&](char* err, size_t n) { return mss_world_save(W.get(), p.c_str(), err, n); });
+        check_reading_with_detail(W, [&](char* err, size_t n) { return mss_world_save(W.get(), p.c_str(), err, n); });
       },
       py::arg("path"),
       R"doc(Write the scene (settings, particles, springs) to `path` as a versioned text file

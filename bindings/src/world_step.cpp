@@ -101,8 +101,9 @@ sub-steps, or "auto" when `auto_substeps` is on (mss_world_step_frame), so a
 scene file reopens stepping as it was saved. substeps="auto" picks the fewest n <= max_substeps with dt / n <= safety *
 max_stable_dt() (mss_world_step_auto).
 The GIL is released while the C library steps: other Python threads run
-meanwhile (steps and file calls on one world take turns; do not change a
-world from another thread while it steps). One call does at most
+meanwhile (a step takes turns with the other steps and file calls on its
+world, while saves of one world run at once; do not change a world from
+another thread while it steps). One call does at most
 libmss.MAX_SUBSTEPS sub-steps (C's MSS_MAX_SUBSTEPS): call again for more. Ctrl+C (any
 signal handler that raises) is honoured within a few milliseconds: the step
 stops after its last whole sub-step, the world keeps that state (as if the

@@ -5,7 +5,9 @@ they end stepped one after the other. Expected values: the one-thread run of the
 
 from __future__ import annotations
 
+import copy
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -56,3 +58,44 @@ def test_worlds_stepped_in_python_threads_end_as_stepped_in_turn() -> None:
         t.join()
     for a, b in zip(alone, together):
         assert a.state_hash() == b.state_hash()
+
+
+def test_saves_of_one_world_run_at_once_and_take_turns_with_its_steps(tmp_path) -> None:
+    """Two Python threads save one world over and over while a third steps it. A save only
+    reads the world (a const C call), so the two may run at once; a step changes it, so it
+    takes turns with them, and every file holds one whole state the world went through.
+    Expected: each file's text is the scene text of the world before or after one of its
+    steps, taken from a copy stepped alone (a step is deterministic), and the world ends as
+    the copy does."""
+    w = libmss.benchmark_grid(40)
+    ref = copy.deepcopy(w)
+    steps = 20
+    states = {ref.scene_text()}
+    for _ in range(steps):
+        ref.step(1 / 60, 4)
+        states.add(ref.scene_text())
+    done = threading.Event()
+    files: list = []
+
+    def saver(i: int) -> None:
+        n = 0
+        while n == 0 or not done.is_set():
+            path = tmp_path / f"saver{i}-{n}.mss"
+            w.save(path)
+            files.append(path)
+            n += 1
+
+    def stepper() -> None:
+        for _ in range(steps):
+            w.step(1 / 60, 4)
+            time.sleep(0.002)  # lets the savers in between the steps
+        done.set()
+
+    workers = [threading.Thread(target=saver, args=(i,)) for i in range(2)] + [threading.Thread(target=stepper)]
+    for t in workers:
+        t.start()
+    for t in workers:
+        t.join()
+    assert len(files) >= 2
+    assert all(p.read_text() in states for p in files)
+    assert w.scene_text() == ref.scene_text()
