@@ -14,8 +14,9 @@
  *
  *   mss-bench-grid [n ...] [--runs R] [--frames F] [--substeps S]
  *                  [--integrator euler|semi_implicit|verlet|implicit|rk4]
- *                  [--threads T] [--no-damping] [--walls] [--position] [--json]
- *                  [--write-scene FILE]
+ *                  [--threads T] [--no-damping] [--walls] [--keep-subnormals]
+ *                  [--position] [--json] [--write-scene FILE]
+ *   --keep-subnormals  the setting flush_subnormals off (IEEE subnormals)
  *   --position  prints the bottom-left particle after the run (1 + F frames),
  *               for checking that a peer computes the same physics
  *   --json      one JSON object per size instead of the table (bench/run.py
@@ -45,7 +46,7 @@ static double now(void) {
   return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
-static mss_world* grid(int n, int damping, int walls, mss_integrator integrator, int threads) {
+static mss_world* grid(int n, int damping, int walls, int flush, mss_integrator integrator, int threads) {
   const double m_eff = GRID_MASS / 2.0, omega = 2.0 * M_PI * GRID_HZ;
   const double k = m_eff * omega * omega, c = GRID_ZETA * 2.0 * sqrt(k * m_eff);
   mss_world_def def = mss_default_world_def();
@@ -60,6 +61,7 @@ static mss_world* grid(int n, int damping, int walls, mss_integrator integrator,
   def.spring_capacity = nsp > 0 ? nsp : 1;
   def.gravity[1] = -10.0;
   def.has_walls = walls;
+  def.flush_subnormals = flush;
   if (walls) { /* without walls the world keeps the default box, as Python's walls=None */
     def.walls.xmin = -1.0;
     def.walls.xmax = n;
@@ -115,7 +117,7 @@ static int cmp_double(const void* a, const void* b) {
 }
 
 int main(int argc, char** argv) {
-  int sizes[16], nsizes = 0, runs = 7, frames = 0, substeps = 4, damping = 1, walls = 0, position = 0, json = 0;
+  int sizes[16], nsizes = 0, runs = 7, frames = 0, substeps = 4, damping = 1, walls = 0, flush = 1, position = 0, json = 0;
   int a, si, threads = 1;
   const char* integrator_name = "semi_implicit";
   const char* scene_path = NULL;
@@ -133,13 +135,14 @@ int main(int argc, char** argv) {
     } else if (!strcmp(argv[a], "--threads") && a + 1 < argc) threads = atoi(argv[++a]);
     else if (!strcmp(argv[a], "--no-damping")) damping = 0;
     else if (!strcmp(argv[a], "--walls")) walls = 1;
+    else if (!strcmp(argv[a], "--keep-subnormals")) flush = 0;
     else if (!strcmp(argv[a], "--position")) position = 1;
     else if (!strcmp(argv[a], "--json")) json = 1;
     else if (!strcmp(argv[a], "--write-scene") && a + 1 < argc) scene_path = argv[++a];
     else if (argv[a][0] != '-' && atoi(argv[a]) >= 2 && nsizes < 16) sizes[nsizes++] = atoi(argv[a]);
     else {
       fprintf(stderr, "usage: %s [n ...] [--runs R] [--frames F] [--substeps S] [--integrator NAME] "
-                      "[--threads T] [--no-damping] [--walls] [--position] [--json] [--write-scene FILE]\n", argv[0]);
+                      "[--threads T] [--no-damping] [--walls] [--keep-subnormals] [--position] [--json] [--write-scene FILE]\n", argv[0]);
       return 2;
     }
   }
@@ -150,7 +153,7 @@ int main(int argc, char** argv) {
       fprintf(stderr, "--write-scene needs exactly one size n\n");
       return 2;
     }
-    w = grid(sizes[0], damping, walls, integrator, threads);
+    w = grid(sizes[0], damping, walls, flush, integrator, threads);
     if (!w) {
       fprintf(stderr, "grid %d: could not build the scene\n", sizes[0]);
       return 1;
@@ -187,7 +190,7 @@ int main(int argc, char** argv) {
       return 1;
     }
     for (r = 0; r < runs; r++) {
-      mss_world* w = grid(n, damping, walls, integrator, threads);
+      mss_world* w = grid(n, damping, walls, flush, integrator, threads);
       double t0;
       if (!w) {
         fprintf(stderr, "grid %d: could not build the scene\n", n);

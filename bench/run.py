@@ -429,7 +429,8 @@ def gil_section(quick: bool, runs: int) -> dict:
 # ---- 2. breakdown --------------------------------------------------------------------
 
 VARIANTS = [("no damping, no walls", ["--no-damping"]), ("damping", []),
-            ("walls", ["--no-damping", "--walls"]), ("damping + walls", ["--walls"])]
+            ("walls", ["--no-damping", "--walls"]), ("damping + walls", ["--walls"]),
+            ("damping, flush_subnormals off", ["--keep-subnormals"])]
 
 
 def breakdown(bindir: Path, sizes: List[int], runs: int, quick: bool) -> dict:
@@ -1004,7 +1005,10 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
     w("")
     w("libmss from C on the same grid with spring damping and walls off and on (walls: the box "
       "`libmss._scenes.benchmark_grid_walls(n)`, x in [-1, n] and y in [-3 n, 1], set out of the grid's reach so "
-      "that they cost their check). Interleaved runs.")
+      "that they cost their check), and with the setting `flush_subnormals` off (IEEE subnormal numbers, "
+      "docs/physics.md 2.0: the grid, released from rest, makes them at the front of its first disturbance once "
+      "that front is some 150 springs out, so within the frames timed at 100 x 100 and not within those at "
+      "1000 x 1000). Interleaved runs.")
     w("")
     w("| grid | variant | ns / spring / sub-step: min | spread | against no damping, no walls |")
     w("|---|---|---|---|---|")

@@ -8,6 +8,7 @@ set(MSS_SOURCES
   src/spring.c
   src/pair_set.c
   src/step.c
+  src/fp_modes.c
   src/forces.c
   src/plan.c
   src/pool.c

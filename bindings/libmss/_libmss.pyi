@@ -84,6 +84,7 @@ class World:
         substeps: int = 1,
         auto_substeps: bool = False,
         threads: int = 1,
+        flush_subnormals: bool = True,
     ) -> None: ...
     # the C message of the last failed call that changed this world
     @property
@@ -145,6 +146,7 @@ class World:
     substeps: int
     auto_substeps: bool
     threads: int
+    flush_subnormals: bool
     def set_energy_guard(self, on: bool = True, factor: float = 10.0) -> None: ...
     # building
     def add_particle(

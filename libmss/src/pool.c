@@ -15,6 +15,7 @@
 #endif
 
 #include <stdlib.h>
+#include "fp_modes.h"
 #include "pool.h"
 
 #if MSS__HAVE_THREADS
@@ -39,6 +40,7 @@ struct mss__pool {
   int32_t quit;             /* atomic */
   mss__task task;           /* written before generation moves, read after */
   void* context;
+  unsigned fp_modes;
 };
 
 typedef struct mss__worker {
@@ -65,6 +67,7 @@ static void* mss__worker_main(void* arg) {
     }
     seen = g;
     if (__atomic_load_n(&p->quit, __ATOMIC_ACQUIRE)) break;
+    mss__fp_modes_restore(p->fp_modes); /* the floating-point modes of the thread that handed out the task */
     p->task(p->context, self.part, p->threads);
     __atomic_sub_fetch(&p->pending, 1, __ATOMIC_ACQ_REL);
   }
@@ -148,6 +151,7 @@ void mss__pool_run(mss__pool* p, mss__task task, void* context) {
   }
   p->task = task;
   p->context = context;
+  p->fp_modes = mss__fp_modes_get();
   __atomic_store_n(&p->pending, p->threads - 1, __ATOMIC_RELAXED);
   mss__advance(p);
   task(context, 0, p->threads);

@@ -650,19 +650,14 @@ static void mss__substep_rk4(mss_world* w, double h) {
   mss__walls_enforce(w, x, v, h, 1.0);
 }
 
-mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
-  const size_t bytes = 2 * (size_t)(w ? w->s.n_particles : 0) * sizeof(double);
-  double h;
+/* mss_world_step once its arguments passed, under the step's
+ * floating-point modes (fp_modes.c) */
+static mss_result mss__step_run(mss_world* w, double dt, int32_t substeps, double h) {
+  const size_t bytes = 2 * (size_t)w->s.n_particles * sizeof(double);
   int32_t s;
   bool was_initial, exact, moving_nail = false;
   bool probed = false, finite = false; /* the last sub-step's finite probe, where it took one */
   mss_result r;
-  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
-  if (!mss__finite(dt) || !(dt > 0.0) || substeps < 1 || substeps > MSS_MAX_SUBSTEPS) {
-    return mss__refuse_step(w, MSS_ERR_BAD_STEP, dt, substeps);
-  }
-  h = dt / substeps;
-  if (!(h > 0.0)) return mss__refuse_step(w, MSS_ERR_BAD_STEP, dt, substeps);
   mss__threads_prepare(w);
   r = mss__check_state(w, true, &moving_nail);
   if (r != MSS_OK) return r;
@@ -747,6 +742,21 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   return r;
 }
 
+mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
+  double h;
+  unsigned modes;
+  mss_result r;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (!mss__finite(dt) || !(dt > 0.0) || substeps < 1 || substeps > MSS_MAX_SUBSTEPS) {
+    return mss__refuse_step(w, MSS_ERR_BAD_STEP, dt, substeps);
+  }
+  modes = mss__step_modes_enter(w);
+  h = dt / substeps; /* in the step's modes too: the same h whatever the caller's rounding */
+  r = h > 0.0 ? mss__step_run(w, dt, substeps, h) : mss__refuse_step(w, MSS_ERR_BAD_STEP, dt, substeps);
+  mss__step_modes_leave(w, modes);
+  return r;
+}
+
 /* The automatic step's check of a frame. The energy the scene holds above
  * its floor cannot rise within a frame (gravity is in it, damping and walls
  * take from it), so a rise is the integrator heating the scene: a frame the
@@ -759,16 +769,13 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
 #define MSS__AUTO_GROWTH 0.05
 #define MSS__AUTO_CEILING 2.0
 
-mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t max_substeps, int32_t* out_substeps) {
-  const size_t bytes = 2 * (size_t)(w ? w->s.n_particles : 0) * sizeof(double);
+/* mss_world_step_auto once its arguments passed, under the step's
+ * floating-point modes (fp_modes.c) */
+static mss_result mss__step_auto_run(mss_world* w, double dt, double safety, int32_t max_substeps,
+                                     int32_t* out_substeps) {
+  const size_t bytes = 2 * (size_t)w->s.n_particles * sizeof(double);
   double hmax, need, floor = 0.0, scale = 0.0, before;
   int32_t n;
-  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
-  if (!mss__finite(dt) || !(dt > 0.0)) return mss__refuse_auto(w, MSS_ERR_BAD_STEP, dt, safety, max_substeps, 0.0);
-  if (!mss__finite(safety)) return mss__refuse_auto(w, MSS_ERR_NOT_FINITE, dt, safety, max_substeps, 0.0);
-  if (!(safety > 0.0) || safety > 1.0 || max_substeps < 1 || max_substeps > MSS_MAX_SUBSTEPS) {
-    return mss__refuse_auto(w, MSS_ERR_BAD_VALUE, dt, safety, max_substeps, 0.0);
-  }
   mss__threads_prepare(w);
   if (mss__check_state(w, false, NULL) != MSS_OK) return mss__refused(w, MSS_ERR_BAD_STATE);
   hmax = safety * mss__max_stable_dt(w, w->f);
@@ -821,6 +828,21 @@ mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t m
   w->auto_last.substeps = n;
   if (out_substeps) *out_substeps = n;
   return MSS_OK;
+}
+
+mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t max_substeps, int32_t* out_substeps) {
+  unsigned modes;
+  mss_result r;
+  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (!mss__finite(dt) || !(dt > 0.0)) return mss__refuse_auto(w, MSS_ERR_BAD_STEP, dt, safety, max_substeps, 0.0);
+  if (!mss__finite(safety)) return mss__refuse_auto(w, MSS_ERR_NOT_FINITE, dt, safety, max_substeps, 0.0);
+  if (!(safety > 0.0) || safety > 1.0 || max_substeps < 1 || max_substeps > MSS_MAX_SUBSTEPS) {
+    return mss__refuse_auto(w, MSS_ERR_BAD_VALUE, dt, safety, max_substeps, 0.0);
+  }
+  modes = mss__step_modes_enter(w);
+  r = mss__step_auto_run(w, dt, safety, max_substeps, out_substeps);
+  mss__step_modes_leave(w, modes);
+  return r;
 }
 
 mss_result mss_world_step_frame(mss_world* w, double dt, int32_t* out_substeps) {

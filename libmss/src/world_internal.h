@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
+#include "fp_modes.h"
 #include "mss/mss.h"
 #include "pool.h"
 
@@ -200,16 +201,40 @@ struct mss_world {
   mss_interrupt_fn interrupt_fn;
   void* interrupt_user;
   int32_t interrupt_every;
+  /* the floating-point modes of the caller of the step under way (fp_modes.c),
+   * and how many step calls are under way (the automatic step calls step) */
+  unsigned fp_caller;
+  unsigned fp_step;
+  int32_t fp_depth;
 
   /* the message of the last call on this world that failed (errors.c) */
   char last_error[MSS_ERROR_MESSAGE_MAX];
 };
 
+/* A step's floating-point modes (fp_modes.h) around a step call, the
+ * caller's kept for the interrupt callback. */
+static inline unsigned mss__step_modes_enter(mss_world* w) {
+  const unsigned caller = mss__fp_modes_set(w->s.def.flush_subnormals);
+  if (w->fp_depth++ == 0) w->fp_caller = caller;
+  w->fp_step = mss__fp_modes_get();
+  return caller;
+}
+static inline void mss__step_modes_leave(mss_world* w, unsigned caller) {
+  w->fp_depth--;
+  mss__fp_modes_restore(caller);
+}
+
 /* The sub-step loops of step.c: true when the interrupt callback, asked
  * before sub-step s whenever s is a positive multiple of interrupt_every,
- * says stop. */
+ * says stop. The callback is the caller's code: it runs under the caller's
+ * floating-point modes. */
 static inline bool mss__interrupted(const mss_world* w, int32_t s) {
-  return w->interrupt_fn && s > 0 && s % w->interrupt_every == 0 && w->interrupt_fn(w->interrupt_user);
+  bool stop;
+  if (!w->interrupt_fn || s <= 0 || s % w->interrupt_every != 0) return false;
+  mss__fp_modes_restore(w->fp_caller);
+  stop = w->interrupt_fn(w->interrupt_user) != 0;
+  mss__fp_modes_restore(w->fp_step);
+  return stop;
 }
 
 /* Any edit changes the energy the sources can give: the guard re-arms. */

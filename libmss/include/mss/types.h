@@ -121,7 +121,9 @@ typedef struct mss_walls {
   X(auto_substeps, MSS_SETTING_BOOL, false, 0, 1, 0, 0, "", \
     "mss_world_step_frame picks the count itself (mss_world_step_auto at its default safety and cap)") \
   X(threads, MSS_SETTING_INT32, 1, 0, MSS_THREADS_MAX, 0, MSS_SETTING_RUNTIME, "", \
-    "threads a step uses (0: one per core); every count gives the same bits, and a world of fewer than MSS_PARALLEL_MIN_SPRINGS springs steps on one")
+    "threads a step uses (0: one per core); every count gives the same bits, and a world of fewer than MSS_PARALLEL_MIN_SPRINGS springs steps on one") \
+  X(flush_subnormals, MSS_SETTING_BOOL, true, 0, 1, 0, 0, "", \
+    "a step reads and makes numbers below 2.2e-308 in magnitude as 0 (x86's FTZ and DAZ; other CPUs keep their modes); off: IEEE subnormals")
 
 /* The C type of each kind of setting. */
 #define MSS_SETTING_CTYPE_MSS_SETTING_INT32 int32_t
