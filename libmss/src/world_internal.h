@@ -201,8 +201,9 @@ struct mss_world {
   mss_interrupt_fn interrupt_fn;
   void* interrupt_user;
   int32_t interrupt_every;
-  /* the floating-point modes of the caller of the step under way (fp_modes.c),
-   * and how many step calls are under way (the automatic step calls step) */
+  /* the floating-point modes of the caller of the step under way and the
+   * step's own (fp_modes.c), and how many step calls are under way (the
+   * automatic step calls step) */
   unsigned fp_caller;
   unsigned fp_step;
   int32_t fp_depth;
