@@ -21,6 +21,12 @@
  * the first sub-step's force). One pass with no early exit, so the compiler
  * can vectorise it; the state itself is only read (x0, v0, f and the inverse
  * masses are scratch). */
+/* The copy goes in streaming stores (past the cache: it is read back only
+ * after a failed step) for a world of more than MSS__COPY_CACHED particles;
+ * a smaller one's copy, 32 bytes a particle, at most 512 KiB, is stored
+ * through the cache, which is faster while the whole state is in it
+ * (docs/benchmarks.md, section 2). */
+#define MSS__COPY_CACHED 16384
 typedef struct mss__check_job {
   mss_world* w;
   bool keep;
@@ -29,14 +35,14 @@ typedef struct mss__check_job {
 } mss__check_job;
 
 #if defined(MSS__WIDE)
-/* The check, four particles at a time in AVX-512 (rows) and AVX (the
- * particles' own values) registers, where the CPU has them; the same
- * results as the scalar loop: the same refusals, inverse masses, copies and
- * external forces (the same operations, lane by lane). Returns the first
- * particle it left. */
-__attribute__((target("avx512f"))) static int32_t mss__check_quads(const mss_world* w, int32_t i0, int32_t i1,
-                                                                  bool keep, bool damped, uint64_t* bad_out,
-                                                                  uint64_t* moving_out) {
+/* The check, eight particles at a time in AVX-512 registers, where the CPU
+ * has them: the particles' own values (mass, radius, flag) one per lane,
+ * their rows (x, v) in two registers each; the same results as the scalar
+ * loop: the same refusals, inverse masses, copies and external forces (the
+ * same operations, lane by lane). Returns the first particle it left. */
+__attribute__((target("avx512f"))) static int32_t mss__check_wide(const mss_world* w, int32_t i0, int32_t i1,
+                                                                 bool keep, bool damped, bool stream,
+                                                                 uint64_t* bad_out, uint64_t* moving_out) {
   const double* restrict x = w->s.x;
   const double* restrict v = w->s.v;
   const double* restrict mass = w->s.mass;
@@ -48,68 +54,91 @@ __attribute__((target("avx512f"))) static int32_t mss__check_quads(const mss_wor
   double* restrict f = w->f;
   const mss__limits lim = mss__limits_of(&w->s.def);
   const mss__external ext = mss__external_of(w);
-  const __m512i spread = _mm512_set_epi64(3, 3, 2, 2, 1, 1, 0, 0);
-  const __m256d zero4 = _mm256_setzero_pd(), one4 = _mm256_set1_pd(1.0), two4 = _mm256_set1_pd(2.0);
-  const __m256d gmax = _mm256_set1_pd(lim.gmax), dmax = _mm256_set1_pd(MSS__DBL_MAX), room = _mm256_set1_pd(lim.room);
-  const __m512d zero8 = _mm512_setzero_pd(), cp = _mm512_set1_pd(ext.cp);
+  /* the lanes of the rows' unpacked halves: particles (0, 4, 1, 5, 2, 6, 3, 7) */
+  const __m512i unpacked = _mm512_set_epi64(7, 3, 6, 2, 5, 1, 4, 0);
+  const __m512i low = _mm512_set_epi64(3, 3, 2, 2, 1, 1, 0, 0), high = _mm512_set_epi64(7, 7, 6, 6, 5, 5, 4, 4);
+  const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), two = _mm512_set1_pd(2.0);
+  const __m512d gmax = _mm512_set1_pd(lim.gmax), dmax = _mm512_set1_pd(MSS__DBL_MAX), room = _mm512_set1_pd(lim.room);
+  const __m512d cp = _mm512_set1_pd(ext.cp);
   const __m512d g = _mm512_set_pd(ext.gy, ext.gx, ext.gy, ext.gx, ext.gy, ext.gx, ext.gy, ext.gx);
-  const __m256i one_i = _mm256_set1_epi64x(1), zero_i = _mm256_setzero_si256();
-  __m256d badv = _mm256_setzero_pd();
-  __m256i badi = _mm256_setzero_si256();
-  __mmask8 badk = 0;
-  uint64_t moving = 0;
+  const __m512i flag_max = _mm512_set1_epi64(1);
+  __mmask8 bad = 0, moving = 0;
   int32_t i;
-  for (i = i0; i + 3 < i1; i += 4) {
-    const __m512d X = _mm512_loadu_pd(x + 2 * i), V = _mm512_loadu_pd(v + 2 * i);
-    const __m256d m = _mm256_loadu_pd(mass + i), r = _mm256_loadu_pd(radius + i);
-    const __m256d im = _mm256_div_pd(one4, m); /* infinite for a subnormal mass */
-    uint32_t nb;
-    __m256i nail;
-    unsigned vm, nm, q;
-    memcpy(&nb, nailed + i, sizeof nb);
-    nail = _mm256_cvtepu8_epi64(_mm_cvtsi32_si128((int)nb));
+  for (i = i0; i + 7 < i1; i += 8) {
+    const __m512d X0 = _mm512_loadu_pd(x + 2 * i), X1 = _mm512_loadu_pd(x + 2 * i + 8);
+    const __m512d V0 = _mm512_loadu_pd(v + 2 * i), V1 = _mm512_loadu_pd(v + 2 * i + 8);
+    const __m512d m = _mm512_loadu_pd(mass + i), r = _mm512_loadu_pd(radius + i);
+    const __m512d im = _mm512_div_pd(one, m); /* infinite for a subnormal mass */
+    const __m512i nail = _mm512_cvtepu8_epi64(_mm_loadl_epi64((const __m128i*)(const void*)(nailed + i)));
+    const __m512i u0 = _mm512_castpd_si512(V0), u1 = _mm512_castpd_si512(V1);
     /* q * 0 is 0 for finite q and NaN for NaN or infinity */
-    badk |= _mm512_cmp_pd_mask(_mm512_add_pd(_mm512_mul_pd(X, zero8), _mm512_mul_pd(V, zero8)), zero8, _CMP_NEQ_UQ);
-    badv = _mm256_or_pd(badv, _mm256_cmp_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(m, zero4), _mm256_mul_pd(r, zero4)),
-                                                          _mm256_mul_pd(im, zero4)),
-                                            zero4, _CMP_NEQ_UQ));
-    /* m > 0, r >= 0 (NaN fails both), the weight, the fit in the box */
-    badv = _mm256_or_pd(badv, _mm256_cmp_pd(m, zero4, _CMP_NGT_UQ));
-    badv = _mm256_or_pd(badv, _mm256_cmp_pd(r, zero4, _CMP_NGE_UQ));
-    badv = _mm256_or_pd(badv, _mm256_cmp_pd(_mm256_mul_pd(m, gmax), dmax, _CMP_NLE_UQ));
-    badv = _mm256_or_pd(badv, _mm256_cmp_pd(_mm256_mul_pd(two4, r), room, _CMP_NLT_UQ));
-    badi = _mm256_or_si256(badi, _mm256_cmpgt_epi64(nail, one_i)); /* a flag 0 or 1 */
-    _mm256_storeu_pd(inv_mass + i, _mm256_and_pd(im, _mm256_castsi256_pd(_mm256_cmpeq_epi64(nail, zero_i))));
-    /* a nailed particle with a velocity other than +0 */
-    vm = _mm512_test_epi64_mask(_mm512_castpd_si512(V), _mm512_castpd_si512(V));
-    nm = (unsigned)_mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(nail, zero_i)));
-    for (q = 0; q < 4; q++) moving |= (uint64_t)((nm >> q) & ((vm >> (2 * q)) | (vm >> (2 * q + 1))) & 1u);
+    const __m512d rows = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(X0, zero), _mm512_mul_pd(X1, zero)),
+                                       _mm512_add_pd(_mm512_mul_pd(V0, zero), _mm512_mul_pd(V1, zero)));
+    const __m512d own = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(m, zero), _mm512_mul_pd(r, zero)),
+                                      _mm512_mul_pd(im, zero));
+    bad |= _mm512_cmp_pd_mask(rows, zero, _CMP_NEQ_UQ) | _mm512_cmp_pd_mask(own, zero, _CMP_NEQ_UQ);
+    /* m > 0, r >= 0 (NaN fails both), a flag 0 or 1, the weight, the fit in the box */
+    bad |= _mm512_cmp_pd_mask(m, zero, _CMP_NGT_UQ) | _mm512_cmp_pd_mask(r, zero, _CMP_NGE_UQ);
+    bad |= _mm512_cmpgt_epu64_mask(nail, flag_max);
+    bad |= _mm512_cmp_pd_mask(_mm512_mul_pd(m, gmax), dmax, _CMP_NLE_UQ);
+    bad |= _mm512_cmp_pd_mask(_mm512_mul_pd(two, r), room, _CMP_NLT_UQ);
+    _mm512_storeu_pd(inv_mass + i, _mm512_maskz_mov_pd(_mm512_testn_epi64_mask(nail, nail), im));
+    /* a nailed particle with a velocity other than +0: the bits of vx | vy
+     * of each particle, in the unpacked lanes' order */
+    {
+      const __m512i pinned = _mm512_permutexvar_epi64(unpacked, nail);
+      const __m512i speed = _mm512_or_si512(_mm512_unpacklo_epi64(u0, u1), _mm512_unpackhi_epi64(u0, u1));
+      moving |= _mm512_test_epi64_mask(pinned, pinned) & _mm512_test_epi64_mask(speed, speed);
+    }
     if (keep) {
-      const __m512d mg = _mm512_mul_pd(_mm512_permutexvar_pd(spread, _mm512_castpd256_pd512(m)), g);
-      const __m256d xl = _mm512_castpd512_pd256(X), xh = _mm512_extractf64x4_pd(X, 1);
-      const __m256d vl = _mm512_castpd512_pd256(V), vh = _mm512_extractf64x4_pd(V, 1);
-      /* the copy in streaming stores, as the scalar loop (16-byte rows) */
-      _mm_stream_pd(x0 + 2 * i, _mm256_castpd256_pd128(xl));
-      _mm_stream_pd(x0 + 2 * i + 2, _mm256_extractf128_pd(xl, 1));
-      _mm_stream_pd(x0 + 2 * i + 4, _mm256_castpd256_pd128(xh));
-      _mm_stream_pd(x0 + 2 * i + 6, _mm256_extractf128_pd(xh, 1));
-      _mm_stream_pd(v0 + 2 * i, _mm256_castpd256_pd128(vl));
-      _mm_stream_pd(v0 + 2 * i + 2, _mm256_extractf128_pd(vl, 1));
-      _mm_stream_pd(v0 + 2 * i + 4, _mm256_castpd256_pd128(vh));
-      _mm_stream_pd(v0 + 2 * i + 6, _mm256_extractf128_pd(vh, 1));
-      _mm512_storeu_pd(f + 2 * i, damped ? _mm512_sub_pd(mg, _mm512_mul_pd(cp, V)) : mg);
+      const __m512d q[4] = {X0, X1, V0, V1};
+      double* const to[4] = {x0 + 2 * i, x0 + 2 * i + 8, v0 + 2 * i, v0 + 2 * i + 8};
+      int c;
+      for (c = 0; c < 4; c++) {
+        if (stream) {
+          /* streaming stores of the 16-byte rows, as the scalar loop */
+          const __m256d lo = _mm512_castpd512_pd256(q[c]), hi = _mm512_extractf64x4_pd(q[c], 1);
+          _mm_stream_pd(to[c], _mm256_castpd256_pd128(lo));
+          _mm_stream_pd(to[c] + 2, _mm256_extractf128_pd(lo, 1));
+          _mm_stream_pd(to[c] + 4, _mm256_castpd256_pd128(hi));
+          _mm_stream_pd(to[c] + 6, _mm256_extractf128_pd(hi, 1));
+        } else {
+          _mm512_storeu_pd(to[c], q[c]);
+        }
+      }
+      {
+        const __m512d mg0 = _mm512_mul_pd(_mm512_permutexvar_pd(low, m), g);
+        const __m512d mg1 = _mm512_mul_pd(_mm512_permutexvar_pd(high, m), g);
+        _mm512_storeu_pd(f + 2 * i, damped ? _mm512_sub_pd(mg0, _mm512_mul_pd(cp, V0)) : mg0);
+        _mm512_storeu_pd(f + 2 * i + 8, damped ? _mm512_sub_pd(mg1, _mm512_mul_pd(cp, V1)) : mg1);
+      }
     }
   }
-  *bad_out |= (uint64_t)(badk != 0) | (uint64_t)(_mm256_movemask_pd(badv) != 0) |
-              (uint64_t)(_mm256_movemask_pd(_mm256_castsi256_pd(badi)) != 0);
-  *moving_out |= moving;
+  *bad_out |= (uint64_t)(bad != 0);
+  *moving_out |= (uint64_t)(moving != 0);
   return i;
 }
 #endif
 
-/* keep and damped (ext.damped) are constants of each instance */
+/* One row (x and y) of the copy: in a streaming store where asked and the
+ * CPU has them (the rows are 16-byte aligned), else through the cache. */
+static inline void mss__copy_row(double* restrict to, const double* restrict from, bool stream) {
+#if defined(__SSE2__) && !defined(MSS_NO_SIMD)
+  if (stream) {
+    _mm_stream_pd(to, _mm_loadu_pd(from));
+    return;
+  }
+#else
+  (void)stream;
+#endif
+  to[0] = from[0];
+  to[1] = from[1];
+}
+
+/* keep, damped (ext.damped) and stream (the copy past the cache) are
+ * constants of each instance */
 static inline void mss__check_range(mss__check_job* job, int32_t part, int32_t i0, int32_t i1, bool keep,
-                                    bool damped) {
+                                    bool damped, bool stream) {
   const mss_world* w = job->w;
   const double* restrict x = w->s.x;
   const double* restrict v = w->s.v;
@@ -125,7 +154,7 @@ static inline void mss__check_range(mss__check_job* job, int32_t part, int32_t i
   uint64_t bad = 0, moving = 0;
   int32_t i = i0;
 #if defined(MSS__WIDE)
-  if (i1 - i0 >= 4 && mss__simd_wide()) i = mss__check_quads(w, i0, i1, keep, damped, &bad, &moving);
+  if (i1 - i0 >= 8 && mss__simd_wide()) i = mss__check_wide(w, i0, i1, keep, damped, stream, &bad, &moving);
 #endif
   for (; i < i1; i++) {
     const double m = mass[i], r = radius[i];
@@ -145,23 +174,14 @@ static inline void mss__check_range(mss__check_job* job, int32_t part, int32_t i
     memcpy(&uy, &v[2 * i + 1], sizeof uy);
     moving |= (uint64_t)(nail != 0) & (uint64_t)((ux | uy) != 0);
     if (keep) {
-#if defined(__SSE2__) && !defined(MSS_NO_SIMD)
-      /* the copy is read back only after a failed step: streaming stores
-       * keep it out of the cache (the rows are 16-byte aligned) */
-      _mm_stream_pd(x0 + 2 * i, _mm_loadu_pd(x + 2 * i));
-      _mm_stream_pd(v0 + 2 * i, _mm_loadu_pd(v + 2 * i));
-#else
-      x0[2 * i] = x[2 * i];
-      x0[2 * i + 1] = x[2 * i + 1];
-      v0[2 * i] = v[2 * i];
-      v0[2 * i + 1] = v[2 * i + 1];
-#endif
+      mss__copy_row(x0 + 2 * i, x + 2 * i, stream);
+      mss__copy_row(v0 + 2 * i, v + 2 * i, stream);
       f[2 * i] = damped ? m * ext.gx - ext.cp * v[2 * i] : m * ext.gx;
       f[2 * i + 1] = damped ? m * ext.gy - ext.cp * v[2 * i + 1] : m * ext.gy;
     }
   }
 #if defined(__SSE2__) && !defined(MSS_NO_SIMD)
-  if (keep) _mm_sfence(); /* the streamed copy visible before the step goes on */
+  if (keep && stream) _mm_sfence(); /* the streamed copy visible before the step goes on */
 #endif
   job->bad[part] = bad;
   job->moving_nail[part] = moving;
@@ -170,13 +190,20 @@ static inline void mss__check_range(mss__check_job* job, int32_t part, int32_t i
 MSS__CLONES static void mss__check_part(void* context, int32_t part, int32_t parts) {
   mss__check_job* job = context;
   int32_t i0, i1;
+  const bool stream = job->w->s.n_particles > MSS__COPY_CACHED;
   mss__part_range(job->w->s.n_particles, part, parts, &i0, &i1);
   if (!job->keep) {
-    mss__check_range(job, part, i0, i1, false, false);
+    mss__check_range(job, part, i0, i1, false, false, false);
   } else if (mss__external_of(job->w).damped) {
-    mss__check_range(job, part, i0, i1, true, true);
+    if (stream) {
+      mss__check_range(job, part, i0, i1, true, true, true);
+    } else {
+      mss__check_range(job, part, i0, i1, true, true, false);
+    }
+  } else if (stream) {
+    mss__check_range(job, part, i0, i1, true, false, true);
   } else {
-    mss__check_range(job, part, i0, i1, true, false);
+    mss__check_range(job, part, i0, i1, true, false, false);
   }
 }
 

@@ -217,34 +217,37 @@ static void step_rejects_bad_arguments_and_bad_state(void** state) {
  * the settings d with room for exactly them */
 static mss_world* row_of_particles(mss_world_def d, int32_t n) {
   mss_world* w = NULL;
+  double* xy = malloc(2 * (size_t)n * sizeof *xy);
   int32_t i;
+  assert_non_null(xy);
   d.particle_capacity = n;
   MSS_ASSERT_OK(mss_world_create(&d, &w));
   for (i = 0; i < n; i++) {
-    mss_particle_def p = mss_default_particle_def();
-    p.x = -1.0 + 0.15 * i;
-    p.y = 0.5;
-    MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+    xy[2 * i] = -1.0 + 0.15 * i;
+    xy[2 * i + 1] = 0.5;
   }
+  MSS_ASSERT_OK(mss_world_add_particles(w, n, xy, NULL, NULL, NULL, NULL, NULL));
+  free(xy);
   return w;
 }
 
-/* A step that goes non-finite returns UNSTABLE and restores the state from
- * before that step: the specification's K = 10 at one sub-step, without walls
- * (inside walls the blow-up stays finite: the box bounds every length). */
-/* The state check runs four particles at a time where the CPU has AVX-512,
+/* The state check runs eight particles at a time where the CPU has AVX-512,
  * and one at a time for the rest (step.c): each bad value a user can write
- * through the state arrays, at every index of a 13-particle world (three
- * groups of four and one left over), is refused with the world's hash
+ * through the state arrays, at every index of a 13-particle world (a group
+ * of eight and five left over), is refused with the world's hash
  * unchanged, and the world steps again once it is put back. A nailed
- * particle's velocity, even -0, is made +0 by the step. Expected: BAD_STATE
- * for every case (step.c's rules: finite x and v, m > 0 with a finite
+ * particle's velocity, even -0, is made +0 by the step. All of it with
+ * flush_subnormals on and off: with it on, the step reads a subnormal mass
+ * as 0 (m > 0 refuses it), with it off only its infinite inverse does.
+ * Expected: BAD_STATE for every case (step.c's rules: finite x and v, m > 0 with a finite
  * inverse and a finite weight, r >= 0 fitting the walls, a flag 0 or 1). */
-static void every_bad_value_at_every_index_is_refused(void** state) {
+static void bad_values_refused(bool flush) {
   enum { N = 13 };
-  mss_world* w = row_of_particles(mss_default_world_def(), N);
+  mss_world_def d = mss_default_world_def();
+  mss_world* w;
   int32_t i, kind;
-  (void)state;
+  d.flush_subnormals = flush;
+  w = row_of_particles(d, N);
   MSS_ASSERT_OK(mss_world_step(w, 0.01, 1));
   for (i = 0; i < N; i++) {
     for (kind = 0; kind < 14; kind++) {
@@ -272,7 +275,9 @@ static void every_bad_value_at_every_index_is_refused(void** state) {
         default: nailed[i] = 2; break;
       }
       before = mss_world_hash(w);
-      if (mss_world_step(w, 0.01, 1) != MSS_ERR_BAD_STATE) fail_msg("particle %d, bad value %d: not refused", i, kind);
+      if (mss_world_step(w, 0.01, 1) != MSS_ERR_BAD_STATE) {
+        fail_msg("flush_subnormals %d, particle %d, bad value %d: not refused", (int)flush, i, kind);
+      }
       assert_true(mss_world_hash(w) == before);
       x[2 * i] = sx;
       x[2 * i + 1] = sy;
@@ -297,6 +302,12 @@ static void every_bad_value_at_every_index_is_refused(void** state) {
   mss_world_destroy(w);
 }
 
+static void every_bad_value_at_every_index_is_refused(void** state) {
+  (void)state;
+  bad_values_refused(true);
+  bad_values_refused(false);
+}
+
 /* A step whose end state has an infinite kinetic or gravity energy, m |v|^2
  * or m g . x, though every position and velocity in it is finite, returns
  * UNSTABLE with the state put back. Semi-implicit Euler takes this probe in
@@ -308,14 +319,15 @@ static void every_bad_value_at_every_index_is_refused(void** state) {
  * vx = vy = 1e154, each square finite (1e308) and their sum not (2e308 >
  * DBL_MAX), so the energy must be taken of the sum, as the pass does; and
  * x = y = 1e308 under g = (-1.5, -1.5), each of gx x and gy y finite and
- * their sum not. Expected: UNSTABLE and
- * the hash unchanged for both integrators, and an OK step once the value is
- * put back. */
-static void an_infinite_energy_after_the_step_is_undone_at_every_index(void** state) {
-  enum { N = 13 };
+ * their sum not. The state put back is the check's copy, kept through the
+ * cache in a small world and in streaming stores in a large one (step.c,
+ * MSS__COPY_CACHED): so the same cases at the first and last indices, and
+ * around the middle and the end of the groups of eight, of 131085
+ * particles (a 4 MiB copy). Expected: UNSTABLE and the hash unchanged for
+ * both integrators, and an OK step once the value is put back. */
+static void undo_infinite_energy(int32_t n, const int32_t* indices, int32_t count) {
   const mss_integrator integrators[2] = {MSS_SEMI_IMPLICIT, MSS_EULER};
-  int32_t g, i, kind;
-  (void)state;
+  int32_t g, c, kind;
   for (g = 0; g < 2; g++) {
     mss_world_def d = mss_default_world_def();
     mss_world* w;
@@ -323,9 +335,10 @@ static void an_infinite_energy_after_the_step_is_undone_at_every_index(void** st
     d.gravity[0] = -1.5;
     d.gravity[1] = -1.5;
     d.integrator = integrators[g];
-    w = row_of_particles(d, N);
+    w = row_of_particles(d, n);
     MSS_ASSERT_OK(mss_world_step(w, 0.01, 2));
-    for (i = 0; i < N; i++) {
+    for (c = 0; c < count; c++) {
+      const int32_t i = indices[c];
       for (kind = 0; kind < 2; kind++) {
         double* x = mss_world_positions(w);
         double* v = mss_world_velocities(w);
@@ -342,8 +355,8 @@ static void an_infinite_energy_after_the_step_is_undone_at_every_index(void** st
         before = mss_world_hash(w);
         r = mss_world_step(w, 0.01, 2);
         if (r != MSS_ERR_UNSTABLE) {
-          fail_msg("%s, particle %d, case %d: %s, not UNSTABLE", mss_integrator_name(integrators[g]), i, kind,
-                   mss_result_name(r));
+          fail_msg("%s, %d particles, particle %d, case %d: %s, not UNSTABLE", mss_integrator_name(integrators[g]),
+                   n, i, kind, mss_result_name(r));
         }
         assert_true(mss_world_hash(w) == before);
         x[2 * i] = sx;
@@ -357,6 +370,19 @@ static void an_infinite_energy_after_the_step_is_undone_at_every_index(void** st
   }
 }
 
+static void an_infinite_energy_after_the_step_is_undone_at_every_index(void** state) {
+  enum { N = 13, LARGE = 131085 };
+  const int32_t large[8] = {0, 7, 65535, 65536, 131071, 131072, 131079, LARGE - 1};
+  int32_t every[N], i;
+  (void)state;
+  for (i = 0; i < N; i++) every[i] = i;
+  undo_infinite_energy(N, every, N);
+  undo_infinite_energy(LARGE, large, 8);
+}
+
+/* A step that goes non-finite returns UNSTABLE and restores the state from
+ * before that step: the specification's K = 10 at one sub-step, without walls
+ * (inside walls the blow-up stays finite: the box bounds every length). */
 static void unstable_step_restores_previous_state(void** state) {
   mss_world* w = mss_test_default_scene();
   int s, seen = 0;
