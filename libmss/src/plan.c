@@ -16,7 +16,8 @@
  * rest length, taken again from the world's arrays after every edit
  * (mss__plan_refresh). Part r takes the springs [part_j[r], part_j[r + 1]),
  * cut at chunk starts near an even split, and goes through them in blocks of
- * MSS__BLOCK, scattering each spring's force into its two ends. A particle's
+ * at most MSS__BLOCK (cut where they leave the runs no extra remainder,
+ * mss__block_cut), scattering each spring's force into its two ends. A particle's
  * owner is the part of its first spring (part 0 for a particle without
  * springs); it is interior when all its springs are in that part, and then
  * its whole sum is formed by that one thread, in the plan's order, and the step
@@ -37,13 +38,13 @@
 
 void mss__plan_changed(mss_world* w) { w->plan.valid = false; }
 
-/* the part of plan spring j: the last part starting at or before it (a
- * binary search of part_j; empty parts are skipped over) */
-static int32_t mss__part_of(const mss__plan* pl, int32_t j) {
-  int32_t lo = 0, hi = pl->parts; /* part_j[lo] <= j < part_j[hi] */
+/* The last of the ranges [start[q], start[q + 1]), q in [lo, hi), starting
+ * at or before spring j (start[lo] <= j < start[hi]): a binary search, which
+ * skips over empty ranges. */
+static int32_t mss__range_of(const int32_t* start, int32_t lo, int32_t hi, int32_t j) {
   while (hi - lo > 1) {
     const int32_t mid = lo + (hi - lo) / 2;
-    if (pl->part_j[mid] <= j) {
+    if (start[mid] <= j) {
       lo = mid;
     } else {
       hi = mid;
@@ -51,6 +52,9 @@ static int32_t mss__part_of(const mss__plan* pl, int32_t j) {
   }
   return lo;
 }
+
+/* the part of plan spring j */
+static int32_t mss__part_of(const mss__plan* pl, int32_t j) { return mss__range_of(pl->part_j, 0, pl->parts, j); }
 
 /* The parts' first springs: cut at the chunk starts nearest to an even
  * split, so that only particles near a cut have springs in two parts (a
@@ -144,6 +148,27 @@ static bool mss__plan_slots(mss_world* w, int32_t parts, const int32_t* first) {
   return true;
 }
 
+/* Spring j continues a run: both its ends one past the previous spring's. */
+static bool mss__unit_step(const int32_t* e, int32_t j) {
+  return e[2 * j] == e[2 * j - 2] + 1 && e[2 * j + 1] == e[2 * j - 1] + 1;
+}
+
+/* Where the block starting at spring j ends, near the cut c: at c, unless c
+ * falls inside a run (springs with unit steps of both ends), which the
+ * springs loop takes eight at a time from its first spring in the block.
+ * Then at a multiple of eight from there, so that the cut leaves the run no
+ * extra remainder; or, where that would leave the block too short a piece
+ * of the run to be one (MSS__RUN), before the run. Either way the block
+ * holds at least MSS__BLOCK - MSS__RUN springs. The blocks change no
+ * sum, only when each particle's integration comes (this file's opening comment). */
+static int32_t mss__block_cut(const int32_t* e, int32_t j, int32_t c) {
+  int32_t start = c;
+  if (!mss__unit_step(e, c)) return c;
+  while (start > j && mss__unit_step(e, start)) start--;
+  if (start == j) return j + (c - j) / 8 * 8;
+  return c - start < MSS__RUN ? start : start + (c - start) / 8 * 8;
+}
+
 /* The blocks of each part and the intervals of interior particles each one
  * completes. */
 static void mss__plan_blocks(mss_world* w, int32_t parts, const int32_t* first, const int32_t* last) {
@@ -159,7 +184,7 @@ static void mss__plan_blocks(mss_world* w, int32_t parts, const int32_t* first, 
     j = lo;
     do { /* at least one block per part, so a part without springs still has one */
       pl->block_j[g++] = j;
-      j = hi - j > MSS__BLOCK ? j + MSS__BLOCK : hi;
+      j = hi - j > MSS__BLOCK ? mss__block_cut(pl->ends, j, j + MSS__BLOCK) : hi;
     } while (j < hi);
   }
   pl->part_block[parts] = g;
@@ -175,7 +200,7 @@ static void mss__plan_blocks(mss_world* w, int32_t parts, const int32_t* first, 
         pl->scratch[p] = -1;
         continue;
       }
-      b = pl->part_block[owner] + (last[p] - pl->block_j[pl->part_block[owner]]) / MSS__BLOCK;
+      b = mss__range_of(pl->block_j, pl->part_block[owner], pl->part_block[owner + 1], last[p]);
     }
     pl->scratch[p] = b;
     at[b + 1]++;
@@ -380,7 +405,9 @@ void mss__plan_free(mss_world* w) {
 bool mss__plan_alloc(mss_world* w) {
   mss__plan* pl = &w->plan;
   const size_t rows_p = (size_t)w->s.particle_rows, rows_s = (size_t)w->s.spring_rows;
-  const size_t blocks = rows_s / MSS__BLOCK + MSS_THREADS_MAX + 2;
+  /* a block but the last of its part holds at least MSS__BLOCK - MSS__RUN
+   * springs (mss__block_cut) */
+  const size_t blocks = rows_s / (MSS__BLOCK - MSS__RUN) + MSS_THREADS_MAX + 2;
   memset(pl, 0, sizeof *pl);
   pl->block_j = malloc((blocks + 1) * sizeof(int32_t));
   pl->block_iv = malloc((blocks + 1) * sizeof(int32_t));

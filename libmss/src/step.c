@@ -487,7 +487,7 @@ typedef struct mss__semi_implicit_job {
 } mss__semi_implicit_job;
 
 /* One part of the plan's sub-step (one thread's): its springs in blocks
- * (MSS__BLOCK), each followed by the integration of the interior particles
+ * (of at most MSS__BLOCK springs), each followed by the integration of the interior particles
  * it completed, while their rows are in the cache. Each particle's force is
  * the one-pass scatter's sum, so neither the blocks nor the parts change a
  * bit (plan.c). */

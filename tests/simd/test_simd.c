@@ -121,11 +121,19 @@ static void plan_forces(mss_world* w, int32_t parts, int scalar) {
   }
 }
 
-static long runs_seen = 0;
+static long runs_seen = 0, cuts_in_runs = 0;
+
+/* Spring j's ends both one past spring j - 1's: j continues a run. */
+static int continues_run(const mss__plan* pl, int32_t j) {
+  return pl->ends[2 * j] == pl->ends[2 * j - 2] + 1 && pl->ends[2 * j + 1] == pl->ends[2 * j - 1] + 1;
+}
 
 /* Every particle once: in an interval of a block of its owner's part at or
  * after its last spring, or in the boundary list (with a spring outside the
- * owner's part). */
+ * owner's part). Each block at most MSS__BLOCK springs and, but the last of
+ * its part, at least MSS__BLOCK - MSS__RUN; a cut inside a run at a multiple
+ * of eight springs from the run's first spring in the block, so the block
+ * leaves the loop of eight no remainder there (plan.c, mss__block_cut). */
 static void check_plan(const mss_world* w) {
   const mss__plan* pl = &w->plan;
   const int32_t n = w->s.n_particles, m = w->s.n_springs;
@@ -136,7 +144,17 @@ static void check_plan(const mss_world* w) {
     const int32_t lo = pl->part_j[r];
     assert_int_equal(pl->block_j[pl->part_block[r]], lo);
     for (g = pl->part_block[r]; g < pl->part_block[r + 1]; g++) {
-      assert_true(pl->block_j[g + 1] - pl->block_j[g] <= MSS__BLOCK);
+      const int32_t cut = pl->block_j[g + 1];
+      assert_true(cut - pl->block_j[g] <= MSS__BLOCK);
+      if (g + 1 < pl->part_block[r + 1]) {
+        assert_true(cut - pl->block_j[g] >= MSS__BLOCK - MSS__RUN);
+        if (continues_run(pl, cut)) {
+          int32_t start = cut - 1;
+          while (start > pl->block_j[g] && continues_run(pl, start)) start--;
+          assert_int_equal((cut - start) % 8, 0);
+          cuts_in_runs++;
+        }
+      }
       for (k = pl->block_iv[g]; k < pl->block_iv[g + 1]; k++) {
         for (i = pl->iv[2 * k]; i < pl->iv[2 * k + 1]; i++) {
           seen[i]++;
@@ -157,10 +175,7 @@ static void check_plan(const mss_world* w) {
     runs_seen++;
     assert_true(pl->seg_j[k + 1] - pl->seg_j[k] >= MSS__RUN);
     for (j = pl->seg_j[k]; j < pl->seg_j[k + 1]; j++) {
-      if (j > pl->seg_j[k]) {
-        assert_int_equal(pl->ends[2 * j], pl->ends[2 * j - 2] + 1);
-        assert_int_equal(pl->ends[2 * j + 1], pl->ends[2 * j - 1] + 1);
-      }
+      if (j > pl->seg_j[k]) assert_true(continues_run(pl, j));
       if (pl->parts > 1) {
         assert_int_equal(pl->targets[2 * j], pl->ends[2 * j]);
         assert_int_equal(pl->targets[2 * j + 1], pl->ends[2 * j + 1]);
@@ -195,6 +210,7 @@ static void every_cut_of_the_plan_gives_the_one_thread_sum(void** state) {
     mss_world_destroy(w);
   }
   assert_true(runs_seen > 100); /* the grids' runs were planned and checked */
+  assert_true(cuts_in_runs > 100); /* and blocks cut inside them */
 }
 
 int main(void) {
