@@ -24,8 +24,10 @@
 /* The copy goes in streaming stores (past the cache: it is read back only
  * after a failed step) for a world of more than MSS__COPY_CACHED particles;
  * a smaller one's copy, 32 bytes a particle, at most 512 KiB, is stored
- * through the cache, which is faster while the whole state is in it
- * (docs/benchmarks.md, section 2). */
+ * through the cache, which is faster while the whole state is in it. On the
+ * machine of docs/benchmarks.md the check took 8% of a 100 x 100 step
+ * through the cache against 13% in streaming stores, and 7% against 9% at
+ * 128 x 128; at 180 x 180 and above the streaming stores were faster. */
 #define MSS__COPY_CACHED 16384
 typedef struct mss__check_job {
   mss_world* w;
