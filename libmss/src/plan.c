@@ -206,6 +206,15 @@ static void mss__plan_blocks(mss_world* w, int32_t parts, const int32_t* first, 
     at[b + 1]++;
   }
   for (g = 0; g < blocks; g++) at[g + 1] += at[g];
+  /* what each block needs of the sub-step before: the blocks completing the
+   * ends of its springs (with one part every particle is interior) */
+  for (g = 0; g < blocks; g++) {
+    int32_t j, need = g + 1;
+    for (j = pl->block_j[g]; j < pl->block_j[g + 1]; j++) {
+      need = mss__imax(need, mss__imax(pl->scratch[pl->ends[2 * j]], pl->scratch[pl->ends[2 * j + 1]]) + 1);
+    }
+    pl->block_need[g] = need;
+  }
   /* a stable counting sort, then each block's particles as runs of
    * consecutive indices */
   {
@@ -384,6 +393,7 @@ void mss__plan_free(mss_world* w) {
   mss__plan* pl = &w->plan;
   free(pl->block_j);
   free(pl->block_iv);
+  free(pl->block_need);
   free(pl->iv);
   free(pl->first);
   free(pl->last);
@@ -411,6 +421,7 @@ bool mss__plan_alloc(mss_world* w) {
   memset(pl, 0, sizeof *pl);
   pl->block_j = malloc((blocks + 1) * sizeof(int32_t));
   pl->block_iv = malloc((blocks + 1) * sizeof(int32_t));
+  pl->block_need = malloc((blocks + 1) * sizeof(int32_t));
   pl->iv = malloc(2 * (rows_p + blocks) * sizeof(int32_t));
   pl->first = malloc((rows_p + 1) * sizeof(int32_t));
   pl->last = malloc((rows_p + 1) * sizeof(int32_t));
@@ -422,6 +433,6 @@ bool mss__plan_alloc(mss_world* w) {
   pl->seg_j = malloc((rows_s + blocks + 1) * sizeof(int32_t));
   pl->seg_run = malloc(rows_s + blocks + 1);
   pl->block_seg = malloc((blocks + 1) * sizeof(int32_t));
-  return pl->block_j && pl->block_iv && pl->iv && pl->first && pl->last && pl->scratch && pl->perm && pl->ends &&
+  return pl->block_j && pl->block_iv && pl->block_need && pl->iv && pl->first && pl->last && pl->scratch && pl->perm && pl->ends &&
          pl->k && pl->rest && pl->seg_j && pl->seg_run && pl->block_seg;
 }

@@ -493,31 +493,73 @@ typedef struct mss__semi_implicit_job {
  * it completed, while their rows are in the cache. Each particle's force is
  * the one-pass scatter's sum, so neither the blocks nor the parts change a
  * bit (plan.c). */
+static inline void mss__semi_implicit_block(mss_world* w, double h, int32_t g, bool walls, mss__clearance* c,
+                                            uint64_t* probe) {
+  const mss__plan* pl = &w->plan;
+  int32_t k;
+  mss__spring_segments(w, w->s.x, w->s.v, w->f, pl->parts > 1 ? pl->targets : NULL, pl->block_seg[g],
+                       pl->block_seg[g + 1]);
+  for (k = pl->block_iv[g]; k < pl->block_iv[g + 1]; k++) {
+    if (walls) {
+      mss__semi_implicit_range(w, h, pl->iv[2 * k], pl->iv[2 * k + 1], true, c, probe);
+    } else {
+      mss__semi_implicit_range(w, h, pl->iv[2 * k], pl->iv[2 * k + 1], false, c, probe);
+    }
+  }
+}
+
 MSS__CLONES static void mss__semi_implicit_part(void* context, int32_t part, int32_t parts) {
   mss__semi_implicit_job* job = context;
   mss_world* w = job->w;
   const mss__plan* pl = &w->plan;
-  const int32_t* targets = pl->parts > 1 ? pl->targets : NULL;
   const bool walls = w->s.def.has_walls;
   mss__clearance c;
   uint64_t bad = 0;
-  uint64_t* probe = job->probe ? &bad : NULL;
-  int32_t g, k;
+  int32_t g;
   (void)parts;
   c.lox = c.loy = c.hix = c.hiy = INFINITY;
   mss__slots_clear(w, w->f, part);
   for (g = pl->part_block[part]; g < pl->part_block[part + 1]; g++) {
-    mss__spring_segments(w, w->s.x, w->s.v, w->f, targets, pl->block_seg[g], pl->block_seg[g + 1]);
-    for (k = pl->block_iv[g]; k < pl->block_iv[g + 1]; k++) {
-      if (walls) {
-        mss__semi_implicit_range(w, job->h, pl->iv[2 * k], pl->iv[2 * k + 1], true, &c, probe);
-      } else {
-        mss__semi_implicit_range(w, job->h, pl->iv[2 * k], pl->iv[2 * k + 1], false, &c, probe);
-      }
-    }
+    mss__semi_implicit_block(w, job->h, g, walls, &c, job->probe ? &bad : NULL);
   }
   job->part[part] = c;
   job->bad[part] = bad;
+}
+
+/* A wave: count sub-steps of semi-implicit Euler (at most MSS__WAVE) in
+ * one sweep over the blocks of a plan of one part, for a world without
+ * walls (whose rule, where some particle reaches one, runs over the whole
+ * state after a sub-step). Sub-step q + 1 runs block g as soon as sub-step
+ * q has run the blocks that complete the ends of its springs
+ * (block_need[g]), so each block's springs and particles serve all the
+ * wave's sub-steps while they are in the cache, instead of one sub-step
+ * per sweep over the whole state. Every block of every sub-step reads and
+ * writes what it reads and writes sub-step by sub-step, so not a bit
+ * changes: a spring reads its ends before their integration in its own
+ * sub-step and after it in the sub-step before, and one sub-step at a time
+ * sums into each particle's force. Sub-step q runs a block at most once per
+ * round, so it stays at about its need behind sub-step q - 1 and the wave's
+ * rows stay few. With last set, the last sub-step takes the finite probe
+ * (*bad). On the machine of docs/benchmarks.md four sub-steps in flight
+ * gave 1000 x 1000 3.3 to 3.6 ns per spring-substep (5.3 with one), eight
+ * 3.5: the rows in flight outgrow the cache. */
+#define MSS__WAVE 4
+MSS__CLONES static void mss__semi_implicit_wave(mss_world* w, double h, int32_t count, bool last, uint64_t* bad) {
+  const mss__plan* pl = &w->plan;
+  const int32_t blocks = pl->part_block[1];
+  int32_t done[MSS__WAVE] = {0};
+  mss__clearance c;
+  int32_t q;
+  c.lox = c.loy = c.hix = c.hiy = INFINITY;
+  while (done[count - 1] < blocks) {
+    for (q = 0; q < count; q++) {
+      const int32_t g = done[q];
+      if (g < blocks && (q == 0 || pl->block_need[g] <= done[q - 1])) {
+        mss__semi_implicit_block(w, h, g, false, &c, last && q == count - 1 ? bad : NULL);
+        done[q]++;
+      }
+    }
+  }
 }
 
 static void mss__clearance_merge(mss__clearance* c, const mss__clearance* part) {
@@ -726,7 +768,23 @@ static mss_result mss__step_run(mss_world* w, double dt, int32_t substeps, doubl
       job.primed = !moving_nail; /* the check's external forces, unless a velocity was zeroed since */
       job.probed = false;
       job.finite = false;
-      MSS__SUBSTEPS(mss__substep_semi_implicit(w, h, &job, s + 1 == substeps))
+      if (w->plan.parts == 1 && !w->s.def.has_walls) {
+        /* waves of up to MSS__WAVE sub-steps, each ending where the
+         * interrupt callback is asked */
+        const int32_t every = w->interrupt_fn ? w->interrupt_every : substeps;
+        uint64_t bad = 0;
+        if (!job.primed) mss__external_forces_threads(w, w->s.v, w->f);
+        for (s = 0; s < substeps && !mss__interrupted(w, s);) {
+          const int32_t count = mss__imin(mss__imin(substeps - s, MSS__WAVE), every - s % every);
+          mss__semi_implicit_wave(w, h, count, s + count == substeps, &bad);
+          s += count;
+        }
+        job.primed = true;
+        job.probed = s == substeps;
+        job.finite = bad == 0;
+      } else {
+        MSS__SUBSTEPS(mss__substep_semi_implicit(w, h, &job, s + 1 == substeps))
+      }
       probed = job.probed;
       finite = job.finite;
       break;

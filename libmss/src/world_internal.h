@@ -127,6 +127,10 @@ typedef struct mss__plan {
   int32_t part_block[MSS_THREADS_MAX + 1];
   int32_t* block_j;
   int32_t* block_iv;
+  /* one part: block g of a sub-step may run once the sub-step before has
+   * run its blocks [0, block_need[g]) (every end of its springs integrated;
+   * step.c's waves) */
+  int32_t* block_need;
   int32_t* iv;
   int32_t* first;               /* each particle's first and last spring (-1: none) */
   int32_t* last;

@@ -1,6 +1,7 @@
 /* Determinism: the same scene stepped the same way gives a bit-identical
  * whole-world hash; any difference in the history changes it. */
 #include "support.h"
+#include "cloth.h"
 
 static uint64_t run(int integrator, double K, int nudge) {
   mss_world* w = mss_test_default_scene();
@@ -32,10 +33,100 @@ static void same_history_same_hash(void** state) {
   }
 }
 
+/* An interrupt callback counting its calls, which says stop at call
+ * stop_at (never for 0). */
+typedef struct calls_t {
+  int calls, stop_at;
+} calls_t;
+static bool count_calls(void* user) {
+  calls_t* c = user;
+  return ++c->calls == c->stop_at;
+}
+
+/* A 64 x 64 cloth without walls (the thread tests' cloth, tests/c/cloth.h,
+ * out of its box) and 400 springs between random particles besides its own
+ * (whose ends complete far apart in the plan), on `threads` threads. */
+static mss_world* cloth_without_walls(int32_t threads) {
+  enum { N = MSS_TEST_CLOTH, EXTRA = 400 };
+  mss_world* cloth = mss_test_cloth(MSS_SEMI_IMPLICIT, threads, MSS_WALL_CLAMP);
+  mss_world* w = NULL;
+  mss_world_def d;
+  unsigned seed = 7u;
+  int32_t added = 0;
+  assert_non_null(cloth);
+  MSS_ASSERT_OK(mss_world_get_def(cloth, &d));
+  d.has_walls = false;
+  d.spring_capacity += EXTRA;
+  MSS_ASSERT_OK(mss_world_create(&d, &w));
+  MSS_ASSERT_OK(mss_world_add_particles(w, N * N, mss_world_positions(cloth), NULL, NULL, NULL, NULL, NULL));
+  MSS_ASSERT_OK(mss_world_nail(w, 0));
+  MSS_ASSERT_OK(mss_world_add_springs(w, mss_world_spring_count(cloth), mss_world_spring_ends(cloth), NULL, NULL, NULL));
+  MSS_ASSERT_OK(mss_world_set_history_limits(w, 0, 0));
+  while (added < EXTRA) {
+    mss_spring_def sp = mss_default_spring_def();
+    seed = seed * 1103515245u + 12345u;
+    sp.a = (int32_t)((seed >> 8) % (N * N));
+    seed = seed * 1103515245u + 12345u;
+    sp.b = (int32_t)((seed >> 8) % (N * N));
+    if (mss_world_add_spring(w, &sp, NULL) == MSS_OK) added++; /* not a repeated pair or a self-spring */
+  }
+  mss_world_destroy(cloth);
+  return w;
+}
+
+/* Semi-implicit Euler on one thread without walls runs the sub-steps of a
+ * call in waves of up to four (step.c, mss__semi_implicit_wave): sub-step
+ * q + 1 goes through the plan's blocks right behind sub-step q, as soon as
+ * the ends of a block's springs are integrated. The reference is the same
+ * world stepped one sub-step per call (no wave). Expected: after 12 frames
+ * of 7 sub-steps (waves of 4 and 3), the reference's hash; the same with
+ * an interrupt callback asked every 3 sub-steps (waves of 3, 3 and 1),
+ * which is asked 24 times (before sub-steps 3 and 6 of each frame); and
+ * with two threads (no waves: the parts' own schedule). Before frame 6 a
+ * velocity is written into the nailed particle in every world, which the
+ * step zeroes, so its forces are made afresh. And a callback that says
+ * stop at its fifth call (before sub-step 3 of frame 3) leaves the world
+ * as 17 sub-steps of the reference do. */
+static void waves_of_sub_steps_give_the_bits_of_one_sub_step_at_a_time(void** state) {
+  const double dt = 1.0 / 60.0;
+  mss_world* ref = cloth_without_walls(1);
+  mss_world* w[3];
+  calls_t calls = {0, 0}, stop = {0, 5};
+  int32_t f, s, k;
+  (void)state;
+  w[0] = cloth_without_walls(1);
+  w[1] = cloth_without_walls(1);
+  w[2] = cloth_without_walls(2);
+  MSS_ASSERT_OK(mss_world_set_interrupt(w[1], count_calls, &calls, 3));
+  for (f = 0; f < 12; f++) {
+    if (f == 6) {
+      mss_world_velocities(ref)[0] = 1.0;
+      for (k = 0; k < 3; k++) mss_world_velocities(w[k])[0] = 1.0;
+    }
+    for (s = 0; s < 7; s++) MSS_ASSERT_OK(mss_world_step(ref, dt / 7, 1));
+    for (k = 0; k < 3; k++) MSS_ASSERT_OK(mss_world_step(w[k], dt, 7));
+  }
+  for (k = 0; k < 3; k++) {
+    if (mss_world_hash(w[k]) != mss_world_hash(ref)) fail_msg("world %d: not the reference's bits", (int)k);
+  }
+  assert_int_equal(calls.calls, 24);
+  mss_world_destroy(ref);
+  for (k = 0; k < 3; k++) mss_world_destroy(w[k]);
+  ref = cloth_without_walls(1);
+  w[0] = cloth_without_walls(1);
+  MSS_ASSERT_OK(mss_world_set_interrupt(w[0], count_calls, &stop, 3));
+  MSS_ASSERT_OK(mss_world_step(w[0], dt, 7));
+  MSS_ASSERT_OK(mss_world_step(w[0], dt, 7));
+  assert_int_equal(mss_world_step(w[0], dt, 7), MSS_ERR_INTERRUPTED);
+  for (s = 0; s < 17; s++) MSS_ASSERT_OK(mss_world_step(ref, dt / 7, 1));
+  assert_true(mss_world_hash(w[0]) == mss_world_hash(ref));
+  mss_world_destroy(ref);
+  mss_world_destroy(w[0]);
+}
+
 #if (defined(__x86_64__) || defined(__i386__)) && defined(__SSE2__)
 #include <string.h>
 #include <xmmintrin.h>
-#include "cloth.h"
 
 static unsigned seen_in_callback;
 static bool note_modes(void* user) {
@@ -121,6 +212,7 @@ static void a_step_runs_under_its_own_floating_point_modes(void** state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(same_history_same_hash),
+    cmocka_unit_test(waves_of_sub_steps_give_the_bits_of_one_sub_step_at_a_time),
 #if (defined(__x86_64__) || defined(__i386__)) && defined(__SSE2__)
     cmocka_unit_test(a_step_runs_under_its_own_floating_point_modes),
 #endif

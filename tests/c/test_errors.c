@@ -380,6 +380,62 @@ static void an_infinite_energy_after_the_step_is_undone_at_every_index(void** st
   undo_infinite_energy(LARGE, large, 8);
 }
 
+/* Two free particles without walls joined by a spring too stiff for the
+ * sub-step h = 2^-10 s (omega h = 3 > 2: semi-implicit Euler's amplitude
+ * grows about 7-fold a sub-step), stretched by `stretch` m. */
+static mss_world* unstable_pair(double stretch) {
+  mss_world_def d = mss_default_world_def();
+  mss_world* w = NULL;
+  mss_spring_def sp = mss_default_spring_def();
+  const double xy[4] = {0.0, 0.0, 0.5 + stretch, 0.0};
+  d.has_walls = false;
+  d.particle_capacity = 2;
+  MSS_ASSERT_OK(mss_world_create(&d, &w));
+  MSS_ASSERT_OK(mss_world_add_particles(w, 2, xy, NULL, NULL, NULL, NULL, NULL));
+  sp.a = 0;
+  sp.b = 1;
+  sp.rest_from_distance = false;
+  sp.rest_length = 0.5;
+  sp.derived_stiffness = false;
+  sp.stiffness = 9.0 * 1024.0 * 1024.0 * 0.01 / 4.0; /* omega^2 = 2 k / m = (3 / h)^2, m = 0.01 kg */
+  MSS_ASSERT_OK(mss_world_add_spring(w, &sp, NULL));
+  return w;
+}
+
+/* Semi-implicit Euler without walls on one thread runs a call's sub-steps
+ * in waves of up to four (step.c), and the wave of the call's last
+ * sub-step takes the finite probe in that sub-step's integration. The
+ * reference: the pair stepped one sub-step per call until a call returns
+ * UNSTABLE, at sub-step s* (the probe of a one-sub-step call is its own
+ * sub-step's). Expected, for eight stretches (so that s* falls at several
+ * places in its wave): one call of s* sub-steps of h (dt = s* h, so dt / s*
+ * is h exactly) returns UNSTABLE with the state put back; one call of
+ * s* - 1 returns OK, with the bits the reference has after s* - 1. */
+static void the_last_sub_step_of_a_wave_takes_the_probe(void** state) {
+  const double h = 1.0 / 1024.0;
+  int32_t i, in_wave = 0;
+  (void)state;
+  for (i = 0; i < 8; i++) {
+    mss_world* ref = unstable_pair(0.01 * (i + 1));
+    mss_world* w = unstable_pair(0.01 * (i + 1));
+    int32_t done = 0;
+    uint64_t before;
+    mss_result r;
+    while ((r = mss_world_step(ref, h, 1)) == MSS_OK) done++;
+    assert_int_equal(r, MSS_ERR_UNSTABLE);
+    assert_true(done > 4);
+    before = mss_world_hash(w);
+    assert_int_equal(mss_world_step(w, (done + 1) * h, done + 1), MSS_ERR_UNSTABLE);
+    assert_true(mss_world_hash(w) == before);
+    MSS_ASSERT_OK(mss_world_step(w, done * h, done));
+    assert_true(mss_world_hash(w) == mss_world_hash(ref));
+    if (done % 4 != 0) in_wave++; /* s* = done + 1 is not the first of its wave */
+    mss_world_destroy(ref);
+    mss_world_destroy(w);
+  }
+  assert_true(in_wave > 0);
+}
+
 /* A step that goes non-finite returns UNSTABLE and restores the state from
  * before that step: the specification's K = 10 at one sub-step, without walls
  * (inside walls the blow-up stays finite: the box bounds every length). */
@@ -689,6 +745,7 @@ int main(void) {
     cmocka_unit_test(step_rejects_bad_arguments_and_bad_state),
     cmocka_unit_test(every_bad_value_at_every_index_is_refused),
     cmocka_unit_test(an_infinite_energy_after_the_step_is_undone_at_every_index),
+    cmocka_unit_test(the_last_sub_step_of_a_wave_takes_the_probe),
     cmocka_unit_test(unstable_step_restores_previous_state),
     cmocka_unit_test(failed_first_step_leaves_world_unchanged),
     cmocka_unit_test(energy_guard_reports_runaway),
