@@ -846,6 +846,13 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
               "reads its force array (the springs scatter into it, the integration reads it right after and writes "
               "the next sub-step's external forces), and each step adds the state check (which also keeps the copy "
               "for an unstable step) and a finiteness check.")
+            if 100 in tp:
+                triad_ns = per_spring_substep(min(tp[1000]["samples"]["triad"]), tp[1000]["springs"])
+                cached_ns = per_spring_substep(min(tp[100]["samples"]["c"]), tp[100]["springs"])
+                w(f"- *the arithmetic against the bound*: the same sub-step on the 100 x 100 grid, whose state stays "
+                  f"in the cache, takes {cached_ns:.2f} ns per spring-substep, {cached_ns / triad_ns:.2f}x the "
+                  f"bound's {triad_ns:.2f} ns at 1000 x 1000: were every byte free, the arithmetic alone would "
+                  "leave libmss there.")
         w("")
     w("## 1. Throughput")
     w("")
@@ -876,7 +883,8 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
       "(a[i] = b[i] + s c[i], STREAM counting) on three arrays holding together as many bytes as one sub-step must "
       f"move in libmss's layout ({BYTES_PER_SPRING} B per spring, {BYTES_PER_PARTICLE} B per particle: "
       "ends, rest length, k; x and v read and written, inverse mass), converted to the time those bytes take: a "
-      "sub-step cannot be faster than that. All peers run interleaved, round by round, in rotating order.")
+      "sub-step that sweeps the whole state once cannot be faster than that (libmss's waves, up to four "
+      "sub-steps a sweep on one thread without walls, docs/physics.md 2.0, need not). All peers run interleaved, round by round, in rotating order.")
     w("")
     if res.get("divider"):
         dv = res["divider"]
