@@ -483,6 +483,7 @@ typedef struct mss__semi_implicit_job {
   bool primed; /* f holds the external forces at the current velocities */
   bool probe;  /* this sub-step takes the finite probe (the step's last) */
   bool probed; /* the state is the probed one: finite says whether it passed */
+  bool touched; /* the wall rule ran in some sub-step */
   bool finite;
   mss__clearance part[MSS_THREADS_MAX];
   uint64_t bad[MSS_THREADS_MAX];
@@ -527,9 +528,11 @@ MSS__CLONES static void mss__semi_implicit_part(void* context, int32_t part, int
 }
 
 /* A wave: count sub-steps of semi-implicit Euler (at most MSS__WAVE) in
- * one sweep over the blocks of a plan of one part, for a world without
- * walls (whose rule, where some particle reaches one, runs over the whole
- * state after a sub-step). Sub-step q + 1 runs block g as soon as sub-step
+ * one sweep over the blocks of a plan of one part, without the wall rule
+ * (which, where some particle reaches a wall, runs over the whole state
+ * after a sub-step): with walls, the clearances of its sub-steps are taken,
+ * and the wave returns false where they say the rule would have run after
+ * one (the caller then starts the step over, sub-step by sub-step). Sub-step q + 1 runs block g as soon as sub-step
  * q has run the blocks that complete the ends of its springs
  * (block_need[g]), so each block's springs and particles serve all the
  * wave's sub-steps while they are in the cache, instead of one sub-step
@@ -544,22 +547,58 @@ MSS__CLONES static void mss__semi_implicit_part(void* context, int32_t part, int
  * gave 1000 x 1000 3.3 to 3.6 ns per spring-substep (5.3 with one), eight
  * 3.5: the rows in flight outgrow the cache. */
 #define MSS__WAVE 4
-MSS__CLONES static void mss__semi_implicit_wave(mss_world* w, double h, int32_t count, bool last, uint64_t* bad) {
+MSS__CLONES static bool mss__semi_implicit_wave(mss_world* w, double h, int32_t count, bool last, uint64_t* bad) {
   const mss__plan* pl = &w->plan;
   const int32_t blocks = pl->part_block[1];
+  const bool walls = w->s.def.has_walls;
   int32_t done[MSS__WAVE] = {0};
-  mss__clearance c;
+  mss__clearance c; /* the clearances of every sub-step of the wave */
   int32_t q;
   c.lox = c.loy = c.hix = c.hiy = INFINITY;
   while (done[count - 1] < blocks) {
     for (q = 0; q < count; q++) {
       const int32_t g = done[q];
       if (g < blocks && (q == 0 || pl->block_need[g] <= done[q - 1])) {
-        mss__semi_implicit_block(w, h, g, false, &c, last && q == count - 1 ? bad : NULL);
+        mss__semi_implicit_block(w, h, g, walls, &c, last && q == count - 1 ? bad : NULL);
         done[q]++;
       }
     }
   }
+  return mss__walls_untouched(w, c.lox, c.loy, c.hix, c.hiy);
+}
+
+/* A nailed particle has no velocity, whatever was written into it. */
+static void mss__still_nails(mss_world* w) {
+  double* restrict v = w->s.v;
+  const uint8_t* restrict nailed = w->s.nailed;
+  int32_t i;
+  for (i = 0; i < w->s.n_particles; i++) {
+    v[2 * i] = nailed[i] ? 0.0 : v[2 * i];
+    v[2 * i + 1] = nailed[i] ? 0.0 : v[2 * i + 1];
+  }
+}
+
+/* The sub-steps of semi-implicit Euler on one thread in waves (without
+ * walls; with walls while no particle reaches one: see below); false when
+ * a wave found the wall rule due, with the step not done. */
+static bool mss__semi_implicit_waves(mss_world* w, double h, int32_t substeps, mss__semi_implicit_job* job,
+                                     int32_t* s_out) {
+  /* waves of up to MSS__WAVE sub-steps, each ending where the interrupt
+   * callback is asked */
+  const int32_t every = w->interrupt_fn ? w->interrupt_every : substeps;
+  uint64_t bad = 0;
+  int32_t s;
+  if (!job->primed) mss__external_forces_threads(w, w->s.v, w->f);
+  for (s = 0; s < substeps && !mss__interrupted(w, s);) {
+    const int32_t count = mss__imin(mss__imin(substeps - s, MSS__WAVE), every - s % every);
+    if (!mss__semi_implicit_wave(w, h, count, s + count == substeps, &bad)) return false;
+    s += count;
+  }
+  job->primed = true;
+  job->probed = s == substeps;
+  job->finite = bad == 0;
+  *s_out = s;
+  return true;
 }
 
 static void mss__clearance_merge(mss__clearance* c, const mss__clearance* part) {
@@ -597,6 +636,7 @@ static void mss__substep_semi_implicit(mss_world* w, double h, mss__semi_implici
   job->finite = bad == 0;
   if (walls && (w->s.def.wall_contact == MSS_WALL_EXACT || !mss__walls_untouched(w, c.lox, c.loy, c.hix, c.hiy))) {
     mss__walls_contact(w, w->s.x, w->s.v, h, 1.0);
+    job->touched = true;
     job->probed = false; /* the rule moved particles after the probe */
     /* the rule changed velocities: a point-damped external force is stale */
     if (w->s.def.point_damping > 0.0) job->primed = false;
@@ -738,16 +778,7 @@ static mss_result mss__step_run(mss_world* w, double dt, int32_t substeps, doubl
     if (r != MSS_OK) return r;
   }
   if (w->guard_on && !w->guard_armed) mss__guard_arm(w);
-  if (moving_nail) {
-    /* a nailed particle has no velocity, whatever was written into it */
-    double* restrict v = w->s.v;
-    const uint8_t* restrict nailed = w->s.nailed;
-    int32_t i;
-    for (i = 0; i < w->s.n_particles; i++) {
-      v[2 * i] = nailed[i] ? 0.0 : v[2 * i];
-      v[2 * i + 1] = nailed[i] ? 0.0 : v[2 * i + 1];
-    }
-  }
+  if (moving_nail) mss__still_nails(w);
 
   memset(&w->solver, 0, sizeof w->solver);
   w->solver.converged = true;
@@ -768,23 +799,30 @@ static mss_result mss__step_run(mss_world* w, double dt, int32_t substeps, doubl
       job.primed = !moving_nail; /* the check's external forces, unless a velocity was zeroed since */
       job.probed = false;
       job.finite = false;
-      if (w->plan.parts == 1 && !w->s.def.has_walls) {
-        /* waves of up to MSS__WAVE sub-steps, each ending where the
-         * interrupt callback is asked */
-        const int32_t every = w->interrupt_fn ? w->interrupt_every : substeps;
-        uint64_t bad = 0;
-        if (!job.primed) mss__external_forces_threads(w, w->s.v, w->f);
-        for (s = 0; s < substeps && !mss__interrupted(w, s);) {
-          const int32_t count = mss__imin(mss__imin(substeps - s, MSS__WAVE), every - s % every);
-          mss__semi_implicit_wave(w, h, count, s + count == substeps, &bad);
-          s += count;
+      /* In waves on one thread: without walls always; with walls of the
+       * clamp rule, a step the interrupt callback does not cut, after a
+       * step that did not run the rule, as a trial: a wave that finds the
+       * rule due (some particle reaching a wall) has the step start over
+       * from the kept copy, sub-step by sub-step, and so does the next
+       * step. Either way the bits are those of sub-step by sub-step. */
+      const bool waves =
+          w->plan.parts == 1 &&
+          (!w->s.def.has_walls || (w->s.def.wall_contact == MSS_WALL_CLAMP && !w->walls_touched &&
+                                   (!w->interrupt_fn || w->interrupt_every >= substeps)));
+      bool waved = false;
+      job.touched = false;
+      if (waves) {
+        waved = mss__semi_implicit_waves(w, h, substeps, &job, &s);
+        if (!waved) {
+          /* the trial found the rule due: the state after the check again */
+          memcpy(w->s.x, w->x0, bytes);
+          memcpy(w->s.v, w->v0, bytes);
+          if (moving_nail) mss__still_nails(w);
+          job.primed = false;
         }
-        job.primed = true;
-        job.probed = s == substeps;
-        job.finite = bad == 0;
-      } else {
-        MSS__SUBSTEPS(mss__substep_semi_implicit(w, h, &job, s + 1 == substeps))
       }
+      if (!waved) MSS__SUBSTEPS(mss__substep_semi_implicit(w, h, &job, s + 1 == substeps))
+      w->walls_touched = job.touched;
       probed = job.probed;
       finite = job.finite;
       break;

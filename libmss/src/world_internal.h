@@ -191,6 +191,7 @@ struct mss_world {
   /* energy guard */
   bool guard_on;
   double guard_factor;
+  bool walls_touched;  /* the last step ran the wall rule: the next goes sub-step by sub-step (step.c) */
   bool guard_armed;    /* false: the next step takes a new reference */
   double guard_ref;    /* available energy at the reference */
   double guard_floor;  /* lowest gravity potential of the reference */

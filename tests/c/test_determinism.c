@@ -124,6 +124,46 @@ static void waves_of_sub_steps_give_the_bits_of_one_sub_step_at_a_time(void** st
   mss_world_destroy(w[0]);
 }
 
+/* With walls (the clamp rule), one thread tries a step in waves while the
+ * last step ran no wall rule, and starts it over sub-step by sub-step from
+ * the kept copy when a wave finds some particle reaching a wall (step.c).
+ * The cloth of tests/c/cloth.h in its box, which swings into the walls,
+ * and a lone particle dropped from 0.35 m that bounces off the floor, so
+ * steps with and without contact follow each other; before every frame a
+ * velocity is written into the nailed corner, which the step zeroes (again
+ * after a start over). The reference: the same world on two threads, which
+ * goes sub-step by sub-step. Expected: the same hash after every one of
+ * 90 frames of 7 sub-steps. */
+static void waves_with_walls_give_the_bits_of_one_sub_step_at_a_time(void** state) {
+  mss_world* w[2];
+  int32_t f, k;
+  (void)state;
+  for (k = 0; k < 2; k++) {
+    mss_world* cloth = mss_test_cloth(MSS_SEMI_IMPLICIT, k + 1, MSS_WALL_CLAMP);
+    mss_world_def d;
+    const double drop[2] = {1.4, 0.35};
+    assert_non_null(cloth);
+    MSS_ASSERT_OK(mss_world_get_def(cloth, &d));
+    d.particle_capacity += 1;
+    MSS_ASSERT_OK(mss_world_create(&d, &w[k]));
+    MSS_ASSERT_OK(mss_world_add_particles(w[k], mss_world_particle_count(cloth), mss_world_positions(cloth), NULL,
+                                          NULL, NULL, NULL, NULL));
+    MSS_ASSERT_OK(mss_world_add_springs(w[k], mss_world_spring_count(cloth), mss_world_spring_ends(cloth), NULL,
+                                        NULL, NULL));
+    MSS_ASSERT_OK(mss_world_nail(w[k], 0));
+    MSS_ASSERT_OK(mss_world_add_particles(w[k], 1, drop, NULL, NULL, NULL, NULL, NULL));
+    mss_world_destroy(cloth);
+  }
+  for (f = 0; f < 90; f++) {
+    for (k = 0; k < 2; k++) {
+      mss_world_velocities(w[k])[1] = 0.5;
+      MSS_ASSERT_OK(mss_world_step(w[k], 1.0 / 60.0, 7));
+    }
+    if (mss_world_hash(w[0]) != mss_world_hash(w[1])) fail_msg("frame %d: one thread is not two threads' bits", (int)f);
+  }
+  for (k = 0; k < 2; k++) mss_world_destroy(w[k]);
+}
+
 #if (defined(__x86_64__) || defined(__i386__)) && defined(__SSE2__)
 #include <string.h>
 #include <xmmintrin.h>
@@ -213,6 +253,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(same_history_same_hash),
     cmocka_unit_test(waves_of_sub_steps_give_the_bits_of_one_sub_step_at_a_time),
+    cmocka_unit_test(waves_with_walls_give_the_bits_of_one_sub_step_at_a_time),
 #if (defined(__x86_64__) || defined(__i386__)) && defined(__SSE2__)
     cmocka_unit_test(a_step_runs_under_its_own_floating_point_modes),
 #endif
