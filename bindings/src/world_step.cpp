@@ -16,7 +16,10 @@ namespace {
 // raises (KeyboardInterrupt for Ctrl+C) the step stops after the last whole
 // sub-step, and that exception is raised once the GIL is held again.
 // `every` keeps a check to about kInterruptWork particle-and-spring updates
-// (a few milliseconds), whatever the scene's size.
+// (a few milliseconds), whatever the scene's size, and to no fewer than
+// MSS_WAVE_SUBSTEPS sub-steps, so that the checks do not cut the step's
+// waves shorter (one check per wave: tens of milliseconds at a million
+// particles).
 constexpr long long kInterruptWork = 1LL << 20;
 
 struct PendingSignal {
@@ -37,7 +40,7 @@ template <typename F>
 void step_checking_signals(World& W, F&& call) {
   PendingSignal pending;
   const long long work = static_cast<long long>(W.particles()) + W.springs() + 1;
-  const auto every = static_cast<int32_t>(std::max<long long>(1, kInterruptWork / work));
+  const auto every = static_cast<int32_t>(std::max<long long>(MSS_WAVE_SUBSTEPS, kInterruptWork / work));
   const mss_result r = W.without_gil([&] {
     mss_result set = mss_world_set_interrupt(W.get(), check_signals, &pending, every);
     if (set != MSS_OK) return set;

@@ -546,7 +546,7 @@ MSS__CLONES static void mss__semi_implicit_part(void* context, int32_t part, int
  * (*bad). On the machine of docs/benchmarks.md four sub-steps in flight
  * gave 1000 x 1000 3.3 to 3.6 ns per spring-substep (5.3 with one), eight
  * 3.5: the rows in flight outgrow the cache. */
-#define MSS__WAVE 4
+#define MSS__WAVE MSS_WAVE_SUBSTEPS
 MSS__CLONES static bool mss__semi_implicit_wave(mss_world* w, double h, int32_t count, bool last, uint64_t* bad) {
   const mss__plan* pl = &w->plan;
   const int32_t blocks = pl->part_block[1];

@@ -285,8 +285,9 @@ MSS_API mss_result mss_world_step(mss_world* w, double dt, int32_t substeps);
  * restored). The message names the sub-steps done. fn NULL (the default)
  * turns it off and costs nothing. An application uses it to honour Ctrl+C
  * (the Python bindings check for signals); fn must not call into w.
- * Errors: NULL (w), BAD_VALUE (fn with every < 1). Not thread-safe: a
- * setter (see "Threads" above). */
+ * Asked more often than every MSS_WAVE_SUBSTEPS sub-steps, it cuts the
+ * step's waves shorter (below). Errors: NULL (w), BAD_VALUE (fn with
+ * every < 1). Not thread-safe: a setter (see "Threads" above). */
 typedef bool (*mss_interrupt_fn)(void* user);
 MSS_API mss_result mss_world_set_interrupt(mss_world* w, mss_interrupt_fn fn, void* user, int32_t every);
 
@@ -302,6 +303,13 @@ MSS_API mss_result mss_world_set_interrupt(mss_world* w, mss_interrupt_fn fn, vo
  * for them could not get its memory, and one in a process forked from the
  * one that made them. */
 #define MSS_PARALLEL_MIN_SPRINGS 4096
+
+/* Semi-implicit Euler on one thread runs up to this many sub-steps of a
+ * call in one sweep over the springs (a wave: each sub-step right behind
+ * the one before, the same bits as one by one, docs/physics.md 2.0); a
+ * wave ends where the interrupt callback is asked, and with walls a step
+ * goes in waves only while no particle reaches a wall. */
+#define MSS_WAVE_SUBSTEPS 4
 
 /* Steps dt with the fewest sub-steps n <= max_substeps that keep dt / n at or
  * below safety * mss_world_max_stable_dt(), and checks the frame: the energy
