@@ -884,7 +884,8 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
       f"move in libmss's layout ({BYTES_PER_SPRING} B per spring, {BYTES_PER_PARTICLE} B per particle: "
       "ends, rest length, k; x and v read and written, inverse mass), converted to the time those bytes take: a "
       "sub-step that sweeps the whole state once cannot be faster than that (libmss's waves, up to four "
-      "sub-steps a sweep on one thread without walls, docs/physics.md 2.0, need not). All peers run interleaved, round by round, in rotating order.")
+      "sub-steps a sweep on one thread, with walls while no particle reaches one, docs/physics.md 2.0, need "
+      "not). All peers run interleaved, round by round, in rotating order.")
     w("")
     if res.get("divider"):
         dv = res["divider"]
