@@ -799,7 +799,8 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
         w(f"| {gl['goal']} | {gl['target']} | {gl['measured']} | {goal_verdict(gl)} |")
     w("")
     missed = {gl["key"] for gl in res["goals"] if gl["met"] is False}
-    if missed & {"ns_100", "faster_numpy", "faster_numba", "bandwidth"}:
+    thread_goals = {f"threads_{n}" for n in GOAL_THREADS_SIZES}
+    if missed & ({"ns_100", "faster_numpy", "faster_numba", "bandwidth"} | thread_goals):
         w("**What this run says about the missed goals.**")
         w("")
         dv = res.get("divider")
@@ -853,6 +854,17 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
                   f"in the cache, takes {cached_ns:.2f} ns per spring-substep, {cached_ns / triad_ns:.2f}x the "
                   f"bound's {triad_ns:.2f} ns at 1000 x 1000: were every byte free, the arithmetic alone would "
                   "leave libmss there.")
+        th = res.get("threads", {})
+        for n in GOAL_THREADS_SIZES:
+            if f"threads_{n}" in missed and n in th.get("sizes", {}):
+                c = th["sizes"][n]["c"]["samples"]
+                t1, t2 = th["threads"][0], th["threads"][-1]
+                w(f"- *{t2} threads at {n} x {n}*: {min(c[t2]) * 1e6:.0f} us a frame against {min(c[t1]) * 1e6:.0f} "
+                  f"on {t1}. One thread runs each frame's sub-steps in waves (docs/physics.md 2.0: a sweep over the "
+                  "springs serves several sub-steps while they are in the cache); several threads go sub-step by "
+                  "sub-step, because a part's first springs reach the particles at its cut, whose forces come last "
+                  "from the part before it: a wave on a part would wait there for the whole sub-step of the part "
+                  "before.")
         w("")
     w("## 1. Throughput")
     w("")
