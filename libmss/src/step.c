@@ -527,25 +527,25 @@ MSS__CLONES static void mss__semi_implicit_part(void* context, int32_t part, int
   job->bad[part] = bad;
 }
 
-/* A wave: count sub-steps of semi-implicit Euler (at most MSS__WAVE) in
- * one sweep over the blocks of a plan of one part, without the wall rule
- * (which, where some particle reaches a wall, runs over the whole state
- * after a sub-step): with walls, the clearances of its sub-steps are taken,
- * and the wave returns false where they say the rule would have run after
- * one (the caller then starts the step over, sub-step by sub-step). Sub-step q + 1 runs block g as soon as sub-step
- * q has run the blocks that complete the ends of its springs
- * (block_need[g]), so each block's springs and particles serve all the
- * wave's sub-steps while they are in the cache, instead of one sub-step
- * per sweep over the whole state. Every block of every sub-step reads and
- * writes what it reads and writes sub-step by sub-step, so not a bit
- * changes: a spring reads its ends before their integration in its own
+/* A wave: count sub-steps of semi-implicit Euler (at most MSS__WAVE) in one
+ * sweep over the blocks of a plan of one part, without the wall rule (which,
+ * where some particle reaches a wall, runs over the whole state after a
+ * sub-step): with walls, the clearances of its sub-steps are taken, and the
+ * wave returns false where they say the rule would have run after one (the
+ * caller then starts the step over, sub-step by sub-step). Sub-step q + 1
+ * runs block g as soon as sub-step q has run the blocks that complete the
+ * ends of its springs (block_need[g]), so each block's springs and particles
+ * serve all the wave's sub-steps while they are in the cache, instead of one
+ * sub-step per sweep over the whole state. Every block of every sub-step
+ * reads and writes what it reads and writes sub-step by sub-step, so not a
+ * bit changes: a spring reads its ends before their integration in its own
  * sub-step and after it in the sub-step before, and one sub-step at a time
  * sums into each particle's force. Sub-step q runs a block at most once per
  * round, so it stays at about its need behind sub-step q - 1 and the wave's
  * rows stay few. With last set, the last sub-step takes the finite probe
- * (*bad). On the machine of docs/benchmarks.md four sub-steps in flight
- * gave 1000 x 1000 3.3 to 3.6 ns per spring-substep (5.3 with one), eight
- * 3.5: the rows in flight outgrow the cache. */
+ * (*bad). On the machine of docs/benchmarks.md four sub-steps in flight gave
+ * 1000 x 1000 3.3 to 3.6 ns per spring-substep (5.3 with one), eight 3.5:
+ * the rows in flight outgrow the cache. */
 #define MSS__WAVE MSS_WAVE_SUBSTEPS
 MSS__CLONES static bool mss__semi_implicit_wave(mss_world* w, double h, int32_t count, bool last, uint64_t* bad) {
   const mss__plan* pl = &w->plan;
