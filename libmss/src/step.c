@@ -344,7 +344,10 @@ static void mss__substep_euler(mss_world* w, double h) {
   mss__walls_enforce(w, x, v, h, 1.0);
 }
 
-/* The smallest clearances of particles to the four walls' contact lines. */
+/* The smallest clearances of free particles to the four walls' contact
+ * lines. A nailed particle counts as +infinity (its gap as -infinity): the
+ * wall rule never moves one, so one resting at a wall (or a drag's anchor
+ * outside the box) has the rule run for nothing, and keeps the waves off. */
 typedef struct mss__clearance {
   double lox, loy, hix, hiy;
 } mss__clearance;
@@ -363,6 +366,8 @@ __attribute__((target("avx512f"))) static int32_t mss__semi_implicit_quads(mss_w
   const double* restrict im = w->inv_mass;
   const double* restrict r = w->s.radius;
   const double* restrict mass = w->s.mass;
+  const uint8_t* restrict nailed = w->s.nailed;
+  const __m512d nailed_gap = _mm512_set1_pd(-INFINITY); /* a nailed particle's gap */
   const mss__external ext = mss__external_of(w);
   const mss_walls b = w->s.def.walls;
   const __m512i spread = _mm512_set_epi64(3, 3, 2, 2, 1, 1, 0, 0);
@@ -396,7 +401,12 @@ __attribute__((target("avx512f"))) static int32_t mss__semi_implicit_quads(mss_w
                                  zero, _CMP_NEQ_UQ);
     }
     if (walls) {
-      const __m512d gap = _mm512_add_pd(MSS__SPREAD4(r + i), eps);
+      uint32_t nb;
+      __m512i nail;
+      __m512d gap = _mm512_add_pd(MSS__SPREAD4(r + i), eps);
+      memcpy(&nb, nailed + i, sizeof nb);
+      nail = _mm512_permutexvar_epi64(spread, _mm512_cvtepu8_epi64(_mm_cvtsi32_si128((int)nb)));
+      gap = _mm512_mask_blend_pd(_mm512_test_epi64_mask(nail, nail), gap, nailed_gap);
       lo = _mm512_min_pd(_mm512_sub_pd(xn, _mm512_add_pd(bmin, gap)), lo);
       hi = _mm512_min_pd(_mm512_sub_pd(_mm512_sub_pd(bmax, gap), xn), hi);
     }
@@ -437,6 +447,7 @@ static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, 
   const double* restrict im = w->inv_mass;
   const double* restrict r = w->s.radius;
   const double* restrict mass = w->s.mass;
+  const uint8_t* restrict nailed = w->s.nailed;
   const mss__external ext = mss__external_of(w);
   const mss_walls b = w->s.def.walls;
   const double eps = w->s.def.contact_epsilon;
@@ -463,7 +474,7 @@ static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, 
     f[2 * i + 1] = ext.damped ? mass[i] * ext.gy - ext.cp * vy : mass[i] * ext.gy;
     if (bad) failed |= (uint64_t)(mss__finite_probe(px, py, vx, vy, mass[i], gx, gy) != 0.0);
     if (walls) {
-      const double gap = r[i] + eps;
+      const double gap = nailed[i] ? -INFINITY : r[i] + eps;
       lox = mss__dmin(lox, px - (b.xmin + gap));
       loy = mss__dmin(loy, py - (b.ymin + gap));
       hix = mss__dmin(hix, (b.xmax - gap) - px);
@@ -580,9 +591,11 @@ static void mss__still_nails(mss_world* w) {
 
 /* The sub-steps of semi-implicit Euler on one thread in waves (without
  * walls; with walls while no particle reaches one: see below); false when
- * a wave found the wall rule due, with the step not done. */
+ * a wave found the wall rule due, with the step not done. *asked: the last
+ * sub-step before which the interrupt callback was asked (and said go on),
+ * 0 for none, so that a step started over does not ask it twice. */
 static bool mss__semi_implicit_waves(mss_world* w, double h, int32_t substeps, mss__semi_implicit_job* job,
-                                     int32_t* s_out) {
+                                     int32_t* s_out, int32_t* asked) {
   /* waves of up to MSS__WAVE sub-steps, each ending where the interrupt
    * callback is asked */
   const int32_t every = w->interrupt_fn ? w->interrupt_every : substeps;
@@ -591,6 +604,7 @@ static bool mss__semi_implicit_waves(mss_world* w, double h, int32_t substeps, m
   if (!job->primed) mss__external_forces_threads(w, w->s.v, w->f);
   for (s = 0; s < substeps && !mss__interrupted(w, s);) {
     const int32_t count = mss__imin(mss__imin(substeps - s, MSS__WAVE), every - s % every);
+    if (w->interrupt_fn && s > 0 && s % every == 0) *asked = s;
     if (!mss__semi_implicit_wave(w, h, count, s + count == substeps, &bad)) return false;
     s += count;
   }
@@ -767,6 +781,7 @@ static mss_result mss__step_run(mss_world* w, double dt, int32_t substeps, doubl
   const size_t bytes = 2 * (size_t)w->s.n_particles * sizeof(double);
   int32_t s;
   bool was_initial, exact, moving_nail = false;
+  int32_t asked = 0; /* the callback already asked before sub-steps [1, asked] (a wave's trial) */
   bool probed = false, finite = false; /* the last sub-step's finite probe, where it took one */
   mss_result r;
   mss__threads_prepare(w);
@@ -784,10 +799,10 @@ static mss_result mss__step_run(mss_world* w, double dt, int32_t substeps, doubl
   w->solver.converged = true;
   exact = w->s.def.has_walls && w->s.def.wall_contact == MSS_WALL_EXACT;
   /* the exact wall contact needs each sub-step's start */
-#define MSS__SUBSTEPS(call)                                     \
-  for (s = 0; s < substeps && !mss__interrupted(w, s); s++) { \
-    if (exact) mss__walls_keep(w);                              \
-    call;                                                       \
+#define MSS__SUBSTEPS(call)                                                    \
+  for (s = 0; s < substeps && (s <= asked || !mss__interrupted(w, s)); s++) { \
+    if (exact) mss__walls_keep(w);                                             \
+    call;                                                                      \
   }
   switch (w->s.def.integrator) {
     case MSS_EULER:
@@ -800,19 +815,19 @@ static mss_result mss__step_run(mss_world* w, double dt, int32_t substeps, doubl
       job.probed = false;
       job.finite = false;
       /* In waves on one thread: without walls always; with walls of the
-       * clamp rule, a step the interrupt callback does not cut, after a
-       * step that did not run the rule, as a trial: a wave that finds the
-       * rule due (some particle reaching a wall) has the step start over
-       * from the kept copy, sub-step by sub-step, and so does the next
-       * step. Either way the bits are those of sub-step by sub-step. */
-      const bool waves =
-          w->plan.parts == 1 &&
-          (!w->s.def.has_walls || (w->s.def.wall_contact == MSS_WALL_CLAMP && !w->walls_touched &&
-                                   (!w->interrupt_fn || w->interrupt_every >= substeps)));
+       * clamp rule, after a step that did not run the rule, as a trial: a
+       * wave that finds the rule due (some particle reaching a wall) has
+       * the step start over from the kept copy, sub-step by sub-step, and
+       * so does the next step. The callback asked between waves of the
+       * trial said go on, with the state of those sub-steps; the start over
+       * does not ask it again there. Either way the bits are those of
+       * sub-step by sub-step. */
+      const bool waves = w->plan.parts == 1 && (!w->s.def.has_walls || (w->s.def.wall_contact == MSS_WALL_CLAMP &&
+                                                                         !w->walls_touched));
       bool waved = false;
       job.touched = false;
       if (waves) {
-        waved = mss__semi_implicit_waves(w, h, substeps, &job, &s);
+        waved = mss__semi_implicit_waves(w, h, substeps, &job, &s, &asked);
         if (!waved) {
           /* the trial found the rule due: the state after the check again */
           memcpy(w->s.x, w->x0, bytes);

@@ -131,11 +131,15 @@ static void waves_of_sub_steps_give_the_bits_of_one_sub_step_at_a_time(void** st
  * and a lone particle dropped from 0.35 m that bounces off the floor, so
  * steps with and without contact follow each other; before every frame a
  * velocity is written into the nailed corner, which the step zeroes (again
- * after a start over). The reference: the same world on two threads, which
- * goes sub-step by sub-step. Expected: the same hash after every one of
- * 90 frames of 7 sub-steps. */
+ * after a start over). Both worlds have an interrupt callback asked every
+ * 3 sub-steps, which waves end at and a start over does not ask again.
+ * The reference: the same world on two threads, which goes sub-step by
+ * sub-step. Expected: the same hash after every one of 90 frames of 7
+ * sub-steps, and the callback asked 180 times in each world (before
+ * sub-steps 3 and 6 of each frame). */
 static void waves_with_walls_give_the_bits_of_one_sub_step_at_a_time(void** state) {
   mss_world* w[2];
+  calls_t calls[2] = {{0, 0}, {0, 0}};
   int32_t f, k;
   (void)state;
   for (k = 0; k < 2; k++) {
@@ -152,6 +156,7 @@ static void waves_with_walls_give_the_bits_of_one_sub_step_at_a_time(void** stat
                                         NULL, NULL));
     MSS_ASSERT_OK(mss_world_nail(w[k], 0));
     MSS_ASSERT_OK(mss_world_add_particles(w[k], 1, drop, NULL, NULL, NULL, NULL, NULL));
+    MSS_ASSERT_OK(mss_world_set_interrupt(w[k], count_calls, &calls[k], 3));
     mss_world_destroy(cloth);
   }
   for (f = 0; f < 90; f++) {
@@ -161,6 +166,43 @@ static void waves_with_walls_give_the_bits_of_one_sub_step_at_a_time(void** stat
     }
     if (mss_world_hash(w[0]) != mss_world_hash(w[1])) fail_msg("frame %d: one thread is not two threads' bits", (int)f);
   }
+  assert_int_equal(calls[0].calls, 180);
+  assert_int_equal(calls[1].calls, 180);
+  for (k = 0; k < 2; k++) mss_world_destroy(w[k]);
+}
+
+/* A trial in waves that finds a wall in its second wave starts over from
+ * the kept copy, sub-step by sub-step, and does not ask the interrupt
+ * callback again before a sub-step where the trial asked it already (the
+ * answer was go on, with that same state). A lone particle in the default
+ * box (the clamp rule) falls at 1 m/s from 4.5 sub-steps above the floor's
+ * contact line, without gravity, in a step of 7 sub-steps with a callback
+ * every 3: the waves are sub-steps [0, 3), [3, 6) and [6, 7), the callback
+ * is asked before sub-step 3, the second wave reaches the floor in its
+ * sub-step 5 and the step starts over. Expected: the callback asked twice
+ * in all (before sub-steps 3 and 6, once each), and the bits of the same
+ * world stepped one sub-step per call. */
+static void a_step_started_over_asks_the_callback_once_a_sub_step(void** state) {
+  const double dt = 7.0 / 1024.0, h = dt / 7;
+  mss_world* w[2];
+  calls_t calls = {0, 0};
+  int32_t k, s;
+  (void)state;
+  for (k = 0; k < 2; k++) {
+    mss_world_def d = mss_default_world_def();
+    mss_particle_def p = mss_default_particle_def();
+    d.gravity[0] = d.gravity[1] = 0.0;
+    MSS_ASSERT_OK(mss_world_create(&d, &w[k]));
+    p.y = d.walls.ymin + p.radius + d.contact_epsilon + 4.5 * h;
+    MSS_ASSERT_OK(mss_world_add_particle(w[k], &p, NULL));
+    mss_world_velocities(w[k])[1] = -1.0;
+  }
+  MSS_ASSERT_OK(mss_world_set_interrupt(w[0], count_calls, &calls, 3));
+  MSS_ASSERT_OK(mss_world_step(w[0], dt, 7));
+  for (s = 0; s < 7; s++) MSS_ASSERT_OK(mss_world_step(w[1], h, 1));
+  assert_int_equal(calls.calls, 2);
+  assert_true(mss_world_velocities(w[0])[1] > 0.0); /* it bounced */
+  assert_true(mss_world_hash(w[0]) == mss_world_hash(w[1]));
   for (k = 0; k < 2; k++) mss_world_destroy(w[k]);
 }
 
@@ -254,6 +296,7 @@ int main(void) {
     cmocka_unit_test(same_history_same_hash),
     cmocka_unit_test(waves_of_sub_steps_give_the_bits_of_one_sub_step_at_a_time),
     cmocka_unit_test(waves_with_walls_give_the_bits_of_one_sub_step_at_a_time),
+    cmocka_unit_test(a_step_started_over_asks_the_callback_once_a_sub_step),
 #if (defined(__x86_64__) || defined(__i386__)) && defined(__SSE2__)
     cmocka_unit_test(a_step_runs_under_its_own_floating_point_modes),
 #endif
