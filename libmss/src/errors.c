@@ -73,9 +73,6 @@ mss_result mss__refuse_full(mss_world* w, const char* what, long long count, lon
 
 mss_result mss__refuse_spring_energy(mss_world* w, long spring, double k) {
   char a[32];
-  if (spring < 0) {
-    return mss__refuse(w, MSS_ERR_BAD_VALUE, "drag_stiffness %s: its energy in the box, k D^2, overflows", MSS__NUM(a, k));
-  }
   return mss__refuse(w, MSS_ERR_BAD_VALUE, "spring %ld: k %s: its energy in the box, k (D + l)^2, overflows", spring,
                      MSS__NUM(a, k));
 }

@@ -214,6 +214,17 @@ mss_result mss_def_check(const mss_world_def* def, char* err, size_t err_size) {
     r = mss__validate(s, v, why, sizeof why);
     if (r != MSS_OK) return mss__refuse_text(NULL, r, why, err, err_size);
   }
+  {
+    /* across rows: with walls, the drag spring's energy in the box (the
+     * bound every spring keeps, mss__spring_fits) */
+    const mss__limits l = mss__limits_of(def);
+    if (!mss__spring_fits(&l, def->drag_stiffness, 0.0)) {
+      char a[32];
+      mss__say(why, sizeof why, "drag_stiffness %s: its energy in the box, k D^2, overflows",
+               MSS__NUM(a, def->drag_stiffness));
+      return mss__refuse_text(NULL, MSS_ERR_BAD_VALUE, why, err, err_size);
+    }
+  }
   return MSS_OK;
 }
 

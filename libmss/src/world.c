@@ -193,7 +193,6 @@ mss_result mss_world_set_def(mss_world* w, const mss_world_def* def) {
       }
       if (!mss__spring_fits(&l, k, w->s.rest[j])) return mss__refuse_spring_energy(w, (long)j, k);
     }
-    if (!mss__spring_fits(&l, def->drag_stiffness, 0.0)) return mss__refuse_spring_energy(w, -1, def->drag_stiffness);
   }
   r = mss__ensure_scratch(w, def->integrator);
   if (r != MSS_OK) return r;

@@ -31,6 +31,9 @@ static void create_rejects_bad_definitions(void** state) {
   BAD_DEF(spring_damping, INFINITY, MSS_ERR_NOT_FINITE);
   BAD_DEF(stiffness, 0.0, MSS_ERR_BAD_VALUE);
   BAD_DEF(drag_stiffness, -1.0, MSS_ERR_BAD_VALUE);
+  /* with the default walls, D = 2 sqrt(2) m: k D^2 = 2.4e308 overflows */
+  BAD_DEF(drag_stiffness, 1e307 * 3.0, MSS_ERR_BAD_VALUE);
+  assert_non_null(strstr(mss_last_error(), "drag_stiffness 3e+307: its energy in the box, k D^2, overflows"));
   BAD_DEF(walls.xmax, -2.0, MSS_ERR_BAD_WALLS);
   BAD_DEF(walls.ymin, NAN, MSS_ERR_BAD_WALLS);
   BAD_DEF(integrator, (mss_integrator)99, MSS_ERR_BAD_INTEGRATOR);

@@ -98,6 +98,9 @@ CASES = [
      "MSS_ERR_BAD_VALUE"),
     ("drag stiffness 0", None, lambda w: setattr(w, "drag_stiffness", 0.0), libmss.BadValueError,
      "MSS_ERR_BAD_VALUE"),
+    # k D^2 = 3e307 * 8 overflows in the default box (D = 2 sqrt(2) m)
+    ("drag stiffness energy", None, lambda w: setattr(w, "drag_stiffness", 3e307), libmss.BadValueError,
+     "MSS_ERR_BAD_VALUE"),
     ("energy guard factor 1", None, lambda w: w.set_energy_guard(True, 1.0), libmss.BadValueError,
      "MSS_ERR_BAD_VALUE"),
     # stepping
@@ -199,11 +202,14 @@ def test_first_step_that_fails_leaves_the_world_unchanged() -> None:
         ({"walls": (0.0, 0.0, 0.0, 1.0)}, "MSS_ERR_BAD_WALLS"),
         ({"gravity": (np.inf, 0.0)}, "MSS_ERR_NOT_FINITE"),
         ({"integrator": "midpoint"}, "MSS_ERR_BAD_INTEGRATOR"),
+        ({"drag_stiffness": 3e307}, "MSS_ERR_BAD_VALUE"),
     ],
 )
 def test_world_creation_errors(kwargs: dict, name: str) -> None:
     """mss_world_create's checks (capacity in [1, 2^31/4], restitution in [0, 1], K > 0, damping >= 0,
-    walls with xmin < xmax and ymin < ymax, finite values, a known integrator) as BadValueError."""
+    walls with xmin < xmax and ymin < ymax, finite values, a known integrator, and with walls a drag
+    stiffness whose energy k D^2 in the box, D its diagonal, stays finite: 3e307 * 8 does not) as
+    BadValueError."""
     with pytest.raises(libmss.BadValueError) as info:
         libmss.World(**kwargs)
     assert info.value.name == name

@@ -104,7 +104,9 @@ MSS_API mss_result mss_def_check(const mss_world_def* def, char* err, size_t err
 
 /* Creates a world from `def` into *out. Errors: NULL, BAD_VALUE (capacity < 1
  * or too large, restitution outside [0, 1], negative damping or epsilon,
- * stiffness <= 0), NOT_FINITE, BAD_WALLS, BAD_INTEGRATOR, NO_MEMORY.
+ * stiffness <= 0; with walls, a drag stiffness whose energy k D^2 in the
+ * box overflows, D its diagonal), NOT_FINITE, BAD_WALLS, BAD_INTEGRATOR,
+ * NO_MEMORY.
  * All memory the world will ever use is allocated here (scratch for the
  * implicit and RK4 integrators when they are first selected, and the edit
  * history's snapshots, within its bound: see "Edit history" below). */
