@@ -306,7 +306,7 @@ static void mss__plan_segments(mss_world* w) {
       /* the run starting at j: unit steps of both ends, each end written
        * into its own row (not a slot) */
       if (!t || (t[2 * j] == e[2 * j] && t[2 * j + 1] == e[2 * j + 1])) {
-        while (r < j1 && e[2 * r] == e[2 * r - 2] + 1 && e[2 * r + 1] == e[2 * r - 1] + 1 &&
+        while (r < j1 && mss__unit_step(e, r) &&
                (!t || (t[2 * r] == e[2 * r] && t[2 * r + 1] == e[2 * r + 1]))) {
           r++;
         }
