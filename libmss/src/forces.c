@@ -18,7 +18,8 @@
  * c_s ((v_b - v_a) . u) u is added on a.
  *
  * On x86-64 the loop takes two springs at a time in SSE2 registers (part of
- * every x86-64 CPU), or four in AVX2 registers where the CPU has them
+ * every x86-64 CPU), or four in AVX2 registers where the CPU has them, and
+ * the plan's runs eight at a time in AVX-512 registers or four in AVX2 ones
  * (chosen at run time; the library itself is built for plain x86-64). Each
  * lane performs the scalar loop's operations in the same order, with no
  * fused multiply-add (ISO C mode contracts nothing), so every path gives
@@ -270,6 +271,74 @@ MSS__SPRINGS_QUADS(mss__springs_quads_damped_to, 1, t)
   }
 MSS__SPRINGS_RUN(mss__springs_run_plain, 0)
 MSS__SPRINGS_RUN(mss__springs_run_damped, 1)
+
+/* A run, four springs per iteration in AVX2 registers (mss__springs_run's
+ * plan, two rows per register): unpacking gives the lanes springs (0, 2, 1,
+ * 3), as in the quads' loop. Where the b rows of a group overlap its a rows
+ * (d < 4) the b rows are written first, and for d = 1 the b forces are the
+ * a forces shifted by one row with a carry, as in the AVX-512 loop above:
+ * the same additions in the same order as the scalar loop. */
+#define MSS__ROWS_RMW4(q, op, f)                                       \
+  do {                                                                 \
+    _mm256_storeu_pd(q, op(_mm256_loadu_pd(q), (f)[0]));               \
+    _mm256_storeu_pd((q) + 4, op(_mm256_loadu_pd((q) + 4), (f)[1]));   \
+  } while (0)
+#define MSS__SPRINGS_RUN4(NAME, DAMPED)                                                                 \
+  __attribute__((target("avx2"))) static int32_t NAME(const mss_world* w, const double* restrict x,   \
+                                                      const double* restrict v, double* restrict out,  \
+                                                      int32_t j0, int32_t j1) {                        \
+    const double* restrict rest = w->plan.rest;                                                        \
+    const double* restrict k = w->plan.k;                                                              \
+    const int32_t a0 = w->plan.ends[2 * j0], d = w->plan.ends[2 * j0 + 1] - a0;                        \
+    const __m256d one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();                               \
+    const __m256d cs = _mm256_set1_pd(w->s.def.spring_damping);                                        \
+    __m256d carry = _mm256_setzero_pd(); /* d = 1: the last row's b force, +0 before the first group */ \
+    int32_t j;                                                                                         \
+    (void)v;                                                                                           \
+    (void)cs;                                                                                          \
+    for (j = j0; j + 3 < j1; j += 4) {                                                                 \
+      const size_t ra = 2 * ((size_t)a0 + (size_t)(j - j0)), rb = ra + 2 * (size_t)d;                  \
+      const __m256d d0 = _mm256_sub_pd(_mm256_loadu_pd(x + rb), _mm256_loadu_pd(x + ra));              \
+      const __m256d d1 = _mm256_sub_pd(_mm256_loadu_pd(x + rb + 4), _mm256_loadu_pd(x + ra + 4));      \
+      const __m256d dx = _mm256_unpacklo_pd(d0, d1), dy = _mm256_unpackhi_pd(d0, d1);                  \
+      const __m256d len = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy))); \
+      const __m256d inv = _mm256_and_pd(_mm256_cmp_pd(len, zero, _CMP_GT_OQ), _mm256_div_pd(one, len)); \
+      const __m256d kk = _mm256_permute4x64_pd(_mm256_loadu_pd(k + j), 0xD8);                          \
+      const __m256d rr = _mm256_permute4x64_pd(_mm256_loadu_pd(rest + j), 0xD8);                       \
+      __m256d s = _mm256_mul_pd(_mm256_mul_pd(kk, _mm256_sub_pd(len, rr)), inv);                       \
+      __m256d f[2];                                                                                    \
+      if (DAMPED) {                                                                                    \
+        const __m256d v0 = _mm256_sub_pd(_mm256_loadu_pd(v + rb), _mm256_loadu_pd(v + ra));            \
+        const __m256d v1 = _mm256_sub_pd(_mm256_loadu_pd(v + rb + 4), _mm256_loadu_pd(v + ra + 4));    \
+        const __m256d dot = _mm256_add_pd(_mm256_mul_pd(_mm256_unpacklo_pd(v0, v1), dx),               \
+                                          _mm256_mul_pd(_mm256_unpackhi_pd(v0, v1), dy));              \
+        s = _mm256_add_pd(s, _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(cs, dot), inv), inv));          \
+      }                                                                                                \
+      f[0] = _mm256_mul_pd(_mm256_unpacklo_pd(s, s), d0);                                              \
+      f[1] = _mm256_mul_pd(_mm256_unpackhi_pd(s, s), d1);                                              \
+      if (d == 1) {                                                                                    \
+        const __m256d b0 = _mm256_permute2f128_pd(carry, f[0], 0x21);                                  \
+        const __m256d b1 = _mm256_permute2f128_pd(f[0], f[1], 0x21);                                   \
+        _mm256_storeu_pd(out + ra, _mm256_add_pd(_mm256_sub_pd(_mm256_loadu_pd(out + ra), b0), f[0])); \
+        _mm256_storeu_pd(out + ra + 4, _mm256_add_pd(_mm256_sub_pd(_mm256_loadu_pd(out + ra + 4), b1), f[1])); \
+        carry = f[1];                                                                                  \
+      } else if (d < 4) {                                                                              \
+        MSS__ROWS_RMW4(out + rb, _mm256_sub_pd, f);                                                    \
+        MSS__ROWS_RMW4(out + ra, _mm256_add_pd, f);                                                    \
+      } else {                                                                                         \
+        MSS__ROWS_RMW4(out + ra, _mm256_add_pd, f);                                                    \
+        MSS__ROWS_RMW4(out + rb, _mm256_sub_pd, f);                                                    \
+      }                                                                                                \
+    }                                                                                                  \
+    if (d == 1 && j > j0) {                                                                            \
+      /* the last group's last spring on its end b, the row after the group */                        \
+      double* q = out + 2 * ((size_t)a0 + (size_t)(j - j0));                                           \
+      _mm_storeu_pd(q, _mm_sub_pd(_mm_loadu_pd(q), _mm256_extractf128_pd(carry, 1)));                 \
+    }                                                                                                  \
+    return j;                                                                                          \
+  }
+MSS__SPRINGS_RUN4(mss__springs_run4_plain, 0)
+MSS__SPRINGS_RUN4(mss__springs_run4_damped, 1)
 #endif
 #endif
 
@@ -289,6 +358,7 @@ static int mss__simd_level(void) {
 }
 
 bool mss__simd_wide(void) { return mss__simd_level() >= 3; }
+bool mss__simd_avx2(void) { return mss__simd_level() >= 2; }
 
 /* Springs [j0, j1) of one variant (plain, damped, plain_to, damped_to) on
  * the widest loop the level allows, each leaving its remainder to the next
@@ -343,6 +413,9 @@ void mss__spring_segments(const mss_world* w, const double* x, const double* v, 
     if (pl->seg_run[s] && level >= 3) {
       j0 = damped ? mss__springs_run_damped(w, x, v, f, j0, j1) : mss__springs_run_plain(w, x, v, f, j0, j1);
       mss__spring_scatter(w, x, v, f, NULL, j0, j1); /* the run's last springs */
+    } else if (pl->seg_run[s] && level == 2) {
+      j0 = damped ? mss__springs_run4_damped(w, x, v, f, j0, j1) : mss__springs_run4_plain(w, x, v, f, j0, j1);
+      mss__spring_scatter(w, x, v, f, NULL, j0, j1);
     } else {
       mss__spring_scatter(w, x, v, f, pl->seg_run[s] ? NULL : targets, j0, j1);
     }

@@ -7,8 +7,8 @@
 #include <emmintrin.h>
 #if defined(__GNUC__) && defined(__x86_64__)
 #include <immintrin.h>
-/* the AVX-512 loops of the check and the integration (used where the CPU
- * has AVX-512, mss__simd_wide) */
+/* the AVX-512 and AVX2 loops of the check and the integration (used where
+ * the CPU has them, mss__simd_wide and mss__simd_avx2) */
 #define MSS__WIDE 1
 #endif
 #endif
@@ -122,6 +122,91 @@ __attribute__((target("avx512f"))) static int32_t mss__check_wide(const mss_worl
 }
 #endif
 
+#if defined(MSS__WIDE)
+/* The same, four particles at a time in AVX2 registers, where the CPU has
+ * AVX2 but not AVX-512 (mss__simd_avx2): the own values one per lane, the
+ * rows in two registers each. Returns the first particle it left. */
+__attribute__((target("avx2"))) static int32_t mss__check_avx2(const mss_world* w, int32_t i0, int32_t i1,
+                                                              bool keep, bool damped, bool stream,
+                                                              uint64_t* bad_out, uint64_t* moving_out) {
+  const double* restrict x = w->s.x;
+  const double* restrict v = w->s.v;
+  const double* restrict mass = w->s.mass;
+  const double* restrict radius = w->s.radius;
+  const uint8_t* restrict nailed = w->s.nailed;
+  double* restrict inv_mass = w->inv_mass;
+  double* restrict x0 = w->x0;
+  double* restrict v0 = w->v0;
+  double* restrict f = w->f;
+  const mss__limits lim = mss__limits_of(&w->s.def);
+  const mss__external ext = mss__external_of(w);
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), two = _mm256_set1_pd(2.0);
+  const __m256d gmax = _mm256_set1_pd(lim.gmax), dmax = _mm256_set1_pd(MSS__DBL_MAX), room = _mm256_set1_pd(lim.room);
+  const __m256d cp = _mm256_set1_pd(ext.cp);
+  const __m256d g = _mm256_set_pd(ext.gy, ext.gx, ext.gy, ext.gx);
+  const __m256i izero = _mm256_setzero_si256(), flag_max = _mm256_set1_epi64x(1);
+  __m256d bad = zero;
+  __m256i moving = izero;
+  int32_t i;
+  for (i = i0; i + 3 < i1; i += 4) {
+    const __m256d X0 = _mm256_loadu_pd(x + 2 * i), X1 = _mm256_loadu_pd(x + 2 * i + 4);
+    const __m256d V0 = _mm256_loadu_pd(v + 2 * i), V1 = _mm256_loadu_pd(v + 2 * i + 4);
+    const __m256d m = _mm256_loadu_pd(mass + i), r = _mm256_loadu_pd(radius + i);
+    const __m256d im = _mm256_div_pd(one, m); /* infinite for a subnormal mass */
+    uint32_t nb;
+    __m256i nail;
+    memcpy(&nb, nailed + i, sizeof nb);
+    nail = _mm256_cvtepu8_epi64(_mm_cvtsi32_si128((int)nb));
+    {
+      /* q * 0 is 0 for finite q and NaN for NaN or infinity */
+      const __m256d rows = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(X0, zero), _mm256_mul_pd(X1, zero)),
+                                         _mm256_add_pd(_mm256_mul_pd(V0, zero), _mm256_mul_pd(V1, zero)));
+      const __m256d own = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(m, zero), _mm256_mul_pd(r, zero)),
+                                        _mm256_mul_pd(im, zero));
+      bad = _mm256_or_pd(bad, _mm256_or_pd(_mm256_cmp_pd(rows, zero, _CMP_NEQ_UQ), _mm256_cmp_pd(own, zero, _CMP_NEQ_UQ)));
+      /* m > 0, r >= 0 (NaN fails both), a flag 0 or 1, the weight, the fit in the box */
+      bad = _mm256_or_pd(bad, _mm256_or_pd(_mm256_cmp_pd(m, zero, _CMP_NGT_UQ), _mm256_cmp_pd(r, zero, _CMP_NGE_UQ)));
+      bad = _mm256_or_pd(bad, _mm256_castsi256_pd(_mm256_cmpgt_epi64(nail, flag_max)));
+      bad = _mm256_or_pd(bad, _mm256_cmp_pd(_mm256_mul_pd(m, gmax), dmax, _CMP_NLE_UQ));
+      bad = _mm256_or_pd(bad, _mm256_cmp_pd(_mm256_mul_pd(two, r), room, _CMP_NLT_UQ));
+    }
+    _mm256_storeu_pd(inv_mass + i, _mm256_and_pd(_mm256_castsi256_pd(_mm256_cmpeq_epi64(nail, izero)), im));
+    {
+      /* a nailed particle with a velocity other than +0: the bits of vx | vy
+       * of particles (0, 2, 1, 3), the unpacked lanes' order */
+      const __m256i u0 = _mm256_castpd_si256(V0), u1 = _mm256_castpd_si256(V1);
+      const __m256i speed = _mm256_or_si256(_mm256_unpacklo_epi64(u0, u1), _mm256_unpackhi_epi64(u0, u1));
+      const __m256i still = _mm256_or_si256(_mm256_cmpeq_epi64(_mm256_permute4x64_epi64(nail, 0xD8), izero),
+                                            _mm256_cmpeq_epi64(speed, izero));
+      moving = _mm256_or_si256(moving, _mm256_xor_si256(still, _mm256_set1_epi64x(-1)));
+    }
+    if (keep) {
+      const __m256d q[4] = {X0, X1, V0, V1};
+      double* const to[4] = {x0 + 2 * i, x0 + 2 * i + 4, v0 + 2 * i, v0 + 2 * i + 4};
+      int c;
+      for (c = 0; c < 4; c++) {
+        if (stream) {
+          /* streaming stores of the 16-byte rows, as the scalar loop */
+          _mm_stream_pd(to[c], _mm256_castpd256_pd128(q[c]));
+          _mm_stream_pd(to[c] + 2, _mm256_extractf128_pd(q[c], 1));
+        } else {
+          _mm256_storeu_pd(to[c], q[c]);
+        }
+      }
+      {
+        const __m256d mg0 = _mm256_mul_pd(_mm256_permute4x64_pd(m, 0x50), g);
+        const __m256d mg1 = _mm256_mul_pd(_mm256_permute4x64_pd(m, 0xFA), g);
+        _mm256_storeu_pd(f + 2 * i, damped ? _mm256_sub_pd(mg0, _mm256_mul_pd(cp, V0)) : mg0);
+        _mm256_storeu_pd(f + 2 * i + 4, damped ? _mm256_sub_pd(mg1, _mm256_mul_pd(cp, V1)) : mg1);
+      }
+    }
+  }
+  *bad_out |= (uint64_t)(_mm256_movemask_pd(bad) != 0);
+  *moving_out |= (uint64_t)(!_mm256_testz_si256(moving, moving));
+  return i;
+}
+#endif
+
 /* One row (x and y) of the copy: in a streaming store where asked and the
  * CPU has them (the rows are 16-byte aligned), else through the cache. */
 static inline void mss__copy_row(double* restrict to, const double* restrict from, bool stream) {
@@ -156,7 +241,11 @@ static inline void mss__check_range(mss__check_job* job, int32_t part, int32_t i
   uint64_t bad = 0, moving = 0;
   int32_t i = i0;
 #if defined(MSS__WIDE)
-  if (i1 - i0 >= 8 && mss__simd_wide()) i = mss__check_wide(w, i0, i1, keep, damped, stream, &bad, &moving);
+  if (i1 - i0 >= 8 && mss__simd_wide()) {
+    i = mss__check_wide(w, i0, i1, keep, damped, stream, &bad, &moving);
+  } else if (i1 - i0 >= 4 && mss__simd_avx2()) {
+    i = mss__check_avx2(w, i0, i1, keep, damped, stream, &bad, &moving);
+  }
 #endif
   for (; i < i1; i++) {
     const double m = mass[i], r = radius[i];
@@ -428,6 +517,92 @@ __attribute__((target("avx512f"))) static int32_t mss__semi_implicit_quads(mss_w
 }
 #endif
 
+#if defined(MSS__WIDE)
+/* The same, four particles at a time in two AVX2 registers of two
+ * particles each, where the CPU has AVX2 but not AVX-512 (mss__simd_avx2):
+ * the same operations lane by lane. Returns the first particle it left. */
+__attribute__((target("avx2"))) static int32_t mss__semi_implicit_quads2(mss_world* w, double h, int32_t i0,
+                                                                        int32_t i1, bool walls, mss__clearance* c,
+                                                                        uint64_t* bad) {
+  double* restrict x = w->s.x;
+  double* restrict v = w->s.v;
+  double* restrict f = w->f;
+  const double* restrict im = w->inv_mass;
+  const double* restrict r = w->s.radius;
+  const double* restrict mass = w->s.mass;
+  const uint8_t* restrict nailed = w->s.nailed;
+  const __m256d nailed_gap = _mm256_set1_pd(-INFINITY);
+  const mss__external ext = mss__external_of(w);
+  const mss_walls b = w->s.def.walls;
+  const __m256d hh = _mm256_set1_pd(h), cp = _mm256_set1_pd(ext.cp), eps = _mm256_set1_pd(w->s.def.contact_epsilon);
+  const __m256d g = _mm256_set_pd(ext.gy, ext.gx, ext.gy, ext.gx);
+  const __m256d bmin = _mm256_set_pd(b.ymin, b.xmin, b.ymin, b.xmin);
+  const __m256d bmax = _mm256_set_pd(b.ymax, b.xmax, b.ymax, b.xmax);
+  __m256d lo = _mm256_set_pd(c->loy, c->lox, c->loy, c->lox);
+  __m256d hi = _mm256_set_pd(c->hiy, c->hix, c->hiy, c->hix);
+  const double* gd = w->s.def.gravity;
+  const __m256d gf = _mm256_set_pd(gd[1], gd[0], gd[1], gd[0]), zero = _mm256_setzero_pd();
+  __m256d badv = zero;
+  int32_t i;
+  for (i = i0; i + 3 < i1; i += 4) {
+    /* each particle's own values over its two lanes: particles (0, 0, 1, 1) and (2, 2, 3, 3) */
+    const __m256d im4 = _mm256_loadu_pd(im + i), m4 = _mm256_loadu_pd(mass + i);
+    const __m256d hms[2] = {_mm256_mul_pd(hh, _mm256_permute4x64_pd(im4, 0x50)),
+                            _mm256_mul_pd(hh, _mm256_permute4x64_pd(im4, 0xFA))};
+    const __m256d ms[2] = {_mm256_permute4x64_pd(m4, 0x50), _mm256_permute4x64_pd(m4, 0xFA)};
+    __m256d gaps[2];
+    int half;
+    if (walls) {
+      uint32_t nb;
+      __m256i nail;
+      const __m256d r4 = _mm256_loadu_pd(r + i);
+      memcpy(&nb, nailed + i, sizeof nb);
+      nail = _mm256_cmpgt_epi64(_mm256_cvtepu8_epi64(_mm_cvtsi32_si128((int)nb)), _mm256_setzero_si256());
+      gaps[0] = _mm256_blendv_pd(_mm256_add_pd(_mm256_permute4x64_pd(r4, 0x50), eps), nailed_gap,
+                                 _mm256_castsi256_pd(_mm256_permute4x64_epi64(nail, 0x50)));
+      gaps[1] = _mm256_blendv_pd(_mm256_add_pd(_mm256_permute4x64_pd(r4, 0xFA), eps), nailed_gap,
+                                 _mm256_castsi256_pd(_mm256_permute4x64_epi64(nail, 0xFA)));
+    }
+    for (half = 0; half < 2; half++) {
+      double* const xq = x + 2 * i + 4 * half;
+      double* const vq = v + 2 * i + 4 * half;
+      double* const fq = f + 2 * i + 4 * half;
+      const __m256d vn = _mm256_add_pd(_mm256_loadu_pd(vq), _mm256_mul_pd(hms[half], _mm256_loadu_pd(fq)));
+      const __m256d xn = _mm256_add_pd(_mm256_loadu_pd(xq), _mm256_mul_pd(hh, vn));
+      const __m256d mg = _mm256_mul_pd(ms[half], g);
+      _mm256_storeu_pd(vq, vn);
+      _mm256_storeu_pd(xq, xn);
+      _mm256_storeu_pd(fq, ext.damped ? _mm256_sub_pd(mg, _mm256_mul_pd(cp, vn)) : mg);
+      if (bad) {
+        /* mss__finite_probe, lane by lane, as in the AVX-512 loop */
+        const __m256d v2 = _mm256_mul_pd(vn, vn), gx = _mm256_mul_pd(gf, xn);
+        const __m256d ke = _mm256_mul_pd(ms[half], _mm256_add_pd(v2, _mm256_permute_pd(v2, 0x5)));
+        const __m256d pe = _mm256_mul_pd(ms[half], _mm256_add_pd(gx, _mm256_permute_pd(gx, 0x5)));
+        badv = _mm256_or_pd(badv, _mm256_cmp_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(xn, zero),
+                                                                            _mm256_mul_pd(vn, zero)),
+                                                              _mm256_add_pd(_mm256_mul_pd(ke, zero),
+                                                                            _mm256_mul_pd(pe, zero))),
+                                                zero, _CMP_NEQ_UQ));
+      }
+      if (walls) {
+        lo = _mm256_min_pd(_mm256_sub_pd(xn, _mm256_add_pd(bmin, gaps[half])), lo);
+        hi = _mm256_min_pd(_mm256_sub_pd(_mm256_sub_pd(bmax, gaps[half]), xn), hi);
+      }
+    }
+  }
+  {
+    const __m128d lo2 = _mm_min_pd(_mm256_castpd256_pd128(lo), _mm256_extractf128_pd(lo, 1));
+    const __m128d hi2 = _mm_min_pd(_mm256_castpd256_pd128(hi), _mm256_extractf128_pd(hi, 1));
+    c->lox = _mm_cvtsd_f64(lo2);
+    c->loy = _mm_cvtsd_f64(_mm_unpackhi_pd(lo2, lo2));
+    c->hix = _mm_cvtsd_f64(hi2);
+    c->hiy = _mm_cvtsd_f64(_mm_unpackhi_pd(hi2, hi2));
+  }
+  if (bad) *bad |= (uint64_t)(_mm256_movemask_pd(badv) != 0);
+  return i;
+}
+#endif
+
 /* Semi-implicit Euler for particles [i0, i1), whose forces in f are
  * complete. The loop also writes each particle's external force at its new
  * velocity into f (mss__external_forces, the same expressions), the first
@@ -456,7 +631,11 @@ static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, 
   uint64_t failed = 0;
   int32_t i = i0;
 #if defined(MSS__WIDE)
-  if (i1 - i0 >= 4 && mss__simd_wide()) i = mss__semi_implicit_quads(w, h, i0, i1, walls, c, bad);
+  if (i1 - i0 >= 4 && mss__simd_wide()) {
+    i = mss__semi_implicit_quads(w, h, i0, i1, walls, c, bad);
+  } else if (i1 - i0 >= 4 && mss__simd_avx2()) {
+    i = mss__semi_implicit_quads2(w, h, i0, i1, walls, c, bad);
+  }
 #endif
   lox = c->lox;
   loy = c->loy;

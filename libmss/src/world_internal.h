@@ -411,11 +411,13 @@ void mss__plan_free(mss_world* w);
  * from the world's arrays; update does it for all after any edit
  * (mss__guard_reset, which every edit calls, marks them stale). */
 void mss__plan_refresh(mss_world* w, int32_t j0, int32_t j1);
-/* The widest spring loop the CPU runs is used (AVX2, else SSE2); tests cap
- * it with level 1 (SSE2) and restore the CPU's choice with 0. */
+/* The widest loops the CPU runs are used (AVX-512, else AVX2, else SSE2);
+ * tests cap them with level 2 (AVX2) or 1 (SSE2) and restore the CPU's
+ * choice with 0. */
 void mss__set_simd_level(int level);
 /* true where the AVX-512 loops run (the CPU has them, no test cap below 3) */
 bool mss__simd_wide(void);
+bool mss__simd_avx2(void); /* AVX2 at least (and not capped below) */
 /* The forces of plan springs [j0, j1) added into f, in the plan's order: at
  * both ends (targets NULL), or at the rows targets gives (the plan's). */
 void mss__spring_scatter(const mss_world* w, const double* x, const double* v, double* f, const int32_t* targets,

@@ -235,9 +235,11 @@ static mss_world* row_of_particles(mss_world_def d, int32_t n) {
 }
 
 /* The state check runs eight particles at a time where the CPU has AVX-512,
- * and one at a time for the rest (step.c): each bad value a user can write
- * through the state arrays, at every index of a 13-particle world (a group
- * of eight and five left over), is refused with the world's hash
+ * four where it has AVX2, and one at a time for the rest (step.c): each bad
+ * value a user can write through the state arrays, at every index of a
+ * 13-particle world (a group of eight and five left over, or three groups
+ * of four and one left over; a CPU with AVX-512 runs both, capped at AVX2
+ * the second time), is refused with the world's hash
  * unchanged, and the world steps again once it is put back. A nailed
  * particle's velocity, even -0, is made +0 by the step. All of it with
  * flush_subnormals on and off: with it on, the step reads a subnormal mass
@@ -305,10 +307,19 @@ static void bad_values_refused(bool flush) {
   mss_world_destroy(w);
 }
 
+/* the library's test cap on its SIMD level (libmss/src/forces.c): 0 the
+ * CPU's, 2 AVX2 at most */
+void mss__set_simd_level(int level);
+
 static void every_bad_value_at_every_index_is_refused(void** state) {
+  int cap;
   (void)state;
-  bad_values_refused(true);
-  bad_values_refused(false);
+  for (cap = 0; cap <= 2; cap += 2) {
+    mss__set_simd_level(cap);
+    bad_values_refused(true);
+    bad_values_refused(false);
+  }
+  mss__set_simd_level(0);
 }
 
 /* A step whose end state has an infinite kinetic or gravity energy, m |v|^2

@@ -272,6 +272,35 @@ static void fast_particles_never_leave_the_box(void** state) {
   }
 }
 
+/* The step's integration takes particles four at a time in SIMD registers
+ * (step.c), where a nailed particle's clearance to the walls is left out:
+ * a nailed particle must not hide a free one of its group from the wall
+ * rule. Eight particles, every pattern of nailed and free among them; the
+ * free ones fired at the floor at 5 m/s from 0.01 m above their contact
+ * line, so they cross it within the first step. Expected: every particle
+ * inside the box after every step (the clamp rule's promise), with both
+ * wall rules. */
+static void a_nailed_particle_never_hides_a_free_one_from_the_walls(void** state) {
+  int mode, pattern;
+  (void)state;
+  for (mode = 0; mode < MSS_WALL_CONTACT_COUNT_; mode++) {
+    for (pattern = 1; pattern < 255; pattern++) {
+      mss_world* w = mss_test_empty(-9.8, 1);
+      int i, s;
+      set_wall_contact(w, (mss_wall_contact)mode);
+      for (i = 0; i < 8; i++) {
+        const int nailed = (pattern >> i) & 1;
+        mss_test_particle(w, -0.8 + 0.2 * i, nailed ? 0.0 : -1.0 + 0.02 + 0.01, 0.0, nailed ? 0.0 : -5.0, 0.01, nailed);
+      }
+      for (s = 0; s < 3; s++) {
+        MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+        if (!mss_world_inside_walls(w)) fail_msg("wall_contact %d, nailed pattern %#x: outside at step %d", mode, pattern, s);
+      }
+      mss_world_destroy(w);
+    }
+  }
+}
+
 /* Exact wall contact: a lone particle (radius 0.02 m, eps 1e-6 m) dropped
  * from rest at y = 0.5 m onto the floor of the default box under g = 9.8,
  * e = 0.75. Its contact line is y_c = -1 + r + eps, the drop H = 0.5 - y_c,
@@ -625,6 +654,7 @@ int main(void) {
     cmocka_unit_test(changing_K_rescales_derived_springs_only),
     cmocka_unit_test(verlet_second_order_with_damping),
     cmocka_unit_test(substep_grouping_is_bit_identical),
+    cmocka_unit_test(a_nailed_particle_never_hides_a_free_one_from_the_walls),
     cmocka_unit_test(exact_contact_bounces_to_e_squared_H),
     cmocka_unit_test(observed_order_of_every_integrator),
     cmocka_unit_test(exact_contact_hits_two_walls_in_one_substep),

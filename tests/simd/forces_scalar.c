@@ -10,4 +10,5 @@
 #define mss__forces_boundary mss__forces_boundary_scalar
 #define mss__set_simd_level mss__set_simd_level_scalar
 #define mss__simd_wide mss__simd_wide_scalar
+#define mss__simd_avx2 mss__simd_avx2_scalar
 #include "../../libmss/src/forces.c"
