@@ -212,7 +212,7 @@ MSS__SPRINGS_QUADS(mss__springs_quads_damped_to, 1, t)
     _mm512_storeu_pd(q, op(_mm512_loadu_pd(q), (f)[0]));               \
     _mm512_storeu_pd((q) + 8, op(_mm512_loadu_pd((q) + 8), (f)[1]));   \
   } while (0)
-#define MSS__SPRINGS_RUN(NAME, DAMPED)                                                                  \
+#define MSS__SPRINGS_RUN(NAME, DAMPED, UNIFORM)                                                                \
   MSS__TARGET512 static int32_t NAME(const mss_world* w, const double* restrict x,                      \
                                      const double* restrict v, double* restrict out, int32_t j0,        \
                                      int32_t j1) {                                                     \
@@ -233,8 +233,8 @@ MSS__SPRINGS_QUADS(mss__springs_quads_damped_to, 1, t)
       const __m512d dx = _mm512_unpacklo_pd(d0, d1), dy = _mm512_unpackhi_pd(d0, d1);                  \
       const __m512d len = _mm512_sqrt_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy))); \
       const __m512d inv = _mm512_maskz_div_pd(_mm512_cmp_pd_mask(len, zero, _CMP_GT_OQ), one, len);    \
-      const __m512d kk = _mm512_permutexvar_pd(lanes, _mm512_loadu_pd(k + j));                         \
-      const __m512d rr = _mm512_permutexvar_pd(lanes, _mm512_loadu_pd(rest + j));                      \
+      const __m512d kk = UNIFORM ? _mm512_set1_pd(k[j0]) : _mm512_permutexvar_pd(lanes, _mm512_loadu_pd(k + j)); \
+      const __m512d rr = UNIFORM ? _mm512_set1_pd(rest[j0]) : _mm512_permutexvar_pd(lanes, _mm512_loadu_pd(rest + j)); \
       __m512d s = _mm512_mul_pd(_mm512_mul_pd(kk, _mm512_sub_pd(len, rr)), inv);                       \
       __m512d f[2];                                                                                    \
       if (DAMPED) {                                                                                    \
@@ -269,8 +269,10 @@ MSS__SPRINGS_QUADS(mss__springs_quads_damped_to, 1, t)
     }                                                                                                  \
     return j;                                                                                          \
   }
-MSS__SPRINGS_RUN(mss__springs_run_plain, 0)
-MSS__SPRINGS_RUN(mss__springs_run_damped, 1)
+MSS__SPRINGS_RUN(mss__springs_run_plain, 0, 0)
+MSS__SPRINGS_RUN(mss__springs_run_damped, 1, 0)
+MSS__SPRINGS_RUN(mss__springs_run_plain_uniform, 0, 1)
+MSS__SPRINGS_RUN(mss__springs_run_damped_uniform, 1, 1)
 
 /* A run, four springs per iteration in AVX2 registers (mss__springs_run's
  * plan, two rows per register): unpacking gives the lanes springs (0, 2, 1,
@@ -283,7 +285,23 @@ MSS__SPRINGS_RUN(mss__springs_run_damped, 1)
     _mm256_storeu_pd(q, op(_mm256_loadu_pd(q), (f)[0]));               \
     _mm256_storeu_pd((q) + 4, op(_mm256_loadu_pd((q) + 4), (f)[1]));   \
   } while (0)
-#define MSS__SPRINGS_RUN4(NAME, DAMPED)                                                                 \
+/* A group's geometry: the rows' differences d0, d1 (springs (0, 1) and
+ * (2, 3)), the lengths and their inverses, lanes (0, 2, 1, 3). */
+#define MSS__RUN4_GEOMETRY(ra, rb, d0, d1, len, inv)                                                     \
+  do {                                                                                                  \
+    __m256d dx_, dy_;                                                                                   \
+    d0 = _mm256_sub_pd(_mm256_loadu_pd(x + (rb)), _mm256_loadu_pd(x + (ra)));                          \
+    d1 = _mm256_sub_pd(_mm256_loadu_pd(x + (rb) + 4), _mm256_loadu_pd(x + (ra) + 4));                  \
+    dx_ = _mm256_unpacklo_pd(d0, d1);                                                                   \
+    dy_ = _mm256_unpackhi_pd(d0, d1);                                                                   \
+    len = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dx_, dx_), _mm256_mul_pd(dy_, dy_)));              \
+    inv = _mm256_and_pd(_mm256_cmp_pd(len, zero, _CMP_GT_OQ), _mm256_div_pd(one, len));                 \
+  } while (0)
+/* The loop is pipelined by hand: each iteration starts the next group's
+ * square root and division before it finishes its own group, so the
+ * divider's latency is hidden behind a group's other work (the same
+ * operations on the same values: the same bits). */
+#define MSS__SPRINGS_RUN4(NAME, DAMPED, UNIFORM)                                                               \
   __attribute__((target("avx2"))) static int32_t NAME(const mss_world* w, const double* restrict x,   \
                                                       const double* restrict v, double* restrict out,  \
                                                       int32_t j0, int32_t j1) {                        \
@@ -293,29 +311,29 @@ MSS__SPRINGS_RUN(mss__springs_run_damped, 1)
     const __m256d one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();                               \
     const __m256d cs = _mm256_set1_pd(w->s.def.spring_damping);                                        \
     __m256d carry = _mm256_setzero_pd(); /* d = 1: the last row's b force, +0 before the first group */ \
-    int32_t j;                                                                                         \
+    __m256d d0 = zero, d1 = zero, len = zero, inv = zero;                                              \
+    int32_t j = j0;                                                                                    \
     (void)v;                                                                                           \
     (void)cs;                                                                                          \
-    for (j = j0; j + 3 < j1; j += 4) {                                                                 \
+    if (j + 3 < j1) MSS__RUN4_GEOMETRY(2 * (size_t)a0, 2 * ((size_t)a0 + (size_t)d), d0, d1, len, inv); \
+    for (; j + 3 < j1; j += 4) {                                                                       \
       const size_t ra = 2 * ((size_t)a0 + (size_t)(j - j0)), rb = ra + 2 * (size_t)d;                  \
-      const __m256d d0 = _mm256_sub_pd(_mm256_loadu_pd(x + rb), _mm256_loadu_pd(x + ra));              \
-      const __m256d d1 = _mm256_sub_pd(_mm256_loadu_pd(x + rb + 4), _mm256_loadu_pd(x + ra + 4));      \
-      const __m256d dx = _mm256_unpacklo_pd(d0, d1), dy = _mm256_unpackhi_pd(d0, d1);                  \
-      const __m256d len = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy))); \
-      const __m256d inv = _mm256_and_pd(_mm256_cmp_pd(len, zero, _CMP_GT_OQ), _mm256_div_pd(one, len)); \
-      const __m256d kk = _mm256_permute4x64_pd(_mm256_loadu_pd(k + j), 0xD8);                          \
-      const __m256d rr = _mm256_permute4x64_pd(_mm256_loadu_pd(rest + j), 0xD8);                       \
-      __m256d s = _mm256_mul_pd(_mm256_mul_pd(kk, _mm256_sub_pd(len, rr)), inv);                       \
-      __m256d f[2];                                                                                    \
+      const __m256d c0 = d0, c1 = d1, clen = len, cinv = inv;                                          \
+      const __m256d dx = _mm256_unpacklo_pd(c0, c1), dy = _mm256_unpackhi_pd(c0, c1);                  \
+      const __m256d kk = UNIFORM ? _mm256_set1_pd(k[j0]) : _mm256_permute4x64_pd(_mm256_loadu_pd(k + j), 0xD8); \
+      const __m256d rr = UNIFORM ? _mm256_set1_pd(rest[j0]) : _mm256_permute4x64_pd(_mm256_loadu_pd(rest + j), 0xD8); \
+      __m256d s, f[2];                                                                                 \
+      if (j + 7 < j1) MSS__RUN4_GEOMETRY(ra + 8, rb + 8, d0, d1, len, inv);                            \
+      s = _mm256_mul_pd(_mm256_mul_pd(kk, _mm256_sub_pd(clen, rr)), cinv);                             \
       if (DAMPED) {                                                                                    \
         const __m256d v0 = _mm256_sub_pd(_mm256_loadu_pd(v + rb), _mm256_loadu_pd(v + ra));            \
         const __m256d v1 = _mm256_sub_pd(_mm256_loadu_pd(v + rb + 4), _mm256_loadu_pd(v + ra + 4));    \
         const __m256d dot = _mm256_add_pd(_mm256_mul_pd(_mm256_unpacklo_pd(v0, v1), dx),               \
                                           _mm256_mul_pd(_mm256_unpackhi_pd(v0, v1), dy));              \
-        s = _mm256_add_pd(s, _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(cs, dot), inv), inv));          \
+        s = _mm256_add_pd(s, _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(cs, dot), cinv), cinv));        \
       }                                                                                                \
-      f[0] = _mm256_mul_pd(_mm256_unpacklo_pd(s, s), d0);                                              \
-      f[1] = _mm256_mul_pd(_mm256_unpackhi_pd(s, s), d1);                                              \
+      f[0] = _mm256_mul_pd(_mm256_unpacklo_pd(s, s), c0);                                              \
+      f[1] = _mm256_mul_pd(_mm256_unpackhi_pd(s, s), c1);                                              \
       if (d == 1) {                                                                                    \
         const __m256d b0 = _mm256_permute2f128_pd(carry, f[0], 0x21);                                  \
         const __m256d b1 = _mm256_permute2f128_pd(f[0], f[1], 0x21);                                   \
@@ -337,8 +355,10 @@ MSS__SPRINGS_RUN(mss__springs_run_damped, 1)
     }                                                                                                  \
     return j;                                                                                          \
   }
-MSS__SPRINGS_RUN4(mss__springs_run4_plain, 0)
-MSS__SPRINGS_RUN4(mss__springs_run4_damped, 1)
+MSS__SPRINGS_RUN4(mss__springs_run4_plain, 0, 0)
+MSS__SPRINGS_RUN4(mss__springs_run4_damped, 1, 0)
+MSS__SPRINGS_RUN4(mss__springs_run4_plain_uniform, 0, 1)
+MSS__SPRINGS_RUN4(mss__springs_run4_damped_uniform, 1, 1)
 #endif
 #endif
 
@@ -400,22 +420,28 @@ void mss__spring_scatter(const mss_world* w, const double* x, const double* v, d
   }
 }
 
+#if defined(MSS__HAVE_QUADS)
+typedef int32_t mss__run_loop(const mss_world*, const double*, const double*, double*, int32_t, int32_t);
+#endif
+
 void mss__spring_segments(const mss_world* w, const double* x, const double* v, double* f, const int32_t* targets,
                           int32_t s0, int32_t s1) {
   const mss__plan* pl = &w->plan;
   int32_t s;
 #if defined(MSS__HAVE_QUADS)
+  /* the run loops, AVX-512 and AVX2, by [uniform][damped] */
+  static mss__run_loop* const run8[2][2] = {{mss__springs_run_plain, mss__springs_run_damped},
+                                            {mss__springs_run_plain_uniform, mss__springs_run_damped_uniform}};
+  static mss__run_loop* const run4[2][2] = {{mss__springs_run4_plain, mss__springs_run4_damped},
+                                            {mss__springs_run4_plain_uniform, mss__springs_run4_damped_uniform}};
   const bool damped = w->s.def.spring_damping > 0.0;
   const int level = mss__simd_level();
   for (s = s0; s < s1; s++) {
     int32_t j0 = pl->seg_j[s];
     const int32_t j1 = pl->seg_j[s + 1];
-    if (pl->seg_run[s] && level >= 3) {
-      j0 = damped ? mss__springs_run_damped(w, x, v, f, j0, j1) : mss__springs_run_plain(w, x, v, f, j0, j1);
+    if (pl->seg_run[s] && level >= 2) {
+      j0 = (level >= 3 ? run8 : run4)[pl->seg_run[s] == 2][damped](w, x, v, f, j0, j1);
       mss__spring_scatter(w, x, v, f, NULL, j0, j1); /* the run's last springs */
-    } else if (pl->seg_run[s] && level == 2) {
-      j0 = damped ? mss__springs_run4_damped(w, x, v, f, j0, j1) : mss__springs_run4_plain(w, x, v, f, j0, j1);
-      mss__spring_scatter(w, x, v, f, NULL, j0, j1);
     } else {
       mss__spring_scatter(w, x, v, f, pl->seg_run[s] ? NULL : targets, j0, j1);
     }

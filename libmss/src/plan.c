@@ -338,10 +338,20 @@ void mss__plan_refresh(mss_world* w, int32_t j0, int32_t j1) {
   mss__plan* pl = &w->plan;
   const double* k = w->s.k;
   const double* rest = w->s.rest;
-  int32_t j;
+  int32_t j, s;
   for (j = j0; j < j1; j++) {
     pl->k[j] = k[pl->perm[j]];
     pl->rest[j] = rest[pl->perm[j]];
+  }
+  /* the runs of one stiffness and one rest length (bits compared) */
+  for (s = 0; s < pl->block_seg[pl->part_block[pl->parts]]; s++) {
+    const int32_t a = pl->seg_j[s], b = pl->seg_j[s + 1];
+    bool same = true;
+    if (!pl->seg_run[s] || b <= j0 || a >= j1) continue;
+    for (j = a + 1; j < b && same; j++) {
+      same = !memcmp(&pl->k[j], &pl->k[a], sizeof(double)) && !memcmp(&pl->rest[j], &pl->rest[a], sizeof(double));
+    }
+    pl->seg_run[s] = same ? 2 : 1;
   }
 }
 

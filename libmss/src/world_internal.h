@@ -117,7 +117,10 @@ typedef struct mss__plan {
   double* k;
   double* rest;
   /* block g's segments are [block_seg[g], block_seg[g + 1]); segment s
-   * covers springs [seg_j[s], seg_j[s + 1]), a run when seg_run[s] */
+   * covers springs [seg_j[s], seg_j[s + 1]), a run when seg_run[s]: 2
+   * when every spring of the run has the same stiffness and rest length
+   * (bit for bit, set by mss__plan_refresh), which the run's loop then
+   * holds in registers instead of reading them spring by spring, else 1 */
   int32_t* block_seg;
   int32_t* seg_j;
   uint8_t* seg_run;

@@ -121,6 +121,61 @@ static void plan_forces(mss_world* w, int32_t parts, int scalar) {
   }
 }
 
+/* A run whose springs all have one stiffness and one rest length, bit for
+ * bit, has the run's loop hold the two in registers (plan.c's refresh marks
+ * it, seg_run 2); one spring that differs in either keeps the run reading
+ * them spring by spring. Grids of one stiffness and rest length, then one
+ * spring's stiffness changed, then another's rest length (each followed by
+ * the refresh a step makes), on every SIMD level. Expected: the scalar
+ * loops' forces, bit for bit; and uniform runs planned, and fewer of them
+ * after each change. */
+static int32_t uniform_runs(const mss__plan* pl) {
+  int32_t s, count = 0;
+  for (s = 0; s < pl->block_seg[pl->part_block[pl->parts]]; s++) count += pl->seg_run[s] == 2;
+  return count;
+}
+
+static void runs_of_one_stiffness_and_rest_length_give_the_scatter_bits(void** state) {
+  unsigned seed = 5u;
+  int trial;
+  (void)state;
+  for (trial = 0; trial < 120; trial++) {
+    const int32_t n = 100 + (int32_t)(next(&seed) % 400);
+    mss_world* w = network(&seed, trial, n, 2 * n, 2);
+    const int32_t m = w->s.n_springs;
+    double f1[2 * 512];
+    int32_t j, change, before;
+    for (j = 0; j < m; j++) {
+      w->s.k[j] = 40.0;
+      w->s.rest[j] = 0.3;
+    }
+    mss__set_simd_level(trial % 3 + 1);
+    plan(w, 1);
+    before = uniform_runs(&w->plan);
+    assert_true(before > 0);
+    for (change = 0; change < 3; change++) {
+      if (change > 0) {
+        /* the middle spring of a random uniform run, to the next double */
+        const mss__plan* pl = &w->plan;
+        int32_t s = -1, pick = (int32_t)(next(&seed) % (unsigned)before);
+        while (pick >= 0) pick -= pl->seg_run[++s] == 2;
+        j = pl->perm[(pl->seg_j[s] + pl->seg_j[s + 1]) / 2];
+        if (change == 1) w->s.k[j] = 40.000000000000007;
+        if (change == 2) w->s.rest[j] = 0.30000000000000004;
+      }
+      plan(w, 1);
+      assert_int_equal(uniform_runs(&w->plan), change ? before - 1 : before);
+      before = uniform_runs(&w->plan);
+      if (!before) break;
+      mss__forces_one_thread(w, w->s.x, w->s.v, w->f);
+      mss__forces_one_thread_scalar(w, w->s.x, w->s.v, f1);
+      assert_memory_equal(f1, w->f, 2 * (size_t)n * sizeof(double));
+    }
+    mss__set_simd_level(0);
+    mss_world_destroy(w);
+  }
+}
+
 static long runs_seen = 0, cuts_in_runs = 0;
 
 /* Spring j's ends both one past spring j - 1's: j continues a run. */
@@ -217,6 +272,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(simd_and_scalar_forces_are_bit_identical),
     cmocka_unit_test(every_cut_of_the_plan_gives_the_one_thread_sum),
+    cmocka_unit_test(runs_of_one_stiffness_and_rest_length_give_the_scatter_bits),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
