@@ -521,9 +521,10 @@ __attribute__((target("avx512f"))) static int32_t mss__semi_implicit_quads(mss_w
 /* The same, four particles at a time in two AVX2 registers of two
  * particles each, where the CPU has AVX2 but not AVX-512 (mss__simd_avx2):
  * the same operations lane by lane. Returns the first particle it left. */
-__attribute__((target("avx2"))) static int32_t mss__semi_implicit_quads2(mss_world* w, double h, int32_t i0,
-                                                                        int32_t i1, bool walls, mss__clearance* c,
-                                                                        uint64_t* bad) {
+static inline __attribute__((always_inline, target("avx2"))) int32_t mss__quads2(mss_world* w, double h, int32_t i0,
+                                                                                  int32_t i1, const bool walls,
+                                                                                  mss__clearance* c, uint64_t* bad,
+                                                                                  const bool probe, const bool damped) {
   double* restrict x = w->s.x;
   double* restrict v = w->s.v;
   double* restrict f = w->f;
@@ -572,8 +573,8 @@ __attribute__((target("avx2"))) static int32_t mss__semi_implicit_quads2(mss_wor
       const __m256d mg = _mm256_mul_pd(ms[half], g);
       _mm256_storeu_pd(vq, vn);
       _mm256_storeu_pd(xq, xn);
-      _mm256_storeu_pd(fq, ext.damped ? _mm256_sub_pd(mg, _mm256_mul_pd(cp, vn)) : mg);
-      if (bad) {
+      _mm256_storeu_pd(fq, damped ? _mm256_sub_pd(mg, _mm256_mul_pd(cp, vn)) : mg);
+      if (probe) {
         /* mss__finite_probe, lane by lane, as in the AVX-512 loop */
         const __m256d v2 = _mm256_mul_pd(vn, vn), gx = _mm256_mul_pd(gf, xn);
         const __m256d ke = _mm256_mul_pd(ms[half], _mm256_add_pd(v2, _mm256_permute_pd(v2, 0x5)));
@@ -598,8 +599,23 @@ __attribute__((target("avx2"))) static int32_t mss__semi_implicit_quads2(mss_wor
     c->hix = _mm_cvtsd_f64(hi2);
     c->hiy = _mm_cvtsd_f64(_mm_unpackhi_pd(hi2, hi2));
   }
-  if (bad) *bad |= (uint64_t)(_mm256_movemask_pd(badv) != 0);
+  if (probe) *bad |= (uint64_t)(_mm256_movemask_pd(badv) != 0);
   return i;
+}
+
+/* mss__quads2 with its options as constants, so no variant tests one per
+ * particle (5% of a 100 x 100 step by hand: 2.90 against 3.05 ns per
+ * spring-substep) */
+__attribute__((target("avx2"))) static int32_t mss__semi_implicit_quads2(mss_world* w, double h, int32_t i0,
+                                                                        int32_t i1, bool walls, mss__clearance* c,
+                                                                        uint64_t* bad) {
+  const bool damped = mss__external_of(w).damped;
+#define MSS__QUADS2(walls_, probe_)                                         \
+  (damped ? mss__quads2(w, h, i0, i1, walls_, c, bad, probe_, true)        \
+          : mss__quads2(w, h, i0, i1, walls_, c, bad, probe_, false))
+  if (walls) return bad ? MSS__QUADS2(true, true) : MSS__QUADS2(true, false);
+  return bad ? MSS__QUADS2(false, true) : MSS__QUADS2(false, false);
+#undef MSS__QUADS2
 }
 #endif
 
