@@ -193,7 +193,8 @@ MSS__SPRINGS_QUADS(mss__springs_quads_damped, 1, e)
 MSS__SPRINGS_QUADS(mss__springs_quads_plain_to, 0, t)
 MSS__SPRINGS_QUADS(mss__springs_quads_damped_to, 1, t)
 
-/* A run, eight springs per iteration in AVX-512 registers: plan springs
+/* A run, eight springs per iteration in AVX-512 registers (with UNIFORM,
+ * one stiffness and one rest length for all, held in registers): plan springs
  * [j0, j1) with ends a0 + t and a0 + d + t (t = j - j0), so their rows are
  * contiguous and are read and written as such, four rows per register.
  * Unpacking the two registers of a group gives the lanes springs (0, 4, 1,

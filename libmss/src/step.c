@@ -163,7 +163,8 @@ __attribute__((target("avx2"))) static int32_t mss__check_avx2(const mss_world* 
                                          _mm256_add_pd(_mm256_mul_pd(V0, zero), _mm256_mul_pd(V1, zero)));
       const __m256d own = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(m, zero), _mm256_mul_pd(r, zero)),
                                         _mm256_mul_pd(im, zero));
-      bad = _mm256_or_pd(bad, _mm256_or_pd(_mm256_cmp_pd(rows, zero, _CMP_NEQ_UQ), _mm256_cmp_pd(own, zero, _CMP_NEQ_UQ)));
+      bad = _mm256_or_pd(bad, _mm256_or_pd(_mm256_cmp_pd(rows, zero, _CMP_NEQ_UQ),
+                                           _mm256_cmp_pd(own, zero, _CMP_NEQ_UQ)));
       /* m > 0, r >= 0 (NaN fails both), a flag 0 or 1, the weight, the fit in the box */
       bad = _mm256_or_pd(bad, _mm256_or_pd(_mm256_cmp_pd(m, zero, _CMP_NGT_UQ), _mm256_cmp_pd(r, zero, _CMP_NGE_UQ)));
       bad = _mm256_or_pd(bad, _mm256_castsi256_pd(_mm256_cmpgt_epi64(nail, flag_max)));

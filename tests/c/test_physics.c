@@ -294,7 +294,9 @@ static void a_nailed_particle_never_hides_a_free_one_from_the_walls(void** state
       }
       for (s = 0; s < 3; s++) {
         MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
-        if (!mss_world_inside_walls(w)) fail_msg("wall_contact %d, nailed pattern %#x: outside at step %d", mode, pattern, s);
+        if (!mss_world_inside_walls(w)) {
+          fail_msg("wall_contact %d, nailed pattern %#x: outside at step %d", mode, pattern, s);
+        }
       }
       mss_world_destroy(w);
     }
