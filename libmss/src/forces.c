@@ -287,15 +287,15 @@ MSS__SPRINGS_RUN(mss__springs_run_damped_uniform, 1, 1)
     _mm256_storeu_pd((q) + 4, op(_mm256_loadu_pd((q) + 4), (f)[1]));   \
   } while (0)
 /* A group's geometry: the rows' differences d0, d1 (springs (0, 1) and
- * (2, 3)), the lengths and their inverses, lanes (0, 2, 1, 3). */
-#define MSS__RUN4_GEOMETRY(ra, rb, d0, d1, len, inv)                                                     \
+ * (2, 3)), their x and y parts dx, dy, the lengths and their inverses,
+ * lanes (0, 2, 1, 3). */
+#define MSS__RUN4_GEOMETRY(ra, rb, d0, d1, dx, dy, len, inv)                                             \
   do {                                                                                                  \
-    __m256d dx_, dy_;                                                                                   \
     d0 = _mm256_sub_pd(_mm256_loadu_pd(x + (rb)), _mm256_loadu_pd(x + (ra)));                          \
     d1 = _mm256_sub_pd(_mm256_loadu_pd(x + (rb) + 4), _mm256_loadu_pd(x + (ra) + 4));                  \
-    dx_ = _mm256_unpacklo_pd(d0, d1);                                                                   \
-    dy_ = _mm256_unpackhi_pd(d0, d1);                                                                   \
-    len = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dx_, dx_), _mm256_mul_pd(dy_, dy_)));              \
+    dx = _mm256_unpacklo_pd(d0, d1);                                                                    \
+    dy = _mm256_unpackhi_pd(d0, d1);                                                                    \
+    len = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)));                  \
     inv = _mm256_and_pd(_mm256_cmp_pd(len, zero, _CMP_GT_OQ), _mm256_div_pd(one, len));                 \
   } while (0)
 /* The loop is pipelined by hand: each iteration starts the next group's
@@ -312,19 +312,18 @@ MSS__SPRINGS_RUN(mss__springs_run_damped_uniform, 1, 1)
     const __m256d one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();                               \
     const __m256d cs = _mm256_set1_pd(w->s.def.spring_damping);                                        \
     __m256d carry = _mm256_setzero_pd(); /* d = 1: the last row's b force, +0 before the first group */ \
-    __m256d d0 = zero, d1 = zero, len = zero, inv = zero;                                              \
+    __m256d d0 = zero, d1 = zero, ex = zero, ey = zero, len = zero, inv = zero;                        \
     int32_t j = j0;                                                                                    \
     (void)v;                                                                                           \
     (void)cs;                                                                                          \
-    if (j + 3 < j1) MSS__RUN4_GEOMETRY(2 * (size_t)a0, 2 * ((size_t)a0 + (size_t)d), d0, d1, len, inv); \
+    if (j + 3 < j1) MSS__RUN4_GEOMETRY(2 * (size_t)a0, 2 * ((size_t)a0 + (size_t)d), d0, d1, ex, ey, len, inv); \
     for (; j + 3 < j1; j += 4) {                                                                       \
       const size_t ra = 2 * ((size_t)a0 + (size_t)(j - j0)), rb = ra + 2 * (size_t)d;                  \
-      const __m256d c0 = d0, c1 = d1, clen = len, cinv = inv;                                          \
-      const __m256d dx = _mm256_unpacklo_pd(c0, c1), dy = _mm256_unpackhi_pd(c0, c1);                  \
+      const __m256d c0 = d0, c1 = d1, dx = ex, dy = ey, clen = len, cinv = inv;                        \
       const __m256d kk = UNIFORM ? _mm256_set1_pd(k[j0]) : _mm256_permute4x64_pd(_mm256_loadu_pd(k + j), 0xD8); \
       const __m256d rr = UNIFORM ? _mm256_set1_pd(rest[j0]) : _mm256_permute4x64_pd(_mm256_loadu_pd(rest + j), 0xD8); \
       __m256d s, f[2];                                                                                 \
-      if (j + 7 < j1) MSS__RUN4_GEOMETRY(ra + 8, rb + 8, d0, d1, len, inv);                            \
+      if (j + 7 < j1) MSS__RUN4_GEOMETRY(ra + 8, rb + 8, d0, d1, ex, ey, len, inv);                    \
       s = _mm256_mul_pd(_mm256_mul_pd(kk, _mm256_sub_pd(clen, rr)), cinv);                             \
       if (DAMPED) {                                                                                    \
         const __m256d v0 = _mm256_sub_pd(_mm256_loadu_pd(v + rb), _mm256_loadu_pd(v + ra));            \
