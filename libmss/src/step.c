@@ -24,8 +24,8 @@
 /* The copy goes in streaming stores (past the cache: it is read back only
  * after a failed step) for a world of more than MSS__COPY_CACHED particles;
  * a smaller one's copy, 32 bytes a particle, at most 512 KiB, is stored
- * through the cache, which is faster while the whole state is in it. On the
- * machine of docs/benchmarks.md the check took 8% of a 100 x 100 step
+ * through the cache, which is faster while the whole state is in it. On an
+ * AVX-512 machine (by hand) the check took 8% of a 100 x 100 step
  * through the cache against 13% in streaming stores, and 7% against 9% at
  * 128 x 128; at 180 x 180 and above the streaming stores were faster. */
 #define MSS__COPY_CACHED 16384
@@ -750,7 +750,7 @@ MSS__CLONES static void mss__semi_implicit_part(void* context, int32_t part, int
  * sums into each particle's force. Sub-step q runs a block at most once per
  * round, so it stays at about its need behind sub-step q - 1 and the wave's
  * rows stay few. With last set, the last sub-step takes the finite probe
- * (*bad). On the machine of docs/benchmarks.md four sub-steps in flight gave
+ * (*bad). On an AVX-512 machine (by hand) four sub-steps in flight gave
  * 1000 x 1000 3.3 to 3.6 ns per spring-substep (5.3 with one), eight 3.5:
  * the rows in flight outgrow the cache. */
 #define MSS__WAVE MSS_WAVE_SUBSTEPS
