@@ -1,5 +1,10 @@
 cmake_minimum_required(VERSION 3.22)
-project(mss VERSION 0.1.0 LANGUAGES C)
+# The version is written once, in libmss/include/mss/base.h
+file(STRINGS ${CMAKE_CURRENT_LIST_DIR}/libmss/include/mss/base.h MSS_VERSION_LINES
+     REGEX "^#define MSS_VERSION_(MAJOR|MINOR|PATCH) [0-9]+$")
+string(REGEX REPLACE "[^;]*MAJOR ([0-9]+);[^;]*MINOR ([0-9]+);[^;]*PATCH ([0-9]+)" "\\1.\\2.\\3" MSS_VERSION
+       "${MSS_VERSION_LINES}")
+project(mss VERSION ${MSS_VERSION} LANGUAGES C)
 
 # Top-level project only: tests, viewer, examples. A parent project that
 # add_subdirectory()s libmss gets just the library.

@@ -3,7 +3,8 @@
 #   ./run.sh main    the viewer on the default scene; with no display it runs
 #                    the demo of the specification's nine items headless and
 #                    writes screenshots and state dumps to out/
-#   ./run.sh test    every test: C (plain, ASan+UBSan, TSan), install, Python,
+#   ./run.sh test    every test: C (plain, ASan+UBSan, TSan), C on arm64 under
+#                    qemu and the same bits from GCC, clang and arm64, install, Python,
 #                    Box2D reference, viewer, a short fuzz run, the wheel, the
 #                    sdist and the Debian package
 #   ./run.sh bench   the benchmark suite (minutes): writes docs/benchmarks.md
@@ -46,6 +47,8 @@ case "$cmd" in
     echo "== C: the functions taking a const world, on four threads at once, under ThreadSanitizer"
     build_c build-tsan -DMSS_SANITIZE=thread -DCMAKE_BUILD_TYPE=Debug -DMSS_BUILD_BENCH=OFF
     (cd build-tsan && ctest --output-on-failure -R c_threads)
+    echo "== C on arm64 under qemu-user, and the same bits from x86-64 GCC, x86-64 clang and arm64"
+    tests/cross/run.sh build
     echo "== install: the example against the installed package (CMake and pkg-config)"
     tests/install/check_install.sh
     echo "== fuzz: scene loader and API sequences, 20 s each (clang, ASan+UBSan; tests/fuzz/README.md)"

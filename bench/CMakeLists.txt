@@ -11,5 +11,5 @@ set_target_properties(mss-bench-triad PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
 
 # The spring loop's floor: a float64 square root and division per spring; no libmss in it.
 add_executable(mss-bench-divider divider.c)
-target_compile_options(mss-bench-divider PRIVATE ${MSS_WARNINGS})
+target_compile_options(mss-bench-divider PRIVATE ${MSS_WARNINGS} -fno-math-errno)
 set_target_properties(mss-bench-divider PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)

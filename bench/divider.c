@@ -3,7 +3,7 @@
  * 1 / len (libmss/src/forces.c), both correctly rounded, which is what
  * gives every path of the loop the same bits. This program times that pair
  * alone, on the register width of the library's widest spring loop on this
- * CPU (8 lanes with AVX-512, 4 with AVX2, 2 with SSE2), over an array that
+ * CPU (8 lanes with AVX-512, 4 with AVX2, 2 with SSE2 or NEON), over an array that
  * stays in the L1 cache, and prints ns per pair: a time no sub-step can beat
  * per spring, however its other work is arranged. No libmss in it.
  *
@@ -18,6 +18,9 @@
 #if defined(__GNUC__) && defined(__x86_64__)
 #include <immintrin.h>
 #define DIV_X86 1
+#elif defined(__GNUC__) && defined(__aarch64__)
+#include <arm_neon.h>
+#define DIV_NEON 1
 #endif
 
 #define DIV_N 2048 /* doubles per array: 16 KB each, in L1 */
@@ -46,11 +49,16 @@ static void pass2(const double* x, double* y) {
   int i;
   for (i = 0; i < DIV_N; i += 2) _mm_storeu_pd(y + i, _mm_div_pd(one, _mm_sqrt_pd(_mm_loadu_pd(x + i))));
 }
+#elif defined(DIV_NEON)
+static void pass2(const double* x, double* y) {
+  const float64x2_t one = vdupq_n_f64(1.0);
+  int i;
+  for (i = 0; i < DIV_N; i += 2) vst1q_f64(y + i, vdivq_f64(one, vsqrtq_f64(vld1q_f64(x + i))));
+}
 #else
-#include <math.h>
 static void pass1(const double* x, double* y) {
   int i;
-  for (i = 0; i < DIV_N; i++) y[i] = 1.0 / sqrt(x[i]);
+  for (i = 0; i < DIV_N; i++) y[i] = 1.0 / __builtin_sqrt(x[i]);
 }
 #endif
 
@@ -82,6 +90,9 @@ int main(int argc, char** argv) {
     pass = pass2;
     lanes = 2;
   }
+#elif defined(DIV_NEON)
+  pass = pass2;
+  lanes = 2;
 #else
   pass = pass1;
   lanes = 1;

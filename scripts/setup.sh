@@ -3,8 +3,10 @@
 # only what is missing.
 #   scripts/setup.sh main   what the viewer builds and runs with (Debian packages)
 #   scripts/setup.sh test   and what the tests need: cmocka, clang for the
-#                           sanitizers and the fuzzers, and a Python venv (.venv)
-#                           with the test and benchmark packages (the default)
+#                           sanitizers and the fuzzers, the arm64 cross
+#                           toolchain and qemu-user (with Debian's arm64
+#                           architecture added for cmocka), and a Python venv
+#                           (.venv) with the test and benchmark packages (the default)
 #   scripts/setup.sh bench  the same as test
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
@@ -19,9 +21,13 @@ packages=(
 )
 case "$profile" in
   main) ;;
-  # the tests: cmocka, clang for the sanitizers and the fuzzers, Python, and
-  # file and dpkg-dev for cpack's Debian package (its shared-library depends)
-  test | bench) packages+=(python3 python3-venv python3-dev libcmocka-dev clang libclang-rt-14-dev file dpkg-dev) ;;
+  # the tests: cmocka, clang for the sanitizers and the fuzzers, Python;
+  # file and dpkg-dev for cpack's Debian package (its shared-library depends);
+  # the arm64 build of the C tests under qemu (tests/cross/run.sh)
+  test | bench)
+    packages+=(python3 python3-venv python3-dev libcmocka-dev clang libclang-rt-14-dev file dpkg-dev
+      gcc-aarch64-linux-gnu libc6-dev-arm64-cross qemu-user libcmocka-dev:arm64)
+    ;;
   *)
     echo "usage: scripts/setup.sh [main|test|bench]" >&2
     exit 2
@@ -37,6 +43,10 @@ if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing Debian packages: ${missing[*]}"
   sudo=""
   if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+  # cmocka for arm64 comes from Debian's arm64 architecture (multiarch)
+  if printf '%s\n' "${missing[@]}" | grep -q ':arm64$' && ! dpkg --print-foreign-architectures | grep -qx arm64; then
+    $sudo dpkg --add-architecture arm64
+  fi
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi

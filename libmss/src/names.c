@@ -79,9 +79,7 @@ mss_result mss_integrator_from_name(const char* name, mss_integrator* out) {
   return r;
 }
 
-#define MSS_STR_(x) #x
-#define MSS_XSTR_(x) MSS_STR_(x)
 
 const char* mss_version_string(void) {
-  return MSS_XSTR_(MSS_VERSION_MAJOR) "." MSS_XSTR_(MSS_VERSION_MINOR) "." MSS_XSTR_(MSS_VERSION_PATCH);
+  return MSS_VERSION;
 }

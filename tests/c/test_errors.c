@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "support.h"
+#include "../../libmss/src/kernels.h"
 
 static void create_rejects_bad_definitions(void** state) {
   mss_world* w = NULL;
@@ -307,19 +308,21 @@ static void bad_values_refused(bool flush) {
   mss_world_destroy(w);
 }
 
-/* the library's test cap on its SIMD level (libmss/src/forces.c): 0 the
- * CPU's, 2 AVX2 at most */
-void mss__set_simd_level(int level);
-
+/* On every kernel target this build has and this CPU runs
+ * (libmss/src/kernels.h), the emulated 4- and 8-lane ones included, so
+ * every group width's remainders and masks meet each bad value at every
+ * index. */
 static void every_bad_value_at_every_index_is_refused(void** state) {
-  int cap;
+  int target, tried = 0;
   (void)state;
-  for (cap = 0; cap <= 2; cap += 2) {
-    mss__set_simd_level(cap);
+  for (target = MSS__TARGET_SCALAR; target < MSS__TARGET_COUNT; target++) {
+    if (!mss__kernels_select(target)) continue;
+    tried++;
     bad_values_refused(true);
     bad_values_refused(false);
   }
-  mss__set_simd_level(0);
+  mss__kernels_select(MSS__TARGET_CPU);
+  assert_true(tried >= 3); /* scalar and the two emulated targets at least */
 }
 
 /* A step whose end state has an infinite kinetic or gravity energy, m |v|^2

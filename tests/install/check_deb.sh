@@ -23,6 +23,13 @@ cmake --build "$work/build" >/dev/null
 deb=$(ls "$work"/build/libmss-dev_*.deb)
 echo "deb check: $(basename "$deb")"
 dpkg-deb -f "$deb" Package Version Architecture Depends Section
+# the package's version is the header's, where the version is written once
+header_version=$(sed -n 's/^#define MSS_VERSION_\(MAJOR\|MINOR\|PATCH\) \([0-9]*\)$/\2/p' \
+  "$top/libmss/include/mss/base.h" | paste -sd.)
+if [ "$(dpkg-deb -f "$deb" Version)" != "$header_version" ]; then
+  echo "deb check: version $(dpkg-deb -f "$deb" Version), libmss/include/mss/base.h says $header_version" >&2
+  exit 1
+fi
 
 # what it holds: headers, static and shared library, CMake package, pkg-config
 dpkg-deb -c "$deb" | awk '{print $6}' | sed 's|^\./|/|' >"$work/files.txt"

@@ -1,8 +1,9 @@
 /* The force is one sum, the external force and then each spring's force in
  * spring order, formed several ways that must agree bit for bit:
- *  - the one-thread scatter with the SIMD loops (two springs per SSE2
- *    register on x86-64, four per AVX2 register where the CPU has them)
- *    and with the scalar ones;
+ *  - the one-thread scatter with the kernels of every target this build
+ *    has and this CPU runs (libmss/src/kernels.h: SSE2, AVX2, AVX-512 or
+ *    NEON, and the emulated 4- and 8-lane vectors on any CPU) and with the
+ *    scalar target's;
  *  - the plan of several threads (plan.c): the springs cut into 1 to 5
  *    parts, each scattered on its own (here one after the other, in reverse
  *    order, as threads may finish), then the boundary particles' slots.
@@ -16,13 +17,61 @@
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
+#include <math.h>
 #include <cmocka.h>
 #include "../../libmss/src/world_internal.h"
 
-void mss__forces_one_thread_scalar(const mss_world* w, const double* x, const double* v, double* f);
-void mss__forces_part_scalar(const mss_world* w, const double* x, const double* v, double* f, int32_t part);
-void mss__forces_boundary_scalar(const mss_world* w, double* f, int32_t k);
-void mss__external_forces_scalar(const mss_world* w, const double* v, double* f, int32_t i0, int32_t i1);
+#include "../../libmss/src/kernels.h"
+
+/* The targets other than scalar that this build has and this CPU runs; a
+ * trial uses the trial-th of them (select_trial). */
+static int targets[MSS__TARGET_COUNT], n_targets = 0;
+
+static void select_trial(int trial) {
+  if (!n_targets) {
+    int t;
+    for (t = MSS__TARGET_SCALAR + 1; t < MSS__TARGET_COUNT; t++) {
+      if (mss__kernels_select(t)) targets[n_targets++] = t;
+    }
+    assert_true(n_targets >= 2); /* the emulated ones at least */
+  }
+  assert_true(mss__kernels_select(targets[trial % n_targets]));
+}
+
+/* The force by its definition, written out here: m g - c_p v, then each
+ * plan spring in the plan's order, s = k (L - l) / L [+ c_s (dv . d) / L / L]
+ * (0 at L = 0), s d added at end a and subtracted at end b. */
+static void reference_forces(const mss_world* w, const double* x, const double* v, double* f) {
+  const mss__plan* pl = &w->plan;
+  const double cs = w->s.def.spring_damping;
+  int32_t j;
+  mss__external_forces(w, v, f, 0, w->s.n_particles);
+  for (j = 0; j < w->s.n_springs; j++) {
+    const int32_t a = pl->ends[2 * j], b = pl->ends[2 * j + 1];
+    const double dx = x[2 * b] - x[2 * a], dy = x[2 * b + 1] - x[2 * a + 1];
+    const double len = sqrt(dx * dx + dy * dy);
+    const double inv = len > 0.0 ? 1.0 / len : 0.0;
+    double s = pl->k[j] * (len - pl->rest[j]) * inv;
+    if (cs > 0.0) s += cs * ((v[2 * b] - v[2 * a]) * dx + (v[2 * b + 1] - v[2 * a + 1]) * dy) * inv * inv;
+    f[2 * a] += s * dx;
+    f[2 * a + 1] += s * dy;
+    f[2 * b] -= s * dx;
+    f[2 * b + 1] -= s * dy;
+  }
+}
+
+/* The one-thread force on the scalar target's kernels (checked against the
+ * definition), then back to the trial's target. */
+static void scalar_forces(const mss_world* w, const double* x, const double* v, double* f, int trial) {
+  double* ref = malloc(2 * (size_t)w->s.n_particles * sizeof(double) + 1);
+  assert_non_null(ref);
+  assert_true(mss__kernels_select(MSS__TARGET_SCALAR));
+  mss__forces_one_thread(w, x, v, f);
+  reference_forces(w, x, v, ref);
+  assert_memory_equal(ref, f, 2 * (size_t)w->s.n_particles * sizeof(double));
+  free(ref);
+  select_trial(trial);
+}
 
 static unsigned next(unsigned* s) {
   *s = *s * 1664525u + 1013904223u;
@@ -95,30 +144,26 @@ static void simd_and_scalar_forces_are_bit_identical(void** state) {
     const int32_t n = 2 + (int32_t)(next(&seed) % 60);
     mss_world* w = network(&seed, trial, n, 1 + (int32_t)(next(&seed) % 150), trial % 2 ? 2 : 0);
     double f1[2 * 64], f2[2 * 64];
-    /* trials on SSE2 pairs, AVX2 quads and AVX-512 runs, where the CPU has them */
-    mss__set_simd_level(trial % 3 + 1);
+    select_trial(trial);
     plan(w, 1);
     mss__forces_one_thread(w, w->s.x, w->s.v, f1);
-    mss__forces_one_thread_scalar(w, w->s.x, w->s.v, f2);
+    scalar_forces(w, w->s.x, w->s.v, f2, trial);
     assert_memory_equal(f1, f2, 2 * (size_t)n * sizeof(double));
-    mss__set_simd_level(0);
+    mss__kernels_select(MSS__TARGET_CPU);
     mss_world_destroy(w);
   }
 }
 
-/* The plan's sums for `parts` parts, into w->f, SIMD or scalar loops. */
-static void plan_forces(mss_world* w, int32_t parts, int scalar) {
+/* The plan's sums for `parts` parts, into w->f, on the trial's target or
+ * the scalar one. */
+static void plan_forces(mss_world* w, int32_t parts, int scalar, int trial) {
   int32_t r, k;
   assert_int_equal(plan(w, parts), w->s.n_springs < parts ? 1 : parts);
-  if (scalar) {
-    mss__external_forces_scalar(w, w->s.v, w->f, 0, w->s.n_particles);
-    for (r = w->plan.parts - 1; r >= 0; r--) mss__forces_part_scalar(w, w->s.x, w->s.v, w->f, r);
-    for (k = 0; k < w->plan.n_boundary; k++) mss__forces_boundary_scalar(w, w->f, k);
-  } else {
-    mss__external_forces(w, w->s.v, w->f, 0, w->s.n_particles);
-    for (r = w->plan.parts - 1; r >= 0; r--) mss__forces_part(w, w->s.x, w->s.v, w->f, r);
-    for (k = 0; k < w->plan.n_boundary; k++) mss__forces_boundary(w, w->f, k);
-  }
+  if (scalar) assert_true(mss__kernels_select(MSS__TARGET_SCALAR));
+  mss__external_forces(w, w->s.v, w->f, 0, w->s.n_particles);
+  for (r = w->plan.parts - 1; r >= 0; r--) mss__forces_part(w, w->s.x, w->s.v, w->f, r);
+  for (k = 0; k < w->plan.n_boundary; k++) mss__forces_boundary(w, w->f, k);
+  select_trial(trial);
 }
 
 /* A run whose springs all have one stiffness and one rest length, bit for
@@ -149,7 +194,7 @@ static void runs_of_one_stiffness_and_rest_length_give_the_scatter_bits(void** s
       w->s.k[j] = 40.0;
       w->s.rest[j] = 0.3;
     }
-    mss__set_simd_level(trial % 3 + 1);
+    select_trial(trial);
     plan(w, 1);
     before = uniform_runs(&w->plan);
     assert_true(before > 0);
@@ -168,10 +213,10 @@ static void runs_of_one_stiffness_and_rest_length_give_the_scatter_bits(void** s
       before = uniform_runs(&w->plan);
       if (!before) break;
       mss__forces_one_thread(w, w->s.x, w->s.v, w->f);
-      mss__forces_one_thread_scalar(w, w->s.x, w->s.v, f1);
+      scalar_forces(w, w->s.x, w->s.v, f1, trial);
       assert_memory_equal(f1, w->f, 2 * (size_t)n * sizeof(double));
     }
-    mss__set_simd_level(0);
+    mss__kernels_select(MSS__TARGET_CPU);
     mss_world_destroy(w);
   }
 }
@@ -251,17 +296,17 @@ static void every_cut_of_the_plan_gives_the_one_thread_sum(void** state) {
     mss_world* w = network(&seed, trial, n, m, trial % 3);
     double f1[2 * 512];
     int32_t parts;
-    mss__set_simd_level(trial % 3 + 1);
+    select_trial(trial);
     plan(w, 1);
     mss__forces_one_thread(w, w->s.x, w->s.v, f1);
     for (parts = 1; parts <= 5; parts++) {
-      plan_forces(w, parts, 0);
+      plan_forces(w, parts, 0, trial);
       assert_memory_equal(f1, w->f, 2 * (size_t)n * sizeof(double));
       check_plan(w);
-      plan_forces(w, parts, 1);
+      plan_forces(w, parts, 1, trial);
       assert_memory_equal(f1, w->f, 2 * (size_t)n * sizeof(double));
     }
-    mss__set_simd_level(0);
+    mss__kernels_select(MSS__TARGET_CPU);
     mss_world_destroy(w);
   }
   assert_true(runs_seen > 100); /* the grids' runs were planned and checked */

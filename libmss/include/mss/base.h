@@ -23,9 +23,18 @@
 extern "C" {
 #endif
 
+/* The library's version, written here alone: CMakeLists.txt's project(),
+ * the Python package's metadata (pyproject.toml), the Debian package and
+ * mss_version_string() read it from these three lines; the CHANGELOG's top
+ * entry names it (tests/python/test_version.py checks them all). */
 #define MSS_VERSION_MAJOR 0
-#define MSS_VERSION_MINOR 1
+#define MSS_VERSION_MINOR 3
 #define MSS_VERSION_PATCH 0
+#define MSS_VERSION_STR_(x) #x
+#define MSS_VERSION_XSTR_(x) MSS_VERSION_STR_(x)
+/* "MAJOR.MINOR.PATCH", a string literal */
+#define MSS_VERSION \
+  MSS_VERSION_XSTR_(MSS_VERSION_MAJOR) "." MSS_VERSION_XSTR_(MSS_VERSION_MINOR) "." MSS_VERSION_XSTR_(MSS_VERSION_PATCH)
 
 /* X-macro: code, value, message. One place lists every error and its text. */
 #define MSS_RESULT_TABLE(X) \
