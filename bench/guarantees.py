@@ -212,8 +212,8 @@ def auto_hard_cases(frames: int = 600) -> List[dict]:
                 except libmss.UnstableError:
                     unstable += 1
                 info = w.auto_info()
-                most = max(most, info["substeps"])
-                retries += info["retries"] + info["reestimates"]
+                most = max(most, info.substeps)
+                retries += info.retries + info.reestimates
                 emax = max(emax, _energy(w))
             scale = max(abs(e0), 1e-300)
             rows.append({"case": name, "frame": f"1/{hz}", "energy_max_over_start": (emax - e0) / scale,
@@ -251,9 +251,9 @@ def implicit_solves(frames: int = 3) -> List[dict]:
             except libmss.UnstableError:
                 ok = False
             info = w.solver_info()
-            most = max(most, info["iterations"])
-            resid = max(resid, info["residual"])
-            ok = ok and bool(info["converged"])
-        rows.append({"grid": f"{n} x {n}", "K": k, "iterations": most, "cap": w.solver_info()["max_iterations"],
+            most = max(most, info.iterations)
+            resid = max(resid, info.residual)
+            ok = ok and bool(info.converged)
+        rows.append({"grid": f"{n} x {n}", "K": k, "iterations": most, "cap": w.solver_info().max_iterations,
                      "residual": resid, "converged": ok})
     return rows

@@ -604,8 +604,11 @@ def plots(res: dict, img: Path) -> Dict[str, str]:
 
 # The goals (targets, not measurements): see the Goals table of docs/benchmarks.md.
 # The issue "Speed" tightened the 100 x 100 (was 3.5 ns) and 10 x 10 (was 5 us) targets and added the
-# warp and numba ones; all are for libmss on one thread.
-GOAL_NS_100 = 2.0  # ns per spring per sub-step at 100 x 100
+# warp and numba ones; all are for libmss on one thread. Absolute nanoseconds differ between the
+# machines the project runs on, so the 100 x 100 goal is a ratio to the spring loop's floor
+# (mss-bench-divider, measured in the same run), where the run has it.
+GOAL_NS_100 = 2.0  # ns per spring per sub-step at 100 x 100, where the run has no floor
+GOAL_FLOOR_100 = 2.0  # 100 x 100 at most this many times the spring loop's floor
 GOAL_FASTER = {"box2d": 25.0, "numpy": 15.0, "warp": 2.5, "numba": 3.0}  # libmss (C) at least this many times
 # faster at 100 x 100; "warp" is the faster of its two replays (CPU graph, Launch objects) in the run
 GOAL_US_10 = 2.8  # us per frame at 10 x 10
@@ -629,8 +632,15 @@ def goals(res: dict) -> List[dict]:
 
     if 100 in tp:
         ns = per_spring_substep(mn(100, "c"), tp[100]["springs"])
-        add("100 x 100, one thread: ns per spring per sub-step, float64", f"<= {GOAL_NS_100:g}", f"{ns:.2f}",
-            ns <= GOAL_NS_100, "" if ns <= GOAL_NS_100 else f"missed by {ns / GOAL_NS_100:.2f}x", key="ns_100")
+        dv = res.get("divider")
+        if dv:
+            over = ns / (1e9 * min(dv["seconds_per_pair"]))
+            add("100 x 100, one thread: ns per spring per sub-step over the spring loop's floor (mss-bench-divider)",
+                f"<= {GOAL_FLOOR_100:g}x", f"{over:.2f}x ({ns:.2f} ns)", over <= GOAL_FLOOR_100,
+                "" if over <= GOAL_FLOOR_100 else f"missed by {over / GOAL_FLOOR_100:.2f}x", key="ns_100")
+        else:
+            add("100 x 100, one thread: ns per spring per sub-step, float64", f"<= {GOAL_NS_100:g}", f"{ns:.2f}",
+                ns <= GOAL_NS_100, "" if ns <= GOAL_NS_100 else f"missed by {ns / GOAL_NS_100:.2f}x", key="ns_100")
         for peer, target in GOAL_FASTER.items():
             names = [p for p in ((peer, "warp_launch") if peer == "warp" else (peer,)) if tp[100]["samples"].get(p)]
             label = "warp (the faster replay)" if peer == "warp" else LABEL[peer]
@@ -814,8 +824,9 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
               "at 100 x 100; the rest of the sub-step (the spring's other arithmetic and its scatter, the "
               f"integration, the check before the sub-steps) has to fit in what is left of a goal.")
             if "ns_100" in missed:
-                w(f"- *{GOAL_NS_100:g} ns at 100 x 100*: leaves {GOAL_NS_100 - floor:.2f} ns per spring-substep "
-                  f"beside the square root and division; libmss spends {c_ns - floor:.2f} ns there.")
+                w(f"- *{GOAL_FLOOR_100:g}x the floor at 100 x 100* ({GOAL_FLOOR_100 * floor:.2f} ns): leaves "
+                  f"{(GOAL_FLOOR_100 - 1.0) * floor:.2f} ns per spring-substep beside the square root and division; "
+                  f"libmss spends {c_ns - floor:.2f} ns there.")
             if "faster_numba" in missed and tp[100]["samples"].get("numba"):
                 need = per_spring_substep(min(tp[100]["samples"]["numba"]), tp[100]["springs"]) / GOAL_FASTER["numba"]
                 w(f"- *{GOAL_FASTER['numba']:g}x numba*: would need libmss at {need:.2f} ns per spring-substep, "

@@ -26,6 +26,7 @@ find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(_libmss
   src/module.cpp
   src/errors.cpp
+  src/info.cpp
   src/convert.cpp
   src/world_settings.cpp
   src/world_state.cpp

@@ -66,7 +66,10 @@ foreach(t ${MSS_KERNEL_TARGETS})
   target_include_directories(mss_kernels_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_compile_definitions(mss_kernels_${t} PRIVATE MSS_BUILDING MSS__SIMD_TARGET=${MSS_KERNEL_ID_${t}}
                              MSS__SIMD_SUFFIX=${t})
-  target_compile_options(mss_kernels_${t} PRIVATE ${MSS_WARNINGS} ${MSS_FP_FLAGS} ${MSS_KERNEL_FLAGS_${t}})
+  # optimised in every build: the emulated targets' plain arrays take minutes
+  # of the sanitizer builds' tests at -O0
+  target_compile_options(mss_kernels_${t} PRIVATE ${MSS_WARNINGS} ${MSS_FP_FLAGS} ${MSS_KERNEL_FLAGS_${t}}
+                         $<$<CONFIG:Debug>:-O2>)
   set_target_properties(mss_kernels_${t} PROPERTIES
     C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
     C_VISIBILITY_PRESET hidden POSITION_INDEPENDENT_CODE ON)
@@ -113,7 +116,7 @@ add_library(mss::mss ALIAS mss)
 if(MSS_BUILD_TESTS)
   # the same library with the scalar kernels only, for tests/simd (never installed)
   add_library(mss_nosimd STATIC EXCLUDE_FROM_ALL ${MSS_SOURCES} ${MSS_PUBLIC_HEADERS})
-  mss_configure_target(mss_nosimd "scalar;emu4;emu8")
+  mss_configure_target(mss_nosimd scalar)
   target_compile_definitions(mss_nosimd PRIVATE MSS_NO_SIMD)
   set_target_properties(mss_nosimd PROPERTIES OUTPUT_NAME mss_nosimd)
 endif()

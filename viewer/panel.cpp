@@ -92,7 +92,7 @@ void switch_checkbox(app* a, const char* id, const char* shown, bool on, void (*
 // per_row to a line; a choice is one edit.
 void enum_buttons(app* a, mss_world_def& d, const char* setting, int per_row) {
   const mss_setting_info* row = mss_setting_find(setting);
-  const int32_t index = (int32_t)(row - mss_setting_at(0));
+  const int32_t index = row->id;
   double now[4] = {0.0, 0.0, 0.0, 0.0};
   mss_def_get_setting(&d, index, now);
   int value = (int)now[0];

@@ -234,7 +234,7 @@ static int parse_line(char* text, int line, cmd* c, char* err, size_t err_size, 
                  file, line, info ? (info->count == 1 ? "one value" : "its values") : "its values");
         return -1;
       }
-      c->setting = (int)(info - mss_setting_at(0));
+      c->setting = (int)info->id;
       for (k = 0; k < info->count; ++k) {
         if (info->names) {
           int32_t value;

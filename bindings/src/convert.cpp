@@ -55,7 +55,7 @@ std::string enum_choices(const mss_setting_info& row) {
     if (!s.empty()) s += ", ";
     s += std::string("'") + row.names[i] + "'";
   }
-  if (row.kind == MSS_SETTING_INTEGRATOR) s += " (or 'modified_euler' for 'semi_implicit')";
+  if (row.alias != nullptr) s += std::string(" (or '") + row.alias + "' for '" + row.names[row.alias_value] + "')";
   return s;
 }
 
@@ -72,7 +72,7 @@ int32_t to_enum(const mss_setting_info& row, py::handle obj) {
 }
 
 mss_integrator to_integrator(py::handle obj) {
-  return static_cast<mss_integrator>(to_enum(*mss_setting_find("integrator"), obj));
+  return static_cast<mss_integrator>(to_enum(*mss_setting_at(MSS_SETTING_ID_integrator), obj));
 }
 
 std::vector<double> to_column(py::handle obj, py::ssize_t n, const char* what) {

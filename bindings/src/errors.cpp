@@ -6,59 +6,17 @@ namespace mss_py {
 
 namespace {
 
-// The exception classes, created once at import and kept for the process.
-struct ExceptionTypes {
-  PyObject* error = nullptr;     // libmss.Error(Exception)
-  PyObject* value = nullptr;     // libmss.BadValueError(Error, ValueError)
-  PyObject* index = nullptr;     // libmss.BadIndexError(Error, IndexError)
-  PyObject* capacity = nullptr;  // libmss.CapacityError(Error)
-  PyObject* unstable = nullptr;  // libmss.UnstableError(Error)
-  PyObject* state = nullptr;     // libmss.StateError(Error, RuntimeError)
-  PyObject* memory = nullptr;    // libmss.OutOfMemoryError(Error, MemoryError)
-  PyObject* file_format = nullptr;  // libmss.SceneFormatError(Error, ValueError)
-  PyObject* file_io = nullptr;      // libmss.SceneFileError(Error, OSError)
-};
-ExceptionTypes g_exc;
+// The exception classes, created once at import and kept for the process,
+// one per kind of failure (mss_result_kind, the column of MSS_RESULT_TABLE):
+// Error(Exception) for MSS_KIND_ERROR, BadValueError(Error, ValueError),
+// BadIndexError(Error, IndexError), CapacityError(Error), UnstableError(Error),
+// StateError(Error, RuntimeError), OutOfMemoryError(Error, MemoryError),
+// SceneFormatError(Error, ValueError), SceneFileError(Error, OSError).
+PyObject* g_exc[MSS_KIND_COUNT_] = {};
 
 PyObject* exception_type_for(mss_result code) {
-  switch (code) {
-    case MSS_ERR_NOT_FINITE:
-    case MSS_ERR_BAD_MASS:
-    case MSS_ERR_BAD_RADIUS:
-    case MSS_ERR_BAD_VALUE:
-    case MSS_ERR_SELF_SPRING:
-    case MSS_ERR_DUPLICATE:
-    case MSS_ERR_BAD_STEP:
-    case MSS_ERR_BAD_INTEGRATOR:
-    case MSS_ERR_BAD_WALLS:
-    case MSS_ERR_BAD_STATE:
-    case MSS_ERR_ZERO_LENGTH:
-      return g_exc.value;
-    case MSS_ERR_BAD_INDEX:
-      return g_exc.index;
-    case MSS_ERR_FULL:
-      return g_exc.capacity;
-    case MSS_ERR_UNSTABLE:
-    case MSS_ERR_SUBSTEP_CAP:
-    case MSS_ERR_NOT_CONVERGED:
-      return g_exc.unstable;
-    case MSS_ERR_NO_BACKUP:
-    case MSS_ERR_NO_DRAG:
-    case MSS_ERR_DRAG_ACTIVE:
-    case MSS_ERR_DRAG_ANCHOR:
-    case MSS_ERR_NO_UNDO:
-    case MSS_ERR_NO_REDO:
-    case MSS_ERR_HISTORY_BOUND:
-      return g_exc.state;
-    case MSS_ERR_NO_MEMORY:
-      return g_exc.memory;
-    case MSS_ERR_FILE_FORMAT:
-      return g_exc.file_format;
-    case MSS_ERR_FILE_IO:
-      return g_exc.file_io;
-    default:  // MSS_ERR_NULL (a binding bug) and codes newer than this table
-      return g_exc.error;
-  }
+  const mss_result_kind kind = mss_result_kind_of(code);
+  return g_exc[kind == MSS_KIND_OK ? MSS_KIND_ERROR : kind];
 }
 
 void set_python_error(const MssError& e) {
@@ -94,34 +52,34 @@ PyObject* new_exception(py::module_& m, const char* name, py::tuple bases, const
 
 void init_errors(py::module_& m) {
   py::handle exc_base(PyExc_Exception);
-  g_exc.error = new_exception(
+  g_exc[MSS_KIND_ERROR] = new_exception(
       m, "Error", py::make_tuple(exc_base),
       "Base class of every error libmss raises. `code` is the C status code (an int) and `name` its C name "
       "(e.g. 'MSS_ERR_FULL'); the message is the C library's (mss_last_error): the code's sentence "
       "(mss_result_string) and, in parentheses, what was refused with its value.");
-  py::handle err(g_exc.error);
-  g_exc.value = new_exception(m, "BadValueError", py::make_tuple(err, py::handle(PyExc_ValueError)),
+  py::handle err(g_exc[MSS_KIND_ERROR]);
+  g_exc[MSS_KIND_VALUE] = new_exception(m, "BadValueError", py::make_tuple(err, py::handle(PyExc_ValueError)),
                               "A value was rejected: NaN or infinity, a bad mass, radius, step, stiffness, "
                               "walls or integrator, a self or duplicate spring, or an invalid state written "
                               "through a view. Also a ValueError.");
-  g_exc.index = new_exception(m, "BadIndexError", py::make_tuple(err, py::handle(PyExc_IndexError)),
+  g_exc[MSS_KIND_INDEX] = new_exception(m, "BadIndexError", py::make_tuple(err, py::handle(PyExc_IndexError)),
                               "A particle or spring index is out of range. Also an IndexError.");
-  g_exc.capacity = new_exception(m, "CapacityError", py::make_tuple(err),
+  g_exc[MSS_KIND_CAPACITY] = new_exception(m, "CapacityError", py::make_tuple(err),
                                  "The world is full: its capacity is fixed at creation; create it larger.");
-  g_exc.unstable = new_exception(m, "UnstableError", py::make_tuple(err),
+  g_exc[MSS_KIND_UNSTABLE] = new_exception(m, "UnstableError", py::make_tuple(err),
                                  "A step went unstable (or no allowed sub-step count is stable); the state from "
                                  "before the step was kept. Use more sub-steps or a smaller dt.");
-  g_exc.state = new_exception(m, "StateError", py::make_tuple(err, py::handle(PyExc_RuntimeError)),
+  g_exc[MSS_KIND_STATE] = new_exception(m, "StateError", py::make_tuple(err, py::handle(PyExc_RuntimeError)),
                               "A call came in the wrong order: undo before backup, a drag call with no drag, "
                               "or an edit while dragging. Also a RuntimeError.");
-  g_exc.memory = new_exception(m, "OutOfMemoryError", py::make_tuple(err, py::handle(PyExc_MemoryError)),
+  g_exc[MSS_KIND_MEMORY] = new_exception(m, "OutOfMemoryError", py::make_tuple(err, py::handle(PyExc_MemoryError)),
                                "The C library could not allocate the world. Also a MemoryError.");
-  g_exc.file_format = new_exception(m, "SceneFormatError", py::make_tuple(err, py::handle(PyExc_ValueError)),
+  g_exc[MSS_KIND_FILE_FORMAT] = new_exception(m, "SceneFormatError", py::make_tuple(err, py::handle(PyExc_ValueError)),
                                     "A scene file is not valid (truncated, unknown version, bad syntax, absurd "
                                     "sizes); the message names the file and the line. Also a ValueError. A bad "
                                     "value on a line (NaN, a negative mass, a bad spring end) raises "
                                     "BadValueError or BadIndexError with the same kind of message.");
-  g_exc.file_io = new_exception(m, "SceneFileError", py::make_tuple(err, py::handle(PyExc_OSError)),
+  g_exc[MSS_KIND_FILE_IO] = new_exception(m, "SceneFileError", py::make_tuple(err, py::handle(PyExc_OSError)),
                                 "A scene file could not be opened, read, written or renamed; the message says "
                                 "which and why. Also an OSError.");
   py::register_exception_translator([](std::exception_ptr p) {

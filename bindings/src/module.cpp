@@ -41,6 +41,7 @@ PYBIND11_MODULE(_libmss, m) {
 
   mss_py::init_errors(m);
   mss_py::init_energy(m);  // before World: the signature of World.energy names it
+  mss_py::init_info(m);    // and of World.solver_info, auto_info and history
 
   // ---- World ----
   py::class_<mss_py::World> world(m, "World", R"doc(A 2D mass-spring world of fixed capacity (SI units).

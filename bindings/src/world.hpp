@@ -106,6 +106,7 @@ inline World& world_of(py::handle self) { return self.cast<World&>(); }
 py::tuple settings_table();
 
 void init_energy(py::module_& m);                                 // world_observe.cpp: the Energy class
+void init_info(py::module_& m);                                   // info.cpp: SolverInfo, AutoInfo, HistoryInfo
 void init_world_settings(py::class_<World>& world);               // the constructor, the parameters
 void init_world_state(py::class_<World>& world);                  // counts, capacities, the numpy views
 void init_world_particles(py::class_<World>& world);              // adding particles and springs

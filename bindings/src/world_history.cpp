@@ -9,17 +9,10 @@ namespace mss_py {
 
 namespace {
 
-py::dict history_dict(const World& W) {
+mss_history_info history_info(const World& W) {
   mss_history_info h{};
   check(mss_world_history_info(W.get(), &h));
-  py::dict d;
-  d["undo_levels"] = h.undo_levels;
-  d["redo_levels"] = h.redo_levels;
-  d["max_levels"] = h.max_levels;
-  d["bytes"] = h.bytes;
-  d["max_bytes"] = h.max_bytes;
-  d["recording"] = h.recording != 0;
-  return d;
+  return h;
 }
 
 }  // namespace
@@ -70,13 +63,13 @@ too large for the history's memory bound.)doc");
       "max_bytes in all (default 256 levels, 64 MiB); the oldest go first. max_levels=0 turns it off.");
   world.def_property(
       "history_recording",
-      [](const World& W) { return history_dict(W)["recording"].cast<bool>(); },
+      [](const World& W) { return history_info(W).recording; },
       [](World& W, bool on) { check(mss_world_set_history_recording(W.get(), on)); },
       "True while edits are recorded (mss_world_set_history_recording); False applies edits without recording "
       "them and keeps the recorded steps.");
-  world.def_property_readonly("history", &history_dict,
-                              "The edit history now: a dict of undo_levels, redo_levels, max_levels, bytes, "
-                              "max_bytes and recording (mss_world_history_info).");
+  world.def_property_readonly("history", &history_info,
+                              "The edit history now: a HistoryInfo of undo_levels, redo_levels, max_levels, "
+                              "bytes, max_bytes and recording (mss_world_history_info).");
 }
 
 }  // namespace mss_py

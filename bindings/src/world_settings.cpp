@@ -27,13 +27,7 @@ std::string number_text(double v) {
   return buffer;
 }
 
-int32_t row_index(const mss_setting_info* row) { return static_cast<int32_t>(row - mss_setting_at(0)); }
-
-const mss_setting_info& row_named(const char* name) {
-  const mss_setting_info* row = mss_setting_find(name);
-  if (row == nullptr) fail(MSS_ERR_BAD_VALUE, std::string("no setting '") + name + "' in the table");
-  return *row;
-}
+int32_t row_index(const mss_setting_info* row) { return row->id; }
 
 // The row's value in `d` as Python has it: int, bool, float, a tuple, an
 // integrator name; the walls are None while has_walls is off.
@@ -44,8 +38,7 @@ py::object setting_value(const mss_world_def& d, const mss_setting_info& row) {
     case MSS_SETTING_INT32: return py::int_(static_cast<long long>(v[0]));
     case MSS_SETTING_BOOL: return py::bool_(v[0] != 0.0);
     case MSS_SETTING_DOUBLE: return py::float_(v[0]);
-    case MSS_SETTING_INTEGRATOR:
-    case MSS_SETTING_WALL_CONTACT: return py::str(mss_setting_value_name(&row, static_cast<int32_t>(v[0])));
+    case MSS_SETTING_ENUM: return py::str(mss_setting_value_name(&row, static_cast<int32_t>(v[0])));
     case MSS_SETTING_BOX:
       if (!d.has_walls) return py::none();
       return py::make_tuple(v[0], v[1], v[2], v[3]);
@@ -78,8 +71,7 @@ void set_setting(mss_world_def& d, const mss_setting_info& row, py::handle value
       break;
     }
     case MSS_SETTING_DOUBLE: v[0] = to_number(value, row.name); break;
-    case MSS_SETTING_INTEGRATOR:
-    case MSS_SETTING_WALL_CONTACT: v[0] = static_cast<double>(to_enum(row, value)); break;
+    case MSS_SETTING_ENUM: v[0] = static_cast<double>(to_enum(row, value)); break;
     case MSS_SETTING_VEC2: {
       const auto xy = to_vec2(value, row.name);
       v[0] = xy.first;
@@ -117,7 +109,8 @@ std::string describe(const mss_setting_info& row, const mss_world_def& defaults)
   if (row.names != nullptr) {
     s += "; one of";
     for (int32_t i = 0; i < row.name_count; ++i) s += std::string(i ? ", '" : " '") + row.names[i] + "'";
-    if (row.kind == MSS_SETTING_INTEGRATOR) s += " ('modified_euler' is 'semi_implicit')";
+    if (row.alias != nullptr)
+      s += std::string(" ('") + row.alias + "' is '" + row.names[row.alias_value] + "')";
   }
   if (row.fixed) s += "; fixed at creation";
   return s;
@@ -140,8 +133,8 @@ std::string constructor_doc(const mss_world_def& defaults) {
 // particle capacity when only that is given.
 World* make_world(OptionalInt capacity, py::kwargs kwargs) {
   mss_world_def d = mss_default_world_def();
-  const mss_setting_info& particles = row_named("particle_capacity");
-  const mss_setting_info& springs = row_named("spring_capacity");
+  const mss_setting_info& particles = *mss_setting_at(MSS_SETTING_ID_particle_capacity);
+  const mss_setting_info& springs = *mss_setting_at(MSS_SETTING_ID_spring_capacity);
   bool springs_given = false;
   if (!capacity.is_none()) {
     if (kwargs.contains("particle_capacity"))
@@ -173,7 +166,7 @@ World* make_world(OptionalInt capacity, py::kwargs kwargs) {
 
 py::tuple settings_table() {
   const mss_world_def defaults = mss_default_world_def();
-  static const char* const kinds[] = {"int", "bool", "float", "vec2", "box", "integrator", "wall_contact"};
+  static const char* const kinds[] = {"int", "bool", "float", "vec2", "box", "enum"};
   py::list rows;
   for (int32_t i = 0; i < mss_setting_count(); ++i) {
     const mss_setting_info& row = *mss_setting_at(i);
@@ -191,6 +184,7 @@ py::tuple settings_table() {
     py::list names;  // an enumeration's names, in value order; empty for other kinds
     for (int32_t k = 0; k < row.name_count; ++k) names.append(row.names[k]);
     d["names"] = py::tuple(names);
+    d["alias"] = row.alias != nullptr ? py::object(py::make_tuple(row.alias, row.names[row.alias_value])) : py::none();
     rows.append(d);
   }
   return py::tuple(rows);

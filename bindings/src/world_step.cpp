@@ -135,30 +135,19 @@ libmss.BadValueError: dt must be finite and > 0, and substeps from 1 to MSS_MAX_
       [](const World& W) {
         mss_solver_info info{};
         check(mss_world_solver_info(W.get(), &info));
-        py::dict d;
-        d["iterations"] = info.iterations;
-        d["max_iterations"] = info.max_iterations;
-        d["residual"] = info.residual;
-        d["converged"] = info.converged;
-        return d;
+        return info;
       },
-      "How implicit Euler's conjugate-gradient solves went in the last step (mss_world_solver_info): a dict "
-      "of iterations (the most of any sub-step), max_iterations (the cap), residual (the largest |r| / |b|) "
+      "How implicit Euler's conjugate-gradient solves went in the last step (mss_world_solver_info): a "
+      "SolverInfo of iterations (the most of any sub-step), max_iterations (the cap), residual (the largest |r| / |b|) "
       "and converged. A step whose solve misses its tolerance raises UnstableError and is undone.");
   world.def(
       "auto_info",
       [](const World& W) {
         mss_auto_info info{};
         check(mss_world_auto_info(W.get(), &info));
-        py::dict d;
-        d["estimated"] = info.estimated;
-        d["retries"] = info.retries;
-        d["reestimates"] = info.reestimates;
-        d["substeps"] = info.substeps;
-        d["energy_ratio"] = info.energy_ratio;
-        return d;
+        return info;
       },
-      "How the last automatic step went (mss_world_auto_info): a dict of estimated (the sub-steps the "
+      "How the last automatic step went (mss_world_auto_info): an AutoInfo of estimated (the sub-steps the "
       "stable-step estimate picked), retries (reruns with twice the sub-steps after a frame heated the scene), "
       "reestimates (reruns because the estimate at the frame's end asked for a finer step), "
       "substeps (what the frame used; 0 if it ended UNSTABLE) and energy_ratio (the scene's energy above its "

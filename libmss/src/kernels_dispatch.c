@@ -4,7 +4,13 @@
 #include <stddef.h>
 #include "kernels.h"
 
-extern const mss__kernels mss__kernels_scalar, mss__kernels_emu4, mss__kernels_emu8;
+extern const mss__kernels mss__kernels_scalar;
+#if defined(MSS__KERNELS_EMU4)
+extern const mss__kernels mss__kernels_emu4;
+#endif
+#if defined(MSS__KERNELS_EMU8)
+extern const mss__kernels mss__kernels_emu8;
+#endif
 #if defined(MSS__KERNELS_SSE2)
 extern const mss__kernels mss__kernels_sse2;
 #endif
@@ -30,10 +36,14 @@ static const mss__kernels* mss__table(int target) {
   switch (target) {
     case MSS__TARGET_SCALAR:
       return &mss__kernels_scalar;
+#if defined(MSS__KERNELS_EMU4)
     case MSS__TARGET_EMU4:
       return &mss__kernels_emu4;
+#endif
+#if defined(MSS__KERNELS_EMU8)
     case MSS__TARGET_EMU8:
       return &mss__kernels_emu8;
+#endif
 #if defined(MSS__KERNELS_SSE2)
     case MSS__TARGET_SSE2:
       return &mss__kernels_sse2; /* part of every x86-64 CPU */

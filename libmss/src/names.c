@@ -5,7 +5,7 @@
 
 const char* mss_result_string(mss_result code) {
   switch (code) {
-#define MSS_RESULT_CASE_(name, value, text) case name: return text;
+#define MSS_RESULT_CASE_(name, value, kind, text) case name: return text;
     MSS_RESULT_TABLE(MSS_RESULT_CASE_)
 #undef MSS_RESULT_CASE_
     default: break;
@@ -13,9 +13,19 @@ const char* mss_result_string(mss_result code) {
   return "unknown status code";
 }
 
+mss_result_kind mss_result_kind_of(mss_result code) {
+  switch (code) {
+#define MSS_RESULT_KIND_(name, value, kind, text) case name: return kind;
+    MSS_RESULT_TABLE(MSS_RESULT_KIND_)
+#undef MSS_RESULT_KIND_
+    default: break;
+  }
+  return MSS_KIND_ERROR;
+}
+
 const char* mss_result_name(mss_result code) {
   switch (code) {
-#define MSS_RESULT_NAME_(name, value, text) case name: return #name;
+#define MSS_RESULT_NAME_(name, value, kind, text) case name: return #name;
     MSS_RESULT_TABLE(MSS_RESULT_NAME_)
 #undef MSS_RESULT_NAME_
     default: break;
@@ -58,23 +68,23 @@ mss_result mss_setting_value_from_name(const mss_setting_info* row, const char* 
       return MSS_OK;
     }
   }
-  if (row->kind == MSS_SETTING_INTEGRATOR && strcmp(name, "modified_euler") == 0) { /* the specification's name */
-    *out = MSS_SEMI_IMPLICIT;
+  if (row->alias && strcmp(name, row->alias) == 0) { /* the table's other name (the specification's modified_euler) */
+    *out = row->alias_value;
     return MSS_OK;
   }
-  return mss__refuse(NULL, row->kind == MSS_SETTING_INTEGRATOR ? MSS_ERR_BAD_INTEGRATOR : MSS_ERR_BAD_VALUE,
+  return mss__refuse(NULL, row->id == MSS_SETTING_ID_integrator ? MSS_ERR_BAD_INTEGRATOR : MSS_ERR_BAD_VALUE,
                      "%s '%.40s' (%s)", row->name, name, mss__choices(row, choices, sizeof choices));
 }
 
 const char* mss_integrator_name(mss_integrator integrator) {
-  return mss_setting_value_name(mss_setting_find("integrator"), (int32_t)integrator);
+  return mss_setting_value_name(mss_setting_at(MSS_SETTING_ID_integrator), (int32_t)integrator);
 }
 
 mss_result mss_integrator_from_name(const char* name, mss_integrator* out) {
   int32_t v = 0;
   mss_result r;
   if (!name || !out) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
-  r = mss_setting_value_from_name(mss_setting_find("integrator"), name, &v);
+  r = mss_setting_value_from_name(mss_setting_at(MSS_SETTING_ID_integrator), name, &v);
   if (r == MSS_OK) *out = (mss_integrator)v;
   return r;
 }

@@ -186,22 +186,20 @@ static void mss__parsed_free(mss__parsed* s) {
   s->spring_line = NULL;
 }
 
-/* Marks row `i` as given on this line; a row given twice is an error. */
-static mss_result mss__mark_seen(mss__in* in, mss__parsed* s, const char* name) {
-  const mss_setting_info* row = mss_setting_find(name);
-  const int32_t i = (int32_t)(row - mss_setting_at(0));
-  if (s->seen[i]) {
-    return mss__fail(in, MSS_ERR_FILE_FORMAT, "'%s' is given twice (first on line %ld)", name, s->seen[i]);
+/* Marks row `id` as given on this line; a row given twice is an error. */
+static mss_result mss__mark_seen(mss__in* in, mss__parsed* s, int32_t id) {
+  if (s->seen[id]) {
+    return mss__fail(in, MSS_ERR_FILE_FORMAT, "'%s' is given twice (first on line %ld)", mss_setting_at(id)->name,
+                     s->seen[id]);
   }
-  s->seen[i] = in->line;
+  s->seen[id] = in->line;
   return MSS_OK;
 }
 
-/* Sets the row called `name` from values, with the table's check. */
-static mss_result mss__apply_setting(mss__in* in, mss__parsed* s, const char* name, const double* v) {
+/* Sets row `id` from values, with the table's check. */
+static mss_result mss__apply_setting(mss__in* in, mss__parsed* s, int32_t id, const double* v) {
   char msg[256];
-  const mss_setting_info* row = mss_setting_find(name);
-  const mss_result r = mss_def_set_setting(&s->scene.def, (int32_t)(row - mss_setting_at(0)), v, msg, sizeof msg);
+  const mss_result r = mss_def_set_setting(&s->scene.def, id, v, msg, sizeof msg);
   if (r != MSS_OK) return mss__fail(in, r, "%s", msg);
   return MSS_OK;
 }
@@ -217,8 +215,8 @@ static mss_result mss__legacy_setting(mss__in* in, mss__parsed* s, bool* done) {
     r = mss__expect_fields(in, 3, "particles springs");
     if (r == MSS_OK) r = mss__parse_long(in, in->field[1], 1, MSS_SCENE_MAX_CAPACITY, "particle capacity", &p, MSS_ERR_FILE_FORMAT);
     if (r == MSS_OK) r = mss__parse_long(in, in->field[2], 0, MSS_SCENE_MAX_CAPACITY, "spring capacity", &q, MSS_ERR_FILE_FORMAT);
-    if (r == MSS_OK) r = mss__mark_seen(in, s, "particle_capacity");
-    if (r == MSS_OK) r = mss__mark_seen(in, s, "spring_capacity");
+    if (r == MSS_OK) r = mss__mark_seen(in, s, MSS_SETTING_ID_particle_capacity);
+    if (r == MSS_OK) r = mss__mark_seen(in, s, MSS_SETTING_ID_spring_capacity);
     if (r != MSS_OK) return r;
     s->scene.def.particle_capacity = (int32_t)p;
     s->scene.def.spring_capacity = (int32_t)q;
@@ -230,10 +228,10 @@ static mss_result mss__legacy_setting(mss__in* in, mss__parsed* s, bool* done) {
     if (in->nfields != (none ? 2 : 6)) {
       return mss__fail(in, MSS_ERR_FILE_FORMAT, "'walls' needs xmin ymin xmax ymax, 'off xmin ymin xmax ymax' or 'none'");
     }
-    r = mss__mark_seen(in, s, "walls");
-    if (r == MSS_OK) r = mss__mark_seen(in, s, "has_walls");
+    r = mss__mark_seen(in, s, MSS_SETTING_ID_walls);
+    if (r == MSS_OK) r = mss__mark_seen(in, s, MSS_SETTING_ID_has_walls);
     for (i = 0; i < 4 && r == MSS_OK && !none; ++i) r = mss__parse_double(in, in->field[i + 2], "walls", &v[i]);
-    if (r == MSS_OK && !none) r = mss__apply_setting(in, s, "walls", v);
+    if (r == MSS_OK && !none) r = mss__apply_setting(in, s, MSS_SETTING_ID_walls, v);
     s->scene.def.has_walls = false;
     return r;
   }
@@ -269,7 +267,7 @@ static mss_result mss__setting_line(mss__in* in, mss__parsed* s) {
   if (!row) {
     return mss__fail(in, MSS_ERR_FILE_FORMAT, "unknown setting '%.40s' (before the 'particles' line)", in->field[0]);
   }
-  r = mss__mark_seen(in, s, row->name);
+  r = mss__mark_seen(in, s, row->id);
   if (r == MSS_OK) r = mss__expect_fields(in, 1 + row->count, row->names ? "a name" : row->count == 1 ? "one number" : row->count == 2 ? "two numbers" : "four numbers");
   if (r != MSS_OK) return r;
   for (k = 0; k < row->count; ++k) {
@@ -295,7 +293,7 @@ static mss_result mss__setting_line(mss__in* in, mss__parsed* s) {
       if (r != MSS_OK) return r;
     }
   }
-  return mss__apply_setting(in, s, row->name, v);
+  return mss__apply_setting(in, s, row->id, v);
 }
 
 static mss_result mss__particle_line(mss__in* in, mss__parsed* s, int32_t i, long count) {
@@ -490,9 +488,8 @@ static mss_result mss__check_duplicates(mss__in* in, const mss__parsed* s) {
 /* The count line of a section ("particles N", "springs N") and its limit:
  * the world's capacity for load_into (limit > 0), else the file's. */
 static mss_result mss__count_line(mss__in* in, mss__parsed* s, const char* section, bool into, int32_t limit,
-                                  const char* capacity_row, const char* capacity_words, long* count) {
-  const mss_setting_info* row = mss_setting_find(capacity_row);
-  const int32_t i = (int32_t)(row - mss_setting_at(0));
+                                  int32_t capacity_row, const char* capacity_words, long* count) {
+  const int32_t i = capacity_row;
   double cap = 0.0;
   mss_result r = mss__expect_fields(in, 2, section[0] == 'p' ? "the number of particles" : "the number of springs");
   if (r == MSS_OK) r = mss__parse_long(in, in->field[1], 0, MSS_SCENE_MAX_CAPACITY, section, count, MSS_ERR_FILE_FORMAT);
@@ -551,7 +548,7 @@ static mss_result mss__parse(mss__in* in, mss__parsed* s, bool into, int32_t lim
   if (r != MSS_OK) return mss__fail(in, r, "the settings are not valid together: %s", msg);
 
   /* particles */
-  r = mss__count_line(in, s, "particles", into, limit_p, "particle_capacity", "particle capacity", &count);
+  r = mss__count_line(in, s, "particles", into, limit_p, MSS_SETTING_ID_particle_capacity, "particle capacity", &count);
   if (r != MSS_OK) return r;
   for (i = 0; i < (int32_t)count; ++i) {
     r = mss__need_line(in, "more particle lines");
@@ -568,7 +565,7 @@ static mss_result mss__parse(mss__in* in, mss__parsed* s, bool into, int32_t lim
     }
     return mss__fail(in, MSS_ERR_FILE_FORMAT, "expected 'springs N', found '%.40s'", in->field[0]);
   }
-  r = mss__count_line(in, s, "springs", into, limit_s, "spring_capacity", "spring capacity", &count);
+  r = mss__count_line(in, s, "springs", into, limit_s, MSS_SETTING_ID_spring_capacity, "spring capacity", &count);
   if (r != MSS_OK) return r;
   for (i = 0; i < (int32_t)count; ++i) {
     r = mss__need_line(in, "more spring lines");
@@ -614,9 +611,9 @@ static mss_result mss__parse(mss__in* in, mss__parsed* s, bool into, int32_t lim
   /* a capacity not given: the default, or more when the scene needs it */
   {
     mss_world_def* d = &s->scene.def;
-    if (!s->seen[mss_setting_find("particle_capacity") - mss_setting_at(0)] && s->scene.n_particles > d->particle_capacity)
+    if (!s->seen[MSS_SETTING_ID_particle_capacity] && s->scene.n_particles > d->particle_capacity)
       d->particle_capacity = s->scene.n_particles;
-    if (!s->seen[mss_setting_find("spring_capacity") - mss_setting_at(0)] && s->scene.n_springs > d->spring_capacity)
+    if (!s->seen[MSS_SETTING_ID_spring_capacity] && s->scene.n_springs > d->spring_capacity)
       d->spring_capacity = s->scene.n_springs;
   }
   return MSS_OK;

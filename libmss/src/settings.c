@@ -12,25 +12,16 @@
 #define MSS__COUNT_MSS_SETTING_DOUBLE 1
 #define MSS__COUNT_MSS_SETTING_VEC2 2
 #define MSS__COUNT_MSS_SETTING_BOX 4
-#define MSS__COUNT_MSS_SETTING_INTEGRATOR 1
-#define MSS__COUNT_MSS_SETTING_WALL_CONTACT 1
-
-/* An enumeration's table of names and its count; NULL, 0 for other kinds. */
-#define MSS__NAMES_MSS_SETTING_INT32 NULL, 0
-#define MSS__NAMES_MSS_SETTING_BOOL NULL, 0
-#define MSS__NAMES_MSS_SETTING_DOUBLE NULL, 0
-#define MSS__NAMES_MSS_SETTING_VEC2 NULL, 0
-#define MSS__NAMES_MSS_SETTING_BOX NULL, 0
-#define MSS__NAMES_MSS_SETTING_INTEGRATOR mss__integrator_names, MSS_INTEGRATOR_COUNT_
-#define MSS__NAMES_MSS_SETTING_WALL_CONTACT mss__wall_contact_names, MSS_WALL_CONTACT_COUNT_
+#define MSS__COUNT_MSS_SETTING_ENUM 1
 
 /* Every enumeration is stored as an int (read and written as one below). */
 typedef char mss__enums_are_ints[(sizeof(mss_integrator) == sizeof(int) && sizeof(mss_wall_contact) == sizeof(int)) ? 1 : -1];
 
 const mss_setting_info mss__settings[] = {
-#define MSS__ROW_(name, kind, def, lo, hi, open, flags, unit, doc) \
-  {#name, kind, MSS__COUNT_##kind, lo, hi, open, ((flags) & MSS_SETTING_FIXED) != 0,                  \
-   ((flags) & MSS_SETTING_RUNTIME) != 0, unit, doc, offsetof(mss_world_def, name), MSS__NAMES_##kind},
+#define MSS__ROW_(name, kind, ctype, def, lo, hi, flags, unit, names, doc)                                     \
+  {MSS_SETTING_ID_##name, #name, kind, MSS__COUNT_##kind, lo, hi, ((flags) & MSS_SETTING_MIN_OPEN) != 0,       \
+   ((flags) & MSS_SETTING_FIXED) != 0, ((flags) & MSS_SETTING_RUNTIME) != 0, unit, doc, offsetof(mss_world_def, name), \
+   names},
     MSS_SETTINGS_TABLE(MSS__ROW_)
 #undef MSS__ROW_
 };
@@ -38,7 +29,7 @@ const mss_setting_info mss__settings[] = {
 
 mss_world_def mss_default_world_def(void) {
   static const mss_world_def d = {
-#define MSS__DEFAULT_(name, kind, def, lo, hi, open, flags, unit, doc) .name = def,
+#define MSS__DEFAULT_(name, kind, ctype, def, lo, hi, flags, unit, names, doc) .name = def,
       MSS_SETTINGS_TABLE(MSS__DEFAULT_)
 #undef MSS__DEFAULT_
   };
@@ -147,7 +138,7 @@ static mss_result mss__validate(const mss_setting_info* s, const double* v, char
     const bool whole = s->kind == MSS_SETTING_INT32 || s->kind == MSS_SETTING_BOOL || s->names;
     const bool low = s->min_open ? !(v[i] > s->min) : !(v[i] >= s->min);
     if (low || v[i] > s->max || (whole && v[i] != floor(v[i]))) {
-      const mss_result code = s->kind == MSS_SETTING_INTEGRATOR ? MSS_ERR_BAD_INTEGRATOR : MSS_ERR_BAD_VALUE;
+      const mss_result code = s->id == MSS_SETTING_ID_integrator ? MSS_ERR_BAD_INTEGRATOR : MSS_ERR_BAD_VALUE;
       mss__format_number(a, sizeof a, v[i]);
       mss__format_number(lo, sizeof lo, s->min);
       mss__format_number(hi, sizeof hi, s->max);

@@ -205,6 +205,21 @@ mss_result mss_world_set_def(mss_world* w, const mss_world_def* def) {
   return MSS_OK;
 }
 
+mss_result mss_world_set_setting(mss_world* w, int32_t id, const double* values) {
+  mss_world_def d;
+  char why[256];
+  const mss_setting_info* row = mss_setting_at(id);
+  mss_result r;
+  if (!w || !values) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (!row) return mss__refuse(w, MSS_ERR_BAD_VALUE, "setting id %ld: the table has %ld rows", (long)id,
+                               (long)mss_setting_count());
+  if (row->fixed) return mss__refuse(w, MSS_ERR_BAD_VALUE, "%s is fixed at creation", row->name);
+  d = w->s.def;
+  r = mss_def_set_setting(&d, id, values, why, sizeof why);
+  if (r != MSS_OK) return mss__refuse_text(w, r, why, NULL, 0);
+  return mss_world_set_def(w, &d);
+}
+
 /* One field of the settings, through mss_world_set_def. */
 #define MSS__SETTER(body)            \
   mss_world_def d;                   \

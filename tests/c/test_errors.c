@@ -603,11 +603,7 @@ static void every_code_has_a_distinct_message(void** state) {
  * too) and leaves the definition as it was. */
 static void refused_settings_name_the_value(void** state) {
   mss_world_def d = mss_default_world_def(), before;
-  const mss_setting_info* e = mss_setting_find("restitution");
-  const mss_setting_info* K = mss_setting_find("stiffness");
-  const mss_setting_info* box = mss_setting_find("walls");
-  const int32_t ie = (int32_t)(e - mss_setting_at(0)), iK = (int32_t)(K - mss_setting_at(0));
-  const int32_t ibox = (int32_t)(box - mss_setting_at(0));
+  const int32_t ie = MSS_SETTING_ID_restitution, iK = MSS_SETTING_ID_stiffness, ibox = MSS_SETTING_ID_walls;
   const double two = 2.0, zero = 0.0, inverted[4] = {1.0, -1.0, -1.0, 1.0};
   char err[256];
   (void)state;
@@ -622,6 +618,71 @@ static void refused_settings_name_the_value(void** state) {
   assert_memory_equal(&d, &before, sizeof d);
   assert_null(mss_setting_at(-1));
   assert_null(mss_setting_find("no_such_setting"));
+}
+
+/* The table's generated ids: MSS_SETTING_ID_<name> is the index of the row
+ * called <name>, and the row knows it (expected: every name of the table, in
+ * its order, from the X-macro itself). */
+static void setting_ids_are_the_rows_indices(void** state) {
+  static const char* const names[] = {
+#define NAME_(name, kind, ctype, def, lo, hi, flags, unit, names, doc) #name,
+      MSS_SETTINGS_TABLE(NAME_)
+#undef NAME_
+  };
+  int32_t i;
+  (void)state;
+  assert_int_equal(MSS_SETTING_ID_COUNT_, mss_setting_count());
+  assert_int_equal((int)(sizeof names / sizeof names[0]), mss_setting_count());
+  for (i = 0; i < mss_setting_count(); i++) {
+    assert_string_equal(mss_setting_at(i)->name, names[i]);
+    assert_int_equal(mss_setting_at(i)->id, i);
+    assert_ptr_equal(mss_setting_find(names[i]), mss_setting_at(i));
+  }
+  assert_string_equal(mss_setting_at(MSS_SETTING_ID_integrator)->name, "integrator");
+  /* the alias is the integrator row's column, read by every name lookup */
+  assert_string_equal(mss_setting_at(MSS_SETTING_ID_integrator)->alias, "modified_euler");
+  assert_int_equal(mss_setting_at(MSS_SETTING_ID_integrator)->alias_value, MSS_SEMI_IMPLICIT);
+  assert_null(mss_setting_at(MSS_SETTING_ID_wall_contact)->alias);
+}
+
+/* mss_world_set_setting by id: the same world as the one-row shorthand
+ * (expected: mss_world_set_stiffness's hash); a bad value, a fixed row and
+ * an id outside the table refused with the world's hash unchanged and a
+ * message naming the setting. */
+static void set_setting_by_id_is_the_shorthands_rule(void** state) {
+  mss_world* a = mss_test_default_scene();
+  mss_world* b = mss_test_default_scene();
+  const double K = 7.5, bad = 2.0, cap = 10.0;
+  uint64_t before;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_set_setting(a, MSS_SETTING_ID_stiffness, &K));
+  MSS_ASSERT_OK(mss_world_set_stiffness(b, K));
+  assert_true(mss_world_hash(a) == mss_world_hash(b));
+  before = mss_world_hash(a);
+  assert_int_equal(mss_world_set_setting(a, MSS_SETTING_ID_restitution, &bad), MSS_ERR_BAD_VALUE);
+  assert_non_null(strstr(mss_world_last_error(a), "restitution 2 is outside [0, 1]"));
+  assert_int_equal(mss_world_set_setting(a, MSS_SETTING_ID_particle_capacity, &cap), MSS_ERR_BAD_VALUE);
+  assert_non_null(strstr(mss_world_last_error(a), "particle_capacity is fixed at creation"));
+  assert_int_equal(mss_world_set_setting(a, MSS_SETTING_ID_COUNT_, &K), MSS_ERR_BAD_VALUE);
+  assert_int_equal(mss_world_set_setting(a, -1, &K), MSS_ERR_BAD_VALUE);
+  assert_int_equal(mss_world_set_setting(a, MSS_SETTING_ID_stiffness, NULL), MSS_ERR_NULL);
+  assert_true(mss_world_hash(a) == before);
+  mss_world_destroy(a);
+  mss_world_destroy(b);
+}
+
+/* Each code's kind is its table column (expected: the column, read from the
+ * X-macro itself; a few spelled out; ERROR outside the table). */
+static void result_kinds_are_the_table_column(void** state) {
+  (void)state;
+#define KIND_(name, value, kind, text) assert_int_equal(mss_result_kind_of(name), kind);
+  MSS_RESULT_TABLE(KIND_)
+#undef KIND_
+  assert_int_equal(mss_result_kind_of(MSS_ERR_BAD_INDEX), MSS_KIND_INDEX);
+  assert_int_equal(mss_result_kind_of(MSS_ERR_FULL), MSS_KIND_CAPACITY);
+  assert_int_equal(mss_result_kind_of(MSS_ERR_FILE_FORMAT), MSS_KIND_FILE_FORMAT);
+  assert_int_equal(mss_result_kind_of((mss_result)MSS_RESULT_COUNT_), MSS_KIND_ERROR);
+  assert_int_equal(mss_result_kind_of((mss_result)-1), MSS_KIND_ERROR);
 }
 
 /* The names the bindings, the viewer and the files use come from the core. */
@@ -754,6 +815,9 @@ static void infinite_energy_is_unstable(void** state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(refused_settings_name_the_value),
+    cmocka_unit_test(setting_ids_are_the_rows_indices),
+    cmocka_unit_test(result_kinds_are_the_table_column),
+    cmocka_unit_test(set_setting_by_id_is_the_shorthands_rule),
       cmocka_unit_test(names_of_codes_and_integrators),
     cmocka_unit_test(create_rejects_bad_definitions),
     cmocka_unit_test(setters_reject_bad_values),

@@ -40,11 +40,11 @@ def test_every_edit_kind_is_undone_and_redone_exactly(name, edit):
         w.add_particle(0.9, 0.9)  # something for initialize to take away
         w.step(DT)
     before = w.state_hash()
-    levels = w.history["undo_levels"]
+    levels = w.history.undo_levels
     edit(w)
     after = w.state_hash()
     assert after != before
-    assert w.history["undo_levels"] == levels + 1
+    assert w.history.undo_levels == levels + 1
     w.undo()
     assert w.state_hash() == before
     w.redo()
@@ -65,7 +65,7 @@ def test_many_levels_interleaved_with_steps():
             w.stiffness = 1.0 + 0.01 * k
         else:
             w.add_particle(-0.5 + 0.004 * k, 0.0, mass=0.01)
-    assert w.history["undo_levels"] == 120
+    assert w.history.undo_levels == 120
     for k in reversed(range(120)):
         w.undo()
         assert w.state_hash() == hashes[k]
@@ -80,7 +80,7 @@ def test_redo_is_cleared_by_a_new_edit_and_backup_undo_keep_their_meaning():
     w.backup()
     w.nail(2)
     w.undo()
-    assert w.history["redo_levels"] == 1
+    assert w.history.redo_levels == 1
     w.nail(3)
     with pytest.raises(libmss.StateError, match="no undone edit to redo"):
         w.redo()
@@ -98,8 +98,8 @@ def test_memory_stays_within_the_bound():
     for k in range(100):
         w.add_particle(0.001 * k, 0.0)
         h = w.history
-        assert h["bytes"] <= h["max_bytes"] == 1 << 14
-        assert h["undo_levels"] + h["redo_levels"] <= 10
+        assert h.bytes <= h.max_bytes == 1 << 14
+        assert h.undo_levels + h.redo_levels <= 10
     w.set_history_limits(0, 0)
     w.nail(1)
     with pytest.raises(libmss.StateError):
@@ -125,7 +125,7 @@ def test_recording_off():
     w.clear_history()
     w.history_recording = False
     w.nail(2)
-    assert w.history["undo_levels"] == 0 and not w.history_recording
+    assert w.history.undo_levels == 0 and not w.history_recording
     w.history_recording = True
     w.nail(3)
-    assert w.history["undo_levels"] == 1
+    assert w.history.undo_levels == 1

@@ -69,12 +69,12 @@ def test_remove_a_spring(scene):
 def test_a_bad_index_names_it_and_the_count_and_changes_nothing(scene, call, message):
     """The C message (mss_result_string) and the binding's note naming the index and the count;
     nothing recorded, the hash unchanged."""
-    before, levels = scene.state_hash(), scene.history["undo_levels"]
+    before, levels = scene.state_hash(), scene.history.undo_levels
     with pytest.raises(libmss.BadIndexError) as info:
         call(scene)
     assert str(info.value) == libmss.result_message(info.value.code) + " (" + message + ")"
     assert info.value.name == "MSS_ERR_BAD_INDEX"
-    assert scene.state_hash() == before and scene.history["undo_levels"] == levels
+    assert scene.state_hash() == before and scene.history.undo_levels == levels
 
 
 def test_removals_are_refused_during_a_drag(scene):

@@ -41,7 +41,7 @@ def value_other_than_default(row: dict) -> object:
     if row["kind"] == "bool":
         return not d
     if row["names"]:  # an enumeration: another of its names (the integrator: rk4)
-        return "rk4" if row["kind"] == "integrator" else next(n for n in row["names"] if n != d)
+        return "rk4" if row["name"] == "integrator" else next(n for n in row["names"] if n != d)
     if row["kind"] == "int":
         return d + 3
     if row["kind"] == "vec2":

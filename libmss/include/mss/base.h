@@ -36,44 +36,68 @@ extern "C" {
 #define MSS_VERSION \
   MSS_VERSION_XSTR_(MSS_VERSION_MAJOR) "." MSS_VERSION_XSTR_(MSS_VERSION_MINOR) "." MSS_VERSION_XSTR_(MSS_VERSION_PATCH)
 
-/* X-macro: code, value, message. One place lists every error and its text. */
+/* What kind of failure a code is: the class a binding raises for it (Python:
+ * BadValueError, BadIndexError, CapacityError, UnstableError, StateError,
+ * OutOfMemoryError, SceneFormatError, SceneFileError; MSS_KIND_ERROR, the
+ * base class: a NULL argument, which is a binding's own bug, and an
+ * interrupted step, which a binding reports its own way). */
+typedef enum mss_result_kind {
+  MSS_KIND_OK = 0,
+  MSS_KIND_ERROR,
+  MSS_KIND_VALUE,
+  MSS_KIND_INDEX,
+  MSS_KIND_CAPACITY,
+  MSS_KIND_UNSTABLE,
+  MSS_KIND_STATE,
+  MSS_KIND_MEMORY,
+  MSS_KIND_FILE_FORMAT,
+  MSS_KIND_FILE_IO,
+  MSS_KIND_COUNT_
+} mss_result_kind;
+
+/* X-macro: code, value, kind, message. One place lists every error, its
+ * kind and its text. */
 #define MSS_RESULT_TABLE(X) \
-  X(MSS_OK,                 0, "success") \
-  X(MSS_ERR_NULL,           1, "a required pointer argument is NULL") \
-  X(MSS_ERR_NOT_FINITE,     2, "a value is NaN or infinite; pass finite numbers") \
-  X(MSS_ERR_BAD_MASS,       3, "mass must be finite and greater than zero, with a finite inverse (no subnormal masses)") \
-  X(MSS_ERR_BAD_RADIUS,     4, "radius must be finite and zero or greater") \
-  X(MSS_ERR_BAD_VALUE,      5, "a parameter is out of its allowed range") \
-  X(MSS_ERR_BAD_INDEX,      6, "particle or spring index is out of range") \
-  X(MSS_ERR_SELF_SPRING,    7, "a spring must join two different particles") \
-  X(MSS_ERR_DUPLICATE,      8, "a spring already joins these two particles") \
-  X(MSS_ERR_FULL,           9, "the world is full: create it with a larger capacity") \
-  X(MSS_ERR_BAD_STEP,      10, "dt must be finite and > 0, and substeps from 1 to MSS_MAX_SUBSTEPS") \
-  X(MSS_ERR_UNSTABLE,      11, "the step went unstable (non-finite or runaway energy); the state before the step was restored") \
-  X(MSS_ERR_NO_BACKUP,     12, "undo needs a backup first: call backup before undo") \
-  X(MSS_ERR_NO_DRAG,       13, "no drag is in progress: begin a drag first") \
-  X(MSS_ERR_DRAG_ACTIVE,   14, "a drag is in progress: end the drag before editing the scene") \
-  X(MSS_ERR_NO_MEMORY,     15, "out of memory") \
-  X(MSS_ERR_BAD_INTEGRATOR,16, "unknown integrator") \
-  X(MSS_ERR_BAD_WALLS,     17, "walls need finite bounds with xmin < xmax and ymin < ymax") \
-  X(MSS_ERR_BAD_STATE,     18, "the world state holds an invalid value (NaN, infinity, or a bad mass or radius written through a state array); fix it before stepping") \
-  X(MSS_ERR_SUBSTEP_CAP,   19, "no sub-step count within the cap keeps the step below the stable limit") \
-  X(MSS_ERR_DRAG_ANCHOR,   20, "the drag anchor particle cannot be edited; end the drag first") \
-  X(MSS_ERR_ZERO_LENGTH,   21, "a spring with derived stiffness K / l needs a rest length > 0; give it an explicit stiffness") \
-  X(MSS_ERR_FILE_IO,       22, "a scene file could not be opened, read, written or renamed; the error text says which file and why") \
-  X(MSS_ERR_FILE_FORMAT,   23, "the scene file is not a valid libmss scene; the error text names the line and what is wrong") \
-  X(MSS_ERR_NO_UNDO,       24, "there is no recorded edit to undo") \
-  X(MSS_ERR_NO_REDO,       25, "there is no undone edit to redo: a new edit clears the redo steps") \
-  X(MSS_ERR_HISTORY_BOUND, 26, "the scene is too large for the edit history's memory bound; raise it with mss_world_set_history_limits") \
-  X(MSS_ERR_NOT_CONVERGED, 27, "the implicit solver did not converge within its iteration cap; the state before the step was restored: use more sub-steps") \
-  X(MSS_ERR_INTERRUPTED,   28, "the step was interrupted by its interrupt callback; the world holds the state of the last whole sub-step")
+  X(MSS_OK,                 0, MSS_KIND_OK, "success") \
+  X(MSS_ERR_NULL,           1, MSS_KIND_ERROR, "a required pointer argument is NULL") \
+  X(MSS_ERR_NOT_FINITE,     2, MSS_KIND_VALUE, "a value is NaN or infinite; pass finite numbers") \
+  X(MSS_ERR_BAD_MASS,       3, MSS_KIND_VALUE, "mass must be finite and greater than zero, with a finite inverse (no subnormal masses)") \
+  X(MSS_ERR_BAD_RADIUS,     4, MSS_KIND_VALUE, "radius must be finite and zero or greater") \
+  X(MSS_ERR_BAD_VALUE,      5, MSS_KIND_VALUE, "a parameter is out of its allowed range") \
+  X(MSS_ERR_BAD_INDEX,      6, MSS_KIND_INDEX, "particle or spring index is out of range") \
+  X(MSS_ERR_SELF_SPRING,    7, MSS_KIND_VALUE, "a spring must join two different particles") \
+  X(MSS_ERR_DUPLICATE,      8, MSS_KIND_VALUE, "a spring already joins these two particles") \
+  X(MSS_ERR_FULL,           9, MSS_KIND_CAPACITY, "the world is full: create it with a larger capacity") \
+  X(MSS_ERR_BAD_STEP,      10, MSS_KIND_VALUE, "dt must be finite and > 0, and substeps from 1 to MSS_MAX_SUBSTEPS") \
+  X(MSS_ERR_UNSTABLE,      11, MSS_KIND_UNSTABLE, "the step went unstable (non-finite or runaway energy); the state before the step was restored") \
+  X(MSS_ERR_NO_BACKUP,     12, MSS_KIND_STATE, "undo needs a backup first: call backup before undo") \
+  X(MSS_ERR_NO_DRAG,       13, MSS_KIND_STATE, "no drag is in progress: begin a drag first") \
+  X(MSS_ERR_DRAG_ACTIVE,   14, MSS_KIND_STATE, "a drag is in progress: end the drag before editing the scene") \
+  X(MSS_ERR_NO_MEMORY,     15, MSS_KIND_MEMORY, "out of memory") \
+  X(MSS_ERR_BAD_INTEGRATOR,16, MSS_KIND_VALUE, "unknown integrator") \
+  X(MSS_ERR_BAD_WALLS,     17, MSS_KIND_VALUE, "walls need finite bounds with xmin < xmax and ymin < ymax") \
+  X(MSS_ERR_BAD_STATE,     18, MSS_KIND_VALUE, "the world state holds an invalid value (NaN, infinity, or a bad mass or radius written through a state array); fix it before stepping") \
+  X(MSS_ERR_SUBSTEP_CAP,   19, MSS_KIND_UNSTABLE, "no sub-step count within the cap keeps the step below the stable limit") \
+  X(MSS_ERR_DRAG_ANCHOR,   20, MSS_KIND_STATE, "the drag anchor particle cannot be edited; end the drag first") \
+  X(MSS_ERR_ZERO_LENGTH,   21, MSS_KIND_VALUE, "a spring with derived stiffness K / l needs a rest length > 0; give it an explicit stiffness") \
+  X(MSS_ERR_FILE_IO,       22, MSS_KIND_FILE_IO, "a scene file could not be opened, read, written or renamed; the error text says which file and why") \
+  X(MSS_ERR_FILE_FORMAT,   23, MSS_KIND_FILE_FORMAT, "the scene file is not a valid libmss scene; the error text names the line and what is wrong") \
+  X(MSS_ERR_NO_UNDO,       24, MSS_KIND_STATE, "there is no recorded edit to undo") \
+  X(MSS_ERR_NO_REDO,       25, MSS_KIND_STATE, "there is no undone edit to redo: a new edit clears the redo steps") \
+  X(MSS_ERR_HISTORY_BOUND, 26, MSS_KIND_STATE, "the scene is too large for the edit history's memory bound; raise it with mss_world_set_history_limits") \
+  X(MSS_ERR_NOT_CONVERGED, 27, MSS_KIND_UNSTABLE, "the implicit solver did not converge within its iteration cap; the state before the step was restored: use more sub-steps") \
+  X(MSS_ERR_INTERRUPTED,   28, MSS_KIND_ERROR, "the step was interrupted by its interrupt callback; the world holds the state of the last whole sub-step")
 
 typedef enum mss_result {
-#define MSS_RESULT_ENUM_(name, value, text) name = value,
+#define MSS_RESULT_ENUM_(name, value, kind, text) name = value,
   MSS_RESULT_TABLE(MSS_RESULT_ENUM_)
 #undef MSS_RESULT_ENUM_
   MSS_RESULT_COUNT_
 } mss_result;
+
+/* The kind of a status code (the table's column); MSS_KIND_ERROR for a value
+ * outside the table. Thread safe. */
+MSS_API mss_result_kind mss_result_kind_of(mss_result code);
 
 /* The message of a status code: a full sentence, never NULL ("unknown status
  * code" for a value outside the table). */

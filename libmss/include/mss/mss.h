@@ -67,13 +67,15 @@ MSS_API mss_result mss_integrator_from_name(const char* name, mss_integrator* ou
 
 /* ---- The settings table (MSS_SETTINGS_TABLE in types.h) --------------------- */
 
+/* Rows are numbered by their MSS_SETTING_ID_<name> (types.h). */
+
 /* The name of value `value` of an enumerated row (row->names: the
  * integrator, wall_contact), as scene files and Python spell it, or NULL for
  * a row that is no enumeration or a value outside it. Thread safe. */
 MSS_API const char* mss_setting_value_name(const mss_setting_info* row, int32_t value);
 
-/* The value of an enumerated row called `name` into *out (for the
- * integrator also "modified_euler", as mss_integrator_from_name). Errors:
+/* The value of an enumerated row called `name` into *out (or its row's
+ * alias: for the integrator "modified_euler", as mss_integrator_from_name). Errors:
  * NULL; BAD_INTEGRATOR (the integrator row) or BAD_VALUE (any other) for no
  * such name or a row that is no enumeration; *out unchanged on error.
  * Thread safe. */
@@ -146,6 +148,14 @@ MSS_API int32_t mss_world_spring_capacity(const mss_world* w);
  * radius would not fit the box: 2 (r + eps) >= its width or height),
  * NO_MEMORY (the scratch of a new integrator). Thread safety: an edit. */
 MSS_API mss_result mss_world_set_def(mss_world* w, const mss_world_def* def);
+
+/* Setting `id` (MSS_SETTING_ID_<name>) from its row's `count` doubles, as
+ * mss_def_set_setting reads them, then mss_world_set_def: the one setter of
+ * every row that can change (a FIXED row is refused with BAD_VALUE, as is an
+ * id outside the table). On error nothing changes, and the message names the
+ * setting and the value. Thread safety: an edit.
+ * The setters below are shorthands of this call for one row each. */
+MSS_API mss_result mss_world_set_setting(mss_world* w, int32_t id, const double* values);
 
 /* Global spring constant K > 0 (N); every derived spring gets k = K / l at once
  * (BAD_VALUE when that k would overflow to infinity). */

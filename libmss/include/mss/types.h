@@ -64,75 +64,85 @@ typedef struct mss_walls {
  * Python keyword and property of the same name, and the viewer's state dump:
  * adding a setting is one row here plus the physics that uses it.
  *
- * X(name, kind, default, min, max, min_open, flags, unit, doc)
+ * X(name, kind, ctype, default, min, max, flags, unit, names, doc)
  *   kind      MSS_SETTING_INT32, _BOOL, _DOUBLE, _VEC2 (two doubles), _BOX
- *             (mss_walls), or an enumeration: _INTEGRATOR (mss_integrator),
- *             _WALL_CONTACT (mss_wall_contact). An enumeration is named in
- *             files and in Python by its table of names (mss_setting_info's
- *             names; mss_setting_value_name), one table per enum; min and max
- *             are 0 and its count - 1
+ *             (mss_walls) or _ENUM (an enumeration, named in files and in
+ *             Python by its names; min and max are 0 and its count - 1)
+ *   ctype     the field's C type
  *   default   the course's value (an initializer; VEC2 and BOX take a macro)
  *   min, max  the range of every number of the setting (finite numbers only;
- *             max INFINITY for none); min_open 1 excludes min itself
- *   flags     MSS_SETTING_FIXED: set at creation only (the capacities);
- *             MSS_SETTING_RUNTIME: how a step runs, not what it computes
- *             (the thread count): left out of the state hash, so worlds that
- *             differ only in it hash alike
- * The row order is the order of the hash, of the scene file and of the dump. */
+ *             max INFINITY for none)
+ *   flags     MSS_SETTING_PLAIN, or an | of: MSS_SETTING_FIXED, set at
+ *             creation only (the capacities); MSS_SETTING_RUNTIME, how a step
+ *             runs, not what it computes (the thread count): left out of the
+ *             state hash, so worlds that differ only in it hash alike;
+ *             MSS_SETTING_MIN_OPEN, min itself is excluded
+ *   names     MSS_SETTING_NO_NAMES, or for an enumeration
+ *             MSS_SETTING_NAMES(table, count, alias, alias_value): the
+ *             library's table of its names (indexed by value), their count,
+ *             and one more name read as alias_value (NULL for none)
+ * The row order is the order of the hash, of the scene file and of the dump;
+ * MSS_SETTING_ID_<name> is a row's index (mss_setting_at). */
 #define MSS_DEFAULT_GRAVITY {0.0, -9.8}
 #define MSS_DEFAULT_WALLS {-1.0, -1.0, 1.0, 1.0}
 #define MSS_MAX_CAPACITY (INT32_MAX / 4) /* indices are int32, and 2 * capacity must fit too */
 #define MSS_THREADS_MAX 256
 #define MSS_MAX_SUBSTEPS 1000000 /* the most sub-steps one call takes (mss_world_step, _step_auto, _step_frame) */
+#define MSS_SETTING_PLAIN 0
 #define MSS_SETTING_FIXED 1
 #define MSS_SETTING_RUNTIME 2
+#define MSS_SETTING_MIN_OPEN 4
+#define MSS_SETTING_NO_NAMES NULL, 0, NULL, 0
+#define MSS_SETTING_NAMES(table, count, alias, alias_value) table, count, alias, alias_value
 
 #define MSS_SETTINGS_TABLE(X) \
-  X(particle_capacity, MSS_SETTING_INT32, 1024, 1, MSS_MAX_CAPACITY, 0, MSS_SETTING_FIXED, "", \
-    "particles the world can hold, fixed for its life (state pointers never move)") \
-  X(spring_capacity, MSS_SETTING_INT32, 4096, 0, MSS_MAX_CAPACITY, 0, MSS_SETTING_FIXED, "", \
-    "springs the world can hold, fixed for its life") \
-  X(gravity, MSS_SETTING_VEC2, MSS_DEFAULT_GRAVITY, -INFINITY, INFINITY, 0, 0, "m/s^2", \
-    "gravity (gx, gy)") \
-  X(has_walls, MSS_SETTING_BOOL, true, 0, 1, 0, 0, "", \
-    "whether particles are kept inside the walls") \
-  X(walls, MSS_SETTING_BOX, MSS_DEFAULT_WALLS, -INFINITY, INFINITY, 0, 0, "m", \
-    "the walls (xmin, ymin, xmax, ymax), xmin < xmax and ymin < ymax; kept while has_walls is off") \
-  X(restitution, MSS_SETTING_DOUBLE, 0.75, 0.0, 1.0, 0, 0, "", \
-    "share of the normal speed a wall contact gives back, reversed") \
-  X(contact_epsilon, MSS_SETTING_DOUBLE, 1e-6, 0.0, INFINITY, 0, 0, "m", \
-    "extra gap kept between a particle's radius and a wall") \
-  X(friction, MSS_SETTING_DOUBLE, 0.0, 0.0, INFINITY, 0, 0, "", \
-    "Coulomb friction coefficient of the walls: a contact takes mu |dv_n| from the tangent speed") \
-  X(wall_contact, MSS_SETTING_WALL_CONTACT, MSS_WALL_CLAMP, 0, MSS_WALL_CONTACT_COUNT_ - 1, 0, 0, "", \
+  X(particle_capacity, MSS_SETTING_INT32, int32_t, 1024, 1, MSS_MAX_CAPACITY, MSS_SETTING_FIXED, "", \
+    MSS_SETTING_NO_NAMES, "particles the world can hold, fixed for its life (state pointers never move)") \
+  X(spring_capacity, MSS_SETTING_INT32, int32_t, 4096, 0, MSS_MAX_CAPACITY, MSS_SETTING_FIXED, "", \
+    MSS_SETTING_NO_NAMES, "springs the world can hold, fixed for its life") \
+  X(gravity, MSS_SETTING_VEC2, mss_vec2, MSS_DEFAULT_GRAVITY, -INFINITY, INFINITY, MSS_SETTING_PLAIN, "m/s^2", \
+    MSS_SETTING_NO_NAMES, "gravity (gx, gy)") \
+  X(has_walls, MSS_SETTING_BOOL, bool, true, 0, 1, MSS_SETTING_PLAIN, "", \
+    MSS_SETTING_NO_NAMES, "whether particles are kept inside the walls") \
+  X(walls, MSS_SETTING_BOX, mss_walls, MSS_DEFAULT_WALLS, -INFINITY, INFINITY, MSS_SETTING_PLAIN, "m", \
+    MSS_SETTING_NO_NAMES, "the walls (xmin, ymin, xmax, ymax), xmin < xmax and ymin < ymax; kept while has_walls is off") \
+  X(restitution, MSS_SETTING_DOUBLE, double, 0.75, 0.0, 1.0, MSS_SETTING_PLAIN, "", \
+    MSS_SETTING_NO_NAMES, "share of the normal speed a wall contact gives back, reversed") \
+  X(contact_epsilon, MSS_SETTING_DOUBLE, double, 1e-6, 0.0, INFINITY, MSS_SETTING_PLAIN, "m", \
+    MSS_SETTING_NO_NAMES, "extra gap kept between a particle's radius and a wall") \
+  X(friction, MSS_SETTING_DOUBLE, double, 0.0, 0.0, INFINITY, MSS_SETTING_PLAIN, "", \
+    MSS_SETTING_NO_NAMES, "Coulomb friction coefficient of the walls: a contact takes mu |dv_n| from the tangent speed") \
+  X(wall_contact, MSS_SETTING_ENUM, mss_wall_contact, MSS_WALL_CLAMP, 0, MSS_WALL_CONTACT_COUNT_ - 1, \
+    MSS_SETTING_PLAIN, "", MSS_SETTING_NAMES(mss__wall_contact_names, MSS_WALL_CONTACT_COUNT_, NULL, 0), \
     "how a particle meets a wall within a sub-step: clamp (the specification's projection after it) or exact (at the impact time)") \
-  X(integrator, MSS_SETTING_INTEGRATOR, MSS_SEMI_IMPLICIT, 0, MSS_INTEGRATOR_COUNT_ - 1, 0, 0, "", \
+  X(integrator, MSS_SETTING_ENUM, mss_integrator, MSS_SEMI_IMPLICIT, 0, MSS_INTEGRATOR_COUNT_ - 1, \
+    MSS_SETTING_PLAIN, "", \
+    MSS_SETTING_NAMES(mss__integrator_names, MSS_INTEGRATOR_COUNT_, "modified_euler", MSS_SEMI_IMPLICIT), \
     "how a sub-step advances the state") \
-  X(point_damping, MSS_SETTING_DOUBLE, 0.0, 0.0, INFINITY, 0, 0, "N s/m", \
-    "c_p: force -c_p v on every particle") \
-  X(spring_damping, MSS_SETTING_DOUBLE, 0.0, 0.0, INFINITY, 0, 0, "N s/m", \
-    "c_s: damping force along each spring, c_s ((v_b - v_a) . u) u on a") \
-  X(stiffness, MSS_SETTING_DOUBLE, 1.0, 0.0, INFINITY, 1, 0, "N", \
-    "the global K: a derived spring has k = K / rest_length") \
-  X(drag_stiffness, MSS_SETTING_DOUBLE, 5.0, 0.0, INFINITY, 1, 0, "N/m", \
-    "k of the temporary drag spring: 5 N/m pulls a 0.01 kg particle along within about 0.1 s") \
-  X(substeps, MSS_SETTING_INT32, 1, 1, MSS_MAX_SUBSTEPS, 0, 0, "", \
-    "sub-steps per frame of mss_world_step_frame (the viewer's N, Python's step(dt))") \
-  X(auto_substeps, MSS_SETTING_BOOL, false, 0, 1, 0, 0, "", \
-    "mss_world_step_frame picks the count itself (mss_world_step_auto at its default safety and cap)") \
-  X(threads, MSS_SETTING_INT32, 1, 0, MSS_THREADS_MAX, 0, MSS_SETTING_RUNTIME, "", \
-    "threads a step uses (0: one per core); every count gives the same bits, and a world of fewer than MSS_PARALLEL_MIN_SPRINGS springs steps on one") \
-  X(flush_subnormals, MSS_SETTING_BOOL, true, 0, 1, 0, 0, "", \
-    "a step reads and makes numbers below 2.2e-308 in magnitude as 0 (x86's FTZ and DAZ; other CPUs keep their modes); off: IEEE subnormals")
+  X(point_damping, MSS_SETTING_DOUBLE, double, 0.0, 0.0, INFINITY, MSS_SETTING_PLAIN, "N s/m", \
+    MSS_SETTING_NO_NAMES, "c_p: force -c_p v on every particle") \
+  X(spring_damping, MSS_SETTING_DOUBLE, double, 0.0, 0.0, INFINITY, MSS_SETTING_PLAIN, "N s/m", \
+    MSS_SETTING_NO_NAMES, "c_s: damping force along each spring, c_s ((v_b - v_a) . u) u on a") \
+  X(stiffness, MSS_SETTING_DOUBLE, double, 1.0, 0.0, INFINITY, MSS_SETTING_MIN_OPEN, "N", \
+    MSS_SETTING_NO_NAMES, "the global K: a derived spring has k = K / rest_length") \
+  X(drag_stiffness, MSS_SETTING_DOUBLE, double, 5.0, 0.0, INFINITY, MSS_SETTING_MIN_OPEN, "N/m", \
+    MSS_SETTING_NO_NAMES, "k of the temporary drag spring: 5 N/m pulls a 0.01 kg particle along within about 0.1 s") \
+  X(substeps, MSS_SETTING_INT32, int32_t, 1, 1, MSS_MAX_SUBSTEPS, MSS_SETTING_PLAIN, "", \
+    MSS_SETTING_NO_NAMES, "sub-steps per frame of mss_world_step_frame (the viewer's N, Python's step(dt))") \
+  X(auto_substeps, MSS_SETTING_BOOL, bool, false, 0, 1, MSS_SETTING_PLAIN, "", \
+    MSS_SETTING_NO_NAMES, "mss_world_step_frame picks the count itself (mss_world_step_auto at its default safety and cap)") \
+  X(threads, MSS_SETTING_INT32, int32_t, 1, 0, MSS_THREADS_MAX, MSS_SETTING_RUNTIME, "", \
+    MSS_SETTING_NO_NAMES, "threads a step uses (0: one per core); every count gives the same bits, and a world of fewer than MSS_PARALLEL_MIN_SPRINGS springs steps on one") \
+  X(flush_subnormals, MSS_SETTING_BOOL, bool, true, 0, 1, MSS_SETTING_PLAIN, "", \
+    MSS_SETTING_NO_NAMES, "a step reads and makes numbers below 2.2e-308 in magnitude as 0 (x86's FTZ and DAZ; other CPUs keep their modes); off: IEEE subnormals")
 
-/* The C type of each kind of setting. */
-#define MSS_SETTING_CTYPE_MSS_SETTING_INT32 int32_t
-#define MSS_SETTING_CTYPE_MSS_SETTING_BOOL bool
-#define MSS_SETTING_CTYPE_MSS_SETTING_DOUBLE double
-#define MSS_SETTING_CTYPE_MSS_SETTING_VEC2 mss_vec2
-#define MSS_SETTING_CTYPE_MSS_SETTING_BOX mss_walls
-#define MSS_SETTING_CTYPE_MSS_SETTING_INTEGRATOR mss_integrator
-#define MSS_SETTING_CTYPE_MSS_SETTING_WALL_CONTACT mss_wall_contact
+/* Each row's index: MSS_SETTING_ID_particle_capacity, ... */
+typedef enum mss_setting_id {
+#define MSS_SETTING_ID_(name, kind, ctype, def, lo, hi, flags, unit, names, doc) MSS_SETTING_ID_##name,
+  MSS_SETTINGS_TABLE(MSS_SETTING_ID_)
+#undef MSS_SETTING_ID_
+  MSS_SETTING_ID_COUNT_
+} mss_setting_id;
 
 typedef enum mss_setting_kind {
   MSS_SETTING_INT32 = 0,
@@ -140,8 +150,7 @@ typedef enum mss_setting_kind {
   MSS_SETTING_DOUBLE = 2,
   MSS_SETTING_VEC2 = 3,
   MSS_SETTING_BOX = 4,
-  MSS_SETTING_INTEGRATOR = 5,
-  MSS_SETTING_WALL_CONTACT = 6
+  MSS_SETTING_ENUM = 5
 } mss_setting_kind;
 
 /* Two doubles: a vector, m or m/s^2. */
@@ -152,7 +161,7 @@ typedef double mss_vec2[2];
  * mss_default_world_def() and change the fields you need; zero is a real
  * value for every coefficient. */
 typedef struct mss_world_def {
-#define MSS_SETTING_FIELD_(name, kind, def, lo, hi, open, flags, unit, doc) MSS_SETTING_CTYPE_##kind name;
+#define MSS_SETTING_FIELD_(name, kind, ctype, def, lo, hi, flags, unit, names, doc) ctype name;
   MSS_SETTINGS_TABLE(MSS_SETTING_FIELD_)
 #undef MSS_SETTING_FIELD_
 } mss_world_def;
@@ -160,6 +169,7 @@ typedef struct mss_world_def {
 /* What the table says about one setting, for code that handles every
  * setting alike (the bindings, the viewer's dump, the scene file). */
 typedef struct mss_setting_info {
+  int32_t id;             /* its index, MSS_SETTING_ID_<name> */
   const char* name;       /* the field, the scene-file keyword and the Python name */
   mss_setting_kind kind;
   int32_t count;          /* numbers it holds: 1, 2 (VEC2) or 4 (BOX) */
@@ -172,6 +182,8 @@ typedef struct mss_setting_info {
   size_t offset;          /* offsetof(mss_world_def, name) */
   const char* const* names; /* an enumeration's names, indexed by its value; NULL for other kinds */
   int32_t name_count;     /* how many (0 for other kinds) */
+  const char* alias;      /* one more name of an enumeration's value alias_value, or NULL */
+  int32_t alias_value;
 } mss_setting_info;
 
 /* One particle. Get one from mss_default_particle_def(). */
