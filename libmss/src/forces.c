@@ -14,7 +14,7 @@
 /* ---- the spring loop ------------------------------------------------------- */
 
 /* The springs' kernels (kernels.c) take groups of the target's width; the
- * scalar target's take what a group leaves. */
+ * narrower targets' take what each width leaves (kernels.h). */
 static mss__spring_args mss__spring_args_of(const mss_world* w, const double* x, const double* v, double* f,
                                             const int32_t* to) {
   mss__spring_args a;
@@ -33,27 +33,32 @@ void mss__spring_scatter(const mss_world* w, const double* x, const double* v, d
                          int32_t j0, int32_t j1) {
   const mss__spring_args a = mss__spring_args_of(w, x, v, f, to);
   const bool damped = a.cs > 0.0;
-  if (j1 <= j0) return;
-  mss__kernels_tail()->gather[damped](&a, mss__kernels_now()->gather[damped](&a, j0, j1), j1);
+  const mss__kernels* k;
+  int32_t j = j0;
+  for (k = mss__kernels_now(); k && j < j1; k = mss__kernels_narrower(k)) {
+    if (j1 - j >= k->lanes) j = k->gather[damped][to != NULL](&a, j, j1);
+  }
 }
 
 void mss__spring_segments(const mss_world* w, const double* x, const double* v, double* f, const int32_t* targets,
                           int32_t s0, int32_t s1) {
   const mss__plan* pl = &w->plan;
   const mss__kernels* wide = mss__kernels_now();
-  const mss__kernels* tail = mss__kernels_tail();
   const mss__spring_args a = mss__spring_args_of(w, x, v, f, targets);
   const mss__spring_args ends = mss__spring_args_of(w, x, v, f, NULL);
   const bool damped = a.cs > 0.0;
   int32_t s;
   for (s = s0; s < s1; s++) {
-    const int32_t j0 = pl->seg_j[s], j1 = pl->seg_j[s + 1];
-    if (pl->seg_run[s]) {
-      /* a run's rows are its ends on any number of threads (plan.c) */
-      const int32_t j = wide->run[damped][pl->seg_run[s] == 2](&ends, j0, j1);
-      tail->gather[damped](&ends, j, j1);
-    } else {
-      tail->gather[damped](&a, wide->gather[damped](&a, j0, j1), j1);
+    const int32_t j1 = pl->seg_j[s + 1];
+    /* a run's rows are its ends on any number of threads (plan.c); its last
+     * springs, and the other segments' springs, go through the gather loops
+     * of the narrower targets for what each width leaves */
+    const mss__spring_args* to = pl->seg_run[s] ? &ends : &a;
+    const mss__kernels* k = wide;
+    int32_t j = pl->seg_j[s];
+    if (pl->seg_run[s]) j = wide->run[damped][pl->seg_run[s] == 2](&ends, j, j1);
+    for (; k && j < j1; k = mss__kernels_narrower(k)) {
+      if (j1 - j >= k->lanes) j = k->gather[damped][to == &a && targets != NULL](to, j, j1);
     }
   }
 }

@@ -33,7 +33,7 @@ void mss__spring_scatter(const mss_world* w, const double* x, const double* v, d
                          int32_t j0, int32_t j1);
 /* Plan segments [s0, s1): the runs on the kernels' run loop, the other
  * springs by the gather loop (with targets); on the kernels of the CPU's
- * widest target (kernels.h), the scalar target's taking the remainders. */
+ * widest target (kernels.h), the narrower targets' taking the remainders. */
 void mss__spring_segments(const mss_world* w, const double* x, const double* v, double* f, const int32_t* targets,
                           int32_t s0, int32_t s1);
 /* Part `part` of the plan's force pass: its slots set to -0, its springs

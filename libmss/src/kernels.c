@@ -54,12 +54,19 @@ MSS__BODY void mss__geometry(mss_v d0, mss_v d1, mss_v* dx, mss_v* dy, mss_v* le
 }
 
 /* Any springs: each group's ends gathered row by row, its forces scattered
- * spring by spring into the rows of a->to. */
-MSS__BODY int32_t mss__gather(const mss__spring_args* a, int32_t j0, int32_t j1, const bool damped) {
+ * spring by spring into the rows of a->to (with targets; else into the
+ * ends, read through the same pointer). Every array is read through a
+ * local pointer: the intrinsics' stores may alias anything, so a field of
+ * *a read in the loop would be read again after each. */
+MSS__BODY int32_t mss__gather(const mss__spring_args* a, int32_t j0, int32_t j1, const bool damped,
+                              const bool targets) {
   const double* restrict x = a->x;
   const double* restrict v = a->v;
   double* restrict out = a->out;
   const int32_t* restrict ends = a->ends;
+  const int32_t* restrict to = targets ? a->to : a->ends; /* the ends: one pointer for both */
+  const double* restrict k = a->k;
+  const double* restrict rest = a->rest;
   const mss_v cs = mss_v_set1(a->cs);
   int32_t j;
   for (j = j0; j + MSS_W <= j1; j += MSS_W) {
@@ -77,9 +84,9 @@ MSS__BODY int32_t mss__gather(const mss__spring_args* a, int32_t j0, int32_t j1,
       dv0 = mss_v_sub(b0, a0);
       dv1 = mss_v_sub(b1, a1);
     }
-    s = mss__factor(len, inv, mss_v_load_p(a->k + j), mss_v_load_p(a->rest + j), dx, dy, cs, dv0, dv1, damped);
+    s = mss__factor(len, inv, mss_v_load_p(k + j), mss_v_load_p(rest + j), dx, dy, cs, dv0, dv1, damped);
     mss_v_spread_p(s, &s0, &s1);
-    mss_v_scatter_rows(out, a->to + 2 * (size_t)j, mss_v_mul(s0, d0), mss_v_mul(s1, d1));
+    mss_v_scatter_rows(out, to + 2 * (size_t)j, mss_v_mul(s0, d0), mss_v_mul(s1, d1));
   }
   return j;
 }
@@ -318,9 +325,9 @@ MSS__BODY int32_t mss__integrate(const mss__particle_args* a, int32_t i0, int32_
 
 /* ---- the instances and the table -------------------------------------------- */
 
-#define MSS__GATHER(dm)                                                                        \
-  static int32_t MSS__K(mss__gather_##dm)(const mss__spring_args* a, int32_t j0, int32_t j1) { \
-    return mss__gather(a, j0, j1, dm);                                                         \
+#define MSS__GATHER(dm, tg)                                                                           \
+  static int32_t MSS__K(mss__gather_##dm##tg)(const mss__spring_args* a, int32_t j0, int32_t j1) { \
+    return mss__gather(a, j0, j1, dm, tg);                                                            \
   }
 #define MSS__RUN(dm, un)                                                                           \
   static int32_t MSS__K(mss__run_##dm##un)(const mss__spring_args* a, int32_t j0, int32_t j1) { \
@@ -336,8 +343,10 @@ MSS__BODY int32_t mss__integrate(const mss__particle_args* a, int32_t i0, int32_
                                                      mss__clearance* c, uint64_t* bad) {              \
     return mss__integrate(a, i0, i1, c, bad, wl, pr, dm);                                            \
   }
-MSS__GATHER(0)
-MSS__GATHER(1)
+MSS__GATHER(0, 0)
+MSS__GATHER(0, 1)
+MSS__GATHER(1, 0)
+MSS__GATHER(1, 1)
 MSS__RUN(0, 0)
 MSS__RUN(0, 1)
 MSS__RUN(1, 0)
@@ -363,8 +372,9 @@ MSS__INTEGRATE(1, 1, 1)
 #define MSS__STR(a) MSS__STR2(a)
 const mss__kernels MSS__K(mss__kernels) = {
     MSS__STR(MSS__SIMD_SUFFIX),
+    MSS__SIMD_TARGET,
     MSS_W,
-    {MSS__K(mss__gather_0), MSS__K(mss__gather_1)},
+    {{MSS__K(mss__gather_00), MSS__K(mss__gather_01)}, {MSS__K(mss__gather_10), MSS__K(mss__gather_11)}},
     {{MSS__K(mss__run_00), MSS__K(mss__run_01)}, {MSS__K(mss__run_10), MSS__K(mss__run_11)}},
     {{{MSS__K(mss__check_000), MSS__K(mss__check_001)}, {MSS__K(mss__check_010), MSS__K(mss__check_011)}},
      {{MSS__K(mss__check_100), MSS__K(mss__check_101)}, {MSS__K(mss__check_110), MSS__K(mss__check_111)}}},

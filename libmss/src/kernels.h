@@ -53,8 +53,11 @@ typedef struct mss__clearance {
   double lox, loy, hix, hiy;
 } mss__clearance;
 
+struct mss__kernels;
+
 /* The particles' inputs for the check and the integration. */
 typedef struct mss__particle_args {
+  const struct mss__kernels* kernels; /* the target in use (mss__kernels_now), taken once a pass */
   double* x;
   double* v;
   double* f;
@@ -84,17 +87,21 @@ typedef int32_t mss__integrate_kernel(const mss__particle_args* a, int32_t i0, i
 
 typedef struct mss__kernels {
   const char* name;
+  int target; /* MSS__TARGET_... */
   int lanes;
-  mss__spring_kernel* gather[2];             /* [damped] */
+  mss__spring_kernel* gather[2][2];          /* [damped][to the rows of `to`, not the ends] */
   mss__spring_kernel* run[2][2];             /* [damped][uniform] */
   mss__check_kernel* check[2][2][2];         /* [keep][damped][stream] */
   mss__integrate_kernel* integrate[2][2][2]; /* [walls][probe][damped] */
 } mss__kernels;
 
 /* The kernels of the target in use (the CPU's widest unless a test chose
- * another), and the scalar target's, which take what a wider one leaves. */
+ * another), and the next narrower target's, which take what a group of k's
+ * leaves (AVX-512's AVX2, AVX2's SSE2, then the scalar target's; NULL after
+ * the scalar target). */
 const mss__kernels* mss__kernels_now(void);
-const mss__kernels* mss__kernels_tail(void);
+extern const mss__kernels* const mss__narrower_of[MSS__TARGET_COUNT];
+static inline const mss__kernels* mss__kernels_narrower(const mss__kernels* k) { return mss__narrower_of[k->target]; }
 /* Tests: use `target` (MSS__TARGET_CPU: the CPU's widest again); false, and
  * nothing changed, where this build or this CPU has no such target. Not
  * safe while a step runs on another thread. */

@@ -65,28 +65,62 @@ static const mss__kernels* mss__table(int target) {
   }
 }
 
-/* The CPU's widest, found at each call (cheap: the CPU's features are read
- * once, when the program starts), so nothing is written that threads share. */
+/* The CPU's widest, found at the first call and kept (an atomic pointer:
+ * threads that find it at once all find the same). */
 static const mss__kernels* mss__widest(void) {
   static const int order[] = {MSS__TARGET_AVX512, MSS__TARGET_AVX2, MSS__TARGET_SSE2, MSS__TARGET_NEON};
+  static const mss__kernels* found = NULL;
+  const mss__kernels* k = __atomic_load_n(&found, __ATOMIC_RELAXED);
   size_t i;
+  if (k) return k;
+  k = &mss__kernels_scalar;
   for (i = 0; i < sizeof order / sizeof order[0]; i++) {
-    const mss__kernels* k = mss__table(order[i]);
-    if (k) return k;
+    const mss__kernels* t = mss__table(order[i]);
+    if (t) {
+      k = t;
+      break;
+    }
   }
-  return &mss__kernels_scalar;
+  __atomic_store_n(&found, k, __ATOMIC_RELAXED);
+  return k;
 }
 
-static int mss__chosen = MSS__TARGET_CPU;
+/* A test's choice: NULL for the CPU's widest. */
+static const mss__kernels* mss__chosen = NULL;
 
 const mss__kernels* mss__kernels_now(void) {
-  return mss__chosen == MSS__TARGET_CPU ? mss__widest() : mss__table(mss__chosen);
+  const mss__kernels* k = __atomic_load_n(&mss__chosen, __ATOMIC_RELAXED);
+  return k ? k : mss__widest();
 }
 
-const mss__kernels* mss__kernels_tail(void) { return &mss__kernels_scalar; }
+/* Each target's next narrower one (kernels.h); AVX-512's is AVX2, which
+ * every AVX-512 CPU has. */
+const mss__kernels* const mss__narrower_of[MSS__TARGET_COUNT] = {
+    NULL, /* cpu: never a table's */
+    NULL, /* scalar: the last */
+#if defined(MSS__KERNELS_SSE2)
+    &mss__kernels_scalar,
+#else
+    NULL,
+#endif
+#if defined(MSS__KERNELS_AVX2) && defined(MSS__KERNELS_SSE2)
+    &mss__kernels_sse2,
+#else
+    NULL,
+#endif
+#if defined(MSS__KERNELS_AVX512) && defined(MSS__KERNELS_AVX2)
+    &mss__kernels_avx2,
+#else
+    NULL,
+#endif
+    &mss__kernels_scalar, /* neon */
+    &mss__kernels_scalar, /* emu4 */
+    &mss__kernels_scalar, /* emu8 */
+};
 
 bool mss__kernels_select(int target) {
-  if (target != MSS__TARGET_CPU && !mss__table(target)) return false;
-  mss__chosen = target;
+  const mss__kernels* k = target == MSS__TARGET_CPU ? NULL : mss__table(target);
+  if (target != MSS__TARGET_CPU && !k) return false;
+  __atomic_store_n(&mss__chosen, k, __ATOMIC_RELAXED);
   return true;
 }

@@ -12,16 +12,19 @@
  * (the minima go into c): the wall rule runs only when some particle
  * reaches one, so walls nobody touches cost little. Given bad (the step's
  * last sub-step), it also takes each particle's finite probe of the new
- * state (mss__finite_probe), a 1 in *bad for one that fails. Where the CPU
- * has AVX-512 the particles go four at a time (mss__semi_implicit_quads),
- * the rest one by one; both do the same operations. */
-static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, int32_t i1, bool walls,
+ * state (mss__finite_probe), a 1 in *bad for one that fails. The kernel of
+ * the CPU's target takes the particles a group at a time, the narrower
+ * targets' what each width leaves; all do the same operations. a: the world's arrays and
+ * settings for the sub-step h (mss__particle_args_of), taken once a pass. */
+static inline void mss__semi_implicit_range(const mss__particle_args* a, int32_t i0, int32_t i1, bool walls,
                                             mss__clearance* c, uint64_t* bad) {
-  const mss__particle_args a = mss__particle_args_of(w, h, false);
-  const bool damped = a.cp > 0.0;
+  const bool damped = a->cp > 0.0;
   uint64_t failed = 0;
-  const int32_t i = mss__kernels_now()->integrate[walls][bad != NULL][damped](&a, i0, i1, c, &failed);
-  mss__kernels_tail()->integrate[walls][bad != NULL][damped](&a, i, i1, c, &failed);
+  const mss__kernels* k;
+  int32_t i = i0;
+  for (k = a->kernels; k && i < i1; k = mss__kernels_narrower(k)) {
+    if (i1 - i >= k->lanes) i = k->integrate[walls][bad != NULL][damped](a, i, i1, c, &failed);
+  }
   if (bad) *bad |= failed;
 }
 
@@ -31,26 +34,27 @@ static inline void mss__semi_implicit_range(mss_world* w, double h, int32_t i0, 
  * it completed, while their rows are in the cache. Each particle's force is
  * the one-pass scatter's sum, so neither the blocks nor the parts change a
  * bit (plan.c). */
-static inline void mss__semi_implicit_block(mss_world* w, double h, int32_t g, bool walls, mss__clearance* c,
-                                            uint64_t* probe) {
+static inline void mss__semi_implicit_block(mss_world* w, const mss__particle_args* a, int32_t g, bool walls,
+                                            mss__clearance* c, uint64_t* probe) {
   const mss__plan* pl = &w->plan;
   int32_t k;
   mss__spring_segments(w, w->s.x, w->s.v, w->f, pl->parts > 1 ? pl->targets : NULL, pl->block_seg[g],
                        pl->block_seg[g + 1]);
   for (k = pl->block_iv[g]; k < pl->block_iv[g + 1]; k++) {
     if (walls) {
-      mss__semi_implicit_range(w, h, pl->iv[2 * k], pl->iv[2 * k + 1], true, c, probe);
+      mss__semi_implicit_range(a, pl->iv[2 * k], pl->iv[2 * k + 1], true, c, probe);
     } else {
-      mss__semi_implicit_range(w, h, pl->iv[2 * k], pl->iv[2 * k + 1], false, c, probe);
+      mss__semi_implicit_range(a, pl->iv[2 * k], pl->iv[2 * k + 1], false, c, probe);
     }
   }
 }
 
-MSS__CLONES static void mss__semi_implicit_part(void* context, int32_t part, int32_t parts) {
+static void mss__semi_implicit_part(void* context, int32_t part, int32_t parts) {
   mss__semi_implicit_job* job = context;
   mss_world* w = job->w;
   const mss__plan* pl = &w->plan;
   const bool walls = w->s.def.has_walls;
+  const mss__particle_args a = mss__particle_args_of(w, job->h, false);
   mss__clearance c;
   uint64_t bad = 0;
   int32_t g;
@@ -58,7 +62,7 @@ MSS__CLONES static void mss__semi_implicit_part(void* context, int32_t part, int
   c.lox = c.loy = c.hix = c.hiy = INFINITY;
   mss__slots_clear(w, w->f, part);
   for (g = pl->part_block[part]; g < pl->part_block[part + 1]; g++) {
-    mss__semi_implicit_block(w, job->h, g, walls, &c, job->probe ? &bad : NULL);
+    mss__semi_implicit_block(w, &a, g, walls, &c, job->probe ? &bad : NULL);
   }
   job->part[part] = c;
   job->bad[part] = bad;
@@ -84,10 +88,11 @@ MSS__CLONES static void mss__semi_implicit_part(void* context, int32_t part, int
  * 1000 x 1000 3.3 to 3.6 ns per spring-substep (5.3 with one), eight 3.5:
  * the rows in flight outgrow the cache. */
 #define MSS__WAVE MSS_WAVE_SUBSTEPS
-MSS__CLONES static bool mss__semi_implicit_wave(mss_world* w, double h, int32_t count, bool last, uint64_t* bad) {
+static bool mss__semi_implicit_wave(mss_world* w, double h, int32_t count, bool last, uint64_t* bad) {
   const mss__plan* pl = &w->plan;
   const int32_t blocks = pl->part_block[1];
   const bool walls = w->s.def.has_walls;
+  const mss__particle_args a = mss__particle_args_of(w, h, false);
   int32_t done[MSS__WAVE] = {0};
   mss__clearance c; /* the clearances of every sub-step of the wave */
   int32_t q;
@@ -96,7 +101,7 @@ MSS__CLONES static bool mss__semi_implicit_wave(mss_world* w, double h, int32_t 
     for (q = 0; q < count; q++) {
       const int32_t g = done[q];
       if (g < blocks && (q == 0 || pl->block_need[g] <= done[q - 1])) {
-        mss__semi_implicit_block(w, h, g, walls, &c, last && q == count - 1 ? bad : NULL);
+        mss__semi_implicit_block(w, &a, g, walls, &c, last && q == count - 1 ? bad : NULL);
         done[q]++;
       }
     }
@@ -144,6 +149,7 @@ static void mss__clearance_merge(mss__clearance* c, const mss__clearance* part) 
 void mss__substep_semi_implicit(mss_world* w, double h, mss__semi_implicit_job* job, bool last) {
   const mss__plan* pl = &w->plan;
   const bool walls = w->s.def.has_walls;
+  const mss__particle_args a = mss__particle_args_of(w, h, false);
   mss__clearance c;
   uint64_t bad = 0;
   int32_t p, k;
@@ -158,7 +164,7 @@ void mss__substep_semi_implicit(mss_world* w, double h, mss__semi_implicit_job* 
   for (k = 0; k < pl->n_boundary; k++) {
     const int32_t i = pl->boundary[k];
     mss__forces_boundary(w, w->f, k);
-    mss__semi_implicit_range(w, h, i, i + 1, walls, &c, last ? &bad : NULL);
+    mss__semi_implicit_range(&a, i, i + 1, walls, &c, last ? &bad : NULL);
   }
   job->primed = true;
   job->probed = last;

@@ -28,14 +28,17 @@ typedef struct mss__check_job {
 } mss__check_job;
 
 /* The check of particles [i0, i1) on the kernels of the CPU's target, the
- * scalar target's taking the remainder: damped is ext.damped, stream the
+ * narrower targets' taking what each width leaves: damped is ext.damped, stream the
  * copy past the cache. */
 static void mss__check_range(mss__check_job* job, int32_t part, int32_t i0, int32_t i1, bool keep, bool damped,
                              bool stream) {
   const mss__particle_args a = mss__particle_args_of(job->w, 0.0, true);
   uint64_t bad = 0, moving = 0;
-  const int32_t i = mss__kernels_now()->check[keep][damped][stream](&a, i0, i1, &bad, &moving);
-  mss__kernels_tail()->check[keep][damped][stream](&a, i, i1, &bad, &moving);
+  const mss__kernels* k;
+  int32_t i = i0;
+  for (k = a.kernels; k && i < i1; k = mss__kernels_narrower(k)) {
+    if (i1 - i >= k->lanes) i = k->check[keep][damped][stream](&a, i, i1, &bad, &moving);
+  }
   job->bad[part] = bad;
   job->moving_nail[part] = moving;
 }

@@ -12,6 +12,7 @@
 static inline mss__particle_args mss__particle_args_of(mss_world* w, double h, bool limits) {
   mss__particle_args a;
   const mss__external ext = mss__external_of(w);
+  a.kernels = mss__kernels_now();
   a.x = w->s.x;
   a.v = w->s.v;
   a.f = w->f;
