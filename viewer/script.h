@@ -15,11 +15,15 @@
  *   move [px] X Y       mouse motion to there (left button still held if down)
  *   release [px] X Y    left button up there
  *   click [px] X Y      press and release at one point, between two frames
+ *   wheel STEPS [px] X Y  move there and turn the wheel STEPS notches (> 0
+ *                       zooms in; at most SCRIPT_MAX_WHEEL)
  *   resize W H          the window becomes W x H pixels
  *   screenshot PATH     draw the current frame and write it as PNG
  *   dump PATH           write the state as JSON (fields in docs/viewer.md)
  *   save PATH           save the scene to PATH (as Ctrl+S; PATH becomes the scene file)
  *   open PATH           open the scene file PATH (as Ctrl+O)
+ *   set NAME VALUE...   set a setting of the world's table, checked by its
+ *                       rule, as one edit (as the panel does)
  *   quit                stop, as Esc would
  *
  * A relative PATH is taken inside the --out-dir directory (default: the
