@@ -388,6 +388,125 @@ static int run_live(viewer* v, script* s, const options* o) {
   return 0;
 }
 
+/* The set-up of a run after the options: SDL and its add-ons, the app on
+ * its scene, the font and the panel, the FILE argument, the window (live
+ * runs), the render target and the recording. 0, or the exit code once it
+ * has said why; what it set up is torn down by viewer_teardown either way. */
+static int viewer_setup(viewer* v, const options* o, int headless) {
+  char err[1024];
+  mss_result r;
+  if (SDL_Init(SDL_INIT_VIDEO) != 0) {
+    fprintf(stderr, "mss-viewer: SDL_Init: %s%s\n", SDL_GetError(),
+            headless ? "" : " (no display? run with --headless or SDL_VIDEODRIVER=dummy)");
+    return 1;
+  }
+  if (TTF_Init() != 0) {
+    fprintf(stderr, "mss-viewer: TTF_Init: %s\n", TTF_GetError());
+    return 1;
+  }
+  /* PNG writing: SDL_image loads its PNG backend here */
+  IMG_Init(IMG_INIT_PNG);
+  r = app_init(&v->app, (scene_kind)scene_from_name(o->scene), o->width, o->height, o->panel,
+               o->energy_guard ? o->guard_factor : 0.0);
+  v->app.headless = headless;
+  v->app.wall_clock = !headless || o->wall_clock || o->bench_frames > 0;
+  v->font = hud_open_font(HUD_FONT_SIZE);
+  if (v->font && panel_init(hud_font_path(), (float)HUD_FONT_SIZE) != 0) return 1;
+  if (r != MSS_OK || !v->font) {
+    if (r != MSS_OK) fprintf(stderr, "mss-viewer: %s\n", v->app.message);
+    return 1;
+  }
+  if (o->file) {
+    FILE* probe = fopen(o->file, "rb");
+    if (probe) {
+      fclose(probe);
+      if (app_open(&v->app, o->file) != 0) {
+        fprintf(stderr, "mss-viewer: %s\n", v->app.message);
+        return 1;
+      }
+    } else {
+      snprintf(v->app.scene_path, sizeof v->app.scene_path, "%s", o->file);
+      app_message(&v->app, "new scene file %s: Ctrl+S saves it", o->file);
+    }
+  }
+  if (!headless) {
+    const char* current = SDL_GetCurrentVideoDriver();
+    /* with no display SDL may fall back to an invisible driver: a live run
+     * there would spin forever unseen */
+    if (!current || invisible_driver(current) || strcmp(current, "evdev") == 0) {
+      fprintf(stderr, "mss-viewer: no display (SDL video driver: %s); run with --headless or a --script\n",
+              current ? current : "none");
+      return 1;
+    }
+    v->window = SDL_CreateWindow("mss-viewer", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, o->width, o->height,
+                                 SDL_WINDOW_RESIZABLE);
+    if (!v->window) {
+      fprintf(stderr, "mss-viewer: cannot open a window: %s (run with --headless)\n", SDL_GetError());
+      return 1;
+    }
+    SDL_SetWindowMinimumSize(v->window, VIEW_MIN_PX, VIEW_MIN_PX);
+  }
+  if (new_target(v) != 0) {
+    fprintf(stderr, "mss-viewer: cannot create the render surface: %s\n", SDL_GetError());
+    return 1;
+  }
+  if (o->record) {
+    v->rec = record_open(o->record, v->target.surface->w, v->target.surface->h, v->target.surface->format->format,
+                         err, sizeof err);
+    if (!v->rec) {
+      fprintf(stderr, "mss-viewer: %s\n", err);
+      return 1;
+    }
+  }
+  return 0;
+}
+
+/* The run (a benchmark, headless or live) and what it leaves: the
+ * screenshot, the state dump and a complete video. The exit code: 0, 1, or
+ * 130 when SIGINT or SIGTERM stopped it. */
+static int viewer_run(viewer* v, script* s, const options* o, int headless) {
+  char err[1024];
+  int rc;
+  if (o->bench_frames > 0) {
+    rc = run_bench(v, o->bench_frames);
+  } else if (headless) {
+    rc = run_headless(v, s, o);
+  } else {
+    rc = run_live(v, s, o);
+  }
+  if (rc == 0 && o->screenshot && host_screenshot(v, o->screenshot) != 0) {
+    fprintf(stderr, "mss-viewer: cannot write screenshot %s: %s\n", o->screenshot, SDL_GetError());
+    rc = 1;
+  }
+  if (rc == 0 && o->dump_state && dump_state(&v->app, o->dump_state) != 0) {
+    fprintf(stderr, "mss-viewer: cannot write state dump %s: %s\n", o->dump_state, strerror(errno));
+    rc = 1;
+  }
+  if (o->record && !v->rec) rc = rc == 130 ? 130 : 1; /* the recording failed on the way (reported) */
+  if (v->rec) {
+    /* every way a run ends, SIGINT and SIGTERM too, ends with a complete video */
+    int closed = record_close(v->rec, err, sizeof err);
+    v->rec = NULL;
+    fprintf(closed == 0 ? stdout : stderr, "mss-viewer: %s\n", err);
+    if (closed != 0 && rc == 0) rc = 1;
+  }
+  return rc == 130 ? 130 : rc != 0 ? 1 : 0; /* 130: stopped by SIGINT or SIGTERM */
+}
+
+/* Everything viewer_setup set up, in reverse (each part safe when it was not). */
+static void viewer_teardown(viewer* v, script* s) {
+  panel_shutdown();
+  record_abort(v->rec);
+  render_target_free(&v->target);
+  if (v->font) TTF_CloseFont(v->font);
+  if (v->window) SDL_DestroyWindow(v->window);
+  app_free(&v->app);
+  script_free(s);
+  TTF_Quit();
+  IMG_Quit();
+  SDL_Quit();
+}
+
 int main(int argc, char** argv) {
   options o;
   viewer v;
@@ -395,7 +514,6 @@ int main(int argc, char** argv) {
   char err[1024];
   int rc = 0, headless;
   const char* driver = getenv("SDL_VIDEODRIVER");
-  mss_result r;
 
   SDL_SetMainReady();
   rc = parse_args(argc, argv, &o);
@@ -415,119 +533,9 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  if (SDL_Init(SDL_INIT_VIDEO) != 0) {
-    fprintf(stderr, "mss-viewer: SDL_Init: %s%s\n", SDL_GetError(),
-            headless ? "" : " (no display? run with --headless or SDL_VIDEODRIVER=dummy)");
-    script_free(s);
-    return 1;
-  }
-  if (TTF_Init() != 0) {
-    fprintf(stderr, "mss-viewer: TTF_Init: %s\n", TTF_GetError());
-    SDL_Quit();
-    script_free(s);
-    return 1;
-  }
-  /* PNG writing: SDL_image loads its PNG backend here */
-  IMG_Init(IMG_INIT_PNG);
   memset(&v, 0, sizeof v);
-  r = app_init(&v.app, (scene_kind)scene_from_name(o.scene), o.width, o.height, o.panel,
-               o.energy_guard ? o.guard_factor : 0.0);
-  v.app.headless = headless;
-  v.app.wall_clock = !headless || o.wall_clock || o.bench_frames > 0;
-  v.font = hud_open_font(HUD_FONT_SIZE);
-  if (v.font && panel_init(hud_font_path(), (float)HUD_FONT_SIZE) != 0) {
-    rc = 1;
-    goto done;
-  }
-  if (r != MSS_OK || !v.font) {
-    if (r != MSS_OK) fprintf(stderr, "mss-viewer: %s\n", v.app.message);
-    rc = 1;
-    goto done;
-  }
-  if (o.file) {
-    FILE* probe = fopen(o.file, "rb");
-    if (probe) {
-      fclose(probe);
-      if (app_open(&v.app, o.file) != 0) {
-        fprintf(stderr, "mss-viewer: %s\n", v.app.message);
-        rc = 1;
-        goto done;
-      }
-    } else {
-      snprintf(v.app.scene_path, sizeof v.app.scene_path, "%s", o.file);
-      app_message(&v.app, "new scene file %s: Ctrl+S saves it", o.file);
-    }
-  }
-  if (!headless) {
-    const char* current = SDL_GetCurrentVideoDriver();
-    /* with no display SDL may fall back to an invisible driver: a live run
-     * there would spin forever unseen */
-    if (!current || invisible_driver(current) || strcmp(current, "evdev") == 0) {
-      fprintf(stderr, "mss-viewer: no display (SDL video driver: %s); run with --headless or a --script\n",
-              current ? current : "none");
-      rc = 1;
-      goto done;
-    }
-    v.window = SDL_CreateWindow("mss-viewer", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, o.width, o.height,
-                                SDL_WINDOW_RESIZABLE);
-    if (v.window) SDL_SetWindowMinimumSize(v.window, VIEW_MIN_PX, VIEW_MIN_PX);
-    if (!v.window) {
-      fprintf(stderr, "mss-viewer: cannot open a window: %s (run with --headless)\n", SDL_GetError());
-      rc = 1;
-      goto done;
-    }
-  }
-  if (new_target(&v) != 0) {
-    fprintf(stderr, "mss-viewer: cannot create the render surface: %s\n", SDL_GetError());
-    rc = 1;
-    goto done;
-  }
-
-  if (o.record) {
-    v.rec = record_open(o.record, v.target.surface->w, v.target.surface->h, v.target.surface->format->format, err,
-                        sizeof err);
-    if (!v.rec) {
-      fprintf(stderr, "mss-viewer: %s\n", err);
-      rc = 1;
-      goto done;
-    }
-  }
-
-  if (o.bench_frames > 0) {
-    rc = run_bench(&v, o.bench_frames);
-  } else if (headless) {
-    rc = run_headless(&v, s, &o);
-  } else {
-    rc = run_live(&v, s, &o);
-  }
-  if (rc == 0 && o.screenshot && host_screenshot(&v, o.screenshot) != 0) {
-    fprintf(stderr, "mss-viewer: cannot write screenshot %s: %s\n", o.screenshot, SDL_GetError());
-    rc = 1;
-  }
-  if (rc == 0 && o.dump_state && dump_state(&v.app, o.dump_state) != 0) {
-    fprintf(stderr, "mss-viewer: cannot write state dump %s: %s\n", o.dump_state, strerror(errno));
-    rc = 1;
-  }
-  if (o.record && !v.rec) rc = rc == 130 ? 130 : 1; /* the recording failed on the way (reported) */
-  if (v.rec) {
-    /* every way a run ends, SIGINT and SIGTERM too, ends with a complete video */
-    int closed = record_close(v.rec, err, sizeof err);
-    v.rec = NULL;
-    fprintf(closed == 0 ? stdout : stderr, "mss-viewer: %s\n", err);
-    if (closed != 0 && rc == 0) rc = 1;
-  }
-  rc = rc == 130 ? 130 : rc != 0 ? 1 : 0; /* 130: stopped by SIGINT or SIGTERM */
-
-done:
-  panel_shutdown();
-  record_abort(v.rec);
-  render_target_free(&v.target);
-  if (v.font) TTF_CloseFont(v.font);
-  if (v.window) SDL_DestroyWindow(v.window);
-  app_free(&v.app);
-  script_free(s);
-  TTF_Quit();
-  IMG_Quit();
-  SDL_Quit();
+  rc = viewer_setup(&v, &o, headless);
+  if (rc == 0) rc = viewer_run(&v, s, &o, headless);
+  viewer_teardown(&v, s);
   return rc;
 }

@@ -57,19 +57,6 @@ struct script {
   char out_dir[SCRIPT_PATH_MAX];
 };
 
-static const struct {
-  const char* name;
-  cmd_kind kind;
-} cmd_names[] = {{"wait", CMD_WAIT},       {"frame", CMD_FRAME},
-                 {"key", CMD_KEY},         {"press", CMD_PRESS},
-                 {"move", CMD_MOVE},       {"release", CMD_RELEASE},
-                 {"click", CMD_CLICK},     {"wheel", CMD_WHEEL},
-                 {"resize", CMD_RESIZE},
-                 {"screenshot", CMD_SCREENSHOT}, {"dump", CMD_DUMP},
-                 {"save", CMD_SAVE},       {"open", CMD_OPEN},
-                 {"set", CMD_SET},
-                 {"quit", CMD_QUIT}};
-
 void script_out_path(const char* out_dir, const char* path, char* buf, size_t size) {
   if (path[0] == '/' || !out_dir || !out_dir[0]) {
     snprintf(buf, size, "%s", path);
@@ -123,144 +110,150 @@ static int split(char* line, char** words, int max) {
   return n;
 }
 
+/* One command's words after its name: each parser fills c and returns 1, or
+ * writes "FILE:LINE: why" into err and returns -1. */
+typedef struct where {
+  const char* file;
+  int line;
+  char* err;
+  size_t err_size;
+} where;
+#define FAIL(w, ...)                                                                             \
+  do {                                                                                           \
+    int used_ = snprintf((w)->err, (w)->err_size, "%s:%d: ", (w)->file, (w)->line);              \
+    if (used_ >= 0 && (size_t)used_ < (w)->err_size)                                            \
+      snprintf((w)->err + used_, (w)->err_size - (size_t)used_, __VA_ARGS__);                    \
+    return -1;                                                                                   \
+  } while (0)
+
+/* wait N, frame N */
+static int parse_count(cmd* c, char** words, int n, const where* w) {
+  if (n != 2 || !parse_long(words[1], &c->n) || c->n < 0 || c->n > SCRIPT_MAX_FRAMES)
+    FAIL(w, "%s needs one whole number in [0, %ld]", words[0], (long)SCRIPT_MAX_FRAMES);
+  return 1;
+}
+
+/* key NAME [COUNT] */
+static int parse_key(cmd* c, char** words, int n, const where* w) {
+  c->n = 1;
+  if (n < 2 || n > 3 || (n == 3 && (!parse_long(words[2], &c->n) || c->n < 1 || c->n > SCRIPT_MAX_KEYS)))
+    FAIL(w, "usage: key NAME [COUNT in 1 .. %d]", SCRIPT_MAX_KEYS);
+  c->key = key_with_mods(words[1], &c->mod);
+  if (c->key == SDLK_UNKNOWN) FAIL(w, "unknown key name '%s' (use SDL names: Up, Space, Tab, C ...)", words[1]);
+  if (!input_key_bound(c->key, c->mod))
+    FAIL(w, "key '%s' does nothing in the viewer (H, or docs/viewer.md, lists the keys)", words[1]);
+  return 1;
+}
+
+/* press, move, release, click [left|right|middle] [px|world] X Y; wheel STEPS [px|world] X Y */
+static int parse_pointer(cmd* c, char** words, int n, const where* w) {
+  int k = 1;
+  c->button = SDL_BUTTON_LEFT;
+  if (c->kind == CMD_WHEEL) {
+    if (n < 2 || !parse_double(words[1], &c->steps) || fabs(c->steps) > SCRIPT_MAX_WHEEL)
+      FAIL(w, "usage: wheel STEPS [px|world] X Y (STEPS in [-%d, %d], > 0 zooms in)", SCRIPT_MAX_WHEEL,
+           SCRIPT_MAX_WHEEL);
+    k = 2;
+  } else if (n >= 2 &&
+             (strcmp(words[1], "right") == 0 || strcmp(words[1], "middle") == 0 || strcmp(words[1], "left") == 0)) {
+    c->button = words[1][0] == 'r' ? SDL_BUTTON_RIGHT : words[1][0] == 'm' ? SDL_BUTTON_MIDDLE : SDL_BUTTON_LEFT;
+    k = 2;
+  }
+  if (n >= k + 1 && strcmp(words[k], "px") == 0) {
+    c->pixels = 1;
+    k++;
+  } else if (n >= k + 1 && strcmp(words[k], "world") == 0) {
+    k++;
+  }
+  if (n != k + 2 || !parse_double(words[k], &c->x) || !parse_double(words[k + 1], &c->y))
+    FAIL(w, "usage: %s %s[px|world] X Y", words[0], c->kind == CMD_WHEEL ? "STEPS " : "[left|right|middle] ");
+  return 1;
+}
+
+/* resize W H */
+static int parse_resize(cmd* c, char** words, int n, const where* w) {
+  long width = 0, height = 0;
+  if (n != 3 || !parse_long(words[1], &width) || !parse_long(words[2], &height) || width < VIEW_MIN_PX ||
+      height < VIEW_MIN_PX || width > VIEW_MAX_PX || height > VIEW_MAX_PX)
+    FAIL(w, "usage: resize W H (%d .. %d pixels)", VIEW_MIN_PX, VIEW_MAX_PX);
+  c->w = (int)width;
+  c->h = (int)height;
+  return 1;
+}
+
+/* screenshot, dump, save, open PATH */
+static int parse_path(cmd* c, char** words, int n, const where* w) {
+  if (n != 2 || strlen(words[1]) >= SCRIPT_PATH_MAX) FAIL(w, "usage: %s PATH (no spaces)", words[0]);
+  strcpy(c->path, words[1]);
+  return 1;
+}
+
+/* set NAME VALUE...: a row of the library's settings table, checked by its rule */
+static int parse_set(cmd* c, char** words, int n, const where* w) {
+  const mss_setting_info* info = n >= 2 ? mss_setting_find(words[1]) : NULL;
+  mss_world_def probe = mss_default_world_def();
+  char why[256] = "";
+  int k;
+  if (!info || info->fixed || n != 2 + info->count)
+    FAIL(w, "usage: set NAME VALUE... (a setting of the world that can change, with %s)",
+         info ? (info->count == 1 ? "one value" : "its values") : "its values");
+  c->setting = (int)info->id;
+  for (k = 0; k < info->count; ++k) {
+    if (info->names) {
+      int32_t value;
+      if (mss_setting_value_from_name(info, words[2 + k], &value) != MSS_OK)
+        FAIL(w, "set %s: unknown value '%s'", words[1], words[2 + k]);
+      c->values[k] = (double)value;
+    } else if (!parse_double(words[2 + k], &c->values[k])) {
+      FAIL(w, "set %s: '%s' is not a number", words[1], words[2 + k]);
+    }
+  }
+  if (mss_def_set_setting(&probe, c->setting, c->values, why, sizeof why) != MSS_OK) FAIL(w, "set: %s", why);
+  return 1;
+}
+
+/* quit */
+static int parse_quit(cmd* c, char** words, int n, const where* w) {
+  (void)c;
+  (void)words;
+  if (n != 1) FAIL(w, "quit takes no arguments");
+  return 1;
+}
+#undef FAIL
+
+/* The commands: each one's name, kind and parser. */
+static const struct {
+  const char* name;
+  cmd_kind kind;
+  int (*parse)(cmd* c, char** words, int n, const where* w);
+} commands[] = {
+    {"wait", CMD_WAIT, parse_count},          {"frame", CMD_FRAME, parse_count},
+    {"key", CMD_KEY, parse_key},              {"press", CMD_PRESS, parse_pointer},
+    {"move", CMD_MOVE, parse_pointer},        {"release", CMD_RELEASE, parse_pointer},
+    {"click", CMD_CLICK, parse_pointer},      {"wheel", CMD_WHEEL, parse_pointer},
+    {"resize", CMD_RESIZE, parse_resize},     {"screenshot", CMD_SCREENSHOT, parse_path},
+    {"dump", CMD_DUMP, parse_path},           {"save", CMD_SAVE, parse_path},
+    {"open", CMD_OPEN, parse_path},           {"set", CMD_SET, parse_set},
+    {"quit", CMD_QUIT, parse_quit},
+};
+
 static int parse_line(char* text, int line, cmd* c, char* err, size_t err_size, const char* file) {
   char* words[8];
   char* hash = strchr(text, '#');
-  int n, i, found = 0;
+  const where w = {file, line, err, err_size};
+  int n, i;
   if (hash) *hash = '\0';
   n = split(text, words, 8);
   if (n == 0) return 0; /* blank */
   memset(c, 0, sizeof *c);
   c->line = line;
-  for (i = 0; i < (int)(sizeof cmd_names / sizeof cmd_names[0]); ++i) {
-    if (strcmp(words[0], cmd_names[i].name) == 0) {
-      c->kind = cmd_names[i].kind;
-      found = 1;
+  for (i = 0; i < (int)(sizeof commands / sizeof commands[0]); ++i) {
+    if (strcmp(words[0], commands[i].name) == 0) {
+      c->kind = commands[i].kind;
+      return commands[i].parse(c, words, n, &w);
     }
   }
-  if (!found) {
-    snprintf(err, err_size, "%s:%d: unknown command '%s'", file, line, words[0]);
-    return -1;
-  }
-  switch (c->kind) {
-    case CMD_WAIT:
-    case CMD_FRAME:
-      if (n != 2 || !parse_long(words[1], &c->n) || c->n < 0 || c->n > SCRIPT_MAX_FRAMES) {
-        snprintf(err, err_size, "%s:%d: %s needs one whole number in [0, %ld]", file, line, words[0],
-                 (long)SCRIPT_MAX_FRAMES);
-        return -1;
-      }
-      return 1;
-    case CMD_KEY:
-      c->n = 1;
-      if (n < 2 || n > 3 || (n == 3 && (!parse_long(words[2], &c->n) || c->n < 1 || c->n > SCRIPT_MAX_KEYS))) {
-        snprintf(err, err_size, "%s:%d: usage: key NAME [COUNT in 1 .. %d]", file, line, SCRIPT_MAX_KEYS);
-        return -1;
-      }
-      c->key = key_with_mods(words[1], &c->mod);
-      if (c->key == SDLK_UNKNOWN) {
-        snprintf(err, err_size, "%s:%d: unknown key name '%s' (use SDL names: Up, Space, Tab, C ...)", file,
-                 line, words[1]);
-        return -1;
-      }
-      if (!input_key_bound(c->key, c->mod)) {
-        snprintf(err, err_size, "%s:%d: key '%s' does nothing in the viewer (H, or docs/viewer.md, lists the keys)",
-                 file, line, words[1]);
-        return -1;
-      }
-      return 1;
-    case CMD_PRESS:
-    case CMD_MOVE:
-    case CMD_RELEASE:
-    case CMD_CLICK:
-    case CMD_WHEEL: {
-      int k = 1;
-      c->button = SDL_BUTTON_LEFT;
-      if (c->kind == CMD_WHEEL) {
-        /* wheel STEPS [px|world] X Y */
-        if (n < 2 || !parse_double(words[1], &c->steps) || fabs(c->steps) > SCRIPT_MAX_WHEEL) {
-          snprintf(err, err_size, "%s:%d: usage: wheel STEPS [px|world] X Y (STEPS in [-%d, %d], > 0 zooms in)", file,
-                   line, SCRIPT_MAX_WHEEL, SCRIPT_MAX_WHEEL);
-          return -1;
-        }
-        k = 2;
-      } else if (n >= 2 && (strcmp(words[1], "right") == 0 || strcmp(words[1], "middle") == 0 ||
-                            strcmp(words[1], "left") == 0)) {
-        c->button = words[1][0] == 'r' ? SDL_BUTTON_RIGHT : words[1][0] == 'm' ? SDL_BUTTON_MIDDLE : SDL_BUTTON_LEFT;
-        k = 2;
-      }
-      if (n >= k + 1 && strcmp(words[k], "px") == 0) {
-        c->pixels = 1;
-        k++;
-      } else if (n >= k + 1 && strcmp(words[k], "world") == 0) {
-        k++;
-      }
-      if (n != k + 2 || !parse_double(words[k], &c->x) || !parse_double(words[k + 1], &c->y)) {
-        snprintf(err, err_size, "%s:%d: usage: %s %s[px|world] X Y", file, line, words[0],
-                 c->kind == CMD_WHEEL ? "STEPS " : "[left|right|middle] ");
-        return -1;
-      }
-      return 1;
-    }
-    case CMD_RESIZE: {
-      long w = 0, h = 0;
-      if (n != 3 || !parse_long(words[1], &w) || !parse_long(words[2], &h) || w < VIEW_MIN_PX || h < VIEW_MIN_PX ||
-          w > VIEW_MAX_PX || h > VIEW_MAX_PX) {
-        snprintf(err, err_size, "%s:%d: usage: resize W H (%d .. %d pixels)", file, line, VIEW_MIN_PX, VIEW_MAX_PX);
-        return -1;
-      }
-      c->w = (int)w;
-      c->h = (int)h;
-      return 1;
-    }
-    case CMD_SCREENSHOT:
-    case CMD_DUMP:
-    case CMD_SAVE:
-    case CMD_OPEN:
-      if (n != 2 || strlen(words[1]) >= SCRIPT_PATH_MAX) {
-        snprintf(err, err_size, "%s:%d: usage: %s PATH (no spaces)", file, line, words[0]);
-        return -1;
-      }
-      strcpy(c->path, words[1]);
-      return 1;
-    case CMD_SET: {
-      /* set NAME VALUE...: a row of the library's settings table, checked by its rule */
-      const mss_setting_info* info = n >= 2 ? mss_setting_find(words[1]) : NULL;
-      mss_world_def probe = mss_default_world_def();
-      char why[256] = "";
-      int k;
-      if (!info || info->fixed || n != 2 + info->count) {
-        snprintf(err, err_size, "%s:%d: usage: set NAME VALUE... (a setting of the world that can change, with %s)",
-                 file, line, info ? (info->count == 1 ? "one value" : "its values") : "its values");
-        return -1;
-      }
-      c->setting = (int)info->id;
-      for (k = 0; k < info->count; ++k) {
-        if (info->names) {
-          int32_t value;
-          if (mss_setting_value_from_name(info, words[2 + k], &value) != MSS_OK) {
-            snprintf(err, err_size, "%s:%d: set %s: unknown value '%s'", file, line, words[1], words[2 + k]);
-            return -1;
-          }
-          c->values[k] = (double)value;
-        } else if (!parse_double(words[2 + k], &c->values[k])) {
-          snprintf(err, err_size, "%s:%d: set %s: '%s' is not a number", file, line, words[1], words[2 + k]);
-          return -1;
-        }
-      }
-      if (mss_def_set_setting(&probe, c->setting, c->values, why, sizeof why) != MSS_OK) {
-        snprintf(err, err_size, "%s:%d: set: %s", file, line, why);
-        return -1;
-      }
-      return 1;
-    }
-    case CMD_QUIT:
-      if (n != 1) {
-        snprintf(err, err_size, "%s:%d: quit takes no arguments", file, line);
-        return -1;
-      }
-      return 1;
-  }
+  snprintf(err, err_size, "%s:%d: unknown command '%s'", file, line, words[0]);
   return -1;
 }
 

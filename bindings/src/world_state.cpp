@@ -21,8 +21,9 @@ py::array view(py::handle self, const T* data, py::ssize_t rows, py::ssize_t col
   }
   py::array_t<T> a(shape, strides, data, self);
   // pybind11 marks a view of a non-array base writable; drop the flag for the
-  // arrays only the library may change (numpy then refuses to turn it back on).
-  if (!writable) py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  // arrays only the library may change, through numpy's own setflags (numpy
+  // then refuses to turn it back on, the base being no array of its own).
+  if (!writable) a.attr("setflags")(py::arg("write") = false);
   return std::move(a);
 }
 
