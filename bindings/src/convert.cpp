@@ -8,11 +8,13 @@
 
 namespace mss_py {
 
-int32_t to_index(long long i) {
-  if (i < std::numeric_limits<int32_t>::min() || i > std::numeric_limits<int32_t>::max())
-    fail(MSS_ERR_BAD_INDEX, "index " + std::to_string(i) + " does not fit in int32");
-  return static_cast<int32_t>(i);
+int32_t to_int32(long long v, mss_result code, const char* what) {
+  if (v < std::numeric_limits<int32_t>::min() || v > std::numeric_limits<int32_t>::max())
+    fail(code, std::string(what) + " " + std::to_string(v) + " does not fit in int32");
+  return static_cast<int32_t>(v);
 }
+
+int32_t to_index(long long i) { return to_int32(i, MSS_ERR_BAD_INDEX, "index"); }
 
 double to_number(py::handle h, const char* what) {
   const double v = PyFloat_AsDouble(h.ptr());

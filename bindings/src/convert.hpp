@@ -19,6 +19,10 @@ namespace mss_py {
 
 namespace py = pybind11;
 
+// The one conversion of a whole number to the C library's int32: outside
+// its range, the error `code` naming `what` and the value
+// ("index 4294967296 does not fit in int32").
+int32_t to_int32(long long v, mss_result code, const char* what);
 int32_t to_index(long long i);
 
 // A Python number as a double, or a TypeError naming what it was for (not

@@ -6,6 +6,8 @@
 #include <limits>
 #include <string>
 
+#include "convert.hpp"
+
 namespace mss_py {
 
 namespace {
@@ -79,9 +81,7 @@ void init_world_step(py::module_& m, py::class_<World>& world) {
           if (!as_int) throw py::error_already_set();
           const long long n = PyLong_AsLongLongAndOverflow(as_int.ptr(), &overflow);
           if (overflow != 0) fail(MSS_ERR_BAD_STEP, "substeps does not fit in int32");
-          if (n > std::numeric_limits<int32_t>::max() || n < std::numeric_limits<int32_t>::min())
-            fail(MSS_ERR_BAD_STEP, "substeps " + std::to_string(n) + " does not fit in int32");
-          const auto count = static_cast<int32_t>(n);
+          const int32_t count = to_int32(n, MSS_ERR_BAD_STEP, "substeps");
           step_checking_signals(W, [&] { return mss_world_step(W.get(), dt, count); });
           return n;
         }
