@@ -55,30 +55,49 @@ void remember_frame(const char* label, float frame_width) {
 
 // ---- controls bound to the world's settings --------------------------------
 
-// The setting's unit from the library's table, for the label.
-std::string label_for(const char* setting, const char* shown) {
-  const mss_setting_info* s = mss_setting_find(setting);
+// Every control bound to a setting is named by its row of the library's
+// table (MSS_SETTING_ID_<name>): its value, range check, unit and widget name
+// come from the row. A vector's first number is "<name>_x", its second the
+// row's name.
+std::string widget_name(const mss_setting_info* row, int part) {
+  return std::string(row->name) + (row->count == 2 && part == 0 ? "_x" : "");
+}
+
+// `shown` and the row's unit, for the label.
+std::string label_for(const mss_setting_info* row, const char* shown) {
   std::string label = shown;
-  if (s && s->unit && s->unit[0]) label += std::string(" (") + s->unit + ")";
+  if (row->unit && row->unit[0]) label += std::string(" (") + row->unit + ")";
   return label;
 }
 
-// A slider over a double of the settings copy d: live while dragged, one edit at release.
-void setting_slider(app* a, mss_world_def& d, const char* setting, const char* shown, double* v, double lo,
+// A slider over number `part` of setting `id` in the settings copy d, within
+// [lo, hi] (inside the row's range): live while dragged, one edit at release.
+void setting_slider(app* a, mss_world_def& d, mss_setting_id id, int part, const char* shown, double lo,
                     double hi, const char* fmt, bool log_scale) {
-  const std::string label = label_for(setting, shown);
+  const mss_setting_info* row = mss_setting_at(id);
+  const std::string label = label_for(row, shown);
+  double v[4] = {0.0, 0.0, 0.0, 0.0};
   ImGuiSliderFlags flags = ImGuiSliderFlags_AlwaysClamp;
   if (log_scale) flags |= ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_NoRoundToFormat;
+  mss_def_get_setting(&d, id, v);
   const float frame = ImGui::CalcItemWidth();
-  const bool changed = ImGui::SliderScalar(label.c_str(), ImGuiDataType_Double, v, &lo, &hi, fmt, flags);
-  remember_frame(setting, frame);
-  if (changed) app_preview_def(a, &d);
+  const bool changed = ImGui::SliderScalar(label.c_str(), ImGuiDataType_Double, &v[part], &lo, &hi, fmt, flags);
+  remember_frame(widget_name(row, part).c_str(), frame);
+  if (changed && mss_def_set_setting(&d, id, v, nullptr, 0) == MSS_OK) app_preview_def(a, &d);
   if (ImGui::IsItemDeactivated()) app_commit_preview(a);
 }
 
-void setting_checkbox(app* a, mss_world_def& d, const char* setting, const char* shown, bool* v) {
-  if (ImGui::Checkbox(shown, v)) app_edit_def(a, &d);
-  remember(setting);
+// A checkbox over the bool setting `id`: a click is one edit.
+void setting_checkbox(app* a, mss_world_def& d, mss_setting_id id, const char* shown) {
+  const mss_setting_info* row = mss_setting_at(id);
+  double v[4] = {0.0, 0.0, 0.0, 0.0};
+  mss_def_get_setting(&d, id, v);
+  bool on = v[0] != 0.0;
+  if (ImGui::Checkbox(shown, &on)) {
+    v[0] = on ? 1.0 : 0.0;
+    if (mss_def_set_setting(&d, id, v, nullptr, 0) == MSS_OK) app_edit_def(a, &d);
+  }
+  remember(row->name);
 }
 
 // A switch that keeps its "on" value elsewhere (P, S, G): the key's command.
@@ -90,8 +109,8 @@ void switch_checkbox(app* a, const char* id, const char* shown, bool on, void (*
 
 // One radio button per value of an enumerated row (its names from the library's table),
 // per_row to a line; a choice is one edit.
-void enum_buttons(app* a, mss_world_def& d, const char* setting, int per_row) {
-  const mss_setting_info* row = mss_setting_find(setting);
+void enum_buttons(app* a, mss_world_def& d, mss_setting_id id, int per_row) {
+  const mss_setting_info* row = mss_setting_at(id);
   const int32_t index = row->id;
   double now[4] = {0.0, 0.0, 0.0, 0.0};
   mss_def_get_setting(&d, index, now);
@@ -244,17 +263,17 @@ void build(app* a) {
     }
   }
   if (ImGui::CollapsingHeader("Springs and damping", ImGuiTreeNodeFlags_DefaultOpen)) {
-    setting_slider(a, d, "stiffness", "K", &d.stiffness, 0.01, 1000.0, "%.3g", true);
+    setting_slider(a, d, MSS_SETTING_ID_stiffness, 0, "K", 0.01, 1000.0, "%.3g", true);
     switch_checkbox(a, "point_damping_on", "##P", d.point_damping != 0.0, toggle_point);
     ImGui::SameLine();
-    setting_slider(a, d, "point_damping", "point c_p", &d.point_damping, 0.0, 10.0, "%.3g", true);
+    setting_slider(a, d, MSS_SETTING_ID_point_damping, 0, "point c_p", 0.0, 10.0, "%.3g", true);
     switch_checkbox(a, "spring_damping_on", "##S", d.spring_damping != 0.0, toggle_spring);
     ImGui::SameLine();
-    setting_slider(a, d, "spring_damping", "spring c_s", &d.spring_damping, 0.0, 10.0, "%.3g", true);
+    setting_slider(a, d, MSS_SETTING_ID_spring_damping, 0, "spring c_s", 0.0, 10.0, "%.3g", true);
   }
   if (ImGui::CollapsingHeader("Stepping", ImGuiTreeNodeFlags_DefaultOpen)) {
     // the integrator: one button each (E, M and Tab on the keys)
-    enum_buttons(a, d, "integrator", 3);
+    enum_buttons(a, d, MSS_SETTING_ID_integrator, 3);
     int n = (int)d.substeps;
     const int nlo = 1, nhi = APP_AUTO_MAX_SUBSTEPS;
     const bool changed = ImGui::SliderScalar("sub-steps N", ImGuiDataType_S32, &n, &nlo, &nhi, "%d",
@@ -266,22 +285,22 @@ void build(app* a) {
       app_preview_def(a, &d);
     }
     if (ImGui::IsItemDeactivated()) app_commit_preview(a);
-    setting_checkbox(a, d, "auto_substeps", "automatic sub-steps (T)", &d.auto_substeps);
+    setting_checkbox(a, d, MSS_SETTING_ID_auto_substeps, "automatic sub-steps (T)");
     const double hmax = mss_world_max_stable_dt(a->world);
     ImGui::Text("h = %.4g s, max stable %.4g s", app_substep_h(a), hmax);
   }
   if (ImGui::CollapsingHeader("Gravity and walls", ImGuiTreeNodeFlags_DefaultOpen)) {
     switch_checkbox(a, "gravity_on", "##G", d.gravity[0] != 0.0 || d.gravity[1] != 0.0, toggle_gravity);
     ImGui::SameLine();
-    setting_slider(a, d, "gravity", "g_y", &d.gravity[1], -30.0, 30.0, "%.3g", false);
-    setting_slider(a, d, "gravity_x", "g_x (m/s^2)", &d.gravity[0], -30.0, 30.0, "%.3g", false);
-    setting_checkbox(a, d, "has_walls", "walls", &d.has_walls);
+    setting_slider(a, d, MSS_SETTING_ID_gravity, 1, "g_y", -30.0, 30.0, "%.3g", false);
+    setting_slider(a, d, MSS_SETTING_ID_gravity, 0, "g_x", -30.0, 30.0, "%.3g", false);
+    setting_checkbox(a, d, MSS_SETTING_ID_has_walls, "walls");
     ImGui::TextUnformatted("wall contact");
     ImGui::SameLine();
-    enum_buttons(a, d, "wall_contact", 4);
-    setting_slider(a, d, "restitution", "restitution e", &d.restitution, 0.0, 1.0, "%.3f", false);
-    setting_slider(a, d, "friction", "friction mu", &d.friction, 0.0, 2.0, "%.3f", false);
-    setting_slider(a, d, "contact_epsilon", "contact gap", &d.contact_epsilon, 0.0, 0.01, "%.2g", true);
+    enum_buttons(a, d, MSS_SETTING_ID_wall_contact, 4);
+    setting_slider(a, d, MSS_SETTING_ID_restitution, 0, "restitution e", 0.0, 1.0, "%.3f", false);
+    setting_slider(a, d, MSS_SETTING_ID_friction, 0, "friction mu", 0.0, 2.0, "%.3f", false);
+    setting_slider(a, d, MSS_SETTING_ID_contact_epsilon, 0, "contact gap", 0.0, 0.01, "%.2g", true);
   }
   if (ImGui::CollapsingHeader("New particles", ImGuiTreeNodeFlags_DefaultOpen)) {
     // the viewer's tools, not the scene: no edit until a click creates one
