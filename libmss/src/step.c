@@ -5,6 +5,32 @@
 #include <string.h>
 #include "step.h"
 
+/* The verdict on a step whose sub-steps [0, done) of `substeps` ran:
+ * INTERRUPTED (stopped early in a finite state), UNSTABLE (a non-finite
+ * state, or the energy guard's runaway), NOT_CONVERGED (an implicit solve),
+ * each but the first with the state from before the step put back (and no
+ * initial scene recorded by a failed first step). probe: the last
+ * sub-step's finite probe, 1 passed, 0 failed, -1 not taken (a pass of its
+ * own then). */
+static mss_result mss__step_verdict(mss_world* w, double dt, int32_t substeps, int32_t done, int probe,
+                                    bool was_initial) {
+  const size_t bytes = 2 * (size_t)w->s.n_particles * sizeof(double);
+  mss_result r = MSS_OK;
+  if (done < substeps && mss__state_finite(w)) return mss__refuse_interrupted(w, dt, done, substeps);
+  if (!(probe >= 0 ? probe == 1 : mss__state_finite(w))) r = MSS_ERR_UNSTABLE;
+  if (r == MSS_OK && !w->solver.converged) r = MSS_ERR_NOT_CONVERGED;
+  if (r == MSS_OK && w->guard_on && mss__available_energy(w) > w->guard_factor * w->guard_ref + 1e-300) {
+    r = MSS_ERR_UNSTABLE;
+  }
+  if (r != MSS_OK) {
+    memcpy(w->s.x, w->x0, bytes);
+    memcpy(w->s.v, w->v0, bytes);
+    w->has_initial = was_initial; /* a failed first step records nothing */
+    return mss__refuse_step(w, r, dt, substeps);
+  }
+  return r;
+}
+
 /* mss_world_step once its arguments passed, under the step's
  * floating-point modes (fp_modes.c) */
 static mss_result mss__step_run(mss_world* w, double dt, int32_t substeps, double h) {
@@ -96,20 +122,7 @@ static mss_result mss__step_run(mss_world* w, double dt, int32_t substeps, doubl
       return mss__refuse(w, MSS_ERR_BAD_INTEGRATOR, "integrator %d", (int)w->s.def.integrator);
   }
 #undef MSS__SUBSTEPS
-
-  if (s < substeps && mss__state_finite(w)) return mss__refuse_interrupted(w, dt, s, substeps);
-  if (!(probed ? finite : mss__state_finite(w))) r = MSS_ERR_UNSTABLE;
-  if (r == MSS_OK && !w->solver.converged) r = MSS_ERR_NOT_CONVERGED;
-  if (r == MSS_OK && w->guard_on && mss__available_energy(w) > w->guard_factor * w->guard_ref + 1e-300) {
-    r = MSS_ERR_UNSTABLE;
-  }
-  if (r != MSS_OK) {
-    memcpy(w->s.x, w->x0, bytes);
-    memcpy(w->s.v, w->v0, bytes);
-    w->has_initial = was_initial; /* a failed first step records nothing */
-    return mss__refuse_step(w, r, dt, substeps);
-  }
-  return r;
+  return mss__step_verdict(w, dt, substeps, s, probed ? (finite ? 1 : 0) : -1, was_initial);
 }
 
 mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
