@@ -29,17 +29,6 @@ static mss__spring_args mss__spring_args_of(const mss_world* w, const double* x,
   return a;
 }
 
-void mss__spring_scatter(const mss_world* w, const double* x, const double* v, double* f, const int32_t* to,
-                         int32_t j0, int32_t j1) {
-  const mss__spring_args a = mss__spring_args_of(w, x, v, f, to);
-  const bool damped = a.cs > 0.0;
-  const mss__kernels* k;
-  int32_t j = j0;
-  for (k = mss__kernels_now(); k && j < j1; k = mss__kernels_narrower(k)) {
-    if (j1 - j >= k->lanes) j = k->gather[damped][to != NULL](&a, j, j1);
-  }
-}
-
 void mss__spring_segments(const mss_world* w, const double* x, const double* v, double* f, const int32_t* targets,
                           int32_t s0, int32_t s1) {
   const mss__plan* pl = &w->plan;

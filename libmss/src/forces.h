@@ -27,10 +27,6 @@ void mss__threads_run(mss_world* w, mss__task task, void* context);
 void mss__part_range(int32_t count, int32_t part, int32_t parts, int32_t* lo, int32_t* hi);
 void mss__threads_free(mss_world* w);
 
-/* The forces of plan springs [j0, j1) added into f, in the plan's order: at
- * both ends (targets NULL), or at the rows targets gives (the plan's). */
-void mss__spring_scatter(const mss_world* w, const double* x, const double* v, double* f, const int32_t* targets,
-                         int32_t j0, int32_t j1);
 /* Plan segments [s0, s1): the runs on the kernels' run loop, the other
  * springs by the gather loop (with targets); on the kernels of the CPU's
  * widest target (kernels.h), the narrower targets' taking the remainders. */

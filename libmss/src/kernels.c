@@ -368,10 +368,7 @@ MSS__INTEGRATE(1, 0, 1)
 MSS__INTEGRATE(1, 1, 0)
 MSS__INTEGRATE(1, 1, 1)
 
-#define MSS__STR2(a) #a
-#define MSS__STR(a) MSS__STR2(a)
 const mss__kernels MSS__K(mss__kernels) = {
-    MSS__STR(MSS__SIMD_SUFFIX),
     MSS__SIMD_TARGET,
     MSS_W,
     {{MSS__K(mss__gather_00), MSS__K(mss__gather_01)}, {MSS__K(mss__gather_10), MSS__K(mss__gather_11)}},

@@ -86,8 +86,7 @@ typedef int32_t mss__integrate_kernel(const mss__particle_args* a, int32_t i0, i
                                       uint64_t* bad);
 
 typedef struct mss__kernels {
-  const char* name;
-  int target; /* MSS__TARGET_... */
+  int target; /* MSS__TARGET_... (its name: mss__target_name) */
   int lanes;
   mss__spring_kernel* gather[2][2];          /* [damped][to the rows of `to`, not the ends] */
   mss__spring_kernel* run[2][2];             /* [damped][uniform] */
