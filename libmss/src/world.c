@@ -220,29 +220,24 @@ mss_result mss_world_set_setting(mss_world* w, int32_t id, const double* values)
   return mss_world_set_def(w, &d);
 }
 
-/* One field of the settings, through mss_world_set_def. */
-#define MSS__SETTER(body)            \
-  mss_world_def d;                   \
-  if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);          \
-  d = w->s.def;                      \
-  body;                              \
-  return mss_world_set_def(w, &d)
-
-mss_result mss_world_set_stiffness(mss_world* w, double K) { MSS__SETTER(d.stiffness = K); }
-mss_result mss_world_set_point_damping(mss_world* w, double c_p) { MSS__SETTER(d.point_damping = c_p); }
-mss_result mss_world_set_spring_damping(mss_world* w, double c_s) { MSS__SETTER(d.spring_damping = c_s); }
-mss_result mss_world_set_gravity(mss_world* w, double gx, double gy) {
-  MSS__SETTER(d.gravity[0] = gx; d.gravity[1] = gy);
-}
-mss_result mss_world_set_integrator(mss_world* w, mss_integrator integrator) {
-  MSS__SETTER(d.integrator = integrator);
-}
-mss_result mss_world_set_walls(mss_world* w, const mss_walls* walls) {
-  MSS__SETTER(d.has_walls = walls != NULL; if (walls) d.walls = *walls);
-}
-mss_result mss_world_set_restitution(mss_world* w, double e) { MSS__SETTER(d.restitution = e); }
-mss_result mss_world_set_contact_epsilon(mss_world* w, double eps) { MSS__SETTER(d.contact_epsilon = eps); }
-mss_result mss_world_set_drag_stiffness(mss_world* w, double k) { MSS__SETTER(d.drag_stiffness = k); }
+/* The generated setters (mss.h): a row's value as the doubles
+ * mss_world_set_setting reads. */
+#define MSS__SETTER_VALUES_MSS_SETTING_INT32 const double v[1] = {(double)value}
+#define MSS__SETTER_VALUES_MSS_SETTING_BOOL const double v[1] = {value ? 1.0 : 0.0}
+#define MSS__SETTER_VALUES_MSS_SETTING_DOUBLE const double v[1] = {value}
+#define MSS__SETTER_VALUES_MSS_SETTING_ENUM const double v[1] = {(double)value}
+#define MSS__SETTER_VALUES_MSS_SETTING_VEC2 const double v[2] = {x, y}
+#define MSS__SETTER_VALUES_MSS_SETTING_BOX                                              \
+  double v[4];                                                                          \
+  if (!value) return mss__refuse(w, MSS_ERR_NULL, NULL);                                \
+  v[0] = value->xmin, v[1] = value->ymin, v[2] = value->xmax, v[3] = value->ymax
+#define MSS__SETTER_DEFINE(name, kind, ctype, def, lo, hi, flags, unit, names, doc)             \
+  MSS_SETTER_IF_##flags(mss_result mss_world_set_##name(mss_world* w, MSS_SETTER_ARGS_##kind(ctype)) { \
+    MSS__SETTER_VALUES_##kind;                                                                   \
+    return mss_world_set_setting(w, MSS_SETTING_ID_##name, v);                                   \
+  })
+MSS_SETTINGS_TABLE(MSS__SETTER_DEFINE)
+#undef MSS__SETTER_DEFINE
 
 mss_result mss_world_set_interrupt(mss_world* w, mss_interrupt_fn fn, void* user, int32_t every) {
   if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);

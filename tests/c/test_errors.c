@@ -460,7 +460,7 @@ static void unstable_step_restores_previous_state(void** state) {
   mss_world* w = mss_test_default_scene();
   int s, seen = 0;
   (void)state;
-  MSS_ASSERT_OK(mss_world_set_walls(w, NULL));
+  MSS_ASSERT_OK(mss_world_set_has_walls(w, false));
   MSS_ASSERT_OK(mss_world_set_stiffness(w, 10.0));
   for (s = 0; s < 20000 && !seen; s++) {
     const uint64_t before = mss_world_hash(w);
@@ -671,6 +671,54 @@ static void set_setting_by_id_is_the_shorthands_rule(void** state) {
   mss_world_destroy(b);
 }
 
+/* The generated setters (one per row that can change, mss.h): each writes
+ * its own field and nothing else (expected: the value given, read back by
+ * mss_world_get_def, every other field as before), and refuses a value
+ * outside its row's range with the row's message and the world unchanged. */
+static void generated_setters_set_their_row(void** state) {
+  mss_world* w = mss_test_default_scene();
+  mss_world_def before, after;
+  const mss_walls box = {-2.0, -1.5, 2.0, 1.5};
+  uint64_t hash;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_get_def(w, &before));
+  MSS_ASSERT_OK(mss_world_set_friction(w, 0.3));
+  MSS_ASSERT_OK(mss_world_set_wall_contact(w, MSS_WALL_EXACT));
+  MSS_ASSERT_OK(mss_world_set_substeps(w, 7));
+  MSS_ASSERT_OK(mss_world_set_auto_substeps(w, true));
+  MSS_ASSERT_OK(mss_world_set_threads(w, 2));
+  MSS_ASSERT_OK(mss_world_set_flush_subnormals(w, false));
+  MSS_ASSERT_OK(mss_world_set_has_walls(w, false));
+  MSS_ASSERT_OK(mss_world_set_walls(w, &box));
+  MSS_ASSERT_OK(mss_world_set_gravity(w, 0.5, -3.0));
+  MSS_ASSERT_OK(mss_world_get_def(w, &after));
+  assert_true(after.friction == 0.3);
+  assert_int_equal(after.wall_contact, MSS_WALL_EXACT);
+  assert_int_equal(after.substeps, 7);
+  assert_true(after.auto_substeps);
+  assert_int_equal(after.threads, 2);
+  assert_false(after.flush_subnormals);
+  assert_false(after.has_walls); /* setting the box does not turn the walls on */
+  assert_memory_equal(&after.walls, &box, sizeof box);
+  assert_true(after.gravity[0] == 0.5 && after.gravity[1] == -3.0);
+  /* the fields no setter above named are untouched */
+  after.friction = before.friction, after.wall_contact = before.wall_contact;
+  after.substeps = before.substeps, after.auto_substeps = before.auto_substeps;
+  after.threads = before.threads, after.flush_subnormals = before.flush_subnormals;
+  after.has_walls = before.has_walls, after.walls = before.walls;
+  after.gravity[0] = before.gravity[0], after.gravity[1] = before.gravity[1];
+  assert_memory_equal(&after, &before, sizeof before);
+  hash = mss_world_hash(w);
+  assert_int_equal(mss_world_set_substeps(w, 0), MSS_ERR_BAD_VALUE);
+  assert_non_null(strstr(mss_world_last_error(w), "substeps 0 is outside [1, 1e+06]"));
+  assert_int_equal(mss_world_set_friction(w, -1.0), MSS_ERR_BAD_VALUE);
+  assert_non_null(strstr(mss_world_last_error(w), "friction -1"));
+  assert_int_equal(mss_world_set_walls(w, NULL), MSS_ERR_NULL);
+  assert_int_equal(mss_world_set_stiffness(NULL, 1.0), MSS_ERR_NULL);
+  assert_true(mss_world_hash(w) == hash);
+  mss_world_destroy(w);
+}
+
 /* Each code's kind is its table column (expected: the column, read from the
  * X-macro itself; a few spelled out; ERROR outside the table). */
 static void result_kinds_are_the_table_column(void** state) {
@@ -755,7 +803,8 @@ static void refuses_what_cannot_be_simulated(void** state) {
   MSS_ASSERT_OK(mss_world_add_spring(w, &sd, NULL));
   /* and the walls or gravity that would make them unsimulatable are refused */
   EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_gravity(w, 0.0, -9.8));
-  EXPECT_REFUSED(w, MSS_ERR_BAD_WALLS, mss_world_set_walls(w, &small));
+  MSS_ASSERT_OK(mss_world_set_walls(w, &small)); /* the box is kept while the walls are off */
+  EXPECT_REFUSED(w, MSS_ERR_BAD_WALLS, mss_world_set_has_walls(w, true));
   mss_world_destroy(w);
 }
 
@@ -818,6 +867,7 @@ int main(void) {
     cmocka_unit_test(setting_ids_are_the_rows_indices),
     cmocka_unit_test(result_kinds_are_the_table_column),
     cmocka_unit_test(set_setting_by_id_is_the_shorthands_rule),
+    cmocka_unit_test(generated_setters_set_their_row),
       cmocka_unit_test(names_of_codes_and_integrators),
     cmocka_unit_test(create_rejects_bad_definitions),
     cmocka_unit_test(setters_reject_bad_values),

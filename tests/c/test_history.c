@@ -78,7 +78,7 @@ static void every_edit_kind_is_undone_and_redone_exactly(void** state) {
   CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_gravity(w, 0.0, 0.0)));
   CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_integrator(w, MSS_RK4)));
   CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_walls(w, &box)));
-  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_walls(w, NULL)));
+  CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_has_walls(w, false)));
   CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_restitution(w, 0.5)));
   CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_contact_epsilon(w, 1e-3)));
   CHECK_EDIT(w, MSS_ASSERT_OK(mss_world_set_drag_stiffness(w, 7.0)));

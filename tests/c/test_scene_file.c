@@ -184,7 +184,7 @@ static void text_round_trip_and_a_second_save_is_identical(void** state) {
   char* a;
   char* b;
   (void)state;
-  MSS_ASSERT_OK(mss_world_set_walls(w, NULL));
+  MSS_ASSERT_OK(mss_world_set_has_walls(w, false));
   MSS_ASSERT_OK(mss_world_set_integrator(w, MSS_VERLET));
   a = scene_text(w);
   assert_non_null(strstr(a, "mss-scene 2\n"));

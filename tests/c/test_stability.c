@@ -465,7 +465,7 @@ static void energy_guard_without_walls(void** state) {
   mss_world* w = mss_test_default_scene();
   int s;
   (void)state;
-  MSS_ASSERT_OK(mss_world_set_walls(w, NULL));
+  MSS_ASSERT_OK(mss_world_set_has_walls(w, false));
   MSS_ASSERT_OK(mss_world_set_energy_guard(w, true, 2.0));
   for (s = 0; s < 120; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 4));
   MSS_ASSERT_OK(mss_world_remove_all_nails(w)); /* free fall of the whole chain */
@@ -473,7 +473,7 @@ static void energy_guard_without_walls(void** state) {
   mss_world_destroy(w);
 
   w = mss_test_default_scene();
-  MSS_ASSERT_OK(mss_world_set_walls(w, NULL));
+  MSS_ASSERT_OK(mss_world_set_has_walls(w, false));
   MSS_ASSERT_OK(mss_world_set_stiffness(w, 10.0));
   MSS_ASSERT_OK(mss_world_set_energy_guard(w, true, 10.0));
   for (s = 0; s < 2000; s++) {

@@ -178,7 +178,7 @@ static mss_result one_call(mss_world* w, bytes* b) {
       walls.ymin = take_double(b);
       walls.xmax = take_double(b);
       walls.ymax = take_double(b);
-      return mss_world_set_walls(w, (op & 32) ? NULL : &walls);
+      return (op & 32) ? mss_world_set_has_walls(w, false) : mss_world_set_walls(w, &walls);
     }
     case 13: return mss_world_set_restitution(w, take_double(b));
     case 14: return mss_world_set_contact_epsilon(w, take_double(b));

@@ -154,21 +154,50 @@ MSS_API mss_result mss_world_set_def(mss_world* w, const mss_world_def* def);
  * every row that can change (a FIXED row is refused with BAD_VALUE, as is an
  * id outside the table). On error nothing changes, and the message names the
  * setting and the value. Thread safety: an edit.
- * The setters below are shorthands of this call for one row each. */
+ * mss_world_set_<name> below are shorthands of this call for one row each. */
 MSS_API mss_result mss_world_set_setting(mss_world* w, int32_t id, const double* values);
 
-/* Global spring constant K > 0 (N); every derived spring gets k = K / l at once
- * (BAD_VALUE when that k would overflow to infinity). */
-MSS_API mss_result mss_world_set_stiffness(mss_world* w, double K);
-MSS_API mss_result mss_world_set_point_damping(mss_world* w, double c_p);   /* >= 0, N s/m */
-MSS_API mss_result mss_world_set_spring_damping(mss_world* w, double c_s);  /* >= 0, N s/m */
-MSS_API mss_result mss_world_set_gravity(mss_world* w, double gx, double gy);
-MSS_API mss_result mss_world_set_integrator(mss_world* w, mss_integrator integrator);
-/* Walls: `walls` NULL removes them; otherwise xmin < xmax, ymin < ymax. */
-MSS_API mss_result mss_world_set_walls(mss_world* w, const mss_walls* walls);
-MSS_API mss_result mss_world_set_restitution(mss_world* w, double e);       /* [0, 1] */
-MSS_API mss_result mss_world_set_contact_epsilon(mss_world* w, double eps); /* >= 0, m */
-MSS_API mss_result mss_world_set_drag_stiffness(mss_world* w, double k);    /* > 0, N/m */
+/* One setter per row that can change, generated from MSS_SETTINGS_TABLE:
+ * mss_world_set_<name>(w, value) is mss_world_set_setting for that row, with
+ * the value in its row's C type (INT32, BOOL, DOUBLE, ENUM), as two doubles
+ * (VEC2: x, y) or through a pointer (BOX, never NULL). The rows, their units
+ * and ranges are the table's:
+ *   mss_world_set_gravity(w, gx, gy)         m/s^2
+ *   mss_world_set_has_walls(w, on)           walls on or off (the box is kept)
+ *   mss_world_set_walls(w, &box)             m; sets the box only
+ *   mss_world_set_restitution(w, e)          [0, 1]
+ *   mss_world_set_contact_epsilon(w, eps)    >= 0, m
+ *   mss_world_set_friction(w, mu)            >= 0
+ *   mss_world_set_wall_contact(w, rule)      an mss_wall_contact
+ *   mss_world_set_integrator(w, integrator)  an mss_integrator
+ *   mss_world_set_point_damping(w, c_p)      >= 0, N s/m
+ *   mss_world_set_spring_damping(w, c_s)     >= 0, N s/m
+ *   mss_world_set_stiffness(w, K)            > 0, N: every derived spring
+ *                                            gets k = K / l at once
+ *   mss_world_set_drag_stiffness(w, k)       > 0, N/m
+ *   mss_world_set_substeps(w, n)             [1, MSS_MAX_SUBSTEPS]
+ *   mss_world_set_auto_substeps(w, on)
+ *   mss_world_set_threads(w, n)              [0, MSS_THREADS_MAX]
+ *   mss_world_set_flush_subnormals(w, on)
+ * Errors: NULL (w, or a BOX pointer), and those of mss_world_set_setting; on
+ * error nothing changes. Thread safety: an edit. (A FIXED row, a capacity,
+ * has none.) */
+#define MSS_SETTER_IF_MSS_SETTING_PLAIN(decl) decl
+#define MSS_SETTER_IF_MSS_SETTING_RUNTIME(decl) decl
+#define MSS_SETTER_IF_MSS_SETTING_MIN_OPEN(decl) decl
+#define MSS_SETTER_IF_MSS_SETTING_FIXED(decl)
+#define MSS_SETTER_ARGS_MSS_SETTING_INT32(ctype) ctype value
+#define MSS_SETTER_ARGS_MSS_SETTING_BOOL(ctype) ctype value
+#define MSS_SETTER_ARGS_MSS_SETTING_DOUBLE(ctype) ctype value
+#define MSS_SETTER_ARGS_MSS_SETTING_ENUM(ctype) ctype value
+#define MSS_SETTER_ARGS_MSS_SETTING_VEC2(ctype) double x, double y
+#define MSS_SETTER_ARGS_MSS_SETTING_BOX(ctype) const ctype* value
+/* The flags of a row with a setter are one of the names above (a table row
+ * whose flags are an expression fails to compile here, by design). */
+#define MSS_SETTER_DECLARE_(name, kind, ctype, def, lo, hi, flags, unit, names, doc) \
+  MSS_SETTER_IF_##flags(MSS_API mss_result mss_world_set_##name(mss_world* w, MSS_SETTER_ARGS_##kind(ctype));)
+MSS_SETTINGS_TABLE(MSS_SETTER_DECLARE_)
+#undef MSS_SETTER_DECLARE_
 
 /* ---- Particles ------------------------------------------------------------ */
 
