@@ -509,19 +509,11 @@ static mss_result mss__count_line(mss__in* in, mss__parsed* s, const char* secti
 /* Reads and checks a whole scene. into: it goes into an existing world of
  * capacity limit_p / limit_s; else into a new one, limited by the file's
  * capacity. */
-static mss_result mss__parse(mss__in* in, mss__parsed* s, bool into, int32_t limit_p, int32_t limit_s) {
-  long count = 0, version = 0;
-  int32_t i;
+/* The first line: 'mss-scene V', V a version this library reads. */
+static mss_result mss__version_line(mss__in* in) {
+  long version = 0;
   int got = 0;
-  char msg[256];
-  mss_result r;
-  memset(s, 0, sizeof *s);
-  s->guard_factor = MSS_ENERGY_GUARD_DEFAULT_FACTOR;
-  r = mss__scene_alloc(&s->scene, 0, 0); /* default settings; rows follow the lines read */
-  if (r != MSS_OK) return r;
-
-  /* the version line */
-  r = mss__next_line(in, &got);
+  mss_result r = mss__next_line(in, &got);
   if (r != MSS_OK) return r;
   if (!got) return mss__fail(in, MSS_ERR_FILE_FORMAT, "the file is empty: a scene file starts with 'mss-scene %d'", MSS_SCENE_VERSION);
   if (strcmp(in->field[0], "mss-scene") != 0 || in->nfields != 2) {
@@ -534,8 +526,14 @@ static mss_result mss__parse(mss__in* in, mss__parsed* s, bool into, int32_t lim
     return mss__fail(in, MSS_ERR_FILE_FORMAT, "unknown scene file version %ld: this libmss reads versions %d to %d",
                      version, MSS__SCENE_OLDEST_VERSION, MSS_SCENE_VERSION);
   }
+  return MSS_OK;
+}
 
-  /* settings, up to the particles line */
+/* The settings, up to the 'particles N' line (left as the current line),
+ * each checked on its line and then all together by the library's rule. */
+static mss_result mss__settings_lines(mss__in* in, mss__parsed* s) {
+  char msg[256];
+  mss_result r;
   for (;;) {
     r = mss__need_line(in, "the settings and a 'particles N' line");
     if (r != MSS_OK) return r;
@@ -543,20 +541,25 @@ static mss_result mss__parse(mss__in* in, mss__parsed* s, bool into, int32_t lim
     r = mss__setting_line(in, s);
     if (r != MSS_OK) return r;
   }
-  /* each value was checked on its line; this is the library's own rule for them all */
   r = mss_def_check(&s->scene.def, msg, sizeof msg);
   if (r != MSS_OK) return mss__fail(in, r, "the settings are not valid together: %s", msg);
+  return MSS_OK;
+}
 
-  /* particles */
-  r = mss__count_line(in, s, "particles", into, limit_p, MSS_SETTING_ID_particle_capacity, "particle capacity", &count);
+/* The particles (from the current 'particles N' line) and the springs
+ * ('springs N' and its lines); *springs gets N of the springs. */
+static mss_result mss__body_lines(mss__in* in, mss__parsed* s, bool into, int32_t limit_p, int32_t limit_s,
+                                  long* springs) {
+  long count = 0;
+  int32_t i;
+  mss_result r = mss__count_line(in, s, "particles", into, limit_p, MSS_SETTING_ID_particle_capacity,
+                                 "particle capacity", &count);
   if (r != MSS_OK) return r;
   for (i = 0; i < (int32_t)count; ++i) {
     r = mss__need_line(in, "more particle lines");
     if (r == MSS_OK) r = mss__particle_line(in, s, i, count);
     if (r != MSS_OK) return r;
   }
-
-  /* springs */
   r = mss__need_line(in, "a 'springs N' line");
   if (r != MSS_OK) return r;
   if (strcmp(in->field[0], "springs") != 0) {
@@ -565,18 +568,24 @@ static mss_result mss__parse(mss__in* in, mss__parsed* s, bool into, int32_t lim
     }
     return mss__fail(in, MSS_ERR_FILE_FORMAT, "expected 'springs N', found '%.40s'", in->field[0]);
   }
-  r = mss__count_line(in, s, "springs", into, limit_s, MSS_SETTING_ID_spring_capacity, "spring capacity", &count);
+  r = mss__count_line(in, s, "springs", into, limit_s, MSS_SETTING_ID_spring_capacity, "spring capacity", springs);
   if (r != MSS_OK) return r;
-  for (i = 0; i < (int32_t)count; ++i) {
+  for (i = 0; i < (int32_t)*springs; ++i) {
     r = mss__need_line(in, "more spring lines");
     if (r == MSS_OK) r = mss__spring_line(in, s, i);
     if (r != MSS_OK) return r;
   }
+  return MSS_OK;
+}
 
-  r = mss__need_line(in, "the 'end' line");
+/* The end: an optional checksum line (of every byte before it), 'end', and
+ * nothing after it. `springs` names the count in the message of one spring
+ * line too many. */
+static mss_result mss__end_lines(mss__in* in, long springs) {
+  int got = 0;
+  mss_result r = mss__need_line(in, "the 'end' line");
   if (r != MSS_OK) return r;
   if (strcmp(in->field[0], MSS__CHECKSUM_KEY) == 0) {
-    /* the saved file's checksum of every byte before this line */
     const uint64_t expected = in->line_hash;
     char* end = NULL;
     unsigned long long got_hash;
@@ -598,15 +607,29 @@ static mss_result mss__parse(mss__in* in, mss__parsed* s, bool into, int32_t lim
   }
   if (strcmp(in->field[0], "end") != 0 || in->nfields != 1) {
     if (strcmp(in->field[0], "s") == 0) {
-      return mss__fail(in, MSS_ERR_FILE_FORMAT, "more spring lines than the %ld the springs line announces", count);
+      return mss__fail(in, MSS_ERR_FILE_FORMAT, "more spring lines than the %ld the springs line announces", springs);
     }
     return mss__fail(in, MSS_ERR_FILE_FORMAT, "expected 'end', found '%.40s'", in->field[0]);
   }
   r = mss__next_line(in, &got);
   if (r != MSS_OK) return r;
   if (got) return mss__fail(in, MSS_ERR_FILE_FORMAT, "text after 'end': '%.40s'", in->field[0]);
+  return MSS_OK;
+}
 
-  r = mss__check_duplicates(in, s);
+/* A whole file into *s: the version, the settings, the particles and
+ * springs, the end; then the checks across lines. */
+static mss_result mss__parse(mss__in* in, mss__parsed* s, bool into, int32_t limit_p, int32_t limit_s) {
+  long springs = 0;
+  mss_result r;
+  memset(s, 0, sizeof *s);
+  s->guard_factor = MSS_ENERGY_GUARD_DEFAULT_FACTOR;
+  r = mss__scene_alloc(&s->scene, 0, 0); /* default settings; rows follow the lines read */
+  if (r == MSS_OK) r = mss__version_line(in);
+  if (r == MSS_OK) r = mss__settings_lines(in, s);
+  if (r == MSS_OK) r = mss__body_lines(in, s, into, limit_p, limit_s, &springs);
+  if (r == MSS_OK) r = mss__end_lines(in, springs);
+  if (r == MSS_OK) r = mss__check_duplicates(in, s);
   if (r != MSS_OK) return r;
   /* a capacity not given: the default, or more when the scene needs it */
   {
