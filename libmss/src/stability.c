@@ -2,9 +2,10 @@
  * the stiffness and damping rows gives
  *   omega_i^2 = (1 / m_i) sum_{springs at i} k (1 + free_j),
  *   gamma_i = (c_p + c_s sum_{springs at i} (1 + free_j)) / m_i
- * (gamma = 2 zeta omega for the model spring), and the integrator's stability
- * limit for that (omega, gamma) pair bounds the sub-step; the scene's limit is
- * the smallest over particles (docs/physics.md, "The stable-step estimate"):
+ * (gamma = 2 zeta omega for the model spring). Every mode of the scene has
+ * omega^2 in [0, max_i omega_i^2] and gamma in [c_p / m_max, max_i gamma_i],
+ * and the scene's limit is the integrator's least over that rectangle
+ * (docs/physics.md, "The stable-step estimate"); for one (omega, gamma):
  *   semi-implicit Euler: a < 2 (sqrt(1 + zeta^2) - zeta)  <=>  h < 4 / (sqrt(4 w^2 + g^2) + g)
  *   velocity Verlet:     h < 2 / g and, when 4 w^2 >= 3 g^2, h < 4 / (g + sqrt(4 w^2 - 3 g^2))
  *   explicit Euler:      h <= g / w^2 (zeta <= 1),  h <= 4 / (g + sqrt(g^2 - 4 w^2)) (zeta >= 1)
@@ -60,45 +61,68 @@ static const double mss__rk4_radius[MSS__RK4_TABLE_STEPS + 1] = {
 /* The real-axis limit: |R(-x)| <= 1 for x <= 2.785293563405282. */
 #define MSS__RK4_REAL 2.785293563405282
 
-/* The radius for zeta in [0, 1]: the smaller of the two nearest entries, less
- * 1e-5 of it (the curve dips up to 5e-6 below that between entries). */
-static double mss__rk4_ray(double zeta) {
-  const double t = zeta * MSS__RK4_TABLE_STEPS;
-  int k = (int)t;
-  if (k < 0) k = 0;
-  if (k >= MSS__RK4_TABLE_STEPS) k = MSS__RK4_TABLE_STEPS - 1;
-  return (1.0 - 1e-5) * mss__dmin(mss__rk4_radius[k], mss__rk4_radius[k + 1]);
+/* The smallest radius for zeta in [z0, z1] within [0, 1]: the smallest of
+ * the entries around it, less 1e-5 of it (the curve dips up to 5e-6 below
+ * that between entries). */
+static double mss__rk4_ray_min(double z0, double z1) {
+  int k0 = (int)(z0 * MSS__RK4_TABLE_STEPS), k1 = (int)(z1 * MSS__RK4_TABLE_STEPS), k;
+  double r = INFINITY;
+  if (k0 < 0) k0 = 0;
+  if (k1 >= MSS__RK4_TABLE_STEPS) k1 = MSS__RK4_TABLE_STEPS - 1;
+  if (k0 > k1) k0 = k1;
+  for (k = k0; k <= k1 + 1; k++) r = mss__dmin(r, mss__rk4_radius[k]);
+  return (1.0 - 1e-5) * r;
 }
 
-/* The limit of one (omega^2, gamma) pair for an integrator. */
-static double mss__pair_limit(mss_integrator integrator, double w2, double g) {
+/* The integrator's limit over every mode the scene can have. A mode's
+ * eigenvalue lambda solves lambda^2 + gamma lambda + omega^2 = 0 with
+ * (omega^2, gamma) the Rayleigh quotients of its shape, so omega^2 lies in
+ * [0, w2] (the Gershgorin bound) and gamma in [g_lo, g_hi] (the point
+ * damping every mode gets at least, c_p over the heaviest mass, and the
+ * damping rows' bound): the limit is the least over that rectangle, found
+ * in closed form per integrator (docs/physics.md, 4.1). The slow modes of a
+ * damped scene, omega near 0 and lambda near -gamma, bound h by themselves
+ * (2 / gamma for the Eulers and Verlet, 2.785 / gamma for RK4). */
+static double mss__spectrum_limit(mss_integrator integrator, double w2, double g_lo, double g_hi) {
   const double w = sqrt(w2);
+  const double by_slow = g_hi > 0.0 ? 2.0 / g_hi : INFINITY; /* lambda = -gamma at omega = 0 */
   switch (integrator) {
     case MSS_SEMI_IMPLICIT:
-      if (w2 == 0.0 && g == 0.0) return INFINITY;
-      return 4.0 / (sqrt(4.0 * w2 + g * g) + g);
+      /* 4 / (sqrt(4 w^2 + g^2) + g) falls with both: the corner (w2, g_hi) */
+      if (w2 == 0.0 && g_hi == 0.0) return INFINITY;
+      return 4.0 / (sqrt(4.0 * w2 + g_hi * g_hi) + g_hi);
     case MSS_VERLET: {
       /* trace 2 - a^2 - b + a^2 b / 4 + b^2 / 2, det 1 - b + b^2 / 2 - a^2 b / 4
        * (a = w h, b = g h): Jury's 1 + D - T > 0 is b < 2, 1 + D + T > 0 is
-       * a^2 < 4 - 2 b + b^2, and |D| < 1 then holds */
-      const double q = 4.0 * w2 - 3.0 * g * g;
-      const double by_damping = g > 0.0 ? 2.0 / g : INFINITY;
-      return mss__dmin(by_damping, q >= 0.0 && (w2 > 0.0 || g > 0.0) ? 4.0 / (g + sqrt(q)) : INFINITY);
+       * a^2 < 4 - 2 b + b^2 (binding where 4 w^2 >= 3 g^2), and |D| < 1 then
+       * holds. 4 / (g + sqrt(4 w^2 - 3 g^2)) falls with w^2; over g its
+       * denominator is concave, largest at g = w / sqrt 3, so the least is at
+       * that g clamped to the range */
+      const double g_top = mss__dmin(g_hi, sqrt(4.0 * w2 / 3.0));
+      double lim = by_slow;
+      if (w2 > 0.0 && g_lo <= g_top) {
+        const double g = mss__dmin(mss__dmax(w / sqrt(3.0), g_lo), g_top);
+        const double q = 4.0 * w2 - 3.0 * g * g;
+        lim = mss__dmin(lim, 4.0 / (g + sqrt(q > 0.0 ? q : 0.0)));
+      }
+      return lim;
     }
     case MSS_EULER:
-      if (w2 == 0.0) return g > 0.0 ? 2.0 / g : INFINITY;
-      if (g <= 2.0 * w) return g / w2;
-      return 4.0 / (g + sqrt(g * g - 4.0 * w2));
+      /* an underdamped mode needs h <= g / w^2, least at (w2, g_lo); an
+       * overdamped one h <= 4 / (g + sqrt(g^2 - 4 w^2)), least at omega = 0 */
+      if (w2 > 0.0 && g_lo < 2.0 * w) return mss__dmin(g_lo / w2, by_slow);
+      return by_slow;
     case MSS_RK4: {
-      /* the eigenvalues of the 2x2 model system: a complex pair of modulus
-       * w at damping ratio zeta = g / (2 w), or two real ones of which the
-       * larger sets the limit */
-      const double disc = g * g - 4.0 * w2;
-      if (disc <= 0.0) {
-        if (w == 0.0) return INFINITY;
-        return mss__rk4_ray(mss__dmin(g / (2.0 * w), 1.0)) / w;
+      /* an underdamped mode at ratio zeta needs h <= ray(zeta) / omega; with
+       * omega = g / (2 zeta) that is 2 zeta ray(zeta) / g, which rises with
+       * zeta (the table's zeta ray(zeta) grows by at least 0.008 an entry),
+       * so for each g the least is at omega = w, zeta = g / (2 w); an
+       * overdamped one needs h <= 2.785 / |lambda|, |lambda| <= g */
+      double lim = g_hi > 0.0 ? (1.0 - 1e-12) * MSS__RK4_REAL / g_hi : INFINITY;
+      if (w > 0.0 && g_lo < 2.0 * w) {
+        lim = mss__dmin(lim, mss__rk4_ray_min(g_lo / (2.0 * w), mss__dmin(g_hi / (2.0 * w), 1.0)) / w);
       }
-      return (1.0 - 1e-12) * MSS__RK4_REAL / (0.5 * (g + sqrt(disc)));
+      return lim;
     }
     case MSS_IMPLICIT:
     default:
@@ -155,20 +179,21 @@ static double mss__omega_max(const mss_world* w, double* rows) {
 double mss__max_stable_dt(const mss_world* w, double* rows) {
   const double* sk = rows;
   const double* sc = rows + w->s.n_particles;
-  double best = INFINITY;
+  const double cp = w->s.def.point_damping, cs = w->s.def.spring_damping;
+  double w2 = 0.0, g_hi = 0.0, heaviest = 0.0;
   int32_t i;
   if (w->s.def.integrator == MSS_IMPLICIT) return INFINITY;
   mss__row_sums(w, rows, rows + w->s.n_particles);
   for (i = 0; i < w->s.n_particles; i++) {
-    double w2, g, lim;
+    const double m = w->s.mass[i];
     if (w->s.nailed[i]) continue;
-    if (!(w->s.mass[i] > 0.0) || !mss__finite(w->s.mass[i])) return 0.0; /* a bad mass written through the array */
-    w2 = sk[i] / w->s.mass[i];
-    g = (w->s.def.point_damping + w->s.def.spring_damping * sc[i]) / w->s.mass[i];
-    lim = mss__pair_limit(w->s.def.integrator, w2, g);
-    if (lim < best) best = lim;
+    if (!(m > 0.0) || !mss__finite(m)) return 0.0; /* a bad mass written through the array */
+    w2 = mss__dmax(w2, sk[i] / m);
+    g_hi = mss__dmax(g_hi, (cp + cs * sc[i]) / m);
+    heaviest = mss__dmax(heaviest, m);
   }
-  return best;
+  if (heaviest == 0.0) return INFINITY; /* nothing free */
+  return mss__spectrum_limit(w->s.def.integrator, w2, cp / heaviest, g_hi);
 }
 
 double mss_world_omega_max(const mss_world* w) {

@@ -291,9 +291,24 @@ static void a_step_runs_under_its_own_floating_point_modes(void** state) {
 }
 #endif
 
+/* The specification's behaviour keeps its bits: the default scene (the
+ * course's values, semi-implicit Euler, the clamp wall rule) after 600
+ * frames of 1/60 s, one sub-step each, has the state hash of the reference
+ * run made with 0.3.0 before the stable-step, wall-rest and implicit-Euler
+ * changes of this release (commit 28e83bd). */
+static void default_scene_keeps_its_bits(void** state) {
+  mss_world* w = mss_test_default_scene();
+  int f;
+  (void)state;
+  for (f = 0; f < 600; f++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+  assert_true(mss_world_hash(w) == UINT64_C(0x2673ccbbb7dec473));
+  mss_world_destroy(w);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(same_history_same_hash),
+    cmocka_unit_test(default_scene_keeps_its_bits),
     cmocka_unit_test(waves_of_sub_steps_give_the_bits_of_one_sub_step_at_a_time),
     cmocka_unit_test(waves_with_walls_give_the_bits_of_one_sub_step_at_a_time),
     cmocka_unit_test(a_step_started_over_asks_the_callback_once_a_sub_step),

@@ -16,13 +16,19 @@ static mss_world* nail_spring(double m, double k, double zeta, mss_integrator in
 /* 1 when 4000 steps of h from a displacement of 1e-6 never pass 1e-3: near
  * the limit the transient swings up to 1 / sqrt(1 - a^2 / 4) = 10 x its start
  * on the stable side, while 0.5% past the limit |lambda| >= 1.014 grows it
- * over 1000 x within 500 steps; both stay far inside the linear range. */
+ * over 1000 x within 500 steps; both stay far inside the linear range. Both
+ * of the plane's modes are started: along the spring (omega, gamma), and
+ * across it, where the spring at rest has no stiffness (omega = 0) and the
+ * point damping leaves lambda = -gamma: a speed of 1e-6 gamma across, which
+ * moves the particle 1e-6 in all where that mode is stable. */
 static int stays_bounded_with(double m, double k, double zeta, double h, mss_integrator integ, int steps) {
   mss_world* w = nail_spring(m, k, zeta, integ);
   int s, ok = 1;
   mss_world_positions(w)[2] = 1.0 + 1e-6;
+  mss_world_velocities(w)[3] = 1e-6 * 2.0 * zeta * sqrt(k / m);
   for (s = 0; s < steps && ok; s++) {
-    ok = mss_world_step(w, h, 1) == MSS_OK && fabs(mss_world_positions(w)[2] - 1.0) < 1e-3;
+    const double* x = mss_world_positions(w);
+    ok = mss_world_step(w, h, 1) == MSS_OK && fabs(x[2] - 1.0) < 1e-3 && fabs(x[3]) < 1e-3;
   }
   mss_world_destroy(w);
   return ok;
@@ -36,10 +42,11 @@ static int stays_bounded(double m, double k, double zeta, double h) {
  * R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24, along the ray of lambda: 2 sqrt 2
  * on the imaginary axis (zeta = 0), as low as 2.6156 near zeta = 0.54 (the
  * old estimate used 2 sqrt 2 for every underdamped pair, up to 8% too
- * generous: 0.99 of it blew up at zeta = 0.5), 2.7853 on the real axis. For
- * each zeta, 20000 steps at 0.99 of max_stable_dt stay bounded and at 1.02
- * of it grow 1000 x: the estimate is within 2% of the measured limit and
- * never above it. */
+ * generous: 0.99 of it blew up at zeta = 0.5), 2.7853 on the real axis.
+ * From zeta = 0.53 on the mode across the spring (lambda = -gamma) sets the
+ * limit, 2.7853 / gamma, below the mode along it. For each zeta, 20000 steps
+ * at 0.99 of max_stable_dt stay bounded and at 1.02 of it grow 1000 x: the
+ * estimate is within 2% of the measured limit and never above it. */
 static void rk4_limit_is_its_stability_region(void** state) {
   const double zetas[] = {0.0, 0.2, 0.5, 0.54, 0.7, 0.9, 1.0, 1.5};
   const double m = 0.01, k = 10.0;
