@@ -21,6 +21,9 @@ void mss__substep_euler(mss_world* w, double h) {
     v[2 * i + 1] += hm * f[2 * i + 1];
   }
   mss__walls_enforce(w, x, v, h, 1.0);
+  /* x moved with the old v: a particle resting on a wall line got g h into
+   * it without moving past it, which the wall's normal force takes back */
+  mss__walls_settle(w, x, v, h);
 }
 
 /* Velocity Verlet, kick-drift-kick, with the damping forces made second
@@ -66,6 +69,7 @@ void mss__substep_verlet(mss_world* w, double h, int kind, const double* zero) {
       mss__walls_enforce(w, x, v, h, 0.5);
       mss__forces(w, x, v, f);
       for (i = 0; i < count; i++) v[i] += hh * f[i] * im[i >> 1];
+      mss__walls_settle(w, x, v, hh);
       break;
     case MSS__VERLET_POINT:
       for (i = 0; i < count; i++) {
@@ -78,6 +82,7 @@ void mss__substep_verlet(mss_world* w, double h, int kind, const double* zero) {
       for (i = 0; i < count; i++) vt[i] = v[i] + hh * vt[i] * im[i >> 1];
       mss__forces(w, x, zero, f);
       for (i = 0; i < count; i++) v[i] += hh * (f[i] - cp * vt[i]) * im[i >> 1];
+      mss__walls_settle(w, x, v, hh);
       break;
     default:
       mss__forces(w, x, v, f);
@@ -89,6 +94,7 @@ void mss__substep_verlet(mss_world* w, double h, int kind, const double* zero) {
       for (i = 0; i < count; i++) vt[i] = v[i] + hh * f[i] * im[i >> 1];
       mss__forces(w, x, vt, f);
       for (i = 0; i < count; i++) v[i] += hh * f[i] * im[i >> 1];
+      mss__walls_settle(w, x, v, hh);
       break;
   }
 }

@@ -20,17 +20,31 @@
 
 /* One axis: coordinate q, velocity u, the box [lo, hi] shrunk by r + eps;
  * rest_lo / rest_hi: the speed gravity gave toward each wall this sub-step
- * (an impact no faster is a rest). Returns the normal velocity change
- * |dv_n| of the contact (0 for none). */
-static double mss__wall_axis(double* q, double* u, double lo, double hi, double e, double rest_lo, double rest_hi) {
+ * (an impact no faster is a rest); g_lo / g_hi: gravity toward each wall
+ * when the speed at the crossing is wanted (else 0). A particle found d past
+ * the line, moving in at u, crossed it at sqrt(u^2 - 2 g d): that is the
+ * speed the restitution reverses, so the push back to the line gives no
+ * energy (the push alone would add m g d each bounce, and an integrator
+ * that flies a bounce exactly, as RK4 and Verlet do, would hop for ever).
+ * Returns the normal velocity change |dv_n| of the contact (0 for none). */
+static double mss__wall_axis(double* q, double* u, double lo, double hi, double e, double rest_lo, double rest_hi,
+                             double g_lo, double g_hi) {
   const double before = *u;
   if (*q < lo) {
+    if (*u < 0.0) {
+      const double in2 = *u * *u - 2.0 * g_lo * (lo - *q);
+      const double in = g_lo > 0.0 ? (in2 > 0.0 ? sqrt(in2) : 0.0) : -*u;
+      *u = in <= rest_lo ? 0.0 : e * in;
+    }
     *q = lo;
-    if (*u < 0.0) *u = -*u <= rest_lo ? 0.0 : -e * *u;
   }
   if (*q > hi) {
+    if (*u > 0.0) {
+      const double in2 = *u * *u - 2.0 * g_hi * (*q - hi);
+      const double in = g_hi > 0.0 ? (in2 > 0.0 ? sqrt(in2) : 0.0) : *u;
+      *u = in <= rest_hi ? 0.0 : -e * in;
+    }
     *q = hi;
-    if (*u > 0.0) *u = *u <= rest_hi ? 0.0 : -e * *u;
   }
   return fabs(*u - before);
 }
@@ -55,6 +69,10 @@ void mss__walls_push_out(const mss_world* w, double* x, double* v, double h) {
   const double gx = w->s.def.gravity[0], gy = w->s.def.gravity[1], room = 1.0 + 1e-9;
   const double rest_xmin = room * h * (gx < 0.0 ? -gx : 0.0), rest_xmax = room * h * (gx > 0.0 ? gx : 0.0);
   const double rest_ymin = room * h * (gy < 0.0 ? -gy : 0.0), rest_ymax = room * h * (gy > 0.0 ? gy : 0.0);
+  /* the speed at the crossing for every integrator but semi-implicit Euler,
+   * whose flight falls short of the exact one and so settles under the
+   * specification's rule as it is (its bits are the specification's) */
+  const double cross = w->s.def.integrator == MSS_SEMI_IMPLICIT ? 0.0 : 1.0;
   const double* r = w->s.radius;
   const uint8_t* nailed = w->s.nailed;
   int32_t i;
@@ -63,8 +81,10 @@ void mss__walls_push_out(const mss_world* w, double* x, double* v, double h) {
     const double gap = r[i] + eps;
     double dvx, dvy;
     if (nailed[i]) continue; /* a nail holds a particle wherever it is */
-    dvx = mss__wall_axis(&x[2 * i], &v[2 * i], b.xmin + gap, b.xmax - gap, e, rest_xmin, rest_xmax);
-    dvy = mss__wall_axis(&x[2 * i + 1], &v[2 * i + 1], b.ymin + gap, b.ymax - gap, e, rest_ymin, rest_ymax);
+    dvx = mss__wall_axis(&x[2 * i], &v[2 * i], b.xmin + gap, b.xmax - gap, e, rest_xmin, rest_xmax,
+                         cross * mss__dmax(-gx, 0.0), cross * mss__dmax(gx, 0.0));
+    dvy = mss__wall_axis(&x[2 * i + 1], &v[2 * i + 1], b.ymin + gap, b.ymax - gap, e, rest_ymin, rest_ymax,
+                         cross * mss__dmax(-gy, 0.0), cross * mss__dmax(gy, 0.0));
     if (mu > 0.0) {
       /* the floor and the ceiling brake the x speed, the side walls the y speed */
       mss__wall_friction(&v[2 * i], mu, dvy);
@@ -226,7 +246,7 @@ static void mss__walls_exact(const mss_world* w, double* x, double* v, double h,
       if (!(lo[k] < hi[k]) || path_inside) {
         /* the radius leaves no room on this axis, or only the end is out: the clamp rule */
         double qq = qe, uu = v[2 * i + k];
-        dvn[k] = mss__wall_axis(&qq, &uu, lo[k], hi[k], e, 0.0, 0.0);
+        dvn[k] = mss__wall_axis(&qq, &uu, lo[k], hi[k], e, 0.0, 0.0, 0.0, 0.0);
         if (qq != qe || uu != v[2 * i + k]) {
           x[2 * i + k] = qq;
           v[2 * i + k] = uu;
@@ -282,6 +302,28 @@ void mss__walls_enforce(const mss_world* w, double* x, double* v, double h, doub
     mss__walls_exact(w, x, v, h, vscale);
   } else if (!mss__walls_untouched(w, lox, loy, hix, hiy)) {
     mss__walls_push_out(w, x, v, h);
+  }
+}
+
+void mss__walls_settle(const mss_world* w, const double* x, double* v, double h) {
+  const int32_t n = w->s.n_particles;
+  const mss_walls b = w->s.def.walls;
+  const double eps = w->s.def.contact_epsilon, room = 1.0 + 1e-9;
+  const double gx = w->s.def.gravity[0], gy = w->s.def.gravity[1];
+  const double lo[2] = {b.xmin, b.ymin}, hi[2] = {b.xmax, b.ymax};
+  const double rest_lo[2] = {room * h * mss__dmax(-gx, 0.0), room * h * mss__dmax(-gy, 0.0)};
+  const double rest_hi[2] = {room * h * mss__dmax(gx, 0.0), room * h * mss__dmax(gy, 0.0)};
+  int32_t i, k;
+  if (!w->s.def.has_walls) return;
+  for (i = 0; i < n; i++) {
+    const double gap = w->s.radius[i] + eps;
+    if (w->s.nailed[i]) continue;
+    for (k = 0; k < 2; k++) {
+      double* u = &v[2 * i + k];
+      const double q = x[2 * i + k];
+      if (q <= lo[k] + gap && *u < 0.0 && -*u <= rest_lo[k]) *u = 0.0;
+      if (q >= hi[k] - gap && *u > 0.0 && *u <= rest_hi[k]) *u = 0.0;
+    }
   }
 }
 

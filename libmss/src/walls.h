@@ -27,5 +27,11 @@ void mss__walls_keep(mss_world* w);
  * exact), or there are no walls; push_out is the rule for every particle. */
 bool mss__walls_untouched(const mss_world* w, double lox, double loy, double hix, double hiy);
 void mss__walls_push_out(const mss_world* w, double* x, double* v, double h);
+/* A particle resting on a wall line after a kick of h seconds that gravity
+ * alone turned into the wall (its normal speed no more than g_n h) is held
+ * there: that speed becomes 0, as the wall's normal force would make it.
+ * Velocity Verlet's last half-kick, after the walls saw the drift, and
+ * explicit Euler's step, whose position moved with the old velocity. */
+void mss__walls_settle(const mss_world* w, const double* x, double* v, double h);
 
 #endif

@@ -472,28 +472,61 @@ static void friction_stops_a_slide_where_coulomb_puts_it(void** state) {
  * lands it comes to rest, kinetic energy below 1e-6 J within 5 s (an impact
  * no faster than g h rests instead of bouncing, and friction stops the
  * slide); without friction the tangential motion would go on. */
+/* The integrators a bounce settles under. Explicit Euler is not one: its
+ * position moves with the old velocity, so every flight lands g h faster
+ * than it left and the bounces settle to a hop of about e 2 g h / (1 - e)
+ * instead (0.62 m/s at h = 1/60 s, e = 0.75: docs/physics.md, 3.1). */
+static const mss_integrator every_integrator[] = {MSS_SEMI_IMPLICIT, MSS_VERLET, MSS_IMPLICIT, MSS_RK4};
+
+/* The fallen default chain (its nail removed, friction 0.5, the clamp rule,
+ * frames of 1/60 s, one sub-step) comes to rest within 10 s under every
+ * integrator above: kinetic energy below 1e-9 J at the end (expected: 0, the rest
+ * rule and friction stop every particle on the floor; RK4 kept 2.2e-4 J
+ * after 30 s and Verlet a kinetic energy that is never 0 before). */
 static void fallen_chain_with_friction_comes_to_rest(void** state) {
-  mss_world* w = mss_test_default_scene();
-  mss_world_def d;
-  mss_energy e;
-  int f, landed = -1;
+  size_t k;
   (void)state;
-  MSS_ASSERT_OK(mss_world_get_def(w, &d));
-  d.friction = 0.5;
-  MSS_ASSERT_OK(mss_world_set_def(w, &d));
-  MSS_ASSERT_OK(mss_world_remove_all_nails(w));
-  for (f = 0; f < 600 && landed < 0; f++) {
-    int32_t i;
-    MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
-    for (i = 0; i < mss_world_particle_count(w); i++) {
-      if (mss_world_positions(w)[2 * i + 1] < -1.0 + 0.02 + 1e-3) landed = f;
+  for (k = 0; k < sizeof every_integrator / sizeof every_integrator[0]; k++) {
+    mss_world* w = mss_test_default_scene();
+    mss_energy e;
+    int f;
+    MSS_ASSERT_OK(mss_world_set_friction(w, 0.5));
+    MSS_ASSERT_OK(mss_world_set_integrator(w, every_integrator[k]));
+    MSS_ASSERT_OK(mss_world_remove_all_nails(w));
+    for (f = 0; f < 600; f++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+    MSS_ASSERT_OK(mss_world_energy(w, &e));
+    if (!(e.kinetic < 1e-9)) {
+      fail_msg("%s: kinetic energy %g J after 10 s", mss_integrator_name(every_integrator[k]), e.kinetic);
     }
+    mss_world_destroy(w);
   }
-  assert_true(landed >= 0);
-  for (f = 0; f < 300; f++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
-  MSS_ASSERT_OK(mss_world_energy(w, &e));
-  if (!(e.kinetic < 1e-6)) fail_msg("kinetic energy %g J 5 s after landing", e.kinetic);
-  mss_world_destroy(w);
+}
+
+/* A particle dropped from y = -0.5 m onto the floor (walls at -1, radius
+ * 0.02 m, restitution 0.75, the clamp rule, frames of 1/60 s) rests on the
+ * floor after 30 s under every integrator above: on the contact line, with a
+ * velocity of exactly 0 (expected: the bounces shrink by e each and end
+ * below the rest threshold g h; before, RK4 still hopped 3.9 mm at 0.21 m/s,
+ * the push back to the line adding m g d a bounce, and Verlet reported
+ * vy = -g h / 2 for ever). */
+static void dropped_particle_rests_with_zero_velocity(void** state) {
+  size_t k;
+  (void)state;
+  for (k = 0; k < sizeof every_integrator / sizeof every_integrator[0]; k++) {
+    mss_world* w = mss_test_empty(-9.8, 1);
+    const double* x;
+    const double* v;
+    int f;
+    MSS_ASSERT_OK(mss_world_set_integrator(w, every_integrator[k]));
+    mss_test_particle(w, 0.3, -0.5, 0.0, 0.0, 0.01, 0);
+    for (f = 0; f < 1800; f++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+    x = mss_world_positions(w);
+    v = mss_world_velocities(w);
+    if (!(v[0] == 0.0 && v[1] == 0.0 && x[1] == -1.0 + (0.02 + 1e-6))) {
+      fail_msg("%s: y %.17g, v (%g, %g) after 30 s", mss_integrator_name(every_integrator[k]), x[1], v[0], v[1]);
+    }
+    mss_world_destroy(w);
+  }
 }
 
 /* The damped model problem x'' = -omega^2 x - 2 zeta omega x' (a particle
@@ -641,6 +674,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(friction_stops_a_slide_where_coulomb_puts_it),
     cmocka_unit_test(fallen_chain_with_friction_comes_to_rest),
+    cmocka_unit_test(dropped_particle_rests_with_zero_velocity),
     cmocka_unit_test(free_fall_semi_implicit_closed_form),
     cmocka_unit_test(free_fall_euler_closed_form),
     cmocka_unit_test(spring_period_semi_implicit),
