@@ -62,8 +62,10 @@ void init_info(py::module_& m) {
                     "Reruns because the estimate at the frame's end asked for a finer step.")
       .def_readonly("substeps", &mss_auto_info::substeps, "Sub-steps the frame used (0 if it ended UNSTABLE).")
       .def_readonly("energy_ratio", &mss_auto_info::energy_ratio,
-                    "The scene's energy above its lowest gravity potential after the frame over before it.");
-  finish(automatic, "AutoInfo", {"estimated", "retries", "reestimates", "substeps", "energy_ratio"});
+                    "The scene's energy above its lowest gravity potential after the frame over before it.")
+      .def_readonly("held_to_loss", &mss_auto_info::held_to_loss,
+                    "The scene is damped and not dragged, so no kept frame gained energy beyond rounding.");
+  finish(automatic, "AutoInfo", {"estimated", "retries", "reestimates", "substeps", "energy_ratio", "held_to_loss"});
 
   py::class_<mss_history_info> history(m, "HistoryInfo", "The edit history's state (mss_world_history_info).");
   history.def_readonly("undo_levels", &mss_history_info::undo_levels, "Edits undo() can undo now.")

@@ -142,15 +142,29 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
 
 /* The automatic step's check of a frame. The energy the scene holds above
  * its floor cannot rise within a frame (gravity is in it, damping and walls
- * take from it), so a rise is the integrator heating the scene: a frame the
- * estimate let through too coarse (springs compressed within it, a wall).
- * A frame may raise it by at most MSS__AUTO_GROWTH of the larger of its
- * value before and the reference (its value after the last edit, plus the
- * work gravity does over the scene's size), and never above
- * MSS__AUTO_CEILING times the reference; else it is taken back and run with
- * twice the sub-steps, up to the cap, past which the step is UNSTABLE. */
+ * take from it; only a drag feeds it), so a rise is the integrator heating
+ * the scene: a frame the estimate let through too coarse (springs
+ * compressed within it, a wall). Two rules, by what the scene can do:
+ *  - damped (c_p or c_s > 0) and not dragged, it must lose energy: a frame
+ *    may raise it by no more than rounding, MSS__AUTO_ROUNDING of its size
+ *    (the value before plus the reference);
+ *  - undamped, a stable explicit step still swings its energy by O(h) about
+ *    the start within a period, so a frame may raise it by
+ *    MSS__AUTO_GROWTH of the larger of its value before and the reference
+ *    (its value after the last edit, plus the work gravity does over the
+ *    scene's size), and never above MSS__AUTO_CEILING times the reference.
+ * Else it is taken back and run with twice the sub-steps, up to the cap,
+ * past which the step is UNSTABLE. */
 #define MSS__AUTO_GROWTH 0.05
 #define MSS__AUTO_CEILING 2.0
+#define MSS__AUTO_ROUNDING 1e-12
+
+/* The frame's energy change is one the rules above keep. */
+static bool mss__auto_keeps(const mss_world* w, double before, double after) {
+  if (w->auto_last.held_to_loss) return after <= before + MSS__AUTO_ROUNDING * (fabs(before) + w->auto_ref);
+  return after <= before + MSS__AUTO_GROWTH * mss__dmax(fabs(before), w->auto_ref) &&
+         after <= MSS__AUTO_CEILING * w->auto_ref;
+}
 
 /* mss_world_step_auto once its arguments passed, under the step's
  * floating-point modes (fp_modes.c) */
@@ -176,6 +190,8 @@ static mss_result mss__step_auto_run(mss_world* w, double dt, double safety, int
     w->auto_armed = true;
   }
   w->auto_last.estimated = n;
+  w->auto_last.held_to_loss =
+      (w->s.def.point_damping > 0.0 || w->s.def.spring_damping > 0.0) && w->drag_target < 0;
   w->auto_last.retries = 0;
   w->auto_last.reestimates = 0;
   w->auto_last.substeps = 0;
@@ -186,8 +202,7 @@ static mss_result mss__step_auto_run(mss_world* w, double dt, double safety, int
     if (r != MSS_OK) return r;
     after = mss__available_energy_above(w, floor);
     w->auto_last.energy_ratio = before > 0.0 ? after / before : 1.0;
-    if (after <= before + MSS__AUTO_GROWTH * mss__dmax(fabs(before), w->auto_ref) &&
-        after <= MSS__AUTO_CEILING * w->auto_ref) {
+    if (mss__auto_keeps(w, before, after)) {
       /* the estimate again, at the state the frame reached: springs
        * compressed within it may need a finer step than its start did */
       const double hend = safety * mss__max_stable_dt(w, w->f);

@@ -557,6 +557,66 @@ static void implicit_solve_converges_on_a_stiff_cloth(void** state) {
   mss_world_destroy(w);
 }
 
+/* A damped scene with no drag is held to losing energy by the automatic
+ * step. (a) Explicit Euler on one spring from a nail (0.01 kg, k = 10 N/m,
+ * displaced 0.05 m, damping ratio 0.2, no gravity, frames of 1/60 s): a
+ * stable step still gains energy in a sub-step that starts near a turning
+ * point (its map's energy norm is 1 + (omega h)^2 there), and frames that
+ * gained up to 14% were kept before (the 5% rule against the reference).
+ * (b) The chain of the estimate's finding (10 springs of k = 50 N/m, 0.01
+ * kg, rest 0.1 m, from a nail, in a 5 m box) with gravity at damping ratio 2,
+ * frames of 1/20 s, under semi-implicit Euler, Verlet and RK4: a kept frame
+ * gained 0.046 J before. Expected for every kept frame: the energy above the
+ * floor after is at most its value before plus the rule's rounding,
+ * 1e-12 (before + reference) (asserted with 2e-12 (before + first), the
+ * reference being the first frame's energy: no edit comes between), and
+ * auto_info says the frame was held to that (held_to_loss). (a) must rerun
+ * some frames (retries > 0). */
+static double available_energy(const mss_world* w) {
+  mss_energy e;
+  mss_world_energy(w, &e);
+  return e.kinetic + e.spring + e.gravity;
+}
+
+static void automatic_step_keeps_a_damped_scene_losing_energy(void** state) {
+  const mss_integrator chain_integrators[] = {MSS_SEMI_IMPLICIT, MSS_VERLET, MSS_RK4};
+  size_t k;
+  (void)state;
+  for (k = 0; k <= sizeof chain_integrators / sizeof chain_integrators[0]; k++) {
+    const int single = k == 0;
+    mss_world* w;
+    mss_auto_info info;
+    double first = 0.0, dt = single ? 1.0 / 60.0 : 1.0 / 20.0;
+    int f, retries = 0;
+    if (single) {
+      w = nail_spring(0.01, 10.0, 0.2, MSS_EULER);
+    } else {
+      mss_world_def d = mss_default_world_def();
+      int32_t i;
+      d.walls = (mss_walls){-2.5, -2.5, 2.5, 2.5};
+      d.integrator = chain_integrators[k - 1];
+      d.point_damping = 2.0 * 2.0 * sqrt(50.0 * 0.01);
+      MSS_ASSERT_OK(mss_world_create(&d, &w));
+      for (i = 0; i <= 10; i++) mss_test_particle(w, -1.0 + 0.1 * i, 1.5, 0.0, 0.0, 0.01, i == 0);
+      for (i = 0; i < 10; i++) mss_test_spring(w, i, i + 1, 50.0);
+    }
+    for (f = 0; f < 200; f++) {
+      const double before = available_energy(w);
+      int32_t used = 0;
+      if (f == 0) first = before;
+      MSS_ASSERT_OK(mss_world_step_auto(w, dt, 0.9, 1000, &used));
+      MSS_ASSERT_OK(mss_world_auto_info(w, &info));
+      assert_true(info.held_to_loss);
+      if (!(available_energy(w) <= before + 2e-12 * (fabs(before) + first))) {
+        fail_msg("case %d frame %d: energy %.17g J after %.17g J", (int)k, f, available_energy(w), before);
+      }
+      retries += info.retries;
+    }
+    if (single) assert_true(retries > 0);
+    mss_world_destroy(w);
+  }
+}
+
 /* Automatic sub-steps never heat a scene silently: the default scene at
  * frames of 1/40 s chose 1 or 2 sub-steps from the estimate at each frame's
  * start, and over 800 frames its energy climbed from 0.235 J to 27.95 J with
@@ -612,6 +672,7 @@ int main(void) {
     cmocka_unit_test(verlet_limit_matches_its_stability_region),
     cmocka_unit_test(rk4_limit_is_its_stability_region),
     cmocka_unit_test(implicit_solve_converges_on_a_stiff_cloth),
+    cmocka_unit_test(automatic_step_keeps_a_damped_scene_losing_energy),
     cmocka_unit_test(automatic_substeps_never_heat_the_default_scene),
     cmocka_unit_test(default_scene_K10_substeps_predicted_and_measured),
     cmocka_unit_test(stiffness_ratio_ten_thousand),

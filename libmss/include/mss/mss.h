@@ -418,8 +418,11 @@ MSS_API mss_result mss_world_solver_info(const mss_world* w, mss_solver_info* ou
  * the frame reached asked for more sub-steps (springs compressed within the
  * frame), the count the frame finally used, and the ratio of the
  * scene's energy above its lowest reachable gravity potential after the
- * frame to before it (1 for a frame that kept it; above 1 only within the
- * 5% the check allows). Zero before any automatic step; a refused call
+ * frame to before it. A damped scene with no drag is held to losing
+ * energy: a kept frame's ratio is at most 1 plus rounding (1e-12 of the
+ * energy and its reference), and held_to_loss says so; an undamped one may
+ * rise within the 5% the check allows (its energy swings within a period
+ * under any explicit step). Zero before any automatic step; a refused call
  * (BAD_VALUE, SUBSTEP_CAP before stepping) leaves it as it was. */
 typedef struct mss_auto_info {
   int32_t estimated;  /* sub-steps from the stable-step estimate at the frame's start */
@@ -427,6 +430,7 @@ typedef struct mss_auto_info {
   int32_t reestimates; /* reruns because the estimate at the frame's end asked for a finer step */
   int32_t substeps;   /* sub-steps the frame used (0 when it ended UNSTABLE) */
   double energy_ratio; /* energy after / before the frame, of the run that was kept */
+  bool held_to_loss;   /* damped and not dragged: no kept frame gains energy beyond rounding */
 } mss_auto_info;
 MSS_API mss_result mss_world_auto_info(const mss_world* w, mss_auto_info* out);
 
