@@ -188,22 +188,39 @@ def _hard_cases() -> Dict[str, Callable[[], libmss.World]]:
         w.spring_damping = 0.0
         return w
 
-    return {"default scene, semi_implicit": default(), "default scene, verlet": default("verlet"),
+    def damped_chain() -> libmss.World:
+        # 10 springs of 50 N/m from a nail, 0.01 kg, rest 0.1 m, point damping at ratio 2
+        w = libmss.World(capacity=16, walls=(-2.5, -2.5, 2.5, 2.5), point_damping=2.0 * 2.0 * math.sqrt(50.0 * 0.01))
+        for i in range(11):
+            w.add_particle(-1.0 + 0.1 * i, 1.5, nailed=i == 0)
+        for i in range(10):
+            w.add_spring(i, i + 1, stiffness=50.0)
+        return w
+
+    return {"default scene": default(), "default scene, verlet": default("verlet"),
             "default scene, rk4": default("rk4"), "stiffness ratio 1e4": stiff_ratio,
-            "mass ratio 1000": mass_ratio, "undamped 10 x 10 cloth, no walls": cloth}
+            "mass ratio 1000": mass_ratio, "undamped 10 x 10 cloth, no walls": cloth,
+            "chain damped at ratio 2": damped_chain}
 
 
 def auto_hard_cases(frames: int = 600) -> List[dict]:
-    """step(dt, "auto") on each hard case, 600 frames (10 s at 1/60) at frames of 1/20, 1/60 and
-    1/240 s: the largest rise of the total energy over its start, relative to it (the scenes
-    have no source of energy, so a rise is the integrator's error, which the automatic step
-    bounds: at most 5% a frame and twice its reference, docs/physics.md), the most sub-steps a
-    frame used, the reruns (World.auto_info: after a frame heated the scene, or when the
-    estimate at the frame's end asked for a finer step), and the frames that ended UNSTABLE."""
+    """step(dt, "auto") on each hard case (bench/guarantees.py _hard_cases: the default scene;
+    a chain from a nail whose 5 springs' stiffnesses span 0.1 to 1000 N/m; two free particles
+    of 0.01 and 10 kg on a spring of 100 N/m; the 10 x 10 benchmark grid undamped without
+    walls; a chain of 10 springs of 50 N/m, 0.01 kg, rest 0.1 m, from a nail, point damping at
+    ratio 2, in a 5 m box; gravity 9.8 m/s^2 in all; each row names its integrator), 600 frames
+    (10 s at 1/60) at frames of 1/20, 1/60 and 1/240 s: the largest rise of the total energy
+    over its start, relative to it (the scenes have no source of energy, so a rise is the
+    integrator's error, which the automatic step bounds: at most 5% a frame and twice its
+    reference undamped, and no rise beyond rounding damped, docs/physics.md), the most
+    sub-steps a frame used, the reruns (World.auto_info: after a frame heated the scene, or
+    when the estimate at the frame's end asked for a finer step), and the frames that ended
+    UNSTABLE."""
     rows = []
     for name, make in _hard_cases().items():
         for hz in (20, 60, 240):
             w = make()
+            integrator = w.integrator
             e0 = _energy(w)
             emax, most, retries, unstable = e0, 0, 0, 0
             for _ in range(frames):
@@ -216,7 +233,8 @@ def auto_hard_cases(frames: int = 600) -> List[dict]:
                 retries += info.retries + info.reestimates
                 emax = max(emax, _energy(w))
             scale = max(abs(e0), 1e-300)
-            rows.append({"case": name, "frame": f"1/{hz}", "energy_max_over_start": (emax - e0) / scale,
+            rows.append({"case": name, "integrator": integrator, "frame": f"1/{hz}",
+                         "energy_max_over_start": (emax - e0) / scale,
                          "most_substeps": most, "retries": retries, "unstable": unstable})
     return rows
 
@@ -237,23 +255,30 @@ def _hanging_cloth(n: int, k: float) -> libmss.World:
 
 
 def implicit_solves(frames: int = 3) -> List[dict]:
-    """Implicit Euler, one sub-step per 1/60 s frame, on hanging cloths (_hanging_cloth): the
-    most CG iterations a step took, its cap, the largest final relative residual, and whether
-    every solve converged (w.solver_info(); a step whose solve misses the tolerance raises and
-    is undone)."""
+    """Implicit Euler, one sub-step per 1/60 s frame, on hanging cloths (_hanging_cloth), at rest
+    and with every free particle given 1 cm/s in a random direction (numpy's default_rng(1)):
+    the most Newton and CG iterations a step took, the CG cap, the largest change of mechanical
+    energy a step made (J; never above 0 beyond rounding without walls), and whether every step
+    converged (w.solver_info(); a step that does not raises and is undone)."""
     rows = []
     for n, k in ((100, 2.5e3), (100, 1e5), (100, 1e6), (150, 1e4)):
-        w = _hanging_cloth(n, k)
-        most, resid, ok = 0, 0.0, True
-        for _ in range(frames):
-            try:
-                w.step(1.0 / 60.0, 1)
-            except libmss.UnstableError:
-                ok = False
-            info = w.solver_info()
-            most = max(most, info.iterations)
-            resid = max(resid, info.residual)
-            ok = ok and bool(info.converged)
-        rows.append({"grid": f"{n} x {n}", "K": k, "iterations": most, "cap": w.solver_info().max_iterations,
-                     "residual": resid, "converged": ok})
+        for speed in (0.0, 0.01):
+            w = _hanging_cloth(n, k)
+            if speed > 0.0:
+                angle = np.random.default_rng(1).uniform(0.0, 2.0 * np.pi, n * n)
+                free = ~w.nailed
+                w.velocities[free] = speed * np.stack([np.cos(angle), np.sin(angle)], axis=1)[free]
+            most, newton, change, ok = 0, 0, -math.inf, True
+            for _ in range(frames):
+                try:
+                    w.step(1.0 / 60.0, 1)
+                except libmss.UnstableError:
+                    ok = False
+                info = w.solver_info()
+                most = max(most, info.iterations)
+                newton = max(newton, info.newton_iterations)
+                change = max(change, info.energy_change)
+                ok = ok and bool(info.converged)
+            rows.append({"grid": f"{n} x {n}", "K": k, "speed": speed, "newton": newton, "iterations": most,
+                         "cap": w.solver_info().max_iterations, "energy_change": change, "converged": ok})
     return rows

@@ -730,8 +730,9 @@ def _doc_table(w, fn, header: List[str], rows: List[list]) -> None:
 
 
 def guarantees_section(w, g: dict) -> None:
-    """Section 7: the numbers behind docs/physics.md's guarantees (bench/guarantees.py)."""
+    """Section 7: the numbers behind docs/physics.md's guarantees (bench/guarantees.py, bench/spectrum.py)."""
     import guarantees
+    import spectrum
 
     w("## 7. Guarantees: orders, limits, automatic sub-steps, implicit solves")
     w("")
@@ -758,14 +759,20 @@ def guarantees_section(w, g: dict) -> None:
                          f"{r['predicted']:.6g} / {r['true']:.6g} ({r['ratio']:.6f})")
         w(f"| {integ} | " + " | ".join(cells) + " |")
     w("")
+    _doc_table(w, spectrum.network_limits,
+               ["scene", "damping", "integrator", "estimate / true limit, least", "largest", "ratios"],
+               [[r["scene"], r["damping"], r["integrator"], f"{r['least']:.4f}", f"{r['largest']:.4f}", r["cases"]]
+                for r in g["networks"]])
     _doc_table(w, guarantees.auto_hard_cases,
-               ["case", "frame (s)", "largest energy rise over the start", "most sub-steps", "reruns", "UNSTABLE frames"],
-               [[r["case"], r["frame"], f"{r['energy_max_over_start']:.3g}", r["most_substeps"], r["retries"],
-                 r["unstable"]] for r in g["auto"]])
+               ["case", "integrator", "frame (s)", "largest energy rise over the start", "most sub-steps", "reruns",
+                "UNSTABLE frames"],
+               [[r["case"], r["integrator"], r["frame"], f"{r['energy_max_over_start']:.3g}", r["most_substeps"],
+                 r["retries"], r["unstable"]] for r in g["auto"]])
     _doc_table(w, guarantees.implicit_solves,
-               ["cloth", "K (N)", "most CG iterations", "cap", "largest residual", "converged"],
-               [[r["grid"], f"{r['K']:g}", r["iterations"], r["cap"], f"{r['residual']:.2g}",
-                 "yes" if r["converged"] else "NO"] for r in g["implicit"]])
+               ["cloth", "K (N)", "random speed (m/s)", "most Newton iterations", "most CG iterations", "CG cap",
+                "largest energy change (J)", "converged"],
+               [[r["grid"], f"{r['K']:g}", f"{r['speed']:g}", r["newton"], r["iterations"], r["cap"],
+                 f"{r['energy_change']:.3g}", "yes" if r["converged"] else "NO"] for r in g["implicit"]])
 
 
 def write_report(res: dict, out: Path, quick: bool) -> Path:
@@ -1261,8 +1268,10 @@ def main(argv: Optional[List[str]] = None) -> int:
         res["stability"] = accuracy.stability_map([1, 2, 4, 8, 16, 32, 64], 16, progress)
     progress("guarantees: orders, limits, automatic sub-steps, implicit solves")
     import guarantees
+    import spectrum
 
     res["guarantees"] = {"orders": guarantees.observed_orders(), "limits": guarantees.stability_limits(),
+                         "networks": spectrum.network_limits(),
                          "auto": guarantees.auto_hard_cases(60 if quick else 600),
                          "implicit": guarantees.implicit_solves(1 if quick else 3)}
     res["goals"] = goals(res)

@@ -43,14 +43,23 @@ void finish(py::class_<T>& cls, const char* name, std::vector<const char*> field
 
 void init_info(py::module_& m) {
   py::class_<mss_solver_info> solver(m, "SolverInfo",
-                                     "How implicit Euler's conjugate-gradient solves went in the last step "
-                                     "(mss_world_solver_info).");
-  solver.def_readonly("iterations", &mss_solver_info::iterations, "The most iterations any sub-step's solve took.")
-      .def_readonly("max_iterations", &mss_solver_info::max_iterations, "The cap it had.")
+                                     "How implicit Euler's Newton iterations and conjugate-gradient solves went "
+                                     "in the last step (mss_world_solver_info).");
+  solver
+      .def_readonly("iterations", &mss_solver_info::iterations,
+                    "CG iterations of the sub-step that took the most (all its Newton iterations).")
+      .def_readonly("max_iterations", &mss_solver_info::max_iterations, "The cap of one solve.")
+      .def_readonly("newton_iterations", &mss_solver_info::newton_iterations,
+                    "Newton iterations of the sub-step that took the most.")
+      .def_readonly("max_newton_iterations", &mss_solver_info::max_newton_iterations, "Their cap.")
       .def_readonly("residual", &mss_solver_info::residual,
-                    "The largest relative residual |r| / |b| at the end of a solve.")
-      .def_readonly("converged", &mss_solver_info::converged, "Every solve of the step reached the tolerance.");
-  finish(solver, "SolverInfo", {"iterations", "max_iterations", "residual", "converged"});
+                    "The largest |grad Phi| at a sub-step's end relative to its start.")
+      .def_readonly("energy_change", &mss_solver_info::energy_change,
+                    "J: kinetic + spring + gravity after the step less before it.")
+      .def_readonly("converged", &mss_solver_info::converged, "Every sub-step reached the tolerance.");
+  finish(solver, "SolverInfo",
+         {"iterations", "max_iterations", "newton_iterations", "max_newton_iterations", "residual", "energy_change",
+          "converged"});
 
   py::class_<mss_auto_info> automatic(m, "AutoInfo", "How the last automatic step went (mss_world_auto_info).");
   automatic

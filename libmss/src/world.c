@@ -103,7 +103,9 @@ void mss_world_destroy(mss_world* w) {
 mss_result mss__ensure_scratch(mss_world* w, mss_integrator integrator) {
   if ((integrator == MSS_IMPLICIT || integrator == MSS_RK4 || integrator == MSS_VERLET) && !w->scratch) {
     /* eight state-sized vectors and four per-spring arrays */
-    w->scratch = calloc(8 * 2 * (size_t)w->s.particle_rows + 4 * (size_t)w->s.spring_rows, sizeof(double));
+    w->scratch = calloc(MSS__SCRATCH_VECTORS * 2 * (size_t)w->s.particle_rows +
+                            MSS__SCRATCH_SPRING_ARRAYS * (size_t)w->s.spring_rows,
+                        sizeof(double));
     if (!w->scratch) return mss__refuse(w, MSS_ERR_NO_MEMORY, NULL);
   }
   return MSS_OK;

@@ -27,7 +27,7 @@ struct mss_world {
   double* f;
   double* x0;
   double* v0;
-  double* scratch;       /* 8 * 2 particle_rows + 4 spring_rows doubles, or NULL */
+  double* scratch;       /* MSS__SCRATCH_VECTORS * 2 particle_rows + MSS__SCRATCH_SPRING_ARRAYS spring_rows doubles, or NULL */
   double* wall_xs;       /* the sub-step's start, for the exact wall contact (walls.c) */
   double* wall_vs;
 
@@ -135,7 +135,10 @@ double mss__max_stable_dt(const mss_world* w, double* rows);
 /* one implicit-Euler sub-step */
 void mss__implicit_substep(mss_world* w, double h);
 
-/* scratch for the higher integrators */
+/* scratch for the higher integrators: vectors of 2 particle_rows (RK4 takes
+ * 4, implicit Euler 10) and arrays of spring_rows (implicit Euler's 6) */
+#define MSS__SCRATCH_VECTORS 10
+#define MSS__SCRATCH_SPRING_ARRAYS 6
 mss_result mss__ensure_scratch(mss_world* w, mss_integrator integrator);
 
 

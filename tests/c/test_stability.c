@@ -305,14 +305,13 @@ static void million_steps_no_energy_drift(void** state) {
 
 /* Implicit Euler at omega h = 100: unconditionally stable, and on the linear
  * model it multiplies the energy by exactly 1 / (1 + (omega h)^2) per step. */
-/* Implicit Euler is one Newton step of backward Euler (docs/physics.md 2.4),
- * not backward Euler iterated to convergence. The residual of backward
- * Euler's equations, v1 - v0 - h F(x1) / m with x1 = x0 + h v1, tells them
- * apart: on a linear system (a spring of rest length 0) one Newton step IS
- * backward Euler, so it vanishes (to the CG tolerance; measured 5e-15 of a
- * change of 13.6 m/s); on a spring of rest length 1 whose particle circles the
- * nail (nonlinear: the direction turns within the step) it does not
- * (measured 6.3e-3 m/s, the linearisation's error, of 4.5). */
+/* Implicit Euler solves backward Euler's equations (docs/physics.md 2.4):
+ * the residual v1 - v0 - h F(x1) / m with x1 = x0 + h v1 vanishes, on a
+ * linear system (a spring of rest length 0) and on a nonlinear one (rest
+ * length 1, the particle circling the nail, so the direction turns within
+ * the step), to the Newton tolerance: expected below 1e-9 m/s of a change of
+ * 13.6 and 4.5 m/s. (One linearised Newton step, the method before, left
+ * 6.3e-3 m/s on the nonlinear one.) */
 static double implicit_residual(double rest, double vy) {
   const double h = 0.01, m = 0.01, k = 10.0;
   mss_world_def def = mss_default_world_def();
@@ -354,10 +353,10 @@ static double implicit_residual(double rest, double vy) {
   return sqrt(rx * rx + ry * ry);
 }
 
-static void implicit_euler_is_one_newton_step(void** state) {
+static void implicit_euler_solves_backward_euler(void** state) {
   (void)state;
   assert_true(implicit_residual(0.0, 3.0) < 1e-9);
-  assert_true(implicit_residual(1.0, 3.0) > 1e-3);
+  assert_true(implicit_residual(1.0, 3.0) < 1e-9);
 }
 
 static void implicit_euler_at_omega_h_100(void** state) {
@@ -524,11 +523,11 @@ static void energy_guard_particle_outside_or_at_rest(void** state) {
 }
 
 /* Implicit Euler's solve converges or says so: a 40 x 40 cloth hanging
- * from two corners at K = 1e5, 10 frames of one sub-step, needs more than
- * the 400 iterations the solver used to stop at (a 100 x 100 one left
- * relative residuals of 1e-5 to 1.7e-4, unreported); it now runs to its
- * tolerance, |r| / |b| <= 1e-6, within its cap of twice the unknowns, and
- * says how it went. */
+ * from two corners at K = 1e5, 10 frames of one sub-step (a 100 x 100 one
+ * left relative residuals of 1e-5 to 1.7e-4, unreported, when the solver
+ * stopped at 400 iterations). Expected: every step converged (nothing left
+ * to gain in Phi beyond rounding), within the caps, the CG cap twice the
+ * free particles' unknowns (the two nails not counted). */
 static void implicit_solve_converges_on_a_stiff_cloth(void** state) {
   const int n = 40;
   mss_world_def def = mss_default_world_def();
@@ -542,19 +541,69 @@ static void implicit_solve_converges_on_a_stiff_cloth(void** state) {
   MSS_ASSERT_OK(mss_world_solver_info(w, &info));
   assert_int_equal(info.iterations, 0);
   {
-    int f, most = 0;
+    int f, most = 0, newton = 0;
     for (f = 0; f < 10; f++) {
       MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
       MSS_ASSERT_OK(mss_world_solver_info(w, &info));
       assert_true(info.converged);
-      assert_true(info.residual <= 1e-6);
+      assert_true(info.iterations <= info.newton_iterations * info.max_iterations);
+      assert_true(info.newton_iterations <= info.max_newton_iterations);
       if (info.iterations > most) most = info.iterations;
+      if (info.newton_iterations > newton) newton = info.newton_iterations;
     }
-    print_message("most CG iterations in a frame: %d\n", most);
-    assert_true(most > 400);
+    print_message("most CG iterations in a frame: %d, most Newton iterations: %d\n", most, newton);
   }
-  assert_int_equal(info.max_iterations, 2 * 2 * n * n);
+  assert_int_equal(info.max_iterations, 2 * 2 * (n * n - 2));
   mss_world_destroy(w);
+}
+
+/* Implicit Euler never gains energy on a stiff cloth: a 20 x 20 cloth
+ * hanging from two corners, every free particle given 0.5 m/s in a random
+ * direction, one step of 1/60 s at K = 1e4, 1e6 and 1e8. One linearised
+ * Newton step gained 29.7 J at K = 1e6 (from -0.010 J). Expected: the
+ * mechanical energy after is at most its value before (the incremental
+ * potential's minimum, docs/physics.md 2.4), beyond rounding: 1e-12 of the
+ * sum of the energies' sizes; the solve converged; solver_info's energy
+ * change is the change measured here. */
+static void implicit_euler_never_gains_energy_on_a_stiff_cloth(void** state) {
+  const double stiffness[] = {1e4, 1e6, 1e8};
+  size_t k;
+  (void)state;
+  for (k = 0; k < sizeof stiffness / sizeof stiffness[0]; k++) {
+    const int n = 20;
+    mss_world_def def = mss_default_world_def();
+    mss_world* w;
+    mss_solver_info info;
+    mss_energy before, after;
+    uint32_t seed = 12345u;
+    double* v;
+    int32_t i;
+    def.integrator = MSS_IMPLICIT;
+    def.stiffness = stiffness[k];
+    def.has_walls = false;
+    w = hanging_cloth(n, def);
+    v = mss_world_velocities(w);
+    for (i = 0; i < n * n; i++) {
+      double angle;
+      seed = seed * 1664525u + 1013904223u; /* Numerical Recipes' LCG */
+      angle = 6.283185307179586 * (seed >> 8) / 16777216.0;
+      if (mss_world_nailed(w)[i]) continue;
+      v[2 * i] = 0.5 * cos(angle);
+      v[2 * i + 1] = 0.5 * sin(angle);
+    }
+    MSS_ASSERT_OK(mss_world_energy(w, &before));
+    MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+    MSS_ASSERT_OK(mss_world_energy(w, &after));
+    MSS_ASSERT_OK(mss_world_solver_info(w, &info));
+    print_message("K = %g: energy %.6g J -> %.6g J, %d Newton and %d CG iterations\n", stiffness[k], before.total,
+                  after.total, info.newton_iterations, info.iterations);
+    assert_true(info.converged);
+    if (!(after.total <= before.total + 1e-12 * (before.kinetic + fabs(before.gravity) + before.spring))) {
+      fail_msg("K = %g: the step gained %g J", stiffness[k], after.total - before.total);
+    }
+    assert_true(fabs(info.energy_change - (after.total - before.total)) <= 1e-12 * fabs(before.gravity));
+    mss_world_destroy(w);
+  }
 }
 
 /* A damped scene with no drag is held to losing energy by the automatic
@@ -680,7 +729,8 @@ int main(void) {
     cmocka_unit_test(coincident_particles_and_zero_length_springs),
     cmocka_unit_test(million_steps_no_energy_drift),
     cmocka_unit_test(implicit_euler_at_omega_h_100),
-    cmocka_unit_test(implicit_euler_is_one_newton_step),
+    cmocka_unit_test(implicit_euler_solves_backward_euler),
+    cmocka_unit_test(implicit_euler_never_gains_energy_on_a_stiff_cloth),
     cmocka_unit_test(verlet_period_error_is_second_order),
     cmocka_unit_test(cloth_100_dropped_stays_finite_and_inside),
     cmocka_unit_test(energy_guard_without_walls),

@@ -397,17 +397,24 @@ MSS_API mss_result mss_world_step_frame(mss_world* w, double dt, int32_t* out_su
  * may ask at once. */
 MSS_API double mss_world_max_stable_dt(const mss_world* w);
 
-/* The implicit integrator's last step: how its conjugate-gradient solves
- * went (the worst of its sub-steps). A solve ends when the residual's norm
- * is below 1e-6 of the right-hand side's (1e-12 squared) or at the cap,
- * 400 iterations or twice the unknowns if more; a step whose solve ends
- * above the tolerance is undone and returns NOT_CONVERGED. Zero before any
- * implicit step. */
+/* The implicit integrator's last step: how its Newton iterations and their
+ * conjugate-gradient solves went (the worst of its sub-steps), and the
+ * energy it changed. A sub-step minimises backward Euler's incremental
+ * potential Phi (docs/physics.md 2.4): Newton's iterations end when
+ * |grad Phi| is below 1e-9 of its value at the sub-step's start, or when no
+ * step along a solved direction lowers Phi (its minimum to rounding); each
+ * solve ends when its residual is below min(0.1, (|grad Phi| / start)^(1/2))
+ * of |grad Phi|, or at its cap. A sub-step that reaches neither end within
+ * 50 Newton iterations, or whose solve hits its cap, is not converged: the
+ * step is undone and returns NOT_CONVERGED. Zero before any implicit step. */
 typedef struct mss_solver_info {
-  int32_t iterations;       /* the most any sub-step's solve took */
-  int32_t max_iterations;   /* the cap it had */
-  double residual;          /* the largest relative residual, |r| / |b|, at the end of a solve */
-  bool converged;           /* every solve of the step reached the tolerance */
+  int32_t iterations;            /* conjugate-gradient iterations of the sub-step that took the most (all its Newton iterations) */
+  int32_t max_iterations;        /* the cap of one solve: twice the free particles' unknowns, at least 400 */
+  int32_t newton_iterations;     /* Newton iterations of the sub-step that took the most */
+  int32_t max_newton_iterations; /* their cap */
+  double residual;               /* the largest |grad Phi| at a sub-step's end relative to its start */
+  double energy_change;          /* J: kinetic + spring + gravity after the step less before it */
+  bool converged;                /* every sub-step reached the tolerance (or Phi's minimum to rounding) */
 } mss_solver_info;
 MSS_API mss_result mss_world_solver_info(const mss_world* w, mss_solver_info* out);
 
