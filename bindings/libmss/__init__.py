@@ -60,7 +60,7 @@ from ._libmss import (
     load_text,
     result_message,
 )
-from ._run import Recording, run as _run
+from ._run import Recording
 from ._scenes import (
     DEFAULT_ASPECT,
     add_chain,
@@ -107,5 +107,3 @@ __all__ = [
     "MAX_SUBSTEPS",
 ]
 
-# World.run, written in Python over World.step (the recording and the progress bar)
-World.run = _run

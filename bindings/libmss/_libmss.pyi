@@ -1,7 +1,7 @@
 """Type stubs of the compiled core libmss._libmss (see its docstrings for the physics)."""
 
 import os
-from typing import Dict, Literal, NamedTuple, Optional, Tuple, Union
+from typing import Dict, Iterable, Literal, NamedTuple, Optional, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -248,10 +248,10 @@ class World:
     def run(
         self,
         frames: int,
-        dt: float = ...,
-        substeps: Union[int, Literal["auto"]] = 1,
+        dt: float = 1 / 60,
+        substeps: Union[int, Literal["auto"], None] = 1,
         *,
-        record: Tuple[str, ...] = ...,
+        record: Optional[Iterable[str]] = None,
         every: int = 1,
         progress: bool = False,
         safety: Optional[float] = None,

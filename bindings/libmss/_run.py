@@ -47,24 +47,16 @@ def _energy_row(w: World) -> np.ndarray:
 def run(
     self: World,
     frames: int,
-    dt: float = 1 / 60,
-    substeps: Union[int, str] = 1,
-    *,
-    record: Iterable[str] = RECORDABLE,
-    every: int = 1,
-    progress: bool = False,
-    safety: Optional[float] = None,
-    max_substeps: Optional[int] = None,
+    dt: float,
+    substeps: Union[int, str],
+    record: Optional[Iterable[str]],
+    every: int,
+    progress: bool,
+    safety: Optional[float],
+    max_substeps: Optional[int],
 ) -> Recording:
-    """Step the world `frames` frames of `dt` seconds (World.step with `substeps`, an int or
-    "auto") and return a Recording of the state every `every` frames.
-
-    record: which arrays to keep, of "positions", "velocities", "energy", "substeps".
-    progress: show a progress bar (tqdm, the libmss[plot] extra).
-    Ctrl+C stops the run at the next frame boundary and returns what was recorded, with
-    interrupted=True. A step error (UnstableError, ...) is raised as step() raises it; the
-    frames before it stay stepped."""
-    record = tuple(record)
+    """World.run (its defaults and documentation are the method's, in bindings/src/world_step.cpp)."""
+    record = RECORDABLE if record is None else tuple(record)
     unknown = [r for r in record if r not in RECORDABLE]
     if unknown:
         raise ValueError(f"record: unknown {unknown}; choose from {RECORDABLE}")

@@ -90,6 +90,9 @@ MSS_PY_NAMED(ArrayLike, "numpy.typing.ArrayLike");
 MSS_PY_NAMED(PathArg, "str | bytes | os.PathLike[str] | os.PathLike[bytes]");
 MSS_PY_NAMED(SubstepsArg, "int | typing.Literal['auto'] | None");
 MSS_PY_NAMED(OptionalInt, "int | None");
+MSS_PY_NAMED(OptionalReal, "float | None");
+MSS_PY_NAMED(RecordArg, "typing.Iterable[str] | None");
+MSS_PY_NAMED(RecordingResult, "Recording");
 MSS_PY_NAMED(RangeResult, "range");
 MSS_PY_NAMED(RemovalResult, "ParticleRemoval");
 #undef MSS_PY_NAMED

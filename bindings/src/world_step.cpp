@@ -138,8 +138,9 @@ libmss.BadValueError: dt must be finite and > 0, and substeps from 1 to MSS_MAX_
         return info;
       },
       "How implicit Euler's conjugate-gradient solves went in the last step (mss_world_solver_info): a "
-      "SolverInfo of iterations (the most of any sub-step), max_iterations (the cap), residual (the largest |r| / |b|) "
-      "and converged. A step whose solve misses its tolerance raises UnstableError and is undone.");
+      "SolverInfo of iterations (CG, the most of any sub-step), max_iterations (the cap of one solve), "
+      "newton_iterations and max_newton_iterations, residual (|grad Phi| left relative to its start), energy_change "
+      "(J) and converged. A step that does not converge raises UnstableError and is undone.");
   world.def(
       "auto_info",
       [](const World& W) {
@@ -150,11 +151,39 @@ libmss.BadValueError: dt must be finite and > 0, and substeps from 1 to MSS_MAX_
       "How the last automatic step went (mss_world_auto_info): an AutoInfo of estimated (the sub-steps the "
       "stable-step estimate picked), retries (reruns with twice the sub-steps after a frame heated the scene), "
       "reestimates (reruns because the estimate at the frame's end asked for a finer step), "
-      "substeps (what the frame used; 0 if it ended UNSTABLE) and energy_ratio (the scene's energy above its "
-      "lowest gravity potential after the frame over before it).");
+      "substeps (what the frame used; 0 if it ended UNSTABLE), energy_ratio (the scene's energy above its "
+      "lowest gravity potential after the frame over before it) and held_to_loss (a damped scene with no drag: "
+      "no kept frame gained energy beyond rounding).");
   world.def(
       "omega_max", [](const World& W) { return mss_world_omega_max(W.get()); },
       "The Gershgorin bound on the highest angular frequency in rad/s (mss_world_omega_max); 0 without springs.");
+
+  // World.run: written in Python over step (libmss/_run.py: the recording, the
+  // progress bar, Ctrl+C between frames); the method and its defaults are here.
+  world.def(
+      "run",
+      [](World& W, Integer frames, Real dt, SubstepsArg substeps, RecordArg record, Integer every, bool progress,
+         OptionalReal safety, OptionalInt max_substeps) -> RecordingResult {
+        py::object run = py::module_::import("libmss._run").attr("run");
+        // the Python object already wrapping W (pybind11 finds the registered instance)
+        py::object self = py::cast(&W, py::return_value_policy::reference);
+        return RecordingResult(run(self, static_cast<long long>(frames), static_cast<double>(dt), substeps, record,
+                                   static_cast<long long>(every), progress, safety, max_substeps));
+      },
+      py::arg("frames"), py::arg("dt") = 1.0 / 60.0, py::arg("substeps") = 1, py::kw_only(),
+      py::arg("record") = py::none(), py::arg("every") = 1, py::arg("progress") = false,
+      py::arg("safety") = py::none(), py::arg("max_substeps") = py::none(),
+      R"doc(Step the world `frames` frames of `dt` seconds (step() with `substeps`, an int or
+"auto") and return a libmss.Recording of the state every `every` frames, its first row the
+state before the first frame.
+
+record: which arrays to keep, of "positions", "velocities", "energy", "substeps" (None: all).
+progress: show a progress bar (tqdm, the libmss[plot] extra). safety, max_substeps: as step()
+takes them for substeps="auto" (None: step()'s defaults).
+Ctrl+C stops the run at the next frame boundary and returns what was recorded, with
+interrupted=True. A step error is raised as step() raises it, the frames before it stepped;
+UnstableError names the frame too and carries the Recording of the frames before as
+`recording`.)doc");
 
   // Benchmark aid (bench/python_overhead.py): the same step called `count`
   // times from C++, to separate the C cost from the Python call overhead.
