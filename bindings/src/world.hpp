@@ -8,9 +8,10 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <condition_variable>
 #include <mutex>
 #include <new>
-#include <shared_mutex>
+#include <stdexcept>
 #include <utility>
 
 #include "errors.hpp"
@@ -20,6 +21,31 @@
 namespace mss_py {
 
 namespace py = pybind11;
+
+// The lock behind a World's turns: shared by readers, exclusive for a
+// writer, and fair both ways, which std::shared_mutex does not promise
+// (glibc's lets readers in while a writer waits, so two threads saving in
+// turn would keep a step out for ever): a reader arriving while a writer
+// waits waits too, and a writer's end lets in the readers that waited for
+// it before the next writer. The try_ forms never wait.
+class TurnLock {
+ public:
+  bool try_read();
+  void read();
+  void end_read();
+  bool try_write();
+  void write();
+  void end_write();
+
+ private:
+  std::mutex m_;
+  std::condition_variable cv_;
+  int readers_ = 0;          // inside
+  bool writer_ = false;      // inside
+  int waiting_readers_ = 0;
+  int waiting_writers_ = 0;
+  bool readers_turn_ = false;  // a writer ended while readers waited: they go first
+};
 
 class World {
  public:
@@ -42,16 +68,10 @@ class World {
   }
   static void operator delete(void* p) noexcept { std::free(p); }
 
-  // The C world; every method reaches it through here (TypeError for a
-  // World whose __init__ never ran).
-  mss_world* get() const {
-    if (w_ == nullptr) {
-      throw py::type_error(
-          "this libmss.World was never initialised (World.__new__ without __init__): make one with "
-          "libmss.World(...), libmss.load(...) or libmss.default_scene()");
-    }
-    return w_;
-  }
+  // The C world, for a call that holds its turn on this world (Turn below):
+  // every method and property of libmss.World takes one first, so reaching
+  // the world without one is a binding bug, refused here.
+  mss_world* get() const;
 
   mss_world_def def() const {
     mss_world_def d = mss_default_world_def();
@@ -62,36 +82,42 @@ class World {
   int32_t particles() const { return mss_world_particle_count(get()); }
   int32_t springs() const { return mss_world_spring_count(get()); }
 
-  // Runs a long C call that changes the world (a step, a load into it)
-  // without the GIL, so other Python threads run meanwhile; it takes turns
-  // with every other long call on this world. An uninitialised World is
-  // refused before the GIL is let go.
-  template <typename F>
-  auto without_gil(F&& call) const -> decltype(call()) {
-    get();
-    py::gil_scoped_release release;
-    std::unique_lock<std::shared_mutex> turn(busy_);
-    return call();
-  }
+  // The one rule every Python call on a World goes through: its turn.
+  // Reads (getters, observers, saves) share the world; writes (setters,
+  // edits, steps, loads into it) have it alone, so no edit runs inside a step
+  // or a save. A turn is taken with the GIL held; one that must wait lets
+  // the GIL go while it waits (the call it waits for may need the GIL: a
+  // step's Ctrl+C check), so the wait never deadlocks. A call on a world
+  // whose turn this very thread holds (a signal handler run by that world's
+  // step, a __float__ run by its own argument conversion) is refused with
+  // StateError naming both calls, never waited for (it would wait for itself)
+  // nor let in (it would edit a world in the middle of a call). `call` is the
+  // method's name, a literal.
+  class Turn {
+   public:
+    Turn(const World& world, const char* call, bool write);
+    ~Turn();
+    Turn(const Turn&) = delete;
+    Turn& operator=(const Turn&) = delete;
 
-  // The same for a long C call that only reads the world (a save, its scene
-  // text: functions of a const mss_world*, which may run on several threads
-  // at once, mss.h): such calls run at once with each other, and take turns
-  // with the calls that change it.
-  template <typename F>
-  auto without_gil_reading(F&& call) const -> decltype(call()) {
-    get();
-    py::gil_scoped_release release;
-    std::shared_lock<std::shared_mutex> turn(busy_);
-    return call();
-  }
+   private:
+    friend class World;
+    const World& world_;
+    const char* call_;
+    bool write_;
+    const Turn* outer_;  // the turn this thread held before this one, or nullptr
+  };
+  Turn reading(const char* call) const { return Turn(*this, call, false); }
+  Turn writing(const char* call) const { return Turn(*this, call, true); }
 
  private:
   mss_world* w_ = nullptr;
-  mutable std::shared_mutex busy_;
+  mutable TurnLock busy_;
 };
 
-// A long C call that touches no world (a load into a new one), without the GIL.
+// Runs a long C call without the GIL, so other Python threads run meanwhile.
+// On a world, call it inside the world's turn: the turn keeps every other
+// call out (a step, a load into it) or lets only readers in (a save).
 template <typename F>
 auto without_gil(F&& call) -> decltype(call()) {
   py::gil_scoped_release release;

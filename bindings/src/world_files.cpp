@@ -18,30 +18,24 @@ void check_with_detail(F&& call) {
   check(without_gil([&] { return call(nullptr, 0); }));
 }
 
-template <typename F>
-void check_with_detail(World& W, F&& call) {
-  check(W.without_gil([&] { return call(nullptr, 0); }));
-}
-
-template <typename F>
-void check_reading_with_detail(const World& W, F&& call) {
-  check(W.without_gil_reading([&] { return call(nullptr, 0); }));
-}
-
+// The scene text of a world whose turn the caller holds.
 std::string scene_text(const World& W) {
   size_t need = 0;
   const mss_result r = mss_world_save_text(W.get(), nullptr, 0, &need);
   if (r != MSS_ERR_FULL) check(r);
   std::string text(need + 1, '\0');
   size_t len = 0;
-  check(W.without_gil_reading([&] { return mss_world_save_text(W.get(), &text[0], text.size(), &len); }));
+  check(without_gil([&] { return mss_world_save_text(W.get(), &text[0], text.size(), &len); }));
   text.resize(len);
   return text;
 }
 
 // A new World with W's scene and settings, through the scene text.
-World* copy_world(const World& W) {
-  const std::string text = scene_text(W);
+World* copy_world(const World& W, const char* call) {
+  const std::string text = [&] {
+    const auto turn = W.reading(call);
+    return scene_text(W);
+  }();
   mss_world* w = nullptr;
   check_with_detail([&](char* err, size_t n) { return mss_world_load_text(text.data(), text.size(), &w, err, n); });
   return new World(w);
@@ -54,7 +48,8 @@ void init_world_files(py::module_& m, py::class_<World>& world) {
       "save",
       [](const World& W, PathArg path) {
         const std::string p = to_path(path);
-        check_reading_with_detail(W, [&](char* err, size_t n) { return mss_world_save(W.get(), p.c_str(), err, n); });
+        const auto turn = W.reading("save");
+        check_with_detail([&](char* err, size_t n) { return mss_world_save(W.get(), p.c_str(), err, n); });
       },
       py::arg("path"),
       R"doc(Write the scene (settings, particles, springs) to `path` as a versioned text file
@@ -64,13 +59,19 @@ first (PATH.tmp.XXXXXX, created exclusively, synced) and is renamed over it,
 so a crash or a second saver never leaves a torn file (docs/scene-format.md). During a drag the
 temporary anchor is left out. Raises BadValueError when a state array holds an
 invalid value (nothing written), SceneFileError when the file cannot be written.)doc");
-  world.def("scene_text", &scene_text,
-            "The scene file text that save() would write (mss_world_save_text).");
+  world.def(
+      "scene_text",
+      [](const World& W) {
+        const auto turn = W.reading("scene_text");
+        return scene_text(W);
+      },
+      "The scene file text that save() would write (mss_world_save_text).");
   world.def(
       "load_into",
       [](World& W, PathArg path) {
         const std::string p = to_path(path);
-        check_with_detail(W, [&](char* err, size_t n) { return mss_world_load_into(W.get(), p.c_str(), err, n); });
+        const auto turn = W.writing("load_into");
+        check_with_detail([&](char* err, size_t n) { return mss_world_load_into(W.get(), p.c_str(), err, n); });
       },
       py::arg("path"),
       "Replace this world's scene and settings by the file's, keeping its capacity, backup, initial scene and "
@@ -78,7 +79,10 @@ invalid value (nothing written), SceneFileError when the file cannot be written.
       "the world is unchanged. Raises as libmss.load, and CapacityError when the file does not fit.");
   // pickle, copy and deepcopy: through the scene text, so bit for bit
   world.def(py::pickle(
-      [](const World& W) { return py::make_tuple(py::bytes(scene_text(W))); },
+      [](const World& W) {
+        const auto turn = W.reading("__getstate__");
+        return py::make_tuple(py::bytes(scene_text(W)));
+      },
       [](py::tuple state) {
         if (state.size() != 1) throw py::value_error("a pickled libmss.World holds one scene text");
         const std::string text = state[0].cast<std::string>();
@@ -88,11 +92,11 @@ invalid value (nothing written), SceneFileError when the file cannot be written.
         return new World(w);
       }));
   world.def(
-      "__copy__", &copy_world,
+      "__copy__", [](const World& W) { return copy_world(W, "__copy__"); },
       "A new World with this one's scene and settings, bit for bit (through the scene text, as pickle: the "
       "backup, the initial scene and the edit history are not copied).");
   world.def(
-      "__deepcopy__", [](const World& W, py::dict) { return copy_world(W); }, py::arg("memo"),
+      "__deepcopy__", [](const World& W, py::dict) { return copy_world(W, "__deepcopy__"); }, py::arg("memo"),
       "As __copy__: a World shares nothing with another.");
   m.def(
       "load",

@@ -57,9 +57,16 @@ void init_energy(py::module_& m) {
 }
 
 void init_world_observe(py::class_<World>& world) {
-  world.def("__repr__", [](const World& W) { return world_repr(W); });
+  world.def("__repr__", [](const World& W) {
+    const auto turn = W.reading("__repr__");
+    return world_repr(W);
+  });
   world.def_property_readonly(
-      "last_error", [](const World& W) { return std::string(mss_world_last_error(W.get())); },
+      "last_error",
+      [](const World& W) {
+        const auto turn = W.reading("last_error");
+        return std::string(mss_world_last_error(W.get()));
+      },
       "The C library's message of the last call that failed among those that change this world "
       "(mss_world_last_error): the text of the exception it raised. '' before the first failure; a "
       "success leaves it as it was. Calls that only read the world (pick, save) set libmss.last_error().\n\n"
@@ -75,16 +82,25 @@ void init_world_observe(py::class_<World>& world) {
   world.def(
       "energy",
       [](const World& W) {
+        const auto turn = W.reading("energy");
         mss_energy e{};
         check(mss_world_energy(W.get(), &e));
         return e;
       },
       "The kinetic, gravity and spring energies and their total in J (mss_world_energy).");
   world.def(
-      "state_hash", [](const World& W) { return mss_world_hash(W.get()); },
+      "state_hash",
+      [](const World& W) {
+        const auto turn = W.reading("state_hash");
+        return mss_world_hash(W.get());
+      },
       "A 64-bit FNV-1a hash of the whole world (mss_world_hash): equal worlds hash equal.");
   world.def(
-      "inside_walls", [](const World& W) { return mss_world_inside_walls(W.get()) != 0; },
+      "inside_walls",
+      [](const World& W) {
+        const auto turn = W.reading("inside_walls");
+        return mss_world_inside_walls(W.get()) != 0;
+      },
       "True when every particle is inside the walls by at least its radius (always True without walls).");
 }
 

@@ -23,6 +23,7 @@ void init_world_particles(py::class_<World>& world) {
         p.mass = mass;
         p.radius = radius;
         p.nailed = nailed ? 1 : 0;
+        const auto turn = W.writing("add_particle");
         int32_t index = -1;
         check(mss_world_add_particle(W.get(), &p, &index));
         return index;
@@ -38,6 +39,7 @@ Raises BadValueError, CapacityError, StateError (while dragging).)doc");
       "add_particles",
       [](World& W, ArrayLike positions, ArrayLike velocities, ArrayLike mass, ArrayLike radius,
          ArrayLike nailed) -> RangeResult {
+        const auto turn = W.writing("add_particles");
         DoubleArray xy = to_pairs(positions, "positions");
         const int32_t n = batch_size(xy.size() / 2);
         if (n == 0) return RangeResult(make_range(W.particles(), 0));
@@ -87,6 +89,7 @@ Returns the new indices as a range. Raises as add_particle.)doc");
           s.derived_stiffness = false;
           s.stiffness = *stiffness;
         }
+        const auto turn = W.writing("add_spring");
         int32_t index = -1;
         check(mss_world_add_spring(W.get(), &s, &index));
         return index;
@@ -102,6 +105,7 @@ derived stiffness, negative values), CapacityError, StateError (while dragging).
   world.def(
       "add_springs",
       [](World& W, ArrayLike ends, ArrayLike stiffness, ArrayLike rest_length) -> RangeResult {
+        const auto turn = W.writing("add_springs");
         py::array raw = py::array::ensure(ends);
         if (!raw) throw py::type_error("ends must be an (m, 2) array of particle indices");
         if (raw.size() == 0) return RangeResult(make_range(W.springs(), 0));
@@ -132,6 +136,7 @@ or m values in m. Returns the new indices as a range. Raises as add_spring.)doc"
       "set_spring",
       [](World& W, Integer s, std::optional<Real> rest_length, std::optional<Real> stiffness) {
         const int32_t index = to_index(s);
+        const auto turn = W.writing("set_spring");
         double rest = 0.0;  // an out-of-range index is reported by the C call below
         if (rest_length) {
           rest = *rest_length;

@@ -32,6 +32,7 @@ void init_world_remove(py::module_& m, py::class_<World>& world) {
   world.def(
       "remove_particle",
       [](World& W, Integer i) {
+        const auto turn = W.writing("remove_particle");
         const int32_t n = W.particles(), springs = W.springs();
         IndexMap particle_map(n), spring_map(springs);
         check(mss_world_remove_particle(W.get(), to_index(i), particle_map.mutable_data(), n,
@@ -51,6 +52,7 @@ the count), StateError (while dragging: the anchor cannot be removed).)doc");
   world.def(
       "remove_spring",
       [](World& W, Integer j) {
+        const auto turn = W.writing("remove_spring");
         const int32_t springs = W.springs();
         IndexMap spring_map(springs);
         check(mss_world_remove_spring(W.get(), to_index(j), spring_map.mutable_data(), springs));

@@ -198,13 +198,19 @@ void init_world_settings(py::class_<World>& world) {
   for (int32_t i = 0; i < mss_setting_count(); ++i) {
     const mss_setting_info* row = mss_setting_at(i);
     const std::string doc = describe(*row, defaults) + ".";
-    py::cpp_function getter([row](const World& W) { return setting_value(W.def(), *row); }, py::is_method(world));
+    py::cpp_function getter(
+        [row](const World& W) {
+          const auto turn = W.reading(row->name);
+          return setting_value(W.def(), *row);
+        },
+        py::is_method(world));
     if (row->fixed) {
       world.def_property_readonly(row->name, getter, doc.c_str());
       continue;
     }
     py::cpp_function setter(
         [row](World& W, py::handle value) {
+          const auto turn = W.writing(row->name);
           mss_world_def d = W.def();
           set_setting(d, *row, value);
           check(mss_world_set_def(W.get(), &d));
@@ -215,7 +221,10 @@ void init_world_settings(py::class_<World>& world) {
 
   world.def(
       "set_energy_guard",
-      [](World& W, bool on, Real factor) { check(mss_world_set_energy_guard(W.get(), on, factor)); },
+      [](World& W, bool on, Real factor) {
+        const auto turn = W.writing("set_energy_guard");
+        check(mss_world_set_energy_guard(W.get(), on, factor));
+      },
       py::arg("on") = true, py::arg("factor") = MSS_ENERGY_GUARD_DEFAULT_FACTOR,
       "Turn the energy guard on or off (mss_world_set_energy_guard). When on, a step is undone and raises "
       "UnstableError when the energy the scene holds above its lowest reachable gravity potential (kinetic + "

@@ -27,23 +27,28 @@ py::array view(py::handle self, const T* data, py::ssize_t rows, py::ssize_t col
   return std::move(a);
 }
 
-// Assigning to a writable view attribute writes in place (numpy broadcasting).
-void assign(py::object view_array, py::handle value) { view_array[py::ellipsis()] = value; }
-
 // numpy's bool is one byte: the C flag arrays are viewed as bool.
 static_assert(sizeof(bool) == sizeof(uint8_t), "numpy bool is one byte");
 const bool* as_bool(const uint8_t* flags) { return reinterpret_cast<const bool*>(flags); }
 
 // A writable view of a particle array: `data` gives its C pointer.
+// Assigning to the attribute writes in place (numpy broadcasting), in the
+// world's turn, so never inside a step.
 template <typename Data>
 void particle_view(py::class_<World>& world, const char* name, Data data, py::ssize_t cols, const char* doc) {
   world.def_property(
       name,
-      [data, cols](py::object self) {
+      [name, data, cols](py::object self) {
         World& W = world_of(self);
+        const auto turn = W.reading(name);
         return view(self, data(W.get()), W.particles(), cols, true);
       },
-      [name](py::object self, py::handle value) { assign(self.attr(name), value); }, doc);
+      [name, data, cols](py::object self, py::handle value) {
+        World& W = world_of(self);
+        const auto turn = W.writing(name);
+        view(self, data(W.get()), W.particles(), cols, true)[py::ellipsis()] = value;
+      },
+      doc);
 }
 
 // A read-only view of a spring array.
@@ -51,8 +56,9 @@ template <typename Data>
 void spring_view(py::class_<World>& world, const char* name, Data data, py::ssize_t cols, const char* doc) {
   world.def_property_readonly(
       name,
-      [data, cols](py::object self) {
+      [name, data, cols](py::object self) {
         World& W = world_of(self);
+        const auto turn = W.reading(name);
         return view(self, data(W.get()), W.springs(), cols, false);
       },
       doc);
@@ -62,10 +68,27 @@ void spring_view(py::class_<World>& world, const char* name, Data data, py::ssiz
 
 void init_world_state(py::class_<World>& world) {
   // -- counts and capacities
-  world.def_property_readonly("particle_count", &World::particles, "Number of particles (mss_world_particle_count).")
-      .def_property_readonly("spring_count", &World::springs, "Number of springs (mss_world_spring_count).")
+  world
       .def_property_readonly(
-          "capacity", [](const World& W) { return mss_world_particle_capacity(W.get()); },
+          "particle_count",
+          [](const World& W) {
+            const auto turn = W.reading("particle_count");
+            return W.particles();
+          },
+          "Number of particles (mss_world_particle_count).")
+      .def_property_readonly(
+          "spring_count",
+          [](const World& W) {
+            const auto turn = W.reading("spring_count");
+            return W.springs();
+          },
+          "Number of springs (mss_world_spring_count).")
+      .def_property_readonly(
+          "capacity",
+          [](const World& W) {
+            const auto turn = W.reading("capacity");
+            return mss_world_particle_capacity(W.get());
+          },
           "Particles the world can hold: the particle_capacity setting, by its short name.");
 
   // -- state views (writable): no copy; assigning writes in place

@@ -43,7 +43,7 @@ void step_checking_signals(World& W, F&& call) {
   PendingSignal pending;
   const long long work = static_cast<long long>(W.particles()) + W.springs() + 1;
   const auto every = static_cast<int32_t>(std::max<long long>(MSS_WAVE_SUBSTEPS, kInterruptWork / work));
-  const mss_result r = W.without_gil([&] {
+  const mss_result r = without_gil([&] {
     mss_result set = mss_world_set_interrupt(W.get(), check_signals, &pending, every);
     if (set != MSS_OK) return set;
     const mss_result stepped = call();
@@ -64,6 +64,7 @@ void init_world_step(py::module_& m, py::class_<World>& world) {
   world.def(
       "step",
       [](World& W, Real dt, SubstepsArg substeps, Real safety, Integer max_substeps) -> long long {
+        const auto turn = W.writing("step");
         PyObject* obj = substeps.ptr();
         if (substeps.is_none()) {
           // the world's own settings (mss_world_step_frame), with this call's safety and cap
@@ -104,9 +105,11 @@ sub-steps, or "auto" when `auto_substeps` is on (mss_world_step_frame), so a
 scene file reopens stepping as it was saved. substeps="auto" picks the fewest n <= max_substeps with dt / n <= safety *
 max_stable_dt() (mss_world_step_auto).
 The GIL is released while the C library steps: other Python threads run
-meanwhile (a step takes turns with the other steps and file calls on its
-world, while saves of one world run at once; do not change a world from
-another thread while it steps). One call does at most
+meanwhile, and a call on this world from one of them waits for the step to
+end (every call on a World takes its turn: docs/python.md). Writes through
+the numpy views are not calls and do not wait: make them between steps.
+A signal handler that calls into this world while it steps gets StateError
+(MSS_ERR_BUSY) naming both calls. One call does at most
 libmss.MAX_SUBSTEPS sub-steps (C's MSS_MAX_SUBSTEPS): call again for more. Ctrl+C (any
 signal handler that raises) is honoured within a few milliseconds: the step
 stops after its last whole sub-step, the world keeps that state (as if the
@@ -127,12 +130,17 @@ Traceback (most recent call last):
 libmss.BadValueError: dt must be finite and > 0, and substeps from 1 to MSS_MAX_SUBSTEPS (dt 0.016666666666666666, substeps 1000001; MSS_MAX_SUBSTEPS is 1000000))doc");
 
   world.def(
-      "max_stable_dt", [](const World& W) { return mss_world_max_stable_dt(W.get()); },
+      "max_stable_dt",
+      [](const World& W) {
+        const auto turn = W.reading("max_stable_dt");
+        return mss_world_max_stable_dt(W.get());
+      },
       "The largest stable sub-step in s for the current scene and integrator (mss_world_max_stable_dt), from "
       "the Gershgorin bound on omega_max with damping; inf when nothing limits the step.");
   world.def(
       "solver_info",
       [](const World& W) {
+        const auto turn = W.reading("solver_info");
         mss_solver_info info{};
         check(mss_world_solver_info(W.get(), &info));
         return info;
@@ -143,6 +151,7 @@ libmss.BadValueError: dt must be finite and > 0, and substeps from 1 to MSS_MAX_
   world.def(
       "auto_info",
       [](const World& W) {
+        const auto turn = W.reading("auto_info");
         mss_auto_info info{};
         check(mss_world_auto_info(W.get(), &info));
         return info;
@@ -153,7 +162,11 @@ libmss.BadValueError: dt must be finite and > 0, and substeps from 1 to MSS_MAX_
       "substeps (what the frame used; 0 if it ended UNSTABLE) and energy_ratio (the scene's energy above its "
       "lowest gravity potential after the frame over before it).");
   world.def(
-      "omega_max", [](const World& W) { return mss_world_omega_max(W.get()); },
+      "omega_max",
+      [](const World& W) {
+        const auto turn = W.reading("omega_max");
+        return mss_world_omega_max(W.get());
+      },
       "The Gershgorin bound on the highest angular frequency in rad/s (mss_world_omega_max); 0 without springs.");
 
   // Benchmark aid (bench/python_overhead.py): the same step called `count`
@@ -161,6 +174,7 @@ libmss.BadValueError: dt must be finite and > 0, and substeps from 1 to MSS_MAX_
   m.def(
       "_step_loop",
       [](World& W, double dt, int32_t substeps, long long count) {
+        const auto turn = W.writing("_step_loop");
         for (long long k = 0; k < count; ++k) check(mss_world_step(W.get(), dt, substeps));
       },
       py::arg("world"), py::arg("dt"), py::arg("substeps"), py::arg("count"),

@@ -86,7 +86,8 @@ typedef enum mss_result_kind {
   X(MSS_ERR_NO_REDO,       25, MSS_KIND_STATE, "there is no undone edit to redo: a new edit clears the redo steps") \
   X(MSS_ERR_HISTORY_BOUND, 26, MSS_KIND_STATE, "the scene is too large for the edit history's memory bound; raise it with mss_world_set_history_limits") \
   X(MSS_ERR_NOT_CONVERGED, 27, MSS_KIND_UNSTABLE, "the implicit solver did not converge within its iteration cap; the state before the step was restored: use more sub-steps") \
-  X(MSS_ERR_INTERRUPTED,   28, MSS_KIND_ERROR, "the step was interrupted by its interrupt callback; the world holds the state of the last whole sub-step")
+  X(MSS_ERR_INTERRUPTED,   28, MSS_KIND_ERROR, "the step was interrupted by its interrupt callback; the world holds the state of the last whole sub-step") \
+  X(MSS_ERR_BUSY,          29, MSS_KIND_STATE, "the world is in the middle of another call made on this thread (a signal handler or callback run by that call); call it after that call returns")
 
 typedef enum mss_result {
 #define MSS_RESULT_ENUM_(name, value, kind, text) name = value,
