@@ -117,7 +117,13 @@ std::string to_path(py::handle path) {
     if (!e.matches(PyExc_TypeError)) throw;
     throw py::type_error("path must be a str, bytes or os.PathLike");
   }
-  return fs.cast<std::string>();
+  std::string bytes = fs.cast<std::string>();
+  // C would stop at a NUL and use a shorter name (Python's own file functions refuse it too)
+  if (bytes.find('\0') != std::string::npos) {
+    throw py::value_error("path " + py::repr(path).cast<std::string>() +
+                          " holds a NUL character, which no file name may contain; nothing was read or written");
+  }
+  return bytes;
 }
 
 }  // namespace mss_py

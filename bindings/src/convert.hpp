@@ -55,7 +55,8 @@ int32_t batch_size(py::ssize_t n);
 
 py::object make_range(int32_t first, int32_t n);
 
-// A str, bytes or os.PathLike as the C library's path (the file system's bytes).
+// A str, bytes or os.PathLike as the C library's path (the file system's
+// bytes); ValueError naming it when it holds a NUL.
 std::string to_path(py::handle path);
 
 }  // namespace mss_py

@@ -58,7 +58,11 @@ back bit for bit. The text goes to a temporary file of its own beside `path`
 first (PATH.tmp.XXXXXX, created exclusively, synced) and is renamed over it,
 so a crash or a second saver never leaves a torn file (docs/scene-format.md). During a drag the
 temporary anchor is left out. Raises BadValueError when a state array holds an
-invalid value (nothing written), SceneFileError when the file cannot be written.)doc");
+invalid value, or one the settings cannot simulate (a weight m g that overflows,
+a radius that does not fit the walls): the file would not load, so nothing is
+written. SceneFileError when the file cannot be written or `path` is not a
+regular file (a device, a FIFO, a socket, a directory: left as it is);
+ValueError for a path holding a NUL.)doc");
   world.def(
       "scene_text",
       [](const World& W) {

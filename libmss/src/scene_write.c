@@ -123,8 +123,11 @@ static void mss__put_settings(mss__out* o, const mss_world_def* d) {
 }
 
 /* Checks what the user may have written through the state arrays: a file
- * the loader would refuse is never written. */
+ * the loader would refuse is never written. The loader's rules for a
+ * particle (each value's own range, then what the world's settings can
+ * simulate: mss__limits_of), worded for a save, with the value refused. */
 static mss_result mss__check_saveable(const mss_world* w, int32_t n, char* err, size_t err_size) {
+  const mss__limits l = mss__limits_of(&w->s.def);
   int32_t i;
   if (w->s.def.particle_capacity > MSS_SCENE_MAX_CAPACITY || w->s.def.spring_capacity > MSS_SCENE_MAX_CAPACITY) {
     mss__set_err(err, err_size,
@@ -134,19 +137,28 @@ static mss_result mss__check_saveable(const mss_world* w, int32_t n, char* err, 
     return mss__refuse(NULL, MSS_ERR_BAD_VALUE, NULL);
   }
   for (i = 0; i < n; ++i) {
-    const char* what = NULL;
+    const double m = w->s.mass[i], r = w->s.radius[i];
+    char what[160] = "", a[32], b[32];
     if (!mss__finite(w->s.x[2 * i]) || !mss__finite(w->s.x[2 * i + 1])) {
-      what = "its position is not finite";
+      snprintf(what, sizeof what, "its position (%s, %s) is not finite", MSS__NUM(a, w->s.x[2 * i]),
+               MSS__NUM(b, w->s.x[2 * i + 1]));
     } else if (!mss__finite(w->s.v[2 * i]) || !mss__finite(w->s.v[2 * i + 1])) {
-      what = "its velocity is not finite";
-    } else if (!mss__mass_ok(w->s.mass[i])) {
-      what = "its mass is not > 0 with a finite inverse";
-    } else if (!mss__finite(w->s.radius[i]) || w->s.radius[i] < 0.0) {
-      what = "its radius is not >= 0";
+      snprintf(what, sizeof what, "its velocity (%s, %s) is not finite", MSS__NUM(a, w->s.v[2 * i]),
+               MSS__NUM(b, w->s.v[2 * i + 1]));
+    } else if (!mss__mass_ok(m)) {
+      snprintf(what, sizeof what, "its mass %s is not > 0 with a finite inverse", MSS__NUM(a, m));
+    } else if (!mss__finite(r) || r < 0.0) {
+      snprintf(what, sizeof what, "its radius %s is not >= 0", MSS__NUM(a, r));
     } else if (w->s.nailed[i] > 1) {
-      what = "its nailed flag is not 0 or 1";
+      snprintf(what, sizeof what, "its nailed flag %d is not 0 or 1", (int)w->s.nailed[i]);
+    } else if (!mss__weight_ok(&l, m)) {
+      snprintf(what, sizeof what, "its mass %s: its weight m g overflows at gravity %s", MSS__NUM(a, m),
+               MSS__NUM(b, l.gmax));
+    } else if (!mss__radius_fits(&l, r)) {
+      snprintf(what, sizeof what, "its radius %s: 2 (r + contact_epsilon) must be below the box's smaller side %s",
+               MSS__NUM(a, r), MSS__NUM(b, l.room + 2.0 * w->s.def.contact_epsilon));
     }
-    if (what) {
+    if (what[0] != '\0') {
       mss__set_err(err, err_size,
                    "cannot save: particle %ld is invalid (%s; was it written through a state array?); nothing "
                    "was written",
@@ -283,6 +295,16 @@ static bool mss__dir_of(const char* path, char* buf, size_t size) {
 #define MSS__TMP_SUFFIX ".tmp.XXXXXX" /* mkstemp's template, after the target's name */
 #define MSS__STALE_TMP_S 60           /* a temporary file unchanged this long, unlocked, is a dead save's */
 
+/* What a file that is not a regular one is, for a message. */
+static const char* mss__file_kind(mode_t m) {
+  if (S_ISDIR(m)) return "a directory";
+  if (S_ISCHR(m)) return "a character device";
+  if (S_ISBLK(m)) return "a block device";
+  if (S_ISFIFO(m)) return "a FIFO";
+  if (S_ISSOCK(m)) return "a socket";
+  return "a special file";
+}
+
 /* Whole-file write lock on fd, or false when another process holds one. */
 static bool mss__lock(int fd) {
   struct flock l;
@@ -292,13 +314,30 @@ static bool mss__lock(int fd) {
   return fcntl(fd, F_SETLK, &l) == 0;
 }
 
-/* Removes the temporary files of dead saves of `path`: PATH.tmp.XXXXXX,
- * regular files (never a link), unchanged for MSS__STALE_TMP_S and not
- * locked by a live saver. Best effort: a file that cannot be examined stays. */
-static void mss__sweep_dead_saves(const char* path, const char* dirname) {
+/* The target's file name (after the last '/') and how many of its bytes
+ * the temporary file's name keeps: all, unless NAME.tmp.XXXXXX would be
+ * longer than the directory's name limit (pathconf, 255 where it says
+ * nothing), when the name is cut so that the temporary name fits: a name
+ * that fits the file system saves, however long. */
+static const char* mss__tmp_base(const char* path, const char* dirname, size_t* keep) {
   const char* slash = strrchr(path, '/');
   const char* base = slash ? slash + 1 : path;
-  const size_t blen = strlen(base), nlen = blen + sizeof MSS__TMP_SUFFIX - 1;
+  const size_t suffix = sizeof MSS__TMP_SUFFIX - 1;
+  long name_max = pathconf(dirname, _PC_NAME_MAX);
+  if (name_max <= 0) name_max = 255;
+  *keep = strlen(base);
+  if (*keep + suffix > (size_t)name_max && (size_t)name_max > suffix) *keep = (size_t)name_max - suffix;
+  return base;
+}
+
+/* Removes the temporary files of dead saves of `path`: PATH.tmp.XXXXXX (its
+ * name cut as mss__tmp_base cuts it), regular files (never a link),
+ * unchanged for MSS__STALE_TMP_S and not locked by a live saver. Best
+ * effort: a file that cannot be examined stays. */
+static void mss__sweep_dead_saves(const char* path, const char* dirname) {
+  size_t blen = 0;
+  const char* base = mss__tmp_base(path, dirname, &blen);
+  const size_t nlen = blen + sizeof MSS__TMP_SUFFIX - 1;
   const time_t now = time(NULL);
   DIR* d = opendir(dirname);
   struct dirent* e;
@@ -325,17 +364,31 @@ static mss_result mss__save_file(const mss_world* w, const char* path, char* err
   mss__out o;
   mss_result r;
   char* tmp;
-  size_t plen;
+  size_t plen, keep = 0;
   struct stat st;
   mode_t mode;
   FILE* f;
   int fd, dir;
   char dirname[4096];
+  bool have_dir;
   r = mss__save_checks(w, path, err, err_size);
   if (r != MSS_OK) return r;
-  plen = strlen(path);
-  /* the target keeps its permissions; a new one gets the usual ones */
-  mode = stat(path, &st) == 0 ? (st.st_mode & 07777) : mss__new_file_mode();
+  have_dir = mss__dir_of(path, dirname, sizeof dirname);
+  /* PATH.tmp.XXXXXX, the name cut to fit */
+  plen = (size_t)(mss__tmp_base(path, have_dir ? dirname : ".", &keep) - path) + keep;
+  /* the target keeps its permissions but setuid, setgid and sticky (a scene
+   * is no program); a new one gets the usual ones. A target that is not a
+   * regular file (a device, a FIFO, a socket, a directory) is never replaced. */
+  if (stat(path, &st) == 0) {
+    if (!S_ISREG(st.st_mode)) {
+      mss__set_err(err, err_size, "cannot save %s: it is %s, not a regular file; it was not touched", path,
+                   mss__file_kind(st.st_mode));
+      return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
+    }
+    mode = st.st_mode & 0777;
+  } else {
+    mode = mss__new_file_mode();
+  }
   tmp = malloc(plen + sizeof MSS__TMP_SUFFIX);
   if (!tmp) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   memcpy(tmp, path, plen);
@@ -395,7 +448,7 @@ static mss_result mss__save_file(const mss_world* w, const char* path, char* err
   }
   free(tmp);
   /* the rename itself must reach the disk too */
-  if (mss__dir_of(path, dirname, sizeof dirname)) {
+  if (have_dir) {
     dir = open(dirname, O_RDONLY);
     if (dir >= 0) {
       fsync(dir);

@@ -7,6 +7,7 @@
 #include <errno.h>
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <stdlib.h>
@@ -620,6 +621,101 @@ static void a_failed_save_leaves_the_old_file_intact(void** state) {
   mss_world_destroy(w);
 }
 
+/* A state written through the arrays that each value's own range allows but
+ * the world cannot simulate (issue 26: saved, then refused by the loader):
+ * a mass whose weight overflows at the scene's gravity (1e308 x 9.81), a
+ * radius of 1e308, and one of half the box's smaller side (the walls' rule:
+ * 2 (r + contact_epsilon) below that side). Expected: the save and the
+ * scene text refuse with BAD_STATE naming the particle and the value, the file
+ * on disk keeps its bytes; with the value put back, the save loads. */
+static void a_state_the_loader_would_refuse_is_never_saved(void** state) {
+  char err[512];
+  int k;
+  (void)state;
+  for (k = 0; k < 3; ++k) {
+    mss_world* w = mss_test_default_scene();
+    double* a = k == 0 ? mss_world_masses(w) : mss_world_radii(w);
+    const double saved = a[1];
+    size_t need = 0;
+    char* before;
+    char* after;
+    char named[128];
+    mss_world* back = NULL;
+    mss_world_def d = mss_default_world_def();
+    double value = 1e308;
+    MSS_ASSERT_OK(mss_world_get_def(w, &d));
+    assert_true(d.has_walls);
+    if (k == 2) {
+      const double wx = d.walls.xmax - d.walls.xmin, wy = d.walls.ymax - d.walls.ymin;
+      value = 0.5 * (wx < wy ? wx : wy);
+    }
+    snprintf(named, sizeof named, "particle 1 is invalid (its %s %g: ", k == 0 ? "mass" : "radius", value);
+    write_file("limits.mss", "the old file\n");
+    before = read_file("limits.mss", NULL);
+    a[1] = value;
+    EXPECT_REFUSED(w, MSS_ERR_BAD_STATE, mss_world_save(w, "limits.mss", err, sizeof err));
+    assert_non_null(strstr(err, named));
+    assert_non_null(strstr(err, k == 0 ? "its weight m g overflows" : "must be below the box's smaller side"));
+    EXPECT_REFUSED(w, MSS_ERR_BAD_STATE, mss_world_save_text(w, NULL, 0, &need));
+    assert_non_null(strstr(mss_last_error(), named));
+    after = read_file("limits.mss", NULL);
+    assert_string_equal(before, after);
+    free(after);
+    free(before);
+    a[1] = saved;
+    MSS_ASSERT_OK(mss_world_save(w, "limits.mss", err, sizeof err));
+    MSS_ASSERT_OK(mss_world_load("limits.mss", &back, err, sizeof err));
+    mss_world_destroy(back);
+    mss_world_destroy(w);
+  }
+  remove("limits.mss");
+}
+
+/* Where a save may write (issue 26): a file name as long as the file system
+ * takes (NAME_MAX of the directory, 255 here) saves, its temporary name cut
+ * to fit; a target that is not a regular file is refused by name and left as
+ * it was (a FIFO, a directory; as root a rename would replace a device node);
+ * a replaced file keeps its permissions but setuid and setgid. */
+static void a_save_writes_only_regular_files_of_any_name_that_fits(void** state) {
+  mss_world* w = mss_test_default_scene();
+  mss_world* back = NULL;
+  char err[512];
+  char name[512];
+  long name_max = pathconf(".", _PC_NAME_MAX);
+  struct stat st;
+  (void)state;
+  if (name_max <= 0 || name_max >= (long)sizeof name) name_max = 255;
+  memset(name, 'n', (size_t)name_max);
+  name[name_max] = '\0';
+  MSS_ASSERT_OK(mss_world_save(w, name, err, sizeof err));
+  MSS_ASSERT_OK(mss_world_save(w, name, err, sizeof err));
+  MSS_ASSERT_OK(mss_world_load(name, &back, err, sizeof err));
+  assert_int_equal(mss_world_hash(back) != 0, 1);
+  mss_world_destroy(back);
+  assert_int_equal(remove(name), 0);
+  assert_int_not_equal(system("ls nnnnnnnnnn*.tmp.* >/dev/null 2>&1"), 0); /* no temporary file left */
+
+  remove("fifo.mss");
+  assert_int_equal(mkfifo("fifo.mss", 0644), 0);
+  EXPECT_REFUSED(w, MSS_ERR_FILE_IO, mss_world_save(w, "fifo.mss", err, sizeof err));
+  assert_non_null(strstr(err, "cannot save fifo.mss: it is a FIFO, not a regular file; it was not touched"));
+  assert_int_equal(lstat("fifo.mss", &st), 0);
+  assert_true(S_ISFIFO(st.st_mode));
+  remove("fifo.mss");
+  assert_int_equal(system("rm -rf dir.mss && mkdir dir.mss"), 0);
+  EXPECT_REFUSED(w, MSS_ERR_FILE_IO, mss_world_save(w, "dir.mss", err, sizeof err));
+  assert_non_null(strstr(err, "cannot save dir.mss: it is a directory, not a regular file"));
+  assert_int_equal(rmdir("dir.mss"), 0);
+
+  write_file("suid.mss", "old\n");
+  assert_int_equal(chmod("suid.mss", 06750), 0);
+  MSS_ASSERT_OK(mss_world_save(w, "suid.mss", err, sizeof err));
+  assert_int_equal(stat("suid.mss", &st), 0);
+  assert_int_equal(st.st_mode & 07777, 0750);
+  remove("suid.mss");
+  mss_world_destroy(w);
+}
+
 static void save_text_reports_the_length_it_needs(void** state) {
   mss_world* w = mss_test_default_scene();
   char small[16];
@@ -856,6 +952,8 @@ int main(void) {
       cmocka_unit_test(a_missing_file_is_an_io_error_naming_it),
       cmocka_unit_test(a_bad_file_on_disk_names_the_file_and_line),
       cmocka_unit_test(a_failed_save_leaves_the_old_file_intact),
+      cmocka_unit_test(a_state_the_loader_would_refuse_is_never_saved),
+      cmocka_unit_test(a_save_writes_only_regular_files_of_any_name_that_fits),
       cmocka_unit_test(save_text_reports_the_length_it_needs),
       cmocka_unit_test(new_functions_refuse_null_arguments),
   };

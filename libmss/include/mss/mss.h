@@ -524,23 +524,29 @@ MSS_API bool mss_world_inside_walls(const mss_world* w);
  * (err_size bytes, may be NULL with err_size 0) then receives a full sentence
  * such as "scene.mss:12: particle 3: mass -1 must be > 0". */
 #define MSS_SCENE_VERSION 2
-/* Largest capacity a scene file may ask for (particles and springs each). */
-#define MSS_SCENE_MAX_CAPACITY (1 << 24)
+/* Largest capacity a scene file may ask for (particles and springs each):
+ * the settings' own bound, MSS_MAX_CAPACITY, for every version of the file. */
+#define MSS_SCENE_MAX_CAPACITY MSS_MAX_CAPACITY
 /* Longest line a scene file may have, in bytes, without its line break. */
 #define MSS_SCENE_MAX_LINE 4096
 
 /* Writes the scene of `w` (settings, particles, springs; during a drag the
  * anchor and its spring are left out) to `path`. On POSIX systems the text
  * goes to a temporary file of its own beside `path` ("<path>.tmp.XXXXXX",
+ * the name cut to fit the file system's name limit when `path`'s is long;
  * created exclusively, never through a link), which is synced, given the
- * permissions of the file it replaces, renamed over `path`, and the
- * directory synced: a crash, a kill, a full disk or another process saving
- * the same path never leaves a torn file (each published file is whole; the
- * last rename wins). A kill mid-save can leave that temporary file behind.
- * Errors: NULL, BAD_STATE (a value written through a state array is invalid:
- * the file would not load; nothing is written), BAD_VALUE (a capacity over
- * MSS_SCENE_MAX_CAPACITY), FILE_IO (err says what failed and why, from
- * errno), NO_MEMORY. */
+ * permissions of the file it replaces (less setuid, setgid and sticky),
+ * renamed over `path`, and the directory synced: a crash, a kill, a full
+ * disk or another process saving the same path never leaves a torn file
+ * (each published file is whole; the last rename wins). A kill mid-save can
+ * leave that temporary file behind. Errors: NULL, BAD_STATE (a value written
+ * through a state array is invalid, or one the settings cannot simulate: a
+ * weight m g that overflows, a radius that does not fit the walls; the file
+ * would not load, so nothing is written; err names the particle and the
+ * value), BAD_VALUE (a capacity over MSS_SCENE_MAX_CAPACITY), FILE_IO (err
+ * says what failed and why, from errno; a `path` that exists and is not a
+ * regular file, such as a device, a FIFO, a socket or a directory, is
+ * refused and left as it is), NO_MEMORY. */
 MSS_API mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_t err_size);
 
 /* The same text into `buf` (size bytes, NUL-terminated when it fits). The
