@@ -85,7 +85,11 @@ typedef struct mss_walls {
  * MSS_SETTING_ID_<name> is a row's index (mss_setting_at). */
 #define MSS_DEFAULT_GRAVITY {0.0, -9.8}
 #define MSS_DEFAULT_WALLS {-1.0, -1.0, 1.0, 1.0}
-#define MSS_MAX_CAPACITY (INT32_MAX / 4) /* indices are int32, and 2 * capacity must fit too */
+/* The one bound on a world's particle and spring capacities (2^24 each),
+ * for mss_world_create, scene files of every version and Python: indices are
+ * int32 with room to spare, and a world of this capacity reserves (but does
+ * not commit) at most a few GiB, so a tiny file cannot ask for tens of GiB. */
+#define MSS_MAX_CAPACITY (1 << 24)
 #define MSS_THREADS_MAX 256
 #define MSS_MAX_SUBSTEPS 1000000 /* the most sub-steps one call takes (mss_world_step, _step_auto, _step_frame) */
 #define MSS_SETTING_PLAIN 0

@@ -1,0 +1,56 @@
+"""One capacity bound (libmss.SETTINGS' particle_capacity and spring_capacity rows, C's
+MSS_MAX_CAPACITY and MSS_SCENE_MAX_CAPACITY: 2^24 each; docs/scene-format.md): the same for
+World(), scene files of both versions and pickles. Issue 26 found version 2 files and pickles
+taking 536870911 (2^29 - 1), whose spring arrays reserved 42 GiB from a 1.3 KB file. Expected:
+2^24 is taken, 2^24 + 1 and 536870911 are refused naming the value, by every way in."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+import libmss
+
+BOUND = 2**24
+
+
+def rows() -> dict:
+    return {row["name"]: row for row in libmss.SETTINGS}
+
+
+def test_the_settings_table_gives_the_bound() -> None:
+    assert rows()["particle_capacity"]["max"] == BOUND
+    assert rows()["spring_capacity"]["max"] == BOUND
+
+
+@pytest.mark.parametrize("name", ["particle_capacity", "spring_capacity"])
+def test_world_takes_the_bound_and_refuses_above(name) -> None:
+    assert getattr(libmss.World(**{name: BOUND}), name) == BOUND
+    with pytest.raises(libmss.BadValueError, match=f"{BOUND + 1}"):
+        libmss.World(**{name: BOUND + 1})
+
+
+def scene_text_with(name: str, value: int, version: int) -> str:
+    text = libmss.default_scene().scene_text()
+    text = re.sub(r"^checksum .*\n", "", text, flags=re.M)  # a file without its checksum loads (edited by hand)
+    if version == 2:
+        return re.sub(rf"^{name} .*$", f"{name} {value}", text, flags=re.M)
+    text = text.replace("mss-scene 2", "mss-scene 1")
+    text = re.sub(r"^particle_capacity .*\n", "", text, flags=re.M)
+    springs = value if name == "spring_capacity" else 4096
+    particles = value if name == "particle_capacity" else 1024
+    return re.sub(r"^spring_capacity .*$", f"capacity {particles} {springs}", text, flags=re.M)
+
+
+@pytest.mark.parametrize("version", [1, 2])
+@pytest.mark.parametrize("name", ["particle_capacity", "spring_capacity"])
+def test_scene_files_of_every_version_and_pickles_have_the_same_bound(name, version) -> None:
+    assert getattr(libmss.load_text(scene_text_with(name, BOUND, version)), name) == BOUND
+    for value in (BOUND + 1, 536870911):
+        with pytest.raises(libmss.Error, match=f"{value}") as e:
+            libmss.load_text(scene_text_with(name, value, version))
+        assert isinstance(e.value, (libmss.SceneFormatError, libmss.BadValueError))
+        fresh = libmss.World.__new__(libmss.World)  # what pickle.loads does with a World's state
+        with pytest.raises(libmss.Error, match=f"{value}"):
+            fresh.__setstate__((scene_text_with(name, value, version).encode(),))
