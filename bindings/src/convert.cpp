@@ -14,7 +14,14 @@ int32_t to_int32(long long v, mss_result code, const char* what) {
   return static_cast<int32_t>(v);
 }
 
+int32_t to_int32(const Integer& v, mss_result code, const char* what) {
+  if (!v.too_big.empty()) fail(code, std::string(what) + " " + v.too_big + " does not fit in int32");
+  return to_int32(v.value, code, what);
+}
+
 int32_t to_index(long long i) { return to_int32(i, MSS_ERR_BAD_INDEX, "index"); }
+
+int32_t to_index(const Integer& i) { return to_int32(i, MSS_ERR_BAD_INDEX, "index"); }
 
 double to_number(py::handle h, const char* what) {
   const double v = PyFloat_AsDouble(h.ptr());
@@ -77,7 +84,14 @@ mss_integrator to_integrator(py::handle obj) {
   return static_cast<mss_integrator>(to_enum(*mss_setting_at(MSS_SETTING_ID_integrator), obj));
 }
 
+void refuse_complex(py::handle obj, const char* what) {
+  const py::array raw = py::array::ensure(obj);
+  if (raw && raw.dtype().kind() == 'c')
+    throw py::type_error(std::string(what) + " must be real numbers, not complex (" + py::str(raw.dtype()).cast<std::string>() + ")");
+}
+
 std::vector<double> to_column(py::handle obj, py::ssize_t n, const char* what) {
+  refuse_complex(obj, what);
   DoubleArray a = DoubleArray(py::reinterpret_borrow<py::object>(obj));
   std::vector<double> out(static_cast<size_t>(n));
   if (a.ndim() == 0 || (a.ndim() == 1 && a.shape(0) == 1 && n != 1)) {
@@ -91,6 +105,7 @@ std::vector<double> to_column(py::handle obj, py::ssize_t n, const char* what) {
 }
 
 DoubleArray to_pairs(py::handle obj, const char* what) {
+  refuse_complex(obj, what);
   DoubleArray a = DoubleArray(py::reinterpret_borrow<py::object>(obj));
   if (a.size() == 0) return a;
   if (a.ndim() != 2 || a.shape(1) != 2) throw py::value_error(std::string(what) + " must have shape (n, 2)");

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "mss/mss.h"
+#include "typed.hpp"
 
 namespace mss_py {
 
@@ -23,7 +24,9 @@ namespace py = pybind11;
 // its range, the error `code` naming `what` and the value
 // ("index 4294967296 does not fit in int32").
 int32_t to_int32(long long v, mss_result code, const char* what);
+int32_t to_int32(const Integer& v, mss_result code, const char* what);
 int32_t to_index(long long i);
+int32_t to_index(const Integer& i);
 
 // A Python number as a double, or a TypeError naming what it was for (not
 // pybind11's "Unable to cast" RuntimeError).
@@ -44,6 +47,10 @@ mss_integrator to_integrator(py::handle obj);
 py::tuple integrator_names();
 
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// TypeError naming `what` when obj is (or becomes, as numpy reads it) a
+// complex array: numpy would drop the imaginary part with only a warning.
+void refuse_complex(py::handle obj, const char* what);
 
 // A per-item column: a scalar repeated n times, or exactly n values.
 std::vector<double> to_column(py::handle obj, py::ssize_t n, const char* what);

@@ -9,6 +9,8 @@
 
 #include <pybind11/pybind11.h>
 
+#include <climits>
+#include <string>
 #include <utility>
 
 namespace py = pybind11;
@@ -20,8 +22,11 @@ struct Real {
   operator double() const { return value; }  // NOLINT(google-explicit-constructor)
 };
 
+// A whole Python number (an index, a count). One beyond long long keeps its
+// decimal text, so the refusal names the number given (to_int32).
 struct Integer {
   long long value = 0;
+  std::string too_big;  // the number's text when it does not fit in long long
   operator long long() const { return value; }  // NOLINT(google-explicit-constructor)
 };
 
@@ -55,12 +60,34 @@ struct type_caster<mss_py::Real> : renamed_caster<mss_py::Real, double> {
   operator mss_py::Real() { return value; }  // NOLINT(google-explicit-constructor)
 };
 
+// An int or what has __index__ (numpy's integers); a bool, a float or a
+// complex number is no index or count: TypeError naming it (pybind11's own
+// caster took True as 1). Other types fail to load: pybind11's TypeError.
 template <>
-struct type_caster<mss_py::Integer> : renamed_caster<mss_py::Integer, long long> {
+struct type_caster<mss_py::Integer> {
+  bool load(handle src, bool) {
+    PyObject* o = src.ptr();
+    if (PyBool_Check(o) || PyFloat_Check(o) || PyComplex_Check(o)) {
+      throw type_error(std::string("an index or a count must be an int, not ") + Py_TYPE(o)->tp_name + " (" +
+                       repr(src).cast<std::string>() + ")");
+    }
+    if (!PyIndex_Check(o)) return false;
+    object as_int = reinterpret_steal<object>(PyNumber_Index(o));
+    if (!as_int) throw error_already_set();
+    int overflow = 0;
+    const long long v = PyLong_AsLongLongAndOverflow(as_int.ptr(), &overflow);
+    value.value = overflow > 0 ? LLONG_MAX : overflow < 0 ? LLONG_MIN : v;
+    value.too_big = overflow != 0 ? str(as_int).cast<std::string>() : std::string();
+    return true;
+  }
+  static handle cast(const mss_py::Integer& v, return_value_policy, handle) { return PyLong_FromLongLong(v.value); }
   static constexpr auto name = const_name("int");
   template <typename T>
   using cast_op_type = mss_py::Integer;
   operator mss_py::Integer() { return value; }  // NOLINT(google-explicit-constructor)
+
+ protected:
+  mss_py::Integer value;
 };
 
 }  // namespace detail

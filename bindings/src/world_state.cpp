@@ -1,6 +1,8 @@
 // libmss.World: the counts, the capacities and the numpy views of the state.
 #include "world.hpp"
 
+#include "convert.hpp"
+
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -44,6 +46,7 @@ void particle_view(py::class_<World>& world, const char* name, Data data, py::ss
         return view(self, data(W.get()), W.particles(), cols, true);
       },
       [name, data, cols](py::object self, py::handle value) {
+        refuse_complex(value, name);
         World& W = world_of(self);
         const auto turn = W.writing(name);
         view(self, data(W.get()), W.particles(), cols, true)[py::ellipsis()] = value;

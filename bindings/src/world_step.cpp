@@ -87,9 +87,9 @@ void init_world_step(py::module_& m, py::class_<World>& world) {
           return n;
         }
         if (obj == nullptr || (PyUnicode_Check(obj) && substeps.cast<std::string>() == "auto")) {
-          const long long cap = std::min<long long>(max_substeps, std::numeric_limits<int32_t>::max());
+          // the number given, named when it does not fit (not the int32 it was cut to)
+          const int32_t limit = to_int32(max_substeps, MSS_ERR_BAD_VALUE, "max_substeps");
           int32_t used = 0;
-          const auto limit = static_cast<int32_t>(std::max<long long>(cap, -1));
           step_checking_signals(W, [&] { return mss_world_step_auto(W.get(), dt, safety, limit, &used); });
           return used;
         }
