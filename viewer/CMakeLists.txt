@@ -42,6 +42,7 @@ add_executable(mss-viewer
   hud.c
   script.c
   dump.c
+  out_file.c
   scene.c
   parse.c
   panel.cpp

@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "hud.h"
+#include "out_file.h"
 #include "panel.h"
 
 static void put_double(FILE* f, double v) {
@@ -73,7 +74,7 @@ static void put_settings(FILE* f, const mss_world_def* def) {
   fputs("},\n", f);
 }
 
-int dump_state(const app* a, const char* path) {
+int dump_state(const app* a, const char* path, char* err, size_t err_size) {
   mss_world* w = a->world;
   int32_t np = mss_world_particle_count(w);
   int32_t ns = mss_world_spring_count(w);
@@ -86,8 +87,10 @@ int dump_state(const app* a, const char* path) {
   mss_energy e;
   char hud[HUD_LINE_LEN];
   int32_t i;
-  FILE* f = fopen(path, "w");
-  if (!f) return -1;
+  out_file o;
+  FILE* f;
+  if (out_file_open(&o, path, err, err_size) != 0) return -1;
+  f = o.f;
   mss_world_get_def(w, &def);
   if (mss_world_energy(w, &e) != MSS_OK) e.kinetic = e.gravity = e.spring = e.total = NAN;
   hud_status_line(a, hud, sizeof hud);
@@ -190,5 +193,5 @@ int dump_state(const app* a, const char* path) {
   fputs(",\n\"message\": ", f);
   put_string(f, a->message);
   fputs("\n}\n", f);
-  return fclose(f) == 0 ? 0 : -1;
+  return out_file_commit(&o, path, ferror(f), err, err_size);
 }

@@ -7,7 +7,8 @@
 
 #include "app.h"
 
-/* Returns 0 on success, -1 (errno set) when the file cannot be written. */
-int dump_state(const app* a, const char* path);
+/* Writes the dump to `path` through out_file (whole or not at all). Returns
+ * 0, or -1 with err saying why ("PATH: No space left on device"). */
+int dump_state(const app* a, const char* path, char* err, size_t err_size);
 
 #endif

@@ -10,6 +10,7 @@
 #include <SDL_ttf.h>
 
 #include <errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -245,10 +246,10 @@ static int host_after_resize(void* ctx) {
   return new_target(v);
 }
 
-static int host_screenshot(void* ctx, const char* path) {
+static int host_screenshot(void* ctx, const char* path, char* err, size_t err_size) {
   viewer* v = (viewer*)ctx;
   draw_frame(v);
-  return render_save_png(&v->target, path);
+  return render_save_png(&v->target, path, err, err_size);
 }
 
 /* --record: the frame just drawn into the video. A failure (ffmpeg died)
@@ -474,15 +475,16 @@ static int viewer_run(viewer* v, script* s, const options* o, int headless) {
   } else {
     rc = run_live(v, s, o);
   }
-  if (rc == 0 && o->screenshot && host_screenshot(v, o->screenshot) != 0) {
-    fprintf(stderr, "mss-viewer: cannot write screenshot %s: %s\n", o->screenshot, SDL_GetError());
+  if (rc == 0 && o->screenshot && host_screenshot(v, o->screenshot, err, sizeof err) != 0) {
+    fprintf(stderr, "mss-viewer: cannot write screenshot %s\n", err);
     rc = 1;
   }
-  if (rc == 0 && o->dump_state && dump_state(&v->app, o->dump_state) != 0) {
-    fprintf(stderr, "mss-viewer: cannot write state dump %s: %s\n", o->dump_state, strerror(errno));
+  if (rc == 0 && o->dump_state && dump_state(&v->app, o->dump_state, err, sizeof err) != 0) {
+    fprintf(stderr, "mss-viewer: cannot write state dump %s\n", err);
     rc = 1;
   }
-  if (o->record && !v->rec) rc = rc == 130 ? 130 : 1; /* the recording failed on the way (reported) */
+  /* the recording failed on the way (reported): 130 when a stop ended it (a stalled encoder) */
+  if (o->record && !v->rec) rc = rc == 130 || SDL_QuitRequested() ? 130 : 1;
   if (v->rec) {
     /* every way a run ends, SIGINT and SIGTERM too, ends with a complete video */
     int closed = record_close(v->rec, err, sizeof err);
@@ -516,6 +518,9 @@ int main(int argc, char** argv) {
   const char* driver = getenv("SDL_VIDEODRIVER");
 
   SDL_SetMainReady();
+  /* over a file size limit (ulimit -f) a write fails with EFBIG, which the
+   * viewer reports, instead of a SIGXFSZ that kills it mid-file */
+  signal(SIGXFSZ, SIG_IGN);
   rc = parse_args(argc, argv, &o);
   if (rc != 0) return rc > 0 ? 0 : 2;
   headless = o.headless || o.bench_frames > 0 ||

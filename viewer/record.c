@@ -3,6 +3,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
 #include <stdio.h>
@@ -398,6 +399,9 @@ recorder* record_open(const char* path, int width, int height, Uint32 format, ch
   r->pid = spawn(argv, fds[0], -1);
   close(fds[0]);
   r->fd = fds[1];
+  /* never blocked in write(): an encoder that stops reading must not keep
+   * SIGINT / SIGTERM out (write_all waits for it in short polls) */
+  fcntl(r->fd, F_SETFL, fcntl(r->fd, F_GETFL) | O_NONBLOCK);
   if (r->pid < 0) {
     snprintf(err, err_size, "cannot record to %s: cannot start %s: %s", path, ffmpeg, strerror(errno));
     record_abort(r);
@@ -406,13 +410,61 @@ recorder* record_open(const char* path, int width, int height, Uint32 format, ch
   return r;
 }
 
+/* How often a wait for ffmpeg looks for a stop request, and how long
+ * ffmpeg has after one to finish its file. */
+#define RECORD_POLL_MS 50
+#define RECORD_STOP_GRACE_MS 2000
+
+/* SIGINT or SIGTERM arrived (SDL makes them a quit request). */
+static int stop_requested(void) { return SDL_QuitRequested() ? 1 : 0; }
+
+/* Writes n bytes to ffmpeg's pipe (non-blocking), waiting for room in polls
+ * of RECORD_POLL_MS; a stop request while ffmpeg does not read ends the
+ * wait (-1, errno EINTR), so a stalled encoder never keeps the viewer. */
 static int write_all(int fd, const Uint8* p, size_t n) {
   while (n > 0) {
     ssize_t w = write(fd, p, n);
-    if (w < 0 && errno == EINTR) continue;
+    if (w < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) {
+      struct pollfd pfd;
+      pfd.fd = fd;
+      pfd.events = POLLOUT;
+      pfd.revents = 0;
+      if (poll(&pfd, 1, RECORD_POLL_MS) == 0 && stop_requested()) {
+        errno = EINTR;
+        return -1;
+      }
+      continue;
+    }
     if (w <= 0) return -1;
     p += w;
     n -= (size_t)w;
+  }
+  return 0;
+}
+
+/* Waits for ffmpeg to end; after a stop request it has RECORD_STOP_GRACE_MS
+ * more (to write its trailer), then it is killed and the wait fails. */
+static int wait_encoder(pid_t pid, char* msg, size_t size) {
+  long waited_after_stop = -1;
+  for (;;) {
+    siginfo_t info;
+    memset(&info, 0, sizeof info);
+    /* has it ended? (WNOWAIT: wait_child reaps it and reads its status) */
+    if (waitid(P_PID, (id_t)pid, &info, WEXITED | WNOHANG | WNOWAIT) != 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    if (info.si_pid == pid) break;
+    if (waited_after_stop < 0 && stop_requested()) waited_after_stop = 0;
+    if (waited_after_stop >= RECORD_STOP_GRACE_MS) {
+      kill(pid, SIGKILL);
+      wait_child(pid, msg, size);
+      snprintf(msg, size, "ffmpeg did not finish within %d ms of the stop (SIGINT / SIGTERM): killed",
+               RECORD_STOP_GRACE_MS);
+      return -1;
+    }
+    SDL_Delay(RECORD_POLL_MS);
+    if (waited_after_stop >= 0) waited_after_stop += RECORD_POLL_MS;
   }
   return 0;
 }
@@ -454,7 +506,9 @@ int record_frame(recorder* r, SDL_Surface* frame, char* err, size_t err_size) {
   if (SDL_MUSTLOCK(s)) SDL_UnlockSurface(s);
   if (rc != 0) {
     snprintf(err, err_size, "recording to %s: writing frame %ld to ffmpeg: %s", r->target, r->frames + 1,
-             errno == EPIPE ? "ffmpeg stopped reading (broken pipe)" : strerror(errno));
+             errno == EPIPE   ? "ffmpeg stopped reading (broken pipe)"
+             : errno == EINTR ? "stopped (SIGINT / SIGTERM) while ffmpeg was not reading"
+                              : strerror(errno));
     return -1;
   }
   ++r->frames;
@@ -466,7 +520,7 @@ int record_close(recorder* r, char* msg, size_t msg_size) {
   int ok;
   close(r->fd); /* end of input: ffmpeg flushes the encoder and writes the trailer */
   r->fd = -1;
-  ok = wait_child(r->pid, why, sizeof why) == 0;
+  ok = wait_encoder(r->pid, why, sizeof why) == 0 && wait_child(r->pid, why, sizeof why) == 0;
   r->pid = -1;
   if (ok && rename(r->tmp, r->target) != 0) {
     snprintf(why, sizeof why, "cannot rename the finished video onto it: %s", strerror(errno));

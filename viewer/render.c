@@ -2,7 +2,11 @@
 #include "render.h"
 
 #include <SDL_image.h>
+#include <errno.h>
 #include <math.h>
+#include <stdio.h>
+
+#include "out_file.h"
 
 int render_target_resize(render_target* t, const view* v) {
   render_target_free(t);
@@ -230,8 +234,21 @@ void render_world(render_target* t, const app* a) {
   SDL_RenderSetClipRect(r, NULL);
 }
 
-int render_save_png(render_target* t, const char* path) {
+int render_save_png(render_target* t, const char* path, char* err, size_t err_size) {
+  out_file o;
+  SDL_RWops* rw;
+  int failed;
   /* the software renderer batches commands: flush them into the surface */
   SDL_RenderFlush(t->renderer);
-  return IMG_SavePNG(t->surface, path) == 0 ? 0 : -1;
+  if (out_file_open(&o, path, err, err_size) != 0) return -1;
+  errno = 0;
+  rw = SDL_RWFromFP(o.f, SDL_FALSE);
+  failed = !rw || IMG_SavePNG_RW(t->surface, rw, 1) != 0 || ferror(o.f);
+  if (failed && errno == 0) {
+    /* not a write error of the file's: SDL's own words */
+    snprintf(err, err_size, "%s: %s", path, SDL_GetError());
+    out_file_commit(&o, path, 1, NULL, 0);
+    return -1;
+  }
+  return out_file_commit(&o, path, failed, err, err_size);
 }

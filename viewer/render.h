@@ -35,7 +35,8 @@ void render_target_free(render_target* t);
 /* Draws walls, springs and particles (not the HUD) into t->surface. */
 void render_world(render_target* t, const app* a);
 
-/* Writes the surface as PNG. Returns 0 on success. */
-int render_save_png(render_target* t, const char* path);
+/* Writes the surface as PNG through out_file (whole or not at all).
+ * Returns 0, or -1 with err saying why ("PATH: File too large"). */
+int render_save_png(render_target* t, const char* path, char* err, size_t err_size);
 
 #endif

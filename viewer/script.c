@@ -406,6 +406,7 @@ long script_tick(script* s, app* a, const script_host* host, char* err, size_t e
   while (s->next < s->count && !a->quit) {
     cmd* c = &s->cmds[s->next];
     char path[2 * SCRIPT_PATH_MAX + 2];
+    char why[2 * SCRIPT_PATH_MAX + 256];
     int sx = 0, sy = 0;
     long i;
     ++s->next;
@@ -453,15 +454,19 @@ long script_tick(script* s, app* a, const script_host* host, char* err, size_t e
         break;
       case CMD_SCREENSHOT:
         script_out_path(s->out_dir, c->path, path, sizeof path);
-        if (!host->screenshot || host->screenshot(host->ctx, path) != 0) {
-          snprintf(err, err_size, "line %d: cannot write screenshot %s: %s", c->line, path, SDL_GetError());
+        if (!host->screenshot) {
+          snprintf(err, err_size, "line %d: cannot write screenshot %s: no picture to take", c->line, path);
+          return -1;
+        }
+        if (host->screenshot(host->ctx, path, why, sizeof why) != 0) {
+          snprintf(err, err_size, "line %d: cannot write screenshot %s", c->line, why);
           return -1;
         }
         break;
       case CMD_DUMP:
         script_out_path(s->out_dir, c->path, path, sizeof path);
-        if (dump_state(a, path) != 0) {
-          snprintf(err, err_size, "line %d: cannot write state dump %s: %s", c->line, path, strerror(errno));
+        if (dump_state(a, path, why, sizeof why) != 0) {
+          snprintf(err, err_size, "line %d: cannot write state dump %s", c->line, why);
           return -1;
         }
         break;

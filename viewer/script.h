@@ -45,7 +45,7 @@ typedef struct script script;
 typedef struct script_host {
   void* ctx;
   int (*after_resize)(void* ctx);                    /* rebuild the render target; 0 = ok */
-  int (*screenshot)(void* ctx, const char* path);    /* draw and save; 0 = ok */
+  int (*screenshot)(void* ctx, const char* path, char* err, size_t err_size); /* draw and save; 0 = ok, else err says why */
 } script_host;
 
 /* Parses the whole file up front, so a typo fails before anything runs.
