@@ -31,7 +31,7 @@ void TurnLock::read() {
 
 void TurnLock::end_read() {
   std::lock_guard<std::mutex> l(m_);
-  if (--readers_ == 0) cv_.notify_all();
+  if (--readers_ == 0 && waiting_writers_ > 0) cv_.notify_all();
 }
 
 bool TurnLock::try_write() {
@@ -53,7 +53,7 @@ void TurnLock::end_write() {
   std::lock_guard<std::mutex> l(m_);
   writer_ = false;
   if (waiting_readers_ > 0) readers_turn_ = true;
-  cv_.notify_all();
+  if (waiting_readers_ > 0 || waiting_writers_ > 0) cv_.notify_all();
 }
 
 mss_world* World::get() const {
