@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "mss/mss.h"
+#include "typed.hpp"
 
 namespace mss_py {
 
@@ -23,7 +24,9 @@ namespace py = pybind11;
 // its range, the error `code` naming `what` and the value
 // ("index 4294967296 does not fit in int32").
 int32_t to_int32(long long v, mss_result code, const char* what);
+int32_t to_int32(const Integer& v, mss_result code, const char* what);
 int32_t to_index(long long i);
+int32_t to_index(const Integer& i);
 
 // A Python number as a double, or a TypeError naming what it was for (not
 // pybind11's "Unable to cast" RuntimeError).
@@ -45,6 +48,10 @@ py::tuple integrator_names();
 
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
+// TypeError naming `what` when obj is (or becomes, as numpy reads it) a
+// complex array: numpy would drop the imaginary part with only a warning.
+void refuse_complex(py::handle obj, const char* what);
+
 // A per-item column: a scalar repeated n times, or exactly n values.
 std::vector<double> to_column(py::handle obj, py::ssize_t n, const char* what);
 
@@ -55,7 +62,8 @@ int32_t batch_size(py::ssize_t n);
 
 py::object make_range(int32_t first, int32_t n);
 
-// A str, bytes or os.PathLike as the C library's path (the file system's bytes).
+// A str, bytes or os.PathLike as the C library's path (the file system's
+// bytes); ValueError naming it when it holds a NUL.
 std::string to_path(py::handle path);
 
 }  // namespace mss_py
