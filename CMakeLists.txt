@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.22)
 # The version is written once, in libmss/include/mss/base.h
 file(STRINGS ${CMAKE_CURRENT_LIST_DIR}/libmss/include/mss/base.h MSS_VERSION_LINES
@@ -75,10 +76,29 @@ endif()
 
 # The Debian package for C users: `cpack -G DEB` in a build directory makes
 # libmss-dev_<version>_<arch>.deb with what `cmake --install` puts under /usr
-# (headers, the static and the shared library, the CMake package, mss.pc);
+# (headers, the static and the shared library, the CMake package, mss.pc,
+# the copyright file share/doc/libmss-dev/copyright);
 # tests/install/check_deb.sh builds it and the example against it.
-if(MSS_IS_TOP)
+if(MSS_IS_TOP AND NOT MSS_BUILD_PYTHON)
+  # The licence (MIT, LICENSE at the root) as Debian's machine-readable
+  # copyright file (copyright-format 1.0): its text indented, a blank line as " .".
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/LICENSE MSS_LICENSE_TEXT)
+  string(REGEX MATCH "Copyright \\(c\\) ([^\n]*)" MSS_COPYRIGHT_LINE "${MSS_LICENSE_TEXT}")
+  set(MSS_COPYRIGHT_HOLDER "${CMAKE_MATCH_1}")
+  string(REGEX REPLACE "\n+$" "" MSS_LICENSE_BODY "${MSS_LICENSE_TEXT}")
+  string(REPLACE "\n\n" "\n.\n" MSS_LICENSE_BODY "${MSS_LICENSE_BODY}")
+  string(REPLACE "\n" "\n " MSS_LICENSE_BODY "${MSS_LICENSE_BODY}")
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/copyright
+       "Format: https://www.debian.org/doc/packaging-manuals/copyright-format/1.0/\n"
+       "Upstream-Name: libmss\n\n"
+       "Files: *\n"
+       "Copyright: ${MSS_COPYRIGHT_HOLDER}\n"
+       "License: MIT\n ${MSS_LICENSE_BODY}\n")
+  include(GNUInstallDirs)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/copyright DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc/libmss-dev)
+
   set(CPACK_PACKAGE_NAME libmss-dev)
+  set(CPACK_RESOURCE_FILE_LICENSE ${CMAKE_CURRENT_SOURCE_DIR}/LICENSE)
   set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
   set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "small, fast, exact 2D mass-spring simulation library (C development files)")
   set(CPACK_PACKAGE_DESCRIPTION

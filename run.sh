@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The project's commands. Each sets the machine up first (scripts/setup.sh).
 #   ./run.sh main    the viewer on the default scene; with no display it runs
 #                    the demo of the specification's nine items headless and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The C side of the benchmark suite; bench/run.py drives them (./run.sh bench).
 add_executable(mss-bench-grid grid.c)
 target_link_libraries(mss-bench-grid PRIVATE mss::mss)

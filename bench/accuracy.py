@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Work-precision and stability runs for bench/run.py.
 
 Work-precision: three scenes with exact answers (spring, chain, bounce), each

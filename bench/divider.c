@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The spring loop's own floor: every spring of every sub-step needs one
  * float64 square root and one division, len = sqrt(dx^2 + dy^2) and
  * 1 / len (libmss/src/forces.c), both correctly rounded, which is what

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Does libmss let two Python threads work at once? (the GIL benchmark)
 
 Two worlds, the benchmark grid (libmss.benchmark_grid) at 100 x 100 and at

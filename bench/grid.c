@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Throughput of the step on the benchmark grid scene, the scene of
  * docs/benchmarks.md. Its definition is libmss.benchmark_grid
  * (bindings/libmss/_scenes.py, where every parameter is named once); grid()

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """What the stability and accuracy guarantees measure to (docs/physics.md states them; the tests
 in tests/c/test_stability.c and tests/c/test_physics.c hold them): the observed order of each
 integrator on closed-form problems, each integrator's predicted stable step against the true

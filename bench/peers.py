@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The throughput scene and the engines that run it, for bench/run.py.
 
 The scene is the benchmark grid, ``libmss.benchmark_grid`` (its definition, in

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Python call overhead of World.step against the same step called from C++.
 
 Scene: the benchmark grid of docs/benchmarks.md at 10 x 10 (libmss.benchmark_grid(10), defined in

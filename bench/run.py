@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The libmss benchmark suite: runs everything and writes docs/benchmarks.md
 with its plots (docs/img/bench-*.png). Progress goes to stderr.
 

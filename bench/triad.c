@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The machine's own limit: a STREAM-like triad a[i] = b[i] + s c[i] on three
  * float64 arrays, single-threaded. Bandwidth counts 24 bytes per element
  * (two reads and a write, STREAM's convention: the write-allocate read is not

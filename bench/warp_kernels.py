@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The kernels of bench/peers.py's WarpGrid: one semi-implicit Euler sub-step of
 the benchmark grid in NVIDIA Warp, float64. Imported only when warp-lang is
 installed. (Kept apart from peers.py because Warp reads the kernels'

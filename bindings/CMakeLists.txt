@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The Python extension libmss._libmss: the C core (mss::mss, static, PIC)
 # wrapped by pybind11. Built by scikit-build-core from the top-level
 # pyproject.toml, which sets SKBUILD and so MSS_BUILD_PYTHON.

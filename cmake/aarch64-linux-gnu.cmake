@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Cross-compiling for arm64 Linux with Debian's cross toolchain
 # (gcc-aarch64-linux-gnu, libc6-dev-arm64-cross; cmocka from the arm64
 # architecture for the tests: scripts/setup.sh test installs them), running

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Builds the example against an installed libmss: cmake -DCMAKE_PREFIX_PATH=<prefix>
 cmake_minimum_required(VERSION 3.22)
 project(mss_example LANGUAGES C)

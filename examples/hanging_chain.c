@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Embedding libmss: the specification's default scene, a short chain held
  * out from a nail, stepped for 10 s at 60 Hz. Prints the positions, the energy and
  * whether every step stayed stable; exits non-zero when one did not. */

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The specification's falling item from Python: the default chain, its nail removed after 1 s,
 recorded for 6 s and drawn with libmss.plot. Writes, into the directory given (default docs/img):
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 set(MSS_SOURCES
   src/names.c
   src/errors.c

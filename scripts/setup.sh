@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Sets up a Debian 12 machine for libmss. Safe to run again: it installs
 # only what is missing.
 #   scripts/setup.sh main   what the viewer builds and runs with (Debian packages)

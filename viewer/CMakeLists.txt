@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # mss-viewer: the SDL2 viewer (MSS_BUILD_VIEWER=ON). Needs SDL2, SDL2_ttf and
 # SDL2_image through pkg-config (Debian: libsdl2-dev libsdl2-ttf-dev
 # libsdl2-image-dev), Dear ImGui for the parameter panel (Debian:

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* app: viewer state and commands (see app.h). */
 #include "app.h"
 

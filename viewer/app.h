@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* app: the viewer's state and every command a key or a click can give.
  *
  * Live input and scripts both end in these functions (through input.c), so

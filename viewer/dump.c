@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* dump: JSON state dump (see dump.h). */
 #include "dump.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* dump: the viewer's state as JSON, for tests and for scripted runs.
  * Doubles are written with 17 significant digits so they read back
  * bit-exactly; a non-finite value (e.g. an infinite stable step) is null.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* hud: heads-up text and help overlay (see hud.h). */
 #include "hud.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* hud: the heads-up text (mode, K, sub-steps, integrator, damping flags,
  * energy, frame time, stability warnings), the status message and the help
  * overlay, drawn with SDL2_ttf over the world picture. */

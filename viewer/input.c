@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* input: SDL events -> app commands (see input.h). */
 #include "input.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* input: the single path from an SDL event to a viewer command.
  *
  * Live events from SDL_PollEvent and scripted events built by script.c both

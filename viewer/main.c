@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* mss-viewer: the SDL2 viewer of libmss.
  *
  * main.c: command line, SDL setup and the frame loop, live or headless.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // panel: the parameter panel with Dear ImGui (see panel.h).
 #include "panel.h"
 

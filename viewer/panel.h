@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* panel: the parameter panel, drawn with Dear ImGui (panel.cpp, C++; the
  * rest of the viewer and libmss stay C).
  *

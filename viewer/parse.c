@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* parse: numbers of the command line and of scripts (see parse.h). */
 #include "parse.h"
 

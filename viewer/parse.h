@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* parse: the numbers of the command line and of scripts, read one way.
  * A whole number or a finite double, the whole string, nothing else (no
  * trailing text, no overflow, no nan or inf). */

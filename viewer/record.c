@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* record: raw frames through a pipe into an ffmpeg child (record.h). */
 #include "record.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* record: a viewer run as a video file, encoded by ffmpeg.
  *
  * ffmpeg runs as a child process (spawned directly, no shell) reading raw

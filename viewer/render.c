@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* render: walls, springs and particles into a render target's software surface. */
 #include "render.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* render: the picture of the world, drawn with SDL's software renderer into
  * the SDL_Surface of a render target (main.c owns it; the app holds no SDL
  * handle). One code path for live and headless runs:

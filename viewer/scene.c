@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* scene: builders for the viewer's scenes (public libmss API only).
  *
  * The default chain is libmss's mss_world_add_default_chain(), chosen so the specification's story holds with the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* scene: the scenes the viewer can open, built through the public libmss API
  * only (no SDL), so a test or a benchmark can build exactly the same world. */
 #ifndef MSS_VIEWER_SCENE_H

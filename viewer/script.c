@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* script: parse and replay timed input (format in script.h, docs/viewer.md). */
 #include "script.h"
 

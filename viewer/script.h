@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* script: timed input for headless and reproducible runs.
  *
  * A script is a text file of commands, one a line ('#' starts a comment),

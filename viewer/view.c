@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* view: the window's rooms and the screen <-> world map (see view.h). */
 #include "view.h"
 

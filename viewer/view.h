@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* view: the one place where screen pixels and world metres meet.
  *
  * The window is cut into rooms that never overlap: the HUD's strip at the

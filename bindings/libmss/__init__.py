@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """libmss: a small, fast, exact 2D mass-spring simulation library (Python bindings).
 
 The C core is compiled into the private extension ``libmss._libmss``; this

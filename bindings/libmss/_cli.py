@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The ``python -m libmss`` report: the default scene run headless."""
 
 from __future__ import annotations

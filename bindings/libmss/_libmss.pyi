@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Type stubs of the compiled core libmss._libmss (see its docstrings for the physics)."""
 
 import os

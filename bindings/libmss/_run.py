@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """World.run: step a world for many frames and record what it did, as numpy arrays.
 
 The recording is taken between frames from the world's own views (no copy of the scene is

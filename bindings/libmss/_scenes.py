@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Ready-made scenes: a chain, a rope, a cloth grid, the default scene and
 the benchmark grid.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Translate a libmss scene into Box2D v3 (pyb2d3), the behavioural reference.
 
 An optional module: it needs pyb2d3 (``pip install pyb2d3``), which libmss

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Plots of libmss worlds and recordings with matplotlib (the libmss[plot] extra).
 
     import libmss, libmss.plot

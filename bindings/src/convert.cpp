@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Conversions from Python arguments to the C library's values (convert.hpp).
 #include "convert.hpp"
 

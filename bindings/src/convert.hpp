@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Conversions from Python arguments to the C library's values: indices,
 // numbers, vectors, walls, integrator names, per-item columns and paths. A bad
 // argument raises TypeError or ValueError naming it, or an MssError.

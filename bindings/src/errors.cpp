@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The libmss exception classes and the translator from MssError to them.
 #include "errors.hpp"
 #include "typed.hpp"

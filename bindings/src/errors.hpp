@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Errors: every C status code other than MSS_OK travels as an MssError to the
 // exception translator, which raises the libmss exception for the code with
 // the C library's message of the failed call (mss_last_error: the code's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The reports a world gives of its last step and of its edit history
 // (mss_solver_info, mss_auto_info, mss_history_info) as classes with typed,
 // read-only fields. Indexing one by a field's name, as the dicts of 0.2 were,

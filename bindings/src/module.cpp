@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libmss._libmss: the pybind11 wrapper of the libmss C core.
 //
 // One C++ class (World) owns one mss_world*. State arrays are exposed as numpy

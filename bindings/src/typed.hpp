@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Argument types whose signature reads as Python users write it: pybind11
 // renders a double argument "typing.SupportsFloat | typing.SupportsIndex" and
 // an integer one "typing.SupportsInt | typing.SupportsIndex" (what its

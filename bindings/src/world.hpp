@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The World class: one C++ object owning one mss_world*, and the functions
 // that bind its Python methods and properties, one file per concept.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libmss.World: picking particles and springs, nails, dragging, backup / restore_backup, the default
 // chain and restore_initial.
 #include "world.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Scene files (docs/scene-format.md): libmss.World.save, scene_text and load_into, libmss.load and load_text.
 #include "world.hpp"
 

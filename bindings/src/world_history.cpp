@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libmss.World: the edit history (undo, redo, its limits and its state).
 #include "world.hpp"
 

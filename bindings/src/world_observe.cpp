@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libmss.Energy and the observing side of libmss.World: repr, energy, hash, inside_walls.
 #include "world.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libmss.World: adding particles and springs, one or many at a time, and changing a spring.
 #include "world.hpp"
 

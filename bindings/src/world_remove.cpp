@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libmss.World: removing particles and springs (the index rule of mss.h,
 // "Removing"), and libmss.ParticleRemoval, the result of remove_particle.
 #include "world.hpp"

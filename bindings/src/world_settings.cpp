@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libmss.World: the constructor and one property per setting, all made from
 // the C library's settings table (MSS_SETTINGS_TABLE, read through
 // mss_setting_at): a new row of the table is a new keyword and property here

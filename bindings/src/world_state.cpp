@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libmss.World: the counts, the capacities and the numpy views of the state.
 #include "world.hpp"
 

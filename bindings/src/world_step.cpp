@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libmss.World: stepping, the stable step bound, and the benchmarks' step loop.
 #include "world.hpp"
 

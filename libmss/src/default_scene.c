@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The specification's default scene, defined once for C, Python and the
  * viewer: a short chain held out horizontally from a nail. Why these numbers
  * (course values m = 0.01 kg, r = 0.02 m, k = K / l, h = 1/60/N):

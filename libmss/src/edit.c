@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Editing: picking, nails, and the specification's drag. */
 #include <math.h>
 #include "world_internal.h"

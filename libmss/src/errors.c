@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Error messages: the one place a refusal is worded and stored. Every
  * `return MSS_ERR_...` of the library goes through mss__refuse (or a helper
  * below that calls it), which writes "<the code's sentence> (<what was

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The refusals (errors.c): every failed call's message. Private; not installed. */
 #ifndef MSS_ERRORS_H
 #define MSS_ERRORS_H

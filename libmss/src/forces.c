@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Forces: gravity, point damping, Hooke springs and damped springs. The hot
  * loop of the library. The force on particle i is its external force
  * m_i g - c_p v_i, then the force of each of its springs added in spring

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The force passes (forces.c) and the threads of a step (parallel.c); included by world_internal.h after the world's layout, which mss__external_of reads. Private; not installed. */
 #ifndef MSS_FORCES_H
 #define MSS_FORCES_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The floating-point modes a step runs under, whatever the caller's: round
  * to nearest and every exception masked, and, with the setting
  * flush_subnormals (on by default), subnormal numbers flushed to zero

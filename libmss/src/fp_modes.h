@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The floating-point modes of a step (fp_modes.c). */
 #ifndef MSS_FP_MODES_H
 #define MSS_FP_MODES_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The energy guard: the energy a scene holds above the lowest gravity
  * potential it can reach, and the reference a step compares it with. */
 #include <math.h>

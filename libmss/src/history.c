@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Edit history: undo / redo of edits by whole-scene snapshots.
  *
  * Why whole snapshots and not deltas: one restore path for every kind of

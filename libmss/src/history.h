@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The edit history (history.c). Private; not installed. */
 #ifndef MSS_HISTORY_H
 #define MSS_HISTORY_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Implicit (backward) Euler, after Baraff and Witkin (1998): one Newton step
  *   (M - h C - h^2 K) dv = h (f0 + h K v0),   v1 = v0 + dv,   x1 = x0 + h v1,
  * with K = df/dx and C = df/dv from the springs (and -c_p I from point

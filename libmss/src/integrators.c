@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The explicit integrators' sub-steps: explicit Euler, velocity Verlet and
  * RK4 (semi-implicit Euler is semi_implicit.c, implicit Euler implicit.c). */
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The hot kernels, written once over the vector type of simd.h and compiled
  * once per target (libmss/CMakeLists.txt: MSS__SIMD_TARGET, and
  * MSS__SIMD_SUFFIX for the name of the target's table). Each option of a

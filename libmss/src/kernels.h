@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The hot kernels: the spring forces, the state check and the semi-implicit
  * integration, each written once (kernels.c) over the vector type of
  * simd.h and compiled once per target; a table of each target's kernels,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The choice of the kernels' target (kernels.h): the widest this build has
  * and this CPU runs, unless a test chose another. The build says which
  * targets it compiled (MSS__KERNELS_<TARGET>, libmss/CMakeLists.txt). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* What a world can simulate: the checks of values and the limits of a settings (particle.c, spring.c, world.c). Private; not installed. */
 #ifndef MSS_LIMITS_H
 #define MSS_LIMITS_H

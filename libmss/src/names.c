@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Names: status codes (from the table in base.h), integrators, the version. */
 #include <stdio.h>
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Observing a world: energies and a hash of the whole state. */
 #include <math.h>
 #include <string.h>

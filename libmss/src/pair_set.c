@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* An open-addressing hash set of unordered particle pairs, so that refusing
  * a duplicate spring costs O(1) even for a million springs. Its table grows
  * with the springs a world holds (reserve, before an edit changes anything)

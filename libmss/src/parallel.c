@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The threads of a step: how many a step uses (pool.c), and the force
  * evaluation on them by the plan (plan.c), which gives the same sums on any
  * count, so the thread count never changes a result. */

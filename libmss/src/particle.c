@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Particles: adding them, and the flat state arrays. */
 #include <string.h>
 #include "world_internal.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The plan of the force passes: how a step's springs are cut into parts, one
  * per thread, and into blocks within each part, and where each spring's
  * force goes. Rebuilt, O(n + m), at the first step after the springs or the

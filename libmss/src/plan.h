@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The plan of the force passes (plan.c). Private; not installed. */
 #ifndef MSS_PLAN_H
 #define MSS_PLAN_H

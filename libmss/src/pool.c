@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* A world's worker threads (pool.h): created once, when a step first runs on
  * more than one thread, and kept until the world is destroyed; each run hands
  * the same task to every thread, part by part, and returns when all parts

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* A world's worker threads (pool.c). Private, not installed. */
 #ifndef MSS_POOL_H
 #define MSS_POOL_H

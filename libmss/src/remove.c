@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Removing particles and springs: the arrays compacted in place, what stays
  * keeping its order (the index rule of mss.h, "Removing"). Each removal is
  * one edit; O(n + m), no allocation. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The scene type (world_internal.h): one allocation holding every particle
  * and spring array, and its copy, equality and hash, written once for the
  * world, the initial scene, the history and the scene reader. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The scene type (scene.c), its settings (settings.c, names.c), the pair set of its springs (pair_set.c), the spring helpers (spring.c) and a world's change of scene (world.c). Private; not installed. */
 #ifndef MSS_SCENE_H
 #define MSS_SCENE_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private to the scene files (scene_write.c, scene_read.c): the text
  * conventions both sides share. Not installed. */
 #ifndef MSS_SCENE_FILE_H

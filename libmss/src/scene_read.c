@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Scene files, reading (docs/scene-format.md). Only the C library: stdio,
  * strtod.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Scene files, writing: the text of a scene (docs/scene-format.md), into a
  * caller's buffer or a file published atomically. On POSIX systems a save
  * writes a temporary file of its own (mkstemp: a fresh name, created

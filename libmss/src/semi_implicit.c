@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Semi-implicit Euler: the integration of each block's completed particles
  * behind its springs, on the step's threads, and the waves of sub-steps on
  * one thread. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The world's settings, driven by MSS_SETTINGS_TABLE (types.h): the
  * defaults, the range checks, equality and hash, and generic access by row. */
 #include <math.h>

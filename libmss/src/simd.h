@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The one vector type of the hot loops: a float64 vector of MSS_W lanes,
  * its masks, and the few data movements the loops need, for one target,
  * chosen by MSS__SIMD_TARGET when kernels.c is compiled (libmss/CMakeLists.txt

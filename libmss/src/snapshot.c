@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Backup / restore of positions and velocities, and the initial scene. */
 #include <string.h>
 #include "world_internal.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Springs: adding and changing them, and derived stiffness k = K / l. */
 #include <math.h>
 #include <stdio.h>

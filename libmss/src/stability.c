@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Stable-step estimates. For every free particle i the Gershgorin bound on
  * the stiffness and damping rows gives
  *   omega_i^2 = (1 / m_i) sum_{springs at i} k (1 + free_j),

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The state check of a step: every value a user can write through the
  * state arrays, on the step's threads (the kernels of kernels.c), and the
  * finite probe of a step's end state. */

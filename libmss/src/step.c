@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Stepping: the driver of a step (the check, the integrator's sub-steps, the
  * restore of the state before a step that went unstable) and the automatic
  * step. The modules it drives are in step.h. */

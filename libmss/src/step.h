@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The step's modules (step.c, the driver and the automatic step;
  * state_check.c; guard.c; semi_implicit.c; integrators.c): what each gives
  * the others. Private; not installed. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Walls: the specification's contact rule, for the four walls of a box.
  * d = (x - p_wall) . n with n the inward normal; when d < r + eps the particle
  * is pushed along n to d = r + eps, and only when it moves into the wall

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The walls (walls.c). Private; not installed. */
 #ifndef MSS_WALLS_H
 #define MSS_WALLS_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* World: creation from a definition, destruction, and the settings. */
 #include <math.h>
 #include <stdlib.h>

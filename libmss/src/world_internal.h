@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private layout of a world, shared by the libmss sources; each module's
  * own declarations are in its header, all included here. Not installed. */
 #ifndef MSS_WORLD_INTERNAL_H

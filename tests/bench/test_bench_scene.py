@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """One benchmark grid: the scene bench/grid.c builds in C is the scene
 libmss.benchmark_grid builds in Python, bit for bit.
 

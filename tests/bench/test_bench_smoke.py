@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Smoke test of the benchmark suite: bench/run.py --quick at the smallest size,
 into a temporary directory, with the same build as its own --baseline-bin. It
 checks the shape of what the suite writes (every section, table and plot),

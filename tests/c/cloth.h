@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The cloth the thread tests (test_threads.c) and the whole-step SIMD test
  * (tests/simd/step_hash.c) step: 64 x 64 particles, row-major, springs to
  * the right and down (8064, over MSS_PARALLEL_MIN_SPRINGS, so several

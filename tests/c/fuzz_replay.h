@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Replays a fuzz target's corpus (tests/fuzz/corpus/NAME) through the target
  * itself, in the ordinary test build: every seed and every crash input kept
  * as a regression must run clean here too, with or without sanitizers. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Shared helpers of the C tests: cmocka, a double comparison that prints both
  * values, and the specification's default scene. */
 #ifndef MSS_TEST_SUPPORT_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Determinism: the same scene stepped the same way gives a bit-identical
  * whole-world hash; any difference in the history changes it. */
 #include "support.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Editing behaviours of the specification: attach, nail, drag, backup/undo,
  * initialize, pick. */
 #include <stdlib.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Bad input: every public function returns its error code for every kind of
  * bad argument and leaves the world exactly as it was (its whole-state hash
  * is unchanged). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Edit history: every kind of edit is undone and redone bit for bit (the
  * whole-state hash comes back), many levels deep and interleaved with
  * stepping; a new edit clears the redo steps; memory stays within its bound. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Messages that name the value: after every kind of refusal,
  * mss_world_last_error (for calls that change a world) and mss_last_error
  * (every call, per thread) hold the code's sentence (mss_result_string)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Physics of the core against closed forms. Each test names the formula it
  * checks and where it comes from (docs/physics.md). */
 #include <stdlib.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Removing particles and springs (mss_world_remove_particle,
  * mss_world_remove_spring) and picking a spring (mss_world_pick_spring):
  * the index rule of mss.h, the maps, the edit history, the refusals, and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Scene files: a save and a load give back every array bit for bit; every
  * kind of bad file is refused with an error that names its line, and the
  * world the user had stays exactly as it was; a failed save leaves the old

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Stability and accuracy on hard cases: the stable-step estimate against the
  * model problem's exact limits and against trial runs, automatic sub-steps,
  * the stronger integrators, degenerate springs. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Threads. First, const means const: every function that takes a const mss_world* may run on
  * several threads at once over one world. Four threads call each of them
  * repeatedly on a 20,000-spring chain (compressed in places, so the stable

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The same bits on every supported compiler and CPU. Builds the library, its
 # C tests and benchmarks for arm64 (cmake/aarch64-linux-gnu.cmake: Debian's
 # cross GCC) and runs the C tests under qemu-user, where the kernels run on

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # libFuzzer targets for libmss (tests/fuzz/README.md). A project of its own,
 # built with clang, so the main build keeps its compiler:
 #   CC=clang cmake -S tests/fuzz -B build-fuzz -G Ninja && cmake --build build-fuzz

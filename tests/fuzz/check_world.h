@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The invariant every fuzz target checks after every call: the world is
  * valid whatever was asked of it. Aborts (a libFuzzer crash) with a message
  * naming what broke. Public API only. */

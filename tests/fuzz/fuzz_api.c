@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer target: random sequences of public API calls with random
  * arguments (NaN, infinities, huge and tiny values, bad indices included).
  *

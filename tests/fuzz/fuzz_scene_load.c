@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer target: the scene loader on arbitrary bytes.
  *
  * Checks: a refused file leaves the world exactly as it was (hash) and says

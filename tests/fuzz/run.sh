@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Builds the libFuzzer targets (clang, ASan + UBSan) and runs each one for
 # SECONDS (default 20) on a copy of its seed corpus, so the corpus in the repo
 # only changes by hand. Exits non-zero on the first crash, leak or broken

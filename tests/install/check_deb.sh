@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The Debian package for C users: builds the library alone (no tests, no
 # benchmarks), packs it with `cpack -G DEB` (the CPack settings of the top
-# CMakeLists.txt), checks what the package holds, and builds
+# CMakeLists.txt), checks what the package holds (the copyright file: the
+# MIT licence of LICENSE), and builds
 # examples/hanging_chain.c against it with CMake's find_package(mss) and with
 # pkg-config; both builds must print the same stable report.
 #   tests/install/check_deb.sh            unpack the package into a temporary
@@ -35,13 +37,25 @@ fi
 dpkg-deb -c "$deb" | awk '{print $6}' | sed 's|^\./|/|' >"$work/files.txt"
 for want in '/usr/include/mss/mss.h' '/usr/include/mss/base.h' '/usr/include/mss/types.h' \
   '/usr/lib/.*libmss\.a' '/usr/lib/.*libmss\.so$' '/usr/lib/.*libmss\.so\.0' \
-  '/usr/lib/.*cmake/mss/mssConfig\.cmake' '/usr/lib/.*pkgconfig/mss\.pc'; do
+  '/usr/lib/.*cmake/mss/mssConfig\.cmake' '/usr/lib/.*pkgconfig/mss\.pc' \
+  '/usr/share/doc/libmss-dev/copyright$'; do
   if ! grep -Eq "^$want" "$work/files.txt"; then
     echo "deb check: the package holds no $want" >&2
     cat "$work/files.txt" >&2
     exit 1
   fi
 done
+
+# the copyright file (Debian's copyright-format 1.0) says MIT and holds
+# LICENSE word for word, each line indented by one space, a blank one as " ."
+dpkg-deb --fsys-tarfile "$deb" | tar -xO ./usr/share/doc/libmss-dev/copyright >"$work/copyright"
+if ! grep -qx 'License: MIT' "$work/copyright" ||
+  ! sed -n '/^License: MIT$/,$p' "$work/copyright" | tail -n +2 | sed 's/^ //; s/^\.$//' | cmp -s - "$top/LICENSE"; then
+  echo "deb check: share/doc/libmss-dev/copyright does not give LICENSE as the MIT licence:" >&2
+  cat "$work/copyright" >&2
+  exit 1
+fi
+echo "deb check: $(grep '^Copyright:' "$work/copyright"), License: MIT"
 
 if [ "$mode" = --install ]; then
   apt-get install -y -qq "$deb" >/dev/null

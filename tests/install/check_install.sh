@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Installs libmss into a temporary prefix and builds examples/hanging_chain.c
 # against the installed package twice: with CMake's find_package(mss CONFIG)
 # and with pkg-config. Each build must run and print a stable report.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The Python package as a user gets it, from a wheel and from an sdist:
 #  1. `pip wheel .` builds the wheel and `auditwheel repair` makes it a
 #     manylinux wheel (libstdc++ and the like checked against the policy);

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """pytest configuration for the Python tests of libmss.
 
 Run from the repository root after installing the package:

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Scenes and helpers shared by the Python tests (a distinct name: tests/ has other suites)."""
 
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The public Python surface: names, defaults, settable parameters, builders, repr, docs and stubs."""
 
 from __future__ import annotations

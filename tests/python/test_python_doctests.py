@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The docstrings' examples run as doctests: every module of the libmss package (but __main__,
 which runs the command line) through doctest's finder, and the compiled core's docstrings (the
 module's functions, its classes, and every method and property of each class), which the finder

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Every C error path, raised as a Python exception with the C message, and the world unchanged.
 
 The header's promise: "on any error the world is left exactly as it was". Each case compares

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The edit history from Python: w.undo() / w.redo() undo and redo
 every kind of edit bit for bit, many levels deep and between steps, while
 w.backup() / w.restore_backup() keep the specification's meaning."""

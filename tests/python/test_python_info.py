@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The reports of a world (solver_info(), auto_info(), history) are classes with typed, read-only
 fields; the dict-style access of 0.2 still works for this release and warns."""
 

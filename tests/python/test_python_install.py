@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The package as pip installs it: the Python package (never the C folder libmss/), numpy its only
 runtime dependency, the compiled module, the stubs and py.typed inside it.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Ctrl+C in a long step: a child interpreter starts a step long enough to take seconds (a chain of
 2000 particles, 2^19 sub-steps); a thread of the child says so once the positions have moved (the
 step is under way: nothing else moves them), and the test sends the child SIGINT. The step must stop within

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Errors that name the value: every exception the C library causes carries the C message of the
 failed call, the same words as C's mss_world_last_error (World.last_error, for calls that change
 the world) and mss_last_error (libmss.last_error(), this thread's last failure of any call). The

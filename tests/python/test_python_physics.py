@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Physics through the Python bindings, each against a closed form.
 
 The formulas are those of docs/physics.md (re-derived where noted).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Pickle, copy and deepcopy carry a World through its scene text (what a scene file holds), so
 the copy equals the original bit for bit; file names may be bytes or str that are not UTF-8 (the
 file system's own bytes, os.fsencode); a bad index names itself and the count."""

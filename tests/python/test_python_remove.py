@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Removing particles and springs, and picking a spring, from Python:
 w.remove_particle(i), w.remove_spring(j) and w.pick_spring(x, y). The index
 rule is mss.h's ("Removing"): what stays keeps its order. Expected values

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """World.run records a run as numpy arrays with the bits of stepping by hand (expected: the
 same positions as a loop of World.step, frame for frame), and libmss.plot draws worlds,
 energies and animations (matplotlib's Agg backend; the files are checked for what they hold)."""

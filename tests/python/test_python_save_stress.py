@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Saves are atomic for any number of writers (docs/scene-format.md, "Saving safely"): two
 processes save different scenes to one path 150 times each while this one loads it until both
 are done; every load must succeed and give one of the two scenes, whole, and no temporary file

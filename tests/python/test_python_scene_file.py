@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Scene files from Python: World.save(path) and libmss.load(path) give back
 every array bit for bit; a bad file raises an error that names its line and
 changes nothing; a failed save leaves the old file as it was."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Scene files and the edit history through the viewer (mss-viewer, headless):
 a scene saved by the viewer (Ctrl+S) loads in Python bit for bit and, stepped
 the same way, gives the viewer's state hash; the file given on the command

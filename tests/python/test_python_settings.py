@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The settings table of the C library (MSS_SETTINGS_TABLE, exposed as libmss.SETTINGS) is the
 one source of every world setting: each row must be a World() keyword and a property with the C
 default, a keyword of the type stubs, a line of the scene file and a row of its documentation.

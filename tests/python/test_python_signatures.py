@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Typed signatures: help(libmss.World) shows float, int, array-like and path types (no
 pybind11 typing.SupportsFloat / SupportsInt / SupportsIndex spellings, no bare `object` for an
 argument), and the stubs in _libmss.pyi name the same parameters, in the same order and with the

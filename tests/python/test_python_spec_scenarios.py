@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The specification's nine scoring items (create, attach, nail, drag, point damping, damped spring,
 unstable, stable, falling) as scenarios on the default scene, driven through Python.
 

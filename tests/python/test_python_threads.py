@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Threads: the `threads` setting splits a step over several threads and must not change a
 single bit (each particle's force is summed in spring order whatever the cut; docs/physics.md),
 and World.step releases the GIL, so worlds stepped in several Python threads at once end where

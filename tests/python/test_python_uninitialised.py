@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """A World whose __init__ never ran (libmss.World.__new__(libmss.World), as a subclass that forgets
 super().__init__ makes) holds no C world: every public method and property, found by
 introspection of the class, raises TypeError naming the problem instead of crashing the

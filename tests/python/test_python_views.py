@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The numpy views of the C arrays: no copy, writable where the C API allows it, never dangling.
 
 The C header promises state arrays that never move (capacity fixed at creation); the binding

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """One version: libmss/include/mss/base.h writes it (MSS_VERSION_MAJOR, _MINOR, _PATCH); the
 Python package's metadata, libmss.__version__ (the C library's mss_version_string()), CMake's
 project() and the CHANGELOG's top entry must all say the same. (The Debian package's version is

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Scene runners: each one runs one scene in one engine and measures one
 behaviour. The pytest suite (test_ref_*.py) and the report (report.py ->
 README.md) both call these functions, so the report shows exactly what the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Writes tests/reference/README.md: libmss against Box2D v3, behaviour by behaviour.
 
     .venv/bin/python tests/reference/report.py          # writes README.md

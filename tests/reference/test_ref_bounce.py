@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Bounce: a particle dropped from rest at (0, 0.8) onto the floor of the
 default box (restitution e = 0.75) rebounds to e^2 = 0.5625 of each height."""
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The specification's falling item (item 9): the default chain (K = 1, point
 damping 0.01) swings for 0.3 s, all its nails are removed, and it falls,
 bounces on the floor and comes to rest there, inside the walls. Box2D starts

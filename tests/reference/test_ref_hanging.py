@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Hanging equilibrium: the specification's default chain (K = 1, point
 damping 0.01, item 5) swings down from its nail and settles to the same
 straight vertical chain in libmss and in Box2D."""

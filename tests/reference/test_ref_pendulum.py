@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Pendulum swing: a particle on a stiff spring (K = 10, l = 0.3 m, so
 k = 33.3 N/m and the spring's own frequency is 12 times the swing's) is
 released at rest, horizontal, and swings 90 degrees either side."""

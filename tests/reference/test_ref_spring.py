@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """One mass on a spring from a nail (k = 2 N/m, m = 0.01 kg, omega = 14.14
 rad/s), released at rest at its rest length so it oscillates about the static
 stretch m g / k = 4.9 cm: its period (undamped and damped) and the decay of

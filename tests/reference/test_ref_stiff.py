@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The stiff case (items 7 and 8): the default chain at K = 10 (l = 0.15 m, so
 k = K / l = 66.7 N/m, m = 0.01 kg), no damping, 60 Hz frames. Gershgorin
 bounds its fastest mode by omega_max = sqrt(max_i (2 / m_i) sum_j k_ij) =

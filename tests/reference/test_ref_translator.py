@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The translator itself: each libmss concept lands in Box2D as docs/physics.md's
 mapping says, and the Box2D side reproduces the analytic single-spring
 results it is later trusted for (static stretch, period, soft-step model)."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The SIMD and scalar force loops agree bit for bit (see test_simd.c).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CMOCKA_SIMD REQUIRED IMPORTED_TARGET cmocka)

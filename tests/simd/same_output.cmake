@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Runs programs A and B (under EMU, the cross build's emulator, where given,
 # its words separated by spaces) and fails unless both succeed and print the same.
 separate_arguments(emu UNIX_COMMAND "${EMU}")

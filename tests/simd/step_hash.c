@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Steps one scene with every integrator and prints the state hash after
  * each: the test cloth (tests/c/cloth.h), which hits its walls, with point
  * and spring damping, under both wall rules, on one thread and on two.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The force is one sum, the external force and then each spring's force in
  * spring order, formed several ways that must agree bit for bit:
  *  - the one-thread scatter with the kernels of every target this build

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Fixtures for the viewer tests: run mss-viewer headless on a script.
 
 The binary comes from the MSS_VIEWER environment variable (for example

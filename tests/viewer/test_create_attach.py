@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Items 1 and 2 of the specification: create (C) and attach (A).
 
 Every action goes through the viewer's input path: the script's clicks become

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Items 5 and 6: point damping (P) and damped springs (S), course values
 K = 1, c_p = c_s = 0.01 N s/m, m = 0.01 kg, one sub-step of modified Euler.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Item 9: remove all nails (R) at K = 1: the chain falls under gravity,
 bounces off the floor and walls (restitution 0.75), and settles on the floor
 with the springs still acting. Walls: x in [-4/3, 4/3], y in [-1, 1] for the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The report's extra keys (I, R, B, U) and the viewer's controls:
 pause, single step, integrators, gravity, help, quit."""
 

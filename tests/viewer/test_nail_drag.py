@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Items 3 and 4 of the specification: nail (N) and drag (D)."""
 
 import math

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The parameter panel (viewer/panel.cpp), driven headless by scripted mouse input: the
 dump's "panel_widgets" gives each control's pixel rectangle, a click on it is a press and a
 release (the panel acts on them within two frames), and every change of a setting is one

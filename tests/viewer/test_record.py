@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """--record PATH: a viewer run as a video through ffmpeg (docs/viewer.md, "Recording a video").
 
 What the files hold is read back with ffprobe and ffmpeg, the tools the format is written with.

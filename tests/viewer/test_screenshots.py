@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Screenshots (PNG through SDL2_image), read back with Pillow: colours of the
 specification (free green, selected red, nailed yellow), springs drawn as
 lines, walls that follow the window, and the same pixels on every run.

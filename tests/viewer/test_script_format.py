@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The script format (docs/viewer.md): errors are reported with the line
 before anything runs, and paths land inside --out-dir."""
 

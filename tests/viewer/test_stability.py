@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Items 7 and 8: K = 10 with one sub-step is unstable, 9 sub-steps are stable.
 
 The chain (k = K / l, l = 0.15 m, m = 0.01 kg) has the Gershgorin bound

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """A viewer run ends when asked and refuses what it cannot finish: counts in scripts are bounded
 (10^8 frames, 10000 key presses; docs/viewer.md), a script line with a NUL byte is refused as not
 text, and SIGTERM or SIGINT stop a headless run between two frames with exit status 130."""

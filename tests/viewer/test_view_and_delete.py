@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The delete mode (X), zoom and pan, the drag's anchor, and the small behaviours of the
 editor, driven by scripts. Expected values: the default chain's geometry (viewer_helpers),
 the library's index rule for removals (libmss/include/mss/mss.h: what stays keeps its order),

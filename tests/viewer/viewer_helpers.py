@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Helpers shared by the viewer tests: the default scene's geometry, the
 screen-to-world map, reading dumps and screenshots, and motion measures.
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libmss: a small, fast, exact 2D mass-spring simulation library.
  *
  * base.h: export macro, version, and the status codes every public function

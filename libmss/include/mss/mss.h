@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libmss: the public functions.
  *
  * A world holds particles and springs in flat arrays whose capacity is fixed

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libmss types: definition structs with defaults, enums and small value types.
  * Units are SI throughout: metres, kilograms, seconds, newtons. */
 #ifndef MSS_TYPES_H
