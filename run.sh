@@ -10,6 +10,10 @@
 #                    sdist and the Debian package
 #   ./run.sh bench   the benchmark suite (minutes): writes docs/benchmarks.md
 #                    and docs/img/bench-*.png (bench/run.py; --quick for a smoke run)
+#   ./run.sh python  the Python package and its [plot] extra in .venv (a build
+#                    from source, about two minutes; skipped when the
+#                    sources did not change since the last one)
+#   ./run.sh wheel   the manylinux wheel into dist/ (scripts/wheel.sh)
 set -euo pipefail
 top=$(cd "$(dirname "$0")" && pwd)
 cd "$top"
@@ -69,8 +73,44 @@ case "$cmd" in
     .venv/bin/python -m pip install -q .
     .venv/bin/python bench/run.py --bin build/bench "${@:2}"
     ;;
+  python)
+    # the package for a Python user: .venv with libmss and matplotlib,
+    # Pillow and tqdm (the [plot] extra); nothing for the tests or the viewer
+    scripts/setup.sh python
+    if [ ! -x .venv/bin/python ]; then
+      echo "python: creating the venv .venv"
+      python3 -m venv .venv
+    fi
+    # the sources the package is built from: unchanged since the last
+    # install (the stamp in .venv), nothing is rebuilt
+    sources=$( (git ls-files -z libmss bindings CMakeLists.txt pyproject.toml LICENSE 2>/dev/null || true) |
+      xargs -0 -r sha256sum | sha256sum | cut -d' ' -f1)
+    stamp=.venv/.libmss-sources
+    if [ -n "$(git ls-files libmss 2>/dev/null)" ] && cmp -s <(echo "$sources") "$stamp" &&
+      .venv/bin/python -c 'import libmss, matplotlib, PIL, tqdm' 2>/dev/null; then
+      echo "python: libmss $(.venv/bin/python -c 'import libmss; print(libmss.__version__)') is installed and its sources did not change"
+    else
+      echo "python: building and installing libmss[plot] into .venv (pip install '.[plot]', about two minutes)"
+      start=$SECONDS
+      .venv/bin/python -m pip install -q ".[plot]"
+      echo "$sources" >"$stamp"
+      echo "python: built and installed in $((SECONDS - start)) s"
+    fi
+    .venv/bin/python -m libmss
+    echo "python: ready: .venv/bin/python, then 'import libmss' (README.md, From Python)"
+    ;;
+  wheel)
+    # the manylinux wheel, for pip install elsewhere (no compiler needed there)
+    scripts/setup.sh python
+    if [ ! -x .venv/bin/python ]; then python3 -m venv .venv; fi
+    if ! .venv/bin/python -m auditwheel --version >/dev/null 2>&1 || [ ! -x .venv/bin/patchelf ]; then
+      .venv/bin/python -m pip install -q -c requirements-dev.txt auditwheel patchelf
+    fi
+    wheel=$(scripts/wheel.sh dist .venv/bin/python | tail -n 1)
+    echo "wheel: $wheel (pip install $wheel)"
+    ;;
   *)
-    echo "usage: ./run.sh main|test|bench" >&2
+    echo "usage: ./run.sh main|test|bench|python|wheel" >&2
     exit 2
     ;;
 esac

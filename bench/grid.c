@@ -16,8 +16,10 @@
  *   mss-bench-grid [n ...] [--runs R] [--frames F] [--substeps S]
  *                  [--integrator euler|semi_implicit|verlet|implicit|rk4]
  *                  [--threads T] [--no-damping] [--walls] [--keep-subnormals]
- *                  [--position] [--json] [--write-scene FILE]
+ *                  [--no-energy-guard] [--position] [--json] [--write-scene FILE]
  *   --keep-subnormals  the setting flush_subnormals off (IEEE subnormals)
+ *   --no-energy-guard  the energy guard off (on by default: its cost is
+ *               one energy pass per frame, docs/benchmarks.md section 2)
  *   --position  prints the bottom-left particle after the run (1 + F frames),
  *               for checking that a peer computes the same physics
  *   --json      one JSON object per size instead of the table (bench/run.py
@@ -118,7 +120,7 @@ static int cmp_double(const void* a, const void* b) {
 }
 
 int main(int argc, char** argv) {
-  int sizes[16], nsizes = 0, runs = 7, frames = 0, substeps = 4, damping = 1, walls = 0, flush = 1, position = 0, json = 0;
+  int sizes[16], nsizes = 0, runs = 7, frames = 0, substeps = 4, damping = 1, walls = 0, flush = 1, guard = MSS_ENERGY_GUARD_DEFAULT_ON, position = 0, json = 0;
   int a, si, threads = 1;
   const char* integrator_name = "semi_implicit";
   const char* scene_path = NULL;
@@ -137,13 +139,14 @@ int main(int argc, char** argv) {
     else if (!strcmp(argv[a], "--no-damping")) damping = 0;
     else if (!strcmp(argv[a], "--walls")) walls = 1;
     else if (!strcmp(argv[a], "--keep-subnormals")) flush = 0;
+    else if (!strcmp(argv[a], "--no-energy-guard")) guard = 0;
     else if (!strcmp(argv[a], "--position")) position = 1;
     else if (!strcmp(argv[a], "--json")) json = 1;
     else if (!strcmp(argv[a], "--write-scene") && a + 1 < argc) scene_path = argv[++a];
     else if (argv[a][0] != '-' && atoi(argv[a]) >= 2 && nsizes < 16) sizes[nsizes++] = atoi(argv[a]);
     else {
       fprintf(stderr, "usage: %s [n ...] [--runs R] [--frames F] [--substeps S] [--integrator NAME] "
-                      "[--threads T] [--no-damping] [--walls] [--keep-subnormals] [--position] [--json] [--write-scene FILE]\n", argv[0]);
+                      "[--threads T] [--no-damping] [--walls] [--keep-subnormals] [--no-energy-guard] [--position] [--json] [--write-scene FILE]\n", argv[0]);
       return 2;
     }
   }
@@ -193,6 +196,10 @@ int main(int argc, char** argv) {
     for (r = 0; r < runs; r++) {
       mss_world* w = grid(n, damping, walls, flush, integrator, threads);
       double t0;
+      if (w && mss_world_set_energy_guard(w, guard, MSS_ENERGY_GUARD_DEFAULT_FACTOR) != MSS_OK) {
+        mss_world_destroy(w);
+        w = NULL;
+      }
       if (!w) {
         fprintf(stderr, "grid %d: could not build the scene\n", n);
         return 1;

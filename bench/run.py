@@ -431,7 +431,8 @@ def gil_section(quick: bool, runs: int) -> dict:
 
 VARIANTS = [("no damping, no walls", ["--no-damping"]), ("damping", []),
             ("walls", ["--no-damping", "--walls"]), ("damping + walls", ["--walls"]),
-            ("damping, flush_subnormals off", ["--keep-subnormals"])]
+            ("damping, flush_subnormals off", ["--keep-subnormals"]),
+            ("damping, energy guard off", ["--no-energy-guard"])]
 
 
 def breakdown(bindir: Path, sizes: List[int], runs: int, quick: bool) -> dict:

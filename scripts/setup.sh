@@ -9,19 +9,24 @@
 #                           architecture added for cmocka), and a Python venv
 #                           (.venv) with the test and benchmark packages (the default)
 #   scripts/setup.sh bench  the same as test
+#   scripts/setup.sh python what the Python package builds with (a compiler,
+#                           CMake, Python's venv and headers; no viewer
+#                           packages, no venv: ./run.sh python makes it)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top"
 profile=${1:-test}
 
-# the viewer: SDL2, its TTF and image add-ons, Dear ImGui for the panel,
-# a font, and ffmpeg for --record
+# the build tools; the viewer: SDL2, its TTF and image add-ons, Dear ImGui
+# for the panel, a font, and ffmpeg for --record
+build=(build-essential cmake ninja-build pkg-config git)
 packages=(
-  build-essential cmake ninja-build pkg-config git
+  "${build[@]}"
   libsdl2-dev libsdl2-ttf-dev libsdl2-image-dev libimgui-dev fonts-dejavu-core ffmpeg
 )
 case "$profile" in
   main) ;;
+  python) packages=("${build[@]}" python3 python3-venv python3-dev) ;;
   # the tests: cmocka, clang for the sanitizers and the fuzzers, Python;
   # file and dpkg-dev for cpack's Debian package (its shared-library depends);
   # the arm64 build of the C tests under qemu (tests/cross/run.sh)
@@ -30,7 +35,7 @@ case "$profile" in
       gcc-aarch64-linux-gnu libc6-dev-arm64-cross qemu-user libcmocka-dev:arm64)
     ;;
   *)
-    echo "usage: scripts/setup.sh [main|test|bench]" >&2
+    echo "usage: scripts/setup.sh [main|test|bench|python]" >&2
     exit 2
     ;;
 esac
@@ -52,7 +57,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-if [ "$profile" = main ]; then exit 0; fi
+if [ "$profile" = main ] || [ "$profile" = python ]; then exit 0; fi
 
 # The venv is rebuilt when the requirements change.
 stamp=.venv/.requirements

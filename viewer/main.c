@@ -99,7 +99,7 @@ static int parse_args(int argc, char** argv, options* o) {
   o->frames = -1;
   o->width = DEFAULT_WIDTH;
   o->height = DEFAULT_HEIGHT;
-  o->energy_guard = 1;
+  o->energy_guard = MSS_ENERGY_GUARD_DEFAULT_ON; /* the library's default (mss.h) */
   o->panel = 1;
   o->guard_factor = MSS_ENERGY_GUARD_DEFAULT_FACTOR;
   o->scene = scene_name(DEFAULT_SCENE);

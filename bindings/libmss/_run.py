@@ -12,7 +12,7 @@ from typing import Iterable, Optional, Union
 
 import numpy as np
 
-from ._libmss import World
+from ._libmss import UnstableError, World
 
 #: What run() can record, one array each (the time is always recorded).
 RECORDABLE = ("positions", "velocities", "energy", "substeps")
@@ -27,7 +27,8 @@ class Recording:
     energy: (F, 4) J, columns kinetic, gravity, spring, total (None when not recorded).
     substeps: (F,) the sub-steps each frame used (0 for frame 0; None when not recorded).
     frames: the frames stepped; interrupted: True when Ctrl+C stopped the run early (the rows
-    recorded so far are kept)."""
+    recorded so far are kept). A run stopped by UnstableError raises it with the Recording of
+    the frames before as its `recording` attribute."""
 
     times: np.ndarray
     positions: Optional[np.ndarray]
@@ -38,6 +39,18 @@ class Recording:
     interrupted: bool = False
 
     ENERGY_COLUMNS = ("kinetic", "gravity", "spring", "total")
+
+    def __repr__(self) -> str:
+        recorded = [name for name in RECORDABLE if getattr(self, name) is not None]
+        n = self.positions.shape[1] if self.positions is not None else None
+        span = f"t = {self.times[0]:g} to {self.times[-1]:g} s" if len(self.times) else "no rows"
+        return (
+            f"Recording(frames={self.frames}, rows={len(self.times)}, {span}"
+            + (f", particles={n}" if n is not None else "")
+            + f", recorded={'+'.join(recorded) or 'times'}"
+            + (", interrupted" if self.interrupted else "")
+            + ")"
+        )
 
 
 def _energy_row(w: World) -> np.ndarray:
@@ -63,8 +76,9 @@ def run(
     record: which arrays to keep, of "positions", "velocities", "energy", "substeps".
     progress: show a progress bar (tqdm, the libmss[plot] extra).
     Ctrl+C stops the run at the next frame boundary and returns what was recorded, with
-    interrupted=True. A step error (UnstableError, ...) is raised as step() raises it; the
-    frames before it stay stepped."""
+    interrupted=True. A step error is raised as step() raises it, the frames before it stepped;
+    UnstableError (the energy guard, on by default, or a non-finite state) names the frame too,
+    and carries the Recording of the frames before as `recording`."""
     record = tuple(record)
     unknown = [r for r in record if r not in RECORDABLE]
     if unknown:
@@ -102,11 +116,28 @@ def run(
         except ImportError as e:  # pragma: no cover - the message is the point
             raise ImportError("progress=True needs tqdm: pip install 'libmss[plot]' (or tqdm)") from e
         bar = tqdm(total=frames, unit="frame")
+    def recording(rows: int, stepped: int, interrupted: bool = False) -> Recording:
+        cut = slice(0, rows)
+        return Recording(
+            times=times[cut],
+            positions=None if pos is None else pos[cut],
+            velocities=None if vel is None else vel[cut],
+            energy=None if energy is None else energy[cut],
+            substeps=None if used is None else used[cut],
+            frames=stepped,
+            interrupted=interrupted,
+        )
+
     keep(0, 0.0, 0)
     row, done, interrupted = 1, 0, False
     try:
         for f in range(1, frames + 1):
-            count = self.step(dt, substeps, **step_options)
+            try:
+                count = self.step(dt, substeps, **step_options)
+            except UnstableError as e:
+                stopped = UnstableError(f"frame {f} of {frames} (t = {(f - 1) * dt:g} to {f * dt:g} s): {e}")
+                stopped.recording = recording(row, done)
+                raise stopped from e
             done = f
             if f % every == 0:
                 keep(row, f * dt, count)
@@ -118,13 +149,4 @@ def run(
     finally:
         if bar is not None:
             bar.close()
-    cut = slice(0, row)
-    return Recording(
-        times=times[cut],
-        positions=None if pos is None else pos[cut],
-        velocities=None if vel is None else vel[cut],
-        energy=None if energy is None else energy[cut],
-        substeps=None if used is None else used[cut],
-        frames=done,
-        interrupted=interrupted,
-    )
+    return recording(row, done, interrupted)

@@ -221,7 +221,9 @@ void init_world_settings(py::class_<World>& world) {
       "Turn the energy guard on or off (mss_world_set_energy_guard). When on, a step is undone and raises "
       "UnstableError when the energy the scene holds above its lowest reachable gravity potential (kinetic + "
       "spring + gravity - floor) exceeds `factor` (> 1) times its value at the reference, which is taken at the "
-      "first step after this call and again after every edit (docs/physics.md, \"The energy guard\").");
+      "first step after this call and again after every edit (docs/physics.md, \"The energy guard\"). On by "
+      "default in every new World (C's MSS_ENERGY_GUARD_DEFAULT_ON, factor 10); the UnstableError names the "
+      "energy ratio, the sub-step, the largest stable sub-step and the cure (substeps='auto' or a count).");
 }
 
 }  // namespace mss_py

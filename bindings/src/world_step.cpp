@@ -114,8 +114,9 @@ stops after its last whole sub-step, the world keeps that state (as if the
 call had asked for that many sub-steps of dt / substeps; w.last_error says
 how many) and KeyboardInterrupt is raised. Raises BadValueError for a bad dt or substeps, or an invalid state written
 through a view (NaN, mass <= 0, ...; nothing moved); UnstableError when the
-step went non-finite (or tripped the energy guard) or no n <= max_substeps is
-stable: the state from before the call is kept.
+step went non-finite (or tripped the energy guard, on by default) or no n <= max_substeps is
+stable: the state from before the call is kept; its message names the energy ratio, the
+sub-step and the largest stable one, and the cure (substeps="auto" or at least N sub-steps).
 
 >>> w = libmss.default_scene()
 >>> w.step(1 / 60)
@@ -130,7 +131,10 @@ libmss.BadValueError: dt must be finite and > 0, and substeps from 1 to MSS_MAX_
   world.def(
       "max_stable_dt", [](const World& W) { return mss_world_max_stable_dt(W.get()); },
       "The largest stable sub-step in s for the current scene and integrator (mss_world_max_stable_dt), from "
-      "the Gershgorin bound on omega_max with damping; inf when nothing limits the step.");
+      "the Gershgorin bound on omega_max with damping; inf when nothing limits the step. A sub-step at or "
+      "below it does not grow the small oscillations about the current state, but a scene that moves leaves "
+      "that linear range (springs compressed under gravity, contacts) and can still blow up at it: the energy "
+      "guard (on by default) and substeps='auto' check what it cannot.");
   world.def(
       "solver_info",
       [](const World& W) {

@@ -5,6 +5,7 @@
  * refused, with its value>)" into the calling thread's buffer
  * (mss_last_error) and, for a call on a world, into that world's
  * (mss_world_last_error). */
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -110,6 +111,33 @@ mss_result mss__refuse_text(mss_world* w, mss_result code, const char* why, char
   if (code == MSS_OK) return code;
   if (err && err_size > 0) snprintf(err, err_size, "%s", why);
   return mss__refuse(w, code, why[0] ? "%s" : NULL, why);
+}
+
+long mss__unstable_cure(double dt, long substeps, double hmax) {
+  double need;
+  if (!(hmax > 0.0)) return 0;
+  need = mss__finite(hmax) ? ceil(dt / (MSS_AUTO_SAFETY_DEFAULT * hmax)) : 1.0;
+  if (need < 2.0 * (double)substeps) need = 2.0 * (double)substeps;
+  return need > (double)MSS_MAX_SUBSTEPS ? MSS_MAX_SUBSTEPS : (long)need;
+}
+
+mss_result mss__refuse_unstable(mss_world* w, double dt, long substeps, double ratio) {
+  char t[32], h[32], hm[32], what[256], cure[256];
+  const double hmax = mss_world_max_stable_dt(w);
+  const long n = mss__unstable_cure(dt, substeps, hmax);
+  if (ratio < 0.0) {
+    snprintf(what, sizeof what, "the state went non-finite");
+  } else {
+    snprintf(what, sizeof what, "the energy guard: the energy above the lowest reachable potential rose to %.3g times its reference, over the factor %g",
+             ratio, w->guard_factor);
+  }
+  if (n > 0) {
+    snprintf(cure, sizeof cure, "use mss_world_step_auto (Python: substeps='auto') or at least %ld sub-steps", n);
+  } else {
+    snprintf(cure, sizeof cure, "no sub-step is stable for this integrator here: add damping or use another integrator");
+  }
+  return mss__refuse(w, MSS_ERR_UNSTABLE, "dt %s in %ld sub-steps: %s; the sub-step is %s s, the largest stable sub-step %s s (mss_world_max_stable_dt, a linear estimate at the state before the step); %s",
+                     MSS__NUM(t, dt), substeps, what, MSS__NUM(h, dt / (double)substeps), MSS__NUM(hm, hmax), cure);
 }
 
 mss_result mss__refuse_interrupted(mss_world* w, double dt, long done, long substeps) {

@@ -32,6 +32,18 @@ const char* mss__last_detail(void);
 /* A step's refusal: BAD_STEP names dt and substeps and the bound,
  * UNSTABLE and NOT_CONVERGED the step (and the solve). */
 mss_result mss__refuse_step(mss_world* w, mss_result code, double dt, long substeps);
+/* UNSTABLE of mss_world_step, with the state before the step already put
+ * back: what went wrong (ratio: the energy guard's, the available energy
+ * over its reference; a negative ratio: the state went non-finite), the
+ * sub-step and the largest stable one at the restored state
+ * (mss_world_max_stable_dt), and the cure: the automatic step, or the
+ * sub-step count mss__unstable_cure gives. */
+mss_result mss__refuse_unstable(mss_world* w, double dt, long substeps, double ratio);
+/* The sub-step count an UNSTABLE message advises for a step of dt in
+ * `substeps` whose largest stable sub-step is hmax: at least twice the
+ * count, and enough to keep dt / n below MSS_AUTO_SAFETY_DEFAULT * hmax;
+ * 0 when no count is stable (hmax 0). */
+long mss__unstable_cure(double dt, long substeps, double hmax);
 /* INTERRUPTED after `done` of `substeps` sub-steps of a step of dt. */
 mss_result mss__refuse_interrupted(mss_world* w, double dt, long done, long substeps);
 /* mss_world_step_auto's: SUBSTEP_CAP names dt, the sub-step it needs

@@ -2,6 +2,7 @@
 /* The energy guard: the energy a scene holds above the lowest gravity
  * potential it can reach, and the reference a step compares it with. */
 #include <math.h>
+#include <stdint.h>
 #include "step.h"
 
 /* The energy the scene holds above the lowest gravity potential it can
@@ -20,8 +21,39 @@ double mss__available_energy_above(const mss_world* w, double floor) {
   return e.kinetic + e.spring + e.gravity - floor;
 }
 
+/* The guard's pass, run at every step: kinetic + gravity + spring energy in
+ * four partial sums, so that the additions do not wait on one another (the
+ * guard compares the result with a factor, so its last bits do not matter;
+ * mss_world_energy, which users and the automatic step read, keeps its sums
+ * in order). */
+static double mss__guard_energy(const mss_world* w) {
+  const double gx = w->s.def.gravity[0], gy = w->s.def.gravity[1];
+  const double *x = w->s.x, *v = w->s.v, *m = w->s.mass, *k = w->s.k, *rest = w->s.rest;
+  const uint8_t* nailed = w->s.nailed;
+  const int32_t* ends = w->s.ends;
+  const int32_t n = w->s.n_particles, ns = w->s.n_springs;
+  double e[4] = {0.0, 0.0, 0.0, 0.0};
+  int32_t i, j, lane;
+  for (i = 0; i < n; i += 4) {
+    for (lane = 0; lane < 4 && i + lane < n; lane++) {
+      const int32_t p = i + lane;
+      const double vx = v[2 * p], vy = v[2 * p + 1];
+      if (!nailed[p]) e[lane] += m[p] * (0.5 * (vx * vx + vy * vy) - (gx * x[2 * p] + gy * x[2 * p + 1]));
+    }
+  }
+  for (j = 0; j < ns; j += 4) {
+    for (lane = 0; lane < 4 && j + lane < ns; lane++) {
+      const int32_t s = j + lane, a = ends[2 * s], b = ends[2 * s + 1];
+      const double dx = x[2 * b] - x[2 * a], dy = x[2 * b + 1] - x[2 * a + 1];
+      const double stretch = sqrt(dx * dx + dy * dy) - rest[s];
+      e[lane] += 0.5 * k[s] * stretch * stretch;
+    }
+  }
+  return (e[0] + e[1]) + (e[2] + e[3]);
+}
+
 double mss__available_energy(const mss_world* w) {
-  return mss__available_energy_above(w, w->guard_floor);
+  return mss__guard_energy(w) - w->guard_floor;
 }
 
 /* The floor (lowest reachable gravity potential) of the scene now, and the

@@ -517,6 +517,7 @@ static mss_result mss__parse(mss__in* in, mss__parsed* s, bool into, int32_t lim
   char msg[256];
   mss_result r;
   memset(s, 0, sizeof *s);
+  s->guard_on = MSS_ENERGY_GUARD_DEFAULT_ON; /* a file without the line: the default */
   s->guard_factor = MSS_ENERGY_GUARD_DEFAULT_FACTOR;
   r = mss__scene_alloc(&s->scene, 0, 0); /* default settings; rows follow the lines read */
   if (r != MSS_OK) return r;

@@ -17,17 +17,24 @@ static mss_result mss__step_verdict(mss_world* w, double dt, int32_t substeps, i
                                     bool was_initial) {
   const size_t bytes = 2 * (size_t)w->s.n_particles * sizeof(double);
   mss_result r = MSS_OK;
+  double ratio = -1.0; /* the guard's: available energy over its reference; -1 for a non-finite state */
+  w->guard_tripped = false;
   if (done < substeps && mss__state_finite(w)) return mss__refuse_interrupted(w, dt, done, substeps);
   if (!(probe >= 0 ? probe == 1 : mss__state_finite(w))) r = MSS_ERR_UNSTABLE;
   if (r == MSS_OK && !w->solver.converged) r = MSS_ERR_NOT_CONVERGED;
-  if (r == MSS_OK && w->guard_on && mss__available_energy(w) > w->guard_factor * w->guard_ref + 1e-300) {
-    r = MSS_ERR_UNSTABLE;
+  if (r == MSS_OK && w->guard_on) {
+    const double available = mss__available_energy(w);
+    if (available > w->guard_factor * w->guard_ref + 1e-300) {
+      ratio = w->guard_ref > 0.0 ? available / w->guard_ref : INFINITY;
+      w->guard_tripped = true;
+      r = MSS_ERR_UNSTABLE;
+    }
   }
   if (r != MSS_OK) {
     memcpy(w->s.x, w->x0, bytes);
     memcpy(w->s.v, w->v0, bytes);
     w->has_initial = was_initial; /* a failed first step records nothing */
-    return mss__refuse_step(w, r, dt, substeps);
+    return r == MSS_ERR_UNSTABLE ? mss__refuse_unstable(w, dt, substeps, ratio) : mss__refuse_step(w, r, dt, substeps);
   }
   return r;
 }
@@ -184,6 +191,13 @@ static mss_result mss__step_auto_run(mss_world* w, double dt, double safety, int
     const bool was_initial = w->has_initial;
     const mss_result r = mss_world_step(w, dt, n);
     double after;
+    if (r == MSS_ERR_UNSTABLE && w->guard_tripped && n < max_substeps) {
+      /* the energy guard stopped the trial (the state before it put back):
+       * it heated the scene, so it runs finer, as below */
+      n = n > max_substeps / 2 ? max_substeps : 2 * n;
+      w->auto_last.retries++;
+      continue;
+    }
     if (r != MSS_OK) return r;
     after = mss__available_energy_above(w, floor);
     w->auto_last.energy_ratio = before > 0.0 ? after / before : 1.0;

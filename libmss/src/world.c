@@ -76,6 +76,7 @@ mss_result mss_world_create(const mss_world_def* def, mss_world** out) {
   w->drag_anchor = -1;
   w->drag_spring = -1;
   w->backup_n = -1;
+  w->guard_on = MSS_ENERGY_GUARD_DEFAULT_ON;
   w->guard_factor = MSS_ENERGY_GUARD_DEFAULT_FACTOR;
   *out = w;
   return MSS_OK;

@@ -62,6 +62,7 @@ struct mss_world {
   double guard_factor;
   bool walls_touched;  /* the last step ran the wall rule: the next goes sub-step by sub-step (step.c) */
   bool guard_armed;    /* false: the next step takes a new reference */
+  bool guard_tripped;  /* the last step's UNSTABLE was the guard's (a finite state) */
   double guard_ref;    /* available energy at the reference */
   double guard_floor;  /* lowest gravity potential of the reference */
   bool auto_armed;     /* the automatic step's own reference (step.c), re-taken after edits too */

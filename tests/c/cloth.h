@@ -4,7 +4,10 @@
  * the right and down (8064, over MSS_PARALLEL_MIN_SPRINGS, so several
  * threads are used), K = 5, point and spring damping, the top-left particle
  * nailed, sheared a little and hung in a box whose walls it hits. contact:
- * the wall rule (clamp, the default, or exact). NULL if a call fails. */
+ * the wall rule (clamp, the default, or exact). The energy guard is off: at
+ * 3 sub-steps of a 60 Hz frame the cloth is past the explicit integrators'
+ * stable step (its energy grows), which these tests of bits want, and the
+ * guard (on by default) would stop it. NULL if a call fails. */
 #ifndef MSS_TEST_CLOTH_H
 #define MSS_TEST_CLOTH_H
 
@@ -48,7 +51,8 @@ static mss_world* mss_test_cloth(mss_integrator integrator, int32_t threads, mss
     }
   }
   if (mss_world_add_particles(w, N * N, xy, NULL, NULL, NULL, NULL, NULL) != MSS_OK ||
-      mss_world_add_springs(w, s, ends, NULL, NULL, NULL) != MSS_OK || mss_world_nail(w, 0) != MSS_OK) {
+      mss_world_add_springs(w, s, ends, NULL, NULL, NULL) != MSS_OK || mss_world_nail(w, 0) != MSS_OK ||
+      mss_world_set_energy_guard(w, false, MSS_ENERGY_GUARD_DEFAULT_FACTOR) != MSS_OK) {
     mss_world_destroy(w);
     return NULL;
   }

@@ -400,7 +400,8 @@ static void an_infinite_energy_after_the_step_is_undone_at_every_index(void** st
 
 /* Two free particles without walls joined by a spring too stiff for the
  * sub-step h = 2^-10 s (omega h = 3 > 2: semi-implicit Euler's amplitude
- * grows about 7-fold a sub-step), stretched by `stretch` m. */
+ * grows about 7-fold a sub-step), stretched by `stretch` m. The energy guard
+ * is off: these tests are of the non-finite state's probe. */
 static mss_world* unstable_pair(double stretch) {
   mss_world_def d = mss_default_world_def();
   mss_world* w = NULL;
@@ -417,6 +418,7 @@ static mss_world* unstable_pair(double stretch) {
   sp.derived_stiffness = false;
   sp.stiffness = 9.0 * 1024.0 * 1024.0 * 0.01 / 4.0; /* omega^2 = 2 k / m = (3 / h)^2, m = 0.01 kg */
   MSS_ASSERT_OK(mss_world_add_spring(w, &sp, NULL));
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, false, MSS_ENERGY_GUARD_DEFAULT_FACTOR));
   return w;
 }
 

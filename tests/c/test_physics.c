@@ -110,10 +110,12 @@ static void static_stretch_under_gravity(void** state) {
 }
 
 /* The model spring for the energy tests: mass m on spring k from a nail, 1D
- * along x, displaced by x0. Energy 1/2 m v^2 + 1/2 k x^2. */
+ * along x, displaced by x0. Energy 1/2 m v^2 + 1/2 k x^2. The energy guard
+ * is off: the tests measure the integrator's own energy growth. */
 static mss_world* model_spring(mss_integrator integrator, double m, double k, double x0) {
   mss_world* w = mss_test_nail_spring(m, k, x0);
   mss_world_set_integrator(w, integrator);
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, false, MSS_ENERGY_GUARD_DEFAULT_FACTOR));
   return w;
 }
 
@@ -395,7 +397,8 @@ static void resting_particle_stays_on_floor(void** state) {
 }
 
 /* A nailed particle's position is bit-identical after 10,000 steps of the
- * swinging default scene, for every integrator. */
+ * swinging default scene, for every integrator (the energy guard off:
+ * explicit Euler's energy grows, and the nail must hold all the same). */
 static void nailed_particle_never_moves(void** state) {
   int integ;
   (void)state;
@@ -404,6 +407,7 @@ static void nailed_particle_never_moves(void** state) {
     const double x0 = mss_world_positions(w)[0], y0 = mss_world_positions(w)[1];
     int s;
     MSS_ASSERT_OK(mss_world_set_integrator(w, (mss_integrator)integ));
+    MSS_ASSERT_OK(mss_world_set_energy_guard(w, false, MSS_ENERGY_GUARD_DEFAULT_FACTOR));
     for (s = 0; s < 10000; s++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 2));
     assert_memory_equal(&mss_world_positions(w)[0], &x0, sizeof x0);
     assert_memory_equal(&mss_world_positions(w)[1], &y0, sizeof y0);

@@ -3,14 +3,18 @@
  * model problem's exact limits and against trial runs, automatic sub-steps,
  * the stronger integrators, degenerate springs. */
 #include <stdlib.h>
+#include <string.h>
 #include "support.h"
 
 /* One particle of mass m on a spring k from a nail, 1D along x, with point
- * damping giving damping ratio zeta (c_p = 2 zeta sqrt(k m)). */
+ * damping giving damping ratio zeta (c_p = 2 zeta sqrt(k m)). The energy
+ * guard is off: these tests measure the integrator's own growth (and a
+ * stable transient swings 10 x in amplitude, 100 x in energy). */
 static mss_world* nail_spring(double m, double k, double zeta, mss_integrator integ) {
   mss_world* w = mss_test_nail_spring(m, k, 0.05);
   mss_world_set_point_damping(w, 2.0 * zeta * sqrt(k * m));
   mss_world_set_integrator(w, integ);
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, false, MSS_ENERGY_GUARD_DEFAULT_FACTOR));
   return w;
 }
 
@@ -600,6 +604,41 @@ static void automatic_substeps_never_heat_the_default_scene(void** state) {
   }
 }
 
+/* Issue 29: a blow-up must not run on silently. The specification's K = 10
+ * at one sub-step of a 60 Hz frame (the default scene, which runs away:
+ * docs/physics.md, the stability map) with nothing set but K. Expected: the
+ * guard is on in a new world (MSS_ENERGY_GUARD_DEFAULT_ON), so a step
+ * returns UNSTABLE within 600 frames while every position is finite, the
+ * state is the frame's before (bit for bit), and the message names the
+ * energy ratio over the factor 10, the sub-step 1/60 s, the largest stable
+ * sub-step (mss_world_max_stable_dt at that state) and the cure: the
+ * automatic step or at least twice the sub-steps. Before the change the
+ * guard was off and the run went on to a non-finite state. */
+static void energy_guard_on_by_default_names_ratio_step_and_cure(void** state) {
+  mss_world* w = mss_test_default_scene();
+  double before[64];
+  int s;
+  mss_result r = MSS_OK;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_set_stiffness(w, 10.0));
+  for (s = 0; s < 600 && r == MSS_OK; s++) {
+    memcpy(before, mss_world_positions(w), 2 * (size_t)mss_world_particle_count(w) * sizeof(double));
+    r = mss_world_step(w, 1.0 / 60.0, 1);
+  }
+  assert_int_equal(r, MSS_ERR_UNSTABLE);
+  assert_memory_equal(mss_world_positions(w), before, 2 * (size_t)mss_world_particle_count(w) * sizeof(double));
+  assert_non_null(strstr(mss_world_last_error(w), "dt 0.016666666666666666 in 1 sub-steps: the energy guard"));
+  assert_non_null(strstr(mss_world_last_error(w), "times its reference, over the factor 10;"));
+  assert_non_null(strstr(mss_world_last_error(w), "the sub-step is 0.016666666666666666 s, the largest stable sub-step "));
+  {
+    const char* at = strstr(mss_world_last_error(w), "the largest stable sub-step ");
+    assert_non_null(at);
+    assert_true(strtod(at + strlen("the largest stable sub-step "), NULL) == mss_world_max_stable_dt(w));
+  }
+  assert_non_null(strstr(mss_world_last_error(w), "use mss_world_step_auto (Python: substeps='auto') or at least "));
+  mss_world_destroy(w);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(semi_implicit_limit_matches_formula),
@@ -618,6 +657,7 @@ int main(void) {
     cmocka_unit_test(cloth_100_dropped_stays_finite_and_inside),
     cmocka_unit_test(energy_guard_without_walls),
     cmocka_unit_test(energy_guard_particle_outside_or_at_rest),
+    cmocka_unit_test(energy_guard_on_by_default_names_ratio_step_and_cure),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -2,7 +2,9 @@
 # SPDX-License-Identifier: MIT
 # The Python package as a user gets it, from a wheel and from an sdist:
 #  1. `pip wheel .` builds the wheel and `auditwheel repair` makes it a
-#     manylinux wheel (libstdc++ and the like checked against the policy);
+#     manylinux wheel (libstdc++ and the like checked against the policy;
+#     scripts/wheel.sh, which ./run.sh wheel runs too), whose METADATA says
+#     License-Expression: MIT and which holds LICENSE;
 #  2. the repaired wheel installs in a fresh virtual environment whose PATH
 #     holds no C or C++ compiler (and CC / CXX point nowhere), binary
 #     packages only, and the Python tests run against it (not the `install`
@@ -22,14 +24,20 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 pins="$top/requirements-dev.txt"
 
-echo "wheel check: pip wheel"
-"$py" -m pip wheel -q --no-deps -w "$work/raw" "$top"
-echo "wheel check: auditwheel repair"
-# auditwheel runs patchelf, installed beside it
-PATH="$(dirname "$py"):$PATH" "$py" -m auditwheel repair -w "$work/wheel" "$work"/raw/libmss-*.whl >"$work/repair.txt" 2>&1 ||
-  { cat "$work/repair.txt" >&2; exit 1; }
-wheel=$(ls "$work"/wheel/libmss-*manylinux*.whl)
+echo "wheel check: pip wheel and auditwheel repair (scripts/wheel.sh, as ./run.sh wheel)"
+wheel=$("$top/scripts/wheel.sh" "$work/wheel" "$py" | tail -n 1)
 echo "wheel check: $(basename "$wheel")"
+# the licence in the wheel's metadata (PEP 639), as pyproject.toml declares it
+"$py" - "$wheel" "$top/LICENSE" <<'PY'
+import sys, zipfile
+wheel, licence = zipfile.ZipFile(sys.argv[1]), open(sys.argv[2]).read()
+names = wheel.namelist()
+meta = wheel.read(next(n for n in names if n.endswith(".dist-info/METADATA"))).decode().splitlines()
+held = [n for n in names if n.endswith(".dist-info/licenses/LICENSE")]
+if "License-Expression: MIT" not in meta or len(held) != 1 or wheel.read(held[0]).decode() != licence:
+    sys.exit("wheel check: the wheel's METADATA says no MIT licence, or it does not hold LICENSE")
+print("wheel check: METADATA says License-Expression: MIT; the wheel holds LICENSE")
+PY
 
 # a PATH with nothing that compiles: the fresh environment's bin and a few
 # shell tools (ffmpeg for the animation tests where there is one)

@@ -128,11 +128,13 @@ def test_explicit_euler_energy_grows_by_one_plus_omega_h_squared_each_step() -> 
 @pytest.mark.parametrize("a", [0.5, 1.0, 1.9])
 def test_semi_implicit_energy_stays_bounded_below_omega_h_two(a: float) -> None:
     """Undamped semi-implicit Euler with omega h = a < 2 conserves I = v^2 + w^2 x^2 - h w^2 x v exactly
-    (physics.md), so the energy m (v^2 + w^2 x^2) / 2 stays in [I/(1 + a/2), I/(1 - a/2)] m / 2 forever."""
+    (physics.md), so the energy m (v^2 + w^2 x^2) / 2 stays in [I/(1 + a/2), I/(1 - a/2)] m / 2 forever.
+    The energy guard is off: at a = 1.9 that bounded swing is 39x, past its factor 10."""
     m, k = 1.0, 100.0
     omega = math.sqrt(k / m)
     h = a / omega
     w = one_spring(k, m, rest=1.0, stretch=0.05)
+    w.set_energy_guard(False)
     invariant = []
     energies = []
     for _ in range(20_000):
@@ -240,8 +242,10 @@ def test_exact_wall_contact_bounces_to_restitution_squared_to_rounding(integrato
 @pytest.mark.parametrize("integrator", libmss.INTEGRATORS)
 def test_nailed_particle_is_bit_identical_after_many_steps(integrator: str) -> None:
     """A nailed particle is left out of the integration: after 600 frames of the swinging default
-    scene its position is the same bits and its velocity exactly zero, for every integrator."""
+    scene its position is the same bits and its velocity exactly zero, for every integrator (the
+    energy guard off: explicit Euler's energy grows, and the nail must hold all the same)."""
     w = libmss.default_scene(integrator=integrator)
+    w.set_energy_guard(False)
     before = w.positions[0].tobytes()
     for _ in range(600):
         w.step(FRAME, 10)

@@ -197,7 +197,10 @@ def test_6_damped_spring_stops_stretching_while_the_swing_goes_on(scene: libmss.
 def test_7_unstable_at_k_10_with_one_substep(scene: libmss.World) -> None:
     """Item 7: K = 10 makes the springs k = K / l = 66.7 N/m; the Gershgorin bound gives omega_max =
     sqrt(2 * 2 * 66.7 / 0.01) = 163.3 rad/s, so omega_max h = 2.72 > 2 at one sub-step of 1/60 s and
-    semi-implicit Euler blows up: within 10 s the energy passes 10x its start (springs fly apart)."""
+    semi-implicit Euler blows up: within 10 s the energy passes 10x its start (springs fly apart).
+    The energy guard, on by default, reports that blow-up as UnstableError naming the cure (the
+    next test); here it is off, to see the blow-up itself."""
+    scene.set_energy_guard(False)
     scene.stiffness = 10.0
     assert abs(scene.omega_max() - math.sqrt(2 * 2 * (10.0 / L) / M)) <= 1e-9
     assert scene.omega_max() * FRAME > 2.0
@@ -219,9 +222,9 @@ def test_7_unstable_at_k_10_with_one_substep(scene: libmss.World) -> None:
 
 def test_7_unstable_step_with_energy_guard_raises_and_keeps_the_state(scene: libmss.World) -> None:
     """Item 7 with the energy guard on: the failing step raises UnstableError and the world is the one
-    from before that step (its hash is unchanged), so the caller can retry with more sub-steps."""
+    from before that step (its hash is unchanged), so the caller can retry with more sub-steps, as
+    the message says. The guard is the default's (on, factor 10: issue 29)."""
     scene.stiffness = 10.0
-    scene.set_energy_guard(True, 10.0)
     for _ in range(600):
         before = scene.state_hash()
         positions = scene.positions.copy()
@@ -229,6 +232,7 @@ def test_7_unstable_step_with_energy_guard_raises_and_keeps_the_state(scene: lib
             scene.step(FRAME)
         except libmss.UnstableError as error:
             assert error.name == "MSS_ERR_UNSTABLE"
+            assert "use mss_world_step_auto (Python: substeps='auto') or at least " in str(error)
             assert scene.state_hash() == before
             assert np.array_equal(scene.positions, positions)
             break

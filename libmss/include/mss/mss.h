@@ -366,7 +366,11 @@ MSS_API mss_result mss_world_step_frame(mss_world* w, double dt, int32_t* out_su
  * on an undamped spring) or a mass written through the array is invalid.
  * Cost: one pass over springs and particles, with O(n) working memory of
  * its own (0 is returned when that cannot be allocated), so several threads
- * may ask at once. */
+ * may ask at once. What it promises: a sub-step at or below it does not grow
+ * the small oscillations about the current state; not that a run at it
+ * stays stable, since a scene that moves leaves that linear range (springs
+ * compressed under gravity, contacts): the energy guard (on by default) and
+ * mss_world_step_auto check what it cannot. */
 MSS_API double mss_world_max_stable_dt(const mss_world* w);
 
 /* The implicit integrator's last step: how its conjugate-gradient solves
@@ -416,8 +420,16 @@ MSS_API double mss_world_omega_max(const mss_world* w);
  * furthest along gravity (or where it is, if lower); with no walls it is the
  * lowest particle of the reference. The reference also adds the work gravity
  * does over the scene's size (its bounding-box diagonal, at least 1 m), so a
- * scene at rest still has a scale. Off by default, and then it costs
- * nothing. factor > 1. */
+ * scene at rest still has a scale. factor > 1. On by default
+ * (MSS_ENERGY_GUARD_DEFAULT_ON: a blow-up stops with UNSTABLE rather than
+ * running on silently); it costs one energy pass over the particles and
+ * springs per call, O(n + m), whatever the sub-step count
+ * (docs/benchmarks.md measures it), and nothing when off. It only observes:
+ * a step it lets through has the bits it would have with the guard off. The
+ * UNSTABLE message names the energy ratio, the sub-step, the largest stable
+ * sub-step (mss_world_max_stable_dt) and a cure (mss_world_step_auto, or a
+ * sub-step count). */
+#define MSS_ENERGY_GUARD_DEFAULT_ON 1        /* a new world's guard, and a loaded scene's without the line */
 #define MSS_ENERGY_GUARD_DEFAULT_FACTOR 10.0 /* the factor of a world that never set one */
 MSS_API mss_result mss_world_set_energy_guard(mss_world* w, bool on, double factor);
 
