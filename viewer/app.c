@@ -353,6 +353,15 @@ void app_change_stiffness(app* a, int delta_tenths) {
   }
 }
 
+void app_scale_stiffness(app* a, double factor) {
+  mss_world_def d = app_def(a);
+  const double k = d.stiffness * factor;
+  d.stiffness = k < APP_K_SLIDER_MIN ? APP_K_SLIDER_MIN : k > APP_K_SLIDER_MAX ? APP_K_SLIDER_MAX : k;
+  app_edit_def(a, &d);
+  if (a->last_edit == MSS_OK) app_message(a, "K = %.4g N (Shift+Up / Shift+Down: x2 / /2, %g-%g)", d.stiffness,
+                                          APP_K_SLIDER_MIN, APP_K_SLIDER_MAX);
+}
+
 void app_set_substeps(app* a, int n) {
   mss_world_def d = app_def(a);
   if (n < 1 || n > APP_AUTO_MAX_SUBSTEPS) return;

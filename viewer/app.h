@@ -27,6 +27,8 @@ extern "C" { /* panel.cpp */
 #define APP_SPRING_DAMPING 0.01     /* N s/m S switches on: the course's coefficient */
 #define APP_K_MIN_TENTHS 1          /* the keys move K in tenths so 90 presses of Up give exactly 10 */
 #define APP_K_MAX_TENTHS 100
+#define APP_K_SLIDER_MIN 0.01       /* N: the panel's K slider, and Shift+Up / Shift+Down's range */
+#define APP_K_SLIDER_MAX 1000.0
 #define APP_KEY_SUBSTEPS_MAX 9      /* the number keys 1-9; the panel goes up to APP_AUTO_MAX_SUBSTEPS */
 #define APP_AUTO_MAX_SUBSTEPS 64    /* a frame's budget: 64 sub-steps still draw at 60 Hz on a 100 x 100 cloth */
 #define APP_MESSAGE_LEN 320
@@ -141,6 +143,8 @@ void app_set_mode(app* a, app_mode mode);
 void app_toggle_point_damping(app* a);
 void app_toggle_spring_damping(app* a);
 void app_change_stiffness(app* a, int delta_tenths);
+/* K times factor, within the slider's range APP_K_SLIDER_MIN to _MAX (Shift+Up: 2, Shift+Down: 0.5). */
+void app_scale_stiffness(app* a, double factor);
 void app_set_substeps(app* a, int n);
 void app_toggle_auto_substeps(app* a);
 void app_set_integrator(app* a, mss_integrator integrator);

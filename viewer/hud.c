@@ -62,7 +62,7 @@ void hud_status_line(const app* a, char* buf, size_t size) {
   if (!a->wall_clock) {
     snprintf(frame_time, sizeof frame_time, "t %.2f s", app_sim_time(a));
   } else {
-    snprintf(frame_time, sizeof frame_time, "%.1f ms", a->frame_ms);
+    snprintf(frame_time, sizeof frame_time, "frame %.1f ms", a->frame_ms);
   }
   snprintf(buf, size, "%s | K %s | %s | %s | P %s S %s G %s | E %.4g J | %s%s", app_mode_name(a->mode),
            k_text, steps, mss_integrator_name(d.integrator), d.point_damping != 0.0 ? "on" : "off",
@@ -144,7 +144,7 @@ static void draw_help(SDL_Renderer* r, TTF_Font* font, const app* a) {
   box.y = (a->view.height - box.h) / 2;
   if (box.x < 0) box.x = 0;
   if (box.y < 0) box.y = 0;
-  fill_box(r, &box, 10, 10, 20, 220);
+  fill_box(r, &box, 10, 10, 20, 250); /* nearly opaque: the panel under it does not show through */
   x0 = box.x + 12;
   y0 = box.y + line / 2;
   draw_text(r, font, x0, y0, "mss-viewer keys (left button: the mode's action)", text_colour);
@@ -181,5 +181,8 @@ void hud_draw(SDL_Renderer* r, TTF_Font* font, const app* a) {
   SDL_RenderSetClipRect(r, &clip);
   draw_text(r, font, 6, bottom.y + 2, a->message, dim);
   SDL_RenderSetClipRect(r, NULL);
-  if (a->show_help) draw_help(r, font, a);
+}
+
+void hud_draw_help(SDL_Renderer* r, TTF_Font* font, const app* a) {
+  if (font && a->show_help) draw_help(r, font, a);
 }

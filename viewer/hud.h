@@ -29,8 +29,11 @@ void hud_status_line(const app* a, char* buf, size_t size);
  * advice that can help, or nothing (buf ""). */
 void hud_warning_line(const app* a, char* buf, size_t size);
 
-/* Draws the HUD (and the help overlay when on) with `font` into `r`; nothing
- * without a font. */
+/* Draws the HUD with `font` into `r`; nothing without a font. */
 void hud_draw(SDL_Renderer* r, TTF_Font* font, const app* a);
+
+/* Draws the help overlay when it is on: last, above the panel, so none of
+ * it is hidden; nothing without a font. */
+void hud_draw_help(SDL_Renderer* r, TTF_Font* font, const app* a);
 
 #endif

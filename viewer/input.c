@@ -15,6 +15,8 @@ static void k_point(app* a, int arg) { (void)arg; app_toggle_point_damping(a); }
 static void k_spring(app* a, int arg) { (void)arg; app_toggle_spring_damping(a); }
 static void k_stiffer(app* a, int arg) { (void)arg; app_change_stiffness(a, +1); }
 static void k_softer(app* a, int arg) { (void)arg; app_change_stiffness(a, -1); }
+static void k_double(app* a, int arg) { (void)arg; app_scale_stiffness(a, 2.0); }
+static void k_halve(app* a, int arg) { (void)arg; app_scale_stiffness(a, 0.5); }
 static void k_substeps(app* a, int arg) { app_set_substeps(a, 1 + arg); }
 static void k_auto(app* a, int arg) { (void)arg; app_toggle_auto_substeps(a); }
 static void k_euler(app* a, int arg) { (void)arg; app_set_integrator(a, MSS_EULER); }
@@ -57,6 +59,8 @@ static const binding bindings[] = {
     {SDLK_x, SDLK_x, 0, 0, k_delete, "X", "delete mode: click a particle (with its springs) or a spring"},
     {SDLK_p, SDLK_p, 0, 0, k_point, "P", "point damping on/off (0.01 N s/m; value: panel)"},
     {SDLK_s, SDLK_s, 0, 0, k_spring, "S", "damped springs on/off (0.01 N s/m; value: panel)"},
+    {SDLK_UP, SDLK_UP, 0, 1, k_double, "Shift+Up / Down", "K x2 / /2 (0.01 .. 1000, the slider's range)"},
+    {SDLK_DOWN, SDLK_DOWN, 0, 1, k_halve, NULL, NULL},
     {SDLK_UP, SDLK_UP, 0, 0, k_stiffer, "Up / Down", "spring constant K +/- 0.1 (0.1 .. 10)"},
     {SDLK_DOWN, SDLK_DOWN, 0, 0, k_softer, NULL, NULL},
     {SDLK_1, SDLK_9, 0, 0, k_substeps, "1 - 9", "sub-steps per frame (h = 1/60/N; more: panel)"},

@@ -216,6 +216,7 @@ static void draw_frame(viewer* v) {
   render_world(&v->target, &v->app);
   hud_draw(v->target.renderer, v->font, &v->app);
   if (v->app.show_panel) panel_render(v->target.renderer);
+  hud_draw_help(v->target.renderer, v->font, &v->app);
 }
 
 /* A new render target (start, resize): the panel draws with its renderer. */
@@ -248,6 +249,8 @@ static int host_after_resize(void* ctx) {
 
 static int host_screenshot(void* ctx, const char* path) {
   viewer* v = (viewer*)ctx;
+  /* a screenshot before the first frame (or right after a resize) has the panel too */
+  if (v->app.show_panel && !panel_has_frame()) panel_frame(&v->app);
   draw_frame(v);
   return render_save_png(&v->target, path);
 }

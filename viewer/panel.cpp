@@ -27,6 +27,11 @@ struct panel_state {
   bool pressed[3] = {false, false, false}; // latched until the next frame, so a click within one frame counts
   bool held[3] = {false, false, false};    // a release waits one frame, so the UI sees where it happened
   float wheel = 0.0f;
+  // keys: down now, and latched until the next frame (a key pressed and released between two
+  // frames, as a script sends it, still counts); the modifiers likewise
+  bool key_down[512] = {};
+  bool key_pressed[512] = {};
+  Uint16 mod = 0, mod_pressed = 0;
   bool captured = false;                   // a press on the panel: its drag and release are the panel's too
   bool built = false;                      // a frame was built and rendered
   std::vector<widget_rect> widgets;
@@ -260,11 +265,12 @@ void build(app* a) {
     if (a->wall_clock) {
       plot("plot_time", a, times, a->headless ? 1 : 2, "ms", false, 32.0f);
     } else {
-      ImGui::TextDisabled("step and frame times: live only (or --wall-clock)");
+      ImGui::TextDisabled("step, frame times: live only");
+      ImGui::TextDisabled("(or --wall-clock)");
     }
   }
   if (ImGui::CollapsingHeader("Springs and damping", ImGuiTreeNodeFlags_DefaultOpen)) {
-    setting_slider(a, d, MSS_SETTING_ID_stiffness, 0, "K", 0.01, 1000.0, "%.3g", true);
+    setting_slider(a, d, MSS_SETTING_ID_stiffness, 0, "K", APP_K_SLIDER_MIN, APP_K_SLIDER_MAX, "%.3g", true);
     switch_checkbox(a, "point_damping_on", "##P", d.point_damping != 0.0, toggle_point);
     ImGui::SameLine();
     setting_slider(a, d, MSS_SETTING_ID_point_damping, 0, "point c_p", 0.0, 10.0, "%.3g", true);
@@ -400,13 +406,20 @@ extern "C" int panel_event(app* a, const SDL_Event* e) {
       return 1;
     case SDL_KEYDOWN:
     case SDL_KEYUP: {
-      if (!io.WantTextInput) return 0; // the viewer's keys work while the pointer is over the panel
+      // The modifiers always reach the panel (Ctrl held over a slider's click types its value);
+      // the keys whenever it wants the keyboard (a value being typed, or a control held down
+      // with the mouse), and then not the viewer: the digits typed into a field do not fire the
+      // hotkeys. Otherwise the viewer's keys work, the pointer over the panel or not.
+      const bool down = e->type == SDL_KEYDOWN;
+      P.mod = e->key.keysym.mod;
+      if (down) P.mod_pressed |= e->key.keysym.mod;
+      const bool held = P.down[0] || P.down[1] || P.down[2];
+      if (!io.WantTextInput && !(io.WantCaptureKeyboard && held)) return 0;
       const int sc = (int)e->key.keysym.scancode;
-      if (sc >= 0 && sc < (int)IM_ARRAYSIZE(io.KeysDown)) io.KeysDown[sc] = e->type == SDL_KEYDOWN;
-      const Uint16 mod = e->key.keysym.mod;
-      io.KeyShift = (mod & KMOD_SHIFT) != 0;
-      io.KeyCtrl = (mod & KMOD_CTRL) != 0;
-      io.KeyAlt = (mod & KMOD_ALT) != 0;
+      if (sc >= 0 && sc < (int)IM_ARRAYSIZE(P.key_down)) {
+        P.key_down[sc] = down;
+        if (down) P.key_pressed[sc] = true;
+      }
       return 1;
     }
     default: return 0;
@@ -431,6 +444,15 @@ extern "C" void panel_frame(app* a) {
   }
   io.MouseWheel = P.wheel;
   P.wheel = 0.0f;
+  for (int k = 0; k < (int)IM_ARRAYSIZE(P.key_down); ++k) {
+    io.KeysDown[k] = P.key_down[k] || P.key_pressed[k];
+    P.key_pressed[k] = false;
+  }
+  const Uint16 mod = P.mod | P.mod_pressed;
+  P.mod_pressed = 0;
+  io.KeyShift = (mod & KMOD_SHIFT) != 0;
+  io.KeyCtrl = (mod & KMOD_CTRL) != 0;
+  io.KeyAlt = (mod & KMOD_ALT) != 0;
   ImGui_ImplSDLRenderer_NewFrame();
   ImGui::NewFrame();
   P.widgets.clear();
@@ -438,6 +460,8 @@ extern "C" void panel_frame(app* a) {
   ImGui::Render();
   P.built = true;
 }
+
+extern "C" int panel_has_frame(void) { return P.ready && P.built ? 1 : 0; }
 
 extern "C" void panel_render(SDL_Renderer* r) {
   if (!P.ready || !P.built || r != P.renderer) return;

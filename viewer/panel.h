@@ -47,6 +47,10 @@ void panel_frame(app* a);
 /* Draws the UI built last into r (after the scene and the HUD). */
 void panel_render(SDL_Renderer* r);
 
+/* Whether a frame of the UI is built to draw (none before the first
+ * panel_frame after start, a resize or showing the panel). */
+int panel_has_frame(void);
+
 /* Writes "panel_widgets": {label: [x, y, w, h], ...}, with a trailing
  * comma and newline, for the state dump (tests click on these): a
  * slider's or a list's rectangle is its frame, without the label; {} when

@@ -28,6 +28,7 @@ typedef enum cmd_kind {
   CMD_SAVE,
   CMD_OPEN,
   CMD_SET,
+  CMD_TYPE,
   CMD_QUIT
 } cmd_kind;
 
@@ -38,7 +39,7 @@ typedef struct cmd {
   int line;
   long n;             /* wait/frame count, key repeat */
   SDL_Keycode key;
-  Uint16 mod;         /* key: Ctrl / Shift held */
+  Uint16 mod;         /* key: Ctrl / Shift held; click: Ctrl held (ctrl+left) */
   int pixels;         /* press/move/release/click/wheel: x, y are pixels, not metres */
   Uint8 button;       /* press/release/click: SDL_BUTTON_LEFT, _RIGHT or _MIDDLE */
   double steps;       /* wheel: notches, > 0 away from the user (zoom in) */
@@ -141,15 +142,24 @@ static int parse_key(cmd* c, char** words, int n, const where* w) {
     FAIL(w, "usage: key NAME [COUNT in 1 .. %d]", SCRIPT_MAX_KEYS);
   c->key = key_with_mods(words[1], &c->mod);
   if (c->key == SDLK_UNKNOWN) FAIL(w, "unknown key name '%s' (use SDL names: Up, Space, Tab, C ...)", words[1]);
+  /* the keys of a panel field being typed in (type), bound in the viewer or not */
+  if (c->key == SDLK_RETURN || c->key == SDLK_KP_ENTER || c->key == SDLK_BACKSPACE || c->key == SDLK_DELETE ||
+      c->key == SDLK_HOME || c->key == SDLK_END || c->key == SDLK_LEFT)
+    return 1;
   if (!input_key_bound(c->key, c->mod))
     FAIL(w, "key '%s' does nothing in the viewer (H, or docs/viewer.md, lists the keys)", words[1]);
   return 1;
 }
 
-/* press, move, release, click [left|right|middle] [px|world] X Y; wheel STEPS [px|world] X Y */
+/* press, move, release, click [left|right|middle] [px|world] X Y; wheel STEPS [px|world] X Y;
+ * click ctrl+left ...: with Ctrl held (on a panel slider: type its value) */
 static int parse_pointer(cmd* c, char** words, int n, const where* w) {
   int k = 1;
   c->button = SDL_BUTTON_LEFT;
+  if (c->kind == CMD_CLICK && n >= 2 && SDL_strncasecmp(words[1], "ctrl+", 5) == 0) {
+    c->mod = KMOD_LCTRL;
+    words[1] += 5;
+  }
   if (c->kind == CMD_WHEEL) {
     if (n < 2 || !parse_double(words[1], &c->steps) || fabs(c->steps) > SCRIPT_MAX_WHEEL)
       FAIL(w, "usage: wheel STEPS [px|world] X Y (STEPS in [-%d, %d], > 0 zooms in)", SCRIPT_MAX_WHEEL,
@@ -214,6 +224,18 @@ static int parse_set(cmd* c, char** words, int n, const where* w) {
 }
 
 /* quit */
+/* type TEXT: the characters as the keyboard gives them (each a key down, its text, a key up):
+ * into a panel field being typed in, else to the viewer's keys */
+static int parse_type(cmd* c, char** words, int n, const where* w) {
+  const char* t;
+  if (n != 2 || strlen(words[1]) >= SCRIPT_PATH_MAX) FAIL(w, "usage: type TEXT (no spaces)");
+  for (t = words[1]; *t; ++t) {
+    if (*t < 0x21 || *t > 0x7e) FAIL(w, "type: only printable ASCII characters");
+  }
+  strcpy(c->path, words[1]);
+  return 1;
+}
+
 static int parse_quit(cmd* c, char** words, int n, const where* w) {
   (void)c;
   (void)words;
@@ -235,7 +257,7 @@ static const struct {
     {"resize", CMD_RESIZE, parse_resize},     {"screenshot", CMD_SCREENSHOT, parse_path},
     {"dump", CMD_DUMP, parse_path},           {"save", CMD_SAVE, parse_path},
     {"open", CMD_OPEN, parse_path},           {"set", CMD_SET, parse_set},
-    {"quit", CMD_QUIT, parse_quit},
+    {"type", CMD_TYPE, parse_type},           {"quit", CMD_QUIT, parse_quit},
 };
 
 static int parse_line(char* text, int line, cmd* c, char* err, size_t err_size, const char* file) {
@@ -392,6 +414,34 @@ static void send_key(app* a, SDL_Keycode key, Uint16 mod) {
   input_handle_event(a, &e);
 }
 
+/* One key going down or up, with the modifiers held. */
+static void send_key_event(app* a, int down, SDL_Keycode key, Uint16 mod) {
+  SDL_Event e;
+  memset(&e, 0, sizeof e);
+  e.type = down ? SDL_KEYDOWN : SDL_KEYUP;
+  e.key.state = down ? SDL_PRESSED : SDL_RELEASED;
+  e.key.keysym.sym = key;
+  e.key.keysym.scancode = SDL_GetScancodeFromKey(key);
+  e.key.keysym.mod = mod;
+  input_handle_event(a, &e);
+}
+
+static void send_ctrl(app* a, int down) { send_key_event(a, down, SDLK_LCTRL, down ? KMOD_LCTRL : 0); }
+
+static void send_text(app* a, const char* text) {
+  SDL_Event e;
+  const char* t;
+  for (t = text; *t; ++t) {
+    const SDL_Keycode key = (SDL_Keycode)(*t >= 'A' && *t <= 'Z' ? *t - 'A' + 'a' : *t);
+    send_key_event(a, 1, key, 0);
+    memset(&e, 0, sizeof e);
+    e.type = SDL_TEXTINPUT;
+    e.text.text[0] = *t;
+    input_handle_event(a, &e);
+    send_key_event(a, 0, key, 0);
+  }
+}
+
 static int send_resize(app* a, const script_host* host, int w, int h) {
   SDL_Event e;
   memset(&e, 0, sizeof e);
@@ -431,9 +481,12 @@ long script_tick(script* s, app* a, const script_host* host, char* err, size_t e
         break;
       case CMD_CLICK:
         pointer_to(a, s, c, &sx, &sy);
+        if (c->mod) send_ctrl(a, 1);
         send_button(a, s, SDL_MOUSEBUTTONDOWN, c->button, sx, sy);
         send_button(a, s, SDL_MOUSEBUTTONUP, c->button, sx, sy);
+        if (c->mod) send_ctrl(a, 0);
         break;
+      case CMD_TYPE: send_text(a, c->path); break;
       case CMD_WHEEL: {
         SDL_Event e;
         pointer_to(a, s, c, &sx, &sy);

@@ -40,25 +40,19 @@ def _segments(positions: np.ndarray, springs: np.ndarray) -> np.ndarray:
     return positions[springs] if len(springs) else np.zeros((0, 2, 2))
 
 
-def draw(world: World, ax=None, *, positions: Optional[np.ndarray] = None, walls: bool = True):
-    """Draw the world's particles (discs of their radius), springs and walls on `ax` (a new
-    figure's when None), in world coordinates with equal axes; returns the Axes. `positions`
-    (n, 2) draws another state of the same scene (a recorded frame)."""
+def _draw(world: World, ax, xy: np.ndarray, walls: bool):
+    """draw()'s work; returns the two collections a frame changes (springs, discs)."""
     from matplotlib.collections import EllipseCollection, LineCollection
     from matplotlib.patches import Rectangle
 
-    plt = _pyplot()
-    if ax is None:
-        _, ax = plt.subplots()
-    xy = np.asarray(world.positions if positions is None else positions)
     springs = np.asarray(world.springs)
     nailed = np.asarray(world.nailed)
     radii = np.asarray(world.radii)
-    ax.add_collection(LineCollection(_segments(xy, springs), colors=SPRING, linewidths=1.0, zorder=1))
+    lines = ax.add_collection(LineCollection(_segments(xy, springs), colors=SPRING, linewidths=1.0, zorder=1))
     diam = 2 * np.maximum(radii, 1e-3)
-    ax.add_collection(EllipseCollection(diam, diam, np.zeros_like(diam), units="xy", offsets=xy,
-                                        offset_transform=ax.transData,
-                                        facecolors=[NAILED if k else FREE for k in nailed], zorder=2))
+    discs = ax.add_collection(EllipseCollection(diam, diam, np.zeros_like(diam), units="xy", offsets=xy,
+                                                offset_transform=ax.transData,
+                                                facecolors=[NAILED if k else FREE for k in nailed], zorder=2))
     box = world.walls
     if walls and box is not None:
         ax.add_patch(Rectangle((box[0], box[1]), box[2] - box[0], box[3] - box[1], fill=False, ec=WALLS, lw=1.5))
@@ -71,6 +65,17 @@ def draw(world: World, ax=None, *, positions: Optional[np.ndarray] = None, walls
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
+    return lines, discs
+
+
+def draw(world: World, ax=None, *, positions: Optional[np.ndarray] = None, walls: bool = True):
+    """Draw the world's particles (discs of their radius), springs and walls on `ax` (a new
+    figure's when None), in world coordinates with equal axes; returns the Axes. `positions`
+    (n, 2) draws another state of the same scene (a recorded frame)."""
+    plt = _pyplot()
+    if ax is None:
+        _, ax = plt.subplots()
+    _draw(world, ax, np.asarray(world.positions if positions is None else positions), walls)
     return ax
 
 
@@ -90,27 +95,110 @@ def energies(recording: Recording, ax=None):
     return ax
 
 
-def animate(recording: Recording, world: World, path: str, *, fps: int = 30, dpi: int = 80) -> str:
-    """Write the recorded positions of `world`'s scene as an animation: a .gif through Pillow,
-    any other extension (.mp4) through ffmpeg. Returns the path."""
-    from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter
+#: The fastest frame rate a GIF plays at: its delays are whole hundredths of a second, and
+#: browsers play a delay under 2 of them as 10. A faster recording plays every k-th row.
+GIF_MAX_FPS = 50
 
+
+def playback(recording: Recording, fps: Optional[float], gif: bool) -> "tuple[float, int]":
+    """The frame rate and the row stride animate() uses: by default the recording's own rate
+    (1 / the time between rows), so the animation plays in real time; for a GIF faster than
+    GIF_MAX_FPS every k-th row at rate / k (60 Hz rows: every second one at 30 fps)."""
+    times = recording.times
+    if fps is None:
+        rate = 1.0 / float(times[1] - times[0]) if len(times) > 1 and times[1] > times[0] else 30.0
+        stride = int(np.ceil(rate / GIF_MAX_FPS - 1e-9)) if gif else 1
+        return rate / stride, stride
+    if not fps > 0:
+        raise ValueError(f"fps {fps}: must be > 0 (or None, the recording's own rate)")
+    return float(fps), 1
+
+
+def _frames(fig, moving, show, rows):
+    """Blitting: the figure drawn once without the moving artists, then for each row the
+    background put back and only those artists drawn on it; yields each frame's RGB pixels."""
+    for artist in moving:
+        artist.set_animated(True)
+    canvas = fig.canvas
+    canvas.draw()
+    background = canvas.copy_from_bbox(fig.bbox)
+    for k in rows:
+        canvas.restore_region(background)
+        for artist in show(k):
+            artist.axes.draw_artist(artist)
+        yield np.asarray(canvas.buffer_rgba())[:, :, :3]
+
+
+def _write_gif(path: str, frames, rate: float) -> None:
+    from PIL import Image
+
+    # each frame to the first frame's palette as it comes (a third of the memory of RGB, and
+    # no palette search per frame: the scene's colours do not change); delays in ms
+    images = []
+    for rgb in frames:
+        image = Image.fromarray(rgb)
+        if not images:
+            images.append(image.quantize(colors=128, dither=Image.Dither.NONE))
+        else:
+            images.append(image.quantize(palette=images[0], dither=Image.Dither.NONE))
+    # GIF delays are whole hundredths: each frame's is rounded where its end falls (30, 40, 30 ms
+    # ... at 30 fps), so the whole plays in real time
+    ends = [round(100 * (k + 1) / rate) for k in range(len(images))]
+    durations = [10 * (e - s) for s, e in zip([0] + ends[:-1], ends)]
+    images[0].save(path, format="GIF", save_all=True, append_images=images[1:], duration=durations, loop=0)
+
+
+def _write_ffmpeg(path: str, frames, rate: float, size: "tuple[int, int]") -> None:
+    import shutil
+    import subprocess
+
+    import matplotlib
+
+    ffmpeg = shutil.which(matplotlib.rcParams["animation.ffmpeg_path"])
+    if ffmpeg is None:
+        raise RuntimeError(f"animate: {os.path.basename(path)} needs ffmpeg on PATH (a .gif needs only Pillow)")
+    command = [ffmpeg, "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", f"{size[0]}x{size[1]}",
+               "-r", f"{rate:.12g}", "-i", "-", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", path]
+    with subprocess.Popen(command, stdin=subprocess.PIPE, stderr=subprocess.PIPE) as proc:
+        try:
+            for rgb in frames:
+                proc.stdin.write(np.ascontiguousarray(rgb).tobytes())
+        finally:
+            proc.stdin.close()
+            err = proc.stderr.read().decode(errors="replace")
+        if proc.wait() != 0:
+            raise RuntimeError(f"animate: ffmpeg failed writing {os.path.basename(path)}: {err.strip()}")
+
+
+def animate(recording: Recording, world: World, path: str, *, fps: Optional[float] = None, dpi: int = 80) -> str:
+    """Write the recorded positions of `world`'s scene as an animation: a .gif through Pillow,
+    any other extension (.mp4) through ffmpeg. Returns the path.
+
+    fps None (the default) plays at the recording's own rate, in real time (see playback(): a
+    GIF of a recording faster than GIF_MAX_FPS plays every k-th row). The scene is drawn once
+    and each frame only redraws its springs, discs and clock over it (blitting: 300 frames of
+    a 100-particle scene in about 3 s, docs/benchmarks.md, against some 35 s when every frame
+    was drawn anew)."""
     if recording.positions is None:
         raise ValueError("the recording has no positions: run(..., record=(..., 'positions'))")
-    plt = _pyplot()
-    fig, ax = plt.subplots()
-    frames = recording.positions
-
-    def show(k: int):
-        ax.clear()
-        draw(world, ax, positions=frames[k])
-        ax.set_title(f"t = {recording.times[k]:.2f} s")
-        return []
-
-    anim = FuncAnimation(fig, show, frames=len(frames), blit=False)
     path = os.fspath(path)
     ext = os.path.splitext(path)[1]
-    writer = PillowWriter(fps=fps) if ext.lower() == ".gif" else FFMpegWriter(fps=fps)
+    gif = ext.lower() == ".gif"
+    rate, stride = playback(recording, fps, gif)
+    plt = _pyplot()
+    fig, ax = plt.subplots(dpi=dpi)
+    springs = np.asarray(world.springs)
+    lines, discs = _draw(world, ax, recording.positions[0], True)
+    clock = ax.text(0.02, 0.98, "", transform=ax.transAxes, va="top", ha="left")
+
+    def show(k: int):
+        xy = recording.positions[k]
+        lines.set_segments(_segments(xy, springs))
+        discs.set_offsets(xy)
+        clock.set_text(f"t = {recording.times[k]:.2f} s")
+        return lines, discs, clock
+
+    frames = _frames(fig, (lines, discs, clock), show, range(0, len(recording.positions), stride))
     # written beside the target and renamed over it: a crash never leaves a torn file
     # (a fresh name created exclusively, with the usual permissions: 0666 less the umask)
     root = os.path.splitext(path)[0]
@@ -119,7 +207,11 @@ def animate(recording: Recording, world: World, path: str, *, fps: int = 30, dpi
     if os.path.exists(path):
         os.chmod(tmp, os.stat(path).st_mode & 0o7777)
     try:
-        anim.save(tmp, writer=writer, dpi=dpi)
+        if gif:
+            _write_gif(tmp, frames, rate)
+        else:
+            width, height = fig.canvas.get_width_height()
+            _write_ffmpeg(tmp, frames, rate, (width, height))
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):

@@ -78,3 +78,66 @@ def test_animate_writes_a_whole_gif(tmp_path) -> None:
     with Image.open(path) as im:
         assert im.format == "GIF" and im.n_frames == len(rec.times)
     assert sorted(os.listdir(tmp_path)) == ["chain.gif"]  # no temporary file left
+
+
+def test_animate_plays_at_the_recordings_own_rate(tmp_path) -> None:
+    """Issue 29: animate() defaulted to 30 fps, so 60 Hz rows played at half speed. Expected by
+    default: real time. Rows 3 frames of 1/60 s apart (20 Hz) give a GIF of every row at 50 ms
+    a frame; 60 Hz rows, faster than a GIF plays (its delays are whole hundredths, and browsers
+    play under 2 as 10), give every second row at 1/30 s, so 1 s of simulation still lasts 1 s."""
+    from PIL import Image
+
+    w = libmss.default_scene()
+    slow = w.run(30, every=3)  # 11 rows, 0.05 s apart
+    path = libmss.plot.animate(slow, w, tmp_path / "slow.gif")
+    with Image.open(path) as im:
+        assert im.n_frames == len(slow.times) and im.info["duration"] == 50
+    fast = w.run(60)  # 61 rows, 1/60 s apart
+    path = libmss.plot.animate(fast, w, tmp_path / "fast.gif")
+    with Image.open(path) as im:
+        assert im.n_frames == 31
+        total = 0
+        for k in range(im.n_frames):
+            im.seek(k)
+            total += im.info["duration"]
+        assert abs(total - 31 * 1000 / 30) <= 10  # whole hundredths, rounded where each frame ends
+    assert libmss.plot.playback(fast, None, gif=False) == (pytest.approx(60.0), 1)
+    assert libmss.plot.playback(fast, 12, gif=True) == (12.0, 1)
+
+
+def test_animate_moves_the_scene_without_redrawing_it(tmp_path) -> None:
+    """Expected: the frames differ as the positions do (the springs and discs move; the last frame
+    is not the first), though the scene is drawn once."""
+    from PIL import Image, ImageChops
+
+    w = libmss.default_scene()
+    rec = w.run(30, every=10)
+    path = libmss.plot.animate(rec, w, tmp_path / "chain.gif")
+    with Image.open(path) as im:
+        im.seek(0)
+        first = im.convert("RGB")
+        im.seek(im.n_frames - 1)
+        last = im.convert("RGB")
+    assert ImageChops.difference(first, last).getbbox() is not None
+
+
+def test_recording_repr_is_short() -> None:
+    """Issue 29: printing a Recording dumped its arrays (the whole substeps array). Expected: one
+    line naming the frames, rows, time span, particles and what was recorded."""
+    w = libmss.default_scene()
+    rec = w.run(300, 1 / 60, 4)
+    text = repr(rec)
+    assert text == ("Recording(frames=300, rows=301, t = 0 to 5 s, particles=5, "
+                    "recorded=positions+velocities+energy+substeps)")
+    assert "array" not in text and len(text) < 120
+
+
+def test_restore_backup_without_a_backup_speaks_of_the_backup() -> None:
+    """Issue 29: restore_backup() with no backup said "undo needs a backup first ... before undo",
+    while undo() is the edit history. Expected: the message names backup and restore_backup."""
+    w = libmss.default_scene()
+    with pytest.raises(libmss.StateError) as caught:
+        w.restore_backup()
+    text = str(caught.value)
+    assert "no backup to restore: call backup (B) before restore_backup (U)" in text
+    assert "before undo" not in text

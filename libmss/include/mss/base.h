@@ -71,7 +71,7 @@ typedef enum mss_result_kind {
   X(MSS_ERR_FULL,           9, MSS_KIND_CAPACITY, "the world is full: create it with a larger capacity") \
   X(MSS_ERR_BAD_STEP,      10, MSS_KIND_VALUE, "dt must be finite and > 0, and substeps from 1 to MSS_MAX_SUBSTEPS") \
   X(MSS_ERR_UNSTABLE,      11, MSS_KIND_UNSTABLE, "the step went unstable (non-finite or runaway energy); the state before the step was restored") \
-  X(MSS_ERR_NO_BACKUP,     12, MSS_KIND_STATE, "undo needs a backup first: call backup before undo") \
+  X(MSS_ERR_NO_BACKUP,     12, MSS_KIND_STATE, "no backup to restore: call backup (B) before restore_backup (U); undo is the edit history's") \
   X(MSS_ERR_NO_DRAG,       13, MSS_KIND_STATE, "no drag is in progress: begin a drag first") \
   X(MSS_ERR_DRAG_ACTIVE,   14, MSS_KIND_STATE, "a drag is in progress: end the drag before editing the scene") \
   X(MSS_ERR_NO_MEMORY,     15, MSS_KIND_MEMORY, "out of memory") \
