@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "input.h"
 
@@ -156,6 +157,26 @@ static void draw_help(SDL_Renderer* r, TTF_Font* font, const app* a) {
   }
 }
 
+/* Cuts `line` after the last " | " at which it fits `width` pixels (none: it
+ * fits whole, or not even its first field does): the rest starts at the
+ * returned offset, 0 for no cut. */
+static size_t fit_fields(TTF_Font* font, char* line, int width) {
+  size_t cut = 0;
+  char* at = line;
+  int w = 0, h = 0;
+  if (TTF_SizeUTF8(font, line, &w, &h) != 0 || w <= width) return 0;
+  while ((at = strstr(at, " | ")) != NULL) {
+    *at = '\0';
+    TTF_SizeUTF8(font, line, &w, &h);
+    *at = ' ';
+    if (w > width) break;
+    cut = (size_t)(at - line);
+    at += 3;
+  }
+  if (cut) line[cut] = '\0';
+  return cut ? cut + 3 : 0;
+}
+
 void hud_draw(SDL_Renderer* r, TTF_Font* font, const app* a) {
   const SDL_Color white = {235, 235, 235, 255};
   const SDL_Color warn = {255, 90, 90, 255};
@@ -171,9 +192,19 @@ void hud_draw(SDL_Renderer* r, TTF_Font* font, const app* a) {
   clip.h = top.h;
   SDL_RenderSetClipRect(r, &clip);
   hud_status_line(a, line, sizeof line);
-  draw_text(r, font, 6, top.y + 2, line, white);
-  hud_warning_line(a, line, sizeof line);
-  draw_text(r, font, 6, top.y + 2 + TTF_FontLineSkip(font), line, warn);
+  {
+    /* a narrow strip (the panel shown in a small window): the status line
+     * goes on in the second line, unless a warning needs it */
+    char warning[HUD_LINE_LEN];
+    const size_t rest = fit_fields(font, line, top.w - 12);
+    hud_warning_line(a, warning, sizeof warning);
+    draw_text(r, font, 6, top.y + 2, line, white);
+    if (warning[0]) {
+      draw_text(r, font, 6, top.y + 2 + TTF_FontLineSkip(font), warning, warn);
+    } else if (rest) {
+      draw_text(r, font, 6, top.y + 2 + TTF_FontLineSkip(font), line + rest, white);
+    }
+  }
   clip.x = bottom.x;
   clip.y = bottom.y;
   clip.w = bottom.w;

@@ -63,3 +63,19 @@ def test_the_first_screenshot_has_the_panel(run_viewer):
     box = (px, py, px + pw, py + ph)
     assert pw > 0 and len(set(a.crop(box).tobytes()[i:i + 3] for i in range(0, pw * ph * 3, 3 * 97))) > 2  # something drawn there, not one colour
     assert a.crop(box).tobytes() == b.crop(box).tobytes()
+
+
+def test_a_narrow_window_wraps_the_hud_instead_of_cutting_it(run_viewer):
+    """Issue 29: at 760 x 480 the HUD's line ran under the panel (its energy and time cut off).
+    Expected: with no warning, its second row holds the rest of the line (text there: more than
+    two colours), while in the default window, where the line fits, that row is empty (one)."""
+    def second_row_colours(*args):
+        run = run_viewer("key Space\nwait 1\nscreenshot s.png\ndump s.json\n", *args)
+        d, im = run.dump("s.json"), run.image("s.png").convert("RGB")
+        assert d["hud_warning"] == ""
+        panel_x = d["view"]["panel"][0]
+        row = im.crop((0, 22, panel_x, 38))
+        return len({row.getpixel((x, y)) for x in range(row.width) for y in range(row.height)})
+
+    assert second_row_colours("--width", "760", "--height", "480") > 2
+    assert second_row_colours() == 1
