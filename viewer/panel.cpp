@@ -179,14 +179,21 @@ void plot(const char* id, const app* a, const app_series* series, int n, const c
     vmax += 0.5f;
     vmin -= 0.5f;
   }
+  // the scale, in a column of its own at the left, so its labels never sit on a curve
+  char top[64], bottom[64];
+  std::snprintf(top, sizeof top, "%.3g %s%s", log_scale ? std::pow(10.0, vmax) : vmax, unit, log_scale ? " (log)" : "");
+  std::snprintf(bottom, sizeof bottom, "%.3g %s", log_scale ? std::pow(10.0, vmin) : vmin, unit);
+  const float labels = 6.0f + std::fmax(ImGui::CalcTextSize(top).x, ImGui::CalcTextSize(bottom).x);
+  const float x0 = lo.x + (labels < 0.5f * width ? labels : 0.5f * width), span = hi.x - x0;
   dl->AddRectFilled(lo, hi, IM_COL32(20, 22, 30, 255));
   dl->AddRect(lo, hi, IM_COL32(80, 84, 100, 255));
+  dl->AddLine(ImVec2(x0, lo.y), ImVec2(x0, hi.y), IM_COL32(80, 84, 100, 255));
   std::vector<ImVec2> pts;
   for (int i = 0; i < n; ++i) {
     pts.clear();
     for (int k = 0; k < p.count; ++k) {
       const float v = value(series[i], k);
-      const float x = lo.x + width * (float)(APP_PLOT_SAMPLES - p.count + k) / (float)(APP_PLOT_SAMPLES - 1);
+      const float x = x0 + span * (float)(APP_PLOT_SAMPLES - p.count + k) / (float)(APP_PLOT_SAMPLES - 1);
       if (!std::isfinite(v)) {
         if (pts.size() > 1) dl->AddPolyline(pts.data(), (int)pts.size(), series_colour[series[i]], 0, 1.5f);
         pts.clear();
@@ -198,12 +205,9 @@ void plot(const char* id, const app* a, const app_series* series, int n, const c
   }
   ImGui::InvisibleButton(id, ImVec2(width, height));
   remember(id);
-  // the scale, in the box's corners, and each series' newest value in its colour
-  char text[64];
-  std::snprintf(text, sizeof text, "%.3g %s%s", log_scale ? std::pow(10.0, vmax) : vmax, unit, log_scale ? " (log)" : "");
-  dl->AddText(ImVec2(lo.x + 3.0f, lo.y + 1.0f), IM_COL32(150, 150, 160, 255), text);
-  std::snprintf(text, sizeof text, "%.3g %s", log_scale ? std::pow(10.0, vmin) : vmin, unit);
-  dl->AddText(ImVec2(lo.x + 3.0f, hi.y - ImGui::GetTextLineHeight() - 1.0f), IM_COL32(150, 150, 160, 255), text);
+  // the scale's labels, and each series' newest value in its colour
+  dl->AddText(ImVec2(lo.x + 3.0f, lo.y + 1.0f), IM_COL32(150, 150, 160, 255), top);
+  dl->AddText(ImVec2(lo.x + 3.0f, hi.y - ImGui::GetTextLineHeight() - 1.0f), IM_COL32(150, 150, 160, 255), bottom);
   for (int i = 0; i < n; ++i) {
     if (i) ImGui::SameLine(0.0f, 6.0f);
     ImGui::PushStyleColor(ImGuiCol_Text, series_colour[series[i]]);
