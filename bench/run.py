@@ -1042,7 +1042,9 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
       "that they cost their check), and with the setting `flush_subnormals` off (IEEE subnormal numbers, "
       "docs/physics.md 2.0: the grid, released from rest, makes them at the front of its first disturbance once "
       "that front is some 150 springs out, so within the frames timed at 100 x 100 and not within those at "
-      "1000 x 1000). Interleaved runs.")
+      "1000 x 1000). Every variant but the last has the energy guard on (the default since 0.3.0: one energy pass "
+      "over particles and springs per frame, whatever the sub-step count, docs/physics.md section 5); the last "
+      "turns it off, so 'damping' against it is the guard's cost. Interleaved runs.")
     w("")
     w("| grid | variant | ns / spring / sub-step: min | spread | against no damping, no walls |")
     w("|---|---|---|---|---|")

@@ -167,7 +167,8 @@ def test_breakdown_work_precision_and_stability_tables(quick_run):
     out, _ = quick_run
     md = (out / "benchmarks.md").read_text()
     variants = [r[1] for r in table_rows(md, "| grid | variant |")]
-    assert variants == ["no damping, no walls", "damping", "walls", "damping + walls", "damping, flush_subnormals off"]
+    assert variants == ["no damping, no walls", "damping", "walls", "damping + walls", "damping, flush_subnormals off",
+                        "damping, energy guard off"]  # the guard's cost (issue 29)
     wp = table_rows(md, "| engine | integrator | sub-steps |")
     integrators = {r[1] for r in wp}
     assert integrators == {"euler", "semi_implicit", "verlet", "implicit", "rk4", "box2d"}
