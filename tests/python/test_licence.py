@@ -8,12 +8,12 @@ source file. (The Debian package's copyright file is checked by tests/install/ch
 from __future__ import annotations
 
 import importlib.metadata
+import os
 import pathlib
 import re
 import subprocess
 import tomllib
 
-import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SPDX = "SPDX-License-Identifier: MIT"
@@ -24,12 +24,19 @@ SHELL_SCRIPTS = {"run.sh", ".ci/run"}  # executable scripts without a suffix
 
 
 def source_files() -> list[str]:
-    """The repository's own files (git ls-files: nothing a build or a venv left behind)."""
+    """The repository's own files: git ls-files (nothing a build or a venv left behind), or where
+    git is not at hand (the wheel check's PATH) the tree without hidden, build and output
+    folders (.ci kept)."""
     try:
         out = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
+        names = out.splitlines()
     except (OSError, subprocess.CalledProcessError):
-        pytest.skip("not a git checkout: the source files cannot be listed")
-    return [f for f in out.splitlines() if SOURCE.search(f) or f in SHELL_SCRIPTS]
+        names = []
+        for folder, dirs, files in os.walk(ROOT):
+            dirs[:] = [d for d in dirs if (not d.startswith(".") or d == ".ci") and not d.startswith("build")
+                       and d not in ("dist", "out", "__pycache__") and not d.endswith(".egg-info")]
+            names += [os.path.relpath(os.path.join(folder, f), ROOT).replace(os.sep, "/") for f in files]
+    return [f for f in names if SOURCE.search(f) or f in SHELL_SCRIPTS]
 
 
 def test_licence_file_is_mit_with_the_authors_copyright() -> None:
