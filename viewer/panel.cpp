@@ -32,6 +32,7 @@ struct panel_state {
   bool key_down[512] = {};
   bool key_pressed[512] = {};
   Uint16 mod = 0, mod_pressed = 0;
+  bool double_click = false;               // a left double click: the frame sees Ctrl held (a slider types)
   bool captured = false;                   // a press on the panel: its drag and release are the panel's too
   bool built = false;                      // a frame was built and rendered
   std::vector<widget_rect> widgets;
@@ -388,6 +389,7 @@ extern "C" int panel_event(app* a, const SDL_Event* e) {
       P.mouse_y = (float)e->button.y;
       P.down[b] = P.pressed[b] = true;
       P.captured = true;
+      if (b == 0 && e->button.clicks >= 2) P.double_click = true;
       return 1;
     }
     case SDL_MOUSEBUTTONUP: {
@@ -455,7 +457,10 @@ extern "C" void panel_frame(app* a) {
   const Uint16 mod = P.mod | P.mod_pressed;
   P.mod_pressed = 0;
   io.KeyShift = (mod & KMOD_SHIFT) != 0;
-  io.KeyCtrl = (mod & KMOD_CTRL) != 0;
+  // a double click on a slider opens its value for typing, as Ctrl+click does (ImGui 1.86's
+  // sliders know only the latter): the second click's frame sees Ctrl held
+  io.KeyCtrl = (mod & KMOD_CTRL) != 0 || P.double_click;
+  P.double_click = false;
   io.KeyAlt = (mod & KMOD_ALT) != 0;
   ImGui_ImplSDLRenderer_NewFrame();
   ImGui::NewFrame();

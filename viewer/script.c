@@ -152,13 +152,17 @@ static int parse_key(cmd* c, char** words, int n, const where* w) {
 }
 
 /* press, move, release, click [left|right|middle] [px|world] X Y; wheel STEPS [px|world] X Y;
- * click ctrl+left ...: with Ctrl held (on a panel slider: type its value) */
+ * click ctrl+left ...: with Ctrl held (on a panel slider: type its value); click double+left ...:
+ * two clicks, the second a double click */
 static int parse_pointer(cmd* c, char** words, int n, const where* w) {
   int k = 1;
   c->button = SDL_BUTTON_LEFT;
   if (c->kind == CMD_CLICK && n >= 2 && SDL_strncasecmp(words[1], "ctrl+", 5) == 0) {
     c->mod = KMOD_LCTRL;
     words[1] += 5;
+  } else if (c->kind == CMD_CLICK && n >= 2 && SDL_strncasecmp(words[1], "double+", 7) == 0) {
+    c->n = 2; /* a double click: the second press says clicks = 2, as SDL does */
+    words[1] += 7;
   }
   if (c->kind == CMD_WHEEL) {
     if (n < 2 || !parse_double(words[1], &c->steps) || fabs(c->steps) > SCRIPT_MAX_WHEEL)
@@ -362,13 +366,13 @@ static void event_position(const app* a, const cmd* c, int* sx, int* sy) {
   *sy = (int)(py < 0 ? py - 0.5 : py + 0.5);
 }
 
-static void send_button(app* a, script* s, Uint32 type, Uint8 button, int sx, int sy) {
+static void send_button(app* a, script* s, Uint32 type, Uint8 button, int sx, int sy, Uint8 clicks) {
   SDL_Event e;
   memset(&e, 0, sizeof e);
   e.type = type;
   e.button.button = button;
   e.button.state = type == SDL_MOUSEBUTTONDOWN ? SDL_PRESSED : SDL_RELEASED;
-  e.button.clicks = 1;
+  e.button.clicks = clicks;
   e.button.x = sx;
   e.button.y = sy;
   if (type == SDL_MOUSEBUTTONDOWN) {
@@ -472,18 +476,20 @@ long script_tick(script* s, app* a, const script_host* host, char* err, size_t e
         break;
       case CMD_PRESS:
         pointer_to(a, s, c, &sx, &sy); /* the pointer gets there before the button goes down */
-        send_button(a, s, SDL_MOUSEBUTTONDOWN, c->button, sx, sy);
+        send_button(a, s, SDL_MOUSEBUTTONDOWN, c->button, sx, sy, 1);
         break;
       case CMD_MOVE: pointer_to(a, s, c, &sx, &sy); break;
       case CMD_RELEASE:
         pointer_to(a, s, c, &sx, &sy);
-        send_button(a, s, SDL_MOUSEBUTTONUP, c->button, sx, sy);
+        send_button(a, s, SDL_MOUSEBUTTONUP, c->button, sx, sy, 1);
         break;
       case CMD_CLICK:
         pointer_to(a, s, c, &sx, &sy);
         if (c->mod) send_ctrl(a, 1);
-        send_button(a, s, SDL_MOUSEBUTTONDOWN, c->button, sx, sy);
-        send_button(a, s, SDL_MOUSEBUTTONUP, c->button, sx, sy);
+        for (i = 1; i <= (c->n == 2 ? 2 : 1); ++i) {
+          send_button(a, s, SDL_MOUSEBUTTONDOWN, c->button, sx, sy, (Uint8)i);
+          send_button(a, s, SDL_MOUSEBUTTONUP, c->button, sx, sy, (Uint8)i);
+        }
         if (c->mod) send_ctrl(a, 0);
         break;
       case CMD_TYPE: send_text(a, c->path); break;

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 """Issue 29, the viewer's first minutes: a slider's value typed (Ctrl+click, as docs/viewer.md
-promises, then digits and Return) without the digits firing the viewer's keys; the keys
+promises, or a double click, then digits and Return) without the digits firing the viewer's keys; the keys
 Shift+Up / Shift+Down doubling and halving K over the slider's range; the panel in a
 screenshot taken before the first frame. Driven headless by scripts (the script's
 `click ctrl+left` holds Ctrl over the click, `type` sends each character as the keyboard
@@ -25,6 +25,16 @@ def test_ctrl_click_types_a_slider_value_and_the_digits_fire_no_keys(run_viewer)
     assert b["time"] == a["time"] and b["positions"] == a["positions"]
     assert b["undo_levels"] == a["undo_levels"] + 1
     assert c["world"]["stiffness"] == 1.0
+
+
+def test_a_double_click_types_a_slider_value_too(run_viewer):
+    """Expected: a double click on the K slider opens its value as Ctrl+click does; typed 4 and
+    Return give K = 4 with the sub-steps still 1 (4 would set 4 sub-steps)."""
+    k = centre(widgets(run_viewer)["stiffness"])
+    script = (f"key Space\nwait 1\nclick double+left px {k[0]} {k[1]}\nwait 2\ntype 4\nkey Return\nwait 3\n"
+              "dump b.json\n")
+    b = run_viewer(script).dump("b.json")
+    assert b["world"]["stiffness"] == 4.0 and b["world"]["substeps"] == 1
 
 
 def test_a_plain_click_still_sets_the_slider_by_its_place(run_viewer):
