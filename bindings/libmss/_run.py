@@ -136,6 +136,7 @@ def run(
                 count = self.step(dt, substeps, **step_options)
             except UnstableError as e:
                 stopped = UnstableError(f"frame {f} of {frames} (t = {(f - 1) * dt:g} to {f * dt:g} s): {e}")
+                stopped.code, stopped.name = getattr(e, "code", None), getattr(e, "name", None)
                 stopped.recording = recording(row, done)
                 raise stopped from e
             done = f

@@ -53,6 +53,7 @@ def test_issue_cloth_raises_instead_of_blowing_up() -> None:
         w.run(240, 1 / 60, 1)
     rec = caught.value.recording
     assert isinstance(rec, libmss.Recording)
+    assert caught.value.name == "MSS_ERR_UNSTABLE" and caught.value.code == 11  # as step() raises it
     assert 0 < rec.frames < 240
     assert len(rec.times) == rec.frames + 1 and rec.positions.shape == (rec.frames + 1, 300, 2)
     assert rec.energy[:, 3].max() <= bound
