@@ -108,10 +108,11 @@ def run_libmss(scene: box2d.Scene, integrator: str, substeps: int, seconds: floa
     """Returns (positions per frame (F+1, n, 2), velocities, step seconds, blew_up);
     after a blow-up the seconds are extrapolated from the frames that ran."""
     w = scene.to_libmss(integrator)
-    # No energy guard here: with no walls its floor is the lowest particle at
-    # the reference, so a chain that starts level has ~0 energy to compare
-    # with and any fall trips it. A blow-up is a non-finite state (the step
-    # raises UnstableError) or a particle 1 km away.
+    # No energy guard here (turned off: it is on by default): with no walls its
+    # floor is the lowest particle at the reference, so a chain that starts
+    # level has little energy to compare with. A blow-up is a non-finite state
+    # (the step raises UnstableError) or a particle 1 km away.
+    w.set_energy_guard(False)
     frames = int(round(seconds / DT))
     pos = np.empty((frames + 1, scene.n, 2))
     vel = np.empty((frames + 1, scene.n, 2))
