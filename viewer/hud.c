@@ -1,9 +1,11 @@
+/* SPDX-License-Identifier: MIT */
 /* hud: heads-up text and help overlay (see hud.h). */
 #include "hud.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "input.h"
 
@@ -61,7 +63,7 @@ void hud_status_line(const app* a, char* buf, size_t size) {
   if (!a->wall_clock) {
     snprintf(frame_time, sizeof frame_time, "t %.2f s", app_sim_time(a));
   } else {
-    snprintf(frame_time, sizeof frame_time, "%.1f ms", a->frame_ms);
+    snprintf(frame_time, sizeof frame_time, "frame %.1f ms", a->frame_ms);
   }
   snprintf(buf, size, "%s | K %s | %s | %s | P %s S %s G %s | E %.4g J | %s%s", app_mode_name(a->mode),
            k_text, steps, mss_integrator_name(d.integrator), d.point_damping != 0.0 ? "on" : "off",
@@ -143,7 +145,7 @@ static void draw_help(SDL_Renderer* r, TTF_Font* font, const app* a) {
   box.y = (a->view.height - box.h) / 2;
   if (box.x < 0) box.x = 0;
   if (box.y < 0) box.y = 0;
-  fill_box(r, &box, 10, 10, 20, 220);
+  fill_box(r, &box, 10, 10, 20, 250); /* nearly opaque: the panel under it does not show through */
   x0 = box.x + 12;
   y0 = box.y + line / 2;
   draw_text(r, font, x0, y0, "mss-viewer keys (left button: the mode's action)", text_colour);
@@ -153,6 +155,26 @@ static void draw_help(SDL_Renderer* r, TTF_Font* font, const app* a) {
     draw_text(r, font, x0, y, row.keys, key_colour);
     draw_text(r, font, x0 + key_w, y, row.action, text_colour);
   }
+}
+
+/* Cuts `line` after the last " | " at which it fits `width` pixels (none: it
+ * fits whole, or not even its first field does): the rest starts at the
+ * returned offset, 0 for no cut. */
+static size_t fit_fields(TTF_Font* font, char* line, int width) {
+  size_t cut = 0;
+  char* at = line;
+  int w = 0, h = 0;
+  if (TTF_SizeUTF8(font, line, &w, &h) != 0 || w <= width) return 0;
+  while ((at = strstr(at, " | ")) != NULL) {
+    *at = '\0';
+    TTF_SizeUTF8(font, line, &w, &h);
+    *at = ' ';
+    if (w > width) break;
+    cut = (size_t)(at - line);
+    at += 3;
+  }
+  if (cut) line[cut] = '\0';
+  return cut ? cut + 3 : 0;
 }
 
 void hud_draw(SDL_Renderer* r, TTF_Font* font, const app* a) {
@@ -170,9 +192,19 @@ void hud_draw(SDL_Renderer* r, TTF_Font* font, const app* a) {
   clip.h = top.h;
   SDL_RenderSetClipRect(r, &clip);
   hud_status_line(a, line, sizeof line);
-  draw_text(r, font, 6, top.y + 2, line, white);
-  hud_warning_line(a, line, sizeof line);
-  draw_text(r, font, 6, top.y + 2 + TTF_FontLineSkip(font), line, warn);
+  {
+    /* a narrow strip (the panel shown in a small window): the status line
+     * goes on in the second line, unless a warning needs it */
+    char warning[HUD_LINE_LEN];
+    const size_t rest = fit_fields(font, line, top.w - 12);
+    hud_warning_line(a, warning, sizeof warning);
+    draw_text(r, font, 6, top.y + 2, line, white);
+    if (warning[0]) {
+      draw_text(r, font, 6, top.y + 2 + TTF_FontLineSkip(font), warning, warn);
+    } else if (rest) {
+      draw_text(r, font, 6, top.y + 2 + TTF_FontLineSkip(font), line + rest, white);
+    }
+  }
   clip.x = bottom.x;
   clip.y = bottom.y;
   clip.w = bottom.w;
@@ -180,5 +212,8 @@ void hud_draw(SDL_Renderer* r, TTF_Font* font, const app* a) {
   SDL_RenderSetClipRect(r, &clip);
   draw_text(r, font, 6, bottom.y + 2, a->message, dim);
   SDL_RenderSetClipRect(r, NULL);
-  if (a->show_help) draw_help(r, font, a);
+}
+
+void hud_draw_help(SDL_Renderer* r, TTF_Font* font, const app* a) {
+  if (font && a->show_help) draw_help(r, font, a);
 }

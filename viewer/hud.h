@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* hud: the heads-up text (mode, K, sub-steps, integrator, damping flags,
  * energy, frame time, stability warnings), the status message and the help
  * overlay, drawn with SDL2_ttf over the world picture. */
@@ -28,8 +29,11 @@ void hud_status_line(const app* a, char* buf, size_t size);
  * advice that can help, or nothing (buf ""). */
 void hud_warning_line(const app* a, char* buf, size_t size);
 
-/* Draws the HUD (and the help overlay when on) with `font` into `r`; nothing
- * without a font. */
+/* Draws the HUD with `font` into `r`; nothing without a font. */
 void hud_draw(SDL_Renderer* r, TTF_Font* font, const app* a);
+
+/* Draws the help overlay when it is on: last, above the panel, so none of
+ * it is hidden; nothing without a font. */
+void hud_draw_help(SDL_Renderer* r, TTF_Font* font, const app* a);
 
 #endif

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* mss-viewer: the SDL2 viewer of libmss.
  *
  * main.c: command line, SDL setup and the frame loop, live or headless.
@@ -99,7 +100,7 @@ static int parse_args(int argc, char** argv, options* o) {
   o->frames = -1;
   o->width = DEFAULT_WIDTH;
   o->height = DEFAULT_HEIGHT;
-  o->energy_guard = 1;
+  o->energy_guard = MSS_ENERGY_GUARD_DEFAULT_ON; /* the library's default (mss.h) */
   o->panel = 1;
   o->guard_factor = MSS_ENERGY_GUARD_DEFAULT_FACTOR;
   o->scene = scene_name(DEFAULT_SCENE);
@@ -216,6 +217,7 @@ static void draw_frame(viewer* v) {
   render_world(&v->target, &v->app);
   hud_draw(v->target.renderer, v->font, &v->app);
   if (v->app.show_panel) panel_render(v->target.renderer);
+  hud_draw_help(v->target.renderer, v->font, &v->app);
 }
 
 /* A new render target (start, resize): the panel draws with its renderer. */
@@ -248,6 +250,8 @@ static int host_after_resize(void* ctx) {
 
 static int host_screenshot(void* ctx, const char* path, char* err, size_t err_size) {
   viewer* v = (viewer*)ctx;
+  /* a screenshot before the first frame (or right after a resize) has the panel too */
+  if (v->app.show_panel && !panel_has_frame()) panel_frame(&v->app);
   draw_frame(v);
   return render_save_png(&v->target, path, err, err_size);
 }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // panel: the parameter panel with Dear ImGui (see panel.h).
 #include "panel.h"
 
@@ -26,6 +27,12 @@ struct panel_state {
   bool pressed[3] = {false, false, false}; // latched until the next frame, so a click within one frame counts
   bool held[3] = {false, false, false};    // a release waits one frame, so the UI sees where it happened
   float wheel = 0.0f;
+  // keys: down now, and latched until the next frame (a key pressed and released between two
+  // frames, as a script sends it, still counts); the modifiers likewise
+  bool key_down[512] = {};
+  bool key_pressed[512] = {};
+  Uint16 mod = 0, mod_pressed = 0;
+  bool double_click = false;               // a left double click: the frame sees Ctrl held (a slider types)
   bool captured = false;                   // a press on the panel: its drag and release are the panel's too
   bool built = false;                      // a frame was built and rendered
   std::vector<widget_rect> widgets;
@@ -173,14 +180,21 @@ void plot(const char* id, const app* a, const app_series* series, int n, const c
     vmax += 0.5f;
     vmin -= 0.5f;
   }
+  // the scale, in a column of its own at the left, so its labels never sit on a curve
+  char top[64], bottom[64];
+  std::snprintf(top, sizeof top, "%.3g %s%s", log_scale ? std::pow(10.0, vmax) : vmax, unit, log_scale ? " (log)" : "");
+  std::snprintf(bottom, sizeof bottom, "%.3g %s", log_scale ? std::pow(10.0, vmin) : vmin, unit);
+  const float labels = 6.0f + std::fmax(ImGui::CalcTextSize(top).x, ImGui::CalcTextSize(bottom).x);
+  const float x0 = lo.x + (labels < 0.5f * width ? labels : 0.5f * width), span = hi.x - x0;
   dl->AddRectFilled(lo, hi, IM_COL32(20, 22, 30, 255));
   dl->AddRect(lo, hi, IM_COL32(80, 84, 100, 255));
+  dl->AddLine(ImVec2(x0, lo.y), ImVec2(x0, hi.y), IM_COL32(80, 84, 100, 255));
   std::vector<ImVec2> pts;
   for (int i = 0; i < n; ++i) {
     pts.clear();
     for (int k = 0; k < p.count; ++k) {
       const float v = value(series[i], k);
-      const float x = lo.x + width * (float)(APP_PLOT_SAMPLES - p.count + k) / (float)(APP_PLOT_SAMPLES - 1);
+      const float x = x0 + span * (float)(APP_PLOT_SAMPLES - p.count + k) / (float)(APP_PLOT_SAMPLES - 1);
       if (!std::isfinite(v)) {
         if (pts.size() > 1) dl->AddPolyline(pts.data(), (int)pts.size(), series_colour[series[i]], 0, 1.5f);
         pts.clear();
@@ -192,12 +206,9 @@ void plot(const char* id, const app* a, const app_series* series, int n, const c
   }
   ImGui::InvisibleButton(id, ImVec2(width, height));
   remember(id);
-  // the scale, in the box's corners, and each series' newest value in its colour
-  char text[64];
-  std::snprintf(text, sizeof text, "%.3g %s%s", log_scale ? std::pow(10.0, vmax) : vmax, unit, log_scale ? " (log)" : "");
-  dl->AddText(ImVec2(lo.x + 3.0f, lo.y + 1.0f), IM_COL32(150, 150, 160, 255), text);
-  std::snprintf(text, sizeof text, "%.3g %s", log_scale ? std::pow(10.0, vmin) : vmin, unit);
-  dl->AddText(ImVec2(lo.x + 3.0f, hi.y - ImGui::GetTextLineHeight() - 1.0f), IM_COL32(150, 150, 160, 255), text);
+  // the scale's labels, and each series' newest value in its colour
+  dl->AddText(ImVec2(lo.x + 3.0f, lo.y + 1.0f), IM_COL32(150, 150, 160, 255), top);
+  dl->AddText(ImVec2(lo.x + 3.0f, hi.y - ImGui::GetTextLineHeight() - 1.0f), IM_COL32(150, 150, 160, 255), bottom);
   for (int i = 0; i < n; ++i) {
     if (i) ImGui::SameLine(0.0f, 6.0f);
     ImGui::PushStyleColor(ImGuiCol_Text, series_colour[series[i]]);
@@ -259,11 +270,12 @@ void build(app* a) {
     if (a->wall_clock) {
       plot("plot_time", a, times, a->headless ? 1 : 2, "ms", false, 32.0f);
     } else {
-      ImGui::TextDisabled("step and frame times: live only (or --wall-clock)");
+      ImGui::TextDisabled("step, frame times: live only");
+      ImGui::TextDisabled("(or --wall-clock)");
     }
   }
   if (ImGui::CollapsingHeader("Springs and damping", ImGuiTreeNodeFlags_DefaultOpen)) {
-    setting_slider(a, d, MSS_SETTING_ID_stiffness, 0, "K", 0.01, 1000.0, "%.3g", true);
+    setting_slider(a, d, MSS_SETTING_ID_stiffness, 0, "K", APP_K_SLIDER_MIN, APP_K_SLIDER_MAX, "%.3g", true);
     switch_checkbox(a, "point_damping_on", "##P", d.point_damping != 0.0, toggle_point);
     ImGui::SameLine();
     setting_slider(a, d, MSS_SETTING_ID_point_damping, 0, "point c_p", 0.0, 10.0, "%.3g", true);
@@ -377,6 +389,7 @@ extern "C" int panel_event(app* a, const SDL_Event* e) {
       P.mouse_y = (float)e->button.y;
       P.down[b] = P.pressed[b] = true;
       P.captured = true;
+      if (b == 0 && e->button.clicks >= 2) P.double_click = true;
       return 1;
     }
     case SDL_MOUSEBUTTONUP: {
@@ -399,13 +412,20 @@ extern "C" int panel_event(app* a, const SDL_Event* e) {
       return 1;
     case SDL_KEYDOWN:
     case SDL_KEYUP: {
-      if (!io.WantTextInput) return 0; // the viewer's keys work while the pointer is over the panel
+      // The modifiers always reach the panel (Ctrl held over a slider's click types its value);
+      // the keys whenever it wants the keyboard (a value being typed, or a control held down
+      // with the mouse), and then not the viewer: the digits typed into a field do not fire the
+      // hotkeys. Otherwise the viewer's keys work, the pointer over the panel or not.
+      const bool down = e->type == SDL_KEYDOWN;
+      P.mod = e->key.keysym.mod;
+      if (down) P.mod_pressed |= e->key.keysym.mod;
+      const bool held = P.down[0] || P.down[1] || P.down[2];
+      if (!io.WantTextInput && !(io.WantCaptureKeyboard && held)) return 0;
       const int sc = (int)e->key.keysym.scancode;
-      if (sc >= 0 && sc < (int)IM_ARRAYSIZE(io.KeysDown)) io.KeysDown[sc] = e->type == SDL_KEYDOWN;
-      const Uint16 mod = e->key.keysym.mod;
-      io.KeyShift = (mod & KMOD_SHIFT) != 0;
-      io.KeyCtrl = (mod & KMOD_CTRL) != 0;
-      io.KeyAlt = (mod & KMOD_ALT) != 0;
+      if (sc >= 0 && sc < (int)IM_ARRAYSIZE(P.key_down)) {
+        P.key_down[sc] = down;
+        if (down) P.key_pressed[sc] = true;
+      }
       return 1;
     }
     default: return 0;
@@ -430,6 +450,18 @@ extern "C" void panel_frame(app* a) {
   }
   io.MouseWheel = P.wheel;
   P.wheel = 0.0f;
+  for (int k = 0; k < (int)IM_ARRAYSIZE(P.key_down); ++k) {
+    io.KeysDown[k] = P.key_down[k] || P.key_pressed[k];
+    P.key_pressed[k] = false;
+  }
+  const Uint16 mod = P.mod | P.mod_pressed;
+  P.mod_pressed = 0;
+  io.KeyShift = (mod & KMOD_SHIFT) != 0;
+  // a double click on a slider opens its value for typing, as Ctrl+click does (ImGui 1.86's
+  // sliders know only the latter): the second click's frame sees Ctrl held
+  io.KeyCtrl = (mod & KMOD_CTRL) != 0 || P.double_click;
+  P.double_click = false;
+  io.KeyAlt = (mod & KMOD_ALT) != 0;
   ImGui_ImplSDLRenderer_NewFrame();
   ImGui::NewFrame();
   P.widgets.clear();
@@ -437,6 +469,8 @@ extern "C" void panel_frame(app* a) {
   ImGui::Render();
   P.built = true;
 }
+
+extern "C" int panel_has_frame(void) { return P.ready && P.built ? 1 : 0; }
 
 extern "C" void panel_render(SDL_Renderer* r) {
   if (!P.ready || !P.built || r != P.renderer) return;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Implicit (backward) Euler as the minimisation of its incremental
  * potential (docs/physics.md 2.4). With x_s, v_s the sub-step's start and
  * x^ = x_s + h v_s, the sub-step's end x minimises (scaled by h^2)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Scene files, reading (docs/scene-format.md). Only the C library: stdio,
  * strtod.
  *
@@ -506,9 +507,6 @@ static mss_result mss__count_line(mss__in* in, mss__parsed* s, const char* secti
   return MSS_OK;
 }
 
-/* Reads and checks a whole scene. into: it goes into an existing world of
- * capacity limit_p / limit_s; else into a new one, limited by the file's
- * capacity. */
 /* The first line: 'mss-scene V', V a version this library reads. */
 static mss_result mss__version_line(mss__in* in) {
   long version = 0;
@@ -617,12 +615,15 @@ static mss_result mss__end_lines(mss__in* in, long springs) {
   return MSS_OK;
 }
 
-/* A whole file into *s: the version, the settings, the particles and
- * springs, the end; then the checks across lines. */
+/* Reads and checks a whole scene into *s: the version, the settings, the
+ * particles and springs, the end; then the checks across lines. into: it
+ * goes into an existing world of capacity limit_p / limit_s; else into a
+ * new one, limited by the file's capacity. */
 static mss_result mss__parse(mss__in* in, mss__parsed* s, bool into, int32_t limit_p, int32_t limit_s) {
   long springs = 0;
   mss_result r;
   memset(s, 0, sizeof *s);
+  s->guard_on = MSS_ENERGY_GUARD_DEFAULT_ON; /* a file without the line: the default */
   s->guard_factor = MSS_ENERGY_GUARD_DEFAULT_FACTOR;
   r = mss__scene_alloc(&s->scene, 0, 0); /* default settings; rows follow the lines read */
   if (r == MSS_OK) r = mss__version_line(in);

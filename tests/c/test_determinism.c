@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Determinism: the same scene stepped the same way gives a bit-identical
  * whole-world hash; any difference in the history changes it. */
 #include "support.h"
@@ -295,11 +296,14 @@ static void a_step_runs_under_its_own_floating_point_modes(void** state) {
  * course's values, semi-implicit Euler, the clamp wall rule) after 600
  * frames of 1/60 s, one sub-step each, has the state hash of the reference
  * run made with 0.3.0 before the stable-step, wall-rest and implicit-Euler
- * changes of this release (commit 28e83bd). */
+ * changes of this release (commit 28e83bd), whose worlds had the energy
+ * guard off. */
 static void default_scene_keeps_its_bits(void** state) {
   mss_world* w = mss_test_default_scene();
   int f;
   (void)state;
+  /* the hash covers the guard's switch, off in the reference run's world */
+  MSS_ASSERT_OK(mss_world_set_energy_guard(w, false, MSS_ENERGY_GUARD_DEFAULT_FACTOR));
   for (f = 0; f < 600; f++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
   assert_true(mss_world_hash(w) == UINT64_C(0x2673ccbbb7dec473));
   mss_world_destroy(w);
