@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* out_file: atomic publication of the viewer's own files (out_file.h). */
 #define _POSIX_C_SOURCE 200809L
 #include "out_file.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* out_file: the viewer's own files (screenshots, state dumps) published as
  * scene files are (libmss/src/scene_write.c): written to a temporary file of
  * their own beside the target (PATH.tmp.XXXXXX, created exclusively), synced

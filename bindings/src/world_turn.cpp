@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libmss.World's turns (world.hpp, World::Turn): the one rule every method
 // and property of a World goes through.
 #include "world.hpp"

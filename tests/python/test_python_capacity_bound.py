@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """One capacity bound (libmss.SETTINGS' particle_capacity and spring_capacity rows, C's
 MSS_MAX_CAPACITY and MSS_SCENE_MAX_CAPACITY: 2^24 each; docs/scene-format.md): the same for
 World(), scene files of both versions and pickles. Issue 26 found version 2 files and pickles

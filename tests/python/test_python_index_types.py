@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Indices and counts are ints, numbers are real (issue 26, item 8): pybind11's own caster took
 True as index 1 (`nail(True)` nailed particle 1), a float was refused with its generic
 "incompatible function arguments", 2**63 with a TypeError while 2**31 gave BadIndexError, and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """What a save writes and where (docs/scene-format.md, "Saving safely"; issue 26):
 
 - a path holding a NUL is refused with ValueError naming it, as Python's own open() refuses it

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Two threads on one World (docs/python.md, "Threads and signal handlers"): every call takes its
 turn, so an edit never runs inside a step or a save. A child interpreter runs each mix for a
 bounded time (MIX_SECONDS, 3 s; MSS_STRESS_SCALE=N multiplies it: the long form, docs/python.md)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Every call on a World takes its turn (bindings/src/world.hpp, World::Turn; docs/python.md,
 "Threads and signal handlers"): reads share the world, changes have it alone, and a call made on
 a world by the thread that is inside another call on it (a signal handler run by the world's own

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The viewer's own files (screenshots, state dumps) are whole or absent (viewer/out_file.h;
 docs/viewer.md): written to a temporary file beside the target, synced and renamed over it.
 Issue 26 found `--screenshot` under `ulimit -f` leaving a truncated PNG at the target (exit 0
