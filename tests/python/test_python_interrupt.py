@@ -33,8 +33,10 @@ CHILD = textwrap.dedent(
     substeps = 2**19
     start = w.positions.copy()
 
+    view = w.positions  # taken before the step: reading its numbers takes no turn (docs/python.md)
+
     def report_when_stepping():
-        while np.array_equal(w.positions, start):
+        while np.array_equal(view, start):
             pass
         print("stepping", flush=True)
 
