@@ -109,6 +109,7 @@ class LibmssPython(_WorldPeer):
     def __init__(self, grid: Grid, damping: bool = True, walls: bool = False):
         self.grid = grid
         self.world = benchmark_grid(grid.n, damping=damping, walls=walls)
+        self.world.set_energy_guard(False)  # timed as the peers run: no check (bench/run.py TIMED_FLAGS)
         self.world.step(DT, SUBSTEPS)  # the untimed first frame, as grid.c
 
     def run_c_loop(self, frames: int) -> float:

@@ -73,6 +73,12 @@ def run_json(cmd: List[str]) -> dict:
     return json.loads(out.strip().splitlines()[-1])
 
 
+# Where libmss is timed against the peers, its previous build or itself on more threads, the
+# energy guard (on by default) is off: the peers and the previous build check nothing, the
+# guard's pass is single-threaded, and section 2 gives its cost on its own row.
+TIMED_FLAGS = ["--no-energy-guard"]
+
+
 def c_grid(bindir: Path, n: int, frames: int, extra: List[str] = ()) -> dict:
     return run_json([str(bindir / "mss-bench-grid"), str(n), "--runs", "1", "--frames", str(frames), "--json",
                      *extra])
@@ -276,7 +282,7 @@ def throughput(bindir: Path, sizes: List[int], runs: int, quick: bool, baseline:
                     # one triad pass moves the scene's bytes once: the sub-step's floor
                     samples["triad"].append(triad_seconds(bindir, doubles) * scene_bytes(n) / (24.0 * doubles))
                 elif name == "c":
-                    samples["c"].append(c_grid(bindir, n, frames["c"])["seconds"][0] / frames["c"])
+                    samples["c"].append(c_grid(bindir, n, frames["c"], TIMED_FLAGS)["seconds"][0] / frames["c"])
                 elif name == "c_base":
                     samples["c_base"].append(c_grid(baseline, n, frames["c_base"])["seconds"][0] / frames["c_base"])
                 elif name == "c_loop":
@@ -350,6 +356,7 @@ def threaded_world(n: int, threads: int):
     if not row.get("fixed"):
         w = sc.benchmark_grid(n)
         w.threads = threads
+        w.set_energy_guard(False)  # as TIMED_FLAGS
         return w
     grid = peers.Grid(n)
     w = libmss.World(n * n, spring_capacity=max(grid.springs, 1), gravity=sc.BENCHMARK_GRID_GRAVITY, walls=None,
@@ -363,6 +370,7 @@ def threaded_world(n: int, threads: int):
         return "\n".join(line for line in world.scene_text().splitlines() if not line.startswith("threads"))
 
     assert text(w) == text(sc.benchmark_grid(n)), "threaded_world: not the benchmark grid"
+    w.set_energy_guard(False)  # as TIMED_FLAGS
     return w
 
 
@@ -392,7 +400,7 @@ def thread_scaling(bindir: Path, sizes: List[int], runs: int, quick: bool) -> di
             progress(f"threads {n}x{n}: round {r + 1}/{runs}")
             for kind, T in jobs[r % len(jobs):] + jobs[:r % len(jobs)]:
                 if kind == "c":
-                    j = c_grid(bindir, n, frames["c"], ["--threads", str(T)])
+                    j = c_grid(bindir, n, frames["c"], ["--threads", str(T), *TIMED_FLAGS])
                     c[T].append(j["seconds"][0] / frames["c"])
                     cpos[T].append(j["position"])
                     chash[T].extend(j["hashes"])
@@ -889,6 +897,10 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
     w("## 1. Throughput")
     w("")
     k = scenes.BENCHMARK_GRID_STIFFNESS
+    w("libmss runs with the energy guard off in this section and in section 5 (`--no-energy-guard`, "
+      "`set_energy_guard(False)`): the peers and the previous build check nothing, and section 2 gives the "
+      "guard's cost.")
+    w("")
     w("The benchmark grid (`libmss.benchmark_grid`, bindings/libmss/_scenes.py; mss-bench-grid builds the same "
       f"world in C, bit for bit, tests/bench/test_bench_scene.py): n x n particles of {scenes.BENCHMARK_GRID_MASS:g} "
       f"kg, spacing {scenes.BENCHMARK_GRID_SPACING:g} m, structural springs only (2 n (n - 1)), each "
