@@ -384,7 +384,7 @@ def thread_scaling(bindir: Path, sizes: List[int], runs: int, quick: bool) -> di
         return out
     for n in sizes:
         frames = {p: (QUICK_FRAMES[p] if quick else FRAMES[p][n]) for p in ("c", "python")}
-        e = {"frames": frames}
+        e = {"frames": frames, "rounds": runs, "load_start": os.getloadavg()[0]}
         c = {T: [] for T in THREADS}
         cpos = {T: [] for T in THREADS}
         chash = {T: [] for T in THREADS}
@@ -422,6 +422,7 @@ def thread_scaling(bindir: Path, sizes: List[int], runs: int, quick: bool) -> di
                                         for w in worlds.values()),
                 "hash_equal": len({w.state_hash() for w in worlds.values()}) == 1,
             }
+        e["load_end"] = os.getloadavg()[0]
         out["sizes"][n] = e
         del worlds
     return out
@@ -1181,6 +1182,10 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
             if why:
                 w(f"libmss ({side}) on threads: not available in this build ({why}).")
                 w("")
+        w("Rounds and the one-minute load average at the start and end of each size's rounds: " + "; ".join(
+            f"{n} x {n}: {e['rounds']} rounds, load {e['load_start']:.2f} to {e['load_end']:.2f}"
+            for n, e in th["sizes"].items() if "rounds" in e) + ".")
+        w("")
         w("| grid | peer | frames per run | us / frame, 1 thread: min | 2 threads: min | spread (1, 2) | "
           "speed-up | same result on 1 and 2 threads |")
         w("|---|---|---|---|---|---|---|---|")
