@@ -38,7 +38,8 @@ pybind11_add_module(_libmss
   src/world_observe.cpp
   src/world_files.cpp
   src/world_history.cpp
-  src/world_turn.cpp)
+  src/world_turn.cpp
+  src/rollout.cpp)
 target_link_libraries(_libmss PRIVATE mss::mss)
 set_target_properties(_libmss PROPERTIES
   CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)

@@ -30,6 +30,7 @@ set(MSS_SOURCES
   src/scene_write.c
   src/scene_read.c
   src/history.c
+  src/rollout.c
 )
 set(MSS_PUBLIC_HEADERS
   include/mss/base.h

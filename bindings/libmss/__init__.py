@@ -27,6 +27,9 @@ their defaults (the course's values) and ranges.
 Running: ``w.run(frames, dt, substeps)`` steps and records positions, velocities,
 energies and sub-steps as numpy arrays (a :class:`Recording`); ``libmss.plot``
 draws worlds, energies and animations (matplotlib, the ``libmss[plot]`` extra).
+Many worlds at once: ``libmss.rollout(world, frames, ...)`` steps B copies (from B starting
+states, or B settings: ``params``) or B worlds on every core, or on a Dask cluster
+(``client=``), into numpy arrays (a :class:`Rollout`); ``libmss.dataset`` streams them to disk.
 Pickle, ``copy`` and ``deepcopy`` carry a world bit for bit.
 
 Scene files: ``w.save(path)`` and ``libmss.load(path)`` (docs/scene-format.md).
@@ -37,6 +40,7 @@ Edit history: ``w.undo()`` / ``w.redo()``. The specification's B and U are
 from ._libmss import (
     DEFAULT_PARTICLE_MASS,
     DEFAULT_PARTICLE_RADIUS,
+    FRAME_DT_DEFAULT,
     INTEGRATORS,
     MAX_SUBSTEPS,
     SETTINGS,
@@ -61,6 +65,7 @@ from ._libmss import (
     load_text,
     result_message,
 )
+from ._rollout import Rollout, rollout
 from ._run import Recording
 from ._scenes import (
     DEFAULT_ASPECT,
@@ -76,6 +81,7 @@ __all__ = [
     "DEFAULT_ASPECT",
     "DEFAULT_PARTICLE_MASS",
     "DEFAULT_PARTICLE_RADIUS",
+    "FRAME_DT_DEFAULT",
     "INTEGRATORS",
     "SETTINGS",
     "BadIndexError",
@@ -86,6 +92,7 @@ __all__ = [
     "HistoryInfo",
     "SolverInfo",
     "Recording",
+    "Rollout",
     "Error",
     "OutOfMemoryError",
     "ParticleRemoval",
@@ -104,6 +111,7 @@ __all__ = [
     "load",
     "load_text",
     "result_message",
+    "rollout",
     "last_error",
     "MAX_SUBSTEPS",
 ]

@@ -62,4 +62,5 @@ move; each attribute read returns a fresh no-copy numpy view of the first
   mss_py::init_world_observe(world);
   mss_py::init_world_files(m, world);
   mss_py::init_world_history(world);
+  mss_py::init_rollout(m);
 }

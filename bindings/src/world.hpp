@@ -143,5 +143,6 @@ void init_world_edit(py::class_<World>& world);                   // picks, nail
 void init_world_observe(py::class_<World>& world);                // repr, energy, hash, inside_walls
 void init_world_files(py::module_& m, py::class_<World>& world);  // scene files: save, load
 void init_world_history(py::class_<World>& world);                // the edit history
+void init_rollout(py::module_& m);                                // rollout.cpp: libmss._rollout
 
 }  // namespace mss_py

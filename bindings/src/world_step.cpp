@@ -188,7 +188,7 @@ libmss.BadValueError: dt must be finite and > 0, and substeps from 1 to MSS_MAX_
         return RecordingResult(run(self, static_cast<long long>(frames), static_cast<double>(dt), substeps, record,
                                    static_cast<long long>(every), progress, safety, max_substeps));
       },
-      py::arg("frames"), py::arg("dt") = 1.0 / 60.0, py::arg("substeps") = 1, py::kw_only(),
+      py::arg("frames"), py::arg("dt") = MSS_FRAME_DT_DEFAULT, py::arg("substeps") = 1, py::kw_only(),
       py::arg("record") = py::none(), py::arg("every") = 1, py::arg("progress") = false,
       py::arg("safety") = py::none(), py::arg("max_substeps") = py::none(),
       R"doc(Step the world `frames` frames of `dt` seconds (step() with `substeps`, an int or

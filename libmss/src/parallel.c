@@ -27,7 +27,7 @@ static int32_t mss__cores_once(void) {
 
 void mss__threads_prepare(mss_world* w) {
   int32_t want = w->s.def.threads == 0 ? mss__cores_once() : w->s.def.threads;
-  if (w->s.n_springs < MSS_PARALLEL_MIN_SPRINGS) want = 1;
+  if (w->s.n_springs < MSS_PARALLEL_MIN_SPRINGS || w->one_thread) want = 1;
   if (want > 1 && (!mss__pool_usable(w->pool) || mss__pool_threads(w->pool) != want)) {
     mss__pool_destroy(w->pool);
     w->pool = mss__pool_create(want); /* NULL when threads cannot be made: one thread, the same bits */

@@ -42,6 +42,7 @@ struct mss_world {
   /* threads (parallel.c): the pool, made at the first step that uses it */
   mss__pool* pool;
   int32_t step_threads;  /* parts of the current step's passes: 1, or the pool's */
+  bool one_thread;       /* a rollout steps it on one of its threads (rollout.c): no pool of its own */
 
   /* drag */
   int32_t drag_target;   /* -1: none */

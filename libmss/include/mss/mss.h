@@ -695,6 +695,82 @@ MSS_API mss_result mss_world_clear_history(mss_world* w);
 
 MSS_API mss_result mss_world_history_info(const mss_world* w, mss_history_info* out);
 
+/* ---- Rollouts: many worlds at once ---------------------------------------- */
+
+/* The frame length (s) a caller that names none steps with: the bindings'
+ * World.run and libmss.rollout, 60 frames a second. */
+#define MSS_FRAME_DT_DEFAULT (1.0 / 60.0)
+
+/* What mss_rollout records of each world, OR-ed into mss_rollout_def.record. */
+#define MSS_RECORD_POSITIONS 1u  /* positions: 2 doubles a particle, m */
+#define MSS_RECORD_VELOCITIES 2u /* velocities: 2 doubles a particle, m/s */
+#define MSS_RECORD_ENERGY 4u     /* mss_world_energy: kinetic, gravity, spring, total, J */
+#define MSS_RECORD_SUBSTEPS 8u   /* the sub-steps the recorded frame used (0 for the start) */
+
+/* Called by mss_rollout on the calling thread, about every
+ * MSS_ROLLOUT_MONITOR_MS milliseconds while it runs, with the frames stepped
+ * so far over all worlds and their total (count * frames); returning true
+ * stops the rollout: every world stops at its next frame boundary. The
+ * bindings check Ctrl+C and move a progress bar here. It must not call into
+ * the rollout's worlds. */
+typedef bool (*mss_rollout_monitor_fn)(void* user, int64_t frames_done, int64_t frames_total);
+#define MSS_ROLLOUT_MONITOR_MS 50
+
+/* A rollout's frames, what it records and where (mss_default_rollout_def
+ * gives 0 frames, every 1, MSS_FRAME_DT_DEFAULT, threads 0, no arrays).
+ * The record arrays are laid out [world][record][particle]: a world b's
+ * record r starts at (b * records + r) * stride particles (records =
+ * mss_rollout_records(frames, every)); energy at (b * records + r) * 4
+ * doubles, substeps at b * records + r. Record 0 is the state before the
+ * first frame, record r the state after r * every frames. The caller sizes
+ * them (count * records * stride * 2 doubles for positions and
+ * velocities); the library cannot check a pointer's size. */
+typedef struct mss_rollout_def {
+  int32_t frames;      /* frames each world steps, >= 0 */
+  int32_t every;       /* a record every `every` frames, >= 1 */
+  double dt;           /* the frame length, s: each frame is mss_world_step_frame(w, dt) */
+  int32_t threads;     /* threads the worlds are spread over, [0, MSS_THREADS_MAX]; 0: one per core */
+  int32_t stride;      /* particles per record in positions and velocities, >= every world's count */
+  uint32_t record;     /* MSS_RECORD_* bits: which of the arrays below are written (each then non-NULL) */
+  double* positions;   /* particles past a world's count, and the records after a world stopped, are NaN */
+  double* velocities;
+  double* energy;
+  int32_t* substeps;   /* -1 in the records after a world stopped */
+  mss_result* status;  /* count results, required: MSS_OK, or why that world stopped */
+  int32_t* frames_done; /* count frames stepped by each world (may be NULL) */
+  mss_rollout_monitor_fn monitor; /* may be NULL */
+  void* monitor_user;
+} mss_rollout_def;
+MSS_API mss_rollout_def mss_default_rollout_def(void);
+
+/* The records a rollout keeps of each world: frames / every + 1 (record 0,
+ * the start, then one every `every` frames); 0 for frames < 0 or every < 1. */
+MSS_API int32_t mss_rollout_records(int32_t frames, int32_t every);
+
+/* Steps each of the `count` worlds `frames` frames of dt, each with its own
+ * settings (mss_world_step_frame: its sub-steps, or the automatic step), and
+ * records them as *def asks. The worlds are spread over `threads` threads
+ * (the calling thread one of them), each world stepped whole on one thread
+ * (its own threads setting then unused: the same bits on any count), so
+ * every world's result is bit for bit the result of stepping it alone with
+ * mss_world_step_frame, whatever the thread count and the order the worlds
+ * are taken in. A world that fails (BAD_STATE, UNSTABLE, NOT_CONVERGED, ...)
+ * stops there with the status its step returned, its message in
+ * mss_world_last_error(world) and its state that of its last whole frame;
+ * the others go on. When the monitor says stop, each world stops at its next
+ * frame (status INTERRUPTED). The worlds are changed (stepped); each world
+ * must be a different one, and no other thread may touch one while the
+ * rollout runs. A world's interrupt callback (mss_world_set_interrupt) is
+ * called on the thread stepping it.
+ * Returns MSS_OK when every world stepped all its frames, else the status of
+ * the first world (by index) that did not, with a message naming it
+ * (mss_last_error). Errors before anything is stepped, with nothing written:
+ * NULL (worlds, def, status, a world, a record array asked for),
+ * BAD_VALUE (count < 1, frames < 0, every < 1, threads, stride below a
+ * world's particle count, the same world twice), BAD_STEP (dt not finite
+ * or <= 0), NO_MEMORY. Threads: the worlds are written; see above. */
+MSS_API mss_result mss_rollout(mss_world* const* worlds, int32_t count, const mss_rollout_def* def);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1,0 +1,345 @@
+# SPDX-License-Identifier: MIT
+"""libmss.rollout: many worlds stepped at once, on every core (mss_rollout) or on a Dask cluster.
+
+Each world is a copy (the source worlds never change), stepped whole on one native thread with
+the GIL released, so every world's records are bit for bit those of stepping that copy alone
+with ``World.step(dt)``, on any thread count and on any Dask worker.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import operator
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _libmss
+from ._libmss import SETTINGS, Error, World
+
+#: What rollout() can record, as World.run names it; positions and velocities by default.
+RECORDABLE = ("positions", "velocities", "energy", "substeps")
+_RECORD_BITS = {
+    "positions": _libmss.RECORD_POSITIONS,
+    "velocities": _libmss.RECORD_VELOCITIES,
+    "energy": _libmss.RECORD_ENERGY,
+    "substeps": _libmss.RECORD_SUBSTEPS,
+}
+#: A params key that is no setting: every particle's mass times it, per world.
+MASS_SCALE = "mass_scale"
+_ROWS = {row["name"]: row for row in SETTINGS if not row["fixed"]}
+
+
+@dataclasses.dataclass
+class Rollout:
+    """What rollout() recorded, world by world (B worlds, R = frames // every + 1 records each).
+
+    positions, velocities: (B, R, n, 2) float64, m and m/s, n the largest particle count (a
+    world's rows past its own count are NaN); record 0 is the starting state, record r the state
+    after r * every frames. energy: (B, R, 4) J, columns kinetic, gravity, spring, total.
+    substeps: (B, R) int32, the sub-steps each recorded frame used (0 for record 0). Each is None
+    when not recorded. Records a world did not reach (it stopped) are NaN (substeps -1).
+    status: (B,) int32, 0 for a world that ran all its frames, else the C status code of what
+    stopped it (libmss.result_message(code) words it); messages: the message of each
+    (libmss's error text, "" for a world that ran); frames_done: (B,) frames each stepped;
+    particle_counts: (B,); times: (R,) s, the time of each record; interrupted: Ctrl+C stopped
+    the rollout (every unfinished world then has the INTERRUPTED status)."""
+
+    positions: Optional[np.ndarray]
+    velocities: Optional[np.ndarray]
+    energy: Optional[np.ndarray]
+    substeps: Optional[np.ndarray]
+    status: np.ndarray
+    messages: List[str]
+    frames_done: np.ndarray
+    particle_counts: np.ndarray
+    times: np.ndarray
+    frames: int
+    every: int
+    dt: float
+    interrupted: bool = False
+
+    ENERGY_COLUMNS = ("kinetic", "gravity", "spring", "total")
+
+    @property
+    def ok(self) -> np.ndarray:
+        """(B,) bool: the worlds that ran all their frames."""
+        return self.status == 0
+
+    def __len__(self) -> int:
+        return len(self.status)
+
+    def __repr__(self) -> str:
+        recorded = [name for name in RECORDABLE if getattr(self, name) is not None]
+        failed = int(np.count_nonzero(self.status))
+        return (
+            f"Rollout(worlds={len(self)}, frames={self.frames}, every={self.every}, records={len(self.times)}, "
+            f"recorded={'+'.join(recorded) or 'nothing'}, failed={failed}"
+            + (", interrupted" if self.interrupted else "")
+            + ")"
+        )
+
+
+def _real_array(value: Any, name: str) -> np.ndarray:
+    a = np.asarray(value)
+    if a.dtype.kind not in "fiu":
+        raise TypeError(f"{name} must be an array of real numbers, not dtype {a.dtype}")
+    return a.astype(np.float64, copy=False)
+
+
+def _batch(sources: List[World], single: bool, positions, velocities, params: Mapping[str, Any]) -> int:
+    """B: the list's length, or for one world the length the arrays and params agree on (1 if none)."""
+    sizes: Dict[str, int] = {}
+    for name, value in (("positions", positions), ("velocities", velocities)):
+        if value is not None:
+            a = np.asarray(value)
+            if a.ndim != 3:
+                raise ValueError(f"{name} must have shape (B, n, 2); got shape {a.shape}")
+            sizes[name] = a.shape[0]
+    for name, value in params.items():
+        kind = _ROWS[name]["kind"] if name in _ROWS else "double"
+        width = {"vec2": 2, "box": 4}.get(kind)
+        a = np.asarray(value, dtype=object if kind == "enum" else None)
+        if (width is None and a.ndim == 1) or (width is not None and a.ndim == 2):
+            sizes[f"params[{name!r}]"] = a.shape[0]
+    if not single:
+        for name, size in sizes.items():
+            if size != len(sources):
+                raise ValueError(f"{name} has {size} rows for {len(sources)} worlds")
+        return len(sources)
+    if len(set(sizes.values())) > 1:
+        raise ValueError("the batch sizes disagree: " + ", ".join(f"{k} has {v}" for k, v in sizes.items()))
+    return next(iter(sizes.values()), 1)
+
+
+def _values(name: str, value: Any, count: int) -> list:
+    """params[name] as one value per world."""
+    if name != MASS_SCALE and name not in _ROWS:
+        choices = ", ".join([MASS_SCALE, *_ROWS])
+        raise ValueError(f"params has no setting {name!r}: the settings a world can vary are {choices}")
+    kind = _ROWS[name]["kind"] if name in _ROWS else "double"
+    width = {"vec2": 2, "box": 4}.get(kind)
+    if width is not None:
+        a = _real_array(value, f"params[{name!r}]")
+        if a.shape == (width,):
+            return [tuple(a.tolist())] * count
+        if a.shape == (count, width):
+            return [tuple(r) for r in a.tolist()]
+        raise ValueError(f"params[{name!r}] has shape {a.shape}: give ({width},) or ({count}, {width})")
+    if isinstance(value, str) or np.ndim(value) == 0:
+        return [value.item() if isinstance(value, np.generic) else value] * count
+    values = [v.item() if isinstance(v, np.generic) else v for v in value]
+    if len(values) != count:
+        raise ValueError(f"params[{name!r}] has {len(values)} values for {count} worlds")
+    return values
+
+
+def _prepare(world: World, b: int, positions, velocities, params: Dict[str, list]) -> World:
+    """World b of the batch: a copy of its source with its params and starting state."""
+    w = copy.copy(world)
+    for name, values in params.items():
+        if name == MASS_SCALE:
+            scale = float(values[b])
+            if not np.isfinite(scale) or scale <= 0.0:
+                raise _libmss.BadValueError(f"mass_scale {scale!r} of world {b}: must be finite and > 0")
+            w.masses = w.masses * scale
+        else:
+            setattr(w, name, values[b])
+    for name, states in (("positions", positions), ("velocities", velocities)):
+        if states is not None:
+            if states.shape[1:] != (w.particle_count, 2):
+                raise ValueError(
+                    f"{name} has shape {states.shape}: world {b} has {w.particle_count} particles, so "
+                    f"({states.shape[0]}, {w.particle_count}, 2)"
+                )
+            setattr(w, name, states[b])
+    return w
+
+
+def _run_chunk(worlds: List[World], frames: int, dt: float, every: int, threads: int, bits: int) -> dict:
+    """One chunk's rollout, on this machine or a Dask worker: the worlds are stepped in place."""
+    return _libmss._rollout(worlds, frames, dt, every, threads, bits, None)
+
+
+def rollout(
+    world: Union[World, Sequence[World]],
+    frames: int,
+    dt: Optional[float] = None,
+    positions: Optional[np.ndarray] = None,
+    velocities: Optional[np.ndarray] = None,
+    every: int = 1,
+    record: Sequence[str] = ("positions", "velocities"),
+    threads: int = 0,
+    params: Optional[Mapping[str, Any]] = None,
+    client: Any = None,
+    progress: bool = False,
+    chunk: Optional[int] = None,
+) -> Rollout:
+    """Step many worlds `frames` frames of `dt` seconds each, at once, and return a :class:`Rollout`.
+
+    world: one World, stepped as B copies (B from positions, velocities or params; 1 if none
+    gives it), or a sequence of B Worlds, each its own scene (the arrays padded to the largest
+    particle count). The source worlds are never changed. Each copy steps as ``World.step(dt)``
+    does: the world's own ``substeps``, or the automatic step when ``auto_substeps`` is on.
+    dt: the frame length, s (None: libmss.FRAME_DT_DEFAULT, 1/60 s).
+    positions, velocities: (B, n, 2) starting states (None: the world's own); a non-finite value
+    is that world's BAD_STATE, the others run.
+    every: a record every `every` frames; record 0 is always the starting state, so each world
+    has frames // every + 1 records.
+    record: of "positions", "velocities", "energy", "substeps".
+    threads: native threads the worlds are spread over (0: one per core); each world steps whole
+    on one thread, so the bits are the same on any count.
+    params: per-world settings, a setting's name (any row of libmss.SETTINGS that can change,
+    e.g. "stiffness", "point_damping", "gravity" as (B, 2)) or "mass_scale" (every mass times
+    it) to one value for all or one per world: a sweep is one call. A value a world refuses
+    makes that world's status (its message names it); the others run.
+    client: a dask.distributed.Client: the batch is cut into chunks of `chunk` worlds (None:
+    four chunks a worker) that run on the cluster's workers, each a rollout of its own there,
+    and come back to the bits of the local call.
+    progress: a tqdm progress bar (the libmss[plot] extra) over the frames of all worlds.
+    Ctrl+C stops every world at its next frame and returns what was recorded, with
+    interrupted=True. A world that fails (UNSTABLE, BAD_STATE, ...) stops alone: its status
+    and message say which and why.
+    """
+    frames, every = operator.index(frames), operator.index(every)
+    single = isinstance(world, World)
+    sources = [world] if single else list(world)
+    for i, w in enumerate(sources):
+        if not isinstance(w, World):
+            raise TypeError(f"rollout world {i} is a {type(w).__name__}, not a libmss.World")
+    if not sources:
+        raise ValueError("rollout needs at least one world (B = 0)")
+    record = (record,) if isinstance(record, str) else tuple(record)
+    for name in record:
+        if name not in _RECORD_BITS:
+            raise ValueError(f"rollout cannot record {name!r}: choose from {', '.join(RECORDABLE)}")
+    bits = 0
+    for name in record:
+        bits |= _RECORD_BITS[name]
+    dt = _libmss.FRAME_DT_DEFAULT if dt is None else dt
+    params = dict(params or {})
+    states = {}
+    for name, value in (("positions", positions), ("velocities", velocities)):
+        states[name] = None if value is None else _real_array(value, name)
+    count = _batch(sources, single, states["positions"], states["velocities"], params)
+    if count == 0:
+        raise ValueError("rollout needs at least one world (B = 0)")
+    values = {name: _values(name, value, count) for name, value in params.items()}
+
+    status = np.zeros(count, dtype=np.int32)
+    messages = [""] * count
+    worlds: List[Optional[World]] = []
+    for b in range(count):
+        try:
+            worlds.append(_prepare(sources[0 if single else b], b, states["positions"], states["velocities"], values))
+        except Error as e:  # a value this world refuses: its status, not the batch's
+            status[b] = getattr(e, "code", _libmss._STATUS_BAD_VALUE)
+            messages[b] = str(e)
+            worlds.append(None)
+    counts = np.array([w.particle_count if w is not None else 0 for w in worlds], dtype=np.int32)
+    if single:
+        counts[:] = sources[0].particle_count
+    records = frames // every + 1 if every >= 1 and frames >= 0 else 0  # else the C call refuses them
+    live = [b for b in range(count) if worlds[b] is not None]
+
+    bar = None
+    if progress:
+        try:
+            from tqdm.auto import tqdm
+        except ImportError as e:  # pragma: no cover - the message is the point
+            raise ImportError("progress=True needs tqdm: pip install 'libmss[plot]' (or tqdm)") from e
+        bar = tqdm(total=len(live) * max(frames, 0), unit="frame")
+
+    parts: List[Tuple[List[int], dict]] = []
+    interrupted = False
+    try:
+        if not live:
+            pass
+        elif client is None:
+            def tell(done: int, total: int) -> None:
+                if bar is not None:
+                    bar.update(done - bar.n)
+
+            out = _libmss._rollout([worlds[b] for b in live], frames, dt, every, threads, bits, tell)
+            parts.append((live, out))
+            interrupted = out["interrupted"]
+        else:
+            parts, interrupted = _on_cluster(client, worlds, live, frames, dt, every, threads, bits, chunk, bar)
+    finally:
+        if bar is not None:
+            bar.close()
+
+    shape_n = int(counts.max()) if len(counts) else 0
+    arrays: Dict[str, Optional[np.ndarray]] = {}
+    for name in RECORDABLE:
+        if name not in record:
+            arrays[name] = None
+        elif name == "substeps":
+            arrays[name] = np.full((count, records), -1, dtype=np.int32)
+        elif name == "energy":
+            arrays[name] = np.full((count, records, 4), np.nan)
+        else:
+            arrays[name] = np.full((count, records, shape_n, 2), np.nan)
+    frames_done = np.zeros(count, dtype=np.int32)
+    ran = set()
+    for index, out in parts:
+        rows = np.asarray(index)
+        ran.update(index)
+        for name in record:
+            got = out[name]
+            if name in ("positions", "velocities"):
+                arrays[name][rows, :, : got.shape[2]] = got
+            else:
+                arrays[name][rows] = got
+        status[rows] = out["status"]
+        frames_done[rows] = out["frames_done"]
+        for b, message in zip(index, out["messages"]):
+            messages[b] = message
+    for b in live:
+        if b not in ran:  # a chunk Ctrl+C kept from running
+            status[b] = _libmss._STATUS_INTERRUPTED
+            messages[b] = "the rollout was interrupted before this world's chunk ran"
+    return Rollout(
+        positions=arrays["positions"],
+        velocities=arrays["velocities"],
+        energy=arrays["energy"],
+        substeps=arrays["substeps"],
+        status=status,
+        messages=messages,
+        frames_done=frames_done,
+        particle_counts=counts,
+        times=np.arange(records) * (every * dt),
+        frames=frames,
+        every=every,
+        dt=dt,
+        interrupted=interrupted,
+    )
+
+
+def _on_cluster(client, worlds, live, frames, dt, every, threads, bits, chunk, bar):
+    """The live worlds in chunks on a Dask cluster's workers; (index, output) per chunk that ran."""
+    from distributed import as_completed
+
+    if chunk is None:
+        workers = max(1, len(client.scheduler_info().get("workers", {})))
+        chunk = max(1, -(-len(live) // (4 * workers)))
+    if not isinstance(chunk, int) or chunk < 1:
+        raise ValueError(f"chunk {chunk!r}: must be an int >= 1")
+    pieces = [live[i : i + chunk] for i in range(0, len(live), chunk)]
+    futures = {}
+    for index in pieces:
+        future = client.submit(_run_chunk, [worlds[b] for b in index], frames, dt, every, threads, bits, pure=False)
+        futures[future] = index
+    parts = []
+    interrupted = False
+    try:
+        for future in as_completed(futures):
+            out = future.result()
+            parts.append((futures[future], out))
+            if bar is not None:
+                bar.update(int(np.sum(out["frames_done"])))
+    except KeyboardInterrupt:
+        interrupted = True
+        client.cancel(list(futures))
+    return parts, interrupted
