@@ -54,7 +54,7 @@ for compiler in cc gcc c++ g++ clang clang++; do
   fi
 done
 PATH="$nocc" CC=/nonexistent CXX=/nonexistent "$work/venv/bin/python" -m pip install -q --only-binary=:all: \
-  -c "$pins" "$wheel[test,plot,box2d]"
+  -c "$pins" "$wheel[test,plot,box2d,dask,dataset]"
 where=$(cd "$work" && PATH="$nocc" "$work/venv/bin/python" -c 'import libmss; print(libmss.__file__)')
 case "$where" in
   "$work/venv/"*) ;;
