@@ -65,6 +65,7 @@ from ._libmss import (
     load_text,
     result_message,
 )
+from . import dataset
 from ._rollout import Rollout, rollout
 from ._run import Recording
 from ._scenes import (
@@ -107,6 +108,7 @@ __all__ = [
     "add_rope",
     "benchmark_grid",
     "benchmark_grid_walls",
+    "dataset",
     "default_scene",
     "load",
     "load_text",

@@ -81,6 +81,15 @@ class Rollout:
         )
 
 
+def record_names(record: Union[str, Sequence[str]]) -> Tuple[str, ...]:
+    """`record` as a tuple of names RECORDABLE holds, or ValueError naming the one it does not."""
+    record = (record,) if isinstance(record, str) else tuple(record)
+    for name in record:
+        if name not in _RECORD_BITS:
+            raise ValueError(f"rollout cannot record {name!r}: choose from {', '.join(RECORDABLE)}")
+    return record
+
+
 def _real_array(value: Any, name: str) -> np.ndarray:
     a = np.asarray(value)
     if a.dtype.kind not in "fiu":
@@ -203,118 +212,139 @@ def rollout(
     and message say which and why.
     """
     frames, every = operator.index(frames), operator.index(every)
-    single = isinstance(world, World)
-    sources = [world] if single else list(world)
-    for i, w in enumerate(sources):
-        if not isinstance(w, World):
-            raise TypeError(f"rollout world {i} is a {type(w).__name__}, not a libmss.World")
-    if not sources:
-        raise ValueError("rollout needs at least one world (B = 0)")
-    record = (record,) if isinstance(record, str) else tuple(record)
-    for name in record:
-        if name not in _RECORD_BITS:
-            raise ValueError(f"rollout cannot record {name!r}: choose from {', '.join(RECORDABLE)}")
-    bits = 0
-    for name in record:
-        bits |= _RECORD_BITS[name]
-    dt = _libmss.FRAME_DT_DEFAULT if dt is None else dt
-    params = dict(params or {})
-    states = {}
-    for name, value in (("positions", positions), ("velocities", velocities)):
-        states[name] = None if value is None else _real_array(value, name)
-    count = _batch(sources, single, states["positions"], states["velocities"], params)
-    if count == 0:
-        raise ValueError("rollout needs at least one world (B = 0)")
-    values = {name: _values(name, value, count) for name, value in params.items()}
+    batch = Batch(world, positions, velocities, params)
+    return batch.run(range(len(batch)), frames, dt, every, record, threads, client, chunk, progress)
 
-    status = np.zeros(count, dtype=np.int32)
-    messages = [""] * count
-    worlds: List[Optional[World]] = []
-    for b in range(count):
-        try:
-            worlds.append(_prepare(sources[0 if single else b], b, states["positions"], states["velocities"], values))
-        except Error as e:  # a value this world refuses: its status, not the batch's
-            status[b] = getattr(e, "code", _libmss._STATUS_BAD_VALUE)
-            messages[b] = str(e)
-            worlds.append(None)
-    counts = np.array([w.particle_count if w is not None else 0 for w in worlds], dtype=np.int32)
-    if single:
-        counts[:] = sources[0].particle_count
-    records = frames // every + 1 if every >= 1 and frames >= 0 else 0  # else the C call refuses them
-    live = [b for b in range(count) if worlds[b] is not None]
 
-    bar = None
-    if progress:
-        try:
-            from tqdm.auto import tqdm
-        except ImportError as e:  # pragma: no cover - the message is the point
-            raise ImportError("progress=True needs tqdm: pip install 'libmss[plot]' (or tqdm)") from e
-        bar = tqdm(total=len(live) * max(frames, 0), unit="frame")
+class Batch:
+    """The B worlds of a rollout (rollout()'s world, positions, velocities and params, checked),
+    each made when asked for: libmss.dataset makes and runs them chunk by chunk."""
 
-    parts: List[Tuple[List[int], dict]] = []
-    interrupted = False
-    try:
-        if not live:
-            pass
-        elif client is None:
-            def tell(done: int, total: int) -> None:
-                if bar is not None:
-                    bar.update(done - bar.n)
+    def __init__(self, world, positions, velocities, params) -> None:
+        self.single = isinstance(world, World)
+        self.sources = [world] if self.single else list(world)
+        for i, w in enumerate(self.sources):
+            if not isinstance(w, World):
+                raise TypeError(f"rollout world {i} is a {type(w).__name__}, not a libmss.World")
+        if not self.sources:
+            raise ValueError("rollout needs at least one world (B = 0)")
+        params = dict(params or {})
+        self.states = {}
+        for name, value in (("positions", positions), ("velocities", velocities)):
+            self.states[name] = None if value is None else _real_array(value, name)
+        self.count = _batch(self.sources, self.single, self.states["positions"], self.states["velocities"], params)
+        if self.count == 0:
+            raise ValueError("rollout needs at least one world (B = 0)")
+        self.values = {name: _values(name, value, self.count) for name, value in params.items()}
+        self.width = max(w.particle_count for w in self.sources)
 
-            out = _libmss._rollout([worlds[b] for b in live], frames, dt, every, threads, bits, tell)
-            parts.append((live, out))
-            interrupted = out["interrupted"]
-        else:
-            parts, interrupted = _on_cluster(client, worlds, live, frames, dt, every, threads, bits, chunk, bar)
-    finally:
-        if bar is not None:
-            bar.close()
+    def __len__(self) -> int:
+        return self.count
 
-    shape_n = int(counts.max()) if len(counts) else 0
-    arrays: Dict[str, Optional[np.ndarray]] = {}
-    for name in RECORDABLE:
-        if name not in record:
-            arrays[name] = None
-        elif name == "substeps":
-            arrays[name] = np.full((count, records), -1, dtype=np.int32)
-        elif name == "energy":
-            arrays[name] = np.full((count, records, 4), np.nan)
-        else:
-            arrays[name] = np.full((count, records, shape_n, 2), np.nan)
-    frames_done = np.zeros(count, dtype=np.int32)
-    ran = set()
-    for index, out in parts:
-        rows = np.asarray(index)
-        ran.update(index)
+    def source(self, b: int) -> World:
+        return self.sources[0 if self.single else b]
+
+    def make(self, b: int) -> World:
+        """World b: a copy of its source with its params and starting state (raises the Error of
+        a value it refuses)."""
+        return _prepare(self.source(b), b, self.states["positions"], self.states["velocities"], self.values)
+
+    def run(self, index, frames: int, dt, every: int, record, threads: int, client, chunk, progress,
+            scenes: Optional[List[str]] = None) -> Rollout:
+        """The rollout of worlds `index` (a range of the batch); their starting scene texts go to
+        `scenes` when given ("" for a world refused before stepping)."""
+        index = list(index)
+        record = record_names(record)
+        bits = 0
         for name in record:
-            got = out[name]
-            if name in ("positions", "velocities"):
-                arrays[name][rows, :, : got.shape[2]] = got
+            bits |= _RECORD_BITS[name]
+        dt = _libmss.FRAME_DT_DEFAULT if dt is None else dt
+        count = len(index)
+        status = np.zeros(count, dtype=np.int32)
+        messages = [""] * count
+        worlds: List[Optional[World]] = []
+        for b in index:
+            try:
+                worlds.append(self.make(b))
+            except Error as e:  # a value this world refuses: its status, not the batch's
+                status[len(worlds)] = getattr(e, "code", _libmss._STATUS_BAD_VALUE)
+                messages[len(worlds)] = str(e)
+                worlds.append(None)
+        if scenes is not None:
+            scenes.extend(w.scene_text() if w is not None else "" for w in worlds)
+        counts = np.array([self.source(b).particle_count for b in index], dtype=np.int32)
+        records = frames // every + 1 if every >= 1 and frames >= 0 else 0  # else the C call refuses them
+        live = [i for i in range(count) if worlds[i] is not None]
+        bar = None
+        if progress:
+            try:
+                from tqdm.auto import tqdm
+            except ImportError as e:  # pragma: no cover - the message is the point
+                raise ImportError("progress=True needs tqdm: pip install 'libmss[plot]' (or tqdm)") from e
+            bar = tqdm(total=len(live) * max(frames, 0), unit="frame")
+
+        parts: List[Tuple[List[int], dict]] = []
+        interrupted = False
+        try:
+            if not live:
+                pass
+            elif client is None:
+                def tell(done: int, total: int) -> None:
+                    if bar is not None:
+                        bar.update(done - bar.n)
+
+                out = _libmss._rollout([worlds[i] for i in live], frames, dt, every, threads, bits, tell)
+                parts.append((live, out))
+                interrupted = out["interrupted"]
             else:
-                arrays[name][rows] = got
-        status[rows] = out["status"]
-        frames_done[rows] = out["frames_done"]
-        for b, message in zip(index, out["messages"]):
-            messages[b] = message
-    for b in live:
-        if b not in ran:  # a chunk Ctrl+C kept from running
-            status[b] = _libmss._STATUS_INTERRUPTED
-            messages[b] = "the rollout was interrupted before this world's chunk ran"
-    return Rollout(
-        positions=arrays["positions"],
-        velocities=arrays["velocities"],
-        energy=arrays["energy"],
-        substeps=arrays["substeps"],
-        status=status,
-        messages=messages,
-        frames_done=frames_done,
-        particle_counts=counts,
-        times=np.arange(records) * (every * dt),
-        frames=frames,
-        every=every,
-        dt=dt,
-        interrupted=interrupted,
-    )
+                parts, interrupted = _on_cluster(client, worlds, live, frames, dt, every, threads, bits, chunk, bar)
+        finally:
+            if bar is not None:
+                bar.close()
+
+        arrays: Dict[str, Optional[np.ndarray]] = {}
+        for name in RECORDABLE:
+            if name not in record:
+                arrays[name] = None
+            elif name == "substeps":
+                arrays[name] = np.full((count, records), -1, dtype=np.int32)
+            elif name == "energy":
+                arrays[name] = np.full((count, records, 4), np.nan)
+            else:
+                arrays[name] = np.full((count, records, self.width, 2), np.nan)
+        frames_done = np.zeros(count, dtype=np.int32)
+        ran = set()
+        for rows, out in parts:
+            ran.update(rows)
+            for name in record:
+                got = out[name]
+                if name in ("positions", "velocities"):
+                    arrays[name][rows, :, : got.shape[2]] = got
+                else:
+                    arrays[name][rows] = got
+            status[rows] = out["status"]
+            frames_done[rows] = out["frames_done"]
+            for i, message in zip(rows, out["messages"]):
+                messages[i] = message
+        for i in live:
+            if i not in ran:  # a chunk Ctrl+C kept from running
+                status[i] = _libmss._STATUS_INTERRUPTED
+                messages[i] = "the rollout was interrupted before this world's chunk ran"
+        return Rollout(
+            positions=arrays["positions"],
+            velocities=arrays["velocities"],
+            energy=arrays["energy"],
+            substeps=arrays["substeps"],
+            status=status,
+            messages=messages,
+            frames_done=frames_done,
+            particle_counts=counts,
+            times=np.arange(records) * (every * dt),
+            frames=frames,
+            every=every,
+            dt=dt,
+            interrupted=interrupted,
+        )
 
 
 def _on_cluster(client, worlds, live, frames, dt, every, threads, bits, chunk, bar):
