@@ -43,7 +43,8 @@ class Rollout:
     status: (B,) int32, 0 for a world that ran all its frames, else the C status code of what
     stopped it (libmss.result_message(code) words it); messages: the message of each
     (libmss's error text, "" for a world that ran); frames_done: (B,) frames each stepped;
-    particle_counts: (B,); times: (R,) s, the time of each record; interrupted: Ctrl+C stopped
+    particle_counts: (B,); times: (R,) s, the time of each record ((B, R) when each world has
+    its own dt); interrupted: Ctrl+C stopped
     the rollout (every unfinished world then has the INTERRUPTED status)."""
 
     positions: Optional[np.ndarray]
@@ -166,7 +167,7 @@ def _prepare(world: World, b: int, positions, velocities, params: Dict[str, list
     return w
 
 
-def _run_chunk(worlds: List[World], frames: int, dt: float, every: int, threads: int, bits: int) -> dict:
+def _run_chunk(worlds: List[World], frames: int, dt, every: int, threads: int, bits: int) -> dict:
     """One chunk's rollout, on this machine or a Dask worker: the worlds are stepped in place."""
     return _libmss._rollout(worlds, frames, dt, every, threads, bits, None)
 
@@ -191,7 +192,8 @@ def rollout(
     gives it), or a sequence of B Worlds, each its own scene (the arrays padded to the largest
     particle count). The source worlds are never changed. Each copy steps as ``World.step(dt)``
     does: the world's own ``substeps``, or the automatic step when ``auto_substeps`` is on.
-    dt: the frame length, s (None: libmss.FRAME_DT_DEFAULT, 1/60 s).
+    dt: the frame length, s (None: libmss.FRAME_DT_DEFAULT, 1/60 s), or one per world, (B,): a
+    sweep over dt (then ``times`` is (B, R)).
     positions, velocities: (B, n, 2) starting states (None: the world's own); a non-finite value
     is that world's BAD_STATE, the others run.
     every: a record every `every` frames; record 0 is always the starting state, so each world
@@ -259,6 +261,11 @@ class Batch:
         for name in record:
             bits |= _RECORD_BITS[name]
         dt = _libmss.FRAME_DT_DEFAULT if dt is None else dt
+        per_world = np.ndim(dt) > 0
+        if per_world:
+            dt = _real_array(dt, "dt")
+            if dt.shape != (self.count,):
+                raise ValueError(f"dt has shape {dt.shape}: give one frame length, or one per world ({self.count},)")
         count = len(index)
         status = np.zeros(count, dtype=np.int32)
         messages = [""] * count
@@ -275,6 +282,11 @@ class Batch:
         counts = np.array([self.source(b).particle_count for b in index], dtype=np.int32)
         records = frames // every + 1 if every >= 1 and frames >= 0 else 0  # else the C call refuses them
         live = [i for i in range(count) if worlds[i] is not None]
+
+        def dts(rows: List[int]):
+            """The frame length of the worlds at `rows` of this run: dt, or their entries of it."""
+            return dt[[index[i] for i in rows]] if per_world else dt
+
         bar = None
         if progress:
             try:
@@ -293,11 +305,11 @@ class Batch:
                     if bar is not None:
                         bar.update(done - bar.n)
 
-                out = _libmss._rollout([worlds[i] for i in live], frames, dt, every, threads, bits, tell)
+                out = _libmss._rollout([worlds[i] for i in live], frames, dts(live), every, threads, bits, tell)
                 parts.append((live, out))
                 interrupted = out["interrupted"]
             else:
-                parts, interrupted = _on_cluster(client, worlds, live, frames, dt, every, threads, bits, chunk, bar)
+                parts, interrupted = _on_cluster(client, worlds, live, frames, dts, every, threads, bits, chunk, bar)
         finally:
             if bar is not None:
                 bar.close()
@@ -339,7 +351,7 @@ class Batch:
             messages=messages,
             frames_done=frames_done,
             particle_counts=counts,
-            times=np.arange(records) * (every * dt),
+            times=(np.arange(records) * every)[None, :] * dt[index][:, None] if per_world else np.arange(records) * (every * dt),
             frames=frames,
             every=every,
             dt=dt,
@@ -347,8 +359,9 @@ class Batch:
         )
 
 
-def _on_cluster(client, worlds, live, frames, dt, every, threads, bits, chunk, bar):
-    """The live worlds in chunks on a Dask cluster's workers; (index, output) per chunk that ran."""
+def _on_cluster(client, worlds, live, frames, dts, every, threads, bits, chunk, bar):
+    """The live worlds in chunks on a Dask cluster's workers; (index, output) per chunk that ran.
+    dts(rows): the frame length of those worlds."""
     from distributed import as_completed
 
     if chunk is None:
@@ -359,7 +372,8 @@ def _on_cluster(client, worlds, live, frames, dt, every, threads, bits, chunk, b
     pieces = [live[i : i + chunk] for i in range(0, len(live), chunk)]
     futures = {}
     for index in pieces:
-        future = client.submit(_run_chunk, [worlds[b] for b in index], frames, dt, every, threads, bits, pure=False)
+        future = client.submit(_run_chunk, [worlds[b] for b in index], frames, dts(index), every, threads, bits,
+                               pure=False)
         futures[future] = index
     parts = []
     interrupted = False

@@ -7,6 +7,7 @@
     libmss.plot.draw(w)                       # the world on an Axes
     libmss.plot.energies(rec)                 # kinetic, gravity, spring and total over time
     libmss.plot.animate(rec, w, "chain.gif")  # GIF through Pillow, .mp4 through ffmpeg
+    libmss.plot.stability_map(r, k, dt)       # a rollout's sweep over K x dt (energy_rise)
 
 Colours follow the viewer: free particles green, nailed ones yellow, springs grey.
 """
@@ -20,6 +21,7 @@ from typing import Optional
 import numpy as np
 
 from ._libmss import World
+from ._rollout import Rollout
 from ._run import Recording
 
 FREE = "#28c83c"
@@ -220,3 +222,59 @@ def animate(recording: Recording, world: World, path: str, *, fps: Optional[floa
     finally:
         plt.close(fig)
     return path
+
+
+def energy_rise(result: Rollout) -> np.ndarray:
+    """(B,) each world's largest rise of its total energy over its start, as a ratio
+    max_r E_r / E_0 (result.energy, so a rollout recording "energy"); inf for a world that
+    stopped (UNSTABLE, ...), which no finite rise describes."""
+    if result.energy is None:
+        raise ValueError("energy_rise needs a rollout that recorded 'energy'")
+    total = result.energy[:, :, 3]
+    start = np.abs(total[:, 0])
+    rise = np.nanmax(total, axis=1) / np.where(start > 0, start, np.nan)
+    return np.where(result.status == 0, rise, np.inf)
+
+
+def stability_map(result: Rollout, x: np.ndarray, y: np.ndarray, ax=None, *, predicted=None,
+                  xlabel: str = "K (N)", ylabel: str = "sub-step h (s)"):
+    """A sweep's stability map: world b at (x[b], y[b]) of a grid (e.g. K x the sub-step),
+    coloured by energy_rise on a log scale, worlds that stopped dark red; `predicted`, an
+    (x, h) pair of arrays (e.g. K and max_stable_dt at each K), is drawn over it as the
+    predicted limit. Both axes logarithmic. Returns the Axes."""
+    plt = _pyplot()
+    from matplotlib.colors import LogNorm
+
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    if x.shape != (len(result),) or y.shape != (len(result),):
+        raise ValueError(f"x and y need one value per world ({len(result)},); got {x.shape} and {y.shape}")
+    xs, ys = np.unique(x), np.unique(y)
+    grid = np.full((len(ys), len(xs)), np.nan)
+    grid[np.searchsorted(ys, y), np.searchsorted(xs, x)] = energy_rise(result)
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.4, 4.2))
+    cmap = plt.get_cmap("viridis").with_extremes(over="#7a0010")
+    finite = grid[np.isfinite(grid)]
+    top = max(10.0, float(finite.max()) if finite.size else 10.0)
+    mesh = ax.pcolormesh(_edges(xs), _edges(ys), np.where(np.isinf(grid), top * 10, grid), cmap=cmap,
+                         norm=LogNorm(vmin=max(1e-3, float(finite.min()) if finite.size else 1.0), vmax=top),
+                         shading="flat")
+    ax.figure.colorbar(mesh, ax=ax, extend="max", label="largest energy / start (dark red: stopped)")
+    if predicted is not None:
+        px, ph = (np.asarray(v, dtype=float) for v in predicted)
+        ax.plot(px, ph, color="white", lw=2, label="predicted limit (max_stable_dt)")
+        ax.legend(loc="lower left", fontsize="small")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    return ax
+
+
+def _edges(centres: np.ndarray) -> np.ndarray:
+    """Cell edges around sorted positive centres, midway on a log scale."""
+    if len(centres) == 1:
+        return np.array([centres[0] / 1.5, centres[0] * 1.5])
+    logs = np.log(centres)
+    mid = (logs[1:] + logs[:-1]) / 2
+    return np.exp(np.concatenate([[2 * logs[0] - mid[0]], mid, [2 * logs[-1] - mid[-1]]]))

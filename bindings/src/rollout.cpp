@@ -82,14 +82,26 @@ void init_rollout(py::module_& m) {
   m.attr("_STATUS_INTERRUPTED") = static_cast<int>(MSS_ERR_INTERRUPTED);
   m.def(
       "_rollout",
-      [](const std::vector<World*>& worlds, Integer frames, Real dt, Integer every, Integer threads,
+      [](const std::vector<World*>& worlds, Integer frames, py::object dt, Integer every, Integer threads,
          unsigned record, py::object progress) {
         const int32_t count = to_int32(static_cast<long long>(worlds.size()), MSS_ERR_BAD_VALUE, "rollout count");
         mss_rollout_def d = mss_default_rollout_def();
         d.frames = to_int32(frames, MSS_ERR_BAD_VALUE, "frames");
         d.every = to_int32(every, MSS_ERR_BAD_VALUE, "every");
         d.threads = to_int32(threads, MSS_ERR_BAD_VALUE, "threads");
-        d.dt = dt;
+        // one frame length, or one a world
+        DoubleArray dts;
+        if (PyFloat_Check(dt.ptr()) || PyLong_Check(dt.ptr()) || py::isinstance<py::int_>(dt)) {
+          d.dt = to_number(dt, "dt");
+        } else {
+          refuse_complex(dt, "dt");
+          dts = DoubleArray::ensure(dt);
+          if (!dts || dts.ndim() != 1 || dts.shape(0) != static_cast<py::ssize_t>(worlds.size())) {
+            throw py::value_error("dt must be a number or one frame length per world (" +
+                                  std::to_string(worlds.size()) + " of them)");
+          }
+          d.dts = dts.data();
+        }
         d.record = record;
         // each world's turn, in address order (two rollouts sharing worlds
         // never wait on each other in a cycle); a world given twice is

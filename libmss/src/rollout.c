@@ -137,7 +137,7 @@ static void mss__rollout_world(mss__rollout_job* job, int32_t b, int32_t part) {
                       (long)(f - 1), (long)d->frames);
       break;
     }
-    r = mss_world_step_frame(w, d->dt, &used);
+    r = mss_world_step_frame(w, d->dts ? d->dts[b] : d->dt, &used);
     if (r != MSS_OK) break;
     MSS__ADD(&job->done[part].frames, 1);
     if (f % d->every == 0) mss__rollout_keep(job, w, b, f / d->every, true, used);
@@ -201,7 +201,7 @@ static mss_result mss__rollout_check(mss_world* const* worlds, int32_t count, co
     return mss__refuse(NULL, MSS_ERR_BAD_VALUE, "rollout threads %ld: must be from 0 to %d", (long)d->threads,
                        MSS_THREADS_MAX);
   }
-  if (!mss__finite(d->dt) || !(d->dt > 0.0)) {
+  if (!d->dts && (!mss__finite(d->dt) || !(d->dt > 0.0))) {
     char num[32];
     return mss__refuse(NULL, MSS_ERR_BAD_STEP, "rollout dt %s: must be finite and > 0", mss__num(num, sizeof num, d->dt));
   }
@@ -219,6 +219,11 @@ static mss_result mss__rollout_check(mss_world* const* worlds, int32_t count, co
   }
   for (b = 0; b < count; b++) {
     if (!worlds[b]) return mss__refuse(NULL, MSS_ERR_NULL, "mss_rollout: world %ld is NULL", (long)b);
+    if (d->dts && (!mss__finite(d->dts[b]) || !(d->dts[b] > 0.0))) {
+      char num[32];
+      return mss__refuse(NULL, MSS_ERR_BAD_STEP, "rollout dt %s of world %ld: must be finite and > 0",
+                         mss__num(num, sizeof num, d->dts[b]), (long)b);
+    }
     if ((d->record & (MSS_RECORD_POSITIONS | MSS_RECORD_VELOCITIES)) && worlds[b]->s.n_particles > d->stride) {
       return mss__refuse(NULL, MSS_ERR_BAD_VALUE, "rollout stride %ld: world %ld has %ld particles", (long)d->stride,
                          (long)b, (long)worlds[b]->s.n_particles);

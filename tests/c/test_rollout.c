@@ -342,12 +342,50 @@ static void the_monitor_stops_every_world(void** state) {
   free(x);
 }
 
+/* Three copies of the default scene with frame lengths 1/120, 1/60 and
+ * 1/30 s in dts: expected each world's last record equal, bit for bit, to
+ * the same world stepped alone with its own dt; and a dts entry of 0 refused
+ * naming the world. */
+static void each_world_may_have_its_frame_length(void** state) {
+  const double dts[3] = {1.0 / 120.0, 1.0 / 60.0, 1.0 / 30.0};
+  double x[3 * 2 * 5 * 2];
+  mss_result status[3];
+  mss_world* w[3];
+  mss_rollout_def d = mss_default_rollout_def();
+  int32_t k, f;
+  (void)state;
+  for (k = 0; k < 3; k++) w[k] = mss_test_default_scene();
+  d.frames = 30;
+  d.every = 30;
+  d.threads = 2;
+  d.stride = 5;
+  d.record = MSS_RECORD_POSITIONS;
+  d.positions = x;
+  d.status = status;
+  d.dts = dts;
+  MSS_ASSERT_OK(mss_rollout(w, 3, &d));
+  for (k = 0; k < 3; k++) {
+    mss_world* alone = mss_test_default_scene();
+    for (f = 0; f < 30; f++) MSS_ASSERT_OK(mss_world_step_frame(alone, dts[k], NULL));
+    assert_memory_equal(&x[(2 * k + 1) * 10], mss_world_positions_const(alone), 10 * sizeof(double));
+    mss_world_destroy(alone);
+  }
+  {
+    const double bad[3] = {0.01, 0.0, 0.01};
+    d.dts = bad;
+    assert_int_equal(mss_rollout(w, 3, &d), MSS_ERR_BAD_STEP);
+    assert_non_null(strstr(mss_last_error(), "rollout dt 0 of world 1"));
+  }
+  for (k = 0; k < 3; k++) mss_world_destroy(w[k]);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(each_world_is_bit_for_bit_the_world_stepped_alone),
     cmocka_unit_test(a_failing_world_stops_alone),
     cmocka_unit_test(bad_arguments_change_nothing),
     cmocka_unit_test(the_monitor_stops_every_world),
+    cmocka_unit_test(each_world_may_have_its_frame_length),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -218,3 +218,38 @@ def test_a_dask_rollout_gives_the_local_bits(client) -> None:
     for name in ("positions", "velocities", "energy", "status", "frames_done"):
         assert np.array_equal(getattr(local, name), getattr(remote, name)), name
     assert len(client.scheduler_info()["workers"]) == 2
+
+
+def test_energy_rise_and_the_stability_map() -> None:
+    """energy_rise: expected max_r E_r / |E_0| of each world's recorded total energy (computed
+    here from the arrays), inf for the world that stopped; stability_map: a 3 x 2 grid mesh."""
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import libmss.plot
+
+    w = libmss.default_scene(integrator="euler")
+    w.point_damping = 0.01
+    k = np.array([1.0, 2.0, 1.0, 2.0, 1.0, 2.0])
+    h = np.array([0.001, 0.001, 0.01, 0.01, 0.2, 0.2])
+    r = libmss.rollout(w, 120, dt=h, record=("energy",), params={"stiffness": k})
+    rise = libmss.plot.energy_rise(r)
+    total = r.energy[:, :, 3]
+    for b in range(6):
+        expected = np.inf if r.status[b] else total[b].max() / abs(total[b, 0])
+        assert rise[b] == expected
+    assert np.isinf(rise).any() and np.isfinite(rise).any()
+    ax = libmss.plot.stability_map(r, k, h, predicted=(k[:2], [0.05, 0.03]))
+    assert ax.collections[0].get_array().shape == (3, 2)  # 3 values of h (rows) x 2 of K
+
+
+def test_the_stability_map_example_writes_its_picture(tmp_path) -> None:
+    """examples/stability_map.py: expected exit 0 and a PNG written (its output, docs/img)."""
+    import subprocess
+    import sys
+
+    example = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "stability_map.py")
+    done = subprocess.run([sys.executable, example, os.fspath(tmp_path)], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "rollout-stability-map.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

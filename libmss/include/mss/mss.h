@@ -729,6 +729,7 @@ typedef struct mss_rollout_def {
   int32_t frames;      /* frames each world steps, >= 0 */
   int32_t every;       /* a record every `every` frames, >= 1 */
   double dt;           /* the frame length, s: each frame is mss_world_step_frame(w, dt) */
+  const double* dts;   /* NULL, or count frame lengths, one per world, in place of dt (then unused): a sweep over dt */
   int32_t threads;     /* threads the worlds are spread over, [0, MSS_THREADS_MAX]; 0: one per core */
   int32_t stride;      /* particles per record in positions and velocities, >= every world's count */
   uint32_t record;     /* MSS_RECORD_* bits: which of the arrays below are written (each then non-NULL) */
@@ -767,8 +768,8 @@ MSS_API int32_t mss_rollout_records(int32_t frames, int32_t every);
  * (mss_last_error). Errors before anything is stepped, with nothing written:
  * NULL (worlds, def, status, a world, a record array asked for),
  * BAD_VALUE (count < 1, frames < 0, every < 1, threads, stride below a
- * world's particle count, the same world twice), BAD_STEP (dt not finite
- * or <= 0), NO_MEMORY. Threads: the worlds are written; see above. */
+ * world's particle count, the same world twice), BAD_STEP (dt, or a world's
+ * dts, not finite or <= 0), NO_MEMORY. Threads: the worlds are written; see above. */
 MSS_API mss_result mss_rollout(mss_world* const* worlds, int32_t count, const mss_rollout_def* def);
 
 #ifdef __cplusplus
