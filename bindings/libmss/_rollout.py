@@ -212,6 +212,13 @@ def rollout(
     Ctrl+C stops every world at its next frame and returns what was recorded, with
     interrupted=True. A world that fails (UNSTABLE, BAD_STATE, ...) stops alone: its status
     and message say which and why.
+
+    >>> from libmss import default_scene, rollout
+    >>> r = rollout(default_scene(), 60, every=30, params={"stiffness": [1.0, 2.0, -1.0]})
+    >>> r.positions.shape                # 3 worlds, records at frames 0, 30, 60, 5 particles
+    (3, 3, 5, 2)
+    >>> r.status.tolist()[:2], r.messages[2]
+    ([0, 0], 'a parameter is out of its allowed range (stiffness -1 must be > 0)')
     """
     frames, every = operator.index(frames), operator.index(every)
     batch = Batch(world, positions, velocities, params)
