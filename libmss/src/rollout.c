@@ -43,23 +43,31 @@ int32_t mss_rollout_records(int32_t frames, int32_t every) {
 #define MSS__HAVE_ATOMICS 0
 #endif
 
-/* One part's count of frames stepped, alone on its cache line. */
+/* One part's own: its count of frames stepped (the monitor reads it), and
+ * for part 0 when it reads the clock next; alone on its cache line. */
 typedef struct mss__rollout_count {
   int64_t frames;
-  char pad[64 - sizeof(int64_t)];
+  double last_clock; /* s: when part 0 last read the clock */
+  int32_t stride;    /* part 0 reads the clock every `stride` frames (adapted: about every millisecond) */
+  int32_t countdown;
+  char pad[64 - sizeof(int64_t) - sizeof(double) - 2 * sizeof(int32_t)];
 } mss__rollout_count;
+typedef char mss__rollout_count_is_a_line[sizeof(mss__rollout_count) == 64 ? 1 : -1];
 
 typedef struct mss__rollout_job {
   mss_world* const* worlds;
   int32_t count;
   const mss_rollout_def* def;
   int32_t records;
-  int32_t next;     /* atomic: the next world to take */
-  int32_t stop;     /* atomic: the monitor said stop */
-  int32_t running;  /* atomic: parts still stepping */
   mss__rollout_count* done; /* one per part */
   int32_t parts;
   double last_monitor; /* s, on the calling thread's clock */
+  int32_t next;     /* atomic: the next world to take */
+  int32_t running;  /* atomic: parts still stepping */
+  /* read at every frame by every part: on a cache line no frame writes */
+  char pad[64];
+  int32_t stop;     /* atomic: the monitor said stop */
+  char pad_after[64 - sizeof(int32_t)];
 } mss__rollout_job;
 
 static double mss__seconds(void) {
@@ -84,6 +92,24 @@ static void mss__rollout_monitor(mss__rollout_job* job, bool force) {
   job->last_monitor = now;
   for (p = 0; p < job->parts; p++) done += MSS__LOAD(&job->done[p].frames);
   if (d->monitor(d->monitor_user, done, (int64_t)job->count * d->frames)) MSS__STORE(&job->stop, 1);
+}
+
+/* Part 0, every `stride` frames: the monitor when its time has come, and a
+ * stride that keeps the clock's reads about a millisecond apart (a frame of
+ * a small world takes a fraction of a microsecond; of a large one, more
+ * than the monitor's interval). */
+static void mss__rollout_tick(mss__rollout_job* job) {
+  mss__rollout_count* own = &job->done[0];
+  const double now = mss__seconds();
+  const double gap = now - own->last_clock;
+  own->last_clock = now;
+  if (gap < 0.5e-3 && own->stride < (1 << 20)) {
+    own->stride *= 2;
+  } else if (gap > 2e-3 && own->stride > 1) {
+    own->stride /= 2;
+  }
+  own->countdown = own->stride;
+  mss__rollout_monitor(job, false);
 }
 
 /* Record r of world b: its state now, or NaN (and substeps -1) when `valid`
@@ -139,9 +165,10 @@ static void mss__rollout_world(mss__rollout_job* job, int32_t b, int32_t part) {
     }
     r = mss_world_step_frame(w, d->dts ? d->dts[b] : d->dt, &used);
     if (r != MSS_OK) break;
-    MSS__ADD(&job->done[part].frames, 1);
+    /* one writer per count: a plain store the monitor reads */
+    MSS__STORE(&job->done[part].frames, job->done[part].frames + 1);
     if (f % d->every == 0) mss__rollout_keep(job, w, b, f / d->every, true, used);
-    if (part == 0) mss__rollout_monitor(job, false);
+    if (part == 0 && --job->done[0].countdown <= 0) mss__rollout_tick(job);
   }
   w->one_thread = one_thread;
   d->status[b] = r;
@@ -257,6 +284,7 @@ static mss_result mss__rollout_check(mss_world* const* worlds, int32_t count, co
 mss_result mss_rollout(mss_world* const* worlds, int32_t count, const mss_rollout_def* def) {
   mss__rollout_job job;
   mss__pool* pool = NULL;
+  void* counts;
   int32_t parts, b;
   mss_result r = mss__rollout_check(worlds, count, def);
   if (r != MSS_OK) return r;
@@ -278,11 +306,15 @@ mss_result mss_rollout(mss_world* const* worlds, int32_t count, const mss_rollou
   job.parts = parts;
   job.running = parts;
   job.last_monitor = mss__seconds();
-  job.done = calloc((size_t)parts, sizeof *job.done);
-  if (!job.done) {
+  /* one cache line each, aligned to one */
+  counts = calloc((size_t)parts + 1, sizeof *job.done);
+  if (!counts) {
     mss__pool_destroy(pool);
     return mss__refuse(NULL, MSS_ERR_NO_MEMORY, "mss_rollout: the counts of %ld threads", (long)parts);
   }
+  job.done = (mss__rollout_count*)((uintptr_t)((char*)counts + 63) & ~(uintptr_t)63);
+  job.done[0].last_clock = job.last_monitor;
+  job.done[0].stride = job.done[0].countdown = 1;
   if (pool) {
     mss__pool_run(pool, mss__rollout_part, &job);
   } else {
@@ -290,7 +322,7 @@ mss_result mss_rollout(mss_world* const* worlds, int32_t count, const mss_rollou
   }
   mss__rollout_monitor(&job, true);
   mss__pool_destroy(pool);
-  free(job.done);
+  free(counts);
   for (b = 0; b < count; b++) {
     if (def->status[b] != MSS_OK) {
       return mss__refuse(NULL, def->status[b], "rollout world %ld of %ld: %s", (long)b, (long)count,
