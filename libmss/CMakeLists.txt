@@ -25,6 +25,7 @@ set(MSS_SOURCES
   src/edit.c
   src/remove.c
   src/snapshot.c
+  src/world_copy.c
   src/observe.c
   src/default_scene.c
   src/scene_write.c

@@ -789,3 +789,39 @@ mss_result mss_world_load_text_into(mss_world* w, const char* text, size_t len, 
   char why[MSS__FILE_ERROR_MAX] = "";
   return mss__refuse_text(w, mss__load_text_into(w, text, len, why, sizeof why), why, err, err_size);
 }
+
+/* The text as what restore_initial restores (mss_world_load_initial_text):
+ * marked, the initial scene; else the creation settings, with no scene. */
+static mss_result mss__load_initial(mss__in* in, mss_world* w, bool marked) {
+  mss__parsed s;
+  mss_result r = mss__parse(in, &s, true, w->s.def.particle_capacity, w->s.def.spring_capacity);
+  if (r == MSS_OK && !marked && (s.scene.n_particles > 0 || s.scene.n_springs > 0)) {
+    r = mss__fail(in, MSS_ERR_BAD_VALUE,
+                  "the creation settings hold no scene, and this text has %ld particles and %ld springs: load it "
+                  "as a marked initial scene",
+                  (long)s.scene.n_particles, (long)s.scene.n_springs);
+  }
+  if (r == MSS_OK) {
+    s.scene.def.particle_capacity = w->s.def.particle_capacity;
+    s.scene.def.spring_capacity = w->s.def.spring_capacity;
+    if (marked) {
+      mss__scene_copy(&w->initial, &s.scene);
+    } else {
+      w->created = s.scene.def;
+    }
+    w->has_initial = marked;
+  }
+  mss__parsed_free(&s);
+  return r;
+}
+
+mss_result mss_world_load_initial_text(mss_world* w, const char* text, size_t len, bool marked, char* err,
+                                       size_t err_size) {
+  char why[MSS__FILE_ERROR_MAX] = "";
+  mss__in in;
+  mss_result r;
+  if (!w || (!text && len > 0)) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  mss__in_text(&in, text, len, why, sizeof why);
+  r = mss__load_initial(&in, w, marked);
+  return mss__refuse_text(w, r, why, err, err_size);
+}

@@ -127,37 +127,37 @@ static void mss__put_settings(mss__out* o, const mss_world_def* d) {
  * the loader would refuse is never written. The loader's rules for a
  * particle (each value's own range, then what the world's settings can
  * simulate: mss__limits_of), worded for a save, with the value refused. */
-static mss_result mss__check_saveable(const mss_world* w, int32_t n, char* err, size_t err_size) {
-  const mss__limits l = mss__limits_of(&w->s.def);
+static mss_result mss__check_saveable(const mss_scene* sc, int32_t n, char* err, size_t err_size) {
+  const mss__limits l = mss__limits_of(&sc->def);
   int32_t i;
-  if (w->s.def.particle_capacity > MSS_SCENE_MAX_CAPACITY || w->s.def.spring_capacity > MSS_SCENE_MAX_CAPACITY) {
+  if (sc->def.particle_capacity > MSS_SCENE_MAX_CAPACITY || sc->def.spring_capacity > MSS_SCENE_MAX_CAPACITY) {
     mss__set_err(err, err_size,
                  "cannot save: the world's capacity (%ld particles, %ld springs) is over the scene format's limit "
                  "of %ld; nothing was written",
-                 (long)w->s.def.particle_capacity, (long)w->s.def.spring_capacity, (long)MSS_SCENE_MAX_CAPACITY);
+                 (long)sc->def.particle_capacity, (long)sc->def.spring_capacity, (long)MSS_SCENE_MAX_CAPACITY);
     return mss__refuse(NULL, MSS_ERR_BAD_VALUE, NULL);
   }
   for (i = 0; i < n; ++i) {
-    const double m = w->s.mass[i], r = w->s.radius[i];
+    const double m = sc->mass[i], r = sc->radius[i];
     char what[160] = "", a[32], b[32];
-    if (!mss__finite(w->s.x[2 * i]) || !mss__finite(w->s.x[2 * i + 1])) {
-      snprintf(what, sizeof what, "its position (%s, %s) is not finite", MSS__NUM(a, w->s.x[2 * i]),
-               MSS__NUM(b, w->s.x[2 * i + 1]));
-    } else if (!mss__finite(w->s.v[2 * i]) || !mss__finite(w->s.v[2 * i + 1])) {
-      snprintf(what, sizeof what, "its velocity (%s, %s) is not finite", MSS__NUM(a, w->s.v[2 * i]),
-               MSS__NUM(b, w->s.v[2 * i + 1]));
+    if (!mss__finite(sc->x[2 * i]) || !mss__finite(sc->x[2 * i + 1])) {
+      snprintf(what, sizeof what, "its position (%s, %s) is not finite", MSS__NUM(a, sc->x[2 * i]),
+               MSS__NUM(b, sc->x[2 * i + 1]));
+    } else if (!mss__finite(sc->v[2 * i]) || !mss__finite(sc->v[2 * i + 1])) {
+      snprintf(what, sizeof what, "its velocity (%s, %s) is not finite", MSS__NUM(a, sc->v[2 * i]),
+               MSS__NUM(b, sc->v[2 * i + 1]));
     } else if (!mss__mass_ok(m)) {
       snprintf(what, sizeof what, "its mass %s is not > 0 with a finite inverse", MSS__NUM(a, m));
     } else if (!mss__finite(r) || r < 0.0) {
       snprintf(what, sizeof what, "its radius %s is not >= 0", MSS__NUM(a, r));
-    } else if (w->s.nailed[i] > 1) {
-      snprintf(what, sizeof what, "its nailed flag %d is not 0 or 1", (int)w->s.nailed[i]);
+    } else if (sc->nailed[i] > 1) {
+      snprintf(what, sizeof what, "its nailed flag %d is not 0 or 1", (int)sc->nailed[i]);
     } else if (!mss__weight_ok(&l, m)) {
       snprintf(what, sizeof what, "its mass %s: its weight m g overflows at gravity %s", MSS__NUM(a, m),
                MSS__NUM(b, l.gmax));
     } else if (!mss__radius_fits(&l, r)) {
       snprintf(what, sizeof what, "its radius %s: 2 (r + contact_epsilon) must be below the box's smaller side %s",
-               MSS__NUM(a, r), MSS__NUM(b, l.room + 2.0 * w->s.def.contact_epsilon));
+               MSS__NUM(a, r), MSS__NUM(b, l.room + 2.0 * sc->def.contact_epsilon));
     }
     if (what[0] != '\0') {
       mss__set_err(err, err_size,
@@ -170,16 +170,14 @@ static mss_result mss__check_saveable(const mss_world* w, int32_t n, char* err, 
   return MSS_OK;
 }
 
-static void mss__write_scene(const mss_world* w, mss__out* o) {
-  const int dragging = w->drag_target >= 0;
-  /* the anchor and its spring are last */
-  const int32_t n = w->s.n_particles - dragging, m = w->s.n_springs - dragging;
+/* The first n particles and m springs of sc, with w's energy guard. */
+static void mss__write_scene(const mss_world* w, const mss_scene* sc, int32_t n, int32_t m, mss__out* o) {
   int32_t i;
   mss__put(o, "# libmss scene (docs/scene-format.md). Numbers are C99 hex floats: 0x1.8p+1 = 3.\n");
   mss__put(o, "mss-scene");
   mss__put_int(o, MSS_SCENE_VERSION);
   mss__put(o, "\n");
-  mss__put_settings(o, &w->s.def);
+  mss__put_settings(o, &sc->def);
   mss__put(o, MSS__ENERGY_GUARD_KEY);
   mss__put_int(o, w->guard_on);
   mss__put_double(o, w->guard_factor);
@@ -188,13 +186,13 @@ static void mss__write_scene(const mss_world* w, mss__out* o) {
   mss__put(o, "\n# p x y vx vy mass radius nailed\n");
   for (i = 0; i < n; ++i) {
     mss__put(o, "p");
-    mss__put_double(o, w->s.x[2 * i]);
-    mss__put_double(o, w->s.x[2 * i + 1]);
-    mss__put_double(o, w->s.v[2 * i]);
-    mss__put_double(o, w->s.v[2 * i + 1]);
-    mss__put_double(o, w->s.mass[i]);
-    mss__put_double(o, w->s.radius[i]);
-    mss__put_int(o, w->s.nailed[i]);
+    mss__put_double(o, sc->x[2 * i]);
+    mss__put_double(o, sc->x[2 * i + 1]);
+    mss__put_double(o, sc->v[2 * i]);
+    mss__put_double(o, sc->v[2 * i + 1]);
+    mss__put_double(o, sc->mass[i]);
+    mss__put_double(o, sc->radius[i]);
+    mss__put_int(o, sc->nailed[i]);
     mss__put(o, "\n");
   }
   mss__put(o, "springs");
@@ -202,13 +200,13 @@ static void mss__write_scene(const mss_world* w, mss__out* o) {
   mss__put(o, "\n# s a b rest_length stiffness (\"derived\": k = K / rest_length)\n");
   for (i = 0; i < m; ++i) {
     mss__put(o, "s");
-    mss__put_int(o, w->s.ends[2 * i]);
-    mss__put_int(o, w->s.ends[2 * i + 1]);
-    mss__put_double(o, w->s.rest[i]);
-    if (w->s.derived[i]) {
+    mss__put_int(o, sc->ends[2 * i]);
+    mss__put_int(o, sc->ends[2 * i + 1]);
+    mss__put_double(o, sc->rest[i]);
+    if (sc->derived[i]) {
       mss__put(o, " derived");
     } else {
-      mss__put_double(o, w->s.k[i]);
+      mss__put_double(o, sc->k[i]);
     }
     mss__put(o, "\n");
   }
@@ -221,18 +219,28 @@ static void mss__write_scene(const mss_world* w, mss__out* o) {
   mss__put(o, "end\n");
 }
 
-mss_result mss_world_save_text(const mss_world* w, char* buf, size_t size, size_t* out_len) {
+/* The particles a save of w writes: all but the drag anchor, which is last. */
+static int32_t mss__saved_particles(const mss_world* w) { return w->s.n_particles - (w->drag_target >= 0); }
+
+/* w's scene, as every save writes it: during a drag the anchor and its
+ * spring (the last ones) are left out. */
+static void mss__write_world(const mss_world* w, mss__out* o) {
+  mss__write_scene(w, &w->s, mss__saved_particles(w), w->s.n_springs - (w->drag_target >= 0), o);
+}
+
+/* The text of sc's first n particles and m springs into buf (the *_text saves). */
+static mss_result mss__save_scene_text(const mss_world* w, const mss_scene* sc, int32_t n, int32_t m, char* buf,
+                                       size_t size, size_t* out_len) {
   mss__out o;
   mss_result r;
   char why[MSS__FILE_ERROR_MAX] = "";
-  if (!w || !out_len || (!buf && size > 0)) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
-  r = mss__check_saveable(w, w->s.n_particles - (w->drag_target >= 0), why, sizeof why);
+  r = mss__check_saveable(sc, n, why, sizeof why);
   if (r != MSS_OK) return mss__refuse_text(NULL, r, why, NULL, 0);
   mss__out_init(&o);
   o.buf = buf;
   o.size = size;
   if (buf && size > 0) buf[0] = '\0';
-  mss__write_scene(w, &o);
+  mss__write_scene(w, sc, n, m, &o);
   *out_len = o.len;
   if (o.len >= size) {
     return mss__refuse(NULL, MSS_ERR_FULL, "the scene text takes %lu bytes and a NUL; the buffer has %lu",
@@ -241,13 +249,33 @@ mss_result mss_world_save_text(const mss_world* w, char* buf, size_t size, size_
   return MSS_OK;
 }
 
+mss_result mss_world_save_text(const mss_world* w, char* buf, size_t size, size_t* out_len) {
+  if (!w || !out_len || (!buf && size > 0)) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
+  return mss__save_scene_text(w, &w->s, mss__saved_particles(w), w->s.n_springs - (w->drag_target >= 0), buf, size,
+                              out_len);
+}
+
+mss_result mss_world_save_initial_text(const mss_world* w, char* buf, size_t size, size_t* out_len) {
+  mss_scene none;
+  const mss_scene* sc = &none;
+  if (!w || !out_len || (!buf && size > 0)) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
+  if (w->has_initial) {
+    sc = &w->initial;
+  } else {
+    /* what restore_initial restores without one: the creation settings, no particles */
+    memset(&none, 0, sizeof none);
+    none.def = w->created;
+  }
+  return mss__save_scene_text(w, sc, sc->n_particles, sc->n_springs, buf, size, out_len);
+}
+
 /* What every save checks first: the arguments, a state the loader would
  * take, a file name. */
 static mss_result mss__save_checks(const mss_world* w, const char* path, char* err, size_t err_size) {
   mss_result r;
   if (!w || !path) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
   mss__set_err(err, err_size, "%s", "");
-  r = mss__check_saveable(w, w->s.n_particles - (w->drag_target >= 0), err, err_size);
+  r = mss__check_saveable(&w->s, mss__saved_particles(w), err, err_size);
   if (r != MSS_OK) return r;
   if (path[0] == '\0') {
     mss__set_err(err, err_size, "cannot save: the file name is empty");
@@ -414,7 +442,7 @@ static mss_result mss__save_file(const mss_world* w, const char* path, char* err
   }
   mss__out_init(&o);
   o.f = f;
-  mss__write_scene(w, &o);
+  mss__write_world(w, &o);
   if (!o.failed && fflush(f) != 0) {
     o.failed = true;
     o.error = errno;
@@ -486,7 +514,7 @@ static mss_result mss__save_file(const mss_world* w, const char* path, char* err
   }
   mss__out_init(&o);
   o.f = f;
-  mss__write_scene(w, &o);
+  mss__write_world(w, &o);
   errno = 0;
   failed = o.failed || fflush(f) != 0 || ferror(f);
 #ifdef MSS__HAVE_FSYNC

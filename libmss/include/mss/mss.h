@@ -537,6 +537,70 @@ MSS_API mss_result mss_world_restore_initial(mss_world* w);
 MSS_DEPRECATED("renamed mss_world_restore_initial")
 MSS_API mss_result mss_world_initialize(mss_world* w);
 
+/* true once an initial scene is recorded (mark_initial, or the first step). */
+MSS_API bool mss_world_has_initial(const mss_world* w);
+
+/* The backup, for saving it: its particle count into *out_n and its
+ * positions and velocities (2 n doubles each, interleaved x, y; m and m/s)
+ * into *out_x and *out_v, pointers into the world that stay valid until
+ * mss_world_destroy (the next backup or set_backup changes what they hold).
+ * The count is that of the particles at the backup, which may exceed the
+ * particle count now (removals do not change the backup). Reads only: safe
+ * from several threads. Errors: NULL, NO_BACKUP (none was taken); the
+ * outputs are unchanged on error. */
+MSS_API mss_result mss_world_get_backup(const mss_world* w, int32_t* out_n, const double** out_x,
+                                        const double** out_v);
+
+/* Makes the backup the positions x and velocities v (2 n doubles each, as
+ * above) of n particles, as if mss_world_backup had taken them; what
+ * mss_world_get_backup gave of another world gives it back bit for bit. x and
+ * v may be NULL when n is 0. Not an edit. Errors: NULL, BAD_VALUE (n outside
+ * [0, particle capacity]), NOT_FINITE (a value that is NaN or infinite; the
+ * message names the particle and the value); on error the backup is as it
+ * was. */
+MSS_API mss_result mss_world_set_backup(mss_world* w, int32_t n, const double* x, const double* v);
+
+/* The scene mss_world_restore_initial would restore, as scene file text
+ * written as mss_world_save_text writes it (its energy_guard line is the
+ * world's): the initial scene when one is recorded, else the creation
+ * settings with no particles and no springs (mss_world_has_initial tells
+ * which). Reads only: safe from several threads. Errors: NULL, BAD_STATE
+ * (the initial scene holds a value the loader would refuse: one written
+ * through a state array before it was marked), BAD_VALUE (a capacity over
+ * MSS_SCENE_MAX_CAPACITY), FULL (buf too small; *out_len still set). */
+MSS_API mss_result mss_world_save_initial_text(const mss_world* w, char* buf, size_t size, size_t* out_len);
+
+/* Reads scene file text as what mss_world_restore_initial restores, leaving
+ * the scene, the backup, the energy guard and the history as they are (the
+ * text's capacity and energy_guard lines are not used): with marked, the
+ * text's scene becomes the initial scene (mss_world_has_initial true); without,
+ * the text's settings become the creation settings restore_initial restores
+ * when no initial scene is recorded (has_initial false; the text must hold no
+ * particles or springs). With mss_world_save_initial_text and has_initial of
+ * another world it gives that world's initial scene back bit for bit. The
+ * text is checked completely first; on error the world is as it was and err
+ * (as for the scene files) names the line. Errors: those of
+ * mss_world_load_text_into; BAD_VALUE also for particles or springs in a text
+ * read unmarked. */
+MSS_API mss_result mss_world_load_initial_text(mss_world* w, const char* text, size_t len, bool marked, char* err,
+                                               size_t err_size);
+
+/* A complete, independent copy of src into *out (NULL on error): a new world
+ * of src's capacities with its settings and creation settings, its scene
+ * (positions, velocities, masses, radii, nails, springs), its backup, its
+ * initial scene, its energy guard (on, factor and the reference it took),
+ * the automatic step's reference and last report (mss_world_auto_info) and
+ * the last step's solver report: stepping the copy gives the bits stepping
+ * src gives, and mss_world_hash of the copy equals src's. A drag in progress
+ * is copied as it is (the copy is dragging the same particle, with the same
+ * anchor and spring; end it there on its own). Not copied: the edit history
+ * (the copy's starts empty, with src's limits and recording switch), the
+ * interrupt callback (none is set) and the worker threads (the copy makes
+ * its own at its first step that uses them). The two worlds share nothing.
+ * Reads only src: safe from several threads, as the other const calls.
+ * Errors: NULL, NO_MEMORY. O(n + m) time and src's memory again. */
+MSS_API mss_result mss_world_copy(const mss_world* src, mss_world** out);
+
 /* ---- The default scene ---------------------------------------------------- */
 
 /* The specification's default scene, the same in C, Python and the viewer:
