@@ -27,7 +27,8 @@ their defaults (the course's values) and ranges.
 Running: ``w.run(frames, dt, substeps)`` steps and records positions, velocities,
 energies and sub-steps as numpy arrays (a :class:`Recording`); ``libmss.plot``
 draws worlds, energies and animations (matplotlib, the ``libmss[plot]`` extra).
-Pickle, ``copy`` and ``deepcopy`` carry a world bit for bit.
+Pickle, ``copy`` and ``deepcopy`` carry a whole world bit for bit: its scene and settings,
+its initial scene and its backup (docs/python.md, "Copies and pickles").
 
 Scene files: ``w.save(path)`` and ``libmss.load(path)`` (docs/scene-format.md).
 Edit history: ``w.undo()`` / ``w.redo()``. The specification's B and U are

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "convert.hpp"
 
@@ -19,27 +20,136 @@ void check_with_detail(F&& call) {
   check(without_gil([&] { return call(nullptr, 0); }));
 }
 
-// The scene text of a world whose turn the caller holds.
-std::string scene_text(const World& W) {
+// A text that a C function writes into a caller's buffer (mss_world_save_text
+// and its kind): asked for its length, then written, without the GIL.
+template <typename F>
+std::string text_of(F&& save) {
   size_t need = 0;
-  const mss_result r = mss_world_save_text(W.get(), nullptr, 0, &need);
+  const mss_result r = save(nullptr, 0, &need);
   if (r != MSS_ERR_FULL) check(r);
   std::string text(need + 1, '\0');
   size_t len = 0;
-  check(without_gil([&] { return mss_world_save_text(W.get(), &text[0], text.size(), &len); }));
+  check(without_gil([&] { return save(&text[0], text.size(), &len); }));
   text.resize(len);
   return text;
 }
 
-// A new World with W's scene and settings, through the scene text.
+// The scene text of a world whose turn the caller holds.
+std::string scene_text(const World& W) {
+  return text_of([&](char* buf, size_t size, size_t* len) { return mss_world_save_text(W.get(), buf, size, len); });
+}
+
+// A complete copy of W (mss_world_copy): scene, settings, backup, initial
+// scene, energy guard.
 World* copy_world(const World& W, const char* call) {
-  const std::string text = [&] {
-    const auto turn = W.reading(call);
-    return scene_text(W);
-  }();
+  const auto turn = W.reading(call);
   mss_world* w = nullptr;
-  check_with_detail([&](char* err, size_t n) { return mss_world_load_text(text.data(), text.size(), &w, err, n); });
+  check(without_gil([&] { return mss_world_copy(W.get(), &w); }));
   return new World(w);
+}
+
+// The pickled state: (PICKLE_VERSION, scene text, the text of the scene
+// restore_initial restores, whether that is a marked initial scene (else the
+// creation settings), the backup as (positions, velocities) or None). The
+// first form, (scene text,), still unpickles.
+constexpr int PICKLE_VERSION = 2;
+constexpr const char* PICKLE_FORM =
+    "a pickled libmss.World's state is (2, scene text, initial scene text, initial marked, backup or None) "
+    "or (scene text,)";
+
+py::tuple world_state(const World& W) {
+  const auto turn = W.reading("__getstate__");
+  const std::string initial = text_of(
+      [&](char* buf, size_t size, size_t* len) { return mss_world_save_initial_text(W.get(), buf, size, len); });
+  py::object backup = py::none();
+  int32_t n = 0;
+  const double* x = nullptr;
+  const double* v = nullptr;
+  if (mss_world_has_backup(W.get())) {
+    check(mss_world_get_backup(W.get(), &n, &x, &v));
+    const std::vector<py::ssize_t> shape = {n, 2};
+    backup = py::make_tuple(DoubleArray(shape, x), DoubleArray(shape, v));
+  }
+  return py::make_tuple(PICKLE_VERSION, py::bytes(scene_text(W)), py::bytes(initial),
+                        mss_world_has_initial(W.get()), backup);
+}
+
+// ValueError for a pickled state that is not of PICKLE_FORM: `what` is wrong.
+py::value_error bad_state(const std::string& what) { return py::value_error(std::string(PICKLE_FORM) + ": " + what); }
+
+// Item i of a pickled state, bytes or str, or ValueError naming it.
+std::string state_text(const py::tuple& state, size_t i, const char* what) {
+  if (!py::isinstance<py::bytes>(state[i]) && !py::isinstance<py::str>(state[i])) {
+    throw bad_state(std::string("its ") + what + " is a " +
+                    std::string(py::str(py::type::of(state[i]).attr("__name__"))) + ", not bytes");
+  }
+  return state[i].cast<std::string>();
+}
+
+// The backup of a pickled state: two float64 arrays of shape (n, 2).
+DoubleArray backup_array(py::handle obj, const char* what) {
+  py::object a;
+  try {
+    a = DoubleArray::ensure(obj);
+  } catch (const py::error_already_set&) {
+  }
+  if (!a || DoubleArray(a).ndim() != 2 || DoubleArray(a).shape(1) != 2) {
+    throw bad_state(std::string("the backup's ") + what + " must be a float array of shape (n, 2)");
+  }
+  return DoubleArray(a);
+}
+
+World* world_from_state(const py::tuple& state) {
+  if (state.size() == 1) {
+    const std::string text = state_text(state, 0, "scene text");
+    mss_world* w = nullptr;
+    check_with_detail([&](char* err, size_t n) { return mss_world_load_text(text.data(), text.size(), &w, err, n); });
+    return new World(w);
+  }
+  if (state.size() != 5 || !py::isinstance<py::int_>(state[0]) || py::isinstance<py::bool_>(state[0]) ||
+      !py::object(state[0]).equal(py::int_(PICKLE_VERSION))) {
+    throw bad_state("got " + std::string(py::repr(state)).substr(0, 200));
+  }
+  const std::string text = state_text(state, 1, "scene text");
+  const std::string initial = state_text(state, 2, "initial scene text");
+  if (!py::isinstance<py::bool_>(state[3])) throw bad_state("its initial marked flag must be True or False");
+  const bool marked = state[3].cast<bool>();
+  DoubleArray x, v;
+  const bool has_backup = !state[4].is_none();
+  if (has_backup) {
+    if (!py::isinstance<py::tuple>(state[4]) || state[4].cast<py::tuple>().size() != 2) {
+      throw bad_state("the backup must be None or (positions, velocities)");
+    }
+    x = backup_array(state[4].cast<py::tuple>()[0], "positions");
+    v = backup_array(state[4].cast<py::tuple>()[1], "velocities");
+    if (x.shape(0) != v.shape(0)) {
+      throw bad_state("the backup has " + std::to_string(x.shape(0)) + " positions and " +
+                      std::to_string(v.shape(0)) + " velocities");
+    }
+  }
+  World* world = nullptr;
+  try {
+    mss_world* w = nullptr;
+    check_with_detail([&](char* err, size_t n) { return mss_world_load_text(text.data(), text.size(), &w, err, n); });
+    world = new World(w);
+    check_with_detail([&](char* err, size_t n) {
+      return mss_world_load_initial_text(w, initial.data(), initial.size(), marked, err, n);
+    });
+    if (has_backup) {
+      const int32_t n = to_int32(x.shape(0), MSS_ERR_BAD_VALUE, "backup particles");
+      check(mss_world_set_backup(w, n, x.data(), v.data()));
+    }
+  } catch (const MssError& e) {
+    delete world;
+    // texts that do not fit each other, or a spring end out of range: a bad state, so a ValueError
+    const mss_result_kind kind = mss_result_kind_of(e.code());
+    if (kind == MSS_KIND_CAPACITY || kind == MSS_KIND_INDEX) throw bad_state(e.message());
+    throw;
+  } catch (...) {
+    delete world;
+    throw;
+  }
+  return world;
 }
 
 }  // namespace
@@ -82,24 +192,16 @@ ValueError for a path holding a NUL.)doc");
       "Replace this world's scene and settings by the file's, keeping its capacity, backup, initial scene and "
       "energy guard (mss_world_load_into); one undoable edit. The whole file is checked first: on any error "
       "the world is unchanged. Raises as libmss.load, and CapacityError when the file does not fit.");
-  // pickle, copy and deepcopy: through the scene text, so bit for bit
-  world.def(py::pickle(
-      [](const World& W) {
-        const auto turn = W.reading("__getstate__");
-        return py::make_tuple(py::bytes(scene_text(W)));
-      },
-      [](py::tuple state) {
-        if (state.size() != 1) throw py::value_error("a pickled libmss.World holds one scene text");
-        const std::string text = state[0].cast<std::string>();
-        mss_world* w = nullptr;
-        check_with_detail(
-            [&](char* err, size_t n) { return mss_world_load_text(text.data(), text.size(), &w, err, n); });
-        return new World(w);
-      }));
+  // pickle: the scene, the initial scene and the backup, through their texts, bit for bit
+  world.def(py::pickle([](const World& W) { return world_state(W); },
+                       [](const py::tuple& state) { return world_from_state(state); }));
   world.def(
       "__copy__", [](const World& W) { return copy_world(W, "__copy__"); },
-      "A new World with this one's scene and settings, bit for bit (through the scene text, as pickle: the "
-      "backup, the initial scene and the edit history are not copied).");
+      "A complete, independent copy (mss_world_copy): the scene and settings, the creation settings, the backup, "
+      "the initial scene, the energy guard with its reference and the automatic step's, so state_hash() equals "
+      "this world's, restore_initial() and restore_backup() do what they do here and stepping gives the same "
+      "bits. A drag in progress is copied as it is. Not copied: the edit history (the copy's starts empty, with "
+      "this world's limits). Pickle carries the same but for the references and a drag (docs/python.md).");
   world.def(
       "__deepcopy__", [](const World& W, py::dict) { return copy_world(W, "__deepcopy__"); }, py::arg("memo"),
       "As __copy__: a World shares nothing with another.");
