@@ -219,13 +219,14 @@ static void mss__write_scene(const mss_world* w, const mss_scene* sc, int32_t n,
   mss__put(o, "end\n");
 }
 
-/* The particles a save of w writes: all but the drag anchor, which is last. */
+/* The particles and springs a save of w writes: all but the drag anchor and
+ * its spring, which are the last ones. */
 static int32_t mss__saved_particles(const mss_world* w) { return w->s.n_particles - (w->drag_target >= 0); }
+static int32_t mss__saved_springs(const mss_world* w) { return w->s.n_springs - (w->drag_target >= 0); }
 
-/* w's scene, as every save writes it: during a drag the anchor and its
- * spring (the last ones) are left out. */
+/* w's scene, as every save writes it. */
 static void mss__write_world(const mss_world* w, mss__out* o) {
-  mss__write_scene(w, &w->s, mss__saved_particles(w), w->s.n_springs - (w->drag_target >= 0), o);
+  mss__write_scene(w, &w->s, mss__saved_particles(w), mss__saved_springs(w), o);
 }
 
 /* The text of sc's first n particles and m springs into buf (the *_text saves). */
@@ -251,8 +252,7 @@ static mss_result mss__save_scene_text(const mss_world* w, const mss_scene* sc, 
 
 mss_result mss_world_save_text(const mss_world* w, char* buf, size_t size, size_t* out_len) {
   if (!w || !out_len || (!buf && size > 0)) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
-  return mss__save_scene_text(w, &w->s, mss__saved_particles(w), w->s.n_springs - (w->drag_target >= 0), buf, size,
-                              out_len);
+  return mss__save_scene_text(w, &w->s, mss__saved_particles(w), mss__saved_springs(w), buf, size, out_len);
 }
 
 mss_result mss_world_save_initial_text(const mss_world* w, char* buf, size_t size, size_t* out_len) {

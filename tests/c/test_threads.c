@@ -5,7 +5,9 @@
  * step has work to do) and compare every result with the value one thread
  * got before they started: any shared scratch shows up as a different
  * result, and under ThreadSanitizer (./run.sh test builds this test with
- * -fsanitize=thread too) as a reported race. */
+ * -fsanitize=thread too) as a reported race. The world has a backup and an
+ * initial scene, so mss_world_copy, get_backup and save_initial_text read
+ * them too (the copy's hash must be the world's). */
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,8 +23,9 @@
 typedef struct expected {
   double max_dt, omega;
   mss_energy energy;
-  uint64_t hash;
-  size_t text_len;
+  uint64_t hash, copy_hash;
+  size_t text_len, initial_len;
+  int32_t backup_n;
   int32_t picked, picked_spring;
   bool inside;
   mss_world_def def;
@@ -35,7 +38,9 @@ typedef struct job {
   int mismatches;
 } job;
 
-static void observe(const mss_world* w, expected* e, char* text) {
+/* Everything into e; with copies, also the copy's hash, the initial scene's
+ * text length and the backup's count (the costliest: every eighth round). */
+static void observe(const mss_world* w, expected* e, char* text, bool copies) {
   memset(e, 0, sizeof *e);
   e->max_dt = mss_world_max_stable_dt(w);
   e->omega = mss_world_omega_max(w);
@@ -46,6 +51,14 @@ static void observe(const mss_world* w, expected* e, char* text) {
   mss_world_pick_spring(w, 3.005, 0.001, 0.5, &e->picked_spring);
   e->inside = mss_world_inside_walls(w);
   mss_world_get_def(w, &e->def);
+  if (copies) {
+    const double *x = NULL, *v = NULL;
+    mss_world* c = NULL;
+    mss_world_save_initial_text(w, NULL, 0, &e->initial_len);
+    mss_world_get_backup(w, &e->backup_n, &x, &v);
+    if (mss_world_copy(w, &c) == MSS_OK) e->copy_hash = mss_world_hash(c);
+    mss_world_destroy(c);
+  }
 }
 
 static void* worker(void* arg) {
@@ -53,12 +66,15 @@ static void* worker(void* arg) {
   int r;
   for (r = 0; r < ROUNDS; r++) {
     expected got;
-    observe(j->w, &got, j->text);
+    const bool copies = r % 8 == 0;
+    observe(j->w, &got, j->text, copies);
     if (memcmp(&got.max_dt, &j->e->max_dt, sizeof got.max_dt) || memcmp(&got.omega, &j->e->omega, sizeof got.omega) ||
         memcmp(&got.energy, &j->e->energy, sizeof got.energy) || got.hash != j->e->hash ||
         got.text_len != j->e->text_len || got.picked != j->e->picked ||
         got.picked_spring != j->e->picked_spring || got.inside != j->e->inside ||
-        memcmp(&got.def, &j->e->def, sizeof got.def)) {
+        memcmp(&got.def, &j->e->def, sizeof got.def) ||
+        (copies && (got.copy_hash != j->e->copy_hash || got.initial_len != j->e->initial_len ||
+                    got.backup_n != j->e->backup_n))) {
       j->mismatches++;
     }
   }
@@ -95,8 +111,11 @@ static void const_functions_agree_across_threads(void** state) {
   MSS_ASSERT_OK(mss_world_add_particles(w, CHAIN, xy, NULL, NULL, NULL, NULL, NULL));
   MSS_ASSERT_OK(mss_world_add_springs(w, CHAIN - 1, ends, rest, NULL, NULL));
   MSS_ASSERT_OK(mss_world_nail(w, 0));
+  MSS_ASSERT_OK(mss_world_mark_initial(w));
+  MSS_ASSERT_OK(mss_world_backup(w));
   texts[0] = malloc((size_t)8 << 20);
-  observe(w, &e, texts[0]);
+  observe(w, &e, texts[0], true);
+  assert_true(e.copy_hash == e.hash && e.backup_n == CHAIN && e.initial_len > 0);
   assert_true(e.max_dt > 0.0 && e.max_dt < INFINITY);
   assert_true(e.picked_spring >= 0); /* a spring is within the radius: the pick has work to do */
   for (i = 0; i < THREADS; i++) {
