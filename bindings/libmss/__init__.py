@@ -30,7 +30,8 @@ draws worlds, energies and animations (matplotlib, the ``libmss[plot]`` extra).
 Many worlds at once: ``libmss.rollout(world, frames, ...)`` steps B copies (from B starting
 states, or B settings: ``params``) or B worlds on every core, or on a Dask cluster
 (``client=``), into numpy arrays (a :class:`Rollout`); ``libmss.dataset`` streams them to disk.
-Pickle, ``copy`` and ``deepcopy`` carry a world bit for bit.
+Pickle, ``copy`` and ``deepcopy`` carry a whole world bit for bit: its scene and settings,
+its initial scene and its backup (docs/python.md, "Copies and pickles").
 
 Scene files: ``w.save(path)`` and ``libmss.load(path)`` (docs/scene-format.md).
 Edit history: ``w.undo()`` / ``w.redo()``. The specification's B and U are
