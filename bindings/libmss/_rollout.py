@@ -8,7 +8,6 @@ with ``World.step(dt)``, on any thread count and on any Dask worker.
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 import operator
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
@@ -146,8 +145,9 @@ def _values(name: str, value: Any, count: int) -> list:
 
 
 def _prepare(world: World, b: int, positions, velocities, params: Dict[str, list]) -> World:
-    """World b of the batch: a copy of its source with its params and starting state."""
-    w = copy.copy(world)
+    """World b of the batch: a copy of its source's scene (mss_world_copy_scene: capacities of
+    its size, so B copies hold B scenes) with its params and starting state."""
+    w = _libmss._copy_scene(world)
     for name, values in params.items():
         if name == MASS_SCALE:
             scale = float(values[b])

@@ -81,6 +81,19 @@ void init_rollout(py::module_& m) {
   m.attr("_STATUS_BAD_VALUE") = static_cast<int>(MSS_ERR_BAD_VALUE);
   m.attr("_STATUS_INTERRUPTED") = static_cast<int>(MSS_ERR_INTERRUPTED);
   m.def(
+      "_copy_scene",
+      [](const World& W) {
+        mss_world* copy = nullptr;
+        {
+          const auto turn = W.reading("_copy_scene");
+          check(mss_world_copy_scene(W.get(), &copy));
+        }
+        return new World(copy);
+      },
+      py::arg("world"), py::return_value_policy::take_ownership,
+      "A new World of `world`'s scene and settings alone, with capacities of exactly its particles and springs "
+      "(mss_world_copy_scene): the copies libmss.rollout steps.");
+  m.def(
       "_rollout",
       [](const std::vector<World*>& worlds, Integer frames, py::object dt, Integer every, Integer threads,
          unsigned record, py::object progress) {

@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: MIT */
-/* A world's complete, independent copy (mss_world_copy). */
+/* A world's complete, independent copy (mss_world_copy), and the copy of
+ * its scene alone (mss_world_copy_scene). */
 #include <string.h>
 #include "world_internal.h"
 
@@ -56,6 +57,36 @@ mss_result mss_world_copy(const mss_world* src, mss_world** out) {
     return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   }
   mss__copy_state(w, src);
+  *out = w;
+  return MSS_OK;
+}
+
+mss_result mss_world_copy_scene(const mss_world* src, mss_world** out) {
+  mss_world* w = NULL;
+  mss_world_def def;
+  int32_t n, m;
+  mss_result r;
+  if (out) *out = NULL;
+  if (!src || !out) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
+  /* the drag anchor and its spring are the last ones: left out */
+  n = src->s.n_particles - (src->drag_target >= 0);
+  m = src->s.n_springs - (src->drag_target >= 0);
+  def = src->s.def;
+  def.particle_capacity = n > 0 ? n : 1;
+  def.spring_capacity = m;
+  r = mss_world_create(&def, &w);
+  if (r != MSS_OK) return r;
+  r = mss_world_set_history_limits(w, 0, 0);
+  if (r == MSS_OK) r = mss__pairs_reserve(&w->pairs, m);
+  if (r != MSS_OK) {
+    mss_world_destroy(w);
+    return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
+  }
+  mss__scene_copy_prefix(&w->s, &src->s, n, m);
+  w->s.def = def;
+  mss__world_scene_changed(w);
+  w->guard_on = src->guard_on;
+  w->guard_factor = src->guard_factor;
   *out = w;
   return MSS_OK;
 }

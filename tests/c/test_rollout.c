@@ -379,6 +379,49 @@ static void each_world_may_have_its_frame_length(void** state) {
   for (k = 0; k < 3; k++) mss_world_destroy(w[k]);
 }
 
+/* mss_world_copy_scene of each test world (and of one in the middle of a
+ * drag): expected capacities of exactly its particles and springs, the drag's
+ * anchor left out, and 50 frames of it the same bits as 50 frames of the
+ * world loaded from src's scene text (the function's promise); NULL refused. */
+static void a_scene_copy_steps_as_its_scene_text_loads(void** state) {
+  int k;
+  (void)state;
+  for (k = 0; k < WORLDS + 1; k++) {
+    mss_world* src = batch_world(k < WORLDS ? k : 0);
+    mss_world *copy = NULL, *loaded = NULL;
+    char* text;
+    size_t need = 0, len = 0;
+    int32_t f, n;
+    assert_non_null(src);
+    if (k == WORLDS) MSS_ASSERT_OK(mss_world_begin_drag(src, 3, 0.2, 0.1));
+    assert_int_equal(mss_world_save_text(src, NULL, 0, &need), MSS_ERR_FULL);
+    text = malloc(need + 1);
+    assert_non_null(text);
+    MSS_ASSERT_OK(mss_world_save_text(src, text, need + 1, &len));
+    MSS_ASSERT_OK(mss_world_load_text(text, len, &loaded, NULL, 0));
+    MSS_ASSERT_OK(mss_world_copy_scene(src, &copy));
+    n = mss_world_particle_count(loaded);
+    assert_int_equal(mss_world_particle_count(copy), n);
+    assert_int_equal(mss_world_particle_capacity(copy), n);
+    assert_int_equal(mss_world_spring_capacity(copy), mss_world_spring_count(loaded));
+    for (f = 0; f < 50; f++) {
+      MSS_ASSERT_OK(mss_world_step_frame(copy, MSS_FRAME_DT_DEFAULT, NULL));
+      MSS_ASSERT_OK(mss_world_step_frame(loaded, MSS_FRAME_DT_DEFAULT, NULL));
+    }
+    assert_memory_equal(mss_world_positions_const(copy), mss_world_positions_const(loaded), 2 * (size_t)n * sizeof(double));
+    assert_memory_equal(mss_world_velocities_const(copy), mss_world_velocities_const(loaded), 2 * (size_t)n * sizeof(double));
+    free(text);
+    mss_world_destroy(copy);
+    mss_world_destroy(loaded);
+    mss_world_destroy(src);
+  }
+  {
+    mss_world* out = (mss_world*)1;
+    assert_int_equal(mss_world_copy_scene(NULL, &out), MSS_ERR_NULL);
+    assert_null(out);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(each_world_is_bit_for_bit_the_world_stepped_alone),
@@ -386,6 +429,7 @@ int main(void) {
     cmocka_unit_test(bad_arguments_change_nothing),
     cmocka_unit_test(the_monitor_stops_every_world),
     cmocka_unit_test(each_world_may_have_its_frame_length),
+    cmocka_unit_test(a_scene_copy_steps_as_its_scene_text_loads),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

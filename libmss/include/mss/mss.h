@@ -601,6 +601,18 @@ MSS_API mss_result mss_world_load_initial_text(mss_world* w, const char* text, s
  * Errors: NULL, NO_MEMORY. O(n + m) time and src's memory again. */
 MSS_API mss_result mss_world_copy(const mss_world* src, mss_world** out);
 
+/* A new world holding only src's scene and settings, with capacities of
+ * exactly its particles (at least 1) and springs, into *out (NULL on
+ * error): the world a load of src's scene text gives, bit for bit, without
+ * the text. No backup, no initial scene, the edit history off, the energy
+ * guard as src's (on, factor) with its reference and the automatic step's
+ * taken again at the first step; a drag's anchor and spring are left out, as
+ * a save leaves them. Stepping it gives src's bits (the bindings' rollouts
+ * step such copies: a sweep of ten thousand worlds holds ten thousand scenes,
+ * not ten thousand capacities). Reads only src, as the other const calls.
+ * Errors: NULL, NO_MEMORY. */
+MSS_API mss_result mss_world_copy_scene(const mss_world* src, mss_world** out);
+
 /* ---- The default scene ---------------------------------------------------- */
 
 /* The specification's default scene, the same in C, Python and the viewer:
