@@ -2,7 +2,8 @@
 """libmss: a small, fast, exact 2D mass-spring simulation library (Python bindings).
 
 The C core is compiled into the private extension ``libmss._libmss``; this
-package re-exports it and adds ready-made scene builders.
+package re-exports it and adds ready-made scene builders, and
+:func:`random_systems`, random spring systems in a box.
 
 >>> import libmss
 >>> w = libmss.default_scene()          # the specification's hanging chain
@@ -71,6 +72,7 @@ from ._scenes import (
     benchmark_grid_walls,
     default_scene,
 )
+from ._systems import random_systems
 
 __all__ = [
     "DEFAULT_ASPECT",
@@ -101,6 +103,7 @@ __all__ = [
     "benchmark_grid",
     "benchmark_grid_walls",
     "default_scene",
+    "random_systems",
     "load",
     "load_text",
     "result_message",
