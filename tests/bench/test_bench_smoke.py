@@ -181,3 +181,50 @@ def test_breakdown_work_precision_and_stability_tables(quick_run):
 def test_progress_goes_to_stderr(quick_run):
     _, proc = quick_run
     assert "throughput 10x10" in proc.stderr and "wrote" in proc.stderr
+
+
+ROLLOUT_PEERS = ("libmss.rollout, threads=1", "libmss.rollout, threads=0 (all cores)",
+                 "libmss.rollout, threads=0, the whole batch", "numpy, one world at a time",
+                 "Python loop of World.step", "numba (serial)", "numba (parallel", "warp (CPU, one launch per frame)")
+
+
+def check_rollouts_section(md: str) -> None:
+    """Section 8 (bench/rollouts.py): for both batches a row per peer (the whole batch's row where
+    the others time part of it), with numbers or the reason it did not run; every peer that ran
+    passes the same-physics check; the goals say yes, no or not measured."""
+    assert "## 8. Rollouts: many worlds at once" in md
+    a, b = md.split("## 8. Rollouts: many worlds at once", 1)[1].split("**(b)", 1)
+    for name, part in (("random", a), ("default", b)):
+        rows = table_rows(part, "| batch | peer | timed |")
+        assert len(rows) in (7, 8) and all(r[0] == name for r in rows), rows
+        for r in rows:
+            assert sum(r[1].startswith(p) for p in ROLLOUT_PEERS) == 1, r
+            if r[2] == "-":
+                assert r[7].startswith("not available"), r
+                continue
+            assert int(r[2]) > 0 and float(r[3]) > 0 and float(r[5]) >= 1.0 and float(r[6]) > 0, r
+        checks = table_rows(part, "| batch | peer | trajectories | max difference")
+        assert checks and all(c[5] in ("bit for bit", "passes") for c in checks), checks
+    goals = table_rows(b, "| rollout goal | target |")
+    assert len(goals) == 8 and all(g[3].startswith(("yes", "no", "not measured")) for g in goals), goals
+
+
+def test_rollouts_section(quick_run):
+    out, _ = quick_run
+    check_rollouts_section((out / "benchmarks.md").read_text())
+    assert "rollouts" in json.loads((out / "raw.json").read_text())
+
+
+def test_rollouts_alone_replaces_only_its_section(tmp_path):
+    """bench/run.py --only rollouts --quick into a benchmarks.md holding a section before it and an
+    old section 8: the section before is kept as it was, the old section 8 is replaced, once."""
+    before = "# Benchmarks\n\n## 7. Guarantees\n\nkept as it was\n\n## 8. Rollouts: many worlds at once\n\nold\n"
+    (tmp_path / "benchmarks.md").write_text(before)
+    proc = subprocess.run([sys.executable, str(ROOT / "bench" / "run.py"), "--only", "rollouts", "--quick", "--out",
+                           str(tmp_path)], capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr[-4000:]
+    md = (tmp_path / "benchmarks.md").read_text()
+    assert md.startswith("# Benchmarks\n\n## 7. Guarantees\n\nkept as it was\n\n## 8. Rollouts")
+    assert md.count("## 8. Rollouts") == 1 and "\nold\n" not in md
+    assert "*Measured in a run of its own*" in md
+    check_rollouts_section(md)
