@@ -638,7 +638,7 @@ def goals(res: dict) -> List[dict]:
             note = "" if ratio >= target else f"missed by {target / ratio:.2f}x"
             if not ok:
                 note = (note + "; " if note else "") + "the peer fails the physics check"
-            g.append({"goal": goal, "target": f">= {target:g}x", "measured": f"{ratio:.1f}x", "met": ratio >= target,
+            g.append({"goal": goal, "target": f">= {target:g}x", "measured": f"{ratio:.3g}x", "met": ratio >= target,
                       "note": note, "key": f"rollout_{name}_{peer}"})
     th = res["threads"]
     goal = "rollouts (random): libmss.rollout on 2 threads faster than on 1, the same bits"
@@ -685,7 +685,14 @@ def write_section(w: Callable[[str], None], res: dict) -> None:
       "Euler with libmss's forces and clamp wall rule (restitution, the rest speed g h, Coulomb friction; "
       "docs/physics.md, libmss/src/walls.c), k = K / l read from the worlds; numba and warp add the spring forces in "
       "libmss's plan order. Slow peers are timed on the first trajectories of the batch (the column 'timed'); "
-      "each run's time is divided by its trajectory count: the worlds are independent.")
+      "each run's time is divided by its trajectory count: the worlds are independent. A timed run goes from the "
+      "start states to the kept states in numpy arrays: for libmss.rollout the call (its copies of the worlds, the "
+      "stepping, the result arrays), for the Python loop the copies, the steps and the copying out, for numpy and "
+      "numba the output arrays and the stepping, for warp loading the start states, the launches and copying the "
+      "recording out (Warp runs a CPU launch's threads one after another, on one core). Untimed: making the worlds "
+      "and the peers' padded arrays, compiling (numba, warp) and recording warp's launch. Goals: libmss.rollout on "
+      "one thread against the peers that run on one core (numpy, the Python loop, warp), on all cores against numba "
+      "parallel.")
     w("")
     for name, d in res["batches"].items():
         label = {"random": "(a) random spring systems", "default": "(b) the default scene, varied"}[name]
