@@ -635,7 +635,12 @@ def goals(res: dict) -> List[dict]:
                           "note": why.removeprefix("not available: "), "key": f"rollout_{name}_{peer}"})
                 continue
             ok = d["check"].get(peer, {}).get("ok", True)
-            note = "" if ratio >= target else f"missed by {target / ratio:.2f}x"
+            note = ""
+            if ratio < target:
+                frames = d["frames"]
+                need, have = min(d["samples"][peer]) / target / frames, min(d["samples"][fast]) / frames
+                note = (f"missed by {target / ratio:.2f}x: needs {need * 1e9:.0f} ns per world-frame, takes "
+                        f"{have * 1e9:.0f}")
             if not ok:
                 note = (note + "; " if note else "") + "the peer fails the physics check"
             g.append({"goal": goal, "target": f">= {target:g}x", "measured": f"{ratio:.3g}x", "met": ratio >= target,
@@ -685,7 +690,8 @@ def write_section(w: Callable[[str], None], res: dict) -> None:
       "Euler with libmss's forces and clamp wall rule (restitution, the rest speed g h, Coulomb friction; "
       "docs/physics.md, libmss/src/walls.c), k = K / l read from the worlds; numba and warp add the spring forces in "
       "libmss's plan order. Slow peers are timed on the first trajectories of the batch (the column 'timed'); "
-      "each run's time is divided by its trajectory count: the worlds are independent. A timed run goes from the "
+      "each run's time is divided by its trajectory count: the worlds are independent; ns / world-frame divides it "
+      "again by the frames (of one sub-step each in both batches). A timed run goes from the "
       "start states to the kept states in numpy arrays: for libmss.rollout the call (its copies of the worlds, the "
       "stepping, the result arrays), for the Python loop the copies, the steps and the copying out, for numpy and "
       "numba the output arrays and the stepping, for warp loading the start states, the launches and copying the "
@@ -701,8 +707,8 @@ def write_section(w: Callable[[str], None], res: dict) -> None:
           f"{d['load_end']:.2f} at the end, on {os.cpu_count()} cores.")
         w("")
         w("| batch | peer | timed | ms / trajectory: min | median | spread | trajectories / s | "
-          "rollout (1 thread) / peer | rollout (all cores) / peer |")
-        w("|---|---|---|---|---|---|---|---|---|")
+          "ns / world-frame | rollout (1 thread) / peer | rollout (all cores) / peer |")
+        w("|---|---|---|---|---|---|---|---|---|---|")
         for p in PEERS:
             if p not in d["samples"] and p not in d["missing"]:
                 continue  # the whole batch where the rows above time all of it
@@ -710,7 +716,7 @@ def write_section(w: Callable[[str], None], res: dict) -> None:
             if p == "numba_par" and "numba_par_threads" in d["build_s"]:
                 label_p = f"numba (parallel, {d['build_s']['numba_par_threads']} threads, prange over worlds)"
             if p in d["missing"]:
-                w(f"| {name} | {label_p} | - | - | - | - | - | {d['missing'][p]} | |")
+                w(f"| {name} | {label_p} | - | - | - | - | - | - | {d['missing'][p]} | |")
                 continue
             s = d["samples"][p]
             r1, r0 = _ratio(d, "rollout_1", p), _ratio(d, "rollout_0", p)
@@ -718,7 +724,7 @@ def write_section(w: Callable[[str], None], res: dict) -> None:
             if not d["check"].get(p, {}).get("ok", True):
                 cells = [f"({c}: not the same physics)" for c in cells]
             w(f"| {name} | {label_p} | {d['timed'][p]} | {min(s) * 1e3:.4g} | {float(np.median(s)) * 1e3:.4g} | "
-              f"{_spread(s):.2f} | {1.0 / min(s):.4g} | {cells[0]} | {cells[1]} |")
+              f"{_spread(s):.2f} | {1.0 / min(s):.4g} | {min(s) / d['frames'] * 1e9:.0f} | {cells[0]} | {cells[1]} |")
         w("")
         ref = LABEL[d["reference"]]
         w(f"Same physics ({name}): every kept position of each peer against {ref} on the same trajectories, the "

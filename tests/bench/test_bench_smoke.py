@@ -200,9 +200,10 @@ def check_rollouts_section(md: str) -> None:
         for r in rows:
             assert sum(r[1].startswith(p) for p in ROLLOUT_PEERS) == 1, r
             if r[2] == "-":
-                assert r[7].startswith("not available"), r
+                assert r[8].startswith("not available"), r
                 continue
             assert int(r[2]) > 0 and float(r[3]) > 0 and float(r[5]) >= 1.0 and float(r[6]) > 0, r
+            assert float(r[7]) > 0 and re.fullmatch(r"-|\(?[0-9.e+]+x.*", r[8]), r
         checks = table_rows(part, "| batch | peer | trajectories | max difference")
         assert checks and all(c[5] in ("bit for bit", "passes") for c in checks), checks
     goals = table_rows(b, "| rollout goal | target |")
