@@ -55,19 +55,20 @@ DEFAULT = {"count": 256, "dt": 1.0 / 60.0, "frames": 600, "every": 1,
            "stiffness": (0.5, 2.0), "point_damping": (0.0, 0.02)}  # K (N) geometric, c_p (N s/m) linear
 QUICK = {"random": {"count": 200, "frames": 500}, "default": {"count": 64, "frames": 120}}
 
-PEERS = ("rollout_1", "rollout_0", "rollout_whole", "numpy", "python", "numba", "numba_par", "warp")
+PEERS = ("rollout_1", "rollout_0", "rollout_whole", "c_loop", "numpy", "python", "numba", "numba_par", "warp")
 LABEL = {"rollout_1": "libmss.rollout, threads=1", "rollout_0": "libmss.rollout, threads=0 (all cores)",
          "rollout_whole": "libmss.rollout, threads=0, the whole batch",
+         "c_loop": "C++ loop of mss_world_step (reference: no goal)",
          "numpy": "numpy, one world at a time", "python": "Python loop of World.step", "numba": "numba (serial)",
          "numba_par": "numba (parallel, prange over worlds)", "warp": "warp (CPU, one launch per frame)"}
 # trajectories timed per run (the first ones of the batch), full and --quick
 TIMED = {
-    "random": {"rollout_1": 1000, "rollout_0": 1000, "rollout_whole": RANDOM["count"], "numpy": 8, "python": 100, "numba": 1000, "numba_par": 1000,
+    "random": {"rollout_1": 1000, "rollout_0": 1000, "rollout_whole": RANDOM["count"], "c_loop": 200, "numpy": 8, "python": 100, "numba": 1000, "numba_par": 1000,
                "warp": 1000},
-    "default": {"rollout_1": 256, "rollout_0": 256, "rollout_whole": DEFAULT["count"], "numpy": 16, "python": 64, "numba": 256, "numba_par": 256,
+    "default": {"rollout_1": 256, "rollout_0": 256, "rollout_whole": DEFAULT["count"], "c_loop": 256, "numpy": 16, "python": 64, "numba": 256, "numba_par": 256,
                 "warp": 256},
 }
-QUICK_TIMED = {"rollout_1": 50, "rollout_0": 50, "rollout_whole": 10 ** 6, "numpy": 2, "python": 10, "numba": 50, "numba_par": 50, "warp": 50}
+QUICK_TIMED = {"rollout_1": 50, "rollout_0": 50, "rollout_whole": 10 ** 6, "c_loop": 10, "numpy": 2, "python": 10, "numba": 50, "numba_par": 50, "warp": 50}
 ROUNDS, QUICK_ROUNDS = 5, 2
 THREAD_ROUNDS, QUICK_THREAD_ROUNDS = 7, 2  # the threads ratio: rollout on 1 and 2 threads, interleaved
 
@@ -205,21 +206,36 @@ def run_rollout(batch: Batch, count: int, threads: int):
                                                                                   [(-1, f"{bad.size} in all")])
 
 
-def run_python(batch: Batch, count: int):
-    """A copy of each world, its params set, World.step in a Python loop, the kept states copied."""
+def _copy(batch: Batch, b: int) -> libmss.World:
+    """Trajectory b's world: a copy of its source with its params set."""
+    if batch.params is None:
+        return copy.deepcopy(batch.source[b])
+    w = copy.deepcopy(batch.source)
+    for name, values in batch.params.items():
+        setattr(w, name, float(values[b]))
+    return w
+
+
+def run_python(batch: Batch, count: int, c_loop: bool = False):
+    """A copy of each world, its params set, World.step(dt) in a Python loop, the kept states
+    copied. c_loop: the C++ loop of mss_world_step (libmss._libmss._step_loop, the world's
+    sub-steps) for the frames between two kept states instead, one call per kept state."""
+    from libmss import _libmss
+
     X = np.full((count, batch.kept, batch.n, 2), np.nan)
     V = np.full_like(X, np.nan)
     every, dt = batch.every, batch.dt
     for b in range(count):
-        if batch.params is None:
-            w = copy.deepcopy(batch.source[b])
-        else:
-            w = copy.deepcopy(batch.source)
-            for name, values in batch.params.items():
-                setattr(w, name, float(values[b]))
+        w = _copy(batch, b)
         c = w.particle_count
         X[b, 0, :c] = w.positions
         V[b, 0, :c] = w.velocities
+        if c_loop:
+            for t in range(1, batch.kept):
+                _libmss._step_loop(w, dt, w.substeps, every)
+                X[b, t, :c] = w.positions
+                V[b, t, :c] = w.velocities
+            continue
         step = w.step
         for f in range(1, batch.frames + 1):
             step(dt)
@@ -524,6 +540,7 @@ def build_peers(batch: Batch, timed: Dict[str, int], progress: Callable[[str], N
             missing["rollout_whole"] = missing["rollout_0"]
     runners["numpy"] = lambda: run_numpy(batch, timed["numpy"])
     runners["python"] = lambda: run_python(batch, timed["python"])
+    runners["c_loop"] = lambda: run_python(batch, timed["c_loop"], c_loop=True)
     for name, make in (("numba", lambda: NumbaPeer(batch, False)), ("numba_par", lambda: NumbaPeer(batch, True)),
                        ("warp", lambda: WarpPeer(batch, timed["warp"]))):
         t0 = time.perf_counter()
@@ -693,7 +710,9 @@ def write_section(w: Callable[[str], None], res: dict) -> None:
       "each run's time is divided by its trajectory count: the worlds are independent; ns / world-frame divides it "
       "again by the frames (of one sub-step each in both batches). A timed run goes from the "
       "start states to the kept states in numpy arrays: for libmss.rollout the call (its copies of the worlds, the "
-      "stepping, the result arrays), for the Python loop the copies, the steps and the copying out, for numpy and "
+      "stepping, the result arrays), for the Python loop the copies, the steps and the copying out (and the same for "
+      "the C++ loop, a reference without a goal: one `_libmss._step_loop` call per kept state, which steps the "
+      "frames between two kept states in C++ with `mss_world_step`, libmss's own per-frame cost), for numpy and "
       "numba the output arrays and the stepping, for warp loading the start states, the launches and copying the "
       "recording out (Warp runs a CPU launch's threads one after another, on one core). Untimed: making the worlds "
       "and the peers' padded arrays, compiling (numba, warp) and recording warp's launch. Goals: libmss.rollout on "

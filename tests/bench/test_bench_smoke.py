@@ -184,7 +184,7 @@ def test_progress_goes_to_stderr(quick_run):
 
 
 ROLLOUT_PEERS = ("libmss.rollout, threads=1", "libmss.rollout, threads=0 (all cores)",
-                 "libmss.rollout, threads=0, the whole batch", "numpy, one world at a time",
+                 "libmss.rollout, threads=0, the whole batch", "C++ loop of mss_world_step", "numpy, one world at a time",
                  "Python loop of World.step", "numba (serial)", "numba (parallel", "warp (CPU, one launch per frame)")
 
 
@@ -196,7 +196,7 @@ def check_rollouts_section(md: str) -> None:
     a, b = md.split("## 8. Rollouts: many worlds at once", 1)[1].split("**(b)", 1)
     for name, part in (("random", a), ("default", b)):
         rows = table_rows(part, "| batch | peer | timed |")
-        assert len(rows) in (7, 8) and all(r[0] == name for r in rows), rows
+        assert len(rows) in (8, 9) and all(r[0] == name for r in rows), rows
         for r in rows:
             assert sum(r[1].startswith(p) for p in ROLLOUT_PEERS) == 1, r
             if r[2] == "-":
