@@ -66,6 +66,7 @@ from ._libmss import (
     load_text,
     result_message,
 )
+from . import dataset
 from ._rollout import Rollout, rollout
 from ._run import Recording
 from ._scenes import (
@@ -109,6 +110,7 @@ __all__ = [
     "add_rope",
     "benchmark_grid",
     "benchmark_grid_walls",
+    "dataset",
     "default_scene",
     "random_systems",
     "load",
