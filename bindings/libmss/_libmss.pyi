@@ -14,6 +14,13 @@ INTEGRATORS: Tuple[str, ...]
 DEFAULT_PARTICLE_MASS: float
 DEFAULT_PARTICLE_RADIUS: float
 MAX_SUBSTEPS: int
+FRAME_DT_DEFAULT: float
+RECORD_POSITIONS: int
+RECORD_VELOCITIES: int
+RECORD_ENERGY: int
+RECORD_SUBSTEPS: int
+_STATUS_BAD_VALUE: int
+_STATUS_INTERRUPTED: int
 SETTINGS: Tuple[Dict[str, object], ...]
 
 IntegratorName = Literal["semi_implicit", "modified_euler", "euler", "verlet", "implicit", "rk4"]
@@ -314,3 +321,13 @@ class World:
 def load(path: PathLike) -> World: ...
 def load_text(text: str) -> World: ...
 def _step_loop(world: World, dt: float, substeps: int, count: int) -> None: ...
+def _copy_scene(world: World) -> World: ...
+def _rollout(
+    worlds: Iterable[World],
+    frames: int,
+    dt: Union[float, npt.ArrayLike],
+    every: int,
+    threads: int,
+    record: int,
+    progress: object,
+) -> Dict[str, object]: ...
