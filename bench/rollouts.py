@@ -29,7 +29,8 @@ x += h v, then the clamp wall rule (push out to r + eps, the normal speed revers
 times the restitution unless no faster than g h, Coulomb friction). numba and warp
 add the springs' forces in libmss's plan order (sorted by d = b - a, then a, for
 worlds below 256 particles: one chunk, libmss/src/plan.c), numpy in its own order.
-The physics check compares every kept position with the rollout's.
+The physics check compares every kept position with the rollout's. Then Dask: the default
+scene's variations on a LocalCluster of one worker process and of two (bench/rollout_dask.py).
 
 Slow peers are timed on a subset of the trajectories (``TIMED``) and reported per
 trajectory: the worlds are independent, so a rate is a rate.
@@ -46,6 +47,7 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 import libmss
+import rollout_dask
 from peers import Unavailable, _need
 
 # ---- the two batches --------------------------------------------------------------
@@ -622,6 +624,8 @@ def measure(quick: bool, progress: Callable[[str], None], rounds: Optional[int] 
     a = batches[0]
     res["threads"] = measure_threads(a, min(QUICK_TIMED["rollout_1"] if quick else TIMED["random"]["rollout_1"],
                                             a.count), QUICK_THREAD_ROUNDS if quick else THREAD_ROUNDS, progress)
+    progress("rollouts: Dask, one worker process against two")
+    res["dask"] = rollout_dask.measure(quick, rounds)
     res["elapsed_s"] = time.perf_counter() - t0
     res["goals"] = goals(res)
     return res
@@ -673,6 +677,8 @@ def goals(res: dict) -> List[dict]:
                   "measured": f"{up:.2f}x" + ("" if th["bits_equal"] else ", bits differ"),
                   "met": up >= GOAL_THREADS and th["bits_equal"],
                   "note": "" if up >= GOAL_THREADS else f"missed by {GOAL_THREADS / up:.2f}x", "key": "rollout_threads"})
+    if "dask" in res:
+        g.append(rollout_dask.goal(res["dask"]))
     return g
 
 
@@ -776,6 +782,9 @@ def write_section(w: Callable[[str], None], res: dict) -> None:
           f"{min(a) / min(b):.2f}x (ratio of the minima); the kept states on the two thread counts "
           + ("equal bit for bit." if th["bits_equal"] else "DIFFER."))
     w("")
+    if "dask" in res:
+        rollout_dask.write(w, res["dask"])
+        w("")
     w("| rollout goal | target | measured | met |")
     w("|---|---|---|---|")
     for gl in res["goals"]:

@@ -144,32 +144,28 @@ def _values(name: str, value: Any, count: int) -> list:
     return values
 
 
-def _prepare(world: World, b: int, positions, velocities, params: Dict[str, list]) -> World:
-    """World b of the batch: a copy of its source's scene (mss_world_copy_scene: capacities of
-    its size, so B copies hold B scenes) with its params and starting state."""
+def _prepare(world: World, b: int, label: int, positions, velocities, params: Dict[str, list]) -> World:
+    """Row b of a batch (world `label` of the rollout): a copy of its source's scene
+    (mss_world_copy_scene: capacities of its size, so B copies hold B scenes) with its params
+    and starting state."""
     w = _libmss._copy_scene(world)
     for name, values in params.items():
         if name == MASS_SCALE:
             scale = float(values[b])
             if not np.isfinite(scale) or scale <= 0.0:
-                raise _libmss.BadValueError(f"mass_scale {scale!r} of world {b}: must be finite and > 0")
+                raise _libmss.BadValueError(f"mass_scale {scale!r} of world {label}: must be finite and > 0")
             w.masses = w.masses * scale
         else:
             setattr(w, name, values[b])
     for name, states in (("positions", positions), ("velocities", velocities)):
         if states is not None:
-            if states.shape[1:] != (w.particle_count, 2):
-                raise ValueError(
-                    f"{name} has shape {states.shape}: world {b} has {w.particle_count} particles, so "
-                    f"({states.shape[0]}, {w.particle_count}, 2)"
-                )
             setattr(w, name, states[b])
     return w
 
 
-def _run_chunk(worlds: List[World], frames: int, dt, every: int, threads: int, bits: int) -> dict:
-    """One chunk's rollout, on this machine or a Dask worker: the worlds are stepped in place."""
-    return _libmss._rollout(worlds, frames, dt, every, threads, bits, None)
+def _run_part(part: "Batch", frames: int, dt, every: int, record, threads: int) -> "Rollout":
+    """A chunk of a rollout on a Dask worker: its worlds made and stepped there."""
+    return part.run(range(len(part)), frames, dt, every, record, threads, None, None, False)
 
 
 def rollout(
@@ -227,7 +223,8 @@ def rollout(
 
 class Batch:
     """The B worlds of a rollout (rollout()'s world, positions, velocities and params, checked),
-    each made when asked for: libmss.dataset makes and runs them chunk by chunk."""
+    each made when asked for: libmss.dataset makes and runs them chunk by chunk, and a Dask
+    rollout sends each worker its chunk's part of the batch (part()), which it makes there."""
 
     def __init__(self, world, positions, velocities, params) -> None:
         self.single = isinstance(world, World)
@@ -244,8 +241,16 @@ class Batch:
         self.count = _batch(self.sources, self.single, self.states["positions"], self.states["velocities"], params)
         if self.count == 0:
             raise ValueError("rollout needs at least one world (B = 0)")
+        for name, states in self.states.items():
+            for b, w in enumerate(self.sources):
+                if states is not None and states.shape[1:] != (w.particle_count, 2):
+                    raise ValueError(
+                        f"{name} has shape {states.shape}: world {b} has {w.particle_count} particles, so "
+                        f"({states.shape[0]}, {w.particle_count}, 2)"
+                    )
         self.values = {name: _values(name, value, self.count) for name, value in params.items()}
         self.width = max(w.particle_count for w in self.sources)
+        self.labels = range(self.count)  # each row's index in the whole rollout, for messages
 
     def __len__(self) -> int:
         return self.count
@@ -256,17 +261,29 @@ class Batch:
     def make(self, b: int) -> World:
         """World b: a copy of its source with its params and starting state (raises the Error of
         a value it refuses)."""
-        return _prepare(self.source(b), b, self.states["positions"], self.states["velocities"], self.values)
+        return _prepare(self.source(b), b, self.labels[b], self.states["positions"], self.states["velocities"],
+                        self.values)
+
+    def part(self, rows: List[int]) -> "Batch":
+        """The batch of `rows` alone (what a Dask task carries: one source world and the rows'
+        states and params, or the rows' own worlds)."""
+        p = Batch.__new__(Batch)
+        p.single = self.single
+        p.sources = self.sources if self.single else [self.sources[b] for b in rows]
+        p.states = {name: None if a is None else a[rows] for name, a in self.states.items()}
+        p.values = {name: [v[b] for b in rows] for name, v in self.values.items()}
+        p.count = len(rows)
+        p.width = max(w.particle_count for w in p.sources)
+        p.labels = [self.labels[b] for b in rows]
+        return p
 
     def run(self, index, frames: int, dt, every: int, record, threads: int, client, chunk, progress,
             scenes: Optional[List[str]] = None) -> Rollout:
-        """The rollout of worlds `index` (a range of the batch); their starting scene texts go to
-        `scenes` when given ("" for a world refused before stepping)."""
+        """The rollout of worlds `index` (a range of the batch), here or on the Dask `client`'s
+        workers; their starting scene texts go to `scenes` when given ("" for a world refused
+        before stepping)."""
         index = list(index)
         record = record_names(record)
-        bits = 0
-        for name in record:
-            bits |= _RECORD_BITS[name]
         dt = _libmss.FRAME_DT_DEFAULT if dt is None else dt
         per_world = np.ndim(dt) > 0
         if per_world:
@@ -274,123 +291,152 @@ class Batch:
             if dt.shape != (self.count,):
                 raise ValueError(f"dt has shape {dt.shape}: give one frame length, or one per world ({self.count},)")
         count = len(index)
-        status = np.zeros(count, dtype=np.int32)
-        messages = [""] * count
-        worlds: List[Optional[World]] = []
-        for b in index:
-            try:
-                worlds.append(self.make(b))
-            except Error as e:  # a value this world refuses: its status, not the batch's
-                status[len(worlds)] = getattr(e, "code", _libmss._STATUS_BAD_VALUE)
-                messages[len(worlds)] = str(e)
-                worlds.append(None)
-        if scenes is not None:
-            scenes.extend(w.scene_text() if w is not None else "" for w in worlds)
-        counts = np.array([self.source(b).particle_count for b in index], dtype=np.int32)
         records = frames // every + 1 if every >= 1 and frames >= 0 else 0  # else the C call refuses them
-        live = [i for i in range(count) if worlds[i] is not None]
-
-        def dts(rows: List[int]):
-            """The frame length of the worlds at `rows` of this run: dt, or their entries of it."""
-            return dt[[index[i] for i in rows]] if per_world else dt
-
+        out = _Results(count, records, self.width, record)
+        out.counts[:] = [self.source(b).particle_count for b in index]
         bar = None
         if progress:
             try:
                 from tqdm.auto import tqdm
             except ImportError as e:  # pragma: no cover - the message is the point
                 raise ImportError("progress=True needs tqdm: pip install 'libmss[plot]' (or tqdm)") from e
-            bar = tqdm(total=len(live) * max(frames, 0), unit="frame")
-
-        parts: List[Tuple[List[int], dict]] = []
-        interrupted = False
+            bar = tqdm(total=count * max(frames, 0), unit="frame")
         try:
-            if not live:
-                pass
-            elif client is None:
-                def tell(done: int, total: int) -> None:
-                    if bar is not None:
-                        bar.update(done - bar.n)
-
-                out = _libmss._rollout([worlds[i] for i in live], frames, dts(live), every, threads, bits, tell)
-                parts.append((live, out))
-                interrupted = out["interrupted"]
+            if client is not None:
+                if scenes is not None:
+                    scenes.extend(_scene_or_refused(self, b) for b in index)
+                interrupted = self._on_cluster(client, index, frames, dt, every, record, threads, chunk, bar, out)
             else:
-                parts, interrupted = _on_cluster(client, worlds, live, frames, dts, every, threads, bits, chunk, bar)
+                interrupted = self._here(index, frames, dt, every, record, threads, bar, out, scenes)
         finally:
             if bar is not None:
                 bar.close()
-
-        arrays: Dict[str, Optional[np.ndarray]] = {}
-        for name in RECORDABLE:
-            if name not in record:
-                arrays[name] = None
-            elif name == "substeps":
-                arrays[name] = np.full((count, records), -1, dtype=np.int32)
-            elif name == "energy":
-                arrays[name] = np.full((count, records, 4), np.nan)
-            else:
-                arrays[name] = np.full((count, records, self.width, 2), np.nan)
-        frames_done = np.zeros(count, dtype=np.int32)
-        ran = set()
-        for rows, out in parts:
-            ran.update(rows)
-            for name in record:
-                got = out[name]
-                if name in ("positions", "velocities"):
-                    arrays[name][rows, :, : got.shape[2]] = got
-                else:
-                    arrays[name][rows] = got
-            status[rows] = out["status"]
-            frames_done[rows] = out["frames_done"]
-            for i, message in zip(rows, out["messages"]):
-                messages[i] = message
-        for i in live:
-            if i not in ran:  # a chunk Ctrl+C kept from running
-                status[i] = _libmss._STATUS_INTERRUPTED
-                messages[i] = "the rollout was interrupted before this world's chunk ran"
         return Rollout(
-            positions=arrays["positions"],
-            velocities=arrays["velocities"],
-            energy=arrays["energy"],
-            substeps=arrays["substeps"],
-            status=status,
-            messages=messages,
-            frames_done=frames_done,
-            particle_counts=counts,
-            times=(np.arange(records) * every)[None, :] * dt[index][:, None] if per_world else np.arange(records) * (every * dt),
+            positions=out.arrays["positions"],
+            velocities=out.arrays["velocities"],
+            energy=out.arrays["energy"],
+            substeps=out.arrays["substeps"],
+            status=out.status,
+            messages=out.messages,
+            frames_done=out.frames_done,
+            particle_counts=out.counts,
+            times=(np.arange(records) * every)[None, :] * dt[index][:, None] if per_world
+            else np.arange(records) * (every * dt),
             frames=frames,
             every=every,
-            dt=dt,
+            dt=dt[index] if per_world else dt,
             interrupted=interrupted,
         )
 
+    def _here(self, index, frames, dt, every, record, threads, bar, out: "_Results", scenes) -> bool:
+        """The rows `index` on this machine's threads, into `out`; True when Ctrl+C stopped them."""
+        worlds: List[Optional[World]] = []
+        for i, b in enumerate(index):
+            try:
+                worlds.append(self.make(b))
+            except Error as e:  # a value this world refuses: its status, not the batch's
+                out.refused(i, e)
+                worlds.append(None)
+        if scenes is not None:
+            scenes.extend(w.scene_text() if w is not None else "" for w in worlds)
+        live = [i for i in range(len(index)) if worlds[i] is not None]
+        if not live:
+            return False
 
-def _on_cluster(client, worlds, live, frames, dts, every, threads, bits, chunk, bar):
-    """The live worlds in chunks on a Dask cluster's workers; (index, output) per chunk that ran.
-    dts(rows): the frame length of those worlds."""
-    from distributed import as_completed
-
-    if chunk is None:
-        workers = max(1, len(client.scheduler_info().get("workers", {})))
-        chunk = max(1, -(-len(live) // (4 * workers)))
-    if not isinstance(chunk, int) or chunk < 1:
-        raise ValueError(f"chunk {chunk!r}: must be an int >= 1")
-    pieces = [live[i : i + chunk] for i in range(0, len(live), chunk)]
-    futures = {}
-    for index in pieces:
-        future = client.submit(_run_chunk, [worlds[b] for b in index], frames, dts(index), every, threads, bits,
-                               pure=False)
-        futures[future] = index
-    parts = []
-    interrupted = False
-    try:
-        for future in as_completed(futures):
-            out = future.result()
-            parts.append((futures[future], out))
+        def tell(done: int, total: int) -> None:
             if bar is not None:
-                bar.update(int(np.sum(out["frames_done"])))
-    except KeyboardInterrupt:
-        interrupted = True
-        client.cancel(list(futures))
-    return parts, interrupted
+                bar.update(done - bar.n)
+
+        bits = 0
+        for name in record:
+            bits |= _RECORD_BITS[name]
+        dts = dt[[index[i] for i in live]] if np.ndim(dt) > 0 else dt
+        got = _libmss._rollout([worlds[i] for i in live], frames, dts, every, threads, bits, tell)
+        out.fill(live, got)
+        return bool(got["interrupted"])
+
+    def _on_cluster(self, client, index, frames, dt, every, record, threads, chunk, bar, out: "_Results") -> bool:
+        """The rows `index` in chunks on a Dask cluster's workers, each chunk's part of the batch
+        made and stepped there; True when Ctrl+C stopped it (the chunks not done cancelled, their
+        worlds INTERRUPTED)."""
+        from distributed import as_completed
+
+        if chunk is None:
+            workers = max(1, len(client.scheduler_info().get("workers", {})))
+            chunk = max(1, -(-len(index) // (4 * workers)))
+        if not isinstance(chunk, int) or chunk < 1:
+            raise ValueError(f"chunk {chunk!r}: must be an int >= 1")
+        futures = {}
+        for start in range(0, len(index), chunk):
+            rows = list(range(start, min(start + chunk, len(index))))
+            batch_rows = [index[i] for i in rows]
+            part_dt = dt[batch_rows] if np.ndim(dt) > 0 else dt
+            future = client.submit(_run_part, self.part(batch_rows), frames, part_dt, every, record, threads,
+                                   pure=False)
+            futures[future] = rows
+        done = set()
+        try:
+            for future in as_completed(futures):
+                got = future.result()
+                rows = futures[future]
+                out.fill(rows, {name: getattr(got, name) for name in
+                                (*RECORDABLE, "status", "frames_done", "messages")})
+                done.update(rows)
+                if bar is not None:
+                    bar.update(int(np.sum(got.frames_done)))
+        except KeyboardInterrupt:
+            client.cancel(list(futures))
+            for i in range(len(index)):
+                if i not in done and out.status[i] == 0:
+                    out.status[i] = _libmss._STATUS_INTERRUPTED
+                    out.messages[i] = "the rollout was interrupted before this world's chunk ran"
+            return True
+        return False
+
+
+def _scene_or_refused(batch: Batch, b: int) -> str:
+    """World b's starting scene text, or "" when it refuses its params."""
+    try:
+        return batch.make(b).scene_text()
+    except Error:
+        return ""
+
+
+class _Results:
+    """A rollout's result arrays, NaN (substeps -1) where nothing was recorded, filled part by part."""
+
+    def __init__(self, count: int, records: int, width: int, record) -> None:
+        self.arrays: Dict[str, Optional[np.ndarray]] = {}
+        for name in RECORDABLE:
+            if name not in record:
+                self.arrays[name] = None
+            elif name == "substeps":
+                self.arrays[name] = np.full((count, records), -1, dtype=np.int32)
+            elif name == "energy":
+                self.arrays[name] = np.full((count, records, 4), np.nan)
+            else:
+                self.arrays[name] = np.full((count, records, width, 2), np.nan)
+        self.status = np.zeros(count, dtype=np.int32)
+        self.messages = [""] * count
+        self.frames_done = np.zeros(count, dtype=np.int32)
+        self.counts = np.zeros(count, dtype=np.int32)
+
+    def refused(self, i: int, e: Error) -> None:
+        self.status[i] = getattr(e, "code", _libmss._STATUS_BAD_VALUE)
+        self.messages[i] = str(e)
+
+    def fill(self, rows: List[int], got: Mapping[str, Any]) -> None:
+        """Rows `rows` from a C rollout's output (or a part's Rollout, as a mapping)."""
+        for name, array in self.arrays.items():
+            if array is None:
+                continue
+            part = got[name]
+            if name in ("positions", "velocities"):
+                array[rows, :, : part.shape[2]] = part
+            else:
+                array[rows] = part
+        for j, i in enumerate(rows):
+            # a part's own refusals (its params) come back as its statuses too
+            self.status[i] = got["status"][j]
+            self.frames_done[i] = got["frames_done"][j]
+            self.messages[i] = got["messages"][j]
