@@ -207,7 +207,7 @@ def check_rollouts_section(md: str) -> None:
         checks = table_rows(part, "| batch | peer | trajectories | max difference")
         assert checks and all(c[5] in ("bit for bit", "passes") for c in checks), checks
     goals = table_rows(b, "| rollout goal | target |")
-    assert len(goals) == 8 and all(g[3].startswith(("yes", "no", "not measured")) for g in goals), goals
+    assert len(goals) == 9 and all(g[3].startswith(("yes", "no", "not measured")) for g in goals), goals  # 8 and Dask
 
 
 def test_rollouts_section(quick_run):
