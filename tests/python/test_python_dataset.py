@@ -148,3 +148,24 @@ def test_the_command_line_writes_a_dataset(tmp_path) -> None:
     again = subprocess.run([sys.executable, "-m", "libmss", "dataset", os.fspath(out), "--scene", os.fspath(scene),
                             "--frames", "3"], capture_output=True, text=True, timeout=120)
     assert again.returncode != 0 and "exists" in again.stderr
+
+
+def test_the_command_line_makes_random_systems_that_regenerate(tmp_path) -> None:
+    """python -m libmss dataset --random 40 --particles 5:12 --seed 3: expected exit 0, the seed
+    and the generator call in the attributes, each stored world's starting positions and springs
+    those of libmss.random_systems(40, particles=(5, 12), seed=3) (the reference), and
+    regenerate() giving the stored positions bit for bit (NaN padding included)."""
+    out = tmp_path / "random.zarr"
+    done = subprocess.run(
+        [sys.executable, "-m", "libmss", "dataset", os.fspath(out), "--random", "40", "--particles", "5:12",
+         "--seed", "3", "--frames", "200", "--dt", "0.001", "--every", "50", "--chunk", "16"],
+        capture_output=True, text=True, timeout=120,
+    )
+    assert done.returncode == 0, done.stderr
+    root = libmss.dataset.open(out)
+    assert root.attrs["seed"] == 3 and root.attrs["generator"] == "libmss.random_systems(40, particles=(5, 12), seed=3)"
+    reference = libmss.random_systems(40, particles=(5, 12), seed=3)
+    stored = libmss.dataset.worlds(out)
+    for ref, got in zip(reference, stored):
+        assert np.array_equal(ref.positions, got.positions) and np.array_equal(ref.springs, got.springs)
+    assert np.array_equal(libmss.dataset.regenerate(out).positions, root["positions"][:], equal_nan=True)
