@@ -85,9 +85,11 @@ static mss_result mss__step_run(mss_world* w, double dt, int32_t substeps, doubl
        * so does the next step. The callback asked between waves of the
        * trial said go on, with the state of those sub-steps; the start over
        * does not ask it again there. Either way the bits are those of
-       * sub-step by sub-step. */
-      const bool waves = w->plan.parts == 1 && (!w->s.def.has_walls || (w->s.def.wall_contact == MSS_WALL_CLAMP &&
-                                                                         !w->walls_touched));
+       * sub-step by sub-step. One sub-step is no wave: it goes sub-step by
+       * sub-step at once (a wave of one sweeps the state as often, and its
+       * trial would start over at every frame that meets a wall). */
+      const bool waves = substeps > 1 && w->plan.parts == 1 &&
+                         (!w->s.def.has_walls || (w->s.def.wall_contact == MSS_WALL_CLAMP && !w->walls_touched));
       bool waved = false;
       job.touched = false;
       if (waves) {
