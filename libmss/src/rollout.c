@@ -165,12 +165,15 @@ static void mss__rollout_world(mss__rollout_job* job, int32_t b, int32_t part) {
     }
     r = mss_world_step_frame(w, d->dts ? d->dts[b] : d->dt, &used);
     if (r != MSS_OK) break;
+    /* from the second frame on the state is the last step's: no check */
+    w->state_trusted = true;
     /* one writer per count: a plain store the monitor reads */
     MSS__STORE(&job->done[part].frames, job->done[part].frames + 1);
     if (f % d->every == 0) mss__rollout_keep(job, w, b, f / d->every, true, used);
     if (part == 0 && --job->done[0].countdown <= 0) mss__rollout_tick(job);
   }
   w->one_thread = one_thread;
+  w->state_trusted = false;
   d->status[b] = r;
   if (d->frames_done) d->frames_done[b] = f - 1;
   /* the records the world did not reach */

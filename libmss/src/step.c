@@ -49,8 +49,17 @@ static mss_result mss__step_run(mss_world* w, double dt, int32_t substeps, doubl
   bool probed = false, finite = false; /* the last sub-step's finite probe, where it took one */
   mss_result r;
   mss__threads_prepare(w);
-  r = mss__check_state(w, true, &moving_nail);
-  if (r != MSS_OK) return r;
+  if (w->state_trusted) {
+    /* a rollout's next frame: the state the last step left passes the check
+     * (its values finite, its nails still, nothing written since); only its
+     * copy for an undo is needed, and the external forces are computed by
+     * the sub-step (the same bits as the check's) */
+    memcpy(w->x0, w->s.x, bytes);
+    memcpy(w->v0, w->s.v, bytes);
+  } else {
+    r = mss__check_state(w, true, &moving_nail);
+    if (r != MSS_OK) return r;
+  }
   was_initial = w->has_initial;
   if (!w->has_initial) {
     r = mss_world_mark_initial(w);
@@ -75,7 +84,7 @@ static mss_result mss__step_run(mss_world* w, double dt, int32_t substeps, doubl
     case MSS_SEMI_IMPLICIT: {
       mss__semi_implicit_job job;
       job.w = w;
-      job.primed = !moving_nail; /* the check's external forces, unless a velocity was zeroed since */
+      job.primed = !moving_nail && !w->state_trusted; /* the check's external forces, unless a velocity was zeroed since */
       job.probed = false;
       job.finite = false;
       /* In waves on one thread: without walls always; with walls of the
@@ -184,7 +193,7 @@ static mss_result mss__step_auto_run(mss_world* w, double dt, double safety, int
   double hmax, need, floor = 0.0, scale = 0.0, before;
   int32_t n;
   mss__threads_prepare(w);
-  if (mss__check_state(w, false, NULL) != MSS_OK) return mss__refused(w, MSS_ERR_BAD_STATE);
+  if (!w->state_trusted && mss__check_state(w, false, NULL) != MSS_OK) return mss__refused(w, MSS_ERR_BAD_STATE);
   hmax = safety * mss__max_stable_dt(w, w->f);
   if (!(hmax > 0.0)) return mss__refuse_auto(w, MSS_ERR_SUBSTEP_CAP, dt, safety, max_substeps, hmax);
   need = ceil(dt / hmax);

@@ -43,6 +43,8 @@ struct mss_world {
   mss__pool* pool;
   int32_t step_threads;  /* parts of the current step's passes: 1, or the pool's */
   bool one_thread;       /* a rollout steps it on one of its threads (rollout.c): no pool of its own */
+  bool state_trusted;    /* a rollout between two of its frames (rollout.c): the state is what the last
+                            step left, which passed every check, and no one else has touched it */
 
   /* drag */
   int32_t drag_target;   /* -1: none */
