@@ -48,7 +48,8 @@ static mss_result mss__step_run(mss_world* w, double dt, int32_t substeps, doubl
   int32_t asked = 0; /* the callback already asked before sub-steps [1, asked] (a wave's trial) */
   bool probed = false, finite = false; /* the last sub-step's finite probe, where it took one */
   mss_result r;
-  mss__threads_prepare(w);
+  /* a rollout's next frame keeps the threads and the plan of its first: nothing was edited since */
+  if (!w->state_trusted) mss__threads_prepare(w);
   if (w->state_trusted) {
     /* a rollout's next frame: the state the last step left passes the check
      * (its values finite, its nails still, nothing written since); only its
@@ -192,8 +193,10 @@ static mss_result mss__step_auto_run(mss_world* w, double dt, double safety, int
   const size_t bytes = 2 * (size_t)w->s.n_particles * sizeof(double);
   double hmax, need, floor = 0.0, scale = 0.0, before;
   int32_t n;
-  mss__threads_prepare(w);
-  if (!w->state_trusted && mss__check_state(w, false, NULL) != MSS_OK) return mss__refused(w, MSS_ERR_BAD_STATE);
+  if (!w->state_trusted) {
+    mss__threads_prepare(w);
+    if (mss__check_state(w, false, NULL) != MSS_OK) return mss__refused(w, MSS_ERR_BAD_STATE);
+  }
   hmax = safety * mss__max_stable_dt(w, w->f);
   if (!(hmax > 0.0)) return mss__refuse_auto(w, MSS_ERR_SUBSTEP_CAP, dt, safety, max_substeps, hmax);
   need = ceil(dt / hmax);
