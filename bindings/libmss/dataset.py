@@ -98,12 +98,12 @@ def write(
     record = record_names(record)
     dt = _libmss.FRAME_DT_DEFAULT if dt is None else float(dt)
     count, n = len(batch), batch.width
-    records = frames // every + 1 if every >= 1 and frames >= 0 else 0
     # the first chunk runs before anything is made on disk: bad arguments the C call refuses
     # (frames, every, dt, threads) leave no store behind
     first = range(0, min(chunk, count))
     scenes: list = []
     result = batch.run(first, frames, dt, every, record, threads, client, None, progress, scenes)
+    records = len(result.times)
     _refuse_existing(path, overwrite)
     compressor = BloscCodec(cname="zstd", clevel=3, shuffle="shuffle")
     root = zarr.open_group(store=path, mode="w-")
@@ -140,9 +140,7 @@ def write(
     for name in ("status", "frames_done", "particle_counts"):
         arrays[name] = root.create_array(name, shape=(count,), chunks=(chunk,), dtype="int32", fill_value=0)
     arrays["scenes"] = root.create_array("scenes", shape=(count,), chunks=(chunk,), dtype=str, compressors=compressor)
-    root.create_array("times", shape=(records,), chunks=(max(records, 1),), dtype="float64")[:] = (
-        np.arange(records) * (every * dt)
-    )
+    root.create_array("times", shape=(records,), chunks=(max(records, 1),), dtype="float64")[:] = result.times
     pieces = range(0, count, chunk)
     for k, b0 in enumerate(pieces):
         index = range(b0, min(b0 + chunk, count))

@@ -48,16 +48,16 @@ static mss_result mss__step_run(mss_world* w, double dt, int32_t substeps, doubl
   int32_t asked = 0; /* the callback already asked before sub-steps [1, asked] (a wave's trial) */
   bool probed = false, finite = false; /* the last sub-step's finite probe, where it took one */
   mss_result r;
-  /* a rollout's next frame keeps the threads and the plan of its first: nothing was edited since */
-  if (!w->state_trusted) mss__threads_prepare(w);
   if (w->state_trusted) {
-    /* a rollout's next frame: the state the last step left passes the check
-     * (its values finite, its nails still, nothing written since); only its
-     * copy for an undo is needed, and the external forces are computed by
-     * the sub-step (the same bits as the check's) */
+    /* a rollout's next frame: it keeps the threads and the plan of its first
+     * (nothing was edited since), and the state the last step left passes
+     * the check (its values finite, its nails still, nothing written since);
+     * only its copy for an undo is needed, and the external forces are
+     * computed by the sub-step (the same bits as the check's) */
     memcpy(w->x0, w->s.x, bytes);
     memcpy(w->v0, w->s.v, bytes);
   } else {
+    mss__threads_prepare(w);
     r = mss__check_state(w, true, &moving_nail);
     if (r != MSS_OK) return r;
   }
