@@ -20,6 +20,8 @@ set(MSS_SOURCES
   src/pool.c
   src/parallel.c
   src/walls.c
+  src/contacts.c
+  src/obstacles.c
   src/implicit.c
   src/stability.c
   src/edit.c

@@ -18,8 +18,8 @@ struct mss__snap {
 
 /* Bytes of a snapshot of n particles and m springs, or 0 when it would not
  * even fit a size_t. */
-static size_t mss__snap_size(int32_t n, int32_t m) {
-  const size_t scene = mss__scene_bytes(n, m);
+static size_t mss__snap_size(int32_t n, int32_t m, int32_t o) {
+  const size_t scene = mss__scene_bytes(n, m, o);
   return scene == 0 ? 0 : sizeof(mss__snap) + scene;
 }
 
@@ -38,11 +38,11 @@ static void mss__snap_free(mss__snap* s) {
 static mss__snap* mss__snap_take(const mss_world* w) {
   mss__snap* s = malloc(sizeof *s);
   if (!s) return NULL;
-  if (mss__scene_alloc(&s->scene, w->s.n_particles, w->s.n_springs) != MSS_OK) {
+  if (mss__scene_alloc(&s->scene, w->s.n_particles, w->s.n_springs, w->s.n_obstacles) != MSS_OK) {
     free(s);
     return NULL;
   }
-  s->bytes = mss__snap_size(w->s.n_particles, w->s.n_springs);
+  s->bytes = mss__snap_size(w->s.n_particles, w->s.n_springs, w->s.n_obstacles);
   mss__scene_copy(&s->scene, &w->s);
   return s;
 }
@@ -147,7 +147,7 @@ void mss__history_begin(mss_world* w) {
   h->pending_skipped = false;
   /* off, paused, or inside a drag (whose own edit covers what happens in it) */
   if (!h->recording || h->max_levels == 0 || w->drag_target >= 0) return;
-  if (!mss__fits(h, mss__snap_size(w->s.n_particles, w->s.n_springs)) || !mss__ensure_index(h) || !(h->pending = mss__snap_take(w))) {
+  if (!mss__fits(h, mss__snap_size(w->s.n_particles, w->s.n_springs, w->s.n_obstacles)) || !mss__ensure_index(h) || !(h->pending = mss__snap_take(w))) {
     /* no snapshot: remember the hash, to tell at the end whether anything changed */
     h->pending_skipped = true;
     h->pending_hash = mss_world_hash(w);
@@ -201,9 +201,9 @@ static mss_result mss__travel(mss_world* w, int undo) {
   r = mss__world_prepare_scene(w, &target->scene);
   if (r != MSS_OK) return mss__refused(w, r);
   /* the scene now must be kept for the way back, or it would be lost */
-  if (!mss__fits(h, mss__snap_size(w->s.n_particles, w->s.n_springs))) {
+  if (!mss__fits(h, mss__snap_size(w->s.n_particles, w->s.n_springs, w->s.n_obstacles))) {
     return mss__refuse(w, MSS_ERR_HISTORY_BOUND, "the scene's snapshot takes %lu bytes, the bound is %lu",
-                       (unsigned long)mss__snap_size(w->s.n_particles, w->s.n_springs), (unsigned long)h->max_bytes);
+                       (unsigned long)mss__snap_size(w->s.n_particles, w->s.n_springs, w->s.n_obstacles), (unsigned long)h->max_bytes);
   }
   now = mss__snap_take(w);
   if (!now) return mss__refuse(w, MSS_ERR_NO_MEMORY, NULL);

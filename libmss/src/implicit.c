@@ -346,7 +346,7 @@ void mss__implicit_substep(mss_world* w, double h) {
   for (i = 0; i < count; i++) {
     if (!w->s.nailed[i >> 1]) v[i] = (x[i] - c.xs[i]) / h;
   }
-  mss__walls_enforce(w, x, v, h, 1.0);
+  mss__boundaries_enforce(w, x, v, h, 1.0);
   mss_world_energy(w, &after);
   w->solver.energy_change += after.total - before.total;
 }

@@ -21,7 +21,7 @@ void mss__substep_euler(mss_world* w, double h) {
     v[2 * i] += hm * f[2 * i];
     v[2 * i + 1] += hm * f[2 * i + 1];
   }
-  mss__walls_enforce(w, x, v, h, 1.0);
+  mss__boundaries_enforce(w, x, v, h, 1.0);
   /* x moved with the old v: a particle resting on a wall line got g h into
    * it without moving past it, which the wall's normal force takes back */
   mss__walls_settle(w, x, v, h);
@@ -67,7 +67,7 @@ void mss__substep_verlet(mss_world* w, double h, int kind, const double* zero) {
         v[i] += hh * f[i] * im[i >> 1];
         x[i] += h * v[i];
       }
-      mss__walls_enforce(w, x, v, h, 0.5);
+      mss__boundaries_enforce(w, x, v, h, 0.5);
       mss__forces(w, x, v, f);
       for (i = 0; i < count; i++) v[i] += hh * f[i] * im[i >> 1];
       mss__walls_settle(w, x, v, hh);
@@ -79,7 +79,7 @@ void mss__substep_verlet(mss_world* w, double h, int kind, const double* zero) {
         v[i] += hh * fi * im[i >> 1];
         x[i] += h * v[i];
       }
-      mss__walls_enforce(w, x, v, h, 0.5);
+      mss__boundaries_enforce(w, x, v, h, 0.5);
       for (i = 0; i < count; i++) vt[i] = v[i] + hh * vt[i] * im[i >> 1];
       mss__forces(w, x, zero, f);
       for (i = 0; i < count; i++) v[i] += hh * (f[i] - cp * vt[i]) * im[i >> 1];
@@ -91,7 +91,7 @@ void mss__substep_verlet(mss_world* w, double h, int kind, const double* zero) {
         v[i] += hh * f[i] * im[i >> 1];
         x[i] += h * v[i];
       }
-      mss__walls_enforce(w, x, v, h, 0.5);
+      mss__boundaries_enforce(w, x, v, h, 0.5);
       for (i = 0; i < count; i++) vt[i] = v[i] + hh * f[i] * im[i >> 1];
       mss__forces(w, x, vt, f);
       for (i = 0; i < count; i++) v[i] += hh * f[i] * im[i >> 1];
@@ -144,6 +144,6 @@ void mss__substep_rk4(mss_world* w, double h) {
     x[i] += h / 6.0 * (sx[i] + vt[i]);
     v[i] += h / 6.0 * (sv[i] + a);
   }
-  mss__walls_enforce(w, x, v, h, 1.0);
+  mss__boundaries_enforce(w, x, v, h, 1.0);
 }
 

@@ -47,6 +47,7 @@ static void mss__store_particle(mss_world* w, int32_t i, const mss_particle_def*
   w->s.mass[i] = p->mass;
   w->s.radius[i] = p->radius;
   w->s.nailed[i] = (uint8_t)p->nailed;
+  w->s.group[i] = p->group;
   w->inv_mass[i] = p->nailed ? 0.0 : 1.0 / p->mass;
 }
 

@@ -21,7 +21,7 @@ static void mss__compact(mss_world* w, int32_t i, int32_t j, int32_t* particle_m
     const bool gone = s == j || (i >= 0 && (a == i || b == i));
     if (spring_map) spring_map[s] = gone ? -1 : kept;
     if (gone) continue;
-    mss__scene_move_rows(&w->s, true, kept, s, 1);
+    mss__scene_move_rows(&w->s, MSS__ROWS_SPRINGS, kept, s, 1);
     if (i >= 0) {
       w->s.ends[2 * kept] = a > i ? a - 1 : a;
       w->s.ends[2 * kept + 1] = b > i ? b - 1 : b;
@@ -30,7 +30,7 @@ static void mss__compact(mss_world* w, int32_t i, int32_t j, int32_t* particle_m
   }
   w->s.n_springs = kept;
   if (i >= 0) {
-    mss__scene_move_rows(&w->s, false, i, i + 1, n - 1 - i);
+    mss__scene_move_rows(&w->s, MSS__ROWS_PARTICLES, i, i + 1, n - 1 - i);
     w->s.n_particles = n - 1;
   }
   if (particle_map) {

@@ -11,22 +11,26 @@
 
 static size_t mss__align(size_t bytes) { return (bytes + (MSS__ALIGN - 1)) / MSS__ALIGN * MSS__ALIGN; }
 
-size_t mss__scene_bytes(int32_t particle_rows, int32_t spring_rows) {
+size_t mss__scene_bytes(int32_t particle_rows, int32_t spring_rows, int32_t obstacle_rows) {
   size_t total = MSS__ALIGN; /* room to align the first array */
   const size_t p = particle_rows > 0 ? (size_t)particle_rows : 0, s = spring_rows > 0 ? (size_t)spring_rows : 0;
-  /* 64 bytes or less per row of either kind: refuse what could overflow */
-  if (p > SIZE_MAX / 256 || s > SIZE_MAX / 256) return 0;
+  const size_t o = obstacle_rows > 0 ? (size_t)obstacle_rows : 0;
+  /* 64 bytes or less per row of any kind: refuse what could overflow */
+  if (p > SIZE_MAX / 256 || s > SIZE_MAX / 256 || o > SIZE_MAX / 256) return 0;
 #define MSS__BYTES_P_(name, type, per_row) total += mss__align(p * (per_row) * sizeof(type));
 #define MSS__BYTES_S_(name, type, per_row) total += mss__align(s * (per_row) * sizeof(type));
+#define MSS__BYTES_O_(name, type, per_row) total += mss__align(o * (per_row) * sizeof(type));
   MSS__PARTICLE_ARRAYS(MSS__BYTES_P_)
   MSS__SPRING_ARRAYS(MSS__BYTES_S_)
+  MSS__OBSTACLE_ARRAYS(MSS__BYTES_O_)
 #undef MSS__BYTES_P_
 #undef MSS__BYTES_S_
+#undef MSS__BYTES_O_
   return total;
 }
 
-mss_result mss__scene_alloc(mss_scene* s, int32_t particle_rows, int32_t spring_rows) {
-  const size_t bytes = mss__scene_bytes(particle_rows, spring_rows);
+mss_result mss__scene_alloc(mss_scene* s, int32_t particle_rows, int32_t spring_rows, int32_t obstacle_rows) {
+  const size_t bytes = mss__scene_bytes(particle_rows, spring_rows, obstacle_rows);
   unsigned char* p;
   memset(s, 0, sizeof *s);
   s->def = mss_default_world_def();
@@ -35,6 +39,7 @@ mss_result mss__scene_alloc(mss_scene* s, int32_t particle_rows, int32_t spring_
   if (!s->block) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   s->particle_rows = particle_rows;
   s->spring_rows = spring_rows;
+  s->obstacle_rows = obstacle_rows;
   p = (unsigned char*)s->block;
   p += (MSS__ALIGN - (uintptr_t)p % MSS__ALIGN) % MSS__ALIGN;
 #define MSS__CARVE_P_(name, type, per_row)                                 \
@@ -43,10 +48,15 @@ mss_result mss__scene_alloc(mss_scene* s, int32_t particle_rows, int32_t spring_
 #define MSS__CARVE_S_(name, type, per_row)                                 \
   s->name = (type*)(void*)p;                                              \
   p += mss__align((size_t)spring_rows * (per_row) * sizeof(type));
+#define MSS__CARVE_O_(name, type, per_row)                                 \
+  s->name = (type*)(void*)p;                                              \
+  p += mss__align((size_t)obstacle_rows * (per_row) * sizeof(type));
   MSS__PARTICLE_ARRAYS(MSS__CARVE_P_)
   MSS__SPRING_ARRAYS(MSS__CARVE_S_)
+  MSS__OBSTACLE_ARRAYS(MSS__CARVE_O_)
 #undef MSS__CARVE_P_
 #undef MSS__CARVE_S_
+#undef MSS__CARVE_O_
   return MSS_OK;
 }
 
@@ -58,7 +68,14 @@ void mss__scene_free(mss_scene* s) {
 void mss__scene_copy_prefix(mss_scene* dst, const mss_scene* src, int32_t n, int32_t m) {
   dst->n_particles = n;
   dst->n_springs = m;
+  dst->n_obstacles = src->n_obstacles;
   dst->def = src->def;
+  if (src->n_obstacles > 0) {
+#define MSS__COPY_O_(name, type, per_row) \
+  memcpy(dst->name, src->name, (size_t)src->n_obstacles * (per_row) * sizeof(type));
+    MSS__OBSTACLE_ARRAYS(MSS__COPY_O_)
+#undef MSS__COPY_O_
+  }
   if (n > 0) {
 #define MSS__COPY_P_(name, type, per_row) memcpy(dst->name, src->name, (size_t)n * (per_row) * sizeof(type));
     MSS__PARTICLE_ARRAYS(MSS__COPY_P_)
@@ -75,13 +92,15 @@ void mss__scene_copy(mss_scene* dst, const mss_scene* src) {
   mss__scene_copy_prefix(dst, src, src->n_particles, src->n_springs);
 }
 
-void mss__scene_move_rows(mss_scene* s, bool springs, int32_t to, int32_t from, int32_t count) {
+void mss__scene_move_rows(mss_scene* s, int which, int32_t to, int32_t from, int32_t count) {
   if (count <= 0 || to == from) return;
 #define MSS__MOVE_(name, type, per_row)                                                      \
   memmove(s->name + (size_t)to * (per_row), s->name + (size_t)from * (per_row),               \
           (size_t)count * (per_row) * sizeof(type));
-  if (springs) {
+  if (which == MSS__ROWS_SPRINGS) {
     MSS__SPRING_ARRAYS(MSS__MOVE_)
+  } else if (which == MSS__ROWS_OBSTACLES) {
+    MSS__OBSTACLE_ARRAYS(MSS__MOVE_)
   } else {
     MSS__PARTICLE_ARRAYS(MSS__MOVE_)
   }
@@ -96,13 +115,16 @@ static int32_t mss__grown(int32_t have, int32_t want) {
   return want > g ? want : g;
 }
 
-mss_result mss__scene_reserve(mss_scene* s, int32_t particle_rows, int32_t spring_rows) {
+mss_result mss__scene_reserve(mss_scene* s, int32_t particle_rows, int32_t spring_rows, int32_t obstacle_rows) {
   mss_scene grown;
   mss_result r;
-  if (particle_rows <= s->particle_rows && spring_rows <= s->spring_rows) return MSS_OK;
+  if (particle_rows <= s->particle_rows && spring_rows <= s->spring_rows && obstacle_rows <= s->obstacle_rows) {
+    return MSS_OK;
+  }
   particle_rows = particle_rows > s->particle_rows ? mss__grown(s->particle_rows, particle_rows) : s->particle_rows;
   spring_rows = spring_rows > s->spring_rows ? mss__grown(s->spring_rows, spring_rows) : s->spring_rows;
-  r = mss__scene_alloc(&grown, particle_rows, spring_rows);
+  obstacle_rows = obstacle_rows > s->obstacle_rows ? mss__grown(s->obstacle_rows, obstacle_rows) : s->obstacle_rows;
+  r = mss__scene_alloc(&grown, particle_rows, spring_rows, obstacle_rows);
   if (r != MSS_OK) return r;
   mss__scene_copy(&grown, s);
   mss__scene_free(s);
@@ -111,30 +133,54 @@ mss_result mss__scene_reserve(mss_scene* s, int32_t particle_rows, int32_t sprin
 }
 
 bool mss__scene_equal(const mss_scene* a, const mss_scene* b) {
-  const size_t n = (size_t)a->n_particles, m = (size_t)a->n_springs;
-  if (a->n_particles != b->n_particles || a->n_springs != b->n_springs || !mss__def_equal(&a->def, &b->def)) {
+  const size_t n = (size_t)a->n_particles, m = (size_t)a->n_springs, o = (size_t)a->n_obstacles;
+  if (a->n_particles != b->n_particles || a->n_springs != b->n_springs || a->n_obstacles != b->n_obstacles ||
+      !mss__def_equal(&a->def, &b->def)) {
     return false;
   }
 #define MSS__CMP_P_(name, type, per_row) \
   if (n && memcmp(a->name, b->name, n * (per_row) * sizeof(type)) != 0) return false;
 #define MSS__CMP_S_(name, type, per_row) \
   if (m && memcmp(a->name, b->name, m * (per_row) * sizeof(type)) != 0) return false;
+#define MSS__CMP_O_(name, type, per_row) \
+  if (o && memcmp(a->name, b->name, o * (per_row) * sizeof(type)) != 0) return false;
   MSS__PARTICLE_ARRAYS(MSS__CMP_P_)
   MSS__SPRING_ARRAYS(MSS__CMP_S_)
+  MSS__OBSTACLE_ARRAYS(MSS__CMP_O_)
 #undef MSS__CMP_P_
 #undef MSS__CMP_S_
+#undef MSS__CMP_O_
   return true;
 }
 
+/* Some particle of s has a nonzero collision group. */
+static bool mss__any_group(const mss_scene* s) {
+  int32_t i;
+  for (i = 0; i < s->n_particles; i++) {
+    if (s->group[i] != 0) return true;
+  }
+  return false;
+}
+
+/* What came with contacts (the groups, the obstacles, their settings) is
+ * hashed only where a scene uses it: a scene without it hashes as before. */
 void mss__scene_hash(mss__fnv* h, const mss_scene* s) {
-  const size_t n = (size_t)s->n_particles, m = (size_t)s->n_springs;
+  const size_t n = (size_t)s->n_particles, m = (size_t)s->n_springs, o = (size_t)s->n_obstacles;
   mss__fnv_int(h, s->n_particles);
   mss__fnv_int(h, s->n_springs);
-#define MSS__HASH_P_(name, type, per_row) mss__fnv_bytes(h, s->name, n * (per_row) * sizeof(type));
+#define MSS__HASH_P_(name, type, per_row) \
+  if ((const void*)s->name != (const void*)s->group) mss__fnv_bytes(h, s->name, n * (per_row) * sizeof(type));
 #define MSS__HASH_S_(name, type, per_row) mss__fnv_bytes(h, s->name, m * (per_row) * sizeof(type));
+#define MSS__HASH_O_(name, type, per_row) mss__fnv_bytes(h, s->name, o * (per_row) * sizeof(type));
   MSS__PARTICLE_ARRAYS(MSS__HASH_P_)
   MSS__SPRING_ARRAYS(MSS__HASH_S_)
+  if (mss__any_group(s)) mss__fnv_bytes(h, s->group, n * sizeof(int32_t));
+  if (o > 0) {
+    mss__fnv_int(h, s->n_obstacles);
+    MSS__OBSTACLE_ARRAYS(MSS__HASH_O_)
+  }
 #undef MSS__HASH_P_
 #undef MSS__HASH_S_
+#undef MSS__HASH_O_
   mss__def_hash(h, &s->def);
 }

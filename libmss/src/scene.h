@@ -25,19 +25,24 @@ typedef struct mss_pair_set {
   X(v, double, 2)      /* velocity */ \
   X(mass, double, 1) \
   X(radius, double, 1) \
-  X(nailed, uint8_t, 1)
+  X(nailed, uint8_t, 1) \
+  X(group, int32_t, 1) /* collision group, 0: collides with all */
 #define MSS__SPRING_ARRAYS(X) \
   X(ends, int32_t, 2)  /* a, b */ \
   X(rest, double, 1)   /* rest length */ \
   X(k, double, 1)      /* stiffness */ \
   X(derived, uint8_t, 1) /* 1 when k = K / rest */
+#define MSS__OBSTACLE_ARRAYS(X) \
+  X(okind, uint8_t, 1) /* mss_obstacle_kind */ \
+  X(ogeom, double, MSS_OBSTACLE_GEOMETRY)
 
 typedef struct mss_scene {
-  int32_t n_particles, n_springs;     /* rows in use */
-  int32_t particle_rows, spring_rows; /* rows allocated */
+  int32_t n_particles, n_springs, n_obstacles;       /* rows in use */
+  int32_t particle_rows, spring_rows, obstacle_rows; /* rows allocated */
 #define MSS__ARRAY_FIELD_(name, type, per_row) type* name;
   MSS__PARTICLE_ARRAYS(MSS__ARRAY_FIELD_)
   MSS__SPRING_ARRAYS(MSS__ARRAY_FIELD_)
+  MSS__OBSTACLE_ARRAYS(MSS__ARRAY_FIELD_)
 #undef MSS__ARRAY_FIELD_
   mss_world_def def;
   void* block;                        /* the one allocation behind the arrays */
@@ -51,25 +56,27 @@ void mss__fnv_bytes(mss__fnv* s, const void* data, size_t size);
 void mss__fnv_int(mss__fnv* s, int64_t v);
 void mss__fnv_double(mss__fnv* s, double v);
 
-/* scene.c. alloc: rows for particle_rows particles and spring_rows springs,
- * zeroed, counts 0, default settings. reserve: at least that many rows,
+/* scene.c. alloc: rows for particle_rows particles, spring_rows springs and
+ * obstacle_rows obstacles, zeroed, counts 0, default settings. reserve: at least that many rows,
  * keeping the content (NO_MEMORY leaves it as it was). copy: counts,
- * settings and the rows in use of src into dst, which has the rows. equal:
+ * settings and the rows in use of src into dst, which has the rows (every
+ * obstacle of src included). equal:
  * the same counts, settings and rows in use, bit for bit. bytes: the memory
  * a scene of that many rows takes, or 0 when it would not fit a size_t. */
-mss_result mss__scene_alloc(mss_scene* s, int32_t particle_rows, int32_t spring_rows);
-mss_result mss__scene_reserve(mss_scene* s, int32_t particle_rows, int32_t spring_rows);
+mss_result mss__scene_alloc(mss_scene* s, int32_t particle_rows, int32_t spring_rows, int32_t obstacle_rows);
+mss_result mss__scene_reserve(mss_scene* s, int32_t particle_rows, int32_t spring_rows, int32_t obstacle_rows);
 void mss__scene_free(mss_scene* s);
 void mss__scene_copy(mss_scene* dst, const mss_scene* src);
 bool mss__scene_equal(const mss_scene* a, const mss_scene* b);
 void mss__scene_hash(mss__fnv* h, const mss_scene* s);
-size_t mss__scene_bytes(int32_t particle_rows, int32_t spring_rows);
-/* The first n particles and m springs of src (n, m <= its counts). */
+size_t mss__scene_bytes(int32_t particle_rows, int32_t spring_rows, int32_t obstacle_rows);
+/* The first n particles and m springs of src (n, m <= its counts), and all its obstacles. */
 void mss__scene_copy_prefix(mss_scene* dst, const mss_scene* src, int32_t n, int32_t m);
 /* Rows [from, from + count) of every particle array (springs: of every
  * spring array) moved to [to, to + count), overlapping or not: the one place
  * a removal compacts the arrays, so none can be left behind. */
-void mss__scene_move_rows(mss_scene* s, bool springs, int32_t to, int32_t from, int32_t count);
+enum { MSS__ROWS_PARTICLES, MSS__ROWS_SPRINGS, MSS__ROWS_OBSTACLES };
+void mss__scene_move_rows(mss_scene* s, int which, int32_t to, int32_t from, int32_t count);
 
 /* settings.c: the table's rows, and the settings of two defs compared and
  * hashed row by row (struct padding never counts). */

@@ -348,7 +348,7 @@ static mss_result mss__particle_line(mss__in* in, mss__parsed* s, int32_t i, lon
     return mss__fail(in, r, "particle %ld: %s %s must be %s", (long)i, names[k], in->field[k + 1],
                      k == 4 ? "> 0 with a finite inverse" : ">= 0");
   }
-  if (i >= sc->particle_rows && mss__scene_reserve(sc, i + 1, sc->spring_rows) != MSS_OK) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
+  if (i >= sc->particle_rows && mss__scene_reserve(sc, i + 1, sc->spring_rows, sc->obstacle_rows) != MSS_OK) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   sc->x[2 * i] = p.x;
   sc->x[2 * i + 1] = p.y;
   /* a nailed particle has no velocity, as when added through the API */
@@ -421,7 +421,7 @@ static mss_result mss__spring_line(mss__in* in, mss__parsed* s, int32_t j) {
       return mss__fail(in, r, "spring %ld: %s %s must be >= 0", (long)j, what, text);
     }
   }
-  if (j >= sc->spring_rows && mss__scene_reserve(sc, sc->particle_rows, j + 1) != MSS_OK) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
+  if (j >= sc->spring_rows && mss__scene_reserve(sc, sc->particle_rows, j + 1, sc->obstacle_rows) != MSS_OK) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   if (j >= s->spring_lines) {
     const int32_t rows = sc->spring_rows;
     long* grown = realloc(s->spring_line, (size_t)rows * sizeof(long));
@@ -625,7 +625,7 @@ static mss_result mss__parse(mss__in* in, mss__parsed* s, bool into, int32_t lim
   memset(s, 0, sizeof *s);
   s->guard_on = MSS_ENERGY_GUARD_DEFAULT_ON; /* a file without the line: the default */
   s->guard_factor = MSS_ENERGY_GUARD_DEFAULT_FACTOR;
-  r = mss__scene_alloc(&s->scene, 0, 0); /* default settings; rows follow the lines read */
+  r = mss__scene_alloc(&s->scene, 0, 0, 0); /* default settings; rows follow the lines read */
   if (r == MSS_OK) r = mss__version_line(in);
   if (r == MSS_OK) r = mss__settings_lines(in, s);
   if (r == MSS_OK) r = mss__body_lines(in, s, into, limit_p, limit_s, &springs);

@@ -177,5 +177,9 @@ void mss__substep_semi_implicit(mss_world* w, double h, mss__semi_implicit_job* 
     /* the rule changed velocities: a point-damped external force is stale */
     if (w->s.def.point_damping > 0.0) job->primed = false;
   }
+  if (mss__contacts_active(w) && mss__contacts_enforce(w, w->s.x, w->s.v, w->wall_xs, h)) {
+    job->probed = false;
+    if (w->s.def.point_damping > 0.0) job->primed = false;
+  }
 }
 

@@ -21,7 +21,8 @@ typedef char mss__enums_are_ints[(sizeof(mss_integrator) == sizeof(int) && sizeo
 const mss_setting_info mss__settings[] = {
 #define MSS__ROW_(name, kind, ctype, def, lo, hi, flags, unit, names, doc)                                     \
   {MSS_SETTING_ID_##name, #name, kind, MSS__COUNT_##kind, lo, hi, ((flags) & MSS_SETTING_MIN_OPEN) != 0,       \
-   ((flags) & MSS_SETTING_FIXED) != 0, ((flags) & MSS_SETTING_RUNTIME) != 0, unit, doc, offsetof(mss_world_def, name), \
+   ((flags) & MSS_SETTING_FIXED) != 0, ((flags) & MSS_SETTING_RUNTIME) != 0, \
+   ((flags) & MSS_SETTING_HASH_IF_SET) != 0, unit, doc, offsetof(mss_world_def, name), \
    names},
     MSS_SETTINGS_TABLE(MSS__ROW_)
 #undef MSS__ROW_
@@ -236,6 +237,14 @@ void mss__def_hash(mss__fnv* h, const mss_world_def* d) {
     double v[4];
     if (s->runtime) continue;
     mss__get(d, s, v);
+    if (s->hash_if_set) {
+      const mss_world_def dflt = mss_default_world_def();
+      double u[4];
+      int same = 1;
+      mss__get(&dflt, s, u);
+      for (k = 0; k < s->count; k++) same = same && v[k] == u[k];
+      if (same) continue;
+    }
     if (s->kind == MSS_SETTING_INT32 || s->kind == MSS_SETTING_BOOL || s->names) {
       mss__fnv_int(h, (int64_t)v[0]);
     } else {

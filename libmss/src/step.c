@@ -44,7 +44,7 @@ static mss_result mss__step_verdict(mss_world* w, double dt, int32_t substeps, i
 static mss_result mss__step_run(mss_world* w, double dt, int32_t substeps, double h) {
   const size_t bytes = 2 * (size_t)w->s.n_particles * sizeof(double);
   int32_t s;
-  bool was_initial, exact, moving_nail = false;
+  bool was_initial, exact, contacts, moving_nail = false;
   int32_t asked = 0; /* the callback already asked before sub-steps [1, asked] (a wave's trial) */
   bool probed = false, finite = false; /* the last sub-step's finite probe, where it took one */
   mss_result r;
@@ -71,8 +71,15 @@ static mss_result mss__step_run(mss_world* w, double dt, int32_t substeps, doubl
 
   memset(&w->solver, 0, sizeof w->solver);
   w->solver.converged = true;
-  exact = w->s.def.has_walls && w->s.def.wall_contact == MSS_WALL_EXACT;
-  /* the exact wall contact needs each sub-step's start */
+  contacts = mss__contacts_active(w);
+  if (contacts) {
+    r = mss__contacts_prepare(w);
+    if (r != MSS_OK) return r;
+  } else {
+    memset(&w->contacts, 0, sizeof w->contacts);
+  }
+  /* the exact wall contact and the contacts' sweep need each sub-step's start */
+  exact = contacts || (w->s.def.has_walls && w->s.def.wall_contact == MSS_WALL_EXACT);
 #define MSS__SUBSTEPS(call)                                                    \
   for (s = 0; s < substeps && (s <= asked || !mss__interrupted(w, s)); s++) { \
     if (exact) mss__walls_keep(w);                                             \
@@ -98,7 +105,7 @@ static mss_result mss__step_run(mss_world* w, double dt, int32_t substeps, doubl
        * sub-step by sub-step. One sub-step is no wave: it goes sub-step by
        * sub-step at once (a wave of one sweeps the state as often, and its
        * trial would start over at every frame that meets a wall). */
-      const bool waves = substeps > 1 && w->plan.parts == 1 &&
+      const bool waves = substeps > 1 && w->plan.parts == 1 && !contacts &&
                          (!w->s.def.has_walls || (w->s.def.wall_contact == MSS_WALL_CLAMP && !w->walls_touched));
       bool waved = false;
       job.touched = false;
@@ -197,7 +204,8 @@ static mss_result mss__step_auto_run(mss_world* w, double dt, double safety, int
     mss__threads_prepare(w);
     if (mss__check_state(w, false, NULL) != MSS_OK) return mss__refused(w, MSS_ERR_BAD_STATE);
   }
-  hmax = safety * mss__max_stable_dt(w, w->f);
+  /* the stable limit, and the contacts' bound on a sub-step's displacement */
+  hmax = safety * mss__dmin(mss__max_stable_dt(w, w->f), mss__contacts_max_dt(w));
   if (!(hmax > 0.0)) return mss__refuse_auto(w, MSS_ERR_SUBSTEP_CAP, dt, safety, max_substeps, hmax);
   need = ceil(dt / hmax);
   if (need > (double)max_substeps) return mss__refuse_auto(w, MSS_ERR_SUBSTEP_CAP, dt, safety, max_substeps, hmax);
@@ -234,7 +242,7 @@ static mss_result mss__step_auto_run(mss_world* w, double dt, double safety, int
     if (mss__auto_keeps(w, before, after)) {
       /* the estimate again, at the state the frame reached: springs
        * compressed within it may need a finer step than its start did */
-      const double hend = safety * mss__max_stable_dt(w, w->f);
+      const double hend = safety * mss__dmin(mss__max_stable_dt(w, w->f), mss__contacts_max_dt(w));
       if (n >= max_substeps || !(hend > 0.0) || dt / n <= hend) break;
       memcpy(w->s.x, w->x0, bytes);
       memcpy(w->s.v, w->v0, bytes);

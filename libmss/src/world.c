@@ -51,7 +51,7 @@ mss_result mss_world_create(const mss_world_def* def, mss_world** out) {
   rows_p = def->particle_capacity + 1;
   rows_s = def->spring_capacity + 1;
   p2 = 2 * (size_t)rows_p;
-  if (mss__scene_alloc(&w->s, rows_p, rows_s) != MSS_OK) {
+  if (mss__scene_alloc(&w->s, rows_p, rows_s, def->obstacle_capacity) != MSS_OK) {
     mss_world_destroy(w);
     return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   }
@@ -67,7 +67,7 @@ mss_result mss_world_create(const mss_world_def* def, mss_world** out) {
   w->bv = mss__alloc(p2, sizeof(double), &failed);
   w->f_rows = (size_t)rows_p;
   if (failed || !mss__plan_alloc(w) || mss__pairs_init(&w->pairs, rows_s) != MSS_OK ||
-      mss__scene_alloc(&w->initial, rows_p, rows_s) != MSS_OK ||
+      mss__scene_alloc(&w->initial, rows_p, rows_s, def->obstacle_capacity) != MSS_OK ||
       mss__ensure_scratch(w, def->integrator) != MSS_OK) {
     mss_world_destroy(w);
     return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
@@ -99,6 +99,7 @@ void mss_world_destroy(mss_world* w) {
   mss__pairs_free(&w->pairs);
   mss__scene_free(&w->initial);
   mss__history_free(w);
+  mss__contacts_free(w);
   free(w);
 }
 

@@ -74,6 +74,7 @@ mss_result mss_world_copy_scene(const mss_world* src, mss_world** out) {
   def = src->s.def;
   def.particle_capacity = n > 0 ? n : 1;
   def.spring_capacity = m;
+  def.obstacle_capacity = src->s.n_obstacles;
   r = mss_world_create(&def, &w);
   if (r != MSS_OK) return r;
   r = mss_world_set_history_limits(w, 0, 0);

@@ -46,6 +46,22 @@ struct mss_world {
   bool state_trusted;    /* a rollout between two of its frames (rollout.c): the state is what the last
                             step left, which passed every check, and no one else has touched it */
 
+  /* contacts (contacts.c): the broad phase's hashed grid, made for the
+   * particle capacity at the first step that needs it; the last sub-step's
+   * counts; the contact list, when asked for */
+  int32_t* grid_start;   /* grid_slots + 1 */
+  int32_t* grid_order;   /* particle_rows: the particles, slot by slot, each slot in index order */
+  int32_t* grid_slot;    /* particle_rows: each particle's slot */
+  int32_t* grid_rank;    /* 2 particle_rows: the solve order, then (grid_pos) each particle's place in it */
+  int32_t* grid_pos;
+  int32_t grid_slots;    /* a power of two, 0 before the first */
+  mss_contact_info contacts;
+  int32_t log_cap;
+  int32_t log_n;
+  int64_t log_total;
+  int32_t* log_pairs;
+  double* log_impulse;
+
   /* drag */
   int32_t drag_target;   /* -1: none */
   int32_t drag_anchor;
@@ -147,6 +163,7 @@ void mss__implicit_substep(mss_world* w, double h);
 mss_result mss__ensure_scratch(mss_world* w, mss_integrator integrator);
 
 
+#include "contacts.h"
 #include "forces.h"
 #include "walls.h"
 

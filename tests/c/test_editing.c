@@ -95,7 +95,7 @@ static void drag_begin_move_end(void** state) {
   }
   assert_true(d1 < 0.5 * d0);
   /* editing during the drag is refused */
-  assert_int_equal(mss_world_add_particle(w, &(mss_particle_def){0, 0, 0, 0, 1, 0, 0}, NULL),
+  assert_int_equal(mss_world_add_particle(w, &(mss_particle_def){0, 0, 0, 0, 1, 0, 0, 0}, NULL),
                    MSS_ERR_DRAG_ACTIVE);
   assert_int_equal(mss_world_toggle_nail(w, n), MSS_ERR_DRAG_ANCHOR);
   assert_int_equal(mss_world_begin_drag(w, 2, 0, 0), MSS_ERR_DRAG_ACTIVE);

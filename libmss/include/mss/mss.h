@@ -180,13 +180,17 @@ MSS_API mss_result mss_world_set_setting(mss_world* w, int32_t id, const double*
  *   mss_world_set_auto_substeps(w, on)
  *   mss_world_set_threads(w, n)              [0, MSS_THREADS_MAX]
  *   mss_world_set_flush_subnormals(w, on)
+ *   mss_world_set_collisions(w, on)          particle-particle contact
+ *   mss_world_set_contact_passes(w, n)       [1, 1000]
  * Errors: NULL (w, or a BOX pointer), and those of mss_world_set_setting; on
  * error nothing changes. Thread safety: an edit. (A FIXED row, a capacity,
  * has none.) */
 #define MSS_SETTER_IF_MSS_SETTING_PLAIN(decl) decl
 #define MSS_SETTER_IF_MSS_SETTING_RUNTIME(decl) decl
 #define MSS_SETTER_IF_MSS_SETTING_MIN_OPEN(decl) decl
+#define MSS_SETTER_IF_MSS_SETTING_HASH_IF_SET(decl) decl
 #define MSS_SETTER_IF_MSS_SETTING_FIXED(decl)
+#define MSS_SETTER_IF_MSS_SETTING_FIXED_HASH_IF_SET(decl)
 #define MSS_SETTER_ARGS_MSS_SETTING_INT32(ctype) ctype value
 #define MSS_SETTER_ARGS_MSS_SETTING_BOOL(ctype) ctype value
 #define MSS_SETTER_ARGS_MSS_SETTING_DOUBLE(ctype) ctype value
@@ -770,6 +774,96 @@ MSS_API mss_result mss_world_set_history_recording(mss_world* w, bool on);
 MSS_API mss_result mss_world_clear_history(mss_world* w);
 
 MSS_API mss_result mss_world_history_info(const mss_world* w, mss_history_info* out);
+
+/* ---- Contacts and obstacles (docs/physics.md, 3.3) ----------------------
+ *
+ * A particle's radius is its contact radius. With the setting `collisions`
+ * on, particles collide with each other, except two joined by a spring and
+ * two of one nonzero collision group. Static obstacles (segments, circles,
+ * boxes: mss_obstacle_kind in types.h) collide with every free particle
+ * whatever `collisions` says. Both use the world's restitution and
+ * friction: after each sub-step (and after the walls' rule) overlapping
+ * pairs are pushed apart to touching, split by inverse mass, and a pair
+ * moving together gets a normal impulse reversing the approach speed times
+ * the restitution (0 for an approach no faster than twice what gravity
+ * gives in the sub-step: a resting contact), less Coulomb friction on the
+ * tangent speed; `contact_passes` sweeps of the pairs per sub-step, in
+ * particle order, so every thread count and CPU gives the same bits. A
+ * particle's path within the sub-step is swept against every obstacle: none
+ * passes through one at any speed. Two particles never pass through each
+ * other while their relative displacement in a sub-step stays below the sum
+ * of their radii; mss_world_step_auto keeps it there. The scene's edits
+ * below are edits of the history (undo, redo) and refuse during a drag
+ * (DRAG_ACTIVE); every one checks its arguments first and changes nothing
+ * when it refuses. Thread safety: edits; the const reads are reads. */
+
+/* The collision groups, `particle_capacity` long (the first particle_count
+ * valid), writable like the other state arrays. */
+MSS_API int32_t* mss_world_groups(mss_world* w);
+MSS_API const int32_t* mss_world_groups_const(const mss_world* w);
+/* Particle i's group (an edit). Errors: NULL, BAD_INDEX, DRAG_ACTIVE. */
+MSS_API mss_result mss_world_set_group(mss_world* w, int32_t i, int32_t group);
+
+/* Adds an obstacle of `kind` with MSS_OBSTACLE_GEOMETRY numbers (types.h);
+ * its index (0, 1, ...) to *out_index (may be NULL). Errors: NULL,
+ * NOT_FINITE (a number of the geometry), BAD_RADIUS (a negative radius, or
+ * a circle's that is not > 0), BAD_VALUE (an unknown kind, a segment of
+ * zero length and zero radius, a box's half size not > 0), FULL (the
+ * world's obstacle_capacity), DRAG_ACTIVE. */
+MSS_API mss_result mss_world_add_obstacle(mss_world* w, mss_obstacle_kind kind, const double* geometry,
+                                          int32_t* out_index);
+/* The same, per kind: a capsule of `radius` around (x0, y0)-(x1, y1); a
+ * circle; a box of half sizes hw, hh about (cx, cy), turned by `angle`
+ * radians counter-clockwise. */
+MSS_API mss_result mss_world_add_segment(mss_world* w, double x0, double y0, double x1, double y1, double radius,
+                                         int32_t* out_index);
+MSS_API mss_result mss_world_add_circle(mss_world* w, double x, double y, double radius, int32_t* out_index);
+MSS_API mss_result mss_world_add_box(mss_world* w, double cx, double cy, double hw, double hh, double angle,
+                                     int32_t* out_index);
+/* Obstacle i takes a new kind and geometry (a move is one): the errors of
+ * add, and BAD_INDEX. */
+MSS_API mss_result mss_world_set_obstacle(mss_world* w, int32_t i, mss_obstacle_kind kind, const double* geometry);
+/* Removes obstacle i; the ones after it move down by one. Errors: NULL,
+ * BAD_INDEX, DRAG_ACTIVE. */
+MSS_API mss_result mss_world_remove_obstacle(mss_world* w, int32_t i);
+MSS_API int32_t mss_world_obstacle_count(const mss_world* w);
+MSS_API int32_t mss_world_obstacle_capacity(const mss_world* w);
+/* The obstacles' kinds (an mss_obstacle_kind each) and geometry
+ * (MSS_OBSTACLE_GEOMETRY doubles each), obstacle_capacity long, the first
+ * obstacle_count valid; change them through the calls above only. */
+MSS_API const uint8_t* mss_world_obstacle_kinds(const mss_world* w);
+MSS_API const double* mss_world_obstacle_geometry(const mss_world* w);
+/* The signed distance of (x, y) from obstacle i's surface (negative
+ * inside), m, into *out_distance, and its outward normal there into
+ * out_normal (2 doubles; may be NULL). Errors: NULL, BAD_INDEX, NOT_FINITE. */
+MSS_API mss_result mss_world_obstacle_distance(const mss_world* w, int32_t i, double x, double y,
+                                               double* out_distance, double* out_normal);
+/* The obstacle nearest to (x, y) among those whose surface is within
+ * `radius` of it, or -1 (*out_index). Errors: NULL, NOT_FINITE, BAD_VALUE
+ * (radius < 0). */
+MSS_API mss_result mss_world_pick_obstacle(const mss_world* w, double x, double y, double radius,
+                                           int32_t* out_index);
+
+/* The contacts of the last sub-step of the last step. */
+typedef struct mss_contact_info {
+  int64_t particle_pairs;  /* particle pairs that touched (found in the first pass) */
+  int64_t obstacle_hits;   /* particle-obstacle contacts, swept ones included */
+  int64_t swept;           /* of those, found by the sweep alone (the end was clear) */
+  double max_overlap;      /* largest overlap of a particle pair the last pass met (0: it met none), m */
+} mss_contact_info;
+MSS_API mss_result mss_world_contact_info(const mss_world* w, mss_contact_info* out);
+/* The contact list: with a capacity > 0 the step keeps up to that many
+ * contacts of its last sub-step (the first pass's pairs in the order they
+ * were met, then the obstacle contacts), as index pairs (i, j) with j >= 0
+ * a particle and j = -1 - k obstacle k, and the normal impulse of each, N s
+ * (>= 0). 0 frees it. Errors: NULL, BAD_VALUE (capacity < 0 or above
+ * MSS_MAX_CAPACITY), NO_MEMORY (the old list kept). */
+MSS_API mss_result mss_world_set_contact_log(mss_world* w, int32_t capacity);
+/* The list: *out_n entries (at most the capacity; *out_total, may be NULL,
+ * how many there were), pairs 2 n int32, impulses n doubles; valid until
+ * the next step or mss_world_set_contact_log. Errors: NULL. */
+MSS_API mss_result mss_world_contact_log(const mss_world* w, int32_t* out_n, int64_t* out_total,
+                                         const int32_t** out_pairs, const double** out_impulses);
 
 /* ---- Rollouts: many worlds at once ---------------------------------------- */
 

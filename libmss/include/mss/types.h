@@ -77,7 +77,12 @@ typedef struct mss_walls {
  *             creation only (the capacities); MSS_SETTING_RUNTIME, how a step
  *             runs, not what it computes (the thread count): left out of the
  *             state hash, so worlds that differ only in it hash alike;
- *             MSS_SETTING_MIN_OPEN, min itself is excluded
+ *             MSS_SETTING_MIN_OPEN, min itself is excluded;
+ *             MSS_SETTING_HASH_IF_SET, in the state hash only when off its
+ *             default (the rows added with contacts: a scene that does not
+ *             use them hashes as it did before they existed);
+ *             MSS_SETTING_FIXED_HASH_IF_SET, both (a row with a generated
+ *             setter names one flag: mss.h)
  *   names     MSS_SETTING_NO_NAMES, or for an enumeration
  *             MSS_SETTING_NAMES(table, count, alias, alias_value): the
  *             library's table of its names (indexed by value), their count,
@@ -97,6 +102,10 @@ typedef struct mss_walls {
 #define MSS_SETTING_FIXED 1
 #define MSS_SETTING_RUNTIME 2
 #define MSS_SETTING_MIN_OPEN 4
+#define MSS_SETTING_HASH_IF_SET 8
+#define MSS_SETTING_FIXED_HASH_IF_SET (MSS_SETTING_FIXED | MSS_SETTING_HASH_IF_SET)
+/* The one bound on a world's obstacle capacity. */
+#define MSS_MAX_OBSTACLES (1 << 16)
 #define MSS_SETTING_NO_NAMES NULL, 0, NULL, 0
 #define MSS_SETTING_NAMES(table, count, alias, alias_value) table, count, alias, alias_value
 
@@ -139,7 +148,13 @@ typedef struct mss_walls {
   X(threads, MSS_SETTING_INT32, int32_t, 1, 0, MSS_THREADS_MAX, MSS_SETTING_RUNTIME, "", \
     MSS_SETTING_NO_NAMES, "threads a step uses (0: one per core); every count gives the same bits, and a world of fewer than MSS_PARALLEL_MIN_SPRINGS springs steps on one") \
   X(flush_subnormals, MSS_SETTING_BOOL, bool, true, 0, 1, MSS_SETTING_PLAIN, "", \
-    MSS_SETTING_NO_NAMES, "a step reads and makes numbers below 2.2e-308 in magnitude as 0 (x86's FTZ and DAZ; other CPUs keep their modes); off: IEEE subnormals")
+    MSS_SETTING_NO_NAMES, "a step reads and makes numbers below 2.2e-308 in magnitude as 0 (x86's FTZ and DAZ; other CPUs keep their modes); off: IEEE subnormals") \
+  X(collisions, MSS_SETTING_BOOL, bool, false, 0, 1, MSS_SETTING_HASH_IF_SET, "", \
+    MSS_SETTING_NO_NAMES, "particles collide with each other (radius = contact radius), except pairs joined by a spring and pairs of one nonzero group") \
+  X(contact_passes, MSS_SETTING_INT32, int32_t, 4, 1, 1000, MSS_SETTING_HASH_IF_SET, "", \
+    MSS_SETTING_NO_NAMES, "passes of the particle-particle contact solve per sub-step (more: stiffer piles, less overlap)") \
+  X(obstacle_capacity, MSS_SETTING_INT32, int32_t, 256, 0, MSS_MAX_OBSTACLES, MSS_SETTING_FIXED_HASH_IF_SET, "", \
+    MSS_SETTING_NO_NAMES, "static obstacles (segments, circles, boxes) the world can hold, fixed for its life")
 
 /* Each row's index: MSS_SETTING_ID_particle_capacity, ... */
 typedef enum mss_setting_id {
@@ -182,6 +197,7 @@ typedef struct mss_setting_info {
   bool min_open;          /* min itself is excluded */
   bool fixed;             /* set at creation only */
   bool runtime;           /* not in the state hash (MSS_SETTING_RUNTIME) */
+  bool hash_if_set;       /* in the state hash only off its default (MSS_SETTING_HASH_IF_SET) */
   const char* unit;       /* "" for none */
   const char* doc;        /* one line */
   size_t offset;          /* offsetof(mss_world_def, name) */
@@ -196,9 +212,25 @@ typedef struct mss_particle_def {
   double x, y;     /* position, m */
   double vx, vy;   /* velocity, m/s */
   double mass;     /* kg, > 0. Default 0.01. */
-  double radius;   /* m, >= 0 (wall contact only; particles do not collide). Default 0.02. */
+  double radius;   /* m, >= 0: its contact radius with the walls, obstacles and (collisions on) other particles. Default 0.02. */
   bool nailed;     /* the particle never moves. Default false. */
+  int32_t group;   /* collision group: two particles of one nonzero group never collide; 0 (default) collides with all */
 } mss_particle_def;
+
+/* A static obstacle's shape (docs/physics.md, 3.3). Its geometry is five
+ * numbers, m (the angle in radians, counter-clockwise):
+ * MSS_OBSTACLE_SEGMENT: x0, y0, x1, y1, radius: a capsule around the segment
+ *                       (radius 0: a thin line; a zero-length segment needs a
+ *                       radius > 0, and is a disc);
+ * MSS_OBSTACLE_CIRCLE:  x, y, radius (> 0), 0, 0;
+ * MSS_OBSTACLE_BOX:     cx, cy, half_width (> 0), half_height (> 0), angle. */
+typedef enum mss_obstacle_kind {
+  MSS_OBSTACLE_SEGMENT = 0,
+  MSS_OBSTACLE_CIRCLE = 1,
+  MSS_OBSTACLE_BOX = 2,
+  MSS_OBSTACLE_KIND_COUNT_
+} mss_obstacle_kind;
+#define MSS_OBSTACLE_GEOMETRY 5 /* numbers of an obstacle's geometry */
 
 /* One spring. Get one from mss_default_spring_def(). */
 typedef struct mss_spring_def {

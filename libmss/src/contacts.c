@@ -1,0 +1,484 @@
+/* SPDX-License-Identifier: MIT */
+/* Contacts: particle against particle (collisions on) and against the
+ * static obstacles, after every sub-step (docs/physics.md, 3.3).
+ *
+ * The rule is the walls' one, generalised to a pair: two particles closer
+ * than the sum of their radii are pushed apart along the line of their
+ * centres to touching, each by its share of the inverse masses (a nailed
+ * particle has none), and if they move together the normal impulse
+ * J = -(1 + e) v_n / (w_i + w_j) reverses the approach speed v_n scaled by
+ * the restitution e, less Coulomb friction: the tangent speed loses up to
+ * mu J (w_i + w_j), never past 0. An approach no faster than
+ * MSS__CONTACT_REST_KICKS times what gravity gives in the sub-step (|g| h)
+ * is a resting contact: e = 0, so a pile settles instead of bouncing by
+ * e g h each sub-step. The pairs are solved one after another in particle
+ * order (Gauss-Seidel), contact_passes times, restitution in the first pass
+ * only (later passes take out what approach is left), so the result is one
+ * sequence of IEEE operations on every thread count and every CPU.
+ *
+ * The broad phase is a hashed uniform grid of cells twice the largest
+ * radius, rebuilt by a counting sort at each pass: O(n) memory and time,
+ * each cell's particles in index order. A particle's neighbours are in its
+ * own and the eight cells around it.
+ *
+ * Obstacles take the walls' clamp rule along the surface normal of the
+ * signed distance (obstacles.c), with the same resting and friction rule,
+ * and a sweep: a particle whose straight path in the sub-step, from its
+ * start, reaches an obstacle's surface (found by conservative advancement
+ * on the distance) while its end is clear is put back at the first touch and
+ * reflected there; so no speed the sub-step allows passes through an
+ * obstacle. Then the walls' clamp again: the box has the last word. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "world_internal.h"
+
+/* The approach speeds below MSS__CONTACT_REST_KICKS |g| h rest (see above):
+ * a particle on a support that itself rests is kicked toward it by g h per
+ * sub-step, and the support's own rest can add another g h. */
+#define MSS__CONTACT_REST_KICKS 2.0
+/* Conservative advancement of the sweep: at most this many steps, and a
+ * touch is within this share of the particle's contact gap. */
+#define MSS__SWEEP_STEPS 64
+#define MSS__SWEEP_TOLERANCE 1e-9
+
+bool mss__contacts_active(const mss_world* w) {
+  return w->s.n_obstacles > 0 || (w->s.def.collisions && w->s.n_particles >= 2);
+}
+
+mss_result mss__contacts_prepare(mss_world* w) {
+  int32_t slots = 64;
+  int32_t *start, *order, *slot, *rank;
+  const size_t rows = (size_t)w->s.particle_rows;
+  if (w->grid_slots > 0 || !(w->s.def.collisions)) return MSS_OK;
+  while (slots < 2 * w->s.particle_rows && slots < (1 << 30)) slots *= 2;
+  start = malloc(((size_t)slots + 1) * sizeof(int32_t));
+  order = malloc(rows * sizeof(int32_t));
+  slot = malloc(rows * sizeof(int32_t));
+  rank = malloc(2 * rows * sizeof(int32_t));
+  if (!start || !order || !slot || !rank) {
+    free(start);
+    free(order);
+    free(slot);
+    free(rank);
+    return mss__refuse(w, MSS_ERR_NO_MEMORY, "the contact grid of %ld particles", (long)w->s.particle_rows);
+  }
+  w->grid_start = start;
+  w->grid_order = order;
+  w->grid_slot = slot;
+  w->grid_rank = rank;
+  w->grid_pos = rank + rows;
+  w->grid_slots = slots;
+  return MSS_OK;
+}
+
+void mss__contacts_free(mss_world* w) {
+  free(w->grid_start);
+  free(w->grid_order);
+  free(w->grid_slot);
+  free(w->grid_rank);
+  free(w->log_pairs);
+  free(w->log_impulse);
+  w->grid_start = w->grid_order = w->grid_slot = w->grid_rank = w->grid_pos = NULL;
+  w->grid_slots = 0;
+  w->log_pairs = NULL;
+  w->log_impulse = NULL;
+  w->log_cap = 0;
+}
+
+/* The grid's slot of cell (cx, cy). */
+static int32_t mss__cell_slot(int64_t cx, int64_t cy, int32_t mask) {
+  const uint64_t h = (uint64_t)cx * 0x9E3779B97F4A7C15ull ^ (uint64_t)cy * 0xC2B2AE3D27D4EB4Full;
+  return (int32_t)((h ^ (h >> 29)) & (uint64_t)mask);
+}
+
+/* The grid's cell geometry for this pass. */
+typedef struct mss__grid {
+  double ox, oy, inv; /* origin (the lowest coordinates) and 1 / cell size */
+  int32_t mask;
+} mss__grid;
+
+static int64_t mss__cell_of(double q, double o, double inv) {
+  const double c = floor((q - o) * inv);
+  /* a particle flung far away still gets a cell (its own, in effect) */
+  return c < -4e18 ? (int64_t)-4e18 : c > 4e18 ? (int64_t)4e18 : (int64_t)c;
+}
+
+/* Counting sort of the particles by slot. false: no pair can touch. */
+static bool mss__grid_build(mss_world* w, const double* x, mss__grid* g) {
+  const int32_t n = w->s.n_particles, slots = w->grid_slots;
+  int32_t i, k, run;
+  double rmax = 0.0, ox = INFINITY, oy = INFINITY;
+  for (i = 0; i < n; i++) {
+    rmax = mss__dmax(rmax, w->s.radius[i]);
+    ox = mss__dmin(ox, x[2 * i]);
+    oy = mss__dmin(oy, x[2 * i + 1]);
+  }
+  if (!(rmax > 0.0)) return false;
+  g->ox = ox;
+  g->oy = oy;
+  g->inv = 1.0 / (2.0 * rmax);
+  g->mask = slots - 1;
+  memset(w->grid_start, 0, ((size_t)slots + 1) * sizeof(int32_t));
+  for (i = 0; i < n; i++) {
+    const int32_t s = mss__cell_slot(mss__cell_of(x[2 * i], ox, g->inv), mss__cell_of(x[2 * i + 1], oy, g->inv),
+                                     g->mask);
+    w->grid_slot[i] = s;
+    w->grid_start[s + 1]++;
+  }
+  run = 0;
+  for (k = 0; k <= slots; k++) {
+    run += w->grid_start[k];
+    w->grid_start[k] = run;
+  }
+  /* grid_start[s] now ends slot s - 1: place each particle at its slot's
+   * next place, in index order, moving the starts back as they fill */
+  for (k = slots; k > 0; k--) w->grid_start[k] = w->grid_start[k - 1];
+  w->grid_start[0] = 0;
+  for (i = 0; i < n; i++) w->grid_order[w->grid_start[w->grid_slot[i] + 1]++] = i;
+  return true;
+}
+
+/* The order the pairs are solved in (rank: the particles in order; pos:
+ * each one's place): by height against gravity, the lowest first, so one
+ * pass carries a support's push up a whole stack; in buckets of a share
+ * 1 / n of the heights' range, each in index order (no gravity: by index).
+ * A counting sort, with grid_start as its counts (the grid is built after). */
+static void mss__solve_order(mss_world* w, const double* x) {
+  const int32_t n = w->s.n_particles;
+  const double gx = w->s.def.gravity[0], gy = w->s.def.gravity[1], g = sqrt(gx * gx + gy * gy);
+  int32_t* rank = w->grid_rank;
+  int32_t* pos = w->grid_pos;
+  int32_t* count = w->grid_start;
+  double lo = INFINITY, hi = -INFINITY, scale;
+  int32_t i, k, run;
+  for (i = 0; i < n && g > 0.0; i++) {
+    const double up = -(gx * x[2 * i] + gy * x[2 * i + 1]) / g;
+    lo = mss__dmin(lo, up);
+    hi = mss__dmax(hi, up);
+  }
+  if (!(hi > lo) || !(hi - lo < INFINITY)) {
+    for (i = 0; i < n; i++) rank[i] = pos[i] = i;
+    return;
+  }
+  scale = (double)n / (hi - lo);
+  memset(count, 0, ((size_t)n + 1) * sizeof(int32_t));
+  for (i = 0; i < n; i++) {
+    const double up = -(gx * x[2 * i] + gy * x[2 * i + 1]) / g;
+    const double b = floor((up - lo) * scale);
+    pos[i] = b >= (double)n ? n - 1 : b < 0.0 ? 0 : (int32_t)b; /* the bucket, for now */
+    count[pos[i] + 1]++;
+  }
+  run = 0;
+  for (k = 0; k <= n; k++) {
+    run += count[k];
+    count[k] = run;
+  }
+  for (i = 0; i < n; i++) rank[count[pos[i]]++] = i;
+  for (k = 0; k < n; k++) pos[rank[k]] = k;
+}
+
+/* Coulomb friction on the relative tangent speed of a contact with normal
+ * (nx, ny): the relative velocity (rx, ry) after the normal impulse loses
+ * up to mu * dvn of its tangent part; returns the tangent change to apply
+ * to the relative velocity as (tx, ty). */
+static void mss__friction_change(double rx, double ry, double nx, double ny, double mu, double dvn, double* tx,
+                                 double* ty) {
+  const double rn = rx * nx + ry * ny;
+  const double ux = rx - rn * nx, uy = ry - rn * ny;
+  const double ut = sqrt(ux * ux + uy * uy), take = mu * dvn;
+  *tx = *ty = 0.0;
+  if (!(take > 0.0) || !(ut > 0.0)) return;
+  if (ut <= take) {
+    *tx = -ux;
+    *ty = -uy;
+  } else {
+    *tx = -ux / ut * take;
+    *ty = -uy / ut * take;
+  }
+}
+
+static void mss__log(mss_world* w, int32_t i, int32_t j, double impulse) {
+  if (w->log_n < w->log_cap) {
+    w->log_pairs[2 * w->log_n] = i;
+    w->log_pairs[2 * w->log_n + 1] = j;
+    w->log_impulse[w->log_n] = impulse;
+    w->log_n++;
+  }
+  w->log_total++;
+}
+
+/* One pair that the grid put side by side, i before j in the solve order.
+ * Returns its overlap before the push (0 when it does not touch or does not
+ * count; a hair above 0 when it touches without overlap). */
+static double mss__pair(mss_world* w, double* x, double* v, int32_t i, int32_t j, double e, double rest, bool first,
+                        bool shock) {
+  const double eps = w->s.def.contact_epsilon;
+  const double R = w->s.radius[i] + w->s.radius[j], reach = R + 2.0 * eps;
+  const double dx = x[2 * j] - x[2 * i], dy = x[2 * j + 1] - x[2 * i + 1];
+  const double d2 = dx * dx + dy * dy;
+  const double wj = w->inv_mass[j];
+  double wi = w->inv_mass[i], ws = wi + wj;
+  double d, nx, ny, overlap, vn;
+  if (!(d2 < reach * reach) || ws == 0.0) return 0.0;
+  if (w->s.group[i] != 0 && w->s.group[i] == w->s.group[j]) return 0.0;
+  if (mss__pairs_has(&w->pairs, i, j)) return 0.0;
+  d = sqrt(d2);
+  if (d > 0.0) {
+    nx = dx / d;
+    ny = dy / d;
+  } else {
+    nx = 1.0; /* one on top of the other: apart along x, the lower index to the left */
+    ny = 0.0;
+  }
+  if (shock && wj > 0.0 && v[2 * i] * nx + v[2 * i + 1] * ny <= 0.0) {
+    /* the shock pass holds the lower one (i), unless it moves into the
+     * upper: the upper alone gives way, so a stack's weight reaches its
+     * support in one pass, and an approach is only ever taken out */
+    wi = 0.0;
+    ws = wj;
+  }
+  overlap = R - d;
+  if (d < R + eps) {
+    /* apart to R + eps, as a wall keeps r + eps */
+    const double push = R + eps - d;
+    x[2 * i] -= nx * (push * (wi / ws));
+    x[2 * i + 1] -= ny * (push * (wi / ws));
+    x[2 * j] += nx * (push * (wj / ws));
+    x[2 * j + 1] += ny * (push * (wj / ws));
+  }
+  vn = (v[2 * j] - v[2 * i]) * nx + (v[2 * j + 1] - v[2 * i + 1]) * ny;
+  if (vn < 0.0) {
+    const double ee = first && -vn > rest ? e : 0.0;
+    const double dvn = -(1.0 + ee) * vn; /* the change of the relative normal speed */
+    double rx, ry, tx, ty;
+    const double J = dvn / ws;
+    v[2 * i] -= nx * (J * wi);
+    v[2 * i + 1] -= ny * (J * wi);
+    v[2 * j] += nx * (J * wj);
+    v[2 * j + 1] += ny * (J * wj);
+    rx = v[2 * j] - v[2 * i];
+    ry = v[2 * j + 1] - v[2 * i + 1];
+    mss__friction_change(rx, ry, nx, ny, w->s.def.friction, dvn, &tx, &ty);
+    if (tx != 0.0 || ty != 0.0) {
+      v[2 * i] -= tx * (wi / ws);
+      v[2 * i + 1] -= ty * (wi / ws);
+      v[2 * j] += tx * (wj / ws);
+      v[2 * j + 1] += ty * (wj / ws);
+    }
+    if (first) mss__log(w, i, j, J);
+  } else if (first) {
+    mss__log(w, i, j, 0.0);
+  }
+  return overlap > 0.0 ? overlap : 1e-300; /* touching counts, with no overlap */
+}
+
+/* One pass over every pair the grid finds; returns the pairs that touched,
+ * and the largest overlap met into *worst. */
+static int64_t mss__pairs_pass(mss_world* w, double* x, double* v, double e, double rest, bool first, bool shock,
+                               double* worst) {
+  const int32_t n = w->s.n_particles;
+  const int32_t* pos = w->grid_pos;
+  mss__grid g;
+  int64_t touched = 0;
+  int32_t r;
+  *worst = 0.0;
+  if (!mss__grid_build(w, x, &g)) return 0;
+  for (r = 0; r < n; r++) {
+    const int32_t i = w->grid_rank[r];
+    const int64_t cx = mss__cell_of(x[2 * i], g.ox, g.inv), cy = mss__cell_of(x[2 * i + 1], g.oy, g.inv);
+    int32_t seen[9], nseen = 0, a, b, q;
+    for (a = -1; a <= 1; a++) {
+      for (b = -1; b <= 1; b++) {
+        const int32_t s = mss__cell_slot(cx + a, cy + b, g.mask);
+        int32_t k, dup = 0;
+        for (q = 0; q < nseen; q++) dup |= seen[q] == s;
+        if (dup) continue; /* two cells hashed to one slot: once */
+        seen[nseen++] = s;
+        for (k = w->grid_start[s]; k < w->grid_start[s + 1]; k++) {
+          const int32_t j = w->grid_order[k];
+          double o;
+          if (pos[j] <= r) continue;
+          o = mss__pair(w, x, v, i, j, e, rest, first, shock);
+          if (o > 0.0) {
+            touched++;
+            *worst = mss__dmax(*worst, o);
+          }
+        }
+      }
+    }
+  }
+  return touched;
+}
+
+/* The first touch of the straight path from (sx, sy) to (ex, ey) with
+ * obstacle k's surface grown by gap, as a share t of the path, or -1. */
+static double mss__sweep(const mss_world* w, int32_t k, double sx, double sy, double ex, double ey, double gap) {
+  const double dx = ex - sx, dy = ey - sy, len = sqrt(dx * dx + dy * dy);
+  double t = 0.0, nx, ny;
+  int it;
+  if (!(len > 0.0)) return -1.0;
+  for (it = 0; it < MSS__SWEEP_STEPS; it++) {
+    const double d = mss__obstacle_distance(w, k, sx + t * dx, sy + t * dy, &nx, &ny) - gap;
+    if (d <= MSS__SWEEP_TOLERANCE * gap) return t;
+    t += d / len;
+    if (t >= 1.0) return -1.0;
+  }
+  return -1.0;
+}
+
+/* Every free particle against every obstacle. Returns the contacts. */
+static int64_t mss__obstacles_pass(mss_world* w, double* x, double* v, const double* xs, double h, bool first,
+                                   int64_t* swept) {
+  const int32_t n = w->s.n_particles, m = w->s.n_obstacles;
+  const double e = w->s.def.restitution, eps = w->s.def.contact_epsilon, mu = w->s.def.friction;
+  const double gx = w->s.def.gravity[0], gy = w->s.def.gravity[1], room = 1.0 + 1e-9;
+  int64_t hits = 0;
+  int32_t i, k;
+  for (i = 0; i < n; i++) {
+    const double gap = w->s.radius[i] + eps, reach = gap + eps;
+    if (w->s.nailed[i]) continue;
+    for (k = 0; k < m; k++) {
+      double nx, ny, d = mss__obstacle_distance(w, k, x[2 * i], x[2 * i + 1], &nx, &ny), vn;
+      bool by_sweep = false;
+      if (!(d < reach) && first && xs) {
+        /* the end is clear: did the path cross the obstacle? */
+        double snx, sny;
+        const double ds = mss__obstacle_distance(w, k, xs[2 * i], xs[2 * i + 1], &snx, &sny);
+        const double ddx = x[2 * i] - xs[2 * i], ddy = x[2 * i + 1] - xs[2 * i + 1];
+        if (ds >= gap && ds - gap <= sqrt(ddx * ddx + ddy * ddy) && ddx * snx + ddy * sny < 0.0) {
+          const double t = mss__sweep(w, k, xs[2 * i], xs[2 * i + 1], x[2 * i], x[2 * i + 1], gap);
+          if (t >= 0.0) {
+            x[2 * i] = xs[2 * i] + t * ddx;
+            x[2 * i + 1] = xs[2 * i + 1] + t * ddy;
+            d = mss__obstacle_distance(w, k, x[2 * i], x[2 * i + 1], &nx, &ny);
+            by_sweep = true;
+          }
+        }
+      }
+      if (!(d < reach) && !by_sweep) continue;
+      if (d < gap) {
+        x[2 * i] += nx * (gap - d);
+        x[2 * i + 1] += ny * (gap - d);
+      }
+      hits++;
+      *swept += by_sweep;
+      vn = v[2 * i] * nx + v[2 * i + 1] * ny;
+      if (vn < 0.0) {
+        /* gravity's speed toward the surface in h: an approach no faster rests */
+        const double gn = -(gx * nx + gy * ny);
+        const double rest = gn > 0.0 ? room * MSS__CONTACT_REST_KICKS * gn * h : 0.0;
+        const double ee = first && -vn > rest ? e : 0.0;
+        const double dvn = -(1.0 + ee) * vn;
+        double tx, ty;
+        v[2 * i] += nx * dvn;
+        v[2 * i + 1] += ny * dvn;
+        mss__friction_change(v[2 * i], v[2 * i + 1], nx, ny, mu, dvn, &tx, &ty);
+        v[2 * i] += tx;
+        v[2 * i + 1] += ty;
+        if (first) mss__log(w, i, -1 - k, dvn * w->s.mass[i]);
+      } else if (first) {
+        mss__log(w, i, -1 - k, 0.0);
+      }
+    }
+  }
+  return hits;
+}
+
+bool mss__contacts_enforce(mss_world* w, double* x, double* v, const double* xs, double h) {
+  const double g = sqrt(w->s.def.gravity[0] * w->s.def.gravity[0] + w->s.def.gravity[1] * w->s.def.gravity[1]);
+  const double rest = (1.0 + 1e-9) * MSS__CONTACT_REST_KICKS * g * h;
+  const bool pairs = w->s.def.collisions && w->s.n_particles >= 2 && w->grid_slots > 0;
+  int32_t pass;
+  int64_t hits = 0;
+  double worst = 0.0; /* the largest overlap the last pass met */
+  memset(&w->contacts, 0, sizeof w->contacts);
+  w->log_n = 0;
+  w->log_total = 0;
+  const int32_t passes = w->s.def.contact_passes;
+  if (pairs) mss__solve_order(w, x);
+  for (pass = 0; pass < passes; pass++) {
+    const bool first = pass == 0, shock = passes > 1 && pass == passes - 1 && g > 0.0;
+    int64_t touched = 0, swept = 0;
+    if (pairs) {
+      touched = mss__pairs_pass(w, x, v, w->s.def.restitution, rest, first, shock, &worst);
+      if (first) w->contacts.particle_pairs = touched;
+    }
+    if (w->s.n_obstacles > 0) {
+      const int64_t o = mss__obstacles_pass(w, x, v, xs, h, first, &swept);
+      touched += o;
+      if (first) {
+        w->contacts.obstacle_hits = o;
+        w->contacts.swept = swept;
+      }
+    }
+    hits += touched;
+    if (!pairs || touched == 0) worst = 0.0;
+    if (touched > 0) mss__walls_push_out(w, x, v, h);
+    if (touched == 0) break; /* nothing touches: later passes would change nothing */
+  }
+  w->contacts.max_overlap = worst;
+  return hits > 0;
+}
+
+void mss__boundaries_enforce(mss_world* w, double* x, double* v, double h, double vscale) {
+  mss__walls_enforce(w, x, v, h, vscale);
+  if (mss__contacts_active(w)) mss__contacts_enforce(w, x, v, w->wall_xs, h);
+}
+
+double mss__contacts_max_dt(const mss_world* w) {
+  double rmin = INFINITY, v2 = 0.0;
+  int32_t i;
+  if (!mss__contacts_active(w)) return INFINITY;
+  for (i = 0; i < w->s.n_particles; i++) {
+    const double vx = w->s.v[2 * i], vy = w->s.v[2 * i + 1];
+    if (w->s.nailed[i] || !(w->s.radius[i] > 0.0)) continue;
+    rmin = mss__dmin(rmin, w->s.radius[i]);
+    v2 = mss__dmax(v2, vx * vx + vy * vy);
+  }
+  if (!(v2 > 0.0) || rmin == INFINITY) return INFINITY;
+  return rmin / sqrt(v2);
+}
+
+mss_result mss_world_contact_info(const mss_world* w, mss_contact_info* out) {
+  if (!w || !out) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
+  *out = w->contacts;
+  return MSS_OK;
+}
+
+mss_result mss_world_set_contact_log(mss_world* w, int32_t capacity) {
+  int32_t* pairs = NULL;
+  double* impulse = NULL;
+  if (!w) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
+  if (capacity < 0 || capacity > MSS_MAX_CAPACITY) {
+    return mss__refuse(w, MSS_ERR_BAD_VALUE, "contact log capacity %ld: from 0 to %ld", (long)capacity,
+                       (long)MSS_MAX_CAPACITY);
+  }
+  if (capacity > 0) {
+    pairs = malloc(2 * (size_t)capacity * sizeof(int32_t));
+    impulse = malloc((size_t)capacity * sizeof(double));
+    if (!pairs || !impulse) {
+      free(pairs);
+      free(impulse);
+      return mss__refuse(w, MSS_ERR_NO_MEMORY, "a contact log of %ld", (long)capacity);
+    }
+  }
+  free(w->log_pairs);
+  free(w->log_impulse);
+  w->log_pairs = pairs;
+  w->log_impulse = impulse;
+  w->log_cap = capacity;
+  w->log_n = 0;
+  w->log_total = 0;
+  return MSS_OK;
+}
+
+mss_result mss_world_contact_log(const mss_world* w, int32_t* out_n, int64_t* out_total, const int32_t** out_pairs,
+                                 const double** out_impulses) {
+  if (!w || !out_n || !out_pairs || !out_impulses) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
+  *out_n = w->log_n;
+  if (out_total) *out_total = w->log_total;
+  *out_pairs = w->log_pairs;
+  *out_impulses = w->log_impulse;
+  return MSS_OK;
+}

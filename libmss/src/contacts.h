@@ -1,0 +1,43 @@
+/* SPDX-License-Identifier: MIT */
+/* Contacts between particles (contacts.c) and with the static obstacles
+ * (obstacles.c): what the step and the editing calls use. Private; not
+ * installed. */
+#ifndef MSS_CONTACTS_H
+#define MSS_CONTACTS_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include "mss/mss.h"
+
+/* The scene asks for contacts: collisions on with two particles or more,
+ * or an obstacle. A step then keeps each sub-step's start (the sweep reads
+ * it) and never runs in waves. */
+bool mss__contacts_active(const mss_world* w);
+/* The broad phase's grid for the particle capacity, made once, before the
+ * first sub-step that needs it: NO_MEMORY changes nothing. */
+mss_result mss__contacts_prepare(mss_world* w);
+void mss__contacts_free(mss_world* w);
+/* The contact rule after a sub-step of h seconds, once the walls' rule has
+ * run: the particle pairs and the obstacles, contact_passes times, each
+ * pass ending with the walls' clamp, so no particle ends outside the box.
+ * xs: the sub-step's start positions (for the sweep against obstacles).
+ * Returns whether it moved or changed anything. */
+bool mss__contacts_enforce(mss_world* w, double* x, double* v, const double* xs, double h);
+/* The walls' rule (mss__walls_enforce), then the contacts where the scene
+ * has them, with the sub-step's start kept by mss__walls_keep: what every
+ * integrator but semi-implicit Euler calls after its sub-step. */
+void mss__boundaries_enforce(mss_world* w, double* x, double* v, double h, double vscale);
+/* The largest sub-step of mss_world_step_auto that keeps each particle's
+ * displacement below the smallest contact radius at the current speeds
+ * (INFINITY when nothing collides or nothing moves). */
+double mss__contacts_max_dt(const mss_world* w);
+
+/* obstacles.c: the signed distance of p from obstacle k's surface (negative
+ * inside) and the outward unit normal there; the same bits on every CPU
+ * (the box's sine and cosine are the library's own, not libm's). */
+double mss__obstacle_distance(const mss_world* w, int32_t k, double px, double py, double* nx, double* ny);
+/* The obstacle geometry check of the add and set calls (BAD_VALUE, ...),
+ * naming obstacle `index`. */
+mss_result mss__check_obstacle(mss_obstacle_kind kind, const double* g, long index);
+
+#endif
