@@ -31,6 +31,7 @@ pybind11_add_module(_libmss
   src/convert.cpp
   src/world_settings.cpp
   src/world_state.cpp
+  src/world_contacts.cpp
   src/world_particles.cpp
   src/world_remove.cpp
   src/world_step.cpp

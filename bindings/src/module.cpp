@@ -43,6 +43,7 @@ PYBIND11_MODULE(_libmss, m) {
   mss_py::init_errors(m);
   mss_py::init_energy(m);  // before World: the signature of World.energy names it
   mss_py::init_info(m);    // and of World.solver_info, auto_info and history
+  mss_py::init_contact_info(m);
 
   // ---- World ----
   py::class_<mss_py::World> world(m, "World", R"doc(A 2D mass-spring world of fixed capacity (SI units).
@@ -62,5 +63,6 @@ move; each attribute read returns a fresh no-copy numpy view of the first
   mss_py::init_world_observe(world);
   mss_py::init_world_files(m, world);
   mss_py::init_world_history(world);
+  mss_py::init_world_contacts(m, world);
   mss_py::init_rollout(m);
 }

@@ -143,6 +143,8 @@ void init_world_edit(py::class_<World>& world);                   // picks, nail
 void init_world_observe(py::class_<World>& world);                // repr, energy, hash, inside_walls
 void init_world_files(py::module_& m, py::class_<World>& world);  // scene files: save, load
 void init_world_history(py::class_<World>& world);                // the edit history
-void init_rollout(py::module_& m);                                // rollout.cpp: libmss._rollout
+void init_rollout(py::module_& m);
+void init_contact_info(py::module_& m);                          // world_contacts.cpp: ContactInfo
+void init_world_contacts(py::module_& m, py::class_<World>& world); // groups, obstacles, contacts                                // rollout.cpp: libmss._rollout
 
 }  // namespace mss_py

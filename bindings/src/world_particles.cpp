@@ -15,8 +15,9 @@ void init_world_particles(py::class_<World>& world) {
   // -- particles
   world.def(
       "add_particle",
-      [](World& W, Real x, Real y, Real mass, Real radius, bool nailed, Real vx, Real vy) {
+      [](World& W, Real x, Real y, Real mass, Real radius, bool nailed, Real vx, Real vy, Integer group) {
         mss_particle_def p = mss_default_particle_def();
+        p.group = to_int32(group, MSS_ERR_BAD_VALUE, "group");
         p.x = x;
         p.y = y;
         p.vx = vx;
@@ -31,9 +32,11 @@ void init_world_particles(py::class_<World>& world) {
       },
       py::arg("x"), py::arg("y"), py::arg("mass") = mss_default_particle_def().mass,
       py::arg("radius") = mss_default_particle_def().radius, py::arg("nailed") = false,
-      py::arg("vx") = 0.0, py::arg("vy") = 0.0,
-      R"doc(Add one particle at (x, y) m with mass (kg, > 0), wall radius (m, >= 0),
-nailed flag and velocity (vx, vy) m/s; returns its index (mss_world_add_particle).
+      py::arg("vx") = 0.0, py::arg("vy") = 0.0, py::arg("group") = mss_default_particle_def().group,
+      R"doc(Add one particle at (x, y) m with mass (kg, > 0), contact radius (m, >= 0),
+nailed flag, velocity (vx, vy) m/s and collision group (an int32: two
+particles of one nonzero group never collide; 0 collides with all); returns
+its index (mss_world_add_particle).
 Raises BadValueError, CapacityError, StateError (while dragging).)doc");
 
   world.def(

@@ -108,6 +108,30 @@ void init_world_state(py::class_<World>& world) {
                 "(n,) bool view of the nailed flags: no copy, writable. Prefer nail()/unnail(), which also zero "
                 "the velocity.");
 
+  particle_view(world, "groups", [](mss_world* w) { return mss_world_groups(w); }, 1,
+                "(n,) int32 view of the collision groups: no copy, writable. Two particles of one nonzero group "
+                "never collide; 0 (the default) collides with everything.");
+
+  // -- obstacle views (read-only: change obstacles through add_*, set_obstacle, remove_obstacle)
+  world.def_property_readonly(
+      "obstacle_kinds",
+      [](py::object self) {
+        World& W = world_of(self);
+        const auto turn = W.reading("obstacle_kinds");
+        return view(self, mss_world_obstacle_kinds(W.get()), mss_world_obstacle_count(W.get()), 1, false);
+      },
+      "(k,) uint8 read-only view of the obstacles' kinds: OBSTACLE_SEGMENT, OBSTACLE_CIRCLE or OBSTACLE_BOX.");
+  world.def_property_readonly(
+      "obstacle_geometry",
+      [](py::object self) {
+        World& W = world_of(self);
+        const auto turn = W.reading("obstacle_geometry");
+        return view(self, mss_world_obstacle_geometry(W.get()), mss_world_obstacle_count(W.get()),
+                    MSS_OBSTACLE_GEOMETRY, false);
+      },
+      "(k, 5) float64 read-only view of the obstacles' geometry in m (the angle in rad): a segment "
+      "(x0, y0, x1, y1, radius), a circle (x, y, radius, 0, 0), a box (cx, cy, half_width, half_height, angle).");
+
   // -- spring views (read-only)
   spring_view(world, "springs", [](mss_world* w) { return mss_world_spring_ends(w); }, 2,
               "(m, 2) int32 read-only view of the spring ends (particle indices).");

@@ -209,8 +209,8 @@ static void mss__log(mss_world* w, int32_t i, int32_t j, double impulse) {
 }
 
 /* One pair that the grid put side by side, i before j in the solve order.
- * Returns its overlap before the push (0 when it does not touch or does not
- * count; a hair above 0 when it touches without overlap). */
+ * Returns its overlap before the push (0 when it touches without one), or
+ * -1 when it is no contact. */
 static double mss__pair(mss_world* w, double* x, double* v, int32_t i, int32_t j, double e, double rest, bool first,
                         bool shock) {
   const double eps = w->s.def.contact_epsilon;
@@ -220,9 +220,9 @@ static double mss__pair(mss_world* w, double* x, double* v, int32_t i, int32_t j
   const double wj = w->inv_mass[j];
   double wi = w->inv_mass[i], ws = wi + wj;
   double d, nx, ny, overlap, vn;
-  if (!(d2 < reach * reach) || ws == 0.0) return 0.0;
-  if (w->s.group[i] != 0 && w->s.group[i] == w->s.group[j]) return 0.0;
-  if (mss__pairs_has(&w->pairs, i, j)) return 0.0;
+  if (!(d2 < reach * reach) || ws == 0.0) return -1.0;
+  if (w->s.group[i] != 0 && w->s.group[i] == w->s.group[j]) return -1.0;
+  if (mss__pairs_has(&w->pairs, i, j)) return -1.0;
   d = sqrt(d2);
   if (d > 0.0) {
     nx = dx / d;
@@ -270,7 +270,7 @@ static double mss__pair(mss_world* w, double* x, double* v, int32_t i, int32_t j
   } else if (first) {
     mss__log(w, i, j, 0.0);
   }
-  return overlap > 0.0 ? overlap : 1e-300; /* touching counts, with no overlap */
+  return mss__dmax(overlap, 0.0);
 }
 
 /* One pass over every pair the grid finds; returns the pairs that touched,
@@ -300,7 +300,7 @@ static int64_t mss__pairs_pass(mss_world* w, double* x, double* v, double e, dou
           double o;
           if (pos[j] <= r) continue;
           o = mss__pair(w, x, v, i, j, e, rest, first, shock);
-          if (o > 0.0) {
+          if (o >= 0.0) {
             touched++;
             *worst = mss__dmax(*worst, o);
           }
