@@ -37,17 +37,46 @@ point damping c_p      ``linear_damping = c_p / m`` on each body (Box2D's linear
                        applies the force -c_p v).
 walls                  one static body with four boxes just outside the wall
                        lines, thickness ``WALL_THICKNESS``.
-restitution e          ``material.restitution = e`` on particles and walls
-                       (Box2D mixes with max, so the pair gets e) and the world's
-                       ``restitution_threshold = 0`` (else impacts slower than
-                       1 m/s do not bounce).
-tangent velocity kept  ``material.friction = 0`` on particles and walls (libmss
-                       walls are frictionless).
-no particle contacts   collision filter: particles are category ``CAT_PARTICLE``
-                       and collide only with ``CAT_WALL``; walls collide with
-                       particles only.
+restitution e          ``material.restitution = e`` on particles, walls and
+                       obstacles (Box2D mixes with max, so every pair gets e)
+                       and the world's ``restitution_threshold = 0`` (else
+                       impacts slower than 1 m/s do not bounce); with particle
+                       collisions or obstacles ``|g| h`` instead, h the step's
+                       sub-step (``restitution_threshold``; see 9 below).
+friction mu            ``material.friction = mu`` (the world's ``friction``, 0
+                       by default: frictionless walls) on particles, walls and
+                       obstacles; Box2D mixes by sqrt(mu_a mu_b), so every pair
+                       gets mu. Fixed rotation, so a particle slides, never
+                       rolls, as a libmss point does.
+collisions off         collision filter: particles are category
+                       ``CAT_PARTICLE`` and collide only with ``CAT_WALL`` (and
+                       ``CAT_OBSTACLE`` when there are obstacles); walls and
+                       obstacles collide with particles only.
+collisions on          the particles' mask gains ``CAT_PARTICLE``: circles of
+                       the particles' radii collide (``particle_mask``).
+spring-joined pairs    the distance joint's ``collide_connected = False``
+never collide          (pyb2d3's name for b2JointDef's collideConnected): Box2D
+                       filters out contacts between jointed bodies.
+groups (same nonzero   filter ``group_index``: each distinct nonzero libmss
+group never collides)  group a distinct negative Box2D index (Box2D never lets a
+                       negative group collide with itself), 0 stays 0
+                       (``box2d_groups``).
+obstacles              shapes of one static body at the origin, category
+                       ``CAT_OBSTACLE``, colliding with particles only
+                       (``obstacle_shape``):
+  segment, radius 0    a segment shape (a two-sided thin line);
+  segment, radius r    a capsule of radius r between the two end points;
+  circle               a circle shape at its centre;
+  box                  an offset box polygon (b2MakeOffsetBox: half widths,
+                       centre, rotation by the angle, counter-clockwise).
 gravity                the same vector.
 ====================  =========================================================
+
+The contacts (particle collisions, groups, obstacles, friction) are read
+from a libmss.World by ``_contact_spec``, with defaults when the world has
+none of them (no collisions, no groups, no obstacles); ``ContactSpec``
+holds them, and ``Box2DScene(scene, contacts=ContactSpec(...))`` gives a
+Scene contacts without a libmss world.
 
 World settings: sleeping off (a resting libmss particle never freezes);
 ``maximum_linear_speed`` raised from 400 m/s to ``MAX_LINEAR_SPEED`` (libmss
@@ -113,21 +142,52 @@ from, see tests/reference/test_ref_*.py and tests/reference/README.md):
 8. Point damping. Box2D applies it as v / (1 + h c) before the constraint
    solve (a Pade step), libmss as the explicit force -c_p v: equal to first
    order in h.
+9. Particle and obstacle contacts. Everything said of the walls in 4 holds
+   for them: a Box2D contact is a soft constraint (30 Hz, damping ratio 10,
+   push-out capped at 3 m/s) solved with one iteration and one relax pass
+   per sub-step, so overlaps are resolved over a few sub-steps (a resting
+   pile sinks into itself by a fraction of a millimetre per contact layer)
+   where libmss projects every overlapping pair apart to touching after each
+   sub-step; a contact exists only once two shapes are within Box2D's
+   speculative distance (4 linear slops, 2 cm) at the start of the step.
+   Restitution is applied once per step, after the sub-steps, from the
+   normal speed at the step's start, and only when that approach is faster
+   than the world's ``restitution_threshold``. libmss makes an impact
+   inelastic when it is no faster than what gravity gave in one sub-step
+   (g_n h, walls.c); the nearest Box2D setting is a threshold of |g| h for
+   the step's sub-step h: the smallest speed at which both engines still
+   tell a bounce from a rest, set per step in ``Box2DScene.step`` (0 would
+   bounce every resting contact by e times its float32 jitter; Box2D's
+   default 1 m/s would make slow impacts inelastic in Box2D only). Box2D
+   solves a row of contacts together (graph colouring, warm starting), not
+   pair by pair, so a chain of simultaneous impacts (Newton's cradle) shares
+   momentum among the row (see tests/reference/test_ref_box2d_contacts.py
+   for the measured spread). Friction: Box2D's is Coulomb on each contact
+   point's tangent impulse, limited by mu times the normal impulse of that
+   sub-step, as libmss's mu |dv_n|. float32 as in 1. A particle of radius 0
+   is a 5 mm circle (5) and so also touches other particles 5 mm early.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import Optional, Sequence, Tuple
 
 import numpy as np
 
 from ._libmss import World
 
-# Collision categories: particles touch walls only, never each other.
+# Collision categories: particles touch walls and obstacles, and each other
+# only when the world's collisions are on.
 CAT_WALL = 0x0001
 CAT_PARTICLE = 0x0002
+CAT_OBSTACLE = 0x0004
+# libmss's obstacle kinds (libmss.OBSTACLE_SEGMENT, ...; the same numbers,
+# kept here so the translation works before the module has them).
+OBSTACLE_SEGMENT = 0
+OBSTACLE_CIRCLE = 1
+OBSTACLE_BOX = 2
 # Box2D's B2_LINEAR_SLOP (m): the smallest circle and joint length it handles.
 MIN_RADIUS = 0.005
 # Thickness of the static wall boxes (m); thick so nothing tunnels through.
@@ -172,9 +232,12 @@ def make_world(gravity: Sequence[float], **world_settings):
     return world
 
 
-def surface_material(restitution: float):
-    """The material of particles and walls: restitution e, friction 0."""
-    return _b2d().surface_material(restitution=restitution, friction=0.0)
+def surface_material(restitution: float, friction: float = 0.0):
+    """The material of particles, walls and obstacles: restitution e and
+    friction mu (0 by default: frictionless walls). Every shape gets the
+    world's values, and Box2D mixes a pair's restitution by max and its
+    friction by sqrt(mu_a mu_b), so every pair gets e and mu."""
+    return _b2d().surface_material(restitution=float(restitution), friction=float(friction))
 
 
 def body_radius(radius: float) -> float:
@@ -182,16 +245,61 @@ def body_radius(radius: float) -> float:
     return max(float(radius), MIN_RADIUS)
 
 
-def particle_shape(mass: float, radius: float, material):
+def particle_mask(collisions: bool = False, obstacles: bool = False) -> int:
+    """The categories a particle's circle collides with: the walls, the
+    obstacles when there are any, and other particles when the world's
+    collisions are on (a scene without contacts keeps ``CAT_WALL`` alone)."""
+    return CAT_WALL | (CAT_OBSTACLE if obstacles else 0) | (CAT_PARTICLE if collisions else 0)
+
+
+def particle_shape(mass: float, radius: float, material, mask_bits: int = CAT_WALL, group_index: int = 0):
     """(shape definition, circle) of a free particle: a circle of
     ``body_radius(radius)`` whose density gives the body the particle's mass,
-    touching walls only."""
+    touching walls and obstacles (``mask_bits``, see ``particle_mask``), in
+    Box2D collision group ``group_index`` (``box2d_groups``)."""
     b2d = _b2d()
     r = body_radius(radius)
     sd = b2d.shape_def(density=float(mass) / (math.pi * r * r))
     sd.material = material
-    sd.filter = b2d.make_filter(category_bits=CAT_PARTICLE, mask_bits=CAT_WALL)
+    sd.filter = b2d.make_filter(category_bits=CAT_PARTICLE, mask_bits=int(mask_bits), group_index=int(group_index))
     return sd, b2d.circle(radius=r)
+
+
+def box2d_groups(groups) -> np.ndarray:
+    """Box2D group indices for libmss groups: 0 stays 0 (collides with
+    everything), and each distinct nonzero libmss group gets its own negative
+    index (-1, -2, ... in increasing order of the libmss value), since Box2D
+    never lets two shapes of the same negative group collide and always lets
+    two of the same positive group collide. (Negating the libmss value would
+    turn a negative libmss group into an always-collide Box2D one.)"""
+    g = np.asarray(groups, dtype=np.int64).reshape(-1)
+    out = np.zeros(len(g), dtype=np.int64)
+    nonzero = g != 0
+    values = np.unique(g[nonzero])
+    out[nonzero] = -(np.searchsorted(values, g[nonzero]) + 1)
+    if len(values) > 2**31 - 1:  # Box2D's groupIndex is an int
+        raise ValueError("more distinct libmss groups than Box2D group indices")
+    return out
+
+
+def obstacle_shape(kind: int, geometry: Sequence[float]):
+    """The Box2D geometry of one libmss obstacle (in the static body's frame,
+    which is the world's): a segment of radius 0 is a segment shape (a
+    two-sided thin line), of radius r > 0 a capsule; a circle is a circle; a
+    box (cx, cy, half_width, half_height, angle) is an offset box polygon
+    rotated by the angle (b2MakeOffsetBox), counter-clockwise in radians."""
+    b2d = _b2d()
+    a, b, c, d, e = (float(v) for v in geometry)
+    kind = int(kind)
+    if kind == OBSTACLE_SEGMENT:
+        if e > 0.0:
+            return b2d.capsule((a, b), (c, d), e)
+        return b2d.segment((a, b), (c, d))
+    if kind == OBSTACLE_CIRCLE:
+        return b2d.circle(center=(a, b), radius=c)
+    if kind == OBSTACLE_BOX:
+        return b2d.box(c, d, center=(a, b), rotation=e)
+    raise ValueError(f"unknown libmss obstacle kind {kind}")
 
 
 def check_body_mass(body, mass: float) -> None:
@@ -472,26 +580,141 @@ class JointParams:
     m_eff: float
 
 
+def _empty_kinds() -> np.ndarray:
+    return np.zeros(0, dtype=np.int64)
+
+
+def _empty_geometry() -> np.ndarray:
+    return np.zeros((0, 5), dtype=np.float64)
+
+
+@dataclass
+class ContactSpec:
+    """A libmss world's contacts, engine-neutral: what ``_contact_spec`` reads
+    from a world, or what a caller builds by hand (with the ``add_*``
+    methods, which take the arguments of libmss's ``World.add_segment``,
+    ``add_circle`` and ``add_box``) to give a Scene contacts.
+
+    collisions: particles collide with each other. groups: one int per
+    particle (None: all 0); two particles of the same nonzero group never
+    collide. kinds / geometry: the obstacles, as libmss's
+    ``obstacle_kinds`` and ``obstacle_geometry`` (count, 5). friction mu and
+    restitution e: the world's, for every pair and obstacle and for the walls
+    (restitution None: the Scene's)."""
+
+    collisions: bool = False
+    groups: Optional[np.ndarray] = None
+    kinds: np.ndarray = field(default_factory=_empty_kinds)
+    geometry: np.ndarray = field(default_factory=_empty_geometry)
+    friction: float = 0.0
+    restitution: Optional[float] = None
+
+    @property
+    def obstacle_count(self) -> int:
+        return len(self.kinds)
+
+    @property
+    def active(self) -> bool:
+        """Whether any contact beyond the walls can happen."""
+        return bool(self.collisions) or self.obstacle_count > 0
+
+    def _add(self, kind: int, row) -> "ContactSpec":
+        self.kinds = np.append(np.asarray(self.kinds, dtype=np.int64), int(kind))
+        self.geometry = np.vstack([np.asarray(self.geometry, dtype=np.float64).reshape(-1, 5),
+                                   np.asarray(row, dtype=np.float64).reshape(1, 5)])
+        return self
+
+    def add_segment(self, x0: float, y0: float, x1: float, y1: float, radius: float = 0.0) -> "ContactSpec":
+        return self._add(OBSTACLE_SEGMENT, (x0, y0, x1, y1, radius))
+
+    def add_circle(self, x: float, y: float, radius: float) -> "ContactSpec":
+        return self._add(OBSTACLE_CIRCLE, (x, y, radius, 0.0, 0.0))
+
+    def add_box(self, cx: float, cy: float, half_width: float, half_height: float,
+                angle: float = 0.0) -> "ContactSpec":
+        return self._add(OBSTACLE_BOX, (cx, cy, half_width, half_height, angle))
+
+
+def _contact_spec(world) -> ContactSpec:
+    """The contacts of a libmss.World, read with defaults so that a libmss
+    without contacts (no ``collisions``, ``groups`` or obstacles) gives
+    ContactSpec's: no particle collisions, no groups, no obstacles; the
+    world's wall friction and restitution either way."""
+    n = int(world.particle_count)
+    groups = getattr(world, "groups", None)
+    if groups is not None:
+        groups = np.array(groups, dtype=np.int64).reshape(-1)[:n].copy()
+        if not groups.any():
+            groups = None
+    count = int(getattr(world, "obstacle_count", 0) or 0)
+    kinds, geometry = _empty_kinds(), _empty_geometry()
+    if count:
+        kinds = np.array(world.obstacle_kinds, dtype=np.int64).reshape(-1)[:count].copy()
+        geometry = np.array(world.obstacle_geometry, dtype=np.float64).reshape(-1, 5)[:count].copy()
+    return ContactSpec(
+        collisions=bool(getattr(world, "collisions", False)),
+        groups=groups,
+        kinds=kinds,
+        geometry=geometry,
+        friction=float(getattr(world, "friction", 0.0)),
+        restitution=float(world.restitution),
+    )
+
+
+def restitution_threshold(gravity: Sequence[float], h: float) -> float:
+    """Box2D's restitution threshold for sub-step h: |g| h, the speed gravity
+    gives in one sub-step, below which libmss makes an impact inelastic (a
+    rest, walls.c). Box2D compares it with the normal approach speed at the
+    start of its step (the speed restitution reverses), so a contact slower
+    than one sub-step of free fall rests in both."""
+    return math.hypot(float(gravity[0]), float(gravity[1])) * float(h)
+
+
 class Box2DScene:
     """A Scene rebuilt in a pyb2d3 world, stepped like a libmss world.
 
     ``step(dt, substeps)`` is one Box2D step of dt with its own sub-step
     count (``substeps`` defaults to Box2D's 4); positions and velocities come
     back as float64 (n, 2) arrays in particle order.
+
+    ``contacts``: the scene's particle collisions, groups and obstacles
+    (ContactSpec). By default a libmss.World's own (``_contact_spec``), and
+    none for a Scene. With any contact beyond the walls (``contacts.active``)
+    the world's restitution threshold follows each step's sub-step,
+    ``restitution_threshold(gravity, dt / substeps)``, unless the caller
+    passes ``restitution_threshold`` itself; without, it stays 0 (the wall
+    scenes, as before).
     """
 
-    def __init__(self, scene: Scene, substeps: int = BOX2D_SUBSTEPS, **world_settings):
+    def __init__(self, scene: Scene, substeps: int = BOX2D_SUBSTEPS, contacts: Optional[ContactSpec] = None,
+                 **world_settings):
         if isinstance(scene, Scene):
             self.scene = scene.copy()
+            if contacts is None:
+                contacts = ContactSpec()
         else:  # a libmss.World
             self.scene = Scene.from_libmss(scene)
+            if contacts is None:
+                contacts = _contact_spec(scene)
         sc = self.scene
+        self.contacts = contacts
         self.substeps = int(substeps)
         self.world = make_world(sc.gravity, **world_settings)
+        self._auto_threshold = contacts.active and "restitution_threshold" not in world_settings
+        self._threshold_h = None
         self.bodies = []
         self.body_radii = np.empty(sc.n)
         self.body_masses = np.empty(sc.n)
-        material = surface_material(sc.restitution)
+        e = sc.restitution if contacts.restitution is None else float(contacts.restitution)
+        material = surface_material(e, contacts.friction)
+        mask = particle_mask(contacts.collisions, contacts.obstacle_count > 0)
+        if contacts.groups is None:
+            group_index = np.zeros(sc.n, dtype=np.int64)
+        else:
+            if len(contacts.groups) != sc.n:
+                raise ValueError(f"{len(contacts.groups)} groups for {sc.n} particles")
+            group_index = box2d_groups(contacts.groups)
+        self.group_index = group_index
         for i in range(sc.n):
             x, y = (float(c) for c in sc.positions[i])
             if sc.nailed[i]:
@@ -506,7 +729,7 @@ class Box2DScene:
                     enable_sleep=False,
                     linear_damping=sc.point_damping / float(sc.masses[i]),
                 )
-                sd, circle = particle_shape(sc.masses[i], sc.radii[i], material)
+                sd, circle = particle_shape(sc.masses[i], sc.radii[i], material, mask, int(group_index[i]))
                 body.create_shape(sd, circle)
                 self.body_radii[i] = body_radius(sc.radii[i])
                 self.body_masses[i] = body.mass
@@ -526,7 +749,24 @@ class Box2DScene:
 
         if sc.walls is not None:
             self._make_walls(sc.walls, material)
+        self.obstacle_body = None
+        self.obstacle_shapes = []
+        if contacts.obstacle_count:
+            self._make_obstacles(contacts.kinds, contacts.geometry, material)
         self.time = 0.0
+
+    def _make_obstacles(self, kinds, geometry, material) -> None:
+        """Every obstacle a shape of one static body at the origin, touching
+        particles only (category ``CAT_OBSTACLE``)."""
+        b2d = _b2d()
+        body = self.world.create_static_body(position=(0.0, 0.0))
+        sd = b2d.shape_def(density=0.0)
+        sd.material = material
+        sd.filter = b2d.make_filter(category_bits=CAT_OBSTACLE, mask_bits=CAT_PARTICLE)
+        geometry = np.asarray(geometry, dtype=np.float64).reshape(-1, 5)
+        for kind, row in zip(np.asarray(kinds).tolist(), geometry.tolist()):
+            self.obstacle_shapes.append(body.create_shape(sd, obstacle_shape(kind, row)))
+        self.obstacle_body = body
 
     def _make_walls(self, walls: Walls, material) -> None:
         xmin, ymin, xmax, ymax = walls
@@ -551,7 +791,13 @@ class Box2DScene:
     # ---- the libmss-like surface --------------------------------------------
 
     def step(self, dt: float, substeps: Optional[int] = None) -> None:
-        self.world.step(float(dt), int(self.substeps if substeps is None else substeps))
+        k = int(self.substeps if substeps is None else substeps)
+        if self._auto_threshold:
+            h = float(dt) / k
+            if h != self._threshold_h:
+                self.world.restitution_threshold = restitution_threshold(self.scene.gravity, h)
+                self._threshold_h = h
+        self.world.step(float(dt), k)
         self.time += dt
 
     @property
