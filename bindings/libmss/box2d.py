@@ -144,25 +144,39 @@ from, see tests/reference/test_ref_*.py and tests/reference/README.md):
    order in h.
 9. Particle and obstacle contacts. Everything said of the walls in 4 holds
    for them: a Box2D contact is a soft constraint (30 Hz, damping ratio 10,
-   push-out capped at 3 m/s) solved with one iteration and one relax pass
-   per sub-step, so overlaps are resolved over a few sub-steps (a resting
-   pile sinks into itself by a fraction of a millimetre per contact layer)
-   where libmss projects every overlapping pair apart to touching after each
-   sub-step; a contact exists only once two shapes are within Box2D's
-   speculative distance (4 linear slops, 2 cm) at the start of the step.
+   push-out capped at 3 m/s; a contact with a static shape at twice the
+   hertz) solved with one iteration and one relax pass per sub-step, so
+   overlaps are resolved over a few sub-steps, where libmss projects every
+   overlapping pair apart to touching after each sub-step. The contact
+   hertz is clamped to 1 / (8 h) (30 Hz at h = 1/240 s: in pyb2d3 0.11.1
+   ``set_contact_tuning(60, ...)`` at h = 1/240 s changes no bit), so at
+   libmss's sub-step Box2D cannot be made stiffer, and a resting pile sinks
+   into itself, each contact by its load over m_eff (2 pi 30 Hz)^2: measured,
+   a pile of 300 discs (7 layers) rests 3.7 mm lower on average than a
+   hexagonal packing, its deepest overlap 4.4 mm; 1000 discs (20 layers)
+   6 cm lower, overlaps up to 13 mm (pymunk's pile of 1000, in
+   bench/contact_peers.py, rests 4 mm below the packing). A contact exists
+   only once two shapes are within Box2D's speculative distance (4 linear
+   slops, 2 cm) at the start of the step, so a scene of fast impacts needs
+   Box2D steps of |v| dt < 2 cm (the reference pile takes steps of one
+   sub-step each).
    Restitution is applied once per step, after the sub-steps, from the
    normal speed at the step's start, and only when that approach is faster
    than the world's ``restitution_threshold``. libmss makes an impact
    inelastic when it is no faster than what gravity gave in one sub-step
    (g_n h, walls.c); the nearest Box2D setting is a threshold of |g| h for
    the step's sub-step h: the smallest speed at which both engines still
-   tell a bounce from a rest, set per step in ``Box2DScene.step`` (0 would
-   bounce every resting contact by e times its float32 jitter; Box2D's
-   default 1 m/s would make slow impacts inelastic in Box2D only). Box2D
-   solves a row of contacts together (graph colouring, warm starting), not
-   pair by pair, so a chain of simultaneous impacts (Newton's cradle) shares
-   momentum among the row (see tests/reference/test_ref_box2d_contacts.py
-   for the measured spread). Friction: Box2D's is Coulomb on each contact
+   tell a bounce from a rest, set per step in ``Box2DScene.step``. Measured
+   on the 300-disc pile: threshold |g| h = 0.041 m/s, at rest (RMS speed
+   under 1 cm/s) after 0.78 s; threshold 0, 1.92 s (resting contacts keep
+   bouncing their small approach speeds); Box2D's default 1 m/s, 1.12 s
+   with slow impacts inelastic in Box2D only. Because restitution needs an
+   approach at the step's start, a contact that was at rest then (a row of
+   touching discs) takes its impulse inelastically: Newton's cradle with
+   touching discs sends the last one off at about half the striker's speed
+   in Box2D, and exactly when the gaps exceed v dt / 2, each impact then
+   alone in its step (tests/reference/test_ref_box2d_contacts.py).
+   Friction: Box2D's is Coulomb on each contact
    point's tangent impulse, limited by mu times the normal impulse of that
    sub-step, as libmss's mu |dv_n|. float32 as in 1. A particle of radius 0
    is a 5 mm circle (5) and so also touches other particles 5 mm early.
@@ -659,6 +673,25 @@ def _contact_spec(world) -> ContactSpec:
         friction=float(getattr(world, "friction", 0.0)),
         restitution=float(world.restitution),
     )
+
+
+def pile_positions(n: int, walls: Walls, radius: float, seed: int = 0) -> np.ndarray:
+    """The contact pile's starting positions (tests/reference/test_ref_box2d_contacts.py
+    and bench/contact_peers.py drop the same pile): n discs on a square grid of
+    pitch 2.5 r from the floor of ``walls`` up, row by row from the left, each
+    x jittered by up to 0.2 r (seeded) so the pile does not stack in columns.
+    In the course's 2 x 2 m box with r = 0.02 m: 39 a row, so 300 discs fill
+    7.7 rows (centres up to 0.40 m above the floor), 1000 fill 25.6 (1.3 m)."""
+    xmin, ymin, xmax, _ = (float(v) for v in walls)
+    pitch = 2.5 * float(radius)
+    cols = int((xmax - xmin - 2.0 * radius) // pitch)
+    if cols < 1:
+        raise ValueError("the walls are narrower than one disc")
+    i = np.arange(n)
+    jitter = np.random.default_rng(seed).uniform(-0.2 * radius, 0.2 * radius, n)
+    x = xmin + radius + 0.5 * pitch + (i % cols) * pitch + jitter
+    y = ymin + radius + 0.5 * pitch + (i // cols) * pitch
+    return np.column_stack([x, y])
 
 
 def restitution_threshold(gravity: Sequence[float], h: float) -> float:

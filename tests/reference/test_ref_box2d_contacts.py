@@ -33,6 +33,7 @@ from libmss.box2d import (
     Scene,
     _contact_spec,
     box2d_groups,
+    pile_positions,
     restitution_threshold,
 )
 
@@ -377,22 +378,6 @@ def test_libmss_slide_down_a_segment():
 PILE_N = 300
 PILE_SECONDS = 4.0
 PILE_REST_SPEED = 0.01  # m/s: at rest once the RMS speed stays below 1 cm/s
-PILE_PITCH = 2.5 * RADIUS
-
-
-def pile_positions(n: int, walls=WALLS, radius: float = RADIUS, seed: int = 0) -> np.ndarray:
-    """n discs on a square grid of pitch 2.5 r from the floor up, filled row
-    by row from the left, each x jittered by up to 0.2 r (seeded), so the
-    pile does not stack in columns. 300 discs: 39 a row, 7.7 rows, centres
-    up to 0.40 m above the floor (impacts under 2.8 m/s)."""
-    xmin, ymin, xmax, _ = walls
-    pitch = 2.5 * radius
-    cols = int((xmax - xmin - 2 * radius) // pitch)
-    i = np.arange(n)
-    jitter = np.random.default_rng(seed).uniform(-0.2 * radius, 0.2 * radius, n)
-    x = xmin + radius + pitch / 2 + (i % cols) * pitch + jitter
-    y = ymin + radius + pitch / 2 + (i // cols) * pitch
-    return np.column_stack([x, y])
 
 
 def hex_pile_mean_height(n: int, width: float, radius: float) -> float:
@@ -426,7 +411,7 @@ def box2d_pile(n: int = PILE_N) -> dict:
     restitution every h, so every impact (under 2.8 m/s, 1.2 cm per step)
     starts within Box2D's 2 cm speculative distance. (A 60 Hz Box2D step
     moves a falling disc 5 cm: contacts would start deep.)"""
-    sc = Scene.build(pile_positions(n), [], masses=MASS, radii=RADIUS, gravity=GRAVITY, walls=WALLS,
+    sc = Scene.build(pile_positions(n, WALLS, RADIUS), [], masses=MASS, radii=RADIUS, gravity=GRAVITY, walls=WALLS,
                      restitution=RESTITUTION)
     b = Box2DScene(sc, substeps=1, contacts=ContactSpec(collisions=True))
     h = FRAME_DT / SUBSTEPS
@@ -445,7 +430,8 @@ def box2d_pile(n: int = PILE_N) -> dict:
 
 def test_box2d_pile_settles():
     """300 discs (the course's particle, e = 0.75, frictionless) dropped from
-    a loose grid into the 2 x 2 m box settle into a layered pile. Expected:
+    a loose grid (libmss.box2d.pile_positions: 7.7 rows of 39, centres up to
+    0.40 m above the floor) into the 2 x 2 m box settle into a layered pile. Expected:
     a hexagonal packing of 50 and 49 discs a row has a mean centre height of
     0.1076 m (hex_pile_mean_height); Box2D, measured 0.104 m: its soft
     contacts overlap (the deepest measured 4.4 mm, at the bottom) and the pile
@@ -479,7 +465,7 @@ def test_libmss_pile_against_box2d():
     small residue may remain)."""
     ref = box2d_pile()
     w = libmss_world(PILE_N, gravity=GRAVITY, walls=WALLS, restitution=RESTITUTION, collisions=True)
-    w.add_particles(pile_positions(PILE_N), mass=MASS, radius=RADIUS)
+    w.add_particles(pile_positions(PILE_N, WALLS, RADIUS), mass=MASS, radius=RADIUS)
     rms = []
     for _ in range(frames(PILE_SECONDS)):
         w.step(FRAME_DT, SUBSTEPS)
