@@ -131,8 +131,8 @@ from, see tests/reference/test_ref_*.py and tests/reference/README.md):
 5. Zero radius. A libmss particle of radius 0 still touches the walls (at
    distance contact_epsilon). Box2D needs a circle to have a contact, so it
    gets radius ``MIN_RADIUS`` (Box2D's linear slop, 5 mm) and rests that far
-   from a wall; its density still gives the particle's mass. Only wall
-   contact is affected (particles never touch each other).
+   from a wall; its density still gives the particle's mass. With particle
+   collisions on it also touches other particles 5 mm early (9).
 6. Rest length 0. Box2D clamps a distance joint's length to at least its
    linear slop (5 mm), so a libmss spring of rest length 0 (the drag spring)
    becomes a 5 mm spring.

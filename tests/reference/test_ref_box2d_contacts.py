@@ -221,7 +221,7 @@ def test_box2d_cradle_with_gaps():
     each impact is an equal-mass elastic collision, which swaps the two
     velocities (momentum and energy conservation), so the last disc leaves at
     v and the other four stand still. Box2D does this exactly, to float32:
-    measured |v_last / v - 1| = 0 and |v_i| / v <= 1.2e-7; tolerance 1e-6
+    measured |v_last / v - 1| = 6e-8 and |v_i| / v <= 1.2e-7; tolerance 1e-6
     (float32 ulps at v over the four impacts)."""
     v = box2d_cradle(CRADLE_GAP)
     print("Box2D cradle, gaps v dt: v / v0 =", v[:, 0] / CRADLE_V)
@@ -477,7 +477,7 @@ def test_libmss_pile_against_box2d():
           f"Box2D {ref['mean']:.4f}, {ref['max']:.4f}, {ref['rest']:.3f}")
     assert r["mean"] == pytest.approx(ref["mean"], abs=0.01)
     assert r["max"] == pytest.approx(ref["max"], abs=math.sqrt(3.0) * RADIUS)
-    assert 0.5 * ref["rest"] <= r["rest"] <= 2.0 * max(ref["rest"], 1.0)
+    assert 0.5 * ref["rest"] <= r["rest"] <= 2.0 * ref["rest"]
     d = np.hypot(p[:, None, 0] - p[None, :, 0], p[:, None, 1] - p[None, :, 1]) + np.eye(PILE_N)
     assert 2 * RADIUS - d.min() <= 0.01 * RADIUS
 
