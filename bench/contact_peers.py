@@ -184,7 +184,7 @@ class LibmssPile:
 
     def __init__(self, n: int, substeps: int = SUBSTEPS):
         if not hasattr(libmss.World, "add_segment"):
-            raise Unavailable("libmss has no contacts yet (World.add_segment, collisions=)")
+            raise Unavailable("libmss has no contacts yet: World has no add_segment")
         self.world = libmss.World(n, collisions=True, walls=WALLS, gravity=GRAVITY, restitution=RESTITUTION,
                                   friction=FRICTION)
         self.world.add_particles(pile(n), mass=MASS, radius=RADIUS)
