@@ -33,9 +33,11 @@
 #include <string.h>
 #include "world_internal.h"
 
-/* The approach speeds below MSS__CONTACT_REST_KICKS |g| h rest (see above):
- * a particle on a support that itself rests is kicked toward it by g h per
- * sub-step, and the support's own rest can add another g h. */
+/* The approach speeds below MSS__CONTACT_REST_KICKS times the sub-step's
+ * own kick toward the contact rest (see above): the kick is |g| h, or the
+ * velocity change its forces (springs, a drag) made toward the contact when
+ * larger; a particle on a support that itself rests is kicked toward it
+ * once per sub-step, and the support's own rest can add another kick. */
 #define MSS__CONTACT_REST_KICKS 2.0
 /* Conservative advancement of the sweep: at most this many steps, and a
  * touch is within this share of the particle's contact gap. */
@@ -50,6 +52,10 @@ mss_result mss__contacts_prepare(mss_world* w) {
   int32_t slots = 64;
   int32_t *start, *order, *slot, *rank;
   const size_t rows = (size_t)w->s.particle_rows;
+  if (!w->contact_v) {
+    w->contact_v = malloc(2 * rows * sizeof(double));
+    if (!w->contact_v) return mss__refuse(w, MSS_ERR_NO_MEMORY, "the contacts' velocities of %ld particles", (long)rows);
+  }
   if (w->grid_slots > 0 || !(w->s.def.collisions)) return MSS_OK;
   while (slots < 2 * w->s.particle_rows && slots < (1 << 30)) slots *= 2;
   start = malloc(((size_t)slots + 1) * sizeof(int32_t));
@@ -77,10 +83,12 @@ void mss__contacts_free(mss_world* w) {
   free(w->grid_order);
   free(w->grid_slot);
   free(w->grid_rank);
+  free(w->contact_v);
   free(w->log_pairs);
   free(w->log_impulse);
   w->grid_start = w->grid_order = w->grid_slot = w->grid_rank = w->grid_pos = NULL;
   w->grid_slots = 0;
+  w->contact_v = NULL;
   w->log_pairs = NULL;
   w->log_impulse = NULL;
   w->log_cap = 0;
@@ -198,6 +206,22 @@ static void mss__friction_change(double rx, double ry, double nx, double ny, dou
   }
 }
 
+/* The share of a sub-step's velocity change its integrator's position
+ * update saw: a friction impulse dv at the contact moves the position by
+ * that share times dv h too, as if the friction had acted within the
+ * sub-step (without it a slide runs ahead by mu g_n h^2 per sub-step).
+ * Semi-implicit and implicit Euler move x with the new velocity, Verlet and
+ * RK4 with half the change (x gains h^2 a / 2), explicit Euler with the old. */
+static double mss__position_share(const mss_world* w) {
+  switch (w->s.def.integrator) {
+    case MSS_SEMI_IMPLICIT:
+    case MSS_IMPLICIT: return 1.0;
+    case MSS_VERLET:
+    case MSS_RK4: return 0.5;
+    default: return 0.0;
+  }
+}
+
 static void mss__log(mss_world* w, int32_t i, int32_t j, double impulse) {
   if (w->log_n < w->log_cap) {
     w->log_pairs[2 * w->log_n] = i;
@@ -211,8 +235,8 @@ static void mss__log(mss_world* w, int32_t i, int32_t j, double impulse) {
 /* One pair that the grid put side by side, i before j in the solve order.
  * Returns its overlap before the push (0 when it touches without one), or
  * -1 when it is no contact. */
-static double mss__pair(mss_world* w, double* x, double* v, int32_t i, int32_t j, double e, double rest, bool first,
-                        bool shock) {
+static double mss__pair(mss_world* w, double* x, double* v, int32_t i, int32_t j, double e, double rest, double h,
+                        bool first, bool shock) {
   const double eps = w->s.def.contact_epsilon;
   const double R = w->s.radius[i] + w->s.radius[j], reach = R + 2.0 * eps;
   const double dx = x[2 * j] - x[2 * i], dy = x[2 * j + 1] - x[2 * i + 1];
@@ -249,7 +273,13 @@ static double mss__pair(mss_world* w, double* x, double* v, int32_t i, int32_t j
   }
   vn = (v[2 * j] - v[2 * i]) * nx + (v[2 * j + 1] - v[2 * i + 1]) * ny;
   if (vn < 0.0) {
-    const double ee = first && -vn > rest ? e : 0.0;
+    /* what the sub-step's own forces gave the pair toward each other: an
+     * approach no faster (than the larger of that and gravity's) rests */
+    const double* vs = w->wall_vs;
+    const double* vc = w->contact_v;
+    const double kick = -((vc[2 * j] - vs[2 * j] - (vc[2 * i] - vs[2 * i])) * nx +
+                          (vc[2 * j + 1] - vs[2 * j + 1] - (vc[2 * i + 1] - vs[2 * i + 1])) * ny);
+    const double ee = first && -vn > mss__dmax(rest, (1.0 + 1e-9) * MSS__CONTACT_REST_KICKS * kick) ? e : 0.0;
     const double dvn = -(1.0 + ee) * vn; /* the change of the relative normal speed */
     double rx, ry, tx, ty;
     const double J = dvn / ws;
@@ -261,10 +291,15 @@ static double mss__pair(mss_world* w, double* x, double* v, int32_t i, int32_t j
     ry = v[2 * j + 1] - v[2 * i + 1];
     mss__friction_change(rx, ry, nx, ny, w->s.def.friction, dvn, &tx, &ty);
     if (tx != 0.0 || ty != 0.0) {
+      const double sh = mss__position_share(w) * h;
       v[2 * i] -= tx * (wi / ws);
       v[2 * i + 1] -= ty * (wi / ws);
       v[2 * j] += tx * (wj / ws);
       v[2 * j + 1] += ty * (wj / ws);
+      x[2 * i] -= sh * (tx * (wi / ws));
+      x[2 * i + 1] -= sh * (ty * (wi / ws));
+      x[2 * j] += sh * (tx * (wj / ws));
+      x[2 * j + 1] += sh * (ty * (wj / ws));
     }
     if (first) mss__log(w, i, j, J);
   } else if (first) {
@@ -275,8 +310,8 @@ static double mss__pair(mss_world* w, double* x, double* v, int32_t i, int32_t j
 
 /* One pass over every pair the grid finds; returns the pairs that touched,
  * and the largest overlap met into *worst. */
-static int64_t mss__pairs_pass(mss_world* w, double* x, double* v, double e, double rest, bool first, bool shock,
-                               double* worst) {
+static int64_t mss__pairs_pass(mss_world* w, double* x, double* v, double e, double rest, double h, bool first,
+                               bool shock, double* worst) {
   const int32_t n = w->s.n_particles;
   const int32_t* pos = w->grid_pos;
   mss__grid g;
@@ -299,7 +334,7 @@ static int64_t mss__pairs_pass(mss_world* w, double* x, double* v, double e, dou
           const int32_t j = w->grid_order[k];
           double o;
           if (pos[j] <= r) continue;
-          o = mss__pair(w, x, v, i, j, e, rest, first, shock);
+          o = mss__pair(w, x, v, i, j, e, rest, h, first, shock);
           if (o >= 0.0) {
             touched++;
             *worst = mss__dmax(*worst, o);
@@ -333,6 +368,7 @@ static int64_t mss__obstacles_pass(mss_world* w, double* x, double* v, const dou
   const int32_t n = w->s.n_particles, m = w->s.n_obstacles;
   const double e = w->s.def.restitution, eps = w->s.def.contact_epsilon, mu = w->s.def.friction;
   const double gx = w->s.def.gravity[0], gy = w->s.def.gravity[1], room = 1.0 + 1e-9;
+  const double share = mss__position_share(w) * h;
   int64_t hits = 0;
   int32_t i, k;
   for (i = 0; i < n; i++) {
@@ -365,9 +401,13 @@ static int64_t mss__obstacles_pass(mss_world* w, double* x, double* v, const dou
       *swept += by_sweep;
       vn = v[2 * i] * nx + v[2 * i + 1] * ny;
       if (vn < 0.0) {
-        /* gravity's speed toward the surface in h: an approach no faster rests */
+        /* the speed toward the surface that gravity, or all the sub-step's
+         * forces (the velocity change since its start), gave in h: an
+         * approach no faster rests */
         const double gn = -(gx * nx + gy * ny);
-        const double rest = gn > 0.0 ? room * MSS__CONTACT_REST_KICKS * gn * h : 0.0;
+        const double kick = -((w->contact_v[2 * i] - w->wall_vs[2 * i]) * nx +
+                              (w->contact_v[2 * i + 1] - w->wall_vs[2 * i + 1]) * ny);
+        const double rest = room * MSS__CONTACT_REST_KICKS * mss__dmax(mss__dmax(gn * h, kick), 0.0);
         const double ee = first && -vn > rest ? e : 0.0;
         const double dvn = -(1.0 + ee) * vn;
         double tx, ty;
@@ -376,6 +416,8 @@ static int64_t mss__obstacles_pass(mss_world* w, double* x, double* v, const dou
         mss__friction_change(v[2 * i], v[2 * i + 1], nx, ny, mu, dvn, &tx, &ty);
         v[2 * i] += tx;
         v[2 * i + 1] += ty;
+        x[2 * i] += share * tx;
+        x[2 * i + 1] += share * ty;
         if (first) mss__log(w, i, -1 - k, dvn * w->s.mass[i]);
       } else if (first) {
         mss__log(w, i, -1 - k, 0.0);
@@ -393,28 +435,33 @@ bool mss__contacts_enforce(mss_world* w, double* x, double* v, const double* xs,
   int64_t hits = 0;
   double worst = 0.0; /* the largest overlap the last pass met */
   memset(&w->contacts, 0, sizeof w->contacts);
+  /* the velocities the sub-step's forces and the walls left: with the
+   * sub-step's start, its kick toward each contact */
+  memcpy(w->contact_v, v, 2 * (size_t)w->s.n_particles * sizeof(double));
   w->log_n = 0;
   w->log_total = 0;
   const int32_t passes = w->s.def.contact_passes;
   if (pairs) mss__solve_order(w, x);
   for (pass = 0; pass < passes; pass++) {
     const bool first = pass == 0, shock = passes > 1 && pass == passes - 1 && g > 0.0;
-    int64_t touched = 0, swept = 0;
+    int64_t touched = 0, swept = 0, o = 0;
+    /* the supports first in the shock pass: the walls and obstacles hold the
+     * bottom of each stack before the pairs carry it up */
+    if (shock) mss__walls_hold(w, x, v, h);
+    if (shock && w->s.n_obstacles > 0) o = mss__obstacles_pass(w, x, v, xs, h, first, &swept);
     if (pairs) {
-      touched = mss__pairs_pass(w, x, v, w->s.def.restitution, rest, first, shock, &worst);
+      touched = mss__pairs_pass(w, x, v, w->s.def.restitution, rest, h, first, shock, &worst);
       if (first) w->contacts.particle_pairs = touched;
     }
-    if (w->s.n_obstacles > 0) {
-      const int64_t o = mss__obstacles_pass(w, x, v, xs, h, first, &swept);
-      touched += o;
-      if (first) {
-        w->contacts.obstacle_hits = o;
-        w->contacts.swept = swept;
-      }
+    if (!shock && w->s.n_obstacles > 0) o = mss__obstacles_pass(w, x, v, xs, h, first, &swept);
+    if (first) {
+      w->contacts.obstacle_hits = o;
+      w->contacts.swept = swept;
     }
+    touched += o;
     hits += touched;
     if (!pairs || touched == 0) worst = 0.0;
-    if (touched > 0) mss__walls_push_out(w, x, v, h);
+    if (touched > 0) mss__walls_hold(w, x, v, h);
     if (touched == 0) break; /* nothing touches: later passes would change nothing */
   }
   w->contacts.max_overlap = worst;

@@ -61,10 +61,11 @@ bool mss__walls_untouched(const mss_world* w, double lox, double loy, double hix
   return !w->s.def.has_walls || (lox >= 0.0 && loy >= 0.0 && hix >= 0.0 && hiy >= 0.0);
 }
 
-void mss__walls_push_out(const mss_world* w, double* x, double* v, double h) {
+/* The clamp rule with restitution e. */
+static void mss__push_out(const mss_world* w, double* x, double* v, double h, double e) {
   const int32_t n = w->s.n_particles;
   const mss_walls b = w->s.def.walls;
-  const double e = w->s.def.restitution, eps = w->s.def.contact_epsilon, mu = w->s.def.friction;
+  const double eps = w->s.def.contact_epsilon, mu = w->s.def.friction;
   /* the speed gravity gives toward each wall in h, with a hair of room for
    * the rounding of h f / m */
   const double gx = w->s.def.gravity[0], gy = w->s.def.gravity[1], room = 1.0 + 1e-9;
@@ -93,6 +94,12 @@ void mss__walls_push_out(const mss_world* w, double* x, double* v, double h) {
     }
   }
 }
+
+void mss__walls_push_out(const mss_world* w, double* x, double* v, double h) {
+  mss__push_out(w, x, v, h, w->s.def.restitution);
+}
+
+void mss__walls_hold(const mss_world* w, double* x, double* v, double h) { mss__push_out(w, x, v, h, 0.0); }
 
 /* ---- exact contact (MSS_WALL_EXACT) ----------------------------------------
  *

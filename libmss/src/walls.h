@@ -28,6 +28,11 @@ void mss__walls_keep(mss_world* w);
  * exact), or there are no walls; push_out is the rule for every particle. */
 bool mss__walls_untouched(const mss_world* w, double lox, double loy, double hix, double hiy);
 void mss__walls_push_out(const mss_world* w, double* x, double* v, double h);
+/* push_out with no restitution: what the contacts' passes end with. A
+ * particle the pairs pushed into a wall is a support giving way, not an
+ * impact (the wall rule already ran on the sub-step's own motion), so the
+ * wall takes out its normal speed and nothing bounces. */
+void mss__walls_hold(const mss_world* w, double* x, double* v, double h);
 /* A particle resting on a wall line after a kick of h seconds that gravity
  * alone turned into the wall (its normal speed no more than g_n h) is held
  * there: that speed becomes 0, as the wall's normal force would make it.

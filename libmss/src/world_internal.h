@@ -55,6 +55,7 @@ struct mss_world {
   int32_t* grid_rank;    /* 2 particle_rows: the solve order, then (grid_pos) each particle's place in it */
   int32_t* grid_pos;
   int32_t grid_slots;    /* a power of two, 0 before the first */
+  double* contact_v;     /* 2 particle_rows: the velocities as the contacts of a sub-step began */
   mss_contact_info contacts;
   int32_t log_cap;
   int32_t log_n;
