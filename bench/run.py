@@ -1250,6 +1250,10 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
         import rollouts
 
         rollouts.write_section(w, res["rollouts"])
+    if "contacts" in res:
+        import contacts
+
+        contacts.write_section(w, res["contacts"])
     out.mkdir(parents=True, exist_ok=True)
     path = out / "benchmarks.md"
     path.write_text("\n".join(L) + "\n")
@@ -1266,11 +1270,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument("--raw", help="also write every measurement as JSON here")
     ap.add_argument("--baseline-bin", metavar="DIR",
                     help="an older build's mss-bench-grid directory: timed in the same rounds, new / old reported")
-    ap.add_argument("--only", choices=["rollouts"],
+    ap.add_argument("--only", choices=["rollouts", "contacts"],
                     help="run this section alone and put it into OUT/benchmarks.md (the rest of the file kept)")
     args = ap.parse_args(argv)
-    if args.only == "rollouts":
-        return only_rollouts(Path(args.out), args.quick, args.runs, args.raw)
+    if args.only:
+        return only_section(args.only, Path(args.out), args.quick, args.runs, args.raw)
     import accuracy
 
     bindir = find_bin(args.bin)
@@ -1316,6 +1320,10 @@ def main(argv: Optional[List[str]] = None) -> int:
                          "implicit": guarantees.implicit_solves(1 if quick else 3)}
     progress("rollouts: many worlds at once")
     res["rollouts"] = rollouts.measure(quick, progress, args.runs)
+    import contacts
+
+    progress("contacts: the cost of contact, the broad phase, the pile against the peers")
+    res["contacts"] = contacts.measure(quick, progress, args.runs)
     res["goals"] = goals(res)
     res["elapsed_s"] = time.perf_counter() - START
     res["load_end"] = os.getloadavg()[0] if hasattr(os, "getloadavg") else 0.0
@@ -1329,24 +1337,27 @@ def main(argv: Optional[List[str]] = None) -> int:
     return 0
 
 
-def only_rollouts(out: Path, quick: bool, runs: Optional[int], raw: Optional[str]) -> int:
-    """Section 8 alone: measured, then written into out/benchmarks.md in place of the
-    section 8 there (or after its last section, or into a new file), the rest of the file
-    as it was; the section says that it comes from a run of its own."""
+def only_section(name: str, out: Path, quick: bool, runs: Optional[int], raw: Optional[str]) -> int:
+    """One section alone (8, rollouts; 9, contacts): measured, then written into
+    out/benchmarks.md in place of that section there (or after its last section, or into a
+    new file), the rest of the file as it was; the section says that it comes from a run of
+    its own."""
+    import contacts
     import rollouts
 
+    module = {"rollouts": rollouts, "contacts": contacts}[name]
     m = machine_info()
-    progress(f"rollouts alone{' (--quick)' if quick else ''}: libmss {m['libmss']} at {m['commit']}")
-    res = rollouts.measure(quick, progress, runs)
+    progress(f"{name} alone{' (--quick)' if quick else ''}: libmss {m['libmss']} at {m['commit']}")
+    res = module.measure(quick, progress, runs)
     lines: List[str] = []
-    rollouts.write_section(lines.append, res)
-    lines[1:1] = ["", f"*Measured in a run of its own* (`bench/run.py --only rollouts`{' --quick' if quick else ''}, "
+    module.write_section(lines.append, res)
+    lines[1:1] = ["", f"*Measured in a run of its own* (`bench/run.py --only {name}`{' --quick' if quick else ''}, "
                   f"{m['date']}, libmss {m['libmss']} at {m['commit']}, on {m['cpu']}, {m['cores']} cores), not in "
                   "the run of the sections before it; the Goals table at the top does not list its goals, the table "
                   "at its end does."]
     path = out / "benchmarks.md"
     old = path.read_text().splitlines() if path.exists() else ["# Benchmarks", ""]
-    start = next((i for i, line in enumerate(old) if line.startswith(rollouts.HEADING)), None)
+    start = next((i for i, line in enumerate(old) if line.startswith(module.HEADING)), None)
     if start is None:
         new = old + ([""] if old and old[-1] else []) + lines
     else:
@@ -1355,8 +1366,8 @@ def only_rollouts(out: Path, quick: bool, runs: Optional[int], raw: Optional[str
     out.mkdir(parents=True, exist_ok=True)
     path.write_text("\n".join(new).rstrip("\n") + "\n")
     if raw:
-        Path(raw).write_text(json.dumps({"machine": m, "rollouts": res}, indent=1, default=str))
-    progress(f"wrote section 8 into {path}")
+        Path(raw).write_text(json.dumps({"machine": m, name: res}, indent=1, default=str))
+    progress(f"wrote {module.HEADING[3:]} into {path}")
     for gl in res["goals"]:
         print(f"goal: {gl['goal']}: target {gl['target']}, measured {gl['measured']}: "
               f"{goal_verdict(gl, 'met', 'NOT met')}", file=sys.stderr)

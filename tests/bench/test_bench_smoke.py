@@ -229,3 +229,26 @@ def test_rollouts_alone_replaces_only_its_section(tmp_path):
     assert md.count("## 8. Rollouts") == 1 and "\nold\n" not in md
     assert "*Measured in a run of its own*" in md
     check_rollouts_section(md)
+
+
+def check_contacts_section(md: str) -> None:
+    """Section 9 (bench/contacts.py): the cloth's two rows with a time and a ratio (1.00x for no
+    contact), a broad-phase row per size, the pile table with a row per N, and the goals saying
+    yes or no."""
+    assert "## 9. Contacts" in md
+    part = md.split("## 9. Contacts", 1)[1]
+    cloth = table_rows(part, "| cloth | ms per frame | ratio |")
+    assert [r[0] for r in cloth] == ["no contact", "self-contact and the circle"], cloth
+    assert cloth[0][2] == "1.00x" and all(float(r[1].split()[0]) > 0 for r in cloth), cloth
+    scaling = table_rows(part, "| N | ns per particle-sub-step |")
+    assert scaling and all(int(r[0]) > 0 and float(r[1].split()[0]) > 0 for r in scaling), scaling
+    ratios = table_rows(part, "| N | Box2D / libmss | pymunk / libmss |")
+    assert ratios and all(re.fullmatch(r"n/a|[0-9.]+x", c) for r in ratios for c in r[1:]), ratios
+    goals = table_rows(part, "| goal | target | measured | met |")
+    assert len(goals) >= 2 and all(g[3] in ("yes", "no") for g in goals), goals
+
+
+def test_contacts_section(quick_run):
+    out, _ = quick_run
+    check_contacts_section((out / "benchmarks.md").read_text())
+    assert "contacts" in json.loads((out / "raw.json").read_text())
