@@ -5,12 +5,29 @@
 #define MSS_SCENE_FILE_H
 
 #include <stddef.h>
+#include "contacts.h"
 #include "world_internal.h"
 
 /* The oldest version the reader still reads: version 1 wrote the two
  * capacities on one "capacity P S" line and the walls as "walls off ..." or
  * "walls none" instead of the has_walls line. */
 #define MSS__SCENE_OLDEST_VERSION 1
+
+/* The first version whose particle lines end in the collision group and
+ * that may have an obstacles section after the springs: versions 1 and 2
+ * have neither (their particles are in group 0, their worlds hold no
+ * obstacle). */
+#define MSS__SCENE_CONTACTS_VERSION 3
+
+/* The obstacle kinds as a file names them, indexed by mss_obstacle_kind
+ * (scene_write.c), and the names of each kind's numbers, in the order of
+ * its geometry (a circle has three; its last two are 0). */
+extern const char* const mss__scene_obstacle_kinds[MSS_OBSTACLE_KIND_COUNT_];
+extern const char* const mss__scene_obstacle_numbers[MSS_OBSTACLE_KIND_COUNT_][MSS_OBSTACLE_GEOMETRY];
+/* How many numbers an obstacle line of that kind has: 5, or 3 for a circle
+ * (a circle whose two unused numbers are not +0 is written with all five,
+ * so nothing is lost; the reader takes either). */
+#define MSS__CIRCLE_NUMBERS 3
 
 /* printf into err (size bytes; nothing when err is NULL or size 0). */
 void mss__set_err(char* err, size_t size, const char* fmt, ...);

@@ -24,6 +24,7 @@ typedef struct mss__in {
   const char* text;     /* a buffer of len bytes */
   size_t len, pos;
   const char* name;     /* for messages */
+  long version;         /* of the file, from its first line */
   long line;            /* number of the line in buf */
   char buf[MSS_SCENE_MAX_LINE + 2];
   char* field[MSS__MAX_FIELDS];
@@ -299,20 +300,23 @@ static mss_result mss__setting_line(mss__in* in, mss__parsed* s) {
 
 static mss_result mss__particle_line(mss__in* in, mss__parsed* s, int32_t i, long count) {
   static const char* const names[6] = {"x", "y", "vx", "vy", "mass", "radius"};
+  /* version 3 added the collision group; an older file's particles are in group 0 */
+  const bool grouped = in->version >= MSS__SCENE_CONTACTS_VERSION;
+  const char* const usage = grouped ? "x y vx vy mass radius nailed group" : "x y vx vy mass radius nailed";
   mss_scene* sc = &s->scene;
   mss_particle_def p = mss_default_particle_def();
   double v[6];
-  long nailed = 0;
+  long nailed = 0, group = 0;
   mss_result r;
   int k;
   char what[64];
   if (strcmp(in->field[0], "p") != 0) {
     return mss__fail(in, MSS_ERR_FILE_FORMAT,
-                     "expected particle %ld of %ld ('p x y vx vy mass radius nailed'), found '%.40s': the "
-                     "particles line promises more particles than the file has",
-                     (long)i, count, in->field[0]);
+                     "expected particle %ld of %ld ('p %s'), found '%.40s': the particles line promises more "
+                     "particles than the file has",
+                     (long)i, count, usage, in->field[0]);
   }
-  r = mss__expect_fields(in, 8, "x y vx vy mass radius nailed");
+  r = mss__expect_fields(in, grouped ? 9 : 8, usage);
   for (k = 0; k < 6 && r == MSS_OK; ++k) {
     snprintf(what, sizeof what, "particle %ld: %s", (long)i, names[k]);
     r = mss__read_double(in, in->field[k + 1], what, &v[k], true);
@@ -320,6 +324,10 @@ static mss_result mss__particle_line(mss__in* in, mss__parsed* s, int32_t i, lon
   if (r == MSS_OK) {
     snprintf(what, sizeof what, "particle %ld: nailed", (long)i);
     r = mss__parse_long(in, in->field[7], 0, 1, what, &nailed, MSS_ERR_BAD_VALUE);
+  }
+  if (r == MSS_OK && grouped) {
+    snprintf(what, sizeof what, "particle %ld: group", (long)i);
+    r = mss__parse_long(in, in->field[8], INT32_MIN, INT32_MAX, what, &group, MSS_ERR_BAD_VALUE);
   }
   if (r != MSS_OK) return r;
   p.x = v[0];
@@ -329,6 +337,7 @@ static mss_result mss__particle_line(mss__in* in, mss__parsed* s, int32_t i, lon
   p.mass = v[4];
   p.radius = v[5];
   p.nailed = nailed != 0;
+  p.group = (int32_t)group;
   r = mss__check_particle(&sc->def, &p, (long)i);
   if (r != MSS_OK && mss__finite(v[4]) && mss__mass_ok(v[4]) && mss__finite(v[5]) && v[5] >= 0.0 &&
       (r == MSS_ERR_BAD_MASS || r == MSS_ERR_BAD_RADIUS)) {
@@ -357,6 +366,7 @@ static mss_result mss__particle_line(mss__in* in, mss__parsed* s, int32_t i, lon
   sc->mass[i] = p.mass;
   sc->radius[i] = p.radius;
   sc->nailed[i] = (uint8_t)p.nailed;
+  sc->group[i] = p.group;
   sc->n_particles = i + 1;
   return MSS_OK;
 }
@@ -486,17 +496,23 @@ static mss_result mss__check_duplicates(mss__in* in, const mss__parsed* s) {
                    s->spring_line[first]);
 }
 
-/* The count line of a section ("particles N", "springs N") and its limit:
- * the world's capacity for load_into (limit > 0), else the file's. */
-static mss_result mss__count_line(mss__in* in, mss__parsed* s, const char* section, bool into, int32_t limit,
+/* The count line of a section ("particles N", "springs N", "obstacles N")
+ * and its limit: the capacity (row capacity_row of the settings) of the
+ * world `into` for load_into, else the file's. */
+static mss_result mss__count_line(mss__in* in, mss__parsed* s, const char* section, const mss_world_def* into,
                                   int32_t capacity_row, const char* capacity_words, long* count) {
   const int32_t i = capacity_row;
-  double cap = 0.0;
-  mss_result r = mss__expect_fields(in, 2, section[0] == 'p' ? "the number of particles" : "the number of springs");
-  if (r == MSS_OK) r = mss__parse_long(in, in->field[1], 0, MSS_SCENE_MAX_CAPACITY, section, count, MSS_ERR_FILE_FORMAT);
+  const mss_setting_info* row = mss_setting_at(i);
+  double cap = 0.0, limit = 0.0;
+  char usage[32];
+  mss_result r;
+  snprintf(usage, sizeof usage, "the number of %s", section);
+  r = mss__expect_fields(in, 2, usage);
+  if (r == MSS_OK) r = mss__parse_long(in, in->field[1], 0, (long)row->max, section, count, MSS_ERR_FILE_FORMAT);
   if (r != MSS_OK) return r;
   mss_def_get_setting(&s->scene.def, i, &cap);
-  if (into && *count > limit) {
+  if (into) mss_def_get_setting(into, i, &limit);
+  if (into && *count > (long)limit) {
     return mss__fail(in, MSS_ERR_FULL, "%ld %s do not fit in this world, which holds at most %ld", *count, section,
                      (long)limit);
   }
@@ -524,6 +540,7 @@ static mss_result mss__version_line(mss__in* in) {
     return mss__fail(in, MSS_ERR_FILE_FORMAT, "unknown scene file version %ld: this libmss reads versions %d to %d",
                      version, MSS__SCENE_OLDEST_VERSION, MSS_SCENE_VERSION);
   }
+  in->version = version;
   return MSS_OK;
 }
 
@@ -546,12 +563,11 @@ static mss_result mss__settings_lines(mss__in* in, mss__parsed* s) {
 
 /* The particles (from the current 'particles N' line) and the springs
  * ('springs N' and its lines); *springs gets N of the springs. */
-static mss_result mss__body_lines(mss__in* in, mss__parsed* s, bool into, int32_t limit_p, int32_t limit_s,
-                                  long* springs) {
+static mss_result mss__body_lines(mss__in* in, mss__parsed* s, const mss_world_def* into, long* springs) {
   long count = 0;
   int32_t i;
-  mss_result r = mss__count_line(in, s, "particles", into, limit_p, MSS_SETTING_ID_particle_capacity,
-                                 "particle capacity", &count);
+  mss_result r = mss__count_line(in, s, "particles", into, MSS_SETTING_ID_particle_capacity, "particle capacity",
+                                 &count);
   if (r != MSS_OK) return r;
   for (i = 0; i < (int32_t)count; ++i) {
     r = mss__need_line(in, "more particle lines");
@@ -566,7 +582,7 @@ static mss_result mss__body_lines(mss__in* in, mss__parsed* s, bool into, int32_
     }
     return mss__fail(in, MSS_ERR_FILE_FORMAT, "expected 'springs N', found '%.40s'", in->field[0]);
   }
-  r = mss__count_line(in, s, "springs", into, limit_s, MSS_SETTING_ID_spring_capacity, "spring capacity", springs);
+  r = mss__count_line(in, s, "springs", into, MSS_SETTING_ID_spring_capacity, "spring capacity", springs);
   if (r != MSS_OK) return r;
   for (i = 0; i < (int32_t)*springs; ++i) {
     r = mss__need_line(in, "more spring lines");
@@ -576,13 +592,97 @@ static mss_result mss__body_lines(mss__in* in, mss__parsed* s, bool into, int32_
   return MSS_OK;
 }
 
-/* The end: an optional checksum line (of every byte before it), 'end', and
- * nothing after it. `springs` names the count in the message of one spring
- * line too many. */
-static mss_result mss__end_lines(mss__in* in, long springs) {
-  int got = 0;
-  mss_result r = mss__need_line(in, "the 'end' line");
+/* The last section before the end, for the message of one line too many:
+ * the key of its lines, its name and the count its line announced. */
+typedef struct mss__tail {
+  const char* key;
+  const char* section;
+  long count;
+} mss__tail;
+
+/* One obstacle line, 'o KIND numbers' (MSS_OBSTACLE_GEOMETRY numbers, or
+ * a circle's three), checked as mss_world_add_obstacle checks it. */
+static mss_result mss__obstacle_line(mss__in* in, mss__parsed* s, int32_t k, long count) {
+  mss_scene* sc = &s->scene;
+  double g[MSS_OBSTACLE_GEOMETRY] = {0.0, 0.0, 0.0, 0.0, 0.0};
+  int kind, n, i;
+  mss_result r = MSS_OK;
+  char what[64];
+  if (strcmp(in->field[0], "o") != 0) {
+    return mss__fail(in, MSS_ERR_FILE_FORMAT,
+                     "expected obstacle %ld of %ld ('o segment|circle|box numbers'), found '%.40s': the obstacles "
+                     "line promises more obstacles than the file has",
+                     (long)k, count, in->field[0]);
+  }
+  if (in->nfields < 2) {
+    return mss__fail(in, MSS_ERR_FILE_FORMAT, "obstacle %ld: 'o' needs a kind (segment, circle, box) and its numbers",
+                     (long)k);
+  }
+  for (kind = 0; kind < MSS_OBSTACLE_KIND_COUNT_; ++kind) {
+    if (strcmp(in->field[1], mss__scene_obstacle_kinds[kind]) == 0) break;
+  }
+  if (kind == MSS_OBSTACLE_KIND_COUNT_) {
+    return mss__fail(in, MSS_ERR_BAD_VALUE, "obstacle %ld: unknown kind '%.40s' (segment, circle, box)", (long)k,
+                     in->field[1]);
+  }
+  n = in->nfields - 2;
+  if (n != MSS_OBSTACLE_GEOMETRY && !(kind == MSS_OBSTACLE_CIRCLE && n == MSS__CIRCLE_NUMBERS)) {
+    return mss__fail(in, MSS_ERR_FILE_FORMAT, "obstacle %ld: a %s needs %s numbers (%s %s%s), found %d", (long)k,
+                     mss__scene_obstacle_kinds[kind], kind == MSS_OBSTACLE_CIRCLE ? "3" : "5",
+                     mss__scene_obstacle_numbers[kind][0], mss__scene_obstacle_numbers[kind][1],
+                     kind == MSS_OBSTACLE_CIRCLE ? " radius" : kind == MSS_OBSTACLE_BOX ? " half_width half_height angle" : " x1 y1 radius",
+                     n);
+  }
+  for (i = 0; i < n && r == MSS_OK; ++i) {
+    snprintf(what, sizeof what, "obstacle %ld (a %s): %s", (long)k, mss__scene_obstacle_kinds[kind],
+             mss__scene_obstacle_numbers[kind][i]);
+    r = mss__parse_double(in, in->field[i + 2], what, &g[i]);
+  }
   if (r != MSS_OK) return r;
+  r = mss__check_obstacle((mss_obstacle_kind)kind, g, (long)k);
+  if (r != MSS_OK) return mss__fail(in, r, "%s", mss__last_detail());
+  if (k >= sc->obstacle_rows && mss__scene_reserve(sc, sc->particle_rows, sc->spring_rows, k + 1) != MSS_OK) {
+    return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
+  }
+  sc->okind[k] = (uint8_t)kind;
+  memcpy(sc->ogeom + (size_t)k * MSS_OBSTACLE_GEOMETRY, g, sizeof g);
+  sc->n_obstacles = k + 1;
+  return MSS_OK;
+}
+
+/* The obstacles section, when the current line starts one ('obstacles N',
+ * then its lines; version 3 on, and optional there); the line after it
+ * becomes the current one. *tail names the last section read. */
+static mss_result mss__obstacle_section(mss__in* in, mss__parsed* s, const mss_world_def* into, mss__tail* tail) {
+  long count = 0;
+  int32_t k;
+  mss_result r;
+  if (strcmp(in->field[0], "o") == 0 && in->version >= MSS__SCENE_CONTACTS_VERSION) {
+    return mss__fail(in, MSS_ERR_FILE_FORMAT, "an obstacle line before any 'obstacles N' line");
+  }
+  if (strcmp(in->field[0], "obstacles") != 0) return MSS_OK;
+  if (in->version < MSS__SCENE_CONTACTS_VERSION) {
+    return mss__fail(in, MSS_ERR_FILE_FORMAT,
+                     "an 'obstacles' section needs a version %d file; this one is version %ld (its first line)",
+                     MSS__SCENE_CONTACTS_VERSION, in->version);
+  }
+  r = mss__count_line(in, s, "obstacles", into, MSS_SETTING_ID_obstacle_capacity, "obstacle capacity", &count);
+  for (k = 0; k < (int32_t)count && r == MSS_OK; ++k) {
+    r = mss__need_line(in, "more obstacle lines");
+    if (r == MSS_OK) r = mss__obstacle_line(in, s, k, count);
+  }
+  if (r != MSS_OK) return r;
+  tail->key = "o";
+  tail->section = "obstacle";
+  tail->count = count;
+  return mss__need_line(in, "the 'end' line");
+}
+
+/* The end, from the current line: an optional checksum line (of every byte
+ * before it), 'end', and nothing after it. */
+static mss_result mss__end_lines(mss__in* in, const mss__tail* tail) {
+  int got = 0;
+  mss_result r = MSS_OK;
   if (strcmp(in->field[0], MSS__CHECKSUM_KEY) == 0) {
     const uint64_t expected = in->line_hash;
     char* end = NULL;
@@ -604,8 +704,9 @@ static mss_result mss__end_lines(mss__in* in, long springs) {
     if (r != MSS_OK) return r;
   }
   if (strcmp(in->field[0], "end") != 0 || in->nfields != 1) {
-    if (strcmp(in->field[0], "s") == 0) {
-      return mss__fail(in, MSS_ERR_FILE_FORMAT, "more spring lines than the %ld the springs line announces", springs);
+    if (strcmp(in->field[0], tail->key) == 0) {
+      return mss__fail(in, MSS_ERR_FILE_FORMAT, "more %s lines than the %ld the %ss line announces", tail->section,
+                       tail->count, tail->section);
     }
     return mss__fail(in, MSS_ERR_FILE_FORMAT, "expected 'end', found '%.40s'", in->field[0]);
   }
@@ -616,11 +717,11 @@ static mss_result mss__end_lines(mss__in* in, long springs) {
 }
 
 /* Reads and checks a whole scene into *s: the version, the settings, the
- * particles and springs, the end; then the checks across lines. into: it
- * goes into an existing world of capacity limit_p / limit_s; else into a
- * new one, limited by the file's capacity. */
-static mss_result mss__parse(mss__in* in, mss__parsed* s, bool into, int32_t limit_p, int32_t limit_s) {
-  long springs = 0;
+ * particles and springs, the obstacles, the end; then the checks across
+ * lines. into: the settings of an existing world it goes into, whose
+ * capacities limit it; NULL: a new world, limited by the file's. */
+static mss_result mss__parse(mss__in* in, mss__parsed* s, const mss_world_def* into) {
+  mss__tail tail = {"s", "spring", 0};
   mss_result r;
   memset(s, 0, sizeof *s);
   s->guard_on = MSS_ENERGY_GUARD_DEFAULT_ON; /* a file without the line: the default */
@@ -628,8 +729,10 @@ static mss_result mss__parse(mss__in* in, mss__parsed* s, bool into, int32_t lim
   r = mss__scene_alloc(&s->scene, 0, 0, 0); /* default settings; rows follow the lines read */
   if (r == MSS_OK) r = mss__version_line(in);
   if (r == MSS_OK) r = mss__settings_lines(in, s);
-  if (r == MSS_OK) r = mss__body_lines(in, s, into, limit_p, limit_s, &springs);
-  if (r == MSS_OK) r = mss__end_lines(in, springs);
+  if (r == MSS_OK) r = mss__body_lines(in, s, into, &tail.count);
+  if (r == MSS_OK) r = mss__need_line(in, "the 'end' line");
+  if (r == MSS_OK) r = mss__obstacle_section(in, s, into, &tail);
+  if (r == MSS_OK) r = mss__end_lines(in, &tail);
   if (r == MSS_OK) r = mss__check_duplicates(in, s);
   if (r != MSS_OK) return r;
   /* a capacity not given: the default, or more when the scene needs it */
@@ -639,6 +742,8 @@ static mss_result mss__parse(mss__in* in, mss__parsed* s, bool into, int32_t lim
       d->particle_capacity = s->scene.n_particles;
     if (!s->seen[MSS_SETTING_ID_spring_capacity] && s->scene.n_springs > d->spring_capacity)
       d->spring_capacity = s->scene.n_springs;
+    if (!s->seen[MSS_SETTING_ID_obstacle_capacity] && s->scene.n_obstacles > d->obstacle_capacity)
+      d->obstacle_capacity = s->scene.n_obstacles;
   }
   return MSS_OK;
 }
@@ -682,7 +787,7 @@ static mss_result mss__in_file(mss__in* in, const char* path, char* err, size_t 
 static mss_result mss__load_new(mss__in* in, mss_world** out) {
   mss__parsed s;
   mss_world* w = NULL;
-  mss_result r = mss__parse(in, &s, false, 0, 0);
+  mss_result r = mss__parse(in, &s, NULL);
   if (r == MSS_OK) {
     r = mss_world_create(&s.scene.def, &w);
     if (r != MSS_OK) mss__set_err(in->err, in->err_size, "%s: %s", in->name, mss_result_string(r));
@@ -708,8 +813,11 @@ static mss_result mss__load_new(mss__in* in, mss_world** out) {
 
 static mss_result mss__load_into(mss__in* in, mss_world* w) {
   mss__parsed s;
-  mss_result r = mss__parse(in, &s, true, w->s.def.particle_capacity, w->s.def.spring_capacity);
+  mss_result r = mss__parse(in, &s, &w->s.def);
   if (r == MSS_OK) {
+    /* the world keeps its capacities (mss__world_set_scene keeps the
+     * particles' and springs'); its obstacle arrays are of its own */
+    s.scene.def.obstacle_capacity = w->s.def.obstacle_capacity;
     r = mss__commit(w, &s);
     if (r != MSS_OK) mss__set_err(in->err, in->err_size, "%s: %s", in->name, mss_result_string(r));
   }
@@ -794,16 +902,17 @@ mss_result mss_world_load_text_into(mss_world* w, const char* text, size_t len, 
  * marked, the initial scene; else the creation settings, with no scene. */
 static mss_result mss__load_initial(mss__in* in, mss_world* w, bool marked) {
   mss__parsed s;
-  mss_result r = mss__parse(in, &s, true, w->s.def.particle_capacity, w->s.def.spring_capacity);
-  if (r == MSS_OK && !marked && (s.scene.n_particles > 0 || s.scene.n_springs > 0)) {
+  mss_result r = mss__parse(in, &s, &w->s.def);
+  if (r == MSS_OK && !marked && (s.scene.n_particles > 0 || s.scene.n_springs > 0 || s.scene.n_obstacles > 0)) {
     r = mss__fail(in, MSS_ERR_BAD_VALUE,
-                  "the creation settings hold no scene, and this text has %ld particles and %ld springs: load it "
-                  "as a marked initial scene",
-                  (long)s.scene.n_particles, (long)s.scene.n_springs);
+                  "the creation settings hold no scene, and this text has %ld particles and %ld springs (and %ld "
+                  "obstacles): load it as a marked initial scene",
+                  (long)s.scene.n_particles, (long)s.scene.n_springs, (long)s.scene.n_obstacles);
   }
   if (r == MSS_OK) {
     s.scene.def.particle_capacity = w->s.def.particle_capacity;
     s.scene.def.spring_capacity = w->s.def.spring_capacity;
+    s.scene.def.obstacle_capacity = w->s.def.obstacle_capacity;
     if (marked) {
       mss__scene_copy(&w->initial, &s.scene);
     } else {

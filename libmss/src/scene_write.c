@@ -123,10 +123,44 @@ static void mss__put_settings(mss__out* o, const mss_world_def* d) {
   }
 }
 
+const char* const mss__scene_obstacle_kinds[MSS_OBSTACLE_KIND_COUNT_] = {"segment", "circle", "box"};
+const char* const mss__scene_obstacle_numbers[MSS_OBSTACLE_KIND_COUNT_][MSS_OBSTACLE_GEOMETRY] = {
+    {"x0", "y0", "x1", "y1", "radius"},
+    {"x", "y", "radius", "unused number 3", "unused number 4"},
+    {"cx", "cy", "half_width", "half_height", "angle"}};
+
+/* The numbers obstacle k's line carries: its five, or a circle's three
+ * when the two it does not use are +0 (bit for bit: -0 is kept too). */
+static int mss__obstacle_numbers(const mss_scene* sc, int32_t k) {
+  static const double zero = 0.0;
+  const double* g = sc->ogeom + (size_t)k * MSS_OBSTACLE_GEOMETRY;
+  if (sc->okind[k] == MSS_OBSTACLE_CIRCLE && memcmp(&g[3], &zero, sizeof zero) == 0 &&
+      memcmp(&g[4], &zero, sizeof zero) == 0) {
+    return MSS__CIRCLE_NUMBERS;
+  }
+  return MSS_OBSTACLE_GEOMETRY;
+}
+
+/* The obstacles the loader would refuse (their arrays are the world's to
+ * change, but a caller could write them): the check of
+ * mss_world_add_obstacle, which names the obstacle and the value. */
+static mss_result mss__check_saveable_obstacles(const mss_scene* sc, char* err, size_t err_size) {
+  int32_t k;
+  for (k = 0; k < sc->n_obstacles; ++k) {
+    if (mss__check_obstacle((mss_obstacle_kind)sc->okind[k], sc->ogeom + (size_t)k * MSS_OBSTACLE_GEOMETRY,
+                            (long)k) != MSS_OK) {
+      mss__set_err(err, err_size, "cannot save: %s; nothing was written", mss__last_detail());
+      return mss__refuse(NULL, MSS_ERR_BAD_STATE, NULL);
+    }
+  }
+  return MSS_OK;
+}
+
 /* Checks what the user may have written through the state arrays: a file
  * the loader would refuse is never written. The loader's rules for a
  * particle (each value's own range, then what the world's settings can
- * simulate: mss__limits_of), worded for a save, with the value refused. */
+ * simulate: mss__limits_of), worded for a save, with the value refused;
+ * then the obstacles'. */
 static mss_result mss__check_saveable(const mss_scene* sc, int32_t n, char* err, size_t err_size) {
   const mss__limits l = mss__limits_of(&sc->def);
   int32_t i;
@@ -167,10 +201,11 @@ static mss_result mss__check_saveable(const mss_scene* sc, int32_t n, char* err,
       return mss__refuse(NULL, MSS_ERR_BAD_STATE, NULL);
     }
   }
-  return MSS_OK;
+  return mss__check_saveable_obstacles(sc, err, err_size);
 }
 
-/* The first n particles and m springs of sc, with w's energy guard. */
+/* The first n particles and m springs of sc and all its obstacles, with w's
+ * energy guard. */
 static void mss__write_scene(const mss_world* w, const mss_scene* sc, int32_t n, int32_t m, mss__out* o) {
   int32_t i;
   mss__put(o, "# libmss scene (docs/scene-format.md). Numbers are C99 hex floats: 0x1.8p+1 = 3.\n");
@@ -183,7 +218,7 @@ static void mss__write_scene(const mss_world* w, const mss_scene* sc, int32_t n,
   mss__put_double(o, w->guard_factor);
   mss__put(o, "\nparticles");
   mss__put_int(o, n);
-  mss__put(o, "\n# p x y vx vy mass radius nailed\n");
+  mss__put(o, "\n# p x y vx vy mass radius nailed group\n");
   for (i = 0; i < n; ++i) {
     mss__put(o, "p");
     mss__put_double(o, sc->x[2 * i]);
@@ -193,6 +228,7 @@ static void mss__write_scene(const mss_world* w, const mss_scene* sc, int32_t n,
     mss__put_double(o, sc->mass[i]);
     mss__put_double(o, sc->radius[i]);
     mss__put_int(o, sc->nailed[i]);
+    mss__put_int(o, sc->group[i]);
     mss__put(o, "\n");
   }
   mss__put(o, "springs");
@@ -208,6 +244,17 @@ static void mss__write_scene(const mss_world* w, const mss_scene* sc, int32_t n,
     } else {
       mss__put_double(o, sc->k[i]);
     }
+    mss__put(o, "\n");
+  }
+  mss__put(o, "obstacles");
+  mss__put_int(o, sc->n_obstacles);
+  mss__put(o, "\n# o segment x0 y0 x1 y1 radius | o circle x y radius | o box cx cy half_width half_height angle\n");
+  for (i = 0; i < sc->n_obstacles; ++i) {
+    const int count = mss__obstacle_numbers(sc, i);
+    int k;
+    mss__put(o, "o ");
+    mss__put(o, mss__scene_obstacle_kinds[sc->okind[i]]);
+    for (k = 0; k < count; ++k) mss__put_double(o, sc->ogeom[(size_t)i * MSS_OBSTACLE_GEOMETRY + (size_t)k]);
     mss__put(o, "\n");
   }
   {

@@ -189,7 +189,7 @@ static void text_round_trip_and_a_second_save_is_identical(void** state) {
   MSS_ASSERT_OK(mss_world_set_has_walls(w, false));
   MSS_ASSERT_OK(mss_world_set_integrator(w, MSS_VERLET));
   a = scene_text(w);
-  assert_non_null(strstr(a, "mss-scene 2\n"));
+  assert_non_null(strstr(a, "mss-scene 3\n")); /* MSS_SCENE_VERSION */
   assert_non_null(strstr(a, "has_walls 0\n")); /* the box is kept for when walls come back */
   assert_non_null(strstr(a, "integrator verlet\n"));
   MSS_ASSERT_OK(mss_world_load_text(a, strlen(a), &back, NULL, 0));
@@ -398,7 +398,7 @@ static void every_truncation_is_refused_and_names_a_line(void** state) {
 
 static void unknown_version_and_not_a_scene_file(void** state) {
   (void)state;
-  expect_bad_line(1, "mss-scene 3", MSS_ERR_FILE_FORMAT, "unknown scene file version 3");
+  expect_bad_line(1, "mss-scene 4", MSS_ERR_FILE_FORMAT, "unknown scene file version 4");
   expect_bad_line(1, "mss-scene 0", MSS_ERR_FILE_FORMAT, "unknown scene file version 0");
   expect_bad_line(1, "mss-scene x", MSS_ERR_FILE_FORMAT, "version");
   expect_bad_line(1, "hello world", MSS_ERR_FILE_FORMAT, "not a libmss scene file");
@@ -614,7 +614,7 @@ static void a_failed_save_leaves_the_old_file_intact(void** state) {
   /* then a good save replaces the old file */
   MSS_ASSERT_OK(mss_world_save(w, "keep.mss", err, sizeof err));
   after = read_file("keep.mss", NULL);
-  assert_non_null(strstr(after, "mss-scene 2"));
+  assert_non_null(strstr(after, "mss-scene 3"));
   assert_int_not_equal(system("ls keep.mss.tmp* >/dev/null 2>&1"), 0);
   free(after);
   free(before);

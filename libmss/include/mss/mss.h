@@ -648,23 +648,25 @@ MSS_API bool mss_world_inside_walls(const mss_world* w);
 
 /* ---- Scene files (docs/scene-format.md) ---------------------------------- */
 
-/* A scene file is UTF-8 text: a version line "mss-scene 2", one line per
- * setting of MSS_SETTINGS_TABLE, then every particle and spring, then
- * "end" (version 1 files load too). Doubles are written
+/* A scene file is UTF-8 text: a version line "mss-scene 3", one line per
+ * setting of MSS_SETTINGS_TABLE, then every particle (with its collision
+ * group) and spring, then every obstacle, then "end" (version 1 and 2
+ * files, which have no groups and no obstacles, load too). Doubles are written
  * as C99 hex floats (%a), so a save and a load give back every value bit for
  * bit; a saved file ends with a checksum line that the loader verifies
  * (docs/scene-format.md). The functions below never change a world when they fail; `err`
  * (err_size bytes, may be NULL with err_size 0) then receives a full sentence
  * such as "scene.mss:12: particle 3: mass -1 must be > 0". */
-#define MSS_SCENE_VERSION 2
+#define MSS_SCENE_VERSION 3
 /* Largest capacity a scene file may ask for (particles and springs each):
- * the settings' own bound, MSS_MAX_CAPACITY, for every version of the file. */
+ * the settings' own bound, MSS_MAX_CAPACITY, for every version of the file
+ * (obstacles: the obstacle_capacity row's, MSS_MAX_OBSTACLES). */
 #define MSS_SCENE_MAX_CAPACITY MSS_MAX_CAPACITY
 /* Longest line a scene file may have, in bytes, without its line break. */
 #define MSS_SCENE_MAX_LINE 4096
 
-/* Writes the scene of `w` (settings, particles, springs; during a drag the
- * anchor and its spring are left out) to `path`. On POSIX systems the text
+/* Writes the scene of `w` (settings, particles, springs, obstacles; during a
+ * drag the anchor and its spring are left out) to `path`. On POSIX systems the text
  * goes to a temporary file of its own beside `path` ("<path>.tmp.XXXXXX",
  * the name cut to fit the file system's name limit when `path`'s is long;
  * created exclusively, never through a link), which is synced, given the
@@ -674,9 +676,10 @@ MSS_API bool mss_world_inside_walls(const mss_world* w);
  * (each published file is whole; the last rename wins). A kill mid-save can
  * leave that temporary file behind. Errors: NULL, BAD_STATE (a value written
  * through a state array is invalid, or one the settings cannot simulate: a
- * weight m g that overflows, a radius that does not fit the walls; the file
- * would not load, so nothing is written; err names the particle and the
- * value), BAD_VALUE (a capacity over MSS_SCENE_MAX_CAPACITY), FILE_IO (err
+ * weight m g that overflows, a radius that does not fit the walls, an
+ * obstacle mss_world_add_obstacle would refuse; the file would not load, so
+ * nothing is written; err names the particle or obstacle and the value),
+ * BAD_VALUE (a capacity over MSS_SCENE_MAX_CAPACITY), FILE_IO (err
  * says what failed and why, from errno; a `path` that exists and is not a
  * regular file, such as a device, a FIFO, a socket or a directory, is
  * refused and left as it is), NO_MEMORY. */
@@ -693,18 +696,19 @@ MSS_API mss_result mss_world_save_text(const mss_world* w, char* buf, size_t siz
  * created. Errors: NULL, FILE_IO, FILE_FORMAT (syntax, truncation, unknown
  * version, absurd sizes), NOT_FINITE, BAD_MASS, BAD_RADIUS, BAD_VALUE,
  * BAD_INDEX, SELF_SPRING, DUPLICATE, ZERO_LENGTH, BAD_WALLS, BAD_INTEGRATOR,
- * FULL (more particles or springs than the file's capacity), NO_MEMORY. */
+ * FULL (more particles, springs or obstacles than the file's capacity),
+ * NO_MEMORY. */
 MSS_API mss_result mss_world_load(const char* path, mss_world** out, char* err, size_t err_size);
 MSS_API mss_result mss_world_load_text(const char* text, size_t len, mss_world** out, char* err,
                                        size_t err_size);
 
 /* Replaces the scene and settings of an existing world by the file's,
- * keeping the world's capacities (the file's `capacity` line is not used),
+ * keeping the world's capacities (the file's capacity lines are not used),
  * its backup, its initial scene and its energy guard setting (the file's
  * `energy_guard` line is used by mss_world_load only). The file is parsed and checked completely first: on any
  * error the world is exactly as it was. The replacement is one edit in the
  * edit history. Errors: those of mss_world_load, FULL (the file has more
- * particles or springs than the world can hold), DRAG_ACTIVE. */
+ * particles, springs or obstacles than the world can hold), DRAG_ACTIVE. */
 MSS_API mss_result mss_world_load_into(mss_world* w, const char* path, char* err, size_t err_size);
 MSS_API mss_result mss_world_load_text_into(mss_world* w, const char* text, size_t len, char* err,
                                             size_t err_size);
