@@ -20,12 +20,13 @@
  * settings away from their defaults. */
 #define DT_SCENE (1.0 / 60.0)
 
-static mss_world* varied_world(void) {
+static mss_world* varied_world_with(int32_t obstacle_capacity) {
   mss_world_def d = mss_default_world_def();
   mss_world* w = NULL;
   mss_particle_def p = mss_default_particle_def();
   mss_spring_def s = mss_default_spring_def();
   int32_t i;
+  d.obstacle_capacity = obstacle_capacity;
   d.particle_capacity = 40;
   d.spring_capacity = 50;
   d.gravity[0] = 0.1;
@@ -67,6 +68,8 @@ static mss_world* varied_world(void) {
   if (mss_world_add_spring(w, &s, NULL) != MSS_OK) return NULL;
   return w;
 }
+
+static mss_world* varied_world(void) { return varied_world_with(mss_default_world_def().obstacle_capacity); }
 
 static void assert_same_def(const mss_world* a, const mss_world* b, int capacities) {
   mss_world_def da, db;
@@ -322,10 +325,10 @@ static const char* const k_good =
     "s 1 2 0.1 5\n"                        /* 12 */
     "end\n";                               /* 13 */
 
-/* k_good with line `line` (1-based) replaced by `with` (NULL: removed). */
-static char* good_with(int line, const char* with) {
-  char* out = malloc(strlen(k_good) + (with ? strlen(with) : 0) + 2);
-  const char* p = k_good;
+/* base with line `line` (1-based) replaced by `with` (NULL: removed). */
+static char* text_with(const char* base, int line, const char* with) {
+  char* out = malloc(strlen(base) + (with ? strlen(with) : 0) + 2);
+  const char* p = base;
   int l = 1;
   out[0] = '\0';
   while (*p) {
@@ -345,6 +348,8 @@ static char* good_with(int line, const char* with) {
   return out;
 }
 
+static char* good_with(int line, const char* with) { return text_with(k_good, line, with); }
+
 /* Loads `text` into a world holding the default scene and as a new world:
  * both must fail with `code`, the error must name `line` and contain `what`,
  * the world must be unchanged and no new world returned. */
@@ -363,10 +368,15 @@ static void expect_bad(const char* text, size_t len, mss_result code, int line, 
   mss_world_destroy(w);
 }
 
-static void expect_bad_line(int line, const char* with, mss_result code, const char* what) {
-  char* text = good_with(line, with);
+/* base with line `line` replaced by `with` must be refused (expect_bad). */
+static void expect_bad_line_of(const char* base, int line, const char* with, mss_result code, const char* what) {
+  char* text = text_with(base, line, with);
   expect_bad(text, strlen(text), code, line, what);
   free(text);
+}
+
+static void expect_bad_line(int line, const char* with, mss_result code, const char* what) {
+  expect_bad_line_of(k_good, line, with, code, what);
 }
 
 static void the_good_file_loads(void** state) {
@@ -797,6 +807,22 @@ static void every_setting_of_the_table_round_trips(void** state) {
   mss_world_destroy(w);
 }
 
+/* A version 2 file, as the writers before version 3 wrote it (lines
+ * numbered for the tests that change one). */
+static const char* const k_version2 =
+    "mss-scene 2\n"             /* 1 */
+    "particle_capacity 8\n"     /* 2 */
+    "spring_capacity 6\n"       /* 3 */
+    "has_walls 0\n"             /* 4 */
+    "walls -2 -1 2 1\n"         /* 5 */
+    "restitution 0.5\n"         /* 6 */
+    "particles 2\n"             /* 7 */
+    "p 0 0 0 0 0.01 0.02 1\n"   /* 8 */
+    "p 0.5 0 1 0 0.01 0.02 0\n" /* 9 */
+    "springs 1\n"               /* 10 */
+    "s 0 1 0.5 derived\n"       /* 11 */
+    "end\n";                    /* 12 */
+
 /* A version 1 file (one "capacity P S" line, "walls off BOX") loads as the
  * version 2 file of the same scene does. */
 static void a_version_1_file_loads_as_its_version_2_twin(void** state) {
@@ -811,19 +837,7 @@ static void a_version_1_file_loads_as_its_version_2_twin(void** state) {
       "springs 1\n"
       "s 0 1 0.5 derived\n"
       "end\n";
-  const char* v2 =
-      "mss-scene 2\n"
-      "particle_capacity 8\n"
-      "spring_capacity 6\n"
-      "has_walls 0\n"
-      "walls -2 -1 2 1\n"
-      "restitution 0.5\n"
-      "particles 2\n"
-      "p 0 0 0 0 0.01 0.02 1\n"
-      "p 0.5 0 1 0 0.01 0.02 0\n"
-      "springs 1\n"
-      "s 0 1 0.5 derived\n"
-      "end\n";
+  const char* const v2 = k_version2;
   mss_world* a = NULL;
   mss_world* b = NULL;
   char err[256] = "";
@@ -927,6 +941,424 @@ static void a_write_that_fails_says_why_and_leaves_nothing(void** state) {
   remove("big.mss");
 }
 
+/* ---- contacts: groups, obstacles and their settings (version 3) ----------- */
+
+/* varied_world's scene with everything contacts added: collision groups (0,
+ * positive, negative and the int32 extremes), every kind of obstacle (a
+ * segment, a zero-length segment with a radius, a circle, a circle given
+ * through mss_world_add_obstacle with nonzero unused numbers, a box turned
+ * by an angle), collisions on, contact_passes 7 (default 4) and an obstacle
+ * capacity of 6 (default 256). */
+static mss_world* contacts_world(void) {
+  const double odd_circle[MSS_OBSTACLE_GEOMETRY] = {-0.2, 0.1, 1.0 / 3.0, 7.0, -0.0};
+  mss_world* w = varied_world_with(6);
+  mss_world_def d;
+  if (!w) return NULL;
+  if (mss_world_set_group(w, 1, 3) != MSS_OK || mss_world_set_group(w, 2, 3) != MSS_OK ||
+      mss_world_set_group(w, 4, -5) != MSS_OK || mss_world_set_group(w, 7, INT32_MAX) != MSS_OK ||
+      mss_world_set_group(w, 8, INT32_MIN) != MSS_OK) {
+    return NULL;
+  }
+  if (mss_world_get_def(w, &d) != MSS_OK) return NULL;
+  d.collisions = true;
+  d.contact_passes = 7;
+  if (mss_world_set_def(w, &d) != MSS_OK) return NULL;
+  if (mss_world_add_segment(w, -1.0, -0.9, 1.0, -0.8 + 1e-13, 0.01, NULL) != MSS_OK ||
+      mss_world_add_segment(w, 0.5, 0.5, 0.5, 0.5, 0.05, NULL) != MSS_OK ||
+      mss_world_add_circle(w, 0.3, -0.2, 0.1, NULL) != MSS_OK ||
+      mss_world_add_obstacle(w, MSS_OBSTACLE_CIRCLE, odd_circle, NULL) != MSS_OK ||
+      mss_world_add_box(w, -0.5, -0.4, 0.1, 0.05, -2.0 / 3.0, NULL) != MSS_OK) {
+    return NULL;
+  }
+  return w;
+}
+
+/* The groups, the obstacles (kinds and geometry as bytes) and the three
+ * contact settings of a and b are the same. */
+static void assert_same_contacts(const mss_world* a, const mss_world* b) {
+  const int32_t n = mss_world_particle_count(a), o = mss_world_obstacle_count(a);
+  mss_world_def da, db;
+  assert_int_equal(n, mss_world_particle_count(b));
+  assert_int_equal(o, mss_world_obstacle_count(b));
+  if (n > 0) assert_memory_equal(mss_world_groups_const(a), mss_world_groups_const(b), (size_t)n * sizeof(int32_t));
+  if (o > 0) {
+    assert_memory_equal(mss_world_obstacle_kinds(a), mss_world_obstacle_kinds(b), (size_t)o);
+    assert_memory_equal(mss_world_obstacle_geometry(a), mss_world_obstacle_geometry(b),
+                        (size_t)o * MSS_OBSTACLE_GEOMETRY * sizeof(double));
+  }
+  MSS_ASSERT_OK(mss_world_get_def(a, &da));
+  MSS_ASSERT_OK(mss_world_get_def(b, &db));
+  assert_int_equal(da.collisions, db.collisions);
+  assert_int_equal(da.contact_passes, db.contact_passes);
+}
+
+/* A scene with groups, every obstacle kind, collisions on and contact_passes
+ * 7 round-trips bit for bit, as text and through a file. Expected: the same
+ * arrays and settings (the format writes hex floats and whole numbers
+ * exactly), the same world hash (which covers the groups, the obstacles and
+ * the contact rows off their defaults), the text saved again identical to
+ * the first, and both worlds stepping to the same hash (contacts active).
+ * The circle with nonzero unused numbers is written with all five; the
+ * plain one with its three. */
+static void a_scene_with_contacts_round_trips_bit_for_bit(void** state) {
+  mss_world* w = contacts_world();
+  mss_world* back = NULL;
+  mss_world* disk = NULL;
+  char err[512] = "";
+  char* a;
+  char* b;
+  int k;
+  (void)state;
+  assert_non_null(w);
+  a = scene_text(w);
+  assert_non_null(strstr(a, "\ncollisions 1\ncontact_passes 7\nobstacle_capacity 6\n"));
+  assert_non_null(strstr(a, "\nobstacles 5\n"));
+  assert_non_null(strstr(a, "\no circle 0x1.3333333333333p-2 -0x1.999999999999ap-3 0x1.999999999999ap-4\n"));
+  assert_non_null(strstr(a, "\no circle -0x1.999999999999ap-3 0x1.999999999999ap-4 0x1.5555555555555p-2 0x1.cp+2 -0x0p+0\n"));
+  assert_non_null(strstr(a, " 0 2147483647\n"));  /* particle 7: not nailed, group INT32_MAX */
+  assert_non_null(strstr(a, " 0 -2147483648\n")); /* particle 8 */
+  MSS_ASSERT_OK(mss_world_load_text(a, strlen(a), &back, err, sizeof err));
+  assert_same_scene(w, back);
+  assert_same_contacts(w, back);
+  assert_int_equal(mss_world_obstacle_capacity(back), 6);
+  assert_true(mss_world_hash(back) == mss_world_hash(w));
+  b = scene_text(back);
+  assert_string_equal(a, b);
+  MSS_ASSERT_OK(mss_world_save(w, "contacts.mss", err, sizeof err));
+  MSS_ASSERT_OK(mss_world_load("contacts.mss", &disk, err, sizeof err));
+  assert_true(mss_world_hash(disk) == mss_world_hash(w));
+  for (k = 0; k < 30; k++) {
+    MSS_ASSERT_OK(mss_world_step(w, DT_SCENE, 4));
+    MSS_ASSERT_OK(mss_world_step(back, DT_SCENE, 4));
+  }
+  assert_true(mss_world_hash(back) == mss_world_hash(w));
+  free(a);
+  free(b);
+  remove("contacts.mss");
+  mss_world_destroy(disk);
+  mss_world_destroy(back);
+  mss_world_destroy(w);
+}
+
+/* A version 2 file, as the writer before contacts wrote it (no group on the
+ * particle lines, no obstacles, no contact rows) and as the first writer
+ * with contacts wrote it (the three rows at their defaults): both load with
+ * every group 0, no obstacle, collisions off, contact_passes 4 and the
+ * obstacle capacity 256 (mss_default_world_def), and to the hash of the same
+ * scene built through the API (which, contacts unused, is the hash before
+ * contacts existed). Saved again, they are version 3 files that load to
+ * the same hash. */
+static void a_version_2_file_loads_with_no_groups_no_obstacles_and_the_contact_defaults(void** state) {
+  const char* const v2 = k_version2;
+  const mss_world_def dflt = mss_default_world_def();
+  mss_world_def d = mss_default_world_def(), got;
+  mss_world* api = NULL;
+  mss_world* old = NULL;
+  mss_world* again = NULL;
+  mss_spring_def sp = mss_default_spring_def();
+  char err[512] = "";
+  char* with_rows;
+  char* saved;
+  int pass;
+  (void)state;
+  d.particle_capacity = 8;
+  d.spring_capacity = 6;
+  d.has_walls = false;
+  d.walls.xmin = -2.0;
+  d.walls.xmax = 2.0;
+  d.restitution = 0.5;
+  MSS_ASSERT_OK(mss_world_create(&d, &api));
+  mss_test_particle(api, 0.0, 0.0, 0.0, 0.0, 0.01, 1);
+  mss_test_particle(api, 0.5, 0.0, 1.0, 0.0, 0.01, 0);
+  sp.a = 0;
+  sp.b = 1;
+  sp.rest_from_distance = false;
+  sp.rest_length = 0.5;
+  MSS_ASSERT_OK(mss_world_add_spring(api, &sp, NULL));
+  with_rows = text_with(v2, 6, "restitution 0.5\ncollisions 0\ncontact_passes 4\nobstacle_capacity 256");
+  for (pass = 0; pass < 2; pass++) {
+    const char* text = pass ? with_rows : v2;
+    MSS_ASSERT_OK(mss_world_load_text(text, strlen(text), &old, err, sizeof err));
+    assert_int_equal(mss_world_obstacle_count(old), 0);
+    assert_int_equal(mss_world_groups_const(old)[0], 0);
+    assert_int_equal(mss_world_groups_const(old)[1], 0);
+    MSS_ASSERT_OK(mss_world_get_def(old, &got));
+    assert_int_equal(got.collisions, dflt.collisions);
+    assert_int_equal(got.contact_passes, dflt.contact_passes);
+    assert_int_equal(got.obstacle_capacity, dflt.obstacle_capacity);
+    assert_true(mss_world_hash(old) == mss_world_hash(api));
+    saved = scene_text(old);
+    assert_non_null(strstr(saved, "mss-scene 3\n"));
+    assert_non_null(strstr(saved, "\nobstacles 0\n"));
+    MSS_ASSERT_OK(mss_world_load_text(saved, strlen(saved), &again, err, sizeof err));
+    assert_true(mss_world_hash(again) == mss_world_hash(api));
+    free(saved);
+    mss_world_destroy(again);
+    mss_world_destroy(old);
+  }
+  /* a version 2 particle line has no group, and a version 2 file no obstacles */
+  expect_bad_line_of(v2, 9, "p 0.5 0 1 0 0.01 0.02 0 4", MSS_ERR_FILE_FORMAT, "found 8");
+  expect_bad_line_of(v2, 12, "obstacles 0\nend", MSS_ERR_FILE_FORMAT, "needs a version 3 file; this one is version 2");
+  free(with_rows);
+  mss_world_destroy(api);
+}
+
+static const char* const k_good3 =
+    "mss-scene 3\n"                   /* 1 */
+    "obstacle_capacity 4\n"           /* 2 */
+    "collisions 1\n"                  /* 3 */
+    "particles 2\n"                   /* 4 */
+    "p 0 0 0 0 0.01 0.02 1 0\n"       /* 5 */
+    "p 0.1 0 0 0 0.01 0.02 0 3\n"     /* 6 */
+    "springs 0\n"                     /* 7 */
+    "obstacles 3\n"                   /* 8 */
+    "o segment -1 -0.5 1 -0.5 0\n"    /* 9 */
+    "o circle 0.5 0.5 0.1\n"          /* 10 */
+    "o box -0.5 0.5 0.1 0.2 0.25\n"   /* 11 */
+    "end\n";                          /* 12 */
+
+/* The version 3 file above loads; a version 3 file may leave its obstacles
+ * section out (written by hand: no obstacles). */
+static void the_good_version_3_file_loads(void** state) {
+  mss_world* w = NULL;
+  char* none = malloc(strlen(k_good3) + 1);
+  char err[512] = "";
+  (void)state;
+  MSS_ASSERT_OK(mss_world_load_text(k_good3, strlen(k_good3), &w, err, sizeof err));
+  assert_int_equal(mss_world_obstacle_count(w), 3);
+  assert_int_equal(mss_world_obstacle_capacity(w), 4);
+  assert_int_equal(mss_world_groups_const(w)[1], 3);
+  assert_int_equal(mss_world_obstacle_kinds(w)[1], MSS_OBSTACLE_CIRCLE);
+  assert_true(mss_world_obstacle_geometry(w)[MSS_OBSTACLE_GEOMETRY + 2] == 0.1);
+  assert_true(mss_world_obstacle_geometry(w)[MSS_OBSTACLE_GEOMETRY + 3] == 0.0);
+  mss_world_destroy(w);
+  /* without the section: lines 8 to 11 gone */
+  strcpy(none, k_good3);
+  memmove(strstr(none, "obstacles 3\n"), strstr(none, "end\n"), strlen("end\n") + 1);
+  MSS_ASSERT_OK(mss_world_load_text(none, strlen(none), &w, err, sizeof err));
+  assert_int_equal(mss_world_obstacle_count(w), 0);
+  mss_world_destroy(w);
+  free(none);
+}
+
+static void expect_bad3(int line, const char* with, mss_result code, const char* what) {
+  expect_bad_line_of(k_good3, line, with, code, what);
+}
+
+/* Every kind of bad obstacle line (and of bad version 3 particle line) is
+ * refused with FILE_FORMAT or the value's own code, the code
+ * mss_world_add_obstacle gives (contacts.h: mss__check_obstacle), naming the
+ * line and the value; the world loaded into is unchanged (its hash) and no
+ * new world is made (expect_bad). Obstacle 1 is the circle of line 10. */
+static void each_bad_obstacle_line_is_refused_naming_its_line(void** state) {
+  (void)state;
+  /* the line's shape */
+  expect_bad3(10, "o", MSS_ERR_FILE_FORMAT, "obstacle 1: 'o' needs a kind");
+  expect_bad3(10, "o triangle 0 0 1", MSS_ERR_BAD_VALUE, "obstacle 1: unknown kind 'triangle'");
+  expect_bad3(10, "o circle 0.5 0.5", MSS_ERR_FILE_FORMAT, "a circle needs 3 numbers (x y radius), found 2");
+  expect_bad3(10, "o circle 0.5 0.5 0.1 0", MSS_ERR_FILE_FORMAT, "found 4");
+  expect_bad3(10, "o box 0.5 0.5 0.1 0.1", MSS_ERR_FILE_FORMAT, "a box needs 5 numbers");
+  expect_bad3(10, "o segment 0 0 1 1 0 0", MSS_ERR_FILE_FORMAT, "a segment needs 5 numbers");
+  expect_bad3(10, "o circle 0.5 half 0.1", MSS_ERR_FILE_FORMAT, "obstacle 1 (a circle): y: 'half' is not a number");
+  expect_bad3(10, "s 0 1 0.1 derived", MSS_ERR_FILE_FORMAT, "expected obstacle 1 of 3");
+  /* numbers that are not finite */
+  expect_bad3(10, "o circle nan 0.5 0.1", MSS_ERR_NOT_FINITE, "obstacle 1 (a circle): x: 'nan'");
+  expect_bad3(10, "o box 0 0 1 1 1e999", MSS_ERR_NOT_FINITE, "obstacle 1 (a box): angle: '1e999'");
+  expect_bad3(10, "o circle 0 0 0.1 inf 0", MSS_ERR_NOT_FINITE, "unused number 3");
+  /* values the obstacle check refuses, in its words */
+  expect_bad3(10, "o segment 0 0 1 0 -0.1", MSS_ERR_BAD_RADIUS, "obstacle 1 (a segment): radius -0.1 must be >= 0");
+  expect_bad3(10, "o segment 0.5 0.5 0.5 0.5 0", MSS_ERR_BAD_VALUE, "has no extent");
+  expect_bad3(10, "o circle 0.5 0.5 0", MSS_ERR_BAD_RADIUS, "obstacle 1 (a circle): radius 0 must be > 0");
+  expect_bad3(10, "o circle 0.5 0.5 -1", MSS_ERR_BAD_RADIUS, "radius -1 must be > 0");
+  expect_bad3(10, "o box 0.5 0.5 0 0.1 0", MSS_ERR_BAD_VALUE, "obstacle 1 (a box): half sizes 0 and 0.1 must be > 0");
+  expect_bad3(10, "o box 0.5 0.5 0.1 -2 0", MSS_ERR_BAD_VALUE, "half sizes 0.1 and -2");
+  expect_bad3(10, "o box 0.5 0.5 0.1 0.1 2e6", MSS_ERR_BAD_VALUE, "angle 2e+06 rad");
+  /* the section's count */
+  {
+    /* a count that does not match the lines: refused on the line where that shows */
+    char* fewer = text_with(k_good3, 8, "obstacles 2");
+    char* more = text_with(k_good3, 8, "obstacles 4");
+    expect_bad(fewer, strlen(fewer), MSS_ERR_FILE_FORMAT, 11, "more obstacle lines than the 2 the obstacles line announces");
+    expect_bad(more, strlen(more), MSS_ERR_FILE_FORMAT, 12, "expected obstacle 3 of 4");
+    free(fewer);
+    free(more);
+  }
+  expect_bad3(8, "obstacles 3 more", MSS_ERR_FILE_FORMAT, "'obstacles' needs 1 field");
+  expect_bad3(8, "obstacles -1", MSS_ERR_FILE_FORMAT, "obstacles: -1 is outside [0, 65536]");
+  expect_bad3(8, "obstacles 65537", MSS_ERR_FILE_FORMAT, "outside [0, 65536]");
+  expect_bad3(8, NULL, MSS_ERR_FILE_FORMAT, "an obstacle line before any 'obstacles N' line");
+  {
+    /* a new world gets the file's capacity, which the count must fit (a
+     * load into a world checks that world's: the next test) */
+    char* text = text_with(k_good3, 2, "obstacle_capacity 2");
+    mss_world* fresh = NULL;
+    char err[512];
+    assert_int_equal(mss_world_load_text(text, strlen(text), &fresh, err, sizeof err), MSS_ERR_FULL);
+    assert_null(fresh);
+    assert_non_null(strstr(err, ":8: 3 obstacles are more than the obstacle capacity 2 (line 2)"));
+    free(text);
+  }
+  expect_bad3(2, "obstacle_capacity 65537", MSS_ERR_BAD_VALUE, "obstacle_capacity");
+  {
+    /* cut short inside the section: a truncation, on the line after the last */
+    const size_t cut = (size_t)(strstr(k_good3, "o box") - k_good3);
+    expect_bad(k_good3, cut, MSS_ERR_FILE_FORMAT, 11, "truncated");
+  }
+  /* version 3 particle lines end in the group */
+  expect_bad3(6, "p 0.1 0 0 0 0.01 0.02 0", MSS_ERR_FILE_FORMAT, "'p' needs 8 fields (x y vx vy mass radius nailed group), found 7");
+  expect_bad3(6, "p 0.1 0 0 0 0.01 0.02 0 three", MSS_ERR_FILE_FORMAT, "particle 1: group: 'three' is not a whole number");
+  expect_bad3(6, "p 0.1 0 0 0 0.01 0.02 0 2147483648", MSS_ERR_BAD_VALUE, "particle 1: group: 2147483648 is outside");
+}
+
+/* Loading into a world whose obstacle capacity is smaller than the file's
+ * obstacles: refused (FULL), the message naming both numbers as for
+ * particles, the world's hash unchanged, from text and from a file. A file
+ * that fits loads and the world keeps its own obstacle capacity (1, not the
+ * file's 4), as it keeps its particle capacity. A new world from a file
+ * without an obstacle_capacity line gets the default, 256, or the count
+ * when the file has more (300 here). */
+static void loading_into_a_world_with_too_few_obstacle_slots_is_refused(void** state) {
+  mss_world_def d = mss_default_world_def();
+  mss_world* small = NULL;
+  mss_world* fresh = NULL;
+  char err[512] = "";
+  char* one = text_with(k_good3, 8, "obstacles 1");
+  char* many;
+  size_t len;
+  int32_t k;
+  (void)state;
+  d.obstacle_capacity = 1;
+  MSS_ASSERT_OK(mss_world_create(&d, &small));
+  MSS_ASSERT_OK(mss_world_add_default_chain(small, NULL));
+  MSS_ASSERT_OK(mss_world_add_circle(small, 0.9, 0.9, 0.05, NULL));
+  EXPECT_REFUSED(small, MSS_ERR_FULL, mss_world_load_text_into(small, k_good3, strlen(k_good3), err, sizeof err));
+  assert_non_null(strstr(err, "scene text:8: 3 obstacles do not fit in this world, which holds at most 1"));
+  write_file("obstacles.mss", k_good3);
+  EXPECT_REFUSED(small, MSS_ERR_FULL, mss_world_load_into(small, "obstacles.mss", err, sizeof err));
+  assert_non_null(strstr(err, "obstacles.mss:8: 3 obstacles do not fit in this world, which holds at most 1"));
+  remove("obstacles.mss");
+  /* one obstacle fits (lines 10 and 11 go with the count) */
+  {
+    char* fits = text_with(one, 10, NULL);
+    char* fits2 = text_with(fits, 10, NULL);
+    MSS_ASSERT_OK(mss_world_load_text_into(small, fits2, strlen(fits2), err, sizeof err));
+    assert_int_equal(mss_world_obstacle_count(small), 1);
+    assert_int_equal(mss_world_obstacle_capacity(small), 1);
+    assert_int_equal(mss_world_obstacle_kinds(small)[0], MSS_OBSTACLE_SEGMENT);
+    /* the world's capacity holds: a second obstacle is refused */
+    EXPECT_REFUSED(small, MSS_ERR_FULL, mss_world_add_circle(small, 0.0, 0.5, 0.1, NULL));
+    free(fits);
+    free(fits2);
+  }
+  /* a new world: the default capacity, or the count when it is larger */
+  many = malloc(300 * 32 + 256);
+  len = (size_t)sprintf(many, "mss-scene 3\nparticles 0\nsprings 0\nobstacles 300\n");
+  for (k = 0; k < 300; k++) len += (size_t)sprintf(many + len, "o circle %d 0 0.5\n", (int)k);
+  strcpy(many + len, "end\n");
+  MSS_ASSERT_OK(mss_world_load_text(many, strlen(many), &fresh, err, sizeof err));
+  assert_int_equal(mss_world_obstacle_count(fresh), 300);
+  assert_int_equal(mss_world_obstacle_capacity(fresh), 300);
+  mss_world_destroy(fresh);
+  {
+    char* no_row = text_with(k_good3, 2, NULL);
+    MSS_ASSERT_OK(mss_world_load_text(no_row, strlen(no_row), &fresh, err, sizeof err));
+    assert_int_equal(mss_world_obstacle_capacity(fresh), mss_default_world_def().obstacle_capacity);
+    mss_world_destroy(fresh);
+    free(no_row);
+  }
+  free(many);
+  free(one);
+  mss_world_destroy(small);
+}
+
+/* A load into a world is one edit: undo brings back the obstacles, groups
+ * and contact settings from before it (the world's hash before the load),
+ * redo the loaded ones (the hash after it); a file without obstacles
+ * removes them, and undo brings them back too. */
+static void undo_after_a_load_brings_back_the_obstacles(void** state) {
+  mss_world* w = contacts_world();
+  mss_world* twin = contacts_world();
+  const char* none = "mss-scene 3\nparticles 1\np 0 0 0 0 0.01 0.02 0 0\nsprings 0\nend\n";
+  uint64_t before, after;
+  char err[512] = "";
+  (void)state;
+  assert_non_null(w);
+  before = mss_world_hash(w);
+  MSS_ASSERT_OK(mss_world_load_text_into(w, k_good3, strlen(k_good3), err, sizeof err));
+  after = mss_world_hash(w);
+  assert_int_equal(mss_world_obstacle_count(w), 3);
+  assert_true(after != before);
+  MSS_ASSERT_OK(mss_world_undo_edit(w));
+  assert_true(mss_world_hash(w) == before);
+  assert_same_contacts(w, twin);
+  assert_int_equal(mss_world_obstacle_capacity(w), 6);
+  MSS_ASSERT_OK(mss_world_redo_edit(w));
+  assert_true(mss_world_hash(w) == after);
+  MSS_ASSERT_OK(mss_world_undo_edit(w));
+  MSS_ASSERT_OK(mss_world_load_text_into(w, none, strlen(none), err, sizeof err));
+  assert_int_equal(mss_world_obstacle_count(w), 0);
+  MSS_ASSERT_OK(mss_world_undo_edit(w));
+  assert_true(mss_world_hash(w) == before);
+  assert_same_contacts(w, twin);
+  mss_world_destroy(twin);
+  mss_world_destroy(w);
+}
+
+/* A save checks the obstacles with the loader's rule (a caller may write
+ * their arrays, which are const only by contract): a circle whose radius
+ * was made -1 is refused with BAD_STATE naming the obstacle and the value,
+ * and nothing is written; put back, the world saves. The initial scene's
+ * text carries the obstacles too (a pickle's): loaded marked into a world
+ * of enough obstacle capacity, restore_initial gives them back (the hash);
+ * into one of too little, FULL. */
+static void saves_check_the_obstacles_and_the_initial_text_carries_them(void** state) {
+  mss_world* w = contacts_world();
+  mss_world* other = NULL;
+  mss_world* small = NULL;
+  mss_world_def d = mss_default_world_def();
+  double* g;
+  char err[512] = "";
+  size_t need = 0, len = 0;
+  char* text;
+  (void)state;
+  assert_non_null(w);
+  g = (double*)(uintptr_t)mss_world_obstacle_geometry(w);
+  g[2 * MSS_OBSTACLE_GEOMETRY + 2] = -1.0; /* obstacle 2, the plain circle */
+  write_file("obstacle-state.mss", "the old file\n");
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STATE, mss_world_save(w, "obstacle-state.mss", err, sizeof err));
+  assert_non_null(strstr(err, "cannot save: obstacle 2 (a circle): radius -1 must be > 0; nothing was written"));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_STATE, mss_world_save_text(w, NULL, 0, &need));
+  text = read_file("obstacle-state.mss", NULL);
+  assert_string_equal(text, "the old file\n");
+  free(text);
+  g[2 * MSS_OBSTACLE_GEOMETRY + 2] = 0.1;
+  MSS_ASSERT_OK(mss_world_save(w, "obstacle-state.mss", err, sizeof err));
+  remove("obstacle-state.mss");
+
+  MSS_ASSERT_OK(mss_world_mark_initial(w));
+  assert_int_equal(mss_world_save_initial_text(w, NULL, 0, &need), MSS_ERR_FULL);
+  text = malloc(need + 1);
+  MSS_ASSERT_OK(mss_world_save_initial_text(w, text, need + 1, &len));
+  d.particle_capacity = 40;
+  d.spring_capacity = 50;
+  d.obstacle_capacity = 6;
+  MSS_ASSERT_OK(mss_world_create(&d, &other));
+  MSS_ASSERT_OK(mss_world_load_initial_text(other, text, len, true, err, sizeof err));
+  MSS_ASSERT_OK(mss_world_restore_initial(other));
+  MSS_ASSERT_OK(mss_world_restore_initial(w));
+  assert_same_contacts(w, other);
+  assert_true(mss_world_hash(other) == mss_world_hash(w));
+  d.obstacle_capacity = 4;
+  MSS_ASSERT_OK(mss_world_create(&d, &small));
+  EXPECT_REFUSED(small, MSS_ERR_FULL, mss_world_load_initial_text(small, text, len, true, err, sizeof err));
+  assert_non_null(strstr(err, "5 obstacles do not fit in this world, which holds at most 4"));
+  assert_false(mss_world_has_initial(small));
+  free(text);
+  mss_world_destroy(small);
+  mss_world_destroy(other);
+  mss_world_destroy(w);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(save_then_load_gives_every_array_back_bit_for_bit),
@@ -957,6 +1389,13 @@ int main(void) {
       cmocka_unit_test(a_save_writes_only_regular_files_of_any_name_that_fits),
       cmocka_unit_test(save_text_reports_the_length_it_needs),
       cmocka_unit_test(new_functions_refuse_null_arguments),
+      cmocka_unit_test(a_scene_with_contacts_round_trips_bit_for_bit),
+      cmocka_unit_test(a_version_2_file_loads_with_no_groups_no_obstacles_and_the_contact_defaults),
+      cmocka_unit_test(the_good_version_3_file_loads),
+      cmocka_unit_test(each_bad_obstacle_line_is_refused_naming_its_line),
+      cmocka_unit_test(loading_into_a_world_with_too_few_obstacle_slots_is_refused),
+      cmocka_unit_test(undo_after_a_load_brings_back_the_obstacles),
+      cmocka_unit_test(saves_check_the_obstacles_and_the_initial_text_carries_them),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
