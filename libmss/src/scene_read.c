@@ -627,11 +627,14 @@ static mss_result mss__obstacle_line(mss__in* in, mss__parsed* s, int32_t k, lon
   }
   n = in->nfields - 2;
   if (n != MSS_OBSTACLE_GEOMETRY && !(kind == MSS_OBSTACLE_CIRCLE && n == MSS__CIRCLE_NUMBERS)) {
-    return mss__fail(in, MSS_ERR_FILE_FORMAT, "obstacle %ld: a %s needs %s numbers (%s %s%s), found %d", (long)k,
-                     mss__scene_obstacle_kinds[kind], kind == MSS_OBSTACLE_CIRCLE ? "3" : "5",
-                     mss__scene_obstacle_numbers[kind][0], mss__scene_obstacle_numbers[kind][1],
-                     kind == MSS_OBSTACLE_CIRCLE ? " radius" : kind == MSS_OBSTACLE_BOX ? " half_width half_height angle" : " x1 y1 radius",
-                     n);
+    const int want = kind == MSS_OBSTACLE_CIRCLE ? MSS__CIRCLE_NUMBERS : MSS_OBSTACLE_GEOMETRY;
+    char usage[64] = "";
+    for (i = 0; i < want; ++i) {
+      if (i) strcat(usage, " ");
+      strcat(usage, mss__scene_obstacle_numbers[kind][i]);
+    }
+    return mss__fail(in, MSS_ERR_FILE_FORMAT, "obstacle %ld: a %s needs %d numbers (%s), found %d", (long)k,
+                     mss__scene_obstacle_kinds[kind], want, usage, n);
   }
   for (i = 0; i < n && r == MSS_OK; ++i) {
     snprintf(what, sizeof what, "obstacle %ld (a %s): %s", (long)k, mss__scene_obstacle_kinds[kind],

@@ -1157,8 +1157,8 @@ static void each_bad_obstacle_line_is_refused_naming_its_line(void** state) {
   expect_bad3(10, "o triangle 0 0 1", MSS_ERR_BAD_VALUE, "obstacle 1: unknown kind 'triangle'");
   expect_bad3(10, "o circle 0.5 0.5", MSS_ERR_FILE_FORMAT, "a circle needs 3 numbers (x y radius), found 2");
   expect_bad3(10, "o circle 0.5 0.5 0.1 0", MSS_ERR_FILE_FORMAT, "found 4");
-  expect_bad3(10, "o box 0.5 0.5 0.1 0.1", MSS_ERR_FILE_FORMAT, "a box needs 5 numbers");
-  expect_bad3(10, "o segment 0 0 1 1 0 0", MSS_ERR_FILE_FORMAT, "a segment needs 5 numbers");
+  expect_bad3(10, "o box 0.5 0.5 0.1 0.1", MSS_ERR_FILE_FORMAT, "a box needs 5 numbers (cx cy half_width half_height angle), found 4");
+  expect_bad3(10, "o segment 0 0 1 1 0 0", MSS_ERR_FILE_FORMAT, "a segment needs 5 numbers (x0 y0 x1 y1 radius), found 6");
   expect_bad3(10, "o circle 0.5 half 0.1", MSS_ERR_FILE_FORMAT, "obstacle 1 (a circle): y: 'half' is not a number");
   expect_bad3(10, "s 0 1 0.1 derived", MSS_ERR_FILE_FORMAT, "expected obstacle 1 of 3");
   /* numbers that are not finite */
