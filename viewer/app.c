@@ -8,7 +8,7 @@
 #include <string.h>
 #include <time.h>
 
-static const char* const mode_names[MODE_COUNT_] = {"CREATE", "ATTACH", "NAIL", "DRAG", "DELETE"};
+static const char* const mode_names[MODE_COUNT_] = {"CREATE", "ATTACH", "NAIL", "DRAG", "DELETE", "OBSTACLE"};
 const char* app_mode_name(app_mode mode) {
   return (mode >= 0 && mode < MODE_COUNT_) ? mode_names[mode] : "?";
 }
@@ -92,6 +92,7 @@ static void switches_from_world(app* a) {
   }
   /* indices picked before may not exist any more */
   clear_selection(a);
+  if (a->obstacle_selected >= mss_world_obstacle_count(a->world)) a->obstacle_selected = -1;
   forget_unstable(a);
 }
 
@@ -107,6 +108,11 @@ static void reset_controls(app* a) {
   a->gravity_on[1] = d.gravity[1];
   a->new_mass = p.mass;
   a->new_radius = p.radius;
+  a->new_shape = MSS_OBSTACLE_SEGMENT;
+  a->drawing = 0;
+  a->obstacle_selected = -1;
+  a->obstacle_moving = 0;
+  a->obstacle_edit_open = 0;
   a->paused = 0;
   a->step_once = 0;
   a->preview_open = 0;
@@ -260,12 +266,17 @@ static int dragging(const app* a) { return mss_world_drag_target(a->world) >= 0;
  * end it first, as releasing the button would. */
 static void end_drag_if_any(app* a) {
   if (dragging(a)) mss_world_end_drag(a->world);
+  /* an obstacle's move or a drawing: as if released where it is */
+  app_commit_obstacle(a);
+  a->obstacle_moving = 0;
+  a->drawing = 0;
 }
 
 void app_set_mode(app* a, app_mode mode) {
   end_drag_if_any(a);
   a->mode = mode;
   clear_selection(a);
+  a->obstacle_selected = -1;
   app_message(a, "mode %s", app_mode_name(mode));
 }
 
@@ -592,19 +603,57 @@ static void attach_click(app* a, double x, double y) {
   }
 }
 
-/* Delete: the particle under the cursor, else the spring within
- * APP_DELETE_SPRING_PX of it, else the particle within the pick radius. */
-static void delete_click(app* a, double x, double y) {
+/* The particle nearest (x, y) within the pick radius, or -1; *on_disc: the
+ * cursor is on its disc (within APP_DELETE_SPRING_PX of it). */
+static int32_t nearest_particle(const app* a, double x, double y, int* on_disc) {
   const double px = 1.0 / view_scale(&a->view); /* metres per pixel */
   const double* p = mss_world_positions_const(a->world);
   const double* radius = mss_world_radii_const(a->world);
-  int32_t i = -1, j = -1;
-  double d = INFINITY;
-  if (mss_world_pick(a->world, x, y, MSS_PICK_RADIUS_DEFAULT, &i) == MSS_OK && i >= 0) {
-    d = hypot(p[2 * i] - x, p[2 * i + 1] - y);
-  }
-  if (!(i >= 0 && d <= radius[i] + APP_DELETE_SPRING_PX * px) &&
-      mss_world_pick_spring(a->world, x, y, APP_DELETE_SPRING_PX * px, &j) == MSS_OK && j >= 0) {
+  int32_t i = -1;
+  *on_disc = 0;
+  if (mss_world_pick(a->world, x, y, MSS_PICK_RADIUS_DEFAULT, &i) != MSS_OK || i < 0) return -1;
+  *on_disc = hypot(p[2 * i] - x, p[2 * i + 1] - y) <= radius[i] + APP_DELETE_SPRING_PX * px;
+  return i;
+}
+
+/* The obstacle within APP_OBSTACLE_PICK_PX of (x, y) (inside one counts), or -1. */
+static int32_t obstacle_at(const app* a, double x, double y) {
+  int32_t i = -1;
+  if (mss_world_obstacle_count(a->world) == 0) return -1;
+  if (mss_world_pick_obstacle(a->world, x, y, APP_OBSTACLE_PICK_PX / view_scale(&a->view), &i) != MSS_OK) return -1;
+  return i;
+}
+
+/* The spring within APP_DELETE_SPRING_PX of (x, y), or -1. */
+static int32_t spring_at(const app* a, double x, double y) {
+  int32_t j = -1;
+  if (mss_world_pick_spring(a->world, x, y, APP_DELETE_SPRING_PX / view_scale(&a->view), &j) != MSS_OK) return -1;
+  return j;
+}
+
+int32_t app_hovered_obstacle(const app* a) {
+  double x, y;
+  int on_disc = 0;
+  if (a->obstacle_moving) return a->obstacle_selected;
+  if (a->mode != MODE_DRAG && a->mode != MODE_DELETE) return -1;
+  view_screen_to_world(&a->view, (double)a->pointer_x, (double)a->pointer_y, &x, &y);
+  /* what a click there would take first: a particle's disc (and, deleting, a spring) */
+  if (nearest_particle(a, x, y, &on_disc) >= 0 && on_disc) return -1;
+  if (a->mode == MODE_DELETE && spring_at(a, x, y) >= 0) return -1;
+  return obstacle_at(a, x, y);
+}
+
+/* Delete: the particle under the cursor, else the spring within
+ * APP_DELETE_SPRING_PX of it, else the obstacle within APP_OBSTACLE_PICK_PX,
+ * else the particle within the pick radius. */
+static void delete_click(app* a, double x, double y) {
+  int on_disc = 0;
+  int32_t i = nearest_particle(a, x, y, &on_disc), j = -1, o = -1;
+  if (!(i >= 0 && on_disc)) j = spring_at(a, x, y);
+  if (!(i >= 0 && on_disc) && j < 0) o = obstacle_at(a, x, y);
+  if (o >= 0) {
+    app_delete_obstacle(a, o);
+  } else if (j >= 0) {
     const int32_t* ends = mss_world_spring_ends(a->world);
     const int32_t ea = ends[2 * j], eb = ends[2 * j + 1];
     a->last_edit = mss_world_remove_spring(a->world, j, NULL, 0);
@@ -655,25 +704,92 @@ void app_mouse_press(app* a, double x, double y) {
       a->last_edit = mss_world_toggle_nail(a->world, i);
       app_message(a, "nail: particle %d %s", (int)i, mss_world_nailed(a->world)[i] ? "nailed" : "free");
       break;
-    case MODE_DRAG:
+    case MODE_DRAG: {
+      int on_disc = 0;
+      int32_t o;
       end_drag_if_any(a);
+      i = nearest_particle(a, x, y, &on_disc);
+      o = i >= 0 && on_disc ? -1 : obstacle_at(a, x, y);
+      if (o >= 0) {
+        /* an obstacle: moved with the pointer, one edit at the release */
+        const double* g = mss_world_obstacle_geometry(a->world) + (size_t)o * MSS_OBSTACLE_GEOMETRY;
+        a->obstacle_selected = o;
+        a->obstacle_moving = 1;
+        a->obstacle_grab[0] = x;
+        a->obstacle_grab[1] = y;
+        a->obstacle_edit_open = 1;
+        a->obstacle_edit_index = o;
+        memcpy(a->obstacle_before, g, sizeof a->obstacle_before);
+        a->last_edit = MSS_OK;
+        app_message(a, "drag: obstacle %d (%s)", (int)o,
+                    app_obstacle_kind_name(mss_world_obstacle_kinds(a->world)[o]));
+        break;
+      }
+      a->obstacle_selected = -1;
       i = pick(a, "drag", x, y);
       if (i < 0) break;
       a->last_edit = mss_world_begin_drag(a->world, i, x, y);
       app_message(a, "drag: particle %d", (int)i);
       break;
+    }
+    case MODE_OBSTACLE:
+      end_drag_if_any(a);
+      a->drawing = 1;
+      a->draw_from[0] = a->draw_to[0] = x;
+      a->draw_from[1] = a->draw_to[1] = y;
+      a->last_edit = MSS_OK;
+      app_message(a, "obstacle: drag to draw the %s", app_obstacle_kind_name(a->new_shape));
+      break;
     default: break;
   }
+}
+
+/* The moved obstacle's geometry with the pointer at (x, y). */
+static void move_obstacle_to(app* a, double x, double y) {
+  double g[MSS_OBSTACLE_GEOMETRY];
+  const double dx = x - a->obstacle_grab[0], dy = y - a->obstacle_grab[1];
+  memcpy(g, a->obstacle_before, sizeof g);
+  g[0] += dx;
+  g[1] += dy;
+  if (mss_world_obstacle_kinds(a->world)[a->obstacle_selected] == MSS_OBSTACLE_SEGMENT) {
+    g[2] += dx;
+    g[3] += dy;
+  }
+  app_preview_obstacle(a, a->obstacle_selected, g);
 }
 
 void app_mouse_move(app* a, double x, double y) {
   if (a->mode == MODE_DRAG && dragging(a)) {
     a->last_edit = mss_world_drag_to(a->world, x, y);
   }
+  if (a->mode == MODE_DRAG && a->obstacle_moving) move_obstacle_to(a, x, y);
+  if (a->mode == MODE_OBSTACLE && a->drawing) {
+    a->draw_to[0] = x;
+    a->draw_to[1] = y;
+  }
 }
 
 void app_mouse_release(app* a, double x, double y) {
   a->mouse_down = 0;
+  if (a->mode == MODE_DRAG && a->obstacle_moving) {
+    move_obstacle_to(a, x, y);
+    a->obstacle_moving = 0;
+    app_commit_obstacle(a);
+  }
+  if (a->mode == MODE_OBSTACLE && a->drawing) {
+    mss_obstacle_kind kind;
+    double g[MSS_OBSTACLE_GEOMETRY];
+    a->draw_to[0] = x;
+    a->draw_to[1] = y;
+    if (app_drawn_obstacle(a, &kind, g)) {
+      a->drawing = 0;
+      app_add_obstacle(a, kind, g);
+    } else {
+      a->drawing = 0;
+      a->last_edit = MSS_OK; /* nothing was tried */
+      app_message(a, "obstacle: too small, nothing drawn (drag at least %d px)", APP_OBSTACLE_MIN_PX);
+    }
+  }
   if (a->mode == MODE_DRAG && dragging(a)) {
     mss_world_drag_to(a->world, x, y);
     /* back to ready: the temporary particle, its nail and spring go away */
@@ -692,4 +808,154 @@ void app_resize(app* a, int width, int height) {
   a->last_edit = unrecorded_walls(a);
   walls = view_walls(&a->view);
   app_message(a, "window %dx%d: walls x in [%.3f, %.3f]", width, height, walls.xmin, walls.xmax);
+}
+
+/* ---- contacts and obstacles ---------------------------------------------- */
+
+static const char* const obstacle_kind_names[MSS_OBSTACLE_KIND_COUNT_] = {"segment", "circle", "box"};
+const char* app_obstacle_kind_name(int kind) {
+  return (kind >= 0 && kind < MSS_OBSTACLE_KIND_COUNT_) ? obstacle_kind_names[kind] : "?";
+}
+
+void app_set_collisions(app* a, int on) {
+  mss_world_def d = app_def(a);
+  d.collisions = on ? true : false;
+  app_edit_def(a, &d);
+  if (a->last_edit == MSS_OK)
+    app_message(a, "collisions %s (particle pairs; obstacles always collide)", on ? "on" : "off");
+}
+
+void app_toggle_collisions(app* a) { app_set_collisions(a, !app_def(a).collisions); }
+
+void app_set_obstacle_shape(app* a, mss_obstacle_kind kind) {
+  if (kind < 0 || kind >= MSS_OBSTACLE_KIND_COUNT_) return;
+  a->new_shape = kind;
+  a->drawing = 0;
+  app_message(a, "obstacle mode: drag to draw a %s (%s)", app_obstacle_kind_name(kind),
+              kind == MSS_OBSTACLE_SEGMENT ? "end to end" : kind == MSS_OBSTACLE_CIRCLE ? "centre to rim" : "corner to corner");
+}
+
+void app_obstacle_mode(app* a) {
+  if (a->mode == MODE_OBSTACLE) {
+    app_set_obstacle_shape(a, (mss_obstacle_kind)((a->new_shape + 1) % MSS_OBSTACLE_KIND_COUNT_));
+  } else {
+    app_set_mode(a, MODE_OBSTACLE);
+    app_set_obstacle_shape(a, a->new_shape);
+  }
+}
+
+void app_add_obstacle(app* a, mss_obstacle_kind kind, const double* g) {
+  int32_t i = -1;
+  end_drag_if_any(a);
+  a->last_edit = mss_world_add_obstacle(a->world, kind, g, &i);
+  if (a->last_edit != MSS_OK) {
+    app_message(a, "obstacle: %s", mss_world_last_error(a->world));
+    return;
+  }
+  a->obstacle_selected = i;
+  if (kind == MSS_OBSTACLE_SEGMENT) {
+    app_message(a, "obstacle %d: segment (%.3f, %.3f)-(%.3f, %.3f), radius %.3g m", (int)i, g[0], g[1], g[2], g[3],
+                g[4]);
+  } else if (kind == MSS_OBSTACLE_CIRCLE) {
+    app_message(a, "obstacle %d: circle at (%.3f, %.3f), radius %.3g m", (int)i, g[0], g[1], g[2]);
+  } else {
+    app_message(a, "obstacle %d: box at (%.3f, %.3f), %.3g x %.3g m, angle %.3g rad", (int)i, g[0], g[1], 2.0 * g[2],
+                2.0 * g[3], g[4]);
+  }
+}
+
+void app_delete_obstacle(app* a, int32_t i) {
+  end_drag_if_any(a);
+  a->last_edit = mss_world_remove_obstacle(a->world, i);
+  if (a->last_edit != MSS_OK) {
+    app_message(a, "delete obstacle: %s", mss_world_last_error(a->world));
+    return;
+  }
+  if (a->obstacle_selected == i) {
+    a->obstacle_selected = -1;
+  } else if (a->obstacle_selected > i) {
+    --a->obstacle_selected;
+  }
+  app_message(a, "delete: obstacle %d; obstacles above it moved down one", (int)i);
+}
+
+/* The viewer's change of obstacle i while a gesture lasts: not an edit. */
+static mss_result unrecorded_obstacle(app* a, int32_t i, const double* g) {
+  mss_result r;
+  mss_world_set_history_recording(a->world, false);
+  r = mss_world_set_obstacle(a->world, i, (mss_obstacle_kind)mss_world_obstacle_kinds(a->world)[i], g);
+  mss_world_set_history_recording(a->world, true);
+  return r;
+}
+
+void app_preview_obstacle(app* a, int32_t i, const double* g) {
+  if (a->obstacle_edit_open && a->obstacle_edit_index != i) app_commit_obstacle(a);
+  if (i < 0 || i >= mss_world_obstacle_count(a->world)) {
+    a->last_edit = MSS_ERR_BAD_INDEX;
+    app_message(a, "obstacle %d: no such obstacle", (int)i);
+    return;
+  }
+  if (!a->obstacle_edit_open) {
+    memcpy(a->obstacle_before, mss_world_obstacle_geometry(a->world) + (size_t)i * MSS_OBSTACLE_GEOMETRY,
+           sizeof a->obstacle_before);
+    a->obstacle_edit_open = 1;
+    a->obstacle_edit_index = i;
+  }
+  a->last_edit = unrecorded_obstacle(a, i, g);
+  if (a->last_edit != MSS_OK) app_message(a, "obstacle: %s", mss_world_last_error(a->world));
+}
+
+void app_commit_obstacle(app* a) {
+  const int32_t i = a->obstacle_edit_index;
+  double now[MSS_OBSTACLE_GEOMETRY];
+  int k, differs = 0;
+  if (!a->obstacle_edit_open) return;
+  a->obstacle_edit_open = 0;
+  if (i < 0 || i >= mss_world_obstacle_count(a->world)) return;
+  memcpy(now, mss_world_obstacle_geometry(a->world) + (size_t)i * MSS_OBSTACLE_GEOMETRY, sizeof now);
+  for (k = 0; k < MSS_OBSTACLE_GEOMETRY; ++k) differs |= now[k] != a->obstacle_before[k];
+  if (!differs) return;
+  /* the edit's snapshot is the scene before the gesture, its value the last one */
+  unrecorded_obstacle(a, i, a->obstacle_before);
+  a->last_edit = mss_world_set_obstacle(a->world, i, (mss_obstacle_kind)mss_world_obstacle_kinds(a->world)[i], now);
+  if (a->last_edit == MSS_OK) {
+    app_message(a, "obstacle %d (%s): now at (%.3f, %.3f)", (int)i,
+                app_obstacle_kind_name(mss_world_obstacle_kinds(a->world)[i]), now[0], now[1]);
+  } else {
+    app_message(a, "obstacle: %s", mss_world_last_error(a->world));
+  }
+}
+
+/* What a drag from p to q draws: a segment end to end (radius 0, a line), a
+ * circle centre to rim, an axis-aligned box corner to corner; 0 when it is
+ * shorter than APP_OBSTACLE_MIN_PX (a box: on either side). */
+static int drawn_geometry(const app* a, mss_obstacle_kind kind, const double* p, const double* q, double* g) {
+  const double least = APP_OBSTACLE_MIN_PX / view_scale(&a->view);
+  const double dx = q[0] - p[0], dy = q[1] - p[1];
+  int k;
+  for (k = 0; k < MSS_OBSTACLE_GEOMETRY; ++k) g[k] = 0.0;
+  if (kind == MSS_OBSTACLE_BOX) {
+    if (fabs(dx) < least || fabs(dy) < least) return 0;
+    g[0] = 0.5 * (p[0] + q[0]);
+    g[1] = 0.5 * (p[1] + q[1]);
+    g[2] = 0.5 * fabs(dx);
+    g[3] = 0.5 * fabs(dy);
+    return 1;
+  }
+  if (hypot(dx, dy) < least) return 0;
+  g[0] = p[0];
+  g[1] = p[1];
+  if (kind == MSS_OBSTACLE_CIRCLE) {
+    g[2] = hypot(dx, dy);
+  } else {
+    g[2] = q[0];
+    g[3] = q[1];
+  }
+  return 1;
+}
+
+int app_drawn_obstacle(const app* a, mss_obstacle_kind* kind, double* g) {
+  if (!a->drawing || a->mode != MODE_OBSTACLE) return 0;
+  *kind = a->new_shape;
+  return drawn_geometry(a, a->new_shape, a->draw_from, a->draw_to, g);
 }

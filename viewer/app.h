@@ -36,8 +36,10 @@ extern "C" { /* panel.cpp */
 #define APP_DEFAULT_SCENE_FILE "scene.mss" /* Ctrl+S / Ctrl+O with no file on the command line */
 #define APP_DELETE_SPRING_PX 6      /* the delete mode takes a spring this close to the cursor */
 #define APP_PLOT_SAMPLES 600        /* the panel's plots show the last 10 s (one sample a frame) */
+#define APP_OBSTACLE_PICK_PX 6      /* the drag and delete modes take an obstacle this close to the cursor */
+#define APP_OBSTACLE_MIN_PX 3       /* the obstacle mode draws nothing from a drag shorter than this */
 
-typedef enum app_mode { MODE_CREATE = 0, MODE_ATTACH, MODE_NAIL, MODE_DRAG, MODE_DELETE, MODE_COUNT_ } app_mode;
+typedef enum app_mode { MODE_CREATE = 0, MODE_ATTACH, MODE_NAIL, MODE_DRAG, MODE_DELETE, MODE_OBSTACLE, MODE_COUNT_ } app_mode;
 
 /* What the panel's plots show: one sample per frame, the last
  * APP_PLOT_SAMPLES of them in a ring. */
@@ -94,6 +96,21 @@ typedef struct app {
   int mouse_down;
   int panning;           /* the right or middle button is down: motion pans */
   int pointer_x, pointer_y; /* the pointer's last pixel */
+
+  /* obstacles: the obstacle mode's shape and the drawing in progress (a
+   * press, then a drag: segment end to end, circle centre to rim, box corner
+   * to corner); the obstacle selected (drawn, picked) and one being moved or
+   * reshaped: changed unrecorded while the gesture lasts, recorded as one
+   * edit at its end */
+  mss_obstacle_kind new_shape;
+  int drawing;
+  double draw_from[2], draw_to[2];
+  int32_t obstacle_selected;     /* -1: none */
+  int obstacle_moving;           /* the drag mode's button holds obstacle_selected */
+  double obstacle_grab[2];       /* where the move's press was */
+  int obstacle_edit_open;        /* an unrecorded change of obstacle_edit_index waits for its edit */
+  int32_t obstacle_edit_index;
+  double obstacle_before[MSS_OBSTACLE_GEOMETRY]; /* its geometry before the gesture */
 
   /* observation */
   mss_result last_status;   /* of the last step (or MSS_OK before any) */
@@ -175,6 +192,27 @@ void app_redo_edit(app* a);
 void app_mouse_press(app* a, double x, double y);
 void app_mouse_move(app* a, double x, double y);
 void app_mouse_release(app* a, double x, double y);
+
+/* Contacts and obstacles. The collisions switch (L) and the obstacle mode
+ * (O; O again in the mode: the next shape); an obstacle added or deleted as
+ * one edit each (scripts, the panel); the selected one's geometry changed
+ * live and recorded at the gesture's end (app_commit_obstacle: nothing when
+ * nothing changed). */
+void app_toggle_collisions(app* a);
+void app_set_collisions(app* a, int on);
+void app_obstacle_mode(app* a);
+void app_set_obstacle_shape(app* a, mss_obstacle_kind kind);
+void app_add_obstacle(app* a, mss_obstacle_kind kind, const double* geometry);
+void app_delete_obstacle(app* a, int32_t i);
+void app_preview_obstacle(app* a, int32_t i, const double* geometry);
+void app_commit_obstacle(app* a);
+const char* app_obstacle_kind_name(int kind);
+/* The obstacle under the pointer that a click of the drag or delete mode
+ * would take, or -1 (none, or another mode). */
+int32_t app_hovered_obstacle(const app* a);
+/* The obstacle mode's drawing in progress: its kind and geometry (0 when
+ * there is none, or it is still too small to make one). */
+int app_drawn_obstacle(const app* a, mss_obstacle_kind* kind, double* geometry);
 
 /* The window changed size: new mapping, new walls. */
 void app_resize(app* a, int width, int height);

@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "hud.h"
 #include "out_file.h"
@@ -75,6 +76,37 @@ static void put_settings(FILE* f, const mss_world_def* def) {
   fputs("},\n", f);
 }
 
+/* "obstacles": [{"kind", "geometry"}, ...], the obstacle tool and
+ * selection, and the last sub-step's contacts. */
+static void put_obstacles(FILE* f, const app* a) {
+  const int32_t n = mss_world_obstacle_count(a->world);
+  const uint8_t* kinds = mss_world_obstacle_kinds(a->world);
+  const double* g = mss_world_obstacle_geometry(a->world);
+  mss_contact_info c;
+  int32_t i;
+  int k;
+  fprintf(f, "\"obstacle_count\": %d,\n\"obstacles\": [", (int)n);
+  for (i = 0; i < n; ++i) {
+    fprintf(f, "%s{\"kind\": ", i ? ", " : "");
+    put_string(f, app_obstacle_kind_name(kinds[i]));
+    fputs(", \"geometry\": [", f);
+    for (k = 0; k < MSS_OBSTACLE_GEOMETRY; ++k) {
+      if (k) fputc(',', f);
+      put_double(f, g[(size_t)i * MSS_OBSTACLE_GEOMETRY + k]);
+    }
+    fputs("]}", f);
+  }
+  fputs("],\n\"obstacle_shape\": ", f);
+  put_string(f, app_obstacle_kind_name(a->new_shape));
+  fprintf(f, ",\n\"selected_obstacle\": %d,\n\"hovered_obstacle\": %d,\n\"drawing\": %s,\n",
+          (int)a->obstacle_selected, (int)app_hovered_obstacle(a), json_bool(a->drawing));
+  if (mss_world_contact_info(a->world, &c) != MSS_OK) memset(&c, 0, sizeof c);
+  fprintf(f, "\"contacts\": {\"particle_pairs\": %lld, \"obstacle_hits\": %lld, \"swept\": %lld, \"max_overlap\": ",
+          (long long)c.particle_pairs, (long long)c.obstacle_hits, (long long)c.swept);
+  put_double(f, c.max_overlap);
+  fputs("},\n", f);
+}
+
 int dump_state(const app* a, const char* path, char* err, size_t err_size) {
   mss_world* w = a->world;
   int32_t np = mss_world_particle_count(w);
@@ -111,6 +143,8 @@ int dump_state(const app* a, const char* path, char* err, size_t err_size) {
   }
   fputs("],\n\"nailed\": [", f);
   for (i = 0; i < np; ++i) fprintf(f, "%s%d", i ? "," : "", nailed[i] ? 1 : 0);
+  fputs("],\n\"groups\": [", f);
+  for (i = 0; i < np; ++i) fprintf(f, "%s%d", i ? "," : "", (int)mss_world_groups_const(w)[i]);
   fputs("],\n\"springs\": [", f);
   for (i = 0; i < ns; ++i) {
     fprintf(f, "%s[%d,%d,", i ? "," : "", (int)ends[2 * i], (int)ends[2 * i + 1]);
@@ -186,6 +220,7 @@ int dump_state(const app* a, const char* path, char* err, size_t err_size) {
     put_string(f, a->scene_path);
     fputs(",\n", f);
   }
+  put_obstacles(f, a);
   fprintf(f, "\"hash\": \"%016llx\",\n\"hud\": ", (unsigned long long)mss_world_hash(w));
   put_string(f, hud);
   hud_warning_line(a, hud, sizeof hud);

@@ -51,6 +51,7 @@ void hud_status_line(const app* a, char* buf, size_t size) {
   char steps[32];
   char frame_time[32];
   char k_text[32];
+  char contacts[80];
   if (mss_world_energy(a->world, &e) != MSS_OK) e.total = 0.0;
   if (d.auto_substeps) {
     snprintf(steps, sizeof steps, "N auto(%d)", a->substeps_used);
@@ -65,10 +66,18 @@ void hud_status_line(const app* a, char* buf, size_t size) {
   } else {
     snprintf(frame_time, sizeof frame_time, "frame %.1f ms", a->frame_ms);
   }
-  snprintf(buf, size, "%s | K %s | %s | %s | P %s S %s G %s | E %.4g J | %s%s", app_mode_name(a->mode),
+  /* the last sub-step's contacts, when there can be any */
+  contacts[0] = '\0';
+  if (d.collisions || mss_world_obstacle_count(a->world) > 0) {
+    mss_contact_info c;
+    if (mss_world_contact_info(a->world, &c) != MSS_OK) c.particle_pairs = c.obstacle_hits = 0;
+    snprintf(contacts, sizeof contacts, " | contacts %lld pairs %lld obstacle", (long long)c.particle_pairs,
+             (long long)c.obstacle_hits);
+  }
+  snprintf(buf, size, "%s | K %s | %s | %s | P %s S %s G %s | E %.4g J%s | %s%s", app_mode_name(a->mode),
            k_text, steps, mss_integrator_name(d.integrator), d.point_damping != 0.0 ? "on" : "off",
            d.spring_damping != 0.0 ? "on" : "off", d.gravity[0] != 0.0 || d.gravity[1] != 0.0 ? "on" : "off",
-           e.total, frame_time, a->paused ? " | PAUSED" : "");
+           e.total, contacts, frame_time, a->paused ? " | PAUSED" : "");
 }
 
 void hud_warning_line(const app* a, char* buf, size_t size) {

@@ -11,6 +11,8 @@ static void k_attach(app* a, int arg) { (void)arg; app_set_mode(a, MODE_ATTACH);
 static void k_nail(app* a, int arg) { (void)arg; app_set_mode(a, MODE_NAIL); }
 static void k_drag(app* a, int arg) { (void)arg; app_set_mode(a, MODE_DRAG); }
 static void k_delete(app* a, int arg) { (void)arg; app_set_mode(a, MODE_DELETE); }
+static void k_obstacle(app* a, int arg) { (void)arg; app_obstacle_mode(a); }
+static void k_collisions(app* a, int arg) { (void)arg; app_toggle_collisions(a); }
 static void k_point(app* a, int arg) { (void)arg; app_toggle_point_damping(a); }
 static void k_spring(app* a, int arg) { (void)arg; app_toggle_spring_damping(a); }
 static void k_stiffer(app* a, int arg) { (void)arg; app_change_stiffness(a, +1); }
@@ -55,8 +57,9 @@ static const binding bindings[] = {
     {SDLK_c, SDLK_c, 0, 0, k_create, "C", "create mode: left click adds a particle (mass, radius: panel)"},
     {SDLK_a, SDLK_a, 0, 0, k_attach, "A", "attach mode: click two particles to join them"},
     {SDLK_n, SDLK_n, 0, 0, k_nail, "N", "nail mode: click toggles a particle's nail"},
-    {SDLK_d, SDLK_d, 0, 0, k_drag, "D", "drag mode: press near a particle and drag it"},
-    {SDLK_x, SDLK_x, 0, 0, k_delete, "X", "delete mode: click a particle (with its springs) or a spring"},
+    {SDLK_d, SDLK_d, 0, 0, k_drag, "D", "drag mode: press near a particle, or on an obstacle, and drag it"},
+    {SDLK_x, SDLK_x, 0, 0, k_delete, "X", "delete mode: click a particle (with its springs), a spring or an obstacle"},
+    {SDLK_o, SDLK_o, 0, 0, k_obstacle, "O", "obstacle mode: drag a segment, circle or box; O again: the next shape"},
     {SDLK_p, SDLK_p, 0, 0, k_point, "P", "point damping on/off (0.01 N s/m; value: panel)"},
     {SDLK_s, SDLK_s, 0, 0, k_spring, "S", "damped springs on/off (0.01 N s/m; value: panel)"},
     {SDLK_UP, SDLK_UP, 0, 1, k_double, "Shift+Up / Down", "K x2 / /2 (0.01 .. 1000, the slider's range)"},
@@ -69,6 +72,7 @@ static const binding bindings[] = {
     {SDLK_m, SDLK_m, 0, 0, k_modified, NULL, NULL},
     {SDLK_TAB, SDLK_TAB, 0, 0, k_cycle, "Tab", "cycle integrators (euler, semi_implicit, verlet, implicit, rk4)"},
     {SDLK_g, SDLK_g, 0, 0, k_gravity, "G", "gravity on/off"},
+    {SDLK_l, SDLK_l, 0, 0, k_collisions, "L", "collisions between particles on/off (obstacles always collide)"},
     {SDLK_i, SDLK_i, 0, 0, k_initialize, "I", "initialize: the initial scene, its settings, create mode, the view"},
     {SDLK_r, SDLK_r, 0, 0, k_unnail, "R", "remove all nails"},
     {SDLK_b, SDLK_b, 0, 0, k_backup, "B / U", "backup / undo positions and velocities"},

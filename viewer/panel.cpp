@@ -107,6 +107,23 @@ void setting_checkbox(app* a, mss_world_def& d, mss_setting_id id, const char* s
   remember(row->name);
 }
 
+// A slider over the whole-number setting `id`, over the row's own range (log scale): live
+// while dragged, one edit at release.
+void setting_int_slider(app* a, mss_world_def& d, mss_setting_id id, const char* shown) {
+  const mss_setting_info* row = mss_setting_at(id);
+  double v[4] = {0.0, 0.0, 0.0, 0.0};
+  mss_def_get_setting(&d, id, v);
+  int n = (int)v[0];
+  const int lo = (int)row->min, hi = (int)row->max;
+  const float frame = ImGui::CalcItemWidth();
+  const bool changed = ImGui::SliderScalar(label_for(row, shown).c_str(), ImGuiDataType_S32, &n, &lo, &hi, "%d",
+                                           ImGuiSliderFlags_AlwaysClamp | ImGuiSliderFlags_Logarithmic);
+  remember_frame(row->name, frame);
+  v[0] = (double)n;
+  if (changed && mss_def_set_setting(&d, id, v, nullptr, 0) == MSS_OK) app_preview_def(a, &d);
+  if (ImGui::IsItemDeactivated()) app_commit_preview(a);
+}
+
 // A switch that keeps its "on" value elsewhere (P, S, G): the key's command.
 void switch_checkbox(app* a, const char* id, const char* shown, bool on, void (*toggle)(app*)) {
   bool v = on;
@@ -229,6 +246,46 @@ bool button(const char* label) {
   return hit;
 }
 
+// The obstacle mode's shape (O cycles it), and the selected obstacle's radius (a segment, a
+// circle) or angle (a box): a slider's whole drag is one edit; Delete removes it.
+void obstacle_tools(app* a) {
+  int shape = (int)a->new_shape;
+  for (int k = 0; k < MSS_OBSTACLE_KIND_COUNT_; ++k) {
+    if (k) ImGui::SameLine();
+    const char* name = app_obstacle_kind_name(k);
+    if (ImGui::RadioButton(name, &shape, k)) {
+      if (a->mode != MODE_OBSTACLE) app_set_mode(a, MODE_OBSTACLE);
+      app_set_obstacle_shape(a, (mss_obstacle_kind)shape);
+    }
+    remember(name);
+  }
+  const int32_t i = a->obstacle_selected;
+  if (i < 0 || i >= mss_world_obstacle_count(a->world)) {
+    ImGui::TextDisabled("drag in the scene to draw one");
+    return;
+  }
+  const int kind = mss_world_obstacle_kinds(a->world)[i];
+  double g[MSS_OBSTACLE_GEOMETRY];
+  std::memcpy(g, mss_world_obstacle_geometry(a->world) + (size_t)i * MSS_OBSTACLE_GEOMETRY, sizeof g);
+  // the number the slider moves: a segment's radius is its fifth, a circle's its third, a box's angle its fifth
+  const int part = kind == MSS_OBSTACLE_CIRCLE ? 2 : 4;
+  char label[64];
+  double lo = kind == MSS_OBSTACLE_CIRCLE ? 0.005 : 0.0, hi = 0.5;
+  if (kind == MSS_OBSTACLE_BOX) {
+    lo = -3.14159265358979;
+    hi = 3.14159265358979;
+  }
+  std::snprintf(label, sizeof label, "#%d %s (%s)", (int)i, kind == MSS_OBSTACLE_BOX ? "angle" : "radius",
+                kind == MSS_OBSTACLE_BOX ? "rad" : "m");
+  const float frame = ImGui::CalcItemWidth();
+  if (ImGui::SliderScalar(label, ImGuiDataType_Double, &g[part], &lo, &hi, "%.3f", ImGuiSliderFlags_AlwaysClamp))
+    app_preview_obstacle(a, i, g);
+  remember_frame(kind == MSS_OBSTACLE_BOX ? "obstacle_angle" : "obstacle_radius", frame);
+  if (ImGui::IsItemDeactivated()) app_commit_obstacle(a);
+  ImGui::SameLine();
+  if (button("Delete")) app_delete_obstacle(a, i);
+}
+
 void build(app* a) {
   const view_rect r = view_panel(&a->view);
   mss_world_def d = app_def(a);
@@ -301,20 +358,29 @@ void build(app* a) {
     const double hmax = mss_world_max_stable_dt(a->world);
     ImGui::Text("h = %.4g s, max stable %.4g s", app_substep_h(a), hmax);
   }
-  if (ImGui::CollapsingHeader("Gravity and walls", ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (ImGui::CollapsingHeader("Gravity, walls and contacts", ImGuiTreeNodeFlags_DefaultOpen)) {
     switch_checkbox(a, "gravity_on", "##G", d.gravity[0] != 0.0 || d.gravity[1] != 0.0, toggle_gravity);
     ImGui::SameLine();
     setting_slider(a, d, MSS_SETTING_ID_gravity, 1, "g_y", -30.0, 30.0, "%.3g", false);
     setting_slider(a, d, MSS_SETTING_ID_gravity, 0, "g_x", -30.0, 30.0, "%.3g", false);
     setting_checkbox(a, d, MSS_SETTING_ID_has_walls, "walls");
+    ImGui::SameLine();
+    setting_checkbox(a, d, MSS_SETTING_ID_collisions, "collisions (L)");
+    ImGui::SameLine();
+    ImGui::TextDisabled("%d obstacles", (int)mss_world_obstacle_count(a->world));
     ImGui::TextUnformatted("wall contact");
     ImGui::SameLine();
     enum_buttons(a, d, MSS_SETTING_ID_wall_contact, 4);
     setting_slider(a, d, MSS_SETTING_ID_restitution, 0, "restitution e", 0.0, 1.0, "%.3f", false);
     setting_slider(a, d, MSS_SETTING_ID_friction, 0, "friction mu", 0.0, 2.0, "%.3f", false);
     setting_slider(a, d, MSS_SETTING_ID_contact_epsilon, 0, "contact gap", 0.0, 0.01, "%.2g", true);
+    setting_int_slider(a, d, MSS_SETTING_ID_contact_passes, "contact passes");
   }
-  if (ImGui::CollapsingHeader("New particles", ImGuiTreeNodeFlags_DefaultOpen)) {
+  // The tools: the obstacle mode's and the selected obstacle's in the obstacle mode or with one
+  // selected, otherwise the create mode's (the same room: the panel fits the default window)
+  if (a->mode == MODE_OBSTACLE || a->obstacle_selected >= 0) {
+    if (ImGui::CollapsingHeader("Obstacles###tools", ImGuiTreeNodeFlags_DefaultOpen)) obstacle_tools(a);
+  } else if (ImGui::CollapsingHeader("New particles###tools", ImGuiTreeNodeFlags_DefaultOpen)) {
     // the viewer's tools, not the scene: no edit until a click creates one
     const double mlo = 1e-4, mhi = 1.0, rlo = 0.0, rhi = 0.2;
     ImGui::SliderScalar("mass (kg)", ImGuiDataType_Double, &a->new_mass, &mlo, &mhi, "%.3g",

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* render: walls, springs and particles into a render target's software surface. */
+/* render: walls, obstacles, springs and particles into a render target's software surface. */
 #include "render.h"
 
 #include <SDL_image.h>
@@ -116,6 +116,151 @@ static void draw_walls(SDL_Renderer* r, const app* a) {
   SDL_RenderFillRects(r, rc, 4);
 }
 
+/* ---- obstacles: filled in doubles, one pixel row at a time, so any zoom
+ * (a circle far larger than the window, a box far off screen) costs at most
+ * one rect per row of the window and never overflows an int. */
+
+/* The rows [*lo, *hi] of the surface that [ymin, ymax] covers (pixel rows at
+ * their centres, as round_px places a disc); 0 when none. */
+static int rows_of(double ymin, double ymax, int h, int* lo, int* hi) {
+  double a = ceil(ymin - 0.5), b = floor(ymax + 0.5);
+  if (a < 0.0) a = 0.0;
+  if (b > h - 1) b = h - 1;
+  if (!(a <= b)) return 0;
+  *lo = (int)a;
+  *hi = (int)b;
+  return 1;
+}
+
+/* One row's span [x0, x1] (doubles) as a rect, clamped to the surface's width. */
+static void batch_span(SDL_Renderer* r, rect_batch* b, double x0, double x1, int y, int w) {
+  SDL_Rect* rc;
+  int l, rr;
+  if (x1 < -1.0 || x0 > w + 1.0) return;
+  if (x0 < -1.0) x0 = -1.0;
+  if (x1 > w + 1.0) x1 = w + 1.0;
+  l = round_px(x0);
+  rr = round_px(x1);
+  if (rr < l) rr = l;
+  if (b->count == RECT_BATCH) batch_flush(r, b);
+  rc = &b->rects[b->count++];
+  rc->x = l;
+  rc->y = y;
+  rc->w = rr - l + 1;
+  rc->h = 1;
+}
+
+/* A disc of radius rad px about (cx, cy) px. */
+static void fill_disc(SDL_Renderer* r, rect_batch* b, double cx, double cy, double rad, int w, int h) {
+  int y, lo, hi;
+  if (!rows_of(cy - rad, cy + rad, h, &lo, &hi)) return;
+  for (y = lo; y <= hi; ++y) {
+    const double dy = y - cy, span = (rad + 0.5) * (rad + 0.5) - dy * dy;
+    double half;
+    if (span < 0.0) continue;
+    half = sqrt(span);
+    batch_span(r, b, cx - half, cx + half, y, w);
+  }
+}
+
+/* A convex polygon of n corners (px, in order). */
+static void fill_convex(SDL_Renderer* r, rect_batch* b, const double* xs, const double* ys, int n, int w, int h) {
+  double ymin = ys[0], ymax = ys[0];
+  int k, y, lo, hi;
+  for (k = 1; k < n; ++k) {
+    ymin = ys[k] < ymin ? ys[k] : ymin;
+    ymax = ys[k] > ymax ? ys[k] : ymax;
+  }
+  if (!rows_of(ymin, ymax, h, &lo, &hi)) return;
+  for (y = lo; y <= hi; ++y) {
+    double x0 = INFINITY, x1 = -INFINITY;
+    const double yc = y < ymin ? ymin : y > ymax ? ymax : (double)y; /* a row past a thin edge still gets its pixel */
+    for (k = 0; k < n; ++k) {
+      const double ax = xs[k], ay = ys[k], bx = xs[(k + 1) % n], by = ys[(k + 1) % n];
+      double x;
+      if ((yc < ay && yc < by) || (yc > ay && yc > by)) continue;
+      x = ay == by ? ax : ax + (yc - ay) * (bx - ax) / (by - ay);
+      if (ay == by) {
+        x0 = fmin(x0, fmin(ax, bx));
+        x1 = fmax(x1, fmax(ax, bx));
+      } else {
+        x0 = fmin(x0, x);
+        x1 = fmax(x1, x);
+      }
+    }
+    if (x0 <= x1) batch_span(r, b, x0, x1, y, w);
+  }
+}
+
+/* One obstacle of the world's geometry (metres) in the colour set. */
+static void fill_obstacle(SDL_Renderer* r, rect_batch* b, const app* a, int kind, const double* g) {
+  const double scale = view_scale(&a->view);
+  const int w = a->view.width, h = a->view.height;
+  double sx, sy, ex, ey;
+  view_world_to_screen(&a->view, g[0], g[1], &sx, &sy);
+  if (kind == MSS_OBSTACLE_CIRCLE) {
+    fill_disc(r, b, sx, sy, fmax(g[2] * scale, RENDER_OBSTACLE_MIN_PX), w, h);
+  } else if (kind == MSS_OBSTACLE_SEGMENT) {
+    /* a capsule: the band along the segment and a disc at each end */
+    const double rad = fmax(g[4] * scale, RENDER_OBSTACLE_MIN_PX);
+    double len, nx, ny, xs[4], ys[4];
+    view_world_to_screen(&a->view, g[2], g[3], &ex, &ey);
+    len = hypot(ex - sx, ey - sy);
+    if (len > 0.0) {
+      nx = -(ey - sy) / len * rad;
+      ny = (ex - sx) / len * rad;
+      xs[0] = sx + nx; ys[0] = sy + ny;
+      xs[1] = ex + nx; ys[1] = ey + ny;
+      xs[2] = ex - nx; ys[2] = ey - ny;
+      xs[3] = sx - nx; ys[3] = sy - ny;
+      fill_convex(r, b, xs, ys, 4, w, h);
+    }
+    if (g[4] > 0.0 || len == 0.0) {
+      fill_disc(r, b, sx, sy, rad, w, h);
+      fill_disc(r, b, ex, ey, rad, w, h);
+    }
+  } else if (kind == MSS_OBSTACLE_BOX) {
+    /* the corners turned by the angle (counter-clockwise in the world: y is up) */
+    const double c = cos(g[4]), s = sin(g[4]);
+    const double hw = fmax(g[2] * scale, RENDER_OBSTACLE_MIN_PX), hh = fmax(g[3] * scale, RENDER_OBSTACLE_MIN_PX);
+    static const double corner[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    double xs[4], ys[4];
+    int k;
+    for (k = 0; k < 4; ++k) {
+      const double u = corner[k][0] * hw, v = corner[k][1] * hh;
+      xs[k] = sx + u * c - v * s;
+      ys[k] = sy - (u * s + v * c);
+    }
+    fill_convex(r, b, xs, ys, 4, w, h);
+  }
+}
+
+/* Obstacles under the springs and particles: the plain ones, then the
+ * selected and hovered one and the obstacle being drawn, lighter. */
+static void draw_obstacles(SDL_Renderer* r, const app* a) {
+  static rect_batch batch; /* 64 KiB: kept off the stack */
+  const int32_t n = mss_world_obstacle_count(a->world);
+  const uint8_t* kinds = mss_world_obstacle_kinds(a->world);
+  const double* geometry = mss_world_obstacle_geometry(a->world);
+  const int32_t hovered = app_hovered_obstacle(a);
+  mss_obstacle_kind kind;
+  double drawn[MSS_OBSTACLE_GEOMETRY];
+  int32_t i;
+  SDL_SetRenderDrawColor(r, RENDER_OBSTACLE_RGB, 255);
+  for (i = 0; i < n; ++i) {
+    if (i == hovered || i == a->obstacle_selected) continue;
+    fill_obstacle(r, &batch, a, kinds[i], geometry + (size_t)i * MSS_OBSTACLE_GEOMETRY);
+  }
+  batch_flush(r, &batch);
+  SDL_SetRenderDrawColor(r, RENDER_OBSTACLE_HIGHLIGHT_RGB, 255);
+  for (i = 0; i < n; ++i) {
+    if (i != hovered && i != a->obstacle_selected) continue;
+    fill_obstacle(r, &batch, a, kinds[i], geometry + (size_t)i * MSS_OBSTACLE_GEOMETRY);
+  }
+  if (app_drawn_obstacle(a, &kind, drawn)) fill_obstacle(r, &batch, a, kind, drawn);
+  batch_flush(r, &batch);
+}
+
 /* A spring's strain for its colour; a spring of rest length 0 (the drag's)
  * counts its length against RENDER_ZERO_REST_SCALE_M. */
 static double strain_of(double len, double rest) {
@@ -229,6 +374,7 @@ void render_world(render_target* t, const app* a) {
   SDL_RenderFillRect(r, &room);
   SDL_RenderSetClipRect(r, &room);
   draw_walls(r, a);
+  draw_obstacles(r, a);
   draw_springs(r, a);
   draw_particles(r, a);
   draw_anchor(r, a);

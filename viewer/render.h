@@ -20,6 +20,9 @@
 #define RENDER_WALL_RGB 120, 124, 150    /* VIEW_WALL_PX thick, outside the box */
 #define RENDER_ANCHOR_RGB 250, 250, 250  /* the drag's anchor: a ring and a cross */
 #define RENDER_ANCHOR_PX 6
+#define RENDER_OBSTACLE_RGB 150, 80, 205           /* obstacles: purple, filled */
+#define RENDER_OBSTACLE_HIGHLIGHT_RGB 215, 150, 255 /* the selected or hovered one, and one being drawn */
+#define RENDER_OBSTACLE_MIN_PX 1.0  /* a thin segment (radius 0), or any obstacle zoomed out, is this thick at least (half width, px) */
 #define RENDER_ZERO_REST_SCALE_M 0.5     /* a spring of rest length 0 (the drag's) is coloured as strained by length / this */
 
 /* Everything draws into `surface` through `renderer`, live or headless. */
@@ -33,7 +36,7 @@ typedef struct render_target {
 int render_target_resize(render_target* t, const view* v);
 void render_target_free(render_target* t);
 
-/* Draws walls, springs and particles (not the HUD) into t->surface. */
+/* Draws walls, obstacles, springs and particles (not the HUD) into t->surface. */
 void render_world(render_target* t, const app* a);
 
 /* Writes the surface as PNG through out_file (whole or not at all).

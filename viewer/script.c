@@ -29,6 +29,10 @@ typedef enum cmd_kind {
   CMD_OPEN,
   CMD_SET,
   CMD_TYPE,
+  CMD_COLLISIONS,
+  CMD_OBSTACLE,
+  CMD_DELETE_OBSTACLE,
+  CMD_SHAPE,
   CMD_QUIT
 } cmd_kind;
 
@@ -47,7 +51,8 @@ typedef struct cmd {
   int w, h;
   char path[SCRIPT_PATH_MAX];
   int setting;        /* set: the row of the settings table */
-  double values[4];   /* set: its numbers */
+  double values[MSS_OBSTACLE_GEOMETRY]; /* set: its numbers; segment, circle, box: the geometry */
+  int obstacle;       /* segment, circle, box, shape: the kind; delete_obstacle: the index */
 } cmd;
 
 struct script {
@@ -240,6 +245,52 @@ static int parse_type(cmd* c, char** words, int n, const where* w) {
   return 1;
 }
 
+/* collisions on|off */
+static int parse_collisions(cmd* c, char** words, int n, const where* w) {
+  if (n != 2 || (strcmp(words[1], "on") != 0 && strcmp(words[1], "off") != 0)) FAIL(w, "usage: collisions on|off");
+  c->n = strcmp(words[1], "on") == 0;
+  return 1;
+}
+
+/* segment X0 Y0 X1 Y1 [R], circle X Y R, box CX CY HW HH [ANGLE]: world metres (radians),
+ * in the geometry's order (types.h), checked by the library's rules when it runs */
+static int parse_obstacle(cmd* c, char** words, int n, const where* w) {
+  static const char* const usage[MSS_OBSTACLE_KIND_COUNT_] = {"segment X0 Y0 X1 Y1 [RADIUS]", "circle X Y RADIUS",
+                                                              "box CX CY HALF_W HALF_H [ANGLE]"};
+  const int kind = strcmp(words[0], "segment") == 0 ? MSS_OBSTACLE_SEGMENT
+                   : strcmp(words[0], "circle") == 0 ? MSS_OBSTACLE_CIRCLE
+                                                     : MSS_OBSTACLE_BOX;
+  const int least = kind == MSS_OBSTACLE_CIRCLE ? 3 : 4, most = kind == MSS_OBSTACLE_CIRCLE ? 3 : 5;
+  int k;
+  c->obstacle = kind;
+  if (n - 1 < least || n - 1 > most) FAIL(w, "usage: %s (metres)", usage[kind]);
+  for (k = 0; k < n - 1; ++k) {
+    if (!parse_double(words[1 + k], &c->values[k])) FAIL(w, "usage: %s: '%s' is not a number", usage[kind], words[1 + k]);
+  }
+  return 1;
+}
+
+/* delete_obstacle I */
+static int parse_delete_obstacle(cmd* c, char** words, int n, const where* w) {
+  long i = -1;
+  if (n != 2 || !parse_long(words[1], &i) || i < 0 || i >= MSS_MAX_OBSTACLES)
+    FAIL(w, "usage: delete_obstacle INDEX (0, 1, ...)");
+  c->obstacle = (int)i;
+  return 1;
+}
+
+/* shape segment|circle|box: the obstacle mode, drawing that shape */
+static int parse_shape(cmd* c, char** words, int n, const where* w) {
+  int k;
+  for (k = 0; n == 2 && k < MSS_OBSTACLE_KIND_COUNT_; ++k) {
+    if (strcmp(words[1], app_obstacle_kind_name(k)) == 0) {
+      c->obstacle = k;
+      return 1;
+    }
+  }
+  FAIL(w, "usage: shape segment|circle|box");
+}
+
 static int parse_quit(cmd* c, char** words, int n, const where* w) {
   (void)c;
   (void)words;
@@ -262,6 +313,9 @@ static const struct {
     {"dump", CMD_DUMP, parse_path},           {"save", CMD_SAVE, parse_path},
     {"open", CMD_OPEN, parse_path},           {"set", CMD_SET, parse_set},
     {"type", CMD_TYPE, parse_type},           {"quit", CMD_QUIT, parse_quit},
+    {"collisions", CMD_COLLISIONS, parse_collisions}, {"segment", CMD_OBSTACLE, parse_obstacle},
+    {"circle", CMD_OBSTACLE, parse_obstacle},  {"box", CMD_OBSTACLE, parse_obstacle},
+    {"delete_obstacle", CMD_DELETE_OBSTACLE, parse_delete_obstacle}, {"shape", CMD_SHAPE, parse_shape},
 };
 
 static int parse_line(char* text, int line, cmd* c, char* err, size_t err_size, const char* file) {
@@ -547,6 +601,13 @@ long script_tick(script* s, app* a, const script_host* host, char* err, size_t e
         app_edit_def(a, &d);
         break;
       }
+      case CMD_COLLISIONS: app_set_collisions(a, (int)c->n); break;
+      case CMD_OBSTACLE: app_add_obstacle(a, (mss_obstacle_kind)c->obstacle, c->values); break;
+      case CMD_DELETE_OBSTACLE: app_delete_obstacle(a, c->obstacle); break;
+      case CMD_SHAPE:
+        if (a->mode != MODE_OBSTACLE) app_set_mode(a, MODE_OBSTACLE);
+        app_set_obstacle_shape(a, (mss_obstacle_kind)c->obstacle);
+        break;
       case CMD_QUIT: a->quit = 1; break;
     }
   }

@@ -25,6 +25,13 @@
  *   open PATH           open the scene file PATH (as Ctrl+O)
  *   set NAME VALUE...   set a setting of the world's table, checked by its
  *                       rule, as one edit (as the panel does)
+ *   collisions on|off   particle-particle contact (as L), one edit
+ *   segment X0 Y0 X1 Y1 [R]  add a static obstacle, one edit each (metres;
+ *   circle X Y R             a segment's R 0 by default, a box's ANGLE in
+ *   box CX CY HW HH [ANGLE]  radians); the new one is selected
+ *   delete_obstacle I   remove obstacle I (those after it move down one)
+ *   shape segment|circle|box  the obstacle mode (O), drawing that shape with
+ *                       press / move / release
  *   quit                stop, as Esc would
  *
  * A relative PATH is taken inside the --out-dir directory (default: the
