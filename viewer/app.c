@@ -635,7 +635,7 @@ int32_t app_hovered_obstacle(const app* a) {
   double x, y;
   int on_disc = 0;
   if (a->obstacle_moving) return a->obstacle_selected;
-  if (a->mode != MODE_DRAG && a->mode != MODE_DELETE) return -1;
+  if ((a->mode != MODE_DRAG && a->mode != MODE_DELETE) || mss_world_obstacle_count(a->world) == 0) return -1;
   view_screen_to_world(&a->view, (double)a->pointer_x, (double)a->pointer_y, &x, &y);
   /* what a click there would take first: a particle's disc (and, deleting, a spring) */
   if (nearest_particle(a, x, y, &on_disc) >= 0 && on_disc) return -1;
@@ -681,6 +681,9 @@ static void delete_click(app* a, double x, double y) {
 void app_mouse_press(app* a, double x, double y) {
   int32_t i;
   a->mouse_down = 1;
+  /* a click of the particle modes lets the selected obstacle go (the panel
+   * shows the new particles' tools again) */
+  if (a->mode == MODE_CREATE || a->mode == MODE_ATTACH || a->mode == MODE_NAIL) a->obstacle_selected = -1;
   switch (a->mode) {
     case MODE_CREATE: {
       mss_particle_def p = mss_default_particle_def();

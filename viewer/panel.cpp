@@ -367,7 +367,8 @@ void build(app* a) {
     ImGui::SameLine();
     setting_checkbox(a, d, MSS_SETTING_ID_collisions, "collisions (L)");
     ImGui::SameLine();
-    ImGui::TextDisabled("%d obstacles", (int)mss_world_obstacle_count(a->world));
+    const int obstacles = (int)mss_world_obstacle_count(a->world);
+    ImGui::TextDisabled("%d obstacle%s", obstacles, obstacles == 1 ? "" : "s");
     ImGui::TextUnformatted("wall contact");
     ImGui::SameLine();
     enum_buttons(a, d, MSS_SETTING_ID_wall_contact, 4);
