@@ -118,6 +118,7 @@ MSS_PY_NAMED(ArrayLike, "numpy.typing.ArrayLike");
 MSS_PY_NAMED(PathArg, "str | bytes | os.PathLike[str] | os.PathLike[bytes]");
 MSS_PY_NAMED(SubstepsArg, "int | typing.Literal['auto'] | None");
 MSS_PY_NAMED(OptionalInt, "int | None");
+MSS_PY_NAMED(ObstacleKindArg, "int | typing.Literal['segment', 'circle', 'box']");
 MSS_PY_NAMED(OptionalReal, "float | None");
 MSS_PY_NAMED(RecordArg, "typing.Iterable[str] | None");
 MSS_PY_NAMED(RecordingResult, "Recording");

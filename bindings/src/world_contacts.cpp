@@ -77,7 +77,7 @@ CapacityError (obstacle_capacity), StateError (while dragging).)doc");
       "returns its index (mss_world_add_box). Raises as add_segment.");
   world.def(
       "set_obstacle",
-      [](World& W, Integer i, py::handle kind, py::handle geometry) {
+      [](World& W, Integer i, ObstacleKindArg kind, ArrayLike geometry) {
         const int32_t index = to_index(i);
         const mss_obstacle_kind k = to_kind(kind);
         const std::vector<double> g = to_geometry(geometry);

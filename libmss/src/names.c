@@ -4,6 +4,8 @@
 #include <string.h>
 #include "world_internal.h"
 
+const char* const mss__obstacle_kind_names[MSS_OBSTACLE_KIND_COUNT_] = {"segment", "circle", "box"};
+
 const char* mss_result_string(mss_result code) {
   switch (code) {
 #define MSS_RESULT_CASE_(name, value, kind, text) case name: return text;

@@ -5,8 +5,6 @@
 #include <string.h>
 #include "world_internal.h"
 
-static const char* const mss__obstacle_names[MSS_OBSTACLE_KIND_COUNT_] = {"segment", "circle", "box"};
-
 /* sin and cos of a, from + - * / alone, so every CPU and libm gives the
  * same bits (libm's may differ by an ulp between them): the angle reduced
  * to [-pi/4, pi/4] by a multiple q of pi/2 (pi/2 in two parts, exact for
@@ -46,7 +44,7 @@ mss_result mss__check_obstacle(mss_obstacle_kind kind, const double* g, long ind
   for (k = 0; k < MSS_OBSTACLE_GEOMETRY; k++) {
     if (!mss__finite(g[k])) {
       return mss__refuse(NULL, MSS_ERR_NOT_FINITE, "obstacle %ld (a %s): geometry number %d is %s", index,
-                         mss__obstacle_names[kind], k, MSS__NUM(a, g[k]));
+                         mss__obstacle_kind_names[kind], k, MSS__NUM(a, g[k]));
     }
   }
   switch (kind) {
@@ -147,6 +145,7 @@ static mss_result mss__check_editing(mss_world* w) {
   return MSS_OK;
 }
 
+/* Stored as given (a circle's two unused numbers too: a scene file keeps them). */
 static void mss__store_obstacle(mss_world* w, int32_t i, mss_obstacle_kind kind, const double* g) {
   w->s.okind[i] = (uint8_t)kind;
   memcpy(w->s.ogeom + (size_t)i * MSS_OBSTACLE_GEOMETRY, g, MSS_OBSTACLE_GEOMETRY * sizeof(double));

@@ -84,6 +84,7 @@ extern const mss_setting_info mss__settings[];
 /* names.c: the names of each enumeration of the table, indexed by value. */
 extern const char* const mss__integrator_names[MSS_INTEGRATOR_COUNT_];
 extern const char* const mss__wall_contact_names[MSS_WALL_CONTACT_COUNT_];
+extern const char* const mss__obstacle_kind_names[MSS_OBSTACLE_KIND_COUNT_]; /* the scene file's and the messages' */
 bool mss__def_equal(const mss_world_def* a, const mss_world_def* b);
 /* The shortest text that reads back as v ("%.17g" at most), for messages. */
 void mss__format_number(char* buf, size_t size, double v);

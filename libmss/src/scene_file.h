@@ -19,10 +19,9 @@
  * obstacle). */
 #define MSS__SCENE_CONTACTS_VERSION 3
 
-/* The obstacle kinds as a file names them, indexed by mss_obstacle_kind
- * (scene_write.c), and the names of each kind's numbers, in the order of
- * its geometry (a circle has three; its last two are 0). */
-extern const char* const mss__scene_obstacle_kinds[MSS_OBSTACLE_KIND_COUNT_];
+/* The names of each obstacle kind's numbers (scene_write.c), in the order
+ * of its geometry (a circle has three; its last two are 0); the kinds' own
+ * names are mss__obstacle_kind_names (names.c). */
 extern const char* const mss__scene_obstacle_numbers[MSS_OBSTACLE_KIND_COUNT_][MSS_OBSTACLE_GEOMETRY];
 /* How many numbers an obstacle line of that kind has: 5, or 3 for a circle
  * (a circle whose two unused numbers are not +0 is written with all five,

@@ -619,7 +619,7 @@ static mss_result mss__obstacle_line(mss__in* in, mss__parsed* s, int32_t k, lon
                      (long)k);
   }
   for (kind = 0; kind < MSS_OBSTACLE_KIND_COUNT_; ++kind) {
-    if (strcmp(in->field[1], mss__scene_obstacle_kinds[kind]) == 0) break;
+    if (strcmp(in->field[1], mss__obstacle_kind_names[kind]) == 0) break;
   }
   if (kind == MSS_OBSTACLE_KIND_COUNT_) {
     return mss__fail(in, MSS_ERR_BAD_VALUE, "obstacle %ld: unknown kind '%.40s' (segment, circle, box)", (long)k,
@@ -634,10 +634,10 @@ static mss_result mss__obstacle_line(mss__in* in, mss__parsed* s, int32_t k, lon
       strcat(usage, mss__scene_obstacle_numbers[kind][i]);
     }
     return mss__fail(in, MSS_ERR_FILE_FORMAT, "obstacle %ld: a %s needs %d numbers (%s), found %d", (long)k,
-                     mss__scene_obstacle_kinds[kind], want, usage, n);
+                     mss__obstacle_kind_names[kind], want, usage, n);
   }
   for (i = 0; i < n && r == MSS_OK; ++i) {
-    snprintf(what, sizeof what, "obstacle %ld (a %s): %s", (long)k, mss__scene_obstacle_kinds[kind],
+    snprintf(what, sizeof what, "obstacle %ld (a %s): %s", (long)k, mss__obstacle_kind_names[kind],
              mss__scene_obstacle_numbers[kind][i]);
     r = mss__parse_double(in, in->field[i + 2], what, &g[i]);
   }

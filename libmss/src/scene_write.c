@@ -123,7 +123,6 @@ static void mss__put_settings(mss__out* o, const mss_world_def* d) {
   }
 }
 
-const char* const mss__scene_obstacle_kinds[MSS_OBSTACLE_KIND_COUNT_] = {"segment", "circle", "box"};
 const char* const mss__scene_obstacle_numbers[MSS_OBSTACLE_KIND_COUNT_][MSS_OBSTACLE_GEOMETRY] = {
     {"x0", "y0", "x1", "y1", "radius"},
     {"x", "y", "radius", "unused number 3", "unused number 4"},
@@ -253,7 +252,7 @@ static void mss__write_scene(const mss_world* w, const mss_scene* sc, int32_t n,
     const int count = mss__obstacle_numbers(sc, i);
     int k;
     mss__put(o, "o ");
-    mss__put(o, mss__scene_obstacle_kinds[sc->okind[i]]);
+    mss__put(o, mss__obstacle_kind_names[sc->okind[i]]);
     for (k = 0; k < count; ++k) mss__put_double(o, sc->ogeom[(size_t)i * MSS_OBSTACLE_GEOMETRY + (size_t)k]);
     mss__put(o, "\n");
   }

@@ -129,9 +129,11 @@ void mss__world_scene_changed(mss_world* w) {
 
 void mss__world_set_scene(mss_world* w, const mss_scene* scene) {
   const int32_t pcap = w->s.def.particle_capacity, scap = w->s.def.spring_capacity;
+  const int32_t ocap = w->s.def.obstacle_capacity;
   mss__scene_copy(&w->s, scene);
   w->s.def.particle_capacity = pcap;
   w->s.def.spring_capacity = scap;
+  w->s.def.obstacle_capacity = ocap;
   mss__world_scene_changed(w);
 }
 

@@ -32,19 +32,40 @@ def test_world_takes_the_bound_and_refuses_above(name) -> None:
         libmss.World(**{name: BOUND + 1})
 
 
+def as_version(text: str, version: int) -> str:
+    """The current scene text as a file of an older version writes it: no contact settings, no group
+    field on the particle lines, no obstacles section (version 3 added them; docs/scene-format.md)."""
+    text = re.sub(r"^mss-scene \d+$", f"mss-scene {version}", text, flags=re.M)
+    if version < 3:
+        text = re.sub(r"^(collisions|contact_passes|obstacle_capacity) .*\n", "", text, flags=re.M)
+        text = re.sub(r"^(p(?: \S+){7}) \S+$", r"\1", text, flags=re.M)
+        text = re.sub(r"^obstacles 0\n", "", text, flags=re.M)
+        text = re.sub(r"^# p x y vx vy mass radius nailed group$", "# p x y vx vy mass radius nailed", text, flags=re.M)
+    return text
+
+
 def scene_text_with(name: str, value: int, version: int) -> str:
     text = libmss.default_scene().scene_text()
     text = re.sub(r"^checksum .*\n", "", text, flags=re.M)  # a file without its checksum loads (edited by hand)
-    if version == 2:
+    text = as_version(text, version)
+    if version >= 2:
         return re.sub(rf"^{name} .*$", f"{name} {value}", text, flags=re.M)
-    text = text.replace("mss-scene 2", "mss-scene 1")
     text = re.sub(r"^particle_capacity .*\n", "", text, flags=re.M)
     springs = value if name == "spring_capacity" else 4096
     particles = value if name == "particle_capacity" else 1024
     return re.sub(r"^spring_capacity .*$", f"capacity {particles} {springs}", text, flags=re.M)
 
 
-@pytest.mark.parametrize("version", [1, 2])
+def test_the_older_versions_texts_are_of_that_version() -> None:
+    """as_version makes a text an older reader wrote: it loads, to the default scene's hash."""
+    text = re.sub(r"^checksum .*\n", "", libmss.default_scene().scene_text(), flags=re.M)
+    for version in (1, 2):
+        old = scene_text_with("particle_capacity", 1024, version)
+        assert f"\nmss-scene {version}\n" in old and "obstacles" not in old and "collisions" not in old
+        assert libmss.load_text(old).state_hash() == libmss.load_text(text).state_hash()
+
+
+@pytest.mark.parametrize("version", [1, 2, 3])
 @pytest.mark.parametrize("name", ["particle_capacity", "spring_capacity"])
 def test_scene_files_of_every_version_and_pickles_have_the_same_bound(name, version) -> None:
     assert getattr(libmss.load_text(scene_text_with(name, BOUND, version)), name) == BOUND

@@ -56,7 +56,7 @@ def test_scene_text_and_load_text(tmp_path):
     w = varied_world()
     w.walls = None
     text = w.scene_text()
-    assert text.startswith("# libmss scene") and "\nmss-scene 2\n" in text and text.endswith("end\n")
+    assert text.startswith("# libmss scene") and "\nmss-scene 3\n" in text and text.endswith("end\n")
     back = libmss.load_text(text)
     assert_same_scene(w, back)
     assert back.scene_text() == text

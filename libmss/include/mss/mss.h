@@ -736,7 +736,7 @@ MSS_API mss_result mss_world_load_text_into(mss_world* w, const char* text, size
  *
  * Memory is bounded: at most `max_levels` snapshots (undo plus redo) using at
  * most `max_bytes` in all (snapshots and their index); a snapshot takes
- * 49 bytes per particle plus 25 per spring plus a small header. When a new
+ * 53 bytes per particle, 25 per spring and 41 per obstacle, plus a small header. When a new
  * snapshot does not fit, the oldest ones are dropped. An edit of a scene too
  * large for even one snapshot is not recorded and clears the redo steps; an
  * undo or redo that would have to drop the current scene because it does not

@@ -222,7 +222,7 @@ typedef struct mss_particle_def {
  * MSS_OBSTACLE_SEGMENT: x0, y0, x1, y1, radius: a capsule around the segment
  *                       (radius 0: a thin line; a zero-length segment needs a
  *                       radius > 0, and is a disc);
- * MSS_OBSTACLE_CIRCLE:  x, y, radius (> 0), 0, 0;
+ * MSS_OBSTACLE_CIRCLE:  x, y, radius (> 0), 0, 0 (the last two unused: kept as given);
  * MSS_OBSTACLE_BOX:     cx, cy, half_width (> 0), half_height (> 0), angle. */
 typedef enum mss_obstacle_kind {
   MSS_OBSTACLE_SEGMENT = 0,
