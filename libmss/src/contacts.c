@@ -42,6 +42,14 @@
 /* Conservative advancement of the sweep: at most this many steps, and a
  * touch is within this share of the particle's contact gap. */
 #define MSS__SWEEP_STEPS 64
+/* The first pass lists the pairs closer than this many times their reach
+ * (the sum of their radii and two contact gaps); the later passes solve
+ * only those (a pair the passes' pushes bring together from farther waits
+ * for the next sub-step). MSS__LIST_ROWS pairs a particle fit the list (a
+ * disc among equal ones touches at most 6, so 3 a particle); a sub-step
+ * that finds more solves its later passes from the grid. */
+#define MSS__LIST_MARGIN 1.1
+#define MSS__LIST_ROWS 4
 #define MSS__SWEEP_TOLERANCE 1e-9
 
 bool mss__contacts_active(const mss_world* w) {
@@ -50,7 +58,7 @@ bool mss__contacts_active(const mss_world* w) {
 
 mss_result mss__contacts_prepare(mss_world* w) {
   int32_t slots = 64;
-  int32_t *start, *order, *slot, *rank;
+  int32_t *start, *order, *slot, *rank, *list;
   const size_t rows = (size_t)w->s.particle_rows;
   if (!w->contact_v) {
     w->contact_v = malloc(2 * rows * sizeof(double));
@@ -62,11 +70,13 @@ mss_result mss__contacts_prepare(mss_world* w) {
   order = malloc(rows * sizeof(int32_t));
   slot = malloc(rows * sizeof(int32_t));
   rank = malloc(2 * rows * sizeof(int32_t));
-  if (!start || !order || !slot || !rank) {
+  list = malloc(2 * MSS__LIST_ROWS * rows * sizeof(int32_t));
+  if (!start || !order || !slot || !rank || !list) {
     free(start);
     free(order);
     free(slot);
     free(rank);
+    free(list);
     return mss__refuse(w, MSS_ERR_NO_MEMORY, "the contact grid of %ld particles", (long)w->s.particle_rows);
   }
   w->grid_start = start;
@@ -74,6 +84,8 @@ mss_result mss__contacts_prepare(mss_world* w) {
   w->grid_slot = slot;
   w->grid_rank = rank;
   w->grid_pos = rank + rows;
+  w->pair_list = list;
+  w->pair_cap = (int32_t)(MSS__LIST_ROWS * rows < (size_t)INT32_MAX ? MSS__LIST_ROWS * rows : (size_t)INT32_MAX);
   w->grid_slots = slots;
   return MSS_OK;
 }
@@ -83,10 +95,12 @@ void mss__contacts_free(mss_world* w) {
   free(w->grid_order);
   free(w->grid_slot);
   free(w->grid_rank);
+  free(w->pair_list);
   free(w->contact_v);
   free(w->log_pairs);
   free(w->log_impulse);
-  w->grid_start = w->grid_order = w->grid_slot = w->grid_rank = w->grid_pos = NULL;
+  w->grid_start = w->grid_order = w->grid_slot = w->grid_rank = w->grid_pos = w->pair_list = NULL;
+  w->pair_cap = w->pair_n = 0;
   w->grid_slots = 0;
   w->contact_v = NULL;
   w->log_pairs = NULL;
@@ -112,7 +126,8 @@ static int64_t mss__cell_of(double q, double o, double inv) {
   return c < -4e18 ? (int64_t)-4e18 : c > 4e18 ? (int64_t)4e18 : (int64_t)c;
 }
 
-/* Counting sort of the particles by slot. false: no pair can touch. */
+/* Counting sort of the particles by slot (the solve order, mss__solve_order,
+ * made first). false: no pair can touch. */
 static bool mss__grid_build(mss_world* w, const double* x, mss__grid* g) {
   const int32_t n = w->s.n_particles, slots = w->grid_slots;
   int32_t i, k, run;
@@ -139,11 +154,12 @@ static bool mss__grid_build(mss_world* w, const double* x, mss__grid* g) {
     run += w->grid_start[k];
     w->grid_start[k] = run;
   }
-  /* grid_start[s] now ends slot s - 1: place each particle at its slot's
-   * next place, in index order, moving the starts back as they fill */
+  /* grid_start[s] now ends slot s - 1: place each particle's place in the
+   * solve order at its slot's next place, in that order, moving the starts
+   * back as they fill; each slot then lists its particles' places rising */
   for (k = slots; k > 0; k--) w->grid_start[k] = w->grid_start[k - 1];
   w->grid_start[0] = 0;
-  for (i = 0; i < n; i++) w->grid_order[w->grid_start[w->grid_slot[i] + 1]++] = i;
+  for (k = 0; k < n; k++) w->grid_order[w->grid_start[w->grid_slot[w->grid_rank[k]] + 1]++] = k;
   return true;
 }
 
@@ -232,7 +248,12 @@ static void mss__log(mss_world* w, int32_t i, int32_t j, double impulse) {
   w->log_total++;
 }
 
-/* One pair that the grid put side by side, i before j in the solve order.
+/* The pair may collide: not of one nonzero group, not joined by a spring. */
+static bool mss__may_collide(const mss_world* w, int32_t i, int32_t j) {
+  return (w->s.group[i] == 0 || w->s.group[i] != w->s.group[j]) && !mss__pairs_has(&w->pairs, i, j);
+}
+
+/* One pair that may collide (mss__may_collide), i before j in the solve order.
  * Returns its overlap before the push (0 when it touches without one), or
  * -1 when it is no contact. */
 static double mss__pair(mss_world* w, double* x, double* v, int32_t i, int32_t j, double e, double rest, double h,
@@ -245,8 +266,6 @@ static double mss__pair(mss_world* w, double* x, double* v, int32_t i, int32_t j
   double wi = w->inv_mass[i], ws = wi + wj;
   double d, nx, ny, overlap, vn;
   if (!(d2 < reach * reach) || ws == 0.0) return -1.0;
-  if (w->s.group[i] != 0 && w->s.group[i] == w->s.group[j]) return -1.0;
-  if (mss__pairs_has(&w->pairs, i, j)) return -1.0;
   d = sqrt(d2);
   if (d > 0.0) {
     nx = dx / d;
@@ -310,18 +329,56 @@ static double mss__pair(mss_world* w, double* x, double* v, int32_t i, int32_t j
 
 /* One pass over every pair the grid finds; returns the pairs that touched,
  * and the largest overlap met into *worst. */
+/* One pair of a pass: solved, and counted when it touched. */
+static void mss__solve_pair(mss_world* w, double* x, double* v, int32_t i, int32_t j, double e, double rest, double h,
+                            bool first, bool shock, int64_t* touched, double* worst) {
+  const double o = mss__pair(w, x, v, i, j, e, rest, h, first, shock);
+  if (o >= 0.0) {
+    (*touched)++;
+    *worst = mss__dmax(*worst, o);
+  }
+}
+
+/* The pair (i, j), near enough (within MSS__LIST_MARGIN of touching) and
+ * free to collide, goes on the list the later passes solve. */
+static void mss__list_pair(mss_world* w, int32_t i, int32_t j) {
+  if (w->pair_n >= w->pair_cap) {
+    w->pair_overflow = true;
+    return;
+  }
+  w->pair_list[2 * w->pair_n] = i;
+  w->pair_list[2 * w->pair_n + 1] = j;
+  w->pair_n++;
+}
+
+/* One pass: the grid's (the first, which also lists the pairs near enough
+ * to touch in this sub-step) or the list's (the later ones; the grid's
+ * again when the list ran out of room). Returns the pairs that touched, and
+ * the largest overlap met into *worst. */
 static int64_t mss__pairs_pass(mss_world* w, double* x, double* v, double e, double rest, double h, bool first,
                                bool shock, double* worst) {
   const int32_t n = w->s.n_particles;
-  const int32_t* pos = w->grid_pos;
   mss__grid g;
   int64_t touched = 0;
   int32_t r;
   *worst = 0.0;
+  if (!first && !w->pair_overflow) {
+    int32_t k;
+    for (k = 0; k < w->pair_n; k++) {
+      mss__solve_pair(w, x, v, w->pair_list[2 * k], w->pair_list[2 * k + 1], e, rest, h, first, shock, &touched,
+                      worst);
+    }
+    return touched;
+  }
+  if (first) {
+    w->pair_n = 0;
+    w->pair_overflow = false;
+  }
   if (!mss__grid_build(w, x, &g)) return 0;
   for (r = 0; r < n; r++) {
     const int32_t i = w->grid_rank[r];
     const int64_t cx = mss__cell_of(x[2 * i], g.ox, g.inv), cy = mss__cell_of(x[2 * i + 1], g.oy, g.inv);
+    const double xi = x[2 * i], yi = x[2 * i + 1], ri = w->s.radius[i] + 2.0 * w->s.def.contact_epsilon;
     int32_t seen[9], nseen = 0, a, b, q;
     for (a = -1; a <= 1; a++) {
       for (b = -1; b <= 1; b++) {
@@ -330,15 +387,17 @@ static int64_t mss__pairs_pass(mss_world* w, double* x, double* v, double e, dou
         for (q = 0; q < nseen; q++) dup |= seen[q] == s;
         if (dup) continue; /* two cells hashed to one slot: once */
         seen[nseen++] = s;
-        for (k = w->grid_start[s]; k < w->grid_start[s + 1]; k++) {
-          const int32_t j = w->grid_order[k];
-          double o;
-          if (pos[j] <= r) continue;
-          o = mss__pair(w, x, v, i, j, e, rest, h, first, shock);
-          if (o >= 0.0) {
-            touched++;
-            *worst = mss__dmax(*worst, o);
-          }
+        /* the slot's particles after i in the solve order: its last ones */
+        for (k = w->grid_start[s + 1] - 1; k >= w->grid_start[s] && w->grid_order[k] > r; k--) {
+          const int32_t j = w->grid_rank[w->grid_order[k]];
+          double dx, dy, near;
+          /* most candidates are too far to list or to touch: out at once */
+          dx = x[2 * j] - xi;
+          dy = x[2 * j + 1] - yi;
+          near = (ri + w->s.radius[j]) * MSS__LIST_MARGIN;
+          if (!(dx * dx + dy * dy < near * near) || !mss__may_collide(w, i, j)) continue;
+          if (first) mss__list_pair(w, i, j);
+          mss__solve_pair(w, x, v, i, j, e, rest, h, first, shock, &touched, worst);
         }
       }
     }

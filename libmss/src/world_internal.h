@@ -50,10 +50,14 @@ struct mss_world {
    * particle capacity at the first step that needs it; the last sub-step's
    * counts; the contact list, when asked for */
   int32_t* grid_start;   /* grid_slots + 1 */
-  int32_t* grid_order;   /* particle_rows: the particles, slot by slot, each slot in index order */
+  int32_t* grid_order;   /* particle_rows: the particles' places in the solve order, slot by slot, rising */
   int32_t* grid_slot;    /* particle_rows: each particle's slot */
   int32_t* grid_rank;    /* 2 particle_rows: the solve order, then (grid_pos) each particle's place in it */
   int32_t* grid_pos;
+  int32_t* pair_list;    /* 2 pair_cap: the pairs the first pass found near enough, for the later ones */
+  int32_t pair_cap;
+  int32_t pair_n;
+  bool pair_overflow;    /* the list ran out of room this sub-step: the later passes use the grid */
   int32_t grid_slots;    /* a power of two, 0 before the first */
   double* contact_v;     /* 2 particle_rows: the velocities as the contacts of a sub-step began */
   mss_contact_info contacts;

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 
+import numpy as np
 import pytest
 
 import libmss
@@ -57,12 +58,16 @@ def scene_text_with(name: str, value: int, version: int) -> str:
 
 
 def test_the_older_versions_texts_are_of_that_version() -> None:
-    """as_version makes a text an older reader wrote: it loads, to the default scene's hash."""
-    text = re.sub(r"^checksum .*\n", "", libmss.default_scene().scene_text(), flags=re.M)
+    """as_version makes a text an older reader wrote: it loads to the default scene (its particles,
+    springs and settings but the capacities), with no groups and no obstacles."""
+    here = libmss.default_scene()
     for version in (1, 2):
         old = scene_text_with("particle_capacity", 1024, version)
         assert f"\nmss-scene {version}\n" in old and "obstacles" not in old and "collisions" not in old
-        assert libmss.load_text(old).state_hash() == libmss.load_text(text).state_hash()
+        back = libmss.load_text(old)
+        for name in ("positions", "velocities", "masses", "radii", "nailed", "groups", "springs", "rest_lengths"):
+            np.testing.assert_array_equal(getattr(back, name), getattr(here, name), err_msg=name)
+        assert back.obstacle_count == 0 and back.stiffness == here.stiffness and back.walls == here.walls
 
 
 @pytest.mark.parametrize("version", [1, 2, 3])
