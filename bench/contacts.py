@@ -4,14 +4,15 @@
 Three measurements, each timed by ``contact_peers.time_frames`` (untimed frames first, then
 the median, min and max of several runs, ``time.perf_counter``):
 
-(a) the cost of contact: a 100 x 100 cloth (0.02 m spacing, radius 0.008 m, K = 5, point
-    damping) falling onto a circle obstacle with self-contact on (``collisions=True``,
-    one collision group off: every pair not joined by a spring) against the same cloth
-    with no contact at all, at the same sub-steps, interleaved; goal: at most 2.5x;
-(b) the broad phase's scaling: N particles of radius 0.005 m on a jittered grid
-    (one per 0.012 m square, so every particle has neighbours in reach but few touch),
-    no gravity, no walls, collisions on, one sub-step a frame, from 10^3 to 10^6: the
-    time per particle and sub-step should stay flat (O(n));
+(a) the cost of contact: a 100 x 100 cloth (0.012 m spacing, radius 0.005 m, K = 5, point
+    damping) falling onto a circle obstacle with self-contact on (``collisions=True``: every
+    pair not joined by a spring) against the same cloth with no contact at all, at the same
+    sub-steps, interleaved; goal: at most 2.5x;
+(b) the broad phase's scaling: N particles of radius 0.005 m at rest on a jittered grid
+    (one per 0.012 m square, so every particle has neighbours in reach and a few touch:
+    the first frame pushes those apart, and every frame after does the same work), no
+    gravity, no walls, collisions on, one sub-step a frame, from 10^3 to 10^6: the time per
+    particle and sub-step should stay flat (O(n));
 (c) the pile against Box2D and pymunk at equal sub-steps (bench/contact_peers.py: the
     same discs in the same box); goal: libmss at least 20x faster than each.
 """
@@ -28,8 +29,8 @@ import numpy as np
 import contact_peers
 import libmss
 
-CLOTH = {"n": 100, "spacing": 0.02, "radius": 0.008, "stiffness": 5.0, "point_damping": 0.002, "substeps": 8,
-         "frames": 30, "warmup": 30}
+CLOTH = {"n": 100, "spacing": 0.012, "radius": 0.005, "shear": 0.003, "top": 1.4, "stiffness": 5.0,
+         "point_damping": 0.002, "substeps": 8, "frames": 30, "warmup": 60}
 CIRCLE = (0.0, -0.5, 0.3)
 SCALING = (1_000, 10_000, 100_000, 1_000_000)
 SCALING_RADIUS, SCALING_CELL = 0.005, 0.012
@@ -40,13 +41,15 @@ HEADING = "## 9. Contacts"
 
 
 def cloth(contact: bool, n: int = CLOTH["n"]) -> libmss.World:
-    """The 100 x 100 cloth, its top row's corners nailed, over the circle; contact on or off."""
+    """The 100 x 100 cloth (row i shifted by i times the shear, so it does not fall flat), free,
+    from 1.4 m onto the circle and the floor; contact on or off. No two particles touch at the
+    start (the rows and columns are 0.012 m apart, the diagonals 0.015 m, the reach 0.01 m)."""
     s = CLOTH["spacing"]
     w = libmss.World(n * n, spring_capacity=2 * n * (n - 1), walls=(-1.5, -1.5, 1.5, 1.5),
                      stiffness=CLOTH["stiffness"], point_damping=CLOTH["point_damping"], collisions=contact)
     w.set_history_limits(0, 0)
     i, j = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
-    xy = np.column_stack([(j.ravel() - (n - 1) / 2) * s, 0.4 - i.ravel() * s * 0.3])  # tilted: it folds as it falls
+    xy = np.column_stack([(j.ravel() - (n - 1) / 2) * s + CLOTH["shear"] * i.ravel(), CLOTH["top"] - i.ravel() * s])
     w.add_particles(xy, radius=CLOTH["radius"])
     idx = np.arange(n * n).reshape(n, n)
     ends = np.concatenate([np.column_stack([idx[:, :-1].ravel(), idx[:, 1:].ravel()]),
@@ -88,7 +91,7 @@ def scaling_world(n: int) -> libmss.World:
     xy = xy + rng.uniform(-0.002, 0.002, size=xy.shape)
     w = libmss.World(n, spring_capacity=0, gravity=(0.0, 0.0), has_walls=False, collisions=True)
     w.set_history_limits(0, 0)
-    w.add_particles(xy, velocities=rng.normal(0.0, 0.05, size=xy.shape), radius=SCALING_RADIUS)
+    w.add_particles(xy, radius=SCALING_RADIUS)  # at rest: every frame does the same work
     w.set_energy_guard(False)
     return w
 
@@ -146,19 +149,22 @@ def goals(res: dict) -> List[dict]:
     c = res["cloth"]
     out = [{"goal": f"the {c['n']} x {c['n']} cloth with self-contact on a circle costs at most 2.5x the "
                     "spring-only step (same sub-steps)",
-            "target": "<= 2.5x", "measured": f"{c['ratio']:.2f}x", "met": c["ratio"] <= 2.5}]
+            "target": "<= 2.5x", "measured": f"{c['ratio']:.2f}x", "met": c["ratio"] <= 2.5,
+            "note": "the contact passes cost more than the SIMD spring step they follow"}]
     rows = res["scaling"]["rows"]
     if len(rows) >= 2:
         ratio = rows[-1]["median"] / rows[0]["median"]
         out.append({"goal": f"the broad phase is linear: ns per particle-sub-step at {rows[-1]['n']} over "
-                            f"{rows[0]['n']}", "target": "<= 2x", "measured": f"{ratio:.2f}x", "met": ratio <= 2.0})
+                            f"{rows[0]['n']}", "target": "<= 2x", "measured": f"{ratio:.2f}x", "met": ratio <= 2.0,
+                    "note": "the cost per particle grows with N (the caches)"})
     for peer in ("Box2D (pyb2d3)", "pymunk (Chipmunk2D)"):
         ratios = [_pile_ratio(per, peer) for per in res["pile"]["results"].values()]
         ratios = [r for r in ratios if r is not None]
         if ratios:
             worst = min(ratios)
             out.append({"goal": f"the pile: libmss at least 20x faster than {peer} at equal sub-steps (every N)",
-                        "target": ">= 20x", "measured": f"{worst:.1f}x (lowest over N)", "met": worst >= 20.0})
+                        "target": ">= 20x", "measured": f"{worst:.1f}x (lowest over N)", "met": worst >= 20.0,
+                        "note": "the scalar contact passes are about as costly as the peer's solver"})
     return out
 
 
@@ -187,9 +193,9 @@ def write_section(w: Callable[[str], None], res: dict) -> None:
         w(f"| {label} | {_ms(c['median'][k])} [{_ms(min(v))}, {_ms(max(v))}] | "
           f"{c['median'][k] / c['median']['none']:.2f}x |")
     w("")
-    w(f"**The broad phase.** N particles of radius {SCALING_RADIUS} m one to a {SCALING_CELL} m square "
-      "(jittered), no gravity, no walls, collisions on, one sub-step a frame; ns per particle and sub-step "
-      "(the whole step: integration, grid, passes), median [min, max].")
+    w(f"**The broad phase.** N particles of radius {SCALING_RADIUS} m at rest, one to a {SCALING_CELL} m "
+      "square (jittered), no gravity, no walls, collisions on, one sub-step a frame; ns per particle and "
+      "sub-step (the whole step: integration, grid, passes), median [min, max].")
     w("")
     w("| N | ns per particle-sub-step | pairs touching |")
     w("|---|---|---|")

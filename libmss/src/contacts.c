@@ -16,10 +16,13 @@
  * only (later passes take out what approach is left), so the result is one
  * sequence of IEEE operations on every thread count and every CPU.
  *
- * The broad phase is a hashed uniform grid of cells twice the largest
- * radius, rebuilt by a counting sort at each pass: O(n) memory and time,
- * each cell's particles in index order. A particle's neighbours are in its
- * own and the eight cells around it.
+ * The broad phase is a uniform grid of cells twice the largest radius
+ * (dense over the particles' bounding box when that has no more cells than
+ * the grid has slots, else hashed into them), rebuilt by a counting sort at
+ * each sub-step's first pass: O(n) memory and time, each cell's particles
+ * in the solve order. A particle's neighbours are in its own and the eight
+ * cells around it; the first pass lists the pairs near enough to touch, and
+ * the later passes solve only those.
  *
  * Obstacles take the walls' clamp rule along the surface normal of the
  * signed distance (obstacles.c), with the same resting and friction rule,
@@ -108,17 +111,23 @@ void mss__contacts_free(mss_world* w) {
   w->log_cap = 0;
 }
 
-/* The grid's slot of cell (cx, cy). */
-static int32_t mss__cell_slot(int64_t cx, int64_t cy, int32_t mask) {
-  const uint64_t h = (uint64_t)cx * 0x9E3779B97F4A7C15ull ^ (uint64_t)cy * 0xC2B2AE3D27D4EB4Full;
-  return (int32_t)((h ^ (h >> 29)) & (uint64_t)mask);
-}
-
-/* The grid's cell geometry for this pass. */
+/* The grid's cell geometry for this pass: dense (nx > 0), cell (cx, cy)
+ * in slot cy nx + cx, when the particles' bounding box has no more cells
+ * than there are slots (the slots of a row of cells then lie side by side
+ * in memory); else hashed into the slots. */
 typedef struct mss__grid {
   double ox, oy, inv; /* origin (the lowest coordinates) and 1 / cell size */
   int32_t mask;
+  int64_t nx, ny;     /* the dense grid's size in cells, or 0 */
 } mss__grid;
+
+/* The grid's slot of cell (cx, cy), or -1 for a cell outside a dense grid. */
+static int32_t mss__cell_slot(const mss__grid* g, int64_t cx, int64_t cy) {
+  uint64_t h;
+  if (g->nx > 0) return cx < 0 || cy < 0 || cx >= g->nx || cy >= g->ny ? -1 : (int32_t)(cy * g->nx + cx);
+  h = (uint64_t)cx * 0x9E3779B97F4A7C15ull ^ (uint64_t)cy * 0xC2B2AE3D27D4EB4Full;
+  return (int32_t)((h ^ (h >> 29)) & (uint64_t)g->mask);
+}
 
 static int64_t mss__cell_of(double q, double o, double inv) {
   const double c = floor((q - o) * inv);
@@ -131,21 +140,29 @@ static int64_t mss__cell_of(double q, double o, double inv) {
 static bool mss__grid_build(mss_world* w, const double* x, mss__grid* g) {
   const int32_t n = w->s.n_particles, slots = w->grid_slots;
   int32_t i, k, run;
-  double rmax = 0.0, ox = INFINITY, oy = INFINITY;
+  double rmax = 0.0, ox = INFINITY, oy = INFINITY, hx = -INFINITY, hy = -INFINITY, cells_x, cells_y;
   for (i = 0; i < n; i++) {
     rmax = mss__dmax(rmax, w->s.radius[i]);
     ox = mss__dmin(ox, x[2 * i]);
     oy = mss__dmin(oy, x[2 * i + 1]);
+    hx = mss__dmax(hx, x[2 * i]);
+    hy = mss__dmax(hy, x[2 * i + 1]);
   }
   if (!(rmax > 0.0)) return false;
   g->ox = ox;
   g->oy = oy;
   g->inv = 1.0 / (2.0 * rmax);
   g->mask = slots - 1;
+  cells_x = floor((hx - ox) * g->inv) + 1.0;
+  cells_y = floor((hy - oy) * g->inv) + 1.0;
+  g->nx = g->ny = 0;
+  if (cells_x * cells_y <= (double)slots) {
+    g->nx = (int64_t)cells_x;
+    g->ny = (int64_t)cells_y;
+  }
   memset(w->grid_start, 0, ((size_t)slots + 1) * sizeof(int32_t));
   for (i = 0; i < n; i++) {
-    const int32_t s = mss__cell_slot(mss__cell_of(x[2 * i], ox, g->inv), mss__cell_of(x[2 * i + 1], oy, g->inv),
-                                     g->mask);
+    const int32_t s = mss__cell_slot(g, mss__cell_of(x[2 * i], ox, g->inv), mss__cell_of(x[2 * i + 1], oy, g->inv));
     w->grid_slot[i] = s;
     w->grid_start[s + 1]++;
   }
@@ -382,8 +399,8 @@ static int64_t mss__pairs_pass(mss_world* w, double* x, double* v, double e, dou
     int32_t seen[9], nseen = 0, a, b, q;
     for (a = -1; a <= 1; a++) {
       for (b = -1; b <= 1; b++) {
-        const int32_t s = mss__cell_slot(cx + a, cy + b, g.mask);
-        int32_t k, dup = 0;
+        const int32_t s = mss__cell_slot(&g, cx + a, cy + b);
+        int32_t k, dup = s < 0;
         for (q = 0; q < nseen; q++) dup |= seen[q] == s;
         if (dup) continue; /* two cells hashed to one slot: once */
         seen[nseen++] = s;
