@@ -20,7 +20,7 @@ from typing import Optional
 
 import numpy as np
 
-from ._libmss import World
+from ._libmss import OBSTACLE_BOX, OBSTACLE_CIRCLE, World
 from ._rollout import Rollout
 from ._run import Recording
 
@@ -28,6 +28,7 @@ FREE = "#28c83c"
 NAILED = "#f0dc1e"
 SPRING = "#9096aa"
 WALLS = "#787c96"
+OBSTACLE = "#9650cd"  # the viewer's obstacle colour
 
 
 def _pyplot():
@@ -55,6 +56,7 @@ def _draw(world: World, ax, xy: np.ndarray, walls: bool):
     discs = ax.add_collection(EllipseCollection(diam, diam, np.zeros_like(diam), units="xy", offsets=xy,
                                                 offset_transform=ax.transData,
                                                 facecolors=[NAILED if k else FREE for k in nailed], zorder=2))
+    _draw_obstacles(world, ax)
     box = world.walls
     if walls and box is not None:
         ax.add_patch(Rectangle((box[0], box[1]), box[2] - box[0], box[3] - box[1], fill=False, ec=WALLS, lw=1.5))
@@ -68,6 +70,42 @@ def _draw(world: World, ax, xy: np.ndarray, walls: bool):
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     return lines, discs
+
+
+def obstacle_patches(world: World) -> list:
+    """One matplotlib patch per obstacle of the world, in world coordinates: a segment as its
+    capsule (a line of width 1 pt when its radius is 0), a circle, a turned box."""
+    from matplotlib.patches import Circle, PathPatch, Polygon
+    from matplotlib.path import Path
+
+    out = []
+    for kind, g in zip(np.asarray(world.obstacle_kinds), np.asarray(world.obstacle_geometry)):
+        if kind == OBSTACLE_CIRCLE:
+            out.append(Circle((g[0], g[1]), g[2], fc=OBSTACLE, ec=OBSTACLE))
+        elif kind == OBSTACLE_BOX:
+            c, s = np.cos(g[4]), np.sin(g[4])
+            corners = np.array([[-g[2], -g[3]], [g[2], -g[3]], [g[2], g[3]], [-g[2], g[3]]])
+            out.append(Polygon(corners @ np.array([[c, s], [-s, c]]) + g[:2], closed=True, fc=OBSTACLE, ec=OBSTACLE))
+        else:
+            a, b, r = g[:2], g[2:4], g[4]
+            length = float(np.hypot(*(b - a)))
+            if r > 0:
+                # the capsule: a half circle about each end, joined
+                u = (b - a) / length if length > 0 else np.array([1.0, 0.0])
+                v = np.array([-u[1], u[0]])
+                t = np.linspace(0.5 * np.pi, -0.5 * np.pi, 17)[:, None]
+                around_b = b + r * (np.cos(t) * u + np.sin(t) * v)
+                around_a = a - r * (np.cos(t) * u + np.sin(t) * v)
+                out.append(Polygon(np.vstack([around_b, around_a]), closed=True, fc=OBSTACLE, ec=OBSTACLE))
+            else:
+                out.append(PathPatch(Path([a, b]), ec=OBSTACLE, lw=1.5, fill=False))
+    return out
+
+
+def _draw_obstacles(world: World, ax) -> None:
+    for p in obstacle_patches(world):
+        p.set_zorder(0)
+        ax.add_patch(p)
 
 
 def draw(world: World, ax=None, *, positions: Optional[np.ndarray] = None, walls: bool = True):

@@ -52,6 +52,11 @@
  * disc among equal ones touches at most 6, so 3 a particle); a sub-step
  * that finds more solves its later passes from the grid. */
 #define MSS__LIST_MARGIN 1.1
+/* A lower particle moving into the upper one by no more than this share
+ * of the upper one's normal speed is at rest for the shock pass (the hair
+ * rounding leaves); faster, it is not held (holding it would push the upper
+ * one on, which gives energy). */
+#define MSS__SHOCK_ROUNDING 1e-12
 #define MSS__LIST_ROWS 4
 #define MSS__SWEEP_TOLERANCE 1e-9
 
@@ -291,9 +296,11 @@ static double mss__pair(mss_world* w, double* x, double* v, int32_t i, int32_t j
     nx = 1.0; /* one on top of the other: apart along x, the lower index to the left */
     ny = 0.0;
   }
-  if (shock && wj > 0.0 && v[2 * i] * nx + v[2 * i + 1] * ny <= 0.0) {
+  if (shock && wj > 0.0 &&
+      v[2 * i] * nx + v[2 * i + 1] * ny <= MSS__SHOCK_ROUNDING * fabs(v[2 * j] * nx + v[2 * j + 1] * ny)) {
     /* the shock pass holds the lower one (i), unless it moves into the
-     * upper: the upper alone gives way, so a stack's weight reaches its
+     * upper (by more than rounding: a support at rest keeps a hair of
+     * speed): the upper alone gives way, so a stack's weight reaches its
      * support in one pass, and an approach is only ever taken out */
     wi = 0.0;
     ws = wj;

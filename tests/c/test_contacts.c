@@ -380,6 +380,85 @@ static void the_contact_log_lists_the_last_sub_step(void** state) {
   mss_world_destroy(w);
 }
 
+/* A mass ratio of 1000 in contact: a 10 kg disc resting on a 0.01 kg one on
+ * the floor. The light one is pressed with a thousand times its weight; it
+ * must neither be pushed into the floor nor let the heavy one through:
+ * after 3 s both sit stacked (centres 2 r apart to 2%, the light one on the
+ * floor line), at rest (speeds below 1e-3 m/s), inside the box. */
+static void a_mass_ratio_of_a_thousand_in_contact(void** state) {
+  mss_world* w = contact_world(-9.8, 1, 1);
+  const double* x;
+  const double* v;
+  int f;
+  (void)state;
+  mss_test_particle(w, 0.0, -1.0 + R + 1e-6, 0.0, 0.0, M, 0);
+  mss_test_particle(w, 0.0, -1.0 + 3.0 * R + 0.01, 0.0, 0.0, 1000.0 * M, 0);
+  for (f = 0; f < 180; f++) MSS_ASSERT_OK(mss_world_step(w, DT, 8));
+  x = mss_world_positions_const(w);
+  v = mss_world_velocities_const(w);
+  assert_close(x[3] - x[1], 2.0 * R, 0.02 * 2.0 * R);
+  assert_close(x[1], -1.0 + R + 1e-6, 1e-9);
+  assert_close(x[0], x[2], 1e-12);
+  assert_true(fabs(v[1]) < 1e-3 && fabs(v[3]) < 1e-3);
+  assert_true(mss_world_inside_walls(w));
+  mss_world_destroy(w);
+}
+
+/* A stack on a nailed particle: five discs dropped in a column onto a
+ * nailed disc in mid-air (no walls) come to rest on it, each 2 r above the
+ * one below to 2%, the column straight (the same x bit for bit: nothing
+ * pushes sideways), the nail where it was. */
+static void a_stack_rests_on_a_nailed_particle(void** state) {
+  mss_world* w = contact_world(-9.8, 0, 1);
+  const double* x;
+  const double* v;
+  int f, i;
+  (void)state;
+  mss_test_particle(w, 0.1, 0.0, 0.0, 0.0, M, 1);
+  for (i = 1; i <= 5; i++) mss_test_particle(w, 0.1, 0.05 * i, 0.0, 0.0, M, 0);
+  for (f = 0; f < 240; f++) MSS_ASSERT_OK(mss_world_step(w, DT, 8));
+  x = mss_world_positions_const(w);
+  v = mss_world_velocities_const(w);
+  assert_close(x[0], 0.1, 0.0);
+  assert_close(x[1], 0.0, 0.0);
+  for (i = 1; i <= 5; i++) {
+    assert_close(x[2 * i], 0.1, 0.0);
+    assert_close(x[2 * i + 1] - x[2 * i - 1], 2.0 * R, 0.02 * 2.0 * R);
+    assert_true(fabs(v[2 * i + 1]) < 1e-3);
+  }
+  mss_world_destroy(w);
+}
+
+/* The automatic step takes a sub-step short enough for the pair bound:
+ * two particles closing at 30 m/s (0.5 m a 60 Hz frame, 12 times the sum of
+ * their radii) with collisions on get a sub-step no larger than the
+ * smallest radius over the largest speed, so they bounce instead of passing
+ * (with collisions off the same frame takes one sub-step). */
+static void the_automatic_step_keeps_pairs_from_passing(void** state) {
+  int on;
+  (void)state;
+  for (on = 0; on < 2; on++) {
+    mss_world* w = contact_world(0.0, 0, on);
+    int32_t n = 0;
+    int f;
+    mss_test_particle(w, -0.3, 0.0, 15.0, 0.0, M, 0);
+    mss_test_particle(w, 0.3, 0.0, -15.0, 0.0, M, 0);
+    MSS_ASSERT_OK(mss_world_step_auto(w, DT, MSS_AUTO_SAFETY_DEFAULT, MSS_AUTO_MAX_SUBSTEPS_DEFAULT, &n));
+    if (on) {
+      assert_true(DT / n <= R / 15.0);
+    } else {
+      assert_int_equal(n, 1);
+    }
+    for (f = 0; f < 5; f++) {
+      MSS_ASSERT_OK(mss_world_step_auto(w, DT, MSS_AUTO_SAFETY_DEFAULT, MSS_AUTO_MAX_SUBSTEPS_DEFAULT, &n));
+    }
+    /* bounced: the left one is still on the left, moving left */
+    assert_true(on ? mss_world_positions_const(w)[0] < mss_world_positions_const(w)[2]
+                   : mss_world_positions_const(w)[0] > mss_world_positions_const(w)[2]);
+    mss_world_destroy(w);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(newtons_cradle),
@@ -391,6 +470,9 @@ int main(void) {
       cmocka_unit_test(particles_within_the_bound_do_not_pass),
       cmocka_unit_test(obstacle_distances),
       cmocka_unit_test(a_pile_of_a_thousand_discs_rests_apart),
+      cmocka_unit_test(a_mass_ratio_of_a_thousand_in_contact),
+      cmocka_unit_test(a_stack_rests_on_a_nailed_particle),
+      cmocka_unit_test(the_automatic_step_keeps_pairs_from_passing),
       cmocka_unit_test(the_same_bits_on_every_thread_count),
       cmocka_unit_test(bad_obstacles_are_refused),
       cmocka_unit_test(obstacle_edits_undo_and_redo),

@@ -69,6 +69,30 @@ def test_plots_draw_the_world_and_the_energies(tmp_path) -> None:
     assert np.array_equal(ax.get_lines()[3].get_ydata(), rec.energy[:, 3])
 
 
+def test_plots_draw_the_obstacles() -> None:
+    """draw() adds one patch per obstacle beside the walls': a capsule as a closed outline whose
+    points lie at its radius from the segment (the capsule's definition), a circle of its radius,
+    a box's four corners turned by its angle, and a thin segment as a line between its ends."""
+    import math
+
+    w = libmss.World(collisions=True)
+    w.add_segment(-0.5, -0.5, 0.5, -0.3, radius=0.05)
+    w.add_circle(0.2, 0.4, 0.15)
+    w.add_box(-0.4, 0.3, 0.2, 0.1, angle=0.5)
+    w.add_segment(0.6, 0.6, 0.9, 0.8)
+    ax = libmss.plot.draw(w)
+    assert len(ax.patches) == 1 + w.obstacle_count
+    capsule, circle, box, line = ax.patches[:4]
+    pts = capsule.get_xy()
+    dist = [w.obstacle_distance(0, float(x), float(y))[0] for x, y in pts]
+    assert np.allclose(dist, 0.0, atol=1e-12)
+    assert circle.get_radius() == 0.15 and tuple(circle.center) == (0.2, 0.4)
+    corner = box.get_xy()[2]  # (+hw, +hh) turned by 0.5 rad about the centre
+    c, s = math.cos(0.5), math.sin(0.5)
+    assert np.allclose(corner, [-0.4 + 0.2 * c - 0.1 * s, 0.3 + 0.2 * s + 0.1 * c])
+    assert np.allclose(line.get_path().vertices, [[0.6, 0.6], [0.9, 0.8]])
+
+
 def test_animate_writes_a_whole_gif(tmp_path) -> None:
     from PIL import Image
 
