@@ -6,7 +6,7 @@
 # NEON, the scalar target and the emulated 4- and 8-lane vectors; builds
 # the hash program with clang on x86-64; then compares the state hash of
 # the test cloth after every integrator, both wall rules, on one and two
-# threads (tests/simd/step_hash.c, which itself checks every kernel target
+# threads, and with contacts (tests/simd/step_hash.c, which itself checks every kernel target
 # against the scalar one) from x86-64 GCC, x86-64 clang and arm64 GCC: every
 # line must be the same.
 #   tests/cross/run.sh [X86_BUILD_DIR]   (default build: the Release build
