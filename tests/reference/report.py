@@ -268,6 +268,61 @@ v / (1 + h gamma) against libmss's explicit -c_p v.
 """
 
 
+def contacts_section() -> str:
+    """The contact scenes of test_ref_box2d_contacts.py, both engines run by the tests' own
+    functions, and where they differ and why."""
+    import test_ref_box2d_contacts as C
+
+    ref_slope, b_slope, l_slope = C.slope_analytic(), C.box2d_slope(), C.libmss_slope()
+    b_pile, l_pile = C.box2d_pile(), C.libmss_pile()
+    b_chain, l_chain = C.box2d_chain(), C.libmss_chain()
+    hex_mean = C.hex_pile_mean_height(C.PILE_N, C.WALLS[2] - C.WALLS[0], C.RADIUS)
+
+    def cradle(v) -> str:
+        v = np.asarray(v, float)[:, 0] / C.CRADLE_V
+        return f"last {v[-1]:.4f} v, the others within {np.max(np.abs(v[:-1])):.1e} v"
+
+    rows = [
+        ["Newton's cradle, 5 discs, e = 1, gaps v dt", "last leaves at v, the others still (equal-mass elastic impacts)",
+         cradle(C.libmss_cradle(C.CRADLE_GAP)), cradle(C.box2d_cradle(C.CRADLE_GAP)),
+         "none (both exact: libmss to rounding, Box2D to float32)"],
+        ["the same cradle, touching", "the same", cradle(C.libmss_cradle(0.0)), cradle(C.box2d_cradle(0.0)),
+         "Box2D's restitution acts only on contacts approaching at a step's start: the touching row takes the "
+         "impulse inelastically; libmss solves each approaching pair in order"],
+        [f"slide down a {math.degrees(C.SLOPE_THETA):.0f} degree segment, mu = {C.SLOPE_MU}, {C.SLOPE_T:g} s",
+         f"{ref_slope['s']:.4f} m (g (sin - mu cos) t^2 / 2)",
+         f"{l_slope['s']:.4f} m ({l_slope['s'] / ref_slope['s'] - 1:+.3%}), {1e6 * (l_slope['normal'] - C.RADIUS):+.1f} um off the surface",
+         f"{b_slope['s']:.4f} m ({b_slope['s'] / ref_slope['s'] - 1:+.3%}), {1e6 * (b_slope['normal'] - C.RADIUS):+.1f} um",
+         f"both semi-implicit Euler along the slope, +h/t = {ref_slope['h_over_t']:+.3%}; Box2D's soft contact rides inside"],
+        [f"pile of {C.PILE_N} discs", f"hexagonal packing: mean centre height {hex_mean:.4f} m",
+         f"mean {l_pile['mean']:.4f} m, max {l_pile['max']:.4f} m, deepest overlap {1e3 * l_pile['deepest']:.2f} mm, "
+         f"RMS speed {100 * l_pile['rms'][-1]:.2f} cm/s at {C.PILE_SECONDS:g} s",
+         f"mean {b_pile['mean']:.4f} m, max {b_pile['max']:.4f} m, deepest {1e3 * b_pile['deepest']:.2f} mm, "
+         f"at rest (< 1 cm/s) from {b_pile['rest']:.2f} s",
+         "Box2D's soft contacts sink into each other (stiffness capped at 1 / (8 h)); libmss projects pairs apart "
+         "but keeps a jitter (no warm start of its contacts between sub-steps)"],
+        [f"chain of {C.CHAIN_N} on a circle", "rests draped, centred, no particle inside",
+         f"max speed {l_chain['vmax']:.1e} m/s over the last second, deepest {1e3 * -l_chain['worst_gap']:.3f} mm",
+         f"max speed {b_chain['vmax']:.1e} m/s, deepest {1e3 * -b_chain['worst_gap']:.3f} mm",
+         "libmss's projection keeps the chain on the surface; Box2D's soft contact lets it sink a little"],
+    ]
+    return "\n".join([
+        "## Contacts (test_ref_box2d_contacts.py)",
+        "",
+        "Particle collisions and static obstacles in both engines, 60 Hz frames of 4 sub-steps (the pile's Box2D "
+        "in steps of 1/240 s: a contact exists in Box2D only within 2 cm at a step's start), the course's particle.",
+        "",
+        table(["scene", "expected (source)", "libmss", "Box2D", "where they differ, and why"], rows),
+        "",
+        "What Box2D cannot do here, each the reason for a tolerance: its contact stiffness is clamped to "
+        "1 / (8 h) (30 Hz at h = 1/240 s), so piles sink into themselves (1000 discs: 6 cm below a hexagonal "
+        "packing, against pymunk's 4 mm in bench/contact_peers.py); a contact exists only within 2 cm at a "
+        "step's start; restitution acts once per step, from the step-start speed, above a restitution threshold, "
+        "which the translation sets to |g| h (with 0 the pile rests at 1.92 s instead of 0.78 s). The pile's rest "
+        "time is where libmss is behind (an expected failure in the tests, docs/physics.md 3.2).",
+    ])
+
+
 def build() -> str:
     header = ["behaviour", "libmss", "Box2D", "analytic", "difference"]
     text = [
@@ -289,6 +344,8 @@ def build() -> str:
         "## Details",
         "",
         section_details(),
+        "",
+        contacts_section(),
         "",
         MAPPING,
     ]

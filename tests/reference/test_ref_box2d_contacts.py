@@ -354,23 +354,29 @@ def test_box2d_slide_down_a_segment():
     assert r["normal"] - RADIUS == pytest.approx(-sink, abs=1e-5)
 
 
-@needs_contacts
-def test_libmss_slide_down_a_segment():
-    """The same slide in libmss (60 Hz, 4 sub-steps, the world's friction
-    mu = 0.4 on the segment obstacle): within 1% of the formula (its own
-    semi-implicit Euler error is h / t = 0.42%), and within 0.1% of Box2D
-    (both fly the same discrete motion; Box2D's differs by its 3e-5)."""
+@functools.lru_cache(maxsize=None)
+def libmss_slope() -> dict:
+    """The slide of box2d_slope in libmss (60 Hz, 4 sub-steps, the world's friction on the segment)."""
     a, b, d, n, p0 = slope_geometry()
     w = libmss_world(1, gravity=GRAVITY, walls=WALLS, restitution=RESTITUTION, friction=SLOPE_MU)
     w.add_segment(float(a[0]), float(a[1]), float(b[0]), float(b[1]))
     w.add_particle(float(p0[0]), float(p0[1]), mass=MASS, radius=RADIUS)
     for _ in range(frames(SLOPE_T)):
         w.step(FRAME_DT, SUBSTEPS)
-    s = float((np.array(w.positions[0], float) - p0) @ d)
-    ref = slope_analytic()
-    assert s == pytest.approx(ref["s"], rel=0.01)
-    assert s == pytest.approx(box2d_slope()["s"], rel=1e-3)
-    assert float((np.array(w.positions[0], float) - a) @ n) >= RADIUS - 1e-9  # never inside
+    p = np.array(w.positions[0], float)
+    return {"s": float((p - p0) @ d), "normal": float((p - a) @ n)}
+
+
+@needs_contacts
+def test_libmss_slide_down_a_segment():
+    """The same slide in libmss (60 Hz, 4 sub-steps, the world's friction
+    mu = 0.4 on the segment obstacle): within 1% of the formula (its own
+    semi-implicit Euler error is h / t = 0.42%), and within 0.1% of Box2D
+    (both fly the same discrete motion; Box2D's differs by its 3e-5)."""
+    r, ref = libmss_slope(), slope_analytic()
+    assert r["s"] == pytest.approx(ref["s"], rel=0.01)
+    assert r["s"] == pytest.approx(box2d_slope()["s"], rel=1e-3)
+    assert r["normal"] >= RADIUS - 1e-9  # never inside
 
 
 # ---- a pile of discs -------------------------------------------------------------
@@ -571,14 +577,9 @@ def test_box2d_chain_rests_on_a_circle():
     assert abs(r["com_x"] - cx) < 1e-3  # it stays centred (symmetric, and friction holds it)
 
 
-@needs_contacts
-def test_libmss_chain_rests_on_a_circle():
-    """The same chain in libmss (60 Hz, 4 sub-steps, friction 0.5 on the
-    circle obstacle): at rest (under 1 mm/s over the last second), draped
-    centred with its middle particle on top, and never inside the circle:
-    libmss projects a particle out to R + r after every sub-step, so its
-    distance is >= R + r to rounding (1e-9 m); the top particle within
-    0.5 mm of Box2D's (Box2D's sink)."""
+@functools.lru_cache(maxsize=None)
+def libmss_chain() -> dict:
+    """The chain of box2d_chain in libmss (60 Hz, 4 sub-steps, friction on the circle obstacle)."""
     w = libmss_world(CHAIN_N, gravity=GRAVITY, walls=WALLS, restitution=RESTITUTION, friction=CHAIN_MU,
                      point_damping=CHAIN_DAMPING)
     w.add_particles(chain_positions(), mass=MASS, radius=RADIUS)
@@ -591,8 +592,22 @@ def test_libmss_chain_rests_on_a_circle():
         p = np.array(w.positions, float)
         worst = min(worst, float(np.min(np.hypot(p[:, 0] - cx, p[:, 1] - cy))) - R - RADIUS)
         speeds.append(float(np.max(np.hypot(*np.array(w.velocities, float).T))))
-    r = chain_measure(w.positions, speeds[-frames(1.0):])
-    assert worst >= -1e-9
+    out = chain_measure(w.positions, speeds[-frames(1.0):])
+    out["worst_gap"] = worst
+    return out
+
+
+@needs_contacts
+def test_libmss_chain_rests_on_a_circle():
+    """The same chain in libmss (60 Hz, 4 sub-steps, friction 0.5 on the
+    circle obstacle): at rest (under 1 mm/s over the last second), draped
+    centred with its middle particle on top, and never inside the circle:
+    libmss projects a particle out to R + r after every sub-step, so its
+    distance is >= R + r to rounding (1e-9 m); the top particle within
+    0.5 mm of Box2D's (Box2D's sink)."""
+    r = libmss_chain()
+    cx = CIRCLE[0]
+    assert r["worst_gap"] >= -1e-9
     assert r["vmax"] < 1e-3
     assert abs(r["com_x"] - cx) < 1e-3
     np.testing.assert_allclose(r["top"], box2d_chain()["top"], atol=5e-4)
