@@ -2,8 +2,9 @@
 # SPDX-License-Identifier: MIT
 # The project's commands. Each sets the machine up first (scripts/setup.sh).
 #   ./run.sh main    the viewer on the default scene; with no display it runs
-#                    the demo of the specification's nine items headless and
-#                    writes screenshots and state dumps to out/
+#                    the demo of the specification's nine items, the editor's
+#                    additions and the contacts headless and writes screenshots
+#                    and state dumps to out/
 #   ./run.sh test    every test: C (plain, ASan+UBSan, TSan), C on arm64 under
 #                    qemu and the same bits from GCC, clang and arm64, install, Python,
 #                    Box2D reference, viewer, a short fuzz run, the wheel, the

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // libmss.World: contacts: the collision groups, the static obstacles (segments, circles, boxes) and the
-// contacts of the last sub-step (docs/physics.md, 3.3).
+// contacts of the last sub-step (docs/physics.md, 3.2).
 #include "world.hpp"
 
 #include <cstdint>

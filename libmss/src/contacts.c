@@ -1,20 +1,24 @@
 /* SPDX-License-Identifier: MIT */
 /* Contacts: particle against particle (collisions on) and against the
- * static obstacles, after every sub-step (docs/physics.md, 3.3).
+ * static obstacles, after every sub-step (docs/physics.md, 3.2).
  *
  * The rule is the walls' one, generalised to a pair: two particles closer
- * than the sum of their radii are pushed apart along the line of their
- * centres to touching, each by its share of the inverse masses (a nailed
- * particle has none), and if they move together the normal impulse
- * J = -(1 + e) v_n / (w_i + w_j) reverses the approach speed v_n scaled by
- * the restitution e, less Coulomb friction: the tangent speed loses up to
- * mu J (w_i + w_j), never past 0. An approach no faster than
- * MSS__CONTACT_REST_KICKS times what gravity gives in the sub-step (|g| h)
- * is a resting contact: e = 0, so a pile settles instead of bouncing by
- * e g h each sub-step. The pairs are solved one after another in particle
- * order (Gauss-Seidel), contact_passes times, restitution in the first pass
- * only (later passes take out what approach is left), so the result is one
- * sequence of IEEE operations on every thread count and every CPU.
+ * than the sum of their radii and the contact gap are pushed apart along
+ * the line of their centres to R + eps, each by its share of the inverse
+ * masses (a nailed particle has none), and if they move together the
+ * normal impulse J = -(1 + e) v_n / (w_i + w_j) reverses the approach speed
+ * v_n scaled by the restitution e, less Coulomb friction: the tangent speed
+ * loses up to mu J (w_i + w_j), never past 0, and the position the
+ * integrator's share of that change (mss__position_share). An approach no
+ * faster than MSS__CONTACT_REST_KICKS times the sub-step's own kick toward
+ * the contact (at least |g| h) is a resting contact: e = 0, so a pile
+ * settles instead of bouncing by e g h each sub-step. The pairs are solved
+ * one after another in height order, lowest first (Gauss-Seidel),
+ * contact_passes times, restitution in the first pass only (later passes
+ * take out what approach is left), the last a shock pass (each pair's lower
+ * particle held); every pass ends with the walls holding what the pairs
+ * pushed into them. One sequence of IEEE operations on every thread count
+ * and every CPU.
  *
  * The broad phase is a uniform grid of cells twice the largest radius
  * (dense over the particles' bounding box when that has no more cells than

@@ -779,7 +779,7 @@ MSS_API mss_result mss_world_clear_history(mss_world* w);
 
 MSS_API mss_result mss_world_history_info(const mss_world* w, mss_history_info* out);
 
-/* ---- Contacts and obstacles (docs/physics.md, 3.3) ----------------------
+/* ---- Contacts and obstacles (docs/physics.md, 3.2) ----------------------
  *
  * A particle's radius is its contact radius. With the setting `collisions`
  * on, particles collide with each other, except two joined by a spring and
@@ -789,10 +789,11 @@ MSS_API mss_result mss_world_history_info(const mss_world* w, mss_history_info* 
  * friction: after each sub-step (and after the walls' rule) overlapping
  * pairs are pushed apart to touching, split by inverse mass, and a pair
  * moving together gets a normal impulse reversing the approach speed times
- * the restitution (0 for an approach no faster than twice what gravity
- * gives in the sub-step: a resting contact), less Coulomb friction on the
- * tangent speed; `contact_passes` sweeps of the pairs per sub-step, in
- * particle order, so every thread count and CPU gives the same bits. A
+ * the restitution (0 for an approach no faster than twice what the
+ * sub-step's own forces, gravity at least, gave it: a resting contact),
+ * less Coulomb friction on the tangent speed; `contact_passes` sweeps of
+ * the pairs per sub-step, in height order, so every thread count and CPU
+ * gives the same bits. A
  * particle's path within the sub-step is swept against every obstacle: none
  * passes through one at any speed. Two particles never pass through each
  * other while their relative displacement in a sub-step stays below the sum

@@ -217,7 +217,7 @@ typedef struct mss_particle_def {
   int32_t group;   /* collision group: two particles of one nonzero group never collide; 0 (default) collides with all */
 } mss_particle_def;
 
-/* A static obstacle's shape (docs/physics.md, 3.3). Its geometry is five
+/* A static obstacle's shape (docs/physics.md, 3.2). Its geometry is five
  * numbers, m (the angle in radians, counter-clockwise):
  * MSS_OBSTACLE_SEGMENT: x0, y0, x1, y1, radius: a capsule around the segment
  *                       (radius 0: a thin line; a zero-length segment needs a
