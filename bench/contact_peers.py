@@ -26,8 +26,8 @@ in every peer:
   default of 0.1 is meant for pixel units and would let 4 cm discs sink 10 cm
   into each other); the other space defaults stay (10 iterations, no sleeping,
   no damping, the bounding-box tree).
-- libmss: ``LibmssPile`` (World(collisions=True)), once libmss has contacts
-  (``Unavailable`` until then); its frame is timed by the same ``time_frames``.
+- libmss: ``LibmssPile`` (World(collisions=True)), its frame timed by the same
+  ``time_frames``.
 
 Timing, for each peer: build (untimed), ``warmup`` frames (untimed: the pile
 falls and mostly settles, 2 s by default), then ``repeats`` runs of
@@ -170,11 +170,7 @@ class PymunkPile:
         return np.array([tuple(b.position) for b in self.bodies], dtype=float)
 
 
-# ---- libmss: its timing goes here once World(collisions=True) exists ---------------
-#
-# LibmssPile builds the same pile with libmss's contacts and is timed by the
-# same time_frames(frame) as the peers; until libmss.World has the contacts
-# API it raises Unavailable and the table says so.
+# ---- libmss -----------------------------------------------------------------------
 
 class LibmssPile:
     """The pile in libmss: World(collisions=True) with the same particles, one
@@ -183,8 +179,6 @@ class LibmssPile:
     name = "libmss (Python)"
 
     def __init__(self, n: int, substeps: int = SUBSTEPS):
-        if not hasattr(libmss.World, "add_segment"):
-            raise Unavailable("libmss has no contacts yet: World has no add_segment")
         self.world = libmss.World(n, collisions=True, walls=WALLS, gravity=GRAVITY, restitution=RESTITUTION,
                                   friction=FRICTION)
         self.world.add_particles(pile(n), mass=MASS, radius=RADIUS)

@@ -56,12 +56,12 @@
  * disc among equal ones touches at most 6, so 3 a particle); a sub-step
  * that finds more solves its later passes from the grid. */
 #define MSS__LIST_MARGIN 1.1
+#define MSS__LIST_ROWS 4
 /* A lower particle moving into the upper one by no more than this share
  * of the upper one's normal speed is at rest for the shock pass (the hair
  * rounding leaves); faster, it is not held (holding it would push the upper
  * one on, which gives energy). */
 #define MSS__SHOCK_ROUNDING 1e-12
-#define MSS__LIST_ROWS 4
 #define MSS__SWEEP_TOLERANCE 1e-9
 
 bool mss__contacts_active(const mss_world* w) {
@@ -81,7 +81,7 @@ mss_result mss__contacts_prepare(mss_world* w) {
   start = malloc(((size_t)slots + 1) * sizeof(int32_t));
   order = malloc(rows * sizeof(int32_t));
   slot = malloc(rows * sizeof(int32_t));
-  rank = malloc(2 * rows * sizeof(int32_t));
+  rank = malloc(rows * sizeof(int32_t));
   list = malloc(2 * MSS__LIST_ROWS * rows * sizeof(int32_t));
   if (!start || !order || !slot || !rank || !list) {
     free(start);
@@ -95,7 +95,6 @@ mss_result mss__contacts_prepare(mss_world* w) {
   w->grid_order = order;
   w->grid_slot = slot;
   w->grid_rank = rank;
-  w->grid_pos = rank + rows;
   w->pair_list = list;
   w->pair_cap = (int32_t)(MSS__LIST_ROWS * rows < (size_t)INT32_MAX ? MSS__LIST_ROWS * rows : (size_t)INT32_MAX);
   w->grid_slots = slots;
@@ -111,7 +110,7 @@ void mss__contacts_free(mss_world* w) {
   free(w->contact_v);
   free(w->log_pairs);
   free(w->log_impulse);
-  w->grid_start = w->grid_order = w->grid_slot = w->grid_rank = w->grid_pos = w->pair_list = NULL;
+  w->grid_start = w->grid_order = w->grid_slot = w->grid_rank = w->pair_list = NULL;
   w->pair_cap = w->pair_n = 0;
   w->grid_slots = 0;
   w->contact_v = NULL;
@@ -189,16 +188,16 @@ static bool mss__grid_build(mss_world* w, const double* x, mss__grid* g) {
   return true;
 }
 
-/* The order the pairs are solved in (rank: the particles in order; pos:
- * each one's place): by height against gravity, the lowest first, so one
+/* The order the pairs are solved in (rank: the particles in order): by height against gravity, the lowest first, so one
  * pass carries a support's push up a whole stack; in buckets of a share
  * 1 / n of the heights' range, each in index order (no gravity: by index).
- * A counting sort, with grid_start as its counts (the grid is built after). */
+ * A counting sort, with grid_start as its counts and grid_slot as each
+ * particle's bucket (the grid, built after, takes both over). */
 static void mss__solve_order(mss_world* w, const double* x) {
   const int32_t n = w->s.n_particles;
   const double gx = w->s.def.gravity[0], gy = w->s.def.gravity[1], g = sqrt(gx * gx + gy * gy);
   int32_t* rank = w->grid_rank;
-  int32_t* pos = w->grid_pos;
+  int32_t* bucket = w->grid_slot; /* free until the grid is built */
   int32_t* count = w->grid_start;
   double lo = INFINITY, hi = -INFINITY, scale;
   int32_t i, k, run;
@@ -208,7 +207,7 @@ static void mss__solve_order(mss_world* w, const double* x) {
     hi = mss__dmax(hi, up);
   }
   if (!(hi > lo) || !(hi - lo < INFINITY)) {
-    for (i = 0; i < n; i++) rank[i] = pos[i] = i;
+    for (i = 0; i < n; i++) rank[i] = i;
     return;
   }
   scale = (double)n / (hi - lo);
@@ -216,16 +215,15 @@ static void mss__solve_order(mss_world* w, const double* x) {
   for (i = 0; i < n; i++) {
     const double up = -(gx * x[2 * i] + gy * x[2 * i + 1]) / g;
     const double b = floor((up - lo) * scale);
-    pos[i] = b >= (double)n ? n - 1 : b < 0.0 ? 0 : (int32_t)b; /* the bucket, for now */
-    count[pos[i] + 1]++;
+    bucket[i] = b >= (double)n ? n - 1 : b < 0.0 ? 0 : (int32_t)b;
+    count[bucket[i] + 1]++;
   }
   run = 0;
   for (k = 0; k <= n; k++) {
     run += count[k];
     count[k] = run;
   }
-  for (i = 0; i < n; i++) rank[count[pos[i]]++] = i;
-  for (k = 0; k < n; k++) pos[rank[k]] = k;
+  for (i = 0; i < n; i++) rank[count[bucket[i]]++] = i;
 }
 
 /* Coulomb friction on the relative tangent speed of a contact with normal

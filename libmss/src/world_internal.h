@@ -52,8 +52,7 @@ struct mss_world {
   int32_t* grid_start;   /* grid_slots + 1 */
   int32_t* grid_order;   /* particle_rows: the particles' places in the solve order, slot by slot, rising */
   int32_t* grid_slot;    /* particle_rows: each particle's slot */
-  int32_t* grid_rank;    /* 2 particle_rows: the solve order, then (grid_pos) each particle's place in it */
-  int32_t* grid_pos;
+  int32_t* grid_rank;    /* particle_rows: the solve order */
   int32_t* pair_list;    /* 2 pair_cap: the pairs the first pass found near enough, for the later ones */
   int32_t pair_cap;
   int32_t pair_n;

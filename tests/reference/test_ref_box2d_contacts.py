@@ -2,11 +2,9 @@
 """Contacts (particle collisions, groups, static obstacles) against Box2D v3.
 
 Two halves. Box2D through libmss.box2d's translation against analytic
-answers, runnable now (the scenes are built as ``Scene`` plus
-``ContactSpec``, without a libmss world that has contacts); and libmss
-against the same answers and against Box2D, which ``pytest.skip`` until
-``libmss.World`` has ``add_segment`` (the contacts API: ``collisions=``,
-``groups``, ``add_segment`` / ``add_circle`` / ``add_box``, ``friction``).
+answers (the scenes built as ``Scene`` plus ``ContactSpec``); and libmss
+(``collisions=``, ``groups``, ``add_segment`` / ``add_circle``,
+``friction``) against the same answers and against Box2D.
 
 Every scene uses the course's particle (libmss.DEFAULT_PARTICLE_MASS and
 DEFAULT_PARTICLE_RADIUS) and libmss's default settings (libmss.SETTINGS)
@@ -50,11 +48,6 @@ FRAME_DT = libmss.FRAME_DT_DEFAULT  # 1/60 s
 SUBSTEPS = 4  # libmss's sub-steps per frame here (h = 1/240 s), and Box2D's default
 F32 = float(np.finfo(np.float32).eps)
 
-HAS_CONTACTS = hasattr(libmss.World, "add_segment")
-needs_contacts = pytest.mark.skipif(
-    not HAS_CONTACTS,
-    reason="libmss.World has no add_segment yet: the contacts API (collisions, groups, obstacles) is not built",
-)
 
 
 def libmss_world(n, **settings) -> "libmss.World":
@@ -70,14 +63,13 @@ def frames(seconds: float, dt: float = FRAME_DT) -> int:
 
 def test_contact_spec_reads_a_world_with_defaults():
     """_contact_spec reads the contacts of a libmss world through getattr
-    with defaults: today's World (no collisions, groups or obstacles) gives no
+    with defaults: the default scene (no collisions, groups or obstacles) gives no
     contacts and the world's restitution and friction; a world with them
     (a stand-in object with the API's attribute names) gives them back,
     trimmed to the particle and obstacle counts."""
     w = libmss.default_scene()
     spec = _contact_spec(w)
-    if not HAS_CONTACTS:
-        assert not spec.collisions and spec.groups is None and spec.obstacle_count == 0 and not spec.active
+    assert not spec.collisions and spec.groups is None and spec.obstacle_count == 0 and not spec.active
     assert spec.restitution == w.restitution and spec.friction == w.friction
     fake = types.SimpleNamespace(
         particle_count=3, restitution=0.5, friction=0.3, collisions=True,
@@ -264,7 +256,6 @@ def libmss_cradle(gap: float) -> np.ndarray:
     return np.array(w.velocities, float)
 
 
-@needs_contacts
 def test_libmss_cradle_against_box2d():
     """libmss's cradle, the gapped row of test_box2d_cradle_with_gaps: each
     impact is one pair's elastic impulse, so the last disc leaves at v and the
@@ -281,7 +272,6 @@ def test_libmss_cradle_against_box2d():
     np.testing.assert_allclose(b.velocities, v, atol=1e-6 * CRADLE_V)
 
 
-@needs_contacts
 def test_libmss_cradle_touching():
     """libmss's cradle with the row touching: libmss resolves each
     overlapping, approaching pair with its own elastic impulse after each
@@ -367,7 +357,6 @@ def libmss_slope() -> dict:
     return {"s": float((p - p0) @ d), "normal": float((p - a) @ n)}
 
 
-@needs_contacts
 def test_libmss_slide_down_a_segment():
     """The same slide in libmss (60 Hz, 4 sub-steps, the world's friction
     mu = 0.4 on the segment obstacle): within 1% of the formula (its own
@@ -475,7 +464,6 @@ def libmss_pile() -> dict:
     return r
 
 
-@needs_contacts
 def test_libmss_pile_against_box2d():
     """The same pile in libmss (60 Hz, 4 sub-steps, collisions on): mean
     centre height within 1 cm (a third of a layer) of the hexagonal packing's
@@ -496,7 +484,6 @@ def test_libmss_pile_against_box2d():
     assert r["deepest"] <= 0.02 * 2 * RADIUS
 
 
-@needs_contacts
 @pytest.mark.xfail(strict=True, reason=(
     "a known gap: libmss's pile keeps an RMS speed of about 1.3 cm/s at the default 4 contact passes (0.7 cm/s "
     "at 8): its velocity passes, with no contact kept from one sub-step to the next (no warm start, Box2D's "
@@ -597,7 +584,6 @@ def libmss_chain() -> dict:
     return out
 
 
-@needs_contacts
 def test_libmss_chain_rests_on_a_circle():
     """The same chain in libmss (60 Hz, 4 sub-steps, friction 0.5 on the
     circle obstacle): at rest (under 1 mm/s over the last second), draped
