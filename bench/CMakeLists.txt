@@ -14,3 +14,9 @@ set_target_properties(mss-bench-triad PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
 add_executable(mss-bench-divider divider.c)
 target_compile_options(mss-bench-divider PRIVATE ${MSS_WARNINGS} -fno-math-errno)
 set_target_properties(mss-bench-divider PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+
+# What the edit history costs a cloth built by single calls (on against off).
+add_executable(mss-bench-history history.c)
+target_link_libraries(mss-bench-history PRIVATE mss::mss)
+target_compile_options(mss-bench-history PRIVATE ${MSS_WARNINGS})
+set_target_properties(mss-bench-history PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)

@@ -27,6 +27,7 @@ from typing import Callable, Dict, List, Optional
 import numpy as np
 
 import contact_peers
+import goals_table
 import libmss
 
 CLOTH = {"n": 100, "spacing": 0.012, "radius": 0.005, "shear": 0.003, "top": 1.4, "stiffness": 5.0,
@@ -216,8 +217,4 @@ def write_section(w: Callable[[str], None], res: dict) -> None:
             cells.append("n/a" if r is None else f"{r:.1f}x")
         w(f"| {n} | " + " | ".join(cells) + " |")
     w("")
-    w("| goal | target | measured | met |")
-    w("|---|---|---|---|")
-    for g in res["goals"]:
-        w(f"| {g['goal']} | {g['target']} | {g['measured']} | {'yes' if g['met'] else 'no'} |")
-    w("")
+    goals_table.write(w, res["goals"])

@@ -47,6 +47,7 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 import libmss
+import goals_table
 import rollout_dask
 from peers import Unavailable, _need
 
@@ -682,12 +683,6 @@ def goals(res: dict) -> List[dict]:
     return g
 
 
-def _verdict(gl: dict) -> str:
-    if gl["met"] is None:
-        return f"not measured: {gl['note']}"
-    return "yes" if gl["met"] else f"no: {gl['note']}"
-
-
 def _spread(v: Sequence[float]) -> float:
     return max(v) / min(v)
 
@@ -785,8 +780,4 @@ def write_section(w: Callable[[str], None], res: dict) -> None:
     if "dask" in res:
         rollout_dask.write(w, res["dask"])
         w("")
-    w("| rollout goal | target | measured | met |")
-    w("|---|---|---|---|")
-    for gl in res["goals"]:
-        w(f"| {gl['goal']} | {gl['target']} | {gl['measured']} | {_verdict(gl)} |")
-    w("")
+    goals_table.write(w, res["goals"], "rollout goal")

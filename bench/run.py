@@ -35,6 +35,10 @@ uses it, writing into a temporary --out).
    scene; the threads ratio. --only rollouts runs this section alone and puts it
    into --out's benchmarks.md in place of the one there (or at its end), the
    other sections as they were.
+9. Contacts (bench/contacts.py, bench/contact_peers.py); --only contacts.
+10. Edits: what the edit history costs a cloth built by single calls
+   (bench/edits.py, mss-bench-history), history on against off; with
+   --baseline-bin, DIR's mss-bench-history too; --only edits.
 """
 
 from __future__ import annotations
@@ -57,6 +61,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 
+import goals_table  # noqa: E402
 import peers  # noqa: E402
 
 START = time.perf_counter()
@@ -723,10 +728,7 @@ def goals(res: dict) -> List[dict]:
     return g
 
 
-def goal_verdict(gl: dict, yes: str = "yes", no: str = "no") -> str:
-    if gl["met"] is None:
-        return f"not measured: {gl['note']}"
-    return yes if gl["met"] else f"{no}: {gl['note']}"
+goal_verdict = goals_table.verdict
 
 
 def bisect_factor(row: dict, key: str) -> float:
@@ -831,11 +833,7 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
     w("")
     w("## Goals")
     w("")
-    w("| goal | target | measured | met |")
-    w("|---|---|---|---|")
-    for gl in res["goals"]:
-        w(f"| {gl['goal']} | {gl['target']} | {gl['measured']} | {goal_verdict(gl)} |")
-    w("")
+    goals_table.write(w, res["goals"])
     missed = {gl["key"] for gl in res["goals"] if gl["met"] is False}
     thread_goals = {f"threads_{n}" for n in GOAL_THREADS_SIZES}
     if missed & ({"ns_100", "faster_numpy", "faster_numba", "bandwidth"} | thread_goals):
@@ -1254,6 +1252,10 @@ def write_report(res: dict, out: Path, quick: bool) -> Path:
         import contacts
 
         contacts.write_section(w, res["contacts"])
+    if "edits" in res:
+        import edits
+
+        edits.write_section(w, res["edits"])
     out.mkdir(parents=True, exist_ok=True)
     path = out / "benchmarks.md"
     path.write_text("\n".join(L) + "\n")
@@ -1270,11 +1272,12 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument("--raw", help="also write every measurement as JSON here")
     ap.add_argument("--baseline-bin", metavar="DIR",
                     help="an older build's mss-bench-grid directory: timed in the same rounds, new / old reported")
-    ap.add_argument("--only", choices=["rollouts", "contacts"],
+    ap.add_argument("--only", choices=["rollouts", "contacts", "edits"],
                     help="run this section alone and put it into OUT/benchmarks.md (the rest of the file kept)")
     args = ap.parse_args(argv)
     if args.only:
-        return only_section(args.only, Path(args.out), args.quick, args.runs, args.raw)
+        return only_section(args.only, Path(args.out), args.quick, args.runs, args.raw, args.bin,
+                            args.baseline_bin)
     import accuracy
 
     bindir = find_bin(args.bin)
@@ -1324,6 +1327,10 @@ def main(argv: Optional[List[str]] = None) -> int:
 
     progress("contacts: the cost of contact, the broad phase, the pile against the peers")
     res["contacts"] = contacts.measure(quick, progress, args.runs)
+    import edits
+
+    progress("edits: what the edit history costs")
+    res["edits"] = edits.measure(bindir, quick, progress, args.runs, baseline)
     res["goals"] = goals(res)
     res["elapsed_s"] = time.perf_counter() - START
     res["load_end"] = os.getloadavg()[0] if hasattr(os, "getloadavg") else 0.0
@@ -1337,18 +1344,23 @@ def main(argv: Optional[List[str]] = None) -> int:
     return 0
 
 
-def only_section(name: str, out: Path, quick: bool, runs: Optional[int], raw: Optional[str]) -> int:
-    """One section alone (8, rollouts; 9, contacts): measured, then written into
+def only_section(name: str, out: Path, quick: bool, runs: Optional[int], raw: Optional[str],
+                 bin_arg: Optional[str] = None, baseline: Optional[str] = None) -> int:
+    """One section alone (8, rollouts; 9, contacts; 10, edits): measured, then written into
     out/benchmarks.md in place of that section there (or after its last section, or into a
     new file), the rest of the file as it was; the section says that it comes from a run of
     its own."""
     import contacts
+    import edits
     import rollouts
 
-    module = {"rollouts": rollouts, "contacts": contacts}[name]
+    module = {"rollouts": rollouts, "contacts": contacts, "edits": edits}[name]
     m = machine_info()
     progress(f"{name} alone{' (--quick)' if quick else ''}: libmss {m['libmss']} at {m['commit']}")
-    res = module.measure(quick, progress, runs)
+    if module is edits:
+        res = edits.measure(find_bin(bin_arg), quick, progress, runs, Path(baseline) if baseline else None)
+    else:
+        res = module.measure(quick, progress, runs)
     lines: List[str] = []
     module.write_section(lines.append, res)
     lines[1:1] = ["", f"*Measured in a run of its own* (`bench/run.py --only {name}`{' --quick' if quick else ''}, "

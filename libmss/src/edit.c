@@ -68,7 +68,7 @@ static mss_result mss__refuse_point(mss_world* w, double x, double y) {
 static mss_result mss__set_nail(mss_world* w, int32_t i, bool toggle, bool value) {
   mss_result r = mss__check_editable(w, i);
   if (r != MSS_OK) return r;
-  mss__history_begin(w);
+  mss__history_begin_kind(w, MSS__EDIT_ROW, i);
   if (toggle) value = !w->s.nailed[i];
   w->s.nailed[i] = (uint8_t)value;
   w->inv_mass[i] = value ? 0.0 : 1.0 / w->s.mass[i];
@@ -137,6 +137,7 @@ mss_result mss_world_drag_to(mss_world* w, double x, double y) {
   if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
   if (w->drag_target < 0) return mss__refuse(w, MSS_ERR_NO_DRAG, NULL);
   if (!mss__finite(x) || !mss__finite(y)) return mss__refuse_point(w, x, y);
+  mss__history_touch(w);
   w->s.x[2 * w->drag_anchor] = x;
   w->s.x[2 * w->drag_anchor + 1] = y;
   {
@@ -152,6 +153,7 @@ mss_result mss_world_drag_to(mss_world* w, double x, double y) {
 mss_result mss_world_end_drag(mss_world* w) {
   if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
   if (w->drag_target < 0) return mss__refuse(w, MSS_ERR_NO_DRAG, NULL);
+  mss__history_touch(w);
   mss__pairs_remove(&w->pairs, w->drag_target, w->drag_anchor);
   mss__plan_changed(w);
   w->s.n_particles--;

@@ -160,7 +160,7 @@ mss_result mss_world_add_obstacle(mss_world* w, mss_obstacle_kind kind, const do
   if (w->s.n_obstacles >= w->s.def.obstacle_capacity) {
     return mss__refuse_full(w, "obstacles", (long long)w->s.n_obstacles + 1, w->s.def.obstacle_capacity);
   }
-  mss__history_begin(w);
+  mss__history_begin_kind(w, MSS__EDIT_APPEND, 0);
   mss__store_obstacle(w, w->s.n_obstacles, kind, geometry);
   if (out_index) *out_index = w->s.n_obstacles;
   w->s.n_obstacles++;
@@ -264,7 +264,7 @@ mss_result mss_world_set_group(mss_world* w, int32_t i, int32_t group) {
   if (r != MSS_OK) return r;
   if (!mss__index_ok(w, i)) return mss__refuse_index(w, "particle", i, w->s.n_particles);
   if (w->s.group[i] == group) return MSS_OK;
-  mss__history_begin(w);
+  mss__history_begin_kind(w, MSS__EDIT_ROW, i);
   w->s.group[i] = group;
   mss__history_end(w);
   return MSS_OK;

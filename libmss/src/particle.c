@@ -60,7 +60,7 @@ mss_result mss_world_add_particle(mss_world* w, const mss_particle_def* p, int32
   if (w->s.n_particles >= w->s.def.particle_capacity) {
     return mss__refuse_full(w, "particles", (long long)w->s.n_particles + 1, w->s.def.particle_capacity);
   }
-  mss__history_begin(w);
+  mss__history_begin_kind(w, MSS__EDIT_APPEND, 0);
   mss__store_particle(w, w->s.n_particles, p);
   if (out_index) *out_index = w->s.n_particles;
   w->s.n_particles++;
@@ -105,7 +105,7 @@ mss_result mss_world_add_particles(mss_world* w, int32_t n, const double* xy, co
                          (unsigned)nailed[i]);
     }
   }
-  mss__history_begin(w);
+  mss__history_begin_kind(w, MSS__EDIT_APPEND, 0);
   for (i = 0; i < n; i++) {
     mss_particle_def p = mss__batch_particle(i, xy, vxy, mass, radius, nailed);
     mss__store_particle(w, w->s.n_particles + i, &p);

@@ -92,10 +92,11 @@ void mss__scene_copy(mss_scene* dst, const mss_scene* src) {
   mss__scene_copy_prefix(dst, src, src->n_particles, src->n_springs);
 }
 
-void mss__scene_move_rows(mss_scene* s, int which, int32_t to, int32_t from, int32_t count) {
-  if (count <= 0 || to == from) return;
+void mss__scene_copy_rows(mss_scene* dst, int32_t to, const mss_scene* src, int32_t from, int32_t count,
+                          int which) {
+  if (count <= 0 || (dst == src && to == from)) return;
 #define MSS__MOVE_(name, type, per_row)                                                      \
-  memmove(s->name + (size_t)to * (per_row), s->name + (size_t)from * (per_row),               \
+  memmove(dst->name + (size_t)to * (per_row), src->name + (size_t)from * (per_row),           \
           (size_t)count * (per_row) * sizeof(type));
   if (which == MSS__ROWS_SPRINGS) {
     MSS__SPRING_ARRAYS(MSS__MOVE_)
@@ -105,6 +106,28 @@ void mss__scene_move_rows(mss_scene* s, int which, int32_t to, int32_t from, int
     MSS__PARTICLE_ARRAYS(MSS__MOVE_)
   }
 #undef MSS__MOVE_
+}
+
+void mss__scene_move_rows(mss_scene* s, int which, int32_t to, int32_t from, int32_t count) {
+  mss__scene_copy_rows(s, to, s, from, count, which);
+}
+
+bool mss__scene_rows_equal(const mss_scene* a, int32_t ia, const mss_scene* b, int32_t ib, int32_t count,
+                           int which) {
+  if (count <= 0) return true;
+#define MSS__ROWS_CMP_(name, type, per_row)                                                  \
+  if (memcmp(a->name + (size_t)ia * (per_row), b->name + (size_t)ib * (per_row),              \
+             (size_t)count * (per_row) * sizeof(type)) != 0)                                  \
+    return false;
+  if (which == MSS__ROWS_SPRINGS) {
+    MSS__SPRING_ARRAYS(MSS__ROWS_CMP_)
+  } else if (which == MSS__ROWS_OBSTACLES) {
+    MSS__OBSTACLE_ARRAYS(MSS__ROWS_CMP_)
+  } else {
+    MSS__PARTICLE_ARRAYS(MSS__ROWS_CMP_)
+  }
+#undef MSS__ROWS_CMP_
+  return true;
 }
 
 /* Rows for `want`, at least double `have` (so a caller growing one row at a
@@ -133,24 +156,11 @@ mss_result mss__scene_reserve(mss_scene* s, int32_t particle_rows, int32_t sprin
 }
 
 bool mss__scene_equal(const mss_scene* a, const mss_scene* b) {
-  const size_t n = (size_t)a->n_particles, m = (size_t)a->n_springs, o = (size_t)a->n_obstacles;
-  if (a->n_particles != b->n_particles || a->n_springs != b->n_springs || a->n_obstacles != b->n_obstacles ||
-      !mss__def_equal(&a->def, &b->def)) {
-    return false;
-  }
-#define MSS__CMP_P_(name, type, per_row) \
-  if (n && memcmp(a->name, b->name, n * (per_row) * sizeof(type)) != 0) return false;
-#define MSS__CMP_S_(name, type, per_row) \
-  if (m && memcmp(a->name, b->name, m * (per_row) * sizeof(type)) != 0) return false;
-#define MSS__CMP_O_(name, type, per_row) \
-  if (o && memcmp(a->name, b->name, o * (per_row) * sizeof(type)) != 0) return false;
-  MSS__PARTICLE_ARRAYS(MSS__CMP_P_)
-  MSS__SPRING_ARRAYS(MSS__CMP_S_)
-  MSS__OBSTACLE_ARRAYS(MSS__CMP_O_)
-#undef MSS__CMP_P_
-#undef MSS__CMP_S_
-#undef MSS__CMP_O_
-  return true;
+  return a->n_particles == b->n_particles && a->n_springs == b->n_springs && a->n_obstacles == b->n_obstacles &&
+         mss__def_equal(&a->def, &b->def) &&
+         mss__scene_rows_equal(a, 0, b, 0, a->n_particles, MSS__ROWS_PARTICLES) &&
+         mss__scene_rows_equal(a, 0, b, 0, a->n_springs, MSS__ROWS_SPRINGS) &&
+         mss__scene_rows_equal(a, 0, b, 0, a->n_obstacles, MSS__ROWS_OBSTACLES);
 }
 
 /* Some particle of s has a nonzero collision group. */

@@ -77,6 +77,12 @@ void mss__scene_copy_prefix(mss_scene* dst, const mss_scene* src, int32_t n, int
  * a removal compacts the arrays, so none can be left behind. */
 enum { MSS__ROWS_PARTICLES, MSS__ROWS_SPRINGS, MSS__ROWS_OBSTACLES };
 void mss__scene_move_rows(mss_scene* s, int which, int32_t to, int32_t from, int32_t count);
+/* Rows [from, from + count) of one kind of src copied to [to, to + count) of
+ * dst (the same scene or another, which has the rows); and compared. */
+void mss__scene_copy_rows(mss_scene* dst, int32_t to, const mss_scene* src, int32_t from, int32_t count,
+                          int which);
+bool mss__scene_rows_equal(const mss_scene* a, int32_t ia, const mss_scene* b, int32_t ib, int32_t count,
+                           int which);
 
 /* settings.c: the table's rows, and the settings of two defs compared and
  * hashed row by row (struct padding never counts). */

@@ -103,7 +103,7 @@ mss_result mss_world_add_spring(mss_world* w, const mss_spring_def* s, int32_t* 
     return mss__refuse_full(w, "springs", (long long)w->s.n_springs + 1, w->s.def.spring_capacity);
   }
   if (mss__pairs_reserve(&w->pairs, w->s.n_springs + 1) != MSS_OK) return mss__refuse(w, MSS_ERR_NO_MEMORY, NULL);
-  mss__history_begin(w);
+  mss__history_begin_kind(w, MSS__EDIT_APPEND, 0);
   mss__store_spring(w, w->s.n_springs, s->a, s->b, rest, k, s->derived_stiffness);
   if (out_index) *out_index = w->s.n_springs;
   w->s.n_springs++;
@@ -124,7 +124,7 @@ mss_result mss_world_add_springs(mss_world* w, int32_t n, const int32_t* ends, c
   if (mss__pairs_reserve(&w->pairs, w->s.n_springs + n) != MSS_OK) return mss__refuse(w, MSS_ERR_NO_MEMORY, NULL);
   /* the batch is stored past the last spring as it is checked: the scene
    * (the first m springs) changes only when w->s.n_springs moves at the end */
-  mss__history_begin(w);
+  mss__history_begin_kind(w, MSS__EDIT_APPEND, 0);
   for (i = 0; i < n; i++) {
     mss_spring_def s = mss_default_spring_def();
     double rest = 0.0, k = 0.0;

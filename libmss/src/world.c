@@ -203,7 +203,7 @@ mss_result mss_world_set_def(mss_world* w, const mss_world_def* def) {
   }
   r = mss__ensure_scratch(w, def->integrator);
   if (r != MSS_OK) return r;
-  mss__history_begin(w);
+  mss__history_begin_kind(w, MSS__EDIT_SETTINGS, 0);
   w->s.def = mss__normalized(def);
   mss__refresh_derived(w);
   if (w->drag_spring >= 0) w->s.k[w->drag_spring] = w->s.def.drag_stiffness;

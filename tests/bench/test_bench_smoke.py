@@ -29,7 +29,7 @@ PNG = b"\x89PNG\r\n\x1a\n"
 
 @pytest.fixture(scope="module")
 def quick_run(tmp_path_factory):
-    for exe in ("mss-bench-grid", "mss-bench-triad", "mss-bench-divider"):
+    for exe in ("mss-bench-grid", "mss-bench-triad", "mss-bench-divider", "mss-bench-history"):
         assert (BIN / exe).exists(), f"{BIN / exe} is missing: build the C benchmarks (cmake --build build)"
     out = tmp_path_factory.mktemp("bench")
     proc = subprocess.run(
@@ -245,10 +245,30 @@ def check_contacts_section(md: str) -> None:
     ratios = table_rows(part, "| N | Box2D / libmss | pymunk / libmss |")
     assert ratios and all(re.fullmatch(r"n/a|[0-9.]+x", c) for r in ratios for c in r[1:]), ratios
     goals = table_rows(part, "| goal | target | measured | met |")
-    assert len(goals) >= 2 and all(g[3] in ("yes", "no") for g in goals), goals
+    assert len(goals) >= 2 and all(g[3] == "yes" or g[3].startswith("no") for g in goals), goals
 
 
 def test_contacts_section(quick_run):
     out, _ = quick_run
     check_contacts_section((out / "benchmarks.md").read_text())
     assert "contacts" in json.loads((out / "raw.json").read_text())
+
+
+def test_edits_section(quick_run):
+    """Section 10 (bench/edits.py): a row per cloth size with the two times (seconds > 0), their
+    ratio and the history's bytes; the baseline's table (the run's --baseline-bin is this same
+    build, which holds mss-bench-history); the goal saying yes or no."""
+    out, _ = quick_run
+    md = (out / "benchmarks.md").read_text()
+    assert "## 10. Edits: what the history costs" in md
+    part = md.split("## 10. Edits", 1)[1]
+    rows = table_rows(part, "| cloth | calls | history off, s |")
+    assert [r[0] for r in rows] == ["100 x 100"], rows
+    assert int(rows[0][1]) == 100 * 100 + 2 * 100 * 99, rows
+    assert all(float(r[2].split()[0]) > 0 and float(r[3].split()[0]) > 0 for r in rows), rows
+    assert re.fullmatch(r"[0-9.]+x", rows[0][4]), rows
+    base = table_rows(part, "| cloth | history off, s | history on, s | on / off | bytes after the build |")
+    assert [r[0] for r in base] == ["100 x 100"], base
+    goals = table_rows(part, "| goal | target | measured | met |")
+    assert len(goals) == 1 and (goals[0][3] == "yes" or goals[0][3].startswith("no")), goals
+    assert "edits" in json.loads((out / "raw.json").read_text())

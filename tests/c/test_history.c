@@ -392,6 +392,174 @@ static void recording_off_keeps_the_steps_as_they_are(void** state) {
   mss_world_destroy(w);
 }
 
+/* A small deterministic generator for the random walk below. */
+static uint32_t next_random(uint32_t* state) {
+  *state = *state * 1664525u + 1013904223u;
+  return *state >> 8;
+}
+
+/* Edits of every kind (the delta kinds: adds, nails, groups, setters; and
+ * whole-scene ones: removals, spring changes, a drag, a load), steps,
+ * recording switched off and on, undos and redos, at random: after every
+ * undo and redo the world's hash is the one the snapshot model gives (each
+ * recorded edit keeps the whole scene before it; undo swaps it with the
+ * scene now), and the level counts are the model's. The expected hashes are
+ * the world's own, taken as the walk goes (the model), so the deltas must
+ * give back exactly what snapshots would. */
+static void random_edits_undo_and_redo_as_snapshots_would(void** state) {
+  enum { OPS = 3000, MODEL = 3000 };
+  static uint64_t undo_model[MODEL], redo_model[MODEL];
+  int32_t undo_n = 0, redo_n = 0;
+  uint32_t seed = 12345u;
+  mss_world* w = mss_test_default_scene();
+  bool recording = true;
+  int op;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_set_history_limits(w, MODEL, (size_t)256 << 20));
+  MSS_ASSERT_OK(mss_world_clear_history(w));
+  for (op = 0; op < OPS; op++) {
+    const uint32_t r = next_random(&seed);
+    const int32_t n = mss_world_particle_count(w);
+    const uint64_t before = mss_world_hash(w);
+    mss_result res = MSS_OK;
+    bool edit = true;
+    switch (r % 16) {
+      case 0: case 1: {
+        mss_particle_def p = mss_default_particle_def();
+        p.x = -0.9 + 1.8 * (double)(next_random(&seed) % 1000) / 1000.0;
+        p.y = -0.5 + (double)(next_random(&seed) % 1000) / 1000.0;
+        res = mss_world_add_particle(w, &p, NULL);
+        break;
+      }
+      case 2: {
+        mss_spring_def sp = mss_default_spring_def();
+        sp.a = n > 0 ? (int32_t)(next_random(&seed) % (uint32_t)n) : 0;
+        sp.b = n > 0 ? (int32_t)(next_random(&seed) % (uint32_t)n) : 0;
+        res = mss_world_add_spring(w, &sp, NULL); /* often refused: a duplicate, or both ends one particle */
+        break;
+      }
+      case 3: res = n > 0 ? mss_world_toggle_nail(w, (int32_t)(next_random(&seed) % (uint32_t)n)) : MSS_OK; break;
+      case 4: res = mss_world_set_stiffness(w, 0.5 + (double)(next_random(&seed) % 8) * 0.25); break;
+      case 5: res = mss_world_set_gravity(w, 0.0, -(double)(next_random(&seed) % 3)); break;
+      case 6: res = mss_world_add_circle(w, 0.0, -0.5, 0.05 + 0.01 * (double)(next_random(&seed) % 5), NULL); break;
+      case 7: res = n > 0 ? mss_world_set_group(w, (int32_t)(next_random(&seed) % (uint32_t)n), (int32_t)(next_random(&seed) % 3)) : MSS_OK; break;
+      case 8: res = n > 3 ? mss_world_remove_particle(w, (int32_t)(next_random(&seed) % (uint32_t)n), NULL, 0, NULL, 0) : MSS_OK; break;
+      case 9:
+        edit = false;
+        MSS_ASSERT_OK(mss_world_step(w, DT, 1 + (int32_t)(next_random(&seed) % 3)));
+        break;
+      case 10:
+        edit = false;
+        recording = !recording;
+        MSS_ASSERT_OK(mss_world_set_history_recording(w, recording));
+        break;
+      case 11:
+        if (n > 0) {
+          res = mss_world_begin_drag(w, (int32_t)(next_random(&seed) % (uint32_t)n), 0.1, 0.2);
+          if (res == MSS_OK) {
+            MSS_ASSERT_OK(mss_world_step(w, DT, 1));
+            MSS_ASSERT_OK(mss_world_drag_to(w, 0.3, 0.1));
+            MSS_ASSERT_OK(mss_world_end_drag(w));
+          }
+        }
+        break;
+      case 12: case 13: {
+        edit = false;
+        if (undo_n == 0) {
+          EXPECT_REFUSED(w, MSS_ERR_NO_UNDO, mss_world_undo_edit(w));
+        } else {
+          MSS_ASSERT_OK(mss_world_undo_edit(w));
+          redo_model[redo_n++] = before;
+          if (mss_world_hash(w) != undo_model[--undo_n]) fail_msg("undo at op %d is not what a snapshot gives", op);
+        }
+        break;
+      }
+      default: {
+        edit = false;
+        if (redo_n == 0) {
+          EXPECT_REFUSED(w, MSS_ERR_NO_REDO, mss_world_redo_edit(w));
+        } else {
+          MSS_ASSERT_OK(mss_world_redo_edit(w));
+          undo_model[undo_n++] = before;
+          if (mss_world_hash(w) != redo_model[--redo_n]) fail_msg("redo at op %d is not what a snapshot gives", op);
+        }
+        break;
+      }
+    }
+    if (edit && res == MSS_OK && recording && mss_world_hash(w) != before) {
+      /* a recorded edit that changed the scene: the model keeps the scene before it */
+      undo_model[undo_n++] = before;
+      redo_n = 0;
+    }
+    if (info(w).undo_levels != undo_n || info(w).redo_levels != redo_n) {
+      fail_msg("op %d: %d undo and %d redo levels, the model has %d and %d", op, info(w).undo_levels,
+               info(w).redo_levels, undo_n, redo_n);
+    }
+  }
+  mss_world_destroy(w);
+}
+
+/* The issue's build loop: a cloth built by single calls with the history on
+ * records each add as a delta, so what the history holds is proportional to
+ * the edits (here the default 256 levels of a few hundred bytes each), not to
+ * the scene times the levels (before: 256 snapshots of up to 10^4 particles,
+ * 64 MiB at the bound). The first step takes one snapshot for all of them,
+ * and every level still undoes and redoes exactly. */
+static void building_by_single_calls_records_deltas(void** state) {
+  enum { SIDE = 100, LEVELS = MSS_HISTORY_DEFAULT_LEVELS };
+  mss_world_def def = mss_default_world_def();
+  mss_world* w = NULL;
+  enum { EDITS = SIDE * SIDE + 2 * SIDE * (SIDE - 1) };
+  uint64_t before[LEVELS];
+  int32_t edits = 0, i, j;
+  uint64_t stepped;
+  size_t scene_bytes;
+  (void)state;
+  def.particle_capacity = SIDE * SIDE;
+  def.spring_capacity = 2 * SIDE * SIDE;
+  def.gravity[1] = 0.0;
+  MSS_ASSERT_OK(mss_world_create(&def, &w));
+  MSS_ASSERT_OK(mss_world_mark_initial(w)); /* the first step would mark it, changing the hash */
+  for (i = 0; i < SIDE; i++) {
+    for (j = 0; j < SIDE; j++) {
+      mss_particle_def p = mss_default_particle_def();
+      mss_spring_def s = mss_default_spring_def();
+      p.x = -0.99 + 0.0198 * j;
+      p.y = -0.99 + 0.0198 * i;
+      p.radius = 0.005;
+      if (edits++ >= EDITS - LEVELS) before[edits - 1 - (EDITS - LEVELS)] = mss_world_hash(w);
+      MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+      s.b = i * SIDE + j;
+      if (j > 0) {
+        s.a = s.b - 1;
+        if (edits++ >= EDITS - LEVELS) before[edits - 1 - (EDITS - LEVELS)] = mss_world_hash(w);
+        MSS_ASSERT_OK(mss_world_add_spring(w, &s, NULL));
+      }
+      if (i > 0) {
+        s.a = s.b - SIDE;
+        if (edits++ >= EDITS - LEVELS) before[edits - 1 - (EDITS - LEVELS)] = mss_world_hash(w);
+        MSS_ASSERT_OK(mss_world_add_spring(w, &s, NULL));
+      }
+    }
+  }
+  assert_int_equal(edits, EDITS);
+  assert_int_equal(info(w).undo_levels, LEVELS);
+  /* a level of an add holds no rows: far below one snapshot of the scene */
+  scene_bytes = 53u * SIDE * SIDE;
+  if (info(w).bytes > scene_bytes / 4) fail_msg("the history holds %lu bytes", (unsigned long)info(w).bytes);
+  MSS_ASSERT_OK(mss_world_step(w, DT, 1));
+  stepped = mss_world_hash(w);
+  /* one snapshot now, for the motion */
+  assert_true(info(w).bytes > scene_bytes && info(w).bytes < 2 * scene_bytes + 256 * 1024);
+  for (i = 0; i < LEVELS; i++) {
+    MSS_ASSERT_OK(mss_world_undo_edit(w));
+    if (mss_world_hash(w) != before[LEVELS - 1 - i]) fail_msg("undo %d", i);
+  }
+  for (i = 0; i < LEVELS; i++) MSS_ASSERT_OK(mss_world_redo_edit(w));
+  assert_true(mss_world_hash(w) == stepped);
+  mss_world_destroy(w);
+}
+
 static void history_functions_refuse_bad_arguments(void** state) {
   mss_world* w = mss_test_default_scene();
   mss_history_info h;
@@ -429,6 +597,8 @@ int main(void) {
       cmocka_unit_test(memory_stays_within_the_bound_and_the_oldest_go_first),
       cmocka_unit_test(a_scene_too_large_for_the_budget_is_not_recorded),
       cmocka_unit_test(recording_off_keeps_the_steps_as_they_are),
+      cmocka_unit_test(random_edits_undo_and_redo_as_snapshots_would),
+      cmocka_unit_test(building_by_single_calls_records_deltas),
       cmocka_unit_test(history_functions_refuse_bad_arguments),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -725,23 +725,39 @@ MSS_API mss_result mss_world_load_text_into(mss_world* w, const char* text, size
  * nor are writes through the state arrays, backup, mark_initial or the energy
  * guard. Edits made during a drag belong to the drag's edit.
  *
- * An edit records a snapshot of the whole scene as it was just before it:
- * particles (positions and velocities included), springs and parameters.
- * mss_world_undo_edit() brings that scene back bit for bit (the motion since
- * the edit is undone too) and keeps the scene it replaced for
+ * Each recorded edit keeps what brings back the scene as it was just before
+ * it: particles (positions and velocities included), springs, obstacles and
+ * parameters. mss_world_undo_edit() brings that scene back bit for bit (the
+ * motion since the edit is undone too) and keeps the scene it replaced for
  * mss_world_redo_edit(), which brings it back bit for bit; undo and redo are
  * exact inverses, and stepping between them changes nothing about that. A
  * new edit clears the redo steps. The backup (B / U), the initial scene and
  * the energy guard setting are not part of the history.
  *
- * Memory is bounded: at most `max_levels` snapshots (undo plus redo) using at
- * most `max_bytes` in all (snapshots and their index); a snapshot takes
- * 53 bytes per particle, 25 per spring and 41 per obstacle, plus a small header. When a new
- * snapshot does not fit, the oldest ones are dropped. An edit of a scene too
- * large for even one snapshot is not recorded and clears the redo steps; an
+ * What a level holds is the edit's size, not the scene's: adding particles,
+ * springs or obstacles keeps their counts (O(1); its undo keeps the rows it
+ * takes away, for the redo), a nail, unnail, toggle or collision group keeps
+ * that particle's row, and a parameter setter keeps the settings before it
+ * (the derived stiffness k = K / l is rebuilt from them; the setter's own
+ * check is O(m)). Every other edit keeps a snapshot of the whole scene, O(n +
+ * m). Those small levels are deltas from the scene as it is now, so the
+ * first step, drag move or unrecorded edit after them takes one snapshot of
+ * the scene for all of them: building a scene by single calls with the
+ * history on costs O(1) a call and one snapshot at the first step.
+ * Writes through the state arrays are not edits and are not recorded: an
+ * undo of an add, nail or setter made before them, with no step or other
+ * edit between, keeps what they wrote.
+ *
+ * Memory is bounded: at most `max_levels` levels (undo plus redo) using at
+ * most `max_bytes` in all (levels, snapshots and their index); a snapshot
+ * takes 53 bytes per particle, 25 per spring and 41 per obstacle, plus a
+ * small header, and a level a few hundred bytes besides. When a new level
+ * does not fit, the oldest ones are dropped. An edit too large for even one
+ * level is not recorded and clears the redo steps, and the snapshot a step
+ * would take for the levels before it, when it does not fit, drops them; an
  * undo or redo that would have to drop the current scene because it does not
- * fit is refused (HISTORY_BOUND), so nothing is ever lost to the bound. Each
- * recorded edit copies the scene once, O(n + m).
+ * fit is refused (HISTORY_BOUND), so nothing is ever lost to the bound but
+ * what could not be kept at all.
  * Defaults: MSS_HISTORY_DEFAULT_LEVELS levels, MSS_HISTORY_DEFAULT_BYTES. */
 #define MSS_HISTORY_DEFAULT_LEVELS 256
 #define MSS_HISTORY_DEFAULT_BYTES ((size_t)64 << 20) /* 64 MiB */
