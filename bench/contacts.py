@@ -36,7 +36,8 @@ CIRCLE = (0.0, -0.5, 0.3)
 SCALING = (1_000, 10_000, 100_000, 1_000_000)
 SCALING_RADIUS, SCALING_CELL = 0.005, 0.012
 PILE_SIZES = (100, 300, 1000)
-QUICK = {"cloth_n": 30, "scaling": (1_000, 10_000), "pile": (100,), "repeats": 2}
+OBSTACLE_COUNTS = (1, 10, 50, 200)
+QUICK = {"cloth_n": 30, "scaling": (1_000, 10_000), "pile": (100,), "repeats": 2, "obstacles": (1, 10)}
 REPEATS = 5
 HEADING = "## 9. Contacts"
 
@@ -62,26 +63,58 @@ def cloth(contact: bool, n: int = CLOTH["n"]) -> libmss.World:
     return w
 
 
-def measure_cloth(quick: bool, repeats: int, progress: Callable[[str], None]) -> dict:
-    n = QUICK["cloth_n"] if quick else CLOTH["n"]
-    worlds = {"contact": cloth(True, n), "none": cloth(False, n)}
+def time_worlds(worlds: dict, repeats: int, progress: Callable[[str], None], label: str) -> dict:
+    """Seconds per frame of each world, CLOTH's sub-steps and frames a run, after its warm-up,
+    the worlds interleaved run by run (forward, then backward)."""
     sub = CLOTH["substeps"]
     for name, w in worlds.items():
-        progress(f"contacts: cloth {n} x {n} ({name}) warm-up")
+        progress(f"contacts: {label} ({name}) warm-up")
         for _ in range(CLOTH["warmup"]):
             w.step(libmss.FRAME_DT_DEFAULT, sub)
-    runs: Dict[str, List[float]] = {k: [] for k in worlds}
+    runs: Dict[object, List[float]] = {k: [] for k in worlds}
+    order = list(worlds)
     for r in range(repeats):
-        for name in (("contact", "none") if r % 2 == 0 else ("none", "contact")):
+        for name in (order if r % 2 == 0 else order[::-1]):
             w = worlds[name]
             t0 = time.perf_counter()
             for _ in range(CLOTH["frames"]):
                 w.step(libmss.FRAME_DT_DEFAULT, sub)
             runs[name].append((time.perf_counter() - t0) / CLOTH["frames"])
+    return runs
+
+
+def measure_cloth(quick: bool, repeats: int, progress: Callable[[str], None]) -> dict:
+    n = QUICK["cloth_n"] if quick else CLOTH["n"]
+    worlds = {"contact": cloth(True, n), "none": cloth(False, n)}
+    sub = CLOTH["substeps"]
+    runs = time_worlds(worlds, repeats, progress, f"cloth {n} x {n}")
     info = worlds["contact"].contact_info
     med = {k: statistics.median(v) for k, v in runs.items()}
     return {"n": n, "substeps": sub, "frames": CLOTH["frames"], "repeats": repeats, "runs": runs, "median": med,
             "ratio": med["contact"] / med["none"], "pairs": info.particle_pairs, "obstacle_hits": info.obstacle_hits}
+
+
+def obstacle_cloth(k: int, n: int) -> libmss.World:
+    """The cloth without self-contact, falling through k circles of radius 0.03 m: the k places
+    nearest the top centre of a lattice over the lower half of the box (20 a row, 0.12 m apart,
+    10 rows 0.1 m apart), so the cloth meets the first one too and each particle is near a few
+    of them and far from the rest."""
+    w = cloth(False, n)
+    places = sorted(((-1.14 + 0.12 * c + 0.06 * (r % 2), -0.4 - 0.1 * r) for r in range(10) for c in range(20)),
+                    key=lambda p: (p[0] ** 2 + (p[1] + 0.4) ** 2, p))
+    for x, y in places[:k]:
+        w.add_circle(x, y, 0.03)
+    return w
+
+
+def measure_obstacles(counts, n: int, repeats: int, progress: Callable[[str], None]) -> dict:
+    """ms per frame of the cloth falling through k obstacles, for each k, interleaved run by run
+    after the same warm-up as the cloth above: what the obstacles' broad phase keeps from growing
+    with k."""
+    worlds = {k: obstacle_cloth(k, n) for k in counts}
+    runs = time_worlds(worlds, repeats, progress, f"cloth {n} x {n} through k obstacles")
+    return {"n": n, "substeps": CLOTH["substeps"], "frames": CLOTH["frames"], "runs": runs,
+            "hits": {k: w.contact_info.obstacle_hits for k, w in worlds.items()}}
 
 
 def scaling_world(n: int) -> libmss.World:
@@ -132,7 +165,9 @@ def measure(quick: bool, progress: Callable[[str], None], repeats: Optional[int]
     res = {"quick": quick, "load_start": load,
            "cloth": measure_cloth(quick, reps, progress),
            "scaling": measure_scaling(QUICK["scaling"] if quick else SCALING, reps, progress),
-           "pile": measure_pile(QUICK["pile"] if quick else PILE_SIZES, reps, progress)}
+           "pile": measure_pile(QUICK["pile"] if quick else PILE_SIZES, reps, progress),
+           "obstacles": measure_obstacles(QUICK["obstacles"] if quick else OBSTACLE_COUNTS,
+                                          QUICK["cloth_n"] if quick else CLOTH["n"], reps, progress)}
     res["load_end"] = os.getloadavg()[0] if hasattr(os, "getloadavg") else 0.0
     res["elapsed_s"] = time.perf_counter() - t0
     res["goals"] = goals(res)
@@ -217,4 +252,20 @@ def write_section(w: Callable[[str], None], res: dict) -> None:
             cells.append("n/a" if r is None else f"{r:.1f}x")
         w(f"| {n} | " + " | ".join(cells) + " |")
     w("")
+    if "obstacles" in res:
+        o = res["obstacles"]
+        w(f"**Many obstacles.** The {o['n']} x {o['n']} cloth without self-contact falling through k circles "
+          f"(radius 0.03 m, the k places of a lattice 0.12 m apart nearest the cloth's fall), {o['substeps']} sub-steps a frame, {o['frames']} frames "
+          "a run, interleaved; ms per frame, median [min, max], against one obstacle, and the contacts with "
+          "obstacles in the last sub-step. The obstacles' broad phase visits only the obstacles near each "
+          "particle, in the order testing every obstacle did (the same bits: "
+          "tests/c/test_contacts.c).")
+        w("")
+        w("| obstacles | ms per frame | over one obstacle | contacts |")
+        w("|---|---|---|---|")
+        one = statistics.median(o["runs"][min(o["runs"])])
+        for k, v in o["runs"].items():
+            w(f"| {k} | {_ms(statistics.median(v))} [{_ms(min(v))}, {_ms(max(v))}] | "
+              f"{statistics.median(v) / one:.2f}x | {o['hits'][k]} |")
+        w("")
     goals_table.write(w, res["goals"])

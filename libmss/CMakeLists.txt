@@ -22,6 +22,7 @@ set(MSS_SOURCES
   src/walls.c
   src/contacts.c
   src/obstacles.c
+  src/obstacle_grid.c
   src/implicit.c
   src/stability.c
   src/edit.c

@@ -76,6 +76,10 @@ mss_result mss__contacts_prepare(mss_world* w) {
     w->contact_v = malloc(2 * rows * sizeof(double));
     if (!w->contact_v) return mss__refuse(w, MSS_ERR_NO_MEMORY, "the contacts' velocities of %ld particles", (long)rows);
   }
+  if (!w->ogrid.start && w->s.n_obstacles > 0 &&
+      mss__obstacle_grid_alloc(&w->ogrid, w->s.def.obstacle_capacity) != MSS_OK) {
+    return mss__refuse(w, MSS_ERR_NO_MEMORY, "the obstacle grid of %ld obstacles", (long)w->s.def.obstacle_capacity);
+  }
   if (w->grid_slots > 0 || !(w->s.def.collisions)) return MSS_OK;
   while (slots < 2 * w->s.particle_rows && slots < (1 << 30)) slots *= 2;
   start = malloc(((size_t)slots + 1) * sizeof(int32_t));
@@ -102,6 +106,7 @@ mss_result mss__contacts_prepare(mss_world* w) {
 }
 
 void mss__contacts_free(mss_world* w) {
+  mss__obstacle_grid_free(&w->ogrid);
   free(w->grid_start);
   free(w->grid_order);
   free(w->grid_slot);
@@ -447,10 +452,47 @@ static double mss__sweep(const mss_world* w, int32_t k, double sx, double sy, do
   return -1.0;
 }
 
-/* Every free particle against every obstacle. Returns the contacts. */
+/* The obstacles particle i may touch, marked in the obstacle grid: those
+ * whose boxes meet the box q of its path (from xs, when the pass sweeps,
+ * to x) grown by its reach and as much again; `hold` is where x may go,
+ * pushed by the obstacles it meets, before q no longer covers it. */
+static bool mss__obstacle_query(mss_world* w, int32_t i, const double* x, const double* xs, double reach, double* q,
+                                double* hold, int32_t* w0, int32_t* w1) {
+  const double px = x[2 * i], py = x[2 * i + 1];
+  const double sx = xs ? xs[2 * i] : px, sy = xs ? xs[2 * i + 1] : py;
+  hold[0] = mss__dmin(px, sx) - reach;
+  hold[1] = mss__dmin(py, sy) - reach;
+  hold[2] = mss__dmax(px, sx) + reach;
+  hold[3] = mss__dmax(py, sy) + reach;
+  q[0] = hold[0] - reach;
+  q[1] = hold[1] - reach;
+  q[2] = hold[2] + reach;
+  q[3] = hold[3] + reach;
+  *w0 = *w1 = 0;
+  return mss__obstacle_grid_query(&w->ogrid, q, w0, w1);
+}
+
+/* The marked obstacle after k; when the pass has pushed x out of `hold`,
+ * the query is made again from there (the marks of both kept until the
+ * particle is done), so every obstacle the particle can meet is visited, in
+ * rising order. */
+static int32_t mss__obstacle_next(mss_world* w, int32_t i, const double* x, const double* xs, double reach, int32_t k,
+                                  double* q, double* hold, int32_t* w0, int32_t* w1) {
+  const double px = x[2 * i], py = x[2 * i + 1];
+  if (px < hold[0] || px > hold[2] || py < hold[1] || py > hold[3]) {
+    int32_t a, b;
+    if (mss__obstacle_query(w, i, x, xs, reach, q, hold, &a, &b)) {
+      *w0 = a < *w0 ? a : *w0;
+      *w1 = b > *w1 ? b : *w1;
+    }
+  }
+  return mss__obstacle_grid_next(&w->ogrid, k, *w1);
+}
+
+/* Every free particle against the obstacles near it. Returns the contacts. */
 static int64_t mss__obstacles_pass(mss_world* w, double* x, double* v, const double* xs, double h, bool first,
                                    int64_t* swept) {
-  const int32_t n = w->s.n_particles, m = w->s.n_obstacles;
+  const int32_t n = w->s.n_particles;
   const double e = w->s.def.restitution, eps = w->s.def.contact_epsilon, mu = w->s.def.friction;
   const double gx = w->s.def.gravity[0], gy = w->s.def.gravity[1], room = 1.0 + 1e-9;
   const double share = mss__position_share(w) * h;
@@ -458,8 +500,11 @@ static int64_t mss__obstacles_pass(mss_world* w, double* x, double* v, const dou
   int32_t i, k;
   for (i = 0; i < n; i++) {
     const double gap = w->s.radius[i] + eps, reach = gap + eps;
+    double q[4], hold[4];
+    int32_t w0, w1;
     if (w->s.nailed[i]) continue;
-    for (k = 0; k < m; k++) {
+    if (!mss__obstacle_query(w, i, x, first ? xs : NULL, reach, q, hold, &w0, &w1)) continue;
+    for (k = mss__obstacle_grid_next(&w->ogrid, -1, w1); k >= 0; k = mss__obstacle_next(w, i, x, first ? xs : NULL, reach, k, q, hold, &w0, &w1)) {
       double nx, ny, d = mss__obstacle_distance(w, k, x[2 * i], x[2 * i + 1], &nx, &ny), vn;
       bool by_sweep = false;
       if (!(d < reach) && first && xs) {
@@ -508,6 +553,7 @@ static int64_t mss__obstacles_pass(mss_world* w, double* x, double* v, const dou
         mss__log(w, i, -1 - k, 0.0);
       }
     }
+    mss__obstacle_grid_clear(&w->ogrid, w0, w1);
   }
   return hits;
 }
@@ -533,6 +579,7 @@ bool mss__contacts_enforce(mss_world* w, double* x, double* v, const double* xs,
     /* the supports first in the shock pass: the walls and obstacles hold the
      * bottom of each stack before the pairs carry it up */
     if (shock) mss__walls_hold(w, x, v, h);
+    if (first && w->s.n_obstacles > 0) mss__obstacle_grid_build(w, &w->ogrid);
     if (shock && w->s.n_obstacles > 0) o = mss__obstacles_pass(w, x, v, xs, h, first, &swept);
     if (pairs) {
       touched = mss__pairs_pass(w, x, v, w->s.def.restitution, rest, h, first, shock, &worst);

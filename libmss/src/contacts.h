@@ -32,6 +32,29 @@ void mss__boundaries_enforce(mss_world* w, double* x, double* v, double h, doubl
  * (INFINITY when nothing collides or nothing moves). */
 double mss__contacts_max_dt(const mss_world* w);
 
+/* obstacle_grid.c: the obstacles' broad phase. alloc: for `capacity`
+ * obstacles (NO_MEMORY leaves *g empty). build: the grid of the world's
+ * obstacles now. query: marks the obstacles whose bounding boxes meet the
+ * box q = {x0, y0, x1, y1} and returns whether any, with the mark words
+ * touched in [*w0, *w1). next: the marked obstacle after `after` (-1: the
+ * first), or -1. clear: unmarks the words [w0, w1). */
+typedef struct mss__obstacle_grid {
+  int32_t* start;   /* cells + 1: each cell's entries */
+  int32_t* items;   /* the obstacles of each cell, rising */
+  double* box;      /* 4 a capacity's obstacle: its bounding box */
+  uint64_t* marks;  /* a bit an obstacle: a query's */
+  int32_t item_cap;
+  int32_t gx, gy;   /* cells this sub-step */
+  double ox, oy, inv;
+  double bounds[4]; /* every obstacle's box */
+} mss__obstacle_grid;
+mss_result mss__obstacle_grid_alloc(mss__obstacle_grid* g, int32_t capacity);
+void mss__obstacle_grid_free(mss__obstacle_grid* g);
+void mss__obstacle_grid_build(const mss_world* w, mss__obstacle_grid* g);
+bool mss__obstacle_grid_query(mss__obstacle_grid* g, const double* q, int32_t* w0, int32_t* w1);
+int32_t mss__obstacle_grid_next(mss__obstacle_grid* g, int32_t after, int32_t w1);
+void mss__obstacle_grid_clear(mss__obstacle_grid* g, int32_t w0, int32_t w1);
+
 /* obstacles.c: the signed distance of p from obstacle k's surface (negative
  * inside) and the outward unit normal there; the same bits on every CPU
  * (the box's sine and cosine are the library's own, not libm's). */

@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
+#include "contacts.h"
 #include "errors.h"
 #include "fp_modes.h"
 #include "history.h"
@@ -59,6 +60,7 @@ struct mss_world {
   bool pair_overflow;    /* the list ran out of room this sub-step: the later passes use the grid */
   int32_t grid_slots;    /* a power of two, 0 before the first */
   double* contact_v;     /* 2 particle_rows: the velocities as the contacts of a sub-step began */
+  mss__obstacle_grid ogrid; /* the obstacles' broad phase (obstacle_grid.c), made at the first step with one */
   mss_contact_info contacts;
   int32_t log_cap;
   int32_t log_n;
@@ -167,7 +169,6 @@ void mss__implicit_substep(mss_world* w, double h);
 mss_result mss__ensure_scratch(mss_world* w, mss_integrator integrator);
 
 
-#include "contacts.h"
 #include "forces.h"
 #include "walls.h"
 

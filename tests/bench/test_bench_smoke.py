@@ -244,6 +244,8 @@ def check_contacts_section(md: str) -> None:
     assert scaling and all(int(r[0]) > 0 and float(r[1].split()[0]) > 0 for r in scaling), scaling
     ratios = table_rows(part, "| N | Box2D / libmss | pymunk / libmss |")
     assert ratios and all(re.fullmatch(r"n/a|[0-9.]+x", c) for r in ratios for c in r[1:]), ratios
+    obstacles = table_rows(part, "| obstacles | ms per frame | over one obstacle | contacts |")
+    assert [int(r[0]) for r in obstacles] == [1, 10] and obstacles[0][2] == "1.00x", obstacles
     goals = table_rows(part, "| goal | target | measured | met |")
     assert len(goals) >= 2 and all(g[3] == "yes" or g[3].startswith("no") for g in goals), goals
 
