@@ -424,11 +424,20 @@ static mss_result mss__spring_line(mss__in* in, mss__parsed* s, int32_t j) {
         return mss__fail(in, r, "spring %ld: %s '%s' is not a finite number (NaN, infinite or too large)", (long)j,
                          what, text);
       }
-      if (!rest_bad && d.derived_stiffness) {
+      if (!rest_bad && d.derived_stiffness && !mss__finite(sc->def.stiffness / d.rest_length)) {
         return mss__fail(in, r, "spring %ld: rest length %s gives a derived stiffness K / l that overflows", (long)j,
                          text);
       }
-      return mss__fail(in, r, "spring %ld: %s %s must be >= 0", (long)j, what, text);
+      if (rest_bad || (!d.derived_stiffness && d.stiffness < 0.0)) {
+        return mss__fail(in, r, "spring %ld: %s %s must be >= 0", (long)j, what, text);
+      }
+      {
+        /* a finite k >= 0 refused: its energy in the box overflows (mss__spring_fits) */
+        char k[32];
+        return mss__fail(in, r, "spring %ld: stiffness %s: its energy in the box, k (D + l)^2 with D the box's "
+                         "diagonal, overflows", (long)j,
+                         d.derived_stiffness ? MSS__NUM(k, sc->def.stiffness / d.rest_length) : in->field[4]);
+      }
     }
   }
   if (j >= sc->spring_rows && mss__scene_reserve(sc, sc->particle_rows, j + 1, sc->obstacle_rows) != MSS_OK) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* World: creation from a definition, destruction, and the settings. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "world_internal.h"
@@ -185,9 +186,14 @@ mss_result mss_world_set_def(mss_world* w, const mss_world_def* def) {
                            MSS__NUM(a, l.gmax), (long)i, MSS__NUM(b, w->s.mass[i]));
       }
       if (!mss__radius_fits(&l, w->s.radius[i])) {
-        return mss__refuse(w, MSS_ERR_BAD_WALLS,
-                           "walls: particle %ld's radius %s does not fit (2 (r + contact_epsilon) must be below %s)",
-                           (long)i, MSS__NUM(a, w->s.radius[i]), MSS__NUM(b, l.room + 2.0 * def->contact_epsilon));
+        /* named by the setting that changed: the epsilon (a value out of range), or else the walls */
+        const bool eps = def->contact_epsilon != w->s.def.contact_epsilon;
+        char e[48] = "walls";
+        if (eps) snprintf(e, sizeof e, "contact_epsilon %s", MSS__NUM(a, def->contact_epsilon));
+        return mss__refuse(w, eps ? MSS_ERR_BAD_VALUE : MSS_ERR_BAD_WALLS,
+                           "%s: particle %ld's radius %s does not fit the walls (2 (r + contact_epsilon) must be "
+                           "below %s)",
+                           e, (long)i, MSS__NUM(a, w->s.radius[i]), MSS__NUM(b, l.room + 2.0 * def->contact_epsilon));
       }
     }
     for (j = 0; j < w->s.n_springs; j++) {

@@ -779,7 +779,7 @@ static void refuses_what_cannot_be_simulated(void** state) {
   /* the settings against the scene: walls too small for that radius, an
    * epsilon that takes the room, gravity that overflows a weight */
   EXPECT_REFUSED(w, MSS_ERR_BAD_WALLS, mss_world_set_walls(w, &small));
-  EXPECT_REFUSED(w, MSS_ERR_BAD_WALLS, mss_world_set_contact_epsilon(w, 0.01));
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_contact_epsilon(w, 0.01)); /* a value, not the walls */
   p = mss_default_particle_def();
   p.mass = 1e300;
   MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL)); /* 9.8e300 N */

@@ -157,6 +157,48 @@ static void reading_calls_and_files_use_the_thread_message(void** state) {
   mss_world_destroy(w);
 }
 
+/* Found in review (issue 26): a refusal names the rule that refuses.
+ * - A scene spring of stiffness 1e308 is finite and >= 0; what refuses it is
+ *   its energy in the box, k (D + l)^2 with D the diagonal (mss__spring_fits:
+ *   1e308 x (3.33 + 0.15)^2 > DBL_MAX), so the file's message says that, not
+ *   "must be >= 0" (what 0038018 said).
+ * - contact_epsilon 1 leaves the first particle's radius 0.02 no room
+ *   between walls 2 m high (2 (0.02 + 1) >= 2): a value out of range
+ *   (BAD_VALUE) named first, not the walls' rule (0038018: BAD_WALLS, "walls
+ *   need finite bounds with xmin < xmax ... (walls: particle 0's radius
+ *   ..."); new walls 0.03125 m high that leave no room are still BAD_WALLS. */
+static void refusals_name_the_rule_that_refuses(void** state) {
+  mss_world* w = mss_test_default_scene();
+  mss_world* loaded = NULL;
+  mss_walls low = {-4.0 / 3.0, -1.0, 4.0 / 3.0, -0.96875};
+  static char text[8192];
+  char edited[8192], err[512];
+  size_t len = 0;
+  long line = 1;
+  char *spring, *end, *c;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_save_text(w, text, sizeof text, &len));
+  spring = strstr(text, "\ns 0 1 ");
+  assert_non_null(spring);
+  for (c = text; c <= spring; c++) line += *c == '\n';
+  end = strchr(spring + 1, '\n');
+  snprintf(edited, sizeof edited, "%.*s\ns 0 1 0x1.3333333333333p-3 1e308%s", (int)(spring - text), text, end);
+  assert_int_equal(mss_world_load_text(edited, strlen(edited), &loaded, err, sizeof err), MSS_ERR_BAD_VALUE);
+  assert_null(loaded);
+  snprintf(text, sizeof text,
+           "scene text:%ld: spring 0: stiffness 1e308: its energy in the box, k (D + l)^2 with D the box's diagonal, "
+           "overflows",
+           line);
+  assert_string_equal(err, text);
+  EXPECT_MESSAGE(w, MSS_ERR_BAD_VALUE, mss_world_set_contact_epsilon(w, 1.0),
+                 "contact_epsilon 1: particle 0's radius 0.02 does not fit the walls (2 (r + contact_epsilon) must be "
+                 "below 2)");
+  EXPECT_MESSAGE(w, MSS_ERR_BAD_WALLS, mss_world_set_walls(w, &low),
+                 "walls: particle 0's radius 0.02 does not fit the walls (2 (r + contact_epsilon) must be below "
+                 "0.03125)");
+  mss_world_destroy(w);
+}
+
 /* An interrupt callback that says stop at its third call. */
 static bool stop_at_third_call(void* user) {
   int* calls = (int*)user;
@@ -194,6 +236,7 @@ int main(void) {
     cmocka_unit_test(steps_name_dt_and_substeps),
     cmocka_unit_test(edits_name_the_value),
     cmocka_unit_test(reading_calls_and_files_use_the_thread_message),
+    cmocka_unit_test(refusals_name_the_rule_that_refuses),
     cmocka_unit_test(an_interrupted_step_keeps_the_last_whole_sub_step),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -145,8 +145,10 @@ MSS_API int32_t mss_world_spring_capacity(const mss_world* w);
  * field. Errors: those of mss_world_create, BAD_VALUE (K / l of a derived
  * spring would overflow; the new gravity times a particle's mass would
  * overflow; with walls, a spring's k (D + l)^2 would, D the box's diagonal,
- * the drag stiffness's k D^2 too), BAD_WALLS (with walls, a particle's
- * radius would not fit the box: 2 (r + eps) >= its width or height),
+ * the drag stiffness's k D^2 too; a new contact_epsilon that leaves a
+ * particle no room), BAD_WALLS (with walls, new walls or has_walls: a
+ * particle's radius would not fit the box: 2 (r + eps) >= its width or
+ * height),
  * NO_MEMORY (the scratch of a new integrator). Thread safety: an edit. */
 MSS_API mss_result mss_world_set_def(mss_world* w, const mss_world_def* def);
 
