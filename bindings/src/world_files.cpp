@@ -99,7 +99,12 @@ DoubleArray backup_array(py::handle obj, const char* what) {
   return DoubleArray(a);
 }
 
-World* world_from_state(const py::tuple& state) {
+World* world_from_state(const py::object& obj) {
+  if (!py::isinstance<py::tuple>(obj)) {
+    throw bad_state("got " + std::string(py::repr(obj)).substr(0, 200) + " (" +
+                    std::string(py::str(py::type::of(obj).attr("__name__"))) + ")");
+  }
+  const py::tuple state = obj.cast<py::tuple>();
   if (state.size() == 1) {
     const std::string text = state_text(state, 0, "scene text");
     mss_world* w = nullptr;
@@ -194,7 +199,30 @@ ValueError for a path holding a NUL.)doc");
       "the world is unchanged. Raises as libmss.load, and CapacityError when the file does not fit.");
   // pickle: the scene, the initial scene and the backup, through their texts, bit for bit
   world.def(py::pickle([](const World& W) { return world_state(W); },
-                       [](const py::tuple& state) { return world_from_state(state); }));
+                       [](const py::object& state) { return world_from_state(state); }));
+  // pickle's __setstate__ makes the World as __init__ does, and pybind11
+  // ignores a second __init__ of a world already made: the state would be
+  // dropped without a word. Pickle calls it only on World.__new__'s empty
+  // instance, so a live world refuses it (replacing its contents would also
+  // bypass its capacity, undo and turn; load_into does that). The check is
+  // a function of another name put in __setstate__'s place: pybind11 makes
+  // any function named __setstate__ a constructor, which a live world skips.
+  const py::object make = world.attr("__setstate__");
+  world.attr("__setstate__") = py::cpp_function(
+      [make](const py::handle& self, const py::object& state) {
+        if (!py::isinstance<World>(self)) throw py::type_error("World.__setstate__ needs a libmss.World");
+        auto* inst = reinterpret_cast<py::detail::instance*>(self.ptr());
+        // the test pybind11's constructors make before ignoring a second __init__
+        if (inst->get_value_and_holder(py::detail::get_type_info(typeid(World)), true).instance_registered()) {
+          throw py::type_error(
+              "World.__setstate__ called on a live world: pickle calls it only on the empty instance of "
+              "World.__new__; to replace a world's scene use load_into, or make a new one with pickle.loads");
+        }
+        make(self, state);
+      },
+      py::is_method(world), py::name("_setstate"), py::arg("state"),
+      "Unpickling (pickle.loads): makes the empty instance of World.__new__ the pickled world. Raises ValueError "
+      "for a state that is not a pickled World's, TypeError on a world already made.");
   world.def(
       "__copy__", [](const World& W) { return copy_world(W, "__copy__"); },
       "A complete, independent copy (mss_world_copy): the scene and settings, the creation settings, the backup, "

@@ -162,6 +162,35 @@ def test_a_bad_state_raises_value_error_naming_what_is_wrong(state, message) -> 
         fresh.__setstate__(state)
 
 
+@pytest.mark.parametrize("state, message", [(5, "got 5 \\(int\\)"), (b"# libmss scene", "got b'# libmss scene' \\(bytes\\)"),
+                                            ([b"x"], "got \\[b'x'\\] \\(list\\)")])
+def test_a_state_that_is_not_a_tuple_is_named(state, message) -> None:
+    """Expected: ValueError naming the pickled form and what came instead, with its type (0038018:
+    pybind11's TypeError "incompatible constructor arguments")."""
+    fresh = libmss.World.__new__(libmss.World)
+    with pytest.raises(ValueError, match=message):
+        fresh.__setstate__(state)
+
+
+def test_setstate_on_a_live_world_is_refused_naming_the_call() -> None:
+    """Expected: TypeError naming World.__setstate__ and a live world, and the world as it was
+    (its hash and particle count); 0038018 returned None and kept the world, dropping the state
+    without a word. Pickle itself calls __setstate__ only on World.__new__'s empty instance, which
+    still takes it (the same hash as the original)."""
+    w = libmss.World()
+    w.add_particle(0.0, 0.0)
+    other = stepped()
+    before = w.state_hash()
+    with pytest.raises(TypeError, match="World.__setstate__ called on a live world"):
+        w.__setstate__(other.__getstate__())
+    assert w.state_hash() == before and w.particle_count == 1
+    fresh = libmss.World.__new__(libmss.World)
+    fresh.__setstate__(other.__getstate__())
+    assert fresh.state_hash() == other.state_hash()
+    with pytest.raises(TypeError, match="World.__setstate__ called on a live world"):
+        fresh.__setstate__(w.__getstate__())
+
+
 @pytest.mark.parametrize("name", [b"bytes-name.mss", os.fsdecode(b"not-utf8-\xff.mss")])
 def test_file_names_in_the_file_systems_bytes(tmp_path, name) -> None:
     w = stepped()
