@@ -14,7 +14,7 @@
  *                        eigenvalue's ray (a table over zeta; 2 sqrt 2 undamped)
  *   implicit Euler:      unconditionally stable. */
 #include <math.h>
-#include <stdlib.h>
+#include <sched.h>
 #include <string.h>
 #include "world_internal.h"
 
@@ -158,10 +158,19 @@ static void mss__row_sums(const mss_world* w, double* sk, double* sc) {
 }
 
 /* The rows need 2 n doubles of working memory: a caller that may write the
- * world passes its force scratch, a reader gets its own (so readers on
- * several threads never share it). */
-static double* mss__rows_memory(const mss_world* w) {
-  return malloc(2 * (size_t)(w->s.n_particles > 0 ? w->s.n_particles : 1) * sizeof(double));
+ * world passes its force scratch; a reader takes the world's own rows,
+ * allocated at creation, so no call allocates. Readers on several threads
+ * take them one at a time (an atomic flag: one exchange and one store when
+ * no other reader holds them, a yield while one does); the flag is the only
+ * thing a reader writes, which is why the world is cast from const. */
+static double* mss__rows_take(const mss_world* w) {
+  mss_world* m = (mss_world*)w;
+  while (__atomic_exchange_n(&m->stability_busy, 1, __ATOMIC_ACQUIRE)) sched_yield();
+  return m->stability_rows;
+}
+
+static void mss__rows_give(const mss_world* w) {
+  __atomic_store_n(&((mss_world*)w)->stability_busy, 0, __ATOMIC_RELEASE);
 }
 
 static double mss__omega_max(const mss_world* w, double* rows) {
@@ -201,10 +210,9 @@ double mss_world_omega_max(const mss_world* w) {
   double* rows;
   double r;
   if (!w) return 0.0;
-  rows = mss__rows_memory(w);
-  if (!rows) return INFINITY; /* no bound known */
+  rows = mss__rows_take(w);
   r = mss__omega_max(w, rows);
-  free(rows);
+  mss__rows_give(w);
   return r;
 }
 
@@ -213,9 +221,8 @@ double mss_world_max_stable_dt(const mss_world* w) {
   double r;
   if (!w) return 0.0;
   if (w->s.def.integrator == MSS_IMPLICIT) return INFINITY;
-  rows = mss__rows_memory(w);
-  if (!rows) return 0.0; /* no step is known to be stable */
+  rows = mss__rows_take(w);
   r = mss__max_stable_dt(w, rows);
-  free(rows);
+  mss__rows_give(w);
   return r;
 }

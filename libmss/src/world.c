@@ -66,6 +66,7 @@ mss_result mss_world_create(const mss_world_def* def, mss_world** out) {
   w->wall_vs = mss__alloc(p2, sizeof(double), &failed);
   w->bx = mss__alloc(p2, sizeof(double), &failed);
   w->bv = mss__alloc(p2, sizeof(double), &failed);
+  w->stability_rows = mss__alloc(p2, sizeof(double), &failed);
   w->f_rows = (size_t)rows_p;
   if (failed || !mss__plan_alloc(w) || mss__pairs_init(&w->pairs, rows_s) != MSS_OK ||
       mss__scene_alloc(&w->initial, rows_p, rows_s, def->obstacle_capacity) != MSS_OK ||
@@ -95,6 +96,7 @@ void mss_world_destroy(mss_world* w) {
   free(w->scratch);
   free(w->bx);
   free(w->bv);
+  free(w->stability_rows);
   mss__plan_free(w);
   mss__threads_free(w);
   mss__pairs_free(&w->pairs);

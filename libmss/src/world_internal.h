@@ -31,6 +31,9 @@ struct mss_world {
   double* scratch;       /* MSS__SCRATCH_VECTORS * 2 particle_rows + MSS__SCRATCH_SPRING_ARRAYS spring_rows doubles, or NULL */
   double* wall_xs;       /* the sub-step's start, for the exact wall contact (walls.c) */
   double* wall_vs;
+  double* stability_rows; /* 2 particle_rows: mss_world_max_stable_dt's and mss_world_omega_max's row sums
+                             (stability.c), taken by one reader at a time through stability_busy */
+  int stability_busy;     /* atomic: a reader holds stability_rows */
 
   /* the plan of the force passes (plan.c) */
   mss__plan plan;

@@ -399,10 +399,12 @@ MSS_API mss_result mss_world_step_frame(mss_world* w, double dt, int32_t* out_su
  * INFINITY for a scene with nothing that limits the step (or an integrator
  * that is unconditionally stable); 0 when no step is stable (explicit Euler
  * on an undamped spring) or a mass written through the array is invalid.
- * Cost: one pass over springs and particles, with O(n) working memory of
- * its own (0 is returned when that cannot be allocated), so several threads
- * may ask at once. What it promises: a sub-step at or below it does not grow
- * the small oscillations about the current state; not that a run at it
+ * Cost: one pass over springs and particles; no allocation (its working
+ * memory, 2 doubles per particle of capacity, is the world's, allocated at
+ * creation). Thread safety: as every const function, it may run on several
+ * threads at once; they take that memory one at a time. What it
+ * promises: a sub-step at or below it does not grow the small oscillations
+ * about the current state; not that a run at it
  * stays stable, since a scene that moves leaves that linear range (springs
  * compressed under gravity, contacts): the energy guard (on by default) and
  * mss_world_step_auto check what it cannot. */
@@ -453,7 +455,7 @@ typedef struct mss_auto_info {
 MSS_API mss_result mss_world_auto_info(const mss_world* w, mss_auto_info* out);
 
 /* The Gershgorin bound on the highest angular frequency, rad/s (0 for no
- * springs; INFINITY when its O(n) working memory cannot be allocated). */
+ * springs). No allocation: the working memory of mss_world_max_stable_dt. */
 MSS_API double mss_world_omega_max(const mss_world* w);
 
 /* Energy guard: when on, a step is reported UNSTABLE and undone when the
