@@ -30,6 +30,7 @@ set(MSS_SOURCES
   src/world_copy.c
   src/observe.c
   src/default_scene.c
+  src/atomic_file.c
   src/scene_write.c
   src/scene_read.c
   src/history.c

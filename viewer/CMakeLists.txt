@@ -57,6 +57,9 @@ target_link_libraries(mss-viewer PRIVATE mss::mss mss-imgui-sdlrenderer PkgConfi
                                          PkgConfig::MSS_SDL2_IMAGE)
 target_compile_options(mss-viewer PRIVATE ${MSS_WARNINGS})
 set_source_files_properties(panel.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
+# out_file.c uses the library's internal atomic writer (libmss/src/atomic_file.h): the viewer links the static
+# library, whose internal symbols it reaches; only this source sees the library's private headers
+set_source_files_properties(out_file.c PROPERTIES INCLUDE_DIRECTORIES "${CMAKE_CURRENT_SOURCE_DIR}/../libmss/src")
 # _POSIX_C_SOURCE: mkdir() for --out-dir under strict C99
 target_compile_definitions(mss-viewer PRIVATE _POSIX_C_SOURCE=200809L
   MSS_VIEWER_FONT_PATH="${MSS_VIEWER_FONT}")

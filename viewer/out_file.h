@@ -1,9 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 /* out_file: the viewer's own files (screenshots, state dumps) published as
- * scene files are (libmss/src/scene_write.c): written to a temporary file of
- * their own beside the target (PATH.tmp.XXXXXX, created exclusively), synced
- * and renamed over it, so a failed or killed write never leaves a torn file
- * at the target; a target that is not a regular file (a device, a FIFO, a
+ * scene files are, by the library's one atomic writer
+ * (libmss/src/atomic_file.h): written to a temporary file of their own
+ * beside the target (PATH.tmp.XXXXXX, created exclusively), synced and
+ * renamed over it, so a failed or killed write never leaves a torn file at
+ * the target; a target that is not a regular file (a device, a FIFO, a
  * socket, a directory) is refused and left as it is. */
 #ifndef MSS_VIEWER_OUT_FILE_H
 #define MSS_VIEWER_OUT_FILE_H

@@ -1,32 +1,17 @@
 /* SPDX-License-Identifier: MIT */
 /* Scene files, writing: the text of a scene (docs/scene-format.md), into a
- * caller's buffer or a file published atomically. On POSIX systems a save
- * writes a temporary file of its own (mkstemp: a fresh name, created
- * exclusively, never through a link) beside the target, syncs it, gives it
- * the target's permissions, renames it over the target and syncs the
- * directory: every file a reader can open is a whole scene, however many
- * processes save at once (the last rename wins). A saver holds a write
- * lock on its temporary file while it writes; a save that was killed
- * (SIGKILL, a power cut) leaves its temporary file behind, and the next
- * successful save of the same path removes each such file that nobody holds
- * and that has not changed for MSS__STALE_TMP_S seconds. Elsewhere, stdio
- * and rename(). */
-#if defined(__unix__) || defined(__APPLE__)
-#define _POSIX_C_SOURCE 200809L
-#include <dirent.h>
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <time.h>
-#include <unistd.h>
-#define MSS__POSIX_SAVE 1
-#endif
-
+ * caller's buffer or a file published whole through atomic_file.c (a
+ * temporary file of its own beside the target, synced, given the target's
+ * permissions and renamed over it): every file a reader can open is a whole
+ * scene, however many processes save at once (the last rename wins), and a
+ * save that fails or is killed leaves the target as it was. */
 #include <errno.h>
 #include <locale.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "atomic_file.h"
 #include "scene_file.h"
 
 void mss__set_err(char* err, size_t size, const char* fmt, ...) {
@@ -330,264 +315,42 @@ static mss_result mss__save_checks(const mss_world* w, const char* path, char* e
   return MSS_OK;
 }
 
-#ifdef MSS__POSIX_SAVE
-
-/* The permissions a new file gets here: 0666 less the process's umask, read
- * from /proc where there is one (umask() itself would change it for every
- * thread for a moment), else 0644. */
-static mode_t mss__new_file_mode(void) {
-  FILE* f = fopen("/proc/self/status", "r");
-  char line[128];
-  mode_t mode = 0644;
-  if (!f) return mode;
-  while (fgets(line, sizeof line, f)) {
-    unsigned int mask = 0;
-    if (sscanf(line, "Umask: %o", &mask) == 1) {
-      mode = (mode_t)(0666 & ~mask);
+static mss_result mss__save_file(const mss_world* w, const char* path, char* err, size_t err_size) {
+  mss__out o;
+  mss__atomic_file a;
+  mss__atomic_stage stage;
+  mss_result r = mss__save_checks(w, path, err, err_size);
+  if (r != MSS_OK) return r;
+  stage = mss__atomic_open(&a, path);
+  if (stage == MSS__ATOMIC_OK) {
+    mss__out_init(&o);
+    o.f = a.f;
+    mss__write_world(w, &o);
+    stage = mss__atomic_commit(&a, path, o.failed ? (o.error ? o.error : EIO) : 0);
+  }
+  switch (stage) {
+    case MSS__ATOMIC_OK: break;
+    case MSS__ATOMIC_NOT_REGULAR:
+      mss__set_err(err, err_size, "cannot save %s: it is %s, not a regular file; it was not touched", path, a.kind);
       break;
-    }
+    case MSS__ATOMIC_NO_MEMORY: break;
+    case MSS__ATOMIC_CREATE:
+      mss__set_err(err, err_size, "cannot save %s: cannot create a temporary file beside it: %s; %s was not touched",
+                   path, strerror(a.error), path);
+      break;
+    case MSS__ATOMIC_WRITE:
+      mss__set_err(err, err_size, "cannot save %s: writing the temporary file %s failed: %s; %s was not touched",
+                   path, a.tmp, strerror(a.error), path);
+      break;
+    case MSS__ATOMIC_RENAME:
+      mss__set_err(err, err_size, "cannot save %s: renaming %s to it failed: %s; %s was not touched", path, a.tmp,
+                   strerror(a.error), path);
+      break;
   }
-  fclose(f);
-  return mode;
+  mss__atomic_release(&a);
+  if (stage == MSS__ATOMIC_OK) return MSS_OK;
+  return mss__refuse(NULL, stage == MSS__ATOMIC_NO_MEMORY ? MSS_ERR_NO_MEMORY : MSS_ERR_FILE_IO, NULL);
 }
-
-/* The directory part of path ("." for none), into buf; false when too long. */
-static bool mss__dir_of(const char* path, char* buf, size_t size) {
-  const char* slash = strrchr(path, '/');
-  size_t n;
-  if (!slash) {
-    if (size < 2) return false;
-    memcpy(buf, ".", 2);
-    return true;
-  }
-  n = slash == path ? 1 : (size_t)(slash - path);
-  if (n + 1 > size) return false;
-  memcpy(buf, path, n);
-  buf[n] = '\0';
-  return true;
-}
-
-#define MSS__TMP_SUFFIX ".tmp.XXXXXX" /* mkstemp's template, after the target's name */
-#define MSS__STALE_TMP_S 60           /* a temporary file unchanged this long, unlocked, is a dead save's */
-
-/* What a file that is not a regular one is, for a message. */
-static const char* mss__file_kind(mode_t m) {
-  if (S_ISDIR(m)) return "a directory";
-  if (S_ISCHR(m)) return "a character device";
-  if (S_ISBLK(m)) return "a block device";
-  if (S_ISFIFO(m)) return "a FIFO";
-  if (S_ISSOCK(m)) return "a socket";
-  return "a special file";
-}
-
-/* Whole-file write lock on fd, or false when another process holds one. */
-static bool mss__lock(int fd) {
-  struct flock l;
-  memset(&l, 0, sizeof l);
-  l.l_type = F_WRLCK;
-  l.l_whence = SEEK_SET;
-  return fcntl(fd, F_SETLK, &l) == 0;
-}
-
-/* The target's file name (after the last '/') and how many of its bytes
- * the temporary file's name keeps: all, unless NAME.tmp.XXXXXX would be
- * longer than the directory's name limit (pathconf, 255 where it says
- * nothing), when the name is cut so that the temporary name fits: a name
- * that fits the file system saves, however long. */
-static const char* mss__tmp_base(const char* path, const char* dirname, size_t* keep) {
-  const char* slash = strrchr(path, '/');
-  const char* base = slash ? slash + 1 : path;
-  const size_t suffix = sizeof MSS__TMP_SUFFIX - 1;
-  long name_max = pathconf(dirname, _PC_NAME_MAX);
-  if (name_max <= 0) name_max = 255;
-  *keep = strlen(base);
-  if (*keep + suffix > (size_t)name_max && (size_t)name_max > suffix) *keep = (size_t)name_max - suffix;
-  return base;
-}
-
-/* Removes the temporary files of dead saves of `path`: PATH.tmp.XXXXXX (its
- * name cut as mss__tmp_base cuts it), regular files (never a link),
- * unchanged for MSS__STALE_TMP_S and not locked by a live saver. Best
- * effort: a file that cannot be examined stays. */
-static void mss__sweep_dead_saves(const char* path, const char* dirname) {
-  size_t blen = 0;
-  const char* base = mss__tmp_base(path, dirname, &blen);
-  const size_t nlen = blen + sizeof MSS__TMP_SUFFIX - 1;
-  const time_t now = time(NULL);
-  DIR* d = opendir(dirname);
-  struct dirent* e;
-  char full[4096];
-  if (!d) return;
-  while ((e = readdir(d)) != NULL) {
-    struct stat st;
-    int fd;
-    if (strlen(e->d_name) != nlen || strncmp(e->d_name, base, blen) != 0 ||
-        strncmp(e->d_name + blen, MSS__TMP_SUFFIX, 5) != 0) {
-      continue;
-    }
-    if ((size_t)snprintf(full, sizeof full, "%s/%s", dirname, e->d_name) >= sizeof full) continue;
-    if (lstat(full, &st) != 0 || !S_ISREG(st.st_mode) || now - st.st_mtime < MSS__STALE_TMP_S) continue;
-    fd = open(full, O_RDWR | O_NOFOLLOW);
-    if (fd < 0) continue;
-    if (mss__lock(fd)) unlink(full);
-    close(fd);
-  }
-  closedir(d);
-}
-
-static mss_result mss__save_file(const mss_world* w, const char* path, char* err, size_t err_size) {
-  mss__out o;
-  mss_result r;
-  char* tmp;
-  size_t plen, keep = 0;
-  struct stat st;
-  mode_t mode;
-  FILE* f;
-  int fd, dir;
-  char dirname[4096];
-  bool have_dir;
-  r = mss__save_checks(w, path, err, err_size);
-  if (r != MSS_OK) return r;
-  have_dir = mss__dir_of(path, dirname, sizeof dirname);
-  /* PATH.tmp.XXXXXX, the name cut to fit */
-  plen = (size_t)(mss__tmp_base(path, have_dir ? dirname : ".", &keep) - path) + keep;
-  /* the target keeps its permissions but setuid, setgid and sticky (a scene
-   * is no program); a new one gets the usual ones. A target that is not a
-   * regular file (a device, a FIFO, a socket, a directory) is never replaced. */
-  if (stat(path, &st) == 0) {
-    if (!S_ISREG(st.st_mode)) {
-      mss__set_err(err, err_size, "cannot save %s: it is %s, not a regular file; it was not touched", path,
-                   mss__file_kind(st.st_mode));
-      return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
-    }
-    mode = st.st_mode & 0777;
-  } else {
-    mode = mss__new_file_mode();
-  }
-  tmp = malloc(plen + sizeof MSS__TMP_SUFFIX);
-  if (!tmp) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
-  memcpy(tmp, path, plen);
-  memcpy(tmp + plen, MSS__TMP_SUFFIX, sizeof MSS__TMP_SUFFIX);
-  fd = mkstemp(tmp);
-  if (fd < 0) {
-    mss__set_err(err, err_size, "cannot save %s: cannot create a temporary file beside it: %s; %s was not touched",
-                 path, strerror(errno), path);
-    free(tmp);
-    return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
-  }
-  /* held until the file is closed: a sweep never takes a live save's file */
-  mss__lock(fd);
-  f = fdopen(fd, "wb");
-  if (!f) {
-    const int e = errno;
-    close(fd);
-    unlink(tmp);
-    mss__set_err(err, err_size, "cannot save %s: %s; %s was not touched", path, strerror(e), path);
-    free(tmp);
-    return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
-  }
-  mss__out_init(&o);
-  o.f = f;
-  mss__write_world(w, &o);
-  if (!o.failed && fflush(f) != 0) {
-    o.failed = true;
-    o.error = errno;
-  }
-  /* the data must be on disk before the rename makes it the file */
-  if (!o.failed && fsync(fd) != 0) {
-    o.failed = true;
-    o.error = errno;
-  }
-  if (!o.failed && fchmod(fd, mode) != 0) {
-    o.failed = true;
-    o.error = errno;
-  }
-  if (fclose(f) != 0 && !o.failed) {
-    o.failed = true;
-    o.error = errno;
-  }
-  if (o.failed) {
-    unlink(tmp);
-    mss__set_err(err, err_size, "cannot save %s: writing the temporary file %s failed: %s; %s was not touched",
-                 path, tmp, strerror(o.error), path);
-    free(tmp);
-    return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
-  }
-  if (rename(tmp, path) != 0) {
-    const int e = errno;
-    unlink(tmp);
-    mss__set_err(err, err_size, "cannot save %s: renaming %s to it failed: %s; %s was not touched", path, tmp,
-                 strerror(e), path);
-    free(tmp);
-    return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
-  }
-  free(tmp);
-  /* the rename itself must reach the disk too */
-  if (have_dir) {
-    dir = open(dirname, O_RDONLY);
-    if (dir >= 0) {
-      fsync(dir);
-      close(dir);
-    }
-    mss__sweep_dead_saves(path, dirname);
-  }
-  return MSS_OK;
-}
-
-#else
-
-static mss_result mss__save_file(const mss_world* w, const char* path, char* err, size_t err_size) {
-  mss__out o;
-  mss_result r;
-  char* tmp;
-  size_t plen;
-  FILE* f;
-  bool failed;
-  r = mss__save_checks(w, path, err, err_size);
-  if (r != MSS_OK) return r;
-  plen = strlen(path);
-  tmp = malloc(plen + 5);
-  if (!tmp) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
-  memcpy(tmp, path, plen);
-  memcpy(tmp + plen, ".tmp", 5);
-  errno = 0;
-  f = fopen(tmp, "wb");
-  if (!f) {
-    mss__set_err(err, err_size, "cannot save %s: cannot create the temporary file %s: %s; %s was not touched",
-                 path, tmp, strerror(errno), path);
-    free(tmp);
-    return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
-  }
-  mss__out_init(&o);
-  o.f = f;
-  mss__write_world(w, &o);
-  errno = 0;
-  failed = o.failed || fflush(f) != 0 || ferror(f);
-#ifdef MSS__HAVE_FSYNC
-  /* the data must be on disk before the rename makes it the file */
-  if (!failed && fsync(fileno(f)) != 0) failed = true;
-#endif
-  if (fclose(f) != 0) failed = true;
-  if (failed) {
-    mss__set_err(err, err_size, "cannot save %s: writing the temporary file %s failed: %s; %s was not touched",
-                 path, tmp, errno ? strerror(errno) : "write error", path);
-    remove(tmp);
-    free(tmp);
-    return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
-  }
-  errno = 0;
-  if (rename(tmp, path) != 0) {
-    mss__set_err(err, err_size, "cannot save %s: renaming %s to it failed: %s; %s was not touched", path, tmp,
-                 strerror(errno), path);
-    remove(tmp);
-    free(tmp);
-    return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
-  }
-  free(tmp);
-  return MSS_OK;
-}
-
-#endif
 
 mss_result mss_world_save(const mss_world* w, const char* path, char* err, size_t err_size) {
   char why[MSS__FILE_ERROR_MAX] = "";
