@@ -62,6 +62,11 @@
  * rounding leaves); faster, it is not held (holding it would push the upper
  * one on, which gives energy). */
 #define MSS__SHOCK_ROUNDING 1e-12
+/* A pass uses the grid's slots for the rows in use (the particles and the
+ * drag anchor's row), for no fewer than this many: a world of up to this
+ * capacity uses all its slots, as before; a larger one touches (memory
+ * resident, the pass's clearing) what it uses, not its capacity. */
+#define MSS__GRID_ROWS_MIN 32768
 #define MSS__SWEEP_TOLERANCE 1e-9
 
 bool mss__contacts_active(const mss_world* w) {
@@ -146,8 +151,9 @@ static int64_t mss__cell_of(double q, double o, double inv) {
 /* Counting sort of the particles by slot (the solve order, mss__solve_order,
  * made first). false: no pair can touch. */
 static bool mss__grid_build(mss_world* w, const double* x, mss__grid* g) {
-  const int32_t n = w->s.n_particles, slots = w->grid_slots;
-  int32_t i, k, run;
+  const int32_t n = w->s.n_particles;
+  const int32_t rows = n + 1 > MSS__GRID_ROWS_MIN ? n + 1 : MSS__GRID_ROWS_MIN;
+  int32_t i, k, run, slots = 64;
   double rmax = 0.0, ox = INFINITY, oy = INFINITY, hx = -INFINITY, hy = -INFINITY, cells_x, cells_y;
   for (i = 0; i < n; i++) {
     rmax = mss__dmax(rmax, w->s.radius[i]);
@@ -157,6 +163,8 @@ static bool mss__grid_build(mss_world* w, const double* x, mss__grid* g) {
     hy = mss__dmax(hy, x[2 * i + 1]);
   }
   if (!(rmax > 0.0)) return false;
+  /* mss__contacts_prepare's rule for the rows in use */
+  while (slots < 2 * rows && slots < w->grid_slots) slots *= 2;
   g->ox = ox;
   g->oy = oy;
   g->inv = 1.0 / (2.0 * rmax);

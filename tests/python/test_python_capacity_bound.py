@@ -81,3 +81,34 @@ def test_scene_files_of_every_version_and_pickles_have_the_same_bound(name, vers
         fresh = libmss.World.__new__(libmss.World)  # what pickle.loads does with a World's state
         with pytest.raises(libmss.Error, match=f"{value}"):
             fresh.__setstate__((scene_text_with(name, value, version).encode(),))
+
+
+def resident_mb() -> float:
+    for line in open("/proc/self/status"):
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024
+    raise AssertionError("no VmRSS line")
+
+
+@pytest.mark.skipif(not __import__("os").path.exists("/proc/self/status"), reason="needs Linux's /proc")
+def test_a_tiny_file_of_the_largest_capacity_commits_only_what_it_uses() -> None:
+    """A 1 KB scene of 2 particles and 1 spring with both capacities 2^24 and collisions on: its load
+    reserves address space for the capacity (about 5.6 GB here) but the memory it makes resident,
+    after the load and 10 frames, stays below 32 MB (measured: 0.3-0.5 MB; docs/scene-format.md).
+    0038018's contact grid cleared slots for the whole capacity at every sub-step: +256 MB
+    resident (2^26 int32 slots), and a capacity-sized clearing per sub-step."""
+    w = libmss.World(walls=None)
+    w.add_particle(0.0, 0.0)
+    w.add_particle(0.05, 0.0)
+    w.add_spring(0, 1)
+    text = w.scene_text()
+    text = re.sub(r"^particle_capacity \d+$", f"particle_capacity {BOUND}", text, flags=re.M)
+    text = re.sub(r"^spring_capacity \d+$", f"spring_capacity {BOUND}", text, flags=re.M)
+    text = re.sub(r"^collisions \d+$", "collisions 1", text, flags=re.M)
+    text = re.sub(r"^checksum .*\n", "", text, flags=re.M)
+    before = resident_mb()
+    big = libmss.load_text(text)
+    assert big.particle_capacity == BOUND and big.spring_capacity == BOUND and big.collisions
+    for _ in range(10):
+        big.step(1 / 60, 4)
+    assert resident_mb() - before < 32

@@ -112,7 +112,9 @@ MSS_API mss_result mss_def_check(const mss_world_def* def, char* err, size_t err
  * NO_MEMORY.
  * All memory the world will ever use is allocated here (scratch for the
  * implicit and RK4 integrators when they are first selected, and the edit
- * history's snapshots, within its bound: see "Edit history" below). */
+ * history's snapshots, within its bound: see "Edit history" below), for
+ * the capacities: address space, committed by the system page by page as
+ * the scene uses it (MSS_MAX_CAPACITY in types.h gives the numbers). */
 MSS_API mss_result mss_world_create(const mss_world_def* def, mss_world** out);
 
 /* Frees the world and all its arrays. NULL is allowed. */

@@ -94,7 +94,10 @@ typedef struct mss_walls {
 /* The one bound on a world's particle and spring capacities (2^24 each),
  * for mss_world_create, scene files of every version and Python: indices are
  * int32 with room to spare, and a world of this capacity reserves (but does
- * not commit) at most a few GiB, so a tiny file cannot ask for tens of GiB. */
+ * not commit) at most a few GiB, so a tiny file cannot ask for tens of GiB:
+ * both capacities at 2^24 reserve about 5.6 GB of address space, and a
+ * scene of 2 particles in it keeps 0.3-0.5 MB resident through its load and
+ * its steps, collisions on (memory is committed as it is used). */
 #define MSS_MAX_CAPACITY (1 << 24)
 #define MSS_THREADS_MAX 256
 #define MSS_MAX_SUBSTEPS 1000000 /* the most sub-steps one call takes (mss_world_step, _step_auto, _step_frame) */
