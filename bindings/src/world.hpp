@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <cstdint>
 #include <cstdlib>
 #include <condition_variable>
@@ -29,20 +30,49 @@ namespace py = pybind11;
 // turn would keep a step out for ever): a reader arriving while a writer
 // waits waits too, and a writer's end lets in the readers that waited for
 // it before the next writer. The try_ forms never wait.
+//
+// One atomic word holds who is inside (a reader count, a writer bit) and
+// whether anyone waits. While nobody waits, a turn is one compare-and-swap
+// on entry and one atomic operation on exit (the fast path, inline here).
+// A caller that must wait takes the mutex, sets the waiting bit (which
+// sends every later caller to the mutex too) and waits on the condition
+// variable; the last waiter to get its turn clears the bit.
 class TurnLock {
  public:
-  bool try_read();
+  bool try_read() {
+    uint32_t s = state_.load(std::memory_order_relaxed);
+    while ((s & (WRITER | WAITING)) == 0) {
+      if (state_.compare_exchange_weak(s, s + 1, std::memory_order_acquire, std::memory_order_relaxed)) return true;
+    }
+    return false;
+  }
   void read();
-  void end_read();
-  bool try_write();
+  void end_read() {
+    const uint32_t before = state_.fetch_sub(1, std::memory_order_release);
+    if ((before & WAITING) != 0 && (before & READERS) == 1) wake();
+  }
+  bool try_write() {
+    uint32_t s = 0;
+    return state_.compare_exchange_strong(s, WRITER, std::memory_order_acquire, std::memory_order_relaxed);
+  }
   void write();
-  void end_write();
+  void end_write() {
+    uint32_t s = WRITER;
+    if (!state_.compare_exchange_strong(s, 0, std::memory_order_release, std::memory_order_relaxed)) end_write_slow();
+  }
+  // Some turn is held (by any thread): World::get's check, one load.
+  bool held() const { return (state_.load(std::memory_order_relaxed) & (WRITER | READERS)) != 0; }
 
  private:
-  std::mutex m_;
+  static constexpr uint32_t WRITER = 1u << 31;   // a writer is inside
+  static constexpr uint32_t WAITING = 1u << 30;  // someone waits: every call takes the mutex
+  static constexpr uint32_t READERS = WAITING - 1;  // readers inside
+  void wake();
+  void end_write_slow();
+  void settle();  // under m_: clears WAITING when nobody waits any more
+  std::atomic<uint32_t> state_{0};
+  std::mutex m_;  // guards the waiting counts and readers_turn_; the waits
   std::condition_variable cv_;
-  int readers_ = 0;          // inside
-  bool writer_ = false;      // inside
   int waiting_readers_ = 0;
   int waiting_writers_ = 0;
   bool readers_turn_ = false;  // a writer ended while readers waited: they go first
@@ -71,8 +101,13 @@ class World {
 
   // The C world, for a call that holds its turn on this world (Turn below):
   // every method and property of libmss.World takes one first, so reaching
-  // the world without one is a binding bug, refused here.
-  mss_world* get() const;
+  // the world while no turn is held is a binding bug, refused here (a load
+  // of the lock's word: which thread holds it is Turn's check, made once
+  // per call, since each thread-local access of a module costs a call).
+  mss_world* get() const {
+    if (!busy_.held()) unturned();
+    return w_;
+  }
 
   mss_world_def def() const {
     mss_world_def d = mss_default_world_def();
@@ -112,6 +147,7 @@ class World {
   Turn writing(const char* call) const { return Turn(*this, call, true); }
 
  private:
+  [[noreturn]] static void unturned();
   mss_world* w_ = nullptr;
   mutable TurnLock busy_;
 };

@@ -15,52 +15,51 @@ thread_local const World::Turn* t_turn = nullptr;
 
 }  // namespace
 
-bool TurnLock::try_read() {
-  std::lock_guard<std::mutex> l(m_);
-  if (writer_ || (waiting_writers_ > 0 && !readers_turn_)) return false;
-  ++readers_;
-  return true;
+// The slow paths: a caller that waits has set WAITING, so until settle()
+// clears it no caller takes the fast path and every change of state_ but a
+// reader's exit (end_read's fetch_sub, which then wakes the waiters under
+// the mutex if it was the last) happens under m_.
+void TurnLock::settle() {
+  if (waiting_readers_ == 0 && waiting_writers_ == 0) state_.fetch_and(~WAITING, std::memory_order_relaxed);
 }
 
 void TurnLock::read() {
   std::unique_lock<std::mutex> l(m_);
   ++waiting_readers_;
-  cv_.wait(l, [this] { return !writer_ && (waiting_writers_ == 0 || readers_turn_); });
+  state_.fetch_or(WAITING, std::memory_order_relaxed);
+  cv_.wait(l, [this] {
+    return (state_.load(std::memory_order_acquire) & WRITER) == 0 && (waiting_writers_ == 0 || readers_turn_);
+  });
   if (--waiting_readers_ == 0) readers_turn_ = false;
-  ++readers_;
-}
-
-void TurnLock::end_read() {
-  std::lock_guard<std::mutex> l(m_);
-  if (--readers_ == 0 && waiting_writers_ > 0) cv_.notify_all();
-}
-
-bool TurnLock::try_write() {
-  std::lock_guard<std::mutex> l(m_);
-  if (writer_ || readers_ > 0 || waiting_readers_ > 0 || waiting_writers_ > 0) return false;
-  writer_ = true;
-  return true;
+  state_.fetch_add(1, std::memory_order_acquire);
+  settle();
 }
 
 void TurnLock::write() {
   std::unique_lock<std::mutex> l(m_);
   ++waiting_writers_;
-  cv_.wait(l, [this] { return !writer_ && readers_ == 0 && !readers_turn_; });
+  state_.fetch_or(WAITING, std::memory_order_relaxed);
+  cv_.wait(l, [this] {
+    return (state_.load(std::memory_order_acquire) & (WRITER | READERS)) == 0 && !readers_turn_;
+  });
   --waiting_writers_;
-  writer_ = true;
+  state_.fetch_or(WRITER, std::memory_order_acquire);
+  settle();
 }
 
-void TurnLock::end_write() {
+void TurnLock::wake() {
   std::lock_guard<std::mutex> l(m_);
-  writer_ = false;
+  cv_.notify_all();
+}
+
+void TurnLock::end_write_slow() {
+  std::lock_guard<std::mutex> l(m_);
+  state_.fetch_and(~WRITER, std::memory_order_release);
   if (waiting_readers_ > 0) readers_turn_ = true;
   if (waiting_readers_ > 0 || waiting_writers_ > 0) cv_.notify_all();
 }
 
-mss_world* World::get() const {
-  for (const Turn* t = t_turn; t != nullptr; t = t->outer_) {
-    if (&t->world_ == this) return w_;
-  }
+void World::unturned() {
   throw std::logic_error("libmss binding bug: a World method reached the C world without taking its turn");
 }
 
