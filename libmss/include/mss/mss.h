@@ -112,7 +112,9 @@ MSS_API mss_result mss_def_check(const mss_world_def* def, char* err, size_t err
  * NO_MEMORY.
  * All memory the world will ever use is allocated here (scratch for the
  * implicit and RK4 integrators when they are first selected, and the edit
- * history's snapshots, within its bound: see "Edit history" below). */
+ * history's snapshots, within its bound: see "Edit history" below), for
+ * the capacities: address space, committed by the system page by page as
+ * the scene uses it (MSS_MAX_CAPACITY in types.h gives the numbers). */
 MSS_API mss_result mss_world_create(const mss_world_def* def, mss_world** out);
 
 /* Frees the world and all its arrays. NULL is allowed. */
@@ -145,8 +147,10 @@ MSS_API int32_t mss_world_spring_capacity(const mss_world* w);
  * field. Errors: those of mss_world_create, BAD_VALUE (K / l of a derived
  * spring would overflow; the new gravity times a particle's mass would
  * overflow; with walls, a spring's k (D + l)^2 would, D the box's diagonal,
- * the drag stiffness's k D^2 too), BAD_WALLS (with walls, a particle's
- * radius would not fit the box: 2 (r + eps) >= its width or height),
+ * the drag stiffness's k D^2 too; a new contact_epsilon that leaves a
+ * particle no room), BAD_WALLS (with walls, new walls or has_walls: a
+ * particle's radius would not fit the box: 2 (r + eps) >= its width or
+ * height),
  * NO_MEMORY (the scratch of a new integrator). Thread safety: an edit. */
 MSS_API mss_result mss_world_set_def(mss_world* w, const mss_world_def* def);
 
@@ -397,10 +401,12 @@ MSS_API mss_result mss_world_step_frame(mss_world* w, double dt, int32_t* out_su
  * INFINITY for a scene with nothing that limits the step (or an integrator
  * that is unconditionally stable); 0 when no step is stable (explicit Euler
  * on an undamped spring) or a mass written through the array is invalid.
- * Cost: one pass over springs and particles, with O(n) working memory of
- * its own (0 is returned when that cannot be allocated), so several threads
- * may ask at once. What it promises: a sub-step at or below it does not grow
- * the small oscillations about the current state; not that a run at it
+ * Cost: one pass over springs and particles; no allocation (its working
+ * memory, 2 doubles per particle of capacity, is the world's, allocated at
+ * creation). Thread safety: as every const function, it may run on several
+ * threads at once; they take that memory one at a time. What it
+ * promises: a sub-step at or below it does not grow the small oscillations
+ * about the current state; not that a run at it
  * stays stable, since a scene that moves leaves that linear range (springs
  * compressed under gravity, contacts): the energy guard (on by default) and
  * mss_world_step_auto check what it cannot. */
@@ -451,7 +457,7 @@ typedef struct mss_auto_info {
 MSS_API mss_result mss_world_auto_info(const mss_world* w, mss_auto_info* out);
 
 /* The Gershgorin bound on the highest angular frequency, rad/s (0 for no
- * springs; INFINITY when its O(n) working memory cannot be allocated). */
+ * springs). No allocation: the working memory of mss_world_max_stable_dt. */
 MSS_API double mss_world_omega_max(const mss_world* w);
 
 /* Energy guard: when on, a step is reported UNSTABLE and undone when the
