@@ -2,6 +2,7 @@
 set(MSS_SOURCES
   src/names.c
   src/errors.c
+  src/alloc.c
   src/settings.c
   src/scene.c
   src/world.c

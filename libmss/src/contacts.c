@@ -73,22 +73,22 @@ mss_result mss__contacts_prepare(mss_world* w) {
   int32_t *start, *order, *slot, *rank, *list;
   const size_t rows = (size_t)w->s.particle_rows;
   if (!w->contact_v) {
-    w->contact_v = malloc(2 * rows * sizeof(double));
+    w->contact_v = mss__malloc(2 * rows * sizeof(double));
     if (!w->contact_v) return mss__refuse(w, MSS_ERR_NO_MEMORY, "the contacts' velocities of %ld particles", (long)rows);
   }
   if (w->grid_slots > 0 || !(w->s.def.collisions)) return MSS_OK;
   while (slots < 2 * w->s.particle_rows && slots < (1 << 30)) slots *= 2;
-  start = malloc(((size_t)slots + 1) * sizeof(int32_t));
-  order = malloc(rows * sizeof(int32_t));
-  slot = malloc(rows * sizeof(int32_t));
-  rank = malloc(rows * sizeof(int32_t));
-  list = malloc(2 * MSS__LIST_ROWS * rows * sizeof(int32_t));
+  start = mss__malloc(((size_t)slots + 1) * sizeof(int32_t));
+  order = mss__malloc(rows * sizeof(int32_t));
+  slot = mss__malloc(rows * sizeof(int32_t));
+  rank = mss__malloc(rows * sizeof(int32_t));
+  list = mss__malloc(2 * MSS__LIST_ROWS * rows * sizeof(int32_t));
   if (!start || !order || !slot || !rank || !list) {
-    free(start);
-    free(order);
-    free(slot);
-    free(rank);
-    free(list);
+    mss__free(start);
+    mss__free(order);
+    mss__free(slot);
+    mss__free(rank);
+    mss__free(list);
     return mss__refuse(w, MSS_ERR_NO_MEMORY, "the contact grid of %ld particles", (long)w->s.particle_rows);
   }
   w->grid_start = start;
@@ -102,14 +102,14 @@ mss_result mss__contacts_prepare(mss_world* w) {
 }
 
 void mss__contacts_free(mss_world* w) {
-  free(w->grid_start);
-  free(w->grid_order);
-  free(w->grid_slot);
-  free(w->grid_rank);
-  free(w->pair_list);
-  free(w->contact_v);
-  free(w->log_pairs);
-  free(w->log_impulse);
+  mss__free(w->grid_start);
+  mss__free(w->grid_order);
+  mss__free(w->grid_slot);
+  mss__free(w->grid_rank);
+  mss__free(w->pair_list);
+  mss__free(w->contact_v);
+  mss__free(w->log_pairs);
+  mss__free(w->log_impulse);
   w->grid_start = w->grid_order = w->grid_slot = w->grid_rank = w->pair_list = NULL;
   w->pair_cap = w->pair_n = 0;
   w->grid_slots = 0;
@@ -587,16 +587,16 @@ mss_result mss_world_set_contact_log(mss_world* w, int32_t capacity) {
                        (long)MSS_MAX_CAPACITY);
   }
   if (capacity > 0) {
-    pairs = malloc(2 * (size_t)capacity * sizeof(int32_t));
-    impulse = malloc((size_t)capacity * sizeof(double));
+    pairs = mss__malloc(2 * (size_t)capacity * sizeof(int32_t));
+    impulse = mss__malloc((size_t)capacity * sizeof(double));
     if (!pairs || !impulse) {
-      free(pairs);
-      free(impulse);
+      mss__free(pairs);
+      mss__free(impulse);
       return mss__refuse(w, MSS_ERR_NO_MEMORY, "a contact log of %ld", (long)capacity);
     }
   }
-  free(w->log_pairs);
-  free(w->log_impulse);
+  mss__free(w->log_pairs);
+  mss__free(w->log_impulse);
   w->log_pairs = pairs;
   w->log_impulse = impulse;
   w->log_cap = capacity;

@@ -30,16 +30,16 @@ static size_t mss__index_bytes(int32_t levels) {
 static void mss__snap_free(mss__snap* s) {
   if (!s) return;
   mss__scene_free(&s->scene);
-  free(s);
+  mss__free(s);
 }
 
 /* The scene of w; NULL when out of memory. Never called during a drag:
  * begin skips those, undo and redo refuse them. */
 static mss__snap* mss__snap_take(const mss_world* w) {
-  mss__snap* s = malloc(sizeof *s);
+  mss__snap* s = mss__malloc(sizeof *s);
   if (!s) return NULL;
   if (mss__scene_alloc(&s->scene, w->s.n_particles, w->s.n_springs, w->s.n_obstacles) != MSS_OK) {
-    free(s);
+    mss__free(s);
     return NULL;
   }
   s->bytes = mss__snap_size(w->s.n_particles, w->s.n_springs, w->s.n_obstacles);
@@ -99,11 +99,11 @@ static void mss__enforce(mss_history* h, const mss__snap* keep) {
  * never edited costs nothing. */
 static bool mss__ensure_index(mss_history* h) {
   if (h->undo) return 1;
-  h->undo = calloc((size_t)h->max_levels, sizeof(mss__snap*));
-  h->redo = calloc((size_t)h->max_levels, sizeof(mss__snap*));
+  h->undo = mss__calloc((size_t)h->max_levels, sizeof(mss__snap*));
+  h->redo = mss__calloc((size_t)h->max_levels, sizeof(mss__snap*));
   if (!h->undo || !h->redo) {
-    free(h->undo);
-    free(h->redo);
+    mss__free(h->undo);
+    mss__free(h->redo);
     h->undo = h->redo = NULL;
     return 0;
   }
@@ -114,8 +114,8 @@ static bool mss__ensure_index(mss_history* h) {
 static void mss__free_index(mss_history* h) {
   mss__clear_all(h);
   if (h->undo) h->bytes -= mss__index_bytes(h->max_levels);
-  free(h->undo);
-  free(h->redo);
+  mss__free(h->undo);
+  mss__free(h->redo);
   h->undo = h->redo = NULL;
 }
 
@@ -235,11 +235,11 @@ mss_result mss_world_set_history_limits(mss_world* w, int32_t max_levels, size_t
     mss__snap** undo = NULL;
     mss__snap** redo = NULL;
     if (max_levels > 0) {
-      undo = calloc((size_t)max_levels, sizeof(mss__snap*));
-      redo = calloc((size_t)max_levels, sizeof(mss__snap*));
+      undo = mss__calloc((size_t)max_levels, sizeof(mss__snap*));
+      redo = mss__calloc((size_t)max_levels, sizeof(mss__snap*));
       if (!undo || !redo) {
-        free(undo);
-        free(redo);
+        mss__free(undo);
+        mss__free(redo);
         return mss__refuse(w, MSS_ERR_NO_MEMORY, NULL);
       }
     }
@@ -255,8 +255,8 @@ mss_result mss_world_set_history_limits(mss_world* w, int32_t max_levels, size_t
       memcpy(redo, h->redo, (size_t)h->redo_n * sizeof(mss__snap*));
     }
     h->bytes -= mss__index_bytes(h->max_levels);
-    free(h->undo);
-    free(h->redo);
+    mss__free(h->undo);
+    mss__free(h->redo);
     h->undo = undo;
     h->redo = redo;
     if (undo) h->bytes += mss__index_bytes(max_levels);

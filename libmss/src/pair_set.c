@@ -32,7 +32,7 @@ static size_t mss__pairs_size_for(int32_t count) {
 
 mss_result mss__pairs_init(mss_pair_set* s, int32_t capacity) {
   (void)capacity; /* grown as springs come */
-  s->keys = calloc(16, sizeof(uint64_t));
+  s->keys = mss__calloc(16, sizeof(uint64_t));
   s->mask = 15;
   return s->keys ? MSS_OK : mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
 }
@@ -43,13 +43,13 @@ static void mss__pairs_insert_key(mss_pair_set* s, uint64_t key);
 static mss_result mss__pairs_resize(mss_pair_set* s, size_t size) {
   mss_pair_set grown;
   size_t i;
-  grown.keys = calloc(size, sizeof(uint64_t));
+  grown.keys = mss__calloc(size, sizeof(uint64_t));
   if (!grown.keys) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   grown.mask = size - 1;
   for (i = 0; i <= s->mask; i++) {
     if (s->keys[i] != 0) mss__pairs_insert_key(&grown, s->keys[i]);
   }
-  free(s->keys);
+  mss__free(s->keys);
   *s = grown;
   return MSS_OK;
 }
@@ -60,7 +60,7 @@ mss_result mss__pairs_reserve(mss_pair_set* s, int32_t count) {
 }
 
 void mss__pairs_free(mss_pair_set* s) {
-  free(s->keys);
+  mss__free(s->keys);
   s->keys = NULL;
 }
 
@@ -112,9 +112,9 @@ void mss__pairs_rebuild(mss_pair_set* s, const int32_t* ends, int32_t m) {
   size_t i;
   if (s->mask + 1 > 8 * want) {
     /* far too large for what is left: a smaller table, when one can be had */
-    uint64_t* smaller = calloc(want, sizeof(uint64_t));
+    uint64_t* smaller = mss__calloc(want, sizeof(uint64_t));
     if (smaller) {
-      free(s->keys);
+      mss__free(s->keys);
       s->keys = smaller;
       s->mask = want - 1;
     }

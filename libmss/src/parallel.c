@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: MIT */
-/* The threads of a step: how many a step uses (pool.c), and the force
+/* The threads of a step: how many a step uses and who runs them (the
+ * library's pool or the game's job system, pool.c), and the force
  * evaluation on them by the plan (plan.c), which gives the same sums on any
  * count, so the thread count never changes a result. */
 #include "world_internal.h"
@@ -28,17 +29,24 @@ static int32_t mss__cores_once(void) {
 void mss__threads_prepare(mss_world* w) {
   int32_t want = w->s.def.threads == 0 ? mss__cores_once() : w->s.def.threads;
   if (w->s.n_springs < MSS_PARALLEL_MIN_SPRINGS || w->one_thread) want = 1;
-  if (want > 1 && (!mss__pool_usable(w->pool) || mss__pool_threads(w->pool) != want)) {
-    mss__pool_destroy(w->pool);
-    w->pool = mss__pool_create(want); /* NULL when threads cannot be made: one thread, the same bits */
+  if (w->tasks.enqueue) {
+    /* the game's job system runs the parts: no threads of the library's */
+    w->step_threads = want;
+  } else {
+    if (want > 1 && (!mss__pool_usable(w->pool) || mss__pool_threads(w->pool) != want)) {
+      mss__pool_destroy(w->pool);
+      w->pool = mss__pool_create(want); /* NULL when threads cannot be made: one thread, the same bits */
+    }
+    w->step_threads = want > 1 && mss__pool_usable(w->pool) ? mss__pool_threads(w->pool) : 1;
   }
-  w->step_threads = want > 1 && mss__pool_usable(w->pool) ? mss__pool_threads(w->pool) : 1;
   /* the plan may have fewer parts (memory, or fewer springs than threads) */
   w->step_threads = mss__plan_update(w, w->step_threads);
 }
 
 void mss__threads_run(mss_world* w, mss__task task, void* context) {
-  if (w->step_threads > 1) {
+  if (w->step_threads > 1 && w->tasks.enqueue) {
+    mss__tasks_run(&w->tasks, w->step_threads, task, context);
+  } else if (w->step_threads > 1) {
     mss__pool_run(w->pool, task, context);
   } else {
     task(context, 0, 1);

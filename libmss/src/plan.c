@@ -96,10 +96,10 @@ static bool mss__plan_slots(mss_world* w, int32_t parts, const int32_t* first) {
   double* force;
   /* made at the first plan of several parts; any that could not be made
    * is tried again at the next */
-  if (!pl->targets) pl->targets = malloc(2 * (size_t)w->s.spring_rows * sizeof(int32_t));
-  if (!pl->slots) pl->slots = malloc(2 * (size_t)w->s.spring_rows * sizeof(int32_t));
-  if (!pl->slot_off) pl->slot_off = malloc(((size_t)w->s.particle_rows + 1) * sizeof(int32_t));
-  if (!pl->boundary) pl->boundary = malloc((size_t)w->s.particle_rows * sizeof(int32_t));
+  if (!pl->targets) pl->targets = mss__malloc(2 * (size_t)w->s.spring_rows * sizeof(int32_t));
+  if (!pl->slots) pl->slots = mss__malloc(2 * (size_t)w->s.spring_rows * sizeof(int32_t));
+  if (!pl->slot_off) pl->slot_off = mss__malloc(((size_t)w->s.particle_rows + 1) * sizeof(int32_t));
+  if (!pl->boundary) pl->boundary = mss__malloc((size_t)w->s.particle_rows * sizeof(int32_t));
   if (!pl->targets || !pl->slots || !pl->slot_off || !pl->boundary) return false;
   /* number the slots in spring order: each part's are consecutive */
   memset(count, 0, (size_t)n * sizeof(int32_t));
@@ -125,7 +125,7 @@ static bool mss__plan_slots(mss_world* w, int32_t parts, const int32_t* first) {
   pl->n_slots = s;
   rows = (size_t)n + (size_t)s;
   if (rows > w->f_rows) {
-    force = realloc(w->f, 2 * rows * sizeof(double));
+    force = mss__realloc(w->f, 2 * rows * sizeof(double));
     if (!force) return false;
     w->f = force;
     w->f_rows = rows;
@@ -402,24 +402,24 @@ int32_t mss__plan_update(mss_world* w, int32_t parts) {
 
 void mss__plan_free(mss_world* w) {
   mss__plan* pl = &w->plan;
-  free(pl->block_j);
-  free(pl->block_iv);
-  free(pl->block_need);
-  free(pl->iv);
-  free(pl->first);
-  free(pl->last);
-  free(pl->scratch);
-  free(pl->targets);
-  free(pl->slots);
-  free(pl->slot_off);
-  free(pl->boundary);
-  free(pl->perm);
-  free(pl->ends);
-  free(pl->k);
-  free(pl->rest);
-  free(pl->seg_j);
-  free(pl->seg_run);
-  free(pl->block_seg);
+  mss__free(pl->block_j);
+  mss__free(pl->block_iv);
+  mss__free(pl->block_need);
+  mss__free(pl->iv);
+  mss__free(pl->first);
+  mss__free(pl->last);
+  mss__free(pl->scratch);
+  mss__free(pl->targets);
+  mss__free(pl->slots);
+  mss__free(pl->slot_off);
+  mss__free(pl->boundary);
+  mss__free(pl->perm);
+  mss__free(pl->ends);
+  mss__free(pl->k);
+  mss__free(pl->rest);
+  mss__free(pl->seg_j);
+  mss__free(pl->seg_run);
+  mss__free(pl->block_seg);
   memset(pl, 0, sizeof *pl);
 }
 
@@ -430,20 +430,20 @@ bool mss__plan_alloc(mss_world* w) {
    * springs (mss__block_cut) */
   const size_t blocks = rows_s / (MSS__BLOCK - MSS__RUN) + MSS_THREADS_MAX + 2;
   memset(pl, 0, sizeof *pl);
-  pl->block_j = malloc((blocks + 1) * sizeof(int32_t));
-  pl->block_iv = malloc((blocks + 1) * sizeof(int32_t));
-  pl->block_need = malloc((blocks + 1) * sizeof(int32_t));
-  pl->iv = malloc(2 * (rows_p + blocks) * sizeof(int32_t));
-  pl->first = malloc((rows_p + 1) * sizeof(int32_t));
-  pl->last = malloc((rows_p + 1) * sizeof(int32_t));
-  pl->scratch = malloc(2 * (rows_p + 1) * sizeof(int32_t));
-  pl->perm = malloc(rows_s * sizeof(int32_t));
-  pl->ends = malloc(2 * rows_s * sizeof(int32_t));
-  pl->k = malloc(rows_s * sizeof(double));
-  pl->rest = malloc(rows_s * sizeof(double));
-  pl->seg_j = malloc((rows_s + blocks + 1) * sizeof(int32_t));
-  pl->seg_run = malloc(rows_s + blocks + 1);
-  pl->block_seg = malloc((blocks + 1) * sizeof(int32_t));
+  pl->block_j = mss__malloc((blocks + 1) * sizeof(int32_t));
+  pl->block_iv = mss__malloc((blocks + 1) * sizeof(int32_t));
+  pl->block_need = mss__malloc((blocks + 1) * sizeof(int32_t));
+  pl->iv = mss__malloc(2 * (rows_p + blocks) * sizeof(int32_t));
+  pl->first = mss__malloc((rows_p + 1) * sizeof(int32_t));
+  pl->last = mss__malloc((rows_p + 1) * sizeof(int32_t));
+  pl->scratch = mss__malloc(2 * (rows_p + 1) * sizeof(int32_t));
+  pl->perm = mss__malloc(rows_s * sizeof(int32_t));
+  pl->ends = mss__malloc(2 * rows_s * sizeof(int32_t));
+  pl->k = mss__malloc(rows_s * sizeof(double));
+  pl->rest = mss__malloc(rows_s * sizeof(double));
+  pl->seg_j = mss__malloc((rows_s + blocks + 1) * sizeof(int32_t));
+  pl->seg_run = mss__malloc(rows_s + blocks + 1);
+  pl->block_seg = mss__malloc((blocks + 1) * sizeof(int32_t));
   return pl->block_j && pl->block_iv && pl->block_need && pl->iv && pl->first && pl->last && pl->scratch && pl->perm && pl->ends &&
          pl->k && pl->rest && pl->seg_j && pl->seg_run && pl->block_seg;
 }

@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: MIT */
-/* A world's worker threads (pool.h): created once, when a step first runs on
+/* A world's worker threads (pool.h), or a run handed to the game's job
+ * system instead. The threads: created once, when a step first runs on
  * more than one thread, and kept until the world is destroyed; each run hands
  * the same task to every thread, part by part, and returns when all parts
  * are done. Workers spin a little before they sleep, so the two or three
@@ -16,8 +17,47 @@
 #endif
 
 #include <stdlib.h>
+#include "alloc.h"
+#include "errors.h"
 #include "fp_modes.h"
 #include "pool.h"
+
+/* A run handed to the game's job system: the parts of the range it gives,
+ * under the floating-point modes of the thread that handed the run out. */
+typedef struct mss__handoff {
+  mss__task task;
+  void* context;
+  int32_t parts;
+  unsigned fp_modes;
+} mss__handoff;
+
+static void mss__handoff_range(int32_t start, int32_t end, void* task_context) {
+  const mss__handoff* h = task_context;
+  const unsigned theirs = mss__fp_modes_get();
+  int32_t part;
+  if (start < 0) start = 0;
+  if (end > h->parts) end = h->parts;
+  mss__fp_modes_restore(h->fp_modes);
+  for (part = start; part < end; part++) h->task(h->context, part, h->parts);
+  mss__fp_modes_restore(theirs);
+}
+
+mss_result mss__tasks_check(mss_enqueue_task_fn enqueue, mss_finish_task_fn finish, const char* who) {
+  if (!enqueue == !finish) return MSS_OK;
+  return mss__refuse(NULL, MSS_ERR_NULL, "%s%s is NULL and %s is not: a job system needs both", who,
+                     enqueue ? "finish_task" : "enqueue_task", enqueue ? "enqueue_task" : "finish_task");
+}
+
+void mss__tasks_run(const mss__tasks* t, int32_t parts, mss__task task, void* context) {
+  mss__handoff h;
+  void* handle;
+  h.task = task;
+  h.context = context;
+  h.parts = parts;
+  h.fp_modes = mss__fp_modes_get();
+  handle = t->enqueue(mss__handoff_range, parts, &h, t->context);
+  if (handle) t->finish(handle, t->context);
+}
 
 #if MSS__HAVE_THREADS
 
@@ -53,7 +93,7 @@ static void* mss__worker_main(void* arg) {
   mss__worker self = *(mss__worker*)arg;
   mss__pool* p = self.pool;
   unsigned long seen = 0;
-  free(arg);
+  mss__free(arg);
   for (;;) {
     unsigned long g;
     int spins = 0;
@@ -94,35 +134,35 @@ mss__pool* mss__pool_create(int32_t threads) {
   mss__pool* p;
   int32_t i;
   if (threads < 2) return NULL;
-  p = calloc(1, sizeof *p);
+  p = mss__calloc(1, sizeof *p);
   if (!p) return NULL;
   p->threads = threads;
   p->owner = getpid();
-  p->workers = calloc((size_t)threads - 1, sizeof *p->workers);
+  p->workers = mss__calloc((size_t)threads - 1, sizeof *p->workers);
   if (!p->workers || pthread_mutex_init(&p->mutex, NULL) != 0) {
-    free(p->workers);
-    free(p);
+    mss__free(p->workers);
+    mss__free(p);
     return NULL;
   }
   if (pthread_cond_init(&p->wake, NULL) != 0) {
     pthread_mutex_destroy(&p->mutex);
-    free(p->workers);
-    free(p);
+    mss__free(p->workers);
+    mss__free(p);
     return NULL;
   }
   for (i = 0; i < threads - 1; i++) {
-    mss__worker* arg = malloc(sizeof *arg);
+    mss__worker* arg = mss__malloc(sizeof *arg);
     if (arg) {
       arg->pool = p;
       arg->part = i + 1;
     }
     if (!arg || pthread_create(&p->workers[i], NULL, mss__worker_main, arg) != 0) {
-      free(arg);
+      mss__free(arg);
       mss__stop(p, i);
       pthread_cond_destroy(&p->wake);
       pthread_mutex_destroy(&p->mutex);
-      free(p->workers);
-      free(p);
+      mss__free(p->workers);
+      mss__free(p);
       return NULL;
     }
   }
@@ -137,8 +177,8 @@ void mss__pool_destroy(mss__pool* p) {
     pthread_mutex_destroy(&p->mutex);
   }
   /* in a forked child the workers do not exist: only the memory is freed */
-  free(p->workers);
-  free(p);
+  mss__free(p->workers);
+  mss__free(p);
 }
 
 int32_t mss__pool_threads(const mss__pool* p) { return p ? p->threads : 1; }

@@ -61,6 +61,7 @@ typedef struct mss__rollout_job {
   int32_t records;
   mss__rollout_count* done; /* one per part */
   int32_t parts;
+  bool handed_out;  /* the game's job system runs the parts: part 0 may run first, alone */
   double last_monitor; /* s, on the calling thread's clock */
   int32_t next;     /* atomic: the next world to take */
   int32_t running;  /* atomic: parts still stepping */
@@ -191,7 +192,7 @@ static void mss__rollout_part(void* context, int32_t part, int32_t parts) {
   for (b = part; b < job->count; b += parts) mss__rollout_world(job, b, part);
 #endif
   MSS__ADD(&job->running, -1);
-  if (part == 0) {
+  if (part == 0 && !job->handed_out) {
     /* the calling thread keeps asking the monitor until the others end */
     while (MSS__LOAD(&job->running) > 0) {
 #if MSS__HAVE_CLOCK
@@ -224,6 +225,7 @@ static mss_result mss__rollout_check(mss_world* const* worlds, int32_t count, co
   int32_t b, a;
   if (!worlds || !d) return mss__refuse(NULL, MSS_ERR_NULL, "mss_rollout: %s is NULL", !worlds ? "worlds" : "def");
   if (!d->status) return mss__refuse(NULL, MSS_ERR_NULL, "mss_rollout: the status array is NULL");
+  if (mss__tasks_check(d->enqueue_task, d->finish_task, "mss_rollout: ") != MSS_OK) return MSS_ERR_NULL;
   if (count < 1) return mss__refuse(NULL, MSS_ERR_BAD_VALUE, "rollout count %ld: it needs at least one world", (long)count);
   if (d->frames < 0) return mss__refuse(NULL, MSS_ERR_BAD_VALUE, "rollout frames %ld: must be >= 0", (long)d->frames);
   if (d->every < 1) return mss__refuse(NULL, MSS_ERR_BAD_VALUE, "rollout every %ld: must be >= 1", (long)d->every);
@@ -260,7 +262,7 @@ static mss_result mss__rollout_check(mss_world* const* worlds, int32_t count, co
     }
   }
   /* the same world twice would be stepped by two threads at once */
-  sorted = malloc((size_t)count * sizeof *sorted);
+  sorted = mss__malloc((size_t)count * sizeof *sorted);
   if (!sorted) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, "mss_rollout: the check of %ld worlds", (long)count);
   memcpy(sorted, worlds, (size_t)count * sizeof *sorted);
   qsort(sorted, (size_t)count, sizeof *sorted, mss__pointer_order);
@@ -275,12 +277,12 @@ static mss_result mss__rollout_check(mss_world* const* worlds, int32_t count, co
           second = k;
         }
       }
-      free(sorted);
+      mss__free(sorted);
       return mss__refuse(NULL, MSS_ERR_BAD_VALUE, "rollout worlds %ld and %ld are the same world", (long)first,
                          (long)second);
     }
   }
-  free(sorted);
+  mss__free(sorted);
   return MSS_OK;
 }
 
@@ -293,7 +295,7 @@ mss_result mss_rollout(mss_world* const* worlds, int32_t count, const mss_rollou
   if (r != MSS_OK) return r;
   parts = def->threads == 0 ? mss__cores() : def->threads;
   if (parts > count) parts = count;
-  if (parts > 1) {
+  if (parts > 1 && !def->enqueue_task) {
     pool = mss__pool_create(parts);
     if (!mss__pool_usable(pool)) { /* no threads: all on this one, the same bits */
       mss__pool_destroy(pool);
@@ -307,10 +309,11 @@ mss_result mss_rollout(mss_world* const* worlds, int32_t count, const mss_rollou
   job.def = def;
   job.records = mss_rollout_records(def->frames, def->every);
   job.parts = parts;
+  job.handed_out = parts > 1 && def->enqueue_task;
   job.running = parts;
   job.last_monitor = mss__seconds();
   /* one cache line each, aligned to one */
-  counts = calloc((size_t)parts + 1, sizeof *job.done);
+  counts = mss__calloc((size_t)parts + 1, sizeof *job.done);
   if (!counts) {
     mss__pool_destroy(pool);
     return mss__refuse(NULL, MSS_ERR_NO_MEMORY, "mss_rollout: the counts of %ld threads", (long)parts);
@@ -318,14 +321,20 @@ mss_result mss_rollout(mss_world* const* worlds, int32_t count, const mss_rollou
   job.done = (mss__rollout_count*)((uintptr_t)((char*)counts + 63) & ~(uintptr_t)63);
   job.done[0].last_clock = job.last_monitor;
   job.done[0].stride = job.done[0].countdown = 1;
-  if (pool) {
+  if (job.handed_out) {
+    mss__tasks t;
+    t.enqueue = def->enqueue_task;
+    t.finish = def->finish_task;
+    t.context = def->user_task_context;
+    mss__tasks_run(&t, parts, mss__rollout_part, &job);
+  } else if (pool) {
     mss__pool_run(pool, mss__rollout_part, &job);
   } else {
     mss__rollout_part(&job, 0, 1);
   }
   mss__rollout_monitor(&job, true);
   mss__pool_destroy(pool);
-  free(counts);
+  mss__free(counts);
   for (b = 0; b < count; b++) {
     if (def->status[b] != MSS_OK) {
       return mss__refuse(NULL, def->status[b], "rollout world %ld of %ld: %s", (long)b, (long)count,

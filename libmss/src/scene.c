@@ -35,7 +35,7 @@ mss_result mss__scene_alloc(mss_scene* s, int32_t particle_rows, int32_t spring_
   memset(s, 0, sizeof *s);
   s->def = mss_default_world_def();
   if (bytes == 0) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
-  s->block = calloc(1, bytes);
+  s->block = mss__calloc(1, bytes);
   if (!s->block) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   s->particle_rows = particle_rows;
   s->spring_rows = spring_rows;
@@ -61,7 +61,7 @@ mss_result mss__scene_alloc(mss_scene* s, int32_t particle_rows, int32_t spring_
 }
 
 void mss__scene_free(mss_scene* s) {
-  free(s->block);
+  mss__free(s->block);
   memset(s, 0, sizeof *s);
 }
 

@@ -184,7 +184,7 @@ typedef struct mss__parsed {
 
 static void mss__parsed_free(mss__parsed* s) {
   mss__scene_free(&s->scene);
-  free(s->spring_line);
+  mss__free(s->spring_line);
   s->spring_line = NULL;
 }
 
@@ -434,7 +434,7 @@ static mss_result mss__spring_line(mss__in* in, mss__parsed* s, int32_t j) {
   if (j >= sc->spring_rows && mss__scene_reserve(sc, sc->particle_rows, j + 1, sc->obstacle_rows) != MSS_OK) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   if (j >= s->spring_lines) {
     const int32_t rows = sc->spring_rows;
-    long* grown = realloc(s->spring_line, (size_t)rows * sizeof(long));
+    long* grown = mss__realloc(s->spring_line, (size_t)rows * sizeof(long));
     if (!grown) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
     s->spring_line = grown;
     s->spring_lines = rows;
@@ -468,7 +468,7 @@ static mss_result mss__check_duplicates(mss__in* in, const mss__parsed* s) {
   mss__pair_ref* refs;
   int32_t g, first = -1, second = -1;
   if (b->n_springs < 2) return MSS_OK;
-  refs = malloc((size_t)b->n_springs * sizeof *refs);
+  refs = mss__malloc((size_t)b->n_springs * sizeof *refs);
   if (!refs) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   for (g = 0; g < b->n_springs; ++g) {
     const int32_t a = b->ends[2 * g], c = b->ends[2 * g + 1];
@@ -487,7 +487,7 @@ static mss_result mss__check_duplicates(mss__in* in, const mss__parsed* s) {
       first = refs[g - 1].j;
     }
   }
-  free(refs);
+  mss__free(refs);
   if (second < 0) return MSS_OK;
   in->line = s->spring_line[second];
   return mss__fail(in, MSS_ERR_DUPLICATE,

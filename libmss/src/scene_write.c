@@ -464,7 +464,7 @@ static mss_result mss__save_file(const mss_world* w, const char* path, char* err
   } else {
     mode = mss__new_file_mode();
   }
-  tmp = malloc(plen + sizeof MSS__TMP_SUFFIX);
+  tmp = mss__malloc(plen + sizeof MSS__TMP_SUFFIX);
   if (!tmp) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   memcpy(tmp, path, plen);
   memcpy(tmp + plen, MSS__TMP_SUFFIX, sizeof MSS__TMP_SUFFIX);
@@ -472,7 +472,7 @@ static mss_result mss__save_file(const mss_world* w, const char* path, char* err
   if (fd < 0) {
     mss__set_err(err, err_size, "cannot save %s: cannot create a temporary file beside it: %s; %s was not touched",
                  path, strerror(errno), path);
-    free(tmp);
+    mss__free(tmp);
     return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
   }
   /* held until the file is closed: a sweep never takes a live save's file */
@@ -483,7 +483,7 @@ static mss_result mss__save_file(const mss_world* w, const char* path, char* err
     close(fd);
     unlink(tmp);
     mss__set_err(err, err_size, "cannot save %s: %s; %s was not touched", path, strerror(e), path);
-    free(tmp);
+    mss__free(tmp);
     return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
   }
   mss__out_init(&o);
@@ -510,7 +510,7 @@ static mss_result mss__save_file(const mss_world* w, const char* path, char* err
     unlink(tmp);
     mss__set_err(err, err_size, "cannot save %s: writing the temporary file %s failed: %s; %s was not touched",
                  path, tmp, strerror(o.error), path);
-    free(tmp);
+    mss__free(tmp);
     return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
   }
   if (rename(tmp, path) != 0) {
@@ -518,10 +518,10 @@ static mss_result mss__save_file(const mss_world* w, const char* path, char* err
     unlink(tmp);
     mss__set_err(err, err_size, "cannot save %s: renaming %s to it failed: %s; %s was not touched", path, tmp,
                  strerror(e), path);
-    free(tmp);
+    mss__free(tmp);
     return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
   }
-  free(tmp);
+  mss__free(tmp);
   /* the rename itself must reach the disk too */
   if (have_dir) {
     dir = open(dirname, O_RDONLY);
@@ -546,7 +546,7 @@ static mss_result mss__save_file(const mss_world* w, const char* path, char* err
   r = mss__save_checks(w, path, err, err_size);
   if (r != MSS_OK) return r;
   plen = strlen(path);
-  tmp = malloc(plen + 5);
+  tmp = mss__malloc(plen + 5);
   if (!tmp) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   memcpy(tmp, path, plen);
   memcpy(tmp + plen, ".tmp", 5);
@@ -555,7 +555,7 @@ static mss_result mss__save_file(const mss_world* w, const char* path, char* err
   if (!f) {
     mss__set_err(err, err_size, "cannot save %s: cannot create the temporary file %s: %s; %s was not touched",
                  path, tmp, strerror(errno), path);
-    free(tmp);
+    mss__free(tmp);
     return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
   }
   mss__out_init(&o);
@@ -572,7 +572,7 @@ static mss_result mss__save_file(const mss_world* w, const char* path, char* err
     mss__set_err(err, err_size, "cannot save %s: writing the temporary file %s failed: %s; %s was not touched",
                  path, tmp, errno ? strerror(errno) : "write error", path);
     remove(tmp);
-    free(tmp);
+    mss__free(tmp);
     return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
   }
   errno = 0;
@@ -580,10 +580,10 @@ static mss_result mss__save_file(const mss_world* w, const char* path, char* err
     mss__set_err(err, err_size, "cannot save %s: renaming %s to it failed: %s; %s was not touched", path, tmp,
                  strerror(errno), path);
     remove(tmp);
-    free(tmp);
+    mss__free(tmp);
     return mss__refuse(NULL, MSS_ERR_FILE_IO, NULL);
   }
-  free(tmp);
+  mss__free(tmp);
   return MSS_OK;
 }
 

@@ -161,7 +161,7 @@ static void mss__row_sums(const mss_world* w, double* sk, double* sc) {
  * world passes its force scratch, a reader gets its own (so readers on
  * several threads never share it). */
 static double* mss__rows_memory(const mss_world* w) {
-  return malloc(2 * (size_t)(w->s.n_particles > 0 ? w->s.n_particles : 1) * sizeof(double));
+  return mss__malloc(2 * (size_t)(w->s.n_particles > 0 ? w->s.n_particles : 1) * sizeof(double));
 }
 
 static double mss__omega_max(const mss_world* w, double* rows) {
@@ -204,7 +204,7 @@ double mss_world_omega_max(const mss_world* w) {
   rows = mss__rows_memory(w);
   if (!rows) return INFINITY; /* no bound known */
   r = mss__omega_max(w, rows);
-  free(rows);
+  mss__free(rows);
   return r;
 }
 
@@ -216,6 +216,6 @@ double mss_world_max_stable_dt(const mss_world* w) {
   rows = mss__rows_memory(w);
   if (!rows) return 0.0; /* no step is known to be stable */
   r = mss__max_stable_dt(w, rows);
-  free(rows);
+  mss__free(rows);
   return r;
 }

@@ -26,12 +26,18 @@ mss_result mss__check_walls(const mss_walls* walls) {
  * (and a scene file can give it back). */
 static mss_world_def mss__normalized(const mss_world_def* d) {
   mss_world_def out = *d;
+  /* the embedding fields live in the world, never in its scene (its
+   * history, its initial scene, its files) */
+  out.enqueue_task = NULL;
+  out.finish_task = NULL;
+  out.user_task_context = NULL;
+  out.user_data = NULL;
   if (!out.has_walls && mss__check_walls(&out.walls) != MSS_OK) out.walls = mss_default_world_def().walls;
   return out;
 }
 
 static void* mss__alloc(size_t count, size_t size, bool* failed) {
-  void* p = calloc(count ? count : 1, size);
+  void* p = mss__calloc(count ? count : 1, size);
   if (!p) *failed = true;
   return p;
 }
@@ -45,7 +51,9 @@ mss_result mss_world_create(const mss_world_def* def, mss_world** out) {
   if (!def || !out) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
   r = mss_def_check(def, NULL, 0);
   if (r != MSS_OK) return r;
-  w = calloc(1, sizeof *w);
+  r = mss__tasks_check(def->enqueue_task, def->finish_task, "");
+  if (r != MSS_OK) return r;
+  w = mss__calloc(1, sizeof *w);
   if (!w) return mss__refuse(NULL, MSS_ERR_NO_MEMORY, NULL);
   mss__history_init(w);
   rows_p = def->particle_capacity + 1;
@@ -57,6 +65,10 @@ mss_result mss_world_create(const mss_world_def* def, mss_world** out) {
   }
   w->s.def = mss__normalized(def);
   w->created = w->s.def;
+  w->tasks.enqueue = def->enqueue_task;
+  w->tasks.finish = def->finish_task;
+  w->tasks.context = def->enqueue_task ? def->user_task_context : NULL;
+  w->user_data = def->user_data;
   w->inv_mass = mss__alloc((size_t)rows_p, sizeof(double), &failed);
   w->f = mss__alloc(p2, sizeof(double), &failed);
   w->x0 = mss__alloc(p2, sizeof(double), &failed);
@@ -85,28 +97,28 @@ mss_result mss_world_create(const mss_world_def* def, mss_world** out) {
 void mss_world_destroy(mss_world* w) {
   if (!w) return;
   mss__scene_free(&w->s);
-  free(w->inv_mass);
-  free(w->f);
-  free(w->x0);
-  free(w->v0);
-  free(w->wall_xs);
-  free(w->wall_vs);
-  free(w->scratch);
-  free(w->bx);
-  free(w->bv);
+  mss__free(w->inv_mass);
+  mss__free(w->f);
+  mss__free(w->x0);
+  mss__free(w->v0);
+  mss__free(w->wall_xs);
+  mss__free(w->wall_vs);
+  mss__free(w->scratch);
+  mss__free(w->bx);
+  mss__free(w->bv);
   mss__plan_free(w);
   mss__threads_free(w);
   mss__pairs_free(&w->pairs);
   mss__scene_free(&w->initial);
   mss__history_free(w);
   mss__contacts_free(w);
-  free(w);
+  mss__free(w);
 }
 
 mss_result mss__ensure_scratch(mss_world* w, mss_integrator integrator) {
   if ((integrator == MSS_IMPLICIT || integrator == MSS_RK4 || integrator == MSS_VERLET) && !w->scratch) {
     /* eight state-sized vectors and four per-spring arrays */
-    w->scratch = calloc(MSS__SCRATCH_VECTORS * 2 * (size_t)w->s.particle_rows +
+    w->scratch = mss__calloc(MSS__SCRATCH_VECTORS * 2 * (size_t)w->s.particle_rows +
                             MSS__SCRATCH_SPRING_ARRAYS * (size_t)w->s.spring_rows,
                         sizeof(double));
     if (!w->scratch) return mss__refuse(w, MSS_ERR_NO_MEMORY, NULL);
@@ -140,6 +152,18 @@ void mss__world_set_scene(mss_world* w, const mss_scene* scene) {
 mss_result mss_world_get_def(const mss_world* w, mss_world_def* out) {
   if (!w || !out) return mss__refuse(NULL, MSS_ERR_NULL, NULL);
   *out = w->s.def;
+  out->enqueue_task = w->tasks.enqueue;
+  out->finish_task = w->tasks.finish;
+  out->user_task_context = w->tasks.context;
+  out->user_data = w->user_data;
+  return MSS_OK;
+}
+
+void* mss_world_user_data(const mss_world* w) { return w ? w->user_data : NULL; }
+
+mss_result mss_world_set_user_data(mss_world* w, void* user_data) {
+  if (!w) return mss__refuse(NULL, MSS_ERR_NULL, "mss_world_set_user_data: the world is NULL");
+  w->user_data = user_data;
   return MSS_OK;
 }
 

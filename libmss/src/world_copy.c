@@ -38,6 +38,8 @@ static void mss__copy_state(mss_world* w, const mss_world* src) {
   w->history.max_levels = src->history.max_levels;
   w->history.max_bytes = src->history.max_bytes;
   w->history.recording = src->history.recording;
+  /* the same job system; the user data is the maker's to set */
+  w->tasks = src->tasks;
 }
 
 mss_result mss_world_copy(const mss_world* src, mss_world** out) {
@@ -88,6 +90,7 @@ mss_result mss_world_copy_scene(const mss_world* src, mss_world** out) {
   mss__world_scene_changed(w);
   w->guard_on = src->guard_on;
   w->guard_factor = src->guard_factor;
+  w->tasks = src->tasks;
   *out = w;
   return MSS_OK;
 }

@@ -9,6 +9,7 @@
 #include <stdint.h>
 #include "errors.h"
 #include "fp_modes.h"
+#include "alloc.h"
 #include "history.h"
 #include "limits.h"
 #include "mss/mss.h"
@@ -39,7 +40,9 @@ struct mss_world {
   /* the implicit solves of the last step (implicit.c) */
   mss_solver_info solver;
 
-  /* threads (parallel.c): the pool, made at the first step that uses it */
+  /* threads (parallel.c): the game's job system (mss_world_def.enqueue_task;
+   * enqueue NULL: none), or the pool, made at the first step that uses it */
+  mss__tasks tasks;
   mss__pool* pool;
   int32_t step_threads;  /* parts of the current step's passes: 1, or the pool's */
   bool one_thread;       /* a rollout steps it on one of its threads (rollout.c): no pool of its own */
@@ -105,6 +108,9 @@ struct mss_world {
   unsigned fp_caller;
   unsigned fp_step;
   int32_t fp_depth;
+
+  /* mss_world_user_data: the game's, never read here */
+  void* user_data;
 
   /* the message of the last call on this world that failed (errors.c) */
   char last_error[MSS_ERROR_MESSAGE_MAX];

@@ -42,6 +42,29 @@ extern "C" {
 
 typedef struct mss_world mss_world;
 
+/* ---- The allocator ------------------------------------------------------- */
+
+/* A game's allocator: alloc returns `size` bytes aligned as malloc's (for
+ * any type), or NULL when it has none (the call that wanted them returns
+ * MSS_ERR_NO_MEMORY and changes nothing); free gets back a block of alloc,
+ * with the size alloc was asked for. `user` is mss_set_allocator's. */
+typedef void* (*mss_alloc_fn)(size_t size, void* user);
+typedef void (*mss_free_fn)(void* block, size_t size, void* user);
+
+/* Every allocation of the library from now on goes to alloc and free (both
+ * NULL: the C library's malloc and free, the default). Each block keeps the
+ * functions that made it: it is freed by them even after a later call
+ * changes the allocator, so this may be called while worlds exist (their
+ * older blocks go back to the old allocator, which must then stay usable
+ * until those worlds are destroyed). Not covered: the C library's own
+ * memory (a FILE of mss_world_save and mss_world_load, thread stacks).
+ * Process-wide, not thread safe: call it when no other thread is inside the
+ * library (at start-up, before the first world). The C library's calloc
+ * leaves a large world's unused rows uncommitted; a hook's memory is
+ * zeroed by the library, so a world commits its whole capacity at creation.
+ * Errors: NULL (one of alloc and free NULL, the other not; nothing changes). */
+MSS_API mss_result mss_set_allocator(mss_alloc_fn alloc, mss_free_fn free, void* user);
+
 /* ---- Definitions with defaults ------------------------------------------ */
 
 /* The defaults: for the world, the rows of MSS_SETTINGS_TABLE (types.h);
@@ -109,7 +132,9 @@ MSS_API mss_result mss_def_check(const mss_world_def* def, char* err, size_t err
  * or too large, restitution outside [0, 1], negative damping or epsilon,
  * stiffness <= 0; with walls, a drag stiffness whose energy k D^2 in the
  * box overflows, D its diagonal), NOT_FINITE, BAD_WALLS, BAD_INTEGRATOR,
- * NO_MEMORY.
+ * NULL (enqueue_task without finish_task or the other way round), NO_MEMORY.
+ * The embedding fields of *def (the job system and the user data, types.h)
+ * are the world's from here on.
  * All memory the world will ever use is allocated here (scratch for the
  * implicit and RK4 integrators when they are first selected, and the edit
  * history's snapshots, within its bound: see "Edit history" below). */
@@ -129,8 +154,20 @@ MSS_API void mss_world_destroy(mss_world* w);
  * another thread changes w). */
 MSS_API const char* mss_world_last_error(const mss_world* w);
 
-/* The world's current settings (capacities and every parameter) into *out. */
+/* The world's current settings (capacities and every parameter) into *out,
+ * with the embedding fields it was created with (its user data as set last). */
 MSS_API mss_result mss_world_get_def(const mss_world* w, mss_world_def* out);
+
+/* The game's pointer of the world (mss_world_def.user_data, then
+ * mss_world_set_user_data), never read by the library; NULL for a NULL
+ * world. Not part of the world's state: not saved, not hashed, not undone;
+ * a copy (mss_world_copy, mss_world_copy_scene) and a loaded world
+ * (mss_world_load) start with NULL; mss_world_load_into keeps it. Thread
+ * safety: a read. */
+MSS_API void* mss_world_user_data(const mss_world* w);
+/* Sets it. Errors: NULL (w). Thread safety: an edit (not while another
+ * thread uses w). */
+MSS_API mss_result mss_world_set_user_data(mss_world* w, void* user_data);
 
 MSS_API int32_t mss_world_particle_count(const mss_world* w);
 MSS_API int32_t mss_world_spring_count(const mss_world* w);
@@ -147,7 +184,9 @@ MSS_API int32_t mss_world_spring_capacity(const mss_world* w);
  * overflow; with walls, a spring's k (D + l)^2 would, D the box's diagonal,
  * the drag stiffness's k D^2 too), BAD_WALLS (with walls, a particle's
  * radius would not fit the box: 2 (r + eps) >= its width or height),
- * NO_MEMORY (the scratch of a new integrator). Thread safety: an edit. */
+ * NO_MEMORY (the scratch of a new integrator). The embedding fields of *def
+ * are ignored: the job system is fixed at creation, the user data has
+ * mss_world_set_user_data. Thread safety: an edit. */
 MSS_API mss_result mss_world_set_def(mss_world* w, const mss_world_def* def);
 
 /* Setting `id` (MSS_SETTING_ID_<name>) from its row's `count` doubles, as
@@ -882,7 +921,8 @@ MSS_API mss_result mss_world_contact_log(const mss_world* w, int32_t* out_n, int
 #define MSS_RECORD_ENERGY 4u     /* mss_world_energy: kinetic, gravity, spring, total, J */
 #define MSS_RECORD_SUBSTEPS 8u   /* the sub-steps the recorded frame used (0 for the start) */
 
-/* Called by mss_rollout on the calling thread, about every
+/* Called by mss_rollout on the calling thread (with a job system, see
+ * mss_rollout), about every
  * MSS_ROLLOUT_MONITOR_MS milliseconds while it runs, with the frames stepped
  * so far over all worlds and their total (count * frames); returning true
  * stops the rollout: every world stops at its next frame boundary. The
@@ -916,6 +956,12 @@ typedef struct mss_rollout_def {
   int32_t* frames_done; /* count frames stepped by each world (may be NULL) */
   mss_rollout_monitor_fn monitor; /* may be NULL */
   void* monitor_user;
+  /* NULL, or the game's job system (types.h: mss_world_def's fields of the
+   * same names, both or neither): it runs the rollout's `threads` parts
+   * (0: one per core) instead of the library's own threads; the same bits */
+  mss_enqueue_task_fn enqueue_task;
+  mss_finish_task_fn finish_task;
+  void* user_task_context;
 } mss_rollout_def;
 MSS_API mss_rollout_def mss_default_rollout_def(void);
 
@@ -937,11 +983,14 @@ MSS_API int32_t mss_rollout_records(int32_t frames, int32_t every);
  * frame (status INTERRUPTED). The worlds are changed (stepped); each world
  * must be a different one, and no other thread may touch one while the
  * rollout runs. A world's interrupt callback (mss_world_set_interrupt) is
- * called on the thread stepping it.
+ * called on the thread stepping it. With a job system (enqueue_task), the
+ * monitor is called by the thread running part 0 while it steps worlds,
+ * and once on the calling thread at the end.
  * Returns MSS_OK when every world stepped all its frames, else the status of
  * the first world (by index) that did not, with a message naming it
  * (mss_last_error). Errors before anything is stepped, with nothing written:
- * NULL (worlds, def, status, a world, a record array asked for),
+ * NULL (worlds, def, status, a world, a record array asked for,
+ * enqueue_task without finish_task or the other way round),
  * BAD_VALUE (count < 1, frames < 0, every < 1, threads, stride below a
  * world's particle count, the same world twice), BAD_STEP (dt, or a world's
  * dts, not finite or <= 0), NO_MEMORY. Threads: the worlds are written; see above. */

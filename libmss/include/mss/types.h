@@ -176,14 +176,59 @@ typedef enum mss_setting_kind {
 /* Two doubles: a vector, m or m/s^2. */
 typedef double mss_vec2[2];
 
+/* ---- Embedding: a game's job system (docs/c.md, "Embedding in a game engine")
+ *
+ * A run of the library's parallel work is cut into `parts` parts, numbered
+ * from 0; each part writes only its own memory, so the parts may run in any
+ * order, on any threads, one after the other or at once, and give the same
+ * bits. The game's job system gets a run as one mss_task_fn to call over
+ * [0, parts) (as a parallel-for, in as many ranges as it likes):
+ *
+ * mss_task_fn:         runs parts [start, end) of the run, 0 <= start <=
+ *                      end <= parts; it sets the step's floating-point
+ *                      modes on its thread and puts the thread's own back
+ *                      before it returns. Never NULL.
+ * mss_enqueue_task_fn: the game's: see that task(start, end, task_context)
+ *                      is called for ranges that cover [0, parts) exactly
+ *                      once, and return a handle for finish_task; or run them
+ *                      all before returning and return NULL (then finish_task
+ *                      is not called). user_context is the world def's (or
+ *                      rollout def's) user_task_context.
+ * mss_finish_task_fn:  the game's: return when every range of the run whose
+ *                      handle this is has returned (and what they wrote is
+ *                      visible to the caller, as any job system's wait
+ *                      gives); it may run ranges itself meanwhile.
+ * The library enqueues one run at a time per world (or rollout) and finishes
+ * it before the next; it calls both on the thread that called the step. */
+typedef void (*mss_task_fn)(int32_t start, int32_t end, void* task_context);
+typedef void* (*mss_enqueue_task_fn)(mss_task_fn task, int32_t parts, void* task_context, void* user_context);
+typedef void (*mss_finish_task_fn)(void* user_task, void* user_context);
+
 /* Everything a world is created from: one field per row of
- * MSS_SETTINGS_TABLE, with the type of its kind. Get one from
- * mss_default_world_def() and change the fields you need; zero is a real
- * value for every coefficient. */
+ * MSS_SETTINGS_TABLE, with the type of its kind, then the embedding fields,
+ * which are not settings (no row, no scene-file line, no hash, no Python
+ * keyword). Get one from mss_default_world_def() and change the fields you
+ * need; zero is a real value for every coefficient. */
 typedef struct mss_world_def {
 #define MSS_SETTING_FIELD_(name, kind, ctype, def, lo, hi, flags, unit, names, doc) ctype name;
   MSS_SETTINGS_TABLE(MSS_SETTING_FIELD_)
 #undef MSS_SETTING_FIELD_
+  /* The embedding fields, read by mss_world_create only (mss_world_set_def
+   * ignores them; mss_world_get_def gives the world's); default NULL.
+   * enqueue_task, finish_task: the game's job system runs the world's
+   * parallel work, cut into `threads` parts (0: one per core), instead of the
+   * library's own threads; both or neither (MSS_ERR_NULL). NULL: the
+   * library's own threads, as the setting threads says. The same bits
+   * either way. user_task_context: passed to both. A copy of the world
+   * (mss_world_copy, mss_world_copy_scene) uses the same three; a loaded
+   * world (mss_world_load) has none; mss_world_load_into keeps the world's.
+   * user_data: the game's own pointer, never read by the library
+   * (mss_world_user_data); a copy and a loaded world start with NULL,
+   * mss_world_load_into keeps it. */
+  mss_enqueue_task_fn enqueue_task;
+  mss_finish_task_fn finish_task;
+  void* user_task_context;
+  void* user_data;
 } mss_world_def;
 
 /* What the table says about one setting, for code that handles every
