@@ -50,9 +50,9 @@ case "$cmd" in
     echo "== C tests under AddressSanitizer and UndefinedBehaviorSanitizer"
     build_c build-asan -DMSS_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug -DMSS_BUILD_BENCH=OFF
     (cd build-asan && ctest --output-on-failure)
-    echo "== C: the functions taking a const world, on four threads at once, and the rollouts' threads, under ThreadSanitizer"
+    echo "== C: the functions taking a const world, on four threads at once, the rollouts' threads and a game's job system's, under ThreadSanitizer"
     build_c build-tsan -DMSS_SANITIZE=thread -DCMAKE_BUILD_TYPE=Debug -DMSS_BUILD_BENCH=OFF
-    (cd build-tsan && ctest --output-on-failure -R "c_threads|c_rollout")
+    (cd build-tsan && ctest --output-on-failure -R "c_threads|c_rollout|c_embedding")
     echo "== C on arm64 under qemu-user, and the same bits from x86-64 GCC, x86-64 clang and arm64"
     tests/cross/run.sh build
     echo "== install: the example against the installed package (CMake and pkg-config)"

@@ -61,6 +61,13 @@ static mss_result mss__step_run(mss_world* w, double dt, int32_t substeps, doubl
     r = mss__check_state(w, true, &moving_nail);
     if (r != MSS_OK) return r;
   }
+  /* the contacts' memory before anything changes: a step refused for it
+   * leaves the world as it was (not its initial scene recorded) */
+  contacts = mss__contacts_active(w);
+  if (contacts) {
+    r = mss__contacts_prepare(w);
+    if (r != MSS_OK) return r;
+  }
   was_initial = w->has_initial;
   if (!w->has_initial) {
     r = mss_world_mark_initial(w);
@@ -71,13 +78,7 @@ static mss_result mss__step_run(mss_world* w, double dt, int32_t substeps, doubl
 
   memset(&w->solver, 0, sizeof w->solver);
   w->solver.converged = true;
-  contacts = mss__contacts_active(w);
-  if (contacts) {
-    r = mss__contacts_prepare(w);
-    if (r != MSS_OK) return r;
-  } else {
-    memset(&w->contacts, 0, sizeof w->contacts);
-  }
+  if (!contacts) memset(&w->contacts, 0, sizeof w->contacts);
   /* the exact wall contact and the contacts' sweep need each sub-step's start */
   exact = contacts || (w->s.def.has_walls && w->s.def.wall_contact == MSS_WALL_EXACT);
 #define MSS__SUBSTEPS(call)                                                    \

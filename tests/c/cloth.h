@@ -16,11 +16,13 @@
 
 #define MSS_TEST_CLOTH 64
 
-static mss_world* mss_test_cloth(mss_integrator integrator, int32_t threads, mss_wall_contact contact) {
+/* The cloth from the settings of d (its embedding fields: a job system, the
+ * user data), the fields below replaced. Not thread safe (static arrays). */
+static mss_world* mss_test_cloth_from(mss_world_def d, mss_integrator integrator, int32_t threads,
+                                      mss_wall_contact contact) {
   enum { N = MSS_TEST_CLOTH };
   static double xy[2 * N * N];
   static int32_t ends[2 * 2 * N * (N - 1)];
-  mss_world_def d = mss_default_world_def();
   mss_world* w = NULL;
   int32_t i, j, s = 0;
   d.particle_capacity = N * N;
@@ -57,6 +59,10 @@ static mss_world* mss_test_cloth(mss_integrator integrator, int32_t threads, mss
     return NULL;
   }
   return w;
+}
+
+static mss_world* mss_test_cloth(mss_integrator integrator, int32_t threads, mss_wall_contact contact) {
+  return mss_test_cloth_from(mss_default_world_def(), integrator, threads, contact);
 }
 
 #endif
