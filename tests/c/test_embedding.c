@@ -124,11 +124,15 @@ static const char* toy_name(toy_kind k) {
 #define CLOTH_PARTS 4
 #define CLOTH_FRAMES 12
 
+/* the hash of w after `frames` frames; w destroyed */
 static uint64_t cloth_hash_after(mss_world* w, int32_t frames) {
   int32_t f;
+  uint64_t h;
   if (!w) fail_msg("the cloth could not be made");
   for (f = 0; f < frames; f++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 3));
-  return mss_world_hash(w);
+  h = mss_world_hash(w);
+  mss_world_destroy(w);
+  return h;
 }
 
 /* For every integrator and each wall rule the cloth (8064 springs, over
@@ -142,16 +146,14 @@ static void job_systems_give_the_bits_of_one_thread(void** state) {
     for (contact = 0; contact < MSS_WALL_CONTACT_COUNT_; contact++) {
       const uint64_t one = cloth_hash_after(mss_test_cloth((mss_integrator)integ, 1, (mss_wall_contact)contact),
                                             CLOTH_FRAMES);
-      mss_world* own = mss_test_cloth((mss_integrator)integ, CLOTH_PARTS, (mss_wall_contact)contact);
-      const uint64_t pool = cloth_hash_after(own, CLOTH_FRAMES);
-      mss_world_destroy(own);
+      const uint64_t pool = cloth_hash_after(mss_test_cloth((mss_integrator)integ, CLOTH_PARTS,
+                                                            (mss_wall_contact)contact), CLOTH_FRAMES);
       if (pool != one) fail_msg("%s: the library's 4 threads differ from 1", mss_integrator_name((mss_integrator)integ));
       for (kind = TOY_FORWARD; kind <= TOY_THREADS; kind++) {
         toy_system t;
         mss_world* w = mss_test_cloth_from(toy_def(&t, (toy_kind)kind), (mss_integrator)integ, CLOTH_PARTS,
                                            (mss_wall_contact)contact);
         const uint64_t got = cloth_hash_after(w, CLOTH_FRAMES);
-        mss_world_destroy(w);
         if (got != one) {
           fail_msg("%s, wall rule %ld, %s job system: hash %llx, one thread %llx",
                    mss_integrator_name((mss_integrator)integ), (long)contact, toy_name((toy_kind)kind),
