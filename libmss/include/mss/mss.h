@@ -638,8 +638,10 @@ MSS_API mss_result mss_world_load_initial_text(mss_world* w, const char* text, s
  * is copied as it is (the copy is dragging the same particle, with the same
  * anchor and spring; end it there on its own). Not copied: the edit history
  * (the copy's starts empty, with src's limits and recording switch), the
- * interrupt callback (none is set) and the worker threads (the copy makes
- * its own at its first step that uses them). The two worlds share nothing.
+ * interrupt callback (none is set), the worker threads (the copy makes
+ * its own at its first step that uses them) and the user data (NULL in the
+ * copy). The job system (mss_world_def.enqueue_task, types.h) is src's.
+ * Apart from that job system the two worlds share nothing.
  * Reads only src: safe from several threads, as the other const calls.
  * Errors: NULL, NO_MEMORY. O(n + m) time and src's memory again. */
 MSS_API mss_result mss_world_copy(const mss_world* src, mss_world** out);
@@ -736,7 +738,8 @@ MSS_API mss_result mss_world_save_text(const mss_world* w, char* buf, size_t siz
  * version, absurd sizes), NOT_FINITE, BAD_MASS, BAD_RADIUS, BAD_VALUE,
  * BAD_INDEX, SELF_SPRING, DUPLICATE, ZERO_LENGTH, BAD_WALLS, BAD_INTEGRATOR,
  * FULL (more particles, springs or obstacles than the file's capacity),
- * NO_MEMORY. */
+ * NO_MEMORY. A file holds no embedding fields (types.h): the new world has
+ * no job system and no user data; a load into a world keeps its own. */
 MSS_API mss_result mss_world_load(const char* path, mss_world** out, char* err, size_t err_size);
 MSS_API mss_result mss_world_load_text(const char* text, size_t len, mss_world** out, char* err,
                                        size_t err_size);
