@@ -370,12 +370,17 @@ typedef struct counter {
 } counter;
 
 static counter tally;
+/* the hook is called from every thread that allocates (mss.h): a rollout's
+ * threads, the pool's workers */
+static pthread_mutex_t tally_lock = PTHREAD_MUTEX_INITIALIZER;
 
 static void* count_alloc(size_t size, void* user) {
   counter* c = user;
   size_t* b;
+  pthread_mutex_lock(&tally_lock);
   if (c->fail_at > 0 && c->allocs + c->failed + 1 == c->fail_at) {
     c->failed++;
+    pthread_mutex_unlock(&tally_lock);
     return NULL;
   }
   if (c->outside_libc) {
@@ -384,16 +389,19 @@ static void* count_alloc(size_t size, void* user) {
   } else {
     b = malloc(size + 16);
   }
-  if (!b) return NULL;
-  b[0] = size;
-  c->allocs++;
-  c->live_bytes += (long long)size;
-  return (char*)b + 16;
+  if (b) {
+    b[0] = size;
+    c->allocs++;
+    c->live_bytes += (long long)size;
+  }
+  pthread_mutex_unlock(&tally_lock);
+  return b ? (char*)b + 16 : NULL;
 }
 
 static void count_free(void* block, size_t size, void* user) {
   counter* c = user;
   size_t* b = (size_t*)(void*)((char*)block - 16);
+  pthread_mutex_lock(&tally_lock);
   if (b[0] != size) c->bad_sizes++;
   c->frees++;
   c->live_bytes -= (long long)b[0];
@@ -402,6 +410,7 @@ static void count_free(void* block, size_t size, void* user) {
   } else {
     free(b);
   }
+  pthread_mutex_unlock(&tally_lock);
 }
 
 static void count_install(void) {

@@ -59,7 +59,10 @@ typedef void (*mss_free_fn)(void* block, size_t size, void* user);
  * until those worlds are destroyed). Not covered: the C library's own
  * memory (a FILE of mss_world_save and mss_world_load, thread stacks).
  * Process-wide, not thread safe: call it when no other thread is inside the
- * library (at start-up, before the first world). The C library's calloc
+ * library (at start-up, before the first world). alloc and free themselves
+ * must be safe to call from several threads at once: worlds used by
+ * different threads allocate on them, a rollout's worlds on the threads
+ * that step them, and the library's own threads free their start-up blocks. The C library's calloc
  * leaves a large world's unused rows uncommitted; a hook's memory is
  * zeroed by the library, so a world commits its whole capacity at creation.
  * Errors: NULL (one of alloc and free NULL, the other not; nothing changes). */
