@@ -429,9 +429,10 @@ static long long libc_in_use(void) {
 #endif
 }
 
+/* in the working directory, as the scene-file tests write theirs */
 static const char* scene_path(void) {
   static char path[64];
-  snprintf(path, sizeof path, "/tmp/mss_test_embedding_%ld.mss", (long)getpid());
+  snprintf(path, sizeof path, "test_embedding_%ld.mss", (long)getpid());
   return path;
 }
 
