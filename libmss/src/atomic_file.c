@@ -20,6 +20,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "alloc.h"
 #include "atomic_file.h"
 
 #ifdef MSS__POSIX_SAVE
@@ -153,7 +154,7 @@ mss__atomic_stage mss__atomic_open(mss__atomic_file* a, const char* path) {
   } else {
     mode = mss__new_file_mode();
   }
-  a->tmp = malloc(plen + sizeof MSS__TMP_SUFFIX);
+  a->tmp = mss__malloc(plen + sizeof MSS__TMP_SUFFIX);
   if (!a->tmp) return MSS__ATOMIC_NO_MEMORY;
   memcpy(a->tmp, path, plen);
   memcpy(a->tmp + plen, MSS__TMP_SUFFIX, sizeof MSS__TMP_SUFFIX);
@@ -211,7 +212,7 @@ mss__atomic_stage mss__atomic_open(mss__atomic_file* a, const char* path) {
   a->f = NULL;
   a->error = 0;
   a->kind = NULL;
-  a->tmp = malloc(plen + 5);
+  a->tmp = mss__malloc(plen + 5);
   if (!a->tmp) return MSS__ATOMIC_NO_MEMORY;
   memcpy(a->tmp, path, plen);
   memcpy(a->tmp + plen, ".tmp", 5);
@@ -251,6 +252,6 @@ mss__atomic_stage mss__atomic_commit(mss__atomic_file* a, const char* path, int 
 #endif
 
 void mss__atomic_release(mss__atomic_file* a) {
-  free(a->tmp);
+  mss__free(a->tmp);
   a->tmp = NULL;
 }

@@ -61,16 +61,16 @@ static size_t mss__index_bytes(int32_t levels) {
 static void mss__snap_free(mss__snap* s) {
   if (!s) return;
   mss__scene_free(&s->scene);
-  free(s);
+  mss__free(s);
 }
 
 /* A snapshot with room for n particles, m springs and o obstacles, counts
  * 0; NULL when out of memory. */
 static mss__snap* mss__snap_new(int32_t n, int32_t m, int32_t o) {
-  mss__snap* s = malloc(sizeof *s);
+  mss__snap* s = mss__malloc(sizeof *s);
   if (!s) return NULL;
   if (mss__scene_alloc(&s->scene, n, m, o) != MSS_OK) {
-    free(s);
+    mss__free(s);
     return NULL;
   }
   s->bytes = mss__snap_size(n, m, o);
@@ -118,9 +118,9 @@ static size_t mss__level_bytes(mss__level_kind kind) {
 /* A level of `kind` holding `data` (NULL for none; a settings level gets
  * room for its settings); NULL when out of memory (data is then freed). */
 static mss__level* mss__level_new(mss__level_kind kind, mss__snap* data) {
-  mss__level* l = calloc(1, sizeof *l);
-  if (l && kind == MSS__LEVEL_SETTINGS && !(l->def = malloc(sizeof *l->def))) {
-    free(l);
+  mss__level* l = mss__calloc(1, sizeof *l);
+  if (l && kind == MSS__LEVEL_SETTINGS && !(l->def = mss__malloc(sizeof *l->def))) {
+    mss__free(l);
     l = NULL;
   }
   if (!l) {
@@ -149,8 +149,8 @@ static void mss__level_free(mss_history* h, mss__level* l) {
   h->bytes -= l->bytes;
   mss__base_release(h, l->base);
   mss__snap_free(l->data);
-  free(l->def);
-  free(l);
+  mss__free(l->def);
+  mss__free(l);
 }
 
 /* ---- the two stacks -------------------------------------------------------- */
@@ -230,11 +230,11 @@ static void mss__enforce(mss_history* h, const mss__level* keep) {
  * never edited costs nothing. */
 static bool mss__ensure_index(mss_history* h) {
   if (h->undo.slot) return 1;
-  h->undo.slot = calloc((size_t)h->max_levels, sizeof(mss__level*));
-  h->redo.slot = calloc((size_t)h->max_levels, sizeof(mss__level*));
+  h->undo.slot = mss__calloc((size_t)h->max_levels, sizeof(mss__level*));
+  h->redo.slot = mss__calloc((size_t)h->max_levels, sizeof(mss__level*));
   if (!h->undo.slot || !h->redo.slot) {
-    free(h->undo.slot);
-    free(h->redo.slot);
+    mss__free(h->undo.slot);
+    mss__free(h->redo.slot);
     h->undo.slot = h->redo.slot = NULL;
     return 0;
   }
@@ -245,8 +245,8 @@ static bool mss__ensure_index(mss_history* h) {
 static void mss__free_index(mss_history* h) {
   mss__clear_all(h);
   if (h->undo.slot) h->bytes -= mss__index_bytes(h->max_levels);
-  free(h->undo.slot);
-  free(h->redo.slot);
+  mss__free(h->undo.slot);
+  mss__free(h->redo.slot);
   h->undo.slot = h->redo.slot = NULL;
 }
 
@@ -595,11 +595,11 @@ mss_result mss_world_set_history_limits(mss_world* w, int32_t max_levels, size_t
     mss__level** redo = NULL;
     int32_t i;
     if (max_levels > 0) {
-      undo = calloc((size_t)max_levels, sizeof(mss__level*));
-      redo = calloc((size_t)max_levels, sizeof(mss__level*));
+      undo = mss__calloc((size_t)max_levels, sizeof(mss__level*));
+      redo = mss__calloc((size_t)max_levels, sizeof(mss__level*));
       if (!undo || !redo) {
-        free(undo);
-        free(redo);
+        mss__free(undo);
+        mss__free(redo);
         return mss__refuse(w, MSS_ERR_NO_MEMORY, NULL);
       }
     }
@@ -607,8 +607,8 @@ mss_result mss_world_set_history_limits(mss_world* w, int32_t max_levels, size_t
     for (i = 0; i < h->undo.n; i++) undo[i] = *mss__at(h, &h->undo, i);
     for (i = 0; i < h->redo.n; i++) redo[i] = *mss__at(h, &h->redo, i);
     h->bytes -= mss__index_bytes(h->max_levels);
-    free(h->undo.slot);
-    free(h->redo.slot);
+    mss__free(h->undo.slot);
+    mss__free(h->redo.slot);
     h->undo.slot = undo;
     h->redo.slot = redo;
     h->undo.start = h->redo.start = 0;

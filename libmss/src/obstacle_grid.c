@@ -21,10 +21,10 @@ mss_result mss__obstacle_grid_alloc(mss__obstacle_grid* g, int32_t capacity) {
   const size_t cap = capacity > 0 ? (size_t)capacity : 1;
   memset(g, 0, sizeof *g);
   g->item_cap = (int32_t)(MSS__OGRID_ENTRIES * cap + MSS__OGRID_SIDE * MSS__OGRID_SIDE);
-  g->start = malloc(((size_t)MSS__OGRID_SIDE * MSS__OGRID_SIDE + 1) * sizeof(int32_t));
-  g->items = malloc((size_t)g->item_cap * sizeof(int32_t));
-  g->box = malloc(4 * cap * sizeof(double));
-  g->marks = calloc((cap + 63) / 64, sizeof(uint64_t));
+  g->start = mss__malloc(((size_t)MSS__OGRID_SIDE * MSS__OGRID_SIDE + 1) * sizeof(int32_t));
+  g->items = mss__malloc((size_t)g->item_cap * sizeof(int32_t));
+  g->box = mss__malloc(4 * cap * sizeof(double));
+  g->marks = mss__calloc((cap + 63) / 64, sizeof(uint64_t));
   if (!g->start || !g->items || !g->box || !g->marks) {
     mss__obstacle_grid_free(g);
     return MSS_ERR_NO_MEMORY;
@@ -33,10 +33,10 @@ mss_result mss__obstacle_grid_alloc(mss__obstacle_grid* g, int32_t capacity) {
 }
 
 void mss__obstacle_grid_free(mss__obstacle_grid* g) {
-  free(g->start);
-  free(g->items);
-  free(g->box);
-  free(g->marks);
+  mss__free(g->start);
+  mss__free(g->items);
+  mss__free(g->box);
+  mss__free(g->marks);
   memset(g, 0, sizeof *g);
 }
 
