@@ -1,6 +1,8 @@
 /* SPDX-License-Identifier: MIT */
-/* Editing: picking, nails, and the specification's drag. */
+/* Editing: picking, nails, the specification's drag, and a particle added
+ * with springs to its neighbours. */
 #include <math.h>
+#include <stdlib.h>
 #include "world_internal.h"
 
 /* The squared distance from (x, y) to the segment from a to b (to the point
@@ -171,4 +173,62 @@ mss_result mss_world_end_drag(mss_world* w) {
 
 int32_t mss_world_drag_target(const mss_world* w) {
   return w ? w->drag_target : -1;
+}
+
+/* ---- a particle linked to its neighbours --------------------------------- */
+
+mss_result mss_world_add_linked_particle(mss_world* w, const mss_particle_def* p, double radius, int32_t* out_index,
+                                         int32_t* out_springs) {
+  int32_t n, j, count = 0, *ends = NULL;
+  double* rest = NULL;
+  mss_result r;
+  if (!w || !p) return mss__refuse(w, MSS_ERR_NULL, NULL);
+  if (w->drag_target >= 0) return mss__refuse(w, MSS_ERR_DRAG_ACTIVE, NULL);
+  if (!mss__finite(radius) || radius < 0.0) {
+    char a[32];
+    return mss__refuse(w, mss__finite(radius) ? MSS_ERR_BAD_VALUE : MSS_ERR_NOT_FINITE,
+                       "link radius %s m: finite and >= 0", MSS__NUM(a, radius));
+  }
+  n = w->s.n_particles;
+  r = mss__check_particle(&w->s.def, p, (long)n);
+  if (r != MSS_OK) return mss__refused(w, r);
+  if (n >= w->s.def.particle_capacity) return mss__refuse_full(w, "particles", (long long)n + 1, w->s.def.particle_capacity);
+  /* check every spring first (rest length the distance, k = K / l), so
+   * nothing below can fail: all or none */
+  for (j = 0; j < n; j++) {
+    const double dx = p->x - w->s.x[2 * j], dy = p->y - w->s.x[2 * j + 1];
+    double k = 0.0;
+    if (!(sqrt(dx * dx + dy * dy) <= radius)) continue;
+    r = mss__resolve_stiffness(&w->s, true, 0.0, (long)w->s.n_springs + count, sqrt(dx * dx + dy * dy), &k);
+    if (r != MSS_OK) return mss__refused(w, r);
+    count++;
+  }
+  if (count > w->s.def.spring_capacity - w->s.n_springs) {
+    return mss__refuse_full(w, "springs", (long long)w->s.n_springs + count, w->s.def.spring_capacity);
+  }
+  if (count > 0) {
+    ends = (int32_t*)malloc(sizeof *ends * 2 * (size_t)count);
+    rest = (double*)malloc(sizeof *rest * (size_t)count);
+  }
+  if ((count > 0 && (!ends || !rest)) || mss__pairs_reserve(&w->pairs, w->s.n_springs + count) != MSS_OK) {
+    free(ends);
+    free(rest);
+    return mss__refuse(w, MSS_ERR_NO_MEMORY, NULL);
+  }
+  for (j = 0, count = 0; j < n; j++) {
+    const double dx = p->x - w->s.x[2 * j], dy = p->y - w->s.x[2 * j + 1];
+    if (!(sqrt(dx * dx + dy * dy) <= radius)) continue;
+    ends[2 * count] = j;
+    ends[2 * count + 1] = n;
+    rest[count++] = sqrt(dx * dx + dy * dy);
+  }
+  /* one edit: the nested adds count once */
+  mss__history_begin(w);
+  r = mss_world_add_particle(w, p, out_index);
+  if (r == MSS_OK) r = mss_world_add_springs(w, count, ends, rest, NULL, NULL);
+  mss__history_end(w);
+  free(ends);
+  free(rest);
+  if (r == MSS_OK && out_springs) *out_springs = count;
+  return r;
 }

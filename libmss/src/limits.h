@@ -64,6 +64,11 @@ mss_result mss__check_particle(const mss_world_def* d, const mss_particle_def* p
  * K): its rest length and stiffness, or why it is invalid; duplicates are
  * not looked at. Used by add_spring, set_spring and the scene reader. */
 mss_result mss__resolve_spring(const mss_scene* s, const mss_spring_def* d, long index, double* rest, double* k);
+/* Its second half: the stiffness of spring `index` with rest length `rest`
+ * (m; derived: K / rest, else `stiffness`), or why it is invalid
+ * (ZERO_LENGTH, NOT_FINITE, BAD_VALUE, an energy that overflows the box). */
+mss_result mss__resolve_stiffness(const mss_scene* s, bool derived, double stiffness, long index, double rest,
+                                  double* k);
 bool mss__index_ok(const mss_world* w, int32_t i);
 bool mss__spring_index_ok(const mss_world* w, int32_t j);
 

@@ -33,7 +33,7 @@ void mss__refresh_derived(mss_world* w) {
 }
 
 mss_result mss__resolve_spring(const mss_scene* sc, const mss_spring_def* s, long index, double* rest, double* k) {
-  char a[48], b[32];
+  char a[48];
   if (s->a < 0 || s->a >= sc->n_particles || s->b < 0 || s->b >= sc->n_particles) {
     snprintf(a, sizeof a, "spring %ld: end particle", index);
     return mss__refuse_index(NULL, a, s->a < 0 || s->a >= sc->n_particles ? s->a : s->b, sc->n_particles);
@@ -52,25 +52,31 @@ mss_result mss__resolve_spring(const mss_scene* sc, const mss_spring_def* s, lon
     }
     *rest = s->rest_length;
   }
-  if (s->derived_stiffness) {
-    if (!(*rest > 0.0)) {
-      return mss__refuse(NULL, MSS_ERR_ZERO_LENGTH, "spring %ld: rest length %s", index, MSS__NUM(a, *rest));
+  return mss__resolve_stiffness(sc, s->derived_stiffness, s->stiffness, index, *rest, k);
+}
+
+mss_result mss__resolve_stiffness(const mss_scene* sc, bool derived, double stiffness, long index, double rest,
+                                  double* k) {
+  char a[48], b[32];
+  if (derived) {
+    if (!(rest > 0.0)) {
+      return mss__refuse(NULL, MSS_ERR_ZERO_LENGTH, "spring %ld: rest length %s", index, MSS__NUM(a, rest));
     }
-    *k = sc->def.stiffness / *rest;
+    *k = sc->def.stiffness / rest;
     if (!mss__finite(*k)) { /* K / l overflows */
       return mss__refuse(NULL, MSS_ERR_BAD_VALUE, "spring %ld: K / l = %s / %s overflows", index,
-                         MSS__NUM(a, sc->def.stiffness), MSS__NUM(b, *rest));
+                         MSS__NUM(a, sc->def.stiffness), MSS__NUM(b, rest));
     }
   } else {
-    if (!mss__finite(s->stiffness) || s->stiffness < 0.0) {
-      return mss__refuse(NULL, mss__finite(s->stiffness) ? MSS_ERR_BAD_VALUE : MSS_ERR_NOT_FINITE,
-                         "spring %ld: stiffness %s must be finite and >= 0", index, MSS__NUM(a, s->stiffness));
+    if (!mss__finite(stiffness) || stiffness < 0.0) {
+      return mss__refuse(NULL, mss__finite(stiffness) ? MSS_ERR_BAD_VALUE : MSS_ERR_NOT_FINITE,
+                         "spring %ld: stiffness %s must be finite and >= 0", index, MSS__NUM(a, stiffness));
     }
-    *k = s->stiffness;
+    *k = stiffness;
   }
   {
     const mss__limits l = mss__limits_of(&sc->def);
-    if (!mss__spring_fits(&l, *k, *rest)) return mss__refuse_spring_energy(NULL, index, *k);
+    if (!mss__spring_fits(&l, *k, rest)) return mss__refuse_spring_energy(NULL, index, *k);
   }
   return MSS_OK;
 }

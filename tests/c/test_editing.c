@@ -187,6 +187,101 @@ static void initialize_restores_built_scene(void** state) {
   mss_world_destroy(w);
 }
 
+/* Issue 29 (the viewer's auto-attach): mss_world_add_linked_particle adds a
+ * particle and a spring to every particle within the radius as one edit.
+ * The chain's particles 1, 2, 3 sit at (-0.15, 0.6), (0, 0.6), (0.15, 0.6)
+ * (support.h); a particle at (0, 0.5) with radius 0.2 m is 0.1 m from 2 and
+ * sqrt(0.15^2 + 0.1^2) = 0.1803 m from 1 and 3, but 0.316 m from the nail 0
+ * and from 4: three springs (1, 2, 3 in that order), rest lengths those
+ * distances, k = K / l (K = 1). One undo brings back the chain's hash; the
+ * refused calls (NULL, a radius of -1 or NaN, a particle on top of one, a
+ * full spring table) change nothing. */
+static void linked_particle_is_one_edit(void** state) {
+  mss_world* w = mss_test_default_scene();
+  const uint64_t h = mss_world_hash(w);
+  mss_particle_def p = mss_default_particle_def();
+  mss_history_info before, after;
+  int32_t index = -1, springs = -1;
+  const int32_t m = mss_world_spring_count(w);
+  (void)state;
+  p.x = 0.0;
+  p.y = 0.5;
+  MSS_ASSERT_OK(mss_world_history_info(w, &before));
+  /* refusals: the world and its history unchanged */
+  assert_int_equal(mss_world_add_linked_particle(NULL, &p, 0.2, &index, &springs), MSS_ERR_NULL);
+  assert_int_equal(mss_world_add_linked_particle(w, NULL, 0.2, &index, &springs), MSS_ERR_NULL);
+  assert_int_equal(mss_world_add_linked_particle(w, &p, -1.0, &index, &springs), MSS_ERR_BAD_VALUE);
+  assert_non_null(strstr(mss_world_last_error(w), "-1"));
+  assert_int_equal(mss_world_add_linked_particle(w, &p, NAN, &index, &springs), MSS_ERR_NOT_FINITE);
+  {
+    mss_particle_def on_top = p;
+    on_top.x = 0.0;
+    on_top.y = 0.6; /* particle 2's very place: a spring of length 0 */
+    assert_int_equal(mss_world_add_linked_particle(w, &on_top, 0.2, &index, &springs), MSS_ERR_ZERO_LENGTH);
+  }
+  assert_int_equal(index, -1);
+  assert_int_equal(springs, -1);
+  assert_true(mss_world_hash(w) == h);
+  MSS_ASSERT_OK(mss_world_history_info(w, &after));
+  assert_int_equal(after.undo_levels, before.undo_levels);
+  /* the add */
+  MSS_ASSERT_OK(mss_world_add_linked_particle(w, &p, 0.2, &index, &springs));
+  assert_int_equal(index, MSS_TEST_CHAIN);
+  assert_int_equal(springs, 3);
+  assert_int_equal(mss_world_spring_count(w), m + 3);
+  {
+    const int32_t* ends = mss_world_spring_ends(w);
+    const double* rest = mss_world_rest_lengths(w);
+    const double* k = mss_world_stiffnesses(w);
+    const double d13 = sqrt(0.15 * 0.15 + 0.1 * 0.1);
+    const double want[3] = {d13, 0.1, d13};
+    int32_t s;
+    for (s = 0; s < 3; s++) {
+      assert_int_equal(ends[2 * (m + s)], 1 + s);
+      assert_int_equal(ends[2 * (m + s) + 1], index);
+      assert_close(rest[m + s], want[s], 1e-12);
+      assert_close(k[m + s], 1.0 / want[s], 1e-10);
+    }
+  }
+  MSS_ASSERT_OK(mss_world_history_info(w, &after));
+  assert_int_equal(after.undo_levels, before.undo_levels + 1);
+  MSS_ASSERT_OK(mss_world_undo_edit(w));
+  assert_true(mss_world_hash(w) == h);
+  assert_int_equal(mss_world_particle_count(w), MSS_TEST_CHAIN);
+  assert_int_equal(mss_world_spring_count(w), m);
+  /* a radius of 0 links nothing: a plain add */
+  MSS_ASSERT_OK(mss_world_add_linked_particle(w, &p, 0.0, &index, &springs));
+  assert_int_equal(springs, 0);
+  assert_int_equal(mss_world_spring_count(w), m);
+  MSS_ASSERT_OK(mss_world_undo_edit(w));
+  mss_world_destroy(w);
+}
+
+/* A spring table without room for all the links refuses the whole add. */
+static void linked_particle_all_or_none_when_full(void** state) {
+  mss_world_def def = mss_default_world_def();
+  mss_world* w = NULL;
+  mss_particle_def p = mss_default_particle_def();
+  uint64_t h;
+  int32_t i;
+  (void)state;
+  def.particle_capacity = 8;
+  def.spring_capacity = 2;
+  MSS_ASSERT_OK(mss_world_create(&def, &w));
+  for (i = 0; i < 3; i++) {
+    p.x = 0.1 * i;
+    MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+  }
+  h = mss_world_hash(w);
+  p.x = 0.1;
+  p.y = 0.1; /* within 0.5 m of all three: three springs, room for two */
+  assert_int_equal(mss_world_add_linked_particle(w, &p, 0.5, NULL, NULL), MSS_ERR_FULL);
+  assert_true(mss_world_hash(w) == h);
+  assert_int_equal(mss_world_particle_count(w), 3);
+  assert_int_equal(mss_world_spring_count(w), 0);
+  mss_world_destroy(w);
+}
+
 /* Pick: the nearest particle within the radius, or -1. */
 static void pick_nearest_within_radius(void** state) {
   mss_world* w = mss_test_default_scene();
@@ -214,6 +309,8 @@ int main(void) {
     cmocka_unit_test(backup_undo_bit_exact),
     cmocka_unit_test(initialize_restores_built_scene),
     cmocka_unit_test(pick_nearest_within_radius),
+    cmocka_unit_test(linked_particle_is_one_edit),
+    cmocka_unit_test(linked_particle_all_or_none_when_full),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -493,6 +493,22 @@ MSS_API mss_result mss_world_pick(const mss_world* w, double x, double y, double
 MSS_API mss_result mss_world_pick_spring(const mss_world* w, double x, double y, double radius,
                                          int32_t* out_index);
 
+/* Adds particle p and a spring from every particle whose centre is within
+ * `radius` m of p's (distance <= radius, nailed ones too) to it, as ONE edit
+ * of the history (one undo removes the particle and all its springs). Each
+ * spring's rest length is that distance and its stiffness derived, K / l
+ * (as mss_world_add_spring's defaults); they are added in the order of the
+ * particles' indices, as the last *out_springs springs. The new particle's
+ * index goes to *out_index, the number of springs to *out_springs (either
+ * may be NULL). All or none: errors as mss_world_add_particle (NULL, p's
+ * values, FULL, DRAG_ACTIVE), NOT_FINITE or BAD_VALUE (radius not finite or
+ * < 0), and for a spring as mss_world_add_spring: ZERO_LENGTH (a particle at
+ * p's very position), BAD_VALUE (K / l overflows, or its energy in the
+ * box), FULL (the springs), NO_MEMORY; the world is then unchanged. O(n).
+ * Not thread-safe with other calls on w (an edit). */
+MSS_API mss_result mss_world_add_linked_particle(mss_world* w, const mss_particle_def* p, double radius,
+                                                 int32_t* out_index, int32_t* out_springs);
+
 /* Nail (fix), unnail, toggle one particle; a nailed particle keeps its
  * position and zero velocity. Errors: NULL, BAD_INDEX, DRAG_ANCHOR. */
 MSS_API mss_result mss_world_nail(mss_world* w, int32_t i);
