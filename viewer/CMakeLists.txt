@@ -45,6 +45,7 @@ add_executable(mss-viewer
   dump.c
   out_file.c
   scene.c
+  browser.c
   parse.c
   panel.cpp
   record.c

@@ -5,7 +5,9 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 
 static const char* const mode_names[MODE_COUNT_] = {"CREATE", "ATTACH", "NAIL", "DRAG", "DELETE", "OBSTACLE"};
@@ -108,6 +110,8 @@ static void reset_controls(app* a) {
   a->gravity_on[1] = d.gravity[1];
   a->new_mass = p.mass;
   a->new_radius = p.radius;
+  a->auto_attach = 0;
+  a->link_radius = APP_LINK_RADIUS;
   a->new_shape = MSS_OBSTACLE_SEGMENT;
   a->drawing = 0;
   a->obstacle_selected = -1;
@@ -162,11 +166,13 @@ mss_result app_init(app* a, scene_kind scene, int width, int height, int panel, 
   /* the history starts with the opening scene */
   mss_world_clear_history(a->world);
   snprintf(a->scene_path, sizeof a->scene_path, "%s", APP_DEFAULT_SCENE_FILE);
+  a->scenes.selected = -1;
   app_message(a, "scene %s: H for help", scene_name(scene));
   return MSS_OK;
 }
 
 void app_free(app* a) {
+  browser_free(&a->scenes);
   mss_world_destroy(a->world);
   a->world = NULL;
 }
@@ -499,11 +505,28 @@ static void set_scene_path(app* a, const char* path) {
 /* Why a save or an open failed: libmss's words about the file, else the code's. */
 static const char* file_error(const char* err, mss_result r) { return err[0] ? err : mss_result_string(r); }
 
+int app_join_path(const char* dir, const char* name, char* buf, size_t size) {
+  int used;
+  if (name[0] == '/' || !dir || !dir[0]) {
+    used = snprintf(buf, size, "%s", name);
+  } else {
+    const size_t n = strlen(dir);
+    used = snprintf(buf, size, "%s%s%s", dir, dir[n - 1] == '/' ? "" : "/", name);
+  }
+  return used >= 0 && (size_t)used < size ? 0 : -1;
+}
+
+static int file_exists(const char* path) {
+  struct stat st;
+  return stat(path, &st) == 0;
+}
+
 void app_save(app* a, const char* path) {
   char err[APP_MESSAGE_LEN];
   set_scene_path(a, path);
   a->last_edit = mss_world_save(a->world, a->scene_path, err, sizeof err);
   if (a->last_edit == MSS_OK) {
+    a->scene_file_given = 1;
     app_message(a, "saved %s", a->scene_path);
   } else {
     app_message(a, "save failed: %s", file_error(err, a->last_edit));
@@ -531,9 +554,140 @@ int app_open(app* a, const char* path) {
   }
   a->substeps_used = app_substeps_set(a);
   a->sim_frames = 0;
+  a->scene_file_given = 1;
   app_message(a, "opened %s: %d particles, %d springs (Ctrl+Z undoes the open)", a->scene_path,
               (int)mss_world_particle_count(a->world), (int)mss_world_spring_count(a->world));
   return 0;
+}
+
+void app_save_key(app* a) {
+  if (a->scene_file_given) {
+    app_save(a, NULL);
+    return;
+  }
+  if (!a->show_panel) app_toggle_panel(a); /* the name field is the panel's */
+  if (!a->save_prompt) snprintf(a->save_name, sizeof a->save_name, "%s", APP_DEFAULT_SCENE_FILE);
+  a->save_prompt = 1;
+  a->save_focus = 1;
+  a->save_confirm = 0;
+  app_message(a, "save as: type a name in the panel, Enter saves, Esc cancels");
+}
+
+void app_save_as(app* a, const char* name) {
+  char path[APP_PATH_LEN];
+  if (!name[0]) {
+    app_message(a, "save as: type a file name first (Esc cancels)");
+    return;
+  }
+  if (app_join_path(a->out_dir, name, path, sizeof path) != 0) {
+    app_message(a, "save as: the name is too long");
+    return;
+  }
+  if (file_exists(path) && !(a->save_confirm && strcmp(name, a->save_name) == 0)) {
+    snprintf(a->save_name, sizeof a->save_name, "%s", name);
+    a->save_confirm = 1;
+    a->save_focus = 1;
+    app_message(a, "save as: %s exists: Enter again replaces it, Esc cancels", path);
+    return;
+  }
+  app_save(a, path);
+  if (a->last_edit == MSS_OK) {
+    a->save_prompt = a->save_confirm = 0;
+  } else {
+    a->save_focus = 1; /* the field stays, with the reason in the message */
+  }
+}
+
+void app_cancel_save(app* a) {
+  a->save_prompt = a->save_confirm = a->save_focus = 0;
+  app_message(a, "save cancelled: nothing written");
+}
+
+/* A built-in scene as one edit: built in a world of its own, then its text
+ * loaded into this one (the window's walls, as every scene gets). */
+static int open_builtin(app* a, scene_kind kind) {
+  mss_world_def def = mss_default_world_def();
+  mss_world* built = NULL;
+  char err[APP_MESSAGE_LEN] = "";
+  char* text = NULL;
+  size_t len = 0;
+  mss_result r;
+  end_drag_if_any(a);
+  scene_settings(kind, &def);
+  def.walls = view_walls(&a->view);
+  def.has_walls = 1;
+  r = mss_world_create(&def, &built);
+  if (r == MSS_OK) r = scene_build(kind, built);
+  if (r == MSS_OK) {
+    r = mss_world_save_text(built, NULL, 0, &len); /* the length: FULL, as buf is too small */
+    if (r == MSS_ERR_FULL) r = MSS_OK;
+  }
+  if (r == MSS_OK && !(text = (char*)malloc(len + 1))) r = MSS_ERR_NO_MEMORY;
+  if (r == MSS_OK) r = mss_world_save_text(built, text, len + 1, &len);
+  if (r == MSS_OK) r = mss_world_load_text_into(a->world, text, len, err, sizeof err);
+  free(text);
+  mss_world_destroy(built);
+  a->last_edit = r;
+  if (r != MSS_OK) {
+    if (r == MSS_ERR_FULL) {
+      app_message(a, "scene %s does not fit this world's capacities (start with --scene %s): %s", scene_name(kind),
+                  scene_name(kind), file_error(err, r));
+    } else {
+      app_message(a, "scene %s: %s", scene_name(kind), file_error(err, r));
+    }
+    return -1;
+  }
+  unrecorded_walls(a);
+  mss_world_mark_initial(a->world);
+  switches_from_world(a);
+  a->scene = kind;
+  set_scene_label(a, scene_name(kind));
+  a->substeps_used = app_substeps_set(a);
+  a->sim_frames = 0;
+  a->scene_file_given = 0; /* Ctrl+S asks for a name again */
+  app_message(a, "scene %s: %d particles, %d springs (Ctrl+Z undoes it)", scene_name(kind),
+              (int)mss_world_particle_count(a->world), (int)mss_world_spring_count(a->world));
+  return 0;
+}
+
+int app_open_entry(app* a, int k) {
+  char path[APP_PATH_LEN];
+  int rc;
+  if (k < 0 || k >= browser_entries(&a->scenes)) return -1;
+  if (k < SCENE_COUNT_) {
+    rc = open_builtin(a, (scene_kind)k);
+  } else {
+    rc = app_join_path(a->scenes.dir, browser_label(&a->scenes, k), path, sizeof path) == 0 ? app_open(a, path) : -1;
+  }
+  if (rc == 0) a->scenes.selected = k;
+  return rc;
+}
+
+void app_open_key(app* a) {
+  if (a->scenes.selected >= 0) {
+    app_open_entry(a, a->scenes.selected);
+  } else {
+    app_open(a, NULL);
+  }
+}
+
+int app_screenshot_name(const app* a, char* buf, size_t size) {
+  int n;
+  for (n = 1; n <= APP_SCREENSHOT_MAX; ++n) {
+    char name[32];
+    snprintf(name, sizeof name, APP_SCREENSHOT_FORMAT, n);
+    if (app_join_path(a->out_dir, name, buf, size) != 0) return -1;
+    if (!file_exists(buf)) return 0;
+  }
+  return -1;
+}
+
+void app_request_screenshot(app* a) { a->screenshot_request++; }
+
+void app_set_auto_attach(app* a, int on, double radius) {
+  a->auto_attach = on != 0;
+  if (radius > 0.0) a->link_radius = radius < APP_LINK_RADIUS_MAX ? radius : APP_LINK_RADIUS_MAX;
+  app_message(a, "auto-attach %s (radius %.3g m)", a->auto_attach ? "on" : "off", a->link_radius);
 }
 
 static void travel(app* a, int undo) {
@@ -691,9 +845,18 @@ void app_mouse_press(app* a, double x, double y) {
       p.y = y;
       p.mass = a->new_mass;
       p.radius = a->new_radius;
-      a->last_edit = mss_world_add_particle(a->world, &p, &i);
+      if (a->auto_attach) {
+        int32_t links = 0;
+        a->last_edit = mss_world_add_linked_particle(a->world, &p, a->link_radius, &i, &links);
+        if (a->last_edit == MSS_OK) {
+          app_message(a, "create: particle %d at (%.3f, %.3f) with %d spring%s (one edit)", (int)i, x, y, (int)links,
+                      links == 1 ? "" : "s");
+        }
+      } else {
+        a->last_edit = mss_world_add_particle(a->world, &p, &i);
+      }
       if (a->last_edit == MSS_OK) {
-        app_message(a, "create: particle %d at (%.3f, %.3f)", (int)i, x, y);
+        if (!a->auto_attach) app_message(a, "create: particle %d at (%.3f, %.3f)", (int)i, x, y);
       } else {
         app_message(a, "create: %s", mss_world_last_error(a->world));
       }

@@ -9,6 +9,7 @@
 #ifndef MSS_VIEWER_APP_H
 #define MSS_VIEWER_APP_H
 
+#include "browser.h"
 #include "mss/mss.h"
 #include "scene.h"
 #include "view.h"
@@ -33,7 +34,11 @@ extern "C" { /* panel.cpp */
 #define APP_AUTO_MAX_SUBSTEPS 64    /* a frame's budget: 64 sub-steps still draw at 60 Hz on a 100 x 100 cloth */
 #define APP_MESSAGE_LEN 320
 #define APP_PATH_LEN 1024
-#define APP_DEFAULT_SCENE_FILE "scene.mss" /* Ctrl+S / Ctrl+O with no file on the command line */
+#define APP_DEFAULT_SCENE_FILE "scene.mss" /* Ctrl+O with no file on the command line; Ctrl+S's prefilled name */
+#define APP_SCREENSHOT_FORMAT "mss-%04d.png" /* the screenshot key's files, numbered from 1 */
+#define APP_SCREENSHOT_MAX 9999             /* ... up to this number */
+#define APP_LINK_RADIUS 0.16        /* m, auto-attach's default radius: the default chain's spacing (0.15) reached */
+#define APP_LINK_RADIUS_MAX 1.0     /* m, the panel's radius slider and the script's autoattach range */
 #define APP_DELETE_SPRING_PX 6      /* the delete mode takes a spring this close to the cursor */
 #define APP_PLOT_SAMPLES 600        /* the panel's plots show the last 10 s (one sample a frame) */
 #define APP_OBSTACLE_PICK_PX 6      /* the drag and delete modes take an obstacle this close to the cursor */
@@ -83,6 +88,23 @@ typedef struct app {
   int wall_clock;        /* show wall-clock times (live always; headless with --wall-clock) */
   double energy_guard;   /* factor; 0 = off (--no-energy-guard, see docs/viewer.md) */
   int quit;
+  int screenshot_request; /* F12 presses waiting: main.c writes the next numbered screenshots (app_screenshot_name) */
+
+  /* auto-attach: a particle the create mode adds is linked by springs to
+   * every particle within link_radius m, one edit with them */
+  int auto_attach;
+  double link_radius;
+
+  /* Ctrl+S without a scene file: the panel asks for a name */
+  int scene_file_given;  /* a FILE argument, or a name saved to or opened since */
+  int save_prompt;       /* the panel's name field is open */
+  int save_focus;        /* the field takes the keyboard on the panel's next frame */
+  int save_confirm;      /* Enter on save_name, an existing file: Enter again replaces it */
+  char save_name[1024];
+
+  /* the scene browser (browser.h); out_dir: where the viewer's own files go */
+  browser scenes;
+  char out_dir[1024];
 
   /* a panel slider being dragged: its changes apply at once, unrecorded, and
    * its release records them as one edit */
@@ -124,6 +146,10 @@ typedef struct app {
   char message[APP_MESSAGE_LEN];
   char scene_path[APP_PATH_LEN]; /* the scene file Ctrl+S writes and Ctrl+O opens */
 } app;
+
+/* dir/name, or name itself when it is absolute or dir is empty: 0, or -1
+ * when it does not fit size bytes (buf then holds it cut). */
+int app_join_path(const char* dir, const char* name, char* buf, size_t size);
 
 /* Creates the world for `scene` with walls for a width x height window
  * (with the panel shown or not) and the course's defaults. On failure returns the libmss status (message set). */
@@ -185,6 +211,27 @@ void app_pan(app* a, double dx_px, double dy_px);
  * changes nothing but the message; open returns 0 on success. */
 void app_save(app* a, const char* path);
 int app_open(app* a, const char* path);
+/* Ctrl+S: saves to the scene file when there is one (a FILE argument, or a
+ * name saved to or opened), else opens the panel's name field (shown with
+ * the panel). app_save_as: the field's Enter; a name of an existing file
+ * is saved only at a second Enter on it (save_confirm). Relative names are
+ * taken in out_dir. app_cancel_save: Esc in the field. */
+void app_save_key(app* a);
+void app_save_as(app* a, const char* name);
+void app_cancel_save(app* a);
+/* Ctrl+O: the scene browser's entry opened last, else the scene file. */
+void app_open_key(app* a);
+/* The browser's entry k (browser.h): a built-in scene or a file, loaded
+ * into the world as one edit (Ctrl+Z undoes it); a scene that needs more
+ * room than the world has is refused, the message says so. 0 on success. */
+int app_open_entry(app* a, int k);
+/* The next free screenshot name in out_dir (APP_SCREENSHOT_FORMAT): 0, or
+ * -1 when all APP_SCREENSHOT_MAX are taken (or the path is too long). */
+int app_screenshot_name(const app* a, char* buf, size_t size);
+/* F12: asks main.c for the next numbered screenshot. */
+void app_request_screenshot(app* a);
+/* Auto-attach on or off, with the radius (m, > 0, at most APP_LINK_RADIUS_MAX; <= 0: keep it). */
+void app_set_auto_attach(app* a, int on, double radius);
 void app_undo_edit(app* a);
 void app_redo_edit(app* a);
 

@@ -183,7 +183,16 @@ int dump_state(const app* a, const char* path, char* err, size_t err_size) {
     put_double(f, a->new_mass);
     fputs(", \"radius\": ", f);
     put_double(f, a->new_radius);
-    fputs("},\n", f);
+    fprintf(f, ", \"auto_attach\": %s, \"link_radius\": ", json_bool(a->auto_attach));
+    put_double(f, a->link_radius);
+    fprintf(f, "},\n\"save_prompt\": %s,\n\"scene_browser\": {\"dir\": ", json_bool(a->save_prompt));
+    put_string(f, a->scenes.dir);
+    fputs(", \"entries\": [", f);
+    for (i = 0; i < browser_entries(&a->scenes); ++i) {
+      if (i) fputs(", ", f);
+      put_string(f, browser_label(&a->scenes, i));
+    }
+    fprintf(f, "], \"selected\": %d},\n", a->scenes.selected);
     panel_dump(f, a);
   }
   put_settings(f, &def);

@@ -45,7 +45,9 @@ TTF_Font* hud_open_font(int point_size) {
   return NULL;
 }
 
-void hud_status_line(const app* a, char* buf, size_t size) {
+/* The status line; `brief`: without the fields the panel shows too (the
+ * contacts, the time, PAUSED), for a strip too narrow for all of them. */
+static void status_line(const app* a, int brief, char* buf, size_t size) {
   const mss_world_def d = app_def(a);
   mss_energy e;
   char steps[32];
@@ -68,17 +70,20 @@ void hud_status_line(const app* a, char* buf, size_t size) {
   }
   /* the last sub-step's contacts, when there can be any */
   contacts[0] = '\0';
-  if (d.collisions || mss_world_obstacle_count(a->world) > 0) {
+  if (brief) frame_time[0] = '\0';
+  if (!brief && (d.collisions || mss_world_obstacle_count(a->world) > 0)) {
     mss_contact_info c;
     if (mss_world_contact_info(a->world, &c) != MSS_OK) c.particle_pairs = c.obstacle_hits = 0;
     snprintf(contacts, sizeof contacts, " | contacts %lld pairs %lld obstacle", (long long)c.particle_pairs,
              (long long)c.obstacle_hits);
   }
-  snprintf(buf, size, "%s | K %s | %s | %s | P %s S %s G %s | E %.4g J%s | %s%s", app_mode_name(a->mode),
+  snprintf(buf, size, "%s | K %s | %s | %s | P %s S %s G %s | E %.4g J%s%s%s%s", app_mode_name(a->mode),
            k_text, steps, mss_integrator_name(d.integrator), d.point_damping != 0.0 ? "on" : "off",
            d.spring_damping != 0.0 ? "on" : "off", d.gravity[0] != 0.0 || d.gravity[1] != 0.0 ? "on" : "off",
-           e.total, contacts, frame_time, a->paused ? " | PAUSED" : "");
+           e.total, contacts, brief ? "" : " | ", frame_time, a->paused && !brief ? " | PAUSED" : "");
 }
+
+void hud_status_line(const app* a, char* buf, size_t size) { status_line(a, 0, buf, size); }
 
 void hud_warning_line(const app* a, char* buf, size_t size) {
   const double hmax = mss_world_max_stable_dt(a->world);
@@ -205,8 +210,15 @@ void hud_draw(SDL_Renderer* r, TTF_Font* font, const app* a) {
     /* a narrow strip (the panel shown in a small window): the status line
      * goes on in the second line, unless a warning needs it */
     char warning[HUD_LINE_LEN];
-    const size_t rest = fit_fields(font, line, top.w - 12);
+    size_t rest = fit_fields(font, line, top.w - 12);
+    int w = 0, h = 0;
     hud_warning_line(a, warning, sizeof warning);
+    if (rest && a->show_panel && (warning[0] || (TTF_SizeUTF8(font, line + rest, &w, &h) == 0 && w > top.w - 12))) {
+      /* not even two rows hold it all (or the warning takes the second):
+       * leave out what the panel shows anyway */
+      status_line(a, 1, line, sizeof line);
+      rest = fit_fields(font, line, top.w - 12);
+    }
     draw_text(r, font, 6, top.y + 2, line, white);
     if (warning[0]) {
       draw_text(r, font, 6, top.y + 2 + TTF_FontLineSkip(font), warning, warn);

@@ -31,8 +31,9 @@ static void k_backup(app* a, int arg) { (void)arg; app_backup(a); }
 static void k_restore(app* a, int arg) { (void)arg; app_undo(a); }
 static void k_undo_edit(app* a, int arg) { (void)arg; app_undo_edit(a); }
 static void k_redo_edit(app* a, int arg) { (void)arg; app_redo_edit(a); }
-static void k_save(app* a, int arg) { (void)arg; app_save(a, NULL); }
-static void k_open(app* a, int arg) { (void)arg; app_open(a, NULL); }
+static void k_save(app* a, int arg) { (void)arg; app_save_key(a); }
+static void k_open(app* a, int arg) { (void)arg; app_open_key(a); }
+static void k_screenshot(app* a, int arg) { (void)arg; app_request_screenshot(a); }
 static void k_pause(app* a, int arg) { (void)arg; app_toggle_pause(a); }
 static void k_single(app* a, int arg) { (void)arg; app_single_step(a); }
 static void k_help(app* a, int arg) { (void)arg; app_toggle_help(a); }
@@ -80,11 +81,12 @@ static const binding bindings[] = {
     {SDLK_z, SDLK_z, 1, 1, k_redo_edit, NULL, NULL},
     {SDLK_z, SDLK_z, 1, 0, k_undo_edit, "Ctrl+Z / Ctrl+Y", "undo / redo the last edit (also Ctrl+Shift+Z)"},
     {SDLK_y, SDLK_y, 1, 0, k_redo_edit, NULL, NULL},
-    {SDLK_s, SDLK_s, 1, 0, k_save, "Ctrl+S / Ctrl+O", "save / open the scene file (the FILE argument)"},
+    {SDLK_s, SDLK_s, 1, 0, k_save, "Ctrl+S / Ctrl+O", "save (no file yet: a name in the panel) / open the scene or the browser's pick"},
     {SDLK_o, SDLK_o, 1, 0, k_open, NULL, NULL},
     {SDLK_SPACE, SDLK_SPACE, 0, 0, k_pause, "Space", "pause / run"},
     {SDLK_PERIOD, SDLK_PERIOD, 0, 0, k_single, ". / Right", "step one frame (pauses)"},
     {SDLK_RIGHT, SDLK_RIGHT, 0, 0, k_single, NULL, NULL},
+    {SDLK_F12, SDLK_F12, 0, 0, k_screenshot, "F12", "screenshot: mss-0001.png, -0002 ... (the first free name; --out-dir)"},
     {SDLK_F1, SDLK_F1, 0, 0, k_panel, "F1", "parameter panel on/off (the scene's room and walls follow)"},
     {SDLK_EQUALS, SDLK_EQUALS, 0, 0, k_zoom_in, "+ / - / 0", "zoom in / out / back to the whole box (also the wheel)"},
     {SDLK_PLUS, SDLK_PLUS, 0, 0, k_zoom_in, NULL, NULL},

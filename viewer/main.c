@@ -41,6 +41,7 @@ typedef struct options {
   const char* record;  /* --record: the video file */
   const char* scene;
   const char* file;   /* the scene file: opened at start when it exists */
+  const char* scenes; /* --scenes: the scene browser's folder */
   long frames;        /* -1: not given */
   long bench_frames;  /* 0: no benchmark */
   int width, height;
@@ -69,7 +70,10 @@ static void usage(FILE* f) {
           "\n"
           "  --width W --height H window size in pixels (default %d x %d)\n"
           "  --script FILE        replay timed input (format: docs/viewer.md); runs headless\n"
-          "  --out-dir DIR        where the script's relative screenshot/dump paths go (created)\n"
+          "  --out-dir DIR        where the script's relative paths, F12's screenshots and Ctrl+S's\n"
+          "                       typed names go (created; default: the working directory)\n"
+          "  --scenes DIR         the panel's scene browser lists DIR's .mss files (default: the\n"
+          "                       FILE argument's folder, else the working directory)\n"
           "  --frames N           run until N frames have passed (headless: then stop)\n"
           "  --screenshot PATH    at the end, write the last frame as PNG\n"
           "  --dump-state PATH    at the end, write the state as JSON\n"
@@ -141,6 +145,8 @@ static int parse_args(int argc, char** argv, options* o) {
       o->script = argv[++i];
     } else if (strcmp(arg, "--out-dir") == 0) {
       o->out_dir = argv[++i];
+    } else if (strcmp(arg, "--scenes") == 0) {
+      o->scenes = argv[++i];
     } else if (strcmp(arg, "--screenshot") == 0) {
       o->screenshot = argv[++i];
     } else if (strcmp(arg, "--dump-state") == 0) {
@@ -256,6 +262,24 @@ static int host_screenshot(void* ctx, const char* path, char* err, size_t err_si
   return render_save_png(&v->target, path, err, err_size);
 }
 
+/* F12 (app_request_screenshot): the next numbered file, and the message
+ * saying what was written or why not. */
+static void key_screenshot(viewer* v) {
+  char path[1024], err[1024];
+  app* a = &v->app;
+  if (a->screenshot_request <= 0) return;
+  --a->screenshot_request;
+  key_screenshot(v); /* F12 pressed again before this frame: one file each */
+  if (app_screenshot_name(a, path, sizeof path) != 0) {
+    app_message(a, "screenshot failed: " APP_SCREENSHOT_FORMAT " to " APP_SCREENSHOT_FORMAT " all exist", 1,
+                APP_SCREENSHOT_MAX);
+  } else if (host_screenshot(v, path, err, sizeof err) != 0) {
+    app_message(a, "screenshot failed: %s", err);
+  } else {
+    app_message(a, "screenshot: wrote %s", path);
+  }
+}
+
 /* --record: the frame just drawn into the video. A failure (ffmpeg died)
  * ends the recording, reported, and returns -1: a headless run then stops
  * with exit status 1, a live window stays. Never a SIGPIPE death. */
@@ -340,6 +364,7 @@ static int run_headless(viewer* v, script* s, const options* o) {
     if (s && pending == 0 && !script_done(s)) {
       pending = next_script_frames(v, s, o);
       if (pending < 0) return -1;
+      key_screenshot(v);
     }
     if (pending == 0) {
       if (o->frames > a->frame) {
@@ -379,6 +404,7 @@ static int run_live(viewer* v, script* s, const options* o) {
       }
     }
     if (a->quit) break;
+    key_screenshot(v); /* what the window shows now, before the next frame */
     frame(v);
     if (pending > 0) --pending;
     draw_frame(v);
@@ -421,6 +447,26 @@ static int viewer_setup(viewer* v, const options* o, int headless) {
     if (r != MSS_OK) fprintf(stderr, "mss-viewer: %s\n", v->app.message);
     return 1;
   }
+  snprintf(v->app.out_dir, sizeof v->app.out_dir, "%s", o->out_dir ? o->out_dir : "");
+  {
+    /* the scene browser's folder: --scenes, else the FILE argument's, else the working directory */
+    char dir[1024];
+    const char* slash = o->file ? strrchr(o->file, '/') : NULL;
+    if (o->scenes) {
+      snprintf(dir, sizeof dir, "%s", o->scenes);
+    } else if (slash) {
+      snprintf(dir, sizeof dir, "%.*s", slash == o->file ? 1 : (int)(slash - o->file), o->file);
+    } else {
+      snprintf(dir, sizeof dir, ".");
+    }
+    if (browser_scan(&v->app.scenes, dir, err, sizeof err) != 0) {
+      if (o->scenes) {
+        fprintf(stderr, "mss-viewer: --scenes: %s\n", err);
+        return 1;
+      }
+      app_message(&v->app, "%s", err);
+    }
+  }
   if (o->file) {
     FILE* probe = fopen(o->file, "rb");
     if (probe) {
@@ -431,6 +477,7 @@ static int viewer_setup(viewer* v, const options* o, int headless) {
       }
     } else {
       snprintf(v->app.scene_path, sizeof v->app.scene_path, "%s", o->file);
+      v->app.scene_file_given = 1;
       app_message(&v->app, "new scene file %s: Ctrl+S saves it", o->file);
     }
   }

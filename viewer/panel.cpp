@@ -35,6 +35,8 @@ struct panel_state {
   bool double_click = false;               // a left double click: the frame sees Ctrl held (a slider types)
   bool captured = false;                   // a press on the panel: its drag and release are the panel's too
   bool built = false;                      // a frame was built and rendered
+  char save_buf[1024] = "";                // the save-as field's text (the app's save_name prefills it)
+  int focus_settling = 0;                  // frames until the field asked to take the keyboard has it
   std::vector<widget_rect> widgets;
 };
 
@@ -226,11 +228,16 @@ void plot(const char* id, const app* a, const app_series* series, int n, const c
   // the scale's labels, and each series' newest value in its colour
   dl->AddText(ImVec2(lo.x + 3.0f, lo.y + 1.0f), IM_COL32(150, 150, 160, 255), top);
   dl->AddText(ImVec2(lo.x + 3.0f, hi.y - ImGui::GetTextLineHeight() - 1.0f), IM_COL32(150, 150, 160, 255), bottom);
+  // the legend wraps where the next entry would pass the panel's edge (a narrow window)
+  const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
   for (int i = 0; i < n; ++i) {
-    if (i) ImGui::SameLine(0.0f, 6.0f);
+    char entry[64];
+    std::snprintf(entry, sizeof entry, "%s %.3g", series_name[series[i]], app_plot_last(a, series[i]));
+    if (i && ImGui::GetItemRectMax().x + 6.0f + ImGui::CalcTextSize(entry).x <= right) ImGui::SameLine(0.0f, 6.0f);
     ImGui::PushStyleColor(ImGuiCol_Text, series_colour[series[i]]);
-    ImGui::Text("%s %.3g", series_name[series[i]], app_plot_last(a, series[i]));
+    ImGui::TextUnformatted(entry);
     ImGui::PopStyleColor();
+    remember((std::string("legend_") + series_name[series[i]]).c_str());
   }
 }
 
@@ -286,6 +293,63 @@ void obstacle_tools(app* a) {
   if (button("Delete")) app_delete_obstacle(a, i);
 }
 
+// Ctrl+S without a scene file: the name, prefilled and selected (typing replaces it); Enter
+// saves (an existing file at a second Enter), Esc or Cancel closes it. While the field is
+// being typed in, the keys are its own (panel_event), never the viewer's.
+void save_prompt(app* a) {
+  if (!a->save_prompt) return;
+  ImGui::TextUnformatted(a->save_confirm ? "Exists: Enter again replaces it" : "Save as (Enter saves, Esc cancels)");
+  if (a->save_focus) {
+    std::snprintf(P.save_buf, sizeof P.save_buf, "%s", a->save_name);
+    ImGui::SetKeyboardFocusHere();
+    a->save_focus = 0;
+    P.focus_settling = 3; // ImGui 1.86: focused in the next frame, io.WantTextInput a frame later
+  } else if (P.focus_settling > 0) {
+    --P.focus_settling;
+  }
+  const bool enter = ImGui::InputText("##save_name", P.save_buf, sizeof P.save_buf,
+                                      ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll);
+  remember("save_name");
+  const bool escape = ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false);
+  ImGui::SameLine();
+  const bool save = button("Save");
+  ImGui::SameLine();
+  const bool cancel = button("Cancel");
+  if (enter || save) {
+    app_save_as(a, P.save_buf);
+  } else if (escape || cancel) {
+    app_cancel_save(a);
+  }
+  if (!a->save_prompt) P.focus_settling = 0;
+}
+
+// The scene browser: the built-in scenes, then the folder's .mss files, sorted; a click opens
+// one as one edit (Ctrl+Z undoes it), and Ctrl+O opens it again.
+void scene_browser(app* a) {
+  browser& b = a->scenes;
+  char header[BROWSER_DIR_LEN + 64];
+  std::snprintf(header, sizeof header, "Scenes (%s: %d file%s%s)###scenes", b.dir, b.count, b.count == 1 ? "" : "s",
+                b.truncated ? ", more not listed" : "");
+  const bool open = ImGui::CollapsingHeader(header);
+  remember("scenes");
+  if (!open) return;
+  const int n = browser_entries(&b);
+  const float rows = (float)(n < 6 ? n : 6);
+  if (ImGui::BeginListBox("##scene_list", ImVec2(-1.0f, rows * ImGui::GetTextLineHeightWithSpacing() + 4.0f))) {
+    for (int k = 0; k < n; ++k) {
+      const std::string label = (k < SCENE_COUNT_ ? std::string("[built-in] ") : std::string()) + browser_label(&b, k);
+      if (ImGui::Selectable((label + "##scene" + std::to_string(k)).c_str(), b.selected == k)) app_open_entry(a, k);
+      remember((std::string("scene:") + browser_label(&b, k)).c_str());
+    }
+    ImGui::EndListBox();
+  }
+  if (button("Rescan")) {
+    char err[BROWSER_DIR_LEN + 128];
+    const std::string dir = b.dir;
+    if (browser_scan(&b, dir.c_str(), err, sizeof err) != 0) app_message(a, "%s", err);
+  }
+}
+
 void build(app* a) {
   const view_rect r = view_panel(&a->view);
   mss_world_def d = app_def(a);
@@ -294,10 +358,18 @@ void build(app* a) {
   ImGui::Begin("libmss", nullptr,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoTitleBar);
+  if (a->save_focus) ImGui::SetWindowFocus(); // the name field takes the keyboard (save_prompt)
   ImGui::PushItemWidth(r.w * 0.45f);
   ImGui::Text("%s: %d particles, %d springs", a->scene_label, (int)mss_world_particle_count(a->world),
               (int)mss_world_spring_count(a->world));
   ImGui::Text("t = %.2f s%s", app_sim_time(a), a->paused ? "  (paused)" : "");
+  if (d.collisions || mss_world_obstacle_count(a->world) > 0) {
+    // the last sub-step's contacts (the HUD leaves them out when its strip is narrow)
+    mss_contact_info c;
+    if (mss_world_contact_info(a->world, &c) != MSS_OK) c.particle_pairs = c.obstacle_hits = 0;
+    ImGui::Text("contacts %lld pairs %lld obstacle", (long long)c.particle_pairs, (long long)c.obstacle_hits);
+    remember("contacts");
+  }
 
   // the mode: the keys C A N D X
   int mode = (int)a->mode;
@@ -317,12 +389,14 @@ void build(app* a) {
   if (button("Redo")) app_redo_edit(a);
   ImGui::SameLine();
   if (button("Reset")) app_initialize(a);
+  save_prompt(a);
+  scene_browser(a);
 
   if (ImGui::CollapsingHeader("Plots (last 10 s)", ImGuiTreeNodeFlags_DefaultOpen)) {
     const app_series energies[] = {SERIES_KINETIC, SERIES_SPRING, SERIES_GRAVITY, SERIES_TOTAL};
     const app_series times[] = {SERIES_STEP_MS, SERIES_FRAME_MS};
     const app_series steps[] = {SERIES_H, SERIES_H_MAX};
-    plot("plot_energy", a, energies, 4, "J", false, 52.0f);
+    plot("plot_energy", a, energies, 4, "J", false, 44.0f);
     plot("plot_substep", a, steps, 2, "s", true, 32.0f);
     if (a->wall_clock) {
       plot("plot_time", a, times, a->headless ? 1 : 2, "ms", false, 32.0f);
@@ -390,6 +464,17 @@ void build(app* a) {
     ImGui::SliderScalar("radius (m)", ImGuiDataType_Double, &a->new_radius, &rlo, &rhi, "%.3f",
                         ImGuiSliderFlags_AlwaysClamp);
     remember_frame("new_radius", ImGui::CalcItemWidth());
+    // auto-attach: springs to every particle within the radius, one edit with the particle
+    bool link = a->auto_attach != 0;
+    if (ImGui::Checkbox("link##auto_attach", &link)) app_set_auto_attach(a, link, 0.0);
+    remember("auto_attach");
+    ImGui::SameLine();
+    const double llo = 0.01, lhi = APP_LINK_RADIUS_MAX;
+    ImGui::SetNextItemWidth(r.w * 0.45f - ImGui::GetItemRectSize().x - 6.0f);
+    const float frame = ImGui::CalcItemWidth();
+    ImGui::SliderScalar("radius (m)##link_radius", ImGuiDataType_Double, &a->link_radius, &llo, &lhi, "%.3f",
+                        ImGuiSliderFlags_AlwaysClamp | ImGuiSliderFlags_Logarithmic); // a tool: no edit
+    remember_frame("link_radius", frame);
   }
   ImGui::PopItemWidth();
   ImGui::End();
@@ -417,7 +502,7 @@ extern "C" int panel_init(const char* font_path, float size_px) {
   ImGuiStyle& style = ImGui::GetStyle();
   style.WindowRounding = 0.0f;
   // compact, so the whole panel fits the default window (668 px) without scrolling
-  style.ItemSpacing = ImVec2(6.0f, 2.0f);
+  style.ItemSpacing = ImVec2(6.0f, 1.0f);
   style.FramePadding = ImVec2(4.0f, 1.0f);
   if (font_path && font_path[0] && !io.Fonts->AddFontFromFileTTF(font_path, size_px)) {
     std::fprintf(stderr, "mss-viewer: the panel cannot load the font %s; using ImGui's own\n", font_path);
@@ -439,6 +524,12 @@ extern "C" int panel_attach(SDL_Renderer* r) {
   P.renderer = r;
   P.built = false;
   return ImGui_ImplSDLRenderer_Init(r) ? 0 : -1;
+}
+
+// A field is being typed in, or the save-as field is about to be (from Ctrl+S on): the keys
+// are the panel's, never the viewer's hotkeys.
+static bool text_wanted(const app* a) {
+  return ImGui::GetIO().WantTextInput || (a->show_panel && a->save_prompt && (a->save_focus || P.focus_settling > 0));
 }
 
 extern "C" int panel_event(app* a, const SDL_Event* e) {
@@ -474,7 +565,7 @@ extern "C" int panel_event(app* a, const SDL_Event* e) {
       P.wheel += e->wheel.preciseY != 0.0f ? e->wheel.preciseY : (float)e->wheel.y;
       return 1;
     case SDL_TEXTINPUT:
-      if (!io.WantTextInput) return 0;
+      if (!text_wanted(a)) return 0;
       io.AddInputCharactersUTF8(e->text.text);
       return 1;
     case SDL_KEYDOWN:
@@ -487,7 +578,7 @@ extern "C" int panel_event(app* a, const SDL_Event* e) {
       P.mod = e->key.keysym.mod;
       if (down) P.mod_pressed |= e->key.keysym.mod;
       const bool held = P.down[0] || P.down[1] || P.down[2];
-      if (!io.WantTextInput && !(io.WantCaptureKeyboard && held)) return 0;
+      if (!text_wanted(a) && !(io.WantCaptureKeyboard && held)) return 0;
       const int sc = (int)e->key.keysym.scancode;
       if (sc >= 0 && sc < (int)IM_ARRAYSIZE(P.key_down)) {
         P.key_down[sc] = down;

@@ -33,6 +33,7 @@ typedef enum cmd_kind {
   CMD_OBSTACLE,
   CMD_DELETE_OBSTACLE,
   CMD_SHAPE,
+  CMD_AUTOATTACH,
   CMD_QUIT
 } cmd_kind;
 
@@ -65,12 +66,7 @@ struct script {
 };
 
 void script_out_path(const char* out_dir, const char* path, char* buf, size_t size) {
-  if (path[0] == '/' || !out_dir || !out_dir[0]) {
-    snprintf(buf, size, "%s", path);
-  } else {
-    size_t n = strlen(out_dir);
-    snprintf(buf, size, "%s%s%s", out_dir, (n > 0 && out_dir[n - 1] == '/') ? "" : "/", path);
-  }
+  (void)app_join_path(out_dir, path, buf, size); /* the buffers hold SCRIPT_PATH_MAX twice */
 }
 
 /* "Ctrl+Z", "ctrl+shift+z", "Shift+Tab": the modifiers, then the key name. */
@@ -291,6 +287,16 @@ static int parse_shape(cmd* c, char** words, int n, const where* w) {
   FAIL(w, "usage: shape segment|circle|box");
 }
 
+/* autoattach on|off [RADIUS]: the create mode's links (metres, > 0, at most APP_LINK_RADIUS_MAX) */
+static int parse_autoattach(cmd* c, char** words, int n, const where* w) {
+  c->x = 0.0; /* no radius: keep it */
+  if (n < 2 || n > 3 || (strcmp(words[1], "on") != 0 && strcmp(words[1], "off") != 0) ||
+      (n == 3 && (!parse_double(words[2], &c->x) || !(c->x > 0.0) || c->x > APP_LINK_RADIUS_MAX)))
+    FAIL(w, "usage: autoattach on|off [RADIUS in (0, %g] m]", APP_LINK_RADIUS_MAX);
+  c->n = strcmp(words[1], "on") == 0;
+  return 1;
+}
+
 static int parse_quit(cmd* c, char** words, int n, const where* w) {
   (void)c;
   (void)words;
@@ -316,6 +322,7 @@ static const struct {
     {"collisions", CMD_COLLISIONS, parse_collisions}, {"segment", CMD_OBSTACLE, parse_obstacle},
     {"circle", CMD_OBSTACLE, parse_obstacle},  {"box", CMD_OBSTACLE, parse_obstacle},
     {"delete_obstacle", CMD_DELETE_OBSTACLE, parse_delete_obstacle}, {"shape", CMD_SHAPE, parse_shape},
+    {"autoattach", CMD_AUTOATTACH, parse_autoattach},
 };
 
 static int parse_line(char* text, int line, cmd* c, char* err, size_t err_size, const char* file) {
@@ -608,6 +615,7 @@ long script_tick(script* s, app* a, const script_host* host, char* err, size_t e
         if (a->mode != MODE_OBSTACLE) app_set_mode(a, MODE_OBSTACLE);
         app_set_obstacle_shape(a, (mss_obstacle_kind)c->obstacle);
         break;
+      case CMD_AUTOATTACH: app_set_auto_attach(a, (int)c->n, c->x); break;
       case CMD_QUIT: a->quit = 1; break;
     }
   }

@@ -32,6 +32,9 @@
  *   delete_obstacle I   remove obstacle I (those after it move down one)
  *   shape segment|circle|box  the obstacle mode (O), drawing that shape with
  *                       press / move / release
+ *   autoattach on|off [R]  the create mode links a new particle to every
+ *                       particle within R m (as the panel's checkbox and
+ *                       slider; R in (0, APP_LINK_RADIUS_MAX], default kept)
  *   quit                stop, as Esc would
  *
  * A relative PATH is taken inside the --out-dir directory (default: the

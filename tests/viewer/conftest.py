@@ -30,13 +30,15 @@ def viewer_bin():
 
 @pytest.fixture
 def run_viewer(viewer_bin, tmp_path):
-    """run_viewer(script_text, *extra_args, expect_rc=0) -> ViewerRun.
+    """run_viewer(script_text, *extra_args, expect_rc=0, in_out_dir=False) -> ViewerRun.
 
     Writes the script into a fresh directory, runs the viewer headless with
-    --out-dir set to that directory, and checks the exit code."""
+    --out-dir set to that directory, and checks the exit code. in_out_dir:
+    run it there too (a viewer that writes into its working directory then
+    writes nothing into the caller's)."""
     counter = {"n": 0}
 
-    def run(script_text, *args, expect_rc=0):
+    def run(script_text, *args, expect_rc=0, in_out_dir=False):
         counter["n"] += 1
         out = tmp_path / f"run{counter['n']}"
         out.mkdir()
@@ -45,7 +47,8 @@ def run_viewer(viewer_bin, tmp_path):
         cmd = [viewer_bin, "--script", str(script), "--out-dir", str(out), *args]
         # dummy video driver: no display needed, same pixels everywhere
         env = dict(os.environ, SDL_VIDEODRIVER="dummy")
-        proc = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=300)
+        proc = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=300,
+                              cwd=out if in_out_dir else None)
         assert proc.returncode == expect_rc, (
             f"mss-viewer exited {proc.returncode} (expected {expect_rc})\n"
             f"cmd: {' '.join(cmd)}\nstderr:\n{proc.stderr}"

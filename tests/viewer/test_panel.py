@@ -99,7 +99,7 @@ def test_new_particles_take_the_panels_mass_and_radius(run_viewer):
     script = "key Space\nwait 1\n" + click(right_end(tall["new_mass"])) + click(left_end(tall["new_radius"]))
     script += "key C\nclick 0.5 0.5\ndump a.json\n"
     d = run_viewer(script, "--height", "900").dump("a.json")
-    assert d["new_particle"] == {"mass": 1.0, "radius": 0.0}
+    assert (d["new_particle"]["mass"], d["new_particle"]["radius"]) == (1.0, 0.0)
     assert d["radii"][-1] == 0.0
     assert d["particle_count"] == BASE_PARTICLES + 1
 
