@@ -396,10 +396,10 @@ void build(app* a) {
     const app_series energies[] = {SERIES_KINETIC, SERIES_SPRING, SERIES_GRAVITY, SERIES_TOTAL};
     const app_series times[] = {SERIES_STEP_MS, SERIES_FRAME_MS};
     const app_series steps[] = {SERIES_H, SERIES_H_MAX};
-    plot("plot_energy", a, energies, 4, "J", false, 44.0f);
-    plot("plot_substep", a, steps, 2, "s", true, 32.0f);
+    plot("plot_energy", a, energies, 4, "J", false, 40.0f);
+    plot("plot_substep", a, steps, 2, "s", true, 30.0f);
     if (a->wall_clock) {
-      plot("plot_time", a, times, a->headless ? 1 : 2, "ms", false, 32.0f);
+      plot("plot_time", a, times, a->headless ? 1 : 2, "ms", false, 30.0f);
     } else {
       ImGui::TextDisabled("step, frame times: live only");
       ImGui::TextDisabled("(or --wall-clock)");
@@ -428,9 +428,8 @@ void build(app* a) {
       app_preview_def(a, &d);
     }
     if (ImGui::IsItemDeactivated()) app_commit_preview(a);
+    // (h and the largest stable h: the sub-step plot's legend)
     setting_checkbox(a, d, MSS_SETTING_ID_auto_substeps, "automatic sub-steps (T)");
-    const double hmax = mss_world_max_stable_dt(a->world);
-    ImGui::Text("h = %.4g s, max stable %.4g s", app_substep_h(a), hmax);
   }
   if (ImGui::CollapsingHeader("Gravity, walls and contacts", ImGuiTreeNodeFlags_DefaultOpen)) {
     switch_checkbox(a, "gravity_on", "##G", d.gravity[0] != 0.0 || d.gravity[1] != 0.0, toggle_gravity);
@@ -472,7 +471,7 @@ void build(app* a) {
     const double llo = 0.01, lhi = APP_LINK_RADIUS_MAX;
     ImGui::SetNextItemWidth(r.w * 0.45f - ImGui::GetItemRectSize().x - 6.0f);
     const float frame = ImGui::CalcItemWidth();
-    ImGui::SliderScalar("radius (m)##link_radius", ImGuiDataType_Double, &a->link_radius, &llo, &lhi, "%.3f",
+    ImGui::SliderScalar("link radius (m)##link_radius", ImGuiDataType_Double, &a->link_radius, &llo, &lhi, "%.3f",
                         ImGuiSliderFlags_AlwaysClamp | ImGuiSliderFlags_Logarithmic); // a tool: no edit
     remember_frame("link_radius", frame);
   }
