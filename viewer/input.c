@@ -41,7 +41,14 @@ static void k_panel(app* a, int arg) { (void)arg; app_toggle_panel(a); }
 static void k_view(app* a, int arg) { (void)arg; app_reset_view(a); }
 static void k_zoom_in(app* a, int arg) { (void)arg; app_zoom_centre(a, INPUT_ZOOM_STEP); }
 static void k_zoom_out(app* a, int arg) { (void)arg; app_zoom_centre(a, 1.0 / INPUT_ZOOM_STEP); }
-static void k_quit(app* a, int arg) { (void)arg; a->quit = 1; }
+static void k_quit(app* a, int arg) {
+  (void)arg;
+  if (a->save_prompt) {
+    app_cancel_save(a); /* Ctrl+S's name field open (without the keyboard): Esc closes it */
+  } else {
+    a->quit = 1;
+  }
+}
 
 /* A key (or a range of keys, first to last) with the modifiers it needs; a
  * row with keys NULL is listed under another row's label. The first row that
@@ -95,7 +102,7 @@ static const binding bindings[] = {
     {SDLK_KP_MINUS, SDLK_KP_MINUS, 0, 0, k_zoom_out, NULL, NULL},
     {SDLK_0, SDLK_0, 0, 0, k_view, NULL, NULL},
     {SDLK_h, SDLK_h, 0, 0, k_help, "H", "this help on/off"},
-    {SDLK_ESCAPE, SDLK_ESCAPE, 0, 0, k_quit, "Esc", "quit"},
+    {SDLK_ESCAPE, SDLK_ESCAPE, 0, 0, k_quit, "Esc", "quit (Ctrl+S's name field open: close it)"},
 };
 #define BINDING_COUNT ((int)(sizeof bindings / sizeof bindings[0]))
 

@@ -56,7 +56,8 @@ def test_ctrl_s_without_a_file_asks_for_a_name_and_the_typed_keys_fire_nothing(r
 def test_the_name_field_asks_before_replacing_a_file_and_esc_cancels(run_viewer, tmp_path):
     """Expected: a typed name of an existing file is not written at the first Return (the
     message says it exists; the file keeps its bytes), but at the second; Esc in the field
-    closes it with nothing written, and does not quit (the dump after it is written)."""
+    closes it with nothing written, and does not quit (the dump after it is written), also
+    once a click in the scene has taken the keyboard from the field."""
     existing = tmp_path / "existing.mss"
     existing.write_text("keep me\n")
     run = run_viewer(f"key Space\nwait 1\nkey Ctrl+S\nwait 3\ntype {existing}\nkey Return\nwait 2\n"
@@ -72,6 +73,11 @@ def test_the_name_field_asks_before_replacing_a_file_and_esc_cancels(run_viewer,
     c = run.dump("c.json")
     assert c["save_prompt"] is False and "cancelled" in c["message"]
     assert not run.exists("scene.mss")
+    # the field open without the keyboard (a click in the scene took it): Esc still only closes it
+    run = run_viewer("key Space\nwait 1\nkey Ctrl+S\nwait 3\nclick 0.5 -0.5\nwait 3\nkey Escape\nwait 2\n"
+                     "dump e.json\n", in_out_dir=True)
+    e = run.dump("e.json")
+    assert e["save_prompt"] is False and "cancelled" in e["message"]
 
 
 def test_the_scene_browser_lists_sorts_and_opens_scenes_as_one_edit(run_viewer, tmp_path):
@@ -133,18 +139,22 @@ def test_auto_attach_links_a_new_particle_as_one_edit(run_viewer):
 
 def test_a_760_by_480_window_keeps_the_legend_in_the_panel_and_the_hud_off_it(run_viewer):
     """Issue 29 and 27: at 760 x 480 the energy legend ran past the panel's right edge and the
-    HUD's second row, with contact counts, was cut at the panel. Expected: every legend entry
-    inside the panel's content (its right edge at most the panel's, minus the scroll bar's
-    room, 14 px); the HUD strip's last 4 pixel columns before the panel, rows 0-39, one colour
-    (no text cut there); the dump's HUD still has the contacts, and the panel shows them."""
-    run = run_viewer("collisions on\nsegment -1 -0.2 1 -0.2\nwait 90\nkey Space\nwait 1\nscreenshot s.png\n"
-                     "dump s.json\n", *SMALL)
+    HUD's second row, with contact counts, was cut at the panel. The chain, unnailed (R), lies
+    on the floor after 400 frames: its legend's values are long (kin 7.82e-31 spr 9.71e-31
+    grav -0.48 tot -0.48: "tot -0" was all of the last one shown, at the edge). Expected: every
+    legend entry inside the panel's content (its right edge at most the panel's, minus the
+    scroll bar's room, 14 px), the last one on a second row; the HUD strip's last 4 pixel
+    columns before the panel, rows 0-39, one colour (no text cut there); the dump's HUD still
+    has the contacts, and the panel shows them."""
+    run = run_viewer("collisions on\nsegment -1 -0.2 1 -0.2\nkey R\nwait 400\nkey Space\nwait 1\n"
+                     "screenshot s.png\ndump s.json\n", *SMALL)
     d, im = run.dump("s.json"), run.image("s.png")
     px, py, pw, ph = d["view"]["panel"]
     legend = {k: v for k, v in d["panel_widgets"].items() if k.startswith("legend_")}
     assert set(legend) == {"legend_kin", "legend_spr", "legend_grav", "legend_tot", "legend_h", "legend_h max"}
     for x, y, w, h in legend.values():
         assert px <= x and x + w <= px + pw - 14
+    assert legend["legend_tot"][1] > legend["legend_kin"][1]
     strip = im.crop((px - 4, 0, px, 40))
     assert len(strip.getcolors()) == 1
     assert "contacts" in d["hud"] and "contacts" in d["panel_widgets"]
