@@ -252,6 +252,19 @@ class World:
         vy: float = 0.0,
         group: int = 0,
     ) -> int: ...
+    def add_linked_particle(
+        self,
+        x: float,
+        y: float,
+        link_radius: float,
+        mass: float = 0.01,
+        radius: float = 0.02,
+        nailed: bool = False,
+        vx: float = 0.0,
+        vy: float = 0.0,
+        group: int = 0,
+    ) -> Tuple[int, int]:
+        """add_particle and a spring to every particle within link_radius m, one edit; (index, springs)."""
     # contacts: collision groups, obstacles, the last sub-step's contacts
     def set_group(self, i: int, group: int) -> None: ...
     def add_segment(self, x0: float, y0: float, x1: float, y1: float, radius: float = 0.0) -> int: ...

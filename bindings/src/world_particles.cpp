@@ -11,20 +11,30 @@
 
 namespace mss_py {
 
+namespace {
+
+// One particle's definition from add_particle's (and add_linked_particle's) arguments.
+mss_particle_def particle_def(Real x, Real y, Real mass, Real radius, bool nailed, Real vx, Real vy, Integer group) {
+  mss_particle_def p = mss_default_particle_def();
+  p.group = to_int32(group, MSS_ERR_BAD_VALUE, "group");
+  p.x = x;
+  p.y = y;
+  p.vx = vx;
+  p.vy = vy;
+  p.mass = mass;
+  p.radius = radius;
+  p.nailed = nailed ? 1 : 0;
+  return p;
+}
+
+}  // namespace
+
 void init_world_particles(py::class_<World>& world) {
   // -- particles
   world.def(
       "add_particle",
       [](World& W, Real x, Real y, Real mass, Real radius, bool nailed, Real vx, Real vy, Integer group) {
-        mss_particle_def p = mss_default_particle_def();
-        p.group = to_int32(group, MSS_ERR_BAD_VALUE, "group");
-        p.x = x;
-        p.y = y;
-        p.vx = vx;
-        p.vy = vy;
-        p.mass = mass;
-        p.radius = radius;
-        p.nailed = nailed ? 1 : 0;
+        const mss_particle_def p = particle_def(x, y, mass, radius, nailed, vx, vy, group);
         const auto turn = W.writing("add_particle");
         int32_t index = -1;
         check(mss_world_add_particle(W.get(), &p, &index));
@@ -38,6 +48,28 @@ nailed flag, velocity (vx, vy) m/s and collision group (an int32: two
 particles of one nonzero group never collide; 0 collides with all); returns
 its index (mss_world_add_particle).
 Raises BadValueError, CapacityError, StateError (while dragging).)doc");
+
+  world.def(
+      "add_linked_particle",
+      [](World& W, Real x, Real y, Real link_radius, Real mass, Real radius, bool nailed, Real vx, Real vy,
+         Integer group) {
+        const mss_particle_def p = particle_def(x, y, mass, radius, nailed, vx, vy, group);
+        const auto turn = W.writing("add_linked_particle");
+        int32_t index = -1, springs = 0;
+        check(mss_world_add_linked_particle(W.get(), &p, link_radius, &index, &springs));
+        return py::make_tuple(index, springs);
+      },
+      py::arg("x"), py::arg("y"), py::arg("link_radius"), py::arg("mass") = mss_default_particle_def().mass,
+      py::arg("radius") = mss_default_particle_def().radius, py::arg("nailed") = false,
+      py::arg("vx") = 0.0, py::arg("vy") = 0.0, py::arg("group") = mss_default_particle_def().group,
+      R"doc(Add one particle as add_particle does, and a spring from every particle whose
+centre is within link_radius m of (x, y) to it (rest length: that distance;
+stiffness K / l), all as ONE edit: one undo() removes the particle and its
+springs. The springs are the last ones, in the order of the particles'
+indices. Returns (index, number of springs) (mss_world_add_linked_particle).
+All or none: raises BadValueError (link_radius not finite or < 0, a particle
+at the very point: a spring of length 0), CapacityError, StateError (while
+dragging); the world is then unchanged.)doc");
 
   world.def(
       "add_particles",

@@ -130,3 +130,28 @@ def test_recording_off():
     w.history_recording = True
     w.nail(3)
     assert w.history.undo_levels == 1
+
+
+def test_add_linked_particle_is_one_edit():
+    """Issue 29 (the viewer's auto-attach, from Python): add_linked_particle(0, 0.5, 0.2) on the
+    default chain (particles 1, 2, 3 at (-0.15, 0.6), (0, 0.6), (0.15, 0.6): 0.18, 0.1 and
+    0.18 m away; the nail and particle 4 0.32 m away) returns (5, 3): the new index and three
+    springs, to 1, 2 and 3, of rest length the distance; one undo() brings back the chain's
+    hash. A negative radius or a particle on top of one raises BadValueError and changes
+    nothing (the messages name the value)."""
+    w = libmss.default_scene()
+    before = w.state_hash()
+    levels = w.history.undo_levels
+    m = w.spring_count
+    with pytest.raises(libmss.BadValueError, match="-1"):
+        w.add_linked_particle(0.0, 0.5, -1.0)
+    with pytest.raises(libmss.BadValueError, match="rest length 0"):
+        w.add_linked_particle(0.0, 0.6, 0.2)
+    assert w.state_hash() == before and w.history.undo_levels == levels
+    assert w.add_linked_particle(0.0, 0.5, 0.2) == (5, 3)
+    d13 = (0.15**2 + 0.1**2) ** 0.5
+    assert w.springs[m:].tolist() == [[1, 5], [2, 5], [3, 5]]
+    assert w.rest_lengths[m:] == pytest.approx([d13, 0.1, d13], rel=1e-12)
+    assert w.history.undo_levels == levels + 1
+    w.undo()
+    assert w.state_hash() == before and w.particle_count == 5
