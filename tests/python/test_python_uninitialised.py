@@ -21,6 +21,7 @@ ARGUMENTS = {
     "add_box": (0.0, 0.0, 0.1, 0.1),
     "add_circle": (0.0, 0.0, 0.1),
     "add_particle": (0.0, 0.0),
+    "add_linked_particle": (0.0, 0.0, 0.1),
     "add_particles": ([[0.0, 0.0]],),
     "add_spring": (0, 1),
     "add_segment": (0.0, 0.0, 1.0, 0.0),
