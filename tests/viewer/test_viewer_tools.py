@@ -42,9 +42,9 @@ def test_ctrl_s_without_a_file_asks_for_a_name_and_the_typed_keys_fire_nothing(r
     second Ctrl+S saves to that file at once (no field)."""
     run = run_viewer("key Space\nwait 1\nkey Ctrl+S\nwait 3\ndump a.json\ntype cloth.mss\nkey Return\nwait 2\n"
                      "dump b.json\nkey Ctrl+S\nwait 1\ndump c.json\n", in_out_dir=True)
+    assert not run.exists("scene.mss")  # 0038018 wrote it at Ctrl+S
     a, b, c = run.dump("a.json"), run.dump("b.json"), run.dump("c.json")
     assert a["save_prompt"] is True and "save_name" in a["panel_widgets"]
-    assert not run.exists("scene.mss")
     assert run.exists("cloth.mss") and not run.exists("scene.mss")
     assert b["save_prompt"] is False and b["scene_file"].endswith("cloth.mss")
     assert b["mode"] == "CREATE" and b["world"]["collisions"] is False and b["auto_substeps"] is False
@@ -150,11 +150,11 @@ def test_a_760_by_480_window_keeps_the_legend_in_the_panel_and_the_hud_off_it(ru
                      "screenshot s.png\ndump s.json\n", *SMALL)
     d, im = run.dump("s.json"), run.image("s.png")
     px, py, pw, ph = d["view"]["panel"]
+    strip = im.crop((px - 4, 0, px, 40))
+    assert len(strip.getcolors()) == 1  # 0038018: 10 colours, "... 0 o" cut at the edge
     legend = {k: v for k, v in d["panel_widgets"].items() if k.startswith("legend_")}
     assert set(legend) == {"legend_kin", "legend_spr", "legend_grav", "legend_tot", "legend_h", "legend_h max"}
     for x, y, w, h in legend.values():
         assert px <= x and x + w <= px + pw - 14
     assert legend["legend_tot"][1] > legend["legend_kin"][1]
-    strip = im.crop((px - 4, 0, px, 40))
-    assert len(strip.getcolors()) == 1
     assert "contacts" in d["hud"] and "contacts" in d["panel_widgets"]
