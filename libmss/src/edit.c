@@ -209,12 +209,12 @@ mss_result mss_world_add_linked_particle(mss_world* w, const mss_particle_def* p
     return mss__refuse_full(w, "springs", (long long)w->s.n_springs + count, w->s.def.spring_capacity);
   }
   if (count > 0) {
-    ends = (int32_t*)malloc(sizeof *ends * 2 * (size_t)count);
-    rest = (double*)malloc(sizeof *rest * (size_t)count);
+    ends = (int32_t*)mss__malloc(sizeof *ends * 2 * (size_t)count);
+    rest = (double*)mss__malloc(sizeof *rest * (size_t)count);
   }
   if ((count > 0 && (!ends || !rest)) || mss__pairs_reserve(&w->pairs, w->s.n_springs + count) != MSS_OK) {
-    free(ends);
-    free(rest);
+    mss__free(ends);
+    mss__free(rest);
     return mss__refuse(w, MSS_ERR_NO_MEMORY, NULL);
   }
   for (j = 0, count = 0; j < n; j++) {
@@ -224,13 +224,13 @@ mss_result mss_world_add_linked_particle(mss_world* w, const mss_particle_def* p
     ends[2 * count + 1] = n;
     rest[count++] = sqrt(dx * dx + dy * dy);
   }
-  /* one edit: the nested adds count once */
-  mss__history_begin(w);
+  /* one edit, of appends only: the nested adds count once */
+  mss__history_begin_kind(w, MSS__EDIT_APPEND, 0);
   r = mss_world_add_particle(w, p, out_index);
   if (r == MSS_OK) r = mss_world_add_springs(w, count, ends, rest, NULL, NULL);
   mss__history_end(w);
-  free(ends);
-  free(rest);
+  mss__free(ends);
+  mss__free(rest);
   if (r == MSS_OK && out_springs) *out_springs = count;
   return r;
 }
