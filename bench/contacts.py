@@ -95,15 +95,16 @@ def measure_cloth(quick: bool, repeats: int, progress: Callable[[str], None]) ->
 
 
 def obstacle_cloth(k: int, n: int) -> libmss.World:
-    """The cloth without self-contact, falling through k circles of radius 0.03 m: the k places
-    nearest the top centre of a lattice over the lower half of the box (20 a row, 0.12 m apart,
-    10 rows 0.1 m apart), so the cloth meets the first one too and each particle is near a few
-    of them and far from the rest."""
+    """The cloth without self-contact and without gravity, at rest where it starts, above k circles
+    of radius 0.03 m: the first k places of a lattice over the lower part of the box (20 a row,
+    0.12 m apart, 10 rows 0.08 m apart, from y = -0.7 m down), none within reach of a particle.
+    Every frame does the same work, and what it costs beyond the spring step is finding, for each
+    particle, that no obstacle is near: the obstacles' broad phase."""
     w = cloth(False, n)
-    places = sorted(((-1.14 + 0.12 * c + 0.06 * (r % 2), -0.4 - 0.1 * r) for r in range(10) for c in range(20)),
-                    key=lambda p: (p[0] ** 2 + (p[1] + 0.4) ** 2, p))
-    for x, y in places[:k]:
-        w.add_circle(x, y, 0.03)
+    w.gravity = (0.0, 0.0)
+    for j in range(k):
+        r, c = divmod(j, 20)
+        w.add_circle(-1.14 + 0.12 * c + 0.06 * (r % 2), -0.7 - 0.08 * r, 0.03)
     return w
 
 
@@ -254,11 +255,12 @@ def write_section(w: Callable[[str], None], res: dict) -> None:
     w("")
     if "obstacles" in res:
         o = res["obstacles"]
-        w(f"**Many obstacles.** The {o['n']} x {o['n']} cloth without self-contact falling through k circles "
-          f"(radius 0.03 m, the k places of a lattice 0.12 m apart nearest the cloth's fall), {o['substeps']} sub-steps a frame, {o['frames']} frames "
-          "a run, interleaved; ms per frame, median [min, max], against one obstacle, and the contacts with "
-          "obstacles in the last sub-step. The obstacles' broad phase visits only the obstacles near each "
-          "particle, in the order testing every obstacle did (the same bits: "
+        w(f"**Many obstacles.** The {o['n']} x {o['n']} cloth without self-contact or gravity, at rest above "
+          f"k circles (radius 0.03 m, on a lattice 0.12 m apart, none within reach), {o['substeps']} sub-steps "
+          f"a frame, {o['frames']} frames a run, interleaved; ms per frame, median [min, max], against one "
+          "obstacle, and the contacts with obstacles in the last sub-step (none). Testing every particle "
+          "against every obstacle made this grow with k; the obstacles' broad phase visits only the obstacles "
+          "near each particle, in the order testing every obstacle did (the same bits: "
           "tests/c/test_contacts.c).")
         w("")
         w("| obstacles | ms per frame | over one obstacle | contacts |")

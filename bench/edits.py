@@ -41,7 +41,7 @@ def measure(bindir: Path, quick: bool, progress: Callable[[str], None], runs: Op
         progress(f"edits: a {side} x {side} cloth by single calls, history off and on, {runs} runs")
         res["sizes"][side] = run_program(bindir / "mss-bench-history", side, runs)
     if baseline is not None and (baseline / "mss-bench-history").exists():
-        res["baseline"] = {"dir": str(baseline), "sizes": {}}
+        res["baseline"] = {"dir": baseline.resolve().name, "sizes": {}}
         for side in BASELINE_SIZES:
             progress(f"edits: the baseline's {side} x {side} cloth")
             res["baseline"]["sizes"][side] = run_program(baseline / "mss-bench-history", side, runs)
@@ -95,7 +95,8 @@ def write_section(w: Callable[[str], None], res: dict) -> None:
           f"{_mb(r['on']['bytes_stepped'])} |")
     if res["baseline"]:
         w("")
-        w(f"The same program linked to the baseline's library ({res['baseline']['dir']}), in the same run:")
+        w(f"The same program linked to the baseline's library (`--baseline-bin` directory `{res['baseline']['dir']}`), "
+          "in the same run:")
         w("")
         w("| cloth | history off, s | history on, s | on / off | bytes after the build |")
         w("|---|---|---|---|---|")
