@@ -707,6 +707,55 @@ static void every_failed_allocation_is_no_memory_and_changes_nothing(void** stat
   unlink(scene_path());
 }
 
+/* Issue 26, found in review: max_stable_dt and omega_max allocated O(n) on
+ * every call. Their working memory is the world's now, made at creation:
+ * a hundred calls of each on the default chain and on a 64 x 64 cloth
+ * (tests/c/cloth.h) allocate nothing (the counting allocator's count is
+ * unchanged); and adding a particle or a spring with the edit history on
+ * records a level of a few counts, so a run of them allocates at most one
+ * block per call (the level; none once the stack is full and recycles its
+ * oldest). */
+static void stability_reads_and_single_adds_allocate_little(void** state) {
+  mss_world* chain;
+  mss_world* cloth;
+  long before;
+  int k;
+  (void)state;
+  count_install();
+  chain = mss_test_default_scene();
+  cloth = mss_test_cloth(MSS_SEMI_IMPLICIT, 1, MSS_WALL_CLAMP);
+  assert_non_null(chain);
+  assert_non_null(cloth);
+  before = tally.allocs;
+  for (k = 0; k < 100; k++) {
+    assert_true(mss_world_max_stable_dt(chain) > 0.0);
+    assert_true(mss_world_max_stable_dt(cloth) > 0.0);
+    assert_true(mss_world_omega_max(chain) > 0.0);
+    assert_true(mss_world_omega_max(cloth) > 0.0);
+  }
+  assert_int_equal(tally.allocs, before);
+  {
+    mss_world_def d = mss_default_world_def();
+    mss_world* w = NULL;
+    mss_particle_def p = mss_default_particle_def();
+    d.particle_capacity = 2000;
+    MSS_ASSERT_OK(mss_world_create(&d, &w));
+    before = tally.allocs;
+    for (k = 0; k < 1000; k++) {
+      p.x = -0.9 + 0.0018 * k;
+      MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+    }
+    /* the index of the stacks (two blocks) and at most one level a call,
+     * none past the 256th (the oldest is recycled) */
+    assert_true(tally.allocs - before <= 2 + MSS_HISTORY_DEFAULT_LEVELS);
+    mss_world_destroy(w);
+  }
+  mss_world_destroy(chain);
+  mss_world_destroy(cloth);
+  assert_int_equal(tally.allocs, tally.frees);
+  count_remove();
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(job_systems_give_the_bits_of_one_thread),
@@ -718,6 +767,7 @@ int main(void) {
       cmocka_unit_test(blocks_go_back_to_their_own_allocator),
       cmocka_unit_test(the_allocator_needs_both_functions),
       cmocka_unit_test(every_failed_allocation_is_no_memory_and_changes_nothing),
+      cmocka_unit_test(stability_reads_and_single_adds_allocate_little),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
