@@ -139,7 +139,8 @@ mss_result mss_world_drag_to(mss_world* w, double x, double y) {
   if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
   if (w->drag_target < 0) return mss__refuse(w, MSS_ERR_NO_DRAG, NULL);
   if (!mss__finite(x) || !mss__finite(y)) return mss__refuse_point(w, x, y);
-  mss__history_touch(w);
+  /* no level of the history is a delta from the scene during a drag (its
+   * begin recorded the whole scene, or dropped them): a move needs no touch */
   w->s.x[2 * w->drag_anchor] = x;
   w->s.x[2 * w->drag_anchor + 1] = y;
   {
@@ -155,7 +156,6 @@ mss_result mss_world_drag_to(mss_world* w, double x, double y) {
 mss_result mss_world_end_drag(mss_world* w) {
   if (!w) return mss__refuse(w, MSS_ERR_NULL, NULL);
   if (w->drag_target < 0) return mss__refuse(w, MSS_ERR_NO_DRAG, NULL);
-  mss__history_touch(w);
   mss__pairs_remove(&w->pairs, w->drag_target, w->drag_anchor);
   mss__plan_changed(w);
   w->s.n_particles--;

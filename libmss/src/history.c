@@ -279,29 +279,37 @@ void mss__history_free(mss_world* w) {
   h->pending = NULL;
 }
 
-void mss__history_touch(mss_world* w) {
+mss_result mss__history_touch(mss_world* w) {
   mss_history* h = &w->history;
   mss__level* u;
   mss__level* r;
-  mss__snap* base;
-  if (!h->live) return;
+  mss__snap* base = NULL;
+  if (!h->live) return MSS_OK;
   u = mss__top(h, &h->undo);
   r = mss__top(h, &h->redo);
   if (u && !mss__level_is_live(u)) u = NULL;
   if (r && !mss__level_is_live(r)) r = NULL;
+  if (mss__fits(h, mss__world_snap_size(w)) && !(base = mss__snap_take(w))) return MSS_ERR_NO_MEMORY;
   h->live = false;
-  base = mss__fits(h, mss__world_snap_size(w)) ? mss__snap_take(w) : NULL;
   if (!base) {
-    /* the levels cannot be kept without the scene they apply to: nothing
-     * below a top level is reachable without it either */
+    /* beyond the bound, the levels cannot be kept without the scene they
+     * apply to: nothing below a top level is reachable without it either */
     if (u) mss__clear_stack(h, &h->undo);
     if (r) mss__clear_stack(h, &h->redo);
-    return;
+    return MSS_OK;
   }
   h->bytes += base->bytes;
   if (u) u->base = base, base->refs++;
   if (r) r->base = base, base->refs++;
   mss__enforce(h, u ? u : r);
+  return MSS_OK;
+}
+
+/* An edit not recorded, or not kept, is a change outside the history: the
+ * levels that are deltas from the scene get their snapshot, or when it
+ * cannot be made (no memory), are dropped, since the edit goes on. */
+static void mss__history_leave(mss_world* w) {
+  if (mss__history_touch(w) != MSS_OK) mss__clear_all(&w->history);
 }
 
 /* The derived stiffness of every spring is k = K / l, bit for bit: what a
@@ -334,7 +342,7 @@ void mss__history_begin_kind(mss_world* w, mss__edit_kind kind, int32_t row) {
   /* off, paused, or inside a drag (whose own edit covers what happens in it):
    * the scene changes outside the history */
   if (!h->recording || h->max_levels == 0 || w->drag_target >= 0) {
-    mss__history_touch(w);
+    mss__history_leave(w);
     return;
   }
   /* a setter whose derived stiffness does not follow K (written through the
@@ -365,7 +373,7 @@ void mss__history_begin_kind(mss_world* w, mss__edit_kind kind, int32_t row) {
   }
   /* no snapshot: remember the hash, to tell at the end whether anything
    * changed; the levels that are deltas from the scene get theirs now */
-  mss__history_touch(w);
+  mss__history_leave(w);
   h->pending_kind = MSS__EDIT_ANY;
   h->pending_skipped = true;
   h->pending_hash = mss_world_hash(w);

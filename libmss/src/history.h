@@ -55,12 +55,14 @@ typedef struct mss_history {
  * kind other than ANY must change nothing else than its kind says.
  * touch: the world's scene is about to change outside an edit (a step, a
  * drag's move): the levels that are deltas from it get a snapshot of it to
- * apply to. O(1) when there are none. */
+ * apply to (or, when that snapshot is over the history's bound, are
+ * dropped); NO_MEMORY when it could not be allocated, with nothing changed,
+ * so the caller refuses. O(1) when there are none. */
 void mss__history_init(mss_world* w);
 void mss__history_free(mss_world* w);
 void mss__history_begin(mss_world* w);
 void mss__history_begin_kind(mss_world* w, mss__edit_kind kind, int32_t row);
 void mss__history_end(mss_world* w);
-void mss__history_touch(mss_world* w);
+mss_result mss__history_touch(mss_world* w);
 
 #endif

@@ -161,7 +161,8 @@ mss_result mss_world_step(mss_world* w, double dt, int32_t substeps) {
   if (!mss__finite(dt) || !(dt > 0.0) || substeps < 1 || substeps > MSS_MAX_SUBSTEPS) {
     return mss__refuse_step(w, MSS_ERR_BAD_STEP, dt, substeps);
   }
-  mss__history_touch(w); /* the motion is not an edit: deltas from the scene before it keep a copy */
+  /* the motion is not an edit: deltas from the scene before it keep a copy */
+  if (mss__history_touch(w) != MSS_OK) return mss__refuse(w, MSS_ERR_NO_MEMORY, "the edit history's snapshot of the scene");
   modes = mss__step_modes_enter(w);
   h = dt / substeps; /* in the step's modes too: the same h whatever the caller's rounding */
   r = h > 0.0 ? mss__step_run(w, dt, substeps, h) : mss__refuse_step(w, MSS_ERR_BAD_STEP, dt, substeps);
@@ -276,7 +277,7 @@ mss_result mss_world_step_auto(mss_world* w, double dt, double safety, int32_t m
   if (!(safety > 0.0) || safety > 1.0 || max_substeps < 1 || max_substeps > MSS_MAX_SUBSTEPS) {
     return mss__refuse_auto(w, MSS_ERR_BAD_VALUE, dt, safety, max_substeps, 0.0);
   }
-  mss__history_touch(w);
+  if (mss__history_touch(w) != MSS_OK) return mss__refuse(w, MSS_ERR_NO_MEMORY, "the edit history's snapshot of the scene");
   modes = mss__step_modes_enter(w);
   r = mss__step_auto_run(w, dt, safety, max_substeps, out_substeps);
   mss__step_modes_leave(w, modes);

@@ -756,6 +756,40 @@ static void stability_reads_and_single_adds_allocate_little(void** state) {
   count_remove();
 }
 
+/* The first step after edits the history keeps as deltas (adds) takes one
+ * snapshot of the scene for them: when that allocation fails the step is
+ * refused with NO_MEMORY and nothing changed (the hash, the undo levels),
+ * where the levels would otherwise be lost; the next step, with memory,
+ * takes the snapshot, and undo then brings back the scene before the adds. */
+static void a_step_without_memory_for_the_history_changes_nothing(void** state) {
+  mss_world* w = mss_test_default_scene();
+  mss_particle_def p = mss_default_particle_def();
+  mss_history_info before, after;
+  uint64_t hash, start;
+  (void)state;
+  assert_non_null(w);
+  MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+  MSS_ASSERT_OK(mss_world_clear_history(w));
+  start = mss_world_hash(w);
+  MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+  hash = mss_world_hash(w);
+  MSS_ASSERT_OK(mss_world_history_info(w, &before));
+  count_install();
+  tally.fail_at = 1; /* the step's first allocation: the history's snapshot */
+  EXPECT_REFUSED(w, MSS_ERR_NO_MEMORY, mss_world_step(w, 1.0 / 60.0, 1));
+  assert_int_equal(tally.failed, 1);
+  assert_true(mss_world_hash(w) == hash);
+  MSS_ASSERT_OK(mss_world_history_info(w, &after));
+  assert_int_equal(after.undo_levels, before.undo_levels);
+  assert_true(after.bytes == before.bytes);
+  tally.fail_at = 0;
+  MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+  MSS_ASSERT_OK(mss_world_undo_edit(w));
+  assert_true(mss_world_hash(w) == start);
+  mss_world_destroy(w);
+  count_remove();
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(job_systems_give_the_bits_of_one_thread),
@@ -768,6 +802,7 @@ int main(void) {
       cmocka_unit_test(the_allocator_needs_both_functions),
       cmocka_unit_test(every_failed_allocation_is_no_memory_and_changes_nothing),
       cmocka_unit_test(stability_reads_and_single_adds_allocate_little),
+      cmocka_unit_test(a_step_without_memory_for_the_history_changes_nothing),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

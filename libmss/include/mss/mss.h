@@ -363,7 +363,10 @@ MSS_API mss_result mss_world_remove_spring(mss_world* w, int32_t j, int32_t* spr
  * non-finite, a particle's kinetic or gravity energy overflowed, or the
  * energy ran away while the energy guard is on: the state before the call is
  * restored), NOT_CONVERGED (implicit Euler's solve did not reach its
- * tolerance: restored too; see mss_world_solver_info). */
+ * tolerance: restored too; see mss_world_solver_info), NO_MEMORY (the
+ * first step with contacts makes their grid, and the first step after edits
+ * the history keeps as deltas takes its one snapshot of the scene, "Edit
+ * history" below: when either cannot be allocated, nothing changed). */
 MSS_API mss_result mss_world_step(mss_world* w, double dt, int32_t substeps);
 
 /* Interrupting a long step: fn(user) is called from within mss_world_step
