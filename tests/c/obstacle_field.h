@@ -1,9 +1,11 @@
 /* SPDX-License-Identifier: MIT */
-/* The thread tests' cloth (cloth.h) with self-contact, falling through a
- * field of 60 obstacles of every kind (circles, capsules, thin segments,
- * boxes turned by 0 to 1.5 rad) set on a 10 x 6 lattice below it, so that
- * each particle is near a few of them and far from most: the scene of the
- * obstacles' broad phase test (test_contacts.c). NULL if a call fails. */
+/* The thread tests' cloth (cloth.h), falling through a field of 60
+ * obstacles of every kind (circles, capsules, thin segments, boxes turned by
+ * 0 to 1.5 rad) set on a 10 x 6 lattice below it, so that each particle is
+ * near a few of them and far from most: the scene of the obstacles' broad
+ * phase test (test_contacts.c). Self-contact stays off: the cloth's own
+ * pairs are not what it tests, and a cloth that folds onto itself costs the
+ * square of its heap. NULL if a call fails. */
 #ifndef MSS_TEST_OBSTACLE_FIELD_H
 #define MSS_TEST_OBSTACLE_FIELD_H
 
@@ -12,7 +14,7 @@
 static mss_world* mss_test_obstacle_field(mss_integrator integrator) {
   mss_world* w = mss_test_cloth(integrator, 1, MSS_WALL_CLAMP);
   int32_t i, j;
-  if (!w || mss_world_set_collisions(w, true) != MSS_OK) return NULL;
+  if (!w) return NULL;
   for (i = 0; i < 6; i++) {
     for (j = 0; j < 10; j++) {
       const double x = 0.05 + 0.15 * j + 0.03 * (i % 2), y = -0.75 + 0.12 * i;

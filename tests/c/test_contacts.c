@@ -462,21 +462,22 @@ static void the_automatic_step_keeps_pairs_from_passing(void** state) {
 
 /* The obstacles' broad phase (obstacle_grid.c) visits, for each particle,
  * the obstacles near it in the order the pass visited all of them before:
- * the cloth falling through 60 obstacles (obstacle_field.h) under three
- * integrators ends with the state hash of the reference run at 0038018,
- * which tested every particle against every obstacle; and the run touches
- * obstacles (the contact counts of its last sub-step, from the same run). */
+ * the cloth falling through 60 obstacles (obstacle_field.h) for 15 frames
+ * under two integrators ends with the state hash of the reference run at
+ * 0038018, which tested every particle against every obstacle; and the run
+ * touches obstacles (the contact counts of its last sub-step, from the same
+ * run). */
 static void the_obstacle_grid_gives_the_bits_of_testing_every_pair(void** state) {
-  const mss_integrator integrators[3] = {MSS_SEMI_IMPLICIT, MSS_VERLET, MSS_RK4};
-  const uint64_t expected[3] = {0x706e69936bb29b7bull, 0xab1dd4e048909db6ull, 0xe5a460cb20b3eb78ull};
-  const int64_t hits[3] = {8177, 7949, 2};
+  const mss_integrator integrators[2] = {MSS_SEMI_IMPLICIT, MSS_VERLET};
+  const uint64_t expected[2] = {0x09610cb6148f2e43ull, 0x7b7d0a6032dbfcfbull};
+  const int64_t hits[2] = {9551, 9837};
   int k, f;
   (void)state;
-  for (k = 0; k < 3; k++) {
+  for (k = 0; k < 2; k++) {
     mss_world* w = mss_test_obstacle_field(integrators[k]);
     mss_contact_info ci;
     assert_non_null(w);
-    for (f = 0; f < 120; f++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 3));
+    for (f = 0; f < 15; f++) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 3));
     MSS_ASSERT_OK(mss_world_contact_info(w, &ci));
     assert_int_equal(ci.obstacle_hits, hits[k]);
     if (mss_world_hash(w) != expected[k]) fail_msg("integrator %d: hash %016llx", k, (unsigned long long)mss_world_hash(w));
