@@ -212,7 +212,11 @@ static void mss__clear_all(mss_history* h) {
 }
 
 /* Drops levels, oldest undo first, then the furthest redo, until the
- * history is within its bounds; `keep` (the one just pushed) stays. */
+ * history is within its bounds; `keep` (the one just pushed, or the top
+ * level that was just given its base) stays if it fits alone. A new level
+ * was checked against the bound before it was made, but a delta given its
+ * base by mss__history_touch can be over it with the base: it cannot be
+ * kept without the scene it applies to, so then it goes too. */
 static void mss__enforce(mss_history* h, const mss__level* keep) {
   while (h->undo.n + h->redo.n > h->max_levels || h->bytes > h->max_bytes) {
     if (h->undo.n > 0 && mss__bottom(h, &h->undo) != keep) {
@@ -220,6 +224,7 @@ static void mss__enforce(mss_history* h, const mss__level* keep) {
     } else if (h->redo.n > 0 && mss__bottom(h, &h->redo) != keep) {
       mss__drop_bottom(h, &h->redo);
     } else {
+      if (h->bytes > h->max_bytes) mss__clear_all(h);
       break;
     }
   }

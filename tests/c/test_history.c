@@ -363,6 +363,48 @@ static void a_scene_too_large_for_the_budget_is_not_recorded(void** state) {
   mss_world_destroy(w);
 }
 
+/* A delta level (here a nail's row) is kept after a step only with a
+ * snapshot of the scene it applies to. When that snapshot fits the byte
+ * bound alone but not beside the level, both go: the documented invariant
+ * is bytes <= max_bytes after every call (mss.h, mss_history_info). The
+ * sizes are measured through mss_world_history_info: I the index, C a cut
+ * level (a level without data), F a full level of the scene (C plus the
+ * scene's snapshot). The bound I + F - 1 holds the snapshot (F - C) alone
+ * but not with the row level (C plus one particle's row; 40 particles make
+ * the snapshot larger than that row, so the row level fits alone). Found by tests/fuzz/fuzz_api. */
+static void a_delta_whose_base_does_not_fit_beside_it_is_dropped(void** state) {
+  mss_world* w = mss_test_empty(0.0, 0);
+  mss_particle_def p = mss_default_particle_def();
+  size_t index, cut, full;
+  int k;
+  (void)state;
+  MSS_ASSERT_OK(mss_world_set_history_limits(w, 2, 1u << 20));
+  for (k = 0; k < 39; k++) {
+    p.x = 0.01 * k;
+    MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+  }
+  MSS_ASSERT_OK(mss_world_clear_history(w));
+  index = info(w).bytes;
+  p.x = 0.5;
+  MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL)); /* a cut level */
+  cut = info(w).bytes - index;
+  MSS_ASSERT_OK(mss_world_nail(w, 0));
+  MSS_ASSERT_OK(mss_world_clear_history(w));
+  MSS_ASSERT_OK(mss_world_remove_all_nails(w)); /* a full level of the 40-particle scene */
+  assert_int_equal(info(w).undo_levels, 1);
+  full = info(w).bytes - index;
+  MSS_ASSERT_OK(mss_world_clear_history(w));
+  MSS_ASSERT_OK(mss_world_set_history_limits(w, 2, index + full - 1));
+  MSS_ASSERT_OK(mss_world_nail(w, 1)); /* a row level: a delta, no snapshot yet */
+  assert_int_equal(info(w).undo_levels, 1);
+  assert_true(info(w).bytes - index > cut);
+  MSS_ASSERT_OK(mss_world_step(w, DT, 1)); /* gives the row level its base */
+  assert_true(info(w).bytes <= info(w).max_bytes);
+  assert_int_equal(info(w).undo_levels, 0);
+  assert_int_equal(info(w).bytes, index);
+  mss_world_destroy(w);
+}
+
 static void recording_off_keeps_the_steps_as_they_are(void** state) {
   mss_world* w = mss_test_default_scene();
   uint64_t before;
@@ -600,6 +642,7 @@ int main(void) {
       cmocka_unit_test(random_edits_undo_and_redo_as_snapshots_would),
       cmocka_unit_test(building_by_single_calls_records_deltas),
       cmocka_unit_test(history_functions_refuse_bad_arguments),
+      cmocka_unit_test(a_delta_whose_base_does_not_fit_beside_it_is_dropped),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

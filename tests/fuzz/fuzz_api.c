@@ -7,6 +7,7 @@
  * the same hash, and a save / load round trip of the scene is exact. */
 #include <float.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -270,13 +271,23 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   bytes b;
   mss_world* w;
   int calls = 0;
+  /* MSS_FUZZ_TRACE=1 prints each call and the history after it, to read a crash input */
+  const int trace = getenv("MSS_FUZZ_TRACE") != NULL;
   b.p = data;
   b.n = size;
   w = make_world(&b);
   mss_fuzz_check_world(w);
   while (b.n > 0 && calls++ < 256) {
     const uint64_t before = mss_world_hash(w);
+    const uint8_t op = b.n > 0 ? *b.p : 0;
     const mss_result r = one_call(w, &b);
+    if (trace) {
+      mss_history_info h;
+      mss_world_history_info(w, &h);
+      fprintf(stderr, "call %d: op %d -> %s; %d particles, %d springs; history %d undo %d redo, %zu of %zu bytes\n",
+              calls, op % 36, mss_result_string(r), (int)mss_world_particle_count(w), (int)mss_world_spring_count(w),
+              (int)h.undo_levels, (int)h.redo_levels, h.bytes, h.max_bytes);
+    }
     mss_fuzz_check_world(w);
     if (r != MSS_OK) {
       MSS_FUZZ_REQUIRE(mss_world_hash(w) == before, "a refused call (%s) changed the world", mss_result_string(r));
