@@ -42,6 +42,7 @@ typedef struct mss__obstacle_grid {
   int32_t* start;   /* cells + 1: each cell's entries */
   int32_t* items;   /* the obstacles of each cell, rising */
   double* box;      /* 4 a capacity's obstacle: its bounding box */
+  double* sc;       /* 2 a capacity's obstacle: a box's sine and cosine (mss__sincos of its angle) */
   uint64_t* marks;  /* a bit an obstacle: a query's */
   int32_t item_cap;
   int32_t gx, gy;   /* cells this sub-step */
@@ -59,6 +60,12 @@ void mss__obstacle_grid_clear(mss__obstacle_grid* g, int32_t w0, int32_t w1);
  * inside) and the outward unit normal there; the same bits on every CPU
  * (the box's sine and cosine are the library's own, not libm's). */
 double mss__obstacle_distance(const mss_world* w, int32_t k, double px, double py, double* nx, double* ny);
+/* The same with a box's sine and cosine given (sc = {sin, cos} of its
+ * angle, as mss__sincos gives them: the same bits), or NULL to compute them. */
+double mss__obstacle_distance_sc(const mss_world* w, int32_t k, const double* sc, double px, double py, double* nx,
+                                  double* ny);
+/* sin and cos of a from + - * / alone (the same bits on every CPU and libm). */
+void mss__sincos(double a, double* s_out, double* c_out);
 /* The obstacle geometry check of the add and set calls (BAD_VALUE, ...),
  * naming obstacle `index`. */
 mss_result mss__check_obstacle(mss_obstacle_kind kind, const double* g, long index);

@@ -24,8 +24,9 @@ mss_result mss__obstacle_grid_alloc(mss__obstacle_grid* g, int32_t capacity) {
   g->start = mss__malloc(((size_t)MSS__OGRID_SIDE * MSS__OGRID_SIDE + 1) * sizeof(int32_t));
   g->items = mss__malloc((size_t)g->item_cap * sizeof(int32_t));
   g->box = mss__malloc(4 * cap * sizeof(double));
+  g->sc = mss__malloc(2 * cap * sizeof(double));
   g->marks = mss__calloc((cap + 63) / 64, sizeof(uint64_t));
-  if (!g->start || !g->items || !g->box || !g->marks) {
+  if (!g->start || !g->items || !g->box || !g->sc || !g->marks) {
     mss__obstacle_grid_free(g);
     return MSS_ERR_NO_MEMORY;
   }
@@ -36,14 +37,16 @@ void mss__obstacle_grid_free(mss__obstacle_grid* g) {
   mss__free(g->start);
   mss__free(g->items);
   mss__free(g->box);
+  mss__free(g->sc);
   mss__free(g->marks);
   memset(g, 0, sizeof *g);
 }
 
 /* Obstacle k's bounding box, grown by a hair for the rounding of the
- * distance that the pass compares (a box by its circumscribed circle: no
- * sine or cosine). */
-static void mss__obstacle_box(const mss_world* w, int32_t k, double* b) {
+ * distance that the pass compares; a box's from its sine and cosine sc (the
+ * ones its distance turns by): its half extents |cos| hw + |sin| hh and
+ * |sin| hw + |cos| hh. */
+static void mss__obstacle_box(const mss_world* w, int32_t k, const double* sc, double* b) {
   const double* o = w->s.ogeom + (size_t)k * MSS_OBSTACLE_GEOMETRY;
   double x0, y0, x1, y1, r, hair;
   switch ((mss_obstacle_kind)w->s.okind[k]) {
@@ -56,10 +59,13 @@ static void mss__obstacle_box(const mss_world* w, int32_t k, double* b) {
       x0 = x1 = o[0], y0 = y1 = o[1];
       r = o[2];
       break;
-    default:
-      x0 = x1 = o[0], y0 = y1 = o[1];
-      r = sqrt(o[2] * o[2] + o[3] * o[3]);
+    default: {
+      const double as = fabs(sc[0]), ac = fabs(sc[1]);
+      const double ex = ac * o[2] + as * o[3], ey = as * o[2] + ac * o[3];
+      x0 = o[0] - ex, x1 = o[0] + ex, y0 = o[1] - ey, y1 = o[1] + ey;
+      r = 0.0;
       break;
+    }
   }
   hair = 1e-9 * (1.0 + r + mss__dmax(mss__dmax(fabs(x0), fabs(x1)), mss__dmax(fabs(y0), fabs(y1))));
   b[0] = x0 - r - hair;
@@ -102,7 +108,10 @@ void mss__obstacle_grid_build(const mss_world* w, mss__obstacle_grid* g) {
   int32_t k, side, c;
   for (k = 0; k < m; k++) {
     double* b = g->box + 4 * (size_t)k;
-    mss__obstacle_box(w, k, b);
+    double* sc = g->sc + 2 * (size_t)k;
+    /* a box's turn, once a sub-step, not at every distance the pass asks */
+    if (w->s.okind[k] == MSS_OBSTACLE_BOX) mss__sincos(w->s.ogeom[(size_t)k * MSS_OBSTACLE_GEOMETRY + 4], sc, sc + 1);
+    mss__obstacle_box(w, k, sc, b);
     x0 = mss__dmin(x0, b[0]), y0 = mss__dmin(y0, b[1]);
     x1 = mss__dmax(x1, b[2]), y1 = mss__dmax(y1, b[3]);
   }

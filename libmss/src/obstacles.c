@@ -9,7 +9,7 @@
  * same bits (libm's may differ by an ulp between them): the angle reduced
  * to [-pi/4, pi/4] by a multiple q of pi/2 (pi/2 in two parts, exact for
  * |q| < 2^20), then the Taylor series to x^17 / x^16, below an ulp there. */
-static void mss__sincos(double a, double* s_out, double* c_out) {
+void mss__sincos(double a, double* s_out, double* c_out) {
   const double two_over_pi = 0.63661977236758134308, pio2_hi = 1.5707963267341256, pio2_lo = 6.077100506506192e-11;
   const double q = floor(a * two_over_pi + 0.5);
   const double x = (a - q * pio2_hi) - q * pio2_lo;
@@ -93,7 +93,8 @@ static void mss__unit(double dx, double dy, double fx, double fy, double* len, d
   }
 }
 
-double mss__obstacle_distance(const mss_world* w, int32_t k, double px, double py, double* nx, double* ny) {
+double mss__obstacle_distance_sc(const mss_world* w, int32_t k, const double* sc, double px, double py, double* nx,
+                                  double* ny) {
   const double* g = w->s.ogeom + (size_t)k * MSS_OBSTACLE_GEOMETRY;
   double d;
   switch ((mss_obstacle_kind)w->s.okind[k]) {
@@ -112,7 +113,12 @@ double mss__obstacle_distance(const mss_world* w, int32_t k, double px, double p
     default: {
       /* in the box's frame: p' = R(-angle) (p - c) */
       double s, c, lx, ly, qx, qy, ox, oy, lnx, lny;
-      mss__sincos(g[4], &s, &c);
+      if (sc) {
+        s = sc[0];
+        c = sc[1];
+      } else {
+        mss__sincos(g[4], &s, &c);
+      }
       lx = c * (px - g[0]) + s * (py - g[1]);
       ly = -s * (px - g[0]) + c * (py - g[1]);
       qx = fabs(lx) - g[2];
@@ -135,6 +141,10 @@ double mss__obstacle_distance(const mss_world* w, int32_t k, double px, double p
       return d;
     }
   }
+}
+
+double mss__obstacle_distance(const mss_world* w, int32_t k, double px, double py, double* nx, double* ny) {
+  return mss__obstacle_distance_sc(w, k, NULL, px, py, nx, ny);
 }
 
 /* ---- edits ------------------------------------------------------------------ */

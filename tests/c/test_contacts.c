@@ -234,6 +234,46 @@ static void obstacle_distances(void** state) {
   mss_world_destroy(w);
 }
 
+/* A tiny particle (radius 0.1 mm) overlapping a turned box's corner by
+ * half its radius is met and pushed out (one obstacle contact, and after the
+ * sub-step its distance from the box is at least its radius), for the four
+ * corners at angles in every quadrant. What it checks: the obstacles' broad
+ * phase bounds a turned box by |cos| hw + |sin| hh across and |sin| hw +
+ * |cos| hh up (the exact extents of the turned rectangle); a bound short of a
+ * corner by more than the particle's reach would miss the contact. */
+static void a_particle_at_a_turned_box_corner_is_met(void** state) {
+  const double angles[4] = {0.3, 1.9, -2.6, -0.9}, hw = 0.3, hh = 0.05, r = 1e-4;
+  int a, corner;
+  (void)state;
+  for (a = 0; a < 4; a++) {
+    for (corner = 0; corner < 4; corner++) {
+      mss_world* w = contact_world(0.0, 0, 0);
+      mss_particle_def p = mss_default_particle_def();
+      mss_contact_info ci;
+      const double sx = corner & 1 ? -1.0 : 1.0, sy = corner & 2 ? -1.0 : 1.0;
+      const double c = cos(angles[a]), s = sin(angles[a]);
+      /* the corner in the box's frame, then out along the diagonal by r / 2 */
+      const double lx = sx * hw, ly = sy * hh, len = sqrt(lx * lx + ly * ly);
+      const double qx = lx + 0.5 * r * lx / len, qy = ly + 0.5 * r * ly / len;
+      double d;
+      MSS_ASSERT_OK(mss_world_add_box(w, 0.2, -0.1, hw, hh, angles[a], NULL));
+      p.x = 0.2 + c * qx - s * qy;
+      p.y = -0.1 + s * qx + c * qy;
+      p.radius = r;
+      MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+      MSS_ASSERT_OK(mss_world_obstacle_distance(w, 0, p.x, p.y, &d, NULL));
+      assert_true(d > 0.0 && d < r); /* the setup: outside the box, within the particle's radius */
+      MSS_ASSERT_OK(mss_world_step(w, 1e-3, 1));
+      MSS_ASSERT_OK(mss_world_contact_info(w, &ci));
+      if (ci.obstacle_hits != 1) fail_msg("angle %g, corner %d: %lld contacts", angles[a], corner, (long long)ci.obstacle_hits);
+      MSS_ASSERT_OK(mss_world_obstacle_distance(w, 0, mss_world_positions_const(w)[0], mss_world_positions_const(w)[1],
+                                                &d, NULL));
+      assert_true(d >= r * (1.0 - 1e-9));
+      mss_world_destroy(w);
+    }
+  }
+}
+
 /* A pile of 1000 discs dropped into the box (gravity, e = 0.75, walls):
  * after 8 s no pair is closer than 98% of the sum of its radii, nothing is
  * outside the box, and the energy (kinetic + gravity) is below its start:
@@ -495,6 +535,7 @@ int main(void) {
       cmocka_unit_test(no_tunnelling_through_a_thin_segment),
       cmocka_unit_test(particles_within_the_bound_do_not_pass),
       cmocka_unit_test(obstacle_distances),
+      cmocka_unit_test(a_particle_at_a_turned_box_corner_is_met),
       cmocka_unit_test(a_pile_of_a_thousand_discs_rests_apart),
       cmocka_unit_test(a_mass_ratio_of_a_thousand_in_contact),
       cmocka_unit_test(a_stack_rests_on_a_nailed_particle),
