@@ -155,8 +155,15 @@ static void mss__rollout_world(mss__rollout_job* job, int32_t b, int32_t part) {
   mss_result r = MSS_OK;
   int32_t f, rec;
   const bool one_thread = w->one_thread;
+  unsigned caller;
   w->one_thread = job->parts > 1;
   mss__rollout_keep(job, w, b, 0, true, 0);
+  /* the step's floating-point modes once for the world's frames, not at
+   * each step (setting them costs as much as a tiny world's sub-step): the
+   * steps inside find them set, as the automatic step's do (fp_depth). The
+   * records and the monitor, read and called as after a step of one's own,
+   * run under the caller's modes. */
+  caller = mss__step_modes_enter(w);
   for (f = 1; f <= d->frames; f++) {
     int32_t used = 0;
     if (MSS__LOAD(&job->stop)) {
@@ -170,9 +177,18 @@ static void mss__rollout_world(mss__rollout_job* job, int32_t b, int32_t part) {
     w->state_trusted = true;
     /* one writer per count: a plain store the monitor reads */
     MSS__STORE(&job->done[part].frames, job->done[part].frames + 1);
-    if (f % d->every == 0) mss__rollout_keep(job, w, b, f / d->every, true, used);
-    if (part == 0 && --job->done[0].countdown <= 0) mss__rollout_tick(job);
+    if (f % d->every == 0) {
+      mss__fp_modes_restore(caller);
+      mss__rollout_keep(job, w, b, f / d->every, true, used);
+      mss__fp_modes_restore(w->fp_step);
+    }
+    if (part == 0 && --job->done[0].countdown <= 0) {
+      mss__fp_modes_restore(caller);
+      mss__rollout_tick(job);
+      mss__fp_modes_restore(w->fp_step);
+    }
   }
+  mss__step_modes_leave(w, caller);
   w->one_thread = one_thread;
   w->state_trusted = false;
   d->status[b] = r;

@@ -122,15 +122,24 @@ struct mss_world {
 };
 
 /* A step's floating-point modes (fp_modes.h) around a step call, the
- * caller's kept for the interrupt callback. */
+ * caller's kept for the interrupt callback. Inside another (the automatic
+ * step's steps, a rollout's frames) the modes are the step's already (the
+ * callbacks put them back), so nothing is read or set: a tiny world's step
+ * is short enough for the reads of the control register to show. */
 static inline unsigned mss__step_modes_enter(mss_world* w) {
-  const unsigned caller = mss__fp_modes_set(w->s.def.flush_subnormals);
-  if (w->fp_depth++ == 0) w->fp_caller = caller;
+  unsigned caller;
+  if (w->fp_depth > 0) {
+    w->fp_depth++;
+    return w->fp_step;
+  }
+  caller = mss__fp_modes_set(w->s.def.flush_subnormals);
+  w->fp_depth = 1;
+  w->fp_caller = caller;
   w->fp_step = mss__fp_modes_get();
   return caller;
 }
 static inline void mss__step_modes_leave(mss_world* w, unsigned caller) {
-  w->fp_depth--;
+  if (--w->fp_depth > 0) return;
   mss__fp_modes_restore(caller);
 }
 

@@ -290,6 +290,74 @@ static void a_step_runs_under_its_own_floating_point_modes(void** state) {
   }
   assert_true(hash[0] == hash[1]);
 }
+
+static unsigned monitor_modes_wrong;
+static bool note_monitor_modes(void* user, int64_t done, int64_t total) {
+  const unsigned expected = *(const unsigned*)user;
+  (void)done;
+  (void)total;
+  if ((_mm_getcsr() & ~0x3Fu) != expected) monitor_modes_wrong++;
+  return false;
+}
+
+/* A rollout sets the step's floating-point modes once for each world's
+ * frames (libmss/src/rollout.c) instead of at every step. Expected, for a
+ * caller in the default modes and one rounding toward zero: the two cloths
+ * rolled out 30 frames end with the hash of the same cloths stepped alone by
+ * mss_world_step_frame in the default modes (the step's own arithmetic);
+ * world 0's interrupt callback (asked before every sub-step, inside the
+ * frames) and the monitor see the caller's modes; and the caller's modes
+ * are back after the call. */
+static void a_rollout_runs_under_the_steps_modes_and_calls_back_under_the_callers(void** state) {
+  const unsigned caller_modes[2] = {0x1F80u, 0x7F80u};
+  uint64_t alone[2];
+  int32_t c, b, f, used;
+  (void)state;
+  for (b = 0; b < 2; b++) {
+    mss_world* w = mss_test_cloth(MSS_SEMI_IMPLICIT, 1, MSS_WALL_CLAMP);
+    assert_non_null(w);
+    MSS_ASSERT_OK(mss_world_set_substeps(w, 3));
+    for (f = 0; f < 30 + 10 * b; f++) MSS_ASSERT_OK(mss_world_step_frame(w, 1.0 / 60.0, &used));
+    alone[b] = mss_world_hash(w);
+    mss_world_destroy(w);
+  }
+  for (c = 0; c < 2; c++) {
+    const unsigned before = _mm_getcsr();
+    mss_world* w[2];
+    mss_result status[2];
+    mss_rollout_def d = mss_default_rollout_def();
+    unsigned expected = caller_modes[c];
+    for (b = 0; b < 2; b++) {
+      w[b] = mss_test_cloth(MSS_SEMI_IMPLICIT, 1, MSS_WALL_CLAMP);
+      assert_non_null(w[b]);
+      MSS_ASSERT_OK(mss_world_set_substeps(w[b], 3));
+      /* world 1 runs 10 frames ahead first, so the two differ */
+      for (f = 0; f < 10 * b; f++) MSS_ASSERT_OK(mss_world_step_frame(w[b], 1.0 / 60.0, &used));
+    }
+    MSS_ASSERT_OK(mss_world_set_interrupt(w[0], note_modes, NULL, 1));
+    d.frames = 30;
+    d.every = 10;
+    d.dt = 1.0 / 60.0;
+    d.threads = 1;
+    d.stride = MSS_TEST_CLOTH * MSS_TEST_CLOTH;
+    d.record = 0;
+    d.status = status;
+    d.monitor = note_monitor_modes;
+    d.monitor_user = &expected;
+    seen_in_callback = 0;
+    monitor_modes_wrong = 0;
+    _mm_setcsr(caller_modes[c]);
+    MSS_ASSERT_OK(mss_rollout(w, 2, &d));
+    assert_int_equal(_mm_getcsr() & ~0x3Fu, caller_modes[c]);
+    _mm_setcsr(before);
+    assert_int_equal(seen_in_callback & ~0x3Fu, caller_modes[c]);
+    assert_int_equal(monitor_modes_wrong, 0);
+    for (b = 0; b < 2; b++) {
+      if (mss_world_hash(w[b]) != alone[b]) fail_msg("caller modes %#x, world %d: not the bits of stepping alone", caller_modes[c], (int)b);
+      mss_world_destroy(w[b]);
+    }
+  }
+}
 #endif
 
 /* The specification's behaviour keeps its bits: the default scene (the
@@ -318,6 +386,7 @@ int main(void) {
     cmocka_unit_test(a_step_started_over_asks_the_callback_once_a_sub_step),
 #if (defined(__x86_64__) || defined(__i386__)) && defined(__SSE2__)
     cmocka_unit_test(a_step_runs_under_its_own_floating_point_modes),
+    cmocka_unit_test(a_rollout_runs_under_the_steps_modes_and_calls_back_under_the_callers),
 #endif
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
