@@ -466,20 +466,27 @@ static mss__level_kind mss__inverse_kind(const mss_world* w, const mss__level* l
   return l->kind == MSS__LEVEL_CUT ? MSS__LEVEL_APPEND : l->kind == MSS__LEVEL_APPEND ? MSS__LEVEL_CUT : l->kind;
 }
 
+/* A level of `kind` holding `data`, which a kind that needs it must have:
+ * NULL when the data could not be allocated (mss__level_new alone would make
+ * a level without it, and the travel back would read through NULL). */
+static mss__level* mss__level_with(mss__level_kind kind, mss__snap* data) {
+  return data ? mss__level_new(kind, data) : NULL;
+}
+
 /* That level, for the other stack; NULL when out of memory. */
 static mss__level* mss__inverse(const mss_world* w, const mss__level* l) {
   mss__level* r;
   switch (mss__inverse_kind(w, l)) {
     case MSS__LEVEL_FULL:
-      return mss__level_new(MSS__LEVEL_FULL, mss__snap_take(w));
+      return mss__level_with(MSS__LEVEL_FULL, mss__snap_take(w));
     case MSS__LEVEL_APPEND:
-      return mss__level_new(MSS__LEVEL_APPEND, mss__tail_take(w, l->n, l->m, l->o));
+      return mss__level_with(MSS__LEVEL_APPEND, mss__tail_take(w, l->n, l->m, l->o));
     case MSS__LEVEL_CUT:
       r = mss__level_new(MSS__LEVEL_CUT, NULL);
       if (r) r->n = w->s.n_particles, r->m = w->s.n_springs, r->o = w->s.n_obstacles;
       return r;
     case MSS__LEVEL_ROW:
-      r = mss__level_new(MSS__LEVEL_ROW, mss__row_take(w, l->row));
+      r = mss__level_with(MSS__LEVEL_ROW, mss__row_take(w, l->row));
       if (r) r->row = l->row;
       return r;
     default:

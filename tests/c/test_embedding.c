@@ -790,6 +790,55 @@ static void a_step_without_memory_for_the_history_changes_nothing(void** state) 
   count_remove();
 }
 
+/* Found in review: the level an undo keeps for its redo holds data of its
+ * own (a snapshot of the scene after a step, the particle rows an undone add
+ * takes away, a nailed particle's row), and when that data could not be
+ * allocated the undo went on with a level holding none: OK, the world
+ * changed, and the redo then read through NULL. For each of those three,
+ * with allocation N of the undo failing for N = 1, 2, ... until it
+ * succeeds: NO_MEMORY with the hash and the levels unchanged (mss.h: "On
+ * error nothing changed"), and once it succeeds, the redo gives back the
+ * hash before the undo (undo and redo are exact inverses). */
+static void an_undo_without_memory_for_its_redo_level_changes_nothing(void** state) {
+  int kind;
+  (void)state;
+  for (kind = 0; kind < 3; kind++) {
+    mss_world* w = mss_test_default_scene();
+    mss_particle_def p = mss_default_particle_def();
+    mss_history_info before, after;
+    uint64_t hash;
+    mss_result r = MSS_ERR_NO_MEMORY;
+    long n;
+    assert_non_null(w);
+    MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1));
+    MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+    if (kind == 0) MSS_ASSERT_OK(mss_world_step(w, 1.0 / 60.0, 1)); /* the redo keeps a snapshot */
+    if (kind == 2) MSS_ASSERT_OK(mss_world_toggle_nail(w, 1));        /* the redo keeps a row */
+    hash = mss_world_hash(w);
+    MSS_ASSERT_OK(mss_world_history_info(w, &before));
+    for (n = 1; r == MSS_ERR_NO_MEMORY; n++) {
+      count_install();
+      tally.fail_at = n;
+      r = mss_world_undo_edit(w);
+      tally.fail_at = 0;
+      count_remove();
+      if (r == MSS_ERR_NO_MEMORY) {
+        if (mss_world_hash(w) != hash) fail_msg("kind %d, allocation %ld failing: the world changed", kind, n);
+        MSS_ASSERT_OK(mss_world_history_info(w, &after));
+        assert_int_equal(after.undo_levels, before.undo_levels);
+        assert_int_equal(after.redo_levels, before.redo_levels);
+        assert_true(after.bytes == before.bytes);
+      } else if (r == MSS_OK && tally.failed > 0) {
+        fail_msg("kind %d: undo with allocation %ld failing is OK", kind, n);
+      }
+    }
+    MSS_ASSERT_OK(r);
+    MSS_ASSERT_OK(mss_world_redo_edit(w));
+    assert_true(mss_world_hash(w) == hash);
+    mss_world_destroy(w);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(job_systems_give_the_bits_of_one_thread),
@@ -803,6 +852,7 @@ int main(void) {
       cmocka_unit_test(every_failed_allocation_is_no_memory_and_changes_nothing),
       cmocka_unit_test(stability_reads_and_single_adds_allocate_little),
       cmocka_unit_test(a_step_without_memory_for_the_history_changes_nothing),
+      cmocka_unit_test(an_undo_without_memory_for_its_redo_level_changes_nothing),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
