@@ -192,11 +192,17 @@ mss_result mss_world_set_def(mss_world* w, const mss_world_def* def) {
   if (!w || !def) return mss__refuse(w, MSS_ERR_NULL, NULL);
   r = mss_def_check(def, NULL, 0);
   if (r != MSS_OK) return mss__refused(w, r);
-  if (def->particle_capacity != w->s.def.particle_capacity || def->spring_capacity != w->s.def.spring_capacity) {
+  /* the obstacles' too: their rows were allocated at creation, so a larger
+   * obstacle_capacity let adds write past them (and a settings level of the
+   * history would put the old one back over more obstacles) */
+  if (def->particle_capacity != w->s.def.particle_capacity || def->spring_capacity != w->s.def.spring_capacity ||
+      def->obstacle_capacity != w->s.def.obstacle_capacity) {
     return mss__refuse(w, MSS_ERR_BAD_VALUE,
-                       "capacities %ld and %ld: they are fixed at creation, and this world has %ld and %ld",
-                       (long)def->particle_capacity, (long)def->spring_capacity, (long)w->s.def.particle_capacity,
-                       (long)w->s.def.spring_capacity);
+                       "capacities %ld, %ld and %ld (particles, springs, obstacles): they are fixed at creation, and "
+                       "this world has %ld, %ld and %ld",
+                       (long)def->particle_capacity, (long)def->spring_capacity, (long)def->obstacle_capacity,
+                       (long)w->s.def.particle_capacity, (long)w->s.def.spring_capacity,
+                       (long)w->s.def.obstacle_capacity);
   }
   {
     /* what the new settings can simulate of the scene (mss__limits_of):

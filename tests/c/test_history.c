@@ -626,6 +626,37 @@ static void history_functions_refuse_bad_arguments(void** state) {
   mss_world_destroy(w);
 }
 
+/* Found in review: mss_world_set_def checked the particle and spring
+ * capacities against the world's but not the obstacles', so a def with a
+ * larger obstacle_capacity was taken (the settings level of that edit then
+ * held the old one to put back) and adds wrote past the obstacle rows
+ * allocated at creation. A world of obstacle_capacity 1 (expected, mss.h:
+ * "its capacities must equal the world's (BAD_VALUE otherwise)"): set_def
+ * with obstacle_capacity 8 is refused with BAD_VALUE naming the capacities,
+ * the hash and the undo levels unchanged, the capacity still 1, and a second
+ * obstacle is refused with FULL. */
+static void set_def_keeps_the_obstacle_capacity(void** state) {
+  mss_world_def d = mss_default_world_def();
+  mss_world* w = NULL;
+  uint64_t before;
+  int32_t levels;
+  (void)state;
+  d.obstacle_capacity = 1;
+  MSS_ASSERT_OK(mss_world_create(&d, &w));
+  MSS_ASSERT_OK(mss_world_add_circle(w, 0.0, 0.0, 0.1, NULL));
+  before = mss_world_hash(w);
+  levels = info(w).undo_levels;
+  MSS_ASSERT_OK(mss_world_get_def(w, &d));
+  d.obstacle_capacity = 8;
+  EXPECT_REFUSED(w, MSS_ERR_BAD_VALUE, mss_world_set_def(w, &d));
+  assert_non_null(strstr(mss_world_last_error(w), "fixed at creation"));
+  assert_true(mss_world_hash(w) == before);
+  assert_int_equal(info(w).undo_levels, levels);
+  assert_int_equal(mss_world_obstacle_capacity(w), 1);
+  EXPECT_REFUSED(w, MSS_ERR_FULL, mss_world_add_circle(w, 0.5, 0.0, 0.1, NULL));
+  mss_world_destroy(w);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(every_edit_kind_is_undone_and_redone_exactly),
@@ -643,6 +674,7 @@ int main(void) {
       cmocka_unit_test(building_by_single_calls_records_deltas),
       cmocka_unit_test(history_functions_refuse_bad_arguments),
       cmocka_unit_test(a_delta_whose_base_does_not_fit_beside_it_is_dropped),
+      cmocka_unit_test(set_def_keeps_the_obstacle_capacity),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
