@@ -68,12 +68,15 @@ static void mss__obstacle_box(const mss_world* w, int32_t k, double* b) {
   b[3] = y1 + r + hair;
 }
 
-/* The cell range [c0, c1] of a coordinate range on one axis, clamped to the grid. */
+/* The cell range [c0, c1] of a coordinate range on one axis, clamped to the
+ * grid. A NaN (the path of a particle whose step went non-finite, a step
+ * then refused) goes to cell 0, whose boxes it then meets none of: its
+ * conversion to int32_t was undefined (found by tests/fuzz/fuzz_api). */
 static void mss__ogrid_span(double lo, double hi, double origin, double inv, int32_t cells, int32_t* c0,
                             int32_t* c1) {
   const double a = floor((lo - origin) * inv), b = floor((hi - origin) * inv);
-  *c0 = a < 0.0 ? 0 : (a >= cells ? cells - 1 : (int32_t)a);
-  *c1 = b < 0.0 ? 0 : (b >= cells ? cells - 1 : (int32_t)b);
+  *c0 = !(a >= 0.0) ? 0 : (a >= cells ? cells - 1 : (int32_t)a);
+  *c1 = !(b >= 0.0) ? 0 : (b >= cells ? cells - 1 : (int32_t)b);
 }
 
 /* The cells [a0, a1] x [b0, b1] obstacle k's box covers. */

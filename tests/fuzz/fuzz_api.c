@@ -188,7 +188,27 @@ static mss_result one_call(mss_world* w, bytes* b) {
     case 16: return mss_world_nail(w, take_index(b, n));
     case 17: return mss_world_unnail(w, take_index(b, n));
     case 18: return mss_world_toggle_nail(w, take_index(b, n));
-    case 19: return mss_world_remove_all_nails(w);
+    case 19:
+      /* the edits the history keeps as rows and counts beside the nails:
+       * a collision group, an obstacle, a particle linked to its neighbours */
+      if (op & 32) {
+        const int32_t i = take_index(b, n);
+        return mss_world_set_group(w, i, (int32_t)(take_u8(b) % 3));
+      }
+      if (op & 64) {
+        /* ordinary circles, in [-2, 2) with radius up to 0.5 m: this target
+         * is after the history (extreme obstacles are the contacts' to test) */
+        const double x = (double)(int8_t)take_u8(b) / 64.0;
+        const double y = (double)(int8_t)take_u8(b) / 64.0;
+        return mss_world_add_circle(w, x, y, (double)(1 + take_u8(b)) / 512.0, NULL);
+      }
+      if (op & 128) {
+        mss_particle_def p = mss_default_particle_def();
+        p.x = take_double(b);
+        p.y = take_double(b);
+        return mss_world_add_linked_particle(w, &p, take_double(b), NULL, NULL);
+      }
+      return mss_world_remove_all_nails(w);
     case 20: {
       const int32_t i = take_index(b, n);
       const double x = take_double(b);
@@ -223,7 +243,23 @@ static mss_result one_call(mss_world* w, bytes* b) {
     case 32: {
       const int32_t levels = (int32_t)(take_u8(b) % 12) - 1;
       const size_t budget = (size_t)take_u8(b) * 64;
-      return (op & 32) ? mss_world_clear_history(w) : mss_world_set_history_limits(w, levels, budget);
+      mss_result r;
+      if ((op & 96) == 96) return mss_world_set_history_recording(w, (op & 128) != 0);
+      r = (op & 32) ? mss_world_clear_history(w) : mss_world_set_history_limits(w, levels, budget);
+      if (r == MSS_OK) {
+        /* no level left after a clear or with the history off: the bytes
+         * are the index's alone (2 max_levels pointers, mss.h), or none
+         * before the first record, so no level's bytes drifted */
+        mss_history_info h;
+        MSS_FUZZ_REQUIRE(mss_world_history_info(w, &h) == MSS_OK, "history info");
+        if ((op & 32) || levels == 0) {
+          const size_t index = 2 * (size_t)h.max_levels * sizeof(void*);
+          MSS_FUZZ_REQUIRE(h.undo_levels == 0 && h.redo_levels == 0, "levels left");
+          MSS_FUZZ_REQUIRE(h.bytes == 0 || h.bytes == index, "an empty history holds %zu bytes (index %zu)",
+                           h.bytes, index);
+        }
+      }
+      return r;
     }
     case 33:
     case 34: {
