@@ -328,12 +328,34 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (r != MSS_OK) {
       MSS_FUZZ_REQUIRE(mss_world_hash(w) == before, "a refused call (%s) changed the world", mss_result_string(r));
     } else if (calls % 8 == 0 && mss_world_drag_target(w) < 0) {
-      /* undo then redo is the identity on the whole world */
+      /* undo then redo is the identity on the whole world; and a few levels
+       * deep (the levels below the top apply to the scene the one above
+       * gives, bases shared between the two stacks): undo k, redo k comes
+       * back, and undo k again passes the same scenes */
       const uint64_t now = mss_world_hash(w);
       if (mss_world_undo_edit(w) == MSS_OK) {
+        uint64_t seen[4];
+        int k = 1, j;
+        seen[0] = mss_world_hash(w);
         mss_fuzz_check_world(w);
         MSS_FUZZ_REQUIRE(mss_world_redo_edit(w) == MSS_OK, "redo right after undo");
         MSS_FUZZ_REQUIRE(mss_world_hash(w) == now, "undo + redo is not exact");
+        MSS_FUZZ_REQUIRE(mss_world_undo_edit(w) == MSS_OK, "undo again after undo + redo");
+        MSS_FUZZ_REQUIRE(mss_world_hash(w) == seen[0], "undo after undo + redo is not the first undo");
+        while (k < 4 && mss_world_undo_edit(w) == MSS_OK) seen[k++] = mss_world_hash(w);
+        for (j = k - 1; j > 0; j--) {
+          /* a redo may be refused (HISTORY_BOUND: the scene it leaves does not fit), with nothing changed */
+          const mss_result r = mss_world_redo_edit(w);
+          if (r != MSS_OK) {
+            MSS_FUZZ_REQUIRE(mss_world_hash(w) == seen[j], "a refused redo changed the world");
+            break;
+          }
+          MSS_FUZZ_REQUIRE(mss_world_hash(w) == seen[j - 1], "redo %d of %d is not the scene before its undo", k - j, k);
+        }
+        if (j == 0 && mss_world_redo_edit(w) == MSS_OK) {
+          MSS_FUZZ_REQUIRE(mss_world_hash(w) == now, "undo %d + redo %d is not exact", k, k);
+        }
+        mss_fuzz_check_world(w);
       }
     }
     if (calls % 16 == 0) check_round_trip(w);
