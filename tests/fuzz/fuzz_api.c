@@ -166,7 +166,18 @@ static mss_result one_call(mss_world* w, bytes* b) {
       const double k = take_double(b);
       return (take_u8(b) & 1) ? mss_world_set_spring_derived(w, s, rest) : mss_world_set_spring_stiffness(w, s, rest, k);
     }
-    case 7: return mss_world_set_stiffness(w, take_double(b));
+    case 7:
+      if (op & 32) {
+        /* every setting at once, the capacities (fixed at creation) among them */
+        mss_world_def d;
+        MSS_FUZZ_REQUIRE(mss_world_get_def(w, &d) == MSS_OK, "get_def");
+        d.obstacle_capacity += (int32_t)(take_u8(b) % 3) - 1;
+        d.particle_capacity += (int32_t)(take_u8(b) % 3) - 1;
+        d.stiffness = take_double(b);
+        d.integrator = (mss_integrator)(take_u8(b) % MSS_INTEGRATOR_COUNT_);
+        return mss_world_set_def(w, &d);
+      }
+      return mss_world_set_stiffness(w, take_double(b));
     case 8: return mss_world_set_point_damping(w, take_double(b));
     case 9: return mss_world_set_spring_damping(w, take_double(b));
     case 10: {
@@ -307,12 +318,16 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   bytes b;
   mss_world* w;
   int calls = 0;
+  int32_t caps[3]; /* particles, springs, obstacles */
   /* MSS_FUZZ_TRACE=1 prints each call and the history after it, to read a crash input */
   const int trace = getenv("MSS_FUZZ_TRACE") != NULL;
   b.p = data;
   b.n = size;
   w = make_world(&b);
   mss_fuzz_check_world(w);
+  caps[0] = mss_world_particle_capacity(w);
+  caps[1] = mss_world_spring_capacity(w);
+  caps[2] = mss_world_obstacle_capacity(w);
   while (b.n > 0 && calls++ < 256) {
     const uint64_t before = mss_world_hash(w);
     const uint8_t op = b.n > 0 ? *b.p : 0;
@@ -325,6 +340,10 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
               (int)h.undo_levels, (int)h.redo_levels, h.bytes, h.max_bytes);
     }
     mss_fuzz_check_world(w);
+    /* the capacities are fixed at creation (mss.h, mss_world_set_def) */
+    MSS_FUZZ_REQUIRE(mss_world_particle_capacity(w) == caps[0] && mss_world_spring_capacity(w) == caps[1] &&
+                         mss_world_obstacle_capacity(w) == caps[2],
+                     "the capacities changed");
     if (r != MSS_OK) {
       MSS_FUZZ_REQUIRE(mss_world_hash(w) == before, "a refused call (%s) changed the world", mss_result_string(r));
     } else if (calls % 8 == 0 && mss_world_drag_target(w) < 0) {
