@@ -66,8 +66,16 @@ static const double mss__rk4_radius[MSS__RK4_TABLE_STEPS + 1] = {
  * the entries around it, less 1e-5 of it (the curve dips up to 5e-6 below
  * that between entries). */
 static double mss__rk4_ray_min(double z0, double z1) {
-  int k0 = (int)(z0 * MSS__RK4_TABLE_STEPS), k1 = (int)(z1 * MSS__RK4_TABLE_STEPS), k;
+  int k0, k1, k;
   double r = INFINITY;
+  /* into [0, 1] before the conversion, a NaN to the whole range: with an
+   * infinite omega and gamma, gamma / (2 omega) is NaN, whose (int) was
+   * undefined and read the table at INT_MIN (found by tests/fuzz/fuzz_api);
+   * a value in range gives the same entries as before */
+  z0 = z0 >= 0.0 ? mss__dmin(z0, 1.0) : 0.0;
+  z1 = z1 <= 1.0 ? mss__dmax(z1, 0.0) : 1.0;
+  k0 = (int)(z0 * MSS__RK4_TABLE_STEPS);
+  k1 = (int)(z1 * MSS__RK4_TABLE_STEPS);
   if (k0 < 0) k0 = 0;
   if (k1 >= MSS__RK4_TABLE_STEPS) k1 = MSS__RK4_TABLE_STEPS - 1;
   if (k0 > k1) k0 = k1;

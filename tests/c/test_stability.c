@@ -755,6 +755,40 @@ static void energy_guard_on_by_default_names_ratio_step_and_cure(void** state) {
   mss_world_destroy(w);
 }
 
+/* Found by tests/fuzz/fuzz_api: under RK4 a scene whose spectrum bound is
+ * infinite in both omega^2 and gamma (K = 1e306 over a rest length of 0.1 m
+ * gives k = 1e307, over 0.01 kg an infinite row sum; c_s = 1e308 an infinite
+ * gamma) made the damping ratio gamma / (2 omega) = inf / inf = NaN, whose
+ * conversion to the table's index was undefined: the Release build read the
+ * table at INT_MIN and crashed. Expected: mss_world_max_stable_dt returns 0
+ * (the RK4 limit ray / omega with omega infinite), and so does it for the
+ * same scene's other integrators, whose limits divide by the same
+ * infinities. */
+static void max_stable_dt_of_an_infinite_spectrum_is_zero(void** state) {
+  static const mss_integrator integrators[] = {MSS_RK4, MSS_SEMI_IMPLICIT, MSS_EULER, MSS_VERLET};
+  size_t i;
+  (void)state;
+  for (i = 0; i < sizeof integrators / sizeof integrators[0]; i++) {
+    mss_world_def d = mss_default_world_def();
+    mss_world* w = NULL;
+    mss_particle_def p = mss_default_particle_def();
+    mss_spring_def s = mss_default_spring_def();
+    d.integrator = integrators[i];
+    d.stiffness = 1e306;
+    d.spring_damping = 1e308;
+    MSS_ASSERT_OK(mss_world_create(&d, &w));
+    p.x = 0.0;
+    MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+    p.x = 0.1;
+    MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
+    s.a = 0;
+    s.b = 1;
+    MSS_ASSERT_OK(mss_world_add_spring(w, &s, NULL));
+    assert_true(mss_world_max_stable_dt(w) == 0.0);
+    mss_world_destroy(w);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(semi_implicit_limit_matches_formula),
@@ -776,6 +810,7 @@ int main(void) {
     cmocka_unit_test(energy_guard_without_walls),
     cmocka_unit_test(energy_guard_particle_outside_or_at_rest),
     cmocka_unit_test(energy_guard_on_by_default_names_ratio_step_and_cure),
+    cmocka_unit_test(max_stable_dt_of_an_infinite_spectrum_is_zero),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
