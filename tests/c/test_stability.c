@@ -771,19 +771,13 @@ static void max_stable_dt_of_an_infinite_spectrum_is_zero(void** state) {
   for (i = 0; i < sizeof integrators / sizeof integrators[0]; i++) {
     mss_world_def d = mss_default_world_def();
     mss_world* w = NULL;
-    mss_particle_def p = mss_default_particle_def();
-    mss_spring_def s = mss_default_spring_def();
     d.integrator = integrators[i];
     d.stiffness = 1e306;
     d.spring_damping = 1e308;
     MSS_ASSERT_OK(mss_world_create(&d, &w));
-    p.x = 0.0;
-    MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
-    p.x = 0.1;
-    MSS_ASSERT_OK(mss_world_add_particle(w, &p, NULL));
-    s.a = 0;
-    s.b = 1;
-    MSS_ASSERT_OK(mss_world_add_spring(w, &s, NULL));
+    assert_int_equal(mss_test_particle(w, 0.0, 0.0, 0.0, 0.0, 0.01, 0), 0);
+    assert_int_equal(mss_test_particle(w, 0.1, 0.0, 0.0, 0.0, 0.01, 0), 1);
+    assert_int_equal(mss_test_spring(w, 0, 1, -1.0), 0); /* derived: k = K / l */
     assert_true(mss_world_max_stable_dt(w) == 0.0);
     mss_world_destroy(w);
   }
