@@ -166,7 +166,18 @@ static mss_result one_call(mss_world* w, bytes* b) {
       const double k = take_double(b);
       return (take_u8(b) & 1) ? mss_world_set_spring_derived(w, s, rest) : mss_world_set_spring_stiffness(w, s, rest, k);
     }
-    case 7: return mss_world_set_stiffness(w, take_double(b));
+    case 7:
+      if (op & 32) {
+        /* every setting at once, the capacities (fixed at creation) among them */
+        mss_world_def d;
+        MSS_FUZZ_REQUIRE(mss_world_get_def(w, &d) == MSS_OK, "get_def");
+        d.obstacle_capacity += (int32_t)(take_u8(b) % 3) - 1;
+        d.particle_capacity += (int32_t)(take_u8(b) % 3) - 1;
+        d.stiffness = take_double(b);
+        d.integrator = (mss_integrator)(take_u8(b) % MSS_INTEGRATOR_COUNT_);
+        return mss_world_set_def(w, &d);
+      }
+      return mss_world_set_stiffness(w, take_double(b));
     case 8: return mss_world_set_point_damping(w, take_double(b));
     case 9: return mss_world_set_spring_damping(w, take_double(b));
     case 10: {
@@ -188,7 +199,27 @@ static mss_result one_call(mss_world* w, bytes* b) {
     case 16: return mss_world_nail(w, take_index(b, n));
     case 17: return mss_world_unnail(w, take_index(b, n));
     case 18: return mss_world_toggle_nail(w, take_index(b, n));
-    case 19: return mss_world_remove_all_nails(w);
+    case 19:
+      /* the edits the history keeps as rows and counts beside the nails:
+       * a collision group, an obstacle, a particle linked to its neighbours */
+      if (op & 32) {
+        const int32_t i = take_index(b, n);
+        return mss_world_set_group(w, i, (int32_t)(take_u8(b) % 3));
+      }
+      if (op & 64) {
+        /* ordinary circles, in [-2, 2) with radius up to 0.5 m: this target
+         * is after the history (extreme obstacles are the contacts' to test) */
+        const double x = (double)(int8_t)take_u8(b) / 64.0;
+        const double y = (double)(int8_t)take_u8(b) / 64.0;
+        return mss_world_add_circle(w, x, y, (double)(1 + take_u8(b)) / 512.0, NULL);
+      }
+      if (op & 128) {
+        mss_particle_def p = mss_default_particle_def();
+        p.x = take_double(b);
+        p.y = take_double(b);
+        return mss_world_add_linked_particle(w, &p, take_double(b), NULL, NULL);
+      }
+      return mss_world_remove_all_nails(w);
     case 20: {
       const int32_t i = take_index(b, n);
       const double x = take_double(b);
@@ -223,7 +254,23 @@ static mss_result one_call(mss_world* w, bytes* b) {
     case 32: {
       const int32_t levels = (int32_t)(take_u8(b) % 12) - 1;
       const size_t budget = (size_t)take_u8(b) * 64;
-      return (op & 32) ? mss_world_clear_history(w) : mss_world_set_history_limits(w, levels, budget);
+      mss_result r;
+      if ((op & 96) == 96) return mss_world_set_history_recording(w, (op & 128) != 0);
+      r = (op & 32) ? mss_world_clear_history(w) : mss_world_set_history_limits(w, levels, budget);
+      if (r == MSS_OK) {
+        /* no level left after a clear or with the history off: the bytes
+         * are the index's alone (2 max_levels pointers, mss.h), or none
+         * before the first record, so no level's bytes drifted */
+        mss_history_info h;
+        MSS_FUZZ_REQUIRE(mss_world_history_info(w, &h) == MSS_OK, "history info");
+        if ((op & 32) || levels == 0) {
+          const size_t index = 2 * (size_t)h.max_levels * sizeof(void*);
+          MSS_FUZZ_REQUIRE(h.undo_levels == 0 && h.redo_levels == 0, "levels left");
+          MSS_FUZZ_REQUIRE(h.bytes == 0 || h.bytes == index, "an empty history holds %zu bytes (index %zu)",
+                           h.bytes, index);
+        }
+      }
+      return r;
     }
     case 33:
     case 34: {
@@ -271,12 +318,16 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   bytes b;
   mss_world* w;
   int calls = 0;
+  int32_t caps[3]; /* particles, springs, obstacles */
   /* MSS_FUZZ_TRACE=1 prints each call and the history after it, to read a crash input */
   const int trace = getenv("MSS_FUZZ_TRACE") != NULL;
   b.p = data;
   b.n = size;
   w = make_world(&b);
   mss_fuzz_check_world(w);
+  caps[0] = mss_world_particle_capacity(w);
+  caps[1] = mss_world_spring_capacity(w);
+  caps[2] = mss_world_obstacle_capacity(w);
   while (b.n > 0 && calls++ < 256) {
     const uint64_t before = mss_world_hash(w);
     const uint8_t op = b.n > 0 ? *b.p : 0;
@@ -289,15 +340,41 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
               (int)h.undo_levels, (int)h.redo_levels, h.bytes, h.max_bytes);
     }
     mss_fuzz_check_world(w);
+    /* the capacities are fixed at creation (mss.h, mss_world_set_def) */
+    MSS_FUZZ_REQUIRE(mss_world_particle_capacity(w) == caps[0] && mss_world_spring_capacity(w) == caps[1] &&
+                         mss_world_obstacle_capacity(w) == caps[2],
+                     "the capacities changed");
     if (r != MSS_OK) {
       MSS_FUZZ_REQUIRE(mss_world_hash(w) == before, "a refused call (%s) changed the world", mss_result_string(r));
     } else if (calls % 8 == 0 && mss_world_drag_target(w) < 0) {
-      /* undo then redo is the identity on the whole world */
+      /* undo then redo is the identity on the whole world; and a few levels
+       * deep (the levels below the top apply to the scene the one above
+       * gives, bases shared between the two stacks): undo k, redo k comes
+       * back, and undo k again passes the same scenes */
       const uint64_t now = mss_world_hash(w);
       if (mss_world_undo_edit(w) == MSS_OK) {
+        uint64_t seen[4];
+        int k = 1, j;
+        seen[0] = mss_world_hash(w);
         mss_fuzz_check_world(w);
         MSS_FUZZ_REQUIRE(mss_world_redo_edit(w) == MSS_OK, "redo right after undo");
         MSS_FUZZ_REQUIRE(mss_world_hash(w) == now, "undo + redo is not exact");
+        MSS_FUZZ_REQUIRE(mss_world_undo_edit(w) == MSS_OK, "undo again after undo + redo");
+        MSS_FUZZ_REQUIRE(mss_world_hash(w) == seen[0], "undo after undo + redo is not the first undo");
+        while (k < 4 && mss_world_undo_edit(w) == MSS_OK) seen[k++] = mss_world_hash(w);
+        for (j = k - 1; j > 0; j--) {
+          /* a redo may be refused (HISTORY_BOUND: the scene it leaves does not fit), with nothing changed */
+          const mss_result r = mss_world_redo_edit(w);
+          if (r != MSS_OK) {
+            MSS_FUZZ_REQUIRE(mss_world_hash(w) == seen[j], "a refused redo changed the world");
+            break;
+          }
+          MSS_FUZZ_REQUIRE(mss_world_hash(w) == seen[j - 1], "redo %d of %d is not the scene before its undo", k - j, k);
+        }
+        if (j == 0 && mss_world_redo_edit(w) == MSS_OK) {
+          MSS_FUZZ_REQUIRE(mss_world_hash(w) == now, "undo %d + redo %d is not exact", k, k);
+        }
+        mss_fuzz_check_world(w);
       }
     }
     if (calls % 16 == 0) check_round_trip(w);
