@@ -444,6 +444,12 @@ static int64_t mss__pairs_pass(mss_world* w, double* x, double* v, double e, dou
   return touched;
 }
 
+/* Obstacle k's distance in a pass, with the box's sine and cosine the
+ * obstacle grid computed for the sub-step. */
+static inline double mss__grid_distance(const mss_world* w, int32_t k, double px, double py, double* nx, double* ny) {
+  return mss__obstacle_distance_sc(w, k, w->ogrid.sc + 2 * (size_t)k, px, py, nx, ny);
+}
+
 /* The first touch of the straight path from (sx, sy) to (ex, ey) with
  * obstacle k's surface grown by gap, as a share t of the path, or -1. */
 static double mss__sweep(const mss_world* w, int32_t k, double sx, double sy, double ex, double ey, double gap) {
@@ -452,7 +458,7 @@ static double mss__sweep(const mss_world* w, int32_t k, double sx, double sy, do
   int it;
   if (!(len > 0.0)) return -1.0;
   for (it = 0; it < MSS__SWEEP_STEPS; it++) {
-    const double d = mss__obstacle_distance_sc(w, k, w->ogrid.sc + 2 * (size_t)k, sx + t * dx, sy + t * dy, &nx, &ny) - gap;
+    const double d = mss__grid_distance(w, k, sx + t * dx, sy + t * dy, &nx, &ny) - gap;
     if (d <= MSS__SWEEP_TOLERANCE * gap) return t;
     t += d / len;
     if (t >= 1.0) return -1.0;
@@ -513,19 +519,19 @@ static int64_t mss__obstacles_pass(mss_world* w, double* x, double* v, const dou
     if (w->s.nailed[i]) continue;
     if (!mss__obstacle_query(w, i, x, first ? xs : NULL, reach, q, hold, &w0, &w1)) continue;
     for (k = mss__obstacle_grid_next(&w->ogrid, -1, w1); k >= 0; k = mss__obstacle_next(w, i, x, first ? xs : NULL, reach, k, q, hold, &w0, &w1)) {
-      double nx, ny, d = mss__obstacle_distance_sc(w, k, w->ogrid.sc + 2 * (size_t)k, x[2 * i], x[2 * i + 1], &nx, &ny), vn;
+      double nx, ny, d = mss__grid_distance(w, k, x[2 * i], x[2 * i + 1], &nx, &ny), vn;
       bool by_sweep = false;
       if (!(d < reach) && first && xs) {
         /* the end is clear: did the path cross the obstacle? */
         double snx, sny;
-        const double ds = mss__obstacle_distance_sc(w, k, w->ogrid.sc + 2 * (size_t)k, xs[2 * i], xs[2 * i + 1], &snx, &sny);
+        const double ds = mss__grid_distance(w, k, xs[2 * i], xs[2 * i + 1], &snx, &sny);
         const double ddx = x[2 * i] - xs[2 * i], ddy = x[2 * i + 1] - xs[2 * i + 1];
         if (ds >= gap && ds - gap <= sqrt(ddx * ddx + ddy * ddy) && ddx * snx + ddy * sny < 0.0) {
           const double t = mss__sweep(w, k, xs[2 * i], xs[2 * i + 1], x[2 * i], x[2 * i + 1], gap);
           if (t >= 0.0) {
             x[2 * i] = xs[2 * i] + t * ddx;
             x[2 * i + 1] = xs[2 * i + 1] + t * ddy;
-            d = mss__obstacle_distance_sc(w, k, w->ogrid.sc + 2 * (size_t)k, x[2 * i], x[2 * i + 1], &nx, &ny);
+            d = mss__grid_distance(w, k, x[2 * i], x[2 * i + 1], &nx, &ny);
             by_sweep = true;
           }
         }
